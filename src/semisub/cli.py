@@ -1,0 +1,160 @@
+"""Command-line interface: ``semisub modes | spectrum | …``.
+
+Only this module reads configuration files, configures output and prints.  Errors raised on
+purpose (:class:`semisub.errors.SemisubError`) become one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any, Callable
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from .config import Config, load_config
+from .errors import SemisubError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Active control of wave-induced vibration of floating platforms with flexible "
+    "superstructures (IMSC, after the dissertation in docs/theory.md).",
+)
+out = Console(soft_wrap=True, width=None if sys.stdout.isatty() else 140)
+err = Console(stderr=True, soft_wrap=True)
+
+ConfigArg = Annotated[Path, typer.Argument(help="TOML configuration file.", show_default=False)]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="Override a key: section.key=value (repeatable)."),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")]
+
+
+def _fail(message: str) -> None:
+    err.print(f"semisub: error: {message}", markup=False, highlight=False)
+    raise typer.Exit(2)
+
+
+def handles_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Turn SemisubError (and a few library errors) into one line + exit status 2."""
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except SemisubError as exc:
+            _fail(str(exc).splitlines()[0])
+        except KeyboardInterrupt:
+            err.print("semisub: interrupted; no partial output was kept")
+            raise typer.Exit(130) from None
+
+    return wrapper
+
+
+def _load(config: Path, overrides: list[str] | None) -> Config:
+    return load_config(config, overrides or [])
+
+
+def _json(obj: Any) -> None:
+    sys.stdout.write(json.dumps(obj, indent=2) + "\n")
+
+
+def _fmt_complex(z: complex | list[float], digits: int = 4) -> str:
+    if isinstance(z, list):
+        z = complex(z[0], z[1])
+    if abs(z.imag) < 1e-12:
+        return f"{z.real:.{digits}f}"
+    return f"{z.real:.{digits}f} ± i {abs(z.imag):.{digits}f}"
+
+
+@app.command()
+@handles_errors
+def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
+    """Open-loop eigenvalues of the chosen segment beside Table 5.2, with P12/P32 norms."""
+    from .pipeline import segment_model
+    from .results.tables import modes_summary
+
+    cfg = _load(config, set_)
+    model = segment_model(cfg)
+    summary = modes_summary(model)
+    if json_:
+        _json(summary)
+        return
+    t = Table(title=f"Open-loop modes, segment {model.segment} of {model.partition.segments}, "
+                    f"Ω = {model.omega:.5f} rad/s")
+    for col in ("mode", "kind", "eigenvalue [1/s]", "ω_n [rad/s]", "ζ", "Table 5.2", "rel. diff."):
+        t.add_column(col, justify="right" if col not in ("mode", "kind") else "left")
+    for r in summary["modes"]:
+        t.add_row(
+            r["mode"], r["kind"], _fmt_complex(r["eigenvalue"]),
+            f"{r['natural_frequency']:.4f}",
+            "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.4g}",
+            _fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
+            f"{r['relative_difference']:.2%}" if "relative_difference" in r else "n/a",
+        )
+    out.print(t)
+    res = summary["residuals"]
+    out.print(
+        f"‖P12‖/‖P11‖ = {summary['p12_relative']:.3e}   ‖P32‖/‖P31‖ = {summary['p32_relative']:.3e}"
+        f"   (‖P12‖ = {summary['p_norms']['P12']:.3e}, ‖P32‖ = {summary['p_norms']['P32']:.3e})"
+    )
+    out.print(
+        f"biorthonormality ‖YᵀX − I‖ = {res['biorthonormality']:.2e}, "
+        f"‖YᵀAX − Λ‖/‖A‖ = {res['diagonalisation']:.2e}, "
+        f"‖XΛYᵀ − A‖/‖A‖ = {res['reconstruction']:.2e}, cond(X) = {res['condition']:.3g}"
+    )
+
+
+@app.command()
+@handles_errors
+def spectrum(
+    config: ConfigArg,
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+    plot: Annotated[Path | None, typer.Option("--plot", help="Write the spectrum with its partition as PNG.")] = None,
+) -> None:
+    """Segment edges, centre frequencies and amplitudes of the partitioned spectrum."""
+    from .pipeline import build_partition, build_spectrum
+    from .results.tables import spectrum_summary
+
+    cfg = _load(config, set_)
+    spec = build_spectrum(cfg.sea)
+    part = build_partition(cfg.sea, spec)
+    summary = spectrum_summary(part, spec)
+    if plot is not None:
+        if plot.suffix.lower() != ".png":
+            _fail(f"--plot {str(plot)!r} is not allowed: the file name must end in .png")
+        from .results.plots import plot_partition
+
+        plot_partition(spec, part, plot, highlight=cfg.sea.segment)
+        summary["plot"] = str(plot)
+    if json_:
+        _json(summary)
+        return
+    t = Table(title=f"{summary['spectrum']} ({summary['convention']} convention), "
+                    f"total energy {summary['total_energy']:.5g} m², {part.kind} partition")
+    for col in ("segment", "lower edge [rad/s]", "upper edge [rad/s]", "Ω_i [rad/s]", "energy [m²]", "h_i [m]"):
+        t.add_column(col, justify="right")
+    for k in range(part.segments):
+        lo, hi = part.edges[k], part.edges[k + 1]
+        t.add_row(str(k + 1), f"{lo:.5f}", "∞" if hi == float("inf") else f"{hi:.5f}",
+                  f"{part.centres[k]:.5f}", f"{part.energies[k]:.5g}", f"{part.amplitudes[k]:.5f}")
+    out.print(t)
+    if plot is not None:
+        out.print(f"figure written to {plot}")
+
+
+def main() -> None:
+    """Console entry point."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

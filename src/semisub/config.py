@@ -1,0 +1,242 @@
+"""Configuration: TOML → frozen, validated models, one per pipeline stage.
+
+Every key is documented in ``docs/config.md`` (name, unit, default, allowed range).  Any key
+can be overridden with a dotted path, ``--set sea.segment=3`` on the command line or
+:func:`apply_overrides` in code; values are parsed as TOML (``1e8``, ``true``, ``"text"``,
+``[1, 2]``) and fall back to a bare string.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from .conventions import RIGID_DOFS
+from .errors import ConfigError
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class SeaConfig(_Section):
+    """Sea state and its partition (Chapter 3)."""
+
+    spectrum: Literal["bretschneider", "pierson_moskowitz", "jonswap"] = "bretschneider"
+    convention: Literal["dissertation", "standard"] = "dissertation"
+    significant_wave_height: float = Field(4.0, gt=0, le=30)
+    period: float | None = Field(None, gt=0, le=40)
+    peak_period: float | None = Field(None, gt=0, le=40)
+    peak_enhancement: float = Field(3.3, ge=1, le=10)
+    segments: int = Field(6, ge=1, le=1000)
+    segment: int = Field(2, ge=1)
+    partition: Literal["equal_energy", "equal_frequency"] = "equal_energy"
+    frequency_range: tuple[float, float] | None = None
+    seed: int = Field(20261212, ge=0)
+
+    @model_validator(mode="after")
+    def _segment_in_range(self) -> "SeaConfig":
+        if self.segment > self.segments:
+            raise ValueError(
+                f"sea.segment = {self.segment} is not allowed: must be within 1..{self.segments}"
+                " (sea.segments)"
+            )
+        if self.spectrum == "jonswap" and self.peak_period is None:
+            raise ValueError("sea.peak_period is required when sea.spectrum = 'jonswap'")
+        if self.partition == "equal_frequency" and self.frequency_range is None:
+            raise ValueError(
+                "sea.frequency_range = [min, max] [rad/s] is required when "
+                "sea.partition = 'equal_frequency'"
+            )
+        return self
+
+
+class HydrodynamicsConfig(_Section):
+    """Where the added mass, damping, stiffness and excitation come from."""
+
+    source: Literal["fitted", "bem", "file"] = "fitted"
+    file: str | None = None
+    surge_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
+    pitch_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
+    frequency_max: float = Field(1.3, gt=0, le=1.4)
+
+    @model_validator(mode="after")
+    def _file_given(self) -> "HydrodynamicsConfig":
+        if self.source == "file" and not self.file:
+            raise ValueError("hydrodynamics.file is required when hydrodynamics.source = 'file'")
+        return self
+
+
+class PlatformConfig(_Section):
+    """Rigid platform (Table 5.1): mass properties about the centre of mass O."""
+
+    mass: float = Field(1.1e8, gt=0)
+    roll_inertia: float = Field(4.3e10, gt=0)
+    pitch_inertia: float = Field(4.3e10, gt=0)
+    yaw_inertia: float = Field(2.6e10, gt=0)
+    dofs: tuple[str, ...] = ("surge", "pitch")
+
+    @field_validator("dofs")
+    @classmethod
+    def _known_dofs(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        if not v:
+            raise ValueError("platform.dofs = [] is not allowed: keep at least one rigid DOF")
+        for d in v:
+            if d not in RIGID_DOFS:
+                raise ValueError(
+                    f"platform.dofs contains {d!r}: allowed are {', '.join(RIGID_DOFS)}"
+                )
+        if len(set(v)) != len(v):
+            raise ValueError(f"platform.dofs = {list(v)!r} has duplicates")
+        return tuple(d for d in RIGID_DOFS if d in v)
+
+
+class SuperstructureConfig(_Section):
+    """Flexible cantilever (Section 5.2, Table 5.1)."""
+
+    elements: int = Field(4, ge=1, le=500)
+    length: float = Field(10.0, gt=0)
+    youngs_modulus: float = Field(1.77e11, gt=0)
+    section_width: float = Field(0.05, gt=0)
+    section_depth: float = Field(0.1, gt=0)
+    second_moment_of_area: float | None = Field(None, gt=0)
+    mass_per_length: float = Field(39.3, gt=0)
+    mount_height: float = Field(46.0, ge=-1000, le=1000)
+
+    @property
+    def area_moment(self) -> float:
+        """I_yy [m⁴]: given, or ``depth·width³/12`` (Table 5.1: L_y L_x³/12)."""
+        if self.second_moment_of_area is not None:
+            return self.second_moment_of_area
+        return self.section_depth * self.section_width**3 / 12.0
+
+    @property
+    def bending_stiffness(self) -> float:
+        """EI [N·m²]."""
+        return self.youngs_modulus * self.area_moment
+
+
+class Config(_Section):
+    """The whole configuration; each stage reads its own section."""
+
+    sea: SeaConfig = SeaConfig()
+    hydrodynamics: HydrodynamicsConfig = HydrodynamicsConfig()
+    platform: PlatformConfig = PlatformConfig()
+    superstructure: SuperstructureConfig = SuperstructureConfig()
+
+
+SECTIONS = {
+    "sea": SeaConfig,
+    "hydrodynamics": HydrodynamicsConfig,
+    "platform": PlatformConfig,
+    "superstructure": SuperstructureConfig,
+}
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def _known_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
+    out = []
+    for name, field in model.model_fields.items():
+        ann = field.annotation
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            out.extend(_known_paths(ann, f"{prefix}{name}."))
+        else:
+            out.append(f"{prefix}{name}")
+    return out
+
+
+def apply_overrides(raw: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """Apply ``section.key=value`` overrides to a raw (unvalidated) config dict (a copy)."""
+    data = copy.deepcopy(raw)
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"--set {item!r} is not allowed: use section.key=value")
+        path, text = item.split("=", 1)
+        keys = path.strip().split(".")
+        if len(keys) < 2 or keys[0] not in _top_level():
+            raise ConfigError(
+                f"--set {path!r} is not a known key: use section.key with section one of "
+                f"{', '.join(_top_level())}"
+            )
+        node = data
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"--set {path!r}: {k!r} is not a section")
+        node[keys[-1]] = _parse_value(text.strip())
+    return data
+
+
+def _top_level() -> list[str]:
+    return list(Config.model_fields)
+
+
+def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
+    e = err.errors()[0]
+    loc = ".".join(str(p) for p in e["loc"] if not isinstance(p, int) or True)
+    msg = e["msg"]
+    if msg.startswith("Value error, "):
+        return msg[len("Value error, "):]
+    if e["type"] == "extra_forbidden":
+        section = e["loc"][0] if len(e["loc"]) > 1 else None
+        model = SECTIONS.get(str(section)) if section else Config
+        allowed = ", ".join(model.model_fields) if model else ""
+        return f"unknown config key {loc!r}: allowed keys here are {allowed}"
+    value = e.get("input")
+    if isinstance(value, dict):
+        value = "{…}"
+    return f"{loc} = {value!r} is not allowed: {msg[0].lower() + msg[1:]}"
+
+
+def config_from_dict(data: dict[str, Any]) -> Config:
+    """Validate a raw dict into a frozen :class:`Config`; one-line :class:`ConfigError`."""
+    _reject_nonfinite(data)
+    try:
+        return Config.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(_format_error(err, data)) from None
+
+
+def _reject_nonfinite(data: Any, prefix: str = "") -> None:
+    if isinstance(data, dict):
+        for k, v in data.items():
+            _reject_nonfinite(v, f"{prefix}{k}.")
+    elif isinstance(data, list):
+        for v in data:
+            _reject_nonfinite(v, prefix)
+    elif isinstance(data, float) and not math.isfinite(data):
+        raise ConfigError(f"{prefix[:-1]} = {data!r} is not allowed: must be finite")
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Read a TOML file into a dict; one-line :class:`ConfigError` on failure."""
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError(f"config file {str(p)!r} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+
+
+def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> Config:
+    """Read, override and validate a configuration (defaults when ``path`` is None)."""
+    raw = read_toml(path) if path is not None else {}
+    return config_from_dict(apply_overrides(raw, list(overrides or [])))
+
+
+def known_keys() -> list[str]:
+    """Every dotted key the configuration accepts."""
+    return _known_paths(Config)

@@ -1,0 +1,59 @@
+"""Names, order and sign conventions shared by every stage.  See ``docs/conventions.md``.
+
+Axes (Fig. 5.2): body frame xyz with origin O at the centre of mass of the whole undeformed
+structure, x along the incoming wave direction (surge), z upward.  Rotations are right-handed
+about the axes: roll φ about x, pitch ψ about y, yaw about z.  A point at height z above O
+moves by ``+z·ψ`` in x under a pitch ψ.
+
+Beam DOFs are named ``q1 … q2n`` from the tip down, as in Eq. (5.16a): ``q_{2j-1}`` is the
+x-translation of node j (node 1 is the tip) and ``q_{2j}`` its rotation about y, positive as
+``du/dz`` (the same sense as ψ).  The dissertation's rotation DOFs have the opposite sign
+(Tables 5.5–5.6, Eq. 5.16a); the errata and ``docs/conventions.md`` record this.
+
+Wave excitation per unit wave amplitude is a complex number X such that the force is
+``|X| · h · sin(ω t + arg X + ρ)`` for a wave component ``h sin(ω t + ρ)`` (Eq. 3.15).
+"""
+
+from __future__ import annotations
+
+RIGID_DOFS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+"""The six rigid-body DOFs of the platform, in the order of Eq. (2.14) (R0 then θ)."""
+
+RIGID_SYMBOLS = {"surge": "x", "sway": "y", "heave": "z", "roll": "φ", "pitch": "ψ", "yaw": "ν"}
+
+TRANSLATIONS = frozenset({"surge", "sway", "heave"})
+
+WATER_DENSITY = 1025.0
+"""Sea-water density ρ_w [kg/m³]."""
+
+GRAVITY = 9.81
+"""Gravitational acceleration g [m/s²]."""
+
+
+def dof_unit(name: str) -> str:
+    """Unit of a generalised displacement DOF (``m`` or ``rad``)."""
+    if name in RIGID_DOFS:
+        return "m" if name in TRANSLATIONS else "rad"
+    if name.startswith("q") and name[1:].isdigit():
+        return "m" if int(name[1:]) % 2 == 1 else "rad"
+    raise KeyError(name)
+
+
+def force_unit(name: str) -> str:
+    """Unit of the generalised force conjugate to a DOF (``N`` or ``N·m``)."""
+    return "N" if dof_unit(name) == "m" else "N·m"
+
+
+def velocity_unit(name: str) -> str:
+    """Unit of a generalised velocity (``m/s`` or ``rad/s``)."""
+    return dof_unit(name) + "/s"
+
+
+def dof_long_name(name: str) -> str:
+    """Human-readable name of a DOF for plots and dataset attributes."""
+    if name in RIGID_DOFS:
+        return f"platform {name} {RIGID_SYMBOLS[name]}"
+    k = int(name[1:])
+    node = (k + 1) // 2
+    kind = "translation" if k % 2 == 1 else "rotation"
+    return f"beam node {node} (from tip) {kind} {name}"

@@ -1,0 +1,146 @@
+r"""Equations of motion of the platform with its flexible superstructure (Eqs. 2.13–2.38).
+
+.. math:: [M^* + M_a^*]\,\ddot u^* + C^*\dot u^* + K^* u^* = F_e^* + F_c^*   \qquad (2.37)
+
+with ``u* = [S; q]`` (Eq. 2.34a), S the kept rigid DOFs and q the beam DOFs.  The coupled
+mass matrix follows from the kinetic energy of Eq. (2.13):
+
+.. math:: M^* = \begin{bmatrix} M_R & \Phi \\ \Phi^T & \bar\phi \end{bmatrix}, \qquad
+          \Phi_{\rm surge} = \phi^T,\ \Phi_{\rm pitch} = \tilde\phi^T
+
+where ``M_R = diag(m, m, m, I_xx, I_yy, I_zz)`` restricted to the kept DOFs (``B = 0`` about the
+centre of mass).  Eq. (2.34b) as printed has the signs of Eq. (2.32b) (multiplied through by
+−1) and is not symmetric; the symmetric form is the one the kinetic energy gives and the one
+Eq. (2.41) needs.  Added mass, damping and hydrostatic stiffness act on the rigid DOFs only
+(Eq. 2.38); the beam has no structural damping, as in the text.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..conventions import RIGID_DOFS
+from ..errors import ModelError
+from ..hydro.coefficients import Hydrodynamics
+from ..structure.beam import BeamModel
+from ..structure.platform import Platform
+
+
+@dataclass(frozen=True)
+class EquationsOfMotion:
+    """Second-order matrices of Eq. (2.37) at one frequency.
+
+    Attributes
+    ----------
+    mass, damping, stiffness : (N, N) arrays
+        ``M* + M_a*``, ``C*``, ``K*`` over ``dof_names``.
+    structural_mass : (N, N)
+        M* alone (without added mass).
+    excitation : (N,) complex
+        Wave excitation per unit wave amplitude on each DOF [N/m, N·m/m] (zero on the beam).
+    dof_names : tuple of str
+        Kept rigid DOFs then ``q1 … q2n``.
+    n_rigid : int
+        Number of kept rigid DOFs.
+    omega : float
+        Frequency at which the hydrodynamics were evaluated [rad/s].
+    """
+
+    mass: NDArray[np.float64]
+    damping: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    structural_mass: NDArray[np.float64]
+    excitation: NDArray[np.complex128]
+    dof_names: tuple[str, ...]
+    n_rigid: int
+    omega: float
+
+    @property
+    def n_dof(self) -> int:
+        """N, the number of DOFs."""
+        return len(self.dof_names)
+
+
+def coupled_mass_matrix(platform: Platform, beam: BeamModel) -> NDArray[np.float64]:
+    """M* of Eq. (2.34b) over the kept rigid DOFs and the beam DOFs (symmetric form)."""
+    idx = platform.indices
+    nr = len(idx)
+    nq = beam.mass.shape[0]
+    m = np.zeros((nr + nq, nr + nq))
+    m[:nr, :nr] = platform.rigid_mass_matrix()[np.ix_(idx, idx)]
+    m[nr:, nr:] = beam.mass
+    for k, dof in enumerate(platform.dofs):
+        # The x-bending beam couples to surge (translation, φ) and pitch (first moment, φ̃).
+        if dof == "surge":
+            row = beam.translation_coupling
+        elif dof == "pitch":
+            row = beam.rotation_coupling
+        else:
+            continue
+        m[k, nr:] = row
+        m[nr:, k] = row
+    return m
+
+
+def equations_of_motion(
+    platform: Platform, beam: BeamModel, hydro: Hydrodynamics, omega: float
+) -> EquationsOfMotion:
+    """Assemble Eq. (2.37) with the hydrodynamics evaluated at ω [rad/s] (Eq. 3.16).
+
+    Raises
+    ------
+    HydrodynamicsError
+        ω outside the data, DOFs the data do not cover, or non-finite coefficients.
+    ModelError
+        Non-symmetric added mass (Eq. 2.41 needs M symmetric).
+    """
+    hydro.available(platform.dofs)
+    w = hydro.check_frequency(omega)
+    idx = platform.indices
+    nr = len(idx)
+    ms = coupled_mass_matrix(platform, beam)
+    n = ms.shape[0]
+    sel = np.ix_(idx, idx)
+    ma = np.asarray(hydro.added_mass(w))[sel]
+    ca = np.asarray(hydro.radiation_damping(w))[sel]
+    kr = np.asarray(hydro.hydrostatic_stiffness)[sel]
+    xe = np.asarray(hydro.excitation(w))[idx]
+    for name, arr in (("added_mass", ma), ("radiation_damping", ca),
+                      ("hydrostatic_stiffness", kr), ("excitation_force", xe)):
+        if not np.all(np.isfinite(arr)):
+            from ..errors import HydrodynamicsError
+
+            raise HydrodynamicsError(
+                f"hydrodynamics.{name} at ω = {w:.6g} rad/s contains NaN/inf: all "
+                "coefficients must be finite"
+            )
+    if not np.allclose(ma, ma.T, rtol=1e-8, atol=0.0):
+        raise ModelError(
+            f"hydrodynamics.added_mass at ω = {w:.6g} rad/s is not symmetric "
+            f"(max asymmetry {np.max(np.abs(ma - ma.T)):.3g}): Eq. (2.41) needs symmetric M"
+        )
+    mass = ms.copy()
+    mass[:nr, :nr] += 0.5 * (ma + ma.T)
+    damping = np.zeros((n, n))
+    damping[:nr, :nr] = ca
+    stiffness = np.zeros((n, n))
+    stiffness[:nr, :nr] = kr
+    stiffness[nr:, nr:] = beam.stiffness
+    excitation = np.zeros(n, dtype=complex)
+    excitation[:nr] = xe
+    return EquationsOfMotion(
+        mass=mass,
+        damping=damping,
+        stiffness=stiffness,
+        structural_mass=ms,
+        excitation=excitation,
+        dof_names=tuple(platform.dofs) + beam.dof_names,
+        n_rigid=nr,
+        omega=w,
+    )
+
+
+__all__ = ["EquationsOfMotion", "coupled_mass_matrix", "equations_of_motion", "RIGID_DOFS"]

@@ -1,0 +1,169 @@
+r"""Frequency-dependent hydrodynamic coefficients of the rigid platform.
+
+The interface gives, for a frequency ω [rad/s], the 6×6 matrices over the rigid DOFs
+(surge, sway, heave, roll, pitch, yaw; see :mod:`semisub.conventions`):
+
+* added mass ``M_a(ω)`` [kg, kg·m, kg·m²] (Eq. 2.36),
+* radiation (potential) damping ``C_a(ω)`` [N·s/m, N·s, N·m·s] (Eq. 2.36),
+* hydrostatic stiffness ``K_R`` [N/m, N, N·m/rad] (Eq. 2.17b),
+* the excitation force per unit wave amplitude as a complex vector ``X(ω)`` [N/m, N·m/m]
+  such that the force is ``|X| h sin(ωt + arg X + ρ)`` (Eq. 3.15).
+
+Implementations: :class:`semisub.hydro.fitted.FittedHydrodynamics` (Eqs. 5.1–5.2) and
+:class:`TabulatedHydrodynamics` (data on a frequency grid, e.g. from a BEM solver), both
+subclasses of :class:`Hydrodynamics`.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..conventions import RIGID_DOFS
+from ..errors import HydrodynamicsError
+
+COEFFICIENT_UNITS = {
+    "added_mass": "kg | kg·m | kg·m² (by DOF pair)",
+    "radiation_damping": "N·s/m | N·s | N·m·s (by DOF pair)",
+    "hydrostatic_stiffness": "N/m | N | N·m/rad (by DOF pair)",
+    "excitation_force": "N/m | N·m/m (per metre of wave amplitude)",
+}
+
+
+def _check_frequency(omega: float, lo: float, hi: float, source: str) -> float:
+    w = float(omega)
+    if not np.isfinite(w) or w <= 0.0:
+        raise HydrodynamicsError(f"frequency = {omega!r} rad/s is not allowed: must be > 0")
+    if not lo <= w <= hi:
+        raise HydrodynamicsError(
+            f"frequency = {w:.6g} rad/s is outside the {source} hydrodynamic data "
+            f"range [{lo:.6g}, {hi:.6g}] rad/s (no extrapolation)"
+        )
+    return w
+
+
+def _check_finite(name: str, value: NDArray) -> NDArray:
+    if not np.all(np.isfinite(value)):
+        bad = np.argwhere(~np.isfinite(np.asarray(value)))
+        raise HydrodynamicsError(
+            f"hydrodynamics.{name} contains NaN/inf at index {tuple(bad[0])}: "
+            "all coefficients must be finite"
+        )
+    return value
+
+
+class Hydrodynamics(ABC):
+    """Hydrodynamic coefficients as functions of frequency, over the six rigid DOFs."""
+
+    dofs: tuple[str, ...] = RIGID_DOFS
+    source: str = "abstract"
+
+    @property
+    @abstractmethod
+    def frequency_range(self) -> tuple[float, float]:
+        """Closed range of ω [rad/s] over which the data hold."""
+
+    @property
+    @abstractmethod
+    def hydrostatic_stiffness(self) -> NDArray[np.float64]:
+        """K_R (6×6)."""
+
+    @abstractmethod
+    def added_mass(self, omega: float) -> NDArray[np.float64]:
+        """M_a(ω) (6×6)."""
+
+    @abstractmethod
+    def radiation_damping(self, omega: float) -> NDArray[np.float64]:
+        """C_a(ω) (6×6)."""
+
+    @abstractmethod
+    def excitation(self, omega: float) -> NDArray[np.complex128]:
+        """Complex excitation per unit wave amplitude (6,)."""
+
+    def available(self, dofs: tuple[str, ...]) -> None:
+        """Raise if the data cannot describe the requested rigid DOFs."""
+        unknown = [d for d in dofs if d not in RIGID_DOFS]
+        if unknown:
+            raise HydrodynamicsError(
+                f"platform.dofs contains {unknown[0]!r}: allowed are {', '.join(RIGID_DOFS)}"
+            )
+
+    def check_frequency(self, omega: float) -> float:
+        """Validate ω against :attr:`frequency_range`."""
+        lo, hi = self.frequency_range
+        return _check_frequency(omega, lo, hi, self.source)
+
+
+@dataclass(frozen=True)
+class TabulatedHydrodynamics(Hydrodynamics):
+    """Coefficients on a frequency grid, linearly interpolated; no extrapolation.
+
+    Parameters
+    ----------
+    omega : (F,) array
+        Strictly increasing frequencies [rad/s].
+    added_mass_table, damping_table : (F, 6, 6) arrays
+    excitation_table : (F, 6) complex array
+        Per unit wave amplitude, in the convention of :mod:`semisub.hydro.coefficients`.
+    stiffness : (6, 6) array
+    source : str
+        Where the data came from (``"bem"``, ``"file"``, …).
+    """
+
+    omega: NDArray[np.float64]
+    added_mass_table: NDArray[np.float64]
+    damping_table: NDArray[np.float64]
+    excitation_table: NDArray[np.complex128]
+    stiffness: NDArray[np.float64]
+    source: str = "file"
+    dofs: tuple[str, ...] = field(default=RIGID_DOFS)
+
+    def __post_init__(self) -> None:
+        w = np.asarray(self.omega, dtype=float)
+        if w.ndim != 1 or w.size < 1 or np.any(w <= 0) or np.any(np.diff(w) <= 0):
+            raise HydrodynamicsError(
+                f"hydrodynamics.omega = {w!r} is not allowed: must be a non-empty, strictly "
+                "increasing grid of positive frequencies"
+            )
+        n = len(self.dofs)
+        for name, arr, shape in (
+            ("added_mass", self.added_mass_table, (w.size, n, n)),
+            ("radiation_damping", self.damping_table, (w.size, n, n)),
+            ("excitation_force", self.excitation_table, (w.size, n)),
+            ("hydrostatic_stiffness", self.stiffness, (n, n)),
+        ):
+            if np.shape(arr) != shape:
+                raise HydrodynamicsError(
+                    f"hydrodynamics.{name} has shape {np.shape(arr)} but should be {shape}"
+                )
+            _check_finite(name, np.asarray(arr))
+
+    @property
+    def frequency_range(self) -> tuple[float, float]:
+        return float(self.omega[0]), float(self.omega[-1])
+
+    @property
+    def hydrostatic_stiffness(self) -> NDArray[np.float64]:
+        return np.array(self.stiffness, dtype=float)
+
+    def _interp(self, table: NDArray, omega: float) -> NDArray:
+        w = self.check_frequency(omega)
+        flat = np.asarray(table).reshape(self.omega.size, -1)
+        if np.iscomplexobj(flat):
+            out = np.array([np.interp(w, self.omega, c.real) + 1j * np.interp(w, self.omega, c.imag)
+                            for c in flat.T])
+        else:
+            out = np.array([np.interp(w, self.omega, c) for c in flat.T])
+        return out.reshape(np.shape(table)[1:])
+
+    def added_mass(self, omega: float) -> NDArray[np.float64]:
+        return self._interp(self.added_mass_table, omega)
+
+    def radiation_damping(self, omega: float) -> NDArray[np.float64]:
+        return self._interp(self.damping_table, omega)
+
+    def excitation(self, omega: float) -> NDArray[np.complex128]:
+        return self._interp(self.excitation_table, omega)

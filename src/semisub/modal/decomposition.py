@@ -1,0 +1,268 @@
+r"""Right and left eigenvectors and the real biorthonormal modal form (Section 4.2).
+
+For ``ẋ = A x`` (Eq. 2.44) the right and left eigenproblems ``A x = λ x`` (Eq. 4.2) and
+``Aᵀ y = λ y`` (Eq. 4.3) are combined into real modal matrices (Eq. 4.6)
+
+.. math:: X = [a_1 \cdots a_p \;\; a_{p+1}\; b_{p+1} \cdots], \qquad
+          Y^T X = I,\quad Y^T A X = \Lambda          \qquad (4.6)-(4.7)
+
+with ``Λ`` block diagonal: ``α_r`` for real modes and ``[[α, ω], [−ω, α]]`` for complex pairs
+``λ = α ± iω`` (Eq. 4.8), and ``P = L⁻ᵀX``, ``Q = L⁻ᵀY`` (Eq. 4.12).  With the normalisation
+``yᵀx = 2`` of Eq. (4.4), ``Y = [½c_1 … c_{p+1}, −d_{p+1} …]`` is exactly ``X⁻ᵀ``; we compute it
+so, which gives the biorthonormality to round-off for any well-conditioned A.
+
+Conventions (``docs/conventions.md``):
+
+* each complex eigenvector is rotated so that its displacement half is real in the
+  least-squares sense (``θ = ½ arg Σ φ_k²``, errata on Eq. 4.51), then scaled so that
+  ``xᴴx = 2``; real eigenvectors so that ``xᵀx = 2`` (Table 5.4's 1.4142 for the surge
+  zero mode); the largest displacement entry is made positive;
+* a mode is *rigid* when the mass-weighted displacement of its rigid DOFs exceeds that of the
+  beam DOFs, *elastic* otherwise;
+* modes are ordered rigid-real, rigid-complex, elastic-real, elastic-complex, each by
+  increasing |λ| (Table 5.2's order), and numbered 1.. within their class.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+from ..dynamics.statespace import StateSpace
+from ..errors import ModalError
+
+ModeClass = Literal["rigid", "elastic"]
+ModeKind = Literal["real", "complex"]
+
+DEFECTIVE_CONDITION = 1e8
+"""Eigenvalue condition number ``1/|yᴴx|`` (unit x, y) above which A is treated as defective."""
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One modal block of Λ (Eq. 4.8).
+
+    Attributes
+    ----------
+    index : int
+        0-based position among all modes (Table 5.2 row order).
+    mode_class : {"rigid", "elastic"}
+    number : int
+        1-based number within its class (used by configs: ``rigid 3``, ``elastic 1``).
+    kind : {"real", "complex"}
+    eigenvalue : complex
+        λ (Im ≥ 0 for complex pairs; the pair is λ, λ̄).
+    columns : slice
+        Columns of X (and entries of z) belonging to the mode.
+    rigid_fraction : float
+        Mass-weighted share of the rigid DOFs in the displacement shape.
+    condition : float
+        Eigenvalue condition number 1/|yᴴx| for unit x, y.
+    """
+
+    index: int
+    mode_class: ModeClass
+    number: int
+    kind: ModeKind
+    eigenvalue: complex
+    columns: slice
+    rigid_fraction: float
+    condition: float
+
+    @property
+    def label(self) -> str:
+        """E.g. ``"rigid 3"``."""
+        return f"{self.mode_class} {self.number}"
+
+    @property
+    def size(self) -> int:
+        """1 for real, 2 for complex modes."""
+        return self.columns.stop - self.columns.start
+
+    @property
+    def natural_frequency(self) -> float:
+        """|λ| [rad/s]."""
+        return float(abs(self.eigenvalue))
+
+    @property
+    def damping_ratio(self) -> float:
+        """ζ = −Re λ/|λ| (NaN for λ = 0)."""
+        mag = abs(self.eigenvalue)
+        return float(-self.eigenvalue.real / mag) if mag > 0 else float("nan")
+
+    @property
+    def block(self) -> NDArray[np.float64]:
+        """Λ_r of Eq. (4.8)."""
+        a, w = self.eigenvalue.real, self.eigenvalue.imag
+        if self.kind == "real":
+            return np.array([[a]])
+        return np.array([[a, w], [-w, a]])
+
+
+@dataclass(frozen=True)
+class ModalBasis:
+    """Real modal form of one segment's state space.
+
+    Attributes
+    ----------
+    x, y : (2N, 2N)  real modal matrices X, Y (Eq. 4.6).
+    lam : (2N, 2N)  block-diagonal Λ (Eq. 4.8), built from the eigenvalues.
+    p, q : (2N, 2N)  P = L⁻ᵀX, Q = L⁻ᵀY (Eq. 4.12).
+    modes : tuple of Mode
+    residuals : dict  ``biorthonormality`` ‖YᵀX − I‖, ``diagonalisation`` ‖YᵀAX − Λ‖/‖A‖,
+        ``reconstruction`` ‖XΛYᵀ − A‖/‖A‖ (max-abs norms), ``condition`` cond(X).
+    n_dof, n_rigid : int
+    """
+
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
+    lam: NDArray[np.float64]
+    p: NDArray[np.float64]
+    q: NDArray[np.float64]
+    modes: tuple[Mode, ...]
+    residuals: dict[str, float]
+    n_dof: int
+    n_rigid: int
+
+    @property
+    def eigenvalues(self) -> NDArray[np.complex128]:
+        """All 2N eigenvalues, pairs as (λ, λ̄), in mode order."""
+        out: list[complex] = []
+        for m in self.modes:
+            out.extend([m.eigenvalue] if m.kind == "real" else [m.eigenvalue, m.eigenvalue.conjugate()])
+        return np.array(out)
+
+    def mode(self, mode_class: str, number: int) -> Mode:
+        """The mode ``number`` (1-based) of ``mode_class``; raises naming what exists."""
+        same = [m for m in self.modes if m.mode_class == mode_class]
+        for m in same:
+            if m.number == number:
+                return m
+        raise ModalError(
+            f"mode {mode_class} {number!r} does not exist: this model has {len(same)} "
+            f"{mode_class} mode(s), numbered 1..{len(same)}"
+        )
+
+    @property
+    def rigid_columns(self) -> slice:
+        """Columns of the rigid-platform modes (subscript 1 of Eqs. 4.18–4.20)."""
+        n = sum(m.size for m in self.modes if m.mode_class == "rigid")
+        return slice(0, n)
+
+    @property
+    def elastic_columns(self) -> slice:
+        """Columns of the elastic modes (subscript 2 of Eqs. 4.18–4.20)."""
+        return slice(self.rigid_columns.stop, self.x.shape[1])
+
+    def p_blocks(self) -> dict[str, NDArray[np.float64]]:
+        """Sub-blocks P11 … P42 of Eq. (4.20).
+
+        Rows: rigid velocities (1), elastic velocities (2), rigid displacements (3), elastic
+        displacements (4); columns: rigid modes (1), elastic modes (2).
+        """
+        n, nr = self.n_dof, self.n_rigid
+        rows = {"1": slice(0, nr), "2": slice(nr, n), "3": slice(n, n + nr), "4": slice(n + nr, 2 * n)}
+        cols = {"1": self.rigid_columns, "2": self.elastic_columns}
+        return {f"P{r}{c}": self.p[rows[r], cols[c]] for r in rows for c in cols}
+
+
+def _eigenvalue_conditions(vl: NDArray, vr: NDArray) -> NDArray[np.float64]:
+    """``1/|yᴴx|`` for unit left/right eigenvectors (∞ for a defective eigenvalue)."""
+    s = np.abs(np.einsum("ij,ij->j", vl.conj(), vr))
+    s /= np.linalg.norm(vl, axis=0) * np.linalg.norm(vr, axis=0)
+    with np.errstate(divide="ignore"):
+        return 1.0 / s
+
+
+def _describe(ss: StateSpace, vec: NDArray) -> str:
+    n = ss.eom.n_dof
+    disp = np.abs(vec[n:])
+    return ss.eom.dof_names[int(np.argmax(disp))]
+
+
+def modal_basis(ss: StateSpace) -> ModalBasis:
+    """Compute the real biorthonormal modal form of ``ss.a`` (Eqs. 4.2–4.12).
+
+    Raises
+    ------
+    ModalError
+        If A is defective or too ill-conditioned (an eigenvalue condition number above
+        :data:`DEFECTIVE_CONDITION`), naming the eigenvalues and the DOFs involved; e.g. an
+        unmoored rigid DOF with neither stiffness nor damping gives a double zero eigenvalue
+        with a single eigenvector.
+    """
+    a = ss.a
+    n = ss.eom.n_dof
+    nr = ss.eom.n_rigid
+    w, vl, vr = linalg.eig(a, left=True, right=True)
+    cond = _eigenvalue_conditions(vl, vr)
+    bad = np.flatnonzero(~np.isfinite(cond) | (cond > DEFECTIVE_CONDITION))
+    if bad.size:
+        shown = ", ".join(f"{w[k].real:.6g}{w[k].imag:+.6g}i" for k in bad[:4])
+        dofs = sorted({_describe(ss, vr[:, k]) for k in bad})
+        raise ModalError(
+            f"state matrix A is defective or ill-conditioned at ω = {ss.omega:.6g} rad/s: "
+            f"eigenvalues {shown} (condition > {DEFECTIVE_CONDITION:.0e}) involve DOF(s) "
+            f"{', '.join(dofs)}; an unmoored DOF with zero stiffness needs damping > 0 "
+            "(hydrodynamics) for a modal basis"
+        )
+    mass = ss.eom.mass
+    m_rr = mass[:nr, :nr]
+    m_qq = mass[nr:, nr:]
+    entries = []
+    for k in range(w.size):
+        lam = complex(w[k])
+        if lam.imag < 0:
+            continue  # the conjugate partner is handled with its λ (LAPACK pairs them exactly)
+        v = vr[:, k].astype(complex)
+        phi = v[n:]  # displacement half: L is the identity there (Eq. 2.43)
+        if lam.imag > 0:
+            theta = 0.5 * np.angle(np.sum(phi**2))
+            v = v * np.exp(-1j * theta)
+        else:
+            v = v.real.astype(complex)
+        phi = v[n:]
+        big = int(np.argmax(np.abs(phi.real)))
+        if phi.real[big] < 0:
+            v = -v
+        v = v * np.sqrt(2.0) / np.linalg.norm(v)
+        phi = v[n:]
+        er = float(np.abs(phi[:nr].conj() @ m_rr @ phi[:nr]))
+        eq = float(np.abs(phi[nr:].conj() @ m_qq @ phi[nr:])) if n > nr else 0.0
+        frac = er / (er + eq) if er + eq > 0 else 1.0
+        cls: ModeClass = "rigid" if frac >= 0.5 else "elastic"
+        kind: ModeKind = "real" if lam.imag == 0 else "complex"
+        entries.append((cls, kind, lam, v, frac, float(cond[k])))
+    order = {("rigid", "real"): 0, ("rigid", "complex"): 1, ("elastic", "real"): 2, ("elastic", "complex"): 3}
+    entries.sort(key=lambda e: (order[(e[0], e[1])], abs(e[2]), e[2].real))
+    cols: list[NDArray] = []
+    modes: list[Mode] = []
+    counters = {"rigid": 0, "elastic": 0}
+    for idx, (cls, kind, lam, v, frac, c) in enumerate(entries):
+        counters[cls] += 1
+        start = len(cols)
+        if kind == "real":
+            cols.append(v.real)
+        else:
+            cols.extend([v.real, v.imag])
+        modes.append(Mode(idx, cls, counters[cls], kind, lam, slice(start, len(cols)), frac, c))
+    x = np.column_stack(cols)
+    if x.shape != a.shape:
+        raise ModalError(f"modal matrix X has shape {x.shape} but should be {a.shape}")
+    y = linalg.inv(x).T
+    lam_mat = linalg.block_diag(*[m.block for m in modes])
+    scale = max(np.max(np.abs(a)), np.finfo(float).tiny)
+    residuals = {
+        "biorthonormality": float(np.max(np.abs(y.T @ x - np.eye(a.shape[0])))),
+        "diagonalisation": float(np.max(np.abs(y.T @ a @ x - lam_mat)) / scale),
+        "reconstruction": float(np.max(np.abs(x @ lam_mat @ y.T - a)) / scale),
+        "condition": float(np.linalg.cond(x)),
+    }
+    p = ss.to_physical(x)
+    q = ss.to_physical(y)
+    return ModalBasis(x=x, y=y, lam=lam_mat, p=p, q=q, modes=tuple(modes),
+                      residuals=residuals, n_dof=n, n_rigid=nr)

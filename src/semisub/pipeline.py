@@ -1,0 +1,112 @@
+"""Build each stage from its configuration section (the data flow of ``docs/theory.md``).
+
+Each function takes the previous stage's immutable result and returns its own; no global
+state.  :func:`segment_model` chains them up to the modal basis of one segment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, SuperstructureConfig
+from .dynamics import EquationsOfMotion, StateSpace, equations_of_motion, state_space
+from .errors import ConfigError
+from .hydro import FittedHydrodynamics, Hydrodynamics
+from .modal import ModalBasis, modal_basis
+from .sea import (
+    Jonswap,
+    Partition,
+    bretschneider,
+    equal_energy_partition,
+    equal_frequency_partition,
+    pierson_moskowitz,
+)
+from .sea.spectrum import Spectrum
+from .structure import BeamModel, Platform, assemble_beam
+
+
+def build_spectrum(sea: SeaConfig) -> Spectrum:
+    """The configured spectrum in the configured convention."""
+    if sea.spectrum == "bretschneider":
+        return bretschneider(sea.significant_wave_height, sea.period, sea.convention)
+    if sea.spectrum == "pierson_moskowitz":
+        if sea.period is not None:
+            raise ConfigError(
+                f"sea.period = {sea.period!r} is not allowed with sea.spectrum = "
+                "'pierson_moskowitz' (fully developed, set by Hs alone): remove it"
+            )
+        return pierson_moskowitz(sea.significant_wave_height, sea.convention)
+    assert sea.peak_period is not None  # enforced by SeaConfig
+    return Jonswap(sea.significant_wave_height, sea.peak_period, sea.peak_enhancement,
+                   sea.convention)
+
+
+def build_partition(sea: SeaConfig, spectrum: Spectrum) -> Partition:
+    """Equal-energy (Eqs. 3.9–3.14) or equal-frequency partition."""
+    if sea.partition == "equal_energy":
+        return equal_energy_partition(spectrum, sea.segments)
+    lo, hi = sea.frequency_range  # type: ignore[misc]
+    return equal_frequency_partition(spectrum, sea.segments, lo, hi)
+
+
+def build_hydrodynamics(cfg: HydrodynamicsConfig) -> Hydrodynamics:
+    """The configured hydrodynamic source."""
+    if cfg.source == "fitted":
+        return FittedHydrodynamics(
+            surge_phase=np.deg2rad(cfg.surge_phase),
+            pitch_phase=np.deg2rad(cfg.pitch_phase),
+            frequency_max=cfg.frequency_max,
+        )
+    if cfg.source == "file":
+        from .hydro.tabulated_io import read_hydrodynamics
+
+        return read_hydrodynamics(cfg.file)  # type: ignore[arg-type]
+    raise ConfigError(
+        "hydrodynamics.source = 'bem' is not available in this version: use 'fitted' or 'file'"
+    )
+
+
+def build_platform(cfg: PlatformConfig) -> Platform:
+    """Rigid platform of Table 5.1 with the kept DOFs."""
+    return Platform(cfg.mass, cfg.roll_inertia, cfg.pitch_inertia, cfg.yaw_inertia, cfg.dofs)
+
+
+def build_beam(cfg: SuperstructureConfig) -> BeamModel:
+    """Finite-element cantilever of Section 5.2."""
+    return assemble_beam(cfg.elements, cfg.length, cfg.bending_stiffness, cfg.mass_per_length,
+                         cfg.mount_height)
+
+
+@dataclass(frozen=True)
+class SegmentModel:
+    """Everything up to the modal basis for one segment of the spectrum."""
+
+    config: Config
+    spectrum: Spectrum
+    partition: Partition
+    segment: int
+    omega: float
+    amplitude: float
+    hydro: Hydrodynamics
+    platform: Platform
+    beam: BeamModel
+    eom: EquationsOfMotion
+    state_space: StateSpace
+    basis: ModalBasis
+
+
+def segment_model(cfg: Config, segment: int | None = None) -> SegmentModel:
+    """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16)."""
+    spec = build_spectrum(cfg.sea)
+    part = build_partition(cfg.sea, spec)
+    i = cfg.sea.segment if segment is None else segment
+    _, _, omega, amp = part.segment(i)
+    hydro = build_hydrodynamics(cfg.hydrodynamics)
+    platform = build_platform(cfg.platform)
+    beam = build_beam(cfg.superstructure)
+    eom = equations_of_motion(platform, beam, hydro, omega)
+    ss = state_space(eom)
+    basis = modal_basis(ss)
+    return SegmentModel(cfg, spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis)

@@ -1,0 +1,1 @@
+"""Results: tables, datasets, figures and reports."""

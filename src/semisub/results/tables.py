@@ -1,0 +1,93 @@
+"""Plain-data tables for the CLI, JSON and reports (no printing here)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ..modal import ModalBasis
+from ..pipeline import SegmentModel
+from ..reference import TABLE_5_2_OPEN_LOOP
+
+
+def sorted_pairs(values: Sequence[complex]) -> list[list[float]]:
+    """``[re, im]`` pairs sorted by |im| then re (the JSON convention of the CLI)."""
+    vals = sorted((complex(v) for v in values), key=lambda z: (round(abs(z.imag), 12), z.real, z.imag))
+    return [[float(v.real), float(v.imag)] for v in vals]
+
+
+def relative_difference(value: complex, reference: complex) -> float:
+    """``|value − ref| / |ref|``; the absolute difference when ref = 0."""
+    ref = abs(reference)
+    return float(abs(value - reference) / ref) if ref > 0 else float(abs(value - reference))
+
+
+def matches_dissertation_layout(basis: ModalBasis) -> bool:
+    """True when the model has Table 5.2's 11 modes (2 rigid DOFs, 4 beam elements)."""
+    kinds = [(m.mode_class, m.kind) for m in basis.modes]
+    expected = [("rigid", "real")] * 2 + [("rigid", "complex")] + [("elastic", "complex")] * 8
+    return kinds == expected
+
+
+def mode_rows(basis: ModalBasis, reference: Sequence[complex] | None = TABLE_5_2_OPEN_LOOP,
+              eigenvalues: Sequence[complex] | None = None) -> list[dict[str, Any]]:
+    """One row per mode: label, class, kind, λ, |λ|, ζ and (if comparable) Table 5.2."""
+    use_ref = reference is not None and matches_dissertation_layout(basis)
+    rows = []
+    for k, m in enumerate(basis.modes):
+        lam = complex(eigenvalues[k]) if eigenvalues is not None else m.eigenvalue
+        mag = abs(lam)
+        row: dict[str, Any] = {
+            "mode": m.label,
+            "class": m.mode_class,
+            "kind": m.kind,
+            "eigenvalue": [lam.real, lam.imag],
+            "natural_frequency": mag,
+            "damping_ratio": (-lam.real / mag) if mag > 0 else None,
+            "rigid_fraction": m.rigid_fraction,
+        }
+        if use_ref:
+            ref = complex(reference[k])  # type: ignore[index]
+            row["dissertation"] = [ref.real, ref.imag]
+            row["relative_difference"] = relative_difference(lam, ref)
+        rows.append(row)
+    return rows
+
+
+def modes_summary(model: SegmentModel) -> dict[str, Any]:
+    """The ``semisub modes --json`` object."""
+    b = model.basis
+    blocks = b.p_blocks()
+    norm = lambda a: float(np.linalg.norm(a)) if a.size else 0.0  # noqa: E731
+    return {
+        "segment": model.segment,
+        "segments": model.partition.segments,
+        "center_frequency": model.omega,
+        "wave_amplitude": model.amplitude,
+        "dofs": list(model.eom.dof_names),
+        "eigenvalues": sorted_pairs(b.eigenvalues),
+        "modes": mode_rows(b),
+        "p_norms": {k: norm(v) for k, v in blocks.items()},
+        "p12_relative": norm(blocks["P12"]) / max(norm(blocks["P11"]), 1e-300),
+        "p32_relative": norm(blocks["P32"]) / max(norm(blocks["P31"]), 1e-300),
+        "residuals": b.residuals,
+    }
+
+
+def spectrum_summary(model_partition, spectrum) -> dict[str, Any]:
+    """The ``semisub spectrum --json`` object."""
+    p = model_partition
+    edges = [float(e) if np.isfinite(e) else None for e in p.edges]
+    return {
+        "spectrum": getattr(spectrum, "name", type(spectrum).__name__),
+        "convention": spectrum.convention,
+        "total_energy": float(spectrum.total_energy),
+        "partition": p.kind,
+        "segments": p.segments,
+        "edges": edges,
+        "center_frequencies": [float(c) for c in p.centres],
+        "energies": [float(e) for e in p.energies],
+        "amplitudes": [float(a) for a in p.amplitudes],
+    }

@@ -1,0 +1,189 @@
+r"""Hermite-cubic Euler–Bernoulli beam elements for the flexible superstructure (Section 5.2).
+
+The superstructure is a vertical cantilever of length L, clamped at its base to the platform
+at height ``z_E`` (``superstructure.mount_height``) above the centre of mass O, bending in the
+x–z plane.  It is divided into n equal elements of length ``h = L/n``.  Nodes are numbered from
+the tip down (node 1 is the tip, node n+1 the clamped base), as in Eq. (5.16a); beam DOF
+``q_{2j-1}`` is the x-translation of node j and ``q_{2j}`` its rotation ``du/dz``.
+
+Element matrices, with the local DOFs ``[u_a, θ_a, u_b, θ_b]`` of the lower (a) and upper (b)
+node and ``t = s/h`` the local coordinate from a:
+
+* shape functions (Eq. 5.4, re-parametrised from the tip-down ζ of Eq. 5.4f):
+  ``N = [1 − 3t² + 2t³, h(t − 2t² + t³), 3t² − 2t³, h(−t² + t³)]``;
+* consistent mass ``φ̄_i = ρ ∫ NᵀN ds`` (Eq. 5.12 with the errata's two corrections: entry
+  (3,3) is 13/35 ρh, entry (4,2) −ρh³/140);
+* stiffness ``K_i = EI ∫ N''ᵀN'' ds`` (Eq. 5.17);
+* translation coupling ``φ_i = ρ ∫ N ds = ρ[h/2, h²/12, h/2, −h²/12]`` (Eq. 5.8);
+* rotation coupling, the first moment about O, ``φ̃_i = ρ ∫ (z_a + s) N ds`` (Eqs. 5.13–5.15),
+  ``= z_a φ_i + ρ[3h²/20, h³/30, 7h²/20, −h³/20]``.
+
+The printed Eqs. (5.15)–(5.16c) do not follow from Eq. (5.14) (e.g. the tip entry should be
+``h(23 + 37h/20)`` for ``z_E = 46`` m, not ``h(23 + 33h/20)``); we integrate Eq. (5.14) instead
+(``docs/theory.md``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import ModelError
+
+
+def element_mass(rho: float, h: float) -> NDArray[np.float64]:
+    """Consistent mass matrix φ̄_i of one element, Eq. (5.12) corrected [kg, kg·m, kg·m²]."""
+    return rho * h / 420.0 * np.array(
+        [
+            [156.0, 22.0 * h, 54.0, -13.0 * h],
+            [22.0 * h, 4.0 * h**2, 13.0 * h, -3.0 * h**2],
+            [54.0, 13.0 * h, 156.0, -22.0 * h],
+            [-13.0 * h, -3.0 * h**2, -22.0 * h, 4.0 * h**2],
+        ]
+    )
+
+
+def element_stiffness(ei: float, h: float) -> NDArray[np.float64]:
+    """Bending stiffness matrix K_i of one element, Eq. (5.17) [N/m, N, N·m]."""
+    return ei / h**3 * np.array(
+        [
+            [12.0, 6.0 * h, -12.0, 6.0 * h],
+            [6.0 * h, 4.0 * h**2, -6.0 * h, 2.0 * h**2],
+            [-12.0, -6.0 * h, 12.0, -6.0 * h],
+            [6.0 * h, 2.0 * h**2, -6.0 * h, 4.0 * h**2],
+        ]
+    )
+
+
+def element_translation_coupling(rho: float, h: float) -> NDArray[np.float64]:
+    """φ_i = ρ ∫ N ds, Eq. (5.8) [kg, kg·m]."""
+    return rho * np.array([h / 2.0, h**2 / 12.0, h / 2.0, -(h**2) / 12.0])
+
+
+def element_rotation_coupling(rho: float, h: float, z_lower: float) -> NDArray[np.float64]:
+    """φ̃_i = ρ ∫ (z_a + s) N ds about O, Eqs. (5.13)–(5.14) [kg·m, kg·m²].
+
+    ``z_lower`` is the height of the element's lower node above O [m].
+    """
+    moment = rho * np.array([3.0 * h**2 / 20.0, h**3 / 30.0, 7.0 * h**2 / 20.0, -(h**3) / 20.0])
+    return z_lower * element_translation_coupling(rho, h) + moment
+
+
+@dataclass(frozen=True)
+class BeamModel:
+    """Assembled beam matrices with the clamped base removed.
+
+    Attributes
+    ----------
+    mass : (2n, 2n)  φ̄, assembled consistent mass.
+    stiffness : (2n, 2n)  K_F, assembled stiffness.
+    translation_coupling : (2n,)  φ, Eq. (5.16a).
+    rotation_coupling : (2n,)  φ̃, Eq. (5.16c).
+    dof_names : tuple  ``("q1", …, "q2n")``.
+    node_heights : (n,)  height of nodes 1..n above the beam base [m] (tip first).
+    """
+
+    mass: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    translation_coupling: NDArray[np.float64]
+    rotation_coupling: NDArray[np.float64]
+    dof_names: tuple[str, ...]
+    node_heights: NDArray[np.float64]
+    length: float
+    bending_stiffness: float
+    mass_per_length: float
+    mount_height: float
+
+    @property
+    def total_mass(self) -> float:
+        """ρL [kg]."""
+        return self.mass_per_length * self.length
+
+
+def assemble_beam(
+    elements: int,
+    length: float,
+    bending_stiffness: float,
+    mass_per_length: float,
+    mount_height: float,
+) -> BeamModel:
+    """Assemble n Hermite-cubic elements of a base-clamped cantilever (Section 5.2).
+
+    Parameters
+    ----------
+    elements : int
+        n ≥ 1.
+    length : float
+        L [m].
+    bending_stiffness : float
+        EI [N·m²].
+    mass_per_length : float
+        ρ [kg/m].
+    mount_height : float
+        z_E, height of the beam base above the centre of mass O [m].
+    """
+    if isinstance(elements, bool) or int(elements) != elements or elements < 1:
+        raise ModelError(
+            f"superstructure.elements = {elements!r} is not allowed: must be an integer >= 1"
+        )
+    for key, val in (
+        ("superstructure.length", length),
+        ("superstructure.bending_stiffness (E·I)", bending_stiffness),
+        ("superstructure.mass_per_length", mass_per_length),
+    ):
+        if not np.isfinite(val) or val <= 0:
+            raise ModelError(f"{key} = {val!r} is not allowed: must be a finite number > 0")
+    if not np.isfinite(mount_height):
+        raise ModelError(f"superstructure.mount_height = {mount_height!r} must be finite")
+    n = int(elements)
+    h = length / n
+    ndof = 2 * n
+    full = 2 * (n + 1)  # including the base node, removed at the end
+    mass = np.zeros((full, full))
+    stiff = np.zeros((full, full))
+    phi = np.zeros(full)
+    phit = np.zeros(full)
+    me = element_mass(mass_per_length, h)
+    ke = element_stiffness(bending_stiffness, h)
+    pe = element_translation_coupling(mass_per_length, h)
+    for e in range(1, n + 1):  # element e joins node e (upper) and node e+1 (lower)
+        upper, lower = e, e + 1
+        idx = [2 * (lower - 1), 2 * (lower - 1) + 1, 2 * (upper - 1), 2 * (upper - 1) + 1]
+        z_lower = mount_height + (n - e) * h
+        mass[np.ix_(idx, idx)] += me
+        stiff[np.ix_(idx, idx)] += ke
+        phi[idx] += pe
+        phit[idx] += element_rotation_coupling(mass_per_length, h, z_lower)
+    keep = slice(0, ndof)  # drop the clamped base node (the last two DOFs)
+    return BeamModel(
+        mass=mass[keep, keep],
+        stiffness=stiff[keep, keep],
+        translation_coupling=phi[keep],
+        rotation_coupling=phit[keep],
+        dof_names=tuple(f"q{k}" for k in range(1, ndof + 1)),
+        node_heights=np.array([(n - j + 1) * h for j in range(1, n + 1)]),
+        length=float(length),
+        bending_stiffness=float(bending_stiffness),
+        mass_per_length=float(mass_per_length),
+        mount_height=float(mount_height),
+    )
+
+
+CANTILEVER_BETA_L = (1.8751040687, 4.6940911330, 7.8547574382, 10.9955407349, 14.1371683910)
+"""Roots of ``1 + cos βL cosh βL = 0`` (clamped–free Euler–Bernoulli beam)."""
+
+
+def cantilever_frequencies(
+    count: int, length: float, bending_stiffness: float, mass_per_length: float
+) -> NDArray[np.float64]:
+    r"""Exact Euler–Bernoulli clamped–free natural frequencies [rad/s].
+
+    .. math:: \omega_k = (\beta_k L)^2 \sqrt{EI/(\rho L^4)}
+
+    with ``β_k L`` the roots of ``1 + cos βL cosh βL = 0`` (asymptotically ``(2k−1)π/2``).
+    """
+    roots = list(CANTILEVER_BETA_L) + [(2 * k - 1) * np.pi / 2 for k in range(6, count + 1)]
+    bl = np.array(roots[:count])
+    return bl**2 * np.sqrt(bending_stiffness / (mass_per_length * length**4))
