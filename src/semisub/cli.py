@@ -26,7 +26,7 @@ app = typer.Typer(
     help="Active control of wave-induced vibration of floating platforms with flexible "
     "superstructures (IMSC, after the dissertation in docs/theory.md).",
 )
-out = Console(soft_wrap=True, width=None if sys.stdout.isatty() else 140)
+out = Console(soft_wrap=True, markup=False, width=None if sys.stdout.isatty() else 140)
 err = Console(stderr=True, soft_wrap=True)
 
 ConfigArg = Annotated[Path, typer.Argument(help="TOML configuration file.", show_default=False)]
@@ -149,6 +149,43 @@ def spectrum(
     out.print(t)
     if plot is not None:
         out.print(f"figure written to {plot}")
+
+
+@app.command()
+@handles_errors
+def beam(
+    config: ConfigArg,
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+    elements: Annotated[str, typer.Option(help="Comma-separated element counts.")] = "1,2,4,8,16",
+    count: Annotated[int, typer.Option(help="Number of frequencies to compare.")] = 3,
+) -> None:
+    """Base-clamped beam frequencies against Euler–Bernoulli as elements are added."""
+    from .results.tables import beam_convergence
+
+    cfg = _load(config, set_)
+    try:
+        counts = [int(e) for e in elements.split(",") if e.strip()]
+    except ValueError:
+        _fail(f"--elements {elements!r} is not allowed: use comma-separated integers >= 1")
+    if not counts or min(counts) < 1 or count < 1:
+        _fail(f"--elements {elements!r} / --count {count} not allowed: integers >= 1")
+    data = beam_convergence(cfg.superstructure, counts, count)
+    if json_:
+        _json(data)
+        return
+    t = Table(title=f"Cantilever (clamped base) frequencies [rad/s], EI = "
+                    f"{data['bending_stiffness']:.4g} N·m², ρ = {data['mass_per_length']} kg/m, "
+                    f"L = {data['length']} m")
+    t.add_column("elements", justify="right")
+    for k in range(count):
+        t.add_column(f"ω{k + 1} (rel. err.)", justify="right")
+    for row in data["rows"]:
+        cells = [f"{w:.5f} ({e:.1e})" if w is not None else "—"
+                 for w, e in zip(row["frequencies"], row["relative_errors"])]
+        t.add_row(str(row["elements"]), *cells)
+    t.add_row("Euler–Bernoulli", *[f"{w:.5f}" for w in data["exact"]])
+    out.print(t)
 
 
 def main() -> None:

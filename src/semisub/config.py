@@ -107,6 +107,7 @@ class SuperstructureConfig(_Section):
     second_moment_of_area: float | None = Field(None, gt=0)
     mass_per_length: float = Field(39.3, gt=0)
     mount_height: float = Field(46.0, ge=-1000, le=1000)
+    mass_matrix: Literal["consistent", "dissertation"] = "consistent"
 
     @property
     def area_moment(self) -> float:

@@ -76,7 +76,7 @@ def build_platform(cfg: PlatformConfig) -> Platform:
 def build_beam(cfg: SuperstructureConfig) -> BeamModel:
     """Finite-element cantilever of Section 5.2."""
     return assemble_beam(cfg.elements, cfg.length, cfg.bending_stiffness, cfg.mass_per_length,
-                         cfg.mount_height)
+                         cfg.mount_height, cfg.mass_matrix)
 
 
 @dataclass(frozen=True)

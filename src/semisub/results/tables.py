@@ -91,3 +91,22 @@ def spectrum_summary(model_partition, spectrum) -> dict[str, Any]:
         "energies": [float(e) for e in p.energies],
         "amplitudes": [float(a) for a in p.amplitudes],
     }
+
+
+def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
+    """Clamped-base FE frequencies for several element counts against Euler–Bernoulli."""
+    from scipy import linalg
+
+    from ..structure import assemble_beam, cantilever_frequencies
+
+    exact = cantilever_frequencies(count, cfg.length, cfg.bending_stiffness, cfg.mass_per_length)
+    rows = []
+    for n in counts:
+        b = assemble_beam(n, cfg.length, cfg.bending_stiffness, cfg.mass_per_length, cfg.mount_height,
+                          cfg.mass_matrix)
+        w = np.sqrt(linalg.eigh(b.stiffness, b.mass, eigvals_only=True))[:count]
+        freqs = [float(x) for x in w] + [None] * (count - w.size)
+        errs = [float(abs(x - e) / e) if x is not None else None for x, e in zip(freqs, exact)]
+        rows.append({"elements": n, "frequencies": freqs, "relative_errors": errs})
+    return {"length": cfg.length, "bending_stiffness": cfg.bending_stiffness,
+            "mass_per_length": cfg.mass_per_length, "exact": [float(e) for e in exact], "rows": rows}

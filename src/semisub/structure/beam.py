@@ -33,8 +33,31 @@ from numpy.typing import NDArray
 from ..errors import ModelError
 
 
-def element_mass(rho: float, h: float) -> NDArray[np.float64]:
-    """Consistent mass matrix φ̄_i of one element, Eq. (5.12) corrected [kg, kg·m, kg·m²]."""
+MassMatrixForm = str
+"""``"consistent"`` (Eq. 5.12 corrected) or ``"dissertation"`` (entry (4,2) as printed)."""
+
+
+def element_mass(rho: float, h: float, form: MassMatrixForm = "consistent") -> NDArray[np.float64]:
+    """Consistent mass matrix φ̄_i of one element, Eq. (5.12) [kg, kg·m, kg·m²].
+
+    ``form = "consistent"`` is Eq. (5.12) with the errata's corrections (the standard
+    Hermite-cubic consistent mass).  ``form = "dissertation"`` keeps entry (4,2) = (2,4) as
+    printed, ``−ρh²/140`` instead of ``−ρh³/140``: dimensionally wrong, but it reproduces
+    Table 5.2's higher beam eigenvalues (77.8 … 448.5 rad/s) to within ~9 % where the correct
+    matrix is up to 45 % off, so the dissertation's program most likely carried this typo
+    (``docs/validation.md``).  Entry (3,3)'s printed 3/5 is an extraction error either way.
+    """
+    if form not in ("consistent", "dissertation"):
+        raise ModelError(
+            f"superstructure.mass_matrix = {form!r} is not allowed: use 'consistent' or 'dissertation'"
+        )
+    m = _consistent_mass(rho, h)
+    if form == "dissertation":
+        m[3, 1] = m[1, 3] = -rho * h**2 / 140.0
+    return m
+
+
+def _consistent_mass(rho: float, h: float) -> NDArray[np.float64]:
     return rho * h / 420.0 * np.array(
         [
             [156.0, 22.0 * h, 54.0, -13.0 * h],
@@ -108,6 +131,7 @@ def assemble_beam(
     bending_stiffness: float,
     mass_per_length: float,
     mount_height: float,
+    mass_matrix: MassMatrixForm = "consistent",
 ) -> BeamModel:
     """Assemble n Hermite-cubic elements of a base-clamped cantilever (Section 5.2).
 
@@ -123,6 +147,8 @@ def assemble_beam(
         ρ [kg/m].
     mount_height : float
         z_E, height of the beam base above the centre of mass O [m].
+    mass_matrix : {"consistent", "dissertation"}
+        Element mass form, see :func:`element_mass`.
     """
     if isinstance(elements, bool) or int(elements) != elements or elements < 1:
         raise ModelError(
@@ -145,7 +171,7 @@ def assemble_beam(
     stiff = np.zeros((full, full))
     phi = np.zeros(full)
     phit = np.zeros(full)
-    me = element_mass(mass_per_length, h)
+    me = element_mass(mass_per_length, h, mass_matrix)
     ke = element_stiffness(bending_stiffness, h)
     pe = element_translation_coupling(mass_per_length, h)
     for e in range(1, n + 1):  # element e joins node e (upper) and node e+1 (lower)

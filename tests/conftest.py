@@ -1,0 +1,22 @@
+"""Shared fixtures: the Chapter 5 example and small helpers."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from semisub import load_config, segment_model
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "chapter5.toml"
+
+
+@pytest.fixture(scope="session")
+def example_config():
+    return load_config(EXAMPLE)
+
+
+@pytest.fixture(scope="session")
+def example_model(example_config):
+    return segment_model(example_config)

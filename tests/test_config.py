@@ -1,0 +1,83 @@
+"""Configuration: defaults, TOML, --set overrides and one-line errors naming the key."""
+
+from __future__ import annotations
+
+import pytest
+
+from semisub.config import apply_overrides, config_from_dict, known_keys, load_config
+from semisub.errors import ConfigError
+
+from .conftest import EXAMPLE
+
+
+def test_example_matches_table_5_1(example_config):
+    c = example_config
+    assert c.sea.significant_wave_height == 4.0 and c.sea.segments == 6 and c.sea.segment == 2
+    assert c.sea.period is None  # fully developed (Eq. 3.12)
+    assert c.superstructure.elements == 4 and c.superstructure.length == 10.0
+    assert c.superstructure.area_moment == pytest.approx(0.1 * 0.05**3 / 12)
+    assert c.platform.mass == 1.1e8 and c.platform.dofs == ("surge", "pitch")
+
+
+def test_overrides_are_parsed_as_toml():
+    cfg = load_config(EXAMPLE, ["sea.segment=3", "superstructure.youngs_modulus=2.1e11",
+                                "sea.convention=standard", 'platform.dofs=["pitch", "surge"]'])
+    assert cfg.sea.segment == 3
+    assert cfg.superstructure.youngs_modulus == 2.1e11
+    assert cfg.sea.convention == "standard"
+    assert cfg.platform.dofs == ("surge", "pitch")  # canonical order
+
+
+def test_models_are_frozen(example_config):
+    with pytest.raises(Exception):
+        example_config.sea.segment = 4  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("override, key", [
+    ("sea.significant_wave_height=0", "sea.significant_wave_height"),
+    ("sea.significant_wave_height=-2", "sea.significant_wave_height"),
+    ("sea.segments=0", "sea.segments"),
+    ("sea.segment=7", "sea.segment"),
+    ("sea.segment=0", "sea.segment"),
+    ("superstructure.elements=0", "superstructure.elements"),
+    ("superstructure.length=-1", "superstructure.length"),
+    ("superstructure.youngs_modulus=0", "superstructure.youngs_modulus"),
+    ("superstructure.mass_per_length=-39.3", "superstructure.mass_per_length"),
+    ("platform.mass=0", "platform.mass"),
+    ("sea.convention=metric", "sea.convention"),
+    ("sea.foo=1", "sea.foo"),
+    ("nosuch.key=1", "nosuch.key"),
+    ("platform.dofs=[\"surge\", \"spin\"]", "spin"),
+    ("sea.period=nan", "sea.period"),
+])
+def test_bad_values_name_the_key(override, key):
+    with pytest.raises(ConfigError) as info:
+        load_config(EXAMPLE, [override])
+    msg = str(info.value)
+    assert key in msg and "\n" not in msg
+
+
+def test_set_needs_key_value_form():
+    with pytest.raises(ConfigError, match="section.key=value"):
+        apply_overrides({}, ["sea.segment"])
+
+
+def test_missing_or_invalid_file(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(tmp_path / "none.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[sea\n")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(bad)
+
+
+def test_every_key_is_documented():
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "config.md").read_text()
+    missing = [k for k in known_keys() if f"`{k}`" not in doc]
+    assert not missing, f"undocumented config keys: {missing}"
+
+
+def test_defaults_validate():
+    assert config_from_dict({}).sea.segments == 6
