@@ -101,7 +101,7 @@ class SuperstructureConfig(_Section):
 
     elements: int = Field(4, ge=1, le=500)
     length: float = Field(10.0, gt=0)
-    youngs_modulus: float = Field(1.77e11, gt=0)
+    youngs_modulus: float = Field(1.718e11, gt=0)
     section_width: float = Field(0.05, gt=0)
     section_depth: float = Field(0.1, gt=0)
     second_moment_of_area: float | None = Field(None, gt=0)
@@ -122,6 +122,107 @@ class SuperstructureConfig(_Section):
         return self.youngs_modulus * self.area_moment
 
 
+def _mode_label(v: str, key: str) -> str:
+    parts = str(v).split()
+    if len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not parts[1].isdigit() or int(parts[1]) < 1:
+        raise ValueError(
+            f"{key} = {v!r} is not allowed: use 'rigid N' or 'elastic N' (N >= 1, see `semisub modes`)"
+        )
+    return f"{parts[0]} {int(parts[1])}"
+
+
+class ControlModeConfig(_Section):
+    """One controlled mode: exactly one of the four ways to set its weight."""
+
+    mode: str
+    weight: float | None = Field(None, description="R* (real) or R22 (complex)")
+    closed_loop_eigenvalue: float | None = None
+    target_real_part: float | None = None
+    target_damping_ratio: float | None = Field(None, gt=0, lt=1)
+
+    @field_validator("mode")
+    @classmethod
+    def _label(cls, v: str) -> str:
+        return _mode_label(v, "control.modes.mode")
+
+    @model_validator(mode="after")
+    def _one(self) -> "ControlModeConfig":
+        given = [k for k in ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
+                 if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                f"control mode {self.mode!r}: give exactly one of weight, closed_loop_eigenvalue, "
+                f"target_real_part, target_damping_ratio (got {', '.join(given) or 'none'})"
+            )
+        if self.weight is not None and self.weight <= 0:
+            raise ValueError(
+                f"control.modes.weight = {self.weight!r} for {self.mode!r} is not allowed: must be > 0"
+            )
+        return self
+
+
+class ControlConfig(_Section):
+    """Independent Modal-Space Control (Section 4.3)."""
+
+    modes: tuple[ControlModeConfig, ...] = ()
+    actuators: tuple[str, ...] = ()
+
+
+class ObserverTargetConfig(_Section):
+    """A target observer eigenvalue [re, im] [1/s] for one mode (pairs by their Im ≥ 0 member)."""
+
+    mode: str
+    eigenvalue: tuple[float, float]
+
+    @field_validator("mode")
+    @classmethod
+    def _label(cls, v: str) -> str:
+        return _mode_label(v, "observer.targets.mode")
+
+
+class ObserverConfig(_Section):
+    """Modal observer (Section 4.4) and the velocity measurements it uses."""
+
+    method: Literal["place", "kalman"] = "place"
+    placement: Literal["decoupled", "full"] = "decoupled"
+    sensors: tuple[str, ...] = ()
+    observed: tuple[str, ...] = ()
+    targets: tuple[ObserverTargetConfig, ...] = ()
+    noise_fraction: float = Field(0.01, ge=0, le=10)
+    noise_rms: tuple[float, ...] = ()
+    process_noise_intensity: float = Field(1e12, gt=0)
+
+    @field_validator("observed")
+    @classmethod
+    def _labels(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(_mode_label(x, "observer.observed") for x in v)
+
+    @field_validator("noise_rms")
+    @classmethod
+    def _nonneg(cls, v: tuple[float, ...]) -> tuple[float, ...]:
+        for x in v:
+            if x < 0:
+                raise ValueError(f"observer.noise_rms contains {x!r}: must be >= 0")
+        return v
+
+
+class SimulationConfig(_Section):
+    """Discrete-time simulation (Section 4.5)."""
+
+    duration: float = Field(120.0, gt=0, le=1e5)
+    time_step: float = Field(0.01, gt=0, le=10)
+    integrator: Literal["exact", "euler"] = "exact"
+    initial_state: Literal["rest"] = "rest"
+
+
+class ScenarioConfig(_Section):
+    """The Section 5.3 scenario: what the plant feels beyond the estimated force."""
+
+    unmodelled: Literal["band_random", "band_difference", "white", "none"] = "band_random"
+    unmodelled_fraction: float = Field(0.25, ge=0, le=10)
+    band_components: int = Field(20, ge=1, le=10000)
+
+
 class Config(_Section):
     """The whole configuration; each stage reads its own section."""
 
@@ -129,6 +230,10 @@ class Config(_Section):
     hydrodynamics: HydrodynamicsConfig = HydrodynamicsConfig()
     platform: PlatformConfig = PlatformConfig()
     superstructure: SuperstructureConfig = SuperstructureConfig()
+    control: ControlConfig = ControlConfig()
+    observer: ObserverConfig = ObserverConfig()
+    simulation: SimulationConfig = SimulationConfig()
+    scenario: ScenarioConfig = ScenarioConfig()
 
 
 SECTIONS = {
@@ -136,6 +241,10 @@ SECTIONS = {
     "hydrodynamics": HydrodynamicsConfig,
     "platform": PlatformConfig,
     "superstructure": SuperstructureConfig,
+    "control": ControlConfig,
+    "observer": ObserverConfig,
+    "simulation": SimulationConfig,
+    "scenario": ScenarioConfig,
 }
 
 

@@ -1,0 +1,79 @@
+"""Controller and observer design of one segment from its configuration (Sections 4.3–4.4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .control import ImscDesign, ModeRequest, design_imsc
+from .errors import DesignError
+from .modal import Mode
+from .observer import ObserverDesign, design_observer
+from .pipeline import SegmentModel
+
+
+@dataclass(frozen=True)
+class SegmentDesign:
+    """A segment's plant model with its IMSC gains and modal observer."""
+
+    model: SegmentModel
+    imsc: ImscDesign
+    observer: ObserverDesign
+
+    @property
+    def controlled_modes(self) -> list[Mode]:
+        """Modes with a designed gain (not the dependent partners)."""
+        return [d.mode for d in self.imsc.modes]
+
+
+def _mode(model: SegmentModel, label: str) -> Mode:
+    cls, num = label.split()
+    return model.basis.mode(cls, int(num))
+
+
+def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None) -> SegmentDesign:
+    """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
+
+    ``noise_rms`` (per sensor) is only needed by ``observer.method = "kalman"``.
+    """
+    cfg = model.config
+    requests = [
+        ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), m.weight, m.closed_loop_eigenvalue,
+                    m.target_real_part, m.target_damping_ratio)
+        for m in cfg.control.modes
+    ]
+    ss = model.state_space
+    imsc = design_imsc(model.basis, ss.a, ss.cholesky, requests, cfg.control.actuators,
+                       model.eom.dof_names)
+    oc = cfg.observer
+    sensors = oc.sensors or model.eom.dof_names
+    if oc.observed:
+        observed = [_mode(model, lab) for lab in oc.observed]
+    else:
+        seen: dict[int, Mode] = {}
+        for d in imsc.modes:
+            seen[d.mode.index] = d.mode
+            if d.partner is not None:
+                seen[d.partner.index] = d.partner
+        observed = [seen[k] for k in sorted(seen)]
+    targets: dict[int, complex] = {}
+    for t in oc.targets:
+        m = _mode(model, t.mode)
+        if m not in observed:
+            raise DesignError(
+                f"observer.targets names {t.mode!r}, which is not observed: observed modes are "
+                f"{', '.join(x.label for x in observed) or 'none'} (observer.observed)"
+            )
+        targets[m.index] = complex(*t.eigenvalue)
+    w_modal = v = None
+    if oc.method == "kalman":
+        n = model.eom.n_dof
+        q_v = model.basis.q[:n]
+        w_modal = q_v.T @ (oc.process_noise_intensity * np.eye(n)) @ q_v
+        rms = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
+        dt = cfg.simulation.time_step
+        v = np.diag(np.maximum(rms, 1e-12 * max(rms.max(), 1e-30)) ** 2 * dt)
+    obs = design_observer(model.basis, model.eom.dof_names, tuple(sensors), observed, imsc.gain,
+                          imsc.modal_applied_gain, oc.method, targets, oc.placement, w_modal, v)
+    return SegmentDesign(model, imsc, obs)

@@ -1,0 +1,5 @@
+"""Modal observers (Section 4.4)."""
+
+from .modal import ObserverDesign, combined_system, design_observer, measurement_matrix
+
+__all__ = ["ObserverDesign", "combined_system", "design_observer", "measurement_matrix"]

@@ -1,0 +1,314 @@
+r"""Modal observers (Section 4.4, Eqs. 4.53–4.60).
+
+Measurements are velocities at named DOFs (default, as in the dissertation: the platform's
+centre of mass and every beam node), ``w = C x* + v`` with ``C`` the ℓ × 2N selection of
+velocity rows and v measurement noise.  In modal coordinates (Eqs. 4.54–4.55)
+
+.. math:: w = C^* z + v, \qquad C^* = C L^{-T} X = C P
+
+and the observer (Eq. 4.56) is
+
+.. math:: \dot{\hat z} = \Lambda\hat z + G\hat z + Y^T L^{-1} F_e + \mu (w - C^*\hat z).
+
+The gain μ acts on the *observed* modes (by default the controlled ones; rows of the others
+are zero).  It is found by pole placement of ``Λ_O − μ_O C_O*`` (``scipy.signal.place_poles``)
+or, optionally, as a steady-state Kalman gain.  The combined plant–observer system of
+Eq. (4.60), with the spillover terms ``μ C_R*``, is assembled and its eigenvalues reported; a
+design whose combined system is unstable is refused.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg, signal
+
+from ..errors import DesignError
+from ..modal import ModalBasis, Mode
+
+
+def measurement_matrix(dof_names: tuple[str, ...], sensors: tuple[str, ...]) -> NDArray[np.float64]:
+    """C (ℓ × 2N) selecting the velocity rows of ``x* = [u̇*; u*]`` of the named DOFs."""
+    n = len(dof_names)
+    unknown = [s for s in sensors if s not in dof_names]
+    if unknown:
+        raise DesignError(
+            f"observer.sensors contains {unknown[0]!r}: the model's DOFs are {', '.join(dof_names)}"
+        )
+    if len(set(sensors)) != len(sensors):
+        raise DesignError(f"observer.sensors = {list(sensors)!r} has duplicates")
+    c = np.zeros((len(sensors), 2 * n))
+    for k, s in enumerate(sensors):
+        c[k, dof_names.index(s)] = 1.0
+    return c
+
+
+@dataclass(frozen=True)
+class ObserverDesign:
+    """A modal observer.
+
+    Attributes
+    ----------
+    sensors : tuple of str  measured DOF velocities.
+    c : (ℓ, 2N)  physical measurement matrix C.
+    c_star : (ℓ, 2N)  modal measurement matrix C* (Eq. 4.55).
+    mu : (2N, ℓ)  observer gain μ (zero rows for unobserved modes).
+    observed : tuple of Mode
+    targets : (n_O,) complex  requested observer eigenvalues (pole placement) or ``None``.
+    observer_eigenvalues : (2N,) complex  eigenvalues of Λ − μC*, matched to the modes.
+    combined : (4N, 4N)  Eq. (4.60)'s matrix over ``[z; ε]``.
+    combined_eigenvalues : (4N,) complex
+    method : str  ``"place"`` or ``"kalman"``.
+    """
+
+    sensors: tuple[str, ...]
+    c: NDArray[np.float64]
+    c_star: NDArray[np.float64]
+    mu: NDArray[np.float64]
+    observed: tuple[Mode, ...]
+    targets: NDArray[np.complex128] | None
+    observer_eigenvalues: NDArray[np.complex128]
+    combined: NDArray[np.float64]
+    combined_eigenvalues: NDArray[np.complex128]
+    method: str
+
+
+def _match(basis: ModalBasis, values: NDArray) -> NDArray[np.complex128]:
+    ev = list(values)
+    out = []
+    for lam in basis.eigenvalues:
+        k = int(np.argmin([abs(z - lam) for z in ev]))
+        out.append(ev.pop(k))
+    return np.array(out)
+
+
+def _observed_columns(modes: list[Mode]) -> list[int]:
+    cols: list[int] = []
+    for m in modes:
+        cols.extend(range(m.columns.start, m.columns.stop))
+    return cols
+
+
+def _real_block(targets: NDArray) -> NDArray:
+    """Real block-diagonal matrix with the given eigenvalues (pairs as [[α, ω], [−ω, α]])."""
+    blocks = []
+    k = 0
+    t = np.asarray(targets, complex)
+    while k < t.size:
+        z = t[k]
+        if z.imag == 0:
+            blocks.append(np.array([[z.real]]))
+            k += 1
+        else:
+            blocks.append(np.array([[z.real, abs(z.imag)], [-abs(z.imag), z.real]]))
+            k += 2
+    return linalg.block_diag(*blocks)
+
+
+def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: list[str]) -> NDArray:
+    """μ_O with eig(Λ_O − μ_O C_O*) = targets (pole placement on the dual pair).
+
+    Parametric (Sylvester-equation) assignment: with ``F`` a real matrix having the target
+    eigenvalues and ``H = C_O*``, solve ``Λ_Oᵀ V − V F = C_O*ᵀ H`` and take ``μ_Oᵀ = H V⁻¹``, so
+    that ``Λ_Oᵀ − C_O*ᵀ μ_Oᵀ = V F V⁻¹`` (Bhattacharyya & de Souza, 1982).  The choice H = C_O*
+    gives the smallest gains here; on this badly scaled problem (platform and beam modal
+    coordinates differ by 1e8) it is accurate where ``scipy.signal.place_poles`` (YT), tried
+    as the fallback, is not.  The result is checked against the targets.
+    """
+    want = np.sort_complex(np.asarray(targets, complex))
+    tol = 1e-6 * max(1.0, np.abs(want).max())
+    f = _real_block(np.asarray(targets, complex))
+    candidates = []
+    try:
+        v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ c_o)
+        if np.isfinite(v).all() and np.linalg.cond(v) < 1e14:
+            candidates.append((c_o @ linalg.inv(v)).T)
+    except (ValueError, np.linalg.LinAlgError):
+        pass
+    try:
+        res = signal.place_poles(lam_o.T, c_o.T, targets, method="YT", maxiter=200)
+        candidates.append(res.gain_matrix.T)
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        if not candidates:
+            raise DesignError(
+                f"observer targets for {', '.join(labels)} cannot be placed: {exc}"
+            ) from None
+    err = np.inf
+    for mu_o in candidates:
+        achieved = np.sort_complex(linalg.eigvals(lam_o - mu_o @ c_o))
+        err = float(np.max(np.abs(achieved - want)))
+        if err <= tol:
+            return mu_o
+    raise DesignError(
+        f"observer targets for {', '.join(labels)} cannot be placed accurately "
+        f"(max error {err:.3g}): check their observability from the sensors"
+    )
+
+
+def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
+                            targets: dict[int, complex]) -> NDArray:
+    """Independent modal observer gains: one mode at a time, blind to the other observed modes.
+
+    For each mode r, μ_r = K_r N_rᵀ with N_r an orthonormal basis of the measurement
+    combinations that see none of the other observed modes (``N_rᵀ C_s* = 0``, s ≠ r), and K_r
+    places ``eig(Λ_r − K_r N_rᵀ C_r*)`` at the target.  The error matrix ``Λ_O − μ_O C_O*`` is then
+    block diagonal (each observed mode's error evolves on its own, in the spirit of IMSC) and
+    only the spillover ``−μ C_R*`` from residual modes remains (Eq. 4.60).
+    """
+    n2 = lam.shape[0]
+    mu = np.zeros((n2, c_star.shape[0]))
+    for m in modes:
+        cols = list(range(m.columns.start, m.columns.stop))
+        others = [c for o in modes if o is not m for c in range(o.columns.start, o.columns.stop)]
+        if others:
+            u, sv, _ = linalg.svd(c_star[:, others], full_matrices=True)
+            rank = int(np.sum(sv > 1e-10 * max(sv.max(), 1e-300)))
+            basis = u[:, rank:]
+        else:
+            basis = np.eye(c_star.shape[0])
+        if basis.shape[1] == 0:
+            raise DesignError(
+                f"observer for {m.label} cannot be decoupled: the {c_star.shape[0]} sensors see no "
+                "combination free of the other observed modes; add sensors, observe fewer modes or "
+                "use observer.placement = 'full'"
+            )
+        reduced = basis.T @ c_star[:, cols]
+        t = complex(targets[m.index])
+        want = np.array([t]) if m.kind == "real" else np.array([t, t.conjugate()])
+        k = place_observer_gain(lam[np.ix_(cols, cols)], reduced, want, [m.label])
+        mu[cols] = k @ basis.T
+    return mu
+
+
+def kalman_observer_gain(lam_o: NDArray, c_o: NDArray, w_o: NDArray, v: NDArray) -> NDArray:
+    """Steady-state Kalman gain ``μ = P C_Oᵀ V⁻¹`` with ``Λ P + P Λᵀ − P Cᵀ V⁻¹ C P + W = 0``."""
+    try:
+        p = linalg.solve_continuous_are(lam_o.T, c_o.T, w_o, v)
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise DesignError(f"observer Kalman gain cannot be computed: {exc}") from None
+    return p @ c_o.T @ linalg.inv(v)
+
+
+def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c_star: NDArray) -> NDArray:
+    r"""Eq. (4.60) over ``[z; ε]``, ε = ẑ − z, with the control the plant actually receives.
+
+    .. math::
+        \dot z = (\Lambda + G_a) z + G_a \varepsilon, \qquad
+        \dot\varepsilon = (G - G_a) z + (\Lambda + G - G_a - \mu C^*)\varepsilon
+
+    With ``G_a = G`` (exact IMSC) this is block triangular and the separation principle holds;
+    ``−μ C_R*`` is the observation spillover from the residual modes.
+    """
+    return np.block([[lam + g_applied, g_applied],
+                     [g - g_applied, lam + g - g_applied - mu @ c_star]])
+
+
+def design_observer(
+    basis: ModalBasis,
+    dof_names: tuple[str, ...],
+    sensors: tuple[str, ...],
+    observed: list[Mode],
+    g: NDArray,
+    g_applied: NDArray,
+    method: str = "place",
+    targets: dict[int, complex] | None = None,
+    placement: str = "decoupled",
+    process_noise: NDArray | None = None,
+    noise_intensity: NDArray | None = None,
+) -> ObserverDesign:
+    """Design the modal observer (Eqs. 4.53–4.60).
+
+    Parameters
+    ----------
+    observed : list of Mode
+        Modes whose estimates are corrected (μ rows non-zero).
+    targets : dict mode index → eigenvalue (Im ≥ 0 for pairs), for ``method = "place"``.
+        Modes not listed keep their open-loop eigenvalue as target.
+    process_noise : (2N, 2N)  modal process-noise intensity W, for ``"kalman"``.
+    noise_intensity : (ℓ, ℓ)  measurement-noise intensity V, for ``"kalman"``.
+    """
+    c = measurement_matrix(dof_names, sensors)
+    c_star = c @ basis.p
+    lam = basis.lam
+    n2 = lam.shape[0]
+    cols = _observed_columns(observed)
+    mu = np.zeros((n2, len(sensors)))
+    want: NDArray | None = None
+    if cols:
+        lam_o = lam[np.ix_(cols, cols)]
+        c_o = c_star[:, cols]
+        scale = max(np.abs(c_star).max(), 1e-300)
+        unobservable = [m for m in observed if np.abs(c_star[:, m.columns]).max() < 1e-9 * scale]
+        if method == "place":
+            tg = targets or {}
+            want_list: list[complex] = []
+            moved: list[Mode] = []
+            for m in observed:
+                t = complex(tg.get(m.index, m.eigenvalue))
+                if m in unobservable and abs(t - m.eigenvalue) > 1e-12 * max(1, abs(m.eigenvalue)):
+                    raise DesignError(
+                        f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} cannot be placed: "
+                        f"the mode is unobservable from the sensors ({', '.join(sensors)})"
+                    )
+                if m.kind == "complex":
+                    if abs(t.imag) == 0:
+                        raise DesignError(
+                            f"observer target for {m.label} must be a complex pair (Im ≠ 0), got {t}"
+                        )
+                    want_list.extend([complex(t.real, abs(t.imag)), complex(t.real, -abs(t.imag))])
+                else:
+                    if t.imag != 0:
+                        raise DesignError(
+                            f"observer target for real mode {m.label} must be real, got {t}"
+                        )
+                    want_list.append(t)
+                same = abs(t - m.eigenvalue) <= 1e-12 * max(1.0, abs(m.eigenvalue))
+                if not same and m not in unobservable:
+                    moved.append(m)
+                if t.real >= 0 and not same:
+                    raise DesignError(
+                        f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} is not allowed: "
+                        "an observer eigenvalue must have a negative real part"
+                    )
+            want = np.array(want_list)
+            # Modes kept at their open-loop value, and unobservable ones, get μ rows = 0: the
+            # error matrix is then block triangular and they keep their eigenvalue exactly.
+            keep = moved
+            kcols = _observed_columns(keep)
+            if kcols and placement == "decoupled":
+                full_t = {m.index: complex(tg.get(m.index, m.eigenvalue)) for m in keep}
+                mu = decoupled_observer_gain(lam, c_star, keep, full_t)
+            elif kcols and placement == "full":
+                kidx = [cols.index(cc) for cc in kcols]
+                mu_o = place_observer_gain(lam_o[np.ix_(kidx, kidx)], c_o[:, kidx], want[kidx],
+                                           [m.label for m in keep])
+                mu[kcols] = mu_o
+            elif kcols:
+                raise DesignError(
+                    f"observer.placement = {placement!r} is not allowed: use 'decoupled' or 'full'"
+                )
+        elif method == "kalman":
+            if process_noise is None or noise_intensity is None:
+                raise DesignError("observer.method = 'kalman' needs process and measurement noise")
+            keep = [m for m in observed if m not in unobservable]
+            kcols = _observed_columns(keep)
+            if kcols:
+                mu[kcols] = kalman_observer_gain(lam[np.ix_(kcols, kcols)], c_star[:, kcols],
+                                                 process_noise[np.ix_(kcols, kcols)], noise_intensity)
+        else:
+            raise DesignError(f"observer.method = {method!r} is not allowed: use 'place' or 'kalman'")
+    obs_ev = _match(basis, linalg.eigvals(lam - mu @ c_star))
+    comb = combined_system(lam, g, g_applied, mu, c_star)
+    comb_ev = linalg.eigvals(comb)
+    scale = max(np.abs(comb_ev).max(), 1.0)
+    unstable = comb_ev[comb_ev.real > 1e-9 * scale]
+    if unstable.size:
+        shown = ", ".join(f"{z.real:.4g}{z.imag:+.4g}i" for z in unstable[:4])
+        raise DesignError(
+            f"the combined plant–observer system (Eq. 4.60) is unstable: eigenvalues {shown}; "
+            "choose other observer targets, sensors or control weights"
+        )
+    return ObserverDesign(tuple(sensors), c, c_star, mu, tuple(observed), want, obs_ev, comb,
+                          np.sort_complex(comb_ev), method)

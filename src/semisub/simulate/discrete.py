@@ -1,0 +1,125 @@
+r"""Discrete-time solution (Section 4.5, Eqs. 4.61–4.65) and a fast LTI simulator.
+
+For a modal block with matrix Λ_r (or Λ*_r = Λ_r + G_r when controlled) and inputs held over
+each sampling interval T (zero-order hold):
+
+.. math:: z(k+1) = \Phi z(k) + \Gamma u(k), \qquad \Phi = e^{\Lambda T},\quad
+          \Gamma = \int_0^T e^{\Lambda t}\,dt = (\Phi - I)\Lambda^{-1}     \qquad (4.64c–d, 4.65)
+
+computed through the exponential of ``[[Λ, I], [0, 0]] T`` so that a singular Λ (the unmoored
+surge's zero eigenvalue) needs no inverse.  The dissertation's Euler form for real modes,
+``z(k+1) = (1 + λT) z(k) + T u(k)`` (Eqs. 4.64a–b), is available and refused when it would be
+unstable or marginal for a decaying mode (``|1 + λT| ≥ 1`` with λ ≠ 0; λ = 0 is exact).
+
+:func:`simulate_lti` runs ``s(k+1) = A_d s(k) + B_d u(k)`` with known inputs by diagonalising
+``A_d = V D V⁻¹``: the modal coordinates ``η = V⁻¹ s`` are independent first-order recursions
+``η_j(k+1) = d_j η_j(k) + (V⁻¹B_d u)_j(k)``, each run by ``scipy.signal.lfilter`` over the whole
+record (compiled code, no Python loop over time).  Complex-conjugate pairs are run once.  When
+V is ill-conditioned the simulator falls back to the plain recursion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg, signal
+
+from ..errors import SimulationError
+
+EIGENVECTOR_CONDITION_LIMIT = 1e8
+
+
+def check_time_step(t: float) -> float:
+    """Validate the sampling interval T [s]."""
+    if not np.isfinite(t) or t <= 0:
+        raise SimulationError(f"simulation.time_step = {t!r} is not allowed: must be > 0 s")
+    return float(t)
+
+
+def zoh(a: NDArray, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(Φ, Γ)`` of Eq. (4.65): exact zero-order hold of ``ż = a z + u`` over T."""
+    n = a.shape[0]
+    aug = np.zeros((2 * n, 2 * n))
+    aug[:n, :n] = a
+    aug[:n, n:] = np.eye(n)
+    e = linalg.expm(aug * check_time_step(t))
+    return e[:n, :n], e[:n, n:]
+
+
+def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(I + aT, T I)``: Eqs. (4.64a–b) for a block of real modes.
+
+    Raises
+    ------
+    SimulationError
+        If an eigenvalue λ ≠ 0 of ``a`` has ``|1 + λT| ≥ 1``.
+    """
+    tt = check_time_step(t)
+    n = a.shape[0]
+    phi = np.eye(n) + tt * a
+    for lam in linalg.eigvals(a):
+        if abs(lam) > 1e-14 and abs(1 + lam * tt) >= 1.0:
+            name = f" ({', '.join(labels)})" if labels else ""
+            raise SimulationError(
+                f"simulation.time_step = {tt!r} s is not allowed with integrator = 'euler'{name}: "
+                f"|1 + λT| = {abs(1 + lam * tt):.6g} >= 1 for λ = {lam.real:.6g}{lam.imag:+.6g}i "
+                f"(need T < {2 * -lam.real / abs(lam) ** 2:.6g} s, or integrator = 'exact')"
+            )
+    return phi, tt * np.eye(n)
+
+
+@dataclass(frozen=True)
+class DiscreteSystem:
+    """``s(k+1) = a s(k) + b u(k)``, ``y(k) = c s(k) + d u(k)``."""
+
+    a: NDArray[np.float64]
+    b: NDArray[np.float64]
+    c: NDArray[np.float64]
+    d: NDArray[np.float64]
+    dt: float
+
+
+def _loop(a: NDArray, bu: NDArray, s0: NDArray) -> NDArray:
+    steps = bu.shape[1]
+    out = np.empty((a.shape[0], steps))
+    s = s0.astype(float).copy()
+    for k in range(steps):
+        out[:, k] = s
+        s = a @ s + bu[:, k]
+    return out
+
+
+def simulate_lti(sys: DiscreteSystem, u: NDArray, s0: NDArray | None = None,
+                 method: str = "modal") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Run the discrete system over the input record ``u`` (m × K).
+
+    Returns ``(states (n × K), outputs (p × K))`` with ``states[:, 0] = s0``.
+    ``method = "modal"`` diagonalises (see module docstring), ``"loop"`` is the plain recursion.
+    """
+    n = sys.a.shape[0]
+    s0 = np.zeros(n) if s0 is None else np.asarray(s0, float)
+    bu = sys.b @ u
+    if method == "modal":
+        w, v = linalg.eig(sys.a)
+        if np.linalg.cond(v) > EIGENVECTOR_CONDITION_LIMIT:
+            method = "loop"
+    if method == "loop":
+        states = _loop(sys.a, bu, s0)
+    elif method == "modal":
+        # One representative per conjugate pair: s = Σ_real v_j η_j + Σ_pairs 2 Re(v_j η_j).
+        rep = [j for j in range(n) if w[j].imag >= 0]
+        weight = np.where(w[rep].imag > 0, 2.0, 1.0)
+        vinv = linalg.inv(v)[rep]
+        eta_in = vinv @ bu
+        eta0 = vinv @ s0
+        eta = np.empty((len(rep), bu.shape[1]), dtype=complex)
+        for k, j in enumerate(rep):
+            # η(k) = d η(k−1) + b(k−1): lfilter with b = [0, 1], a = [1, −d]; zi = η(0).
+            eta[k], _ = signal.lfilter([0.0, 1.0], [1.0, -w[j]], eta_in[k], zi=np.array([eta0[k]]))
+        states = np.real((v[:, rep] * weight[None, :]) @ eta)
+    else:
+        raise SimulationError(f"simulate method = {method!r} is not allowed: use 'modal' or 'loop'")
+    outputs = sys.c @ states + sys.d @ u
+    return states, outputs
