@@ -188,6 +188,90 @@ def beam(
     out.print(t)
 
 
+@app.command()
+@handles_errors
+def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
+    """Open-loop, closed-loop and observer eigenvalues beside Table 5.2, with G_C and μ."""
+    from .results.summary import design_summary
+    from .run import design_from_config
+
+    cfg = _load(config, set_)
+    d, _ = design_from_config(cfg)
+    summary = design_summary(d)
+    if json_:
+        _json(summary)
+        return
+    t = Table(title=f"Eigenvalues, segment {d.model.segment}, Ω = {d.model.omega:.5f} rad/s "
+                    f"(closed loop: forces {summary['applied_forces']})")
+    for col in ("mode", "role", "open loop", "Table 5.2", "closed loop", "Table 5.2*", "diff.",
+                "observer", "Table 5.2", "diff."):
+        t.add_column(col, justify="left" if col in ("mode", "role") else "right")
+    for r in summary["modes"]:
+        ref = r.get("dissertation")
+        rd = r.get("relative_difference", {})
+        t.add_row(r["mode"], r["role"], _fmt_complex(r["open_loop"]),
+                  _fmt_complex(ref["open_loop"]) if ref else "n/a",
+                  _fmt_complex(r["closed_loop"]),
+                  _fmt_complex(ref["closed_loop_corrected"]) if ref else "n/a",
+                  f"{rd['closed_loop']:.2%}" if rd else "n/a",
+                  _fmt_complex(r["observer"]),
+                  _fmt_complex(ref["observer"]) if ref else "n/a",
+                  f"{rd['observer']:.2%}" if rd else "n/a")
+    out.print(t)
+    out.print("* Table 5.2 closed loop read with the errata (2.4804 → 2.4084, 41.3070 → 41.3667).")
+    g = Table(title="Modal gains (Eqs. 4.42–4.49)")
+    for col in ("mode", "weight", "gain G_r", "closed loop", "partner (Eq. 4.26b)"):
+        g.add_column(col)
+    for row in summary["gains"]:
+        gr = "; ".join(" ".join(f"{v:.5g}" for v in line) for line in row["gain"])
+        partner = f"{row['partner']} × {row['partner_ratio']:.4g}" if row["partner"] else "—"
+        g.add_row(row["mode"], f"{row['weight_name']} = {row['weight']:.6g}", f"[{gr}]",
+                  _fmt_complex(row["closed_loop"]), partner)
+    out.print(g)
+    import numpy as np
+
+    mu = np.array(summary["mu"]["matrix"])
+    rows = [k for k in range(mu.shape[0]) if np.any(mu[k] != 0)]
+    out.print(f"G_C over modal coordinates {summary['G_C']['columns']}:")
+    out.print(np.array2string(np.array(summary["G_C"]["matrix"]), precision=5, max_line_width=160))
+    out.print(f"μ ({summary['mu']['method']}), non-zero rows {rows}, sensors {summary['mu']['sensors']}:")
+    out.print(np.array2string(mu[rows], precision=4, max_line_width=160))
+    out.print(f"displacement-row residual of Eq. 4.51: {summary['displacement_residual']:.3g}; "
+              f"combined system (Eq. 4.60) stability margin {summary['combined_stability_margin']:.3g} 1/s")
+
+
+@app.command()
+@handles_errors
+def run(
+    config: ConfigArg,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/chapter5"),
+    set_: SetOpt = None,
+) -> None:
+    """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .run import STEPS, run_job
+
+    cfg = _load(config, set_)
+    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
+                  console=err, transient=False) as bar:
+        task = bar.add_task("semisub run", total=len(STEPS))
+        seen: list[str] = []
+
+        def step(name: str) -> None:
+            if name in STEPS and name not in seen:
+                seen.append(name)
+                bar.update(task, completed=len(seen) - 1, description=f"semisub run: {name}")
+
+        summary = run_job(cfg, out_dir, step)
+        bar.update(task, completed=len(STEPS), description="semisub run: done")
+    claims = summary["run"]["claims"]
+    out.print(f"wrote {out_dir}/results.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
+    out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%} (dissertation: about 50 %); "
+              f"mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%} "
+              f"(dissertation: around 10 %). Read {out_dir}/report.md.")
+
+
 def main() -> None:
     """Console entry point."""
     app()

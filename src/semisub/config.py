@@ -190,7 +190,7 @@ class ObserverConfig(_Section):
     targets: tuple[ObserverTargetConfig, ...] = ()
     noise_fraction: float = Field(0.01, ge=0, le=10)
     noise_rms: tuple[float, ...] = ()
-    process_noise_intensity: float = Field(1e12, gt=0)
+    process_noise_intensity: float = Field(1.0, gt=0, description='[s]')
 
     @field_validator("observed")
     @classmethod

@@ -70,7 +70,13 @@ def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None) -> 
     if oc.method == "kalman":
         n = model.eom.n_dof
         q_v = model.basis.q[:n]
-        w_modal = q_v.T @ (oc.process_noise_intensity * np.eye(n)) @ q_v
+        # Force noise on the platform DOFs (where the waves act), scaled by (|D_j| h)².
+        w_phys = np.zeros((n, n))
+        nr = model.eom.n_rigid
+        amp = np.abs(model.eom.excitation[:nr]) * model.amplitude
+        amp = np.where(amp > 0, amp, max(amp.max(), 1.0))
+        w_phys[:nr, :nr] = np.diag(oc.process_noise_intensity * amp**2)
+        w_modal = q_v.T @ w_phys @ q_v
         rms = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
         dt = cfg.simulation.time_step
         v = np.diag(np.maximum(rms, 1e-12 * max(rms.max(), 1e-30)) ** 2 * dt)

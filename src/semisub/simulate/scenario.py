@@ -46,6 +46,8 @@ from scipy import linalg
 from scipy.sparse.csgraph import connected_components
 
 from ..design import SegmentDesign
+from ..observer import measurement_matrix
+from ..pipeline import SegmentModel
 from ..errors import SimulationError
 from ..sea.partition import frequency_with_energy_above
 from .discrete import DiscreteSystem, euler, simulate_lti, zoh
@@ -85,9 +87,8 @@ class SimulationResult:
     time_step: float
 
 
-def _band_components(design: SegmentDesign, count: int) -> tuple[NDArray, NDArray]:
+def _band_components(m: SegmentModel, count: int) -> tuple[NDArray, NDArray]:
     """Sub-component frequencies and amplitudes splitting segment i's energy K ways (Eq. 3.9)."""
-    m = design.model
     spec, part, i = m.spectrum, m.partition, m.segment
     k = np.arange(1, count + 1)
     if part.kind == "equal_energy":
@@ -105,9 +106,8 @@ def _band_components(design: SegmentDesign, count: int) -> tuple[NDArray, NDArra
     return freqs, amps
 
 
-def scenario_forces(design: SegmentDesign, n_sensors: int) -> ScenarioForces:
+def scenario_forces(m: SegmentModel, n_sensors: int) -> ScenarioForces:
     """All random draws of the scenario, from ``sea.seed`` in a fixed order."""
-    m = design.model
     cfg = m.config
     sim = cfg.simulation
     sc = cfg.scenario
@@ -122,7 +122,7 @@ def scenario_forces(design: SegmentDesign, n_sensors: int) -> ScenarioForces:
     band_w = np.array([m.omega])
     rigid = list(range(m.eom.n_rigid))
     if sc.unmodelled in ("band_random", "band_difference"):
-        band_w, band_h = _band_components(design, sc.band_components)
+        band_w, band_h = _band_components(m, sc.band_components)
         phases = rng.uniform(0, 2 * np.pi, size=band_w.size)
         band = np.zeros((n, t.size))
         band_eta = np.zeros(t.size)
@@ -214,17 +214,43 @@ def closed_loop_system(design: SegmentDesign, dt: float, integrator: str) -> Dis
     return DiscreteSystem(a_d, b_d, c_d, d_d, dt)
 
 
-def open_loop_system(design: SegmentDesign, dt: float) -> DiscreteSystem:
-    """The uncontrolled plant: input F (N), outputs ``x*`` (2N) and the clean measurement."""
-    basis = design.model.basis
-    n = design.model.eom.n_dof
+def open_loop_system(model: SegmentModel, c_star: NDArray, dt: float) -> DiscreteSystem:
+    """The uncontrolled plant: input F (N), outputs ``x*`` (2N) and the clean measurement C*z."""
+    basis = model.basis
+    n = model.eom.n_dof
     phi, gam = zoh(basis.lam, dt)
-    c = np.vstack([basis.p, design.observer.c_star])
+    c = np.vstack([basis.p, c_star])
     return DiscreteSystem(phi, gam @ basis.q[:n].T, c, np.zeros((c.shape[0], n)), dt)
 
 
+def sensor_names(model: SegmentModel) -> tuple[str, ...]:
+    """The configured sensors (default: every DOF's velocity)."""
+    return tuple(model.config.observer.sensors or model.eom.dof_names)
+
+
+def measurement_noise_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
+    """Noise RMS per sensor: ``observer.noise_rms``, or ``noise_fraction`` × the RMS of the
+    sensor's noise-free signal in the uncontrolled run (same draws as :func:`simulate_segment`).
+    """
+    oc = model.config.observer
+    sensors = sensor_names(model)
+    if oc.noise_rms:
+        if len(oc.noise_rms) != len(sensors):
+            raise SimulationError(
+                f"observer.noise_rms has {len(oc.noise_rms)} entries but there are {len(sensors)} "
+                f"sensors ({', '.join(sensors)})"
+            )
+        return np.asarray(oc.noise_rms, float)
+    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
+    forces = scenario_forces(model, len(sensors))
+    _, y = simulate_lti(open_loop_system(model, c_star, model.config.simulation.time_step),
+                        forces.actual, method=method)
+    clean = y[2 * model.eom.n_dof:]
+    return oc.noise_fraction * np.sqrt(np.mean(clean**2, axis=1))
+
+
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
-                     method: str = "modal") -> SimulationResult:
+                     method: str = "modal", noise_rms: NDArray | None = None) -> SimulationResult:
     """Run the scenario uncontrolled and controlled (same draws) and collect the results."""
     say = progress or (lambda _msg: None)
     m = design.model
@@ -235,22 +261,13 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     n = m.eom.n_dof
     n2 = 2 * n
     say("drawing the scenario")
-    forces = scenario_forces(design, ell)
+    forces = scenario_forces(m, ell)
     say("simulating the uncontrolled platform")
-    ol = open_loop_system(design, dt)
-    _, y_ol = simulate_lti(ol, forces.actual, method=method)
+    _, y_ol = simulate_lti(open_loop_system(m, design.observer.c_star, dt), forces.actual, method=method)
     x_ol = y_ol[:n2]
-    clean_ol = y_ol[n2:]
-    oc = cfg.observer
-    if oc.noise_rms:
-        if len(oc.noise_rms) != ell:
-            raise SimulationError(
-                f"observer.noise_rms has {len(oc.noise_rms)} entries but there are {ell} sensors"
-            )
-        noise_rms = np.asarray(oc.noise_rms, float)
-    else:
-        noise_rms = oc.noise_fraction * np.sqrt(np.mean(clean_ol**2, axis=1))
-    noise = forces.unit_noise * noise_rms[:, None]
+    if noise_rms is None:
+        noise_rms = measurement_noise_rms(m, method)
+    noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
     say("simulating the controlled platform")
     cl = closed_loop_system(design, dt, cfg.simulation.integrator)
     u = np.vstack([forces.actual, forces.estimated, noise])
@@ -260,7 +277,6 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     w = y[2 * n2 : 2 * n2 + ell]
     wh = y[2 * n2 + ell : 2 * n2 + 2 * ell]
     fc = y[2 * n2 + 2 * ell :]
-    dcl = linalg.eigvals(cl.a)
     return SimulationResult(
         design=design,
         forces=forces,
@@ -272,7 +288,7 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
         measured_clean=w - noise,
         estimated_measurement=wh,
         control_force=fc,
-        noise_rms=noise_rms,
-        discrete_closed_loop=dcl,
+        noise_rms=np.asarray(noise_rms, float),
+        discrete_closed_loop=linalg.eigvals(cl.a),
         time_step=dt,
     )

@@ -1,0 +1,149 @@
+"""``report.md``: every number beside the dissertation's, with the difference and the physics."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..design import SegmentDesign
+
+
+def _c(z: list[float] | None, digits: int = 4) -> str:
+    if z is None:
+        return "—"
+    re, im = z
+    if abs(im) < 5 * 10 ** (-digits - 1):
+        return f"{re:.{digits}f}"
+    return f"{re:.{digits}f} ± {abs(im):.{digits}f}i"
+
+
+def _p(x: float | None) -> str:
+    return "—" if x is None else f"{100 * x:.1f} %"
+
+
+def steady_state_factors(design: SegmentDesign) -> list[dict[str, Any]]:
+    """How much each controlled mode's forced response at Ω can shrink: ``1 − |D_cl|/|D_ol|``.
+
+    A mode with eigenvalues λ, λ̄ responds to a force at Ω through ``1/((iΩ − λ)(iΩ − λ̄))``;
+    moving λ from its open-loop to its closed-loop value changes the steady amplitude by
+    ``|(iΩ − λ_ol)(iΩ − λ̄_ol)| / |(iΩ − λ_cl)(iΩ − λ̄_cl)|``.
+    """
+    w = design.model.omega
+    out = []
+    for d in design.imsc.modes:
+        lo, lc = d.mode.eigenvalue, d.closed_loop
+        def den(lam: complex) -> float:
+            if d.mode.kind == "real":
+                return abs(1j * w - lam)
+            return abs((1j * w - lam) * (1j * w - np.conj(lam)))
+        out.append({"mode": d.mode.label, "open_loop": [lo.real, lo.imag], "closed_loop": [lc.real, lc.imag],
+                    "natural_frequency": abs(lo), "steady_state_reduction": 1.0 - den(lo) / den(lc)})
+    return out
+
+
+def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, Any]) -> str:
+    """Markdown report of a run."""
+    m = design.model
+    cfg = m.config
+    L: list[str] = []
+    L.append("# semisub: Chapter 5 reproduction report\n")
+    L.append(f"Segment {m.segment} of {m.partition.segments} ({cfg.sea.spectrum}, {cfg.sea.convention} "
+             f"convention, Hs = {cfg.sea.significant_wave_height} m): Ω = {m.omega:.5f} rad/s "
+             f"(dissertation 0.32181), wave amplitude h = {m.amplitude:.4f} m (Eq. 3.14). "
+             f"Scenario: unmodelled forces `{cfg.scenario.unmodelled}` "
+             f"(fraction {cfg.scenario.unmodelled_fraction}), measurement noise "
+             f"{cfg.observer.noise_fraction:g} × clean RMS, {rsum['duration']:.0f} s at T = "
+             f"{rsum['time_step']} s, seed {rsum['seed']}, initial state {cfg.simulation.initial_state}, "
+             f"integrator `{cfg.simulation.integrator}`, observer `{cfg.observer.method}`/"
+             f"`{cfg.observer.placement}`. See `docs/validation.md` for why each is what it is.\n")
+    L.append("## Eigenvalues beside Table 5.2\n")
+    L.append("Closed loop: the eigenvalues of the physical closed loop with the forces actually applied "
+             f"(`{dsum['applied_forces']}`), computed from the matrices. Table 5.2's closed-loop column is "
+             "read with the errata's corrections of two digit transpositions (2.4804 → 2.4084, "
+             "41.3070 → 41.3667).\n")
+    rows = dsum["modes"]
+    if rows and "dissertation" in rows[0]:
+        L.append("| mode | role | Table 5.2 open | semisub open | diff | Table 5.2 closed | semisub closed | diff | Table 5.2 observer | semisub observer | diff |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            t, rd = r["dissertation"], r["relative_difference"]
+            L.append(f"| {r['mode']} | {r['role']} | {_c(t['open_loop'])} | {_c(r['open_loop'])} | {_p(rd['open_loop'])} "
+                     f"| {_c(t['closed_loop_corrected'])} | {_c(r['closed_loop'])} | {_p(rd['closed_loop'])} "
+                     f"| {_c(t['observer'])} | {_c(r['observer'])} | {_p(rd['observer'])} |")
+    else:
+        L.append("| mode | role | open loop | closed loop | observer |")
+        L.append("|---|---|---|---|---|")
+        for r in rows:
+            L.append(f"| {r['mode']} | {r['role']} | {_c(r['open_loop'])} | {_c(r['closed_loop'])} | {_c(r['observer'])} |")
+    L.append("")
+    L.append(f"Modal design (Eq. 4.30) against what forces can realise (Eq. 4.51, velocity rows only): "
+             f"displacement-row residual ‖Yᵀ(I − S)XG‖/‖G‖ = {dsum['displacement_residual']:.3g}. ")
+    for r in rows:
+        if r["role"] == "controlled" and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6:
+            L.append(f"{r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}. ")
+    L.append(f"\nCombined plant–observer system (Eq. 4.60): stability margin "
+             f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues, leaving out the "
+             f"{dsum['combined_marginal_count']} zero eigenvalues of the unmoored surge in plant and observer). "
+             f"Discrete closed loop spectral radius {rsum['discrete_spectral_radius']:.12f}.\n")
+    L.append("## Gains\n")
+    L.append("| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |")
+    L.append("|---|---|---|---|---|---|")
+    for g in dsum["gains"]:
+        k = np.array(g["riccati"])
+        gg = np.array(g["gain"])
+        partner = f"{g['partner']} × {g['partner_ratio']:.4g}" if g["partner"] else "—"
+        L.append(f"| {g['mode']} | {g['weight_name']} = {g['weight']:.6g} | {np.array2string(k, precision=4)} "
+                 f"| {np.array2string(gg, precision=4)} | {_c(g['closed_loop'])} | {partner} |")
+    L.append("")
+    L.append("## Responses (Figs. 5.10–5.21)\n")
+    L.append("The dissertation: controlled responses \"about 50 % smaller\" than uncontrolled.\n")
+    L.append("| figure | quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | beside 50 % | max reduction | reduction, last half |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for q in rsum["quantities"]:
+        dd = None if q["rms_reduction"] is None else q["rms_reduction"] - 0.5
+        L.append(f"| {q['figure']} | {q['quantity']} | {q['unit']} | {q['rms_uncontrolled']:.4g} | {q['rms_controlled']:.4g} "
+                 f"| {_p(q['rms_reduction'])} | {'—' if dd is None else f'{100 * dd:+.1f} pts'} | {_p(q['max_reduction'])} "
+                 f"| {_p(q['rms_reduction_second_half'])} |")
+    cl = rsum["claims"]
+    L.append(f"\nMean RMS reduction over the {len(rsum['quantities'])} quantities: {_p(cl['mean_rms_reduction'])} "
+             f"(median {_p(cl['median_rms_reduction'])}) against the dissertation's about 50 %.\n")
+    L.append("### Why the reductions are what they are\n")
+    L.append("A mode forced at Ω responds through 1/((iΩ − λ)(iΩ − λ̄)); control moves λ, so the most a "
+             "controlled mode's steady forced response can shrink is 1 − |D(λ_ol)|/|D(λ_cl)|:\n")
+    L.append("| mode | ω_n [rad/s] | open loop | closed loop | steady-state reduction at Ω |")
+    L.append("|---|---|---|---|---|")
+    for f in steady_state_factors(design):
+        L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
+    L.append("\nThe surge mode (−0.0275 → −0.0400) is forced at Ω ≈ 12 × its decay rate: its response is "
+             "mass-controlled and more damping hardly changes it, so the surge *velocity* barely drops; "
+             "the surge *displacement* drops more because the start-up drift (the zero mode integrating "
+             "the initial transient) decays faster. Pitch (ω_n = 0.212 rad/s) is forced above resonance, "
+             "where the added damping still matters. The beam modes (2.4 rad/s and up) are forced far below "
+             "resonance: their steady response is quasi-static and damping cannot reduce it, so beam "
+             "displacements follow the platform's motion; what control removes there is the lightly damped "
+             "free vibration started by the transient and by the unmodelled forces (hence the larger "
+             "velocity reductions). Measurement noise fed back through the beam-mode observers excites the "
+             "beam near its resonances, which is why beam reductions fall as noise grows "
+             "(`docs/validation.md`).\n")
+    L.append("## Velocity estimates\n")
+    L.append("The dissertation: RMS(measured − estimated) about 10 % of RMS(measured) after 120 s. "
+             "`estimate_error` is RMS(w − ŵ)/RMS(w); `rms_difference` is |RMS(w) − RMS(ŵ)|/RMS(w), the "
+             "text's literal wording.\n")
+    L.append("| sensor | unit | RMS measured | RMS estimated | noise RMS | estimate error | beside 10 % | RMS difference |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for e in rsum["velocity_estimates"]:
+        dd = None if e["estimate_error"] is None else e["estimate_error"] - 0.1
+        L.append(f"| {e['sensor']} | {e['unit']} | {e['rms_measured']:.4g} | {e['rms_estimated']:.4g} | {e['noise_rms']:.3g} "
+                 f"| {_p(e['estimate_error'])} | {'—' if dd is None else f'{100 * dd:+.1f} pts'} | {_p(e['rms_difference'])} |")
+    L.append(f"\nMean estimate error {_p(cl['mean_velocity_estimate_error'])} (RMS difference "
+             f"{_p(cl['mean_velocity_rms_difference'])}) against the dissertation's around 10 %. The observer "
+             "is driven by the estimated force F_e only; the unmodelled part N enters its error directly, and "
+             "slow observer poles (Table 5.2: −0.0274 for the surge mode) correct it slowly.\n")
+    L.append("## Control forces (Figs. 5.22–5.27)\n")
+    L.append("| figure | DOF | unit | RMS | max |")
+    L.append("|---|---|---|---|---|")
+    for f in rsum["control_forces"]:
+        L.append(f"| {f['figure']} | {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
+    L.append("")
+    return "\n".join(L) + "\n"

@@ -1,0 +1,221 @@
+"""Plain-data summaries of a design and of a run (for JSON, reports and the Dataset attrs)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..conventions import dof_unit, force_unit, velocity_unit
+from ..design import SegmentDesign
+from ..reference import (
+    CLAIM_ESTIMATE_ERROR,
+    CLAIM_RMS_REDUCTION,
+    TABLE_5_2_CLOSED_LOOP,
+    TABLE_5_2_CLOSED_LOOP_CORRECTED,
+    TABLE_5_2_OBSERVER,
+    TABLE_5_2_OPEN_LOOP,
+)
+from ..simulate import SimulationResult
+from .tables import matches_dissertation_layout, relative_difference, sorted_pairs
+
+FIGURE_QUANTITIES: tuple[tuple[str, str, str], ...] = (
+    ("5.10", "surge", "displacement"),
+    ("5.11", "q1", "displacement"),
+    ("5.12", "q5", "displacement"),
+    ("5.13", "surge", "velocity"),
+    ("5.14", "q1", "velocity"),
+    ("5.15", "q5", "velocity"),
+    ("5.16", "pitch", "displacement"),
+    ("5.17", "q2", "displacement"),
+    ("5.18", "q6", "displacement"),
+    ("5.19", "pitch", "velocity"),
+    ("5.20", "q2", "velocity"),
+    ("5.21", "q6", "velocity"),
+)
+"""The twelve response quantities of Figs. 5.10–5.21 (figure, DOF, kind)."""
+
+FORCE_FIGURES: tuple[tuple[str, str], ...] = (
+    ("5.22", "surge"), ("5.23", "pitch"), ("5.24", "q1"), ("5.25", "q2"), ("5.26", "q5"), ("5.27", "q6"),
+)
+"""The control forces of Figs. 5.22–5.27."""
+
+
+def _pair(z: complex) -> list[float]:
+    return [float(np.real(z)), float(np.imag(z))]
+
+
+def _per_mode(values, basis) -> list[complex]:
+    """One eigenvalue per mode (Im ≥ 0 member of pairs) from a mode-matched 2N list."""
+    out, k = [], 0
+    for m in basis.modes:
+        if m.kind == "real":
+            out.append(complex(values[k]))
+            k += 1
+        else:
+            a, b = complex(values[k]), complex(values[k + 1])
+            out.append(a if a.imag >= b.imag else b)
+            k += 2
+    return out
+
+
+MARGINAL = 1e-8
+"""|λ| below which an eigenvalue is the unmoored surge's zero mode (marginal by physics)."""
+
+
+def stability_margin(eigenvalues) -> float:
+    """Smallest distance from instability, ``−max Re λ``, over the eigenvalues with |λ| > 1e-8
+    (the zero eigenvalues of the unmoored surge are marginal by physics and reported apart)."""
+    ev = np.asarray(eigenvalues)
+    ev = ev[np.abs(ev) > MARGINAL]
+    return float(-np.max(ev.real)) if ev.size else float("inf")
+
+
+def design_summary(design: SegmentDesign) -> dict[str, Any]:
+    """The ``semisub design --json`` object (eigenvalues beside Table 5.2, gains)."""
+    m = design.model
+    b = m.basis
+    im, ob = design.imsc, design.observer
+    ol = _per_mode(b.eigenvalues, b)
+    cl = _per_mode(im.closed_loop_applied, b)
+    cld = _per_mode(im.closed_loop_design, b)
+    clr = _per_mode(im.closed_loop_realised, b)
+    obs = _per_mode(ob.observer_eigenvalues, b)
+    controlled = {d.mode.index for d in im.modes}
+    partners = {d.partner.index for d in im.modes if d.partner is not None}
+    observed = {mm.index for mm in ob.observed}
+    comparable = matches_dissertation_layout(b)
+    rows = []
+    for k, mode in enumerate(b.modes):
+        row: dict[str, Any] = {
+            "mode": mode.label,
+            "role": "controlled" if mode.index in controlled else ("partner" if mode.index in partners else "residual"),
+            "observed": mode.index in observed,
+            "open_loop": _pair(ol[k]),
+            "closed_loop": _pair(cl[k]),
+            "closed_loop_design": _pair(cld[k]),
+            "closed_loop_realised": _pair(clr[k]),
+            "observer": _pair(obs[k]),
+            "closed_loop_shift": float(abs(cl[k] - ol[k])),
+        }
+        if comparable:
+            row["dissertation"] = {
+                "open_loop": _pair(TABLE_5_2_OPEN_LOOP[k]),
+                "closed_loop": _pair(TABLE_5_2_CLOSED_LOOP[k]),
+                "closed_loop_corrected": _pair(TABLE_5_2_CLOSED_LOOP_CORRECTED[k]),
+                "observer": _pair(TABLE_5_2_OBSERVER[k]),
+            }
+            row["relative_difference"] = {
+                "open_loop": relative_difference(ol[k], TABLE_5_2_OPEN_LOOP[k]),
+                "closed_loop": relative_difference(cl[k], TABLE_5_2_CLOSED_LOOP_CORRECTED[k]),
+                "closed_loop_design": relative_difference(cld[k], TABLE_5_2_CLOSED_LOOP_CORRECTED[k]),
+                "observer": relative_difference(obs[k], TABLE_5_2_OBSERVER[k]),
+            }
+        rows.append(row)
+    gains = []
+    for d in im.modes:
+        gains.append({
+            "mode": d.mode.label,
+            "weight": d.weight,
+            "weight_name": "R*" if d.mode.kind == "real" else "R22",
+            "riccati": d.riccati.tolist(),
+            "gain": d.gain.tolist(),
+            "closed_loop": _pair(d.closed_loop),
+            "partner": d.partner.label if d.partner is not None else None,
+            "partner_ratio": d.partner_ratio,
+        })
+    cc = im.controlled_columns
+    return {
+        "segment": m.segment,
+        "center_frequency": m.omega,
+        "open_loop": sorted_pairs(b.eigenvalues),
+        "closed_loop": sorted_pairs(im.closed_loop_applied),
+        "closed_loop_design": sorted_pairs(im.closed_loop_design),
+        "closed_loop_realised": sorted_pairs(im.closed_loop_realised),
+        "observer": sorted_pairs(ob.observer_eigenvalues),
+        "combined": sorted_pairs(ob.combined_eigenvalues),
+        "applied_forces": im.applied,
+        "actuators": list(im.actuator_dofs),
+        "displacement_residual": im.displacement_residual,
+        "modes": rows,
+        "gains": gains,
+        "G_C": {"columns": cc, "matrix": im.gain[np.ix_(cc, cc)].tolist()},
+        "mu": {"sensors": list(ob.sensors), "matrix": ob.mu.tolist(), "method": ob.method},
+        "combined_stability_margin": stability_margin(ob.combined_eigenvalues),
+        "combined_marginal_count": int(np.sum(np.abs(ob.combined_eigenvalues) <= MARGINAL)),
+    }
+
+
+def _rms(a: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.mean(np.asarray(a) ** 2, axis=-1))
+
+
+def run_summary(result: SimulationResult) -> dict[str, Any]:
+    """RMS per quantity, reductions, estimate errors and the two claims of Section 5.3."""
+    d = result.design
+    names = d.model.eom.dof_names
+    quantities = []
+    for fig, dof, kind in FIGURE_QUANTITIES:
+        if dof not in names:
+            continue
+        k = names.index(dof)
+        rec = result.displacement if kind == "displacement" else result.velocity
+        u, c = rec["uncontrolled"][k], rec["controlled"][k]
+        ru, rc = float(_rms(u)), float(_rms(c))
+        half = u.size // 2
+        ru2, rc2 = float(_rms(u[half:])), float(_rms(c[half:]))
+        unit = velocity_unit(dof) if kind == "velocity" else dof_unit(dof)
+        quantities.append({
+            "figure": fig,
+            "quantity": dof if kind == "displacement" else f"d/dt {dof}",
+            "dof": dof,
+            "kind": kind,
+            "unit": unit,
+            "rms_uncontrolled": ru,
+            "rms_controlled": rc,
+            "rms_reduction": 1.0 - rc / ru if ru > 0 else None,
+            "max_uncontrolled": float(np.max(np.abs(u))),
+            "max_controlled": float(np.max(np.abs(c))),
+            "max_reduction": 1.0 - float(np.max(np.abs(c))) / float(np.max(np.abs(u))) if np.max(np.abs(u)) > 0 else None,
+            "rms_reduction_second_half": 1.0 - rc2 / ru2 if ru2 > 0 else None,
+        })
+    w, wh = result.measured, result.estimated_measurement
+    rms_w = _rms(w)
+    est = []
+    for k, s in enumerate(d.observer.sensors):
+        est.append({
+            "sensor": s,
+            "unit": velocity_unit(s),
+            "rms_measured": float(rms_w[k]),
+            "rms_estimated": float(_rms(wh[k])),
+            "noise_rms": float(result.noise_rms[k]),
+            "estimate_error": float(_rms(w[k] - wh[k]) / rms_w[k]) if rms_w[k] > 0 else None,
+            "rms_difference": float(abs(rms_w[k] - _rms(wh[k])) / rms_w[k]) if rms_w[k] > 0 else None,
+        })
+    forces = []
+    for fig, dof in FORCE_FIGURES:
+        if dof in names:
+            k = names.index(dof)
+            f = result.control_force[k]
+            forces.append({"figure": fig, "dof": dof, "unit": force_unit(dof), "rms": float(_rms(f)),
+                           "max": float(np.max(np.abs(f)))})
+    reds = [q["rms_reduction"] for q in quantities if q["rms_reduction"] is not None]
+    errs = [e["estimate_error"] for e in est if e["estimate_error"] is not None]
+    diffs = [e["rms_difference"] for e in est if e["rms_difference"] is not None]
+    return {
+        "duration": float(result.forces.t[-1]),
+        "time_step": result.time_step,
+        "seed": d.model.config.sea.seed,
+        "quantities": quantities,
+        "control_forces": forces,
+        "velocity_estimates": est,
+        "claims": {
+            "mean_rms_reduction": float(np.mean(reds)) if reds else None,
+            "median_rms_reduction": float(np.median(reds)) if reds else None,
+            "dissertation_rms_reduction": CLAIM_RMS_REDUCTION,
+            "mean_velocity_estimate_error": float(np.mean(errs)) if errs else None,
+            "mean_velocity_rms_difference": float(np.mean(diffs)) if diffs else None,
+            "dissertation_velocity_estimate_error": CLAIM_ESTIMATE_ERROR,
+        },
+        "discrete_spectral_radius": float(np.max(np.abs(result.discrete_closed_loop))),
+    }

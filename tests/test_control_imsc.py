@@ -1,0 +1,121 @@
+"""IMSC design of the example (Eqs. 4.26–4.52) against Table 5.2 and python-control."""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+import pytest
+from scipy import linalg
+
+from semisub.control import ModeRequest, design_imsc
+from semisub.errors import DesignError
+from semisub.reference import TABLE_5_2_CLOSED_LOOP_CORRECTED
+
+REQUESTS = [
+    ModeRequest("rigid", 2, closed_loop_eigenvalue=-0.04),
+    ModeRequest("rigid", 3, target_real_part=-0.085),
+    ModeRequest("elastic", 1, weight=10.0),
+    ModeRequest("elastic", 2, weight=100.0),
+    ModeRequest("elastic", 3, weight=100.0),
+]
+
+
+@pytest.fixture(scope="module")
+def design(example_model):
+    m = example_model
+    return design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, (), m.eom.dof_names)
+
+
+def per_mode(values):
+    vals = list(values)
+    out, k = [], 0
+    for n in (1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2):
+        out.append(vals[k] if n == 1 else max(vals[k], vals[k + 1], key=lambda z: z.imag))
+        k += n
+    return out
+
+
+def test_controlled_modes_within_2_percent_of_table_5_2(design, example_model):
+    cl = per_mode(design.closed_loop_applied)
+    ol = per_mode(example_model.basis.eigenvalues)
+    for k in range(6):
+        ref = TABLE_5_2_CLOSED_LOOP_CORRECTED[k]
+        tol = 0.02 * abs(ref) if abs(ref) > 0 else 1e-12
+        assert abs(cl[k] - ref) <= tol, (k, cl[k], ref)
+    for k in range(6, 11):  # uncontrolled: unchanged to 1e-6
+        assert abs(cl[k] - ol[k]) <= 1e-6 * abs(ol[k])
+
+
+def test_physical_closed_loop_against_python_control(design, example_model):
+    ss = example_model.state_space
+    n = example_model.eom.n_dof
+    b = linalg.solve_triangular(ss.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)
+    plant = ct.ss(ss.a, b, np.eye(2 * n), np.zeros((2 * n, n)))
+    closed = ct.feedback(plant, ct.ss([], [], [], design.physical_gain), sign=+1)
+    ref = np.sort_complex(ct.poles(closed))
+    got = np.sort_complex(design.closed_loop_applied)
+    assert np.allclose(got, ref, rtol=1e-8, atol=1e-10)
+
+
+def test_realised_pitch_pair_matches_the_errata_reconstruction(design):
+    cl = per_mode(design.closed_loop_applied)
+    design_cl = per_mode(design.closed_loop_design)
+    assert design_cl[2] == pytest.approx(-0.0850 + 0.2113j, abs=2e-4)
+    assert cl[2] == pytest.approx(-0.0854 + 0.2089j, abs=2e-4)  # errata: −0.0854 ± 0.2089i
+    assert 0 < design.displacement_residual < 0.05
+
+
+def test_dependent_control_of_eq_4_26b_cancels_the_surge_displacement_row(design, example_model):
+    basis = example_model.basis
+    n = example_model.eom.n_dof
+    d = [x for x in design.modes if x.mode.label == "rigid 2"][0]
+    assert d.partner.label == "rigid 1"
+    p31 = basis.p[n]
+    assert d.partner_ratio == pytest.approx(-p31[1] / p31[0])
+    force_disp_rows = (basis.x @ design.gain)[n:, :2]
+    assert np.abs(force_disp_rows[0]).max() < 1e-12  # surge displacement row cancelled
+    # Closed loop: zero and −0.04 (Table 5.2), not a second decaying mode.
+    cl = per_mode(design.closed_loop_design)
+    assert abs(cl[0]) < 1e-12 and cl[1] == pytest.approx(-0.04, abs=1e-12)
+
+
+def test_controlling_both_surge_modes_is_refused(example_model):
+    m = example_model
+    with pytest.raises(DesignError, match="only half"):
+        design_imsc(m.basis, m.state_space.a, m.state_space.cholesky,
+                    [ModeRequest("rigid", 1, closed_loop_eigenvalue=-0.03),
+                     ModeRequest("rigid", 2, closed_loop_eigenvalue=-0.04)], (), m.eom.dof_names)
+
+
+def test_unknown_mode_and_bad_weight(example_model):
+    m = example_model
+    with pytest.raises(Exception, match="8 elastic"):
+        design_imsc(m.basis, m.state_space.a, m.state_space.cholesky,
+                    [ModeRequest("elastic", 9, weight=1.0)], (), m.eom.dof_names)
+    with pytest.raises(DesignError, match="weight"):
+        design_imsc(m.basis, m.state_space.a, m.state_space.cholesky,
+                    [ModeRequest("elastic", 1, weight=-1.0)], (), m.eom.dof_names)
+
+
+def test_actuator_set_shows_spillover(example_model, design):
+    m = example_model
+    act = ("surge", "pitch", "q1", "q2", "q5", "q6")
+    d6 = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, act, m.eom.dof_names)
+    assert d6.applied == "actuators" and d6.physical_gain.shape == (10, 20)
+    # Forces only on the named DOFs.
+    idle = [k for k, name in enumerate(m.eom.dof_names) if name not in act]
+    assert np.abs(d6.physical_gain[idle]).max() == 0.0
+    # Least squares over the controlled modal forces: the controlled modes still move close
+    # to their design, and the residual modes now move (spillover) where with every DOF
+    # actuated they did not.
+    cl6, cl_all, ol = per_mode(d6.closed_loop_applied), per_mode(design.closed_loop_applied), per_mode(m.basis.eigenvalues)
+    spill6 = max(abs(cl6[k] - ol[k]) / abs(ol[k]) for k in range(6, 11))
+    spill_all = max(abs(cl_all[k] - ol[k]) / abs(ol[k]) for k in range(6, 11))
+    assert spill6 > 10 * spill_all
+    for k in range(6):
+        assert abs(cl6[k] - cl_all[k]) <= 1e-2 * max(abs(cl_all[k]), 1e-9)
+    # The spillover pushes some undamped residual modes to the right half-plane (a known
+    # IMSC hazard): the eigenvalues say so, rather than the design pretending otherwise.
+    assert max(z.real for z in cl6[6:]) > 0
+    with pytest.raises(DesignError, match="actuators"):
+        design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, ("bogus",), m.eom.dof_names)

@@ -1,0 +1,123 @@
+"""Section 4.4 modal observer: measurement matrix, placement, separation, refusals."""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+import pytest
+from scipy import linalg
+
+from semisub.control import ModeRequest, design_imsc
+from semisub.errors import DesignError
+from semisub.observer import combined_system, design_observer, measurement_matrix
+from semisub.observer.modal import kalman_observer_gain, place_observer_gain
+
+from .test_control_imsc import REQUESTS
+
+TARGETS = {("rigid", 2): -0.0274, ("rigid", 3): -0.0162 + 0.0624j, ("elastic", 1): -0.3356 + 2.8894j,
+           ("elastic", 2): -1.5806 + 12.8703j, ("elastic", 3): -0.5981 + 40.8849j}
+
+
+@pytest.fixture(scope="module")
+def setup(example_model):
+    m = example_model
+    d = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, (), m.eom.dof_names)
+    b = m.basis
+    observed = [b.mode("rigid", 1)] + [b.mode(c, k) for (c, k) in TARGETS]
+    targets = {b.mode(c, k).index: v for (c, k), v in TARGETS.items()}
+    return m, d, observed, targets
+
+
+def test_measurement_matrix_selects_velocities(example_model):
+    names = example_model.eom.dof_names
+    c = measurement_matrix(names, ("surge", "q1"))
+    assert c.shape == (2, 20) and c[0, 0] == 1 and c[1, 2] == 1 and c.sum() == 2
+    with pytest.raises(DesignError, match="bogus"):
+        measurement_matrix(names, ("bogus",))
+
+
+@pytest.mark.parametrize("placement", ["decoupled", "full"])
+def test_observer_eigenvalues_at_targets(setup, placement):
+    m, d, observed, targets = setup
+    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                        d.modal_applied_gain, "place", targets, placement)
+    ev = o.observer_eigenvalues
+    lam = linalg.eigvals(m.basis.lam - o.mu @ o.c_star)
+    assert np.allclose(np.sort_complex(ev), np.sort_complex(lam))
+    for (c, k), v in TARGETS.items():
+        assert np.min(np.abs(ev - v)) < 1e-6 * max(1, abs(v))
+    # The unobservable surge zero mode (no velocity) stays at 0; residual modes unchanged.
+    assert np.min(np.abs(ev)) < 1e-12
+    for mode in m.basis.modes[6:]:
+        assert np.min(np.abs(ev - mode.eigenvalue)) < 1e-9 * abs(mode.eigenvalue)
+
+
+def _off_block(m, o, observed):
+    e = m.basis.lam - o.mu @ o.c_star
+    cols = [c for mm in observed[1:] for c in range(mm.columns.start, mm.columns.stop)]
+    blk = e[np.ix_(cols, cols)]
+    mask = np.ones_like(blk, dtype=bool)
+    start = 0
+    for mm in observed[1:]:
+        mask[start:start + mm.size, start:start + mm.size] = False
+        start += mm.size
+    return np.abs(blk[mask]).max() / np.abs(blk).max()
+
+
+def test_decoupled_observer_error_is_block_diagonal(setup):
+    m, d, observed, targets = setup
+    dec = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                          d.modal_applied_gain, "place", targets, "decoupled")
+    full = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                           d.modal_applied_gain, "place", targets, "full")
+    assert _off_block(m, dec, observed) < 1e-7
+    assert _off_block(m, full, observed) > 1e-3  # the full placement couples the modes' errors
+
+
+def test_separation_principle_with_exact_imsc(setup):
+    # With G_a = G (exact modal control) Eq. 4.60 is block triangular.
+    m, d, observed, targets = setup
+    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain, d.gain, "place", targets)
+    comb = linalg.eigvals(combined_system(m.basis.lam, d.gain, d.gain, o.mu, o.c_star))
+    parts = np.concatenate([linalg.eigvals(m.basis.lam + d.gain), linalg.eigvals(m.basis.lam - o.mu @ o.c_star)])
+    assert np.allclose(np.sort_complex(comb), np.sort_complex(parts), atol=1e-8)
+
+
+def test_unstable_combined_system_is_refused(setup):
+    m, d, observed, targets = setup
+    with pytest.raises(DesignError, match="unstable"):
+        design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                        -3 * d.gain, "place", targets)
+
+
+def test_unplaceable_targets_are_refused(setup):
+    m, d, observed, targets = setup
+    zero = m.basis.mode("rigid", 1)
+    with pytest.raises(DesignError, match="unobservable"):
+        design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                        d.modal_applied_gain, "place", {**targets, zero.index: -0.01})
+    with pytest.raises(DesignError, match="negative real part"):
+        design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                        d.modal_applied_gain, "place", {**targets, m.basis.mode("elastic", 1).index: 0.1 + 2j})
+    # A mode the sensors cannot see: pitch measured nowhere but the beam can't fix surge 2
+    with pytest.raises(DesignError, match="unobservable|cannot"):
+        design_observer(m.basis, m.eom.dof_names, ("q8",), observed, d.gain,
+                        d.modal_applied_gain, "place", targets, "decoupled")
+
+
+def test_place_observer_gain_on_a_small_system_matches_place_poles():
+    a = np.array([[0.0, 1.0], [-4.0, -0.1]])
+    c = np.array([[1.0, 0.0]])
+    mu = place_observer_gain(a, c, np.array([-1 + 2j, -1 - 2j]), ["test"])
+    ref = ct.place(a.T, c.T, [-1 + 2j, -1 - 2j]).T
+    assert np.allclose(mu, ref)
+
+
+def test_kalman_gain_matches_python_control_lqe():
+    a = np.array([[0.0, 1.0], [-4.0, -0.1]])
+    c = np.array([[0.0, 1.0]])
+    w = np.diag([0.0, 2.0])
+    v = np.array([[0.05]])
+    mu = kalman_observer_gain(a, c, w, v)
+    ref, _, _ = ct.lqe(a, np.eye(2), c, w, v)
+    assert np.allclose(mu, ref, rtol=1e-8)
