@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/semisub modes examples/chapter5.toml
+	$(BIN)/semisub run examples/chapter5.toml --out out/chapter5
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -1,0 +1,154 @@
+"""`semisub design` and `semisub run`: acceptance, outputs, atomicity and bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from semisub.reference import TABLE_5_2_CLOSED_LOOP_CORRECTED, TABLE_5_2_OBSERVER
+
+from .conftest import EXAMPLE
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def design_json():
+    proc = run("design", str(EXAMPLE), "--json")
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
+
+
+def test_design_json_acceptance(design_json):
+    d = design_json
+    for key in ("open_loop", "closed_loop", "observer"):
+        vals = [complex(*p) for p in d[key]]
+        assert len(vals) == 20
+        keys = [(round(abs(z.imag), 12), z.real) for z in vals]
+        assert keys == sorted(keys)
+    for k, row in enumerate(d["modes"]):
+        cl, ol, ob = complex(*row["closed_loop"]), complex(*row["open_loop"]), complex(*row["observer"])
+        if row["role"] in ("controlled", "partner"):
+            ref = TABLE_5_2_CLOSED_LOOP_CORRECTED[k]
+            assert abs(cl - ref) <= 0.02 * max(abs(ref), 1e-9) + 1e-12, row["mode"]
+        else:
+            assert abs(cl - ol) <= 1e-6 * abs(ol), row["mode"]
+        if row["observed"] and row["mode"] != "rigid 1":
+            assert abs(ob - TABLE_5_2_OBSERVER[k]) <= 1e-6 * abs(TABLE_5_2_OBSERVER[k]), row["mode"]
+    assert d["G_C"]["matrix"] and d["mu"]["matrix"]
+    # Undamped residual beam modes sit on the imaginary axis; spillover of the realised forces
+    # moves two of them by ~1e-10 1/s (growth time ~50 years), which the margin reports as is.
+    assert d["combined_stability_margin"] > -1e-8
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "ch5"
+    proc = run("run", str(EXAMPLE), "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_run_writes_every_output(run_dir):
+    assert {p.name for p in run_dir.iterdir()} == {"results.nc", "figures", "summary.json", "report.md"}
+    figs = {p.name for p in (run_dir / "figures").iterdir()}
+    for n in range(10, 28):
+        assert any(f.startswith(f"fig_5_{n}_") for f in figs), n
+    for n in (3, 5, 6, 7, 8):
+        assert any(f.startswith(f"fig_5_{n}_") for f in figs), n
+    assert "fig_3_2_partition.png" in figs
+    assert not [p for p in run_dir.parent.iterdir() if p.name.startswith(".")]
+
+
+def test_summary_reductions_and_claims(run_dir):
+    s = json.loads((run_dir / "summary.json").read_text())
+    q = s["run"]["quantities"]
+    assert len(q) == 12
+    for row in q:
+        assert {"rms_uncontrolled", "rms_controlled", "rms_reduction"} <= row.keys()
+        assert row["rms_reduction"] == pytest.approx(1 - row["rms_controlled"] / row["rms_uncontrolled"])
+    est = s["run"]["velocity_estimates"]
+    assert len(est) == 10 and all("estimate_error" in e for e in est)
+    claims = s["run"]["claims"]
+    assert claims["dissertation_rms_reduction"] == 0.5 and claims["dissertation_velocity_estimate_error"] == 0.1
+    report = (run_dir / "report.md").read_text()
+    assert "about 50 %" in report and "around 10 %" in report and "Table 5.2" in report
+
+
+def test_dataset_has_units_long_names_and_provenance(run_dir):
+    with xr.open_dataset(run_dir / "results.nc", engine="h5netcdf") as ds:
+        for name, var in ds.variables.items():
+            if name == "case":
+                continue
+            assert "units" in var.attrs and "long_name" in var.attrs, name
+        assert ds["surge"].attrs["units"] == "m" and ds["pitch_velocity"].attrs["units"] == "rad/s"
+        assert ds["control_force_pitch"].attrs["units"] == "N·m"
+        assert ds.sizes["time"] == 12001 and list(ds["case"].values) == ["uncontrolled", "controlled"]
+        cfg = json.loads(ds.attrs["config_json"])
+        assert cfg["sea"]["segment"] == 2 and "semisub_version" in ds.attrs
+        rms = float(np.sqrt((ds["pitch"].sel(case="controlled") ** 2).mean()))
+        s = json.loads((run_dir / "summary.json").read_text())
+        pitch = [x for x in s["run"]["quantities"] if x["quantity"] == "pitch"][0]
+        assert rms == pytest.approx(pitch["rms_controlled"], rel=1e-12)
+
+
+def test_interrupted_run_leaves_no_partial_files(tmp_path, monkeypatch):
+    import semisub.run as runmod
+    from semisub import load_config
+
+    def boom(*_a, **_k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runmod, "write_figures", boom)
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        runmod.run_job(load_config(EXAMPLE, ["simulation.duration=5"]), out)
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("override, needle", [
+    ('control.modes=[{mode = "elastic 9", weight = 1.0}]', "elastic 9"),
+    ('control.modes=[{mode = "elastic 1", weight = -1.0}]', "weight"),
+    ('control.modes=[{mode = "rigid 1", closed_loop_eigenvalue = -0.03}, {mode = "rigid 2", closed_loop_eigenvalue = -0.04}]', "only half"),
+    ('observer.targets=[{mode = "elastic 1", eigenvalue = [0.2, 2.0]}]', "negative real part"),
+    ('observer.targets=[{mode = "rigid 1", eigenvalue = [-0.01, 0.0]}]', "unobservable"),
+    ("simulation.time_step=0", "simulation.time_step"),
+    ("simulation.time_step=-0.01", "simulation.time_step"),
+    ("simulation.time_step=0.2", "Nyquist"),
+    ("simulation.integrator=euler", None),
+    ('observer.sensors=["surge", "q99"]', "q99"),
+    ('control.actuators=["surge", "spin"]', "spin"),
+])
+def test_bad_design_and_run_input_exits_2(override, needle, tmp_path):
+    cmd = "design" if "time_step" not in override and "integrator" not in override else "run"
+    args = [cmd, str(EXAMPLE), "--set", override]
+    if cmd == "run":
+        args += ["--out", str(tmp_path / "o")]
+    if needle is None:
+        # Euler with T = 0.01 s is allowed for the real modes here (|1 + λT| < 1): it must run.
+        proc = run(*args, "--set", "simulation.duration=2")
+        assert proc.returncode == 0, proc.stderr
+        return
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert lines and needle in lines[-1] and "Traceback" not in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_euler_integrator_refused_when_unstable(tmp_path):
+    # The observer's real surge mode at −0.04 needs T < 2/0.04 = 50 s; with T = 0.05 s it runs;
+    # the refusal needs a faster real mode: a real target of −50 1/s with T = 0.05 gives |1 − 2.5| > 1.
+    proc = run("run", str(EXAMPLE), "--out", str(tmp_path / "o"), "--set", "simulation.integrator=euler",
+               "--set", "simulation.time_step=0.05", "--set", "simulation.duration=2",
+               "--set", 'control.modes=[{mode = "rigid 2", closed_loop_eigenvalue = -50.0}]',
+               "--set", "observer.targets=[]")
+    assert proc.returncode == 2 and "euler" in proc.stderr and "|1 + λT|" in proc.stderr

@@ -1,0 +1,129 @@
+"""Section 4.5 discrete time and the Section 5.3 simulation, against scipy/python-control."""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+import pytest
+from scipy import linalg, signal
+
+from semisub import load_config, segment_model
+from semisub.design import design_segment
+from semisub.errors import SimulationError
+from semisub.simulate import DiscreteSystem, closed_loop_system, euler, simulate_lti, simulate_segment, zoh
+from semisub.simulate.scenario import measurement_noise_rms
+
+from .conftest import EXAMPLE
+
+
+def test_zoh_matches_cont2discrete_and_handles_a_zero_eigenvalue():
+    a = np.array([[-0.00047, 0.212], [-0.212, -0.00047]])
+    phi, gam = zoh(a, 0.05)
+    ref = signal.cont2discrete((a, np.eye(2), np.eye(2), np.zeros((2, 2))), 0.05, method="zoh")
+    assert np.allclose(phi, ref[0]) and np.allclose(gam, ref[1])
+    assert np.allclose(gam, (phi - np.eye(2)) @ linalg.inv(a))  # Eq. 4.65b
+    phi0, gam0 = zoh(np.array([[0.0, 0.1], [0.0, -0.04]]), 0.5)  # singular: no inverse needed
+    ref0 = signal.cont2discrete((np.array([[0.0, 0.1], [0.0, -0.04]]), np.eye(2), np.eye(2), np.zeros((2, 2))), 0.5)
+    assert np.allclose(gam0, ref0[1])
+
+
+def test_euler_form_and_its_refusal():
+    phi, gam = euler(np.array([[-0.04]]), 0.01)
+    assert phi[0, 0] == pytest.approx(1 - 0.04 * 0.01) and gam[0, 0] == 0.01  # Eq. 4.64a
+    assert euler(np.array([[0.0]]), 10.0)[0][0, 0] == 1.0  # λ = 0: exact, accepted
+    with pytest.raises(SimulationError, match=r"\|1 \+ λT\|"):
+        euler(np.array([[-30.0]]), 0.1)
+    with pytest.raises(SimulationError, match="time_step"):
+        zoh(np.eye(1), 0.0)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_modal_simulator_equals_dlsim(seed):
+    rng = np.random.default_rng(seed)
+    n = 12
+    a = rng.standard_normal((n, n))
+    a *= 0.995 / np.abs(linalg.eigvals(a)).max()
+    b, c = rng.standard_normal((n, 3)), rng.standard_normal((2, n))
+    d = rng.standard_normal((2, 3))
+    u = rng.standard_normal((3, 500))
+    x0 = rng.standard_normal(n)
+    sys = DiscreteSystem(a, b, c, d, 0.1)
+    xs, ys = simulate_lti(sys, u, x0)
+    _, yr, xr = signal.dlsim((a, b, c, d, 0.1), u.T, x0=x0)
+    assert np.allclose(ys, yr.T, rtol=1e-9, atol=1e-9 * np.abs(yr).max())
+    assert np.allclose(xs, xr.T, rtol=1e-9, atol=1e-9 * np.abs(xr).max())
+    xl, yl = simulate_lti(sys, u, x0, method="loop")
+    assert np.allclose(yl, ys, atol=1e-9 * np.abs(yr).max())
+
+
+@pytest.fixture(scope="module")
+def short_design():
+    cfg = load_config(EXAMPLE, ["simulation.duration=30"])
+    m = segment_model(cfg)
+    nr = measurement_noise_rms(m)
+    return design_segment(m, nr), nr
+
+
+def test_closed_loop_trajectory_equals_python_control(short_design):
+    design, nr = short_design
+    res = simulate_segment(design, noise_rms=nr)
+    sys = closed_loop_system(design, 0.01, "exact")
+    noise = res.forces.unit_noise * nr[:, None]
+    u = np.vstack([res.forces.actual, res.forces.estimated, noise])
+    ref = ct.forced_response(ct.ss(sys.a, sys.b, sys.c, sys.d, 0.01), T=res.forces.t, U=u).outputs
+    n = design.model.eom.n_dof
+    got = np.vstack([res.displacement["controlled"], res.velocity["controlled"]])
+    want = np.vstack([ref[n:2 * n], ref[:n]])
+    scale = np.abs(want).max(axis=1, keepdims=True)
+    assert np.all(np.abs(got - want) <= 1e-9 * scale)
+
+
+def test_steady_state_matches_the_frequency_response():
+    # No unmodelled force and no noise: the observer tracks, and after the transients the
+    # controlled plant answers the estimated sinusoid through the physical closed loop.
+    cfg = load_config(EXAMPLE, ["simulation.duration=600", "scenario.unmodelled=none",
+                                "observer.noise_fraction=0"])
+    m = segment_model(cfg)
+    d = design_segment(m, np.zeros(10))
+    res = simulate_segment(d, noise_rms=np.zeros(10))
+    n = m.eom.n_dof
+    ss = m.state_space
+    w = m.omega
+    full = np.zeros((2 * n, 2 * n))
+    full[:n] = d.imsc.physical_gain
+    a_cl = ss.a + linalg.solve_triangular(ss.cholesky, full, lower=True)
+    force = np.zeros(2 * n, complex)
+    force[:n] = m.eom.excitation * m.amplitude
+    resp = ss.to_physical(linalg.solve(1j * w * np.eye(2 * n) - a_cl, linalg.solve_triangular(ss.cholesky, force, lower=True)))
+    tail = res.forces.t > 450
+    for k, name in ((1, "pitch"), (2, "q1")):
+        amp_sim = 0.5 * np.ptp(res.displacement["controlled"][k][tail])
+        assert amp_sim == pytest.approx(abs(resp[n + k]), rel=0.01), name
+
+
+def test_same_draws_for_both_runs_and_reproducible(short_design):
+    design, nr = short_design
+    a = simulate_segment(design, noise_rms=nr)
+    b = simulate_segment(design, noise_rms=nr)
+    assert np.array_equal(a.displacement["controlled"], b.displacement["controlled"])
+    assert a.forces.random_phase == b.forces.random_phase
+    # The controlled run's plant force is the uncontrolled one's (same draws).
+    assert a.forces.actual is not None and np.all(np.isfinite(a.forces.actual))
+
+
+def test_band_random_unmodelled_force_has_the_requested_rms(short_design):
+    design, _ = short_design
+    f = simulate_segment(design, noise_rms=np.zeros(10)).forces
+    n_rms = np.sqrt(np.mean((f.actual - f.estimated) ** 2, axis=1))[:2]
+    e_rms = np.sqrt(np.mean(f.estimated**2, axis=1))[:2]
+    assert n_rms / e_rms == pytest.approx([0.25, 0.25], rel=0.05)
+    seg = design.model.partition.segment(2)
+    assert np.all((f.band_frequencies > seg[0]) & (f.band_frequencies < seg[1]))
+
+
+def test_sampling_interval_beyond_nyquist_is_refused():
+    cfg = load_config(EXAMPLE, ["simulation.time_step=0.1"])
+    m = segment_model(cfg)
+    d = design_segment(m)
+    with pytest.raises(SimulationError, match="Nyquist"):
+        simulate_segment(d, noise_rms=np.zeros(10))
