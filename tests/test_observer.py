@@ -36,7 +36,7 @@ def test_measurement_matrix_selects_velocities(example_model):
         measurement_matrix(names, ("bogus",))
 
 
-@pytest.mark.parametrize("placement", ["decoupled", "full"])
+@pytest.mark.parametrize("placement", ["min_noise", "decoupled", "full"])
 def test_observer_eigenvalues_at_targets(setup, placement):
     m, d, observed, targets = setup
     o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
@@ -121,3 +121,15 @@ def test_kalman_gain_matches_python_control_lqe():
     mu = kalman_observer_gain(a, c, w, v)
     ref, _, _ = ct.lqe(a, np.eye(2), c, w, v)
     assert np.allclose(mu, ref, rtol=1e-8)
+
+
+def test_min_noise_gain_injects_less_noise_than_the_other_placements(setup):
+    m, d, observed, targets = setup
+    sigma = np.array([4.3e-3, 1.2e-4, 1.0e-3, 1.5e-4, 6.7e-4, 1.4e-4, 3.5e-4, 1.2e-4, 1.1e-4, 7.7e-5])
+    gains = {}
+    for placement in ("min_noise", "decoupled", "full"):
+        o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                            d.modal_applied_gain, "place", targets, placement, sigma)
+        gains[placement] = np.linalg.norm(o.mu * sigma[None, :])
+    assert gains["min_noise"] < 0.2 * gains["full"]
+    assert gains["min_noise"] < 0.2 * gains["decoupled"]

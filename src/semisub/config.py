@@ -184,7 +184,7 @@ class ObserverConfig(_Section):
     """Modal observer (Section 4.4) and the velocity measurements it uses."""
 
     method: Literal["place", "kalman"] = "place"
-    placement: Literal["decoupled", "full"] = "decoupled"
+    placement: Literal["min_noise", "decoupled", "full"] = "min_noise"
     sensors: tuple[str, ...] = ()
     observed: tuple[str, ...] = ()
     targets: tuple[ObserverTargetConfig, ...] = ()

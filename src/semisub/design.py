@@ -32,10 +32,13 @@ def _mode(model: SegmentModel, label: str) -> Mode:
     return model.basis.mode(cls, int(num))
 
 
-def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None) -> SegmentDesign:
+def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None,
+                   signal_rms: np.ndarray | None = None) -> SegmentDesign:
     """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
 
-    ``noise_rms`` (per sensor) is only needed by ``observer.method = "kalman"``.
+    ``noise_rms`` (per sensor) is used by ``observer.method = "kalman"`` and, as the weights of
+    ``observer.placement = "min_noise"``; where it is all zero (noiseless sensors) the sensors'
+    signal RMS ``signal_rms`` weighs them instead, so that the gain still respects their scales.
     """
     cfg = model.config
     requests = [
@@ -80,6 +83,9 @@ def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None) -> 
         rms = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
         dt = cfg.simulation.time_step
         v = np.diag(np.maximum(rms, 1e-12 * max(rms.max(), 1e-30)) ** 2 * dt)
+    weights = noise_rms
+    if weights is None or not np.any(np.asarray(weights) > 0):
+        weights = signal_rms
     obs = design_observer(model.basis, model.eom.dof_names, tuple(sensors), observed, imsc.gain,
-                          imsc.modal_applied_gain, oc.method, targets, oc.placement, w_modal, v)
+                          imsc.modal_applied_gain, oc.method, targets, oc.placement, weights, w_modal, v)
     return SegmentDesign(model, imsc, obs)

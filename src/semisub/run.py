@@ -21,7 +21,7 @@ from .results.summary import FIGURE_QUANTITIES, FORCE_FIGURES, design_summary, r
 import numpy as np
 
 from .simulate import SimulationResult, simulate_segment
-from .simulate.scenario import measurement_noise_rms
+from .simulate.scenario import measurement_noise_rms, sensor_signal_rms
 
 Progress = Callable[[str], None]
 
@@ -31,8 +31,9 @@ STEPS = ("model and design", "scenario", "uncontrolled run", "controlled run", "
 def design_from_config(cfg: Config) -> tuple[SegmentDesign, "np.ndarray"]:
     """Model, measurement-noise RMS and design of ``cfg.sea.segment``."""
     model = segment_model(cfg)
-    noise_rms = measurement_noise_rms(model)
-    return design_segment(model, noise_rms), noise_rms
+    signal_rms = sensor_signal_rms(model)
+    noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
+    return design_segment(model, noise_rms, signal_rms), noise_rms
 
 
 def write_figures(result: SimulationResult, folder: Path) -> list[Path]:

@@ -147,6 +147,52 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
     )
 
 
+def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, noise_rms: NDArray,
+                            labels: list[str]) -> NDArray:
+    """The pole-placing gain that injects the least measurement noise.
+
+    Every gain with ``eig(Λ_O − μ_O C_O*) = targets`` is ``μ_Oᵀ = H V⁻¹`` with V solving the
+    Sylvester equation ``Λ_Oᵀ V − V F = C_O*ᵀ H`` (see :func:`place_observer_gain`), so the
+    targets hold for every H.  Among them this picks, by L-BFGS over H from H = C_O*, the one
+    that minimises ``‖μ_O diag(σ_v)‖_F``: the RMS of the noise the correction term
+    μ(w − ŵ) feeds into the estimates.  The result is checked against the targets.
+    """
+    f = _real_block(np.asarray(targets, complex))
+    sig = np.asarray(noise_rms, float)
+    top = float(sig.max()) if sig.size else 0.0
+    # Relative weights; noiseless sensors (or none given) count as the quietest noisy one.
+    sig = np.ones_like(sig) if top <= 0 else np.maximum(sig / top, 1e-3)
+    shape = (c_o.shape[0], lam_o.shape[0])
+
+    def gain(h: NDArray) -> NDArray:
+        hh = h.reshape(shape)
+        v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ hh)
+        return (hh @ np.linalg.inv(v)).T
+
+    def cost(h: NDArray) -> float:
+        try:
+            val = float(np.sum((gain(h) * sig[None, :]) ** 2))
+        except (ValueError, np.linalg.LinAlgError):
+            return 1e300
+        return np.log(val) if np.isfinite(val) and val > 0 else 1e300
+
+    from scipy import optimize
+
+    res = optimize.minimize(cost, c_o.ravel(), method="L-BFGS-B",
+                            options={"maxiter": 3000, "maxfun": 300000})
+    want = np.sort_complex(np.asarray(targets, complex))
+    tol = 1e-6 * max(1.0, np.abs(want).max())
+    for h in (res.x, c_o.ravel()):
+        try:
+            mu_o = gain(h)
+        except (ValueError, np.linalg.LinAlgError):
+            continue
+        achieved = np.sort_complex(linalg.eigvals(lam_o - mu_o @ c_o))
+        if np.all(np.isfinite(mu_o)) and np.max(np.abs(achieved - want)) <= tol:
+            return mu_o
+    return place_observer_gain(lam_o, c_o, targets, labels)
+
+
 def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
                             targets: dict[int, complex]) -> NDArray:
     """Independent modal observer gains: one mode at a time, blind to the other observed modes.
@@ -215,6 +261,7 @@ def design_observer(
     method: str = "place",
     targets: dict[int, complex] | None = None,
     placement: str = "decoupled",
+    noise_rms: NDArray | None = None,
     process_noise: NDArray | None = None,
     noise_intensity: NDArray | None = None,
 ) -> ObserverDesign:
@@ -280,6 +327,11 @@ def design_observer(
             if kcols and placement == "decoupled":
                 full_t = {m.index: complex(tg.get(m.index, m.eigenvalue)) for m in keep}
                 mu = decoupled_observer_gain(lam, c_star, keep, full_t)
+            elif kcols and placement == "min_noise":
+                kidx = [cols.index(cc) for cc in kcols]
+                sig = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
+                mu[kcols] = min_noise_observer_gain(lam_o[np.ix_(kidx, kidx)], c_o[:, kidx], want[kidx],
+                                                    sig, [m.label for m in keep])
             elif kcols and placement == "full":
                 kidx = [cols.index(cc) for cc in kcols]
                 mu_o = place_observer_gain(lam_o[np.ix_(kidx, kidx)], c_o[:, kidx], want[kidx],
@@ -287,7 +339,7 @@ def design_observer(
                 mu[kcols] = mu_o
             elif kcols:
                 raise DesignError(
-                    f"observer.placement = {placement!r} is not allowed: use 'decoupled' or 'full'"
+                    f"observer.placement = {placement!r} is not allowed: use 'min_noise', 'decoupled' or 'full'"
                 )
         elif method == "kalman":
             if process_noise is None or noise_intensity is None:

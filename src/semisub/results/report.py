@@ -131,8 +131,8 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
              "displacements follow the platform's motion; what control removes there is the lightly damped "
              "free vibration started by the transient and by the unmodelled forces (hence the larger "
              "velocity reductions). Measurement noise fed back through the beam-mode observers excites the "
-             "beam near its resonances, which is why beam reductions fall as noise grows "
-             "(`docs/validation.md`).\n")
+             "beam near its resonances: how much depends on the noise level and on which of the many "
+             "pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")
     L.append("## Velocity estimates\n")
     L.append("The dissertation: RMS(measured − estimated) about 10 % of RMS(measured) after 120 s. "
              "`estimate_error` is RMS(w − ŵ)/RMS(w); `rms_difference` is |RMS(w) − RMS(ŵ)|/RMS(w), the "

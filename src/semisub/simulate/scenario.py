@@ -228,10 +228,22 @@ def sensor_names(model: SegmentModel) -> tuple[str, ...]:
     return tuple(model.config.observer.sensors or model.eom.dof_names)
 
 
-def measurement_noise_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
-    """Noise RMS per sensor: ``observer.noise_rms``, or ``noise_fraction`` × the RMS of the
-    sensor's noise-free signal in the uncontrolled run (same draws as :func:`simulate_segment`).
-    """
+def sensor_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
+    """RMS of each sensor's noise-free signal in the uncontrolled run (same draws as
+    :func:`simulate_segment`)."""
+    sensors = sensor_names(model)
+    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
+    forces = scenario_forces(model, len(sensors))
+    _, y = simulate_lti(open_loop_system(model, c_star, model.config.simulation.time_step),
+                        forces.actual, method=method)
+    clean = y[2 * model.eom.n_dof:]
+    return np.sqrt(np.mean(clean**2, axis=1))
+
+
+def measurement_noise_rms(model: SegmentModel, method: str = "modal",
+                          signal_rms: NDArray | None = None) -> NDArray[np.float64]:
+    """Noise RMS per sensor: ``observer.noise_rms``, or ``noise_fraction`` × the sensor's
+    noise-free uncontrolled RMS (:func:`sensor_signal_rms`)."""
     oc = model.config.observer
     sensors = sensor_names(model)
     if oc.noise_rms:
@@ -241,12 +253,8 @@ def measurement_noise_rms(model: SegmentModel, method: str = "modal") -> NDArray
                 f"sensors ({', '.join(sensors)})"
             )
         return np.asarray(oc.noise_rms, float)
-    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
-    forces = scenario_forces(model, len(sensors))
-    _, y = simulate_lti(open_loop_system(model, c_star, model.config.simulation.time_step),
-                        forces.actual, method=method)
-    clean = y[2 * model.eom.n_dof:]
-    return oc.noise_fraction * np.sqrt(np.mean(clean**2, axis=1))
+    sig = sensor_signal_rms(model, method) if signal_rms is None else np.asarray(signal_rms, float)
+    return oc.noise_fraction * sig
 
 
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
