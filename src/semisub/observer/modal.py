@@ -228,13 +228,29 @@ def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
     return mu
 
 
-def kalman_observer_gain(lam_o: NDArray, c_o: NDArray, w_o: NDArray, v: NDArray) -> NDArray:
-    """Steady-state Kalman gain ``μ = P C_Oᵀ V⁻¹`` with ``Λ P + P Λᵀ − P Cᵀ V⁻¹ C P + W = 0``."""
+def kalman_observer_gain(lam_o: NDArray, c_o: NDArray, w_o: NDArray, v: NDArray,
+                         block_sizes: list[int] | None = None) -> NDArray:
+    """Steady-state Kalman gain ``μ = P C_Oᵀ V⁻¹`` with ``Λ P + P Λᵀ − P Cᵀ V⁻¹ C P + W = 0``.
+
+    The Riccati equation is solved in modal coordinates scaled block by block so that each
+    mode's columns of C_O* have unit norm (platform and beam modal coordinates differ by
+    orders of magnitude); the scaling commutes with the 2×2 blocks of Eq. (4.8b).
+    """
+    sizes = block_sizes or [1] * lam_o.shape[0]
+    d = np.ones(lam_o.shape[0])
+    start = 0
+    for sz in sizes:
+        nrm = np.linalg.norm(c_o[:, start:start + sz])
+        d[start:start + sz] = 1.0 / nrm if nrm > 0 else 1.0
+        start += sz
+    lam_s = (lam_o * d[None, :]) / d[:, None]
+    c_s = c_o * d[None, :]
+    w_s = w_o / np.outer(d, d)
     try:
-        p = linalg.solve_continuous_are(lam_o.T, c_o.T, w_o, v)
+        p = linalg.solve_continuous_are(lam_s.T, c_s.T, w_s, v)
     except (ValueError, np.linalg.LinAlgError) as exc:
         raise DesignError(f"observer Kalman gain cannot be computed: {exc}") from None
-    return p @ c_o.T @ linalg.inv(v)
+    return d[:, None] * (p @ c_s.T @ linalg.inv(v))
 
 
 def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c_star: NDArray) -> NDArray:
@@ -348,7 +364,8 @@ def design_observer(
             kcols = _observed_columns(keep)
             if kcols:
                 mu[kcols] = kalman_observer_gain(lam[np.ix_(kcols, kcols)], c_star[:, kcols],
-                                                 process_noise[np.ix_(kcols, kcols)], noise_intensity)
+                                                 process_noise[np.ix_(kcols, kcols)], noise_intensity,
+                                                 [m.size for m in keep])
         else:
             raise DesignError(f"observer.method = {method!r} is not allowed: use 'place' or 'kalman'")
     obs_ev = _match(basis, linalg.eigvals(lam - mu @ c_star))
