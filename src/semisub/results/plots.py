@@ -48,13 +48,12 @@ def plot_partition(spectrum, partition: Partition, path: str | Path, highlight: 
     return out
 
 
-def plot_time_history(t, uncontrolled, controlled, path, title: str, ylabel: str) -> Path:
-    """Uncontrolled and controlled responses overlaid (Figs. 5.10–5.21)."""
+def plot_overlay(t, series, path, title: str, ylabel: str) -> Path:
+    """Time histories overlaid on one axis; ``series`` is ``[(y, label, colour, width), …]``."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
-    if uncontrolled is not None:
-        ax.plot(t, uncontrolled, color="0.45", lw=0.9, label="uncontrolled")
-    ax.plot(t, controlled, color="C3", lw=0.9, label="controlled")
+    for y, label, colour, width in series:
+        ax.plot(t, y, color=colour, lw=width, label=label)
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
@@ -64,23 +63,18 @@ def plot_time_history(t, uncontrolled, controlled, path, title: str, ylabel: str
     out = write_figure_atomic(fig, path)
     plt.close(fig)
     return out
+
+
+def plot_time_history(t, uncontrolled, controlled, path, title: str, ylabel: str) -> Path:
+    """Uncontrolled and controlled responses overlaid (Figs. 5.10–5.27)."""
+    series = [] if uncontrolled is None else [(uncontrolled, "uncontrolled", "0.45", 0.9)]
+    return plot_overlay(t, series + [(controlled, "controlled", "C3", 0.9)], path, title, ylabel)
 
 
 def plot_estimate(t, measured, estimated, path, title: str, ylabel: str) -> Path:
     """Measured (noisy) against estimated velocity of one sensor."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
-    ax.plot(t, measured, color="0.6", lw=0.6, label="measured (with noise)")
-    ax.plot(t, estimated, color="C0", lw=1.0, label="estimated (observer)")
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="upper right")
-    fig.tight_layout()
-    out = write_figure_atomic(fig, path)
-    plt.close(fig)
-    return out
+    return plot_overlay(t, [(measured, "measured (with noise)", "0.6", 0.6),
+                            (estimated, "estimated (observer)", "C0", 1.0)], path, title, ylabel)
 
 
 def plot_hydrodynamics(hydro, dofs: tuple[str, ...], centre: float, outdir: Path) -> list[Path]:
