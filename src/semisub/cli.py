@@ -272,6 +272,64 @@ def run(
               f"(dissertation: around 10 %). Read {out_dir}/report.md.")
 
 
+@app.command()
+@handles_errors
+def hydro(
+    config: ConfigArg,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/hydro"),
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """BEM (Capytaine) coefficients of the platform against the fitted curves of Section 5.1."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .fileio import atomic_directory, write_json_atomic, write_text_atomic
+    from .hydro import FittedHydrodynamics
+    from .hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
+    from .pipeline import build_bem, build_geometry, build_partition, build_spectrum
+    from .results.hydro_report import comparison_table, plot_comparison, render_hydro_report
+
+    cfg = _load(config, set_)
+    hc = cfg.hydrodynamics
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TimeElapsedColumn(), console=err) as bar:
+        task = bar.add_task("BEM frequencies", total=int(hc.bem_frequencies[2]))
+        res = build_bem(hc, cfg.platform, progress=lambda k, n: bar.update(task, completed=k, total=n))
+        bar.update(task, completed=int(hc.bem_frequencies[2]))
+    bem_h = hydrodynamics_from_bem(res.dataset)
+    fitted = FittedHydrodynamics(surge_phase=0.0, pitch_phase=0.0)
+    part = build_partition(cfg.sea, build_spectrum(cfg.sea))
+    lo, hi = bem_h.frequency_range
+    centres = [c for c in part.centres if lo <= c <= hi]
+    rows = comparison_table(bem_h, fitted, centres)
+    geom = build_geometry(cfg.platform)
+    k = bem_h.hydrostatic_stiffness
+    info = {"faces": res.mesh_report.faces, "panel_size": hc.bem_panel_size, "volume": res.mesh_report.volume,
+            "exact_volume": geom.displaced_volume, "water_depth": hc.water_depth,
+            "frequencies": int(hc.bem_frequencies[2]), "omega_min": lo, "omega_max": hi,
+            "from_cache": res.from_cache, "cache": str(res.cache_path), "symmetry": symmetry_defect(res.dataset),
+            "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres}
+    with atomic_directory(out_dir) as stage:
+        write_bem_dataset(res.dataset, stage / "hydro.nc")
+        plot_comparison(bem_h, fitted, stage / "figures", centres)
+        write_json_atomic(stage / "summary.json", {"mesh": info, "table": rows})
+        write_text_atomic(stage / "hydro.md", render_hydro_report(rows, info))
+    if json_:
+        _json({"mesh": info, "table": rows})
+        return
+    t = Table(title=f"BEM against fitted, {info['faces']} panels, volume {info['volume']:.0f} m³ "
+                    f"({'cache' if res.from_cache else 'solved'})")
+    for col in ("coefficient", "ω [rad/s]", "BEM", "fitted", "BEM/fitted"):
+        t.add_column(col, justify="left" if col == "coefficient" else "right")
+    for r in rows:
+        t.add_row(f"{r['coefficient']} [{r['unit']}]", f"{r['omega']:.4f}",
+                  "—" if r["bem"] is None else f"{r['bem']:.4g}",
+                  "—" if r["fitted"] is None else f"{r['fitted']:.4g}",
+                  "—" if r["ratio"] is None else f"{r['ratio']:.3f}")
+    out.print(t)
+    out.print(f"wrote {out_dir}/hydro.nc, {out_dir}/hydro.md, {out_dir}/summary.json, {out_dir}/figures/")
+
+
 def main() -> None:
     """Console entry point."""
     app()

@@ -61,6 +61,13 @@ class HydrodynamicsConfig(_Section):
 
     source: Literal["fitted", "bem", "file"] = "fitted"
     file: str | None = None
+    water_depth: float = Field(100.0, gt=0, le=12000)
+    water_density: float = Field(1025.0, gt=0)
+    gravity: float = Field(9.81, gt=0)
+    bem_panel_size: float = Field(4.0, gt=0, le=100)
+    bem_frequencies: tuple[float, float, int] = (0.1, 2.0, 39)
+    bem_mesh_file: str | None = None
+    bem_cache_dir: str | None = None
     surge_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
     pitch_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
     frequency_max: float = Field(1.3, gt=0, le=1.4)
@@ -76,6 +83,11 @@ class PlatformConfig(_Section):
     """Rigid platform (Table 5.1): mass properties about the centre of mass O."""
 
     mass: float = Field(1.1e8, gt=0)
+    upper_diameter: float = Field(32.0, gt=0)
+    lower_diameter: float = Field(52.0, gt=0)
+    upper_draft: float = Field(15.0, gt=0)
+    lower_height: float = Field(44.0, gt=0)
+    center_of_gravity_above_base: float = Field(23.0, ge=0)
     roll_inertia: float = Field(4.3e10, gt=0)
     pitch_inertia: float = Field(4.3e10, gt=0)
     yaw_inertia: float = Field(2.6e10, gt=0)

@@ -51,7 +51,32 @@ def build_partition(sea: SeaConfig, spectrum: Spectrum) -> Partition:
     return equal_frequency_partition(spectrum, sea.segments, lo, hi)
 
 
-def build_hydrodynamics(cfg: HydrodynamicsConfig) -> Hydrodynamics:
+def build_geometry(cfg: PlatformConfig):
+    """The Table 5.1 hull of ``[platform]`` (for the BEM)."""
+    from .hydro.bem import HullGeometry
+
+    return HullGeometry(cfg.upper_diameter, cfg.lower_diameter, cfg.upper_draft, cfg.lower_height,
+                        cfg.center_of_gravity_above_base)
+
+
+def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None):
+    """Mesh (generated or the user's), frequency grid and the (cached) BEM result."""
+    from pathlib import Path
+
+    from .hydro import bem
+
+    geom = build_geometry(platform)
+    mesh = (bem.load_user_mesh(cfg.bem_mesh_file) if cfg.bem_mesh_file
+            else bem.hull_mesh(geom, cfg.bem_panel_size))
+    grid = bem.frequency_grid(*cfg.bem_frequencies)
+    cache = Path(cfg.bem_cache_dir) if cfg.bem_cache_dir else bem.default_cache_dir()
+    return bem.bem_coefficients(mesh, grid, water_depth=cfg.water_depth, rho=cfg.water_density,
+                                g=cfg.gravity, rotation_center=geom.center_of_mass,
+                                mass=platform.mass, cache_dir=cache, progress=progress)
+
+
+def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | None = None,
+                        progress=None) -> Hydrodynamics:
     """The configured hydrodynamic source."""
     if cfg.source == "fitted":
         return FittedHydrodynamics(
@@ -63,9 +88,9 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig) -> Hydrodynamics:
         from .hydro.tabulated_io import read_hydrodynamics
 
         return read_hydrodynamics(cfg.file)  # type: ignore[arg-type]
-    raise ConfigError(
-        "hydrodynamics.source = 'bem' is not available in this version: use 'fitted' or 'file'"
-    )
+    from .hydro.bem import hydrodynamics_from_bem
+
+    return hydrodynamics_from_bem(build_bem(cfg, platform or PlatformConfig(), progress).dataset)
 
 
 def build_platform(cfg: PlatformConfig) -> Platform:
@@ -103,7 +128,7 @@ def segment_model(cfg: Config, segment: int | None = None) -> SegmentModel:
     part = build_partition(cfg.sea, spec)
     i = cfg.sea.segment if segment is None else segment
     _, _, omega, amp = part.segment(i)
-    hydro = build_hydrodynamics(cfg.hydrodynamics)
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     platform = build_platform(cfg.platform)
     beam = build_beam(cfg.superstructure)
     eom = equations_of_motion(platform, beam, hydro, omega)

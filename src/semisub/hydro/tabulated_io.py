@@ -7,9 +7,12 @@ Variables: ``added_mass`` and ``radiation_damping`` over (``omega``, ``radiating
 Capytaine's ``Surge … Yaw`` (any case).  Complex excitation is stored split over a ``complex``
 dimension (``re``, ``im``) as Capytaine's ``separate_complex_values`` does.
 
-Capytaine's time convention is ``F(t) = Re(X e^{−iωt})``; semisub's is ``|X| sin(ωt + arg X)``
-(Eq. 3.15), so ``X_semisub = i · conj(X_capytaine)``.  A file written by :func:`write_hydrodynamics`
-carries ``attrs['excitation_convention'] = 'capytaine'`` too, so both read the same way.
+Capytaine's convention is a wave ``η = Re(a e^{−iωt})`` at the origin and a force
+``F = Re(X a e^{−iωt})``; semisub's (Eqs. 3.1, 3.15) is a wave ``h sin(ωt + ρ)`` and a force
+``|X| h sin(ωt + arg X + ρ)``, i.e. the phase of the force relative to the wave.  Writing the
+wave as ``a = h e^{−i(ρ − π/2)}`` gives ``F = h|X_c| sin(ωt + ρ − arg X_c)``, so
+``X_semisub = conj(X_capytaine)``.  A file written by :func:`write_hydrodynamics` carries
+``attrs['excitation_convention'] = 'capytaine'`` too, so both read the same way.
 """
 
 from __future__ import annotations
@@ -77,7 +80,7 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
     if "wave_direction" in fx.dims:
         fx = fx.sel(wave_direction=0.0, method="nearest")
     fx = fx.transpose("omega", "influenced_dof")
-    ex[:, _dof_index(fx["influenced_dof"].values)] = 1j * np.conj(fx.values)
+    ex[:, _dof_index(fx["influenced_dof"].values)] = np.conj(fx.values)
     if "hydrostatic_stiffness" in ds:
         hs = ds["hydrostatic_stiffness"]
         dims = [d for d in hs.dims if d in ("influenced_dof", "radiating_dof")]
@@ -93,7 +96,7 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
 def dataset_from_hydrodynamics(h: TabulatedHydrodynamics) -> xr.Dataset:
     """The inverse of :func:`hydrodynamics_from_dataset` (complex split for NetCDF)."""
     names = [_CAPY_NAMES[d] for d in RIGID_DOFS]
-    capy_ex = np.conj(h.excitation_table / 1j)
+    capy_ex = np.conj(h.excitation_table)
     ds = xr.Dataset(
         {
             "added_mass": (("omega", "radiating_dof", "influenced_dof"),

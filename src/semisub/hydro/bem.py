@@ -1,0 +1,414 @@
+r"""Hydrodynamic coefficients from the boundary-element solver Capytaine (optional extra).
+
+The dissertation takes its platform's added mass, damping and excitation from fitted curves
+(Eqs. 5.1–5.2) of a reference it does not reproduce.  This module computes them from the hull
+geometry of Table 5.1 (or from a user's mesh) with Capytaine 3.x, in finite water depth, for
+the six rigid DOFs about the centre of mass O:
+
+* the immersed hull of the two-cylinder platform is an axisymmetric profile — bottom disk of
+  the lower cylinder, its side wall, the *annulus* where the upper cylinder sits on it, and the
+  upper cylinder's wall up to the waterline (no lid, no stacked disks) — meshed with about
+  ``panel_size`` metres per panel and kept as a :class:`capytaine.RotationSymmetricMesh`, so the
+  solver uses the rotational symmetry;
+* every mesh (generated or read) is checked: no panel above the free surface, no hole below the
+  waterline (every edge below it is shared by exactly two panels), outward normals (positive
+  displaced volume), no duplicated or degenerate panels;
+* results are Capytaine's own Dataset (``omega``, ``radiating_dof``, ``influenced_dof``,
+  ``added_mass``, ``radiation_damping``, ``excitation_force`` = Froude–Krylov + diffraction,
+  plus ``hydrostatic_stiffness``), cached as NetCDF under a SHA-256 key of mesh, frequency grid,
+  depth, density, gravity and rotation centre; a corrupt or mismatched cache file is detected
+  and recomputed.
+
+The hydrostatic stiffness about the centre of mass is Capytaine's
+:math:`C_{ij} = \rho g \iint_S (n\cdot V_j)(w_i + z D_i)\,dS` with the rotation centre at O:
+the weight acts at O, so it adds no moment there, and C is the whole restoring stiffness.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..conventions import GRAVITY, WATER_DENSITY
+from ..errors import HydrodynamicsError
+from ..fileio import write_netcdf_atomic
+from .tabulated_io import hydrodynamics_from_dataset
+
+LOG = logging.getLogger(__name__)
+
+CAPYTAINE_DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
+CACHE_FORMAT = 1
+"""Bumped whenever what is cached changes meaning."""
+
+
+def _capytaine():
+    try:
+        import capytaine as cpt
+    except ImportError:  # pragma: no cover - exercised only without the extra
+        raise HydrodynamicsError(
+            "hydrodynamics.source = 'bem' needs Capytaine: install the extra with "
+            "`pip install -e \".[bem]\"` (the README's commands do)"
+        ) from None
+    cpt.set_logging("WARNING")
+    return cpt
+
+
+@dataclass(frozen=True)
+class HullGeometry:
+    """The Table 5.1 platform: an upper cylinder on a lower one, waterline at z = 0.
+
+    Attributes
+    ----------
+    upper_diameter, lower_diameter : float  D1, D2 [m].
+    upper_draft : float  H1, underwater height of the upper cylinder [m].
+    lower_height : float  H2, height of the lower cylinder [m].
+    center_of_gravity_above_base : float  GK [m].
+    """
+
+    upper_diameter: float = 32.0
+    lower_diameter: float = 52.0
+    upper_draft: float = 15.0
+    lower_height: float = 44.0
+    center_of_gravity_above_base: float = 23.0
+
+    def __post_init__(self) -> None:
+        for k in ("upper_diameter", "lower_diameter", "upper_draft", "lower_height"):
+            v = getattr(self, k)
+            if not np.isfinite(v) or v <= 0:
+                raise HydrodynamicsError(f"platform.{k} = {v!r} is not allowed: must be > 0")
+        if self.upper_diameter > self.lower_diameter:
+            raise HydrodynamicsError(
+                f"platform.upper_diameter = {self.upper_diameter!r} is not allowed: must not exceed "
+                f"platform.lower_diameter = {self.lower_diameter!r} (an upper cylinder on a lower one)"
+            )
+
+    @property
+    def draft(self) -> float:
+        """H1 + H2 [m]."""
+        return self.upper_draft + self.lower_height
+
+    @property
+    def center_of_mass(self) -> tuple[float, float, float]:
+        """O in the mesh frame (waterline z = 0) [m]."""
+        return (0.0, 0.0, -self.draft + self.center_of_gravity_above_base)
+
+    @property
+    def displaced_volume(self) -> float:
+        """Exact volume of the two cylinders below the waterline [m³]."""
+        r1, r2 = self.upper_diameter / 2, self.lower_diameter / 2
+        return float(np.pi * (r1**2 * self.upper_draft + r2**2 * self.lower_height))
+
+
+def hull_profile(geom: HullGeometry, panel_size: float) -> np.ndarray:
+    """The meridian (r, z), from the bottom centre to the waterline, about ``panel_size`` apart."""
+    if not np.isfinite(panel_size) or panel_size <= 0:
+        raise HydrodynamicsError(
+            f"hydrodynamics.bem_panel_size = {panel_size!r} is not allowed: must be > 0 m"
+        )
+    r1, r2 = geom.upper_diameter / 2, geom.lower_diameter / 2
+    t, h1 = geom.draft, geom.upper_draft
+
+    def seg(a, b):
+        n = max(1, int(np.ceil(np.hypot(b[0] - a[0], b[1] - a[1]) / panel_size)))
+        s = np.linspace(0.0, 1.0, n + 1)[1:]
+        return [(a[0] + (b[0] - a[0]) * x, a[1] + (b[1] - a[1]) * x) for x in s]
+
+    corners = [(0.0, -t), (r2, -t), (r2, -h1), (r1, -h1), (r1, 0.0)]
+    pts = [corners[0]]
+    for a, b in zip(corners, corners[1:]):
+        if b != a:
+            pts.extend(seg(a, b))
+    return np.array(pts)
+
+
+def hull_mesh(geom: HullGeometry, panel_size: float):
+    """The immersed hull as a :class:`capytaine.RotationSymmetricMesh` with outward normals."""
+    cpt = _capytaine()
+    prof = hull_profile(geom, panel_size)
+    r2 = geom.lower_diameter / 2
+    n_theta = max(8, int(np.ceil(2 * np.pi * r2 / panel_size)))
+    c, s = np.cos(2 * np.pi / n_theta), np.sin(2 * np.pi / n_theta)
+    pts = np.column_stack([prof[:, 0], np.zeros(len(prof)), prof[:, 1]])
+    rot = pts @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]).T
+    n = len(pts)
+    vertices = np.concatenate([pts, rot])
+    # Order (p_i, p_i', p_{i+1}', p_{i+1}) gives outward normals for a profile walked from the
+    # bottom centre outwards and up (checked by check_immersed_mesh).
+    faces = np.array([(i, i + n, i + 1 + n, i + 1) for i in range(n - 1)])
+    wedge = cpt.Mesh(vertices=vertices, faces=faces, name="hull_wedge")
+    return cpt.RotationSymmetricMesh(wedge=wedge, n=n_theta, name="semisub_hull")
+
+
+def load_user_mesh(path: str | os.PathLike):
+    """A user's hull mesh in any format Capytaine reads (``.stl``, ``.gdf``, ``.pnl``, …)."""
+    cpt = _capytaine()
+    p = Path(path)
+    if not p.is_file():
+        raise HydrodynamicsError(f"hydrodynamics.mesh_file = {str(p)!r} does not exist")
+    try:
+        return cpt.load_mesh(str(p))
+    except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
+        raise HydrodynamicsError(
+            f"hydrodynamics.mesh_file = {str(p)!r} cannot be read by Capytaine: {exc}"
+        ) from None
+
+
+def _faces_of(mesh) -> tuple[np.ndarray, list[list[int]]]:
+    full = mesh.merged() if hasattr(mesh, "merged") else mesh
+    verts = np.asarray(full.vertices, float)
+    faces = [list(f) for f in np.asarray(full.faces)]
+    return verts, faces
+
+
+@dataclass(frozen=True)
+class MeshReport:
+    """What :func:`check_immersed_mesh` measured."""
+
+    faces: int
+    volume: float
+    wetted_area: float
+    max_panel_size: float
+
+
+def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshReport:
+    """Refuse meshes Capytaine would get wrong, with a one-line reason.
+
+    Checks: no vertex above the free surface z = 0; no boundary edge below it (a hole); no
+    duplicated or zero-area panel; positive displaced volume ``∫ z n_z dS`` (outward normals).
+    """
+    verts, faces = _faces_of(mesh)
+    if len(faces) == 0:
+        raise HydrodynamicsError(f"{label} has no panels")
+    scale = max(np.abs(verts).max(), 1.0)
+    ztop = float(verts[:, 2].max())
+    if ztop > tol * scale:
+        raise HydrodynamicsError(
+            f"{label} has panels above the free surface (max z = {ztop:.4g} m): give the "
+            "immersed part only (clip at z = 0)"
+        )
+    key = np.round(verts / (tol * scale)).astype(np.int64)
+    ids = {tuple(k): i for i, k in enumerate(key)}
+    canon = np.array([ids[tuple(k)] for k in key])
+    edges: dict[tuple[int, int], int] = {}
+    centres = []
+    areas = []
+    normals = []
+    for f in faces:
+        cf = [int(canon[v]) for v in f]
+        uniq = list(dict.fromkeys(cf))
+        if len(uniq) < 3:
+            raise HydrodynamicsError(f"{label} has a degenerate panel (fewer than 3 distinct vertices)")
+        p = verts[[f[k] for k in range(len(f)) if cf[k] in uniq][: len(f)]]
+        # Area vector of a planar polygon (Newell's method).
+        poly = verts[[f[k] for k in range(len(f))]]
+        area_vec = 0.5 * np.sum(np.cross(poly, np.roll(poly, -1, axis=0)), axis=0)
+        a = float(np.linalg.norm(area_vec))
+        if a <= (tol * scale) ** 2:
+            raise HydrodynamicsError(f"{label} has a zero-area panel near {p.mean(axis=0).round(3).tolist()}")
+        areas.append(a)
+        normals.append(area_vec / a)
+        centres.append(poly.mean(axis=0))
+        for k in range(len(cf)):
+            u, v = cf[k], cf[(k + 1) % len(cf)]
+            if u != v:
+                e = (min(u, v), max(u, v))
+                edges[e] = edges.get(e, 0) + 1
+    cen = np.round(np.array(centres) / (1e-4 * scale)).astype(np.int64)
+    if len({tuple(c) for c in cen}) != len(cen):
+        raise HydrodynamicsError(f"{label} has duplicated or overlapping panels (same centre)")
+    for (u, v), count in edges.items():
+        zmid = 0.5 * (verts[u, 2] + verts[v, 2])
+        if count == 1 and zmid < -tol * scale * 10 and not (
+                abs(verts[u, 2]) < tol * scale * 10 and abs(verts[v, 2]) < tol * scale * 10):
+            raise HydrodynamicsError(
+                f"{label} has a hole below the waterline (an edge of one panel only at "
+                f"z = {zmid:.4g} m, near {verts[u].round(3).tolist()})"
+            )
+        if count > 2:
+            raise HydrodynamicsError(
+                f"{label} has an edge shared by {count} panels near {verts[u].round(3).tolist()}: "
+                "overlapping or stacked panels"
+            )
+    areas_a = np.array(areas)
+    normals_a = np.array(normals)
+    volume = float(np.sum(np.array(centres)[:, 2] * normals_a[:, 2] * areas_a))
+    if volume <= 0:
+        raise HydrodynamicsError(
+            f"{label} has inward normals (displaced volume ∫ z n_z dS = {volume:.4g} m³ ≤ 0): "
+            "flip the panel orientation"
+        )
+    return MeshReport(len(faces), volume, float(areas_a.sum()), float(np.sqrt(areas_a.max())))
+
+
+def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray:
+    """A validated, evenly spaced grid [rad/s]."""
+    if (isinstance(count, bool) or int(count) != count or count < 1 or not np.isfinite(omega_min)
+            or not np.isfinite(omega_max) or omega_min <= 0 or omega_max < omega_min
+            or (count > 1 and omega_max == omega_min)):
+        raise HydrodynamicsError(
+            f"hydrodynamics.bem_frequencies = [{omega_min!r}, {omega_max!r}, {count!r}] is not "
+            "allowed: use [min > 0, max > min, count >= 2] (or [w, w, 1]) in rad/s"
+        )
+    return np.linspace(float(omega_min), float(omega_max), int(count))
+
+
+def cache_key(mesh, omegas: np.ndarray, water_depth: float, rho: float, g: float,
+              rotation_center: tuple[float, float, float]) -> str:
+    """SHA-256 of everything the coefficients depend on."""
+    import capytaine as cpt
+
+    verts, faces = _faces_of(mesh)
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(np.round(verts, 9)).tobytes())
+    h.update(json.dumps([list(map(int, f)) for f in faces]).encode())
+    h.update(np.ascontiguousarray(np.asarray(omegas, float)).tobytes())
+    h.update(json.dumps({"depth": water_depth, "rho": rho, "g": g, "rc": list(rotation_center),
+                         "fmt": CACHE_FORMAT, "capytaine": cpt.__version__}).encode())
+    return h.hexdigest()
+
+
+Progress = Callable[[int, int], None]
+
+
+def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATER_DENSITY,
+              g: float = GRAVITY, rotation_center=(0.0, 0.0, 0.0), mass: float | None = None,
+              progress: Progress | None = None) -> xr.Dataset:
+    """Radiation and diffraction over ``omegas`` for the six rigid DOFs (Capytaine Dataset)."""
+    cpt = _capytaine()
+    if not np.isfinite(water_depth) or water_depth <= 0:
+        raise HydrodynamicsError(
+            f"hydrodynamics.water_depth = {water_depth!r} is not allowed: must be > 0 m"
+        )
+    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=rotation_center),
+                            center_of_mass=rotation_center, mass=mass, name="platform")
+    solver = cpt.BEMSolver()
+    parts = []
+    for k, w in enumerate(np.asarray(omegas, float)):
+        test = xr.Dataset(coords={"omega": [w], "radiating_dof": list(CAPYTAINE_DOFS),
+                                  "wave_direction": [0.0], "water_depth": [water_depth],
+                                  "rho": [rho], "g": [g]})
+        parts.append(solver.fill_dataset(test, body, progress_bar=False, hydrostatics=False))
+        if progress is not None:
+            progress(k + 1, len(omegas))
+    ds = xr.concat(parts, dim="omega") if len(parts) > 1 else parts[0]
+    stiff = body.compute_hydrostatic_stiffness(rho=rho, g=g)
+    ds["hydrostatic_stiffness"] = stiff.rename({d: ("influenced_dof" if "influenced" in d else "radiating_dof")
+                                                for d in stiff.dims})
+    for name in ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness"):
+        if name in ds and not np.all(np.isfinite(np.asarray(ds[name].values))):
+            raise HydrodynamicsError(
+                f"Capytaine returned NaN/inf in {name}: the mesh probably has overlapping panels"
+            )
+    return ds
+
+
+def _clean_for_netcdf(ds: xr.Dataset) -> xr.Dataset:
+    from capytaine.io.xarray import separate_complex_values
+
+    out = separate_complex_values(ds)
+    for c in list(out.coords):
+        if out[c].dtype == object:
+            out[c] = out[c].astype(str)
+    for k, v in list(out.attrs.items()):
+        if not isinstance(v, (str, int, float)):
+            out.attrs[k] = str(v)
+    return out
+
+
+REQUIRED = ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness")
+
+
+def read_cache(path: Path, key: str) -> xr.Dataset | None:
+    """The cached Dataset if ``path`` holds a complete, finite result for ``key``; else None."""
+    if not path.is_file():
+        return None
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            ds.load()
+    except Exception as exc:  # noqa: BLE001
+        LOG.warning("BEM cache %s is unreadable (%s): recomputing", path, exc)
+        return None
+    if ds.attrs.get("semisub_cache_key") != key:
+        LOG.warning("BEM cache %s does not match this geometry/grid: recomputing", path)
+        return None
+    for name in REQUIRED:
+        if name not in ds or not np.all(np.isfinite(ds[name].values)):
+            LOG.warning("BEM cache %s lacks finite %s: recomputing", path, name)
+            return None
+    from capytaine.io.xarray import merge_complex_values
+
+    return merge_complex_values(ds)
+
+
+@dataclass(frozen=True)
+class BemResult:
+    """A BEM Dataset with where it came from."""
+
+    dataset: xr.Dataset
+    key: str
+    cache_path: Path | None
+    from_cache: bool
+    mesh_report: MeshReport
+
+
+def default_cache_dir() -> Path:
+    """``$XDG_CACHE_HOME/semisub/bem`` (``~/.cache/semisub/bem``)."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "semisub" / "bem"
+
+
+def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float, g: float,
+                     rotation_center, mass: float | None = None, cache_dir: Path | None = None,
+                     progress: Progress | None = None) -> BemResult:
+    """Check the mesh, then load the coefficients from the cache or solve and cache them."""
+    report = check_immersed_mesh(mesh, "the hull mesh")
+    key = cache_key(mesh, omegas, water_depth, rho, g, tuple(rotation_center))
+    path = None
+    if cache_dir is not None:
+        path = Path(cache_dir) / f"bem_{key[:24]}.nc"
+        cached = read_cache(path, key)
+        if cached is not None:
+            return BemResult(cached, key, path, True, report)
+    ds = solve_bem(mesh, omegas, water_depth=water_depth, rho=rho, g=g,
+                   rotation_center=rotation_center, mass=mass, progress=progress)
+    ds.attrs["semisub_cache_key"] = key
+    ds.attrs["semisub_mesh_faces"] = report.faces
+    if path is not None:
+        write_netcdf_atomic(_clean_for_netcdf(ds), path)
+    return BemResult(ds, key, path, False, report)
+
+
+def write_bem_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+    """Save a BEM Dataset as NetCDF (complex values split, atomic)."""
+    return write_netcdf_atomic(_clean_for_netcdf(ds), path)
+
+
+def symmetry_defect(ds: xr.Dataset) -> dict[str, float]:
+    """max |A − Aᵀ| / max |A| of added mass and damping (reciprocity: zero up to discretisation)."""
+    out = {}
+    for name in ("added_mass", "radiation_damping"):
+        a = ds[name].transpose("omega", "radiating_dof", "influenced_dof").values.real
+        out[name] = float(np.abs(a - np.swapaxes(a, 1, 2)).max() / max(np.abs(a).max(), 1e-300))
+    return out
+
+
+def hydrodynamics_from_bem(ds: xr.Dataset):
+    """:class:`TabulatedHydrodynamics` from a Capytaine Dataset (source ``"bem"``).
+
+    Added mass and damping are symmetric by reciprocity; a BEM solution is so only up to its
+    discretisation (~1 % on a coarse mesh, see :func:`symmetry_defect`), and Eq. (2.41) needs
+    a symmetric mass matrix, so both are replaced by their symmetric parts.
+    """
+    h = hydrodynamics_from_dataset(ds, source="bem")
+    sym = lambda a: 0.5 * (a + np.swapaxes(a, 1, 2))  # noqa: E731
+    return type(h)(omega=h.omega, added_mass_table=sym(h.added_mass_table),
+                   damping_table=sym(h.damping_table), excitation_table=h.excitation_table,
+                   stiffness=0.5 * (h.stiffness + h.stiffness.T), source="bem")
