@@ -239,6 +239,7 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
             )
     areas_a = np.array(areas)
     normals_a = np.array(normals)
+    _check_overlaps(verts, faces, np.array(centres), normals_a, areas_a, label, tol * scale)
     volume = float(np.sum(np.array(centres)[:, 2] * normals_a[:, 2] * areas_a))
     if volume <= 0:
         raise HydrodynamicsError(
@@ -246,6 +247,41 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
             "flip the panel orientation"
         )
     return MeshReport(len(faces), volume, float(areas_a.sum()), float(np.sqrt(areas_a.max())))
+
+
+def _check_overlaps(verts, faces, centres, normals, areas, label, tol) -> None:
+    """Refuse coplanar panels that overlap (e.g. two stacked disks where cylinders meet).
+
+    A panel's centre lying inside another, parallel and coplanar panel means the surfaces
+    overlap; a proper mesh has none (neighbours share edges only).
+    """
+    from scipy.spatial import cKDTree
+
+    radius = np.array([np.max(np.linalg.norm(verts[f] - c, axis=1)) for f, c in zip(faces, centres)])
+    tree = cKDTree(centres)
+    for j, cj in enumerate(centres):
+        for i in tree.query_ball_point(cj, r=float(radius.max())):
+            if i == j or np.linalg.norm(cj - centres[i]) > radius[i]:
+                continue
+            ni = normals[i]
+            if abs(np.dot(ni, normals[j])) < 0.999 or abs(np.dot(ni, cj - centres[i])) > 10 * tol + 1e-6 * radius[i]:
+                continue
+            # point-in-convex-polygon in the plane of panel i
+            poly = verts[faces[i]]
+            inside = True
+            for k in range(len(poly)):
+                a, b = poly[k], poly[(k + 1) % len(poly)]
+                if np.linalg.norm(b - a) <= tol:
+                    continue
+                if np.dot(np.cross(b - a, cj - a), ni) < -1e-9 * radius[i] ** 2:
+                    inside = False
+                    break
+            if inside:
+                raise HydrodynamicsError(
+                    f"{label} has duplicated or overlapping panels near {cj.round(3).tolist()} "
+                    "(coplanar panels covering the same area, e.g. stacked disks where two "
+                    "cylinders meet: the junction must be an annulus); Capytaine returns NaN on these"
+                )
 
 
 def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray:
@@ -412,3 +448,21 @@ def hydrodynamics_from_bem(ds: xr.Dataset):
     return type(h)(omega=h.omega, added_mass_table=sym(h.added_mass_table),
                    damping_table=sym(h.damping_table), excitation_table=h.excitation_table,
                    stiffness=0.5 * (h.stiffness + h.stiffness.T), source="bem")
+
+
+def write_gdf(mesh, path: str | os.PathLike, *, faces_override: list[list[int]] | None = None,
+              vertices_override: np.ndarray | None = None) -> Path:
+    """Write a mesh as a WAMIT ``.gdf`` file (readable by Capytaine and WAMIT), atomically."""
+    from ..fileio import write_text_atomic
+
+    verts, faces = _faces_of(mesh)
+    if vertices_override is not None:
+        verts = np.asarray(vertices_override, float)
+    if faces_override is not None:
+        faces = faces_override
+    lines = ["semisub hull mesh", f"1.0 {GRAVITY}", "0 0", str(len(faces))]
+    for f in faces:
+        quad = list(f) + [f[-1]] * (4 - len(f))
+        for v in quad:
+            lines.append(" ".join(f"{c:.9g}" for c in verts[v]))
+    return write_text_atomic(path, "\n".join(lines) + "\n")

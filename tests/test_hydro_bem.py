@@ -1,0 +1,226 @@
+"""BEM hydrodynamics (Capytaine) against closed forms; meshes, cache and bad input.
+
+Coarse meshes and a few frequencies keep the suite fast; `make hydro` runs the full grid.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy import optimize, special
+
+pytest.importorskip("capytaine")
+
+from semisub.errors import HydrodynamicsError  # noqa: E402
+from semisub.hydro import bem  # noqa: E402
+
+from .conftest import EXAMPLE  # noqa: E402
+
+RHO, G, DEPTH = 1025.0, 9.81, 100.0
+GEOM = bem.HullGeometry()
+
+
+def wavenumber(omega, h=DEPTH):
+    return optimize.brentq(lambda k: G * k * np.tanh(k * h) - omega**2, 1e-9, 10.0)
+
+
+@pytest.fixture(scope="module")
+def coarse(tmp_path_factory):
+    mesh = bem.hull_mesh(GEOM, 6.0)
+    grid = np.array([0.06, 0.32, 0.5])
+    res = bem.bem_coefficients(mesh, grid, water_depth=DEPTH, rho=RHO, g=G,
+                               rotation_center=GEOM.center_of_mass, cache_dir=tmp_path_factory.mktemp("c"))
+    return mesh, grid, res
+
+
+def test_generated_hull_is_closed_below_the_waterline_with_outward_normals(coarse):
+    mesh, _, res = coarse
+    rep = res.mesh_report
+    # Table 5.1: V = 105,500 m³; exact for the two cylinders 105,507 m³; the polygonal
+    # mesh (inscribed) is a little smaller.
+    assert GEOM.displaced_volume == pytest.approx(105500, rel=1e-3)
+    assert rep.volume == pytest.approx(GEOM.displaced_volume, rel=0.015)
+    assert rep.volume < GEOM.displaced_volume
+    assert rep.max_panel_size < 6.0 * 1.5
+
+
+def test_single_cylinder_hydrostatics_closed_form():
+    cyl = bem.HullGeometry(upper_diameter=40.0, lower_diameter=40.0, upper_draft=10.0,
+                           lower_height=20.0, center_of_gravity_above_base=12.0)
+    mesh = bem.hull_mesh(cyl, 3.0)
+    rep = bem.check_immersed_mesh(mesh)
+    r, t = 20.0, 30.0
+    v = np.pi * r**2 * t
+    assert rep.volume == pytest.approx(v, rel=0.01)
+    import capytaine as cpt
+
+    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=cyl.center_of_mass),
+                            center_of_mass=cyl.center_of_mass)
+    k = body.compute_hydrostatic_stiffness(rho=RHO, g=G).values
+    z_b, z_g = -t / 2, -t + 12.0
+    assert k[2, 2] == pytest.approx(RHO * G * np.pi * r**2, rel=0.01)
+    assert k[4, 4] == pytest.approx(RHO * G * (np.pi * r**4 / 4 + v * (z_b - z_g)), rel=0.02)
+
+
+def froude_krylov_surge(omega):
+    """|F_FK,x| per unit amplitude on the two vertical walls (horizontal faces give none)."""
+    k = wavenumber(omega)
+    walls = ((GEOM.upper_diameter / 2, -GEOM.upper_draft, 0.0),
+             (GEOM.lower_diameter / 2, -GEOM.draft, -GEOM.upper_draft))
+    total = 0.0
+    for r, z1, z2 in walls:
+        total += r * special.j1(k * r) * (np.sinh(k * (z2 + DEPTH)) - np.sinh(k * (z1 + DEPTH))) / (k * np.cosh(k * DEPTH))
+    return RHO * G * 2 * np.pi * total
+
+
+def test_froude_krylov_and_long_wave_limit(coarse):
+    _, grid, res = coarse
+    ds = res.dataset
+    fk = np.abs(ds["Froude_Krylov_force"].sel(influenced_dof="Surge").values.ravel())
+    for w, f in zip(grid, fk):
+        assert f == pytest.approx(froude_krylov_surge(w), rel=0.03), w
+    # Long waves: excitation → (ρV + M_a) u̇, i.e. FK × (1 + M_a/(ρV)) (G. I. Taylor).
+    w0 = grid[0]
+    exc = abs(complex(ds["excitation_force"].sel(influenced_dof="Surge", omega=w0).values.ravel()[0]))
+    ma = float(ds["added_mass"].sel(radiating_dof="Surge", influenced_dof="Surge", omega=w0))
+    assert exc == pytest.approx(fk[0] * (1 + ma / (RHO * res.mesh_report.volume)), rel=0.05)
+
+
+def test_against_the_fitted_curves_and_physical_properties(coarse):
+    _, grid, res = coarse
+    h = bem.hydrodynamics_from_bem(res.dataset)
+    # Added mass of the composite body against Section 5.1's M_axx = 1.1e8 kg: the BEM gives
+    # 0.8–0.85 of it on these meshes (docs/validation.md), so the stated tolerance is 25 %.
+    assert h.added_mass(0.32)[0, 0] == pytest.approx(1.1e8, rel=0.25)
+    # The errata's reading of Eq. 5.2a agrees with the BEM within ~6 % at 0.2–0.5 rad/s.
+    from semisub.hydro.fitted import surge_excitation_amplitude
+
+    assert abs(h.excitation(0.32)[0]) == pytest.approx(surge_excitation_amplitude(0.32), rel=0.08)
+    assert abs(h.excitation(0.5)[0]) == pytest.approx(surge_excitation_amplitude(0.5), rel=0.08)
+    # Radiation damping: symmetric (reciprocity, up to discretisation) and non-negative.
+    defect = bem.symmetry_defect(res.dataset)
+    assert defect["radiation_damping"] < 0.03 and defect["added_mass"] < 0.03
+    for w in grid:
+        c = h.radiation_damping(w)
+        assert np.allclose(c, c.T)
+        # non-negative up to the discretisation (at 0.06 rad/s the damping is 1e4 and the
+        # surge–pitch block is nearly singular)
+        assert np.min(np.linalg.eigvalsh(c)) >= -1e-4 * np.abs(c).max()
+        assert np.all(np.diag(c) >= 0)
+    k = h.hydrostatic_stiffness
+    assert k[2, 2] == pytest.approx(RHO * G * np.pi * 16.0**2, rel=0.02)
+
+
+def test_mesh_convergence_between_two_resolutions(coarse, tmp_path):
+    _, grid, res6 = coarse
+    res4 = bem.bem_coefficients(bem.hull_mesh(GEOM, 4.0), grid, water_depth=DEPTH, rho=RHO, g=G,
+                                rotation_center=GEOM.center_of_mass, cache_dir=tmp_path)
+    a6 = float(res6.dataset["added_mass"].sel(radiating_dof="Surge", influenced_dof="Surge", omega=0.32))
+    a4 = float(res4.dataset["added_mass"].sel(radiating_dof="Surge", influenced_dof="Surge", omega=0.32))
+    assert abs(a6 - a4) / a4 < 0.05
+    e6 = abs(complex(res6.dataset["excitation_force"].sel(influenced_dof="Surge", omega=0.32).values.ravel()[0]))
+    e4 = abs(complex(res4.dataset["excitation_force"].sel(influenced_dof="Surge", omega=0.32).values.ravel()[0]))
+    assert abs(e6 - e4) / e4 < 0.03
+
+
+def test_cache_is_used_then_distrusted_when_corrupt(tmp_path, monkeypatch):
+    mesh = bem.hull_mesh(GEOM, 10.0)
+    grid = np.array([0.3, 0.4])
+    kw = dict(water_depth=DEPTH, rho=RHO, g=G, rotation_center=GEOM.center_of_mass, cache_dir=tmp_path)
+    first = bem.bem_coefficients(mesh, grid, **kw)
+    assert not first.from_cache and first.cache_path.is_file()
+    real = bem.solve_bem
+
+    def refuse(*a, **k):
+        raise AssertionError("solved again")
+
+    monkeypatch.setattr(bem, "solve_bem", refuse)
+    second = bem.bem_coefficients(mesh, grid, **kw)
+    assert second.from_cache
+    assert np.allclose(second.dataset["added_mass"].values, first.dataset["added_mass"].values)
+    first.cache_path.write_bytes(b"garbage")
+    monkeypatch.setattr(bem, "solve_bem", real)
+    third = bem.bem_coefficients(mesh, grid, **kw)
+    assert not third.from_cache
+    # A mismatched key (another depth) is a different file; a file with the wrong key is refused.
+    assert bem.read_cache(third.cache_path, "not-the-key") is None
+
+
+def _flat(mesh):
+    verts, faces = bem._faces_of(mesh)
+    return verts, faces
+
+
+def test_bad_meshes_are_refused(tmp_path):
+    mesh = bem.hull_mesh(GEOM, 10.0)
+    verts, faces = _flat(mesh)
+    below = [i for i, f in enumerate(faces) if verts[f].mean(axis=0)[2] < -20]
+    cases = {
+        "hole below the waterline": dict(faces_override=[f for i, f in enumerate(faces) if i != below[0]]),
+        "inward normals": dict(faces_override=[list(reversed(f)) for f in faces]),
+        "above the free surface": dict(vertices_override=verts + np.array([0.0, 0.0, 2.0])),
+    }
+    for needle, kw in cases.items():
+        path = bem.write_gdf(mesh, tmp_path / "bad.gdf", **kw)
+        with pytest.raises(HydrodynamicsError, match=needle.split()[0]):
+            bem.check_immersed_mesh(bem.load_user_mesh(path))
+    # Two capped cylinders stacked: the lower one's top disk and the upper one's bottom disk
+    # overlap at z = −15 m (the junction must be an annulus).
+    import capytaine as cpt
+
+    low = cpt.mesh_vertical_cylinder(length=44, radius=26, center=(0, 0, -37), resolution=(4, 20, 6))
+    up = cpt.mesh_vertical_cylinder(length=17, radius=16, center=(0, 0, -6.5), resolution=(3, 20, 4))
+    with pytest.raises(HydrodynamicsError, match="overlapping"):
+        bem.check_immersed_mesh(low.join_meshes(up).immersed_part())
+    good = bem.write_gdf(mesh, tmp_path / "good.gdf")
+    assert bem.check_immersed_mesh(bem.load_user_mesh(good)).volume > 0
+    with pytest.raises(HydrodynamicsError, match="does not exist"):
+        bem.load_user_mesh(tmp_path / "nope.gdf")
+    for args in ((0.0, 1.0, 3), (-1.0, 1.0, 3), (0.5, 0.2, 3), (0.1, 1.0, 0)):
+        with pytest.raises(HydrodynamicsError, match="bem_frequencies"):
+            bem.frequency_grid(*args)
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
+
+
+def test_hydro_cli_and_chapter5_pipeline_with_bem(tmp_path):
+    cache = tmp_path / "cache"
+    common = ["--set", "hydrodynamics.bem_panel_size=8.0", "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]",
+              "--set", f'hydrodynamics.bem_cache_dir="{cache}"']
+    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), *common)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "h" / "hydro.nc").is_file() and (tmp_path / "h" / "hydro.md").is_file()
+    assert len(list((tmp_path / "h" / "figures").glob("*.png"))) == 9
+    proc = run("run", str(EXAMPLE), "--out", str(tmp_path / "r"), "--set", "hydrodynamics.source=bem",
+               "--set", "simulation.duration=20", *common)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "r" / "report.md").is_file()
+
+
+@pytest.mark.parametrize("override, needle", [
+    ("hydrodynamics.bem_frequencies=[0.0, 1.0, 5]", "bem_frequencies"),
+    ("hydrodynamics.bem_frequencies=[0.5, 0.2, 5]", "bem_frequencies"),
+    ('hydrodynamics.bem_mesh_file="/nonexistent/hull.gdf"', "does not exist"),
+    ("platform.upper_diameter=60", "upper_diameter"),
+])
+def test_bad_bem_input_exits_2(override, needle, tmp_path):
+    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", override,
+               "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
+    assert proc.returncode == 2, proc.stderr
+    assert needle in proc.stderr.strip().splitlines()[-1] and "Traceback" not in proc.stderr
+
+
+def test_bad_mesh_file_exits_2(tmp_path):
+    mesh = bem.hull_mesh(GEOM, 10.0)
+    _, faces = _flat(mesh)
+    path = bem.write_gdf(mesh, tmp_path / "inward.gdf", faces_override=[list(reversed(f)) for f in faces])
+    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", f'hydrodynamics.bem_mesh_file="{path}"',
+               "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
+    assert proc.returncode == 2 and "inward normals" in proc.stderr
+    proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set", 'hydrodynamics.file="/no/such.nc"')
+    assert proc.returncode == 2 and "does not exist" in proc.stderr
