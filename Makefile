@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench clean
+.PHONY: demo test bench hydro clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -23,3 +23,7 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info
+
+# Full BEM grid at a fine mesh (2 m panels, 0.1–2.0 rad/s): minutes, cached afterwards.
+hydro: $(STAMP)
+	$(BIN)/semisub hydro examples/chapter5.toml --out out/hydro --set hydrodynamics.bem_panel_size=2.0
