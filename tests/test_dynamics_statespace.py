@@ -99,3 +99,21 @@ def test_kept_dofs_are_named_and_other_rigid_dofs_can_be_added():
     with pytest.raises(HydrodynamicsError, match="heave"):
         equations_of_motion(Platform(1.1e8, 4.3e10, 4.3e10, 2.6e10, ("surge", "heave")), beam,
                             FittedHydrodynamics(), OMEGA)
+
+
+def test_asymmetric_tabulated_added_mass_is_refused_beyond_reciprocity_tolerance():
+    f = FittedHydrodynamics()
+    grid = np.array([0.31, 0.4])
+    am = np.array([f.added_mass(w) for w in grid])
+    damp = np.array([f.radiation_damping(w) for w in grid])
+    exc = np.array([f.excitation(w) for w in grid])
+    beam = assemble_beam(4, 10, 1.8e5, 39.3, 46)
+    plat = Platform(1.1e8, 4.3e10, 4.3e10, 2.6e10)
+    small = am.copy()
+    small[:, 0, 4] *= 1.001  # 1e-3 of 2.6e8: a coarse BEM's reciprocity defect, accepted
+    eom = equations_of_motion(plat, beam, TabulatedHydrodynamics(grid, small, damp, exc, f.hydrostatic_stiffness), 0.35)
+    assert np.allclose(eom.mass, eom.mass.T)
+    big = am.copy()
+    big[:, 0, 4] *= 3.0  # 5.2e8 against 2.6e8 across the diagonal
+    with pytest.raises(ModelError, match="not symmetric"):
+        equations_of_motion(plat, beam, TabulatedHydrodynamics(grid, big, damp, exc, f.hydrostatic_stiffness), 0.35)

@@ -204,6 +204,7 @@ def test_hydro_cli_and_chapter5_pipeline_with_bem(tmp_path):
 
 @pytest.mark.parametrize("override, needle", [
     ("hydrodynamics.bem_frequencies=[0.0, 1.0, 5]", "bem_frequencies"),
+    ("hydrodynamics.bem_frequencies=[0.1, 1.0, 0]", "bem_frequencies"),
     ("hydrodynamics.bem_frequencies=[0.5, 0.2, 5]", "bem_frequencies"),
     ('hydrodynamics.bem_mesh_file="/nonexistent/hull.gdf"', "does not exist"),
     ("platform.upper_diameter=60", "upper_diameter"),
@@ -215,12 +216,36 @@ def test_bad_bem_input_exits_2(override, needle, tmp_path):
     assert needle in proc.stderr.strip().splitlines()[-1] and "Traceback" not in proc.stderr
 
 
-def test_bad_mesh_file_exits_2(tmp_path):
+def test_bad_mesh_files_exit_2(tmp_path):
     mesh = bem.hull_mesh(GEOM, 10.0)
-    _, faces = _flat(mesh)
-    path = bem.write_gdf(mesh, tmp_path / "inward.gdf", faces_override=[list(reversed(f)) for f in faces])
-    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", f'hydrodynamics.bem_mesh_file="{path}"',
-               "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
-    assert proc.returncode == 2 and "inward normals" in proc.stderr
+    verts, faces = _flat(mesh)
+    below = [i for i, f in enumerate(faces) if verts[f].mean(axis=0)[2] < -20]
+    bad = {
+        "inward normals": dict(faces_override=[list(reversed(f)) for f in faces]),
+        "hole below the waterline": dict(faces_override=[f for i, f in enumerate(faces) if i != below[0]]),
+        "above the free surface": dict(vertices_override=verts + np.array([0.0, 0.0, 2.0])),
+    }
+    for k, (needle, kw) in enumerate(bad.items()):
+        path = bem.write_gdf(mesh, tmp_path / f"bad{k}.gdf", **kw)
+        proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", f'hydrodynamics.bem_mesh_file="{path}"',
+                   "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
+        assert proc.returncode == 2 and needle in proc.stderr, proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "h").exists()
     proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set", 'hydrodynamics.file="/no/such.nc"')
     assert proc.returncode == 2 and "does not exist" in proc.stderr
+
+
+def test_hydro_output_is_readable_as_a_file_source(tmp_path):
+    cache = tmp_path / "cache"
+    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", "hydrodynamics.bem_panel_size=8.0",
+               "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
+    assert proc.returncode == 0, proc.stderr
+    nc = tmp_path / "h" / "hydro.nc"
+    a = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=file", "--set", f'hydrodynamics.file="{nc}"')
+    b = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=bem", "--set", "hydrodynamics.bem_panel_size=8.0",
+            "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    import json
+
+    ea, eb = json.loads(a.stdout)["eigenvalues"], json.loads(b.stdout)["eigenvalues"]
+    assert np.allclose(ea, eb, rtol=1e-9, atol=1e-12)

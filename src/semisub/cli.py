@@ -292,7 +292,7 @@ def hydro(
     cfg = _load(config, set_)
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TimeElapsedColumn(), console=err) as bar:
+                  TimeElapsedColumn(), console=err, transient=True) as bar:
         task = bar.add_task("BEM frequencies", total=int(hc.bem_frequencies[2]))
         res = build_bem(hc, cfg.platform, progress=lambda k, n: bar.update(task, completed=k, total=n))
         bar.update(task, completed=int(hc.bem_frequencies[2]))

@@ -29,6 +29,12 @@ from ..structure.beam import BeamModel
 from ..structure.platform import Platform
 
 
+SYMMETRY_TOLERANCE = 1e-2
+"""Largest relative asymmetry of tabulated added mass or damping accepted (both are then
+symmetrised): BEM results obey reciprocity only to their discretisation (~1e-3 on coarse
+meshes)."""
+
+
 @dataclass(frozen=True)
 class EquationsOfMotion:
     """Second-order matrices of Eq. (2.37) at one frequency.
@@ -117,11 +123,14 @@ def equations_of_motion(
                 f"hydrodynamics.{name} at ω = {w:.6g} rad/s contains NaN/inf: all "
                 "coefficients must be finite"
             )
-    if not np.allclose(ma, ma.T, rtol=1e-8, atol=0.0):
-        raise ModelError(
-            f"hydrodynamics.added_mass at ω = {w:.6g} rad/s is not symmetric "
-            f"(max asymmetry {np.max(np.abs(ma - ma.T)):.3g}): Eq. (2.41) needs symmetric M"
-        )
+    for name, mat in (("added_mass", ma), ("radiation_damping", ca)):
+        asym = float(np.max(np.abs(mat - mat.T)) / max(np.max(np.abs(mat)), 1e-300))
+        if asym > SYMMETRY_TOLERANCE:
+            raise ModelError(
+                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric (relative asymmetry "
+                f"{asym:.3g} > {SYMMETRY_TOLERANCE:g}): reciprocity and Eq. (2.41) need it symmetric"
+            )
+    ca = 0.5 * (ca + ca.T)
     mass = ms.copy()
     mass[:nr, :nr] += 0.5 * (ma + ma.T)
     damping = np.zeros((n, n))
