@@ -330,6 +330,51 @@ def hydro(
     out.print(f"wrote {out_dir}/hydro.nc, {out_dir}/hydro.md, {out_dir}/summary.json, {out_dir}/figures/")
 
 
+@app.command()
+@handles_errors
+def evaluate(
+    config: ConfigArg,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/evaluate"),
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """All segments at once, single segment and LQG against uncontrolled, on the truth plant."""
+    import json as _j
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .evaluate import evaluate as run_evaluation
+    from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
+    from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
+
+    cfg = _load(config, set_)
+    steps = ["segment designs", "truth plant", "uncontrolled", "single segment", "all segments", "lqg", "metrics"]
+    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
+                  transient=True) as bar:
+        task = bar.add_task("semisub evaluate", total=len(steps))
+
+        def step(name: str) -> None:
+            if name in steps:
+                bar.update(task, completed=steps.index(name), description=f"semisub evaluate: {name}")
+
+        e = run_evaluation(cfg, step)
+        bar.update(task, completed=len(steps))
+    with atomic_directory(out_dir) as stage:
+        write_netcdf_atomic(evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json"))), stage / "evaluation.nc")
+        evaluation_figures(e, stage / "figures")
+        write_json_atomic(stage / "summary.json", e.metrics)
+        write_text_atomic(stage / "report.md", render_evaluation_report(e))
+    if json_:
+        _json(e.metrics)
+        return
+    for s, r in e.metrics["strategies"].items():
+        red = r["rms_reduction"]
+        out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction surge "
+                  f"{red['surge'] if red['surge'] is None else round(100 * red['surge'], 1)} %, pitch "
+                  f"{red['pitch'] if red['pitch'] is None else round(100 * red['pitch'], 1)} %")
+    out.print(f"wrote {out_dir}/evaluation.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
+
+
 def main() -> None:
     """Console entry point."""
     app()

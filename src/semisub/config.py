@@ -197,6 +197,7 @@ class ObserverConfig(_Section):
 
     method: Literal["place", "kalman"] = "place"
     placement: Literal["min_noise", "decoupled", "full"] = "min_noise"
+    control_model: Literal["applied", "modal"] = "applied"
     sensors: tuple[str, ...] = ()
     observed: tuple[str, ...] = ()
     targets: tuple[ObserverTargetConfig, ...] = ()
@@ -235,6 +236,22 @@ class ScenarioConfig(_Section):
     band_components: int = Field(20, ge=1, le=10000)
 
 
+class EvaluationConfig(_Section):
+    """Whole-spectrum evaluation on the independent truth plant (``semisub evaluate``)."""
+
+    segments: tuple[int, ...] = ()
+    single_segment: int | None = Field(None, ge=1)
+    filter_type: Literal["butter", "cheby1", "bessel"] = "butter"
+    filter_order: int = 2
+    truth_components: int = Field(300, ge=1, le=20000)
+    truth_frequency_range: tuple[float, float] = (0.15, 1.9)
+    radiation_order: int = Field(16, ge=1, le=40)
+    duration: float = Field(300.0, gt=0, le=1e5)
+    time_step: float = Field(0.02, gt=0, le=10)
+    lqr_control_weight: float = Field(1e3, gt=0)
+    seed: int = Field(7, ge=0)
+
+
 class Config(_Section):
     """The whole configuration; each stage reads its own section."""
 
@@ -246,6 +263,7 @@ class Config(_Section):
     observer: ObserverConfig = ObserverConfig()
     simulation: SimulationConfig = SimulationConfig()
     scenario: ScenarioConfig = ScenarioConfig()
+    evaluation: EvaluationConfig = EvaluationConfig()
 
 
 SECTIONS = {
@@ -257,6 +275,7 @@ SECTIONS = {
     "observer": ObserverConfig,
     "simulation": SimulationConfig,
     "scenario": ScenarioConfig,
+    "evaluation": EvaluationConfig,
 }
 
 

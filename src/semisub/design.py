@@ -22,6 +22,13 @@ class SegmentDesign:
     observer: ObserverDesign
 
     @property
+    def observer_gain_model(self) -> np.ndarray:
+        """The modal control the observer assumes (G_a or G, ``observer.control_model``)."""
+        if self.model.config.observer.control_model == "applied":
+            return self.imsc.modal_applied_gain
+        return self.imsc.gain
+
+    @property
     def controlled_modes(self) -> list[Mode]:
         """Modes with a designed gain (not the dependent partners)."""
         return [d.mode for d in self.imsc.modes]
@@ -86,6 +93,9 @@ def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None,
     weights = noise_rms
     if weights is None or not np.any(np.asarray(weights) > 0):
         weights = signal_rms
-    obs = design_observer(model.basis, model.eom.dof_names, tuple(sensors), observed, imsc.gain,
+    # The observer's control term (Eq. 4.53's G z) is the modal projection of the force the plant
+    # receives: the realised G_a ("applied", exact separation) or Eq. 4.56's modal G ("modal").
+    g_model = imsc.modal_applied_gain if oc.control_model == "applied" else imsc.gain
+    obs = design_observer(model.basis, model.eom.dof_names, tuple(sensors), observed, g_model,
                           imsc.modal_applied_gain, oc.method, targets, oc.placement, weights, w_modal, v)
     return SegmentDesign(model, imsc, obs)

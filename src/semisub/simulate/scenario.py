@@ -148,27 +148,40 @@ def scenario_forces(m: SegmentModel, n_sensors: int) -> ScenarioForces:
 
 
 def observer_transition(design: SegmentDesign, dt: float, integrator: str) -> tuple[NDArray, NDArray]:
-    """``(Φ*, Γ*)`` of Eq. (4.64) for the observer's modal blocks of ``Λ + G``."""
+    """``(Φ*, Γ*)`` of Eq. (4.64) for the observer: ``ẑ(k+1) = Φ* ẑ(k) + Γ* u(k)``.
+
+    The observer's matrix is ``Λ + G_m`` with G_m the modal control it assumes (the applied
+    G_a by default, ``observer.control_model``).  ``"exact"``: the zero-order hold of the whole
+    matrix (Eq. 4.65).  ``"euler"``: Eq. (4.64a–b) on the blocks of real modes of ``Λ + G``
+    (a controlled real mode with its partner is one block), the exact hold on the complex
+    blocks (Eq. 4.64c–d), and any coupling of ``G_m`` outside these blocks entering as an input.
+    """
     basis = design.model.basis
+    g_m = design.observer_gain_model
+    full = basis.lam + g_m
+    if integrator != "euler":
+        return zoh(full, dt)
     a = basis.lam + design.imsc.gain
     n2 = a.shape[0]
-    # Modal blocks coupled by G (a controlled real mode and its partner) are one block.
     pattern = (np.abs(a) > 0) | (np.abs(a.T) > 0)
     _, labels = connected_components(pattern, directed=False)
+    mask = labels[:, None] == labels[None, :]
+    blk = np.where(mask, full, 0.0)
+    off = full - blk
     phi = np.zeros((n2, n2))
     gam = np.zeros((n2, n2))
     real_cols = {c for m in basis.modes if m.kind == "real" for c in range(m.columns.start, m.columns.stop)}
     for lab in np.unique(labels):
         cols = np.flatnonzero(labels == lab)
-        blk = a[np.ix_(cols, cols)]
-        if integrator == "euler" and set(cols) <= real_cols:
+        sub = blk[np.ix_(cols, cols)]
+        if set(cols) <= real_cols:
             names = [m.label for m in basis.modes if m.columns.start in cols]
-            p, g = euler(blk, dt, names)
+            p, g = euler(sub, dt, names)
         else:
-            p, g = zoh(blk, dt)
+            p, g = zoh(sub, dt)
         phi[np.ix_(cols, cols)] = p
         gam[np.ix_(cols, cols)] = g
-    return phi, gam
+    return phi + gam @ off, gam
 
 
 def check_sampling(design: SegmentDesign, dt: float) -> None:
@@ -278,6 +291,16 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
     say("simulating the controlled platform")
     cl = closed_loop_system(design, dt, cfg.simulation.integrator)
+    ev = linalg.eigvals(cl.a)
+    worst = ev[int(np.argmax(np.abs(ev)))]
+    growth = np.log(abs(worst)) * forces.t.size
+    if growth > 5.0:
+        raise SimulationError(
+            f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
+            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
+            f"control.actuators = {list(cfg.control.actuators) or 'all DOFs'} the forces spill into "
+            "residual modes: add actuators, control fewer modes or raise the weights"
+        )
     u = np.vstack([forces.actual, forces.estimated, noise])
     _, y = simulate_lti(cl, u, method=method)
     x_cl = y[:n2]

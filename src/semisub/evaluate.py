@@ -1,0 +1,292 @@
+"""Whole-spectrum evaluation on the independent truth plant (issue: all segments at once).
+
+Four strategies on the same truth plant, the same irregular sea and the same noise draws:
+uncontrolled; single-segment IMSC (the dissertation's demonstration, unfiltered measurements);
+all-segment IMSC (band-pass filtered measurements, forces summed); and a centralised LQG
+baseline (LQR on the full state of a design model with the same actuators, a Kalman filter with
+the same sensors and noise).  For each: RMS and maximum of every DOF, RMS and peak control force
+and power, response spectra, and the stability margin of the closed loop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg, signal
+
+from .config import Config
+from .control.multisegment import MultiSegmentController, build_controller, design_filter_bank
+from .design import design_segment
+from .errors import ConfigError, DesignError
+from .observer import measurement_matrix
+from .pipeline import SegmentModel, build_beam, build_hydrodynamics, build_partition, build_platform, build_spectrum, segment_model
+from .sea import equal_frequency_partition
+from .simulate.discrete import DiscreteSystem, simulate_lti, zoh
+from .truth import TruthPlant, build_truth_plant
+from .truth.cummins import wave_forces
+
+Progress = Callable[[str], None]
+STRATEGIES = ("uncontrolled", "single_segment", "all_segments", "lqg")
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Records and metrics of every strategy."""
+
+    t: NDArray[np.float64]
+    dof_names: tuple[str, ...]
+    displacement: dict[str, NDArray]
+    velocity: dict[str, NDArray]
+    force: dict[str, NDArray]
+    margins: dict[str, float]
+    controller: MultiSegmentController
+    truth: TruthPlant
+    sea_frequencies: NDArray
+    wave_force: NDArray
+    metrics: dict[str, Any]
+
+
+def transferred_config(cfg: Config, ref: SegmentModel, model: SegmentModel) -> Config:
+    """The single-segment design rules carried to another segment, relative to its own modes.
+
+    Real-mode targets keep their ratio to the open-loop eigenvalue (−0.0400/−0.0275 at the
+    reference segment), complex-mode real-part targets and observer targets keep their shift
+    from the open-loop eigenvalue, weights and damping-ratio targets stay as they are.
+    """
+    def ol(basis, label):
+        cls, num = label.split()
+        return complex(basis.mode(cls, int(num)).eigenvalue)
+
+    modes = []
+    for m in cfg.control.modes:
+        upd: dict[str, Any] = {}
+        if m.closed_loop_eigenvalue is not None:
+            a_ref, a_i = ol(ref.basis, m.mode).real, ol(model.basis, m.mode).real
+            upd["closed_loop_eigenvalue"] = m.closed_loop_eigenvalue * (a_i / a_ref) if a_ref != 0 else m.closed_loop_eigenvalue
+        if m.target_real_part is not None:
+            upd["target_real_part"] = ol(model.basis, m.mode).real + (m.target_real_part - ol(ref.basis, m.mode).real)
+        modes.append(m.model_copy(update=upd))
+    targets = []
+    for tg in cfg.observer.targets:
+        shift = complex(*tg.eigenvalue) - ol(ref.basis, tg.mode)
+        new = ol(model.basis, tg.mode) + shift
+        targets.append(tg.model_copy(update={"eigenvalue": (new.real, abs(new.imag) if new.imag else 0.0)}))
+    control = cfg.control.model_copy(update={"modes": tuple(modes)})
+    observer = cfg.observer.model_copy(update={"targets": tuple(targets)})
+    return cfg.model_copy(update={"control": control, "observer": observer})
+
+
+def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
+    ev = cfg.evaluation
+    lo, hi = ev.truth_frequency_range
+    hlo, hhi = hydro.frequency_range
+    if lo < hlo or hi > hhi:
+        raise ConfigError(
+            f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: it must lie within "
+            f"the hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s"
+        )
+    spec = build_spectrum(cfg.sea)
+    fine = equal_frequency_partition(spec, ev.truth_components, lo, hi)
+    widths = [b - a for a, b in zip(partition.edges[:-1], partition.edges[1:]) if np.isfinite(b) and a > 0]
+    dw = (hi - lo) / ev.truth_components
+    if widths and dw > min(widths):
+        raise ConfigError(
+            f"evaluation.truth_components = {ev.truth_components} is not allowed: its spacing "
+            f"{dw:.4g} rad/s is coarser than the narrowest segment ({min(widths):.4g} rad/s); "
+            "the truth grid must resolve the partition"
+        )
+    return fine.centres, fine.amplitudes
+
+
+def _closed_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray) -> DiscreteSystem:
+    """Truth + controller, inputs ``[F_wave; v]``, outputs ``[x_truth; F]``."""
+    nx, nc = truth_d.a.shape[0], ctrl.a.shape[0]
+    n = truth_d.b.shape[1]
+    ell = c_meas.shape[0]
+    a = np.block([[truth_d.a + truth_d.b @ ctrl.d @ c_meas, truth_d.b @ ctrl.c],
+                  [ctrl.b @ c_meas, ctrl.a]])
+    b = np.block([[truth_d.b, truth_d.b @ ctrl.d], [np.zeros((nc, n)), ctrl.b]])
+    c = np.block([[np.eye(nx), np.zeros((nx, nc))], [ctrl.d @ c_meas, ctrl.c]])
+    d = np.block([[np.zeros((nx, n)), np.zeros((nx, ell))], [np.zeros((n, n)), ctrl.d]])
+    return DiscreteSystem(a, b, c, d, truth_d.dt)
+
+
+def _margin(a: NDArray, dt: float) -> tuple[float, float]:
+    """Smallest distance from instability, −max Re(log λ)/T (λ = 1 exactly left out), and the
+    frequency [rad/s] of the least stable eigenvalue."""
+    ev = linalg.eigvals(a)
+    ev = ev[np.abs(ev - 1.0) > 1e-9]
+    if not ev.size:
+        return float("inf"), 0.0
+    k = int(np.argmax(np.abs(ev)))
+    return float(-np.log(np.abs(ev[k])) / dt), float(abs(np.angle(ev[k])) / dt)
+
+
+def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDArray, dt: float,
+                   r_weight: float, force_variance: NDArray, period: float) -> DiscreteSystem:
+    """Centralised discrete LQG on the design model at Ω, with the same actuators (every DOF's
+    force) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
+    predictor Kalman filter with force noise on the platform DOFs (the waves' variance over one
+    peak period) and the sensors' noise variance.  Designed in discrete time at T, so it is
+    stable on its design model whatever its bandwidth."""
+    ss = model.state_space
+    n = model.eom.n_dof
+    b = linalg.solve_triangular(ss.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)
+    x_of = linalg.solve_triangular(ss.cholesky, np.eye(2 * n), trans="T", lower=True)
+    c = measurement_matrix(model.eom.dof_names, sensors) @ x_of
+    phi, gam = zoh(ss.a, dt)
+    bd = gam @ b
+    q = np.eye(2 * n) * dt
+    # Effort weighted by the accelerations it causes, R = r M⁻¹: a newton on the 393 kg beam
+    # costs what it does to the beam, not what it would do to the 1.1e8 kg platform.
+    r = r_weight * linalg.inv(model.eom.mass) * dt
+    r = 0.5 * (r + r.T)
+    p = linalg.solve_discrete_are(phi, bd, q, r)
+    k = linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ phi)
+    nr = model.eom.n_rigid
+    w = np.zeros((n, n))
+    w[:nr, :nr] = np.diag(np.maximum(force_variance[:nr], 1.0) * period / dt)
+    qn = bd @ w @ bd.T
+    qn = 0.5 * (qn + qn.T) + 1e-12 * np.abs(qn).max() * np.eye(2 * n)
+    v = np.diag(np.maximum(noise_rms, 1e-12) ** 2)
+    # Velocity sensors cannot see an unmoored DOF's position (eigenvalue 1 of Φ): a virtual,
+    # infinitely noisy position measurement makes the Riccati equation solvable; its gain
+    # column is negligible and dropped (that position stays unobserved, as it physically is).
+    free = [j for j in range(nr) if model.eom.stiffness[j, j] == 0]
+    c_aug = np.vstack([c] + [x_of[n + j][None, :] for j in free])
+    big = 1e6 * max(float(np.abs(np.diag(v)).max()), 1e-30)
+    v_aug = linalg.block_diag(v, *[np.array([[big]]) for _ in free])
+    pk = linalg.solve_discrete_are(phi.T, c_aug.T, qn, v_aug)
+    l_full = phi @ pk @ c_aug.T @ linalg.inv(c_aug @ pk @ c_aug.T + v_aug)
+    l = l_full[:, : c.shape[0]]
+    # x̂(k+1) = (Φ − B_d K − L C) x̂ + L w,  F = −K x̂   (x̂ in x = Lᵀx* coordinates)
+    return DiscreteSystem(phi - bd @ k - l @ c, l, -k, np.zeros((n, len(sensors))), dt)
+
+
+def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
+    """Run the four strategies on the truth plant."""
+    say = progress or (lambda _m: None)
+    ev = cfg.evaluation
+    dt = ev.time_step
+    say("segment designs")
+    spec = build_spectrum(cfg.sea)
+    part = build_partition(cfg.sea, spec)
+    segs = list(ev.segments) or list(range(1, part.segments + 1))
+    if len(set(segs)) != len(segs):
+        raise ConfigError(f"evaluation.segments = {segs} lists a segment twice (overlapping bands)")
+    for s in segs:
+        if not 1 <= s <= part.segments:
+            raise ConfigError(f"evaluation.segments contains {s}: segments are 1..{part.segments}")
+    single = ev.single_segment or cfg.sea.segment
+    if single not in segs:
+        raise ConfigError(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
+    ref = segment_model(cfg, single)
+    models = []
+    for s in segs:
+        m0 = segment_model(cfg, s)
+        models.append(m0 if s == single else segment_model(transferred_config(cfg, ref, m0), s))
+    say("truth plant")
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
+    truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    n = truth.n_dof
+    freqs, amps = _truth_sea(cfg, hydro, part)
+    rng = np.random.default_rng(ev.seed)
+    t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
+    fwave = wave_forces(hydro, platform.indices, n, freqs, amps, rng.uniform(0, 2 * np.pi, freqs.size), t)
+    sensors = tuple(cfg.observer.sensors or truth.dof_names)
+    c_meas = np.zeros((len(sensors), truth.a.shape[0]))
+    for k, s in enumerate(sensors):
+        c_meas[k, truth.dof_names.index(s)] = 1.0
+    phi, gam = zoh(truth.a, dt)
+    truth_d = DiscreteSystem(phi, gam @ truth.b, np.eye(truth.a.shape[0]), np.zeros((truth.a.shape[0], n)), dt)
+    say("uncontrolled")
+    states_u, _ = simulate_lti(truth_d, fwave)
+    clean = c_meas @ states_u
+    noise_rms = cfg.observer.noise_fraction * np.sqrt(np.mean(clean**2, axis=1))
+    if cfg.observer.noise_rms:
+        noise_rms = np.asarray(cfg.observer.noise_rms, float)
+    noise = rng.standard_normal((len(sensors), t.size)) * noise_rms[:, None]
+    say("segment designs")
+    designs = []
+    for s, m in zip(segs, models):
+        try:
+            designs.append(design_segment(m, noise_rms, np.sqrt(np.mean(clean**2, axis=1))))
+        except DesignError as exc:
+            raise DesignError(f"segment {s} (Ω = {m.omega:.4g} rad/s): {exc}") from None
+    edges = [(s, float(part.edges[s - 1]), float(part.edges[s])) for s in segs]
+    if len(segs) == 1 and part.segments == 1:
+        edges = [(segs[0], 0.0, float("inf"))]
+    filters = design_filter_bank(edges, dt, ev.filter_type, ev.filter_order)
+    allseg = build_controller(designs, filters, dt, cfg.simulation.integrator)
+    k_single = segs.index(single)
+    from .control.multisegment import BandFilter
+
+    single_ctrl = build_controller([designs[k_single]], [BandFilter(single, 0.0, float("inf"), "allpass", None)],
+                                   dt, cfg.simulation.integrator)
+    fvar = np.var(fwave, axis=1)
+    lqg = lqg_controller(models[k_single], sensors, noise_rms, dt, ev.lqr_control_weight, fvar,
+                         2 * np.pi / max(models[k_single].omega, 1e-6))
+    u = np.vstack([fwave, noise])
+    disp = {"uncontrolled": states_u[n : 2 * n]}
+    vel = {"uncontrolled": states_u[:n]}
+    force = {"uncontrolled": np.zeros((n, t.size))}
+    margins, worst = {}, {}
+    margins["uncontrolled"], worst["uncontrolled"] = _margin(truth_d.a, dt)
+    for name, ctrl in (("single_segment", single_ctrl.system), ("all_segments", allseg.system), ("lqg", lqg)):
+        say(name.replace("_", " "))
+        cl = _closed_loop(truth_d, ctrl, c_meas)
+        margins[name], worst[name] = _margin(cl.a, dt)
+        if margins[name] * ev.duration < -5.0:
+            # A closed loop that grows by more than e⁵ over the run is reported, not simulated;
+            # a slower growth (undamped residual modes, growth times of days) is simulated and
+            # its margin reported as it is.
+            disp[name] = np.full((n, t.size), np.nan)
+            vel[name] = np.full((n, t.size), np.nan)
+            force[name] = np.full((n, t.size), np.nan)
+            continue
+        _, y = simulate_lti(cl, u)
+        nx = truth.a.shape[0]
+        disp[name], vel[name], force[name] = y[n : 2 * n], y[:n], y[nx : nx + n]
+    say("metrics")
+    metrics = _metrics(t, truth.dof_names, disp, vel, force, margins, dt)
+    metrics["radiation_fit"] = {"order": truth.radiation.order, "r2_kernel": truth.radiation.r2_kernel,
+                                "r2_damping": truth.radiation.r2_damping,
+                                "r2_added_mass": truth.radiation.r2_added_mass}
+    metrics["filters"] = [{"segment": f.segment, "lower": f.lower, "upper": f.upper if np.isfinite(f.upper) else None,
+                           "type": f.btype,
+                           "phase_lag_at_centre_deg": float(-np.degrees(np.angle(f.response(np.array([m.omega]), dt)[0]))),
+                           "gain_at_centre": float(abs(f.response(np.array([m.omega]), dt)[0]))}
+                          for f, m in zip(filters, models)]
+    metrics["controller_eigenvalues_max_abs"] = float(np.max(np.abs(allseg.eigenvalues)))
+    metrics["least_stable_frequency"] = worst
+    metrics["segments"] = segs
+    metrics["single_segment"] = single
+    return Evaluation(t, truth.dof_names, disp, vel, force, margins, allseg, truth, freqs, fwave, metrics)
+
+
+def _metrics(t, names, disp, vel, force, margins, dt) -> dict[str, Any]:
+    out: dict[str, Any] = {"strategies": {}}
+    base = disp["uncontrolled"]
+    for s in disp:
+        d, v, f = disp[s], vel[s], force[s]
+        rms = np.sqrt(np.mean(d**2, axis=1))
+        rec = {
+            "stable": bool(np.all(np.isfinite(d))),
+            "stability_margin": margins[s],
+            "rms": {nm: float(x) for nm, x in zip(names, rms)},
+            "max": {nm: float(x) for nm, x in zip(names, np.max(np.abs(d), axis=1))},
+            "rms_velocity": {nm: float(x) for nm, x in zip(names, np.sqrt(np.mean(v**2, axis=1)))},
+            "rms_reduction": {nm: float(1 - x / y) if y > 0 else None
+                              for nm, x, y in zip(names, rms, np.sqrt(np.mean(base**2, axis=1)))},
+            "force_rms": {nm: float(x) for nm, x in zip(names, np.sqrt(np.mean(f**2, axis=1)))},
+            "force_peak": {nm: float(x) for nm, x in zip(names, np.max(np.abs(f), axis=1))},
+            "power_mean": float(np.mean(np.sum(np.abs(f * v), axis=0))),
+            "power_peak": float(np.max(np.sum(np.abs(f * v), axis=0))),
+        }
+        out["strategies"][s] = rec
+    return out

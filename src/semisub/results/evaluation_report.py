@@ -1,0 +1,180 @@
+"""Outputs of ``semisub evaluate``: Dataset, figures and the report."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from scipy import signal
+
+from .. import __version__
+from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
+from ..evaluate import Evaluation
+from ..fileio import write_figure_atomic
+
+LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
+          "all_segments": "all-segment IMSC", "lqg": "centralised LQG"}
+
+
+def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
+    """Every strategy's records (strategy × time) with units and long names."""
+    strategies = list(e.displacement)
+    data, attrs = {}, {}
+    for k, dof in enumerate(e.dof_names):
+        for kind, rec, unit in (("", e.displacement, dof_unit(dof)), ("_velocity", e.velocity, velocity_unit(dof))):
+            data[f"{dof}{kind}"] = (("strategy", "time"), np.stack([rec[s][k] for s in strategies]))
+            attrs[f"{dof}{kind}"] = {"units": unit, "long_name": f"{dof_long_name(dof)} {'velocity' if kind else 'displacement'} on the truth plant"}
+        data[f"control_force_{dof}"] = (("strategy", "time"), np.stack([e.force[s][k] for s in strategies]))
+        attrs[f"control_force_{dof}"] = {"units": force_unit(dof), "long_name": f"control force on {dof}"}
+        if k < e.truth.n_rigid:
+            data[f"wave_force_{dof}"] = (("time",), e.wave_force[k])
+            attrs[f"wave_force_{dof}"] = {"units": force_unit(dof), "long_name": f"truth wave excitation on {dof}"}
+    ds = xr.Dataset(data, coords={"time": e.t, "strategy": strategies})
+    ds["time"].attrs.update(units="s", long_name="time")
+    ds["strategy"].attrs.update(long_name="control strategy (same sea, same noise)")
+    for name, a in attrs.items():
+        ds[name].attrs.update(a)
+    ds.attrs.update({"title": "semisub whole-spectrum evaluation on the Cummins truth plant",
+                     "semisub_version": __version__, "config_json": cfg_json,
+                     "metrics_json": json.dumps(e.metrics)})
+    return ds
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
+    """PSDs, time histories, the filter bank and a bar chart of RMS reductions."""
+    plt = _plt()
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    dt = e.t[1] - e.t[0]
+    names = e.dof_names
+    for dof in [d for d in ("surge", "pitch", "q1") if d in names]:
+        k = names.index(dof)
+        fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+        for s, rec in e.displacement.items():
+            if not np.all(np.isfinite(rec[k])):
+                continue
+            f, p = signal.welch(rec[k], fs=1 / dt, nperseg=min(4096, rec[k].size))
+            ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s])
+        ax.set_xlim(0, 3.0)
+        ax.set_xlabel("ω [rad/s]")
+        ax.set_ylabel(f"PSD of {dof} [{dof_unit(dof)}²·s/rad]")
+        ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        out.append(write_figure_atomic(fig, folder / f"psd_{dof}.png"))
+        plt.close(fig)
+        fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
+        for s, rec in e.displacement.items():
+            if np.all(np.isfinite(rec[k])):
+                ax.plot(e.t, rec[k], lw=0.8, label=LABELS[s])
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(f"{dof} [{dof_unit(dof)}]")
+        ax.set_title(f"{dof_long_name(dof)} on the truth plant")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right")
+        fig.tight_layout()
+        out.append(write_figure_atomic(fig, folder / f"time_{dof}.png"))
+        plt.close(fig)
+    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+    w = np.linspace(0.01, 2.0, 800)
+    for f in e.controller.filters:
+        ax.plot(w, np.abs(f.response(w, dt)), label=f"segment {f.segment} ({f.btype})")
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("|gain|")
+    ax.set_title("Measurement filter bank (one filter per segment)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out.append(write_figure_atomic(fig, folder / "filter_bank.png"))
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(9, 4.5), dpi=110)
+    show = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
+    strategies = [s for s in e.displacement if s != "uncontrolled"]
+    width = 0.8 / max(len(strategies), 1)
+    for j, s in enumerate(strategies):
+        red = e.metrics["strategies"][s]["rms_reduction"]
+        vals = [100 * (red[d] if red[d] is not None and np.isfinite(red[d]) else np.nan) for d in show]
+        ax.bar(np.arange(len(show)) + j * width, vals, width, label=LABELS[s])
+    ax.set_xticks(np.arange(len(show)) + width * (len(strategies) - 1) / 2, show)
+    ax.axhline(50, color="k", ls="--", lw=0.8, label="dissertation: about 50 %")
+    ax.set_ylabel("RMS reduction [%]")
+    ax.set_title("RMS reduction on the truth plant")
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out.append(write_figure_atomic(fig, folder / "rms_reductions.png"))
+    plt.close(fig)
+    return out
+
+
+def render_evaluation_report(e: Evaluation) -> str:
+    """The comparison table and what it says."""
+    m = e.metrics
+    st = m["strategies"]
+    names = e.dof_names
+    L = ["# semisub: the whole spectrum on an independent truth plant\n",
+         f"Truth plant: Cummins equation, radiation memory fitted by a state space of order "
+         f"{m['radiation_fit']['order']} (R² kernel {m['radiation_fit']['r2_kernel']:.5f}, damping "
+         f"{m['radiation_fit']['r2_damping']:.5f}, added mass {m['radiation_fit']['r2_added_mass']:.5f}); "
+         f"sea: {len(e.sea_frequencies)} random-phase components {e.sea_frequencies[0]:.3g}–"
+         f"{e.sea_frequencies[-1]:.3g} rad/s; {e.t[-1]:.0f} s at T = {e.t[1] - e.t[0]:.3g} s. "
+         f"Segments controlled: {m['segments']}; single-segment demonstration: segment {m['single_segment']}.\n",
+         "## Filters (their phase lag enters the loop)\n",
+         "| segment | band [rad/s] | type | gain at Ω_i | phase lag at Ω_i |", "|---|---|---|---|---|"]
+    for f in m["filters"]:
+        up = "∞" if f["upper"] is None else f"{f['upper']:.4f}"
+        L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
+    L.append(f"\nAll-segment controller: one discrete LTI system of {e.controller.system.a.shape[0]} states, "
+             f"spectral radius {m['controller_eigenvalues_max_abs']:.6f}.\n")
+    L.append("## Results\n")
+    cols = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
+    L.append("| strategy | stability margin [1/s] | " + " | ".join(f"RMS {d} (reduction)" for d in cols)
+             + " | max q1 | RMS F_x [N] | peak F_x [N] | RMS M_ψ [N·m] | mean power [W] |")
+    L.append("|---|---|" + "---|" * len(cols) + "---|---|---|---|---|")
+    for s, r in st.items():
+        cells = []
+        for d in cols:
+            red = r["rms_reduction"][d]
+            cells.append(f"{r['rms'][d]:.4g} ({'—' if red is None or not np.isfinite(red) else f'{100 * red:.1f} %'})")
+        L.append(f"| {LABELS[s]} | {r['stability_margin']:.3g} | " + " | ".join(cells)
+                 + f" | {r['max'].get('q1', float('nan')):.4g} | {r['force_rms']['surge']:.4g} | {r['force_peak']['surge']:.4g} "
+                   f"| {r['force_rms']['pitch']:.4g} | {r['power_mean']:.4g} |")
+    L.append("\n## What the numbers say\n")
+    single, allseg = st["single_segment"], st["all_segments"]
+    worse = [d for d in cols if allseg["rms_reduction"][d] is not None and single["rms_reduction"][d] is not None
+             and allseg["rms_reduction"][d] < single["rms_reduction"][d]]
+    if worse:
+        L.append(f"The summed all-segment controller does **worse** than the single-segment one on "
+                 f"{', '.join(worse)}. Each segment's observer sees only its band: the lightly damped "
+                 "pitch resonance (≈ 0.24 rad/s on the BEM model) and the beam's free vibration lie "
+                 "outside most bands, and where they pass (segment 1's low-pass, the last segment's "
+                 "high-pass) they pass with a large phase lag (table above), so the summed damping of "
+                 "those modes is lower than the single unfiltered controller's. A fix: let the "
+                 "segment whose band holds a mode's resonance (or one unfiltered path) own that mode's "
+                 "control, and use the band filters only for the wave-frequency force estimates.\n")
+    else:
+        L.append("The summed all-segment controller does at least as well as the single-segment one on "
+                 "every DOF shown.\n")
+    for s, r in st.items():
+        if r["stability_margin"] < -1e-9:
+            w = m["least_stable_frequency"][s]
+            L.append(f"{LABELS[s]}: the closed loop on the truth plant is not asymptotically stable: "
+                     f"margin {r['stability_margin']:.3g} 1/s (growth time {-1 / r['stability_margin']:.3g} s) "
+                     f"for an eigenvalue at {w:.4g} rad/s. The truth plant has no structural damping, so "
+                     "modes the controller disturbs but does not damp can be pushed just across; over the "
+                     "run the growth is negligible, but it is a genuine spillover instability on this "
+                     "plant, not a numerical one.\n")
+    return "\n".join(L) + "\n"

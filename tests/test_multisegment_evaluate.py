@@ -1,0 +1,129 @@
+"""Issue: the whole spectrum — filter bank, summed controller, truth-plant evaluation."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import linalg, signal
+
+from semisub import load_config, segment_model
+from semisub.control.multisegment import BandFilter, build_controller, design_filter_bank, sos_state_space
+from semisub.design import design_segment
+from semisub.errors import DesignError
+from semisub.simulate import DiscreteSystem
+from semisub.simulate.scenario import closed_loop_system
+
+from .conftest import EXAMPLE
+
+WHOLE = Path(__file__).resolve().parents[1] / "examples" / "whole_spectrum.toml"
+
+
+def test_sos_state_space_matches_sosfilt():
+    sos = signal.butter(2, [0.3 / (2 * np.pi), 0.34 / (2 * np.pi)], btype="bandpass", fs=50.0, output="sos")
+    a, b, c, d = sos_state_space(sos)
+    x = np.random.default_rng(0).standard_normal(3000)
+    s = np.zeros(a.shape[0])
+    y = np.empty_like(x)
+    for k, xk in enumerate(x):
+        y[k] = (c @ s + d[:, 0] * xk)[0]
+        s = a @ s + b[:, 0] * xk
+    assert np.allclose(y, signal.sosfilt(sos, x), atol=1e-10 * np.abs(y).max())
+
+
+def test_filter_bank_edges_and_refusals():
+    edges = [(1, 0.0, 0.30), (2, 0.30, 0.34), (3, 0.34, np.inf)]
+    bank = design_filter_bank(edges, 0.02, "butter", 2)
+    assert [f.btype for f in bank] == ["lowpass", "bandpass", "highpass"]
+    g = bank[1].response(np.array([0.32, 0.1, 1.0]), 0.02)
+    assert abs(g[0]) == pytest.approx(1.0, abs=0.02) and abs(g[1]) < 0.05 and abs(g[2]) < 0.05
+    with pytest.raises(DesignError, match="overlap"):
+        design_filter_bank([(1, 0.0, 0.32), (2, 0.30, 0.34)], 0.02)
+    with pytest.raises(DesignError, match="empty"):
+        design_filter_bank([(2, 0.30, 0.30)], 0.02)
+    with pytest.raises(DesignError, match="orders 1..8"):
+        design_filter_bank(edges, 0.02, "butter", 0)
+    with pytest.raises(DesignError, match="Nyquist"):
+        design_filter_bank([(2, 100.0, 200.0)], 0.02, "butter", 2)
+
+
+def test_single_segment_controller_is_the_single_segment_design(example_model):
+    # The multi-segment controller with one segment and no filter, closed on the design plant,
+    # has the same eigenvalues as the issue-3 closed loop (plant + observer).
+    cfg = load_config(EXAMPLE)
+    m = segment_model(cfg)
+    d = design_segment(m, np.full(10, 1e-3), np.ones(10))
+    dt = cfg.simulation.time_step
+    ref = closed_loop_system(d, dt, "exact")
+    ctrl = build_controller([d], [BandFilter(2, 0.0, np.inf, "allpass", None)], dt).system
+    # design plant in modal coordinates, force input through Q_vᵀ, velocity measurement C*
+    from semisub.simulate import zoh
+
+    basis = m.basis
+    n = m.eom.n_dof
+    phi, gam = zoh(basis.lam, dt)
+    bp = gam @ basis.q[:n].T
+    cp = d.observer.c_star
+    a = np.block([[phi + bp @ ctrl.d @ cp, bp @ ctrl.c], [ctrl.b @ cp, ctrl.a]])
+    ev1 = np.sort_complex(linalg.eigvals(a))
+    ev2 = np.sort_complex(linalg.eigvals(ref.a))
+    assert np.allclose(ev1, ev2, atol=1e-10)
+
+
+@pytest.fixture(scope="module")
+def evaluation(tmp_path_factory):
+    pytest.importorskip("capytaine")
+    out = tmp_path_factory.mktemp("ev") / "out"
+    cache = tmp_path_factory.mktemp("bem")
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "evaluate", str(WHOLE), "--out", str(out),
+                           "--set", "evaluation.duration=60", "--set", "hydrodynamics.bem_panel_size=6.0",
+                           "--set", f'hydrodynamics.bem_cache_dir="{cache}"'], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_evaluate_writes_dataset_figures_report(evaluation):
+    import json
+
+    import xarray as xr
+
+    names = {p.name for p in evaluation.iterdir()}
+    assert names == {"evaluation.nc", "figures", "summary.json", "report.md"}
+    figs = {p.name for p in (evaluation / "figures").iterdir()}
+    assert {"psd_surge.png", "psd_pitch.png", "filter_bank.png", "rms_reductions.png"} <= figs
+    m = json.loads((evaluation / "summary.json").read_text())
+    assert set(m["strategies"]) == {"uncontrolled", "single_segment", "all_segments", "lqg"}
+    assert m["radiation_fit"]["r2_kernel"] > 0.99 and m["radiation_fit"]["r2_damping"] > 0.99
+    for s, r in m["strategies"].items():
+        assert {"rms", "max", "force_rms", "force_peak", "power_mean", "stability_margin"} <= r.keys()
+    assert len(m["filters"]) == 6
+    with xr.open_dataset(evaluation / "evaluation.nc", engine="h5netcdf") as ds:
+        assert list(ds["strategy"].values) == ["uncontrolled", "single_segment", "all_segments", "lqg"]
+        assert ds["surge"].attrs["units"] == "m" and ds["control_force_pitch"].attrs["units"] == "N·m"
+    report = (evaluation / "report.md").read_text()
+    assert "What the numbers say" in report and "phase lag" in report
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("override, needle", [
+    ("evaluation.segments=[2, 2]", "twice"),
+    ("evaluation.segments=[9]", "segments are 1..6"),
+    ("evaluation.filter_order=0", "filter_order"),
+    ("evaluation.filter_order=12", "filter_order"),
+    ("evaluation.truth_components=10", "coarser than the narrowest segment"),
+    ("evaluation.truth_frequency_range=[0.01, 5.0]", "truth_frequency_range"),
+])
+def test_bad_evaluation_input_exits_2(override, needle, tmp_path):
+    pytest.importorskip("capytaine")
+    proc = run("evaluate", str(WHOLE), "--out", str(tmp_path / "o"), "--set", override,
+               "--set", "hydrodynamics.bem_panel_size=8.0", "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"',
+               "--set", "evaluation.duration=5")
+    assert proc.returncode == 2, proc.stderr
+    assert needle in proc.stderr.strip().splitlines()[-1] and "Traceback" not in proc.stderr
+    assert not (tmp_path / "o").exists()
