@@ -104,7 +104,8 @@ def test_evaluate_writes_dataset_figures_report(evaluation):
         assert list(ds["strategy"].values) == ["uncontrolled", "single_segment", "all_segments", "lqg"]
         assert ds["surge"].attrs["units"] == "m" and ds["control_force_pitch"].attrs["units"] == "N·m"
     report = (evaluation / "report.md").read_text()
-    assert "What the numbers say" in report and "phase lag" in report
+    assert "What the numbers say" in report and "phase lag" in report and "frequency response" in report
+    assert "controller_frequency_response.png" in figs
 
 
 def run(*args):
@@ -118,6 +119,7 @@ def run(*args):
     ("evaluation.filter_order=12", "filter_order"),
     ("evaluation.truth_components=10", "coarser than the narrowest segment"),
     ("evaluation.truth_frequency_range=[0.01, 5.0]", "truth_frequency_range"),
+    ('evaluation.segment_overrides=[{segment = 9, set = []}]', "segment_overrides"),
 ])
 def test_bad_evaluation_input_exits_2(override, needle, tmp_path):
     pytest.importorskip("capytaine")
@@ -127,3 +129,17 @@ def test_bad_evaluation_input_exits_2(override, needle, tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert needle in proc.stderr.strip().splitlines()[-1] and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_segment_override_replaces_the_carried_rules(tmp_path):
+    pytest.importorskip("capytaine")
+    from semisub.evaluate import evaluate
+
+    cache = tmp_path / "bem"
+    base = ["hydrodynamics.bem_panel_size=8.0", f'hydrodynamics.bem_cache_dir="{cache}"',
+            "evaluation.duration=5", "evaluation.segments=[2, 3]"]
+    cfg = load_config(WHOLE, base + ['evaluation.segment_overrides=[{segment = 3, set = ["control.modes=[{mode = \\"elastic 1\\", weight = 3.0}]", "observer.targets=[]"]}]'])
+    e = evaluate(cfg)
+    d3 = e.controller.designs[1]
+    assert [x.mode.label for x in d3.imsc.modes] == ["elastic 1"] and d3.imsc.modes[0].weight == 3.0
+    assert [x.mode.label for x in e.controller.designs[0].imsc.modes][0] == "rigid 2"

@@ -90,3 +90,23 @@ def test_uncontrolled_variance_equals_the_spectral_integral(truth):
     integral = np.trapezoid([hv(w) * s for w, s in zip(ws, spec.density(ws))], ws)
     assert var == pytest.approx(discrete, rel=0.05)
     assert discrete == pytest.approx(integral, rel=0.03)
+
+
+def test_convolution_form_agrees_with_the_state_space_fit(truth):
+    from semisub.truth.cummins import simulate_convolution
+
+    _, h, plant = truth
+    n = plant.n_dof
+    spec = bretschneider(4.0, convention="standard")
+    part = equal_frequency_partition(spec, 100, 0.2, 1.5)
+    dt = 0.05
+    t = np.arange(0.0, 300.0, dt)
+    f = wave_forces(h, [0, 4], n, part.centres, part.amplitudes, np.random.default_rng(1).uniform(0, 2 * np.pi, 100), t)
+    u, _ = simulate_convolution(plant, f, dt)
+    phi, gam = zoh(plant.a, dt)
+    x, _ = simulate_lti(DiscreteSystem(phi, gam @ plant.b, np.eye(plant.a.shape[0]), np.zeros((plant.a.shape[0], n)), dt), f)
+    for k in (0, 1):  # surge, pitch: the radiation memory matters there
+        rel = np.sqrt(np.mean((x[n + k] - u[k]) ** 2)) / np.sqrt(np.mean(x[n + k] ** 2))
+        assert rel < 0.03, k
+    # the beam tip: same RMS (Newmark's period error shifts the phase of its free vibration)
+    assert np.sqrt(np.mean(u[2] ** 2)) == pytest.approx(np.sqrt(np.mean(x[n + 2] ** 2)), rel=0.02)

@@ -236,6 +236,13 @@ class ScenarioConfig(_Section):
     band_components: int = Field(20, ge=1, le=10000)
 
 
+class SegmentOverrideConfig(_Section):
+    """Overrides for one segment's design (dotted keys, as with --set)."""
+
+    segment: int = Field(ge=1)
+    set: tuple[str, ...] = ()
+
+
 class EvaluationConfig(_Section):
     """Whole-spectrum evaluation on the independent truth plant (``semisub evaluate``)."""
 
@@ -250,6 +257,7 @@ class EvaluationConfig(_Section):
     time_step: float = Field(0.02, gt=0, le=10)
     lqr_control_weight: float = Field(1e3, gt=0)
     seed: int = Field(7, ge=0)
+    segment_overrides: tuple[SegmentOverrideConfig, ...] = ()
 
 
 class Config(_Section):

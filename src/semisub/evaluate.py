@@ -185,8 +185,19 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     if single not in segs:
         raise ConfigError(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
     ref = segment_model(cfg, single)
+    overrides: dict[int, list[str]] = {}
+    for o in ev.segment_overrides:
+        if o.segment not in segs:
+            raise ConfigError(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
+        overrides.setdefault(o.segment, []).extend(o.set)
     models = []
     for s in segs:
+        if s in overrides:
+            from .config import apply_overrides, config_from_dict
+
+            cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s]))
+            models.append(segment_model(cfg_s, s))
+            continue
         m0 = segment_model(cfg, s)
         models.append(m0 if s == single else segment_model(transferred_config(cfg, ref, m0), s))
     say("truth plant")
@@ -262,7 +273,23 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                            "phase_lag_at_centre_deg": float(-np.degrees(np.angle(f.response(np.array([m.omega]), dt)[0]))),
                            "gain_at_centre": float(abs(f.response(np.array([m.omega]), dt)[0]))}
                           for f, m in zip(filters, models)]
-    metrics["controller_eigenvalues_max_abs"] = float(np.max(np.abs(allseg.eigenvalues)))
+    zc = allseg.eigenvalues
+    metrics["controller_eigenvalues_max_abs"] = float(np.max(np.abs(zc)))
+    lam = np.log(zc.astype(complex)) / dt
+    slow = lam[np.argsort(-lam.real)][:12]
+    metrics["controller_states"] = int(zc.size)
+    metrics["controller_least_damped"] = [[float(x.real), float(abs(x.imag))] for x in slow]
+    wr = np.array([0.1, 0.2, 0.24, 0.3, 0.32, 0.36, 0.4, 0.5, 0.64, 1.0, 2.4])
+    names_ = truth.dof_names
+    fr_all = allseg.frequency_response(wr)
+    fr_one = single_ctrl.frequency_response(wr)
+    si = {s_: k for k, s_ in enumerate(sensors)}
+    metrics["controller_frequency_response"] = {
+        "omega": wr.tolist(),
+        **{f"{lab}_{dof}": [float(abs(fr[i, names_.index(dof), si[dof]])) for i in range(wr.size)]
+           for lab, fr in (("all_segments", fr_all), ("single_segment", fr_one))
+           for dof in ("surge", "pitch") if dof in si},
+    }
     metrics["least_stable_frequency"] = worst
     metrics["segments"] = segs
     metrics["single_segment"] = single

@@ -100,6 +100,21 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     fig.tight_layout()
     out.append(write_figure_atomic(fig, folder / "filter_bank.png"))
     plt.close(fig)
+    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+    wf = np.linspace(0.02, 3.0, 400)
+    fr = e.controller.frequency_response(wf)
+    sens = list(e.controller.sensors)
+    for dof in ("surge", "pitch"):
+        if dof in sens and dof in names:
+            ax.semilogy(wf, np.abs(fr[:, names.index(dof), sens.index(dof)]), label=f"{dof}: force per measured {dof} velocity")
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel("|F/w| [N·s/m, N·m·s/rad]")
+    ax.set_title("All-segment controller frequency response")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    out.append(write_figure_atomic(fig, folder / "controller_frequency_response.png"))
+    plt.close(fig)
     fig, ax = plt.subplots(figsize=(9, 4.5), dpi=110)
     show = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
     strategies = [s for s in e.displacement if s != "uncontrolled"]
@@ -137,8 +152,20 @@ def render_evaluation_report(e: Evaluation) -> str:
     for f in m["filters"]:
         up = "∞" if f["upper"] is None else f"{f['upper']:.4f}"
         L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
-    L.append(f"\nAll-segment controller: one discrete LTI system of {e.controller.system.a.shape[0]} states, "
-             f"spectral radius {m['controller_eigenvalues_max_abs']:.6f}.\n")
+    L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states "
+             f"(filters, observers and gains of {len(m['segments'])} segments), spectral radius "
+             f"{m['controller_eigenvalues_max_abs']:.6f}. Its least damped eigenvalues (continuous "
+             "equivalents log z/T, 1/s): "
+             + ", ".join(f"{a:.4g} ± {b:.4g}i" for a, b in m["controller_least_damped"][:8]) + ".\n")
+    fr = m["controller_frequency_response"]
+    keys = [k for k in fr if k != "omega"]
+    L.append("Controller frequency response, force per measured velocity of the same DOF "
+             "(|F/w|; N·s/m, N·m·s/rad):\n")
+    L.append("| ω [rad/s] | " + " | ".join(keys) + " |")
+    L.append("|---|" + "---|" * len(keys))
+    for i, w in enumerate(fr["omega"]):
+        L.append(f"| {w:.3g} | " + " | ".join(f"{fr[k][i]:.4g}" for k in keys) + " |")
+    L.append("")
     L.append("## Results\n")
     cols = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
     L.append("| strategy | stability margin [1/s] | " + " | ".join(f"RMS {d} (reduction)" for d in cols)

@@ -324,3 +324,43 @@ def wave_forces(hydro: Hydrodynamics, idx: list[int], n_dof: int, frequencies: N
         x = np.asarray(hydro.excitation(w))[idx]
         out[: len(idx)] += (np.abs(x)[:, None] * a) * np.sin(w * t[None, :] + np.angle(x)[:, None] + p)
     return out
+
+
+def simulate_convolution(plant: TruthPlant, forces: NDArray, dt: float) -> tuple[NDArray, NDArray]:
+    """The uncontrolled truth plant with the radiation memory as a convolution (no state space).
+
+    Newmark average-acceleration steps of
+    ``(M* + M_∞) ü + Σ_j K(t − t_j) u̇_j Δt + K u = f`` with the kernel sampled at the step; the
+    current velocity's share of the integral (trapezoid weight ½) is solved implicitly.  It
+    serves to check the state-space fit of :func:`build_truth_plant`.  Returns displacement and
+    velocity (N × K).
+    """
+    rad = plant.radiation
+    n, nr = plant.n_dof, plant.n_rigid
+    steps = forces.shape[1]
+    tk = np.arange(0.0, rad.t[-1] + 0.5 * dt, dt)
+    kern = np.stack([[np.interp(tk, rad.t, rad.kernel[:, i, j]) for j in range(nr)] for i in range(nr)]).transpose(2, 0, 1)
+    m, kmat = plant.mass, plant.stiffness
+    u = np.zeros((n, steps))
+    v = np.zeros((n, steps))
+    a_prev = linalg.solve(m, forces[:, 0])
+    hist = np.zeros((kern.shape[0], nr))  # past rigid velocities, newest first
+    k0 = np.zeros((n, n))
+    k0[:nr, :nr] = 0.5 * dt * kern[0]
+    # effective matrix of the implicit Newmark step (β = 1/4, γ = 1/2)
+    lhs = m + 0.5 * dt * k0 + 0.25 * dt**2 * kmat
+    lu = linalg.lu_factor(lhs)
+    for k in range(1, steps):
+        hist = np.roll(hist, 1, axis=0)
+        hist[0] = v[:nr, k - 1]
+        # past part of the convolution, Δt Σ_{j≥1} K(jΔt) u̇_{k−j} (the kernel is ~0 at t_max)
+        conv = np.zeros(n)
+        conv[:nr] = dt * np.einsum("tij,tj->i", kern[1:], hist[:-1])
+        u_pred = u[:, k - 1] + dt * v[:, k - 1] + 0.25 * dt**2 * a_prev
+        v_pred = v[:, k - 1] + 0.5 * dt * a_prev
+        # (M + ½Δt·k0 + ¼Δt²K) a = f − K u_pred − (past convolution) − k0 v_pred
+        a = linalg.lu_solve(lu, forces[:, k] - kmat @ u_pred - conv - k0 @ v_pred)
+        u[:, k] = u_pred + 0.25 * dt**2 * a
+        v[:, k] = v_pred + 0.5 * dt * a
+        a_prev = a
+    return u, v
