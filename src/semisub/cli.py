@@ -9,6 +9,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any, Callable
 
@@ -60,6 +61,25 @@ def handles_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 def _load(config: Path, overrides: list[str] | None) -> Config:
     return load_config(config, overrides or [])
+
+
+@contextmanager
+def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bool = False):
+    """A progress bar over named steps; yields ``step(name)`` to call as each step starts."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
+                  transient=transient) as bar:
+        task = bar.add_task(title, total=len(steps))
+        seen: list[str] = []
+
+        def step(name: str) -> None:
+            if name in steps and name not in seen:
+                seen.append(name)
+                bar.update(task, completed=list(steps).index(name), description=f"{title}: {name}")
+
+        yield step
+        bar.update(task, completed=len(steps), description=f"{title}: done")
 
 
 def _json(obj: Any) -> None:
@@ -248,23 +268,11 @@ def run(
     set_: SetOpt = None,
 ) -> None:
     """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
     from .run import STEPS, run_job
 
     cfg = _load(config, set_)
-    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
-                  console=err, transient=False) as bar:
-        task = bar.add_task("semisub run", total=len(STEPS))
-        seen: list[str] = []
-
-        def step(name: str) -> None:
-            if name in STEPS and name not in seen:
-                seen.append(name)
-                bar.update(task, completed=len(seen) - 1, description=f"semisub run: {name}")
-
+    with _step_progress("semisub run", STEPS) as step:
         summary = run_job(cfg, out_dir, step)
-        bar.update(task, completed=len(STEPS), description="semisub run: done")
     claims = summary["run"]["claims"]
     out.print(f"wrote {out_dir}/results.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
     out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%} (dissertation: about 50 %); "
@@ -341,24 +349,14 @@ def evaluate(
     """All segments at once, single segment and LQG against uncontrolled, on the truth plant."""
     import json as _j
 
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
     from .evaluate import evaluate as run_evaluation
     from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
     from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     cfg = _load(config, set_)
-    steps = ["segment designs", "truth plant", "uncontrolled", "single segment", "all segments", "lqg", "metrics"]
-    with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
-                  transient=True) as bar:
-        task = bar.add_task("semisub evaluate", total=len(steps))
-
-        def step(name: str) -> None:
-            if name in steps:
-                bar.update(task, completed=steps.index(name), description=f"semisub evaluate: {name}")
-
+    steps = ("segment designs", "truth plant", "uncontrolled", "single segment", "all segments", "lqg", "metrics")
+    with _step_progress("semisub evaluate", steps, transient=True) as step:
         e = run_evaluation(cfg, step)
-        bar.update(task, completed=len(steps))
     with atomic_directory(out_dir) as stage:
         write_netcdf_atomic(evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json"))), stage / "evaluation.nc")
         evaluation_figures(e, stage / "figures")
