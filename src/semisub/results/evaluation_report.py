@@ -62,12 +62,17 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     for dof in [d for d in ("surge", "pitch", "q1") if d in names]:
         k = names.index(dof)
         fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+        top = 0.0
         for s, rec in e.displacement.items():
             if not np.all(np.isfinite(rec[k])):
                 continue
-            f, p = signal.welch(rec[k], fs=1 / dt, nperseg=min(4096, rec[k].size))
+            # two half-overlapping Hann segments of half the record: Δω ≈ 4π/duration
+            f, p = signal.welch(rec[k], fs=1 / dt, nperseg=max(16, rec[k].size // 2))
             ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s])
+            top = max(top, float(np.max(p / (2 * np.pi))))
         ax.set_xlim(0, 3.0)
+        if top > 0:
+            ax.set_ylim(top * 1e-8, top * 3)
         ax.set_xlabel("ω [rad/s]")
         ax.set_ylabel(f"PSD of {dof} [{dof_unit(dof)}²·s/rad]")
         ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
