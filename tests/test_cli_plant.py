@@ -119,3 +119,21 @@ def test_printed_mass_matrix_reproduces_the_higher_table_5_2_eigenvalues():
     assert max(printed) < 0.09
     assert sum(printed) < 0.5 * sum(consistent)
     assert len(TABLE_5_2_OPEN_LOOP) == 11
+
+
+def test_mass_matrix_not_positive_definite_exits_2(tmp_path):
+    import numpy as np
+
+    from semisub.hydro import FittedHydrodynamics, TabulatedHydrodynamics
+    from semisub.hydro.tabulated_io import write_hydrodynamics
+
+    f = FittedHydrodynamics()
+    grid = np.linspace(0.31, 0.5, 4)
+    am = np.array([f.added_mass(w) for w in grid])
+    am[:, 0, 0] = -5e8  # a negative surge added mass larger than the platform's mass
+    tab = TabulatedHydrodynamics(grid, am, np.array([f.radiation_damping(w) for w in grid]),
+                                 np.array([f.excitation(w) for w in grid]), f.hydrostatic_stiffness)
+    path = write_hydrodynamics(tab, tmp_path / "neg.nc")
+    proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set", f'hydrodynamics.file="{path}"')
+    assert proc.returncode == 2 and "not positive definite" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
