@@ -175,17 +175,6 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> tuple[Mode, float, NDArr
     return mode, r, k, g, complex(ev[np.argmax(ev.imag)])
 
 
-def _sort_like_modes(basis: ModalBasis, a: NDArray) -> NDArray[np.complex128]:
-    """Eigenvalues of a closed-loop matrix, matched one-to-one to the open-loop modes."""
-    ev = list(linalg.eigvals(a))
-    out: list[complex] = []
-    # Greedy match: each open-loop eigenvalue, in mode order, takes its nearest remaining one.
-    for lam in basis.eigenvalues:
-        k = int(np.argmin([abs(z - lam) for z in ev]))
-        out.append(ev.pop(k))
-    return np.array(out)
-
-
 def design_imsc(
     basis: ModalBasis,
     a: NDArray,
@@ -271,9 +260,9 @@ def design_imsc(
         physical_gain=force_gain,
         applied=applied,
         actuator_dofs=tuple(actuator_dofs) if actuator_dofs else tuple(dof_names),
-        closed_loop_design=_sort_like_modes(basis, design_cl),
-        closed_loop_realised=_sort_like_modes(basis, realised_cl),
-        closed_loop_applied=_sort_like_modes(basis, applied_cl),
+        closed_loop_design=basis.match_eigenvalues(linalg.eigvals(design_cl)),
+        closed_loop_realised=basis.match_eigenvalues(linalg.eigvals(realised_cl)),
+        closed_loop_applied=basis.match_eigenvalues(linalg.eigvals(applied_cl)),
         displacement_residual=resid,
         modal_applied_gain=modal_applied,
     )

@@ -206,13 +206,12 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
         uniq = list(dict.fromkeys(cf))
         if len(uniq) < 3:
             raise HydrodynamicsError(f"{label} has a degenerate panel (fewer than 3 distinct vertices)")
-        p = verts[[f[k] for k in range(len(f)) if cf[k] in uniq][: len(f)]]
         # Area vector of a planar polygon (Newell's method).
-        poly = verts[[f[k] for k in range(len(f))]]
+        poly = verts[list(f)]
         area_vec = 0.5 * np.sum(np.cross(poly, np.roll(poly, -1, axis=0)), axis=0)
         a = float(np.linalg.norm(area_vec))
         if a <= (tol * scale) ** 2:
-            raise HydrodynamicsError(f"{label} has a zero-area panel near {p.mean(axis=0).round(3).tolist()}")
+            raise HydrodynamicsError(f"{label} has a zero-area panel near {poly.mean(axis=0).round(3).tolist()}")
         areas.append(a)
         normals.append(area_vec / a)
         centres.append(poly.mean(axis=0))

@@ -136,6 +136,16 @@ class ModalBasis:
             out.extend([m.eigenvalue] if m.kind == "real" else [m.eigenvalue, m.eigenvalue.conjugate()])
         return np.array(out)
 
+    def match_eigenvalues(self, values: NDArray) -> NDArray[np.complex128]:
+        """Eigenvalues of a modified system (closed loop, observer), one per open-loop
+        eigenvalue, in mode order: each open-loop λ takes its nearest remaining value."""
+        pool = list(np.asarray(values, complex))
+        out = []
+        for lam in self.eigenvalues:
+            k = int(np.argmin([abs(z - lam) for z in pool]))
+            out.append(pool.pop(k))
+        return np.array(out)
+
     def mode(self, mode_class: str, number: int) -> Mode:
         """The mode ``number`` (1-based) of ``mode_class``; raises naming what exists."""
         same = [m for m in self.modes if m.mode_class == mode_class]

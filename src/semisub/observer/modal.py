@@ -75,15 +75,6 @@ class ObserverDesign:
     method: str
 
 
-def _match(basis: ModalBasis, values: NDArray) -> NDArray[np.complex128]:
-    ev = list(values)
-    out = []
-    for lam in basis.eigenvalues:
-        k = int(np.argmin([abs(z - lam) for z in ev]))
-        out.append(ev.pop(k))
-    return np.array(out)
-
-
 def _observed_columns(modes: list[Mode]) -> list[int]:
     cols: list[int] = []
     for m in modes:
@@ -368,7 +359,7 @@ def design_observer(
                                                  [m.size for m in keep])
         else:
             raise DesignError(f"observer.method = {method!r} is not allowed: use 'place' or 'kalman'")
-    obs_ev = _match(basis, linalg.eigvals(lam - mu @ c_star))
+    obs_ev = basis.match_eigenvalues(linalg.eigvals(lam - mu @ c_star))
     comb = combined_system(lam, g, g_applied, mu, c_star)
     comb_ev = linalg.eigvals(comb)
     scale = max(np.abs(comb_ev).max(), 1.0)
