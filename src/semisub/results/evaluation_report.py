@@ -194,9 +194,11 @@ def render_evaluation_report(e: Evaluation) -> str:
                  "pitch resonance (≈ 0.24 rad/s on the BEM model) and the beam's free vibration lie "
                  "outside most bands, and where they pass (segment 1's low-pass, the last segment's "
                  "high-pass) they pass with a large phase lag (table above), so the summed damping of "
-                 "those modes is lower than the single unfiltered controller's. A fix: let the "
-                 "segment whose band holds a mode's resonance (or one unfiltered path) own that mode's "
-                 "control, and use the band filters only for the wave-frequency force estimates.\n")
+                 "those modes is lower than the single unfiltered controller's. A second cause: each "
+                 "segment's observer models only its own segment's force, while the plant receives the "
+                 "sum. A fix: let one segment (the one whose band holds a mode's resonance, or one "
+                 "unfiltered path) own each mode's control and observation, and use the band filters "
+                 "only for the wave-frequency force estimates.\n")
     else:
         L.append("The summed all-segment controller does at least as well as the single-segment one on "
                  "every DOF shown.\n")
