@@ -134,6 +134,25 @@ class SuperstructureConfig(_Section):
         return self.youngs_modulus * self.area_moment
 
 
+MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
+"""The four ways to set a controlled mode's weight; exactly one is given per mode."""
+
+
+def mode_settings_error(label: str, values: Any) -> str | None:
+    """The one-line reason a controlled mode's settings are invalid, or None.
+
+    ``values`` has the attributes of :data:`MODE_SETTINGS` (a config entry or a ModeRequest).
+    """
+    given = [k for k in MODE_SETTINGS if getattr(values, k) is not None]
+    if len(given) != 1:
+        return (f"control mode {label}: give exactly one of {', '.join(MODE_SETTINGS)} "
+                f"(got {', '.join(given) or 'none'})")
+    w = values.weight
+    if w is not None and (not math.isfinite(w) or w <= 0):
+        return f"control mode {label}: weight = {w!r} is not allowed: must be > 0"
+    return None
+
+
 def _mode_label(v: str, key: str) -> str:
     parts = str(v).split()
     if len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not parts[1].isdigit() or int(parts[1]) < 1:
@@ -159,17 +178,9 @@ class ControlModeConfig(_Section):
 
     @model_validator(mode="after")
     def _one(self) -> "ControlModeConfig":
-        given = [k for k in ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
-                 if getattr(self, k) is not None]
-        if len(given) != 1:
-            raise ValueError(
-                f"control mode {self.mode!r}: give exactly one of weight, closed_loop_eigenvalue, "
-                f"target_real_part, target_damping_ratio (got {', '.join(given) or 'none'})"
-            )
-        if self.weight is not None and self.weight <= 0:
-            raise ValueError(
-                f"control.modes.weight = {self.weight!r} for {self.mode!r} is not allowed: must be > 0"
-            )
+        problem = mode_settings_error(self.mode, self)
+        if problem:
+            raise ValueError(problem)
         return self
 
 

@@ -26,6 +26,7 @@ from .observer import measurement_matrix
 from .pipeline import SegmentModel, build_beam, build_hydrodynamics, build_partition, build_platform, build_spectrum, segment_model
 from .sea import equal_frequency_partition
 from .simulate.discrete import DiscreteSystem, simulate_lti, zoh
+from .simulate.scenario import noise_rms_rule
 from .truth import TruthPlant, build_truth_plant
 from .truth.cummins import wave_forces
 
@@ -218,15 +219,14 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("uncontrolled")
     states_u, _ = simulate_lti(truth_d, fwave)
     clean = c_meas @ states_u
-    noise_rms = cfg.observer.noise_fraction * np.sqrt(np.mean(clean**2, axis=1))
-    if cfg.observer.noise_rms:
-        noise_rms = np.asarray(cfg.observer.noise_rms, float)
+    clean_rms = np.sqrt(np.mean(clean**2, axis=1))
+    noise_rms = noise_rms_rule(cfg.observer, sensors, clean_rms)
     noise = rng.standard_normal((len(sensors), t.size)) * noise_rms[:, None]
     say("segment designs")
     designs = []
     for s, m in zip(segs, models):
         try:
-            designs.append(design_segment(m, noise_rms, np.sqrt(np.mean(clean**2, axis=1))))
+            designs.append(design_segment(m, noise_rms, clean_rms))
         except DesignError as exc:
             raise DesignError(f"segment {s} (Ω = {m.omega:.4g} rad/s): {exc}") from None
     edges = [(s, float(part.edges[s - 1]), float(part.edges[s])) for s in segs]

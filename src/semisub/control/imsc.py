@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
+from ..config import mode_settings_error
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
 from .riccati import (
@@ -142,15 +143,9 @@ def _find_partner(basis: ModalBasis, mode: Mode, controlled: set[int],
 def design_mode(basis: ModalBasis, req: ModeRequest) -> tuple[Mode, float, NDArray, NDArray, complex]:
     """Weight, Riccati solution, gain block and closed-loop eigenvalue for one mode."""
     mode = basis.mode(req.mode_class, req.number)
-    given = [k for k in ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
-             if getattr(req, k) is not None]
-    if len(given) != 1:
-        raise DesignError(
-            f"control mode {req.label}: give exactly one of weight, closed_loop_eigenvalue, "
-            f"target_real_part, target_damping_ratio (got {', '.join(given) or 'none'})"
-        )
-    if req.weight is not None and (not np.isfinite(req.weight) or req.weight <= 0):
-        raise DesignError(f"control mode {req.label}: weight = {req.weight!r} is not allowed: must be > 0")
+    problem = mode_settings_error(req.label, req)
+    if problem:
+        raise DesignError(problem)
     if mode.kind == "real":
         alpha = mode.eigenvalue.real
         if req.target_real_part is not None or req.target_damping_ratio is not None:

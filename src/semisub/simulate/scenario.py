@@ -253,12 +253,9 @@ def sensor_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.
     return np.sqrt(np.mean(clean**2, axis=1))
 
 
-def measurement_noise_rms(model: SegmentModel, method: str = "modal",
-                          signal_rms: NDArray | None = None) -> NDArray[np.float64]:
-    """Noise RMS per sensor: ``observer.noise_rms``, or ``noise_fraction`` × the sensor's
-    noise-free uncontrolled RMS (:func:`sensor_signal_rms`)."""
-    oc = model.config.observer
-    sensors = sensor_names(model)
+def noise_rms_rule(oc, sensors: tuple[str, ...], signal_rms) -> NDArray[np.float64]:
+    """``observer.noise_rms`` if given (one per sensor), else ``noise_fraction`` × ``signal_rms``
+    (a callable is only evaluated when needed)."""
     if oc.noise_rms:
         if len(oc.noise_rms) != len(sensors):
             raise SimulationError(
@@ -266,8 +263,16 @@ def measurement_noise_rms(model: SegmentModel, method: str = "modal",
                 f"sensors ({', '.join(sensors)})"
             )
         return np.asarray(oc.noise_rms, float)
-    sig = sensor_signal_rms(model, method) if signal_rms is None else np.asarray(signal_rms, float)
-    return oc.noise_fraction * sig
+    sig = signal_rms() if callable(signal_rms) else signal_rms
+    return oc.noise_fraction * np.asarray(sig, float)
+
+
+def measurement_noise_rms(model: SegmentModel, method: str = "modal",
+                          signal_rms: NDArray | None = None) -> NDArray[np.float64]:
+    """Noise RMS per sensor (:func:`noise_rms_rule`) on the design plant's noise-free
+    uncontrolled signal (:func:`sensor_signal_rms`)."""
+    sig = (lambda: sensor_signal_rms(model, method)) if signal_rms is None else signal_rms
+    return noise_rms_rule(model.config.observer, sensor_names(model), sig)
 
 
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
