@@ -100,7 +100,7 @@ def test_dataset_has_units_long_names_and_provenance(run_dir):
 
 
 def test_interrupted_run_leaves_no_partial_files(tmp_path, monkeypatch):
-    import semisub.run as runmod
+    import semisub.results.job as runmod
     from semisub import load_config
 
     def boom(*_a, **_k):

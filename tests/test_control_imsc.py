@@ -117,5 +117,5 @@ def test_actuator_set_shows_spillover(example_model, design):
     # The spillover pushes some undamped residual modes to the right half-plane (a known
     # IMSC hazard): the eigenvalues say so, rather than the design pretending otherwise.
     assert max(z.real for z in cl6[6:]) > 0
-    with pytest.raises(DesignError, match="actuators"):
+    with pytest.raises(DesignError, match="actuator DOF .bogus."):
         design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, ("bogus",), m.eom.dof_names)

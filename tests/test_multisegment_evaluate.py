@@ -15,7 +15,6 @@ from semisub.control.multisegment import BandFilter, build_controller, design_fi
 from semisub.design import design_segment
 from semisub.errors import DesignError
 from semisub.simulate import DiscreteSystem
-from semisub.simulate.scenario import closed_loop_system
 
 from .conftest import EXAMPLE
 
@@ -57,8 +56,8 @@ def test_single_segment_controller_is_the_single_segment_design(example_model):
     m = segment_model(cfg)
     d = design_segment(m, np.full(10, 1e-3), np.ones(10))
     dt = cfg.simulation.time_step
-    ref = closed_loop_system(d, dt, "exact")
-    ctrl = build_controller([d], [BandFilter(2, 0.0, np.inf, "allpass", None)], dt).system
+    ref = d.closed_loop(dt, "exact")
+    ctrl = build_controller([d.segment_controller(dt)], [BandFilter(2, 0.0, np.inf, "allpass", None)], dt).system
     # design plant in modal coordinates, force input through Q_vᵀ, velocity measurement C*
     from semisub.simulate import zoh
 
@@ -140,6 +139,6 @@ def test_segment_override_replaces_the_carried_rules(tmp_path):
             "evaluation.duration=5", "evaluation.segments=[2, 3]"]
     cfg = load_config(WHOLE, base + ['evaluation.segment_overrides=[{segment = 3, set = ["control.modes=[{mode = \\"elastic 1\\", weight = 3.0}]", "observer.targets=[]"]}]'])
     e = evaluate(cfg)
-    d3 = e.controller.designs[1]
+    d3 = e.designs[1]
     assert [x.mode.label for x in d3.imsc.modes] == ["elastic 1"] and d3.imsc.modes[0].weight == 3.0
-    assert [x.mode.label for x in e.controller.designs[0].imsc.modes][0] == "rigid 2"
+    assert [x.mode.label for x in e.designs[0].imsc.modes][0] == "rigid 2"

@@ -9,7 +9,7 @@ from scipy import linalg
 
 from semisub.control import ModeRequest, design_imsc
 from semisub.errors import DesignError
-from semisub.observer import combined_system, design_observer, measurement_matrix
+from semisub.observer import ObserverOptions, combined_system, design_observer, measurement_matrix
 from semisub.observer.modal import kalman_observer_gain, place_observer_gain
 
 from .test_control_imsc import REQUESTS
@@ -40,7 +40,7 @@ def test_measurement_matrix_selects_velocities(example_model):
 def test_observer_eigenvalues_at_targets(setup, placement):
     m, d, observed, targets = setup
     o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                        d.modal_applied_gain, "place", targets, placement)
+                        d.modal_applied_gain, targets=targets, options=ObserverOptions(placement=placement))
     ev = o.observer_eigenvalues
     lam = linalg.eigvals(m.basis.lam - o.mu @ o.c_star)
     assert np.allclose(np.sort_complex(ev), np.sort_complex(lam))
@@ -67,9 +67,9 @@ def _off_block(m, o, observed):
 def test_decoupled_observer_error_is_block_diagonal(setup):
     m, d, observed, targets = setup
     dec = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                          d.modal_applied_gain, "place", targets, "decoupled")
+                          d.modal_applied_gain, targets=targets, options=ObserverOptions(placement="decoupled"))
     full = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                           d.modal_applied_gain, "place", targets, "full")
+                           d.modal_applied_gain, targets=targets, options=ObserverOptions(placement="full"))
     assert _off_block(m, dec, observed) < 1e-7
     assert _off_block(m, full, observed) > 1e-3  # the full placement couples the modes' errors
 
@@ -77,7 +77,8 @@ def test_decoupled_observer_error_is_block_diagonal(setup):
 def test_separation_principle_with_exact_imsc(setup):
     # With G_a = G (exact modal control) Eq. 4.60 is block triangular.
     m, d, observed, targets = setup
-    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain, d.gain, "place", targets)
+    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain, d.gain, targets=targets,
+                        options=ObserverOptions(placement="decoupled"))
     comb = linalg.eigvals(combined_system(m.basis.lam, d.gain, d.gain, o.mu, o.c_star))
     parts = np.concatenate([linalg.eigvals(m.basis.lam + d.gain), linalg.eigvals(m.basis.lam - o.mu @ o.c_star)])
     assert np.allclose(np.sort_complex(comb), np.sort_complex(parts), atol=1e-8)
@@ -87,7 +88,7 @@ def test_unstable_combined_system_is_refused(setup):
     m, d, observed, targets = setup
     with pytest.raises(DesignError, match="unstable"):
         design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                        -3 * d.gain, "place", targets)
+                        -3 * d.gain, targets=targets)
 
 
 def test_unplaceable_targets_are_refused(setup):
@@ -95,14 +96,14 @@ def test_unplaceable_targets_are_refused(setup):
     zero = m.basis.mode("rigid", 1)
     with pytest.raises(DesignError, match="unobservable"):
         design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                        d.modal_applied_gain, "place", {**targets, zero.index: -0.01})
+                        d.modal_applied_gain, targets={**targets, zero.index: -0.01})
     with pytest.raises(DesignError, match="negative real part"):
         design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                        d.modal_applied_gain, "place", {**targets, m.basis.mode("elastic", 1).index: 0.1 + 2j})
+                        d.modal_applied_gain, targets={**targets, m.basis.mode("elastic", 1).index: 0.1 + 2j})
     # A mode the sensors cannot see: pitch measured nowhere but the beam can't fix surge 2
     with pytest.raises(DesignError, match="unobservable|cannot"):
         design_observer(m.basis, m.eom.dof_names, ("q8",), observed, d.gain,
-                        d.modal_applied_gain, "place", targets, "decoupled")
+                        d.modal_applied_gain, targets=targets, options=ObserverOptions(placement="decoupled"))
 
 
 def test_place_observer_gain_on_a_small_system_matches_place_poles():
@@ -129,7 +130,8 @@ def test_min_noise_gain_injects_less_noise_than_the_other_placements(setup):
     gains = {}
     for placement in ("min_noise", "decoupled", "full"):
         o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
-                            d.modal_applied_gain, "place", targets, placement, sigma)
+                            d.modal_applied_gain, targets=targets,
+                            options=ObserverOptions(placement=placement, noise_weights=sigma))
         gains[placement] = np.linalg.norm(o.mu * sigma[None, :])
     assert gains["min_noise"] < 0.2 * gains["full"]
     assert gains["min_noise"] < 0.2 * gains["decoupled"]

@@ -10,8 +10,9 @@ from scipy import linalg, signal
 from semisub import load_config, segment_model
 from semisub.design import design_segment
 from semisub.errors import SimulationError
-from semisub.simulate import DiscreteSystem, closed_loop_system, euler, simulate_lti, simulate_segment, zoh
-from semisub.simulate.scenario import measurement_noise_rms
+from semisub.run import simulate_segment
+from semisub.scenario import measurement_noise_rms, scenario_forces
+from semisub.simulate import DiscreteSystem, euler, open_loop_system, simulate_lti, zoh
 
 from .conftest import EXAMPLE
 
@@ -67,7 +68,7 @@ def short_design():
 def test_closed_loop_trajectory_equals_python_control(short_design):
     design, nr = short_design
     res = simulate_segment(design, noise_rms=nr)
-    sys = closed_loop_system(design, 0.01, "exact")
+    sys = design.closed_loop(0.01, "exact")
     noise = res.forces.unit_noise * nr[:, None]
     u = np.vstack([res.forces.actual, res.forces.estimated, noise])
     ref = ct.forced_response(ct.ss(sys.a, sys.b, sys.c, sys.d, 0.01), T=res.forces.t, U=u).outputs
@@ -107,8 +108,15 @@ def test_same_draws_for_both_runs_and_reproducible(short_design):
     b = simulate_segment(design, noise_rms=nr)
     assert np.array_equal(a.displacement["controlled"], b.displacement["controlled"])
     assert a.forces.random_phase == b.forces.random_phase
-    # The controlled run's plant force is the uncontrolled one's (same draws).
-    assert a.forces.actual is not None and np.all(np.isfinite(a.forces.actual))
+    # Same draws: the scenario drawn afresh from the seed is the one both runs used, and the
+    # uncontrolled record is the open-loop plant driven by exactly that force.
+    m = design.model
+    fresh = scenario_forces(m, len(design.observer.sensors))
+    assert np.array_equal(fresh.actual, a.forces.actual) and np.array_equal(fresh.unit_noise, a.forces.unit_noise)
+    _, y = simulate_lti(open_loop_system(m.basis, design.observer.c_star, 0.01), fresh.actual, method="loop")
+    n = m.eom.n_dof
+    scale = np.abs(y[n:2 * n]).max(axis=1, keepdims=True)
+    assert np.all(np.abs(a.displacement["uncontrolled"] - y[n:2 * n]) <= 1e-9 * scale)
 
 
 def test_band_random_unmodelled_force_has_the_requested_rms(short_design):

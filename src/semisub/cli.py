@@ -151,9 +151,9 @@ def spectrum(
     if plot is not None:
         if plot.suffix.lower() != ".png":
             _fail(f"--plot {str(plot)!r} is not allowed: the file name must end in .png")
-        from .results.plots import plot_partition
+        from .results.plots import plot_partition, save_figure
 
-        plot_partition(spec, part, plot, highlight=cfg.sea.segment)
+        save_figure(plot_partition(spec, part, highlight=cfg.sea.segment), plot)
         summary["plot"] = str(plot)
     if json_:
         _json(summary)
@@ -212,11 +212,12 @@ def beam(
 @handles_errors
 def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop, closed-loop and observer eigenvalues beside Table 5.2, with G_C and μ."""
+    from .design import design_segment
+    from .pipeline import segment_model
     from .results.summary import design_summary
-    from .run import design_from_config
 
     cfg = _load(config, set_)
-    d, _ = design_from_config(cfg)
+    d = design_segment(segment_model(cfg))
     summary = design_summary(d)
     if json_:
         _json(summary)
@@ -268,7 +269,7 @@ def run(
     set_: SetOpt = None,
 ) -> None:
     """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
-    from .run import STEPS, run_job
+    from .results.job import STEPS, run_job
 
     cfg = _load(config, set_)
     with _step_progress("semisub run", STEPS) as step:
@@ -373,8 +374,27 @@ def evaluate(
     out.print(f"wrote {out_dir}/evaluation.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
 
 
+def _configure_process() -> None:
+    """What only the command line may decide: a non-interactive Matplotlib backend, and library
+    log records (Capytaine's) on stderr, warnings and above, so that stdout carries only the
+    requested output."""
+    import logging
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(name)s: %(levelname)s: %(message)s"))
+    for name in ("capytaine", "semisub"):
+        lg = logging.getLogger(name)
+        lg.handlers = [handler]
+        lg.setLevel(logging.WARNING if name == "semisub" else logging.ERROR)
+        lg.propagate = False
+
+
 def main() -> None:
     """Console entry point."""
+    _configure_process()
     app()
 
 

@@ -16,8 +16,17 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from .control.imsc import ModeRequest, mode_settings_error
 from .conventions import RIGID_DOFS
 from .errors import ConfigError
+from .settings import (
+    CaseSettings,
+    ControlSettings,
+    ObserverSettings,
+    ScenarioSettings,
+    SeaDescription,
+    SimulationSettings,
+)
 
 
 class _Section(BaseModel):
@@ -134,25 +143,6 @@ class SuperstructureConfig(_Section):
         return self.youngs_modulus * self.area_moment
 
 
-MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
-"""The four ways to set a controlled mode's weight; exactly one is given per mode."""
-
-
-def mode_settings_error(label: str, values: Any) -> str | None:
-    """The one-line reason a controlled mode's settings are invalid, or None.
-
-    ``values`` has the attributes of :data:`MODE_SETTINGS` (a config entry or a ModeRequest).
-    """
-    given = [k for k in MODE_SETTINGS if getattr(values, k) is not None]
-    if len(given) != 1:
-        return (f"control mode {label}: give exactly one of {', '.join(MODE_SETTINGS)} "
-                f"(got {', '.join(given) or 'none'})")
-    w = values.weight
-    if w is not None and (not math.isfinite(w) or w <= 0):
-        return f"control mode {label}: weight = {w!r} is not allowed: must be > 0"
-    return None
-
-
 def _mode_label(v: str, key: str) -> str:
     parts = str(v).split()
     if len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not parts[1].isdigit() or int(parts[1]) < 1:
@@ -260,7 +250,7 @@ class EvaluationConfig(_Section):
     segments: tuple[int, ...] = ()
     single_segment: int | None = Field(None, ge=1)
     filter_type: Literal["butter", "cheby1", "bessel"] = "butter"
-    filter_order: int = 2
+    filter_order: int = Field(2, ge=1, le=8)
     truth_components: int = Field(300, ge=1, le=20000)
     truth_frequency_range: tuple[float, float] = (0.15, 1.9)
     radiation_order: int = Field(16, ge=1, le=40)
@@ -273,6 +263,27 @@ class EvaluationConfig(_Section):
 
 class Config(_Section):
     """The whole configuration; each stage reads its own section."""
+
+    def case_settings(self) -> CaseSettings:
+        """The plain settings the design and the run of one segment read."""
+        c, o, s, sc = self.control, self.observer, self.simulation, self.scenario
+        requests = tuple(
+            ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), m.weight, m.closed_loop_eigenvalue,
+                        m.target_real_part, m.target_damping_ratio)
+            for m in c.modes)
+        return CaseSettings(
+            control=ControlSettings(requests, tuple(c.actuators)),
+            observer=ObserverSettings(
+                method=o.method, placement=o.placement, control_model=o.control_model,
+                sensors=tuple(o.sensors), observed=tuple(o.observed),
+                targets=tuple((tg.mode, complex(*tg.eigenvalue)) for tg in o.targets),
+                noise_fraction=o.noise_fraction, noise_rms=tuple(o.noise_rms),
+                process_noise_intensity=o.process_noise_intensity),
+            simulation=SimulationSettings(s.duration, s.time_step, s.integrator, s.initial_state),
+            scenario=ScenarioSettings(sc.unmodelled, sc.unmodelled_fraction, sc.band_components),
+            sea=SeaDescription(self.sea.spectrum, self.sea.convention, self.sea.significant_wave_height),
+            seed=self.sea.seed,
+        )
 
     sea: SeaConfig = SeaConfig()
     hydrodynamics: HydrodynamicsConfig = HydrodynamicsConfig()
@@ -344,7 +355,7 @@ def _top_level() -> list[str]:
 
 def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
     e = err.errors()[0]
-    loc = ".".join(str(p) for p in e["loc"] if not isinstance(p, int) or True)
+    loc = ".".join(str(p) for p in e["loc"])
     msg = e["msg"]
     if msg.startswith("Value error, "):
         return msg[len("Value error, "):]

@@ -1,30 +1,48 @@
-"""Controller and observer design of one segment from its configuration (Sections 4.3–4.4)."""
+"""Controller and observer design of one segment (Sections 4.3–4.4): the one entry point.
+
+:func:`design_segment` is what ``semisub design``, ``semisub run`` and the library call alike:
+the model carries its :class:`~semisub.settings.CaseSettings`, and the measurement-noise level
+the observer is weighted with is computed from the same scenario the run simulates, so the
+design is the same bit for bit whichever way it is asked for.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
-from .control import ImscDesign, ModeRequest, design_imsc
-from .errors import DesignError
+from .control import ImscDesign, design_imsc
+from .control.multisegment import SegmentController
+from .errors import DesignError, keyed
 from .modal import Mode
-from .observer import ObserverDesign, design_observer
+from .observer import ObserverDesign, ObserverOptions, design_observer
 from .pipeline import SegmentModel
+from .simulate import DiscreteSystem, closed_loop_system, observer_transition
 
 
 @dataclass(frozen=True)
 class SegmentDesign:
-    """A segment's plant model with its IMSC gains and modal observer."""
+    """A segment's plant model with its IMSC gains and modal observer.
+
+    Attributes
+    ----------
+    model : SegmentModel
+    imsc : ImscDesign
+    observer : ObserverDesign
+    noise_rms : (ℓ,) [sensor units]  the measurement-noise RMS the design assumed.
+    """
 
     model: SegmentModel
     imsc: ImscDesign
     observer: ObserverDesign
+    noise_rms: NDArray[np.float64]
 
     @property
     def observer_gain_model(self) -> np.ndarray:
-        """The modal control the observer assumes (G_a or G, ``observer.control_model``)."""
-        if self.model.config.observer.control_model == "applied":
+        """The modal control the observer assumes (G_a or G, ``ObserverSettings.control_model``)."""
+        if self.model.settings.observer.control_model == "applied":
             return self.imsc.modal_applied_gain
         return self.imsc.gain
 
@@ -33,69 +51,131 @@ class SegmentDesign:
         """Modes with a designed gain (not the dependent partners)."""
         return [d.mode for d in self.imsc.modes]
 
+    @property
+    def fast_eigenvalues(self) -> list[complex]:
+        """Controlled closed-loop and observer target eigenvalues (for the sampling check)."""
+        ctrl = [d.closed_loop for d in self.imsc.modes]
+        obs = list(self.observer.targets) if self.observer.targets is not None else []
+        return ctrl + obs
+
+    def observer_transition(self, dt: float, integrator: str = "exact") -> tuple[NDArray, NDArray]:
+        """``(Φ*, Γ*)`` of Eq. (4.64) (:func:`semisub.simulate.observer_transition`)."""
+        with keyed(time_step="simulation.time_step"):
+            return observer_transition(self.model.basis, self.observer_gain_model, self.imsc.gain, dt, integrator)
+
+    def segment_controller(self, dt: float, integrator: str = "exact") -> SegmentController:
+        """This segment's observer and gains as one piece of the whole-sea controller."""
+        return SegmentController(self.model.segment, self.observer_transition(dt, integrator),
+                                 self.observer.mu, self.observer.c_star,
+                                 self.imsc.physical_gain @ self.model.basis.x, self.observer.sensors)
+
+    def closed_loop(self, dt: float, integrator: str = "exact") -> DiscreteSystem:
+        """The discrete plant + observer + IMSC loop (:func:`semisub.simulate.closed_loop_system`)."""
+        return closed_loop_system(
+            self.model.basis, g_applied=self.imsc.modal_applied_gain, force_gain=self.imsc.physical_gain,
+            mu=self.observer.mu, c_star=self.observer.c_star,
+            transition=self.observer_transition(dt, integrator), dt=dt)
+
 
 def _mode(model: SegmentModel, label: str) -> Mode:
     cls, num = label.split()
     return model.basis.mode(cls, int(num))
 
 
-def design_segment(model: SegmentModel, noise_rms: np.ndarray | None = None,
-                   signal_rms: np.ndarray | None = None) -> SegmentDesign:
-    """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
+def _observed_modes(model: SegmentModel, imsc: ImscDesign) -> list[Mode]:
+    """The configured observed modes, or the controlled modes with their partners."""
+    labels = model.settings.observer.observed
+    if labels:
+        return [_mode(model, lab) for lab in labels]
+    seen: dict[int, Mode] = {}
+    for d in imsc.modes:
+        seen[d.mode.index] = d.mode
+        if d.partner is not None:
+            seen[d.partner.index] = d.partner
+    return [seen[k] for k in sorted(seen)]
 
-    ``noise_rms`` (per sensor) is used by ``observer.method = "kalman"`` and, as the weights of
-    ``observer.placement = "min_noise"``; where it is all zero (noiseless sensors) the sensors'
-    signal RMS ``signal_rms`` weighs them instead, so that the gain still respects their scales.
-    """
-    cfg = model.config
-    requests = [
-        ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), m.weight, m.closed_loop_eigenvalue,
-                    m.target_real_part, m.target_damping_ratio)
-        for m in cfg.control.modes
-    ]
-    ss = model.state_space
-    imsc = design_imsc(model.basis, ss.a, ss.cholesky, requests, cfg.control.actuators,
-                       model.eom.dof_names)
-    oc = cfg.observer
-    sensors = oc.sensors or model.eom.dof_names
-    if oc.observed:
-        observed = [_mode(model, lab) for lab in oc.observed]
-    else:
-        seen: dict[int, Mode] = {}
-        for d in imsc.modes:
-            seen[d.mode.index] = d.mode
-            if d.partner is not None:
-                seen[d.partner.index] = d.partner
-        observed = [seen[k] for k in sorted(seen)]
+
+def _observer_targets(model: SegmentModel, observed: list[Mode]) -> dict[int, complex]:
     targets: dict[int, complex] = {}
-    for t in oc.targets:
-        m = _mode(model, t.mode)
+    for label, value in model.settings.observer.targets:
+        m = _mode(model, label)
         if m not in observed:
             raise DesignError(
-                f"observer.targets names {t.mode!r}, which is not observed: observed modes are "
+                f"observer.targets names {label!r}, which is not observed: observed modes are "
                 f"{', '.join(x.label for x in observed) or 'none'} (observer.observed)"
             )
-        targets[m.index] = complex(*t.eigenvalue)
-    w_modal = v = None
-    if oc.method == "kalman":
-        n = model.eom.n_dof
-        q_v = model.basis.q[:n]
-        # Force noise on the platform DOFs (where the waves act), scaled by (|D_j| h)².
-        w_phys = np.zeros((n, n))
-        nr = model.eom.n_rigid
-        amp = np.abs(model.eom.excitation[:nr]) * model.amplitude
-        amp = np.where(amp > 0, amp, max(amp.max(), 1.0))
-        w_phys[:nr, :nr] = np.diag(oc.process_noise_intensity * amp**2)
-        w_modal = q_v.T @ w_phys @ q_v
-        rms = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
-        dt = cfg.simulation.time_step
-        v = np.diag(np.maximum(rms, 1e-12 * max(rms.max(), 1e-30)) ** 2 * dt)
+        targets[m.index] = complex(value)
+    return targets
+
+
+def _kalman_noise(model: SegmentModel, noise_rms: NDArray | None, n_sensors: int) -> tuple[NDArray, NDArray]:
+    """Modal process noise W and measurement noise V of the Kalman observer.
+
+    Force noise on the platform DOFs (where the waves act), scaled by (|D_j| h)²; measurement
+    noise of the sensors' RMS, as a discrete-time intensity over T.
+    """
+    oc = model.settings.observer
+    n = model.eom.n_dof
+    q_v = model.basis.q[:n]
+    w_phys = np.zeros((n, n))
+    nr = model.eom.n_rigid
+    amp = np.abs(model.eom.excitation[:nr]) * model.amplitude
+    amp = np.where(amp > 0, amp, max(amp.max(), 1.0))
+    w_phys[:nr, :nr] = np.diag(oc.process_noise_intensity * amp**2)
+    rms = np.ones(n_sensors) if noise_rms is None else np.asarray(noise_rms, float)
+    dt = model.settings.simulation.time_step
+    v = np.diag(np.maximum(rms, 1e-12 * max(rms.max(), 1e-30)) ** 2 * dt)
+    return q_v.T @ w_phys @ q_v, v
+
+
+def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
+                   signal_rms: NDArray | None = None) -> SegmentDesign:
+    """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
+
+    Parameters
+    ----------
+    model : SegmentModel
+    noise_rms : (ℓ,) or None
+        Measurement-noise RMS per sensor.  None: the rule of
+        :func:`semisub.scenario.measurement_noise_rms` on the model's own scenario (what
+        ``semisub run`` simulates).  Used by ``method = "kalman"`` and as the weights of
+        ``placement = "min_noise"``.
+    signal_rms : (ℓ,) or None
+        Each sensor's noise-free signal RMS; weighs the sensors where ``noise_rms`` is all zero
+        (noiseless sensors), so that the gain still respects their scales.
+
+    Returns
+    -------
+    SegmentDesign
+    """
+    from .scenario import measurement_noise_rms, sensor_signal_rms
+
+    st = model.settings
+    if noise_rms is None:
+        if signal_rms is None:
+            signal_rms = sensor_signal_rms(model)
+        noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
+    ss = model.state_space
+    with keyed(**{"actuator DOF": "control.actuators: DOF"}):
+        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(st.control.requests), st.control.actuators,
+                           model.eom.dof_names)
+    oc = st.observer
+    sensors = tuple(oc.sensors or model.eom.dof_names)
+    observed = _observed_modes(model, imsc)
+    targets = _observer_targets(model, observed)
     weights = noise_rms
     if weights is None or not np.any(np.asarray(weights) > 0):
         weights = signal_rms
+    w_modal = v = None
+    if oc.method == "kalman":
+        w_modal, v = _kalman_noise(model, noise_rms, len(sensors))
+    options = ObserverOptions(method=oc.method, placement=oc.placement, noise_weights=weights,
+                              process_noise=w_modal, noise_intensity=v)
     # The observer's control term (Eq. 4.53's G z) is the modal projection of the force the plant
     # receives: the realised G_a ("applied", exact separation) or Eq. 4.56's modal G ("modal").
     g_model = imsc.modal_applied_gain if oc.control_model == "applied" else imsc.gain
-    obs = design_observer(model.basis, model.eom.dof_names, tuple(sensors), observed, g_model,
-                          imsc.modal_applied_gain, oc.method, targets, oc.placement, weights, w_modal, v)
-    return SegmentDesign(model, imsc, obs)
+    with keyed(sensor="observer.sensors: sensor", sensors="observer.sensors"):
+        obs = design_observer(model.basis, model.eom.dof_names, sensors, observed, g_model,
+                              imsc.modal_applied_gain, targets=targets, options=options)
+    return SegmentDesign(model, imsc, obs, np.asarray(noise_rms, float))
+

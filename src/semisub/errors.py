@@ -7,6 +7,10 @@ the offending value and what is allowed; the CLI prints them and exits with stat
 
 from __future__ import annotations
 
+import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 
 class SemisubError(Exception):
     """Base class of all semisub errors."""
@@ -38,3 +42,25 @@ class DesignError(SemisubError, ValueError):
 
 class SimulationError(SemisubError, ValueError):
     """A simulation parameter is invalid (sampling interval, integrator, duration)."""
+
+
+@contextmanager
+def keyed(**keys: str) -> Iterator[None]:
+    """Name configuration keys in the errors of the numerics called inside the block.
+
+    The numerics name their own parameters (``time_step = 5 s is not allowed …``); the
+    orchestration, which knows where each value came from, maps them back:
+    ``with keyed(time_step="simulation.time_step"): …`` turns that message into
+    ``simulation.time_step = 5 s is not allowed …``.  The first whole-word occurrence of each
+    parameter is replaced; the error keeps its class.
+    """
+    try:
+        yield
+    except SemisubError as exc:
+        msg = str(exc)
+        new = msg
+        for param, key in keys.items():
+            new = re.sub(rf"(?<![\w.]){re.escape(param)}(?![\w.])", key, new, count=1)
+        if new == msg:
+            raise
+        raise type(exc)(new) from None

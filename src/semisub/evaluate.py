@@ -11,7 +11,7 @@ and power, response spectra, and the stability margin of the closed loop.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -19,19 +19,19 @@ from numpy.typing import NDArray
 from scipy import linalg, signal
 
 from .config import Config
-from .control.multisegment import MultiSegmentController, build_controller, design_filter_bank
-from .design import design_segment
-from .errors import ConfigError, DesignError
+from .control.multisegment import BandFilter, MultiSegmentController, build_controller, design_filter_bank
+from .design import SegmentDesign, design_segment
+from .errors import ConfigError, DesignError, keyed
 from .observer import measurement_matrix
 from .pipeline import SegmentModel, build_beam, build_hydrodynamics, build_partition, build_platform, build_spectrum, segment_model
+from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
+from .settings import CaseSettings
 from .simulate.discrete import DiscreteSystem, simulate_lti, zoh
-from .simulate.scenario import noise_rms_rule
 from .truth import TruthPlant, build_truth_plant
 from .truth.cummins import wave_forces
 
 Progress = Callable[[str], None]
-STRATEGIES = ("uncontrolled", "single_segment", "all_segments", "lqg")
 
 
 @dataclass(frozen=True)
@@ -49,9 +49,10 @@ class Evaluation:
     sea_frequencies: NDArray
     wave_force: NDArray
     metrics: dict[str, Any]
+    designs: tuple[SegmentDesign, ...] = ()
 
 
-def transferred_config(cfg: Config, ref: SegmentModel, model: SegmentModel) -> Config:
+def transferred_settings(settings: CaseSettings, ref: SegmentModel, model: SegmentModel) -> CaseSettings:
     """The single-segment design rules carried to another segment, relative to its own modes.
 
     Real-mode targets keep their ratio to the open-loop eigenvalue (−0.0400/−0.0275 at the
@@ -62,23 +63,22 @@ def transferred_config(cfg: Config, ref: SegmentModel, model: SegmentModel) -> C
         cls, num = label.split()
         return complex(basis.mode(cls, int(num)).eigenvalue)
 
-    modes = []
-    for m in cfg.control.modes:
-        upd: dict[str, Any] = {}
-        if m.closed_loop_eigenvalue is not None:
-            a_ref, a_i = ol(ref.basis, m.mode).real, ol(model.basis, m.mode).real
-            upd["closed_loop_eigenvalue"] = m.closed_loop_eigenvalue * (a_i / a_ref) if a_ref != 0 else m.closed_loop_eigenvalue
-        if m.target_real_part is not None:
-            upd["target_real_part"] = ol(model.basis, m.mode).real + (m.target_real_part - ol(ref.basis, m.mode).real)
-        modes.append(m.model_copy(update=upd))
+    requests = []
+    for r in settings.control.requests:
+        if r.closed_loop_eigenvalue is not None:
+            a_ref, a_i = ol(ref.basis, r.label).real, ol(model.basis, r.label).real
+            r = replace(r, closed_loop_eigenvalue=r.closed_loop_eigenvalue * (a_i / a_ref) if a_ref != 0
+                        else r.closed_loop_eigenvalue)
+        if r.target_real_part is not None:
+            r = replace(r, target_real_part=ol(model.basis, r.label).real
+                        + (r.target_real_part - ol(ref.basis, r.label).real))
+        requests.append(r)
     targets = []
-    for tg in cfg.observer.targets:
-        shift = complex(*tg.eigenvalue) - ol(ref.basis, tg.mode)
-        new = ol(model.basis, tg.mode) + shift
-        targets.append(tg.model_copy(update={"eigenvalue": (new.real, abs(new.imag) if new.imag else 0.0)}))
-    control = cfg.control.model_copy(update={"modes": tuple(modes)})
-    observer = cfg.observer.model_copy(update={"targets": tuple(targets)})
-    return cfg.model_copy(update={"control": control, "observer": observer})
+    for label, value in settings.observer.targets:
+        new = ol(model.basis, label) + (complex(value) - ol(ref.basis, label))
+        targets.append((label, complex(new.real, abs(new.imag) if new.imag else 0.0)))
+    return replace(settings, control=replace(settings.control, requests=tuple(requests)),
+                   observer=replace(settings.observer, targets=tuple(targets)))
 
 
 def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
@@ -168,59 +168,161 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     return DiscreteSystem(phi - bd @ k - l @ c, l, -k, np.zeros((n, len(sensors))), dt)
 
 
-def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
-    """Run the four strategies on the truth plant."""
-    say = progress or (lambda _m: None)
+def _controlled_segments(cfg: Config, partition) -> tuple[list[int], int]:
+    """The segments ``evaluate`` controls and the single-segment strategy's segment."""
     ev = cfg.evaluation
-    dt = ev.time_step
-    say("segment designs")
-    spec = build_spectrum(cfg.sea)
-    part = build_partition(cfg.sea, spec)
-    segs = list(ev.segments) or list(range(1, part.segments + 1))
+    segs = list(ev.segments) or list(range(1, partition.segments + 1))
     if len(set(segs)) != len(segs):
         raise ConfigError(f"evaluation.segments = {segs} lists a segment twice (overlapping bands)")
     for s in segs:
-        if not 1 <= s <= part.segments:
-            raise ConfigError(f"evaluation.segments contains {s}: segments are 1..{part.segments}")
+        if not 1 <= s <= partition.segments:
+            raise ConfigError(f"evaluation.segments contains {s}: segments are 1..{partition.segments}")
     single = ev.single_segment or cfg.sea.segment
     if single not in segs:
         raise ConfigError(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
-    ref = segment_model(cfg, single)
-    overrides: dict[int, list[str]] = {}
     for o in ev.segment_overrides:
         if o.segment not in segs:
             raise ConfigError(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
+    return segs, single
+
+
+def _segment_models(cfg: Config, segs: list[int], single: int) -> list[SegmentModel]:
+    """One model per segment: explicit overrides, else the single segment's rules transferred."""
+    from .config import apply_overrides, config_from_dict
+
+    ref = segment_model(cfg, single)
+    overrides: dict[int, list[str]] = {}
+    for o in cfg.evaluation.segment_overrides:
         overrides.setdefault(o.segment, []).extend(o.set)
     models = []
     for s in segs:
         if s in overrides:
-            from .config import apply_overrides, config_from_dict
-
-            cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s]))
+            try:
+                cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s]))
+            except ConfigError as exc:
+                raise ConfigError(f"evaluation.segment_overrides (segment {s}): {exc}") from None
             models.append(segment_model(cfg_s, s))
             continue
         m0 = segment_model(cfg, s)
-        models.append(m0 if s == single else segment_model(transferred_config(cfg, ref, m0), s))
+        models.append(m0 if s == single else
+                      segment_model(cfg, s, transferred_settings(ref.settings, ref, m0)))
+    return models
+
+
+def _measurement_matrix(truth: TruthPlant, sensors: tuple[str, ...]) -> NDArray:
+    c_meas = np.zeros((len(sensors), truth.a.shape[0]))
+    for k, s in enumerate(sensors):
+        c_meas[k, truth.dof_names.index(s)] = 1.0
+    return c_meas
+
+
+def _strategy_controllers(cfg: Config, part, segs: list[int], single: int, designs: list[SegmentDesign],
+                          dt: float) -> tuple[MultiSegmentController, MultiSegmentController, list[BandFilter]]:
+    """The summed all-segment controller (band-filtered) and the unfiltered single-segment one."""
+    ev = cfg.evaluation
+    edges = [(s, float(part.edges[s - 1]), float(part.edges[s])) for s in segs]
+    if len(segs) == 1 and part.segments == 1:
+        edges = [(segs[0], 0.0, float("inf"))]
+    with keyed(filter_type="evaluation.filter_type", filter_order="evaluation.filter_order",
+               time_step="evaluation.time_step"):
+        filters = design_filter_bank(edges, dt, ev.filter_type, ev.filter_order)
+    integ = cfg.simulation.integrator
+    allseg = build_controller([d.segment_controller(dt, integ) for d in designs], filters, dt)
+    k_single = segs.index(single)
+    single_ctrl = build_controller([designs[k_single].segment_controller(dt, integ)],
+                                   [BandFilter(single, 0.0, float("inf"), "allpass", None)], dt)
+    return allseg, single_ctrl, filters
+
+
+def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSystem], c_meas: NDArray,
+                    u: NDArray, n: int, duration: float, say: Progress):
+    """Simulate each controller closed on the truth plant; a fast-growing loop is only reported."""
+    disp, vel, force, margins, worst = {}, {}, {}, {}, {}
+    nx = truth_d.a.shape[0]
+    steps = u.shape[1]
+    for name, ctrl in controllers.items():
+        say(name.replace("_", " "))
+        cl = _closed_loop(truth_d, ctrl, c_meas)
+        margins[name], worst[name] = _margin(cl.a, truth_d.dt)
+        if margins[name] * duration < -5.0:
+            # A closed loop that grows by more than e⁵ over the run is reported, not simulated;
+            # a slower growth (undamped residual modes, growth times of days) is simulated and
+            # its margin reported as it is.
+            for rec in (disp, vel, force):
+                rec[name] = np.full((n, steps), np.nan)
+            continue
+        _, y = simulate_lti(cl, u)
+        disp[name], vel[name], force[name] = y[n : 2 * n], y[:n], y[nx : nx + n]
+    return disp, vel, force, margins, worst
+
+
+def _controller_metrics(allseg: MultiSegmentController, single_ctrl: MultiSegmentController,
+                        filters: list[BandFilter], models: list[SegmentModel], names: tuple[str, ...],
+                        sensors: tuple[str, ...], dt: float) -> dict[str, Any]:
+    """Filter phase lags, controller eigenvalues and frequency responses for the report."""
+    rigid = names[: models[0].eom.n_rigid]
+    out: dict[str, Any] = {}
+    out["filters"] = [{"segment": f.segment, "lower": f.lower, "upper": f.upper if np.isfinite(f.upper) else None,
+                       "type": f.btype,
+                       "phase_lag_at_centre_deg": float(-np.degrees(np.angle(f.response(np.array([m.omega]), dt)[0]))),
+                       "gain_at_centre": float(abs(f.response(np.array([m.omega]), dt)[0]))}
+                      for f, m in zip(filters, models)]
+    zc = allseg.eigenvalues
+    out["controller_eigenvalues_max_abs"] = float(np.max(np.abs(zc)))
+    lam = np.log(zc.astype(complex)) / dt
+    slow = lam[np.argsort(-lam.real)][:12]
+    out["controller_states"] = int(zc.size)
+    out["controller_least_damped"] = [[float(x.real), float(abs(x.imag))] for x in slow]
+    wr = np.array([0.1, 0.2, 0.24, 0.3, 0.32, 0.36, 0.4, 0.5, 0.64, 1.0, 2.4])
+    fr_all = allseg.frequency_response(wr)
+    fr_one = single_ctrl.frequency_response(wr)
+    si = {s_: k for k, s_ in enumerate(sensors)}
+    out["controller_frequency_response"] = {
+        "omega": wr.tolist(),
+        **{f"{lab}_{dof}": [float(abs(fr[i, names.index(dof), si[dof]])) for i in range(wr.size)]
+           for lab, fr in (("all_segments", fr_all), ("single_segment", fr_one))
+           for dof in rigid if dof in si},
+    }
+    return out
+
+
+def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
+    """Run the four strategies on the truth plant.
+
+    Parameters
+    ----------
+    cfg : Config  the whole configuration (its ``[evaluation]`` section in particular).
+    progress : callable or None  called with the name of each stage as it starts.
+
+    Returns
+    -------
+    Evaluation
+    """
+    say = progress or (lambda _m: None)
+    ev = cfg.evaluation
+    dt = ev.time_step
+    say("segment designs")
+    part = build_partition(cfg.sea, build_spectrum(cfg.sea))
+    segs, single = _controlled_segments(cfg, part)
+    models = _segment_models(cfg, segs, single)
     say("truth plant")
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
-    truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    with keyed(order="evaluation.radiation_order"):
+        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
     n = truth.n_dof
     freqs, amps = _truth_sea(cfg, hydro, part)
     rng = np.random.default_rng(ev.seed)
     t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
     fwave = wave_forces(hydro, platform.indices, n, freqs, amps, rng.uniform(0, 2 * np.pi, freqs.size), t)
     sensors = tuple(cfg.observer.sensors or truth.dof_names)
-    c_meas = np.zeros((len(sensors), truth.a.shape[0]))
-    for k, s in enumerate(sensors):
-        c_meas[k, truth.dof_names.index(s)] = 1.0
+    c_meas = _measurement_matrix(truth, sensors)
     phi, gam = zoh(truth.a, dt)
     truth_d = DiscreteSystem(phi, gam @ truth.b, np.eye(truth.a.shape[0]), np.zeros((truth.a.shape[0], n)), dt)
     say("uncontrolled")
     states_u, _ = simulate_lti(truth_d, fwave)
-    clean = c_meas @ states_u
-    clean_rms = np.sqrt(np.mean(clean**2, axis=1))
-    noise_rms = noise_rms_rule(cfg.observer, sensors, clean_rms)
+    clean_rms = np.sqrt(np.mean((c_meas @ states_u) ** 2, axis=1))
+    noise_rms = noise_rms_rule(cfg.observer.noise_rms, cfg.observer.noise_fraction, sensors, clean_rms)
     noise = rng.standard_normal((len(sensors), t.size)) * noise_rms[:, None]
     say("segment designs")
     designs = []
@@ -229,71 +331,29 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
             designs.append(design_segment(m, noise_rms, clean_rms))
         except DesignError as exc:
             raise DesignError(f"segment {s} (Ω = {m.omega:.4g} rad/s): {exc}") from None
-    edges = [(s, float(part.edges[s - 1]), float(part.edges[s])) for s in segs]
-    if len(segs) == 1 and part.segments == 1:
-        edges = [(segs[0], 0.0, float("inf"))]
-    filters = design_filter_bank(edges, dt, ev.filter_type, ev.filter_order)
-    allseg = build_controller(designs, filters, dt, cfg.simulation.integrator)
+    allseg, single_ctrl, filters = _strategy_controllers(cfg, part, segs, single, designs, dt)
     k_single = segs.index(single)
-    from .control.multisegment import BandFilter
-
-    single_ctrl = build_controller([designs[k_single]], [BandFilter(single, 0.0, float("inf"), "allpass", None)],
-                                   dt, cfg.simulation.integrator)
-    fvar = np.var(fwave, axis=1)
-    lqg = lqg_controller(models[k_single], sensors, noise_rms, dt, ev.lqr_control_weight, fvar,
+    lqg = lqg_controller(models[k_single], sensors, noise_rms, dt, ev.lqr_control_weight, np.var(fwave, axis=1),
                          2 * np.pi / max(models[k_single].omega, 1e-6))
-    u = np.vstack([fwave, noise])
-    disp = {"uncontrolled": states_u[n : 2 * n]}
-    vel = {"uncontrolled": states_u[:n]}
-    force = {"uncontrolled": np.zeros((n, t.size))}
-    margins, worst = {}, {}
+    controllers = {"single_segment": single_ctrl.system, "all_segments": allseg.system, "lqg": lqg}
+    disp, vel, force, margins, worst = _run_strategies(truth_d, controllers, c_meas, np.vstack([fwave, noise]),
+                                                       n, ev.duration, say)
+    disp = {"uncontrolled": states_u[n : 2 * n], **disp}
+    vel = {"uncontrolled": states_u[:n], **vel}
+    force = {"uncontrolled": np.zeros((n, t.size)), **force}
     margins["uncontrolled"], worst["uncontrolled"] = _margin(truth_d.a, dt)
-    for name, ctrl in (("single_segment", single_ctrl.system), ("all_segments", allseg.system), ("lqg", lqg)):
-        say(name.replace("_", " "))
-        cl = _closed_loop(truth_d, ctrl, c_meas)
-        margins[name], worst[name] = _margin(cl.a, dt)
-        if margins[name] * ev.duration < -5.0:
-            # A closed loop that grows by more than e⁵ over the run is reported, not simulated;
-            # a slower growth (undamped residual modes, growth times of days) is simulated and
-            # its margin reported as it is.
-            disp[name] = np.full((n, t.size), np.nan)
-            vel[name] = np.full((n, t.size), np.nan)
-            force[name] = np.full((n, t.size), np.nan)
-            continue
-        _, y = simulate_lti(cl, u)
-        nx = truth.a.shape[0]
-        disp[name], vel[name], force[name] = y[n : 2 * n], y[:n], y[nx : nx + n]
+    margins = {"uncontrolled": margins.pop("uncontrolled"), **margins}
     say("metrics")
     metrics = _metrics(t, truth.dof_names, disp, vel, force, margins, dt)
     metrics["radiation_fit"] = {"order": truth.radiation.order, "r2_kernel": truth.radiation.r2_kernel,
                                 "r2_damping": truth.radiation.r2_damping,
                                 "r2_added_mass": truth.radiation.r2_added_mass}
-    metrics["filters"] = [{"segment": f.segment, "lower": f.lower, "upper": f.upper if np.isfinite(f.upper) else None,
-                           "type": f.btype,
-                           "phase_lag_at_centre_deg": float(-np.degrees(np.angle(f.response(np.array([m.omega]), dt)[0]))),
-                           "gain_at_centre": float(abs(f.response(np.array([m.omega]), dt)[0]))}
-                          for f, m in zip(filters, models)]
-    zc = allseg.eigenvalues
-    metrics["controller_eigenvalues_max_abs"] = float(np.max(np.abs(zc)))
-    lam = np.log(zc.astype(complex)) / dt
-    slow = lam[np.argsort(-lam.real)][:12]
-    metrics["controller_states"] = int(zc.size)
-    metrics["controller_least_damped"] = [[float(x.real), float(abs(x.imag))] for x in slow]
-    wr = np.array([0.1, 0.2, 0.24, 0.3, 0.32, 0.36, 0.4, 0.5, 0.64, 1.0, 2.4])
-    names_ = truth.dof_names
-    fr_all = allseg.frequency_response(wr)
-    fr_one = single_ctrl.frequency_response(wr)
-    si = {s_: k for k, s_ in enumerate(sensors)}
-    metrics["controller_frequency_response"] = {
-        "omega": wr.tolist(),
-        **{f"{lab}_{dof}": [float(abs(fr[i, names_.index(dof), si[dof]])) for i in range(wr.size)]
-           for lab, fr in (("all_segments", fr_all), ("single_segment", fr_one))
-           for dof in ("surge", "pitch") if dof in si},
-    }
-    metrics["least_stable_frequency"] = worst
+    metrics.update(_controller_metrics(allseg, single_ctrl, filters, models, truth.dof_names, sensors, dt))
+    metrics["least_stable_frequency"] = {"uncontrolled": worst.pop("uncontrolled"), **worst}
     metrics["segments"] = segs
     metrics["single_segment"] = single
-    return Evaluation(t, truth.dof_names, disp, vel, force, margins, allseg, truth, freqs, fwave, metrics)
+    return Evaluation(t, truth.dof_names, disp, vel, force, margins, allseg, truth, freqs, fwave, metrics,
+                      tuple(designs))
 
 
 def _metrics(t, names, disp, vel, force, margins, dt) -> dict[str, Any]:

@@ -1,7 +1,10 @@
 """Build each stage from its configuration section (the data flow of ``docs/theory.md``).
 
-Each function takes the previous stage's immutable result and returns its own; no global
-state.  :func:`segment_model` chains them up to the modal basis of one segment.
+This is the orchestration layer's entry: each function turns one validated configuration
+section into the arguments of a numerics stage, calls it, and names the configuration key in
+any error the stage raises about its own parameter (:func:`semisub.errors.keyed`).
+:func:`segment_model` chains the stages up to the modal basis of one segment and attaches the
+:class:`~semisub.settings.CaseSettings` that the design and the run read.
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ import numpy as np
 
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, SuperstructureConfig
 from .dynamics import EquationsOfMotion, StateSpace, equations_of_motion, state_space
-from .errors import ConfigError
+from .errors import ConfigError, keyed
 from .hydro import FittedHydrodynamics, Hydrodynamics
 from .modal import ModalBasis, modal_basis
 from .sea import (
@@ -24,6 +27,7 @@ from .sea import (
     pierson_moskowitz,
 )
 from .sea.spectrum import Spectrum
+from .settings import CaseSettings
 from .structure import BeamModel, Platform, assemble_beam
 
 
@@ -108,7 +112,6 @@ def build_beam(cfg: SuperstructureConfig) -> BeamModel:
 class SegmentModel:
     """Everything up to the modal basis for one segment of the spectrum."""
 
-    config: Config
     spectrum: Spectrum
     partition: Partition
     segment: int
@@ -120,10 +123,22 @@ class SegmentModel:
     eom: EquationsOfMotion
     state_space: StateSpace
     basis: ModalBasis
+    settings: CaseSettings = CaseSettings()
 
 
-def segment_model(cfg: Config, segment: int | None = None) -> SegmentModel:
-    """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16)."""
+def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None) -> SegmentModel:
+    """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
+
+    Parameters
+    ----------
+    cfg : Config
+    segment : int or None  1-based segment of the partition.
+    settings : CaseSettings or None  design and run settings; None: ``cfg.case_settings()``.
+
+    Returns
+    -------
+    SegmentModel
+    """
     spec = build_spectrum(cfg.sea)
     part = build_partition(cfg.sea, spec)
     i = cfg.sea.segment if segment is None else segment
@@ -134,4 +149,5 @@ def segment_model(cfg: Config, segment: int | None = None) -> SegmentModel:
     eom = equations_of_motion(platform, beam, hydro, omega)
     ss = state_space(eom)
     basis = modal_basis(ss)
-    return SegmentModel(cfg, spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis)
+    return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,
+                        settings if settings is not None else cfg.case_settings())

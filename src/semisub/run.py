@@ -1,96 +1,95 @@
-"""The full single-segment job: design, simulate, and write results, figures and reports.
+"""Simulate one segment's design in its Section 5.3 scenario (Section 4.5).
 
-Everything is built in a hidden staging folder and moved into ``out`` only when complete
-(:func:`semisub.fileio.atomic_directory`), so an interrupted run leaves no partial files.
+The uncontrolled and the controlled platform are run from the same random draws
+(:mod:`semisub.scenario`); the closed loop is :func:`semisub.simulate.closed_loop_system`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from pathlib import Path
-from typing import Any
+from dataclasses import dataclass
 
-from .config import Config
-from .conventions import dof_long_name, force_unit, velocity_unit, dof_unit
-from .design import SegmentDesign, design_segment
-from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
-from .pipeline import segment_model
-from .results.dataset import run_dataset
-from .results.report import render_report, steady_state_factors
-from .results.summary import FIGURE_QUANTITIES, FORCE_FIGURES, design_summary, run_summary
 import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
 
-from .simulate import SimulationResult, simulate_segment
-from .simulate.scenario import measurement_noise_rms, sensor_signal_rms
-
-Progress = Callable[[str], None]
-
-STEPS = ("model and design", "scenario", "uncontrolled run", "controlled run", "dataset", "figures", "report")
-
-
-def design_from_config(cfg: Config) -> tuple[SegmentDesign, "np.ndarray"]:
-    """Model, measurement-noise RMS and design of ``cfg.sea.segment``."""
-    model = segment_model(cfg)
-    signal_rms = sensor_signal_rms(model)
-    noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
-    return design_segment(model, noise_rms, signal_rms), noise_rms
+from .design import SegmentDesign
+from .errors import SimulationError, keyed
+from .scenario import Progress, ScenarioForces, scenario_forces
+from .simulate import check_sampling, open_loop_system, simulate_lti
 
 
-def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
-    """All PNGs: Figs. 3.2, 5.3–5.8, 5.10–5.27 and estimated-against-measured velocities."""
-    from .results.plots import plot_estimate, plot_hydrodynamics, plot_partition, plot_time_history
+@dataclass(frozen=True)
+class SimulationResult:
+    """Uncontrolled and controlled runs of one segment (physical quantities, time last)."""
 
-    d = result.design
-    m = d.model
-    names = m.eom.dof_names
-    t = result.forces.t
-    folder.mkdir(parents=True, exist_ok=True)
-    out = [plot_partition(m.spectrum, m.partition, folder / "fig_3_2_partition.png", highlight=m.segment)]
-    out += plot_hydrodynamics(m.hydro, m.platform.dofs, m.omega, folder)
-    for fig, dof, kind in FIGURE_QUANTITIES:
-        if dof not in names:
-            continue
-        k = names.index(dof)
-        rec = result.displacement if kind == "displacement" else result.velocity
-        unit = dof_unit(dof) if kind == "displacement" else velocity_unit(dof)
-        what = "displacement" if kind == "displacement" else "velocity"
-        out.append(plot_time_history(
-            t, rec["uncontrolled"][k], rec["controlled"][k],
-            folder / f"fig_{fig.replace('.', '_')}_{dof}_{kind}.png",
-            f"Fig. {fig}: {dof_long_name(dof)} {what} vs time", f"{dof} {what} [{unit}]"))
-    for fig, dof in FORCE_FIGURES:
-        if dof not in names:
-            continue
-        k = names.index(dof)
-        out.append(plot_time_history(
-            t, None, result.control_force[k], folder / f"fig_{fig.replace('.', '_')}_control_force_{dof}.png",
-            f"Fig. {fig}: control {'force' if force_unit(dof) == 'N' else 'torque'} on {dof}",
-            f"F_c,{dof} [{force_unit(dof)}]"))
-    for k, s in enumerate(d.observer.sensors):
-        out.append(plot_estimate(t, result.measured[k], result.estimated_measurement[k],
-                                 folder / f"estimate_{s}_velocity.png",
-                                 f"Measured and estimated {s} velocity (controlled run)",
-                                 f"{s} velocity [{velocity_unit(s)}]"))
-    return out
+    design: SegmentDesign
+    forces: ScenarioForces
+    displacement: dict[str, NDArray[np.float64]]  # "uncontrolled"/"controlled" → (N, K)
+    velocity: dict[str, NDArray[np.float64]]
+    estimated_displacement: NDArray[np.float64]
+    estimated_velocity_states: NDArray[np.float64]
+    measured: NDArray[np.float64]  # (ℓ, K) controlled run, with noise
+    measured_clean: NDArray[np.float64]
+    estimated_measurement: NDArray[np.float64]
+    control_force: NDArray[np.float64]  # (N, K)
+    noise_rms: NDArray[np.float64]
+    discrete_closed_loop: NDArray[np.complex128]
+    time_step: float
 
 
-def run_job(cfg: Config, out: str | Path, progress: Progress | None = None) -> dict[str, Any]:
-    """Design and simulate the configured segment; write results.nc, figures/, summary.json, report.md."""
-    say = progress or (lambda _m: None)
-    say("model and design")
-    design, noise_rms = design_from_config(cfg)
-    dsum = design_summary(design)
-    result = simulate_segment(design, noise_rms=noise_rms, progress=lambda msg: say(
-        {"drawing the scenario": "scenario", "simulating the uncontrolled platform": "uncontrolled run",
-         "simulating the controlled platform": "controlled run"}.get(msg, msg)))
-    rsum = run_summary(result)
-    summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
-    with atomic_directory(out) as stage:
-        say("dataset")
-        write_netcdf_atomic(run_dataset(result, dsum, rsum), stage / "results.nc")
-        say("figures")
-        write_figures(result, stage / "figures")
-        say("report")
-        write_json_atomic(stage / "summary.json", summary)
-        write_text_atomic(stage / "report.md", render_report(design, dsum, rsum))
-    return summary
+
+
+def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
+                     method: str = "modal", noise_rms: NDArray | None = None) -> SimulationResult:
+    """Run the scenario uncontrolled and controlled (same draws) and collect the results."""
+    say = progress or (lambda _msg: None)
+    m = design.model
+    sim = m.settings.simulation
+    dt = sim.time_step
+    with keyed(time_step="simulation.time_step"):
+        check_sampling(design.fast_eigenvalues, dt)
+    ell = design.observer.c.shape[0]
+    n = m.eom.n_dof
+    n2 = 2 * n
+    say("drawing the scenario")
+    forces = scenario_forces(m, ell)
+    say("simulating the uncontrolled platform")
+    _, y_ol = simulate_lti(open_loop_system(m.basis, design.observer.c_star, dt), forces.actual, method=method)
+    x_ol = y_ol[:n2]
+    if noise_rms is None:
+        noise_rms = design.noise_rms
+    noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
+    say("simulating the controlled platform")
+    cl = design.closed_loop(dt, sim.integrator)
+    ev = linalg.eigvals(cl.a)
+    worst = ev[int(np.argmax(np.abs(ev)))]
+    growth = np.log(abs(worst)) * forces.t.size
+    if growth > 5.0:
+        raise SimulationError(
+            f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
+            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
+            f"control.actuators = {list(m.settings.control.actuators) or 'all DOFs'} the forces spill into "
+            "residual modes: add actuators, control fewer modes or raise the weights"
+        )
+    u = np.vstack([forces.actual, forces.estimated, noise])
+    _, y = simulate_lti(cl, u, method=method)
+    x_cl = y[:n2]
+    xh = y[n2 : 2 * n2]
+    w = y[2 * n2 : 2 * n2 + ell]
+    wh = y[2 * n2 + ell : 2 * n2 + 2 * ell]
+    fc = y[2 * n2 + 2 * ell :]
+    return SimulationResult(
+        design=design,
+        forces=forces,
+        displacement={"uncontrolled": x_ol[n:], "controlled": x_cl[n:]},
+        velocity={"uncontrolled": x_ol[:n], "controlled": x_cl[:n]},
+        estimated_displacement=xh[n:],
+        estimated_velocity_states=xh[:n],
+        measured=w,
+        measured_clean=w - noise,
+        estimated_measurement=wh,
+        control_force=fc,
+        noise_rms=np.asarray(noise_rms, float),
+        discrete_closed_loop=linalg.eigvals(cl.a),
+        time_step=dt,
+    )

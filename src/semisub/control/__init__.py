@@ -1,6 +1,6 @@
 """Control: modal Riccati equations and Independent Modal-Space Control (Section 4.3)."""
 
-from .imsc import ImscDesign, ModeDesign, ModeRequest, design_imsc, design_mode
+from .imsc import ImscDesign, ModeDesign, ModeRequest, design_imsc, design_mode, mode_settings_error
 from .riccati import (
     pair_gain,
     pair_riccati,
@@ -17,6 +17,7 @@ __all__ = [
     "ModeRequest",
     "design_imsc",
     "design_mode",
+    "mode_settings_error",
     "pair_gain",
     "pair_riccati",
     "pair_weight_for_target",

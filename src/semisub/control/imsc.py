@@ -22,13 +22,15 @@ the spillover into the residual modes shows in the eigenvalues of ``A + L⁻¹[B
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from ..config import mode_settings_error
+import math
+from typing import Any
+
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
 from .riccati import (
@@ -37,6 +39,26 @@ from .riccati import (
     real_mode_riccati,
     real_mode_weight_for_eigenvalue,
 )
+
+
+MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
+"""The four ways to set a controlled mode's weight; exactly one is given per mode."""
+
+
+def mode_settings_error(label: str, values: Any) -> str | None:
+    """The one-line reason a controlled mode's settings are invalid, or None.
+
+    ``values`` has the attributes of :data:`MODE_SETTINGS` (a :class:`ModeRequest` or a
+    configuration entry).
+    """
+    given = [k for k in MODE_SETTINGS if getattr(values, k) is not None]
+    if len(given) != 1:
+        return (f"control mode {label}: give exactly one of {', '.join(MODE_SETTINGS)} "
+                f"(got {', '.join(given) or 'none'})")
+    w = values.weight
+    if w is not None and (not math.isfinite(w) or w <= 0):
+        return f"control mode {label}: weight = {w!r} is not allowed: must be > 0"
+    return None
 
 
 @dataclass(frozen=True)
@@ -140,8 +162,23 @@ def _find_partner(basis: ModalBasis, mode: Mode, controlled: set[int],
     return partner, float(ratio)
 
 
-def design_mode(basis: ModalBasis, req: ModeRequest) -> tuple[Mode, float, NDArray, NDArray, complex]:
-    """Weight, Riccati solution, gain block and closed-loop eigenvalue for one mode."""
+def design_mode(basis: ModalBasis, req: ModeRequest) -> ModeDesign:
+    """Weight, Riccati solution, gain block and closed-loop eigenvalue of one mode.
+
+    A real mode's weight R* comes from its closed-loop eigenvalue through Eq. (4.48) (or is
+    given) and its gain from Eq. (4.49a); a complex mode's R22 from a real-part or damping
+    target (or given) and its gain from the pair Riccati equation, Eq. (4.49b).
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    req : ModeRequest
+
+    Returns
+    -------
+    ModeDesign
+        Without a partner; :func:`design_imsc` adds Eq. (4.26b)'s.
+    """
     mode = basis.mode(req.mode_class, req.number)
     problem = mode_settings_error(req.label, req)
     if problem:
@@ -154,7 +191,7 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> tuple[Mode, float, NDArr
             )
         r = req.weight if req.weight is not None else real_mode_weight_for_eigenvalue(alpha, req.closed_loop_eigenvalue)  # type: ignore[arg-type]
         k, g = real_mode_riccati(alpha, r)
-        return mode, r, np.array([[k]]), np.array([[g]]), complex(alpha + g)
+        return ModeDesign(mode, r, np.array([[k]]), np.array([[g]]), complex(alpha + g))
     if req.closed_loop_eigenvalue is not None:
         raise DesignError(
             f"control mode {req.label} is complex: use weight (R22), target_real_part or "
@@ -167,7 +204,68 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> tuple[Mode, float, NDArr
         r = pair_weight_for_target(block, req.target_real_part, req.target_damping_ratio)
     k, g = pair_gain(block, r)
     ev = linalg.eigvals(block + g)
-    return mode, r, k, g, complex(ev[np.argmax(ev.imag)])
+    return ModeDesign(mode, r, k, g, complex(ev[np.argmax(ev.imag)]))
+
+
+def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
+                      dof_names: tuple[str, ...] = ()) -> tuple[NDArray[np.float64], tuple[ModeDesign, ...]]:
+    """G of Eqs. (4.28)–(4.32) with the dependent controls of Eq. (4.26b).
+
+    Returns
+    -------
+    gain : (2N, 2N)  modal gain matrix.
+    designs : tuple of ModeDesign  one per request, with its partner where it has one.
+    """
+    labels = [r.label for r in requests]
+    dup = {x for x in labels if labels.count(x) > 1}
+    if dup:
+        raise DesignError(f"control mode {sorted(dup)[0]} is listed twice")
+    resolved = [design_mode(basis, r) for r in requests]
+    controlled = {d.mode.index for d in resolved}
+    n2 = basis.x.shape[0]
+    g = np.zeros((n2, n2))
+    designs = []
+    for d in resolved:
+        cols = d.mode.columns
+        g[cols, cols] = d.gain
+        if d.mode.kind == "real":
+            found = _find_partner(basis, d.mode, controlled, dof_names)
+            if found is not None:
+                partner, ratio = found
+                g[partner.columns.start, cols.start] = ratio * d.gain[0, 0]
+                d = replace(d, partner=partner, partner_ratio=ratio)
+        designs.append(d)
+    partners = [d.partner.index for d in designs if d.partner is not None]
+    if len(partners) != len(set(partners)):
+        raise DesignError(
+            "two controlled real modes need the same partner for Eq. (4.26b): control fewer "
+            "real modes of that rigid displacement"
+        )
+    return g, tuple(designs)
+
+
+def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuator_dofs: tuple[str, ...],
+                        dof_names: tuple[str, ...]) -> NDArray[np.float64]:
+    """Force per state x (N × 2N) realising the modal control G (Eq. 4.51).
+
+    With no actuator set: the velocity rows of ``L X G Yᵀ``.  With named actuators: the
+    least-squares fit ``f = (Q_vCᵀ B_a)⁺ Z_C`` of the controlled modal forces.
+    """
+    n = basis.n_dof
+    if not actuator_dofs:
+        return cholesky[:n, :n] @ (basis.x @ g @ basis.y.T)[:n]
+    unknown = [d for d in actuator_dofs if d not in dof_names]
+    if unknown:
+        raise DesignError(
+            f"actuator DOF {unknown[0]!r} is not in the model: its DOFs are {', '.join(dof_names)}"
+        )
+    idx = [dof_names.index(d) for d in actuator_dofs]
+    b_a = np.zeros((n, len(idx)))
+    b_a[idx, range(len(idx))] = 1.0
+    q_v = basis.q[:n]  # modal force of a physical force F: Z = Q_vᵀ F (Eq. 4.11b)
+    cc = [c for c in range(g.shape[0]) if np.any(g[c] != 0)]
+    fit = linalg.pinv(q_v[:, cc].T @ b_a)
+    return b_a @ (fit @ g[cc] @ basis.y.T)
 
 
 def design_imsc(
@@ -190,74 +288,32 @@ def design_imsc(
         DOFs carrying actuators; empty means every DOF (Eq. 4.51 on the velocity rows).
     dof_names : tuple of str
         Names of the N DOFs (to resolve ``actuator_dofs``).
+
+    Returns
+    -------
+    ImscDesign
     """
     n2 = a.shape[0]
     n = n2 // 2
-    labels = [r.label for r in requests]
-    dup = {x for x in labels if labels.count(x) > 1}
-    if dup:
-        raise DesignError(f"control mode {sorted(dup)[0]} is listed twice")
-    resolved = [design_mode(basis, r) for r in requests]
-    controlled = {m.index for m, *_ in resolved}
-    g = np.zeros((n2, n2))
-    designs = []
-    for mode, r, k, gb, cl in resolved:
-        cols = mode.columns
-        g[cols, cols] = gb
-        partner = None
-        ratio = None
-        if mode.kind == "real":
-            found = _find_partner(basis, mode, controlled, dof_names)
-            if found is not None:
-                partner, ratio = found
-                g[partner.columns.start, cols.start] = ratio * gb[0, 0]
-        designs.append(ModeDesign(mode, r, k, gb, cl, partner, ratio))
-    # Partners may not be double-booked.
-    partners = [d.partner.index for d in designs if d.partner is not None]
-    if len(partners) != len(set(partners)):
-        raise DesignError(
-            "two controlled real modes need the same partner for Eq. (4.26b): control fewer "
-            "real modes of that rigid displacement"
-        )
+    g, designs = modal_gain_matrix(basis, requests, dof_names)
     x, y = basis.x, basis.y
     s = np.zeros((n2, n2))
     s[:n, :n] = np.eye(n)
     xg = x @ g
-    design_cl = a + xg @ y.T
-    realised_cl = a + s @ xg @ y.T
     resid = float(np.linalg.norm(y.T @ (np.eye(n2) - s) @ xg) / max(np.linalg.norm(g), 1e-300))
-    l11 = cholesky[:n, :n]
-    if actuator_dofs:
-        unknown = [d for d in actuator_dofs if d not in dof_names]
-        if unknown:
-            raise DesignError(
-                f"control.actuators contains {unknown[0]!r}: the model's DOFs are {', '.join(dof_names)}"
-            )
-        idx = [dof_names.index(d) for d in actuator_dofs]
-        b_a = np.zeros((n, len(idx)))
-        b_a[idx, range(len(idx))] = 1.0
-        q_v = basis.q[:n]  # modal force of a physical force F: Z = Q_vᵀ F (Eq. 4.11b)
-        cc = [c for c in range(n2) if np.any(g[c] != 0)]
-        fit = linalg.pinv(q_v[:, cc].T @ b_a)
-        k_act = fit @ g[cc] @ y.T  # actuator forces per state x
-        force_gain = b_a @ k_act
-        applied = "actuators"
-    else:
-        force_gain = l11 @ (xg @ y.T)[:n]  # velocity rows of L X G Yᵀ
-        applied = "eq_4_51"
+    force_gain = actuator_force_gain(basis, g, cholesky, actuator_dofs, dof_names)
     full = np.zeros((n2, n2))
     full[:n] = force_gain
-    applied_cl = a + linalg.solve_triangular(cholesky, full, lower=True)
-    modal_applied = y.T @ linalg.solve_triangular(cholesky, full, lower=True) @ x
+    applied_input = linalg.solve_triangular(cholesky, full, lower=True)
     return ImscDesign(
         gain=g,
-        modes=tuple(designs),
+        modes=designs,
         physical_gain=force_gain,
-        applied=applied,
+        applied="actuators" if actuator_dofs else "eq_4_51",
         actuator_dofs=tuple(actuator_dofs) if actuator_dofs else tuple(dof_names),
-        closed_loop_design=basis.match_eigenvalues(linalg.eigvals(design_cl)),
-        closed_loop_realised=basis.match_eigenvalues(linalg.eigvals(realised_cl)),
-        closed_loop_applied=basis.match_eigenvalues(linalg.eigvals(applied_cl)),
+        closed_loop_design=basis.match_eigenvalues(linalg.eigvals(a + xg @ y.T)),
+        closed_loop_realised=basis.match_eigenvalues(linalg.eigvals(a + s @ xg @ y.T)),
+        closed_loop_applied=basis.match_eigenvalues(linalg.eigvals(a + applied_input)),
         displacement_residual=resid,
-        modal_applied_gain=modal_applied,
+        modal_applied_gain=y.T @ applied_input @ x,
     )

@@ -24,10 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg, signal
 
-from ..design import SegmentDesign
 from ..errors import DesignError
 from ..simulate.discrete import DiscreteSystem
-from ..simulate.scenario import observer_transition
 
 FILTER_TYPES = ("butter", "cheby1", "bessel")
 
@@ -63,10 +61,10 @@ def design_filter_bank(edges: list[tuple[int, float, float]], dt: float, kind: s
         beyond the Nyquist frequency, or a filter whose poles are not inside the unit circle.
     """
     if kind not in FILTER_TYPES:
-        raise DesignError(f"evaluation.filter_type = {kind!r} is not allowed: use {', '.join(FILTER_TYPES)}")
+        raise DesignError(f"filter_type = {kind!r} is not allowed: use {', '.join(FILTER_TYPES)}")
     if isinstance(order, bool) or int(order) != order or not 1 <= order <= 8:
         raise DesignError(
-            f"evaluation.filter_order = {order!r} is not allowed: the bank is realised for orders 1..8"
+            f"filter_order = {order!r} is not allowed: the bank is realised for orders 1..8"
         )
     nyq = np.pi / dt
     ordered = sorted(edges, key=lambda e: e[1])
@@ -84,7 +82,7 @@ def design_filter_bank(edges: list[tuple[int, float, float]], dt: float, kind: s
         if (finite_hi and hi >= nyq) or lo >= nyq:
             raise DesignError(
                 f"band of segment {seg} reaches the Nyquist frequency {nyq:.4g} rad/s: lower "
-                "evaluation.time_step"
+                "the time_step"
             )
         if lo <= 0 and not finite_hi:
             out.append(BandFilter(seg, lo, hi, "allpass", None))
@@ -106,7 +104,7 @@ def design_filter_bank(edges: list[tuple[int, float, float]], dt: float, kind: s
         poles = np.concatenate([np.roots(sec[3:]) for sec in sos])
         if not np.all(np.isfinite(poles)) or np.max(np.abs(poles)) >= 1.0 - 1e-12:
             raise DesignError(
-                f"evaluation.filter_order = {order} cannot be realised for segment {seg}'s band "
+                f"filter_order = {order} cannot be realised for segment {seg}'s band "
                 f"[{lo:.4g}, {hi:.4g}] rad/s at T = {dt} s: poles at |z| = {np.max(np.abs(poles)):.12f}; "
                 "use a lower order or a longer time step"
             )
@@ -136,10 +134,31 @@ def sos_state_space(sos: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
 
 
 @dataclass(frozen=True)
+class SegmentController:
+    """One segment's discrete observer and gains, the ingredients of :func:`build_controller`.
+
+    Attributes
+    ----------
+    segment : int
+    transition : (Φ*, Γ*)  the observer's discrete transition (Eq. 4.64).
+    mu : (2N, ℓ)  observer gain; c_star : (ℓ, 2N)  modal measurement matrix (Eq. 4.55).
+    force_gain : (N, 2N)  physical force per modal estimate ẑ.
+    sensors : tuple of str
+    """
+
+    segment: int
+    transition: tuple[NDArray, NDArray]
+    mu: NDArray
+    c_star: NDArray
+    force_gain: NDArray
+    sensors: tuple[str, ...]
+
+
+@dataclass(frozen=True)
 class MultiSegmentController:
     """The summed controller of all segments as one discrete LTI system (w → F)."""
 
-    designs: tuple[SegmentDesign, ...]
+    segments: tuple[SegmentController, ...]
     filters: tuple[BandFilter, ...]
     system: DiscreteSystem
     sensors: tuple[str, ...]
@@ -160,39 +179,49 @@ class MultiSegmentController:
         return np.array(out)
 
 
-def build_controller(designs: list[SegmentDesign], filters: list[BandFilter], dt: float,
-                     integrator: str = "exact") -> MultiSegmentController:
-    """Assemble filters + observers + gains of every segment (module docstring)."""
-    if len(designs) != len(filters):
-        raise DesignError("one filter per segment design is needed")
-    sensors = designs[0].observer.sensors
+def _filter_matrices(f: BandFilter, ell: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """One filter per sensor channel as a block-diagonal state space (identity if all-pass)."""
+    if f.sos is None:
+        return np.zeros((0, 0)), np.zeros((0, ell)), np.zeros((ell, 0)), np.eye(ell)
+    a1, b1, c1, d1 = sos_state_space(f.sos)
+    eye = np.eye(ell)
+    return np.kron(eye, a1), np.kron(eye, b1), np.kron(eye, c1), np.kron(eye, d1)
+
+
+def build_controller(segments: list[SegmentController], filters: list[BandFilter],
+                     dt: float) -> MultiSegmentController:
+    """Assemble filters + observers + gains of every segment (module docstring).
+
+    Parameters
+    ----------
+    segments : list of SegmentController  one per controlled segment.
+    filters : list of BandFilter  the measurement filter of each, in the same order.
+    dt : float [s]  sampling interval.
+
+    Returns
+    -------
+    MultiSegmentController
+    """
+    if len(segments) != len(filters):
+        raise DesignError("one filter per segment controller is needed")
+    sensors = segments[0].sensors
     ell = len(sensors)
-    n = designs[0].model.eom.n_dof
+    n = segments[0].force_gain.shape[0]
     blocks_a, blocks_b, blocks_c = [], [], []
-    for d, f in zip(designs, filters):
-        if d.observer.sensors != sensors:
+    for sc, f in zip(segments, filters):
+        if sc.sensors != sensors:
             raise DesignError("all segments must use the same sensors")
-        phi, gam = observer_transition(d, dt, integrator)
-        mu, cs = d.observer.mu, d.observer.c_star
-        kz = d.imsc.physical_gain @ d.model.basis.x
-        if f.sos is None:
-            af = np.zeros((0, 0)); bf = np.zeros((0, ell)); cf = np.zeros((ell, 0)); df = np.eye(ell)
-        else:
-            a1, b1, c1, d1 = sos_state_space(f.sos)
-            af = np.kron(np.eye(ell), a1)
-            bf = np.kron(np.eye(ell), b1)
-            cf = np.kron(np.eye(ell), c1)
-            df = np.kron(np.eye(ell), d1)
+        phi, gam = sc.transition
+        mu, cs = sc.mu, sc.c_star
+        af, bf, cf, df = _filter_matrices(f, ell)
         nf, nz = af.shape[0], phi.shape[0]
         a = np.zeros((nf + nz, nf + nz))
         a[:nf, :nf] = af
         a[nf:, :nf] = gam @ mu @ cf
         a[nf:, nf:] = phi - gam @ mu @ cs
-        b = np.vstack([bf, gam @ mu @ df])
-        c = np.hstack([np.zeros((n, nf)), kz])
         blocks_a.append(a)
-        blocks_b.append(b)
-        blocks_c.append(c)
+        blocks_b.append(np.vstack([bf, gam @ mu @ df]))
+        blocks_c.append(np.hstack([np.zeros((n, nf)), sc.force_gain]))
     sys = DiscreteSystem(linalg.block_diag(*blocks_a), np.vstack(blocks_b), np.hstack(blocks_c),
                          np.zeros((n, ell)), dt)
-    return MultiSegmentController(tuple(designs), tuple(filters), sys, tuple(sensors))
+    return MultiSegmentController(tuple(segments), tuple(filters), sys, tuple(sensors))

@@ -57,7 +57,6 @@ def _capytaine():
             "hydrodynamics.source = 'bem' needs Capytaine: install the extra with "
             "`pip install -e \".[bem]\"` (the README's commands do)"
         ) from None
-    cpt.set_logging("WARNING")
     return cpt
 
 

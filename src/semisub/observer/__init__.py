@@ -1,5 +1,5 @@
 """Modal observers (Section 4.4)."""
 
-from .modal import ObserverDesign, combined_system, design_observer, measurement_matrix
+from .modal import ObserverDesign, ObserverOptions, combined_system, design_observer, measurement_matrix
 
-__all__ = ["ObserverDesign", "combined_system", "design_observer", "measurement_matrix"]
+__all__ = ["ObserverDesign", "ObserverOptions", "combined_system", "design_observer", "measurement_matrix"]

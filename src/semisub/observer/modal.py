@@ -35,10 +35,10 @@ def measurement_matrix(dof_names: tuple[str, ...], sensors: tuple[str, ...]) -> 
     unknown = [s for s in sensors if s not in dof_names]
     if unknown:
         raise DesignError(
-            f"observer.sensors contains {unknown[0]!r}: the model's DOFs are {', '.join(dof_names)}"
+            f"sensor {unknown[0]!r} is not a DOF of the model: its DOFs are {', '.join(dof_names)}"
         )
     if len(set(sensors)) != len(sensors):
-        raise DesignError(f"observer.sensors = {list(sensors)!r} has duplicates")
+        raise DesignError(f"sensors = {list(sensors)!r} has duplicates")
     c = np.zeros((len(sensors), 2 * n))
     for k, s in enumerate(sensors):
         c[k, dof_names.index(s)] = 1.0
@@ -258,108 +258,106 @@ def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c
                      [g - g_applied, lam + g - g_applied - mu @ c_star]])
 
 
-def design_observer(
-    basis: ModalBasis,
-    dof_names: tuple[str, ...],
-    sensors: tuple[str, ...],
-    observed: list[Mode],
-    g: NDArray,
-    g_applied: NDArray,
-    method: str = "place",
-    targets: dict[int, complex] | None = None,
-    placement: str = "decoupled",
-    noise_rms: NDArray | None = None,
-    process_noise: NDArray | None = None,
-    noise_intensity: NDArray | None = None,
-) -> ObserverDesign:
-    """Design the modal observer (Eqs. 4.53–4.60).
+@dataclass(frozen=True)
+class ObserverOptions:
+    """How the observer gain is chosen (Section 4.4).
 
-    Parameters
+    Attributes
     ----------
-    observed : list of Mode
-        Modes whose estimates are corrected (μ rows non-zero).
-    targets : dict mode index → eigenvalue (Im ≥ 0 for pairs), for ``method = "place"``.
-        Modes not listed keep their open-loop eigenvalue as target.
-    process_noise : (2N, 2N)  modal process-noise intensity W, for ``"kalman"``.
-    noise_intensity : (ℓ, ℓ)  measurement-noise intensity V, for ``"kalman"``.
+    method : {"place", "kalman"}  pole placement or a steady-state Kalman gain.
+    placement : {"min_noise", "decoupled", "full"}  which pole-placing gain (``"place"``).
+    noise_weights : (ℓ,) or None  per-sensor weights of ``"min_noise"`` (noise RMS); None: 1.
+    process_noise : (2N, 2N) or None  modal process-noise intensity W (``"kalman"``).
+    noise_intensity : (ℓ, ℓ) or None  measurement-noise intensity V (``"kalman"``).
     """
-    c = measurement_matrix(dof_names, sensors)
-    c_star = c @ basis.p
-    lam = basis.lam
-    n2 = lam.shape[0]
+
+    method: str = "place"
+    placement: str = "min_noise"
+    noise_weights: NDArray | None = None
+    process_noise: NDArray | None = None
+    noise_intensity: NDArray | None = None
+
+
+METHODS = ("place", "kalman")
+PLACEMENTS = ("min_noise", "decoupled", "full")
+
+
+def _target_of(m: Mode, t: complex, unobservable: bool, sensors: tuple[str, ...]) -> list[complex]:
+    """The eigenvalue(s) a mode's target asks for, refused where it cannot be placed."""
+    same = abs(t - m.eigenvalue) <= 1e-12 * max(1.0, abs(m.eigenvalue))
+    if unobservable and not same:
+        raise DesignError(
+            f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} cannot be placed: "
+            f"the mode is unobservable from the sensors ({', '.join(sensors)})"
+        )
+    if m.kind == "complex" and abs(t.imag) == 0:
+        raise DesignError(f"observer target for {m.label} must be a complex pair (Im ≠ 0), got {t}")
+    if m.kind == "real" and t.imag != 0:
+        raise DesignError(f"observer target for real mode {m.label} must be real, got {t}")
+    if t.real >= 0 and not same:
+        raise DesignError(
+            f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} is not allowed: "
+            "an observer eigenvalue must have a negative real part"
+        )
+    if m.kind == "complex":
+        return [complex(t.real, abs(t.imag)), complex(t.real, -abs(t.imag))]
+    return [t]
+
+
+def _placed_gain(lam: NDArray, c_star: NDArray, observed: list[Mode], targets: dict[int, complex],
+                 unobservable: list[Mode], sensors: tuple[str, ...], options: ObserverOptions
+                 ) -> tuple[NDArray, NDArray]:
+    """μ of the pole-placement observer and the targets it meets (all observed modes).
+
+    Modes kept at their open-loop value, and unobservable ones, get μ rows = 0: the error
+    matrix is then block triangular and they keep their eigenvalue exactly.
+    """
+    if options.placement not in PLACEMENTS:
+        raise DesignError(f"placement = {options.placement!r} is not allowed: use {', '.join(PLACEMENTS)}")
+    mu = np.zeros((lam.shape[0], len(sensors)))
+    want: list[complex] = []
+    moved: list[Mode] = []
+    for m in observed:
+        t = complex(targets.get(m.index, m.eigenvalue))
+        want.extend(_target_of(m, t, m in unobservable, sensors))
+        if abs(t - m.eigenvalue) > 1e-12 * max(1.0, abs(m.eigenvalue)) and m not in unobservable:
+            moved.append(m)
+    kcols = _observed_columns(moved)
+    if not kcols:
+        return mu, np.array(want)
+    if options.placement == "decoupled":
+        full_t = {m.index: complex(targets.get(m.index, m.eigenvalue)) for m in moved}
+        return decoupled_observer_gain(lam, c_star, moved, full_t), np.array(want)
     cols = _observed_columns(observed)
-    mu = np.zeros((n2, len(sensors)))
-    want: NDArray | None = None
-    if cols:
-        lam_o = lam[np.ix_(cols, cols)]
-        c_o = c_star[:, cols]
-        scale = max(np.abs(c_star).max(), 1e-300)
-        unobservable = [m for m in observed if np.abs(c_star[:, m.columns]).max() < 1e-9 * scale]
-        if method == "place":
-            tg = targets or {}
-            want_list: list[complex] = []
-            moved: list[Mode] = []
-            for m in observed:
-                t = complex(tg.get(m.index, m.eigenvalue))
-                if m in unobservable and abs(t - m.eigenvalue) > 1e-12 * max(1, abs(m.eigenvalue)):
-                    raise DesignError(
-                        f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} cannot be placed: "
-                        f"the mode is unobservable from the sensors ({', '.join(sensors)})"
-                    )
-                if m.kind == "complex":
-                    if abs(t.imag) == 0:
-                        raise DesignError(
-                            f"observer target for {m.label} must be a complex pair (Im ≠ 0), got {t}"
-                        )
-                    want_list.extend([complex(t.real, abs(t.imag)), complex(t.real, -abs(t.imag))])
-                else:
-                    if t.imag != 0:
-                        raise DesignError(
-                            f"observer target for real mode {m.label} must be real, got {t}"
-                        )
-                    want_list.append(t)
-                same = abs(t - m.eigenvalue) <= 1e-12 * max(1.0, abs(m.eigenvalue))
-                if not same and m not in unobservable:
-                    moved.append(m)
-                if t.real >= 0 and not same:
-                    raise DesignError(
-                        f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} is not allowed: "
-                        "an observer eigenvalue must have a negative real part"
-                    )
-            want = np.array(want_list)
-            # Modes kept at their open-loop value, and unobservable ones, get μ rows = 0: the
-            # error matrix is then block triangular and they keep their eigenvalue exactly.
-            keep = moved
-            kcols = _observed_columns(keep)
-            if kcols and placement == "decoupled":
-                full_t = {m.index: complex(tg.get(m.index, m.eigenvalue)) for m in keep}
-                mu = decoupled_observer_gain(lam, c_star, keep, full_t)
-            elif kcols and placement == "min_noise":
-                kidx = [cols.index(cc) for cc in kcols]
-                sig = np.ones(len(sensors)) if noise_rms is None else np.asarray(noise_rms, float)
-                mu[kcols] = min_noise_observer_gain(lam_o[np.ix_(kidx, kidx)], c_o[:, kidx], want[kidx],
-                                                    sig, [m.label for m in keep])
-            elif kcols and placement == "full":
-                kidx = [cols.index(cc) for cc in kcols]
-                mu_o = place_observer_gain(lam_o[np.ix_(kidx, kidx)], c_o[:, kidx], want[kidx],
-                                           [m.label for m in keep])
-                mu[kcols] = mu_o
-            elif kcols:
-                raise DesignError(
-                    f"observer.placement = {placement!r} is not allowed: use 'min_noise', 'decoupled' or 'full'"
-                )
-        elif method == "kalman":
-            if process_noise is None or noise_intensity is None:
-                raise DesignError("observer.method = 'kalman' needs process and measurement noise")
-            keep = [m for m in observed if m not in unobservable]
-            kcols = _observed_columns(keep)
-            if kcols:
-                mu[kcols] = kalman_observer_gain(lam[np.ix_(kcols, kcols)], c_star[:, kcols],
-                                                 process_noise[np.ix_(kcols, kcols)], noise_intensity,
-                                                 [m.size for m in keep])
-        else:
-            raise DesignError(f"observer.method = {method!r} is not allowed: use 'place' or 'kalman'")
-    obs_ev = basis.match_eigenvalues(linalg.eigvals(lam - mu @ c_star))
+    kidx = [cols.index(cc) for cc in kcols]
+    lam_k, c_k, want_k = lam[np.ix_(kcols, kcols)], c_star[:, kcols], np.array(want)[kidx]
+    labels = [m.label for m in moved]
+    if options.placement == "min_noise":
+        sig = np.ones(len(sensors)) if options.noise_weights is None else np.asarray(options.noise_weights, float)
+        mu[kcols] = min_noise_observer_gain(lam_k, c_k, want_k, sig, labels)
+    else:
+        mu[kcols] = place_observer_gain(lam_k, c_k, want_k, labels)
+    return mu, np.array(want)
+
+
+def _kalman_gain(lam: NDArray, c_star: NDArray, observed: list[Mode], unobservable: list[Mode],
+                 n_sensors: int, options: ObserverOptions) -> NDArray:
+    """μ of the steady-state Kalman observer on the observable observed modes."""
+    if options.process_noise is None or options.noise_intensity is None:
+        raise DesignError("method = 'kalman' needs process_noise and noise_intensity")
+    mu = np.zeros((lam.shape[0], n_sensors))
+    keep = [m for m in observed if m not in unobservable]
+    kcols = _observed_columns(keep)
+    if kcols:
+        mu[kcols] = kalman_observer_gain(lam[np.ix_(kcols, kcols)], c_star[:, kcols],
+                                         options.process_noise[np.ix_(kcols, kcols)],
+                                         options.noise_intensity, [m.size for m in keep])
+    return mu
+
+
+def _checked_combined(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
+                      c_star: NDArray) -> tuple[NDArray, NDArray]:
+    """Eq. (4.60)'s matrix and eigenvalues; an unstable combined system is refused."""
     comb = combined_system(lam, g, g_applied, mu, c_star)
     comb_ev = linalg.eigvals(comb)
     scale = max(np.abs(comb_ev).max(), 1.0)
@@ -370,5 +368,55 @@ def design_observer(
             f"the combined plant–observer system (Eq. 4.60) is unstable: eigenvalues {shown}; "
             "choose other observer targets, sensors or control weights"
         )
-    return ObserverDesign(tuple(sensors), c, c_star, mu, tuple(observed), want, obs_ev, comb,
-                          np.sort_complex(comb_ev), method)
+    return comb, comb_ev
+
+
+def design_observer(
+    basis: ModalBasis,
+    dof_names: tuple[str, ...],
+    sensors: tuple[str, ...],
+    observed: list[Mode],
+    g: NDArray,
+    g_applied: NDArray,
+    *,
+    targets: dict[int, complex] | None = None,
+    options: ObserverOptions = ObserverOptions(),
+) -> ObserverDesign:
+    """Design the modal observer (Eqs. 4.53–4.60).
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    dof_names : tuple of str  the model's DOFs.
+    sensors : tuple of str  DOFs whose velocities are measured (Eq. 4.54).
+    observed : list of Mode
+        Modes whose estimates are corrected (μ rows non-zero).
+    g : (2N, 2N)  the modal control the observer assumes (Eq. 4.56's G z).
+    g_applied : (2N, 2N)  the modal control the plant receives (for Eq. 4.60).
+    targets : dict mode index → eigenvalue (Im ≥ 0 for pairs), for ``method = "place"``.
+        Modes not listed keep their open-loop eigenvalue as target.
+    options : ObserverOptions
+
+    Returns
+    -------
+    ObserverDesign
+    """
+    sensors = tuple(sensors)
+    c = measurement_matrix(dof_names, sensors)
+    c_star = c @ basis.p
+    lam = basis.lam
+    mu = np.zeros((lam.shape[0], len(sensors)))
+    want: NDArray | None = None
+    if options.method not in METHODS:
+        raise DesignError(f"method = {options.method!r} is not allowed: use {', '.join(METHODS)}")
+    if observed:
+        scale = max(np.abs(c_star).max(), 1e-300)
+        unobservable = [m for m in observed if np.abs(c_star[:, m.columns]).max() < 1e-9 * scale]
+        if options.method == "place":
+            mu, want = _placed_gain(lam, c_star, observed, targets or {}, unobservable, sensors, options)
+        else:
+            mu = _kalman_gain(lam, c_star, observed, unobservable, len(sensors), options)
+    obs_ev = basis.match_eigenvalues(linalg.eigvals(lam - mu @ c_star))
+    comb, comb_ev = _checked_combined(lam, g, g_applied, mu, c_star)
+    return ObserverDesign(sensors, c, c_star, mu, tuple(observed), want, obs_ev, comb,
+                          np.sort_complex(comb_ev), options.method)

@@ -13,13 +13,14 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .. import __version__
+from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
-from ..simulate import SimulationResult
+from ..run import SimulationResult
 
 
-def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any]) -> xr.Dataset:
-    """Time series of both runs, estimates, measurements, forces; design in attrs."""
+def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any],
+                config_json: str = "{}") -> xr.Dataset:
+    """Time series of both runs, estimates, measurements, forces; design and configuration in attrs."""
     d = result.design
     m = d.model
     names = m.eom.dof_names
@@ -57,7 +58,6 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
     ds["case"].attrs.update(long_name="uncontrolled or controlled run (same random draws)")
     for name, a in attrs.items():
         ds[name].attrs.update(a)
-    cfg = m.config
     ds.attrs.update({
         "title": "semisub single-segment IMSC simulation (dissertation Section 5.3)",
         "semisub_version": __version__,
@@ -66,9 +66,9 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
         "center_frequency_rad_per_s": m.omega,
         "wave_amplitude_m": m.amplitude,
         "random_phase_rad": result.forces.random_phase,
-        "seed": cfg.sea.seed,
+        "seed": m.settings.seed,
         "time_step_s": result.time_step,
-        "config_json": json.dumps(cfg.model_dump(mode="json")),
+        "config_json": config_json,
         "design_json": json.dumps(design_info),
         "summary_json": json.dumps(summary),
     })

@@ -10,10 +10,10 @@ import numpy as np
 import xarray as xr
 from scipy import signal
 
-from .. import __version__
+from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..evaluate import Evaluation
-from ..fileio import write_figure_atomic
+from .plots import new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
           "all_segments": "all-segment IMSC", "lqg": "centralised LQG"}
@@ -43,25 +43,15 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     return ds
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     """PSDs, time histories, the filter bank and a bar chart of RMS reductions."""
-    plt = _plt()
     folder.mkdir(parents=True, exist_ok=True)
     out = []
     dt = e.t[1] - e.t[0]
     names = e.dof_names
     for dof in [d for d in ("surge", "pitch", "q1") if d in names]:
         k = names.index(dof)
-        fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+        fig, ax = new_axes(None, (8, 4.5), 110)
         top = 0.0
         for s, rec in e.displacement.items():
             if not np.all(np.isfinite(rec[k])):
@@ -78,10 +68,8 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
         ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        out.append(write_figure_atomic(fig, folder / f"psd_{dof}.png"))
-        plt.close(fig)
-        fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
+        out.append(save_figure(fig, folder / f"psd_{dof}.png"))
+        fig, ax = new_axes(None, (9, 4), 110)
         for s, rec in e.displacement.items():
             if np.all(np.isfinite(rec[k])):
                 ax.plot(e.t, rec[k], lw=0.8, label=LABELS[s])
@@ -90,10 +78,8 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
         ax.set_title(f"{dof_long_name(dof)} on the truth plant")
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right")
-        fig.tight_layout()
-        out.append(write_figure_atomic(fig, folder / f"time_{dof}.png"))
-        plt.close(fig)
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+        out.append(save_figure(fig, folder / f"time_{dof}.png"))
+    fig, ax = new_axes(None, (8, 4.5), 110)
     w = np.linspace(0.01, 2.0, 800)
     for f in e.controller.filters:
         ax.plot(w, np.abs(f.response(w, dt)), label=f"segment {f.segment} ({f.btype})")
@@ -102,10 +88,8 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     ax.set_title("Measurement filter bank (one filter per segment)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    out.append(write_figure_atomic(fig, folder / "filter_bank.png"))
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+    out.append(save_figure(fig, folder / "filter_bank.png"))
+    fig, ax = new_axes(None, (8, 4.5), 110)
     wf = np.linspace(0.02, 3.0, 400)
     fr = e.controller.frequency_response(wf)
     sens = list(e.controller.sensors)
@@ -117,10 +101,8 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     ax.set_title("All-segment controller frequency response")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    out.append(write_figure_atomic(fig, folder / "controller_frequency_response.png"))
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(9, 4.5), dpi=110)
+    out.append(save_figure(fig, folder / "controller_frequency_response.png"))
+    fig, ax = new_axes(None, (9, 4.5), 110)
     show = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
     strategies = [s for s in e.displacement if s != "uncontrolled"]
     width = 0.8 / max(len(strategies), 1)
@@ -134,9 +116,7 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     ax.set_title("RMS reduction on the truth plant")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    out.append(write_figure_atomic(fig, folder / "rms_reductions.png"))
-    plt.close(fig)
+    out.append(save_figure(fig, folder / "rms_reductions.png"))
     return out
 
 

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..conventions import RIGID_DOFS
-from ..fileio import write_figure_atomic
+from .plots import new_axes, save_figure
 from ..hydro.coefficients import Hydrodynamics
 
 I = {d: k for k, d in enumerate(RIGID_DOFS)}
@@ -54,18 +54,13 @@ def comparison_table(bem: Hydrodynamics, fitted: Hydrodynamics, omegas) -> list[
 
 def plot_comparison(bem: Hydrodynamics, fitted: Hydrodynamics, folder: Path, centres) -> list[Path]:
     """One PNG per coefficient: BEM against the fitted curve, segment centres marked."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
     lo, hi = bem.frequency_range
     w = np.linspace(lo, hi, 300)
     out = []
     for name, title, unit, kind, which in COEFFICIENTS:
         yb = np.array([coefficient(bem, kind, which, x) for x in w], dtype=float)
         yf = [coefficient(fitted, kind, which, x) for x in w]
-        fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+        fig, ax = new_axes(None, (7, 4), 110)
         ax.plot(w, yb, "k-", label="BEM (Capytaine)")
         if any(v is not None for v in yf):
             ax.plot(w, [np.nan if v is None else v for v in yf], "C3--", label="fitted (Section 5.1)")
@@ -76,9 +71,7 @@ def plot_comparison(bem: Hydrodynamics, fitted: Hydrodynamics, folder: Path, cen
         ax.set_title(title)
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        out.append(write_figure_atomic(fig, folder / f"{name}.png"))
-        plt.close(fig)
+        out.append(save_figure(fig, folder / f"{name}.png"))
     return out
 
 

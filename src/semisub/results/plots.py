@@ -1,32 +1,45 @@
-"""Matplotlib figures (PNG, Agg backend, written atomically)."""
+"""Matplotlib figures.
+
+Every plot function draws into the ``ax`` it is given, or into a new
+:class:`matplotlib.figure.Figure` (not pyplot's: no backend is selected, no global figure list
+grows, a notebook's inline backend is left alone), and returns the Figure; :func:`save_figure`
+writes a PNG atomically.  Only the CLI chooses a backend.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
+from ..conventions import RIGID_DOFS
 from ..fileio import write_figure_atomic
 from ..sea import Partition
 
 
-def _pyplot():
-    import matplotlib
+def new_axes(ax: Axes | None = None, figsize: tuple[float, float] = (8, 4.5), dpi: int = 110) -> tuple[Figure, Axes]:
+    """``(figure, axes)``: the given axes' figure, or a new stand-alone Figure with one Axes."""
+    if ax is not None:
+        return ax.figure, ax  # type: ignore[return-value]
+    fig = Figure(figsize=figsize, dpi=dpi)
+    return fig, fig.subplots()
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
 
-    return plt
+def save_figure(fig: Figure, path: str | Path) -> Path:
+    """Lay out and write ``fig`` as PNG, atomically (write to a temporary name, then rename)."""
+    fig.tight_layout()
+    return write_figure_atomic(fig, path)
 
 
-def plot_partition(spectrum, partition: Partition, path: str | Path, highlight: int | None = None) -> Path:
+def plot_partition(spectrum, partition: Partition, highlight: int | None = None, ax: Axes | None = None) -> Figure:
     """The spectrum with its partition edges and centre frequencies (Figs. 3.1–3.2)."""
-    plt = _pyplot()
+    fig, ax = new_axes(ax, (8, 4.5), 120)
     finite = partition.edges[np.isfinite(partition.edges)]
     top = max(float(finite.max()) * 1.6, float(partition.centres.max()) * 1.5)
     w = np.linspace(1e-3, top, 2000)
     s = spectrum.density(w)
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=120)
     ax.plot(w, s, color="k", lw=1.5, label=f"{getattr(spectrum, 'name', '')} ({spectrum.convention})")
     for k in range(partition.segments):
         lo, hi = partition.edges[k], min(partition.edges[k + 1], top)
@@ -42,16 +55,12 @@ def plot_partition(spectrum, partition: Partition, path: str | Path, highlight: 
                  "(dashed: centre frequencies Ω_i)")
     ax.legend()
     ax.set_xlim(0, top)
-    fig.tight_layout()
-    out = write_figure_atomic(fig, path)
-    plt.close(fig)
-    return out
+    return fig
 
 
-def plot_overlay(t, series, path, title: str, ylabel: str) -> Path:
+def plot_overlay(t, series, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
     """Time histories overlaid on one axis; ``series`` is ``[(y, label, colour, width), …]``."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
+    fig, ax = new_axes(ax, (9, 4), 110)
     for y, label, colour, width in series:
         ax.plot(t, y, color=colour, lw=width, label=label)
     ax.set_xlabel("time t [s]")
@@ -59,59 +68,57 @@ def plot_overlay(t, series, path, title: str, ylabel: str) -> Path:
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(loc="upper right")
-    fig.tight_layout()
-    out = write_figure_atomic(fig, path)
-    plt.close(fig)
-    return out
+    return fig
 
 
-def plot_time_history(t, uncontrolled, controlled, path, title: str, ylabel: str) -> Path:
+def plot_time_history(t, uncontrolled, controlled, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
     """Uncontrolled and controlled responses overlaid (Figs. 5.10–5.27)."""
     series = [] if uncontrolled is None else [(uncontrolled, "uncontrolled", "0.45", 0.9)]
-    return plot_overlay(t, series + [(controlled, "controlled", "C3", 0.9)], path, title, ylabel)
+    return plot_overlay(t, series + [(controlled, "controlled", "C3", 0.9)], title, ylabel, ax)
 
 
-def plot_estimate(t, measured, estimated, path, title: str, ylabel: str) -> Path:
+def plot_estimate(t, measured, estimated, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
     """Measured (noisy) against estimated velocity of one sensor."""
     return plot_overlay(t, [(measured, "measured (with noise)", "0.6", 0.6),
-                            (estimated, "estimated (observer)", "C0", 1.0)], path, title, ylabel)
+                            (estimated, "estimated (observer)", "C0", 1.0)], title, ylabel, ax)
 
 
-def plot_hydrodynamics(hydro, dofs: tuple[str, ...], centre: float, outdir: Path) -> list[Path]:
-    """Damping and excitation curves like Figs. 5.3–5.8 (only those the data define)."""
-    from ..conventions import RIGID_DOFS
-
-    plt = _pyplot()
-    lo, hi = hydro.frequency_range
-    w = np.linspace(max(lo, 1e-3), min(hi, 1.3), 400)
+def hydrodynamic_curves(hydro, dofs: tuple[str, ...]) -> list[tuple[str, str, str, object]]:
+    """``(file name, title, y label, ω ↦ value)`` of Figs. 5.3–5.8 that the model's DOFs define."""
     i = {d: RIGID_DOFS.index(d) for d in RIGID_DOFS}
     curves = [
         ("fig_5_3_surge_damping.png", "Longitudinal potential damping C_xx (Fig. 5.3)", "C_xx [N·s/m]",
-         lambda x: hydro.radiation_damping(x)[i["surge"], i["surge"]], "surge"),
+         lambda x: hydro.radiation_damping(x)[i["surge"], i["surge"]], ("surge",)),
+        ("fig_5_4_heave_damping.png", "Vertical potential damping C_zz (Fig. 5.4)", "C_zz [N·s/m]",
+         lambda x: hydro.radiation_damping(x)[i["heave"], i["heave"]], ("heave",)),
         ("fig_5_5_surge_pitch_damping.png", "Coupled potential damping C_xψ (Fig. 5.5)", "C_xψ [N·s]",
-         lambda x: hydro.radiation_damping(x)[i["surge"], i["pitch"]], "pitch"),
+         lambda x: hydro.radiation_damping(x)[i["surge"], i["pitch"]], ("surge", "pitch")),
         ("fig_5_6_pitch_damping.png", "Pitch potential damping C_ψψ (Fig. 5.6)", "C_ψψ [N·m·s]",
-         lambda x: hydro.radiation_damping(x)[i["pitch"], i["pitch"]], "pitch"),
+         lambda x: hydro.radiation_damping(x)[i["pitch"], i["pitch"]], ("pitch",)),
         ("fig_5_7_surge_excitation.png", "Longitudinal wave-excited force |F_x|/h (Fig. 5.7)", "|F_x|/h [N/m]",
-         lambda x: abs(hydro.excitation(x)[i["surge"]]), "surge"),
+         lambda x: abs(hydro.excitation(x)[i["surge"]]), ("surge",)),
         ("fig_5_8_pitch_excitation.png", "Wave-excited pitching moment |M_ψ|/h (Fig. 5.8)", "|M_ψ|/h [N·m/m]",
-         lambda x: abs(hydro.excitation(x)[i["pitch"]]), "pitch"),
+         lambda x: abs(hydro.excitation(x)[i["pitch"]]), ("pitch",)),
     ]
-    if "heave" in dofs:
-        curves.insert(1, ("fig_5_4_heave_damping.png", "Vertical potential damping C_zz (Fig. 5.4)", "C_zz [N·s/m]",
-                          lambda x: hydro.radiation_damping(x)[i["heave"], i["heave"]], "heave"))
-    out = []
-    for name, title, ylabel, fn, _dof in curves:
-        y = np.array([fn(x) for x in w])
-        fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
-        ax.plot(w, y, color="k")
-        ax.axvline(centre, color="C3", ls="--", lw=0.8, label=f"Ω = {centre:.4f} rad/s")
-        ax.set_xlabel("ω [rad/s]")
-        ax.set_ylabel(ylabel)
-        ax.set_title(f"{title}, source: {hydro.source}")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        out.append(write_figure_atomic(fig, outdir / name))
-        plt.close(fig)
-    return out
+    return [(n, t, y, f) for n, t, y, f, need in curves if all(d in dofs for d in need)]
+
+
+def plot_hydrodynamic_curve(hydro, fn, title: str, ylabel: str, centre: float, ax: Axes | None = None) -> Figure:
+    """One coefficient against ω over the data's range, the segment's centre Ω marked."""
+    fig, ax = new_axes(ax, (7, 4), 110)
+    lo, hi = hydro.frequency_range
+    w = np.linspace(max(lo, 1e-3), min(hi, 1.3), 400)
+    ax.plot(w, [fn(x) for x in w], color="k")
+    ax.axvline(centre, color="C3", ls="--", lw=0.8, label=f"Ω = {centre:.4f} rad/s")
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{title}, source: {hydro.source}")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def plot_hydrodynamics(hydro, dofs: tuple[str, ...], centre: float, outdir: Path) -> list[Path]:
+    """Write the damping and excitation curves like Figs. 5.3–5.8 (only those the DOFs define)."""
+    return [save_figure(plot_hydrodynamic_curve(hydro, fn, title, ylabel, centre), outdir / name)
+            for name, title, ylabel, fn in hydrodynamic_curves(hydro, dofs)]

@@ -7,6 +7,8 @@ from typing import Any
 import numpy as np
 
 from ..design import SegmentDesign
+from ..reference import CENTRE_FREQUENCY_SEGMENT_2
+from .tables import matches_dissertation_layout
 
 
 def _c(z: list[float] | None, digits: int = 4) -> str:
@@ -42,28 +44,73 @@ def steady_state_factors(design: SegmentDesign) -> list[dict[str, Any]]:
     return out
 
 
-def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, Any]) -> str:
-    """Markdown report of a run."""
+def is_dissertation_case(design: SegmentDesign) -> bool:
+    """True when the run is Chapter 5's case: Table 5.2's layout, segment 2 of six equal-energy
+    segments of the Hs = 4 m Bretschneider sea in the dissertation's convention."""
     m = design.model
-    cfg = m.config
-    L: list[str] = []
-    L.append("# semisub: Chapter 5 reproduction report\n")
-    L.append(f"Segment {m.segment} of {m.partition.segments} ({cfg.sea.spectrum}, {cfg.sea.convention} "
-             f"convention, Hs = {cfg.sea.significant_wave_height} m): Ω = {m.omega:.5f} rad/s "
-             f"(dissertation 0.32181), wave amplitude h = {m.amplitude:.4f} m (Eq. 3.14). "
-             f"Scenario: unmodelled forces `{cfg.scenario.unmodelled}` "
-             f"(fraction {cfg.scenario.unmodelled_fraction}), measurement noise "
-             f"{cfg.observer.noise_fraction:g} × clean RMS, {rsum['duration']:.0f} s at T = "
-             f"{rsum['time_step']} s, seed {rsum['seed']}, initial state {cfg.simulation.initial_state}, "
-             f"integrator `{cfg.simulation.integrator}`, observer `{cfg.observer.method}`/"
-             f"`{cfg.observer.placement}`. See `docs/validation.md` for why each is what it is.\n")
-    L.append("## Eigenvalues beside Table 5.2\n")
+    sea = m.settings.sea
+    return (matches_dissertation_layout(m.basis) and m.partition.kind == "equal_energy"
+            and m.partition.segments == 6 and m.segment == 2 and sea.spectrum == "bretschneider"
+            and sea.convention == "dissertation" and abs(sea.significant_wave_height - 4.0) < 1e-12)
+
+
+def _mode_physics(design: SegmentDesign) -> list[str]:
+    """Where the forcing frequency Ω lies relative to each controlled mode, grouped by regime."""
+    w = design.model.omega
+    out = []
+    groups: dict[str, list[str]] = {}
+    for d in design.imsc.modes:
+        lo, lc = d.mode.eigenvalue, d.closed_loop
+        if d.mode.kind == "real":
+            rate = abs(lo.real)
+            where = (f"is forced at Ω ≈ {w / rate:.3g} × its decay rate: its response is mass-controlled and "
+                     "more damping hardly changes it" if w > 3 * rate else
+                     "decays slower than the forcing period, so added damping reduces its response directly")
+            out.append(f"{d.mode.label} ({lo.real:.4g} → {lc.real:.4g}) {where}.")
+            continue
+        ratio = w / abs(lo)
+        if ratio < 0.5:
+            regime = ("forced far below resonance: the steady response is quasi-static and damping cannot "
+                      "reduce it; control removes the lightly damped free vibration started by the "
+                      "transient and by the unmodelled forces")
+        elif ratio > 2.0:
+            regime = "forced far above resonance, where the response is mass-controlled and damping helps little"
+        else:
+            regime = "forced near resonance, where added damping reduces the response most"
+        groups.setdefault(regime, []).append(f"{d.mode.label} (Ω/ω_n = {ratio:.3g})")
+    for regime, labels in groups.items():
+        out.append(f"{', '.join(labels)} {'is' if len(labels) == 1 else 'are'} {regime}.")
+    return out
+
+
+def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
+    m = design.model
+    st = m.settings
+    compare = ("the dissertation's Chapter 5 case: every number is set beside the dissertation's" if dissertation
+               else "not the dissertation's Chapter 5 case (its tables do not apply): open-loop, closed-loop "
+                    "and uncontrolled numbers are compared with each other")
+    return [
+        "# semisub: single-segment IMSC report\n",
+        f"Segment {m.segment} of {m.partition.segments} ({st.sea.spectrum}, {st.sea.convention} "
+        f"convention, Hs = {st.sea.significant_wave_height} m): Ω = {m.omega:.5f} rad/s"
+        + (f" (dissertation {CENTRE_FREQUENCY_SEGMENT_2})" if dissertation else "")
+        + f", wave amplitude h = {m.amplitude:.4f} m (Eq. 3.14). This is {compare}. "
+        f"Scenario: unmodelled forces `{st.scenario.unmodelled}` (fraction {st.scenario.unmodelled_fraction}), "
+        f"measurement noise {st.observer.noise_fraction:g} × clean RMS, {rsum['duration']:.0f} s at T = "
+        f"{rsum['time_step']} s, seed {rsum['seed']}, initial state {st.simulation.initial_state}, "
+        f"integrator `{st.simulation.integrator}`, observer `{st.observer.method}`/"
+        f"`{st.observer.placement}`. See `docs/validation.md` for why each is what it is.\n",
+    ]
+
+
+def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation: bool) -> list[str]:
+    L = ["## Eigenvalues" + (" beside Table 5.2\n" if dissertation else "\n")]
     L.append("Closed loop: the eigenvalues of the physical closed loop with the forces actually applied "
-             f"(`{dsum['applied_forces']}`), computed from the matrices. Table 5.2's closed-loop column is "
-             "read with the errata's corrections of two digit transpositions (2.4804 → 2.4084, "
-             "41.3070 → 41.3667).\n")
+             f"(`{dsum['applied_forces']}`), computed from the matrices."
+             + (" Table 5.2's closed-loop column is read with the errata's corrections of two digit "
+                "transpositions (2.4804 → 2.4084, 41.3070 → 41.3667)." if dissertation else "") + "\n")
     rows = dsum["modes"]
-    if rows and "dissertation" in rows[0]:
+    if dissertation and rows and "dissertation" in rows[0]:
         L.append("| mode | role | Table 5.2 open | semisub open | diff | Table 5.2 closed | semisub closed | diff | Table 5.2 observer | semisub observer | diff |")
         L.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
@@ -84,18 +131,21 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
             L.append(f"{r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}. ")
     L.append(f"\nCombined plant–observer system (Eq. 4.60): stability margin "
              f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues, leaving out the "
-             f"{dsum['combined_marginal_count']} zero eigenvalues of the unmoored surge in plant and observer). "
+             f"{dsum['combined_marginal_count']} zero eigenvalues of unmoored DOFs in plant and observer). "
              f"Discrete closed loop spectral radius {rsum['discrete_spectral_radius']:.12f}.")
     worst = max((complex(*z) for z in dsum["combined"] if abs(complex(*z)) > 1e-8), key=lambda z: z.real)
     if worst.real > 0:
         L.append(f" The least stable eigenvalue, {worst.real:.3g} ± {abs(worst.imag):.4g}i, is an undamped "
-                 "residual beam mode pushed across the axis by spillover of the realised forces (Eq. 4.60's "
-                 f"μC_R* and the displacement-row residual); its growth time 1/Re λ = {1 / worst.real:.3g} s "
-                 "is far beyond any run, and any structural damping (ζ ≈ 1e-3 gives Re λ ≈ −ζω) removes it.")
+                 "residual mode pushed across the axis by spillover of the realised forces (Eq. 4.60's "
+                 f"μC_R* and the displacement-row residual); its growth time 1/Re λ = {1 / worst.real:.3g} s, "
+                 "and any structural damping (ζ ≈ 1e-3 gives Re λ ≈ −ζω) removes it.")
     L.append("\n")
-    L.append("## Gains\n")
-    L.append("| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |")
-    L.append("|---|---|---|---|---|---|")
+    return L
+
+
+def _gain_section(dsum: dict[str, Any]) -> list[str]:
+    L = ["## Gains\n", "| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |",
+         "|---|---|---|---|---|---|"]
     for g in dsum["gains"]:
         k = np.array(g["riccati"])
         gg = np.array(g["gain"])
@@ -103,18 +153,31 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
         L.append(f"| {g['mode']} | {g['weight_name']} = {g['weight']:.6g} | {np.array2string(k, precision=4)} "
                  f"| {np.array2string(gg, precision=4)} | {_c(g['closed_loop'])} | {partner} |")
     L.append("")
-    L.append("## Responses (Figs. 5.10–5.21)\n")
-    L.append("The dissertation: controlled responses \"about 50 % smaller\" than uncontrolled.\n")
-    L.append("| figure | quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | beside 50 % | max reduction | reduction, last half |")
-    L.append("|---|---|---|---|---|---|---|---|---|")
+    return L
+
+
+def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
+    L = ["## Responses" + (" (Figs. 5.10–5.21)\n" if dissertation else "\n")]
+    if dissertation:
+        L.append("The dissertation: controlled responses \"about 50 % smaller\" than uncontrolled.\n")
+        L.append("| figure | quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | beside 50 % | max reduction | reduction, last half |")
+        L.append("|---|---|---|---|---|---|---|---|---|")
+    else:
+        L.append("| quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | max reduction | reduction, last half |")
+        L.append("|---|---|---|---|---|---|---|")
     for q in rsum["quantities"]:
-        dd = None if q["rms_reduction"] is None else q["rms_reduction"] - 0.5
-        L.append(f"| {q['figure']} | {q['quantity']} | {q['unit']} | {q['rms_uncontrolled']:.4g} | {q['rms_controlled']:.4g} "
-                 f"| {_p(q['rms_reduction'])} | {'—' if dd is None else f'{100 * dd:+.1f} pts'} | {_p(q['max_reduction'])} "
-                 f"| {_p(q['rms_reduction_second_half'])} |")
+        common = (f"| {q['quantity']} | {q['unit']} | {q['rms_uncontrolled']:.4g} | {q['rms_controlled']:.4g} "
+                  f"| {_p(q['rms_reduction'])} |")
+        tail = f" {_p(q['max_reduction'])} | {_p(q['rms_reduction_second_half'])} |"
+        if dissertation:
+            dd = None if q["rms_reduction"] is None else q["rms_reduction"] - 0.5
+            L.append(f"| {q['figure']} " + common + f" {'—' if dd is None else f'{100 * dd:+.1f} pts'} |" + tail)
+        else:
+            L.append(common + tail)
     cl = rsum["claims"]
     L.append(f"\nMean RMS reduction over the {len(rsum['quantities'])} quantities: {_p(cl['mean_rms_reduction'])} "
-             f"(median {_p(cl['median_rms_reduction'])}) against the dissertation's about 50 %.\n")
+             f"(median {_p(cl['median_rms_reduction'])})"
+             + (" against the dissertation's about 50 %.\n" if dissertation else ".\n"))
     L.append("### Why the reductions are what they are\n")
     L.append("A mode forced at Ω responds through 1/((iΩ − λ)(iΩ − λ̄)); control moves λ, so the most a "
              "controlled mode's steady forced response can shrink is 1 − |D(λ_ol)|/|D(λ_cl)|:\n")
@@ -122,35 +185,52 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
     L.append("|---|---|---|---|---|")
     for f in steady_state_factors(design):
         L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
-    L.append("\nThe surge mode (−0.0275 → −0.0400) is forced at Ω ≈ 12 × its decay rate: its response is "
-             "mass-controlled and more damping hardly changes it, so the surge *velocity* barely drops; "
-             "the surge *displacement* drops more because the start-up drift (the zero mode integrating "
-             "the initial transient) decays faster. Pitch (ω_n = 0.212 rad/s) is forced above resonance, "
-             "where the added damping still matters. The beam modes (2.4 rad/s and up) are forced far below "
-             "resonance: their steady response is quasi-static and damping cannot reduce it, so beam "
-             "displacements follow the platform's motion; what control removes there is the lightly damped "
-             "free vibration started by the transient and by the unmodelled forces (hence the larger "
-             "velocity reductions). Measurement noise fed back through the beam-mode observers excites the "
-             "beam near its resonances: how much depends on the noise level and on which of the many "
-             "pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")
-    L.append("## Velocity estimates\n")
-    L.append("The dissertation: RMS(measured − estimated) about 10 % of RMS(measured) after 120 s. "
-             "`estimate_error` is RMS(w − ŵ)/RMS(w); `rms_difference` is |RMS(w) − RMS(ŵ)|/RMS(w), the "
-             "text's literal wording.\n")
-    L.append("| sensor | unit | RMS measured | RMS estimated | noise RMS | estimate error | beside 10 % | RMS difference |")
-    L.append("|---|---|---|---|---|---|---|---|")
+    L.append("\n" + " ".join(_mode_physics(design)) + " Measurement noise fed back through the observers "
+             "excites lightly damped modes near their resonances: how much depends on the noise level and on "
+             "which of the many pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")
+    return L
+
+
+def _estimate_section(rsum: dict[str, Any], dissertation: bool) -> list[str]:
+    L = ["## Velocity estimates\n"]
+    L.append(("The dissertation: RMS(measured − estimated) about 10 % of RMS(measured) after 120 s. " if dissertation else "")
+             + "`estimate_error` is RMS(w − ŵ)/RMS(w); `rms_difference` is |RMS(w) − RMS(ŵ)|/RMS(w).\n")
+    L.append("| sensor | unit | RMS measured | RMS estimated | noise RMS | estimate error |"
+             + (" beside 10 % |" if dissertation else "") + " RMS difference |")
+    L.append("|---|---|---|---|---|---|" + ("---|" if dissertation else "") + "---|")
     for e in rsum["velocity_estimates"]:
         dd = None if e["estimate_error"] is None else e["estimate_error"] - 0.1
+        mid = f" {'—' if dd is None else f'{100 * dd:+.1f} pts'} |" if dissertation else ""
         L.append(f"| {e['sensor']} | {e['unit']} | {e['rms_measured']:.4g} | {e['rms_estimated']:.4g} | {e['noise_rms']:.3g} "
-                 f"| {_p(e['estimate_error'])} | {'—' if dd is None else f'{100 * dd:+.1f} pts'} | {_p(e['rms_difference'])} |")
+                 f"| {_p(e['estimate_error'])} |{mid} {_p(e['rms_difference'])} |")
+    cl = rsum["claims"]
     L.append(f"\nMean estimate error {_p(cl['mean_velocity_estimate_error'])} (RMS difference "
-             f"{_p(cl['mean_velocity_rms_difference'])}) against the dissertation's around 10 %. The observer "
-             "is driven by the estimated force F_e only; the unmodelled part N enters its error directly, and "
-             "slow observer poles (Table 5.2: −0.0274 for the surge mode) correct it slowly.\n")
-    L.append("## Control forces (Figs. 5.22–5.27)\n")
-    L.append("| figure | DOF | unit | RMS | max |")
-    L.append("|---|---|---|---|---|")
+             f"{_p(cl['mean_velocity_rms_difference'])})"
+             + (" against the dissertation's around 10 %." if dissertation else ".")
+             + " The observer is driven by the estimated force F_e only; the unmodelled part N enters its "
+             "error directly, and slow observer poles correct it slowly.\n")
+    return L
+
+
+def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, Any]) -> str:
+    """Markdown report of a run; the dissertation's columns only for the dissertation's case.
+
+    Parameters
+    ----------
+    design : SegmentDesign
+    dsum, rsum : dict  :func:`~semisub.results.summary.design_summary` and ``run_summary``.
+
+    Returns
+    -------
+    str  Markdown.
+    """
+    diss = is_dissertation_case(design)
+    L = _header(design, rsum, diss) + _eigenvalue_section(dsum, rsum, diss) + _gain_section(dsum)
+    L += _response_section(design, rsum, diss) + _estimate_section(rsum, diss)
+    L.append("## Control forces" + (" (Figs. 5.22–5.27)\n" if diss else "\n"))
+    L.append(("| figure " if diss else "") + "| DOF | unit | RMS | max |")
+    L.append(("|---" if diss else "") + "|---|---|---|---|")
     for f in rsum["control_forces"]:
-        L.append(f"| {f['figure']} | {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
+        L.append((f"| {f['figure']} " if diss else "") + f"| {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
     L.append("")
     return "\n".join(L) + "\n"

@@ -16,7 +16,7 @@ from ..reference import (
     TABLE_5_2_OBSERVER,
     TABLE_5_2_OPEN_LOOP,
 )
-from ..simulate import SimulationResult
+from ..run import SimulationResult
 from .tables import matches_dissertation_layout, relative_difference, sorted_pairs
 
 FIGURE_QUANTITIES: tuple[tuple[str, str, str], ...] = (
@@ -205,7 +205,7 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
     return {
         "duration": float(result.forces.t[-1]),
         "time_step": result.time_step,
-        "seed": d.model.config.sea.seed,
+        "seed": d.model.settings.seed,
         "quantities": quantities,
         "control_forces": forces,
         "velocity_estimates": est,

@@ -1,7 +1,7 @@
-"""Discrete-time solution (Section 4.5) and the Section 5.3 scenario."""
+"""Discrete-time solution (Section 4.5): zero-order hold, Euler, the closed loop, a fast LTI simulator."""
 
+from .closed_loop import check_sampling, closed_loop_system, observer_transition, open_loop_system
 from .discrete import DiscreteSystem, euler, simulate_lti, zoh
-from .scenario import SimulationResult, closed_loop_system, open_loop_system, simulate_segment
 
-__all__ = ["DiscreteSystem", "SimulationResult", "closed_loop_system", "euler", "open_loop_system",
-           "simulate_lti", "simulate_segment", "zoh"]
+__all__ = ["DiscreteSystem", "check_sampling", "closed_loop_system", "euler", "observer_transition",
+           "open_loop_system", "simulate_lti", "zoh"]

@@ -38,7 +38,7 @@ EIGENVECTOR_CONDITION_LIMIT = 1e8
 def check_time_step(t: float) -> float:
     """Validate the sampling interval T [s]."""
     if not np.isfinite(t) or t <= 0:
-        raise SimulationError(f"simulation.time_step = {t!r} is not allowed: must be > 0 s")
+        raise SimulationError(f"time_step = {t!r} is not allowed: must be > 0 s")
     return float(t)
 
 
@@ -67,7 +67,7 @@ def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArra
         if abs(lam) > 1e-14 and abs(1 + lam * tt) >= 1.0:
             name = f" ({', '.join(labels)})" if labels else ""
             raise SimulationError(
-                f"simulation.time_step = {tt!r} s is not allowed with integrator = 'euler'{name}: "
+                f"time_step = {tt!r} s is not allowed with integrator = 'euler'{name}: "
                 f"|1 + λT| = {abs(1 + lam * tt):.6g} >= 1 for λ = {lam.real:.6g}{lam.imag:+.6g}i "
                 f"(need T < {2 * -lam.real / abs(lam) ** 2:.6g} s, or integrator = 'exact')"
             )

@@ -228,7 +228,7 @@ def radiation_model(hydro: Hydrodynamics, idx: list[int], *, dt: float = 0.25, t
     r2c = _r2(damp.ravel(), zfit.real.ravel())
     if np.any(linalg.eigvals(ac).real >= 0):
         raise ModelError(
-            f"the state-space radiation fit of order {order} is unstable: lower truth.radiation_order"
+            f"order = {order} of the state-space radiation fit is not allowed: the fit is unstable; lower it"
         )
     r2a = _r2(amass.ravel(), (m_inf[None] + zfit.imag / grid[:, None, None]).ravel())
     return RadiationModel(grid, damp, amass, t, kern, m_inf, ac, bc, cd, r2k, r2c, r2a, ogilvie)

@@ -1,0 +1,98 @@
+"""The full single-segment job: design, simulate, and write results, figures and reports.
+
+Everything is built in a hidden staging folder and moved into ``out`` only when complete
+(:func:`semisub.fileio.atomic_directory`), so an interrupted run leaves no partial files.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from ..config import Config
+from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
+from ..design import design_segment
+from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
+from ..pipeline import segment_model
+from ..run import SimulationResult, simulate_segment
+from .dataset import run_dataset
+from .report import render_report, steady_state_factors
+from .summary import FIGURE_QUANTITIES, FORCE_FIGURES, design_summary, run_summary
+
+Progress = Callable[[str], None]
+
+STEPS = ("model and design", "scenario", "uncontrolled run", "controlled run", "dataset", "figures", "report")
+
+
+def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
+    """All PNGs: Figs. 3.2, 5.3–5.8, 5.10–5.27 and estimated-against-measured velocities."""
+    from .plots import plot_estimate, plot_hydrodynamics, plot_partition, plot_time_history, save_figure
+
+    d = result.design
+    m = d.model
+    names = m.eom.dof_names
+    t = result.forces.t
+    folder.mkdir(parents=True, exist_ok=True)
+    out = [save_figure(plot_partition(m.spectrum, m.partition, highlight=m.segment), folder / "fig_3_2_partition.png")]
+    out += plot_hydrodynamics(m.hydro, m.platform.dofs, m.omega, folder)
+    for fig, dof, kind in FIGURE_QUANTITIES:
+        if dof not in names:
+            continue
+        k = names.index(dof)
+        rec = result.displacement if kind == "displacement" else result.velocity
+        unit = dof_unit(dof) if kind == "displacement" else velocity_unit(dof)
+        what = "displacement" if kind == "displacement" else "velocity"
+        out.append(save_figure(plot_time_history(
+            t, rec["uncontrolled"][k], rec["controlled"][k],
+            f"Fig. {fig}: {dof_long_name(dof)} {what} vs time", f"{dof} {what} [{unit}]"),
+            folder / f"fig_{fig.replace('.', '_')}_{dof}_{kind}.png"))
+    for fig, dof in FORCE_FIGURES:
+        if dof not in names:
+            continue
+        k = names.index(dof)
+        out.append(save_figure(plot_time_history(
+            t, None, result.control_force[k],
+            f"Fig. {fig}: control {'force' if force_unit(dof) == 'N' else 'torque'} on {dof}",
+            f"F_c,{dof} [{force_unit(dof)}]"), folder / f"fig_{fig.replace('.', '_')}_control_force_{dof}.png"))
+    for k, s in enumerate(d.observer.sensors):
+        out.append(save_figure(plot_estimate(t, result.measured[k], result.estimated_measurement[k],
+                                             f"Measured and estimated {s} velocity (controlled run)",
+                                             f"{s} velocity [{velocity_unit(s)}]"),
+                               folder / f"estimate_{s}_velocity.png"))
+    return out
+
+
+def run_job(cfg: Config, out: str | Path, progress: Progress | None = None) -> dict[str, Any]:
+    """Design and simulate the configured segment; write results.nc, figures/, summary.json, report.md.
+
+    Parameters
+    ----------
+    cfg : Config
+    out : path  the output folder (replaced as a whole only when everything is written).
+    progress : callable or None  called with each of :data:`STEPS` as it starts.
+
+    Returns
+    -------
+    dict  the ``summary.json`` object.
+    """
+    say = progress or (lambda _m: None)
+    say("model and design")
+    design = design_segment(segment_model(cfg))
+    dsum = design_summary(design)
+    result = simulate_segment(design, progress=lambda msg: say(
+        {"drawing the scenario": "scenario", "simulating the uncontrolled platform": "uncontrolled run",
+         "simulating the controlled platform": "controlled run"}.get(msg, msg)))
+    rsum = run_summary(result)
+    summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
+    with atomic_directory(out) as stage:
+        say("dataset")
+        write_netcdf_atomic(run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json"))),
+                            stage / "results.nc")
+        say("figures")
+        write_figures(result, stage / "figures")
+        say("report")
+        write_json_atomic(stage / "summary.json", summary)
+        write_text_atomic(stage / "report.md", render_report(design, dsum, rsum))
+    return summary

@@ -1,0 +1,157 @@
+r"""The Section 5.3 scenario: one segment's estimated wave force, unmodelled forces, noisy
+velocity measurements, uncontrolled against controlled, from the same random draws.
+
+Forces on the platform DOFs (zero on the beam):
+
+* estimated (Eq. 3.15): ``F_e,j(t) = |D_j| h sin(Ω t + ϕ_j + ρ)`` with D the excitation per unit
+  wave amplitude at the segment's centre Ω, h the segment amplitude (Eq. 3.14) and ρ a random
+  phase;
+* actual = estimated + unmodelled N (Eq. 3.16), N by ``ScenarioSettings.unmodelled``:
+
+  - ``"band_random"`` (default): "the unmodeled forces can be regarded as random forces"
+    (Section 4.1), and a wave force has energy only where the sea has: N is a random force
+    band-limited to the segment ``[ω_l, ω_u]`` (K equal-energy sub-components, random phases,
+    each shaped by the excitation at its own frequency), scaled so that its RMS on each DOF is
+    ``unmodelled_fraction`` × the RMS of F_e;
+  - ``"band_difference"``: the actual force is the segment's whole band at full energy (K
+    sub-components) and ``N = F_band − F_e`` is what a single sinusoid of random phase leaves
+    out (the estimate is then uncorrelated with the actual force);
+  - ``"white"``: Gaussian white forces of RMS ``unmodelled_fraction·|D_j| h/√2`` (broadband:
+    they also excite the residual beam modes, which have no damping);
+  - ``"none"``: N = 0.
+
+Measurements (Eq. 4.54) are the velocities of the sensor DOFs plus Gaussian white noise of RMS
+``noise_fraction`` × the RMS of that sensor's noise-free uncontrolled signal (or the absolute
+``noise_rms``) of :class:`semisub.settings.ObserverSettings`.
+
+The closed loop is :func:`semisub.simulate.closed_loop_system` (Section 4.5).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import SimulationError
+from .observer import measurement_matrix
+from .pipeline import SegmentModel
+from .sea.partition import frequency_with_energy_above
+from .simulate import open_loop_system, simulate_lti
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class ScenarioForces:
+    """Time base and force records (N × K) [N, N·m]."""
+
+    t: NDArray[np.float64]
+    estimated: NDArray[np.float64]
+    actual: NDArray[np.float64]
+    wave_elevation: NDArray[np.float64]
+    unit_noise: NDArray[np.float64]
+    random_phase: float
+    band_frequencies: NDArray[np.float64]
+
+
+def _band_components(m: SegmentModel, count: int) -> tuple[NDArray, NDArray]:
+    """Sub-component frequencies and amplitudes splitting segment i's energy K ways (Eq. 3.9)."""
+    spec, part, i = m.spectrum, m.partition, m.segment
+    k = np.arange(1, count + 1)
+    if part.kind == "equal_energy":
+        total = spec.total_energy
+        above_hi = (part.segments - i) / part.segments
+        frac = above_hi + (1.0 / part.segments) * (2 * count - 2 * k + 1) / (2 * count)
+        freqs = np.asarray(frequency_with_energy_above(spec, frac), float)
+        amps = np.full(count, np.sqrt(2 * total / (part.segments * count)))
+    else:
+        lo, hi = part.edges[i - 1], part.edges[i]
+        edges = np.linspace(lo, hi, count + 1)
+        e = -np.diff(np.asarray(spec.energy_above(edges), float))
+        freqs = 0.5 * (edges[:-1] + edges[1:])
+        amps = np.sqrt(2 * e)
+    return freqs, amps
+
+
+def scenario_forces(m: SegmentModel, n_sensors: int) -> ScenarioForces:
+    """All random draws of the scenario, from the case's seed in a fixed order."""
+    sim = m.settings.simulation
+    sc = m.settings.scenario
+    t = np.arange(0.0, sim.duration + 0.5 * sim.time_step, sim.time_step)
+    rng = np.random.default_rng(m.settings.seed)
+    rho = float(rng.uniform(0, 2 * np.pi))
+    n = m.eom.n_dof
+    d = m.eom.excitation
+    h = m.amplitude
+    est = (np.abs(d)[:, None] * h) * np.sin(m.omega * t[None, :] + np.angle(d)[:, None] + rho)
+    eta = h * np.sin(m.omega * t + rho)
+    band_w = np.array([m.omega])
+    rigid = list(range(m.eom.n_rigid))
+    if sc.unmodelled in ("band_random", "band_difference"):
+        band_w, band_h = _band_components(m, sc.band_components)
+        phases = rng.uniform(0, 2 * np.pi, size=band_w.size)
+        band = np.zeros((n, t.size))
+        band_eta = np.zeros(t.size)
+        for wk, hk, pk in zip(band_w, band_h, phases):
+            xk = np.asarray(m.hydro.excitation(wk))[m.platform.indices]
+            band[rigid] += (np.abs(xk)[:, None] * hk) * np.sin(wk * t[None, :] + np.angle(xk)[:, None] + pk)
+            band_eta += hk * np.sin(wk * t + pk)
+        if sc.unmodelled == "band_difference":
+            actual, eta = band, band_eta
+        else:
+            rms_band = np.sqrt(np.mean(band**2, axis=1))
+            rms_est = np.abs(d) * h / np.sqrt(2.0)
+            scale = np.divide(sc.unmodelled_fraction * rms_est, rms_band,
+                              out=np.zeros(n), where=rms_band > 0)
+            actual = est + band * scale[:, None]
+    elif sc.unmodelled == "white":
+        white = rng.standard_normal((n, t.size)) * (sc.unmodelled_fraction * np.abs(d) * h / np.sqrt(2.0))[:, None]
+        actual = est + white
+    else:
+        actual = est.copy()
+    unit_noise = rng.standard_normal((n_sensors, t.size))
+    return ScenarioForces(t, est, actual, eta, unit_noise, rho, band_w)
+
+
+def sensor_names(model: SegmentModel) -> tuple[str, ...]:
+    """The configured sensors (default: every DOF's velocity)."""
+    return tuple(model.settings.observer.sensors or model.eom.dof_names)
+
+
+def sensor_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
+    """RMS of each sensor's noise-free signal in the uncontrolled run (same draws as
+    :func:`simulate_segment`)."""
+    sensors = sensor_names(model)
+    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
+    forces = scenario_forces(model, len(sensors))
+    _, y = simulate_lti(open_loop_system(model.basis, c_star, model.settings.simulation.time_step),
+                        forces.actual, method=method)
+    clean = y[2 * model.eom.n_dof:]
+    return np.sqrt(np.mean(clean**2, axis=1))
+
+
+def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors: tuple[str, ...],
+                   signal_rms: NDArray | Callable[[], NDArray]) -> NDArray[np.float64]:
+    """Measurement-noise RMS per sensor: ``noise_rms`` if given (one per sensor), else
+    ``noise_fraction`` × ``signal_rms`` (a callable is only evaluated when needed)."""
+    if noise_rms:
+        if len(noise_rms) != len(sensors):
+            raise SimulationError(
+                f"observer.noise_rms has {len(noise_rms)} entries but there are {len(sensors)} "
+                f"sensors ({', '.join(sensors)})"
+            )
+        return np.asarray(noise_rms, float)
+    sig = signal_rms() if callable(signal_rms) else signal_rms
+    return noise_fraction * np.asarray(sig, float)
+
+
+def measurement_noise_rms(model: SegmentModel, method: str = "modal",
+                          signal_rms: NDArray | None = None) -> NDArray[np.float64]:
+    """Noise RMS per sensor (:func:`noise_rms_rule`) on the design plant's noise-free
+    uncontrolled signal (:func:`sensor_signal_rms`)."""
+    sig = (lambda: sensor_signal_rms(model, method)) if signal_rms is None else signal_rms
+    oc = model.settings.observer
+    return noise_rms_rule(oc.noise_rms, oc.noise_fraction, sensor_names(model), sig)
