@@ -118,7 +118,8 @@ def test_printed_mass_matrix_reproduces_the_higher_table_5_2_eigenvalues():
     assert max(consistent) > 0.4
     assert max(printed) < 0.09
     assert sum(printed) < 0.5 * sum(consistent)
-    assert len(TABLE_5_2_OPEN_LOOP) == 11
+    # The comparison covers beam modes 4..8 of Table 5.2 (the rows after the three rigid ones).
+    assert len(consistent) == len(printed) == len(TABLE_5_2_OPEN_LOOP) - 3 == 8
 
 
 def test_mass_matrix_not_positive_definite_exits_2(tmp_path):

@@ -29,8 +29,11 @@ def test_overrides_are_parsed_as_toml():
 
 
 def test_models_are_frozen(example_config):
-    with pytest.raises(Exception):
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="frozen"):
         example_config.sea.segment = 4  # type: ignore[misc]
+    assert example_config.sea.segment == 2
 
 
 @pytest.mark.parametrize("override, key", [

@@ -8,7 +8,7 @@ import pytest
 from scipy import linalg
 
 from semisub.control import ModeRequest, design_imsc
-from semisub.errors import DesignError
+from semisub.errors import DesignError, ModalError
 from semisub.reference import TABLE_5_2_CLOSED_LOOP_CORRECTED
 
 REQUESTS = [
@@ -89,7 +89,7 @@ def test_controlling_both_surge_modes_is_refused(example_model):
 
 def test_unknown_mode_and_bad_weight(example_model):
     m = example_model
-    with pytest.raises(Exception, match="8 elastic"):
+    with pytest.raises(ModalError, match="8 elastic"):
         design_imsc(m.basis, m.state_space.a, m.state_space.cholesky,
                     [ModeRequest("elastic", 9, weight=1.0)], (), m.eom.dof_names)
     with pytest.raises(DesignError, match="weight"):

@@ -19,12 +19,13 @@ def test_mass_matrix_symmetric_positive_definite(example_model):
     for mat in (eom.mass, eom.structural_mass):
         assert np.allclose(mat, mat.T, rtol=0, atol=0)
         assert linalg.eigvalsh(mat)[0] > 0
-    # The kinetic energy of a rigid surge of everything (beam base clamped, beam nodes moving
-    # with the platform) is m + ρ·(beam mass carried by the free nodes) in the structural M*.
-    n = eom.n_dof
-    u = np.zeros(n)
-    u[0] = 1.0
-    u[2::2] = 1.0  # beam translations follow the platform (elastic q are relative: zero)
+    # Surge row of M* against Eq. (5.16a): φ = [ρh/2, ρh²/12, ρh, 0, ρh, 0, ρh, 0] (tip first;
+    # the rotation sign is this code's du/dz convention, docs/conventions.md), and m itself.
+    rho, h = 39.3, 10.0 / 4
+    row = eom.structural_mass[0, eom.n_rigid:]
+    assert np.allclose(row[0::2], [rho * h / 2, rho * h, rho * h, rho * h], rtol=1e-12)
+    assert abs(row[1]) == pytest.approx(rho * h**2 / 12, rel=1e-12)
+    assert np.allclose(row[3::2], 0, atol=1e-9 * rho * h**2)
     assert eom.structural_mass[0, 0] == 1.1e8
 
 

@@ -9,7 +9,7 @@ import json
 import os
 import shutil
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -76,10 +76,3 @@ def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
             os.replace(entry, target)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-
-
-def run_atomic(path: str | os.PathLike, writer: Callable[[Path], None]) -> Path:
-    """Call ``writer(tmp)`` and rename ``tmp`` onto ``path`` if it returns."""
-    with atomic_path(path) as tmp:
-        writer(tmp)
-    return Path(path)

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from scipy import linalg, signal
 
 from ..errors import DesignError
-from ..simulate.discrete import DiscreteSystem
+from ..dynamics.lti import DiscreteSystem
 
 FILTER_TYPES = ("butter", "cheby1", "bessel")
 

@@ -48,11 +48,6 @@ class StateSpace:
     eom: EquationsOfMotion
 
     @property
-    def n_states(self) -> int:
-        """2N."""
-        return self.a.shape[0]
-
-    @property
     def omega(self) -> float:
         """Centre frequency Ω_i at which the model was built [rad/s]."""
         return self.eom.omega
@@ -60,21 +55,6 @@ class StateSpace:
     def to_physical(self, x: NDArray) -> NDArray:
         """x* = L⁻ᵀ x (Eq. 2.43 inverted); works on (2N,) or (2N, T)."""
         return linalg.solve_triangular(self.cholesky, x, trans="T", lower=True)
-
-    def from_physical(self, x_star: NDArray) -> NDArray:
-        """x = Lᵀ x* (Eq. 2.43)."""
-        return self.cholesky.T @ x_star
-
-    def force_input(self, forces: NDArray) -> NDArray:
-        """``P = L⁻¹ X*`` for generalised forces on the velocity rows (Eq. 2.45b–c).
-
-        ``forces`` is (N,) or (N, T): one force per DOF; the displacement rows are zero.
-        """
-        n = self.eom.n_dof
-        f = np.asarray(forces)
-        full = np.zeros((2 * n,) + f.shape[1:], dtype=f.dtype)
-        full[:n] = f
-        return linalg.solve_triangular(self.cholesky, full, lower=True)
 
 
 def state_space(eom: EquationsOfMotion) -> StateSpace:

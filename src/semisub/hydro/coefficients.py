@@ -25,14 +25,6 @@ from numpy.typing import NDArray
 from ..conventions import RIGID_DOFS
 from ..errors import HydrodynamicsError
 
-COEFFICIENT_UNITS = {
-    "added_mass": "kg | kg·m | kg·m² (by DOF pair)",
-    "radiation_damping": "N·s/m | N·s | N·m·s (by DOF pair)",
-    "hydrostatic_stiffness": "N/m | N | N·m/rad (by DOF pair)",
-    "excitation_force": "N/m | N·m/m (per metre of wave amplitude)",
-}
-
-
 def _check_frequency(omega: float, lo: float, hi: float, source: str) -> float:
     w = float(omega)
     if not np.isfinite(w) or w <= 0.0:
@@ -111,6 +103,9 @@ class TabulatedHydrodynamics(Hydrodynamics):
     stiffness : (6, 6) array
     source : str
         Where the data came from (``"bem"``, ``"file"``, …).
+    present : tuple of str or None
+        The rigid DOFs the data describe (the rest of the tables is zero fill); None: all.
+        :meth:`available` refuses a model DOF outside them.
     """
 
     omega: NDArray[np.float64]
@@ -120,6 +115,19 @@ class TabulatedHydrodynamics(Hydrodynamics):
     stiffness: NDArray[np.float64]
     source: str = "file"
     dofs: tuple[str, ...] = field(default=RIGID_DOFS)
+    present: tuple[str, ...] | None = None
+
+    def available(self, dofs: tuple[str, ...]) -> None:
+        """Raise if a requested DOF is unknown or absent from the data (zero-filled)."""
+        super().available(dofs)
+        if self.present is not None:
+            missing = [d for d in dofs if d not in self.present]
+            if missing:
+                raise HydrodynamicsError(
+                    f"DOF {missing[0]!r} is not described by the {self.source} hydrodynamic data "
+                    f"(they have {', '.join(self.present) or 'none'}): remove it from the model's DOFs "
+                    "or supply data for it"
+                )
 
     def __post_init__(self) -> None:
         w = np.asarray(self.omega, dtype=float)

@@ -55,8 +55,8 @@ def _dof_index(values) -> list[int]:
 def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> TabulatedHydrodynamics:
     """Convert a Capytaine-convention dataset into :class:`TabulatedHydrodynamics`.
 
-    DOFs absent from the dataset are filled with zeros; :meth:`available` then refuses them
-    through the zero stiffness/damping checks of the model only where it matters.
+    DOFs absent from the dataset are filled with zeros and left out of ``present``, so that
+    :meth:`TabulatedHydrodynamics.available` refuses a model that asks for them.
     """
     ds = _merge_complex(ds)
     for name in ("added_mass", "radiation_damping", "excitation_force"):
@@ -89,8 +89,10 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
             kr[np.ix_(_dof_index(hs[dims[0]].values), _dof_index(hs[dims[1]].values))] = hs.values
         else:
             kr[np.ix_(_dof_index(hs[dims[1]].values), _dof_index(hs[dims[0]].values))] = hs.values.T
+    have = set(ri) & set(ii)
     return TabulatedHydrodynamics(omega=w, added_mass_table=ma, damping_table=ca,
-                                  excitation_table=ex, stiffness=kr, source=source)
+                                  excitation_table=ex, stiffness=kr, source=source,
+                                  present=tuple(d for k, d in enumerate(RIGID_DOFS) if k in have))
 
 
 def dataset_from_hydrodynamics(h: TabulatedHydrodynamics) -> xr.Dataset:

@@ -24,12 +24,11 @@ ill-conditioned the simulator falls back to the plain recursion.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg, signal
 
+from ..dynamics.lti import DiscreteSystem
 from ..errors import SimulationError
 
 EIGENVECTOR_CONDITION_LIMIT = 1e8
@@ -72,17 +71,6 @@ def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArra
                 f"(need T < {2 * -lam.real / abs(lam) ** 2:.6g} s, or integrator = 'exact')"
             )
     return phi, tt * np.eye(n)
-
-
-@dataclass(frozen=True)
-class DiscreteSystem:
-    """``s(k+1) = a s(k) + b u(k)``, ``y(k) = c s(k) + d u(k)``."""
-
-    a: NDArray[np.float64]
-    b: NDArray[np.float64]
-    c: NDArray[np.float64]
-    d: NDArray[np.float64]
-    dt: float
 
 
 def _loop(a: NDArray, bu: NDArray, s0: NDArray) -> NDArray:

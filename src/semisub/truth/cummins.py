@@ -277,7 +277,6 @@ def build_truth_plant(platform: Platform, beam: BeamModel, hydro: Hydrodynamics,
     """
     hydro.available(platform.dofs)
     idx = platform.indices
-    nr = len(idx)
     for trial in range(order, 0, -1):
         rad = radiation_model(hydro, idx, dt=dt, t_max=t_max, order=trial)
         plant = _assemble(platform, beam, hydro, rad)

@@ -1,0 +1,161 @@
+"""The dependency rule of ``docs/theory.md`` (and the README's promise of no import-time side
+effects), checked on the source itself."""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import logging
+import pkgutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "semisub"
+
+# Lower number = lower layer.  A module may import only from its own layer or below.
+LAYERS: dict[str, int] = {
+    "errors": 0, "conventions": 0, "fileio": 0, "reference": 0, "_version": 0,
+    "sea": 1, "hydro": 1, "structure": 1,
+    "dynamics": 2,
+    "modal": 3,
+    "control": 4, "observer": 4,
+    "simulate": 5, "truth": 5,
+    "settings": 6, "config": 6, "pipeline": 6, "scenario": 6, "design": 6, "run": 6, "evaluate": 6,
+    "results": 7,
+    "cli": 8, "__init__": 8,
+}
+NUMERICS_TOP = 5  # sea … simulate, truth: no configuration, no pydantic
+
+
+def _top(module: str) -> str:
+    return module.split(".")[0]
+
+
+def _imports(path: Path, rel: Path | None = None) -> list[str]:
+    """semisub modules (relative to the package) and third-party roots imported by a file."""
+    rel = (rel if rel is not None else path.relative_to(SRC)).with_suffix("")
+    package = list(rel.parts[:-1]) if rel.name != "__init__" else list(rel.parts[:-1])
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - (node.level - 1)] if node.level > 1 else package
+                mod = ".".join(base + ([node.module] if node.module else []))
+                if not mod:  # "from . import x"
+                    out.extend(a.name for a in node.names)
+                else:
+                    out.append(mod)
+            elif node.module and node.module.startswith("semisub"):
+                out.append(node.module.removeprefix("semisub").lstrip(".") or "__init__")
+            elif node.module:
+                out.append("ext:" + node.module.split(".")[0])
+        elif isinstance(node, ast.Import):
+            out.extend("ext:" + a.name.split(".")[0] for a in node.names)
+    return out
+
+
+def _modules():
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC).with_suffix("")
+        yield path, _top(".".join(rel.parts)) if rel.parts[0] != "__init__" else "__init__"
+
+
+def test_every_module_has_a_layer():
+    missing = {top for _, top in _modules()} - set(LAYERS)
+    assert not missing, f"add these modules to LAYERS: {sorted(missing)}"
+
+
+def test_imports_point_down_only():
+    bad = []
+    for path, top in _modules():
+        for imp in _imports(path):
+            if imp.startswith("ext:"):
+                continue
+            target = _top(imp) or "__init__"
+            if target in LAYERS and LAYERS[target] > LAYERS[top]:
+                bad.append(f"{path.relative_to(SRC)} imports {imp} (layer {LAYERS[target]} > {LAYERS[top]})")
+    assert not bad, "upward imports:\n" + "\n".join(bad)
+
+
+def test_numerics_import_neither_the_configuration_nor_pydantic():
+    bad = []
+    for path, top in _modules():
+        if LAYERS[top] > NUMERICS_TOP:
+            continue
+        for imp in _imports(path):
+            if imp in ("ext:pydantic", "ext:typer", "ext:rich") or _top(imp) in ("config", "settings"):
+                bad.append(f"{path.relative_to(SRC)} imports {imp}")
+    assert not bad, "\n".join(bad)
+
+
+def test_the_rule_itself_catches_an_upward_import(tmp_path):
+    # The checker must resolve relative imports the way Python does.
+    fake = tmp_path / "x.py"
+    fake.write_text("from ..config import Config\nfrom . import riccati\nfrom .imsc import X\n"
+                    "from semisub.design import design_segment\nimport pydantic\n")
+    got = _imports(fake, rel=Path("control/x.py"))
+    assert got == ["config", "control", "control.imsc", "design", "ext:pydantic"], got
+    assert LAYERS[_top(got[0])] > LAYERS["control"] and LAYERS[_top(got[3])] > LAYERS["control"]
+
+
+def test_importing_semisub_changes_no_global_state():
+    # A fresh interpreter with a non-default backend: importing every submodule leaves it, and
+    # Capytaine's logger, as they were.
+    names = [m.name for m in pkgutil.walk_packages([str(SRC)], prefix="semisub.")]
+    code = (
+        "import logging, matplotlib\n"
+        "try:\n"
+        "    import capytaine  # its own import installs a root handler: not ours to judge\n"
+        "except ImportError:\n"
+        "    pass\n"
+        "matplotlib.use('svg')\n"
+        "lg = logging.getLogger('capytaine'); lg.setLevel(logging.DEBUG); n = len(lg.handlers)\n"
+        "root = len(logging.getLogger().handlers)\n"
+        "import importlib\n"
+        f"for m in {names!r}:\n"
+        "    try:\n"
+        "        importlib.import_module(m)\n"
+        "    except ImportError as exc:\n"
+        "        if 'capytaine' not in str(exc): raise\n"
+        "import semisub.hydro.bem as b\n"
+        "try:\n"
+        "    b._capytaine()\n"
+        "except Exception:\n"
+        "    pass\n"
+        "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend()\n"
+        "assert lg.level == logging.DEBUG and len(lg.handlers) == n, (lg.level, lg.handlers)\n"
+        "assert len(logging.getLogger().handlers) == root\n"
+        "print('ok')\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr
+
+
+def test_plot_functions_draw_into_a_given_axes_and_return_its_figure(example_model):
+    from matplotlib.figure import Figure
+
+    from semisub.results.plots import plot_partition, plot_time_history
+
+    fig = Figure()
+    ax = fig.subplots()
+    m = example_model
+    assert plot_partition(m.spectrum, m.partition, highlight=2, ax=ax) is fig
+    assert len(ax.lines) >= 1 + m.partition.segments
+    t = [0.0, 1.0, 2.0]
+    fig2 = plot_time_history(t, [0, 1, 0], [0, 0.5, 0], "title", "y [m]")
+    assert isinstance(fig2, Figure) and fig2 is not fig
+    assert [line.get_label() for line in fig2.axes[0].lines] == ["uncontrolled", "controlled"]
+
+
+def test_public_namespace_reaches_design_and_simulation():
+    import semisub
+
+    for name in ("load_config", "segment_model", "design_segment", "simulate_segment", "evaluate",
+                 "run_job", "SegmentDesign", "SimulationResult", "Evaluation", "__version__"):
+        assert name in semisub.__all__ and hasattr(semisub, name), name
+    assert logging.getLogger("semisub").handlers and isinstance(
+        logging.getLogger("semisub").handlers[0], logging.NullHandler)
+    importlib.reload(semisub)  # idempotent
