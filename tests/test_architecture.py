@@ -159,3 +159,27 @@ def test_public_namespace_reaches_design_and_simulation():
     assert logging.getLogger("semisub").handlers and isinstance(
         logging.getLogger("semisub").handlers[0], logging.NullHandler)
     importlib.reload(semisub)  # idempotent
+
+
+def test_numerics_name_their_parameters_and_the_orchestration_names_the_key():
+    from semisub.errors import SeaStateError, SimulationError, keyed
+    from semisub.sea import bretschneider
+    from semisub.simulate import check_sampling
+
+    with pytest.raises(SeaStateError, match=r"^significant_wave_height = -1"):
+        bretschneider(-1.0)
+    with pytest.raises(SimulationError, match=r"^simulation\.time_step = 0\.5 s is not allowed: the Nyquist"):
+        with keyed(time_step="simulation.time_step"):
+            check_sampling([10j], 0.5)
+    # A parameter the mapping does not know passes through unchanged.
+    with pytest.raises(SimulationError, match=r"^time_step = 0\.5"):
+        with keyed(other="x.y"):
+            check_sampling([10j], 0.5)
+
+
+def test_ranges_of_the_evaluation_section_are_checked_at_load():
+    from semisub import load_config
+    from semisub.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"evaluation\.filter_order = 9 is not allowed"):
+        load_config(None, ["evaluation.filter_order=9"])

@@ -58,6 +58,15 @@ def transferred_settings(settings: CaseSettings, ref: SegmentModel, model: Segme
     Real-mode targets keep their ratio to the open-loop eigenvalue (−0.0400/−0.0275 at the
     reference segment), complex-mode real-part targets and observer targets keep their shift
     from the open-loop eigenvalue, weights and damping-ratio targets stay as they are.
+
+    Parameters
+    ----------
+    settings : CaseSettings  the reference segment's.
+    ref, model : SegmentModel  the reference segment and the segment the rules go to.
+
+    Returns
+    -------
+    CaseSettings
     """
     def ol(basis, label):
         cls, num = label.split()
@@ -133,7 +142,22 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     force) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
     predictor Kalman filter with force noise on the platform DOFs (the waves' variance over one
     peak period) and the sensors' noise variance.  Designed in discrete time at T, so it is
-    stable on its design model whatever its bandwidth."""
+    stable on its design model whatever its bandwidth.
+
+    Parameters
+    ----------
+    model : SegmentModel  the design model.
+    sensors : tuple of str  measured velocities.
+    noise_rms : (ℓ,)  measurement-noise RMS per sensor.
+    dt : float [s]  sampling interval.
+    r_weight : float  the control weight r of R = r M⁻¹ T.
+    force_variance : (N,)  wave-force variance per DOF [N², (N·m)²].
+    period : float [s]  the correlation time the force noise is spread over.
+
+    Returns
+    -------
+    DiscreteSystem  inputs w (ℓ), outputs F (N).
+    """
     ss = model.state_space
     n = model.eom.n_dof
     b = linalg.solve_triangular(ss.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)

@@ -31,6 +31,17 @@ from .settings import CaseSettings
 from .structure import BeamModel, Platform, assemble_beam
 
 
+SEA_KEYS = {k: f"sea.{k}" for k in ("significant_wave_height", "period", "peak_period", "peak_enhancement",
+                                     "convention", "segments", "segment", "frequency_range")}
+BEM_KEYS = {"bem_panel_size": "hydrodynamics.bem_panel_size", "mesh_file": "hydrodynamics.bem_mesh_file",
+            "bem_frequencies": "hydrodynamics.bem_frequencies", "water_depth": "hydrodynamics.water_depth",
+            "upper_diameter": "platform.upper_diameter", "lower_diameter": "platform.lower_diameter"}
+BEAM_KEYS = {**{k: f"superstructure.{k}" for k in ("mass_matrix", "elements", "length", "mass_per_length",
+                                                    "mount_height")},
+             "bending_stiffness": "superstructure bending stiffness"}
+
+
+@keyed(**SEA_KEYS)
 def build_spectrum(sea: SeaConfig) -> Spectrum:
     """The configured spectrum in the configured convention."""
     if sea.spectrum == "bretschneider":
@@ -47,6 +58,7 @@ def build_spectrum(sea: SeaConfig) -> Spectrum:
                    sea.convention)
 
 
+@keyed(**SEA_KEYS)
 def build_partition(sea: SeaConfig, spectrum: Spectrum) -> Partition:
     """Equal-energy (Eqs. 3.9–3.14) or equal-frequency partition."""
     if sea.partition == "equal_energy":
@@ -55,6 +67,7 @@ def build_partition(sea: SeaConfig, spectrum: Spectrum) -> Partition:
     return equal_frequency_partition(spectrum, sea.segments, lo, hi)
 
 
+@keyed(**BEM_KEYS)
 def build_geometry(cfg: PlatformConfig):
     """The Table 5.1 hull of ``[platform]`` (for the BEM)."""
     from .hydro.bem import HullGeometry
@@ -63,6 +76,7 @@ def build_geometry(cfg: PlatformConfig):
                         cfg.center_of_gravity_above_base)
 
 
+@keyed(**BEM_KEYS)
 def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None):
     """Mesh (generated or the user's), frequency grid and the (cached) BEM result."""
     from pathlib import Path
@@ -79,6 +93,7 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None)
                                 mass=platform.mass, cache_dir=cache, progress=progress)
 
 
+@keyed(file="hydrodynamics.file", omega="the hydrodynamic data's frequencies")
 def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | None = None,
                         progress=None) -> Hydrodynamics:
     """The configured hydrodynamic source."""
@@ -97,11 +112,13 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
     return hydrodynamics_from_bem(build_bem(cfg, platform or PlatformConfig(), progress).dataset)
 
 
+@keyed(dofs="platform.dofs")
 def build_platform(cfg: PlatformConfig) -> Platform:
     """Rigid platform of Table 5.1 with the kept DOFs."""
     return Platform(cfg.mass, cfg.roll_inertia, cfg.pitch_inertia, cfg.yaw_inertia, cfg.dofs)
 
 
+@keyed(**BEAM_KEYS)
 def build_beam(cfg: SuperstructureConfig) -> BeamModel:
     """Finite-element cantilever of Section 5.2."""
     return assemble_beam(cfg.elements, cfg.length, cfg.bending_stiffness, cfg.mass_per_length,
@@ -142,11 +159,13 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     spec = build_spectrum(cfg.sea)
     part = build_partition(cfg.sea, spec)
     i = cfg.sea.segment if segment is None else segment
-    _, _, omega, amp = part.segment(i)
+    with keyed(segment="sea.segment"):
+        _, _, omega, amp = part.segment(i)
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     platform = build_platform(cfg.platform)
     beam = build_beam(cfg.superstructure)
-    eom = equations_of_motion(platform, beam, hydro, omega)
+    with keyed(dofs="platform.dofs"):
+        eom = equations_of_motion(platform, beam, hydro, omega)
     ss = state_space(eom)
     basis = modal_basis(ss)
     return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,

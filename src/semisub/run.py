@@ -41,7 +41,19 @@ class SimulationResult:
 
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
                      method: str = "modal", noise_rms: NDArray | None = None) -> SimulationResult:
-    """Run the scenario uncontrolled and controlled (same draws) and collect the results."""
+    """Run the scenario uncontrolled and controlled (same draws) and collect the results.
+
+    Parameters
+    ----------
+    design : SegmentDesign
+    progress : callable or None  called with the name of each stage as it starts.
+    method : {"modal", "loop"}  the LTI simulator (:func:`semisub.simulate.simulate_lti`).
+    noise_rms : (ℓ,) or None  measurement-noise RMS per sensor; None: the design's.
+
+    Returns
+    -------
+    SimulationResult
+    """
     say = progress or (lambda _msg: None)
     m = design.model
     sim = m.settings.simulation

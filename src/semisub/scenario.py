@@ -136,7 +136,19 @@ def sensor_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.
 def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors: tuple[str, ...],
                    signal_rms: NDArray | Callable[[], NDArray]) -> NDArray[np.float64]:
     """Measurement-noise RMS per sensor: ``noise_rms`` if given (one per sensor), else
-    ``noise_fraction`` × ``signal_rms`` (a callable is only evaluated when needed)."""
+    ``noise_fraction`` × ``signal_rms`` (a callable is only evaluated when needed).
+
+    Parameters
+    ----------
+    noise_rms : tuple of float  absolute RMS per sensor (empty: use the fraction).
+    noise_fraction : float  fraction of each sensor's clean RMS.
+    sensors : tuple of str
+    signal_rms : (ℓ,) or callable  the clean RMS (a callable is evaluated only when needed).
+
+    Returns
+    -------
+    (ℓ,)
+    """
     if noise_rms:
         if len(noise_rms) != len(sensors):
             raise SimulationError(
@@ -151,7 +163,18 @@ def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors:
 def measurement_noise_rms(model: SegmentModel, method: str = "modal",
                           signal_rms: NDArray | None = None) -> NDArray[np.float64]:
     """Noise RMS per sensor (:func:`noise_rms_rule`) on the design plant's noise-free
-    uncontrolled signal (:func:`sensor_signal_rms`)."""
+    uncontrolled signal (:func:`sensor_signal_rms`).
+
+    Parameters
+    ----------
+    model : SegmentModel
+    method : {"modal", "loop"}
+    signal_rms : (ℓ,) or None  precomputed clean RMS.
+
+    Returns
+    -------
+    (ℓ,)
+    """
     sig = (lambda: sensor_signal_rms(model, method)) if signal_rms is None else signal_rms
     oc = model.settings.observer
     return noise_rms_rule(oc.noise_rms, oc.noise_fraction, sensor_names(model), sig)

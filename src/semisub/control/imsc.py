@@ -215,6 +215,12 @@ def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
     -------
     gain : (2N, 2N)  modal gain matrix.
     designs : tuple of ModeDesign  one per request, with its partner where it has one.
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    requests : list of ModeRequest
+    dof_names : tuple of str  for messages.
     """
     labels = [r.label for r in requests]
     dup = {x for x in labels if labels.count(x) > 1}
@@ -250,6 +256,18 @@ def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuat
 
     With no actuator set: the velocity rows of ``L X G Yᵀ``.  With named actuators: the
     least-squares fit ``f = (Q_vCᵀ B_a)⁺ Z_C`` of the controlled modal forces.
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    g : (2N, 2N)  modal gain matrix G.
+    cholesky : (2N, 2N)  L.
+    actuator_dofs : tuple of str  empty: every DOF.
+    dof_names : tuple of str
+
+    Returns
+    -------
+    (N, 2N)
     """
     n = basis.n_dof
     if not actuator_dofs:

@@ -54,6 +54,18 @@ def design_filter_bank(edges: list[tuple[int, float, float]], dt: float, kind: s
 
     ``edges`` holds ``(segment, lower, upper)``; a single segment covering [0, ∞) is all-pass.
 
+    Parameters
+    ----------
+    edges : list of (segment, lower, upper)  band edges [rad/s].
+    dt : float [s]  sampling interval.
+    kind : {"butter", "cheby1", "bessel"}
+    order : int  1..8.
+    ripple_db : float  pass-band ripple of ``cheby1`` [dB].
+
+    Returns
+    -------
+    list of BandFilter
+
     Raises
     ------
     DesignError

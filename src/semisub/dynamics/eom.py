@@ -96,6 +96,17 @@ def equations_of_motion(
 ) -> EquationsOfMotion:
     """Assemble Eq. (2.37) with the hydrodynamics evaluated at ω [rad/s] (Eq. 3.16).
 
+    Parameters
+    ----------
+    platform : Platform  rigid mass properties and kept DOFs.
+    beam : BeamModel  the finite-element superstructure (Section 5.2).
+    hydro : Hydrodynamics  added mass, damping, stiffness and excitation.
+    omega : float [rad/s]  the segment's centre frequency Ω_i.
+
+    Returns
+    -------
+    EquationsOfMotion
+
     Raises
     ------
     HydrodynamicsError

@@ -74,7 +74,7 @@ def state_space(eom: EquationsOfMotion) -> StateSpace:
         ev = linalg.eigvalsh(m)
         raise ModelError(
             f"mass matrix M* + M_a* is not positive definite (smallest eigenvalue "
-            f"{ev[0]:.4g}): check platform.mass, inertias and hydrodynamics.added_mass"
+            f"{ev[0]:.4g}): check the platform mass and inertias and the added mass"
         ) from None
     big_m = np.zeros((2 * n, 2 * n))
     big_m[:n, :n] = m

@@ -54,7 +54,7 @@ def _capytaine():
         import capytaine as cpt
     except ImportError:  # pragma: no cover - exercised only without the extra
         raise HydrodynamicsError(
-            "hydrodynamics.source = 'bem' needs Capytaine: install the extra with "
+            "the BEM source needs Capytaine: install the extra with "
             "`pip install -e \".[bem]\"` (the README's commands do)"
         ) from None
     return cpt
@@ -85,8 +85,8 @@ class HullGeometry:
                 raise HydrodynamicsError(f"platform.{k} = {v!r} is not allowed: must be > 0")
         if self.upper_diameter > self.lower_diameter:
             raise HydrodynamicsError(
-                f"platform.upper_diameter = {self.upper_diameter!r} is not allowed: must not exceed "
-                f"platform.lower_diameter = {self.lower_diameter!r} (an upper cylinder on a lower one)"
+                f"upper_diameter = {self.upper_diameter!r} is not allowed: must not exceed "
+                f"lower_diameter = {self.lower_diameter!r} (an upper cylinder on a lower one)"
             )
 
     @property
@@ -110,7 +110,7 @@ def hull_profile(geom: HullGeometry, panel_size: float) -> np.ndarray:
     """The meridian (r, z), from the bottom centre to the waterline, about ``panel_size`` apart."""
     if not np.isfinite(panel_size) or panel_size <= 0:
         raise HydrodynamicsError(
-            f"hydrodynamics.bem_panel_size = {panel_size!r} is not allowed: must be > 0 m"
+            f"bem_panel_size = {panel_size!r} is not allowed: must be > 0 m"
         )
     r1, r2 = geom.upper_diameter / 2, geom.lower_diameter / 2
     t, h1 = geom.draft, geom.upper_draft
@@ -151,12 +151,12 @@ def load_user_mesh(path: str | os.PathLike):
     cpt = _capytaine()
     p = Path(path)
     if not p.is_file():
-        raise HydrodynamicsError(f"hydrodynamics.mesh_file = {str(p)!r} does not exist")
+        raise HydrodynamicsError(f"mesh_file = {str(p)!r} does not exist")
     try:
         return cpt.load_mesh(str(p))
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
         raise HydrodynamicsError(
-            f"hydrodynamics.mesh_file = {str(p)!r} cannot be read by Capytaine: {exc}"
+            f"mesh_file = {str(p)!r} cannot be read by Capytaine: {exc}"
         ) from None
 
 
@@ -288,7 +288,7 @@ def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray
             or not np.isfinite(omega_max) or omega_min <= 0 or omega_max < omega_min
             or (count > 1 and omega_max == omega_min)):
         raise HydrodynamicsError(
-            f"hydrodynamics.bem_frequencies = [{omega_min!r}, {omega_max!r}, {count!r}] is not "
+            f"bem_frequencies = [{omega_min!r}, {omega_max!r}, {count!r}] is not "
             "allowed: use [min > 0, max > min, count >= 2] (or [w, w, 1]) in rad/s"
         )
     return np.linspace(float(omega_min), float(omega_max), int(count))
@@ -319,7 +319,7 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
     cpt = _capytaine()
     if not np.isfinite(water_depth) or water_depth <= 0:
         raise HydrodynamicsError(
-            f"hydrodynamics.water_depth = {water_depth!r} is not allowed: must be > 0 m"
+            f"water_depth = {water_depth!r} is not allowed: must be > 0 m"
         )
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=rotation_center),
                             center_of_mass=rotation_center, mass=mass, name="platform")

@@ -80,7 +80,7 @@ class Hydrodynamics(ABC):
         unknown = [d for d in dofs if d not in RIGID_DOFS]
         if unknown:
             raise HydrodynamicsError(
-                f"platform.dofs contains {unknown[0]!r}: allowed are {', '.join(RIGID_DOFS)}"
+                f"dofs contains {unknown[0]!r}: allowed are {', '.join(RIGID_DOFS)}"
             )
 
     def check_frequency(self, omega: float) -> float:
@@ -133,7 +133,7 @@ class TabulatedHydrodynamics(Hydrodynamics):
         w = np.asarray(self.omega, dtype=float)
         if w.ndim != 1 or w.size < 1 or np.any(w <= 0) or np.any(np.diff(w) <= 0):
             raise HydrodynamicsError(
-                f"hydrodynamics.omega = {w!r} is not allowed: must be a non-empty, strictly "
+                f"omega = {w!r} is not allowed: must be a non-empty, strictly "
                 "increasing grid of positive frequencies"
             )
         n = len(self.dofs)

@@ -78,9 +78,9 @@ class FittedHydrodynamics(Hydrodynamics):
         for d in dofs:
             if d in ("heave", "yaw"):
                 raise HydrodynamicsError(
-                    f"platform.dofs contains {d!r}, but hydrodynamics.source = 'fitted' has no "
+                    f"dofs contains {d!r}, but the fitted hydrodynamics have no "
                     f"{d} damping/excitation curve (Section 5.1): use 'surge', 'sway', 'roll', "
-                    "'pitch', or source = 'bem' | 'file'"
+                    "'pitch', or BEM or file hydrodynamics"
                 )
 
     @property

@@ -125,7 +125,7 @@ def read_hydrodynamics(path: str | os.PathLike) -> TabulatedHydrodynamics:
     """Load a NetCDF file of hydrodynamic coefficients; one-line errors on failure."""
     p = Path(path)
     if not p.is_file():
-        raise HydrodynamicsError(f"hydrodynamics.file = {str(p)!r} does not exist")
+        raise HydrodynamicsError(f"file = {str(p)!r} does not exist")
     try:
         with xr.open_dataset(p, engine="h5netcdf") as ds:
             ds.load()
@@ -134,7 +134,7 @@ def read_hydrodynamics(path: str | os.PathLike) -> TabulatedHydrodynamics:
         raise
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
         raise HydrodynamicsError(
-            f"hydrodynamics.file = {str(p)!r} is not a readable hydrodynamics NetCDF: {exc}"
+            f"file = {str(p)!r} is not a readable hydrodynamics NetCDF: {exc}"
         ) from None
 
 

@@ -194,22 +194,7 @@ def _describe(ss: StateSpace, vec: NDArray) -> str:
     return ss.eom.dof_names[int(np.argmax(disp))]
 
 
-def modal_basis(ss: StateSpace) -> ModalBasis:
-    """Compute the real biorthonormal modal form of ``ss.a`` (Eqs. 4.2–4.12).
-
-    Raises
-    ------
-    ModalError
-        If A is defective or too ill-conditioned (an eigenvalue condition number above
-        :data:`DEFECTIVE_CONDITION`), naming the eigenvalues and the DOFs involved; e.g. an
-        unmoored rigid DOF with neither stiffness nor damping gives a double zero eigenvalue
-        with a single eigenvector.
-    """
-    a = ss.a
-    n = ss.eom.n_dof
-    nr = ss.eom.n_rigid
-    w, vl, vr = linalg.eig(a, left=True, right=True)
-    cond = _eigenvalue_conditions(vl, vr)
+def _refuse_defective(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) -> None:
     bad = np.flatnonzero(~np.isfinite(cond) | (cond > DEFECTIVE_CONDITION))
     if bad.size:
         shown = ", ".join(f"{w[k].real:.6g}{w[k].imag:+.6g}i" for k in bad[:4])
@@ -220,26 +205,33 @@ def modal_basis(ss: StateSpace) -> ModalBasis:
             f"{', '.join(dofs)}; an unmoored DOF with zero stiffness needs damping > 0 "
             "(hydrodynamics) for a modal basis"
         )
-    mass = ss.eom.mass
-    m_rr = mass[:nr, :nr]
-    m_qq = mass[nr:, nr:]
+
+
+def _normalised(v: NDArray, lam: complex, n: int) -> NDArray[np.complex128]:
+    """The eigenvector in the phase and scale conventions of the module docstring."""
+    v = v.astype(complex)
+    phi = v[n:]  # displacement half: L is the identity there (Eq. 2.43)
+    if lam.imag > 0:
+        v = v * np.exp(-0.5j * np.angle(np.sum(phi**2)))
+    else:
+        v = v.real.astype(complex)
+    phi = v[n:]
+    if phi.real[int(np.argmax(np.abs(phi.real)))] < 0:
+        v = -v
+    return v * np.sqrt(2.0) / np.linalg.norm(v)
+
+
+def _classified_modes(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) -> tuple[list[Mode], NDArray]:
+    """Modes in Table 5.2's order and the real modal matrix X (Eq. 4.6a)."""
+    n, nr = ss.eom.n_dof, ss.eom.n_rigid
+    m_rr = ss.eom.mass[:nr, :nr]
+    m_qq = ss.eom.mass[nr:, nr:]
     entries = []
     for k in range(w.size):
         lam = complex(w[k])
         if lam.imag < 0:
             continue  # the conjugate partner is handled with its λ (LAPACK pairs them exactly)
-        v = vr[:, k].astype(complex)
-        phi = v[n:]  # displacement half: L is the identity there (Eq. 2.43)
-        if lam.imag > 0:
-            theta = 0.5 * np.angle(np.sum(phi**2))
-            v = v * np.exp(-1j * theta)
-        else:
-            v = v.real.astype(complex)
-        phi = v[n:]
-        big = int(np.argmax(np.abs(phi.real)))
-        if phi.real[big] < 0:
-            v = -v
-        v = v * np.sqrt(2.0) / np.linalg.norm(v)
+        v = _normalised(vr[:, k], lam, n)
         phi = v[n:]
         er = float(np.abs(phi[:nr].conj() @ m_rr @ phi[:nr]))
         eq = float(np.abs(phi[nr:].conj() @ m_qq @ phi[nr:])) if n > nr else 0.0
@@ -255,12 +247,35 @@ def modal_basis(ss: StateSpace) -> ModalBasis:
     for idx, (cls, kind, lam, v, frac, c) in enumerate(entries):
         counters[cls] += 1
         start = len(cols)
-        if kind == "real":
-            cols.append(v.real)
-        else:
-            cols.extend([v.real, v.imag])
+        cols.extend([v.real] if kind == "real" else [v.real, v.imag])
         modes.append(Mode(idx, cls, counters[cls], kind, lam, slice(start, len(cols)), frac, c))
-    x = np.column_stack(cols)
+    return modes, np.column_stack(cols)
+
+
+def modal_basis(ss: StateSpace) -> ModalBasis:
+    """Compute the real biorthonormal modal form of ``ss.a`` (Eqs. 4.2–4.12).
+
+    Parameters
+    ----------
+    ss : StateSpace
+
+    Returns
+    -------
+    ModalBasis
+
+    Raises
+    ------
+    ModalError
+        If A is defective or too ill-conditioned (an eigenvalue condition number above
+        :data:`DEFECTIVE_CONDITION`), naming the eigenvalues and the DOFs involved; e.g. an
+        unmoored rigid DOF with neither stiffness nor damping gives a double zero eigenvalue
+        with a single eigenvector.
+    """
+    a = ss.a
+    w, vl, vr = linalg.eig(a, left=True, right=True)
+    cond = _eigenvalue_conditions(vl, vr)
+    _refuse_defective(ss, w, vr, cond)
+    modes, x = _classified_modes(ss, w, vr, cond)
     if x.shape != a.shape:
         raise ModalError(f"modal matrix X has shape {x.shape} but should be {a.shape}")
     y = linalg.inv(x).T
@@ -272,7 +287,5 @@ def modal_basis(ss: StateSpace) -> ModalBasis:
         "reconstruction": float(np.max(np.abs(x @ lam_mat @ y.T - a)) / scale),
         "condition": float(np.linalg.cond(x)),
     }
-    p = ss.to_physical(x)
-    q = ss.to_physical(y)
-    return ModalBasis(x=x, y=y, lam=lam_mat, p=p, q=q, modes=tuple(modes),
-                      residuals=residuals, n_dof=n, n_rigid=nr)
+    return ModalBasis(x=x, y=y, lam=lam_mat, p=ss.to_physical(x), q=ss.to_physical(y), modes=tuple(modes),
+                      residuals=residuals, n_dof=ss.eom.n_dof, n_rigid=ss.eom.n_rigid)

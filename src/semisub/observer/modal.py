@@ -107,6 +107,16 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
     gives the smallest gains here; on this badly scaled problem (platform and beam modal
     coordinates differ by 1e8) it is accurate where ``scipy.signal.place_poles`` (YT), tried
     as the fallback, is not.  The result is checked against the targets.
+
+    Parameters
+    ----------
+    lam_o : (n, n)  Λ of the observed modes; c_o : (ℓ, n)  their columns of C*.
+    targets : (n,) complex  wanted eigenvalues (conjugate pairs complete).
+    labels : list of str  the modes, for messages.
+
+    Returns
+    -------
+    (n, ℓ)
     """
     want = np.sort_complex(np.asarray(targets, complex))
     tol = 1e-6 * max(1.0, np.abs(want).max())
@@ -147,6 +157,15 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
     targets hold for every H.  Among them this picks, by L-BFGS over H from H = C_O*, the one
     that minimises ``‖μ_O diag(σ_v)‖_F``: the RMS of the noise the correction term
     μ(w − ŵ) feeds into the estimates.  The result is checked against the targets.
+
+    Parameters
+    ----------
+    lam_o, c_o, targets, labels : as :func:`place_observer_gain`.
+    noise_rms : (ℓ,)  per-sensor noise RMS (relative weights).
+
+    Returns
+    -------
+    (n, ℓ)
     """
     f = _real_block(np.asarray(targets, complex))
     sig = np.asarray(noise_rms, float)
@@ -193,6 +212,16 @@ def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
     places ``eig(Λ_r − K_r N_rᵀ C_r*)`` at the target.  The error matrix ``Λ_O − μ_O C_O*`` is then
     block diagonal (each observed mode's error evolves on its own, in the spirit of IMSC) and
     only the spillover ``−μ C_R*`` from residual modes remains (Eq. 4.60).
+
+    Parameters
+    ----------
+    lam : (2N, 2N); c_star : (ℓ, 2N)
+    modes : list of Mode  the modes to move.
+    targets : dict mode index → eigenvalue
+
+    Returns
+    -------
+    (2N, ℓ)
     """
     n2 = lam.shape[0]
     mu = np.zeros((n2, c_star.shape[0]))
@@ -209,7 +238,7 @@ def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
             raise DesignError(
                 f"observer for {m.label} cannot be decoupled: the {c_star.shape[0]} sensors see no "
                 "combination free of the other observed modes; add sensors, observe fewer modes or "
-                "use observer.placement = 'full'"
+                "use placement = 'full'"
             )
         reduced = basis.T @ c_star[:, cols]
         t = complex(targets[m.index])
@@ -226,6 +255,16 @@ def kalman_observer_gain(lam_o: NDArray, c_o: NDArray, w_o: NDArray, v: NDArray,
     The Riccati equation is solved in modal coordinates scaled block by block so that each
     mode's columns of C_O* have unit norm (platform and beam modal coordinates differ by
     orders of magnitude); the scaling commutes with the 2×2 blocks of Eq. (4.8b).
+
+    Parameters
+    ----------
+    lam_o : (n, n); c_o : (ℓ, n)
+    w_o : (n, n)  process-noise intensity; v : (ℓ, ℓ)  measurement-noise intensity.
+    block_sizes : list of int or None  modal block sizes for the scaling.
+
+    Returns
+    -------
+    (n, ℓ)
     """
     sizes = block_sizes or [1] * lam_o.shape[0]
     d = np.ones(lam_o.shape[0])
@@ -253,6 +292,16 @@ def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c
 
     With ``G_a = G`` (exact IMSC) this is block triangular and the separation principle holds;
     ``−μ C_R*`` is the observation spillover from the residual modes.
+
+    Parameters
+    ----------
+    lam : (2N, 2N)  Λ.
+    g, g_applied : (2N, 2N)  the modal control assumed and the one applied.
+    mu : (2N, ℓ); c_star : (ℓ, 2N)
+
+    Returns
+    -------
+    (4N, 4N)
     """
     return np.block([[lam + g_applied, g_applied],
                      [g - g_applied, lam + g - g_applied - mu @ c_star]])

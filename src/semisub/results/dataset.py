@@ -20,7 +20,18 @@ from ..run import SimulationResult
 
 def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any],
                 config_json: str = "{}") -> xr.Dataset:
-    """Time series of both runs, estimates, measurements, forces; design and configuration in attrs."""
+    """Time series of both runs, estimates, measurements, forces; design and configuration in attrs.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    design_info, summary : dict  design and run summaries (stored as JSON attributes).
+    config_json : str  the configuration that produced the run.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
     d = result.design
     m = d.model
     names = m.eom.dof_names

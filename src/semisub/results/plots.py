@@ -34,7 +34,18 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
 
 
 def plot_partition(spectrum, partition: Partition, highlight: int | None = None, ax: Axes | None = None) -> Figure:
-    """The spectrum with its partition edges and centre frequencies (Figs. 3.1–3.2)."""
+    """The spectrum with its partition edges and centre frequencies (Figs. 3.1–3.2).
+
+    Parameters
+    ----------
+    spectrum : Spectrum; partition : Partition
+    highlight : int or None  the segment to shade darker.
+    ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (8, 4.5), 120)
     finite = partition.edges[np.isfinite(partition.edges)]
     top = max(float(finite.max()) * 1.6, float(partition.centres.max()) * 1.5)
@@ -59,7 +70,18 @@ def plot_partition(spectrum, partition: Partition, highlight: int | None = None,
 
 
 def plot_overlay(t, series, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
-    """Time histories overlaid on one axis; ``series`` is ``[(y, label, colour, width), …]``."""
+    """Time histories overlaid on one axis; ``series`` is ``[(y, label, colour, width), …]``.
+
+    Parameters
+    ----------
+    t : (K,) [s]; series : list of (y, label, colour, line width)
+    title, ylabel : str
+    ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (9, 4), 110)
     for y, label, colour, width in series:
         ax.plot(t, y, color=colour, lw=width, label=label)

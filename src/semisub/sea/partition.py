@@ -58,7 +58,7 @@ class Partition:
         """``(lower edge, upper edge, centre, amplitude)`` of segment i (1-based)."""
         if not 1 <= i <= self.segments:
             raise SeaStateError(
-                f"sea.segment = {i!r} is not allowed: must be within 1..{self.segments}"
+                f"segment = {i!r} is not allowed: must be within 1..{self.segments}"
             )
         k = i - 1
         return (float(self.edges[k]), float(self.edges[k + 1]),
@@ -67,7 +67,7 @@ class Partition:
 
 def _check_segments(m: int) -> int:
     if isinstance(m, bool) or int(m) != m or m < 1:
-        raise SeaStateError(f"sea.segments = {m!r} is not allowed: must be an integer >= 1")
+        raise SeaStateError(f"segments = {m!r} is not allowed: must be an integer >= 1")
     return int(m)
 
 
@@ -141,11 +141,21 @@ def equal_frequency_partition(
 
     Each segment's energy is the integral of S over the segment (not the midpoint rule), and
     its amplitude ``√(2 E_i)`` so the synthesised variance equals the partitioned energy.
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+    segments : int  number of segments M.
+    omega_min, omega_max : float [rad/s]  the band to split.
+
+    Returns
+    -------
+    Partition
     """
     m = _check_segments(segments)
     if not (np.isfinite(omega_min) and np.isfinite(omega_max) and 0.0 <= omega_min < omega_max):
         raise SeaStateError(
-            f"sea.frequency_range = [{omega_min!r}, {omega_max!r}] is not allowed: "
+            f"frequency_range = [{omega_min!r}, {omega_max!r}] is not allowed: "
             "must satisfy 0 <= min < max < inf"
         )
     edges = np.linspace(omega_min, omega_max, m + 1)

@@ -44,14 +44,14 @@ def _positive(name: str, value: float) -> float:
 def _convention(value: str) -> Convention:
     if value not in CONVENTION_FACTOR:
         raise SeaStateError(
-            f"sea.convention = {value!r} is not allowed: use 'dissertation' or 'standard'"
+            f"convention = {value!r} is not allowed: use 'dissertation' or 'standard'"
         )
     return value  # type: ignore[return-value]
 
 
 def fully_developed_period(significant_wave_height: float) -> float:
     """Average period of the significant waves of a fully developed sea, Eq. (3.12) [s]."""
-    hs = _positive("sea.significant_wave_height", significant_wave_height)
+    hs = _positive("significant_wave_height", significant_wave_height)
     return FULLY_DEVELOPED_PERIOD_COEFFICIENT * np.sqrt(hs)
 
 
@@ -142,9 +142,9 @@ def bretschneider(
         ``"dissertation"`` keeps Eq. (3.3) (total energy H_S²); ``"standard"`` divides A by 16
         so that ``m0 = H_S²/16``.
     """
-    hs = _positive("sea.significant_wave_height", significant_wave_height)
+    hs = _positive("significant_wave_height", significant_wave_height)
     conv = _convention(convention)
-    ts = fully_developed_period(hs) if period is None else _positive("sea.period", period)
+    ts = fully_developed_period(hs) if period is None else _positive("period", period)
     a = 2760.0 * hs**2 / ts**4 * CONVENTION_FACTOR[conv] / 16.0
     b = 690.0 / ts**4
     return TwoParameterSpectrum(a=a, b=b, convention=conv, name="bretschneider")
@@ -164,7 +164,7 @@ def pierson_moskowitz(
 
     References: Pierson & Moskowitz (1964); DNV-RP-C205 §3.5.5.
     """
-    hs = _positive("sea.significant_wave_height", significant_wave_height)
+    hs = _positive("significant_wave_height", significant_wave_height)
     conv = _convention(convention)
     alpha = 8.1e-3
     a_std = alpha * GRAVITY**2
@@ -193,13 +193,13 @@ class Jonswap:
     name: str = "jonswap"
 
     def __post_init__(self) -> None:
-        _positive("sea.significant_wave_height", self.significant_wave_height)
-        _positive("sea.peak_period", self.peak_period)
+        _positive("significant_wave_height", self.significant_wave_height)
+        _positive("peak_period", self.peak_period)
         _convention(self.convention)
         g = self.peak_enhancement
         if not np.isfinite(g) or not 1.0 <= g <= 10.0:
             raise SeaStateError(
-                f"sea.peak_enhancement = {g!r} is not allowed: must be within [1, 10]"
+                f"peak_enhancement = {g!r} is not allowed: must be within [1, 10]"
             )
         raw = self._raw_energy_above(0.0)
         target = self.significant_wave_height**2 / 16.0 * CONVENTION_FACTOR[self.convention]

@@ -25,6 +25,15 @@ def wave_elevation(
     """Eq. (3.1): elevation [m] at times ``t`` [s] for components ω_i [rad/s], h_i [m], φ_i [rad].
 
     Computed in chunks of time so that memory stays ``O(len(t) + N)``-ish for long records.
+
+    Parameters
+    ----------
+    t : (K,) [s]
+    frequencies, amplitudes, phases : (N,)  ω_i [rad/s], h_i [m], φ_i [rad].
+
+    Returns
+    -------
+    (K,) [m]
     """
     tt = np.asarray(t, dtype=float)
     w = np.asarray(frequencies, dtype=float)[:, None]

@@ -115,7 +115,18 @@ def closed_loop_system(basis: ModalBasis, *, g_applied: NDArray, force_gain: NDA
 
 
 def open_loop_system(basis: ModalBasis, c_star: NDArray, dt: float) -> DiscreteSystem:
-    """The uncontrolled modal plant: input F (N), outputs ``x*`` (2N) and the clean C*z."""
+    """The uncontrolled modal plant: input F (N), outputs ``x*`` (2N) and the clean C*z.
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    c_star : (ℓ, 2N)  modal measurement matrix.
+    dt : float [s]
+
+    Returns
+    -------
+    DiscreteSystem
+    """
     n = basis.n_dof
     phi, gam = zoh(basis.lam, dt)
     c = np.vstack([basis.p, c_star])

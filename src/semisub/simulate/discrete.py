@@ -54,6 +54,16 @@ def zoh(a: NDArray, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]
 def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(I + aT, T I)``: Eqs. (4.64a–b) for a block of real modes.
 
+    Parameters
+    ----------
+    a : (n, n)  the block's matrix (Λ_r + G_r).
+    t : float [s]  sampling interval T.
+    labels : list of str or None  the modes, for the message.
+
+    Returns
+    -------
+    (Φ, Γ)
+
     Raises
     ------
     SimulationError
@@ -107,6 +117,18 @@ def simulate_lti(sys: DiscreteSystem, u: NDArray, s0: NDArray | None = None,
     Returns ``(states (n × K), outputs (p × K))`` with ``states[:, 0] = s0``.
     ``method = "modal"`` diagonalises and refines (see module docstring), ``"loop"`` is the
     plain recursion.
+
+    Parameters
+    ----------
+    sys : DiscreteSystem
+    u : (m, K)  input record.
+    s0 : (n,) or None  initial state (zero).
+    method : {"modal", "loop"}
+
+    Returns
+    -------
+    states : (n, K)
+    outputs : (p, K)
     """
     n = sys.a.shape[0]
     s0 = np.zeros(n) if s0 is None else np.asarray(s0, float)

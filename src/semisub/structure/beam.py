@@ -49,7 +49,7 @@ def element_mass(rho: float, h: float, form: MassMatrixForm = "consistent") -> N
     """
     if form not in ("consistent", "dissertation"):
         raise ModelError(
-            f"superstructure.mass_matrix = {form!r} is not allowed: use 'consistent' or 'dissertation'"
+            f"mass_matrix = {form!r} is not allowed: use 'consistent' or 'dissertation'"
         )
     m = _consistent_mass(rho, h)
     if form == "dissertation":
@@ -152,17 +152,17 @@ def assemble_beam(
     """
     if isinstance(elements, bool) or int(elements) != elements or elements < 1:
         raise ModelError(
-            f"superstructure.elements = {elements!r} is not allowed: must be an integer >= 1"
+            f"elements = {elements!r} is not allowed: must be an integer >= 1"
         )
     for key, val in (
-        ("superstructure.length", length),
-        ("superstructure.bending_stiffness (E·I)", bending_stiffness),
-        ("superstructure.mass_per_length", mass_per_length),
+        ("length", length),
+        ("bending_stiffness (E·I)", bending_stiffness),
+        ("mass_per_length", mass_per_length),
     ):
         if not np.isfinite(val) or val <= 0:
             raise ModelError(f"{key} = {val!r} is not allowed: must be a finite number > 0")
     if not np.isfinite(mount_height):
-        raise ModelError(f"superstructure.mount_height = {mount_height!r} must be finite")
+        raise ModelError(f"mount_height = {mount_height!r} must be finite")
     n = int(elements)
     h = length / n
     ndof = 2 * n

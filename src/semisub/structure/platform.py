@@ -41,14 +41,14 @@ class Platform:
             if not np.isfinite(val) or val <= 0:
                 raise ModelError(f"platform.{key} = {val!r} is not allowed: must be > 0")
         if not self.dofs:
-            raise ModelError("platform.dofs = [] is not allowed: keep at least one rigid DOF")
+            raise ModelError("dofs = [] is not allowed: keep at least one rigid DOF")
         for d in self.dofs:
             if d not in RIGID_DOFS:
                 raise ModelError(
-                    f"platform.dofs contains {d!r}: allowed are {', '.join(RIGID_DOFS)}"
+                    f"dofs contains {d!r}: allowed are {', '.join(RIGID_DOFS)}"
                 )
         if len(set(self.dofs)) != len(self.dofs):
-            raise ModelError(f"platform.dofs = {list(self.dofs)!r} has duplicates")
+            raise ModelError(f"dofs = {list(self.dofs)!r} has duplicates")
 
     @property
     def indices(self) -> list[int]:

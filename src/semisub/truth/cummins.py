@@ -274,6 +274,18 @@ def build_truth_plant(platform: Platform, beam: BeamModel, hydro: Hydrodynamics,
 
     The radiation fit's order is lowered from ``order`` until the coupled plant is stable
     (a least-squares fit is not passive by construction).
+
+    Parameters
+    ----------
+    platform : Platform
+    beam : BeamModel
+    hydro : Hydrodynamics  the frequency-domain data the radiation memory is fitted to.
+    order : int  largest state-space order of each radiation fit.
+    dt, t_max : float [s]  kernel sampling interval and length.
+
+    Returns
+    -------
+    TruthPlant
     """
     hydro.available(platform.dofs)
     idx = platform.indices
@@ -317,7 +329,20 @@ def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: Ra
 
 def wave_forces(hydro: Hydrodynamics, idx: list[int], n_dof: int, frequencies: NDArray,
                 amplitudes: NDArray, phases: NDArray, t: NDArray) -> NDArray[np.float64]:
-    """Excitation of a long-crested sea on the rigid DOFs (N × K) [N, N·m], Eq. (3.15) per component."""
+    """Excitation of a long-crested sea on the rigid DOFs (N × K) [N, N·m], Eq. (3.15) per component.
+
+    Parameters
+    ----------
+    hydro : Hydrodynamics
+    idx : list of int  rigid-DOF indices (0..5) of the model.
+    n_dof : int  the model's DOF count N.
+    frequencies, amplitudes, phases : (C,)  sea components [rad/s], [m], [rad].
+    t : (K,) [s]
+
+    Returns
+    -------
+    (N, K) [N, N·m]
+    """
     out = np.zeros((n_dof, t.size))
     for w, a, p in zip(frequencies, amplitudes, phases):
         x = np.asarray(hydro.excitation(w))[idx]
