@@ -43,67 +43,82 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     return ds
 
 
-def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
-    """PSDs, time histories, the filter bank and a bar chart of RMS reductions."""
-    folder.mkdir(parents=True, exist_ok=True)
-    out = []
+def plot_response_psd(e: Evaluation, dof: str, ax=None):
+    """Welch spectra of one DOF's response under every strategy (two half-record Hann segments)."""
+    fig, ax = new_axes(ax, (8, 4.5), 110)
+    k = e.dof_names.index(dof)
     dt = e.t[1] - e.t[0]
-    names = e.dof_names
-    for dof in [d for d in ("surge", "pitch", "q1") if d in names]:
-        k = names.index(dof)
-        fig, ax = new_axes(None, (8, 4.5), 110)
-        top = 0.0
-        for s, rec in e.displacement.items():
-            if not np.all(np.isfinite(rec[k])):
-                continue
-            # two half-overlapping Hann segments of half the record: Δω ≈ 4π/duration
-            f, p = signal.welch(rec[k], fs=1 / dt, nperseg=max(16, rec[k].size // 2))
-            ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s])
-            top = max(top, float(np.max(p / (2 * np.pi))))
-        ax.set_xlim(0, 3.0)
-        if top > 0:
-            ax.set_ylim(top * 1e-8, top * 3)
-        ax.set_xlabel("ω [rad/s]")
-        ax.set_ylabel(f"PSD of {dof} [{dof_unit(dof)}²·s/rad]")
-        ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        out.append(save_figure(fig, folder / f"psd_{dof}.png"))
-        fig, ax = new_axes(None, (9, 4), 110)
-        for s, rec in e.displacement.items():
-            if np.all(np.isfinite(rec[k])):
-                ax.plot(e.t, rec[k], lw=0.8, label=LABELS[s])
-        ax.set_xlabel("time t [s]")
-        ax.set_ylabel(f"{dof} [{dof_unit(dof)}]")
-        ax.set_title(f"{dof_long_name(dof)} on the truth plant")
-        ax.grid(alpha=0.3)
-        ax.legend(loc="upper right")
-        out.append(save_figure(fig, folder / f"time_{dof}.png"))
-    fig, ax = new_axes(None, (8, 4.5), 110)
+    top = 0.0
+    for s, rec in e.displacement.items():
+        if not np.all(np.isfinite(rec[k])):
+            continue
+        # two half-overlapping Hann segments of half the record: Δω ≈ 4π/duration
+        f, p = signal.welch(rec[k], fs=1 / dt, nperseg=max(16, rec[k].size // 2))
+        ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s])
+        top = max(top, float(np.max(p / (2 * np.pi))))
+    ax.set_xlim(0, 3.0)
+    if top > 0:
+        ax.set_ylim(top * 1e-8, top * 3)
+    ax.set_xlabel("ω [rad/s]")
+    ax.set_ylabel(f"PSD of {dof} [{dof_unit(dof)}²·s/rad]")
+    ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def plot_response_time(e: Evaluation, dof: str, ax=None):
+    """One DOF's time history under every strategy."""
+    fig, ax = new_axes(ax, (9, 4), 110)
+    k = e.dof_names.index(dof)
+    for s, rec in e.displacement.items():
+        if np.all(np.isfinite(rec[k])):
+            ax.plot(e.t, rec[k], lw=0.8, label=LABELS[s])
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(f"{dof} [{dof_unit(dof)}]")
+    ax.set_title(f"{dof_long_name(dof)} on the truth plant")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right")
+    return fig
+
+
+def plot_filter_bank(e: Evaluation, ax=None):
+    """Gain of each segment's measurement filter."""
+    fig, ax = new_axes(ax, (8, 4.5), 110)
     w = np.linspace(0.01, 2.0, 800)
     for f in e.controller.filters:
-        ax.plot(w, np.abs(f.response(w, dt)), label=f"segment {f.segment} ({f.btype})")
+        ax.plot(w, np.abs(f.response(w, e.t[1] - e.t[0])), label=f"segment {f.segment} ({f.btype})")
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("|gain|")
     ax.set_title("Measurement filter bank (one filter per segment)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    out.append(save_figure(fig, folder / "filter_bank.png"))
-    fig, ax = new_axes(None, (8, 4.5), 110)
+    return fig
+
+
+def plot_controller_response(e: Evaluation, ax=None):
+    """The all-segment controller's force per measured velocity of the same rigid DOF."""
+    fig, ax = new_axes(ax, (8, 4.5), 110)
     wf = np.linspace(0.02, 3.0, 400)
     fr = e.controller.frequency_response(wf)
     sens = list(e.controller.sensors)
-    for dof in ("surge", "pitch"):
-        if dof in sens and dof in names:
+    names = e.dof_names
+    for dof in names[: e.truth.n_rigid]:
+        if dof in sens:
             ax.semilogy(wf, np.abs(fr[:, names.index(dof), sens.index(dof)]), label=f"{dof}: force per measured {dof} velocity")
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel("|F/w| [N·s/m, N·m·s/rad]")
     ax.set_title("All-segment controller frequency response")
     ax.grid(alpha=0.3)
     ax.legend()
-    out.append(save_figure(fig, folder / "controller_frequency_response.png"))
-    fig, ax = new_axes(None, (9, 4.5), 110)
-    show = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
+    return fig
+
+
+def plot_rms_reductions(e: Evaluation, ax=None):
+    """Bar chart of every strategy's RMS reduction of the rigid DOFs and the first beam nodes."""
+    fig, ax = new_axes(ax, (9, 4.5), 110)
+    names = e.dof_names
+    show = list(names[: e.truth.n_rigid]) + [d for d in ("q1", "q2", "q5", "q6") if d in names]
     strategies = [s for s in e.displacement if s != "uncontrolled"]
     width = 0.8 / max(len(strategies), 1)
     for j, s in enumerate(strategies):
@@ -116,7 +131,29 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     ax.set_title("RMS reduction on the truth plant")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=8)
-    out.append(save_figure(fig, folder / "rms_reductions.png"))
+    return fig
+
+
+def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
+    """Write the PSDs, time histories, the filter bank, the controller response and the RMS bars.
+
+    Parameters
+    ----------
+    e : Evaluation
+    folder : path
+
+    Returns
+    -------
+    list of Path  the PNGs written.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    for dof in [d for d in list(e.dof_names[: e.truth.n_rigid]) + ["q1"] if d in e.dof_names]:
+        out.append(save_figure(plot_response_psd(e, dof), folder / f"psd_{dof}.png"))
+        out.append(save_figure(plot_response_time(e, dof), folder / f"time_{dof}.png"))
+    out.append(save_figure(plot_filter_bank(e), folder / "filter_bank.png"))
+    out.append(save_figure(plot_controller_response(e), folder / "controller_frequency_response.png"))
+    out.append(save_figure(plot_rms_reductions(e), folder / "rms_reductions.png"))
     return out
 
 

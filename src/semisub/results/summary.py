@@ -71,8 +71,8 @@ def stability_margin(eigenvalues) -> float:
     return float(-np.max(ev.real)) if ev.size else float("inf")
 
 
-def design_summary(design: SegmentDesign) -> dict[str, Any]:
-    """The ``semisub design --json`` object (eigenvalues beside Table 5.2, gains)."""
+def _mode_rows(design: SegmentDesign) -> list[dict[str, Any]]:
+    """One row per mode: role, open/closed/observer eigenvalues, Table 5.2 where comparable."""
     m = design.model
     b = m.basis
     im, ob = design.imsc, design.observer
@@ -112,6 +112,24 @@ def design_summary(design: SegmentDesign) -> dict[str, Any]:
                 "observer": relative_difference(obs[k], TABLE_5_2_OBSERVER[k]),
             }
         rows.append(row)
+    return rows
+
+
+def design_summary(design: SegmentDesign) -> dict[str, Any]:
+    """The ``semisub design --json`` object (eigenvalues beside Table 5.2, gains).
+
+    Parameters
+    ----------
+    design : SegmentDesign
+
+    Returns
+    -------
+    dict  plain JSON data.
+    """
+    m = design.model
+    b = m.basis
+    im, ob = design.imsc, design.observer
+    rows = _mode_rows(design)
     gains = []
     for d in im.modes:
         gains.append({
@@ -150,10 +168,9 @@ def _rms(a: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean(np.asarray(a) ** 2, axis=-1))
 
 
-def run_summary(result: SimulationResult) -> dict[str, Any]:
-    """RMS per quantity, reductions, estimate errors and the two claims of Section 5.3."""
-    d = result.design
-    names = d.model.eom.dof_names
+def _quantity_rows(result: SimulationResult) -> list[dict[str, Any]]:
+    """RMS and maximum, uncontrolled and controlled, of each quantity of Figs. 5.10–5.21."""
+    names = result.design.model.eom.dof_names
     quantities = []
     for fig, dof, kind in FIGURE_QUANTITIES:
         if dof not in names:
@@ -179,6 +196,14 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
             "max_reduction": 1.0 - float(np.max(np.abs(c))) / float(np.max(np.abs(u))) if np.max(np.abs(u)) > 0 else None,
             "rms_reduction_second_half": 1.0 - rc2 / ru2 if ru2 > 0 else None,
         })
+    return quantities
+
+
+def run_summary(result: SimulationResult) -> dict[str, Any]:
+    """RMS per quantity, reductions, estimate errors and the two claims of Section 5.3."""
+    d = result.design
+    names = d.model.eom.dof_names
+    quantities = _quantity_rows(result)
     w, wh = result.measured, result.estimated_measurement
     rms_w = _rms(w)
     est = []
