@@ -328,14 +328,14 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("segment designs")
     part = build_partition(cfg.sea, build_spectrum(cfg.sea))
     segs, single = _controlled_segments(cfg, part)
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    freqs, amps = _truth_sea(cfg, hydro, part)  # checked before any design is computed
     models = _segment_models(cfg, segs, single)
     say("truth plant")
-    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
     with keyed(order="evaluation.radiation_order"):
         truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
     n = truth.n_dof
-    freqs, amps = _truth_sea(cfg, hydro, part)
     rng = np.random.default_rng(ev.seed)
     t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
     fwave = wave_forces(hydro, platform.indices, n, freqs, amps, rng.uniform(0, 2 * np.pi, freqs.size), t)
