@@ -78,7 +78,18 @@ def build_geometry(cfg: PlatformConfig):
 
 @keyed(**BEM_KEYS)
 def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None):
-    """Mesh (generated or the user's), frequency grid and the (cached) BEM result."""
+    """Mesh (generated or the user's), frequency grid and the (cached) BEM result.
+
+    Parameters
+    ----------
+    cfg : HydrodynamicsConfig
+    platform : PlatformConfig
+    progress : callable(k, n) or None
+
+    Returns
+    -------
+    BemResult
+    """
     from pathlib import Path
 
     from .hydro import bem
@@ -96,7 +107,18 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None)
 @keyed(file="hydrodynamics.file", omega="the hydrodynamic data's frequencies")
 def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | None = None,
                         progress=None) -> Hydrodynamics:
-    """The configured hydrodynamic source."""
+    """The configured hydrodynamic source.
+
+    Parameters
+    ----------
+    cfg : HydrodynamicsConfig
+    platform : PlatformConfig or None  the hull, for ``source = 'bem'``.
+    progress : callable(k, n) or None
+
+    Returns
+    -------
+    Hydrodynamics
+    """
     if cfg.source == "fitted":
         return FittedHydrodynamics(
             surge_phase=np.deg2rad(cfg.surge_phase),

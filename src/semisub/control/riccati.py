@@ -95,6 +95,14 @@ def potter_riccati(a: NDArray, b: NDArray, q: NDArray, r: NDArray) -> NDArray[np
     The Hamiltonian :math:`H = [[A, -BR^{-1}B^T], [-Q, -A^T]]` has n stable eigenvalues; with
     :math:`[X_1; X_2]` their eigenvectors, :math:`K = X_2 X_1^{-1}` (real, symmetric).
 
+    Parameters
+    ----------
+    a : (n, n); b : (n, m); q : (n, n) ≥ 0; r : (m, m) > 0
+
+    Returns
+    -------
+    (n, n)  the stabilising solution K.
+
     Raises
     ------
     DesignError
@@ -145,6 +153,16 @@ def pair_weight_for_target(
 
     The closed-loop real part decreases monotonically from ``α`` (R22 → ∞) as R22 decreases,
     so the target is found by Brent's method on ``log R22``.
+
+    Parameters
+    ----------
+    block : (2, 2)  the open-loop block Λ_r (Eq. 4.8b).
+    target_real_part : float or None [1/s]
+    target_damping_ratio : float or None  (exactly one of the two).
+
+    Returns
+    -------
+    float  R22.
 
     Raises
     ------

@@ -182,6 +182,16 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
 
     Checks: no vertex above the free surface z = 0; no boundary edge below it (a hole); no
     duplicated or zero-area panel; positive displaced volume ``∫ z n_z dS`` (outward normals).
+
+    Parameters
+    ----------
+    mesh : capytaine Mesh
+    label : str  how messages name the mesh.
+    tol : float [m]  geometric tolerance.
+
+    Returns
+    -------
+    MeshReport
     """
     verts, faces = _faces_of(mesh)
     if len(faces) == 0:
@@ -283,7 +293,17 @@ def _check_overlaps(verts, faces, centres, normals, areas, label, tol) -> None:
 
 
 def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray:
-    """A validated, evenly spaced grid [rad/s]."""
+    """A validated, evenly spaced grid [rad/s].
+
+    Parameters
+    ----------
+    omega_min, omega_max : float [rad/s]
+    count : int  ≥ 2.
+
+    Returns
+    -------
+    (count,) [rad/s]
+    """
     if (isinstance(count, bool) or int(count) != count or count < 1 or not np.isfinite(omega_min)
             or not np.isfinite(omega_max) or omega_min <= 0 or omega_max < omega_min
             or (count > 1 and omega_max == omega_min)):
@@ -296,7 +316,19 @@ def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray
 
 def cache_key(mesh, omegas: np.ndarray, water_depth: float, rho: float, g: float,
               rotation_center: tuple[float, float, float]) -> str:
-    """SHA-256 of everything the coefficients depend on."""
+    """SHA-256 of everything the coefficients depend on.
+
+    Parameters
+    ----------
+    mesh : capytaine Mesh
+    omegas : (F,) [rad/s]
+    water_depth, rho, g : float [m], [kg/m³], [m/s²]
+    rotation_center : (x, y, z) [m]
+
+    Returns
+    -------
+    str  hexadecimal digest.
+    """
     import capytaine as cpt
 
     verts, faces = _faces_of(mesh)

@@ -44,7 +44,16 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
 
 
 def plot_response_psd(e: Evaluation, dof: str, ax=None):
-    """Welch spectra of one DOF's response under every strategy (two half-record Hann segments)."""
+    """Welch spectra of one DOF's response under every strategy (two half-record Hann segments).
+
+    Parameters
+    ----------
+    e : Evaluation; dof : str; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (8, 4.5), 110)
     k = e.dof_names.index(dof)
     dt = e.t[1] - e.t[0]
@@ -68,7 +77,16 @@ def plot_response_psd(e: Evaluation, dof: str, ax=None):
 
 
 def plot_response_time(e: Evaluation, dof: str, ax=None):
-    """One DOF's time history under every strategy."""
+    """One DOF's time history under every strategy.
+
+    Parameters
+    ----------
+    e : Evaluation; dof : str; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (9, 4), 110)
     k = e.dof_names.index(dof)
     for s, rec in e.displacement.items():

@@ -27,7 +27,18 @@ COEFFICIENTS: tuple[tuple[str, str, str, str, Any], ...] = (
 
 
 def coefficient(h: Hydrodynamics, kind: str, which, omega: float) -> float | None:
-    """One coefficient of ``h`` at ω, or None where the source does not define it."""
+    """One coefficient of ``h`` at ω, or None where the source does not define it.
+
+    Parameters
+    ----------
+    h : Hydrodynamics
+    kind, which : the entry of :data:`COEFFICIENTS`.
+    omega : float [rad/s]
+
+    Returns
+    -------
+    float or None
+    """
     try:
         if kind == "excitation":
             if getattr(h, "source", "") == "fitted" and which not in ("surge", "pitch"):
@@ -42,7 +53,17 @@ def coefficient(h: Hydrodynamics, kind: str, which, omega: float) -> float | Non
 
 
 def comparison_table(bem: Hydrodynamics, fitted: Hydrodynamics, omegas) -> list[dict[str, Any]]:
-    """Every coefficient at the given frequencies from both sources, with the ratio."""
+    """Every coefficient at the given frequencies from both sources, with the ratio.
+
+    Parameters
+    ----------
+    bem, fitted : Hydrodynamics
+    omegas : sequence of float [rad/s]
+
+    Returns
+    -------
+    list of dict
+    """
     rows = []
     for name, title, unit, kind, which in COEFFICIENTS:
         for w in omegas:
@@ -53,7 +74,18 @@ def comparison_table(bem: Hydrodynamics, fitted: Hydrodynamics, omegas) -> list[
 
 
 def plot_comparison(bem: Hydrodynamics, fitted: Hydrodynamics, folder: Path, centres) -> list[Path]:
-    """One PNG per coefficient: BEM against the fitted curve, segment centres marked."""
+    """One PNG per coefficient: BEM against the fitted curve, segment centres marked.
+
+    Parameters
+    ----------
+    bem, fitted : Hydrodynamics
+    folder : Path
+    centres : sequence of float [rad/s]
+
+    Returns
+    -------
+    list of Path
+    """
     lo, hi = bem.frequency_range
     w = np.linspace(lo, hi, 300)
     out = []

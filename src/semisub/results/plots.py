@@ -20,7 +20,17 @@ from ..sea import Partition
 
 
 def new_axes(ax: Axes | None = None, figsize: tuple[float, float] = (8, 4.5), dpi: int = 110) -> tuple[Figure, Axes]:
-    """``(figure, axes)``: the given axes' figure, or a new stand-alone Figure with one Axes."""
+    """``(figure, axes)``: the given axes' figure, or a new stand-alone Figure with one Axes.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes or None
+    figsize : (width, height) [in]; dpi : int
+
+    Returns
+    -------
+    (Figure, Axes)
+    """
     if ax is not None:
         return ax.figure, ax  # type: ignore[return-value]
     fig = Figure(figsize=figsize, dpi=dpi)
@@ -94,13 +104,33 @@ def plot_overlay(t, series, title: str, ylabel: str, ax: Axes | None = None) -> 
 
 
 def plot_time_history(t, uncontrolled, controlled, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
-    """Uncontrolled and controlled responses overlaid (Figs. 5.10–5.27)."""
+    """Uncontrolled and controlled responses overlaid (Figs. 5.10–5.27).
+
+    Parameters
+    ----------
+    t : (K,) [s]; uncontrolled : (K,) or None; controlled : (K,)
+    title, ylabel : str; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     series = [] if uncontrolled is None else [(uncontrolled, "uncontrolled", "0.45", 0.9)]
     return plot_overlay(t, series + [(controlled, "controlled", "C3", 0.9)], title, ylabel, ax)
 
 
 def plot_estimate(t, measured, estimated, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
-    """Measured (noisy) against estimated velocity of one sensor."""
+    """Measured (noisy) against estimated velocity of one sensor.
+
+    Parameters
+    ----------
+    t : (K,) [s]; measured, estimated : (K,)
+    title, ylabel : str; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     return plot_overlay(t, [(measured, "measured (with noise)", "0.6", 0.6),
                             (estimated, "estimated (observer)", "C0", 1.0)], title, ylabel, ax)
 
@@ -126,7 +156,17 @@ def hydrodynamic_curves(hydro, dofs: tuple[str, ...]) -> list[tuple[str, str, st
 
 
 def plot_hydrodynamic_curve(hydro, fn, title: str, ylabel: str, centre: float, ax: Axes | None = None) -> Figure:
-    """One coefficient against ω over the data's range, the segment's centre Ω marked."""
+    """One coefficient against ω over the data's range, the segment's centre Ω marked.
+
+    Parameters
+    ----------
+    hydro : Hydrodynamics; fn : callable ω ↦ value
+    title, ylabel : str; centre : float [rad/s]; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (7, 4), 110)
     lo, hi = hydro.frequency_range
     w = np.linspace(max(lo, 1e-3), min(hi, 1.3), 400)
@@ -141,6 +181,16 @@ def plot_hydrodynamic_curve(hydro, fn, title: str, ylabel: str, centre: float, a
 
 
 def plot_hydrodynamics(hydro, dofs: tuple[str, ...], centre: float, outdir: Path) -> list[Path]:
-    """Write the damping and excitation curves like Figs. 5.3–5.8 (only those the DOFs define)."""
+    """Write the damping and excitation curves like Figs. 5.3–5.8 (only those the DOFs define).
+
+    Parameters
+    ----------
+    hydro : Hydrodynamics; dofs : tuple of str
+    centre : float [rad/s]; outdir : Path
+
+    Returns
+    -------
+    list of Path
+    """
     return [save_figure(plot_hydrodynamic_curve(hydro, fn, title, ylabel, centre), outdir / name)
             for name, title, ylabel, fn in hydrodynamic_curves(hydro, dofs)]

@@ -33,7 +33,18 @@ def matches_dissertation_layout(basis: ModalBasis) -> bool:
 
 def mode_rows(basis: ModalBasis, reference: Sequence[complex] | None = TABLE_5_2_OPEN_LOOP,
               eigenvalues: Sequence[complex] | None = None) -> list[dict[str, Any]]:
-    """One row per mode: label, class, kind, λ, |λ|, ζ and (if comparable) Table 5.2."""
+    """One row per mode: label, class, kind, λ, |λ|, ζ and (if comparable) Table 5.2.
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    reference : sequence of complex or None  Table 5.2's column to compare with.
+    eigenvalues : sequence of complex or None  per mode; None: the open loop.
+
+    Returns
+    -------
+    list of dict
+    """
     use_ref = reference is not None and matches_dissertation_layout(basis)
     rows = []
     for k, m in enumerate(basis.modes):
@@ -94,7 +105,18 @@ def spectrum_summary(model_partition, spectrum) -> dict[str, Any]:
 
 
 def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
-    """Clamped-base FE frequencies for several element counts against Euler–Bernoulli."""
+    """Clamped-base FE frequencies for several element counts against Euler–Bernoulli.
+
+    Parameters
+    ----------
+    cfg : SuperstructureConfig
+    counts : sequence of int  element counts.
+    count : int  frequencies compared.
+
+    Returns
+    -------
+    dict
+    """
     from scipy import linalg
 
     from ..structure import assemble_beam, cantilever_frequencies

@@ -46,6 +46,15 @@ def element_mass(rho: float, h: float, form: MassMatrixForm = "consistent") -> N
     Table 5.2's higher beam eigenvalues (77.8 … 448.5 rad/s) to within ~9 % where the correct
     matrix is up to 45 % off, so the dissertation's program most likely carried this typo
     (``docs/validation.md``).  Entry (3,3)'s printed 3/5 is an extraction error either way.
+
+    Parameters
+    ----------
+    rho : float [kg/m]; h : float [m]
+    form : {"consistent", "dissertation"}
+
+    Returns
+    -------
+    (4, 4)
     """
     if form not in ("consistent", "dissertation"):
         raise ModelError(
@@ -89,6 +98,14 @@ def element_rotation_coupling(rho: float, h: float, z_lower: float) -> NDArray[n
     """φ̃_i = ρ ∫ (z_a + s) N ds about O, Eqs. (5.13)–(5.14) [kg·m, kg·m²].
 
     ``z_lower`` is the height of the element's lower node above O [m].
+
+    Parameters
+    ----------
+    rho : float [kg/m]; h : float [m]; z_lower : float [m]
+
+    Returns
+    -------
+    (4,)
     """
     moment = rho * np.array([3.0 * h**2 / 20.0, h**3 / 30.0, 7.0 * h**2 / 20.0, -(h**3) / 20.0])
     return z_lower * element_translation_coupling(rho, h) + moment
@@ -209,6 +226,15 @@ def cantilever_frequencies(
     .. math:: \omega_k = (\beta_k L)^2 \sqrt{EI/(\rho L^4)}
 
     with ``β_k L`` the roots of ``1 + cos βL cosh βL = 0`` (asymptotically ``(2k−1)π/2``).
+
+    Parameters
+    ----------
+    count : int
+    length : float [m]; bending_stiffness : float [N·m²]; mass_per_length : float [kg/m]
+
+    Returns
+    -------
+    (count,) [rad/s]
     """
     roots = list(CANTILEVER_BETA_L) + [(2 * k - 1) * np.pi / 2 for k in range(6, count + 1)]
     bl = np.array(roots[:count])

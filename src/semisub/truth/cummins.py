@@ -358,6 +358,16 @@ def simulate_convolution(plant: TruthPlant, forces: NDArray, dt: float) -> tuple
     current velocity's share of the integral (trapezoid weight ½) is solved implicitly.  It
     serves to check the state-space fit of :func:`build_truth_plant`.  Returns displacement and
     velocity (N × K).
+
+    Parameters
+    ----------
+    plant : TruthPlant
+    forces : (N, K) [N, N·m]
+    dt : float [s]
+
+    Returns
+    -------
+    (displacement (N, K), velocity (N, K))
     """
     rad = plant.radiation
     n, nr = plant.n_dof, plant.n_rigid
