@@ -135,3 +135,51 @@ def test_min_noise_gain_injects_less_noise_than_the_other_placements(setup):
         gains[placement] = np.linalg.norm(o.mu * sigma[None, :])
     assert gains["min_noise"] < 0.2 * gains["full"]
     assert gains["min_noise"] < 0.2 * gains["decoupled"]
+
+
+def _small_observer_problem():
+    """A 4-state modal system (a real mode, a damped pair, a real mode) seen by 3 sensors."""
+    rng = np.random.default_rng(3)
+    lam = linalg.block_diag([[-0.03]], [[-0.01, 0.5], [-0.5, -0.01]], [[-0.2]])
+    c = rng.normal(size=(3, 4)) * np.array([1e-3, 1.0, 1.0, 10.0])
+    targets = np.array([-0.05, -0.3 + 0.6j, -0.3 - 0.6j, -0.4])
+    sigma = np.array([1.0, 0.2, 0.05])
+    return lam, c, targets, sigma
+
+
+def test_min_noise_gradient_matches_finite_differences():
+    from semisub.observer.modal import _noise_cost_and_gradient, _real_block
+
+    lam, c, targets, sigma = _small_observer_problem()
+    f = _real_block(targets)
+    h = c + 0.1 * np.random.default_rng(4).normal(size=c.shape)
+    cost, grad = _noise_cost_and_gradient(h, lam, c, f, sigma**2)
+    fd = np.zeros_like(h)
+    for idx in np.ndindex(h.shape):
+        step = 1e-6 * max(1.0, abs(h[idx]))
+        hp, hm = h.copy(), h.copy()
+        hp[idx] += step
+        hm[idx] -= step
+        fd[idx] = (_noise_cost_and_gradient(hp, lam, c, f, sigma**2)[0]
+                   - _noise_cost_and_gradient(hm, lam, c, f, sigma**2)[0]) / (2 * step)
+    assert np.allclose(grad, fd, rtol=1e-5, atol=1e-8 * np.abs(fd).max())
+    # and the cost is the noise the gain injects: ‖μ diag(σ)‖²
+    v = linalg.solve_sylvester(lam.T, -f, c.T @ h)
+    mu = (h @ linalg.inv(v)).T
+    assert np.isclose(cost, np.sum((mu * sigma[None, :]) ** 2), rtol=1e-10)
+
+
+def test_min_noise_gain_reaches_the_optimum_of_a_finite_difference_search():
+    """Same optimum (1e-6 relative in cost) as L-BFGS-B with finite-difference gradients (the former method)."""
+    from scipy import optimize
+
+    from semisub.observer.modal import _noise_cost_and_gradient, _real_block, min_noise_observer_gain
+
+    lam, c, targets, sigma = _small_observer_problem()
+    mu = min_noise_observer_gain(lam, c, targets, sigma, ["test"])
+    assert np.allclose(np.sort_complex(linalg.eigvals(lam - mu @ c)), np.sort_complex(targets), atol=1e-8)
+    cost = np.sum((mu * sigma[None, :]) ** 2)
+    f = _real_block(targets)
+    fd = optimize.minimize(lambda x: np.log(_noise_cost_and_gradient(x.reshape(c.shape), lam, c, f, sigma**2)[0]),
+                           c.ravel(), method="L-BFGS-B", options={"maxfun": 100000})
+    assert cost <= np.exp(fd.fun) * (1 + 1e-6)

@@ -148,15 +148,36 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
     )
 
 
+def _noise_cost_and_gradient(h: NDArray, lam_o: NDArray, c_o: NDArray, f: NDArray,
+                             sig2: NDArray) -> tuple[float, NDArray]:
+    r"""``g(H) = ‖diag(σ) H V⁻¹‖²_F`` and its exact gradient (adjoint of the Sylvester equation).
+
+    With ``Λᵀ V − V F = Cᵀ H``, ``M = H V⁻¹`` and ``G = diag(σ²) M``:
+    ``dg = 2⟨G V⁻ᵀ, dH⟩ − 2⟨W, dV⟩`` with ``W = Mᵀ G V⁻ᵀ``; the adjoint Z of the Sylvester
+    operator, ``Λ Z − Z Fᵀ = W``, turns ``⟨W, dV⟩`` into ``⟨C Z, dH⟩``, so
+    ``∇g = 2 (G V⁻ᵀ − C Z)``: two n × n Sylvester solves per evaluation, whatever ℓ.
+    """
+    v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ h)
+    v_inv = np.linalg.inv(v)
+    m = h @ v_inv
+    g_mat = sig2[:, None] * m
+    cost = float(np.sum(m * g_mat))
+    gv = g_mat @ v_inv.T
+    w = m.T @ gv
+    z = linalg.solve_sylvester(lam_o, -f.T, w)
+    return cost, 2.0 * (gv - c_o @ z)
+
+
 def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, noise_rms: NDArray,
                             labels: list[str]) -> NDArray:
     """The pole-placing gain that injects the least measurement noise.
 
     Every gain with ``eig(Λ_O − μ_O C_O*) = targets`` is ``μ_Oᵀ = H V⁻¹`` with V solving the
     Sylvester equation ``Λ_Oᵀ V − V F = C_O*ᵀ H`` (see :func:`place_observer_gain`), so the
-    targets hold for every H.  Among them this picks, by L-BFGS over H from H = C_O*, the one
-    that minimises ``‖μ_O diag(σ_v)‖_F``: the RMS of the noise the correction term
-    μ(w − ŵ) feeds into the estimates.  The result is checked against the targets.
+    targets hold for every H.  Among them this picks, by L-BFGS over H from H = C_O* with the
+    exact gradient of :func:`_noise_cost_and_gradient`, the one that minimises
+    ``‖μ_O diag(σ_v)‖_F``: the RMS of the noise the correction term μ(w − ŵ) feeds into the
+    estimates.  The result is checked against the targets.
 
     Parameters
     ----------
@@ -167,11 +188,14 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
     -------
     (n, ℓ)
     """
+    from scipy import optimize
+
     f = _real_block(np.asarray(targets, complex))
     sig = np.asarray(noise_rms, float)
     top = float(sig.max()) if sig.size else 0.0
     # Relative weights; noiseless sensors (or none given) count as the quietest noisy one.
     sig = np.ones_like(sig) if top <= 0 else np.maximum(sig / top, 1e-3)
+    sig2 = sig**2
     shape = (c_o.shape[0], lam_o.shape[0])
 
     def gain(h: NDArray) -> NDArray:
@@ -179,17 +203,18 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
         v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ hh)
         return (hh @ np.linalg.inv(v)).T
 
-    def cost(h: NDArray) -> float:
+    def log_cost(h: NDArray) -> tuple[float, NDArray]:
+        # log g: the cost spans many decades on these badly scaled problems.
         try:
-            val = float(np.sum((gain(h) * sig[None, :]) ** 2))
+            val, grad = _noise_cost_and_gradient(h.reshape(shape), lam_o, c_o, f, sig2)
         except (ValueError, np.linalg.LinAlgError):
-            return 1e300
-        return np.log(val) if np.isfinite(val) and val > 0 else 1e300
+            return 1e300, np.zeros(h.size)
+        if not (np.isfinite(val) and val > 0 and np.all(np.isfinite(grad))):
+            return 1e300, np.zeros(h.size)
+        return float(np.log(val)), (grad / val).ravel()
 
-    from scipy import optimize
-
-    res = optimize.minimize(cost, c_o.ravel(), method="L-BFGS-B",
-                            options={"maxiter": 3000, "maxfun": 300000})
+    res = optimize.minimize(log_cost, c_o.ravel(), jac=True, method="L-BFGS-B",
+                            options={"maxiter": 3000, "maxfun": 20000, "ftol": 1e-13, "gtol": 1e-10})
     want = np.sort_complex(np.asarray(targets, complex))
     tol = 1e-6 * max(1.0, np.abs(want).max())
     for h in (res.x, c_o.ravel()):
