@@ -67,7 +67,7 @@ def test_spectrum_json_and_plot(tmp_path):
     ("platform.mass=-1", "platform.mass"),
     ("sea.bogus=1", "sea.bogus"),
     ("bogus.key=1", "bogus.key"),
-    ("sea.segment=1", "defective"),
+    ("hydrodynamics.frequency_max=0.3", "outside the fitted hydrodynamic data range"),
 ])
 def test_bad_input_exits_2_with_one_line(override, needle):
     proc = run("modes", str(EXAMPLE), "--set", override)

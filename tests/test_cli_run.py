@@ -118,7 +118,7 @@ def test_interrupted_run_leaves_no_partial_files(tmp_path, monkeypatch):
     ('control.modes=[{mode = "elastic 9", weight = 1.0}]', "elastic 9"),
     ('control.modes=[{mode = "elastic 1", weight = -1.0}]', "weight"),
     ('control.modes=[{mode = "rigid 1", closed_loop_eigenvalue = -0.03}, {mode = "rigid 2", closed_loop_eigenvalue = -0.04}]', "only half"),
-    ('observer.targets=[{mode = "elastic 1", eigenvalue = [0.2, 2.0]}]', "negative real part"),
+    ('observer.targets=[{mode = "elastic 1", eigenvalue = [0.2, 2.0]}]', "needs Re < 0"),
     ('observer.targets=[{mode = "rigid 1", eigenvalue = [-0.01, 0.0]}]', "unobservable"),
     ("simulation.time_step=0", "simulation.time_step"),
     ("simulation.time_step=-0.01", "simulation.time_step"),

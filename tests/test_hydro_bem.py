@@ -249,3 +249,16 @@ def test_hydro_output_is_readable_as_a_file_source(tmp_path):
 
     ea, eb = json.loads(a.stdout)["eigenvalues"], json.loads(b.stdout)["eigenvalues"]
     assert np.allclose(ea, eb, rtol=1e-9, atol=1e-12)
+
+
+def test_haskind_relation_holds_on_the_bem_solution(coarse):
+    """B from X (Haskind–Newman, used by the fitted source below its knee) against Capytaine's B."""
+    from semisub.hydro.haskind import haskind_damping, wave_number
+
+    _, grid, res = coarse
+    h = bem.hydrodynamics_from_bem(res.dataset)
+    assert wave_number(0.32, DEPTH, G) == pytest.approx(wavenumber(0.32), rel=1e-10)
+    for w in grid[1:]:  # 0.06 rad/s: damping ~1e4, dominated by the discretisation
+        b, hb = h.radiation_damping(w), haskind_damping(w, h.excitation(w), DEPTH, RHO, G)
+        for i, j in ((0, 0), (4, 4), (0, 4)):
+            assert hb[i, j] == pytest.approx(b[i, j], rel=0.05), (w, i, j)

@@ -25,7 +25,29 @@ def test_fitted_values_at_the_example_frequency():
     assert np.allclose(m, m.T) and np.allclose(c, c.T)
     k = h.hydrostatic_stiffness
     assert k[PITCH, PITCH] == 3.1e9 and k[2, 2] == 8.24e6 and k[SURGE, SURGE] == 0.0
-    assert np.allclose(h.radiation_damping(0.25), 0.0)  # zero below the 0.3 rad/s knee
+
+
+def test_below_the_knee_the_damping_is_the_haskind_damping_of_eq_5_2():
+    """Eq. 5.1 holds "for ω > 0.3"; below, B = k π X Xᴴ / (8π ρ g C_g) from Eq. 5.2's excitation."""
+    from scipy import optimize
+
+    h = FittedHydrodynamics(water_depth=100.0)
+    w = 0.25
+    k = optimize.brentq(lambda kk: 9.81 * kk * np.tanh(kk * 100.0) - w**2, 1e-6, 1.0)
+    cg = 0.5 * w / k * (1 + 2 * k * 100.0 / np.sinh(2 * k * 100.0))
+    fx, mp = surge_excitation_amplitude(w), pitch_excitation_amplitude(w)
+    c = h.radiation_damping(w)
+    scale = k / (8 * 1025.0 * 9.81 * cg)
+    assert c[SURGE, SURGE] == pytest.approx(scale * fx**2, rel=1e-9)
+    assert c[PITCH, PITCH] == pytest.approx(scale * mp**2, rel=1e-9)
+    assert c[SURGE, PITCH] == pytest.approx(scale * fx * mp, rel=1e-9)
+    assert c[1, 1] == pytest.approx(c[SURGE, SURGE]) and c[1, 3] == pytest.approx(-c[SURGE, PITCH])
+    assert np.all(np.linalg.eigvalsh(c) >= -1e-9 * np.abs(c).max())  # positive semi-definite
+    # out of phase: the surge-pitch coupling follows cos(Δϕ)
+    c90 = FittedHydrodynamics(pitch_phase=np.pi / 2).radiation_damping(w)
+    assert abs(c90[SURGE, PITCH]) < 1e-9 * c[SURGE, PITCH]
+    # above the knee Eq. 5.1 as printed (Table 5.2 unchanged)
+    assert h.radiation_damping(0.30001)[SURGE, SURGE] == pytest.approx(2.78 * 1e-5 * 1e8)
 
 
 def test_surge_excitation_reading_of_eq_5_2a_is_continuous_and_vanishes_for_long_waves():

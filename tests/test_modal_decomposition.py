@@ -97,14 +97,17 @@ def test_invariant_ratios_against_tables_5_4_and_5_6(example_model):
     assert prof == pytest.approx(np.array([2.5322, 1.6914, 0.89679, 0.26706]) / 2.5322, rel=0.01)
 
 
-def test_defective_double_zero_is_refused_naming_the_dof(example_config):
+def test_segment_below_the_damping_knee_has_a_well_conditioned_basis(example_config):
+    """Ω₁ = 0.263 rad/s < 0.3: Eq. 5.1 is undefined there; the Haskind damping keeps surge damped."""
     from semisub import segment_model
     from semisub.config import config_from_dict
 
     raw = example_config.model_dump()
-    raw["sea"]["segment"] = 1  # Ω₁ = 0.278 rad/s < 0.3: no surge damping, a Jordan block
-    with pytest.raises(ModalError, match="surge"):
-        segment_model(config_from_dict(raw))
+    raw["sea"]["segment"] = 1
+    model = segment_model(config_from_dict(raw))
+    surge = model.basis.mode("rigid", 2)
+    assert surge.kind == "real" and -0.02 < surge.eigenvalue.real < -1e-4
+    assert model.basis.residuals["biorthonormality"] < 1e-8
 
 
 def test_jordan_block_is_refused():
@@ -112,8 +115,9 @@ def test_jordan_block_is_refused():
     c = np.zeros((2, 2))
     k = np.diag([0.0, 4.0])
     eom = EquationsOfMotion(m, c, k, m, np.zeros(2, complex), ("surge", "q1"), 1, 1.0)
-    with pytest.raises(ModalError, match="defective"):
+    with pytest.raises(ModalError, match="defective.*surge.*mooring") as err:
         modal_basis(state_space(eom))
+    assert "\n" not in str(err.value)
 
 
 def test_nearly_repeated_eigenvalues_of_a_symmetric_platform(example_config):

@@ -29,7 +29,7 @@ def test_readme_block_runs(code, monkeypatch):
         from semisub.cli import app
 
         res = CliRunner().invoke(app, ["design", "examples/chapter5.toml", "--json",
-                                       "--set", "simulation.duration=20"])
+                                       "--set", "simulation.duration=20", "--set", "sea.segment=3"])
         assert res.exit_code == 0, res.output
         import json
 

@@ -267,15 +267,17 @@ def run(
     config: ConfigArg,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/chapter5"),
     set_: SetOpt = None,
+    no_figures: Annotated[bool, typer.Option("--no-figures", help="Skip figures/ (dataset, summary, report only).")] = False,
 ) -> None:
     """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
     from .results.job import STEPS, run_job
 
     cfg = _load(config, set_)
     with _step_progress("semisub run", STEPS) as step:
-        summary = run_job(cfg, out_dir, step)
+        summary = run_job(cfg, out_dir, step, figures=not no_figures)
     claims = summary["run"]["claims"]
-    out.print(f"wrote {out_dir}/results.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
+    figs = "" if no_figures else f"{out_dir}/figures/, "
+    out.print(f"wrote {out_dir}/results.nc, {figs}{out_dir}/summary.json, {out_dir}/report.md")
     out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%} (dissertation: about 50 %); "
               f"mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%} "
               f"(dissertation: around 10 %). Read {out_dir}/report.md.")

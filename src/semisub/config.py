@@ -17,6 +17,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .control.imsc import ModeRequest, mode_settings_error
+from .observer.modal import ObserverTarget, target_settings_error
 from .conventions import RIGID_DOFS
 from .errors import ConfigError
 from .settings import (
@@ -79,7 +80,7 @@ class HydrodynamicsConfig(_Section):
     bem_cache_dir: str | None = None
     surge_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
     pitch_phase: float = Field(0.0, ge=-360, le=360, description="[deg]")
-    frequency_max: float = Field(1.3, gt=0, le=1.4)
+    frequency_max: float = Field(0.834, gt=0, le=0.834)
 
     @model_validator(mode="after")
     def _file_given(self) -> "HydrodynamicsConfig":
@@ -153,13 +154,16 @@ def _mode_label(v: str, key: str) -> str:
 
 
 class ControlModeConfig(_Section):
-    """One controlled mode: exactly one of the four ways to set its weight."""
+    """One controlled mode: exactly one of the ways to set its weight (absolute or relative)."""
 
     mode: str
     weight: float | None = Field(None, description="R* (real) or R22 (complex)")
     closed_loop_eigenvalue: float | None = None
+    closed_loop_ratio: float | None = None
     target_real_part: float | None = None
-    target_damping_ratio: float | None = Field(None, gt=0, lt=1)
+    real_part_shift: float | None = None
+    target_damping_ratio: float | None = None
+    added_damping_ratio: float | None = None
 
     @field_validator("mode")
     @classmethod
@@ -182,15 +186,26 @@ class ControlConfig(_Section):
 
 
 class ObserverTargetConfig(_Section):
-    """A target observer eigenvalue [re, im] [1/s] for one mode (pairs by their Im ≥ 0 member)."""
+    """One mode's observer eigenvalue: absolute ``eigenvalue = [re, im]`` [1/s] (pairs by their
+    Im ≥ 0 member) or relative to the open loop, ``shift = [Δre, Δim]`` or
+    ``added_damping_ratio``."""
 
     mode: str
-    eigenvalue: tuple[float, float]
+    eigenvalue: tuple[float, float] | None = None
+    shift: tuple[float, float] | None = None
+    added_damping_ratio: float | None = None
 
     @field_validator("mode")
     @classmethod
     def _label(cls, v: str) -> str:
         return _mode_label(v, "observer.targets.mode")
+
+    @model_validator(mode="after")
+    def _one(self) -> "ObserverTargetConfig":
+        problem = target_settings_error(self.mode, self)
+        if problem:
+            raise ValueError(problem)
+        return self
 
 
 class ObserverConfig(_Section):
@@ -268,15 +283,19 @@ class Config(_Section):
         """The plain settings the design and the run of one segment read."""
         c, o, s, sc = self.control, self.observer, self.simulation, self.scenario
         requests = tuple(
-            ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), m.weight, m.closed_loop_eigenvalue,
-                        m.target_real_part, m.target_damping_ratio)
+            ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), weight=m.weight,
+                        closed_loop_eigenvalue=m.closed_loop_eigenvalue, target_real_part=m.target_real_part,
+                        target_damping_ratio=m.target_damping_ratio, closed_loop_ratio=m.closed_loop_ratio,
+                        real_part_shift=m.real_part_shift, added_damping_ratio=m.added_damping_ratio)
             for m in c.modes)
         return CaseSettings(
             control=ControlSettings(requests, tuple(c.actuators)),
             observer=ObserverSettings(
                 method=o.method, placement=o.placement, control_model=o.control_model,
                 sensors=tuple(o.sensors), observed=tuple(o.observed),
-                targets=tuple((tg.mode, complex(*tg.eigenvalue)) for tg in o.targets),
+                targets=tuple(ObserverTarget(tg.mode, None if tg.eigenvalue is None else complex(*tg.eigenvalue),
+                                             None if tg.shift is None else complex(*tg.shift),
+                                             tg.added_damping_ratio) for tg in o.targets),
                 noise_fraction=o.noise_fraction, noise_rms=tuple(o.noise_rms),
                 process_noise_intensity=o.process_noise_intensity),
             simulation=SimulationSettings(s.duration, s.time_step, s.integrator, s.initial_state),

@@ -8,6 +8,7 @@ design is the same bit for bit whichever way it is asked for.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,7 +16,7 @@ from numpy.typing import NDArray
 
 from .control import ImscDesign, design_imsc
 from .control.multisegment import SegmentController
-from .errors import DesignError, keyed
+from .errors import DesignError, SemisubError, keyed
 from .modal import Mode
 from .observer import ObserverDesign, ObserverOptions, design_observer
 from .pipeline import SegmentModel
@@ -82,30 +83,120 @@ def _mode(model: SegmentModel, label: str) -> Mode:
     return model.basis.mode(cls, int(num))
 
 
-def _observed_modes(model: SegmentModel, imsc: ImscDesign) -> list[Mode]:
-    """The configured observed modes, or the controlled modes with their partners."""
-    labels = model.settings.observer.observed
-    if labels:
-        return [_mode(model, lab) for lab in labels]
+_PREFIXES = ((re.compile(r"^control mode (\w+ \d+): (\w+)"), r"control.modes[\1].\2"),
+             (re.compile(r"^control mode (\w+ \d+): "), r"control.modes[\1]: "),
+             (re.compile(r"^observer target (\w+ \d+): (\w+)"), r"observer.targets[\1].\2"),
+             (re.compile(r"^observer target (\w+ \d+): "), r"observer.targets[\1]: "))
+
+
+def _as_key(message: str) -> str:
+    """A numerics message about a mode setting, with the configuration key in front."""
+    for pattern, repl in _PREFIXES:
+        new = pattern.sub(repl, message, count=1)
+        if new != message:
+            return new
+    return message
+
+
+@dataclass(frozen=True)
+class ResolvedCase:
+    """The case's settings checked against one model: modes resolved, targets absolute."""
+
+    requests: tuple
+    sensors: tuple[str, ...]
+    observed_labels: tuple[str, ...]
+    targets: dict[str, complex]
+
+
+def _mode_list(model: SegmentModel) -> str:
+    counts: dict[str, int] = {}
+    for m in model.basis.modes:
+        counts[m.mode_class] = counts.get(m.mode_class, 0) + 1
+    return ", ".join(f"{c} 1–{k}" if k > 1 else f"{c} 1" for c, k in counts.items())
+
+
+def resolve_case(model: SegmentModel) -> ResolvedCase:
+    """Check every mode, sensor and actuator the settings name against the model, at once.
+
+    Labels that do not exist, settings that do not fit the mode's kind, infeasible targets
+    (with the open-loop value and the feasible range), unknown DOFs and duplicates are all
+    collected and refused in one :class:`~semisub.errors.DesignError`, so that one attempt
+    shows every inconsistency.  Observed modes default to the controlled ones, their Eq.
+    (4.26b) partners and every mode given an observer target.
+
+    Returns
+    -------
+    ResolvedCase
+    """
+    from .control.imsc import resolve_request
+
+    st = model.settings
+    names = model.eom.dof_names
+    problems: list[str] = []
+    missing = f"this model has {_mode_list(model)}"
+
+    def find(label: str, key: str) -> Mode | None:
+        try:
+            return _mode(model, label)
+        except SemisubError:
+            problems.append(f"{key} names {label!r}, which does not exist: {missing}")
+            return None
+
+    labels = [r.label for r in st.control.requests]
+    for dup in sorted({x for x in labels if labels.count(x) > 1}):
+        problems.append(f"control.modes lists {dup!r} twice")
+    for r in st.control.requests:
+        m = find(r.label, "control.modes")
+        if m is not None:
+            try:
+                resolve_request(m, r)
+            except SemisubError as exc:
+                problems.append(_as_key(str(exc)))
+    for key, dofs in (("control.actuators", st.control.actuators), ("observer.sensors", st.observer.sensors)):
+        unknown = [d for d in dofs if d not in names]
+        if unknown:
+            problems.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are "
+                            f"{', '.join(names)}")
+        dups = sorted({d for d in dofs if list(dofs).count(d) > 1})
+        if dups:
+            problems.append(f"{key} lists {', '.join(map(repr, dups))} twice")
+    for label in st.observer.observed:
+        find(label, "observer.observed")
+    targets: dict[str, complex] = {}
+    tl = [t.label for t in st.observer.targets]
+    for dup in sorted({x for x in tl if tl.count(x) > 1}):
+        problems.append(f"observer.targets lists {dup!r} twice")
+    for t in st.observer.targets:
+        m = find(t.label, "observer.targets")
+        if m is None:
+            continue
+        if st.observer.observed and t.label not in st.observer.observed:
+            problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
+                            f"{', '.join(st.observer.observed)} (or leave it empty: the controlled and targeted modes)")
+            continue
+        try:
+            targets[t.label] = t.resolve(m)
+        except SemisubError as exc:
+            problems.append(_as_key(str(exc)))
+    if problems:
+        raise DesignError("; ".join(problems))
+    return ResolvedCase(tuple(st.control.requests), tuple(st.observer.sensors or names),
+                        tuple(st.observer.observed), targets)
+
+
+def _observed_modes(model: SegmentModel, imsc: ImscDesign, case: ResolvedCase) -> list[Mode]:
+    """The configured observed modes, or the controlled modes, their partners and the targeted modes."""
+    if case.observed_labels:
+        return [_mode(model, lab) for lab in case.observed_labels]
     seen: dict[int, Mode] = {}
     for d in imsc.modes:
         seen[d.mode.index] = d.mode
         if d.partner is not None:
             seen[d.partner.index] = d.partner
-    return [seen[k] for k in sorted(seen)]
-
-
-def _observer_targets(model: SegmentModel, observed: list[Mode]) -> dict[int, complex]:
-    targets: dict[int, complex] = {}
-    for label, value in model.settings.observer.targets:
+    for label in case.targets:
         m = _mode(model, label)
-        if m not in observed:
-            raise DesignError(
-                f"observer.targets names {label!r}, which is not observed: observed modes are "
-                f"{', '.join(x.label for x in observed) or 'none'} (observer.observed)"
-            )
-        targets[m.index] = complex(value)
-    return targets
+        seen[m.index] = m
+    return [seen[k] for k in sorted(seen)]
 
 
 def _kalman_noise(model: SegmentModel, noise_rms: NDArray | None, n_sensors: int) -> tuple[NDArray, NDArray]:
@@ -151,18 +242,19 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
     from .scenario import measurement_noise_rms, sensor_signal_rms
 
     st = model.settings
+    case = resolve_case(model)  # every inconsistency at once, before the noise simulation
     if noise_rms is None:
         if signal_rms is None:
             signal_rms = sensor_signal_rms(model)
         noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
     ss = model.state_space
     with keyed(**{"actuator DOF": "control.actuators: DOF"}):
-        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(st.control.requests), st.control.actuators,
+        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(case.requests), st.control.actuators,
                            model.eom.dof_names)
     oc = st.observer
-    sensors = tuple(oc.sensors or model.eom.dof_names)
-    observed = _observed_modes(model, imsc)
-    targets = _observer_targets(model, observed)
+    sensors = case.sensors
+    observed = _observed_modes(model, imsc, case)
+    targets = {_mode(model, label).index: value for label, value in case.targets.items()}
     weights = noise_rms
     if weights is None or not np.any(np.asarray(weights) > 0):
         weights = signal_rms

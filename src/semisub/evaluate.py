@@ -52,40 +52,41 @@ class Evaluation:
     designs: tuple[SegmentDesign, ...] = ()
 
 
-def transferred_settings(settings: CaseSettings, ref: SegmentModel, model: SegmentModel) -> CaseSettings:
-    """The single-segment design rules carried to another segment, relative to its own modes.
+def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings:
+    """The reference segment's absolute targets re-expressed relative to its own open loop.
 
-    Real-mode targets keep their ratio to the open-loop eigenvalue (−0.0400/−0.0275 at the
-    reference segment), complex-mode real-part targets and observer targets keep their shift
-    from the open-loop eigenvalue, weights and damping-ratio targets stay as they are.
+    A real mode's ``closed_loop_eigenvalue`` becomes a ``closed_loop_ratio`` (−0.0400/−0.0276 at
+    the Chapter 5 segment), a pair's ``target_real_part`` a ``real_part_shift``, an absolute
+    observer ``eigenvalue`` a ``shift``; weights, damping-ratio targets and settings that are
+    already relative stay as they are.  Designed with these on another segment, each mode keeps
+    its relation to its own open loop there (the rule by which ``evaluate`` carries one design
+    across the segments).
 
     Parameters
     ----------
     settings : CaseSettings  the reference segment's.
-    ref, model : SegmentModel  the reference segment and the segment the rules go to.
+    ref : SegmentModel  the reference segment.
 
     Returns
     -------
     CaseSettings
     """
-    def ol(basis, label):
+    def ol(label: str) -> complex:
         cls, num = label.split()
-        return complex(basis.mode(cls, int(num)).eigenvalue)
+        return complex(ref.basis.mode(cls, int(num)).eigenvalue)
 
     requests = []
     for r in settings.control.requests:
-        if r.closed_loop_eigenvalue is not None:
-            a_ref, a_i = ol(ref.basis, r.label).real, ol(model.basis, r.label).real
-            r = replace(r, closed_loop_eigenvalue=r.closed_loop_eigenvalue * (a_i / a_ref) if a_ref != 0
-                        else r.closed_loop_eigenvalue)
-        if r.target_real_part is not None:
-            r = replace(r, target_real_part=ol(model.basis, r.label).real
-                        + (r.target_real_part - ol(ref.basis, r.label).real))
+        if r.closed_loop_eigenvalue is not None and ol(r.label).real != 0:
+            r = replace(r, closed_loop_eigenvalue=None, closed_loop_ratio=r.closed_loop_eigenvalue / ol(r.label).real)
+        elif r.target_real_part is not None:
+            r = replace(r, target_real_part=None, real_part_shift=r.target_real_part - ol(r.label).real)
         requests.append(r)
     targets = []
-    for label, value in settings.observer.targets:
-        new = ol(model.basis, label) + (complex(value) - ol(ref.basis, label))
-        targets.append((label, complex(new.real, abs(new.imag) if new.imag else 0.0)))
+    for t in settings.observer.targets:
+        if t.eigenvalue is not None:
+            t = replace(t, eigenvalue=None, shift=complex(t.eigenvalue) - ol(t.label))
+        targets.append(t)
     return replace(settings, control=replace(settings.control, requests=tuple(requests)),
                    observer=replace(settings.observer, targets=tuple(targets)))
 
@@ -228,8 +229,7 @@ def _segment_models(cfg: Config, segs: list[int], single: int) -> list[SegmentMo
             models.append(segment_model(cfg_s, s))
             continue
         m0 = segment_model(cfg, s)
-        models.append(m0 if s == single else
-                      segment_model(cfg, s, transferred_settings(ref.settings, ref, m0)))
+        models.append(m0 if s == single else replace(m0, settings=relative_settings(ref.settings, ref)))
     return models
 
 

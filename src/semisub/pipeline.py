@@ -124,14 +124,31 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
             surge_phase=np.deg2rad(cfg.surge_phase),
             pitch_phase=np.deg2rad(cfg.pitch_phase),
             frequency_max=cfg.frequency_max,
+            water_depth=cfg.water_depth,
+            rho=cfg.water_density,
+            g=cfg.gravity,
         )
     if cfg.source == "file":
         from .hydro.tabulated_io import read_hydrodynamics
 
         return read_hydrodynamics(cfg.file)  # type: ignore[arg-type]
-    from .hydro.bem import hydrodynamics_from_bem
+    return _bem_hydrodynamics(cfg, platform or PlatformConfig(), progress)
 
-    return hydrodynamics_from_bem(build_bem(cfg, platform or PlatformConfig(), progress).dataset)
+
+def _bem_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None) -> Hydrodynamics:
+    """BEM hydrodynamics, kept in memory per (hydrodynamics, platform) configuration: every
+    segment of one run reads the same solution (the on-disk cache is read once)."""
+    key = (cfg, platform)
+    if key not in _BEM_MEMO:
+        from .hydro.bem import hydrodynamics_from_bem
+
+        if len(_BEM_MEMO) >= 4:
+            _BEM_MEMO.pop(next(iter(_BEM_MEMO)))
+        _BEM_MEMO[key] = hydrodynamics_from_bem(build_bem(cfg, platform, progress).dataset)
+    return _BEM_MEMO[key]
+
+
+_BEM_MEMO: dict = {}
 
 
 @keyed(dofs="platform.dofs")
@@ -165,6 +182,28 @@ class SegmentModel:
     settings: CaseSettings = CaseSettings()
 
 
+REMEDY = {
+    "fitted": "hydrodynamics.source = 'bem' (defined over hydrodynamics.bem_frequencies)",
+    "bem": "widen hydrodynamics.bem_frequencies",
+    "file": "a hydrodynamics.file whose frequencies cover it",
+}
+
+
+def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, omega: float) -> None:
+    """Refuse a segment centre outside the hydrodynamic data, saying where Ω comes from."""
+    lo, hi = hydro.frequency_range
+    if lo <= omega <= hi:
+        return
+    why = getattr(hydro, "range_note", "")
+    raise ConfigError(
+        f"sea.segment = {segment} is not allowed: its centre frequency Ω{segment} = {omega:.6g} rad/s "
+        f"(Eq. 3.11, {cfg.sea.spectrum}, Hs = {cfg.sea.significant_wave_height:g} m) is outside the "
+        f"{hydro.source} hydrodynamic data range [{lo:.6g}, {hi:.6g}] rad/s"
+        f"{' (' + why + ')' if why else ''}: choose another segment or sea, or use "
+        f"{REMEDY.get(hydro.source, 'hydrodynamics covering it')}"
+    )
+
+
 def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None) -> SegmentModel:
     """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
 
@@ -184,6 +223,7 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     with keyed(segment="sea.segment"):
         _, _, omega, amp = part.segment(i)
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    _check_segment_frequency(cfg, hydro, i, omega)
     platform = build_platform(cfg.platform)
     beam = build_beam(cfg.superstructure)
     with keyed(dofs="platform.dofs"):

@@ -10,7 +10,8 @@ Forces on the platform DOFs (zero on the beam):
 
   - ``"band_random"`` (default): "the unmodeled forces can be regarded as random forces"
     (Section 4.1), and a wave force has energy only where the sea has: N is a random force
-    band-limited to the segment ``[ω_l, ω_u]`` (K equal-energy sub-components, random phases,
+    band-limited to the segment ``[ω_l, ω_u]``, cut to the hydrodynamic data's frequency range
+    (K equal-energy sub-components, random phases,
     each shaped by the excitation at its own frequency), scaled so that its RMS on each DOF is
     ``unmodelled_fraction`` × the RMS of F_e;
   - ``"band_difference"``: the actual force is the segment's whole band at full energy (K
@@ -58,17 +59,32 @@ class ScenarioForces:
 
 
 def _band_components(m: SegmentModel, count: int) -> tuple[NDArray, NDArray]:
-    """Sub-component frequencies and amplitudes splitting segment i's energy K ways (Eq. 3.9)."""
+    """Sub-component frequencies and amplitudes splitting segment i's energy K ways (Eq. 3.9).
+
+    The band is the segment's ``[ω_l, ω_u]`` cut to the frequency range of the hydrodynamic
+    data (the last segment reaches ω = ∞, the first ω = 0): a wave component the data cannot
+    describe exerts no known force.  The energy beyond the data is left out of the band.
+    """
     spec, part, i = m.spectrum, m.partition, m.segment
     k = np.arange(1, count + 1)
-    if part.kind == "equal_energy":
+    lo, hi = float(part.edges[i - 1]), float(part.edges[i])
+    d_lo, d_hi = m.hydro.frequency_range
+    cut = lo < d_lo or hi > d_hi
+    if part.kind == "equal_energy" and not cut:
         total = spec.total_energy
         above_hi = (part.segments - i) / part.segments
         frac = above_hi + (1.0 / part.segments) * (2 * count - 2 * k + 1) / (2 * count)
         freqs = np.asarray(frequency_with_energy_above(spec, frac), float)
         amps = np.full(count, np.sqrt(2 * total / (part.segments * count)))
+    elif part.kind == "equal_energy":
+        total = spec.total_energy
+        lo, hi = max(lo, d_lo), min(hi, d_hi)
+        e_lo, e_hi = (float(spec.energy_above(np.array(x))) for x in (lo, hi))
+        frac = (e_hi + (e_lo - e_hi) * (2 * count - 2 * k + 1) / (2 * count)) / total
+        freqs = np.clip(np.asarray(frequency_with_energy_above(spec, frac), float), lo, hi)
+        amps = np.full(count, np.sqrt(2 * max(e_lo - e_hi, 0.0) / count))
     else:
-        lo, hi = part.edges[i - 1], part.edges[i]
+        lo, hi = max(lo, d_lo), min(hi, d_hi)
         edges = np.linspace(lo, hi, count + 1)
         e = -np.diff(np.asarray(spec.energy_above(edges), float))
         freqs = 0.5 * (edges[:-1] + edges[1:])

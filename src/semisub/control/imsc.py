@@ -41,29 +41,50 @@ from .riccati import (
 )
 
 
-MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "target_real_part", "target_damping_ratio")
-"""The four ways to set a controlled mode's weight; exactly one is given per mode."""
+MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "target_real_part",
+                 "real_part_shift", "target_damping_ratio", "added_damping_ratio")
+"""The ways to set a controlled mode's weight; exactly one is given per mode.
+
+Absolute: ``weight`` (R* of a real mode, R22 of a pair), ``closed_loop_eigenvalue`` (real
+modes), ``target_real_part`` and ``target_damping_ratio`` (pairs).  Relative to the mode's own
+open-loop eigenvalue, so that one setting means the same in every segment and sea:
+``closed_loop_ratio`` (real modes, λ_cl/λ_ol), ``real_part_shift`` (either kind,
+Re λ_cl − Re λ_ol < 0) and ``added_damping_ratio`` (pairs, ζ_cl − ζ_ol > 0).
+"""
+
+REAL_SETTINGS = ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "real_part_shift")
+PAIR_SETTINGS = ("weight", "target_real_part", "real_part_shift", "target_damping_ratio", "added_damping_ratio")
 
 
 def mode_settings_error(label: str, values: Any) -> str | None:
     """The one-line reason a controlled mode's settings are invalid, or None.
 
     ``values`` has the attributes of :data:`MODE_SETTINGS` (a :class:`ModeRequest` or a
-    configuration entry).
+    configuration entry).  Only what can be checked without the model.
     """
-    given = [k for k in MODE_SETTINGS if getattr(values, k) is not None]
+    given = [k for k in MODE_SETTINGS if getattr(values, k, None) is not None]
     if len(given) != 1:
         return (f"control mode {label}: give exactly one of {', '.join(MODE_SETTINGS)} "
                 f"(got {', '.join(given) or 'none'})")
-    w = values.weight
-    if w is not None and (not math.isfinite(w) or w <= 0):
-        return f"control mode {label}: weight = {w!r} is not allowed: must be > 0"
+    name, v = given[0], getattr(values, given[0])
+    if not math.isfinite(v):
+        return f"control mode {label}: {name} = {v!r} is not allowed: must be finite"
+    rules = {"weight": (v > 0, "must be > 0"),
+             "closed_loop_eigenvalue": (v < 0, "must be < 0"),
+             "target_real_part": (v < 0, "must be < 0"),
+             "real_part_shift": (v < 0, "must be < 0 (left of the open loop)"),
+             "target_damping_ratio": (0 < v < 1, "must be within (0, 1)"),
+             "added_damping_ratio": (0 < v < 1, "must be within (0, 1)"),
+             "closed_loop_ratio": (abs(v) > 1, "must be > 1 (faster than the open loop; < −1 for an unstable mode)")}
+    ok, why = rules[name]
+    if not ok:
+        return f"control mode {label}: {name} = {v!r} is not allowed: {why}"
     return None
 
 
 @dataclass(frozen=True)
 class ModeRequest:
-    """What the configuration asks for one mode (exactly one target or weight)."""
+    """What the configuration asks for one mode (exactly one of :data:`MODE_SETTINGS`)."""
 
     mode_class: str
     number: int
@@ -71,10 +92,104 @@ class ModeRequest:
     closed_loop_eigenvalue: float | None = None
     target_real_part: float | None = None
     target_damping_ratio: float | None = None
+    closed_loop_ratio: float | None = None
+    real_part_shift: float | None = None
+    added_damping_ratio: float | None = None
 
     @property
     def label(self) -> str:
         return f"{self.mode_class} {self.number}"
+
+    @property
+    def setting(self) -> tuple[str, float]:
+        """The one setting given, as (name, value)."""
+        for k in MODE_SETTINGS:
+            if getattr(self, k) is not None:
+                return k, float(getattr(self, k))
+        raise DesignError(f"control mode {self.label}: give exactly one of {', '.join(MODE_SETTINGS)}")
+
+
+def _damping_ratio(lam: complex) -> float:
+    return float(-lam.real / abs(lam)) if lam != 0 else 1.0
+
+
+def _pair_reach(block: NDArray) -> tuple[float, float]:
+    """Most negative real part and largest damping ratio the pair's R22 range can give."""
+    from .riccati import R22_RANGE, closed_loop_pair
+
+    lam = closed_loop_pair(block, R22_RANGE[0])
+    return float(lam.real), _damping_ratio(lam)
+
+
+def resolve_request(mode: Mode, req: ModeRequest) -> tuple[str, float]:
+    """The absolute setting a request means for this mode, checked against its open loop.
+
+    Relative settings become absolute ones (``closed_loop_ratio`` → ``closed_loop_eigenvalue``,
+    ``real_part_shift`` → ``closed_loop_eigenvalue`` or ``target_real_part``,
+    ``added_damping_ratio`` → ``target_damping_ratio``); an infeasible target is refused naming
+    the mode, the setting, the open-loop value and the feasible range.
+
+    Returns
+    -------
+    (name, value)  one of ``weight``, ``closed_loop_eigenvalue``, ``target_real_part``,
+    ``target_damping_ratio``.
+    """
+    problem = mode_settings_error(req.label, req)
+    if problem:
+        raise DesignError(problem)
+    name, v = req.setting
+    lam = complex(mode.eigenvalue)
+    allowed = REAL_SETTINGS if mode.kind == "real" else PAIR_SETTINGS
+    if name not in allowed:
+        raise DesignError(
+            f"control mode {req.label}: {name} is not allowed for a {mode.kind} mode "
+            f"(open loop {_fmt(lam)} 1/s): use {', '.join(allowed)}"
+        )
+    head = f"control mode {req.label}: {name} = {v:.6g} is not allowed: the open-loop eigenvalue is {_fmt(lam)} 1/s"
+    if mode.kind == "real":
+        alpha = lam.real
+        edge = -abs(alpha)
+        if name == "weight":
+            return name, v
+        if name == "closed_loop_ratio":
+            if alpha == 0:
+                raise DesignError(f"{head}, so a ratio has no meaning: use closed_loop_eigenvalue < 0 or real_part_shift < 0")
+            target = v * alpha
+        elif name == "real_part_shift":
+            target = alpha + v
+        else:
+            target = v
+        if not target < edge:
+            ratio = "closed_loop_ratio > 1" if alpha < 0 else ("closed_loop_ratio < −1" if alpha > 0 else "")
+            raise DesignError(
+                f"{head}; a real mode's closed loop (Eq. 4.48) must lie left of −|α| = {edge:.6g}"
+                f" (closed_loop_eigenvalue < {edge:.6g}, real_part_shift < {edge - alpha:.6g}"
+                f"{', ' + ratio if ratio else ''})")
+        return "closed_loop_eigenvalue", float(target)
+    if name == "weight":
+        return name, v
+    block = mode.block
+    re_min, zeta_max = _pair_reach(block)
+    if name in ("target_real_part", "real_part_shift"):
+        target = v if name == "target_real_part" else lam.real + v
+        if not re_min < target < lam.real:
+            raise DesignError(
+                f"{head}; with R22 in the allowed range the closed-loop real part reaches "
+                f"({re_min:.6g}, {lam.real:.6g}): target_real_part within that range, "
+                f"real_part_shift within ({re_min - lam.real:.6g}, 0)")
+        return "target_real_part", float(target)
+    zeta_ol = _damping_ratio(lam)
+    target = v if name == "target_damping_ratio" else zeta_ol + v
+    if not zeta_ol < target < zeta_max:
+        raise DesignError(
+            f"{head} (ζ = {zeta_ol:.6g}); the closed-loop damping ratio reaches ({zeta_ol:.6g}, "
+            f"{zeta_max:.6g}): target_damping_ratio within that range, added_damping_ratio "
+            f"within (0, {zeta_max - zeta_ol:.6g})")
+    return "target_damping_ratio", float(target)
+
+
+def _fmt(lam: complex) -> str:
+    return f"{lam.real:.6g}" if lam.imag == 0 else f"{lam.real:.6g} ± {abs(lam.imag):.6g}i"
 
 
 @dataclass(frozen=True)
@@ -167,7 +282,8 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> ModeDesign:
 
     A real mode's weight R* comes from its closed-loop eigenvalue through Eq. (4.48) (or is
     given) and its gain from Eq. (4.49a); a complex mode's R22 from a real-part or damping
-    target (or given) and its gain from the pair Riccati equation, Eq. (4.49b).
+    target (or given) and its gain from the pair Riccati equation, Eq. (4.49b).  Relative
+    settings are resolved against the mode's open loop first (:func:`resolve_request`).
 
     Parameters
     ----------
@@ -180,28 +296,19 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> ModeDesign:
         Without a partner; :func:`design_imsc` adds Eq. (4.26b)'s.
     """
     mode = basis.mode(req.mode_class, req.number)
-    problem = mode_settings_error(req.label, req)
-    if problem:
-        raise DesignError(problem)
+    name, v = resolve_request(mode, req)
     if mode.kind == "real":
         alpha = mode.eigenvalue.real
-        if req.target_real_part is not None or req.target_damping_ratio is not None:
-            raise DesignError(
-                f"control mode {req.label} is real: use closed_loop_eigenvalue or weight (R*)"
-            )
-        r = req.weight if req.weight is not None else real_mode_weight_for_eigenvalue(alpha, req.closed_loop_eigenvalue)  # type: ignore[arg-type]
+        r = v if name == "weight" else real_mode_weight_for_eigenvalue(alpha, v)
         k, g = real_mode_riccati(alpha, r)
         return ModeDesign(mode, r, np.array([[k]]), np.array([[g]]), complex(alpha + g))
-    if req.closed_loop_eigenvalue is not None:
-        raise DesignError(
-            f"control mode {req.label} is complex: use weight (R22), target_real_part or "
-            "target_damping_ratio"
-        )
     block = mode.block
-    if req.weight is not None:
-        r = req.weight
+    if name == "weight":
+        r = v
+    elif name == "target_real_part":
+        r = pair_weight_for_target(block, target_real_part=v)
     else:
-        r = pair_weight_for_target(block, req.target_real_part, req.target_damping_ratio)
+        r = pair_weight_for_target(block, target_damping_ratio=v)
     k, g = pair_gain(block, r)
     ev = linalg.eigvals(block + g)
     return ModeDesign(mode, r, k, g, complex(ev[np.argmax(ev.imag)]))

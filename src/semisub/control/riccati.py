@@ -146,6 +146,10 @@ def closed_loop_pair(block: NDArray, r22: float) -> complex:
     return complex(ev[np.argmax(ev.imag)])
 
 
+R22_RANGE = (1e-8, 1e12)
+"""The range of a pair's weight R22 searched for a target (Eq. 4.49b)."""
+
+
 def pair_weight_for_target(
     block: NDArray, target_real_part: float | None = None, target_damping_ratio: float | None = None
 ) -> float:
@@ -180,7 +184,7 @@ def pair_weight_for_target(
         return -lam.real / abs(lam) - target_damping_ratio  # type: ignore[operator]
 
     f = lambda logr: measure(closed_loop_pair(block, float(np.exp(logr))))  # noqa: E731
-    lo, hi = np.log(1e-8), np.log(1e12)
+    lo, hi = np.log(R22_RANGE[0]), np.log(R22_RANGE[1])
     flo, fhi = f(lo), f(hi)
     if target_real_part is not None:
         ok = target_real_part < alpha and flo < 0 < fhi

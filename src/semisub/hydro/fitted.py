@@ -2,8 +2,16 @@ r"""The dissertation's platform: fitted hydrodynamic curves of Section 5.1 (Ref.
 
 * Hydrostatic stiffness: ``k_zz = 8.24e6 N/m``, ``k_φφ = k_ψψ = 3.1e9 N·m/rad``, zero in
   surge, sway and yaw (unmoored).
-* Potential damping, Eq. (5.1a–c), zero for ω ≤ 0.3 rad/s:
+* Potential damping, Eq. (5.1a–c), given by the text "for ω > 0.3" only:
   ``C_xx = 2.78(ω−0.3)·1e8``, ``C_ψψ = 13.88(ω−0.3)²·1e10``, ``C_xψ = 8.5(ω−0.3)²·1e9``.
+  At and below the knee ω ≤ 0.3 rad/s, where the fit is not defined (taken as zero it leaves
+  the unmoored surge undamped, a double zero eigenvalue and a defective A), the damping is the
+  Haskind–Newman damping of Eq. (5.2)'s excitation (:func:`semisub.hydro.haskind.haskind_damping`,
+  Newman 1962) in water of depth ``water_depth``: the radiation damping the same body must
+  have if it feels that excitation.  A BEM solution of the Table 5.1 hull satisfies the same
+  relation within 2 % at 0.2–0.8 rad/s (tests/test_hydro_bem.py).  Eq. (5.1) is kept as printed above the
+  knee, so Table 5.2 (Ω₂ = 0.32181 rad/s) is unchanged; the damping jumps at the knee (surge
+  1.8e6 → 0 N·s/m), see docs/theory.md.
 * Added mass, constant at these frequencies: ``M_xx = M_yy = 1.1e8``, ``M_zz = 5.9e7``,
   ``M_φφ = M_ψψ = 2.63e10``, ``M_xψ = M_ψx = 2.6e8``.
 * Excitation per unit wave amplitude, Eq. (5.2) with the errata's reading of Eq. (5.2a):
@@ -29,11 +37,20 @@ from numpy.typing import NDArray
 from ..conventions import RIGID_DOFS
 from ..errors import HydrodynamicsError
 from .coefficients import Hydrodynamics
+from .haskind import haskind_damping
 
 SURGE, SWAY, HEAVE, ROLL, PITCH, YAW = range(6)
 
 DAMPING_KNEE = 0.3
-"""Frequency below which the fits of Eq. (5.1) vanish [rad/s]."""
+"""Frequency at and below which the fits of Eq. (5.1) are not defined [rad/s]."""
+
+DEFINITE_LIMIT = DAMPING_KNEE + (2.78e8 * 13.88e10) / (8.5e9) ** 2
+"""Frequency above which Eq. (5.1)'s damping matrix is indefinite [rad/s] (≈ 0.834).
+
+``C_xx C_ψψ − C_xψ² = (ω−0.3)³ [2.78e8·13.88e10 − (8.5e9)² (ω−0.3)]`` turns negative there: the
+surge–pitch coupling exceeds ``√(C_xx C_ψψ)``, some motion would draw energy from the water,
+and the open loop is unstable (surge α = +0.03 1/s at 0.87 rad/s).  The fits are not used
+beyond it."""
 
 
 def surge_excitation_amplitude(omega: float) -> float:
@@ -59,19 +76,40 @@ class FittedHydrodynamics(Hydrodynamics):
     surge_phase, pitch_phase : float
         Phase ϕ of the surge force and pitch moment relative to the wave [rad] (Eq. 3.15).
     frequency_max : float
-        Upper end of the range where the fits are used [rad/s]; Eq. (5.2b) turns negative
-        near 1.40 rad/s.
+        Upper end of the range where the fits are used [rad/s], at most
+        :data:`DEFINITE_LIMIT` (0.834 rad/s; Eq. (5.2b) itself turns negative near 1.40 rad/s).
+    water_depth, rho, g : float  [m], [kg/m³], [m/s²] of the Haskind damping below the knee.
     """
 
     surge_phase: float = 0.0
     pitch_phase: float = 0.0
-    frequency_max: float = 1.3
+    frequency_max: float = DEFINITE_LIMIT
+    water_depth: float = 100.0
+    rho: float = 1025.0
+    g: float = 9.81
     source: str = "fitted"
     dofs: tuple[str, ...] = field(default=RIGID_DOFS)
 
     @property
     def frequency_range(self) -> tuple[float, float]:
-        return (1e-6, self.frequency_max)
+        return (1e-6, min(self.frequency_max, DEFINITE_LIMIT))
+
+    @property
+    def range_note(self) -> str:
+        """Why the range ends where it does."""
+        if self.frequency_range[1] > DEFINITE_LIMIT - 1e-3:
+            return f"Eq. (5.1)'s damping matrix is indefinite above {DEFINITE_LIMIT:.4g} rad/s"
+        return "frequency_max"
+
+    def check_frequency(self, omega: float) -> float:
+        """Validate ω; beyond the range, say why the fits stop there."""
+        w = float(omega)
+        if np.isfinite(w) and w > self.frequency_range[1]:
+            raise HydrodynamicsError(
+                f"frequency = {w:.6g} rad/s is outside the fitted hydrodynamic data range "
+                f"[1e-06, {self.frequency_range[1]:.6g}] rad/s ({self.range_note})"
+            )
+        return super().check_frequency(omega)
 
     def available(self, dofs: tuple[str, ...]) -> None:
         super().available(dofs)
@@ -101,9 +139,11 @@ class FittedHydrodynamics(Hydrodynamics):
         return m
 
     def radiation_damping(self, omega: float) -> NDArray[np.float64]:
-        """Eq. (5.1a–c)."""
+        """Eq. (5.1a–c) for ω > 0.3 rad/s; the Haskind–Newman damping of Eq. (5.2) below."""
         w = self.check_frequency(omega)
-        d = max(w - DAMPING_KNEE, 0.0)
+        if w <= DAMPING_KNEE:
+            return haskind_damping(w, self.excitation(w), self.water_depth, self.rho, self.g)
+        d = w - DAMPING_KNEE
         c = np.zeros((6, 6))
         c[SURGE, SURGE] = c[SWAY, SWAY] = 2.78 * d * 1e8
         c[ROLL, ROLL] = c[PITCH, PITCH] = 13.88 * d**2 * 1e10

@@ -202,8 +202,9 @@ def _refuse_defective(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) ->
         raise ModalError(
             f"state matrix A is defective or ill-conditioned at ω = {ss.omega:.6g} rad/s: "
             f"eigenvalues {shown} (condition > {DEFECTIVE_CONDITION:.0e}) involve DOF(s) "
-            f"{', '.join(dofs)}; an unmoored DOF with zero stiffness needs damping > 0 "
-            "(hydrodynamics) for a modal basis"
+            f"{', '.join(dofs)}: an unmoored DOF with zero stiffness needs damping > 0 for a "
+            "modal basis; use hydrodynamics with radiation damping at this frequency "
+            "(hydrodynamics.source = 'bem'), or add a mooring stiffness to that DOF"
         )
 
 

@@ -12,14 +12,14 @@ from pathlib import Path
 from typing import Any
 
 from ..config import Config
-from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
+from ..conventions import dof_unit, force_unit, velocity_unit
 from ..design import design_segment
 from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
 from ..pipeline import segment_model
 from ..run import SimulationResult, simulate_segment
 from .dataset import run_dataset
 from .report import render_report, steady_state_factors
-from .summary import FIGURE_QUANTITIES, FORCE_FIGURES, design_summary, run_summary
+from .summary import design_summary, dof_label, force_quantities, response_quantities, run_summary
 
 Progress = Callable[[str], None]
 
@@ -27,7 +27,9 @@ STEPS = ("model and design", "scenario", "uncontrolled run", "controlled run", "
 
 
 def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
-    """All PNGs: Figs. 3.2, 5.3–5.8, 5.10–5.27 and estimated-against-measured velocities."""
+    """All PNGs: the partition (Fig. 3.2), the hydrodynamics (Figs. 5.3–5.8), the responses and
+    control forces (Figs. 5.10–5.27 for the Chapter 5 model; the rigid DOFs and the beam's tip
+    and mid-length node otherwise) and estimated-against-measured velocities."""
     from .plots import plot_estimate, plot_hydrodynamics, plot_partition, plot_time_history, save_figure
 
     d = result.design
@@ -37,25 +39,24 @@ def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
     folder.mkdir(parents=True, exist_ok=True)
     out = [save_figure(plot_partition(m.spectrum, m.partition, highlight=m.segment), folder / "fig_3_2_partition.png")]
     out += plot_hydrodynamics(m.hydro, m.platform.dofs, m.omega, folder)
-    for fig, dof, kind in FIGURE_QUANTITIES:
-        if dof not in names:
-            continue
+    for fig, dof, kind in response_quantities(m):
         k = names.index(dof)
         rec = result.displacement if kind == "displacement" else result.velocity
         unit = dof_unit(dof) if kind == "displacement" else velocity_unit(dof)
         what = "displacement" if kind == "displacement" else "velocity"
+        title = f"{dof_label(m, dof)} {what} vs time"
+        name = f"{dof}_{kind}.png"
         out.append(save_figure(plot_time_history(
             t, rec["uncontrolled"][k], rec["controlled"][k],
-            f"Fig. {fig}: {dof_long_name(dof)} {what} vs time", f"{dof} {what} [{unit}]"),
-            folder / f"fig_{fig.replace('.', '_')}_{dof}_{kind}.png"))
-    for fig, dof in FORCE_FIGURES:
-        if dof not in names:
-            continue
+            f"Fig. {fig}: {title}" if fig else title, f"{dof} {what} [{unit}]"),
+            folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
+    for fig, dof in force_quantities(m):
         k = names.index(dof)
+        title = f"control {'force' if force_unit(dof) == 'N' else 'torque'} on {dof_label(m, dof)}"
+        name = f"control_force_{dof}.png"
         out.append(save_figure(plot_time_history(
-            t, None, result.control_force[k],
-            f"Fig. {fig}: control {'force' if force_unit(dof) == 'N' else 'torque'} on {dof}",
-            f"F_c,{dof} [{force_unit(dof)}]"), folder / f"fig_{fig.replace('.', '_')}_control_force_{dof}.png"))
+            t, None, result.control_force[k], f"Fig. {fig}: {title}" if fig else title,
+            f"F_c,{dof} [{force_unit(dof)}]"), folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
     for k, s in enumerate(d.observer.sensors):
         out.append(save_figure(plot_estimate(t, result.measured[k], result.estimated_measurement[k],
                                              f"Measured and estimated {s} velocity (controlled run)",
@@ -64,7 +65,7 @@ def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
     return out
 
 
-def run_job(cfg: Config, out: str | Path, progress: Progress | None = None) -> dict[str, Any]:
+def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figures: bool = True) -> dict[str, Any]:
     """Design and simulate the configured segment; write results.nc, figures/, summary.json, report.md.
 
     Parameters
@@ -72,6 +73,7 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None) -> d
     cfg : Config
     out : path  the output folder (replaced as a whole only when everything is written).
     progress : callable or None  called with each of :data:`STEPS` as it starts.
+    figures : bool  write ``figures/`` (False: the dataset, summary and report only).
 
     Returns
     -------
@@ -91,7 +93,8 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None) -> d
         write_netcdf_atomic(run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json"))),
                             stage / "results.nc")
         say("figures")
-        write_figures(result, stage / "figures")
+        if figures:
+            write_figures(result, stage / "figures")
         say("report")
         write_json_atomic(stage / "summary.json", summary)
         write_text_atomic(stage / "report.md", render_report(design, dsum, rsum))

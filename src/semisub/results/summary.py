@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from ..conventions import dof_unit, force_unit, velocity_unit
+from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..design import SegmentDesign
 from ..reference import (
     CLAIM_ESTIMATE_ERROR,
@@ -19,26 +19,60 @@ from ..reference import (
 from ..run import SimulationResult
 from .tables import matches_dissertation_layout, relative_difference, sorted_pairs
 
-FIGURE_QUANTITIES: tuple[tuple[str, str, str], ...] = (
-    ("5.10", "surge", "displacement"),
-    ("5.11", "q1", "displacement"),
-    ("5.12", "q5", "displacement"),
-    ("5.13", "surge", "velocity"),
-    ("5.14", "q1", "velocity"),
-    ("5.15", "q5", "velocity"),
-    ("5.16", "pitch", "displacement"),
-    ("5.17", "q2", "displacement"),
-    ("5.18", "q6", "displacement"),
-    ("5.19", "pitch", "velocity"),
-    ("5.20", "q2", "velocity"),
-    ("5.21", "q6", "velocity"),
-)
-"""The twelve response quantities of Figs. 5.10–5.21 (figure, DOF, kind)."""
+DISSERTATION_FIGURES: dict[tuple[str, str], str] = {
+    ("surge", "displacement"): "5.10", ("q1", "displacement"): "5.11", ("q5", "displacement"): "5.12",
+    ("surge", "velocity"): "5.13", ("q1", "velocity"): "5.14", ("q5", "velocity"): "5.15",
+    ("pitch", "displacement"): "5.16", ("q2", "displacement"): "5.17", ("q6", "displacement"): "5.18",
+    ("pitch", "velocity"): "5.19", ("q2", "velocity"): "5.20", ("q6", "velocity"): "5.21",
+    ("surge", "force"): "5.22", ("pitch", "force"): "5.23", ("q1", "force"): "5.24",
+    ("q2", "force"): "5.25", ("q5", "force"): "5.26", ("q6", "force"): "5.27",
+}
+"""Figs. 5.10–5.27 of the Chapter 5 model (figure of each DOF and kind)."""
 
-FORCE_FIGURES: tuple[tuple[str, str], ...] = (
-    ("5.22", "surge"), ("5.23", "pitch"), ("5.24", "q1"), ("5.25", "q2"), ("5.26", "q5"), ("5.27", "q6"),
-)
-"""The control forces of Figs. 5.22–5.27."""
+
+def beam_node_dofs(model) -> list[tuple[str, str]]:
+    """The beam DOFs the figures show: the tip and the node nearest mid-length, translation then
+    rotation (q1, q2 and, with four elements, q5, q6 as in Figs. 5.10–5.27)."""
+    heights = np.asarray(model.beam.node_heights)
+    if heights.size == 0:
+        return []
+    nodes = [0]
+    mid = int(np.argmin(np.abs(heights - 0.5 * model.beam.length)))
+    if mid != 0:
+        nodes.append(mid)
+    return [(f"q{2 * k + 1}", f"q{2 * k + 2}") for k in nodes]
+
+
+def dof_label(model, dof: str) -> str:
+    """A DOF named by what it is in this model (beam nodes by their height above the base)."""
+    if dof in model.beam.dof_names:
+        k = int(dof[1:])
+        node = (k + 1) // 2
+        z = float(model.beam.node_heights[node - 1])
+        where = "tip" if node == 1 else f"node {node}"
+        return f"beam {where} (z = {z:.3g} m above its base) {'translation' if k % 2 else 'rotation'} {dof}"
+    return dof_long_name(dof)
+
+
+def response_quantities(model) -> list[tuple[str | None, str, str]]:
+    """(figure, DOF, kind) of every response shown: each rigid DOF and the beam's tip and
+    mid-length node, displacement and velocity.  The dissertation's figure numbers (Figs.
+    5.10–5.21) only where the model has Table 5.2's layout; otherwise the figure is None."""
+    if matches_dissertation_layout(model.basis):
+        rows = [(fig, dof, kind) for (dof, kind), fig in DISSERTATION_FIGURES.items() if kind != "force"]
+        return sorted(rows, key=lambda q: int(q[0].split(".")[1]))
+    rigid = [d for d in model.eom.dof_names if d not in model.beam.dof_names]
+    beam = beam_node_dofs(model)
+    dofs = rigid + [t for t, _ in beam] + [r for _, r in beam]
+    return [(None, dof, kind) for kind in ("displacement", "velocity") for dof in dofs]
+
+
+def force_quantities(model) -> list[tuple[str | None, str]]:
+    """(figure, DOF) of the control forces shown: rigid DOFs, the tip and mid-length node."""
+    diss = matches_dissertation_layout(model.basis)
+    rigid = [d for d in model.eom.dof_names if d not in model.beam.dof_names]
+    dofs = rigid + [q for pair in beam_node_dofs(model) for q in pair]
+    return [(DISSERTATION_FIGURES.get((d, "force")) if diss else None, d) for d in dofs]
 
 
 def _pair(z: complex) -> list[float]:
@@ -170,11 +204,10 @@ def _rms(a: np.ndarray) -> np.ndarray:
 
 def _quantity_rows(result: SimulationResult) -> list[dict[str, Any]]:
     """RMS and maximum, uncontrolled and controlled, of each quantity of Figs. 5.10–5.21."""
-    names = result.design.model.eom.dof_names
+    model = result.design.model
+    names = model.eom.dof_names
     quantities = []
-    for fig, dof, kind in FIGURE_QUANTITIES:
-        if dof not in names:
-            continue
+    for fig, dof, kind in response_quantities(model):
         k = names.index(dof)
         rec = result.displacement if kind == "displacement" else result.velocity
         u, c = rec["uncontrolled"][k], rec["controlled"][k]
@@ -186,6 +219,7 @@ def _quantity_rows(result: SimulationResult) -> list[dict[str, Any]]:
             "figure": fig,
             "quantity": dof if kind == "displacement" else f"d/dt {dof}",
             "dof": dof,
+            "label": dof_label(model, dof),
             "kind": kind,
             "unit": unit,
             "rms_uncontrolled": ru,
@@ -218,12 +252,11 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
             "rms_difference": float(abs(rms_w[k] - _rms(wh[k])) / rms_w[k]) if rms_w[k] > 0 else None,
         })
     forces = []
-    for fig, dof in FORCE_FIGURES:
-        if dof in names:
-            k = names.index(dof)
-            f = result.control_force[k]
-            forces.append({"figure": fig, "dof": dof, "unit": force_unit(dof), "rms": float(_rms(f)),
-                           "max": float(np.max(np.abs(f)))})
+    for fig, dof in force_quantities(d.model):
+        k = names.index(dof)
+        f = result.control_force[k]
+        forces.append({"figure": fig, "dof": dof, "label": dof_label(d.model, dof), "unit": force_unit(dof),
+                       "rms": float(_rms(f)), "max": float(np.max(np.abs(f)))})
     reds = [q["rms_reduction"] for q in quantities if q["rms_reduction"] is not None]
     errs = [e["estimate_error"] for e in est if e["estimate_error"] is not None]
     diffs = [e["rms_difference"] for e in est if e["rms_difference"] is not None]

@@ -174,6 +174,17 @@ def pierson_moskowitz(
     )
 
 
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
+
+
+def _gauss_legendre(f, a: NDArray, b: NDArray) -> NDArray:
+    """``∫_a^b f`` per interval by 10-point Gauss–Legendre (vectorised over the intervals)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    half, mid = 0.5 * (b - a), 0.5 * (b + a)
+    x = mid[:, None] + half[:, None] * _GL_X[None, :]
+    return half * (f(x.ravel()).reshape(x.shape) @ _GL_W)
+
+
 @dataclass(frozen=True)
 class Jonswap:
     r"""JONSWAP spectrum normalised to the requested ``m0`` (numerical energy).
@@ -201,7 +212,7 @@ class Jonswap:
             raise SeaStateError(
                 f"peak_enhancement = {g!r} is not allowed: must be within [1, 10]"
             )
-        raw = self._raw_energy_above(0.0)
+        raw = float(self._raw_energy_above(0.0)[0])
         target = self.significant_wave_height**2 / 16.0 * CONVENTION_FACTOR[self.convention]
         object.__setattr__(self, "_scale", target / raw)
 
@@ -224,15 +235,40 @@ class Jonswap:
         )
         return out
 
-    def _raw_energy_above(self, omega: float) -> float:
-        # Substitute u = 1/ω to integrate the ω⁻⁵ tail on a finite interval.
+    def _raw_tail_above(self, omega: float) -> float:
+        """``∫_ω^∞`` of the raw density for ω ≥ 20 ω_p (u = 1/ω: the ω⁻⁵ tail on a finite interval)."""
+        f = lambda u: float(self._raw(np.array([1.0 / u]))[0]) / u**2  # noqa: E731
+        return float(integrate.quad(f, 0.0, 1.0 / omega)[0])
+
+    def _cumulative(self) -> tuple[NDArray, NDArray]:
+        """Cell edges from 1e-3 ω_p to 20 ω_p (one at ω_p, where σ changes) and ``∫_edge^∞``.
+
+        Ten-point Gauss–Legendre on 3,000 geometric cells (0.46 % wide) is exact to rounding
+        for this smooth density; computed once per spectrum.
+        """
+        cached = getattr(self, "_table", None)
+        if cached is not None:
+            return cached
         wp = self.peak_frequency
-        lo = max(omega, 1e-3 * wp)
-        f = lambda w: float(self._raw(np.array([w]))[0])  # noqa: E731
-        pts = [p for p in (wp,) if p > lo]
-        head, _ = integrate.quad(f, lo, 20 * wp, points=pts or None, limit=400)
-        tail, _ = integrate.quad(lambda u: f(1.0 / u) / u**2, 0.0, 1.0 / max(lo, 20 * wp))
-        return head + tail
+        edges = np.concatenate([np.geomspace(1e-3 * wp, wp, 1501), np.geomspace(wp, 20 * wp, 1501)[1:]])
+        cells = _gauss_legendre(self._raw, edges[:-1], edges[1:])
+        above = np.concatenate([np.cumsum(cells[::-1])[::-1], [0.0]]) + self._raw_tail_above(20 * wp)
+        object.__setattr__(self, "_table", (edges, above))
+        return edges, above
+
+    def _raw_energy_above(self, omega: float | NDArray) -> NDArray:
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        edges, above = self._cumulative()
+        out = np.empty_like(w)
+        low, high = w <= edges[0], w >= edges[-1]
+        out[low] = above[0]  # the density below 1e-3 ω_p is exp(−1.25e12) × …: zero
+        mid = ~(low | high)
+        if np.any(mid):
+            k = np.searchsorted(edges, w[mid], side="right") - 1
+            out[mid] = _gauss_legendre(self._raw, w[mid], edges[k + 1]) + above[k + 1]
+        for idx in np.flatnonzero(high):
+            out[idx] = self._raw_tail_above(float(w[idx]))
+        return out
 
     @property
     def total_energy(self) -> float:
@@ -244,7 +280,6 @@ class Jonswap:
         return self._scale * self._raw(np.asarray(omega, dtype=float))  # type: ignore[attr-defined]
 
     def energy_above(self, omega: ArrayLike) -> NDArray[np.float64]:
-        """``∫_ω^∞ S dω`` [m²] by adaptive quadrature."""
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-        vals = [self._scale * self._raw_energy_above(float(x)) for x in w.ravel()]  # type: ignore[attr-defined]
-        return np.asarray(vals).reshape(np.shape(omega))
+        """``∫_ω^∞ S dω`` [m²] (Gauss–Legendre on a fixed fine grid, :meth:`_cumulative`)."""
+        w = np.asarray(omega, dtype=float)
+        return (self._scale * self._raw_energy_above(w.ravel())).reshape(w.shape)  # type: ignore[attr-defined]
