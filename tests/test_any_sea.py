@@ -182,3 +182,16 @@ def test_relative_observer_targets_mean_what_they_say(example_model):
     assert abs(t) == pytest.approx(abs(ol)) and -t.real / abs(t) == pytest.approx(-ol.real / abs(ol) + 0.2)
     with pytest.raises(SemisubError, match="needs Re < 0"):
         ObserverTarget("rigid 3", shift=0.01 + 0j).resolve(pitch)
+
+
+def test_evaluate_on_the_chapter5_example_says_what_it_needs(tmp_path):
+    """The fitted curves stop at 0.834 rad/s; the truth sea reaches 1.9: one line with the remedy."""
+    from typer.testing import CliRunner
+
+    from semisub.cli import app
+
+    res = CliRunner().invoke(app, ["evaluate", str(EXAMPLE), "--out", str(tmp_path / "ev")])
+    assert res.exit_code == 2
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1 and "evaluation.truth_frequency_range" in lines[0]
+    assert "hydrodynamics.source = 'bem'" in lines[0] and not (tmp_path / "ev").exists()

@@ -84,3 +84,24 @@ def test_every_key_is_documented():
 
 def test_defaults_validate():
     assert config_from_dict({}).sea.segments == 6
+
+
+@pytest.mark.parametrize("overrides, needles", [
+    (["evaluation.segments=[9]", "simulation.time_step=0.5", "simulation.duration=0.2"],
+     ["evaluation.segments contains 9", "simulation.time_step = 0.5", "evaluation.single_segment"]),
+    (['observer.sensors=["q99"]', "observer.noise_rms=[1.0, 2.0]"],
+     ["observer.sensors names 'q99'", "observer.noise_rms has 2 values"]),
+    (["evaluation.truth_frequency_range=[1.0, 0.5]", "hydrodynamics.bem_frequencies=[0.5, 0.1, 4]"],
+     ["evaluation.truth_frequency_range", "hydrodynamics.bem_frequencies"]),
+    (["platform.upper_diameter=60"], ["platform.upper_diameter = 60"]),
+])
+def test_cross_key_ranges_are_refused_when_loading_all_at_once(overrides, needles):
+    """Checks across keys happen in load_config (no model is built), every problem in one line."""
+    from semisub.config import load_config
+
+    with pytest.raises(ConfigError) as err:
+        load_config(EXAMPLE, overrides)
+    msg = str(err.value)
+    assert "\n" not in msg
+    for n in needles:
+        assert n in msg, (n, msg)

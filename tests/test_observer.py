@@ -147,39 +147,50 @@ def _small_observer_problem():
     return lam, c, targets, sigma
 
 
-def test_min_noise_gradient_matches_finite_differences():
-    from semisub.observer.modal import _noise_cost_and_gradient, _real_block
+def test_error_variance_gradient_matches_finite_differences():
+    from semisub.observer.modal import _error_variance_and_gradient, _real_block
 
     lam, c, targets, sigma = _small_observer_problem()
     f = _real_block(targets)
-    h = c + 0.1 * np.random.default_rng(4).normal(size=c.shape)
-    cost, grad = _noise_cost_and_gradient(h, lam, c, f, sigma**2)
+    r = np.linalg.qr(c / sigma[:, None], mode="reduced")[1]
+    h = r + 0.1 * np.random.default_rng(4).normal(size=r.shape)
+    cost, grad = _error_variance_and_gradient(h, lam, r, f)
     fd = np.zeros_like(h)
     for idx in np.ndindex(h.shape):
         step = 1e-6 * max(1.0, abs(h[idx]))
         hp, hm = h.copy(), h.copy()
         hp[idx] += step
         hm[idx] -= step
-        fd[idx] = (_noise_cost_and_gradient(hp, lam, c, f, sigma**2)[0]
-                   - _noise_cost_and_gradient(hm, lam, c, f, sigma**2)[0]) / (2 * step)
+        fd[idx] = (_error_variance_and_gradient(hp, lam, r, f)[0]
+                   - _error_variance_and_gradient(hm, lam, r, f)[0]) / (2 * step)
     assert np.allclose(grad, fd, rtol=1e-5, atol=1e-8 * np.abs(fd).max())
-    # and the cost is the noise the gain injects: ‖μ diag(σ)‖²
-    v = linalg.solve_sylvester(lam.T, -f, c.T @ h)
-    mu = (h @ linalg.inv(v)).T
-    assert np.isclose(cost, np.sum((mu * sigma[None, :]) ** 2), rtol=1e-10)
 
 
-def test_min_noise_gain_reaches_the_optimum_of_a_finite_difference_search():
-    """Same optimum (1e-6 relative in cost) as L-BFGS-B with finite-difference gradients (the former method)."""
+def test_min_noise_gain_minimises_the_estimate_variance_the_noise_causes():
+    """Against an independent computation on the full sensor set: the error covariance of
+    (Λ − μC) P + P (Λ − μC)ᵀ + μ diag(σ²) μᵀ = 0 (scipy Lyapunov), E‖diag(σ)⁻¹ C ε‖²; no
+    pole-placing gain from a finite-difference search on the unreduced parametrisation is better."""
     from scipy import optimize
 
-    from semisub.observer.modal import _noise_cost_and_gradient, _real_block, min_noise_observer_gain
+    from semisub.observer.modal import _real_block, min_noise_observer_gain
 
     lam, c, targets, sigma = _small_observer_problem()
+
+    def variance(mu):
+        a = lam - mu @ c
+        p = linalg.solve_continuous_lyapunov(a, -(mu * sigma**2) @ mu.T)
+        ct = c / sigma[:, None]
+        return float(np.trace(ct @ p @ ct.T))
+
     mu = min_noise_observer_gain(lam, c, targets, sigma, ["test"])
     assert np.allclose(np.sort_complex(linalg.eigvals(lam - mu @ c)), np.sort_complex(targets), atol=1e-8)
-    cost = np.sum((mu * sigma[None, :]) ** 2)
     f = _real_block(targets)
-    fd = optimize.minimize(lambda x: np.log(_noise_cost_and_gradient(x.reshape(c.shape), lam, c, f, sigma**2)[0]),
-                           c.ravel(), method="L-BFGS-B", options={"maxfun": 100000})
-    assert cost <= np.exp(fd.fun) * (1 + 1e-6)
+
+    def via_h(x):  # every pole-placing gain, μᵀ = H V⁻¹ on the full ℓ × n parameter
+        hh = x.reshape(c.shape)
+        v = linalg.solve_sylvester(lam.T, -f, c.T @ hh)
+        return (hh @ linalg.inv(v)).T
+
+    fd = optimize.minimize(lambda x: np.log(variance(via_h(x))), c.ravel(), method="L-BFGS-B",
+                           options={"maxfun": 100000})
+    assert variance(mu) <= np.exp(fd.fun) * (1 + 1e-6)

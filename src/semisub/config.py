@@ -304,6 +304,14 @@ class Config(_Section):
             seed=self.sea.seed,
         )
 
+    @model_validator(mode="after")
+    def _cross_keys(self) -> "Config":
+        """Every check that involves more than one key, all reported at once, at load time."""
+        problems = _cross_key_problems(self)
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
     sea: SeaConfig = SeaConfig()
     hydrodynamics: HydrodynamicsConfig = HydrodynamicsConfig()
     platform: PlatformConfig = PlatformConfig()
@@ -313,6 +321,56 @@ class Config(_Section):
     simulation: SimulationConfig = SimulationConfig()
     scenario: ScenarioConfig = ScenarioConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
+
+
+def _model_dofs(cfg: "Config") -> list[str]:
+    """The DOF names the configured model will have (rigid DOFs kept, then q1 … q2n)."""
+    return list(cfg.platform.dofs) + [f"q{k}" for k in range(1, 2 * cfg.superstructure.elements + 1)]
+
+
+def _cross_key_problems(cfg: "Config") -> list[str]:
+    out: list[str] = []
+    sea, hy, ev, sim = cfg.sea, cfg.hydrodynamics, cfg.evaluation, cfg.simulation
+    if sea.frequency_range is not None:
+        lo, hi = sea.frequency_range
+        if not 0 <= lo < hi:
+            out.append(f"sea.frequency_range = [{lo}, {hi}] is not allowed: use [min >= 0, max > min] in rad/s")
+    w0, w1, count = hy.bem_frequencies
+    if not (w0 > 0 and (w1 > w0 and count >= 2 or w1 == w0 and count == 1)):
+        out.append(f"hydrodynamics.bem_frequencies = [{w0}, {w1}, {count}] is not allowed: use "
+                   "[min > 0, max > min, count >= 2] (or [w, w, 1]) in rad/s")
+    if cfg.platform.upper_diameter > cfg.platform.lower_diameter:
+        out.append(f"platform.upper_diameter = {cfg.platform.upper_diameter} is not allowed: must not exceed "
+                   f"platform.lower_diameter = {cfg.platform.lower_diameter} (an upper cylinder on a lower one)")
+    for key, step, length in (("simulation", sim.time_step, sim.duration), ("evaluation", ev.time_step, ev.duration)):
+        if step >= length:
+            out.append(f"{key}.time_step = {step} is not allowed: must be shorter than {key}.duration = {length}")
+    dofs = _model_dofs(cfg)
+    for key, names in (("observer.sensors", cfg.observer.sensors), ("control.actuators", cfg.control.actuators)):
+        unknown = [d for d in names if d not in dofs]
+        if unknown:
+            out.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are "
+                       f"{dofs[0]} … {dofs[-1]} ({', '.join(dofs[:len(cfg.platform.dofs)])}, q1–q{len(dofs) - len(cfg.platform.dofs)})")
+    n_sensors = len(cfg.observer.sensors) or len(dofs)
+    if cfg.observer.noise_rms and len(cfg.observer.noise_rms) != n_sensors:
+        out.append(f"observer.noise_rms has {len(cfg.observer.noise_rms)} values: it needs one per sensor "
+                   f"({n_sensors}, observer.sensors)")
+    lo, hi = ev.truth_frequency_range
+    if not 0 < lo < hi:
+        out.append(f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: use [min > 0, max > min] in rad/s")
+    segs = list(ev.segments) or list(range(1, sea.segments + 1))
+    if len(set(segs)) != len(segs):
+        out.append(f"evaluation.segments = {segs} lists a segment twice (overlapping bands)")
+    bad = [s for s in segs if not 1 <= s <= sea.segments]
+    if bad:
+        out.append(f"evaluation.segments contains {bad[0]}: segments are 1..{sea.segments} (sea.segments)")
+    single = ev.single_segment or sea.segment
+    if single not in segs:
+        out.append(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
+    for o in ev.segment_overrides:
+        if o.segment not in segs:
+            out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
+    return out
 
 
 SECTIONS = {

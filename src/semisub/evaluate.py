@@ -23,7 +23,7 @@ from .control.multisegment import BandFilter, MultiSegmentController, build_cont
 from .design import SegmentDesign, design_segment
 from .errors import ConfigError, DesignError, keyed
 from .observer import measurement_matrix
-from .pipeline import SegmentModel, build_beam, build_hydrodynamics, build_partition, build_platform, build_spectrum, segment_model
+from .pipeline import REMEDY, SegmentModel, build_beam, build_hydrodynamics, build_partition, build_platform, build_spectrum, segment_model
 from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
 from .settings import CaseSettings
@@ -98,7 +98,8 @@ def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
     if lo < hlo or hi > hhi:
         raise ConfigError(
             f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: it must lie within "
-            f"the hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s"
+            f"the {hydro.source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: narrow it, or use "
+            f"{REMEDY.get(hydro.source, 'hydrodynamics covering it')} as examples/whole_spectrum.toml does"
         )
     spec = build_spectrum(cfg.sea)
     fine = equal_frequency_partition(spec, ev.truth_components, lo, hi)

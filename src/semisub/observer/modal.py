@@ -19,6 +19,7 @@ design whose combined system is unstable is refused.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,36 +149,62 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
     )
 
 
-def _noise_cost_and_gradient(h: NDArray, lam_o: NDArray, c_o: NDArray, f: NDArray,
-                             sig2: NDArray) -> tuple[float, NDArray]:
-    r"""``g(H) = ‖diag(σ) H V⁻¹‖²_F`` and its exact gradient (adjoint of the Sylvester equation).
+def _sylvester_chain(h: NDArray, lam_o: NDArray, c: NDArray, f: NDArray):
+    """``M = H V⁻¹`` with ``Λᵀ V − V F = Cᵀ H``, and the map from ∂J/∂M to ∂J/∂H.
 
-    With ``Λᵀ V − V F = Cᵀ H``, ``M = H V⁻¹`` and ``G = diag(σ²) M``:
-    ``dg = 2⟨G V⁻ᵀ, dH⟩ − 2⟨W, dV⟩`` with ``W = Mᵀ G V⁻ᵀ``; the adjoint Z of the Sylvester
-    operator, ``Λ Z − Z Fᵀ = W``, turns ``⟨W, dV⟩`` into ``⟨C Z, dH⟩``, so
-    ``∇g = 2 (G V⁻ᵀ − C Z)``: two n × n Sylvester solves per evaluation, whatever ℓ.
+    For ``dJ = ⟨G_M, dM⟩``: ``dM = dH V⁻¹ − M dV V⁻¹`` and the adjoint Z of the Sylvester
+    operator, ``Λ Z − Z Fᵀ = Mᵀ G_M V⁻ᵀ``, turn it into ``∂J/∂H = G_M V⁻ᵀ − C Z``: two n × n
+    Sylvester solves per evaluation.
     """
-    v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ h)
+    v = linalg.solve_sylvester(lam_o.T, -f, c.T @ h)
     v_inv = np.linalg.inv(v)
     m = h @ v_inv
-    g_mat = sig2[:, None] * m
-    cost = float(np.sum(m * g_mat))
-    gv = g_mat @ v_inv.T
-    w = m.T @ gv
-    z = linalg.solve_sylvester(lam_o, -f.T, w)
-    return cost, 2.0 * (gv - c_o @ z)
+
+    def pullback(g_m: NDArray) -> NDArray:
+        gv = g_m @ v_inv.T
+        z = linalg.solve_sylvester(lam_o, -f.T, m.T @ gv)
+        return gv - c @ z
+
+    return m, pullback
+
+
+def _error_variance_and_gradient(h: NDArray, lam_o: NDArray, r: NDArray, f: NDArray) -> tuple[float, NDArray]:
+    r"""Steady-state variance the unit sensor noise leaves in the estimated measurements, and its gradient.
+
+    With ``K = (H V⁻¹)ᵀ`` the error ``ε̇ = (Λ − K R) ε + K ṽ`` (ṽ white, unit intensity) has the
+    covariance P of ``A P + P Aᵀ + K Kᵀ = 0`` (A = Λ − K R); ``J = tr(Rᵀ R P) = E‖R ε‖²``.  With the
+    adjoint ``Aᵀ Y + Y A + RᵀR = 0``: ``∂J/∂K = 2 Y (K − P Rᵀ)``, pulled back to H through
+    :func:`_sylvester_chain`.
+    """
+    m, pullback = _sylvester_chain(h, lam_o, r, f)
+    k = m.T
+    a = lam_o - k @ r
+    p = linalg.solve_continuous_lyapunov(a, -(k @ k.T))
+    w = r.T @ r
+    y = linalg.solve_continuous_lyapunov(a.T, -w)
+    d_k = 2.0 * y @ (k - p @ r.T)
+    return float(np.trace(w @ p)), pullback(d_k.T)
 
 
 def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, noise_rms: NDArray,
                             labels: list[str]) -> NDArray:
-    """The pole-placing gain that injects the least measurement noise.
+    """The pole-placing gain whose estimates carry the least measurement noise.
 
     Every gain with ``eig(Λ_O − μ_O C_O*) = targets`` is ``μ_Oᵀ = H V⁻¹`` with V solving the
     Sylvester equation ``Λ_Oᵀ V − V F = C_O*ᵀ H`` (see :func:`place_observer_gain`), so the
-    targets hold for every H.  Among them this picks, by L-BFGS over H from H = C_O* with the
-    exact gradient of :func:`_noise_cost_and_gradient`, the one that minimises
-    ``‖μ_O diag(σ_v)‖_F``: the RMS of the noise the correction term μ(w − ŵ) feeds into the
-    estimates.  The result is checked against the targets.
+    targets hold for every H.  Among them this picks the one that minimises the steady-state
+    variance the sensor noise (RMS σ) leaves in the estimated measurements,
+    ``E‖diag(σ)⁻¹ C_O* ε‖²`` with the error ``ε̇ = (Λ_O − μ_O C_O*) ε + μ_O v`` (Eq. 4.57 with
+    noise): a Lyapunov equation per trial gain.  This H2 criterion penalises both large gains
+    and nearly defective (non-normal) error dynamics; the gain norm ``‖μ diag(σ)‖`` alone has no
+    minimum (it decreases without bound towards non-normal gains, and such a gain makes the
+    Chapter 5 loop unstable through spillover).
+
+    The search is over the n × k problem: with ``diag(σ)⁻¹ C_O* = Q R`` (reduced QR,
+    k = min(ℓ, n)) the part of the noise-weighted gain orthogonal to range(Q) only adds noise,
+    so the optimum is ``μ_O diag(σ) = K Qᵀ`` with K placing ``eig(Λ_O − K R)``; L-BFGS over the
+    Sylvester parameter from H = R, with the exact (adjoint) gradient of
+    :func:`_error_variance_and_gradient`.  The result is checked against the targets.
 
     Parameters
     ----------
@@ -195,29 +222,39 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
     top = float(sig.max()) if sig.size else 0.0
     # Relative weights; noiseless sensors (or none given) count as the quietest noisy one.
     sig = np.ones_like(sig) if top <= 0 else np.maximum(sig / top, 1e-3)
-    sig2 = sig**2
-    shape = (c_o.shape[0], lam_o.shape[0])
+    # With μ̃ = μ diag(σ) and C̃ = diag(σ)⁻¹ C_O* = Q R (reduced QR), Λ − μ C_O* = Λ − μ̃ C̃, and a
+    # part of μ̃ orthogonal to range(Q) adds noise without moving an eigenvalue: the optimum is
+    # μ̃ = K Qᵀ, with K (n × k, k = min(ℓ, n)) the least-norm gain placing eig(Λ − K R).  The
+    # search is over k·n numbers whatever the number of sensors ℓ.
+    q, r = np.linalg.qr(c_o / sig[:, None], mode="reduced")
+    shape = r.shape
+
+    def reduced_gain(h: NDArray) -> NDArray:
+        hh = h.reshape(shape)
+        v = linalg.solve_sylvester(lam_o.T, -f, r.T @ hh)
+        return (hh @ np.linalg.inv(v)).T
 
     def gain(h: NDArray) -> NDArray:
-        hh = h.reshape(shape)
-        v = linalg.solve_sylvester(lam_o.T, -f, c_o.T @ hh)
-        return (hh @ np.linalg.inv(v)).T
+        return (reduced_gain(h) @ q.T) / sig[None, :]
 
     def log_cost(h: NDArray) -> tuple[float, NDArray]:
         # log g: the cost spans many decades on these badly scaled problems.
         try:
-            val, grad = _noise_cost_and_gradient(h.reshape(shape), lam_o, c_o, f, sig2)
-        except (ValueError, np.linalg.LinAlgError):
+            with warnings.catch_warnings():
+                # a trial H whose V is near-singular gives an inaccurate K: reject the step
+                warnings.simplefilter("error", RuntimeWarning)
+                val, grad = _error_variance_and_gradient(h.reshape(shape), lam_o, r, f)
+        except (ValueError, np.linalg.LinAlgError, RuntimeWarning):
             return 1e300, np.zeros(h.size)
         if not (np.isfinite(val) and val > 0 and np.all(np.isfinite(grad))):
             return 1e300, np.zeros(h.size)
         return float(np.log(val)), (grad / val).ravel()
 
-    res = optimize.minimize(log_cost, c_o.ravel(), jac=True, method="L-BFGS-B",
-                            options={"maxiter": 3000, "maxfun": 20000, "ftol": 1e-13, "gtol": 1e-10})
+    res = optimize.minimize(log_cost, r.ravel(), jac=True, method="L-BFGS-B",
+                            options={"maxiter": 5000, "maxfun": 20000, "ftol": 1e-13, "gtol": 1e-10})
     want = np.sort_complex(np.asarray(targets, complex))
     tol = 1e-6 * max(1.0, np.abs(want).max())
-    for h in (res.x, c_o.ravel()):
+    for h in (res.x, r.ravel()):
         try:
             mu_o = gain(h)
         except (ValueError, np.linalg.LinAlgError):
