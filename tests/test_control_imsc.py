@@ -106,16 +106,27 @@ def test_actuator_set_shows_spillover(example_model, design):
     idle = [k for k, name in enumerate(m.eom.dof_names) if name not in act]
     assert np.abs(d6.physical_gain[idle]).max() == 0.0
     # Least squares over the controlled modal forces: the controlled modes still move close
-    # to their design, and the residual modes now move (spillover) where with every DOF
-    # actuated they did not.
-    cl6, cl_all, ol = per_mode(d6.closed_loop_applied), per_mode(design.closed_loop_applied), per_mode(m.basis.eigenvalues)
-    spill6 = max(abs(cl6[k] - ol[k]) / abs(ol[k]) for k in range(6, 11))
-    spill_all = max(abs(cl_all[k] - ol[k]) / abs(ol[k]) for k in range(6, 11))
-    assert spill6 > 10 * spill_all
+    # to their design; the forces now reach the residual modes (control spillover, the
+    # residual rows of the modal applied gain) far more than with every DOF actuated.
+    cl6, cl_all = per_mode(d6.closed_loop_applied), per_mode(design.closed_loop_applied)
     for k in range(6):
         assert abs(cl6[k] - cl_all[k]) <= 1e-2 * max(abs(cl_all[k]), 1e-9)
-    # The spillover pushes some undamped residual modes to the right half-plane (a known
-    # IMSC hazard): the eigenvalues say so, rather than the design pretending otherwise.
-    assert max(z.real for z in cl6[6:]) > 0
+    ctrl = list(np.flatnonzero(np.any(d6.gain != 0, axis=0)))  # the controlled modes' columns
+    resid = [c for c in range(20) if c not in ctrl]
+    spill6 = np.linalg.norm(d6.modal_applied_gain[np.ix_(resid, ctrl)])
+    spill_all = np.linalg.norm(design.modal_applied_gain[np.ix_(resid, ctrl)])
+    assert spill6 > 10 * spill_all
+    # Control spillover alone cannot move a residual mode (Balas 1978): Λ + G_a has non-zero
+    # columns only at the controlled modes, so it is block triangular.  The dense eigenvalues of
+    # the physical loop A + L⁻¹[K_F; 0] (scipy) agree, up to their rounding.
+    n2 = m.state_space.a.shape[0]
+    full = np.zeros((n2, n2))
+    full[:10] = d6.physical_gain
+    dense = linalg.eigvals(m.state_space.a + linalg.solve_triangular(m.state_space.cholesky, full, lower=True))
+    ours = d6.closed_loop_applied
+    for z in ours:
+        assert np.min(np.abs(dense - z)) <= 1e-6 * max(abs(z), 1.0), z
+    ol = m.basis.eigenvalues
+    assert np.array_equal(ours[resid], ol[resid])
     with pytest.raises(DesignError, match="actuator DOF .bogus."):
         design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, ("bogus",), m.eom.dof_names)

@@ -194,3 +194,23 @@ def test_min_noise_gain_minimises_the_estimate_variance_the_noise_causes():
     fd = optimize.minimize(lambda x: np.log(variance(via_h(x))), c.ravel(), method="L-BFGS-B",
                            options={"maxfun": 100000})
     assert variance(mu) <= np.exp(fd.fun) * (1 + 1e-6)
+
+
+def test_structured_eigenvalues_equal_the_dense_ones(setup):
+    """Combined (Eq. 4.60) and observer eigenvalues from the block-triangular reductions against
+    scipy on the dense 4N and 2N matrices."""
+    from semisub.observer.modal import combined_eigenvalues
+
+    m, d, observed, targets = setup
+    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.modal_applied_gain,
+                        d.modal_applied_gain, targets=targets)
+    lam = m.basis.lam
+    for g in (d.gain, d.modal_applied_gain):
+        dense = np.sort_complex(linalg.eigvals(combined_system(lam, g, d.modal_applied_gain, o.mu, o.c_star)))
+        ours = combined_eigenvalues(lam, g, d.modal_applied_gain, o.mu, o.c_star)
+        for z in dense:
+            assert np.min(np.abs(ours - z)) <= 1e-7 * max(abs(z), 1.0)
+    dense_obs = linalg.eigvals(lam - o.mu @ o.c_star)
+    for z in o.observer_eigenvalues:
+        assert np.min(np.abs(dense_obs - z)) <= 1e-7 * max(abs(z), 1.0)
+    assert np.allclose(o.c_star, measurement_matrix(m.eom.dof_names, m.eom.dof_names) @ m.basis.p)

@@ -377,8 +377,11 @@ def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuat
     (N, 2N)
     """
     n = basis.n_dof
+    cols = np.flatnonzero(np.any(g != 0, axis=0))
+    rows = np.flatnonzero(np.any(g != 0, axis=1))
     if not actuator_dofs:
-        return cholesky[:n, :n] @ (basis.x @ g @ basis.y.T)[:n]
+        xg_v = basis.x[:n, rows] @ g[np.ix_(rows, cols)]  # velocity rows of (X G)[:, C]
+        return cholesky[:n, :n] @ xg_v @ basis.y[:, cols].T
     unknown = [d for d in actuator_dofs if d not in dof_names]
     if unknown:
         raise DesignError(
@@ -388,9 +391,9 @@ def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuat
     b_a = np.zeros((n, len(idx)))
     b_a[idx, range(len(idx))] = 1.0
     q_v = basis.q[:n]  # modal force of a physical force F: Z = Q_vᵀ F (Eq. 4.11b)
-    cc = [c for c in range(g.shape[0]) if np.any(g[c] != 0)]
+    cc = list(rows)
     fit = linalg.pinv(q_v[:, cc].T @ b_a)
-    return b_a @ (fit @ g[cc] @ basis.y.T)
+    return b_a @ ((fit @ g[np.ix_(cc, cols)]) @ basis.y[:, cols].T)
 
 
 def design_imsc(
@@ -422,23 +425,31 @@ def design_imsc(
     n = n2 // 2
     g, designs = modal_gain_matrix(basis, requests, dof_names)
     x, y = basis.x, basis.y
-    s = np.zeros((n2, n2))
-    s[:n, :n] = np.eye(n)
-    xg = x @ g
-    resid = float(np.linalg.norm(y.T @ (np.eye(n2) - s) @ xg) / max(np.linalg.norm(g), 1e-300))
+    # G has non-zero columns only at the controlled modes C (rows: C and the Eq. 4.26b
+    # partners).  Every modal closed loop below is Λ + E with E non-zero in the columns C only,
+    # so it is block triangular: the residual modes keep their eigenvalues, and the controlled
+    # ones are those of the |C| × |C| block.  No 2N × 2N product or eigenproblem is needed.
+    cols = [int(c) for c in np.flatnonzero(np.any(g != 0, axis=0))]
+    rows = [int(r) for r in np.flatnonzero(np.any(g != 0, axis=1))]
+    xg = x[:, rows] @ g[np.ix_(rows, cols)]  # (X G)[:, C]
+    resid = float(np.linalg.norm(y[n:].T @ xg[n:]) / max(np.linalg.norm(g), 1e-300))
     force_gain = actuator_force_gain(basis, g, cholesky, actuator_dofs, dof_names)
-    full = np.zeros((n2, n2))
-    full[:n] = force_gain
-    applied_input = linalg.solve_triangular(cholesky, full, lower=True)
+    applied = np.zeros((n2, len(cols)))
+    applied[:n] = force_gain @ x[:, cols]  # K_F X is zero outside C (Yᵀ X = I)
+    applied = y.T @ linalg.solve_triangular(cholesky, applied, lower=True)
+    modal_applied = np.zeros((n2, n2))
+    modal_applied[:, cols] = applied
+    lam_cc = basis.lam[np.ix_(cols, cols)]
+    block_eigs = lambda e: basis.with_block_eigenvalues(cols, linalg.eigvals(lam_cc + e) if cols else [])  # noqa: E731
     return ImscDesign(
         gain=g,
         modes=designs,
         physical_gain=force_gain,
         applied="actuators" if actuator_dofs else "eq_4_51",
         actuator_dofs=tuple(actuator_dofs) if actuator_dofs else tuple(dof_names),
-        closed_loop_design=basis.match_eigenvalues(linalg.eigvals(a + xg @ y.T)),
-        closed_loop_realised=basis.match_eigenvalues(linalg.eigvals(a + s @ xg @ y.T)),
-        closed_loop_applied=basis.match_eigenvalues(linalg.eigvals(a + applied_input)),
+        closed_loop_design=block_eigs(g[np.ix_(cols, cols)]),                # A + X G Yᵀ
+        closed_loop_realised=block_eigs((y[:n].T @ xg[:n])[cols]),          # A + S X G Yᵀ
+        closed_loop_applied=block_eigs(applied[cols]),                       # A + L⁻¹[K_F; 0]
         displacement_residual=resid,
-        modal_applied_gain=y.T @ applied_input @ x,
+        modal_applied_gain=modal_applied,
     )

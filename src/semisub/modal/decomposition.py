@@ -139,12 +139,18 @@ class ModalBasis:
     def match_eigenvalues(self, values: NDArray) -> NDArray[np.complex128]:
         """Eigenvalues of a modified system (closed loop, observer), one per open-loop
         eigenvalue, in mode order: each open-loop λ takes its nearest remaining value."""
-        pool = list(np.asarray(values, complex))
-        out = []
-        for lam in self.eigenvalues:
-            k = int(np.argmin([abs(z - lam) for z in pool]))
-            out.append(pool.pop(k))
-        return np.array(out)
+        return _greedy_match(self.eigenvalues, np.asarray(values, complex))
+
+    def with_block_eigenvalues(self, columns: list[int], values: NDArray) -> NDArray[np.complex128]:
+        """The 2N eigenvalues, in mode order, of ``Λ + E`` whose perturbation E is non-zero only
+        in the columns ``columns`` (or only in those rows): such a matrix is block triangular,
+        its eigenvalues are ``values`` (those of the block ``(Λ + E)[columns, columns]``) and
+        the open-loop ones of every other mode.  ``columns`` must hold whole modes."""
+        out = self.eigenvalues.astype(complex)
+        cols = list(columns)
+        if cols:
+            out[cols] = _greedy_match(out[cols], np.asarray(values, complex))
+        return out
 
     def mode(self, mode_class: str, number: int) -> Mode:
         """The mode ``number`` (1-based) of ``mode_class``; raises naming what exists."""
@@ -192,6 +198,19 @@ def _describe(ss: StateSpace, vec: NDArray) -> str:
     n = ss.eom.n_dof
     disp = np.abs(vec[n:])
     return ss.eom.dof_names[int(np.argmax(disp))]
+
+
+def _greedy_match(reference: NDArray, values: NDArray) -> NDArray[np.complex128]:
+    """For each reference value in turn, the nearest of the values not yet taken."""
+    pool = np.asarray(values, complex).copy()
+    free = np.ones(pool.size, bool)
+    out = np.empty(len(reference), complex)
+    for i, lam in enumerate(np.asarray(reference, complex)):
+        d = np.where(free, np.abs(pool - lam), np.inf)
+        k = int(np.argmin(d))
+        out[i] = pool[k]
+        free[k] = False
+    return out
 
 
 def _refuse_defective(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) -> None:

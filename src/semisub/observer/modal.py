@@ -59,8 +59,8 @@ class ObserverDesign:
     observed : tuple of Mode
     targets : (n_O,) complex  requested observer eigenvalues (pole placement) or ``None``.
     observer_eigenvalues : (2N,) complex  eigenvalues of Λ − μC*, matched to the modes.
-    combined : (4N, 4N)  Eq. (4.60)'s matrix over ``[z; ε]``.
-    combined_eigenvalues : (4N,) complex
+    combined_eigenvalues : (4N,) complex  of Eq. (4.60)'s matrix over ``[z; ε]``
+        (:func:`combined_system`), sorted.
     method : str  ``"place"`` or ``"kalman"``.
     """
 
@@ -71,7 +71,6 @@ class ObserverDesign:
     observed: tuple[Mode, ...]
     targets: NDArray[np.complex128] | None
     observer_eigenvalues: NDArray[np.complex128]
-    combined: NDArray[np.float64]
     combined_eigenvalues: NDArray[np.complex128]
     method: str
 
@@ -532,11 +531,30 @@ def _kalman_gain(lam: NDArray, c_star: NDArray, observed: list[Mode], unobservab
     return mu
 
 
+def combined_eigenvalues(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
+                         c_star: NDArray) -> NDArray[np.complex128]:
+    """The 4N eigenvalues of Eq. (4.60)'s matrix (:func:`combined_system`) without forming it.
+
+    G and G_a have non-zero columns only at the controlled modes C, so the plant states
+    z_R of every other mode feed nothing back (their columns hold Λ only): their eigenvalues
+    are Λ_RR's, and the rest are those of the (|C| + 2N) matrix over ``[z_C; ε]`` (ε couples
+    to the residual modes through the observation spillover μ C_R* and the control spillover
+    G_a, so it stays whole).  Same eigenvalues as the dense 4N problem at a quarter of the size.
+    """
+    n2 = lam.shape[0]
+    cols = [int(c) for c in np.flatnonzero(np.any(g != 0, axis=0) | np.any(g_applied != 0, axis=0))]
+    rest = [c for c in range(n2) if c not in cols]
+    top = np.hstack([(lam + g_applied)[np.ix_(cols, cols)], g_applied[cols]])
+    bottom = np.hstack([(g - g_applied)[:, cols], lam + g - g_applied - mu @ c_star])
+    reduced = linalg.eigvals(np.vstack([top, bottom]))
+    residual = linalg.eigvals(lam[np.ix_(rest, rest)]) if rest else np.array([], complex)
+    return np.sort_complex(np.concatenate([reduced, residual]))
+
+
 def _checked_combined(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
-                      c_star: NDArray) -> tuple[NDArray, NDArray]:
-    """Eq. (4.60)'s matrix and eigenvalues; an unstable combined system is refused."""
-    comb = combined_system(lam, g, g_applied, mu, c_star)
-    comb_ev = linalg.eigvals(comb)
+                      c_star: NDArray) -> NDArray:
+    """Eq. (4.60)'s eigenvalues; an unstable combined system is refused."""
+    comb_ev = combined_eigenvalues(lam, g, g_applied, mu, c_star)
     scale = max(np.abs(comb_ev).max(), 1.0)
     unstable = comb_ev[comb_ev.real > 1e-9 * scale]
     if unstable.size:
@@ -545,7 +563,17 @@ def _checked_combined(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
             f"the combined plant–observer system (Eq. 4.60) is unstable: eigenvalues {shown}; "
             "choose other observer targets, sensors or control weights"
         )
-    return comb, comb_ev
+    return comb_ev
+
+
+def _observer_eigenvalues(basis: ModalBasis, mu: NDArray, c_star: NDArray) -> NDArray[np.complex128]:
+    """Eigenvalues of Λ − μ C*, mode-matched: μ has rows only at the observed modes K, so the
+    matrix is block triangular and every other mode keeps its open-loop eigenvalue."""
+    rows = set(np.flatnonzero(np.any(mu != 0, axis=1)).tolist())
+    cols = [c for m in basis.modes if any(r in rows for r in range(m.columns.start, m.columns.stop))
+            for c in range(m.columns.start, m.columns.stop)]
+    block = basis.lam[np.ix_(cols, cols)] - mu[cols] @ c_star[:, cols]
+    return basis.with_block_eigenvalues(cols, linalg.eigvals(block) if cols else [])
 
 
 def design_observer(
@@ -580,7 +608,7 @@ def design_observer(
     """
     sensors = tuple(sensors)
     c = measurement_matrix(dof_names, sensors)
-    c_star = c @ basis.p
+    c_star = basis.p[[dof_names.index(x) for x in sensors]]  # = C P: C selects velocity rows
     lam = basis.lam
     mu = np.zeros((lam.shape[0], len(sensors)))
     want: NDArray | None = None
@@ -593,7 +621,6 @@ def design_observer(
             mu, want = _placed_gain(lam, c_star, observed, targets or {}, unobservable, sensors, options)
         else:
             mu = _kalman_gain(lam, c_star, observed, unobservable, len(sensors), options)
-    obs_ev = basis.match_eigenvalues(linalg.eigvals(lam - mu @ c_star))
-    comb, comb_ev = _checked_combined(lam, g, g_applied, mu, c_star)
-    return ObserverDesign(sensors, c, c_star, mu, tuple(observed), want, obs_ev, comb,
-                          np.sort_complex(comb_ev), options.method)
+    obs_ev = _observer_eigenvalues(basis, mu, c_star)
+    comb_ev = _checked_combined(lam, g, g_applied, mu, c_star)
+    return ObserverDesign(sensors, c, c_star, mu, tuple(observed), want, obs_ev, comb_ev, options.method)
