@@ -21,7 +21,7 @@ from scipy import signal
 from semisub import load_config, segment_model
 from semisub.design import design_segment
 from semisub.simulate import closed_loop_system, simulate_lti
-from semisub.simulate.scenario import measurement_noise_rms, scenario_forces
+from semisub.scenario import measurement_noise_rms, scenario_forces
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "chapter5.toml"
 

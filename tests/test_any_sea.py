@@ -74,6 +74,15 @@ def test_bem_every_segment_and_height_designs_and_runs(spectrum, bem_keys, tmp_p
             assert summary["run"]["discrete_spectral_radius"] <= 1.0 + 1e-9
 
 
+def test_bem_with_heave_controls_the_same_physical_modes(bem_keys):
+    """Keeping heave adds a rigid pair; the example's DOF-named modes still mean surge and pitch."""
+    cfg = load_config(EXAMPLE, bem_keys + SHORT + ['platform.dofs=["surge", "heave", "pitch"]'])
+    design = design_segment(segment_model(cfg))
+    assert_stable_design(design)
+    doms = [d.mode.dominant_dof for d in design.imsc.modes]
+    assert doms[:2] == ["surge", "pitch"] and design.imsc.modes[1].mode.label == "rigid 4"
+
+
 @pytest.mark.parametrize("segment", SEGMENTS)
 def test_fitted_all_six_segments_at_4m_design_and_run(segment, tmp_path):
     """Only sea.segment changed: each of the six segments of the Hs = 4 m sea designs and runs."""
@@ -135,15 +144,32 @@ def test_infeasible_absolute_target_names_mode_key_open_loop_and_range():
 
 
 def test_every_inconsistency_is_listed_at_once():
-    """One element: elastic 3 does not exist; a bogus sensor and actuator; all in one message."""
-    cfg = load_config(EXAMPLE, SHORT + ["superstructure.elements=1", 'observer.sensors=["surge", "q9"]',
-                                        'control.actuators=["bogus"]'])
+    """One element: elastic 3 does not exist, named by a control mode and an observer target;
+    bogus sensors and actuators are refused when loading. Each failure lists all its problems."""
+    with pytest.raises(ConfigError) as err:
+        load_config(EXAMPLE, SHORT + ["superstructure.elements=1", 'observer.sensors=["surge", "q9"]',
+                                      'control.actuators=["bogus"]'])
+    assert "observer.sensors names 'q9'" in str(err.value) and "control.actuators names 'bogus'" in str(err.value)
+    cfg = load_config(EXAMPLE, SHORT + ["superstructure.elements=1"])
     with pytest.raises(SemisubError) as err:
         design_segment(segment_model(cfg))
     msg = str(err.value)
-    for needle in ("control.modes names 'elastic 3'", "observer.targets names 'elastic 3'",
-                   "'q9'", "control.actuators names 'bogus'", "elastic 1–2"):
+    for needle in ("control.modes names 'elastic 3'", "observer.targets names 'elastic 3'", "elastic 1–2"):
         assert needle in msg, (needle, msg)
+    assert "\n" not in msg
+
+
+def test_rigid_modes_named_by_their_dof_follow_the_model():
+    """`mode = "pitch"` is the pitch pair with or without heave in the model (BEM: heave adds a
+    pair that takes the label "rigid 3")."""
+    from semisub.control import ModeRequest, design_mode
+
+    plain = segment_model(load_config(EXAMPLE, SHORT))
+    assert plain.basis.find("pitch").label == "rigid 3" and plain.basis.find("surge").label == "rigid 2"
+    d = design_mode(plain.basis, ModeRequest.of("pitch", real_part_shift=-0.05))
+    assert d.mode.label == "rigid 3"
+    with pytest.raises(SemisubError, match="no rigid mode is dominated by heave"):
+        plain.basis.find("heave")
 
 
 def test_a_target_makes_its_mode_observed_and_dropping_a_controlled_mode_needs_no_second_edit():

@@ -107,6 +107,12 @@ def test_evaluate_writes_dataset_figures_report(evaluation):
     assert "controller_frequency_response.png" in figs
 
 
+@pytest.fixture(scope="module")
+def bem8(tmp_path_factory):
+    """One BEM cache (8 m panels) for the tests of this module that need a solution, not its quality."""
+    return tmp_path_factory.mktemp("bem8")
+
+
 def run(*args):
     return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
 
@@ -120,21 +126,21 @@ def run(*args):
     ("evaluation.truth_frequency_range=[0.01, 5.0]", "truth_frequency_range"),
     ('evaluation.segment_overrides=[{segment = 9, set = []}]', "segment_overrides"),
 ])
-def test_bad_evaluation_input_exits_2(override, needle, tmp_path):
+def test_bad_evaluation_input_exits_2(override, needle, tmp_path, bem8):
     pytest.importorskip("capytaine")
     proc = run("evaluate", str(WHOLE), "--out", str(tmp_path / "o"), "--set", override,
-               "--set", "hydrodynamics.bem_panel_size=8.0", "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"',
+               "--set", "hydrodynamics.bem_panel_size=8.0", "--set", f'hydrodynamics.bem_cache_dir="{bem8}"',
                "--set", "evaluation.duration=5")
     assert proc.returncode == 2, proc.stderr
     assert needle in proc.stderr.strip().splitlines()[-1] and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
 
 
-def test_segment_override_replaces_the_carried_rules(tmp_path):
+def test_segment_override_replaces_the_carried_rules(bem8):
     pytest.importorskip("capytaine")
     from semisub.evaluate import evaluate
 
-    cache = tmp_path / "bem"
+    cache = bem8
     base = ["hydrodynamics.bem_panel_size=8.0", f'hydrodynamics.bem_cache_dir="{cache}"',
             "evaluation.duration=5", "evaluation.segments=[2, 3]"]
     cfg = load_config(WHOLE, base + ['evaluation.segment_overrides=[{segment = 3, set = ["control.modes=[{mode = \\"elastic 1\\", weight = 3.0}]", "observer.targets=[]"]}]'])

@@ -145,10 +145,13 @@ class SuperstructureConfig(_Section):
 
 
 def _mode_label(v: str, key: str) -> str:
+    if str(v) in RIGID_DOFS:
+        return str(v)
     parts = str(v).split()
     if len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not parts[1].isdigit() or int(parts[1]) < 1:
         raise ValueError(
-            f"{key} = {v!r} is not allowed: use 'rigid N' or 'elastic N' (N >= 1, see `semisub modes`)"
+            f"{key} = {v!r} is not allowed: use 'rigid N', 'elastic N' (N >= 1, see `semisub modes`) "
+            f"or a rigid DOF ({', '.join(RIGID_DOFS)}) for the rigid mode it dominates"
         )
     return f"{parts[0]} {int(parts[1])}"
 
@@ -283,7 +286,7 @@ class Config(_Section):
         """The plain settings the design and the run of one segment read."""
         c, o, s, sc = self.control, self.observer, self.simulation, self.scenario
         requests = tuple(
-            ModeRequest(m.mode.split()[0], int(m.mode.split()[1]), weight=m.weight,
+            ModeRequest.of(m.mode, weight=m.weight,
                         closed_loop_eigenvalue=m.closed_loop_eigenvalue, target_real_part=m.target_real_part,
                         target_damping_ratio=m.target_damping_ratio, closed_loop_ratio=m.closed_loop_ratio,
                         real_part_shift=m.real_part_shift, added_damping_ratio=m.added_damping_ratio)

@@ -79,14 +79,14 @@ class SegmentDesign:
 
 
 def _mode(model: SegmentModel, label: str) -> Mode:
-    cls, num = label.split()
-    return model.basis.mode(cls, int(num))
+    return model.basis.find(label)
 
 
-_PREFIXES = ((re.compile(r"^control mode (\w+ \d+): (\w+)"), r"control.modes[\1].\2"),
-             (re.compile(r"^control mode (\w+ \d+): "), r"control.modes[\1]: "),
-             (re.compile(r"^observer target (\w+ \d+): (\w+)"), r"observer.targets[\1].\2"),
-             (re.compile(r"^observer target (\w+ \d+): "), r"observer.targets[\1]: "))
+_LABEL = r"(\w+(?: \d+)?)"
+_PREFIXES = ((re.compile(rf"^control mode {_LABEL}: (\w+)"), r"control.modes[\1].\2"),
+             (re.compile(rf"^control mode {_LABEL}: "), r"control.modes[\1]: "),
+             (re.compile(rf"^observer target {_LABEL}: (\w+)"), r"observer.targets[\1].\2"),
+             (re.compile(rf"^observer target {_LABEL}: "), r"observer.targets[\1]: "))
 
 
 def _as_key(message: str) -> str:
@@ -142,16 +142,19 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
             problems.append(f"{key} names {label!r}, which does not exist: {missing}")
             return None
 
-    labels = [r.label for r in st.control.requests]
-    for dup in sorted({x for x in labels if labels.count(x) > 1}):
-        problems.append(f"control.modes lists {dup!r} twice")
+    seen: dict[int, str] = {}
     for r in st.control.requests:
         m = find(r.label, "control.modes")
-        if m is not None:
-            try:
-                resolve_request(m, r)
-            except SemisubError as exc:
-                problems.append(_as_key(str(exc)))
+        if m is None:
+            continue
+        if m.index in seen:
+            problems.append(f"control.modes lists {m.label} twice ({seen[m.index]!r}, {r.label!r})")
+            continue
+        seen[m.index] = r.label
+        try:
+            resolve_request(m, r)
+        except SemisubError as exc:
+            problems.append(_as_key(str(exc)))
     for key, dofs in (("control.actuators", st.control.actuators), ("observer.sensors", st.observer.sensors)):
         unknown = [d for d in dofs if d not in names]
         if unknown:
@@ -160,17 +163,18 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
         dups = sorted({d for d in dofs if list(dofs).count(d) > 1})
         if dups:
             problems.append(f"{key} lists {', '.join(map(repr, dups))} twice")
-    for label in st.observer.observed:
-        find(label, "observer.observed")
+    observed = {m.index for m in (find(label, "observer.observed") for label in st.observer.observed) if m}
     targets: dict[str, complex] = {}
-    tl = [t.label for t in st.observer.targets]
-    for dup in sorted({x for x in tl if tl.count(x) > 1}):
-        problems.append(f"observer.targets lists {dup!r} twice")
+    targeted: dict[int, str] = {}
     for t in st.observer.targets:
         m = find(t.label, "observer.targets")
         if m is None:
             continue
-        if st.observer.observed and t.label not in st.observer.observed:
+        if m.index in targeted:
+            problems.append(f"observer.targets lists {m.label} twice ({targeted[m.index]!r}, {t.label!r})")
+            continue
+        targeted[m.index] = t.label
+        if st.observer.observed and m.index not in observed:
             problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
                             f"{', '.join(st.observer.observed)} (or leave it empty: the controlled and targeted modes)")
             continue

@@ -72,8 +72,7 @@ def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings
     CaseSettings
     """
     def ol(label: str) -> complex:
-        cls, num = label.split()
-        return complex(ref.basis.mode(cls, int(num)).eigenvalue)
+        return complex(ref.basis.find(label).eigenvalue)
 
     requests = []
     for r in settings.control.requests:

@@ -95,10 +95,20 @@ class ModeRequest:
     closed_loop_ratio: float | None = None
     real_part_shift: float | None = None
     added_damping_ratio: float | None = None
+    dof: str | None = None
+    """A rigid DOF naming the mode instead of (mode_class, number): see ``ModalBasis.find``."""
 
     @property
     def label(self) -> str:
-        return f"{self.mode_class} {self.number}"
+        return self.dof if self.dof is not None else f"{self.mode_class} {self.number}"
+
+    @classmethod
+    def of(cls, label: str, **settings: float | None) -> "ModeRequest":
+        """From a configuration label: ``"rigid 2"``, ``"elastic 1"`` or a rigid DOF name."""
+        parts = label.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            return cls(parts[0], int(parts[1]), **settings)
+        return cls("rigid", 0, dof=label, **settings)
 
     @property
     def setting(self) -> tuple[str, float]:
@@ -295,7 +305,7 @@ def design_mode(basis: ModalBasis, req: ModeRequest) -> ModeDesign:
     ModeDesign
         Without a partner; :func:`design_imsc` adds Eq. (4.26b)'s.
     """
-    mode = basis.mode(req.mode_class, req.number)
+    mode = basis.find(req.label)
     name, v = resolve_request(mode, req)
     if mode.kind == "real":
         alpha = mode.eigenvalue.real
@@ -329,11 +339,11 @@ def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
     requests : list of ModeRequest
     dof_names : tuple of str  for messages.
     """
-    labels = [r.label for r in requests]
+    resolved = [design_mode(basis, r) for r in requests]
+    labels = [d.mode.label for d in resolved]
     dup = {x for x in labels if labels.count(x) > 1}
     if dup:
         raise DesignError(f"control mode {sorted(dup)[0]} is listed twice")
-    resolved = [design_mode(basis, r) for r in requests]
     controlled = {d.mode.index for d in resolved}
     n2 = basis.x.shape[0]
     g = np.zeros((n2, n2))

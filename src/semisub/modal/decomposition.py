@@ -62,6 +62,10 @@ class Mode:
         Mass-weighted share of the rigid DOFs in the displacement shape.
     condition : float
         Eigenvalue condition number 1/|yᴴx| for unit x, y.
+    dominant_dof : str or None
+        Rigid modes: the rigid DOF with the largest mass-weighted share |φ_d|² M_dd of the
+        displacement shape (so that ``mode = "pitch"`` names the pitch mode whatever other DOFs
+        the model keeps).
     """
 
     index: int
@@ -72,6 +76,7 @@ class Mode:
     columns: slice
     rigid_fraction: float
     condition: float
+    dominant_dof: str | None = None
 
     @property
     def label(self) -> str:
@@ -151,6 +156,20 @@ class ModalBasis:
         if cols:
             out[cols] = _greedy_match(out[cols], np.asarray(values, complex))
         return out
+
+    def find(self, label: str) -> Mode:
+        """The mode a configuration label names: ``"rigid N"``, ``"elastic N"``, or a rigid DOF
+        (``"pitch"``: the rigid mode that DOF dominates; of several, e.g. the zero and the
+        decaying surge mode of an unmoored platform, the one with the largest |λ|)."""
+        parts = label.split()
+        if len(parts) == 2 and parts[0] in ("rigid", "elastic") and parts[1].isdigit():
+            return self.mode(parts[0], int(parts[1]))
+        same = [m for m in self.modes if m.dominant_dof == label]
+        if not same:
+            have = ", ".join(f"{m.label} ({m.dominant_dof})" for m in self.modes if m.mode_class == "rigid")
+            raise ModalError(f"mode {label!r} does not exist: no rigid mode is dominated by {label}; "
+                             f"the rigid modes are {have}")
+        return max(same, key=lambda m: (abs(m.eigenvalue), -m.index))
 
     def mode(self, mode_class: str, number: int) -> Mode:
         """The mode ``number`` (1-based) of ``mode_class``; raises naming what exists."""
@@ -258,17 +277,19 @@ def _classified_modes(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) ->
         frac = er / (er + eq) if er + eq > 0 else 1.0
         cls: ModeClass = "rigid" if frac >= 0.5 else "elastic"
         kind: ModeKind = "real" if lam.imag == 0 else "complex"
-        entries.append((cls, kind, lam, v, frac, float(cond[k])))
+        share = np.abs(phi[:nr]) ** 2 * np.diag(m_rr)
+        dom = ss.eom.dof_names[int(np.argmax(share))] if cls == "rigid" and nr else None
+        entries.append((cls, kind, lam, v, frac, float(cond[k]), dom))
     order = {("rigid", "real"): 0, ("rigid", "complex"): 1, ("elastic", "real"): 2, ("elastic", "complex"): 3}
     entries.sort(key=lambda e: (order[(e[0], e[1])], abs(e[2]), e[2].real))
     cols: list[NDArray] = []
     modes: list[Mode] = []
     counters = {"rigid": 0, "elastic": 0}
-    for idx, (cls, kind, lam, v, frac, c) in enumerate(entries):
+    for idx, (cls, kind, lam, v, frac, c, dom) in enumerate(entries):
         counters[cls] += 1
         start = len(cols)
         cols.extend([v.real] if kind == "real" else [v.real, v.imag])
-        modes.append(Mode(idx, cls, counters[cls], kind, lam, slice(start, len(cols)), frac, c))
+        modes.append(Mode(idx, cls, counters[cls], kind, lam, slice(start, len(cols)), frac, c, dom))
     return modes, np.column_stack(cols)
 
 
@@ -301,11 +322,13 @@ def modal_basis(ss: StateSpace) -> ModalBasis:
     y = linalg.inv(x).T
     lam_mat = linalg.block_diag(*[m.block for m in modes])
     scale = max(np.max(np.abs(a)), np.finfo(float).tiny)
+    probe = np.random.default_rng(0).standard_normal((a.shape[0], 4))  # reconstruction on 4 vectors
     residuals = {
         "biorthonormality": float(np.max(np.abs(y.T @ x - np.eye(a.shape[0])))),
-        "diagonalisation": float(np.max(np.abs(y.T @ a @ x - lam_mat)) / scale),
-        "reconstruction": float(np.max(np.abs(x @ lam_mat @ y.T - a)) / scale),
-        "condition": float(np.linalg.cond(x)),
+        "diagonalisation": float(np.max(np.abs(y.T @ (a @ x) - lam_mat)) / scale),
+        "reconstruction": float(np.max(np.abs(x @ (lam_mat @ (y.T @ probe)) - a @ probe))
+                                / (scale * np.max(np.abs(probe)))),
+        "condition": float(np.linalg.norm(x) * np.linalg.norm(y)),  # Frobenius: ≥ the 2-norm condition
     }
     return ModalBasis(x=x, y=y, lam=lam_mat, p=ss.to_physical(x), q=ss.to_physical(y), modes=tuple(modes),
                       residuals=residuals, n_dof=ss.eom.n_dof, n_rigid=ss.eom.n_rigid)

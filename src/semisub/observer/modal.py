@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg, signal
+from scipy.linalg import lapack
 
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
@@ -148,26 +149,60 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
     )
 
 
-def _sylvester_chain(h: NDArray, lam_o: NDArray, c: NDArray, f: NDArray):
+class _Sylvester:
+    """``Λᵀ V − V F = Q`` and its adjoint ``Λ Z − Z Fᵀ = Q`` with the real Schur forms of Λ and
+    F computed once (LAPACK ``trsyl`` per solve): the two operators of the gain search."""
+
+    def __init__(self, lam: NDArray, f: NDArray) -> None:
+        self.t, self.u = linalg.schur(lam.T, output="real")
+        self.s, self.w = linalg.schur(f, output="real")
+
+    def solve(self, q: NDArray) -> NDArray:
+        x, scale, info = _TRSYL(self.t, self.s, self.u.T @ q @ self.w, trana="N", tranb="N", isgn=-1)
+        if info < 0:
+            raise np.linalg.LinAlgError("trsyl failed")
+        return self.u @ x @ self.w.T / scale
+
+    def solve_adjoint(self, q: NDArray) -> NDArray:
+        x, scale, info = _TRSYL(self.t, self.s, self.u.T @ q @ self.w, trana="T", tranb="T", isgn=-1)
+        if info < 0:
+            raise np.linalg.LinAlgError("trsyl failed")
+        return self.u @ x @ self.w.T / scale
+
+
+def _lyapunov_pair(a: NDArray, q1: NDArray, q2: NDArray) -> tuple[NDArray, NDArray]:
+    """P and Y of ``A P + P Aᵀ + Q1 = 0`` and ``Aᵀ Y + Y A + Q2 = 0`` from one Schur form of A."""
+    t, z = linalg.schur(a, output="real")
+    p, sp, ip = _TRSYL(t, t, -(z.T @ q1 @ z), trana="N", tranb="T", isgn=1)
+    y, sy, iy = _TRSYL(t, t, -(z.T @ q2 @ z), trana="T", tranb="N", isgn=1)
+    if ip < 0 or iy < 0:
+        raise np.linalg.LinAlgError("trsyl failed")
+    return z @ p @ z.T / sp, z @ y @ z.T / sy
+
+
+_TRSYL = lapack.get_lapack_funcs("trsyl", (np.zeros((1, 1)),))
+
+
+def _sylvester_chain(h: NDArray, syl: _Sylvester, c: NDArray):
     """``M = H V⁻¹`` with ``Λᵀ V − V F = Cᵀ H``, and the map from ∂J/∂M to ∂J/∂H.
 
     For ``dJ = ⟨G_M, dM⟩``: ``dM = dH V⁻¹ − M dV V⁻¹`` and the adjoint Z of the Sylvester
     operator, ``Λ Z − Z Fᵀ = Mᵀ G_M V⁻ᵀ``, turn it into ``∂J/∂H = G_M V⁻ᵀ − C Z``: two n × n
     Sylvester solves per evaluation.
     """
-    v = linalg.solve_sylvester(lam_o.T, -f, c.T @ h)
+    v = syl.solve(c.T @ h)
     v_inv = np.linalg.inv(v)
     m = h @ v_inv
 
     def pullback(g_m: NDArray) -> NDArray:
         gv = g_m @ v_inv.T
-        z = linalg.solve_sylvester(lam_o, -f.T, m.T @ gv)
-        return gv - c @ z
+        return gv - c @ syl.solve_adjoint(m.T @ gv)
 
     return m, pullback
 
 
-def _error_variance_and_gradient(h: NDArray, lam_o: NDArray, r: NDArray, f: NDArray) -> tuple[float, NDArray]:
+def _error_variance_and_gradient(h: NDArray, lam_o: NDArray, r: NDArray, f: NDArray,
+                                 syl: _Sylvester | None = None) -> tuple[float, NDArray]:
     r"""Steady-state variance the unit sensor noise leaves in the estimated measurements, and its gradient.
 
     With ``K = (H V⁻¹)ᵀ`` the error ``ε̇ = (Λ − K R) ε + K ṽ`` (ṽ white, unit intensity) has the
@@ -175,12 +210,10 @@ def _error_variance_and_gradient(h: NDArray, lam_o: NDArray, r: NDArray, f: NDAr
     adjoint ``Aᵀ Y + Y A + RᵀR = 0``: ``∂J/∂K = 2 Y (K − P Rᵀ)``, pulled back to H through
     :func:`_sylvester_chain`.
     """
-    m, pullback = _sylvester_chain(h, lam_o, r, f)
+    m, pullback = _sylvester_chain(h, syl or _Sylvester(lam_o, f), r)
     k = m.T
-    a = lam_o - k @ r
-    p = linalg.solve_continuous_lyapunov(a, -(k @ k.T))
     w = r.T @ r
-    y = linalg.solve_continuous_lyapunov(a.T, -w)
+    p, y = _lyapunov_pair(lam_o - k @ r, k @ k.T, w)
     d_k = 2.0 * y @ (k - p @ r.T)
     return float(np.trace(w @ p)), pullback(d_k.T)
 
@@ -227,6 +260,7 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
     # search is over k·n numbers whatever the number of sensors ℓ.
     q, r = np.linalg.qr(c_o / sig[:, None], mode="reduced")
     shape = r.shape
+    syl = _Sylvester(lam_o, f)
 
     def reduced_gain(h: NDArray) -> NDArray:
         hh = h.reshape(shape)
@@ -242,7 +276,7 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
             with warnings.catch_warnings():
                 # a trial H whose V is near-singular gives an inaccurate K: reject the step
                 warnings.simplefilter("error", RuntimeWarning)
-                val, grad = _error_variance_and_gradient(h.reshape(shape), lam_o, r, f)
+                val, grad = _error_variance_and_gradient(h.reshape(shape), lam_o, r, f, syl)
         except (ValueError, np.linalg.LinAlgError, RuntimeWarning):
             return 1e300, np.zeros(h.size)
         if not (np.isfinite(val) and val > 0 and np.all(np.isfinite(grad))):
