@@ -17,7 +17,7 @@ prints the states, the times, the ratios and the peak memory, and checks that th
 design's closed-loop eigenvalues equal the dense eigenvalues of ``A + L⁻¹[K_F; 0]`` built from
 its gains.
 
-    python benchmarks/bench_design.py [--elements 4,40,100,250,500] [--care-max-states 2100]
+    python benchmarks/bench_design.py [--elements 4,40,100,250,500] [--care-max-states 1100]
 """
 
 from __future__ import annotations
@@ -67,8 +67,9 @@ def eigen_check(model, design) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--elements", default="4,40,100,250,500")
-    ap.add_argument("--care-max-states", type=int, default=2100,
-                    help="skip the centralised solvers above this many states")
+    ap.add_argument("--care-max-states", type=int, default=1100,
+                    help="skip the centralised solvers above this many states (at 1004 states each "
+                         "takes ~95 s here and fails; at 2004 an n³ extrapolation gives ~13 min)")
     args = ap.parse_args()
     sizes = [int(x) for x in args.elements.split(",")]
     print(f"machine: {platform.processor() or platform.machine()}, {resource.getpagesize()} B pages, "
@@ -103,6 +104,7 @@ def main() -> None:
         else:
             care = lqr = f"{'skipped':>8}"
             r_care, r_lqr = f"{'—':>11}", f"{'—':>10}"
+            notes = [f"    centralised solvers skipped above {args.care_max_states} states (--care-max-states)"]
         check = eigen_check(model, design)
         # the dense reference carries rounding of about κ(λ)·ε·‖A‖ (κ up to 1e4 for the rigid
         # modes of the finest beams), the block computation much less

@@ -113,7 +113,8 @@ def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> Non
         t.add_column(col, justify="right" if col not in ("mode", "kind") else "left")
     for r in summary["modes"]:
         t.add_row(
-            r["mode"], r["kind"], _fmt_complex(r["eigenvalue"]),
+            r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""), r["kind"],
+            _fmt_complex(r["eigenvalue"]),
             f"{r['natural_frequency']:.4f}",
             "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.4g}",
             _fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",

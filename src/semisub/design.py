@@ -142,15 +142,20 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
             problems.append(f"{key} names {label!r}, which does not exist: {missing}")
             return None
 
-    seen: dict[int, str] = {}
-    for r in st.control.requests:
-        m = find(r.label, "control.modes")
-        if m is None:
-            continue
-        if m.index in seen:
-            problems.append(f"control.modes lists {m.label} twice ({seen[m.index]!r}, {r.label!r})")
-            continue
-        seen[m.index] = r.label
+    def unique(items, key: str):
+        """(item, mode) for each item whose label names a mode, each mode once."""
+        seen: dict[int, str] = {}
+        for item in items:
+            m = find(item.label, key)
+            if m is None:
+                continue
+            if m.index in seen:
+                problems.append(f"{key} lists {m.label} twice ({seen[m.index]!r}, {item.label!r})")
+                continue
+            seen[m.index] = item.label
+            yield item, m
+
+    for r, m in unique(st.control.requests, "control.modes"):
         try:
             resolve_request(m, r)
         except SemisubError as exc:
@@ -165,15 +170,7 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
             problems.append(f"{key} lists {', '.join(map(repr, dups))} twice")
     observed = {m.index for m in (find(label, "observer.observed") for label in st.observer.observed) if m}
     targets: dict[str, complex] = {}
-    targeted: dict[int, str] = {}
-    for t in st.observer.targets:
-        m = find(t.label, "observer.targets")
-        if m is None:
-            continue
-        if m.index in targeted:
-            problems.append(f"observer.targets lists {m.label} twice ({targeted[m.index]!r}, {t.label!r})")
-            continue
-        targeted[m.index] = t.label
+    for t, m in unique(st.observer.targets, "observer.targets"):
         if st.observer.observed and m.index not in observed:
             problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
                             f"{', '.join(st.observer.observed)} (or leave it empty: the controlled and targeted modes)")

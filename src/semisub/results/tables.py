@@ -54,6 +54,7 @@ def mode_rows(basis: ModalBasis, reference: Sequence[complex] | None = TABLE_5_2
             "mode": m.label,
             "class": m.mode_class,
             "kind": m.kind,
+            "dominant_dof": m.dominant_dof,
             "eigenvalue": [lam.real, lam.imag],
             "natural_frequency": mag,
             "damping_ratio": (-lam.real / mag) if mag > 0 else None,
