@@ -134,7 +134,7 @@ def test_bad_design_and_run_input_exits_2(override, needle, tmp_path):
         args += ["--out", str(tmp_path / "o")]
     if needle is None:
         # Euler with T = 0.01 s is allowed for the real modes here (|1 + λT| < 1): it must run.
-        proc = run(*args, "--set", "simulation.duration=2")
+        proc = run(*args, "--set", "simulation.duration=2", "--no-figures")
         assert proc.returncode == 0, proc.stderr
         return
     proc = run(*args)

@@ -188,16 +188,25 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
 
 
-def test_hydro_cli_and_chapter5_pipeline_with_bem(tmp_path):
-    cache = tmp_path / "cache"
-    common = ["--set", "hydrodynamics.bem_panel_size=8.0", "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]",
-              "--set", f'hydrodynamics.bem_cache_dir="{cache}"']
-    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), *common)
+HYDRO_COMMON = ["--set", "hydrodynamics.bem_panel_size=8.0", "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]"]
+
+
+@pytest.fixture(scope="module")
+def hydro_run(tmp_path_factory):
+    """One `semisub hydro` run on a coarse mesh, shared by the CLI tests below."""
+    base = tmp_path_factory.mktemp("hydro_cli")
+    common = HYDRO_COMMON + ["--set", f'hydrodynamics.bem_cache_dir="{base / "cache"}"']
+    proc = run("hydro", str(EXAMPLE), "--out", str(base / "h"), *common)
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "h" / "hydro.nc").is_file() and (tmp_path / "h" / "hydro.md").is_file()
-    assert len(list((tmp_path / "h" / "figures").glob("*.png"))) == 9
+    return base, common
+
+
+def test_hydro_cli_and_chapter5_pipeline_with_bem(hydro_run, tmp_path):
+    base, common = hydro_run
+    assert (base / "h" / "hydro.nc").is_file() and (base / "h" / "hydro.md").is_file()
+    assert len(list((base / "h" / "figures").glob("*.png"))) == 9
     proc = run("run", str(EXAMPLE), "--out", str(tmp_path / "r"), "--set", "hydrodynamics.source=bem",
-               "--set", "simulation.duration=20", *common)
+               "--set", "simulation.duration=5", "--no-figures", *common)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "r" / "report.md").is_file()
 
@@ -225,25 +234,26 @@ def test_bad_mesh_files_exit_2(tmp_path):
         "hole below the waterline": dict(faces_override=[f for i, f in enumerate(faces) if i != below[0]]),
         "above the free surface": dict(vertices_override=verts + np.array([0.0, 0.0, 2.0])),
     }
-    for k, (needle, kw) in enumerate(bad.items()):
+    from typer.testing import CliRunner
+
+    from semisub.cli import app
+
+    for k, (needle, kw) in enumerate(bad.items()):  # in-process: the CLI's own error path, without 4 imports of Capytaine
         path = bem.write_gdf(mesh, tmp_path / f"bad{k}.gdf", **kw)
-        proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", f'hydrodynamics.bem_mesh_file="{path}"',
-                   "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
-        assert proc.returncode == 2 and needle in proc.stderr, proc.stderr
-        assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "h").exists()
-    proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set", 'hydrodynamics.file="/no/such.nc"')
-    assert proc.returncode == 2 and "does not exist" in proc.stderr
+        res = CliRunner().invoke(app, ["hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set",
+                                       f'hydrodynamics.bem_mesh_file="{path}"', "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"'])
+        assert res.exit_code == 2 and needle in res.output, res.output
+        assert len(res.output.strip().splitlines()) == 1 and not (tmp_path / "h").exists()
+    res = CliRunner().invoke(app, ["modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set",
+                                   'hydrodynamics.file="/no/such.nc"'])
+    assert res.exit_code == 2 and "does not exist" in res.output
 
 
-def test_hydro_output_is_readable_as_a_file_source(tmp_path):
-    cache = tmp_path / "cache"
-    proc = run("hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), "--set", "hydrodynamics.bem_panel_size=8.0",
-               "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
-    assert proc.returncode == 0, proc.stderr
-    nc = tmp_path / "h" / "hydro.nc"
+def test_hydro_output_is_readable_as_a_file_source(hydro_run):
+    base, common = hydro_run
+    nc = base / "h" / "hydro.nc"
     a = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=file", "--set", f'hydrodynamics.file="{nc}"')
-    b = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=bem", "--set", "hydrodynamics.bem_panel_size=8.0",
-            "--set", "hydrodynamics.bem_frequencies=[0.25, 0.45, 5]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
+    b = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=bem", *common)
     assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
     import json
 

@@ -73,12 +73,18 @@ def test_single_segment_controller_is_the_single_segment_design(example_model):
 
 
 @pytest.fixture(scope="module")
+def bem8(tmp_path_factory):
+    """One BEM cache (8 m panels) for the tests of this module: solved once."""
+    return tmp_path_factory.mktemp("bem8")
+
+
+@pytest.fixture(scope="module")
 def evaluation(tmp_path_factory):
     pytest.importorskip("capytaine")
     out = tmp_path_factory.mktemp("ev") / "out"
-    cache = tmp_path_factory.mktemp("bem")
+    cache = tmp_path_factory.mktemp("bem6")  # 6 m panels: the radiation-fit quality below needs them
     proc = subprocess.run([sys.executable, "-m", "semisub.cli", "evaluate", str(WHOLE), "--out", str(out),
-                           "--set", "evaluation.duration=60", "--set", "hydrodynamics.bem_panel_size=6.0",
+                           "--set", "evaluation.duration=30", "--set", "hydrodynamics.bem_panel_size=6.0",
                            "--set", f'hydrodynamics.bem_cache_dir="{cache}"'], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     return out
@@ -107,12 +113,6 @@ def test_evaluate_writes_dataset_figures_report(evaluation):
     assert "controller_frequency_response.png" in figs
 
 
-@pytest.fixture(scope="module")
-def bem8(tmp_path_factory):
-    """One BEM cache (8 m panels) for the tests of this module that need a solution, not its quality."""
-    return tmp_path_factory.mktemp("bem8")
-
-
 def run(*args):
     return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
 
@@ -138,13 +138,14 @@ def test_bad_evaluation_input_exits_2(override, needle, tmp_path, bem8):
 
 def test_segment_override_replaces_the_carried_rules(bem8):
     pytest.importorskip("capytaine")
-    from semisub.evaluate import evaluate
+    from semisub import design_segment
+    from semisub.evaluate import _segment_models
 
-    cache = bem8
-    base = ["hydrodynamics.bem_panel_size=8.0", f'hydrodynamics.bem_cache_dir="{cache}"',
+    # The segment models and designs `evaluate` builds (its truth plant and runs are not needed here).
+    base = ["hydrodynamics.bem_panel_size=8.0", f'hydrodynamics.bem_cache_dir="{bem8}"',
             "evaluation.duration=5", "evaluation.segments=[2, 3]"]
     cfg = load_config(WHOLE, base + ['evaluation.segment_overrides=[{segment = 3, set = ["control.modes=[{mode = \\"elastic 1\\", weight = 3.0}]", "observer.targets=[]"]}]'])
-    e = evaluate(cfg)
-    d3 = e.designs[1]
+    designs = [design_segment(m) for m in _segment_models(cfg, [2, 3], 2)]
+    d3 = designs[1]
     assert [x.mode.label for x in d3.imsc.modes] == ["elastic 1"] and d3.imsc.modes[0].weight == 3.0
-    assert [x.mode.label for x in e.designs[0].imsc.modes][0] == "rigid 2"
+    assert [x.mode.label for x in designs[0].imsc.modes][0] == "rigid 2"
