@@ -393,6 +393,10 @@ def _configure_process() -> None:
         lg.handlers = [handler]
         lg.setLevel(logging.WARNING if name == "semisub" else logging.ERROR)
         lg.propagate = False
+    # Capytaine installs a Rich handler on the *root* logger at import (it writes to stdout) unless
+    # the root already has one: give it ours first, so every library's records go to stderr.
+    logging.root.handlers = [handler]
+    logging.root.setLevel(logging.WARNING)
 
 
 def main() -> None:
