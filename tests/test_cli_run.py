@@ -152,3 +152,75 @@ def test_euler_integrator_refused_when_unstable(tmp_path):
                "--set", 'control.modes=[{mode = "rigid 2", closed_loop_eigenvalue = -50.0}]',
                "--set", "observer.targets=[]")
     assert proc.returncode == 2 and "euler" in proc.stderr and "|1 + λT|" in proc.stderr
+
+
+def test_output_folder_is_replaced_as_a_whole_or_not_at_all(tmp_path):
+    """Issue 11.2: a read-only entry inside the old folder does not leave a mix of old and new;
+    issue 11.3: staging left by a killed run is removed by the next; files get normal permissions."""
+    import os
+
+    from semisub import load_config
+    from semisub.results.job import run_job
+
+    out = tmp_path / "out"
+    cfg = load_config(EXAMPLE, ["simulation.duration=1"])
+    run_job(cfg, out, figures=False)
+    (out / "report.md").unlink()
+    locked = out / "report.md"
+    locked.mkdir()
+    (locked / "inner").write_text("old")
+    locked.chmod(0o500)
+    stale = tmp_path / ".out.999999.abc.part"  # a killed run's staging (pid not running)
+    stale.mkdir()
+    try:
+        run_job(cfg, out, figures=False)
+    finally:
+        for p in tmp_path.rglob("*"):
+            if p.is_dir():
+                p.chmod(0o700)
+    assert (out / "report.md").is_file() and (out / "results.nc").is_file()
+    assert not stale.exists()
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (out / "summary.json").stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+@pytest.mark.parametrize("make, needle", [
+    (lambda p: p.write_text("x"), "is not a folder"),
+    (lambda p: (p.parent.chmod(0o500)), "is not writable"),
+])
+def test_unwritable_output_is_refused_before_computing(tmp_path, make, needle):
+    import os
+
+    if os.geteuid() == 0 and "writable" in needle:
+        pytest.skip("root writes anywhere")
+    base = tmp_path / "base"
+    base.mkdir()
+    out = base / "o"
+    make(out)
+    try:
+        proc = run("run", str(EXAMPLE), "--out", str(out), "--set", "simulation.duration=1")
+    finally:
+        base.chmod(0o700)
+    assert proc.returncode == 2 and needle in proc.stderr and "Traceback" not in proc.stderr
+    assert "model and design" not in proc.stderr  # refused before the computation started
+
+
+def test_sigterm_is_handled_like_ctrl_c(tmp_path):
+    """Issue 11.3: SIGTERM during a run keeps the old output and leaves no staging behind."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "semisub.cli", "run", str(EXAMPLE), "--out", str(out),
+                             "--set", "simulation.duration=600"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    time.sleep(6.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []

@@ -105,3 +105,31 @@ def test_cross_key_ranges_are_refused_when_loading_all_at_once(overrides, needle
     assert "\n" not in msg
     for n in needles:
         assert n in msg, (n, msg)
+
+
+@pytest.mark.parametrize("override, needle", [
+    ("sea.significant_wave_height=true", "sea.significant_wave_height = true"),
+    ("superstructure.elements=true", "superstructure.elements = true"),
+    ("platform.mass=1e308", "platform.mass"),
+    ("superstructure.youngs_modulus=1e300", "superstructure.youngs_modulus"),
+    ("sea.period=1e-9", "sea.period"),
+    ("sea.seed=99999999999999999999", "sea.seed"),
+    ("simulation.duration=0.001", "at least 10 samples"),
+    ("simulation.time_step=0.0001", "samples is not allowed"),
+    ('control.modes=[{mode = "elastic 1", bogus = 1}]', "closed_loop_ratio"),
+])
+def test_unphysical_or_mistyped_values_are_refused_at_load(override, needle):
+    """Issue 11 items 6–8 and the message keys: booleans are not numbers, physical inputs are
+    bounded to where the numerics hold, a record needs ≥ 10 samples and ≤ 2e6, and an unknown key
+    inside [[control.modes]] lists that table's keys."""
+    with pytest.raises(ConfigError) as err:
+        load_config(EXAMPLE, [override] + (["simulation.duration=1000"] if "0.0001" in override else []))
+    assert needle in str(err.value) and "\n" not in str(err.value)
+
+
+def test_unreadable_configuration_files_are_one_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_bytes(b'x = "\xff\xfe"\n')
+    for path, needle in ((tmp_path, "is a directory"), (bad, "not UTF-8")):
+        with pytest.raises(ConfigError, match=needle):
+            load_config(path)

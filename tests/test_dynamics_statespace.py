@@ -118,3 +118,26 @@ def test_asymmetric_tabulated_added_mass_is_refused_beyond_reciprocity_tolerance
     big[:, 0, 4] *= 3.0  # 5.2e8 against 2.6e8 across the diagonal
     with pytest.raises(ModelError, match="not symmetric"):
         equations_of_motion(plat, beam, TabulatedHydrodynamics(grid, big, damp, exc, f.hydrostatic_stiffness), 0.35)
+
+
+@pytest.mark.parametrize("change, needle", [
+    (lambda am, c, k: c.__setitem__((slice(None), 0, 0), -c[:, 0, 0] - 1e6), "not positive semi-definite"),
+    (lambda am, c, k: k.__setitem__((4, 0), 5e8), "hydrostatic_stiffness .* not symmetric: entry \\(surge, pitch\\) = 0 against \\(pitch, surge\\) = 5e\\+08"),
+    (lambda am, c, k: am.__setitem__((slice(None), 0, 0), 1e300), "added_mass .* entry \\(surge, surge\\) = 1e\\+300"),
+])
+def test_unphysical_hydrodynamic_data_are_refused_naming_the_entry(example_model, change, needle):
+    """Issue 11.5: one rule set for every matrix (symmetry, semi-definite damping, magnitude)."""
+    from semisub.dynamics import equations_of_motion
+    from semisub.errors import ModelError
+    from semisub.hydro import FittedHydrodynamics, TabulatedHydrodynamics
+
+    fit = FittedHydrodynamics()
+    grid = np.array([0.31, 0.32, 0.33])
+    am = np.array([fit.added_mass(w) for w in grid])
+    c = np.array([fit.radiation_damping(w) for w in grid])
+    k = fit.hydrostatic_stiffness.copy()
+    x = np.array([fit.excitation(w) for w in grid])
+    change(am, c, k)
+    h = TabulatedHydrodynamics(grid, am, c, x, k)
+    with pytest.raises(ModelError, match=needle):
+        equations_of_motion(example_model.platform, example_model.beam, h, 0.32)

@@ -272,3 +272,24 @@ def test_haskind_relation_holds_on_the_bem_solution(coarse):
         b, hb = h.radiation_damping(w), haskind_damping(w, h.excitation(w), DEPTH, RHO, G)
         for i, j in ((0, 0), (4, 4), (0, 4)):
             assert hb[i, j] == pytest.approx(b[i, j], rel=0.05), (w, i, j)
+
+
+def test_altered_but_finite_cache_fails_its_checksum_and_is_recomputed(tmp_path, caplog):
+    """Issue 11.1: surge added mass × 1000 in the cached NetCDF (finite) must not be used."""
+    import xarray as xr
+
+    mesh = bem.hull_mesh(GEOM, 10.0)
+    grid = np.array([0.3, 0.4])
+    kw = dict(water_depth=DEPTH, rho=RHO, g=G, rotation_center=GEOM.center_of_mass, cache_dir=tmp_path)
+    first = bem.bem_coefficients(mesh, grid, **kw)
+    with xr.open_dataset(first.cache_path, engine="h5netcdf") as ds:
+        ds = ds.load()
+    ds["added_mass"] = ds["added_mass"] * 1000.0
+    ds.to_netcdf(first.cache_path, engine="h5netcdf")
+    with caplog.at_level("WARNING", logger="semisub"):
+        again = bem.bem_coefficients(mesh, grid, **kw)
+    assert not again.from_cache
+    assert sum("checksum" in r.getMessage() for r in caplog.records) == 1
+    a, b = again.dataset["added_mass"].values, first.dataset["added_mass"].values
+    assert np.allclose(a, b, rtol=1e-5, atol=1e-6 * np.abs(b).max())  # the solver's own repeatability
+    assert bem.bem_coefficients(mesh, grid, **kw).from_cache  # the rewritten cache is trusted again

@@ -17,6 +17,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from .fileio import check_output_folder
 from .config import Config, load_config
 from .errors import SemisubError
 
@@ -52,6 +53,9 @@ def handles_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
             return fn(*args, **kwargs)
         except SemisubError as exc:
             _fail(str(exc).splitlines()[0])
+        except OSError as exc:  # a file the run could not write or read, stdout full, …
+            where = f" {str(exc.filename)!r}" if getattr(exc, "filename", None) else ""
+            _fail(f"{exc.strerror or type(exc).__name__}{':' if where else ''}{where}")
         except KeyboardInterrupt:
             err.print("semisub: interrupted; no partial output was kept")
             raise typer.Exit(130) from None
@@ -274,6 +278,7 @@ def run(
     from .results.job import STEPS, run_job
 
     cfg = _load(config, set_)
+    check_output_folder(out_dir)  # before any computation
     with _step_progress("semisub run", STEPS) as step:
         summary = run_job(cfg, out_dir, step, figures=not no_figures)
     claims = summary["run"]["claims"]
@@ -302,6 +307,7 @@ def hydro(
     from .results.hydro_report import comparison_table, plot_comparison, render_hydro_report
 
     cfg = _load(config, set_)
+    check_output_folder(out_dir)  # before any computation
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
@@ -358,6 +364,7 @@ def evaluate(
     from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     cfg = _load(config, set_)
+    check_output_folder(out_dir)  # before any computation
     steps = ("segment designs", "truth plant", "uncontrolled", "single segment", "all segments", "lqg", "metrics")
     with _step_progress("semisub evaluate", steps, transient=True) as step:
         e = run_evaluation(cfg, step)
@@ -399,9 +406,17 @@ def _configure_process() -> None:
     logging.root.setLevel(logging.WARNING)
 
 
+def _terminate(signum, _frame) -> None:
+    """SIGTERM is handled like Ctrl-C: staging is dropped, the old output kept."""
+    raise KeyboardInterrupt
+
+
 def main() -> None:
     """Console entry point."""
+    import signal
+
     _configure_process()
+    signal.signal(signal.SIGTERM, _terminate)
     app()
 
 

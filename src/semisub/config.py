@@ -9,6 +9,7 @@ can be overridden with a dotted path, ``--set sea.segment=3`` on the command lin
 from __future__ import annotations
 
 import copy
+import json
 import math
 import tomllib
 from pathlib import Path
@@ -30,8 +31,37 @@ from .settings import (
 )
 
 
+def _is_number_field(annotation: Any) -> bool:
+    """True for float/int fields (also inside Optional or tuples), which must not take booleans."""
+    import typing
+
+    if annotation in (float, int):
+        return True
+    return any(_is_number_field(a) for a in typing.get_args(annotation) if a is not type(None))
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_booleans_for_numbers(cls, data: Any) -> Any:
+        """TOML ``true`` is not a number: pydantic would read it as 1 (``elements = true``)."""
+        if isinstance(data, dict):
+            for name, field in cls.model_fields.items():
+                value = data.get(name)
+                values = value if isinstance(value, (list, tuple)) else [value]
+                if _is_number_field(field.annotation) and any(isinstance(v, bool) for v in values):
+                    shown = json.dumps(value)
+                    raise ValueError(f"{cls._section_key()}{name} = {shown} is not allowed: must be a number")
+        return data
+
+    @classmethod
+    def _section_key(cls) -> str:
+        for key, model in SECTIONS.items():
+            if model is cls:
+                return f"{key}."
+        return ""
 
 
 class SeaConfig(_Section):
@@ -40,14 +70,14 @@ class SeaConfig(_Section):
     spectrum: Literal["bretschneider", "pierson_moskowitz", "jonswap"] = "bretschneider"
     convention: Literal["dissertation", "standard"] = "dissertation"
     significant_wave_height: float = Field(4.0, gt=0, le=30)
-    period: float | None = Field(None, gt=0, le=40)
-    peak_period: float | None = Field(None, gt=0, le=40)
+    period: float | None = Field(None, ge=1, le=40)
+    peak_period: float | None = Field(None, ge=1, le=40)
     peak_enhancement: float = Field(3.3, ge=1, le=10)
     segments: int = Field(6, ge=1, le=1000)
     segment: int = Field(2, ge=1)
     partition: Literal["equal_energy", "equal_frequency"] = "equal_energy"
     frequency_range: tuple[float, float] | None = None
-    seed: int = Field(20261212, ge=0)
+    seed: int = Field(20261212, ge=0, le=2**63 - 1)
 
     @model_validator(mode="after")
     def _segment_in_range(self) -> "SeaConfig":
@@ -72,8 +102,8 @@ class HydrodynamicsConfig(_Section):
     source: Literal["fitted", "bem", "file"] = "fitted"
     file: str | None = None
     water_depth: float = Field(100.0, gt=0, le=12000)
-    water_density: float = Field(1025.0, gt=0)
-    gravity: float = Field(9.81, gt=0)
+    water_density: float = Field(1025.0, ge=500, le=2000)
+    gravity: float = Field(9.81, ge=1, le=30)
     bem_panel_size: float = Field(4.0, gt=0, le=100)
     bem_frequencies: tuple[float, float, int] = (0.1, 2.0, 39)
     bem_mesh_file: str | None = None
@@ -92,15 +122,15 @@ class HydrodynamicsConfig(_Section):
 class PlatformConfig(_Section):
     """Rigid platform (Table 5.1): mass properties about the centre of mass O."""
 
-    mass: float = Field(1.1e8, gt=0)
-    upper_diameter: float = Field(32.0, gt=0)
-    lower_diameter: float = Field(52.0, gt=0)
-    upper_draft: float = Field(15.0, gt=0)
-    lower_height: float = Field(44.0, gt=0)
-    center_of_gravity_above_base: float = Field(23.0, ge=0)
-    roll_inertia: float = Field(4.3e10, gt=0)
-    pitch_inertia: float = Field(4.3e10, gt=0)
-    yaw_inertia: float = Field(2.6e10, gt=0)
+    mass: float = Field(1.1e8, gt=0, le=1e12)
+    upper_diameter: float = Field(32.0, gt=0, le=1000)
+    lower_diameter: float = Field(52.0, gt=0, le=1000)
+    upper_draft: float = Field(15.0, gt=0, le=1000)
+    lower_height: float = Field(44.0, gt=0, le=1000)
+    center_of_gravity_above_base: float = Field(23.0, ge=0, le=1000)
+    roll_inertia: float = Field(4.3e10, gt=0, le=1e18)
+    pitch_inertia: float = Field(4.3e10, gt=0, le=1e18)
+    yaw_inertia: float = Field(2.6e10, gt=0, le=1e18)
     dofs: tuple[str, ...] = ("surge", "pitch")
 
     @field_validator("dofs")
@@ -122,12 +152,12 @@ class SuperstructureConfig(_Section):
     """Flexible cantilever (Section 5.2, Table 5.1)."""
 
     elements: int = Field(4, ge=1, le=500)
-    length: float = Field(10.0, gt=0)
-    youngs_modulus: float = Field(1.718e11, gt=0)
-    section_width: float = Field(0.05, gt=0)
-    section_depth: float = Field(0.1, gt=0)
-    second_moment_of_area: float | None = Field(None, gt=0)
-    mass_per_length: float = Field(39.3, gt=0)
+    length: float = Field(10.0, gt=0, le=1000)
+    youngs_modulus: float = Field(1.718e11, ge=1e6, le=1e13)
+    section_width: float = Field(0.05, gt=0, le=100)
+    section_depth: float = Field(0.1, gt=0, le=100)
+    second_moment_of_area: float | None = Field(None, gt=0, le=1e4)
+    mass_per_length: float = Field(39.3, gt=0, le=1e7)
     mount_height: float = Field(46.0, ge=-1000, le=1000)
     mass_matrix: Literal["consistent", "dissertation"] = "consistent"
 
@@ -274,8 +304,8 @@ class EvaluationConfig(_Section):
     radiation_order: int = Field(16, ge=1, le=40)
     duration: float = Field(300.0, gt=0, le=1e5)
     time_step: float = Field(0.02, gt=0, le=10)
-    lqr_control_weight: float = Field(1e3, gt=0)
-    seed: int = Field(7, ge=0)
+    lqr_control_weight: float = Field(1e3, ge=1e-12, le=1e12)
+    seed: int = Field(7, ge=0, le=2**63 - 1)
     segment_overrides: tuple[SegmentOverrideConfig, ...] = ()
 
 
@@ -326,6 +356,12 @@ class Config(_Section):
     evaluation: EvaluationConfig = EvaluationConfig()
 
 
+MIN_STEPS = 10
+"""Fewest samples a simulated record may have (RMS, maxima and the report need a record)."""
+MAX_STEPS = 2_000_000
+"""Most samples a simulated record may have (about 0.6 GiB per 40 recorded signals)."""
+
+
 def _model_dofs(cfg: "Config") -> list[str]:
     """The DOF names the configured model will have (rigid DOFs kept, then q1 … q2n)."""
     return list(cfg.platform.dofs) + [f"q{k}" for k in range(1, 2 * cfg.superstructure.elements + 1)]
@@ -346,8 +382,13 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         out.append(f"platform.upper_diameter = {cfg.platform.upper_diameter} is not allowed: must not exceed "
                    f"platform.lower_diameter = {cfg.platform.lower_diameter} (an upper cylinder on a lower one)")
     for key, step, length in (("simulation", sim.time_step, sim.duration), ("evaluation", ev.time_step, ev.duration)):
-        if step >= length:
-            out.append(f"{key}.time_step = {step} is not allowed: must be shorter than {key}.duration = {length}")
+        if length < MIN_STEPS * step:
+            out.append(f"{key}.duration = {length} is not allowed: it must hold at least {MIN_STEPS} samples of "
+                       f"{key}.time_step = {step} s (≥ {MIN_STEPS * step:g} s)")
+        elif length / step > MAX_STEPS:
+            out.append(f"{key}.duration / {key}.time_step = {length / step:.3g} samples is not allowed: at most "
+                       f"{MAX_STEPS:.0e} (a record of that length needs {length / step * 8 * 40 / 2**30:.3g} GiB "
+                       "or more)")
     dofs = _model_dofs(cfg)
     for key, names in (("observer.sensors", cfg.observer.sensors), ("control.actuators", cfg.control.actuators)):
         unknown = [d for d in names if d not in dofs]
@@ -440,14 +481,29 @@ def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
     if msg.startswith("Value error, "):
         return msg[len("Value error, "):]
     if e["type"] == "extra_forbidden":
-        section = e["loc"][0] if len(e["loc"]) > 1 else None
-        model = SECTIONS.get(str(section)) if section else Config
+        model = _model_at(e["loc"][:-1])
         allowed = ", ".join(model.model_fields) if model else ""
         return f"unknown config key {loc!r}: allowed keys here are {allowed}"
     value = e.get("input")
     if isinstance(value, dict):
         value = "{…}"
     return f"{loc} = {value!r} is not allowed: {msg[0].lower() + msg[1:]}"
+
+
+def _model_at(loc: tuple) -> type[BaseModel] | None:
+    """The pydantic model a validation location points into (``control.modes.0`` → ControlModeConfig)."""
+    import typing
+
+    model: type[BaseModel] | None = Config
+    for part in loc:
+        if model is None or isinstance(part, int):
+            continue
+        field = model.model_fields.get(str(part))
+        if field is None:
+            return model
+        candidates = [field.annotation, *typing.get_args(field.annotation)]
+        model = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
+    return model
 
 
 def config_from_dict(data: dict[str, Any]) -> Config:
@@ -478,8 +534,14 @@ def read_toml(path: str | Path) -> dict[str, Any]:
             return tomllib.load(fh)
     except FileNotFoundError:
         raise ConfigError(f"config file {str(p)!r} does not exist") from None
+    except IsADirectoryError:
+        raise ConfigError(f"config file {str(p)!r} is a directory: give a TOML file") from None
+    except PermissionError:
+        raise ConfigError(f"config file {str(p)!r} is not readable (permission denied)") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {str(p)!r} is not UTF-8 text (byte {exc.start}): TOML must be UTF-8") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"config file {str(p)!r} is not valid TOML: {exc}") from None
+        raise ConfigError(f"config file {str(p)!r} is not valid TOML: {str(exc).splitlines()[0]}") from None
 
 
 def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> Config:

@@ -40,6 +40,10 @@ class DesignError(SemisubError, ValueError):
     """A controller or observer design request cannot be met."""
 
 
+class OutputError(SemisubError, OSError):
+    """An output path that cannot be written (checked before any computation)."""
+
+
 class SimulationError(SemisubError, ValueError):
     """A simulation parameter is invalid (sampling interval, integrator, duration)."""
 

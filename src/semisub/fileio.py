@@ -15,16 +15,63 @@ from pathlib import Path
 from typing import Any
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_stale_staging(path: str | os.PathLike) -> list[Path]:
+    """Remove the hidden staging entries (``.NAME.PID.*.part`` / ``.old``) that a killed run of
+    another, no longer running process left beside ``path``; return what was removed."""
+    p = Path(path)
+    removed = []
+    if not p.parent.is_dir():
+        return removed
+    for entry in p.parent.glob(f".{p.name}.*"):
+        parts = entry.name[len(p.name) + 2:].split(".")
+        if len(parts) < 2 or not parts[0].isdigit() or parts[-1] not in ("part", "old"):
+            continue
+        if int(parts[0]) == os.getpid() or _pid_alive(int(parts[0])):
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry, onerror=_make_writable_and_retry)
+        else:
+            entry.unlink(missing_ok=True)
+        removed.append(entry)
+    return removed
+
+
+def _prefix(p: Path) -> str:
+    return f".{p.name}.{os.getpid()}."
+
+
 @contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` on success only."""
+    """Yield a temporary path beside ``path``; rename it onto ``path`` on success only.
+
+    The file gets the permissions a plain write would give (0666 less the umask), not
+    ``mkstemp``'s 0600; stale temporaries of killed runs are removed first.
+    """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".part", dir=p.parent)
+    remove_stale_staging(p)
+    fd, tmp = tempfile.mkstemp(prefix=_prefix(p), suffix=".part", dir=p.parent)
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         yield tmp_path
+        os.chmod(tmp_path, 0o666 & ~_umask())
         os.replace(tmp_path, p)
     finally:
         tmp_path.unlink(missing_ok=True)
@@ -56,23 +103,65 @@ def write_figure_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Pat
     return Path(path)
 
 
+def check_output_folder(path: str | os.PathLike) -> Path:
+    """Refuse, before any computation, an output folder that cannot be written or replaced.
+
+    Raises
+    ------
+    OutputError  one line naming the path and why.
+    """
+    from .errors import OutputError
+
+    dest = Path(path)
+    if dest.exists() and not dest.is_dir():
+        raise OutputError(f"--out {str(dest)!r} is not allowed: it exists and is not a folder")
+    parent = dest.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"--out {str(dest)!r} is not allowed: {str(parent)!r} is not writable")
+    return dest
+
+
 @contextmanager
 def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
-    """Build a directory's contents in a hidden sibling, then move each entry into place.
+    """Build a directory in a hidden sibling, then swap it for ``path`` as a whole.
 
-    Existing entries of the same name are replaced only once the whole build succeeded; on
-    failure or interrupt nothing under ``path`` changes.
+    The old folder (if any) is renamed aside, the new one renamed into place, and only then is
+    the old one deleted: a reader sees the old set or the new set, never a mix, whatever the
+    old folder contains (read-only entries included).  On failure or interrupt nothing under
+    ``path`` changes; staging left by a killed run is removed by the next one.
     """
-    dest = Path(path)
+    dest = check_output_folder(path)
     dest.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".part", dir=dest.parent))
+    remove_stale_staging(dest)
+    staging = Path(tempfile.mkdtemp(prefix=_prefix(dest), suffix=".part", dir=dest.parent))
     try:
         yield staging
-        dest.mkdir(parents=True, exist_ok=True)
-        for entry in staging.iterdir():
-            target = dest / entry.name
-            if target.is_dir() and not target.is_symlink():
-                shutil.rmtree(target)
-            os.replace(entry, target)
+        os.chmod(staging, 0o777 & ~_umask())
+        old = None
+        if dest.exists():
+            old = Path(tempfile.mkdtemp(prefix=_prefix(dest), suffix=".old", dir=dest.parent))
+            os.rmdir(old)
+            os.replace(dest, old)
+        try:
+            os.replace(staging, dest)
+        except OSError:
+            if old is not None:
+                os.replace(old, dest)
+            raise
+        if old is not None:
+            shutil.rmtree(old, onerror=_make_writable_and_retry)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _make_writable_and_retry(func, path, _exc) -> None:
+    """rmtree's error handler: a read-only entry in the old output is made writable, then removed."""
+    parent = os.path.dirname(path)
+    try:
+        os.chmod(parent, 0o700)
+        os.chmod(path, 0o700)
+        func(path)
+    except OSError:
+        pass  # left as a hidden .old entry; the next run removes it

@@ -91,6 +91,41 @@ def coupled_mass_matrix(platform: Platform, beam: BeamModel) -> NDArray[np.float
     return m
 
 
+MAGNITUDE_BOUND = 1e4
+"""Largest added-mass entry allowed, relative to the largest entry of the platform's mass matrix."""
+
+
+def _check_matrix(name: str, mat: NDArray, names: tuple[str, ...], w: float, *, semi_definite: bool = False,
+                  bound: float | None = None, bound_what: str = "") -> None:
+    """The same rules for every hydrodynamic matrix: symmetric (reciprocity; Eq. 2.41 needs it),
+    positive semi-definite where it must not be an energy source, and of a plausible size; the
+    refusal names the worst entry."""
+    top = max(float(np.max(np.abs(mat))), 1e-300)
+    diff = np.abs(mat - mat.T)
+    i, j = np.unravel_index(int(np.argmax(diff)), diff.shape)
+    if diff[i, j] / top > SYMMETRY_TOLERANCE:
+        raise ModelError(
+            f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric: entry ({names[i]}, {names[j]}) = "
+            f"{mat[i, j]:.6g} against ({names[j]}, {names[i]}) = {mat[j, i]:.6g} (relative asymmetry "
+            f"{diff[i, j] / top:.3g} > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric"
+        )
+    if semi_definite:
+        ev, vec = np.linalg.eigh(0.5 * (mat + mat.T))
+        if ev[0] < -SYMMETRY_TOLERANCE * top:
+            k = int(np.argmax(np.abs(vec[:, 0])))
+            raise ModelError(
+                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not positive semi-definite: eigenvalue "
+                f"{ev[0]:.6g}, mostly {names[k]} (diagonal {mat[k, k]:.6g}); a negative damping feeds energy "
+                "into the platform (an unstable open loop)"
+            )
+    if bound is not None and top > bound:
+        i, j = np.unravel_index(int(np.argmax(np.abs(mat))), mat.shape)
+        raise ModelError(
+            f"hydrodynamics.{name} at ω = {w:.6g} rad/s has entry ({names[i]}, {names[j]}) = {mat[i, j]:.6g}, "
+            f"more than {MAGNITUDE_BOUND:g} × {bound_what}: check the data's units"
+        )
+
+
 def equations_of_motion(
     platform: Platform, beam: BeamModel, hydro: Hydrodynamics, omega: float
 ) -> EquationsOfMotion:
@@ -134,13 +169,11 @@ def equations_of_motion(
                 f"hydrodynamics.{name} at ω = {w:.6g} rad/s contains NaN/inf: all "
                 "coefficients must be finite"
             )
-    for name, mat in (("added_mass", ma), ("radiation_damping", ca)):
-        asym = float(np.max(np.abs(mat - mat.T)) / max(np.max(np.abs(mat)), 1e-300))
-        if asym > SYMMETRY_TOLERANCE:
-            raise ModelError(
-                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric (relative asymmetry "
-                f"{asym:.3g} > {SYMMETRY_TOLERANCE:g}): reciprocity and Eq. (2.41) need it symmetric"
-            )
+    names = tuple(platform.dofs)
+    scale = float(np.max(np.abs(ms[:nr, :nr])))
+    _check_matrix("added_mass", ma, names, w, bound=MAGNITUDE_BOUND * scale, bound_what="the platform's own mass matrix")
+    _check_matrix("radiation_damping", ca, names, w, semi_definite=True)
+    _check_matrix("hydrostatic_stiffness", kr, names, w, semi_definite=False)
     ca = 0.5 * (ca + ca.T)
     mass = ms.copy()
     mass[:nr, :nr] += 0.5 * (ma + ma.T)

@@ -392,8 +392,22 @@ def _clean_for_netcdf(ds: xr.Dataset) -> xr.Dataset:
 REQUIRED = ("added_mass", "radiation_damping", "excitation_force", "hydrostatic_stiffness")
 
 
+def data_checksum(ds: xr.Dataset) -> str:
+    """SHA-256 of every numeric data variable of the dataset as stored (names, shapes, values)."""
+    h = hashlib.sha256()
+    for name in sorted(ds.data_vars):
+        values = np.asarray(ds[name].values)
+        if values.dtype.kind not in "biufc":
+            continue
+        h.update(name.encode())
+        h.update(str(values.shape).encode())
+        h.update(np.ascontiguousarray(values, dtype=np.complex128 if values.dtype.kind == "c" else np.float64).tobytes())
+    return h.hexdigest()
+
+
 def read_cache(path: Path, key: str) -> xr.Dataset | None:
-    """The cached Dataset if ``path`` holds a complete, finite result for ``key``; else None."""
+    """The cached Dataset if ``path`` holds a complete, finite result for ``key`` whose data
+    still match the checksum stored with them; else None (and one warning line)."""
     if not path.is_file():
         return None
     try:
@@ -404,6 +418,9 @@ def read_cache(path: Path, key: str) -> xr.Dataset | None:
         return None
     if ds.attrs.get("semisub_cache_key") != key:
         LOG.warning("BEM cache %s does not match this geometry/grid: recomputing", path)
+        return None
+    if ds.attrs.get("semisub_data_sha256") != data_checksum(ds):
+        LOG.warning("BEM cache %s fails its checksum (its data were changed since it was written): recomputing", path)
         return None
     for name in REQUIRED:
         if name not in ds or not np.all(np.isfinite(ds[name].values)):
@@ -448,7 +465,9 @@ def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float
     ds.attrs["semisub_cache_key"] = key
     ds.attrs["semisub_mesh_faces"] = report.faces
     if path is not None:
-        write_netcdf_atomic(_clean_for_netcdf(ds), path)
+        clean = _clean_for_netcdf(ds)
+        clean.attrs["semisub_data_sha256"] = data_checksum(clean)
+        write_netcdf_atomic(clean, path)
     return BemResult(ds, key, path, False, report)
 
 
