@@ -133,3 +133,29 @@ def test_unreadable_configuration_files_are_one_line(tmp_path):
     for path, needle in ((tmp_path, "is a directory"), (bad, "not UTF-8")):
         with pytest.raises(ConfigError, match=needle):
             load_config(path)
+
+
+def test_any_single_override_runs_or_is_refused_in_one_line():
+    """Issue 11's property: a --set of any key to any of {true, "x", -1, 0, 1e308, nan, [1], {}}
+    either designs (model + IMSC + observer, a short record) or is refused with one line naming
+    the key; every pair is tried (most are refused at load, so this takes about a second)."""
+    from semisub import design_segment, segment_model
+    from semisub.config import known_keys
+    from semisub.errors import SemisubError
+
+    values = ["true", '"x"', "-1", "0", "1e308", "nan", "[1]", "{}"]
+    designed = 0
+    for key in known_keys():
+        for value in values:
+            extra = [] if key == "simulation.duration" else ["simulation.duration=1"]
+            try:
+                cfg = load_config(EXAMPLE, [f"{key}={value}", *extra])
+            except ConfigError as exc:
+                assert "\n" not in str(exc) and key.split(".")[-1] in str(exc), (key, value, str(exc))
+                continue
+            try:
+                design_segment(segment_model(cfg))
+                designed += 1
+            except SemisubError as exc:
+                assert "\n" not in str(exc), (key, value, str(exc))
+    assert designed > 0
