@@ -293,3 +293,19 @@ def test_altered_but_finite_cache_fails_its_checksum_and_is_recomputed(tmp_path,
     a, b = again.dataset["added_mass"].values, first.dataset["added_mass"].values
     assert np.allclose(a, b, rtol=1e-5, atol=1e-6 * np.abs(b).max())  # the solver's own repeatability
     assert bem.bem_coefficients(mesh, grid, **kw).from_cache  # the rewritten cache is trusted again
+
+
+def test_json_stays_parseable_while_a_bem_solve_runs(tmp_path):
+    """Issue 11.4: with a cold cache the solve logs (Capytaine's warnings) go to stderr only."""
+    import json
+
+    proc = run("modes", str(EXAMPLE), "--json", "--set", "hydrodynamics.source=bem", "--set",
+               "hydrodynamics.bem_panel_size=10.0", "--set", "hydrodynamics.bem_frequencies=[0.3, 1.6, 3]",
+               "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"')
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["segment"] == 2
+
+
+def test_beam_element_counts_are_bounded_like_the_configuration():
+    proc = run("beam", str(EXAMPLE), "--elements", "3000")
+    assert proc.returncode == 2 and "1..500" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1

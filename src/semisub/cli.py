@@ -18,7 +18,7 @@ from rich.console import Console
 from rich.table import Table
 
 from .fileio import check_output_folder
-from .config import Config, load_config
+from .config import Config, SuperstructureConfig, load_config
 from .errors import SemisubError
 
 app = typer.Typer(
@@ -193,8 +193,11 @@ def beam(
         counts = [int(e) for e in elements.split(",") if e.strip()]
     except ValueError:
         _fail(f"--elements {elements!r} is not allowed: use comma-separated integers >= 1")
-    if not counts or min(counts) < 1 or count < 1:
-        _fail(f"--elements {elements!r} / --count {count} not allowed: integers >= 1")
+    top = SuperstructureConfig.model_fields["elements"].metadata
+    most = next(m.le for m in top if hasattr(m, "le"))
+    if not counts or min(counts) < 1 or max(counts) > most or count < 1 or count > 2 * min(counts):
+        _fail(f"--elements {elements!r} / --count {count} not allowed: element counts within 1..{most} "
+              "(superstructure.elements), count within 1..2 × the smallest")
     data = beam_convergence(cfg.superstructure, counts, count)
     if json_:
         _json(data)

@@ -356,6 +356,8 @@ class Config(_Section):
     evaluation: EvaluationConfig = EvaluationConfig()
 
 
+MAX_BEM_FREQUENCIES = 400
+"""Most BEM frequencies per solve (a 2 m mesh takes ~0.5 s per frequency here)."""
 MIN_STEPS = 10
 """Fewest samples a simulated record may have (RMS, maxima and the report need a record)."""
 MAX_STEPS = 2_000_000
@@ -375,9 +377,9 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         if not 0 <= lo < hi:
             out.append(f"sea.frequency_range = [{lo}, {hi}] is not allowed: use [min >= 0, max > min] in rad/s")
     w0, w1, count = hy.bem_frequencies
-    if not (w0 > 0 and (w1 > w0 and count >= 2 or w1 == w0 and count == 1)):
+    if not (w0 > 0 and (w1 > w0 and 2 <= count <= MAX_BEM_FREQUENCIES or w1 == w0 and count == 1)):
         out.append(f"hydrodynamics.bem_frequencies = [{w0}, {w1}, {count}] is not allowed: use "
-                   "[min > 0, max > min, count >= 2] (or [w, w, 1]) in rad/s")
+                   f"[min > 0, max > min, 2 <= count <= {MAX_BEM_FREQUENCIES}] (or [w, w, 1]) in rad/s")
     if cfg.platform.upper_diameter > cfg.platform.lower_diameter:
         out.append(f"platform.upper_diameter = {cfg.platform.upper_diameter} is not allowed: must not exceed "
                    f"platform.lower_diameter = {cfg.platform.lower_diameter} (an upper cylinder on a lower one)")
