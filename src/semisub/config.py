@@ -450,24 +450,28 @@ def _known_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
     return out
 
 
-def apply_overrides(raw: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
-    """Apply ``section.key=value`` overrides to a raw (unvalidated) config dict (a copy)."""
+def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--set") -> dict[str, Any]:
+    """Apply ``section.key=value`` overrides to a raw (unvalidated) config dict (a copy).
+
+    ``source`` names where the overrides came from in messages (``--set``, or e.g.
+    ``evaluation.segment_overrides.set``).
+    """
     data = copy.deepcopy(raw)
     for item in overrides:
         if "=" not in item:
-            raise ConfigError(f"--set {item!r} is not allowed: use section.key=value")
+            raise ConfigError(f"{source} {item!r} is not allowed: use section.key=value")
         path, text = item.split("=", 1)
         keys = path.strip().split(".")
         if len(keys) < 2 or keys[0] not in _top_level():
             raise ConfigError(
-                f"--set {path!r} is not a known key: use section.key with section one of "
+                f"{source} {path!r} is not a known key: use section.key with section one of "
                 f"{', '.join(_top_level())}"
             )
         node = data
         for k in keys[:-1]:
             node = node.setdefault(k, {})
             if not isinstance(node, dict):
-                raise ConfigError(f"--set {path!r}: {k!r} is not a section")
+                raise ConfigError(f"{source} {path!r}: {k!r} is not a section")
         node[keys[-1]] = _parse_value(text.strip())
     return data
 

@@ -223,7 +223,8 @@ def _segment_models(cfg: Config, segs: list[int], single: int) -> list[SegmentMo
     for s in segs:
         if s in overrides:
             try:
-                cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s]))
+                cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s],
+                                                          source="evaluation.segment_overrides.set"))
             except ConfigError as exc:
                 raise ConfigError(f"evaluation.segment_overrides (segment {s}): {exc}") from None
             models.append(segment_model(cfg_s, s))

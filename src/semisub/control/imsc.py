@@ -52,6 +52,9 @@ open-loop eigenvalue, so that one setting means the same in every segment and se
 Re λ_cl − Re λ_ol < 0) and ``added_damping_ratio`` (pairs, ζ_cl − ζ_ol > 0).
 """
 
+WEIGHT_RANGE = (1e-12, 1e15)
+"""Control weights whose Riccati solutions stay representable (1/R enters Eq. 4.48 squared)."""
+
 REAL_SETTINGS = ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "real_part_shift")
 PAIR_SETTINGS = ("weight", "target_real_part", "real_part_shift", "target_damping_ratio", "added_damping_ratio")
 
@@ -69,7 +72,8 @@ def mode_settings_error(label: str, values: Any) -> str | None:
     name, v = given[0], getattr(values, given[0])
     if not math.isfinite(v):
         return f"control mode {label}: {name} = {v!r} is not allowed: must be finite"
-    rules = {"weight": (v > 0, "must be > 0"),
+    rules = {"weight": (WEIGHT_RANGE[0] <= v <= WEIGHT_RANGE[1],
+                        f"must be within [{WEIGHT_RANGE[0]:g}, {WEIGHT_RANGE[1]:g}] (R* or R22 of Eqs. 4.35, 4.38)"),
              "closed_loop_eigenvalue": (v < 0, "must be < 0"),
              "target_real_part": (v < 0, "must be < 0"),
              "real_part_shift": (v < 0, "must be < 0 (left of the open loop)"),

@@ -41,7 +41,7 @@ def _check_finite(name: str, value: NDArray) -> NDArray:
     if not np.all(np.isfinite(value)):
         bad = np.argwhere(~np.isfinite(np.asarray(value)))
         raise HydrodynamicsError(
-            f"hydrodynamics.{name} contains NaN/inf at index {tuple(bad[0])}: "
+            f"hydrodynamics.{name} contains NaN/inf at index {tuple(int(i) for i in bad[0])}: "
             "all coefficients must be finite"
         )
     return value
