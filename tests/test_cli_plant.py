@@ -138,3 +138,18 @@ def test_mass_matrix_not_positive_definite_exits_2(tmp_path):
     proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=file", "--set", f'hydrodynamics.file="{path}"')
     assert proc.returncode == 2 and "not positive definite" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+
+
+def test_spectrum_plot_and_cache_dir_that_cannot_be_written_are_one_line(tmp_path):
+    """Issue 11's traceback items: `spectrum --plot` onto an existing directory, and a BEM cache
+    directory that is a file, end in one line and exit 2."""
+    target = tmp_path / "plot.png"
+    target.mkdir()
+    proc = run("spectrum", str(EXAMPLE), "--plot", str(target))
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    cache = tmp_path / "cache"
+    cache.write_text("not a folder")
+    proc = run("modes", str(EXAMPLE), "--set", "hydrodynamics.source=bem", "--set", "hydrodynamics.bem_panel_size=10.0",
+               "--set", "hydrodynamics.bem_frequencies=[0.3, 1.6, 3]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "hydrodynamics.bem_cache_dir" in proc.stderr.strip().splitlines()[-1] and "Solving" not in proc.stderr

@@ -64,6 +64,9 @@ def test_run_writes_every_output(run_dir):
     for n in (3, 5, 6, 7, 8):
         assert any(f.startswith(f"fig_5_{n}_") for f in figs), n
     assert "fig_3_2_partition.png" in figs
+    # estimates only at the DOFs the response figures show (not one figure per beam node)
+    assert {f for f in figs if f.startswith("estimate_")} == {
+        f"estimate_{d}_velocity.png" for d in ("surge", "pitch", "q1", "q2", "q5", "q6")}
     assert not [p for p in run_dir.parent.iterdir() if p.name.startswith(".")]
 
 

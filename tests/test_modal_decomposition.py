@@ -138,3 +138,14 @@ def test_nearly_repeated_eigenvalues_of_a_symmetric_platform(example_config):
     a = model.state_space.a
     assert np.abs(mb.x @ mb.lam @ mb.y.T - a).max() < 1e-10 * np.abs(a).max()
     assert ev.size == a.shape[0]
+
+
+def test_floating_point_overflow_in_the_model_is_refused(example_config):
+    """Issue 11.6, second half: a value past the configuration's bounds (here forced in without
+    validation) overflows; the model refuses it instead of returning wrong modes."""
+    from semisub import segment_model
+    from semisub.errors import ModelError
+
+    bad = example_config.model_copy(update={"platform": example_config.platform.model_copy(update={"mass": 1e308})})
+    with pytest.raises(ModelError, match="overflowed or produced an invalid number"):
+        segment_model(bad)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, SuperstructureConfig
 from .dynamics import EquationsOfMotion, StateSpace, equations_of_motion, state_space
-from .errors import ConfigError, keyed
+from .errors import ConfigError, ModelError, keyed
 from .hydro import FittedHydrodynamics, Hydrodynamics
 from .modal import ModalBasis, modal_basis
 from .sea import (
@@ -99,6 +99,8 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None)
             else bem.hull_mesh(geom, cfg.bem_panel_size))
     grid = bem.frequency_grid(*cfg.bem_frequencies)
     cache = Path(cfg.bem_cache_dir) if cfg.bem_cache_dir else bem.default_cache_dir()
+    if cache.exists() and not cache.is_dir():  # refused before the solve, not after it
+        raise ConfigError(f"hydrodynamics.bem_cache_dir = {str(cache)!r} is not allowed: it is a file, not a folder")
     return bem.bem_coefficients(mesh, grid, water_depth=cfg.water_depth, rho=cfg.water_density,
                                 g=cfg.gravity, rotation_center=geom.center_of_mass,
                                 mass=platform.mass, cache_dir=cache, progress=progress)
@@ -217,18 +219,27 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     -------
     SegmentModel
     """
-    spec = build_spectrum(cfg.sea)
-    part = build_partition(cfg.sea, spec)
-    i = cfg.sea.segment if segment is None else segment
-    with keyed(segment="sea.segment"):
-        _, _, omega, amp = part.segment(i)
-    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
-    _check_segment_frequency(cfg, hydro, i, omega)
-    platform = build_platform(cfg.platform)
-    beam = build_beam(cfg.superstructure)
-    with keyed(dofs="platform.dofs"):
-        eom = equations_of_motion(platform, beam, hydro, omega)
-    ss = state_space(eom)
-    basis = modal_basis(ss)
+    # Overflow or an invalid operation while building the model means an input outside the range
+    # where the numerics hold: refuse it rather than return wrong modes (issue 11).
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)  # a BEM solver keeps its own rules
+    try:
+        with np.errstate(over="raise", invalid="raise"):
+            spec = build_spectrum(cfg.sea)
+            part = build_partition(cfg.sea, spec)
+            i = cfg.sea.segment if segment is None else segment
+            with keyed(segment="sea.segment"):
+                _, _, omega, amp = part.segment(i)
+            _check_segment_frequency(cfg, hydro, i, omega)
+            platform = build_platform(cfg.platform)
+            beam = build_beam(cfg.superstructure)
+            with keyed(dofs="platform.dofs"):
+                eom = equations_of_motion(platform, beam, hydro, omega)
+            ss = state_space(eom)
+            basis = modal_basis(ss)
+    except FloatingPointError as exc:
+        raise ModelError(
+            f"the model of segment {segment or cfg.sea.segment} overflowed or produced an invalid number "
+            f"({exc}): an input is outside the range where the numerics hold (see docs/config.md)"
+        ) from None
     return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,
                         settings if settings is not None else cfg.case_settings())

@@ -29,7 +29,8 @@ STEPS = ("model and design", "scenario", "uncontrolled run", "controlled run", "
 def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
     """All PNGs: the partition (Fig. 3.2), the hydrodynamics (Figs. 5.3–5.8), the responses and
     control forces (Figs. 5.10–5.27 for the Chapter 5 model; the rigid DOFs and the beam's tip
-    and mid-length node otherwise) and estimated-against-measured velocities."""
+    and mid-length node otherwise) and estimated-against-measured velocities of the sensors at
+    those DOFs."""
     from .plots import plot_estimate, plot_hydrodynamics, plot_partition, plot_time_history, save_figure
 
     d = result.design
@@ -57,7 +58,10 @@ def write_figures(result: SimulationResult, folder: Path) -> list[Path]:
         out.append(save_figure(plot_time_history(
             t, None, result.control_force[k], f"Fig. {fig}: {title}" if fig else title,
             f"F_c,{dof} [{force_unit(dof)}]"), folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
+    shown = {dof for _, dof, _ in response_quantities(m)}
     for k, s in enumerate(d.observer.sensors):
+        if s not in shown:
+            continue  # one figure per shown DOF: at 500 elements there would be 1,002
         out.append(save_figure(plot_estimate(t, result.measured[k], result.estimated_measurement[k],
                                              f"Measured and estimated {s} velocity (controlled run)",
                                              f"{s} velocity [{velocity_unit(s)}]"),
