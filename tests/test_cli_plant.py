@@ -153,3 +153,18 @@ def test_spectrum_plot_and_cache_dir_that_cannot_be_written_are_one_line(tmp_pat
                "--set", "hydrodynamics.bem_frequencies=[0.3, 1.6, 3]", "--set", f'hydrodynamics.bem_cache_dir="{cache}"')
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
     assert "hydrodynamics.bem_cache_dir" in proc.stderr.strip().splitlines()[-1] and "Solving" not in proc.stderr
+
+
+def test_full_stdout_is_one_line_and_exit_2():
+    """Issue 11: `> /dev/full` ends in one line on stderr, not a traceback."""
+    import os
+    import subprocess
+    import sys
+
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full here")
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "semisub.cli", "modes", str(EXAMPLE), "--json"],
+                              stdout=full, stderr=subprocess.PIPE, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "No space left" in proc.stderr

@@ -118,6 +118,7 @@ def test_cross_key_ranges_are_refused_when_loading_all_at_once(overrides, needle
     ("simulation.time_step=0.0001", "samples is not allowed"),
     ('control.modes=[{mode = "elastic 1", bogus = 1}]', "closed_loop_ratio"),
     ("hydrodynamics.bem_frequencies=[0.1, 2.0, 100000]", "count <= 400"),
+    ("hydrodynamics.bem_frequencies=[0.1, 2.0, 1]", "2 <= count"),
 ])
 def test_unphysical_or_mistyped_values_are_refused_at_load(override, needle):
     """Issue 11 items 6–8 and the message keys: booleans are not numbers, physical inputs are
