@@ -127,3 +127,49 @@ def test_bad_beam_input(kwargs, key):
     args.update(kwargs)
     with pytest.raises(ModelError, match=key):
         assemble_beam(**args)
+
+
+@pytest.mark.parametrize("model", ["modal", "rayleigh"])
+def test_structural_damping_gives_the_damping_ratio(model):
+    """The clamped beam with C_F: every mode (modal) or the first two (Rayleigh) decay with ζ;
+    checked on the eigenvalues of the first-order system (scipy), against ζ = −Re λ/|λ|."""
+    from scipy import linalg
+
+    from semisub.structure import assemble_beam
+
+    zeta = 0.02
+    b = assemble_beam(8, 10.0, 1.718e11 * 0.1 * 0.05**3 / 12, 39.3, 46.0, damping_ratio=zeta, damping_model=model)
+    n = b.mass.shape[0]
+    minv = linalg.inv(b.mass)
+    a = np.block([[-minv @ b.damping, -minv @ b.stiffness], [np.eye(n), np.zeros((n, n))]])
+    lam = linalg.eigvals(a)
+    lam = lam[lam.imag > 0]
+    lam = lam[np.argsort(np.abs(lam))]
+    ratios = -lam.real / np.abs(lam)
+    check = ratios if model == "modal" else ratios[:2]
+    assert np.allclose(check, zeta, rtol=1e-6)
+    assert np.allclose(b.damping, b.damping.T) and np.linalg.eigvalsh(b.damping).min() >= -1e-9 * np.abs(b.damping).max()
+    if model == "rayleigh":
+        assert np.all(ratios[2:] > zeta)  # the stiffness term over-damps the higher modes
+
+
+def test_zero_damping_keeps_the_dissertation_model(example_config):
+    from semisub import segment_model
+
+    m = segment_model(example_config)
+    assert m.beam.damping is None and np.all(m.eom.damping[2:, 2:] == 0)
+
+
+def test_configured_structural_damping_reaches_the_elastic_modes(example_config):
+    """superstructure.damping_ratio = 0.01: the coupled model's beam modes decay at about 1 %
+    (the platform coupling shifts them slightly), and the example still designs."""
+    from semisub import design_segment, load_config, segment_model
+
+    from .conftest import EXAMPLE
+
+    cfg = load_config(EXAMPLE, ["superstructure.damping_ratio=0.01", "simulation.duration=2"])
+    m = segment_model(cfg)
+    for k in (1, 2, 3):
+        mode = m.basis.mode("elastic", k)
+        assert mode.damping_ratio == pytest.approx(0.01, rel=0.05), k
+    design_segment(m)

@@ -160,6 +160,8 @@ class SuperstructureConfig(_Section):
     mass_per_length: float = Field(39.3, gt=0, le=1e7)
     mount_height: float = Field(46.0, ge=-1000, le=1000)
     mass_matrix: Literal["consistent", "dissertation"] = "consistent"
+    damping_ratio: float = Field(0.0, ge=0, lt=1)
+    damping_model: Literal["modal", "rayleigh"] = "modal"
 
     @property
     def area_moment(self) -> float:

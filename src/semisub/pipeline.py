@@ -37,7 +37,7 @@ BEM_KEYS = {"bem_panel_size": "hydrodynamics.bem_panel_size", "mesh_file": "hydr
             "bem_frequencies": "hydrodynamics.bem_frequencies", "water_depth": "hydrodynamics.water_depth",
             "upper_diameter": "platform.upper_diameter", "lower_diameter": "platform.lower_diameter"}
 BEAM_KEYS = {**{k: f"superstructure.{k}" for k in ("mass_matrix", "elements", "length", "mass_per_length",
-                                                    "mount_height")},
+                                                    "mount_height", "damping_ratio", "damping_model")},
              "bending_stiffness": "superstructure bending stiffness"}
 
 
@@ -163,7 +163,7 @@ def build_platform(cfg: PlatformConfig) -> Platform:
 def build_beam(cfg: SuperstructureConfig) -> BeamModel:
     """Finite-element cantilever of Section 5.2."""
     return assemble_beam(cfg.elements, cfg.length, cfg.bending_stiffness, cfg.mass_per_length,
-                         cfg.mount_height, cfg.mass_matrix)
+                         cfg.mount_height, cfg.mass_matrix, cfg.damping_ratio, cfg.damping_model)
 
 
 @dataclass(frozen=True)

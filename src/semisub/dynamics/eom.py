@@ -179,6 +179,8 @@ def equations_of_motion(
     mass[:nr, :nr] += 0.5 * (ma + ma.T)
     damping = np.zeros((n, n))
     damping[:nr, :nr] = ca
+    if beam.damping is not None:
+        damping[nr:, nr:] = beam.damping  # structural damping of the clamped beam (beyond the text)
     stiffness = np.zeros((n, n))
     stiffness[:nr, :nr] = kr
     stiffness[nr:, nr:] = beam.stiffness

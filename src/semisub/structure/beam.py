@@ -135,6 +135,8 @@ class BeamModel:
     bending_stiffness: float
     mass_per_length: float
     mount_height: float
+    damping: NDArray[np.float64] | None = None
+    """C_F, structural damping of the base-clamped beam (2n × 2n); None: undamped (Chapter 5)."""
 
     @property
     def total_mass(self) -> float:
@@ -149,6 +151,8 @@ def assemble_beam(
     mass_per_length: float,
     mount_height: float,
     mass_matrix: MassMatrixForm = "consistent",
+    damping_ratio: float = 0.0,
+    damping_model: str = "modal",
 ) -> BeamModel:
     """Assemble n Hermite-cubic elements of a base-clamped cantilever (Section 5.2).
 
@@ -166,6 +170,10 @@ def assemble_beam(
         z_E, height of the beam base above the centre of mass O [m].
     mass_matrix : {"consistent", "dissertation"}
         Element mass form, see :func:`element_mass`.
+    damping_ratio : float
+        ζ of the base-clamped beam's structural damping, in [0, 1) (beyond the text: 0 in
+        Chapter 5, so Table 5.2 is unchanged); see :func:`structural_damping`.
+    damping_model : {"modal", "rayleigh"}
     """
     if isinstance(elements, bool) or int(elements) != elements or elements < 1:
         raise ModelError(
@@ -200,9 +208,10 @@ def assemble_beam(
         phi[idx] += pe
         phit[idx] += element_rotation_coupling(mass_per_length, h, z_lower)
     keep = slice(0, ndof)  # drop the clamped base node (the last two DOFs)
+    m_f, k_f = mass[keep, keep], stiff[keep, keep]
     return BeamModel(
-        mass=mass[keep, keep],
-        stiffness=stiff[keep, keep],
+        mass=m_f,
+        stiffness=k_f,
         translation_coupling=phi[keep],
         rotation_coupling=phit[keep],
         dof_names=tuple(f"q{k}" for k in range(1, ndof + 1)),
@@ -211,7 +220,44 @@ def assemble_beam(
         bending_stiffness=float(bending_stiffness),
         mass_per_length=float(mass_per_length),
         mount_height=float(mount_height),
+        damping=structural_damping(m_f, k_f, damping_ratio, damping_model) if damping_ratio else None,
     )
+
+
+def structural_damping(mass: NDArray, stiffness: NDArray, damping_ratio: float,
+                       model: str = "modal") -> NDArray[np.float64]:
+    """Structural damping matrix C_F of the base-clamped beam for a damping ratio ζ.
+
+    ``"modal"``: every mode of ``K φ = ω² M φ`` (mass-normalised, ``ΦᵀMΦ = I``) gets ζ,
+    ``C = M Φ diag(2ζω) Φᵀ M`` (e.g. Chopra, *Dynamics of Structures*, §11.4).
+    ``"rayleigh"``: ``C = αM + βK`` with ζ at the first two modes, ``α = 2ζω₁ω₂/(ω₁+ω₂)``,
+    ``β = 2ζ/(ω₁+ω₂)`` (the other modes get ``(α/ω + βω)/2``).
+
+    Parameters
+    ----------
+    mass, stiffness : (2n, 2n)  φ̄ and K_F of the clamped beam.
+    damping_ratio : float  in [0, 1).
+    model : {"modal", "rayleigh"}
+
+    Returns
+    -------
+    (2n, 2n)  symmetric positive semi-definite.
+    """
+    from scipy import linalg
+
+    z = float(damping_ratio)
+    if not np.isfinite(z) or not 0.0 <= z < 1.0:
+        raise ModelError(f"damping_ratio = {damping_ratio!r} is not allowed: must be within [0, 1)")
+    if model not in ("modal", "rayleigh"):
+        raise ModelError(f"damping_model = {model!r} is not allowed: use modal or rayleigh")
+    w2, phi = linalg.eigh(stiffness, mass)
+    w = np.sqrt(np.maximum(w2, 0.0))
+    if model == "modal":
+        mp = mass @ phi
+        return mp @ np.diag(2.0 * z * w) @ mp.T
+    w1, w2_ = (w[0], w[1]) if w.size > 1 else (w[0], w[0])
+    alpha, beta = 2.0 * z * w1 * w2_ / (w1 + w2_), 2.0 * z / (w1 + w2_)
+    return alpha * mass + beta * stiffness
 
 
 CANTILEVER_BETA_L = (1.8751040687, 4.6940911330, 7.8547574382, 10.9955407349, 14.1371683910)

@@ -319,6 +319,10 @@ def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: Ra
     sel_r[:nr, :nr] = np.eye(nr)
     a[:n, n : 2 * n] = -minv @ stiff
     a[:n, 2 * n :] = -minv @ sel_r @ rad.c
+    if beam.damping is not None:  # structural damping of the tower/beam (superstructure.damping_ratio)
+        c_struct = np.zeros((n, n))
+        c_struct[nr:, nr:] = beam.damping
+        a[:n, :n] = -minv @ c_struct
     a[n : 2 * n, :n] = np.eye(n)
     a[2 * n :, :nr] = rad.b
     a[2 * n :, 2 * n :] = rad.a
