@@ -28,6 +28,7 @@ from .settings import (
     ScenarioSettings,
     SeaDescription,
     SimulationSettings,
+    dof_name_problems,
 )
 
 
@@ -395,10 +396,7 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                        "or more)")
     dofs = _model_dofs(cfg)
     for key, names in (("observer.sensors", cfg.observer.sensors), ("control.actuators", cfg.control.actuators)):
-        unknown = [d for d in names if d not in dofs]
-        if unknown:
-            out.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are "
-                       f"{dofs[0]} … {dofs[-1]} ({', '.join(dofs[:len(cfg.platform.dofs)])}, q1–q{len(dofs) - len(cfg.platform.dofs)})")
+        out += dof_name_problems(key, names, dofs)
     n_sensors = len(cfg.observer.sensors) or len(dofs)
     if cfg.observer.noise_rms and len(cfg.observer.noise_rms) != n_sensors:
         out.append(f"observer.noise_rms has {len(cfg.observer.noise_rms)} values: it needs one per sensor "

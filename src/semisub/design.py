@@ -20,6 +20,7 @@ from .errors import DesignError, SemisubError, keyed
 from .modal import Mode
 from .observer import ObserverDesign, ObserverOptions, design_observer
 from .pipeline import SegmentModel
+from .settings import dof_name_problems
 from .simulate import DiscreteSystem, closed_loop_system, observer_transition
 
 
@@ -100,12 +101,11 @@ def _as_key(message: str) -> str:
 
 @dataclass(frozen=True)
 class ResolvedCase:
-    """The case's settings checked against one model: modes resolved, targets absolute."""
+    """What the case's settings mean for one model, once checked: the sensors, and each
+    observer target as an absolute eigenvalue by mode index."""
 
-    requests: tuple
     sensors: tuple[str, ...]
-    observed_labels: tuple[str, ...]
-    targets: dict[str, complex]
+    targets: dict[int, complex]
 
 
 def _mode_list(model: SegmentModel) -> str:
@@ -161,42 +161,34 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
         except SemisubError as exc:
             problems.append(_as_key(str(exc)))
     for key, dofs in (("control.actuators", st.control.actuators), ("observer.sensors", st.observer.sensors)):
-        unknown = [d for d in dofs if d not in names]
-        if unknown:
-            problems.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are "
-                            f"{', '.join(names)}")
-        dups = sorted({d for d in dofs if list(dofs).count(d) > 1})
-        if dups:
-            problems.append(f"{key} lists {', '.join(map(repr, dups))} twice")
+        problems += dof_name_problems(key, dofs, names)
     observed = {m.index for m in (find(label, "observer.observed") for label in st.observer.observed) if m}
-    targets: dict[str, complex] = {}
+    targets: dict[int, complex] = {}
     for t, m in unique(st.observer.targets, "observer.targets"):
         if st.observer.observed and m.index not in observed:
             problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
                             f"{', '.join(st.observer.observed)} (or leave it empty: the controlled and targeted modes)")
             continue
         try:
-            targets[t.label] = t.resolve(m)
+            targets[m.index] = t.resolve(m)
         except SemisubError as exc:
             problems.append(_as_key(str(exc)))
     if problems:
         raise DesignError("; ".join(problems))
-    return ResolvedCase(tuple(st.control.requests), tuple(st.observer.sensors or names),
-                        tuple(st.observer.observed), targets)
+    return ResolvedCase(tuple(st.observer.sensors or names), targets)
 
 
 def _observed_modes(model: SegmentModel, imsc: ImscDesign, case: ResolvedCase) -> list[Mode]:
     """The configured observed modes, or the controlled modes, their partners and the targeted modes."""
-    if case.observed_labels:
-        return [_mode(model, lab) for lab in case.observed_labels]
+    if model.settings.observer.observed:
+        return [_mode(model, lab) for lab in model.settings.observer.observed]
     seen: dict[int, Mode] = {}
     for d in imsc.modes:
         seen[d.mode.index] = d.mode
         if d.partner is not None:
             seen[d.partner.index] = d.partner
-    for label in case.targets:
-        m = _mode(model, label)
-        seen[m.index] = m
+    for index in case.targets:
+        seen[index] = model.basis.modes[index]
     return [seen[k] for k in sorted(seen)]
 
 
@@ -250,12 +242,12 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
         noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
     ss = model.state_space
     with keyed(**{"actuator DOF": "control.actuators: DOF"}):
-        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(case.requests), st.control.actuators,
+        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(st.control.requests), st.control.actuators,
                            model.eom.dof_names)
     oc = st.observer
     sensors = case.sensors
     observed = _observed_modes(model, imsc, case)
-    targets = {_mode(model, label).index: value for label, value in case.targets.items()}
+    targets = case.targets
     weights = noise_rms
     if weights is None or not np.any(np.asarray(weights) > 0):
         weights = signal_rms

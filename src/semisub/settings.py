@@ -13,6 +13,23 @@ from dataclasses import dataclass, field
 from .control.imsc import ModeRequest
 
 
+def dof_name_problems(key: str, given: tuple[str, ...], dofs: tuple[str, ...] | list[str]) -> list[str]:
+    """Why a list of DOF names (sensors, actuators) does not fit a model's DOFs: unknown names and
+    duplicates, one line each (empty when it fits).  Used by the configuration (against the DOFs
+    the model will have) and by the design (against the model's own)."""
+    out = []
+    unknown = [d for d in given if d not in dofs]
+    if unknown:
+        rigid = [d for d in dofs if not (d.startswith("q") and d[1:].isdigit())]
+        beam = len(dofs) - len(rigid)
+        have = ", ".join(rigid + ([f"q1–q{beam}"] if beam else []))
+        out.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are {have}")
+    dups = sorted({d for d in given if list(given).count(d) > 1})
+    if dups:
+        out.append(f"{key} lists {', '.join(map(repr, dups))} twice")
+    return out
+
+
 @dataclass(frozen=True)
 class ControlSettings:
     """Which modes IMSC controls and how (Section 4.3), and the actuated DOFs.

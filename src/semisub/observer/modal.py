@@ -157,14 +157,10 @@ class _Sylvester:
         self.t, self.u = linalg.schur(lam.T, output="real")
         self.s, self.w = linalg.schur(f, output="real")
 
-    def solve(self, q: NDArray) -> NDArray:
-        x, scale, info = _TRSYL(self.t, self.s, self.u.T @ q @ self.w, trana="N", tranb="N", isgn=-1)
-        if info < 0:
-            raise np.linalg.LinAlgError("trsyl failed")
-        return self.u @ x @ self.w.T / scale
-
-    def solve_adjoint(self, q: NDArray) -> NDArray:
-        x, scale, info = _TRSYL(self.t, self.s, self.u.T @ q @ self.w, trana="T", tranb="T", isgn=-1)
+    def solve(self, q: NDArray, adjoint: bool = False) -> NDArray:
+        """V of ``Λᵀ V − V F = Q``, or (``adjoint``) Z of ``Λ Z − Z Fᵀ = Q``."""
+        trans = "T" if adjoint else "N"
+        x, scale, info = _TRSYL(self.t, self.s, self.u.T @ q @ self.w, trana=trans, tranb=trans, isgn=-1)
         if info < 0:
             raise np.linalg.LinAlgError("trsyl failed")
         return self.u @ x @ self.w.T / scale
@@ -196,7 +192,7 @@ def _sylvester_chain(h: NDArray, syl: _Sylvester, c: NDArray):
 
     def pullback(g_m: NDArray) -> NDArray:
         gv = g_m @ v_inv.T
-        return gv - c @ syl.solve_adjoint(m.T @ gv)
+        return gv - c @ syl.solve(m.T @ gv, adjoint=True)
 
     return m, pullback
 
@@ -450,18 +446,24 @@ class ObserverTarget:
                     f"ζ < 1 (open loop ζ = {-ol.real / wn if wn else 1.0:.6g})")
             t = complex(-zeta * wn, wn * np.sqrt(1 - zeta**2))
         t = complex(t.real, abs(t.imag) if mode.kind == "complex" else t.imag)
-        if mode.kind == "real" and t.imag != 0:
-            raise DesignError(f"observer target {self.label}: {what} is not allowed: the mode is real "
-                              f"(open loop {_cfmt(ol)} 1/s), its target must be real")
-        if mode.kind == "complex" and t.imag == 0:
-            raise DesignError(f"observer target {self.label}: {what} is not allowed: the mode is a pair "
-                              f"(open loop {_cfmt(ol)} 1/s), its target needs Im ≠ 0")
-        same = abs(t - ol) <= 1e-12 * max(1.0, abs(ol))
-        if t.real >= 0 and not same:
-            raise DesignError(
-                f"observer target {self.label}: {what} is not allowed: the open loop is {_cfmt(ol)} 1/s "
-                f"and an observer eigenvalue needs Re < 0 (shift Δre < {-ol.real:.6g})")
+        problem = _target_form_problem(mode, t)
+        if problem:
+            raise DesignError(f"observer target {self.label}: {what} is not allowed: {problem}")
         return t
+
+
+def _target_form_problem(mode: Mode, t: complex) -> str | None:
+    """Why ``t`` cannot be the observer eigenvalue of ``mode`` (its kind, or Re ≥ 0), or None;
+    keeping the open-loop value is always allowed."""
+    ol = complex(mode.eigenvalue)
+    if mode.kind == "real" and t.imag != 0:
+        return f"the mode is real (open loop {_cfmt(ol)} 1/s), its target must be real"
+    if mode.kind == "complex" and t.imag == 0:
+        return f"the mode is a pair (open loop {_cfmt(ol)} 1/s), its target needs Im ≠ 0"
+    if t.real >= 0 and abs(t - ol) > 1e-12 * max(1.0, abs(ol)):
+        return (f"the open loop is {_cfmt(ol)} 1/s and an observer eigenvalue needs Re < 0 (a negative "
+                f"real part; shift Δre < {-ol.real:.6g})")
+    return None
 
 
 def _cfmt(z: complex) -> str:
@@ -500,15 +502,9 @@ def _target_of(m: Mode, t: complex, unobservable: bool, sensors: tuple[str, ...]
             f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} cannot be placed: "
             f"the mode is unobservable from the sensors ({', '.join(sensors)})"
         )
-    if m.kind == "complex" and abs(t.imag) == 0:
-        raise DesignError(f"observer target for {m.label} must be a complex pair (Im ≠ 0), got {t}")
-    if m.kind == "real" and t.imag != 0:
-        raise DesignError(f"observer target for real mode {m.label} must be real, got {t}")
-    if t.real >= 0 and not same:
-        raise DesignError(
-            f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} is not allowed: "
-            "an observer eigenvalue must have a negative real part"
-        )
+    problem = _target_form_problem(m, t)
+    if problem:
+        raise DesignError(f"observer target {_cfmt(t)} for {m.label} is not allowed: {problem}")
     if m.kind == "complex":
         return [complex(t.real, abs(t.imag)), complex(t.real, -abs(t.imag))]
     return [t]
