@@ -310,6 +310,20 @@ class EvaluationConfig(_Section):
     lqr_control_weight: float = Field(1e3, ge=1e-12, le=1e12)
     seed: int = Field(7, ge=0, le=2**63 - 1)
     segment_overrides: tuple[SegmentOverrideConfig, ...] = ()
+    warmup: float = Field(0.0, ge=0, le=1e5)
+    """Start of the time-domain statistics [s] (the start-up transient is left out)."""
+    whole_sea_frequency: float | None = Field(None, gt=0)
+    """Frequency of the whole-sea design model [rad/s]; None: the resonance of its least-damped rigid pair."""
+    whole_sea_effort: float | None = Field(None, ge=1e-6, le=1e6)
+    """The whole-sea IMSC's effort scalar; None: the one that spends the single-segment IMSC's
+    RMS pitch moment (or its last rigid DOF's force), so the default comparison is at equal effort."""
+    h2_control_weight: float = Field(1.0, ge=1e-12, le=1e12)
+    """r of the H2 bound's weighting (responses over their uncontrolled RMS, forces over a reference)."""
+    shaping_resonators: int = Field(16, ge=2, le=64)
+    effort_points: int = Field(9, ge=0, le=200)
+    """Points of each strategy's effort sweep (0: no trade-off curves)."""
+    effort_range: tuple[float, float] = (0.01, 100.0)
+    """The effort scalar's range (multiplies every IMSC weight, or r of LQG and H2)."""
 
 
 class Config(_Section):
@@ -404,6 +418,14 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     lo, hi = ev.truth_frequency_range
     if not 0 < lo < hi:
         out.append(f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: use [min > 0, max > min] in rad/s")
+    elo, ehi = ev.effort_range
+    if not 0 < elo <= ehi:
+        out.append(f"evaluation.effort_range = [{elo}, {ehi}] is not allowed: use [min > 0, max ≥ min]")
+    if ev.effort_points == 1 or (ev.effort_points > 1 and elo == ehi):
+        out.append(f"evaluation.effort_points = {ev.effort_points} is not allowed with effort_range [{elo}, {ehi}]: "
+                   "a curve needs ≥ 2 points over a range with max > min (0: no curves)")
+    if ev.warmup >= ev.duration:
+        out.append(f"evaluation.warmup = {ev.warmup} is not allowed: must be < evaluation.duration = {ev.duration} s")
     segs = list(ev.segments) or list(range(1, sea.segments + 1))
     if len(set(segs)) != len(segs):
         out.append(f"evaluation.segments = {segs} lists a segment twice (overlapping bands)")

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .control import ImscDesign, design_imsc
+from .control.imsc import ModeRequest
 from .control.multisegment import SegmentController
 from .errors import DesignError, SemisubError, keyed
 from .modal import Mode
@@ -212,6 +213,34 @@ def _kalman_noise(model: SegmentModel, noise_rms: NDArray | None, n_sensors: int
     return q_v.T @ w_phys @ q_v, v
 
 
+def design_gains(model: SegmentModel, scale: float = 1.0, *, checked: bool = False,
+                 base: ImscDesign | None = None) -> ImscDesign:
+    """The IMSC gains alone (Eqs. 4.28–4.52) for ``model``'s controlled modes.
+
+    Parameters
+    ----------
+    model : SegmentModel
+    scale : float  every mode's weight (R* or R22) multiplied by it: the one effort scalar of a
+        trade-off sweep (> 1: less effort).  1 keeps the settings as they are.
+    checked : bool  the settings were already checked by :func:`resolve_case`.
+    base : ImscDesign or None  the unscaled design, if already computed (its weights are scaled).
+
+    Returns
+    -------
+    ImscDesign
+    """
+    st = model.settings
+    if not checked:
+        resolve_case(model)
+    requests = list(st.control.requests)
+    if scale != 1.0:
+        base = base if base is not None else design_gains(model, checked=True)
+        requests = [ModeRequest.of(d.mode.label, weight=d.weight * scale) for d in base.modes]
+    ss = model.state_space
+    with keyed(**{"actuator DOF": "control.actuators: DOF"}):
+        return design_imsc(model.basis, ss.a, ss.cholesky, requests, st.control.actuators, model.eom.dof_names)
+
+
 def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
                    signal_rms: NDArray | None = None) -> SegmentDesign:
     """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
@@ -240,10 +269,7 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
         if signal_rms is None:
             signal_rms = sensor_signal_rms(model)
         noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
-    ss = model.state_space
-    with keyed(**{"actuator DOF": "control.actuators: DOF"}):
-        imsc = design_imsc(model.basis, ss.a, ss.cholesky, list(st.control.requests), st.control.actuators,
-                           model.eom.dof_names)
+    imsc = design_gains(model, checked=True)
     oc = st.observer
     sensors = case.sensors
     observed = _observed_modes(model, imsc, case)

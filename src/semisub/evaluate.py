@@ -1,11 +1,21 @@
-"""Whole-spectrum evaluation on the independent truth plant (issue: all segments at once).
+"""Whole-sea evaluation on the independent truth plant.
 
-Four strategies on the same truth plant, the same irregular sea and the same noise draws:
-uncontrolled; single-segment IMSC (the dissertation's demonstration, unfiltered measurements);
-all-segment IMSC (band-pass filtered measurements, forces summed); and a centralised LQG
-baseline (LQR on the full state of a design model with the same actuators, a Kalman filter with
-the same sensors and noise).  For each: RMS and maximum of every DOF, RMS and peak control force
-and power, response spectra, and the stability margin of the closed loop.
+The strategies of :mod:`semisub.strategies` (single-segment, all-segment and whole-sea IMSC, a
+centralised LQG baseline and the H2 bound) on the same Cummins truth plant, the same irregular
+sea and the same noise draws, each judged two ways:
+
+* **time domain** at its default effort: the closed loop simulated over ``evaluation.duration``
+  (statistics after ``evaluation.warmup``): RMS and maximum of every DOF, RMS and peak force,
+  power, response spectra;
+* **frequency domain**: the exact steady-state RMS of the same loop from its transfer functions
+  over the sea's components and the sensors' noise (:mod:`semisub.simulate.frequency`), at the
+  default effort (checked against the time domain: ``time_to_frequency_ratio``) and over a sweep
+  of the effort scalar (the trade-off curves), compared at equal RMS pitch moment.
+
+An unmoored DOF's displacement is split into its wave-frequency part (a second-order high-pass
+at a quarter of the lowest sea frequency, realised on the measured velocity, so every controller
+can see it) and the drift (the rest), reported on its own.  The stability margin of every loop
+is the distance of its least stable eigenvalue from the unit circle, as a rate.
 """
 
 from __future__ import annotations
@@ -19,6 +29,7 @@ from numpy.typing import NDArray
 from scipy import linalg, signal
 
 from .config import Config
+from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from .control.multisegment import BandFilter, MultiSegmentController, build_controller, design_filter_bank
 from .design import SegmentDesign, design_segment
 from .errors import ConfigError, DesignError, keyed
@@ -27,7 +38,12 @@ from .pipeline import REMEDY, SegmentModel, build_beam, build_hydrodynamics, bui
 from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
 from .settings import CaseSettings
+from .sea.shaping import fit_shaping_filter
 from .simulate.discrete import DiscreteSystem, simulate_lti, zoh
+from .simulate.frequency import (mean_abs_product, noise_covariance, periodic_state, sinusoid_covariance,
+                                 sinusoid_response)
+from .strategies import (h2_bound_controller, h2_problem, imsc_controller, performance_rows,
+                         resonant_frequency, whole_sea_imsc)
 from .truth import TruthPlant, build_truth_plant
 from .truth.cummins import wave_forces
 
@@ -50,6 +66,8 @@ class Evaluation:
     wave_force: NDArray
     metrics: dict[str, Any]
     designs: tuple[SegmentDesign, ...] = ()
+    wave_frequency: dict[str, dict[str, NDArray]] | None = None
+    """Per strategy, each unmoored DOF's wave-frequency displacement (drift removed)."""
 
 
 def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings:
@@ -170,14 +188,11 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     # Effort weighted by the accelerations it causes, R = r M⁻¹: a newton on the 393 kg beam
     # costs what it does to the beam, not what it would do to the 1.1e8 kg platform.
     r = r_weight * linalg.inv(model.eom.mass) * dt
-    r = 0.5 * (r + r.T)
-    p = linalg.solve_discrete_are(phi, bd, q, r)
-    k = linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ phi)
+    k = lqr_gain(phi, bd, q, 0.5 * (r + r.T))
     nr = model.eom.n_rigid
     w = np.zeros((n, n))
     w[:nr, :nr] = np.diag(np.maximum(force_variance[:nr], 1.0) * period / dt)
     qn = bd @ w @ bd.T
-    qn = 0.5 * (qn + qn.T) + 1e-12 * np.abs(qn).max() * np.eye(2 * n)
     v = np.diag(np.maximum(noise_rms, 1e-12) ** 2)
     # Velocity sensors cannot see an unmoored DOF's position (eigenvalue 1 of Φ): a virtual,
     # infinitely noisy position measurement makes the Riccati equation solvable; its gain
@@ -186,11 +201,9 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     c_aug = np.vstack([c] + [x_of[n + j][None, :] for j in free])
     big = 1e6 * max(float(np.abs(np.diag(v)).max()), 1e-30)
     v_aug = linalg.block_diag(v, *[np.array([[big]]) for _ in free])
-    pk = linalg.solve_discrete_are(phi.T, c_aug.T, qn, v_aug)
-    l_full = phi @ pk @ c_aug.T @ linalg.inv(c_aug @ pk @ c_aug.T + v_aug)
-    l = l_full[:, : c.shape[0]]
+    l = kalman_predictor_gain(phi, c_aug, qn, v_aug)[:, : c.shape[0]]
     # x̂(k+1) = (Φ − B_d K − L C) x̂ + L w,  F = −K x̂   (x̂ in x = Lᵀx* coordinates)
-    return DiscreteSystem(phi - bd @ k - l @ c, l, -k, np.zeros((n, len(sensors))), dt)
+    return compensator(phi, bd, c, k, l, dt)
 
 
 def _controlled_segments(cfg: Config, partition) -> tuple[list[int], int]:
@@ -259,28 +272,6 @@ def _strategy_controllers(cfg: Config, part, segs: list[int], single: int, desig
     return allseg, single_ctrl, filters
 
 
-def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSystem], c_meas: NDArray,
-                    u: NDArray, n: int, duration: float, say: Progress):
-    """Simulate each controller closed on the truth plant; a fast-growing loop is only reported."""
-    disp, vel, force, margins, worst = {}, {}, {}, {}, {}
-    nx = truth_d.a.shape[0]
-    steps = u.shape[1]
-    for name, ctrl in controllers.items():
-        say(name.replace("_", " "))
-        cl = _closed_loop(truth_d, ctrl, c_meas)
-        margins[name], worst[name] = _margin(cl.a, truth_d.dt)
-        if margins[name] * duration < -5.0:
-            # A closed loop that grows by more than e⁵ over the run is reported, not simulated;
-            # a slower growth (undamped residual modes, growth times of days) is simulated and
-            # its margin reported as it is.
-            for rec in (disp, vel, force):
-                rec[name] = np.full((n, steps), np.nan)
-            continue
-        _, y = simulate_lti(cl, u)
-        disp[name], vel[name], force[name] = y[n : 2 * n], y[:n], y[nx : nx + n]
-    return disp, vel, force, margins, worst
-
-
 def _controller_metrics(allseg: MultiSegmentController, single_ctrl: MultiSegmentController,
                         filters: list[BandFilter], models: list[SegmentModel], names: tuple[str, ...],
                         sensors: tuple[str, ...], dt: float) -> dict[str, Any]:
@@ -311,8 +302,160 @@ def _controller_metrics(allseg: MultiSegmentController, single_ctrl: MultiSegmen
     return out
 
 
+def _augmented_truth(truth: TruthPlant, free: list[int], omega_c: float) -> tuple[NDArray, NDArray, dict[int, int]]:
+    """The truth plant with a wave-frequency filter on each unmoored DOF's velocity.
+
+    ``ÿ + √2 ω_c ẏ + ω_c² y = u̇_j`` gives ``ẏ = s²/(s² + √2 ω_c s + ω_c²) u_j``: the DOF's
+    displacement above ω_c (a second-order Butterworth high-pass), which velocity sensors can
+    see; what it removes from the displacement is the drift.  Returns A, B and the state row of
+    each filtered displacement.
+    """
+    nx, n = truth.a.shape[0], truth.n_dof
+    k = 2 * len(free)
+    a = np.zeros((nx + k, nx + k))
+    a[:nx, :nx] = truth.a
+    rows = {}
+    for i, j in enumerate(free):
+        r = nx + 2 * i
+        a[r, r + 1] = 1.0
+        a[r + 1, r] = -omega_c**2
+        a[r + 1, r + 1] = -np.sqrt(2) * omega_c
+        a[r + 1, j] = 1.0
+        rows[j] = r + 1
+    b = np.vstack([truth.b, np.zeros((k, n))])
+    return a, b, rows
+
+
+def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSystem], c_meas: NDArray,
+                    u: NDArray, duration: float, say: Progress, omega: NDArray,
+                    wave_phasors: NDArray) -> tuple[dict, dict, dict]:
+    """Simulate each controller closed on the truth plant from the sea's steady state (the
+    periodic solution under the wave force, :func:`periodic_state`); a fast-growing loop is only
+    reported.  Returns the truth states (nx, K) and control forces (N, K) of each strategy, and
+    the margins.
+    """
+    states, force, margins, worst = {}, {}, {}, {}
+    nx, n = truth_d.a.shape[0], truth_d.b.shape[1]
+    for name, ctrl in controllers.items():
+        say(f"{name.replace('_', ' ')} (time domain)")
+        cl = _closed_loop(truth_d, ctrl, c_meas)
+        margins[name], worst[name] = _margin(cl.a, truth_d.dt)
+        if margins[name] * duration < -5.0:
+            # A closed loop that grows by more than e⁵ over the run is reported, not simulated.
+            states[name] = np.full((nx, u.shape[1]), np.nan)
+            force[name] = np.full((n, u.shape[1]), np.nan)
+            continue
+        ell = cl.b.shape[1] - wave_phasors.shape[1]
+        s0 = periodic_state(cl, omega, np.hstack([wave_phasors, np.zeros((wave_phasors.shape[0], ell))]))
+        _, y = simulate_lti(cl, u, s0)
+        states[name], force[name] = y[:nx], y[nx : nx + n]
+    return states, force, (margins, worst)
+
+
+@dataclass(frozen=True)
+class _Loop:
+    """Everything the frequency-domain statistics need about the truth plant and the sea."""
+
+    truth_d: DiscreteSystem
+    c_meas: NDArray
+    omega: NDArray           # (C,) sea components
+    phasors: NDArray         # (C, N) complex wave force per component
+    noise_var: NDArray       # (ℓ,)
+    n: int
+    wf_rows: dict[int, int]
+    names: tuple[str, ...]
+    n_rigid: int
+    perf: list[tuple[str, int]]
+    effort_dofs: tuple[str, ...]
+
+    def statistics(self, ctrl: DiscreteSystem | None) -> dict[str, Any]:
+        """Exact steady-state RMS of every response, force and the mean power (frequency domain)."""
+        n, nx = self.n, self.truth_d.a.shape[0]
+        ell = self.c_meas.shape[0]
+        if ctrl is None:
+            sys = self.truth_d
+            cov = sinusoid_covariance(sinusoid_response(sys, self.omega, self.phasors))
+            cov = linalg.block_diag(cov, np.zeros((n, n)))
+            margin = _margin(sys.a, sys.dt)[0]
+        else:
+            sys = _closed_loop(self.truth_d, ctrl, self.c_meas)
+            wave = np.hstack([self.phasors, np.zeros((self.phasors.shape[0], ell))])
+            cov = sinusoid_covariance(sinusoid_response(sys, self.omega, wave))
+            sig = linalg.block_diag(np.zeros((n, n)), np.diag(self.noise_var))
+            cov = cov + noise_covariance(sys, sig)
+            margin = _margin(sys.a, sys.dt)[0]
+        sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        vel, frc = np.arange(n), nx + np.arange(n)
+        out = {
+            "stability_margin": margin,
+            "rms": {**{nm: float(sd[n + k]) for k, nm in enumerate(self.names)},
+                    **{f"{self.names[j]}_wave_frequency": float(sd[r]) for j, r in self.wf_rows.items()}},
+            "rms_velocity": {nm: float(sd[k]) for k, nm in enumerate(self.names)},
+            "force_rms": {nm: float(sd[nx + k]) for k, nm in enumerate(self.names)},
+            "power_mean": float(np.sum(mean_abs_product(cov, frc, vel))),
+        }
+        # the unmoored DOFs' total displacement includes the noise-driven drift: not stationary
+        for j in self.wf_rows:
+            out["rms"][self.names[j]] = None
+        out["performance"] = {q: float(sd[r]) for q, r in self.perf}
+        return out
+
+
+def _time_statistics(states: NDArray, force: NDArray, keep: NDArray, loop: _Loop) -> dict[str, Any]:
+    """The same quantities as :meth:`_Loop.statistics` from a simulated record (t ≥ warm-up)."""
+    n = loop.n
+    x, f = states[:, keep], force[:, keep]
+    rms = np.sqrt(np.mean(x**2, axis=1))
+    out = {"rms_wave_frequency": {f"{loop.names[j]}_wave_frequency": float(rms[r]) for j, r in loop.wf_rows.items()},
+           "drift_rms": {loop.names[j]: float(np.sqrt(np.mean((x[n + j] - x[r]) ** 2))) for j, r in loop.wf_rows.items()},
+           "performance": {q: float(rms[r]) for q, r in loop.perf},
+           "force_rms": {nm: float(v) for nm, v in zip(loop.names, np.sqrt(np.mean(f**2, axis=1)))}}
+    return out
+
+
+def _sweep(loop: _Loop, build: Callable[[float], DiscreteSystem], scales: NDArray) -> dict[str, Any]:
+    """Frequency-domain statistics of one strategy over its effort scalar."""
+    curve: dict[str, Any] = {"effort_scale": [], "stability_margin": [], "performance": {q: [] for q, _ in loop.perf},
+                             "force_rms": {d: [] for d in loop.effort_dofs}, "power_mean": []}
+    for sc in scales:
+        try:
+            st = loop.statistics(build(float(sc)))
+        except (DesignError, linalg.LinAlgError, ValueError):
+            continue
+        curve["effort_scale"].append(float(sc))
+        curve["stability_margin"].append(st["stability_margin"])
+        stable = st["stability_margin"] > 0
+        for q in curve["performance"]:
+            curve["performance"][q].append(st["performance"][q] if stable else None)
+        for d in curve["force_rms"]:
+            curve["force_rms"][d].append(st["force_rms"][d] if stable else None)
+        curve["power_mean"].append(st["power_mean"] if stable else None)
+    return curve
+
+
+def _force_centroids(freqs: NDArray, amps: NDArray, exc: NDArray, dofs) -> dict[str, float]:
+    """Centroid frequency ∫ω S_F dω / ∫S_F dω of the sea's force on each rigid DOF [rad/s]:
+    where a real (drift) mode's owner model is built."""
+    s = np.abs(exc) ** 2 * (amps**2)[:, None]
+    tot = s.sum(axis=0)
+    return {d: float((freqs @ s[:, k]) / tot[k]) if tot[k] > 0 else float(np.mean(freqs)) for k, d in enumerate(dofs)}
+
+
+def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
+    """Reference force per actuator for the H2 weighting: the RMS wave force on each rigid DOF,
+    and on a beam DOF the force that gives it the acceleration the first rigid DOF's wave force
+    gives the platform (M_jj/M_11 of it)."""
+    nr = truth.n_rigid
+    ref = np.empty(truth.n_dof)
+    ref[:nr] = np.maximum(wave_rms[:nr], 1e-12 * max(float(wave_rms[:nr].max()), 1.0))
+    diag = np.diag(truth.mass)
+    ref[nr:] = ref[0] * diag[nr:] / diag[0]
+    return ref
+
+
 def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
-    """Run the four strategies on the truth plant.
+    """Run every strategy on the truth plant: time domain at the default effort, frequency domain
+    at the default and over the effort sweep (module docstring).
 
     Parameters
     ----------
@@ -336,16 +479,25 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
     with keyed(order="evaluation.radiation_order"):
         truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
-    n = truth.n_dof
+    n, nr = truth.n_dof, truth.n_rigid
+    free = [j for j in range(nr) if not np.any(truth.stiffness[:, j])]
+    a_t, b_t, wf_rows = _augmented_truth(truth, free, freqs[0] / 4.0)
+    nx = a_t.shape[0]
     rng = np.random.default_rng(ev.seed)
     t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
-    fwave = wave_forces(hydro, platform.indices, n, freqs, amps, rng.uniform(0, 2 * np.pi, freqs.size), t)
+    keep = t >= ev.warmup
+    phases = rng.uniform(0, 2 * np.pi, freqs.size)
+    fwave = wave_forces(hydro, platform.indices, n, freqs, amps, phases, t)
     sensors = tuple(cfg.observer.sensors or truth.dof_names)
-    c_meas = _measurement_matrix(truth, sensors)
-    phi, gam = zoh(truth.a, dt)
-    truth_d = DiscreteSystem(phi, gam @ truth.b, np.eye(truth.a.shape[0]), np.zeros((truth.a.shape[0], n)), dt)
-    say("uncontrolled")
-    states_u, _ = simulate_lti(truth_d, fwave)
+    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
+    phi, gam = zoh(a_t, dt)
+    truth_d = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), dt)
+    exc = np.array([np.asarray(hydro.excitation(w))[platform.indices] for w in freqs])  # (C, nr)
+    # the time-domain force |X| a sin(ωt + ∠X + p) is Re(U e^{iωt}) with U = −i X a e^{ip}
+    start = np.zeros((freqs.size, n), complex)
+    start[:, :nr] = -1j * exc * (amps * np.exp(1j * phases))[:, None]
+    say("uncontrolled (time domain)")
+    states_u, _ = simulate_lti(truth_d, fwave, periodic_state(truth_d, freqs, start))
     clean_rms = np.sqrt(np.mean((c_meas @ states_u) ** 2, axis=1))
     noise_rms = noise_rms_rule(cfg.observer.noise_rms, cfg.observer.noise_fraction, sensors, clean_rms)
     noise = rng.standard_normal((len(sensors), t.size)) * noise_rms[:, None]
@@ -358,27 +510,190 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
             raise DesignError(f"segment {s} (Ω = {m.omega:.4g} rad/s): {exc}") from None
     allseg, single_ctrl, filters = _strategy_controllers(cfg, part, segs, single, designs, dt)
     k_single = segs.index(single)
-    lqg = lqg_controller(models[k_single], sensors, noise_rms, dt, ev.lqr_control_weight, np.var(fwave, axis=1),
-                         2 * np.pi / max(models[k_single].omega, 1e-6))
-    controllers = {"single_segment": single_ctrl.system, "all_segments": allseg.system, "lqg": lqg}
-    disp, vel, force, margins, worst = _run_strategies(truth_d, controllers, c_meas, np.vstack([fwave, noise]),
-                                                       n, ev.duration, say)
-    disp = {"uncontrolled": states_u[n : 2 * n], **disp}
-    vel = {"uncontrolled": states_u[:n], **vel}
+    say("sea force model")
+    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    with keyed(resonators="evaluation.shaping_resonators"):
+        shaping = fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, ev.shaping_resonators)
+    phasors = np.zeros((freqs.size, n), complex)
+    phasors[:, :nr] = exc * amps[:, None]
+    names = truth.dof_names
+    tip = "q1" if "q1" in names else None
+    perf = performance_rows(names, nr, free, wf_rows, tip)
+    effort_dofs = tuple(names[:nr])
+    loop = _Loop(truth_d, c_meas, freqs, phasors, noise_rms**2, n, wf_rows, names, nr, perf, effort_dofs)
+    say("whole-sea design")
+    ref = models[k_single]
+    settings = relative_settings(ref.settings, ref)
+    build = lambda w: replace(segment_model(cfg, single, omega=w), settings=settings)  # noqa: E731
+    lo, hi = hydro.frequency_range
+    if ev.whole_sea_frequency is not None:
+        ws_model = build(ev.whole_sea_frequency)
+    else:
+        ws_model, _ = resonant_frequency(build, ref.omega, lo, hi)
+    centroid = _force_centroids(freqs, amps, exc, platform.dofs)
+    owner = lambda label: build(float(np.clip(centroid[ws_model.basis.find(label).dominant_dof], lo, hi)))  # noqa: E731
+    try:
+        whole = whole_sea_imsc(ws_model, owner, shaping, noise_rms, clean_rms, dt)
+    except DesignError as exc:
+        raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc}") from None
+    lqg = lambda sc: lqg_controller(ref, sensors, noise_rms, dt, ev.lqr_control_weight * sc,  # noqa: E731
+                                    np.var(fwave, axis=1), 2 * np.pi / max(ref.omega, 1e-6))
+    say("uncontrolled (frequency domain)")
+    unc = loop.statistics(None)
+    h2p = h2_problem(a_t, b_t, nr, shaping, c_meas, noise_rms,
+                     np.eye(nx)[[r for _, r in perf]], np.array([unc["performance"][q] for q, _ in perf]),
+                     _force_reference(truth, np.sqrt(np.var(fwave, axis=1))), ev.h2_control_weight)
+    integ = cfg.simulation.integrator
+    one = [BandFilter(single, 0.0, float("inf"), "allpass", None)]
+    builders: dict[str, Callable[[float], DiscreteSystem]] = {
+        "single_segment": lambda sc: imsc_controller([designs[k_single]], one, dt, integ, sc).system,
+        "all_segments": lambda sc: imsc_controller(designs, filters, dt, integ, sc).system,
+        "whole_sea": whole.controller,
+        "lqg": lqg,
+        "h2": lambda sc: h2_bound_controller(h2p, dt, sc),
+    }
+    effort_dof = "pitch" if "pitch" in effort_dofs else effort_dofs[-1]
+    say("single segment (frequency domain)")
+    fd = {"uncontrolled": unc, "single_segment": loop.statistics(single_ctrl.system)}
+    reference = fd["single_segment"]["force_rms"][effort_dof]
+    defaults = {k: 1.0 for k in builders}
+    if ev.whole_sea_effort is not None:
+        defaults["whole_sea"] = ev.whole_sea_effort
+    else:  # the default whole-sea effort spends the single segment's RMS force on the effort DOF
+        say("whole sea: matching the single segment's effort")
+        matched = match_effort(loop, builders["whole_sea"], effort_dof, reference)
+        if matched is None:
+            raise DesignError(
+                f"the whole-sea IMSC cannot reach the single-segment IMSC's RMS {effort_dof} force "
+                f"{reference:.4g} within effort scales 1e-4 … 1e4: set evaluation.whole_sea_effort")
+        defaults["whole_sea"] = matched[0]
+    controllers = {k: (single_ctrl.system if k == "single_segment" else allseg.system if k == "all_segments"
+                       else b(defaults[k])) for k, b in builders.items()}
+    states, force, (margins, worst) = _run_strategies(truth_d, controllers, c_meas, np.vstack([fwave, noise]),
+                                                      ev.duration, say, freqs, start)
+    states = {"uncontrolled": states_u, **states}
     force = {"uncontrolled": np.zeros((n, t.size)), **force}
-    margins["uncontrolled"], worst["uncontrolled"] = _margin(truth_d.a, dt)
-    margins = {"uncontrolled": margins.pop("uncontrolled"), **margins}
+    margins = {"uncontrolled": _margin(truth_d.a, dt)[0], **margins}
+    worst = {"uncontrolled": _margin(truth_d.a, dt)[1], **worst}
     say("metrics")
-    metrics = _metrics(t, truth.dof_names, disp, vel, force, margins, dt)
+    metrics = _metrics(t[keep], names, {k: v[n : 2 * n, keep] for k, v in states.items()},
+                       {k: v[:n, keep] for k, v in states.items()}, {k: v[:, keep] for k, v in force.items()},
+                       margins, dt)
+    for name, ctrl in controllers.items():
+        if name not in fd:
+            say(f"{name.replace('_', ' ')} (frequency domain)")
+            fd[name] = loop.statistics(ctrl)
+    for name, rec in metrics["strategies"].items():
+        td = _time_statistics(states[name], force[name], keep, loop)
+        rec.update(effort_scale=defaults.get(name), drift_rms=td["drift_rms"],
+                   rms_wave_frequency=td["rms_wave_frequency"], frequency_domain=fd[name],
+                   time_to_frequency_ratio={q: (td["performance"][q] / fd[name]["performance"][q]
+                                                if fd[name]["performance"][q] > 0 else None) for q, _ in perf})
+        rec["frequency_domain"]["rms_reduction"] = {
+            q: 1 - fd[name]["performance"][q] / unc["performance"][q] for q, _ in perf}
+    scales = np.geomspace(ev.effort_range[0], ev.effort_range[1], ev.effort_points) if ev.effort_points else np.array([])
+    curves = {}
+    for name, b in builders.items():
+        say(f"{name.replace('_', ' ')} trade-off ({len(scales)} efforts)")
+        curves[name] = _sweep(loop, b, scales)
+    metrics["tradeoff"] = curves
+    say("equal effort")
+    metrics["equal_effort"] = _equal_effort(loop, builders, curves, defaults, fd, effort_dof, reference)
     metrics["radiation_fit"] = {"order": truth.radiation.order, "r2_kernel": truth.radiation.r2_kernel,
                                 "r2_damping": truth.radiation.r2_damping,
                                 "r2_added_mass": truth.radiation.r2_added_mass}
-    metrics.update(_controller_metrics(allseg, single_ctrl, filters, models, truth.dof_names, sensors, dt))
-    metrics["least_stable_frequency"] = {"uncontrolled": worst.pop("uncontrolled"), **worst}
+    metrics["shaping_filter"] = {"resonators": int(shaping.centres.size), "states": shaping.order,
+                                 "band": [float(shaping.centres[0]), float(shaping.centres[-1])],
+                                 "variance_ratio": dict(zip(effort_dofs, map(float, shaping.variance_ratio))),
+                                 "r2_density": dict(zip(effort_dofs, map(float, shaping.r2)))}
+    metrics["whole_sea"] = {"omega": whole.omega, "owners": whole.owners(),
+                            "controller_states": int(controllers["whole_sea"].a.shape[0]),
+                            "closed_loop": {d.mode.label: [d.closed_loop.real, abs(d.closed_loop.imag)]
+                                            for _, imsc in whole.parts for d in imsc.modes}}
+    metrics["statistics_window"] = {"warmup": ev.warmup, "length": float(t[keep][-1] - t[keep][0]),
+                                    "difference_period": float(2 * np.pi / dw)}
+    metrics["wave_frequency_cutoff"] = float(freqs[0] / 4.0)
+    metrics["structural_damping_ratio"] = cfg.superstructure.damping_ratio
+    metrics.update(_controller_metrics(allseg, single_ctrl, filters, models, names, sensors, dt))
+    metrics["least_stable_frequency"] = worst
     metrics["segments"] = segs
     metrics["single_segment"] = single
-    return Evaluation(t, truth.dof_names, disp, vel, force, margins, allseg, truth, freqs, fwave, metrics,
-                      tuple(designs))
+    return Evaluation(t, names, {k: v[n : 2 * n] for k, v in states.items()}, {k: v[:n] for k, v in states.items()},
+                      force, margins, allseg, truth, freqs, fwave, metrics, tuple(designs),
+                      {k: {names[j]: v[r] for j, r in wf_rows.items()} for k, v in states.items()})
+
+
+def match_effort(loop: _Loop, build: Callable[[float], DiscreteSystem], dof: str, target: float,
+                 curve: dict[str, Any] | None = None) -> tuple[float, dict[str, Any]] | None:
+    """The effort scale at which a strategy's stable loop spends RMS force ``target`` on ``dof``,
+    and its frequency-domain statistics there (regula falsi on log scale, bracketed from the
+    sweep ``curve`` or by decades from 1); None if no stable scale in 1e-4 … 1e4 reaches it."""
+    cache: dict[float, dict[str, Any] | None] = {}
+
+    def stats(log_s: float) -> dict[str, Any] | None:
+        if log_s not in cache:
+            try:
+                st = loop.statistics(build(float(np.exp(log_s))))
+                cache[log_s] = st if st["stability_margin"] > 0 else None
+            except (DesignError, linalg.LinAlgError, ValueError):
+                cache[log_s] = None
+        return cache[log_s]
+
+    def g(log_s: float) -> float:
+        st = stats(log_s)
+        return np.nan if st is None else float(np.log(max(st["force_rms"][dof], 1e-300) / target))
+
+    points = sorted(np.log(curve["effort_scale"])) if curve and curve["effort_scale"] else list(np.log(10.0) * np.arange(-4, 5))
+    vals = [(x, g(x)) for x in points]
+    bracket = next(((a, b) for (a, ga), (b, gb) in zip(vals, vals[1:])
+                    if np.isfinite(ga) and np.isfinite(gb) and ga * gb <= 0), None)
+    if bracket is None:
+        return None
+    # Illinois (modified regula falsi) on log force against log scale, nearly a straight line:
+    # a few evaluations to 1e-4 in the force; an unstable scale inside the bracket ends it.
+    a, b = bracket
+    ga, gb = g(a), g(b)
+    x, gx = (a, ga) if abs(ga) <= abs(gb) else (b, gb)
+    side = 0
+    for _ in range(40):
+        if abs(gx) < 1e-4 or ga == gb:
+            break
+        x = (a * gb - b * ga) / (gb - ga)
+        gx = g(x)
+        if not np.isfinite(gx):
+            return None
+        if gx * gb < 0:
+            a, ga = b, gb
+            side = 0
+        else:
+            ga = ga / 2 if side == -1 else ga
+            side = -1
+        b, gb = x, gx
+    st = stats(x)
+    return (float(np.exp(x)), st) if st is not None else None
+
+
+def _equal_effort(loop: _Loop, builders: dict[str, Callable[[float], DiscreteSystem]], curves: dict,
+                  defaults: dict[str, float], fd: dict, dof: str, effort: float) -> dict[str, Any]:
+    """Each strategy at the single-segment IMSC's RMS force on the effort DOF (the pitch moment
+    where there is a pitch): its responses and their distance above the H2 bound."""
+    out: dict[str, Any] = {"dof": dof, "force_rms": effort, "reference": "single_segment", "strategies": {}}
+    for name, b in builders.items():
+        if name == "single_segment" or (name == "whole_sea" and name in fd and
+                                        abs(fd[name]["force_rms"][dof] / effort - 1) < 1e-3):
+            found = (defaults[name], fd[name])
+        else:
+            found = match_effort(loop, b, dof, effort, curves.get(name))
+        out["strategies"][name] = None if found is None else {
+            "effort_scale": found[0], "performance": found[1]["performance"],
+            "force_rms": found[1]["force_rms"], "power_mean": found[1]["power_mean"],
+            "stability_margin": found[1]["stability_margin"]}
+    bound = out["strategies"].get("h2")
+    for rec in out["strategies"].values():
+        if rec is not None:
+            rec["above_bound"] = {q: (v / bound["performance"][q] - 1 if bound and bound["performance"][q] > 0 else None)
+                                  for q, v in rec["performance"].items()}
+    return out
 
 
 def _metrics(t, names, disp, vel, force, margins, dt) -> dict[str, Any]:

@@ -206,7 +206,8 @@ def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, om
     )
 
 
-def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None) -> SegmentModel:
+def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None,
+                  omega: float | None = None) -> SegmentModel:
     """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
 
     Parameters
@@ -214,6 +215,9 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     cfg : Config
     segment : int or None  1-based segment of the partition.
     settings : CaseSettings or None  design and run settings; None: ``cfg.case_settings()``.
+    omega : float or None [rad/s]
+        Build the coefficients at this frequency instead of the segment's centre Ω_i (the
+        whole-sea design model at a mode's resonance); the segment still gives the amplitude.
 
     Returns
     -------
@@ -228,7 +232,8 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
             part = build_partition(cfg.sea, spec)
             i = cfg.sea.segment if segment is None else segment
             with keyed(segment="sea.segment"):
-                _, _, omega, amp = part.segment(i)
+                _, _, centre, amp = part.segment(i)
+            omega = centre if omega is None else float(omega)
             _check_segment_frequency(cfg, hydro, i, omega)
             platform = build_platform(cfg.platform)
             beam = build_beam(cfg.superstructure)

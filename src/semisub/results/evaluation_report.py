@@ -16,7 +16,8 @@ from ..evaluate import Evaluation
 from .plots import new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
-          "all_segments": "all-segment IMSC", "lqg": "centralised LQG"}
+          "all_segments": "all-segment IMSC (dissertation)", "whole_sea": "whole-sea IMSC",
+          "lqg": "centralised LQG", "h2": "H2 bound"}
 
 
 def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:

@@ -28,27 +28,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg, signal
 
-from ..dynamics.lti import DiscreteSystem
+from ..dynamics.lti import DiscreteSystem, check_time_step, zoh  # noqa: F401  (zoh: Eq. 4.65)
 from ..errors import SimulationError
 
 EIGENVECTOR_CONDITION_LIMIT = 1e8
-
-
-def check_time_step(t: float) -> float:
-    """Validate the sampling interval T [s]."""
-    if not np.isfinite(t) or t <= 0:
-        raise SimulationError(f"time_step = {t!r} is not allowed: must be > 0 s")
-    return float(t)
-
-
-def zoh(a: NDArray, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(Φ, Γ)`` of Eq. (4.65): exact zero-order hold of ``ż = a z + u`` over T."""
-    n = a.shape[0]
-    aug = np.zeros((2 * n, 2 * n))
-    aug[:n, :n] = a
-    aug[:n, n:] = np.eye(n)
-    e = linalg.expm(aug * check_time_step(t))
-    return e[:n, :n], e[:n, n:]
 
 
 def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

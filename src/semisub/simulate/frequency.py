@@ -1,0 +1,111 @@
+r"""Steady-state statistics of a discrete closed loop, straight from its transfer functions.
+
+A loop ``s(k+1) = A s + B u``, ``y = C s + D u`` driven by
+
+* a sum of sampled sinusoids ``u(k) = Re(U_c e^{iω_c kT})`` (the truth sea's components, each a
+  complex force vector U_c on the inputs) settles to ``y(k) = Re(Y_c e^{iω_c kT})`` with
+  ``Y_c = H(e^{iω_c T}) U_c``, ``H(z) = C(zI − A)⁻¹B + D``; over a record that holds whole periods
+  of every difference frequency the components are uncorrelated, so the output covariance is
+  ``Σ_c Re(Y_c Y_cᴴ)/2``;
+* discrete white noise of covariance Σ (the sensors' noise) adds ``C P Cᵀ + D Σ Dᵀ`` with
+  ``P = A P Aᵀ + B Σ Bᵀ`` (the discrete Lyapunov equation).
+
+Both are exact for a linear loop (no record length, no spectral-estimation error).  The
+resolvent is evaluated through one complex Schur form ``A = U T Uᴴ``, so each frequency costs one
+triangular solve.  A loop with marginal eigenvalues (|z| = 1: the position of an unmoored DOF,
+which a velocity feedback cannot hold) has no stationary noise response in those directions;
+the noise covariance is taken over the loop's stable invariant subspace (block-diagonalised by a
+Sylvester equation), and the random walk in the marginal directions is the *drift*, reported on
+its own by the caller.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+from ..dynamics.lti import DiscreteSystem
+
+
+def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> NDArray[np.complex128]:
+    """``Y_c = H(e^{iω_c T}) U_c`` for each component (C, outputs).
+
+    Parameters
+    ----------
+    sys : DiscreteSystem
+    omega : (C,) [rad/s]
+    inputs : (C, m) complex  the input phasor of each component.
+
+    Returns
+    -------
+    (C, p) complex
+    """
+    t, u = linalg.schur(sys.a.astype(complex), output="complex")
+    rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T  # (n, C)
+    cu = sys.c @ u
+    n = t.shape[0]
+    out = np.empty((len(omega), sys.c.shape[0]), complex)
+    for k, w in enumerate(np.asarray(omega, float)):
+        z = np.exp(1j * w * sys.dt)
+        x = linalg.solve_triangular(z * np.eye(n) - t, rhs[:, k], check_finite=False)
+        out[k] = cu @ x + sys.d @ inputs[k]
+    return out
+
+
+def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0) -> NDArray[np.float64]:
+    """The state at step k of the steady periodic solution under the sinusoids (n,):
+    ``Σ_c Re(S_c e^{iω_c kT})`` with ``S_c = (e^{iω_c T}I − A)⁻¹ B U_c``.  Started there, a
+    simulation has no start-up transient (a lightly damped mode would otherwise take many
+    times 1/(ζω) to settle)."""
+    t, u = linalg.schur(sys.a.astype(complex), output="complex")
+    rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T
+    n = t.shape[0]
+    acc = np.zeros(n, complex)
+    for c, w in enumerate(np.asarray(omega, float)):
+        z = np.exp(1j * w * sys.dt)
+        acc += linalg.solve_triangular(z * np.eye(n) - t, rhs[:, c], check_finite=False) * z**k
+    return np.real(u @ acc)
+
+
+def sinusoid_covariance(response: NDArray) -> NDArray[np.float64]:
+    """``Σ_c Re(Y_c Y_cᴴ)/2`` (p, p) from :func:`sinusoid_response`."""
+    y = np.asarray(response)
+    return 0.5 * np.real(y.T @ y.conj())
+
+
+def noise_covariance(sys: DiscreteSystem, input_cov: NDArray, tol: float = 1e-9) -> NDArray[np.float64]:
+    """Stationary output covariance under white input noise, over the stable subspace (p, p).
+
+    Parameters
+    ----------
+    sys : DiscreteSystem
+    input_cov : (m, m)  per-sample input covariance Σ.
+    tol : float  eigenvalues with ``|z| > 1 − tol`` count as marginal (left out).
+    """
+    a, b, c, d = sys.a, sys.b, sys.c, sys.d
+    sig = np.asarray(input_cov, float)
+    limit = (1.0 - tol) ** 2
+    t, z, k = linalg.schur(a, output="real", sort=lambda re, im: re * re + im * im < limit)
+    zb, cz = z.T @ b, c @ z
+    if k < a.shape[0]:
+        x = linalg.solve_sylvester(t[:k, :k], -t[k:, k:], -t[:k, k:])
+        b1 = zb[:k] - x @ zb[k:]
+    else:
+        b1 = zb
+    q = b1 @ sig @ b1.T
+    p = linalg.solve_discrete_lyapunov(t[:k, :k], 0.5 * (q + q.T)) if k else np.zeros((0, 0))
+    c1 = cz[:, :k]
+    out = c1 @ p @ c1.T + d @ sig @ d.T
+    return 0.5 * (out + out.T)
+
+
+def mean_abs_product(cov: NDArray, i: NDArray, j: NDArray) -> NDArray[np.float64]:
+    """``E|y_i y_j|`` for zero-mean jointly Gaussian signals of covariance ``cov``:
+    ``(2σ_iσ_j/π)(√(1 − ρ²) + ρ arcsin ρ)`` (the mean absolute power of force i on velocity j)."""
+    var = np.maximum(np.diag(cov), 0.0)
+    si, sj = np.sqrt(var[i]), np.sqrt(var[j])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rho = np.where(si * sj > 0, cov[i, j] / (si * sj), 0.0)
+    rho = np.clip(rho, -1.0, 1.0)
+    return 2 * si * sj / np.pi * (np.sqrt(1 - rho**2) + rho * np.arcsin(rho))
