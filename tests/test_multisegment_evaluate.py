@@ -78,41 +78,6 @@ def bem8(tmp_path_factory):
     return tmp_path_factory.mktemp("bem8")
 
 
-@pytest.fixture(scope="module")
-def evaluation(tmp_path_factory):
-    pytest.importorskip("capytaine")
-    out = tmp_path_factory.mktemp("ev") / "out"
-    cache = tmp_path_factory.mktemp("bem6")  # 6 m panels: the radiation-fit quality below needs them
-    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "evaluate", str(WHOLE), "--out", str(out),
-                           "--set", "evaluation.duration=30", "--set", "hydrodynamics.bem_panel_size=6.0",
-                           "--set", f'hydrodynamics.bem_cache_dir="{cache}"'], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    return out
-
-
-def test_evaluate_writes_dataset_figures_report(evaluation):
-    import json
-
-    import xarray as xr
-
-    names = {p.name for p in evaluation.iterdir()}
-    assert names == {"evaluation.nc", "figures", "summary.json", "report.md"}
-    figs = {p.name for p in (evaluation / "figures").iterdir()}
-    assert {"psd_surge.png", "psd_pitch.png", "filter_bank.png", "rms_reductions.png"} <= figs
-    m = json.loads((evaluation / "summary.json").read_text())
-    assert set(m["strategies"]) == {"uncontrolled", "single_segment", "all_segments", "lqg"}
-    assert m["radiation_fit"]["r2_kernel"] > 0.99 and m["radiation_fit"]["r2_damping"] > 0.99
-    for s, r in m["strategies"].items():
-        assert {"rms", "max", "force_rms", "force_peak", "power_mean", "stability_margin"} <= r.keys()
-    assert len(m["filters"]) == 6
-    with xr.open_dataset(evaluation / "evaluation.nc", engine="h5netcdf") as ds:
-        assert list(ds["strategy"].values) == ["uncontrolled", "single_segment", "all_segments", "lqg"]
-        assert ds["surge"].attrs["units"] == "m" and ds["control_force_pitch"].attrs["units"] == "N·m"
-    report = (evaluation / "report.md").read_text()
-    assert "What the numbers say" in report and "phase lag" in report and "frequency response" in report
-    assert "controller_frequency_response.png" in figs
-
-
 def run(*args):
     return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
 

@@ -359,7 +359,7 @@ def evaluate(
     set_: SetOpt = None,
     json_: JsonOpt = False,
 ) -> None:
-    """All segments at once, single segment and LQG against uncontrolled, on the truth plant."""
+    """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
     import json as _j
 
     from .evaluate import evaluate as run_evaluation
@@ -368,8 +368,9 @@ def evaluate(
 
     cfg = _load(config, set_)
     check_output_folder(out_dir)  # before any computation
-    steps = ("segment designs", "truth plant", "uncontrolled", "single segment", "all segments", "lqg", "metrics")
-    with _step_progress("semisub evaluate", steps, transient=True) as step:
+    from .evaluate import STAGES
+
+    with _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = run_evaluation(cfg, step)
     with atomic_directory(out_dir) as stage:
         write_netcdf_atomic(evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json"))), stage / "evaluation.nc")
@@ -380,10 +381,9 @@ def evaluate(
         _json(e.metrics)
         return
     for s, r in e.metrics["strategies"].items():
-        red = r["rms_reduction"]
-        out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction surge "
-                  f"{red['surge'] if red['surge'] is None else round(100 * red['surge'], 1)} %, pitch "
-                  f"{red['pitch'] if red['pitch'] is None else round(100 * red['pitch'], 1)} %")
+        red = r["frequency_domain"]["rms_reduction"]
+        out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction "
+                  + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()))
     out.print(f"wrote {out_dir}/evaluation.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
 
 

@@ -49,6 +49,10 @@ from .truth.cummins import wave_forces
 
 Progress = Callable[[str], None]
 
+STAGES = ("segment designs", "truth plant", "uncontrolled", "sea force model", "whole-sea design",
+          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort")
+"""The stages :func:`evaluate` announces through ``progress``, in order."""
+
 
 @dataclass(frozen=True)
 class Evaluation:
@@ -337,7 +341,6 @@ def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSyst
     states, force, margins, worst = {}, {}, {}, {}
     nx, n = truth_d.a.shape[0], truth_d.b.shape[1]
     for name, ctrl in controllers.items():
-        say(f"{name.replace('_', ' ')} (time domain)")
         cl = _closed_loop(truth_d, ctrl, c_meas)
         margins[name], worst[name] = _margin(cl.a, truth_d.dt)
         if margins[name] * duration < -5.0:
@@ -433,6 +436,13 @@ def _sweep(loop: _Loop, build: Callable[[float], DiscreteSystem], scales: NDArra
     return curve
 
 
+def h2_cost(stats: dict[str, Any], z_scale: dict[str, float], f_ref: dict[str, float], r: float) -> float:
+    """The H2 bound's cost of any loop, ``Σ_q σ_q²/σ_q0² + r Σ_j σ_Fj²/F_ref,j²`` (per unit time),
+    from its frequency-domain statistics: the H2 controller has the least of every linear one."""
+    resp = sum((stats["performance"][q] / z_scale[q]) ** 2 for q in z_scale)
+    return float(resp + r * sum((stats["force_rms"][d] / f_ref[d]) ** 2 for d in f_ref))
+
+
 def _force_centroids(freqs: NDArray, amps: NDArray, exc: NDArray, dofs) -> dict[str, float]:
     """Centroid frequency ∫ω S_F dω / ∫S_F dω of the sea's force on each rigid DOF [rad/s]:
     where a real (drift) mode's owner model is built."""
@@ -496,12 +506,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     # the time-domain force |X| a sin(ωt + ∠X + p) is Re(U e^{iωt}) with U = −i X a e^{ip}
     start = np.zeros((freqs.size, n), complex)
     start[:, :nr] = -1j * exc * (amps * np.exp(1j * phases))[:, None]
-    say("uncontrolled (time domain)")
+    say("uncontrolled")
     states_u, _ = simulate_lti(truth_d, fwave, periodic_state(truth_d, freqs, start))
     clean_rms = np.sqrt(np.mean((c_meas @ states_u) ** 2, axis=1))
     noise_rms = noise_rms_rule(cfg.observer.noise_rms, cfg.observer.noise_fraction, sensors, clean_rms)
     noise = rng.standard_normal((len(sensors), t.size)) * noise_rms[:, None]
-    say("segment designs")
     designs = []
     for s, m in zip(segs, models):
         try:
@@ -538,11 +547,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc}") from None
     lqg = lambda sc: lqg_controller(ref, sensors, noise_rms, dt, ev.lqr_control_weight * sc,  # noqa: E731
                                     np.var(fwave, axis=1), 2 * np.pi / max(ref.omega, 1e-6))
-    say("uncontrolled (frequency domain)")
     unc = loop.statistics(None)
+    fref = _force_reference(truth, np.sqrt(np.var(fwave, axis=1)))
     h2p = h2_problem(a_t, b_t, nr, shaping, c_meas, noise_rms,
                      np.eye(nx)[[r for _, r in perf]], np.array([unc["performance"][q] for q, _ in perf]),
-                     _force_reference(truth, np.sqrt(np.var(fwave, axis=1))), ev.h2_control_weight)
+                     fref, ev.h2_control_weight)
     integ = cfg.simulation.integrator
     one = [BandFilter(single, 0.0, float("inf"), "allpass", None)]
     builders: dict[str, Callable[[float], DiscreteSystem]] = {
@@ -553,14 +562,13 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         "h2": lambda sc: h2_bound_controller(h2p, dt, sc),
     }
     effort_dof = "pitch" if "pitch" in effort_dofs else effort_dofs[-1]
-    say("single segment (frequency domain)")
+    say("frequency domain")
     fd = {"uncontrolled": unc, "single_segment": loop.statistics(single_ctrl.system)}
     reference = fd["single_segment"]["force_rms"][effort_dof]
     defaults = {k: 1.0 for k in builders}
     if ev.whole_sea_effort is not None:
         defaults["whole_sea"] = ev.whole_sea_effort
     else:  # the default whole-sea effort spends the single segment's RMS force on the effort DOF
-        say("whole sea: matching the single segment's effort")
         matched = match_effort(loop, builders["whole_sea"], effort_dof, reference)
         if matched is None:
             raise DesignError(
@@ -569,6 +577,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         defaults["whole_sea"] = matched[0]
     controllers = {k: (single_ctrl.system if k == "single_segment" else allseg.system if k == "all_segments"
                        else b(defaults[k])) for k, b in builders.items()}
+    say("time domain")
     states, force, (margins, worst) = _run_strategies(truth_d, controllers, c_meas, np.vstack([fwave, noise]),
                                                       ev.duration, say, freqs, start)
     states = {"uncontrolled": states_u, **states}
@@ -581,7 +590,6 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                        margins, dt)
     for name, ctrl in controllers.items():
         if name not in fd:
-            say(f"{name.replace('_', ' ')} (frequency domain)")
             fd[name] = loop.statistics(ctrl)
     for name, rec in metrics["strategies"].items():
         td = _time_statistics(states[name], force[name], keep, loop)
@@ -593,10 +601,16 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
             q: 1 - fd[name]["performance"][q] / unc["performance"][q] for q, _ in perf}
     scales = np.geomspace(ev.effort_range[0], ev.effort_range[1], ev.effort_points) if ev.effort_points else np.array([])
     curves = {}
+    say("trade-off curves")
     for name, b in builders.items():
-        say(f"{name.replace('_', ' ')} trade-off ({len(scales)} efforts)")
         curves[name] = _sweep(loop, b, scales)
     metrics["tradeoff"] = curves
+    z_scale = {q: unc["performance"][q] for q, _ in perf}
+    f_ref = dict(zip(names, map(float, fref)))
+    metrics["h2_weighting"] = {"control_weight": ev.h2_control_weight, "response_scale": z_scale,
+                               "force_reference": f_ref}
+    for name, rec in metrics["strategies"].items():
+        rec["h2_cost"] = h2_cost(fd[name], z_scale, f_ref, ev.h2_control_weight)
     say("equal effort")
     metrics["equal_effort"] = _equal_effort(loop, builders, curves, defaults, fd, effort_dof, reference)
     metrics["radiation_fit"] = {"order": truth.radiation.order, "r2_kernel": truth.radiation.r2_kernel,

@@ -13,6 +13,7 @@ from scipy import signal
 from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..evaluate import Evaluation
+from ..fileio import write_figure_atomic
 from .plots import new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
@@ -33,6 +34,11 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
         if k < e.truth.n_rigid:
             data[f"wave_force_{dof}"] = (("time",), e.wave_force[k])
             attrs[f"wave_force_{dof}"] = {"units": force_unit(dof), "long_name": f"truth wave excitation on {dof}"}
+    for dof in (next(iter(e.wave_frequency.values())) if e.wave_frequency else {}):
+        name = f"{dof}_wave_frequency"
+        data[name] = (("strategy", "time"), np.stack([e.wave_frequency[s][dof] for s in strategies]))
+        attrs[name] = {"units": dof_unit(dof), "long_name": f"{dof_long_name(dof)} displacement above "
+                       f"{e.metrics['wave_frequency_cutoff']:.4g} rad/s (drift removed) on the truth plant"}
     ds = xr.Dataset(data, coords={"time": e.t, "strategy": strategies})
     ds["time"].attrs.update(units="s", long_name="time")
     ds["strategy"].attrs.update(long_name="control strategy (same sea, same noise)")
@@ -153,8 +159,80 @@ def plot_rms_reductions(e: Evaluation, ax=None):
     return fig
 
 
+QUANTITY_LABELS = {"wave_frequency": "wave-frequency {dof} (drift removed)", "velocity": "{dof} velocity"}
+
+
+def quantity_label(q: str, names: tuple[str, ...]) -> tuple[str, str]:
+    """(label, unit) of a performance quantity (``pitch``, ``surge_wave_frequency``, ``q1_velocity``)."""
+    for suffix, fmt in QUANTITY_LABELS.items():
+        if q.endswith("_" + suffix):
+            dof = q[: -len(suffix) - 1]
+            unit = velocity_unit(dof) if suffix == "velocity" else dof_unit(dof)
+            tip = " (beam tip)" if dof == "q1" else ""
+            return fmt.format(dof=dof) + tip, unit
+    return q + (" (beam tip)" if q == "q1" else ""), dof_unit(q)
+
+
+def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
+    """One response's RMS against the RMS pitch moment, the RMS surge force and the mean power,
+    every strategy's effort sweep (frequency domain), its default marked, the equal-effort line.
+
+    Parameters
+    ----------
+    e : Evaluation; quantity : str  a key of ``metrics["equal_effort"]["strategies"][s]["performance"]``
+    axes : sequence of 3 matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    m = e.metrics
+    rigid = list(e.dof_names[: e.truth.n_rigid])
+    xs = [("force", d) for d in reversed(rigid)] + [("power", None)]
+    if axes is None:
+        fig = Figure(figsize=(4.2 * len(xs), 4.6), dpi=110)
+        axes = fig.subplots(1, len(xs), sharey=True)
+    fig = axes[0].figure
+    label, unit = quantity_label(quantity, e.dof_names)
+    base = m["strategies"]["uncontrolled"]["frequency_domain"]["performance"][quantity]
+    lines = []
+    for k, (kind, dof) in enumerate(xs):
+        ax = axes[k]
+        for s, c in m["tradeoff"].items():
+            x = c["force_rms"][dof] if kind == "force" else c["power_mean"]
+            y = c["performance"][quantity]
+            pts = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and a > 0]  # effort order
+            if pts:
+                ln, = ax.loglog([p[0] for p in pts], [p[1] for p in pts], "-", lw=1.3, label=LABELS[s])
+                d = m["strategies"][s]["frequency_domain"]
+                dx = d["force_rms"][dof] if kind == "force" else d["power_mean"]
+                if dx > 0:
+                    ax.plot([dx], [d["performance"][quantity]], "o", color=ln.get_color(), ms=5)
+                if k == 0:
+                    lines.append(ln)
+        un = ax.axhline(base, color="k", ls="--", lw=0.9, label="uncontrolled")
+        if k == 0:
+            lines.append(un)
+        eq = m["equal_effort"]
+        if kind == "force" and dof == eq["dof"]:
+            what = "moment" if dof in ("roll", "pitch", "yaw") else "force"
+            v = ax.axvline(eq["force_rms"], color="0.4", ls=":", lw=1.0, label=f"equal effort (single segment's RMS {dof} {what})")
+            lines.append(v)
+        ax.set_xlabel(f"RMS control {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} on {dof} [{force_unit(dof)}]"
+                      if kind == "force" else "mean |power| Σ|F·v| [W]")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel(f"RMS {label} [{unit}]")
+    fig.suptitle(f"Trade-off: RMS {label} against effort (frequency domain; dots: each strategy's default)")
+    fig.legend(handles=lines, loc="lower center", ncol=min(len(lines), 4), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
+    return fig
+
+
 def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
-    """Write the PSDs, time histories, the filter bank, the controller response and the RMS bars.
+    """Write the PSDs, time histories, the filter bank, the controller response, the RMS bars and
+    one trade-off figure per response (``tradeoff_<quantity>.png``).
 
     Parameters
     ----------
@@ -173,78 +251,178 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     out.append(save_figure(plot_filter_bank(e), folder / "filter_bank.png"))
     out.append(save_figure(plot_controller_response(e), folder / "controller_frequency_response.png"))
     out.append(save_figure(plot_rms_reductions(e), folder / "rms_reductions.png"))
+    if e.metrics["tradeoff"] and any(c["effort_scale"] for c in e.metrics["tradeoff"].values()):
+        for q in next(iter(e.metrics["strategies"].values()))["frequency_domain"]["performance"]:
+            fig = plot_tradeoff(e, q)
+            out.append(write_figure_atomic(fig, folder / f"tradeoff_{q}.png"))
     return out
 
 
+def _pct(x: float | None) -> str:
+    return "—" if x is None or not np.isfinite(x) else f"{100 * x:.1f} %"
+
+
+def _g(x: float | None, fmt: str = ".4g") -> str:
+    return "—" if x is None or not np.isfinite(x) else format(x, fmt)
+
+
+def _effort_cols(e: Evaluation) -> list[str]:
+    return list(e.dof_names[: e.truth.n_rigid])
+
+
+def _default_table(e: Evaluation, quantities: list[str]) -> list[str]:
+    m = e.metrics
+    rigid = _effort_cols(e)
+    head = ("| strategy | effort scale | stability margin [1/s] | "
+            + " | ".join(f"RMS {quantity_label(q, e.dof_names)[0]} [{quantity_label(q, e.dof_names)[1]}] (reduction)"
+                         for q in quantities)
+            + " | " + " | ".join(f"RMS F {d} [{force_unit(d)}]" for d in rigid)
+            + " | mean power [W] | H2 cost | drift RMS [m] (time domain) |")
+    L = [head, "|" + "---|" * (3 + len(quantities) + len(rigid) + 3)]
+    for s, r in m["strategies"].items():
+        fd = r["frequency_domain"]
+        drift = ", ".join(f"{d} {v:.3g}" for d, v in r["drift_rms"].items()) or "—"
+        L.append(f"| {LABELS[s]} | {_g(r.get('effort_scale'))} | {r['stability_margin']:.3g} | "
+                 + " | ".join(f"{fd['performance'][q]:.4g} ({_pct(fd['rms_reduction'][q])})" for q in quantities)
+                 + " | " + " | ".join(f"{fd['force_rms'][d]:.3g}" for d in rigid)
+                 + f" | {fd['power_mean']:.3g} | {r['h2_cost']:.4g} | {drift} |")
+    return L
+
+
 def render_evaluation_report(e: Evaluation) -> str:
-    """The comparison table and what it says."""
+    """The comparison tables and what they say (generated from the numbers)."""
     m = e.metrics
     st = m["strategies"]
     names = e.dof_names
-    L = ["# semisub: the whole spectrum on an independent truth plant\n",
-         f"Truth plant: Cummins equation, radiation memory fitted by a state space of order "
-         f"{m['radiation_fit']['order']} (R² kernel {m['radiation_fit']['r2_kernel']:.5f}, damping "
-         f"{m['radiation_fit']['r2_damping']:.5f}, added mass {m['radiation_fit']['r2_added_mass']:.5f}); "
-         f"sea: {len(e.sea_frequencies)} random-phase components {e.sea_frequencies[0]:.3g}–"
-         f"{e.sea_frequencies[-1]:.3g} rad/s; {e.t[-1]:.0f} s at T = {e.t[1] - e.t[0]:.3g} s. "
-         f"Segments controlled: {m['segments']}; single-segment demonstration: segment {m['single_segment']}.\n",
-         "## Filters (their phase lag enters the loop)\n",
-         "| segment | band [rad/s] | type | gain at Ω_i | phase lag at Ω_i |", "|---|---|---|---|---|"]
+    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
+    win = m["statistics_window"]
+    sf = m["shaping_filter"]
+    eq = m["equal_effort"]
+    dof = eq["dof"]
+    L = ["# semisub: the whole sea on an independent truth plant\n",
+         "## How to read this report\n",
+         "- **Stability margin** [1/s]: −max Re(s) of the closed loop's eigenvalues (log z/T); > 0 is "
+         "asymptotically stable. With structural damping ζ = "
+         f"{m['structural_damping_ratio']:g} in the tower, no loop can exceed the damping of its least damped "
+         "uncontrolled mode, so small positive margins are expected.",
+         "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
+         "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
+         f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
+         "- **Drift**: the unmoored surge has no restoring force, so its position random-walks under noise "
+         "and low-frequency forces. The surge reported is its **wave-frequency** part (a 2nd-order "
+         f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
+         "velocity); the rest is the drift, reported on its own.",
+         f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
+         f"IMSC's RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
+         f"({eq['force_rms']:.4g} {force_unit(dof)}); only then can one row be called better than another.",
+         "- **H2 bound**: the H2-optimal controller on the truth plant itself, with the sea's force as a "
+         "shaping filter, the same sensors and noise, weighting the reported responses (each over its "
+         "uncontrolled RMS) against every actuator's force (each over a reference force): no linear "
+         "controller has a lower **H2 cost** (column below) for that weighting.",
+         "- The dissertation's numbers (Table 5.2 and its ~50 % reductions) are for one segment's model "
+         "driven by that segment's force; they do not apply to this truth plant.\n",
+         "## Truth plant and sea\n",
+         f"Cummins equation, radiation memory fitted by a state space of order {m['radiation_fit']['order']} "
+         f"(R² kernel {m['radiation_fit']['r2_kernel']:.5f}, damping {m['radiation_fit']['r2_damping']:.5f}, "
+         f"added mass {m['radiation_fit']['r2_added_mass']:.5f}); tower structural damping ζ = "
+         f"{m['structural_damping_ratio']:g}; sea: {len(e.sea_frequencies)} random-phase components "
+         f"{e.sea_frequencies[0]:.3g}–{e.sea_frequencies[-1]:.3g} rad/s; time step {e.t[1] - e.t[0]:.3g} s. "
+         f"Force model of the sea (H2 bound and the whole-sea observer): {sf['resonators']} fourth-order "
+         f"resonators ({sf['states']} states) over {sf['band'][0]:.3g}–{sf['band'][1]:.3g} rad/s, variance "
+         + ", ".join(f"{d} {v:.3f}" for d, v in sf["variance_ratio"].items()) + " of the sea's, spectral R² "
+         + ", ".join(f"{d} {v:.4f}" for d, v in sf["r2_density"].items()) + ".\n",
+         "## Every strategy at its default effort (frequency domain)\n"]
+    L += _default_table(e, quantities)
+    L.append("")
+    L.append(f"Time domain against frequency domain (ratio of RMS; record {win['length']:.0f} s, the "
+             f"sea's difference period 2π/Δω = {win['difference_period']:.0f} s):\n")
+    L.append("| strategy | " + " | ".join(quantity_label(q, names)[0] for q in quantities) + " |")
+    L.append("|---|" + "---|" * len(quantities))
+    for s, r in st.items():
+        L.append(f"| {LABELS[s]} | " + " | ".join(_g(r["time_to_frequency_ratio"][q], ".4f") for q in quantities) + " |")
+    L.append("")
+    L.append(f"## At equal effort: RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
+             f"{eq['force_rms']:.4g} {force_unit(dof)}\n")
+    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)" for q in quantities)
+             + " | " + " | ".join(f"RMS F {d}" for d in _effort_cols(e)) + " | mean power [W] |")
+    L.append("|---|---|" + "---|" * (len(quantities) + len(_effort_cols(e)) + 1))
+    for s, r in eq["strategies"].items():
+        if r is None:
+            L.append(f"| {LABELS[s]} | not reached by a stable loop |" + " |" * (len(quantities) + len(_effort_cols(e)) + 1))
+            continue
+        L.append(f"| {LABELS[s]} | {r['effort_scale']:.4g} | "
+                 + " | ".join(f"{r['performance'][q]:.4g} (+{_pct(r['above_bound'][q])})" if r["above_bound"][q] is not None
+                              else f"{r['performance'][q]:.4g}" for q in quantities)
+                 + " | " + " | ".join(f"{r['force_rms'][d]:.3g}" for d in _effort_cols(e)) + f" | {r['power_mean']:.3g} |")
+    L.append("")
+    ws = m["whole_sea"]
+    L.append("## The whole-sea IMSC\n")
+    L.append(f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "
+             "Owner of each controlled mode (the frequency of the model its gain comes from) and its "
+             "closed-loop eigenvalue there:\n")
+    L.append("| mode | owner frequency [rad/s] | closed loop [1/s] |")
+    L.append("|---|---|---|")
+    for lab, w in ws["owners"].items():
+        re_, im_ = ws["closed_loop"][lab]
+        L.append(f"| {lab} | {w:.4f} | {re_:.4g}" + (f" ± {im_:.4g}i" if im_ else "") + " |")
+    L.append("")
+    L.append("## The dissertation's all-segment scheme: its filters (their phase lag enters the loop)\n")
+    L.append("| segment | band [rad/s] | type | gain at Ω_i | phase lag at Ω_i |")
+    L.append("|---|---|---|---|---|")
     for f in m["filters"]:
         up = "∞" if f["upper"] is None else f"{f['upper']:.4f}"
         L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
-    L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states "
-             f"(filters, observers and gains of {len(m['segments'])} segments), spectral radius "
-             f"{m['controller_eigenvalues_max_abs']:.6f}. Its least damped eigenvalues (continuous "
-             "equivalents log z/T, 1/s): "
-             + ", ".join(f"{a:.4g} ± {b:.4g}i" for a, b in m["controller_least_damped"][:8]) + ".\n")
-    fr = m["controller_frequency_response"]
-    keys = [k for k in fr if k != "omega"]
-    L.append("Controller frequency response, force per measured velocity of the same DOF "
-             "(|F/w|; N·s/m, N·m·s/rad):\n")
-    L.append("| ω [rad/s] | " + " | ".join(keys) + " |")
-    L.append("|---|" + "---|" * len(keys))
-    for i, w in enumerate(fr["omega"]):
-        L.append(f"| {w:.3g} | " + " | ".join(f"{fr[k][i]:.4g}" for k in keys) + " |")
-    L.append("")
-    L.append("## Results\n")
-    cols = [d for d in names if d in ("surge", "pitch", "q1", "q2", "q5", "q6")]
-    L.append("| strategy | stability margin [1/s] | " + " | ".join(f"RMS {d} (reduction)" for d in cols)
-             + " | max q1 | RMS F_x [N] | peak F_x [N] | RMS M_ψ [N·m] | mean power [W] |")
-    L.append("|---|---|" + "---|" * len(cols) + "---|---|---|---|---|")
-    for s, r in st.items():
-        cells = []
-        for d in cols:
-            red = r["rms_reduction"][d]
-            cells.append(f"{r['rms'][d]:.4g} ({'—' if red is None or not np.isfinite(red) else f'{100 * red:.1f} %'})")
-        L.append(f"| {LABELS[s]} | {r['stability_margin']:.3g} | " + " | ".join(cells)
-                 + f" | {r['max'].get('q1', float('nan')):.4g} | {r['force_rms']['surge']:.4g} | {r['force_peak']['surge']:.4g} "
-                   f"| {r['force_rms']['pitch']:.4g} | {r['power_mean']:.4g} |")
-    L.append("\n## What the numbers say\n")
-    single, allseg = st["single_segment"], st["all_segments"]
-    worse = [d for d in cols if allseg["rms_reduction"][d] is not None and single["rms_reduction"][d] is not None
-             and allseg["rms_reduction"][d] < single["rms_reduction"][d]]
-    if worse:
-        L.append(f"The summed all-segment controller does **worse** than the single-segment one on "
-                 f"{', '.join(worse)}. Each segment's observer sees only its band: the lightly damped "
-                 "pitch resonance (≈ 0.24 rad/s on the BEM model) and the beam's free vibration lie "
-                 "outside most bands, and where they pass (segment 1's low-pass, the last segment's "
-                 "high-pass) they pass with a large phase lag (table above), so the summed damping of "
-                 "those modes is lower than the single unfiltered controller's. A second cause: each "
-                 "segment's observer models only its own segment's force, while the plant receives the "
-                 "sum. A fix: let one segment (the one whose band holds a mode's resonance, or one "
-                 "unfiltered path) own each mode's control and observation, and use the band filters "
-                 "only for the wave-frequency force estimates.\n")
-    else:
-        L.append("The summed all-segment controller does at least as well as the single-segment one on "
-                 "every DOF shown.\n")
-    for s, r in st.items():
-        if r["stability_margin"] < -1e-9:
-            w = m["least_stable_frequency"][s]
-            L.append(f"{LABELS[s]}: the closed loop on the truth plant is not asymptotically stable: "
-                     f"margin {r['stability_margin']:.3g} 1/s (growth time {-1 / r['stability_margin']:.3g} s) "
-                     f"for an eigenvalue at {w:.4g} rad/s. The truth plant has no structural damping, so "
-                     "modes the controller disturbs but does not damp can be pushed just across; over the "
-                     "run the growth is negligible, but it is a genuine spillover instability on this "
-                     "plant, not a numerical one.\n")
+    L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states, spectral radius "
+             f"{m['controller_eigenvalues_max_abs']:.6f}.\n")
+    L.append("## What the numbers say\n")
+    L += _findings(e, quantities)
     return "\n".join(L) + "\n"
+
+
+def _findings(e: Evaluation, quantities: list[str]) -> list[str]:
+    """Statements generated from the numbers (nothing here is fixed text about a result)."""
+    m = e.metrics
+    st, eq = m["strategies"], m["equal_effort"]
+    dof = eq["dof"]
+    L = []
+    unstable = [LABELS[s] for s, r in st.items() if s != "uncontrolled" and r["stability_margin"] <= 0]
+    L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "
+             "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}."))
+    one, ws = eq["strategies"].get("single_segment"), eq["strategies"].get("whole_sea")
+    if one and ws:
+        better = [q for q in quantities if ws["performance"][q] <= one["performance"][q]]
+        worse = [q for q in quantities if q not in better]
+        L.append(f"- At equal effort the whole-sea IMSC is at least as good as the single-segment IMSC on "
+                 f"{', '.join(quantity_label(q, e.dof_names)[0] for q in better) or 'nothing'}"
+                 + (f" and worse on {', '.join(quantity_label(q, e.dof_names)[0] for q in worse)}" if worse else "")
+                 + ": " + ", ".join(f"{quantity_label(q, e.dof_names)[0]} {ws['performance'][q]:.4g} against "
+                                    f"{one['performance'][q]:.4g}" for q in quantities) + ".")
+    allseg = eq["strategies"].get("all_segments")
+    q0 = "pitch" if "pitch" in quantities else quantities[0]
+    if allseg and one:
+        L.append(f"- The dissertation's summed all-segment scheme, at the same effort, leaves RMS {q0} at "
+                 f"{allseg['performance'][q0]:.4g} against the single segment's {one['performance'][q0]:.4g}: "
+                 "each segment's observer sees only its band, and the band filters' phase lag (table above) "
+                 "reaches the resonance.")
+    bound = eq["strategies"].get("h2")
+    if bound and ws:
+        q = "pitch" if "pitch" in quantities else quantities[0]
+        gap = ws["above_bound"][q]
+        L.append(f"- Distance from the H2 bound at equal {dof} effort, RMS {q}: "
+                 + ", ".join(f"{LABELS[s]} +{100 * r['above_bound'][q]:.0f} %" for s, r in eq["strategies"].items()
+                             if r is not None and s != "h2")
+                 + f". The whole-sea IMSC is {'within' if gap <= 0.10 else 'not within'} 10 % of it"
+                 + ("." if gap <= 0.10 else
+                    ": its gains are per-mode damping designs on free modes (Eqs. 4.33–4.49), which act on the "
+                    "wave-frequency forced response as well as on the resonance, while the H2 controller knows "
+                    "the truth plant's radiation memory and the sea's force spectrum and spends its effort where "
+                    "the weighted response is most sensitive (and uses the other actuators freely)."))
+    h2c = {s: r["h2_cost"] for s, r in st.items()}
+    best = min(h2c, key=h2c.get)
+    L.append(f"- H2 cost at the default efforts (lower is better; the bound's own weighting): "
+             + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
+    drift = {s: r["drift_rms"] for s, r in st.items() if r["drift_rms"]}
+    if drift:
+        L.append("- Drift (time domain, not in the tables): " + "; ".join(
+            f"{LABELS[s]} " + ", ".join(f"{d} {v:.3g} m" for d, v in dd.items()) for s, dd in drift.items()) + ".")
+    return L

@@ -1,0 +1,271 @@
+"""Whole-sea control (issue 12): the sea's force model, the frequency-domain statistics, the H2
+pieces, and the evaluation's strategies on a coarse truth plant.
+
+References: quadrature and Lyapunov equations (scipy), python-control's ``dlqr``/``dlqe``, the
+time recursion (``scipy.signal.dlsim``), Monte-Carlo sampling, and the optimality of the H2
+compensator against perturbed ones.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import integrate, linalg, signal
+
+from semisub.control.h2 import H2Problem, h2_controller, kalman_predictor_gain, lqr_gain
+from semisub.dynamics.lti import DiscreteSystem, zoh
+from semisub.sea.shaping import fit_shaping_filter, van_loan
+from semisub.simulate.frequency import (mean_abs_product, noise_covariance, periodic_state,
+                                        sinusoid_covariance, sinusoid_response)
+
+ROOT = Path(__file__).resolve().parents[1]
+WHOLE = ROOT / "examples" / "whole_spectrum.toml"
+
+
+def _stable_system(rng, n=6, m=2, p=3, dt=0.1) -> DiscreteSystem:
+    a = rng.standard_normal((n, n))
+    a = a / (1.2 * np.max(np.abs(linalg.eigvals(a))))
+    return DiscreteSystem(a, rng.standard_normal((n, m)), rng.standard_normal((p, n)), rng.standard_normal((p, m)), dt)
+
+
+def test_van_loan_matches_quadrature():
+    rng = np.random.default_rng(1)
+    a = rng.standard_normal((4, 4)) - 3 * np.eye(4)
+    b = rng.standard_normal((4, 2))
+    dt = 0.3
+    phi, qd = van_loan(a, b, dt)
+    ref, _ = integrate.quad_vec(lambda t: linalg.expm(a * t) @ b @ b.T @ linalg.expm(a.T * t), 0, dt, epsabs=1e-13)
+    assert np.allclose(phi, linalg.expm(a * dt), atol=1e-12)
+    assert np.allclose(qd, ref, rtol=1e-9, atol=1e-12)
+
+
+def _sea(n_dof=2):
+    """A Bretschneider-like wave spectrum and a smooth, phase-varying excitation on two DOFs."""
+    w = np.linspace(0.15, 1.9, 400)
+    wp = 0.45
+    s = 5 / 16 * 4.0**2 * wp**4 / w**5 * np.exp(-1.25 * (wp / w) ** 4)
+    x = np.column_stack([(1e6 + 3e5j * w) * np.exp(-0.5 * w), (4e7 - 2e7j * w) / (1 + w**2)])[:, :n_dof]
+    return w, s, x
+
+
+def test_shaping_filter_reproduces_the_force_spectrum():
+    w, s, x = _sea()
+    f = fit_shaping_filter(w, s, x, resonators=16)
+    # the convention: one-sided density H Hᴴ/π integrates to the covariance of the continuous
+    # system under unit white noise (continuous Lyapunov equation, an independent computation)
+    p = linalg.solve_continuous_lyapunov(f.a, -f.b @ f.b.T)
+    grid = np.concatenate([np.linspace(1e-3, 3.0, 6000), np.geomspace(3.0, 60.0, 800)[1:]])
+    dens = f.density(grid)
+    var_freq = integrate.trapezoid(dens[:, 0, 0].real, grid)
+    assert var_freq == pytest.approx((f.c @ p @ f.c.T)[0, 0], rel=2e-3)
+    # the fit: each DOF's variance within 3 %, its spectral density R² > 0.98, and the DOFs'
+    # coherence (1 for the true, fully coherent long-crested force) above 0.9 near the peak
+    true_var = integrate.trapezoid(np.abs(x) ** 2 * s[:, None], w, axis=0)
+    fit_var = np.diag(f.c @ p @ f.c.T)
+    assert np.allclose(fit_var / true_var, 1.0, atol=0.03)
+    assert np.all(f.r2 > 0.98)
+    band = (w > 0.35) & (w < 0.8)
+    d = f.density(w[band])
+    coh = np.abs(d[:, 0, 1]) ** 2 / (d[:, 0, 0].real * d[:, 1, 1].real)
+    assert coh.min() > 0.9
+
+
+def test_shaping_filter_refuses_bad_input():
+    from semisub.errors import ModelError
+
+    w, s, x = _sea()
+    with pytest.raises(ModelError, match="resonators"):
+        fit_shaping_filter(w, s, x, resonators=1)
+    with pytest.raises(ModelError, match="no energy"):
+        fit_shaping_filter(w, 0 * s, x)
+    with pytest.raises(ModelError, match="increasing"):
+        fit_shaping_filter(w[::-1], s, x)
+
+
+def test_sinusoid_response_and_periodic_state_match_the_recursion():
+    rng = np.random.default_rng(2)
+    sys_ = _stable_system(rng)
+    omega = np.array([0.4, 1.1, 2.3])
+    u_ph = rng.standard_normal((3, 2)) + 1j * rng.standard_normal((3, 2))
+    k = np.arange(400)
+    u = np.real(np.einsum("cm,ck->km", u_ph, np.exp(1j * np.outer(omega, k * sys_.dt))))
+    s0 = periodic_state(sys_, omega, u_ph)
+    _, y, _ = signal.dlsim((sys_.a, sys_.b, sys_.c, sys_.d, sys_.dt), u, x0=s0)
+    yk = sinusoid_response(sys_, omega, u_ph)
+    y_ref = np.real(np.einsum("cp,ck->kp", yk, np.exp(1j * np.outer(omega, k * sys_.dt))))
+    assert np.allclose(y, y_ref, atol=1e-10 * np.abs(y_ref).max())  # started there: no transient
+    # over a record of whole periods of every difference frequency, the covariance is Σ Re(Y Yᴴ)/2
+    cov = sinusoid_covariance(yk)
+    assert np.all(np.diag(cov) > 0) and np.allclose(cov, cov.T)
+
+
+def test_noise_covariance_matches_lyapunov_and_leaves_the_drift_out():
+    rng = np.random.default_rng(3)
+    s1 = _stable_system(rng, n=5, m=2, p=2)
+    sig = np.diag([0.3, 2.0])
+    p = linalg.solve_discrete_lyapunov(s1.a, s1.b @ sig @ s1.b.T)
+    ref = s1.c @ p @ s1.c.T + s1.d @ sig @ s1.d.T
+    assert np.allclose(noise_covariance(s1, sig), ref, rtol=1e-10)
+    # an integrator driven by the stable states (a drift, |z| = 1): the stable outputs keep
+    # their covariance, the drift is left out
+    a = np.block([[s1.a, np.zeros((5, 1))], [rng.standard_normal((1, 5)), np.ones((1, 1))]])
+    b = np.vstack([s1.b, rng.standard_normal((1, 2))])
+    c = np.hstack([s1.c, np.zeros((2, 1))])
+    s2 = DiscreteSystem(a, b, c, s1.d, s1.dt)
+    assert np.allclose(noise_covariance(s2, sig), ref, rtol=1e-8)
+
+
+def test_mean_abs_product_matches_sampling():
+    rng = np.random.default_rng(4)
+    cov = np.array([[2.0, 1.2], [1.2, 1.5]])
+    x = rng.multivariate_normal([0, 0], cov, size=400000)
+    mc = np.mean(np.abs(x[:, 0] * x[:, 1]))
+    assert mean_abs_product(cov, np.array([0]), np.array([1]))[0] == pytest.approx(mc, rel=0.01)
+
+
+def _two_mass(dt=0.05):
+    """A two-mass oscillator with a force actuator on each mass and a disturbance on the first."""
+    m = np.diag([2.0, 1.0])
+    k = np.array([[30.0, -10.0], [-10.0, 10.0]])
+    c = 0.01 * k
+    mi = linalg.inv(m)
+    a = np.block([[np.zeros((2, 2)), np.eye(2)], [-mi @ k, -mi @ c]])
+    b = np.vstack([np.zeros((2, 2)), mi])
+    return a, b, dt
+
+
+def test_lqr_and_kalman_gains_match_python_control():
+    control = pytest.importorskip("control")
+    a, b, dt = _two_mass()
+    phi, gam = zoh(a, dt)
+    gd = gam @ b
+    q, r = np.diag([10.0, 1.0, 0.1, 0.1]), np.diag([0.01, 0.02])
+    k_ref, _, _ = control.dlqr(phi, gd, q, r)
+    assert np.allclose(lqr_gain(phi, gd, q, r), k_ref, rtol=1e-8)
+    c = np.array([[0, 0, 1.0, 0], [0, 0, 0, 1.0]])
+    qd = gd @ np.diag([1.0, 0.5]) @ gd.T
+    v = np.diag([1e-4, 2e-4])
+    l_ref, p_ref, _ = control.dlqe(phi, np.eye(4), c, qd, v)
+    # python-control's dlqe returns the filtered-estimate gain P Cᵀ(CPCᵀ + V)⁻¹; the predictor's
+    # gain of this package is Φ times it (same Riccati solution P)
+    ours = kalman_predictor_gain(phi, c, qd, v)
+    assert np.allclose(ours, phi @ p_ref @ c.T @ linalg.inv(c @ p_ref @ c.T + v), rtol=1e-6)
+    assert np.allclose(ours, phi @ l_ref, rtol=1e-6) or np.allclose(ours, l_ref, rtol=1e-6)
+
+
+def _h2_cost(p: H2Problem, ctrl: DiscreteSystem, dt: float) -> float:
+    """E[zᵀQz + uᵀRu] of the discrete loop, by the discrete Lyapunov equation."""
+    phi, gam = zoh(p.a, dt)
+    _, qd = van_loan(p.a, p.b_w, dt)
+    bu = gam @ p.b_u
+    n, nc = p.a.shape[0], ctrl.a.shape[0]
+    acl = np.block([[phi, bu @ ctrl.c], [ctrl.b @ p.c_y, ctrl.a]])
+    w = linalg.block_diag(qd, ctrl.b @ p.v @ ctrl.b.T)
+    sig = linalg.solve_discrete_lyapunov(acl, w)
+    cz = np.hstack([p.c_z, np.zeros((p.c_z.shape[0], nc))])
+    cu = np.hstack([np.zeros((ctrl.c.shape[0], n)), ctrl.c])
+    return float(np.trace(p.q_z @ cz @ sig @ cz.T) + np.trace(p.r @ cu @ sig @ cu.T))
+
+
+def test_h2_controller_beats_every_perturbed_controller():
+    a, b, dt = _two_mass()
+    p = H2Problem(a=a, b_u=b, b_w=b[:, :1] * 3.0, c_y=np.array([[0, 0, 1.0, 0], [0, 0, 0, 1.0]]),
+                  v=np.diag([1e-3, 1e-3]), c_z=np.eye(4)[:2], q_z=np.diag([1.0, 4.0]), r=np.diag([0.05, 0.05]))
+    ctrl = h2_controller(p, dt)
+    assert np.max(np.abs(linalg.eigvals(np.block([[zoh(a, dt)[0], zoh(a, dt)[1] @ b @ ctrl.c],
+                                                   [ctrl.b @ p.c_y, ctrl.a]])))) < 1
+    j0 = _h2_cost(p, ctrl, dt)
+    rng = np.random.default_rng(5)
+    # rebuild the compensator from perturbed gains: A_c = Φ − ΓK − LC with K = −C_c, L = B_c
+    phi, gam = zoh(a, dt)
+    gu = gam @ b
+    k, l_ = -ctrl.c, ctrl.b
+    for _ in range(6):
+        kp = k * (1 + 0.15 * rng.standard_normal(k.shape))
+        lp = l_ * (1 + 0.15 * rng.standard_normal(l_.shape))
+        alt = DiscreteSystem(phi - gu @ kp - lp @ p.c_y, lp, -kp, ctrl.d, dt)
+        acl = np.block([[phi, gu @ alt.c], [alt.b @ p.c_y, alt.a]])
+        if np.max(np.abs(linalg.eigvals(acl))) < 1:
+            assert _h2_cost(p, alt, dt) >= j0 * (1 - 1e-9)
+
+
+# --- the evaluation on a coarse truth plant -------------------------------------------------------
+
+COARSE = ["hydrodynamics.bem_panel_size=6.0", "evaluation.truth_components=60",
+          # 2π/Δω of 60 components over 0.15–1.9 rad/s: a record of whole difference periods
+          "evaluation.duration=215.4", "evaluation.effort_points=3", "evaluation.effort_range=[0.3, 3.0]",
+          "evaluation.shaping_resonators=10", "evaluation.radiation_order=10"]
+
+
+@pytest.fixture(scope="module")
+def whole_sea(tmp_path_factory):
+    pytest.importorskip("capytaine")
+    out = tmp_path_factory.mktemp("ws") / "out"
+    cache = tmp_path_factory.mktemp("bem6ws")
+    args = [a for kv in COARSE + [f'hydrodynamics.bem_cache_dir="{cache}"'] for a in ("--set", kv)]
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "evaluate", str(WHOLE), "--out", str(out), *args],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_every_controlled_loop_is_stable_on_the_damped_truth_plant(whole_sea):
+    _, m = whole_sea
+    assert m["structural_damping_ratio"] == 0.01
+    for s, r in m["strategies"].items():
+        assert {"stability_margin", "rms", "rms_reduction", "force_rms"} <= r.keys()
+        if s != "uncontrolled":
+            assert r["stability_margin"] > 0, s
+
+
+def test_frequency_domain_agrees_with_time_domain(whole_sea):
+    _, m = whole_sea
+    for s, r in m["strategies"].items():
+        for q, ratio in r["time_to_frequency_ratio"].items():
+            assert ratio == pytest.approx(1.0, abs=0.05), (s, q)
+
+
+def test_h2_bound_has_the_least_cost_and_the_whole_sea_beats_the_summed_scheme(whole_sea):
+    _, m = whole_sea
+    st = m["strategies"]
+    assert set(st) == {"uncontrolled", "single_segment", "all_segments", "whole_sea", "lqg", "h2"}
+    assert all(st["h2"]["h2_cost"] <= r["h2_cost"] for r in st.values())
+    eq = m["equal_effort"]
+    ref = eq["force_rms"]
+    for s, r in eq["strategies"].items():
+        if r is not None:
+            assert r["force_rms"][eq["dof"]] == pytest.approx(ref, rel=1e-3), s
+    # the whole-sea default spends the single segment's pitch moment
+    assert st["whole_sea"]["frequency_domain"]["force_rms"]["pitch"] == pytest.approx(ref, rel=1e-3)
+    ws, allseg = eq["strategies"]["whole_sea"]["performance"], eq["strategies"]["all_segments"]["performance"]
+    assert ws["pitch"] < allseg["pitch"]
+
+
+def test_evaluation_outputs_have_the_curves_and_figures(whole_sea):
+    import xarray as xr
+
+    out, m = whole_sea
+    assert {p.name for p in out.iterdir()} == {"evaluation.nc", "figures", "summary.json", "report.md"}
+    figs = {p.name for p in (out / "figures").iterdir()}
+    assert {"psd_surge.png", "psd_pitch.png", "filter_bank.png", "rms_reductions.png",
+            "controller_frequency_response.png"} <= figs
+    assert m["radiation_fit"]["r2_kernel"] > 0.99 and m["radiation_fit"]["r2_damping"] > 0.99
+    assert len(m["filters"]) == 6
+    for r in m["strategies"].values():
+        assert {"rms", "max", "force_rms", "force_peak", "power_mean", "stability_margin"} <= r.keys()
+    for q in m["strategies"]["uncontrolled"]["frequency_domain"]["performance"]:
+        assert f"tradeoff_{q}.png" in figs
+        for c in m["tradeoff"].values():
+            assert len(c["performance"][q]) == len(c["effort_scale"])
+    with xr.open_dataset(out / "evaluation.nc", engine="h5netcdf") as ds:
+        assert list(ds["strategy"].values) == list(m["strategies"])
+        assert ds["surge"].attrs["units"] == "m" and ds["control_force_pitch"].attrs["units"] == "N·m"
+        assert ds["surge_wave_frequency"].attrs["units"] == "m"
+    report = (out / "report.md").read_text()
+    assert "At equal effort" in report and "H2 bound" in report and "How to read this report" in report
+    assert "What the numbers say" in report and "phase lag" in report
