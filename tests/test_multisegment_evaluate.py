@@ -90,6 +90,10 @@ def run(*args):
     ("evaluation.truth_components=10", "coarser than the narrowest segment"),
     ("evaluation.truth_frequency_range=[0.01, 5.0]", "truth_frequency_range"),
     ('evaluation.segment_overrides=[{segment = 9, set = []}]', "segment_overrides"),
+    ("evaluation.whole_sea_frequency=5.0", "whole_sea_frequency"),
+    ("evaluation.effort_range=[1.0, 0.1]", "effort_range"),
+    ("evaluation.effort_points=1", "effort_points"),
+    ("evaluation.warmup=10.0", "warmup"),
 ])
 def test_bad_evaluation_input_exits_2(override, needle, tmp_path, bem8):
     pytest.importorskip("capytaine")

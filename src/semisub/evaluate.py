@@ -484,6 +484,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     segs, single = _controlled_segments(cfg, part)
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     freqs, amps = _truth_sea(cfg, hydro, part)  # checked before any design is computed
+    wlo, whi = hydro.frequency_range
+    if ev.whole_sea_frequency is not None and not wlo <= ev.whole_sea_frequency <= whi:
+        raise ConfigError(
+            f"evaluation.whole_sea_frequency = {ev.whole_sea_frequency} is not allowed: it must lie within "
+            f"the {hydro.source} hydrodynamic data [{wlo:.4g}, {whi:.4g}] rad/s (or leave it unset: the resonance)")
     models = _segment_models(cfg, segs, single)
     say("truth plant")
     platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
@@ -540,7 +545,16 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     else:
         ws_model, _ = resonant_frequency(build, ref.omega, lo, hi)
     centroid = _force_centroids(freqs, amps, exc, platform.dofs)
-    owner = lambda label: build(float(np.clip(centroid[ws_model.basis.find(label).dominant_dof], lo, hi)))  # noqa: E731
+
+    def owner(label: str) -> SegmentModel:
+        """A drift mode's model at its DOF's force centroid; a pair's at its own resonance."""
+        mode = ws_model.basis.find(label)
+        if mode.kind == "real":
+            return build(float(np.clip(centroid[mode.dominant_dof], lo, hi)))
+        if ev.whole_sea_frequency is not None or abs(abs(mode.eigenvalue) - ws_model.omega) < 1e-5:
+            return ws_model  # a fixed design frequency, or W's own pair
+        return resonant_frequency(build, abs(mode.eigenvalue), lo, hi, label=label)[0]
+
     try:
         whole = whole_sea_imsc(ws_model, owner, shaping, noise_rms, clean_rms, dt)
     except DesignError as exc:
@@ -623,7 +637,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics["whole_sea"] = {"omega": whole.omega, "owners": whole.owners(),
                             "controller_states": int(controllers["whole_sea"].a.shape[0]),
                             "closed_loop": {d.mode.label: [d.closed_loop.real, abs(d.closed_loop.imag)]
-                                            for _, imsc in whole.parts for d in imsc.modes}}
+                                            for _, _, imsc in whole.parts for d in imsc.modes}}
     metrics["statistics_window"] = {"warmup": ev.warmup, "length": float(t[keep][-1] - t[keep][0]),
                                     "difference_period": float(2 * np.pi / dw)}
     metrics["wave_frequency_cutoff"] = float(freqs[0] / 4.0)

@@ -58,20 +58,27 @@ def imsc_controller(designs: list[SegmentDesign], filters: list[BandFilter], dt:
                             filters, dt)
 
 
-def resonant_frequency(build, omega0: float, lo: float, hi: float, iterations: int = 12) -> tuple[SegmentModel, float]:
-    """The model built at the natural frequency of its own least-damped rigid pair.
+def resonant_frequency(build, omega0: float, lo: float, hi: float, label: str | None = None,
+                       iterations: int = 12) -> tuple[SegmentModel, float]:
+    """The model built at the natural frequency of one of its own rigid pairs.
 
     ``build(ω)`` returns the model with coefficients at ω; the iteration ω ← |λ_pair(ω)| is run
-    until it moves less than 1e-6 rad/s, within the hydrodynamic data [lo, hi].  A model without
-    a complex rigid mode is built at ``omega0``.
+    until it moves less than 1e-6 rad/s, within the hydrodynamic data [lo, hi].  The pair is the
+    mode ``label`` (a complex rigid mode), or the least-damped rigid pair; a model without one is
+    built at ``omega0``.
     """
     omega = float(omega0)
     m = build(omega)
     for _ in range(iterations):
-        pairs = [md for md in m.basis.modes if md.mode_class == "rigid" and md.kind == "complex"]
-        if not pairs:
-            return m, omega
-        pair = min(pairs, key=lambda md: md.damping_ratio)
+        if label is not None:
+            pair = m.basis.find(label)
+            if pair.kind != "complex":
+                return m, omega
+        else:
+            pairs = [md for md in m.basis.modes if md.mode_class == "rigid" and md.kind == "complex"]
+            if not pairs:
+                return m, omega
+            pair = min(pairs, key=lambda md: md.damping_ratio)
         new = float(np.clip(abs(pair.eigenvalue), lo, hi))
         if abs(new - omega) < 1e-6:
             return m, omega
@@ -98,15 +105,17 @@ class WholeSeaImsc:
     Attributes
     ----------
     design : SegmentDesign  the resonance model W, its gains and its modal observer (Eqs. 4.53–4.60).
-    parts : tuple of (SegmentModel, ImscDesign)
-        Each owner model (with only the requests it owns) and its gains at effort 1: the
-        resonant pairs and the elastic modes on W, each real rigid (drift) mode on the model at
-        the centroid frequency of the sea's force on its DOF.
+    parts : tuple of (observer, SegmentModel, ImscDesign)
+        Each owner model (with only the requests it owns), its gains at effort 1, and which
+        observer estimates its modes (``"modal"``: W's modal observer; ``"force_model"``: the
+        Kalman predictor with the sea's force): each resonant rigid pair on the model at its own
+        natural frequency and the elastic modes on W (modal observer), each real rigid (drift)
+        mode on the model at the centroid frequency of the sea's force on its DOF (force model).
     force_observer : ForceModelObserver  the drift modes' estimator (W with the sea's force model).
     """
 
     design: SegmentDesign
-    parts: tuple[tuple[SegmentModel, ImscDesign], ...]
+    parts: tuple[tuple[str, SegmentModel, ImscDesign], ...]
     force_observer: "ForceModelObserver"
 
     @property
@@ -116,9 +125,9 @@ class WholeSeaImsc:
 
     def owners(self) -> dict[str, float]:
         """Controlled mode label → frequency of the model that owns it [rad/s]."""
-        return {d.mode.label: float(m.omega) for m, imsc in self.parts for d in imsc.modes}
+        return {d.mode.label: float(m.omega) for _, m, imsc in self.parts for d in imsc.modes}
 
-    def force_gain(self, scale: float = 1.0, owners: str = "all") -> NDArray:
+    def force_gain(self, scale: float = 1.0, observer: str | None = None) -> NDArray:
         """Force on every DOF per state x_W of W (N × 2N), summed over the owners (Eq. 4.51 each).
 
         An owner's force per its own state x_S becomes one per x_W through the physical state:
@@ -126,9 +135,8 @@ class WholeSeaImsc:
         w = self.design.model
         l_w = w.state_space.cholesky
         total = np.zeros((w.eom.n_dof, l_w.shape[0]))
-        for m, base in self.parts:
-            on_w = m.state_space is w.state_space
-            if (owners == "resonance" and not on_w) or (owners == "drift" and on_w):
+        for role, m, base in self.parts:
+            if observer is not None and role != observer:
                 continue
             imsc = base if scale == 1.0 else design_gains(m, scale, checked=True, base=base)
             k = imsc.physical_gain
@@ -149,8 +157,8 @@ class WholeSeaImsc:
         w, fm = self.design.model, self.force_observer
         n, dt = w.eom.n_dof, fm.dt
         basis = w.basis
-        kz = self.force_gain(scale, "resonance") @ basis.x            # force per ẑ
-        k_drift = self.force_gain(scale, "drift")
+        kz = self.force_gain(scale, "modal") @ basis.x                # force per ẑ
+        k_drift = self.force_gain(scale, "force_model")
         p_mod = basis.y.T @ linalg.solve_triangular(w.state_space.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]),
                                                     lower=True)        # modal force per physical force
         g_a = p_mod @ kz
@@ -173,8 +181,9 @@ def whole_sea_imsc(resonance: SegmentModel, owner_model, shaping: ShapingFilter,
 
     Parameters
     ----------
-    resonance : SegmentModel  W, at its resonant pair's natural frequency, with the case's settings.
-    owner_model : callable  ``owner_model(label) -> SegmentModel`` for a real rigid mode's owner.
+    resonance : SegmentModel  W, at its least-damped rigid pair's natural frequency, with the case's settings.
+    owner_model : callable  ``owner_model(label) -> SegmentModel``: a rigid mode's owner (W itself
+        where W is the owner).
     shaping : ShapingFilter  the whole sea's force on the rigid DOFs.
     noise_rms, signal_rms : (ℓ,)  as for :func:`semisub.design.design_segment`.
     dt : float [s]  sampling interval.
@@ -182,24 +191,20 @@ def whole_sea_imsc(resonance: SegmentModel, owner_model, shaping: ShapingFilter,
     from .design import design_segment
 
     design = design_segment(resonance, noise_rms, signal_rms)
-    requests = resonance.settings.control.requests
-    own_w = [r for r in requests if not _is_real_rigid(resonance, r.label)]
-    parts: list[tuple[SegmentModel, ImscDesign]] = []
-    if own_w:
-        w = _with_requests(resonance, own_w)
-        parts.append((w, design_gains(w, checked=True)))
-    others: dict[float, tuple[SegmentModel, list]] = {}
-    for r in requests:
-        if r in own_w:
-            continue
-        m = owner_model(r.label)
-        if not _is_real_rigid(m, r.label):
-            m = resonance  # the mode changes kind at the other frequency: keep it on W
-        others.setdefault(float(m.omega), (m, []))[1].append(r)
-    for m, reqs in others.values():
+    groups: dict[tuple[str, int], tuple[SegmentModel, list]] = {}
+    for r in resonance.settings.control.requests:
+        mode = resonance.basis.find(r.label)
+        m = resonance if mode.mode_class != "rigid" else owner_model(r.label)
+        other = m.basis.find(r.label) if m is not resonance else mode
+        if other.kind != mode.kind or other.dominant_dof != mode.dominant_dof:
+            m = resonance  # the mode is another one at that frequency: keep it on W
+        role = "force_model" if mode.mode_class == "rigid" and mode.kind == "real" else "modal"
+        groups.setdefault((role, id(m.state_space)), (m, []))[1].append(r)
+    parts: list[tuple[str, SegmentModel, ImscDesign]] = []
+    for (role, _), (m, reqs) in groups.items():
         sub = _with_requests(m, reqs)
         resolve_case(sub)
-        parts.append((sub, design_gains(sub, checked=True)))
+        parts.append((role, sub, design_gains(sub, checked=True)))
     fm = force_model_observer(resonance, shaping, design.observer.sensors, noise_rms, dt)
     return WholeSeaImsc(design, tuple(parts), fm)
 
