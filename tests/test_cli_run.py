@@ -88,18 +88,19 @@ def test_summary_reductions_and_claims(run_dir):
 def test_dataset_has_units_long_names_and_provenance(run_dir):
     with xr.open_dataset(run_dir / "results.nc", engine="h5netcdf") as ds:
         for name, var in ds.variables.items():
-            if name == "case":
-                continue
             assert "units" in var.attrs and "long_name" in var.attrs, name
-        assert ds["surge"].attrs["units"] == "m" and ds["pitch_velocity"].attrs["units"] == "rad/s"
-        assert ds["control_force_pitch"].attrs["units"] == "N·m"
+        assert ds["displacement"].attrs["units"].startswith("surge: m; pitch: rad")
+        assert str(ds["velocity_unit"].sel(dof="pitch").values) == "rad/s"
+        assert str(ds["force_unit"].sel(dof="pitch").values) == "N·m"
         assert ds.sizes["time"] == 12001 and list(ds["case"].values) == ["uncontrolled", "controlled"]
         cfg = json.loads(ds.attrs["config_json"])
         assert cfg["sea"]["segment"] == 2 and "semisub_version" in ds.attrs
-        rms = float(np.sqrt((ds["pitch"].sel(case="controlled") ** 2).mean()))
+        # responses in single precision rounded to 14 bits: RMS within 3e-5 of the summary's
+        rms = float(np.sqrt((ds["displacement"].sel(case="controlled", dof="pitch").astype(float) ** 2).mean()))
         s = json.loads((run_dir / "summary.json").read_text())
         pitch = [x for x in s["run"]["quantities"] if x["quantity"] == "pitch"][0]
-        assert rms == pytest.approx(pitch["rms_controlled"], rel=1e-12)
+        assert rms == pytest.approx(pitch["rms_controlled"], rel=3e-5)
+    assert (run_dir / "results.nc").stat().st_size <= 3_000_000  # the demo's 120 s, compressed
 
 
 def test_interrupted_run_leaves_no_partial_files(tmp_path, monkeypatch):

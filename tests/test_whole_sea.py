@@ -264,8 +264,11 @@ def test_evaluation_outputs_have_the_curves_and_figures(whole_sea):
             assert len(c["performance"][q]) == len(c["effort_scale"])
     with xr.open_dataset(out / "evaluation.nc", engine="h5netcdf") as ds:
         assert list(ds["strategy"].values) == list(m["strategies"])
-        assert ds["surge"].attrs["units"] == "m" and ds["control_force_pitch"].attrs["units"] == "N·m"
-        assert ds["surge_wave_frequency"].attrs["units"] == "m"
+        for name, var in ds.variables.items():
+            assert "units" in var.attrs and "long_name" in var.attrs, name
+        assert ds["displacement"].dims == ("strategy", "dof", "time") and ds.attrs["Conventions"].startswith("CF")
+        assert ds["control_force"].attrs["units"].startswith("surge: N; pitch: N·m")
+        assert ds["wave_frequency_displacement"].attrs["units"] == "surge: m"
     report = (out / "report.md").read_text()
     assert "At equal effort" in report and "H2 bound" in report and "How to read this report" in report
     assert "What the numbers say" in report and "phase lag" in report

@@ -19,7 +19,7 @@ from rich.table import Table
 
 from .fileio import check_output_folder
 from .config import Config, SuperstructureConfig, load_config
-from .errors import SemisubError
+from .errors import SemisubError, keyed
 
 app = typer.Typer(
     add_completion=False,
@@ -364,6 +364,7 @@ def evaluate(
 
     from .evaluate import evaluate as run_evaluation
     from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
+    from .results.dataset import dataset_encoding
     from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     cfg = _load(config, set_)
@@ -373,7 +374,8 @@ def evaluate(
     with _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = run_evaluation(cfg, step)
     with atomic_directory(out_dir) as stage:
-        write_netcdf_atomic(evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json"))), stage / "evaluation.nc")
+        ds = evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json")))
+        write_netcdf_atomic(ds, stage / "evaluation.nc", dataset_encoding(ds))
         evaluation_figures(e, stage / "figures")
         write_json_atomic(stage / "summary.json", e.metrics)
         write_text_atomic(stage / "report.md", render_evaluation_report(e))
@@ -385,6 +387,50 @@ def evaluate(
         out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction "
                   + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()))
     out.print(f"wrote {out_dir}/evaluation.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
+
+
+@app.command()
+@handles_errors
+def export(
+    config: ConfigArg,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/export"),
+    fmt: Annotated[str, typer.Option("--format", help="netcdf, mat or json.")] = "netcdf",
+    radiation: Annotated[bool, typer.Option("--radiation/--no-radiation",
+                                            help="Also the truth plant's radiation memory (BEMIO layout).")] = True,
+    set_: SetOpt = None,
+) -> None:
+    """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named."""
+    import json as _j
+
+    from .design import design_segment
+    from .errors import ConfigError
+    from .export import export_design
+    from .fileio import atomic_directory
+    from .pipeline import build_beam, build_hydrodynamics, build_platform, segment_model
+    from .results.export_io import FORMATS, write_export
+    from .truth import build_truth_plant
+
+    if fmt not in FORMATS:
+        raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
+    cfg = _load(config, set_)
+    check_output_folder(out_dir)
+    with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
+        step("design")
+        d = design_segment(segment_model(cfg))
+        truth = None
+        if radiation:
+            step("truth plant")
+            with keyed(order="evaluation.radiation_order"):
+                truth = build_truth_plant(build_platform(cfg.platform), build_beam(cfg.superstructure),
+                                          build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
+                                          order=cfg.evaluation.radiation_order)
+        e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
+        step("writing")
+        with atomic_directory(out_dir) as stage:
+            path = write_export(e, stage, fmt, _j.dumps(cfg.model_dump(mode="json")))
+    out.print(f"wrote {out_dir / path.name}: plant ({e.plant.a.shape[0]} states), controller "
+              f"({e.controller.a.shape[0]} states, T = {e.time_step} s), gains"
+              + (", radiation memory" if truth is not None else ""))
 
 
 def _configure_process() -> None:

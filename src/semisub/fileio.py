@@ -89,10 +89,11 @@ def write_json_atomic(path: str | os.PathLike, obj: Any) -> Path:
     return write_text_atomic(path, json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
 
 
-def write_netcdf_atomic(ds: Any, path: str | os.PathLike) -> Path:
-    """Write an xarray Dataset to NetCDF (h5netcdf engine) atomically."""
+def write_netcdf_atomic(ds: Any, path: str | os.PathLike, encoding: dict | None = None) -> Path:
+    """Write an xarray Dataset to NetCDF (h5netcdf engine) atomically, with ``encoding`` (per
+    variable: compression, dtype)."""
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf")
+        ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
     return Path(path)
 
 

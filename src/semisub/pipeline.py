@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, SuperstructureConfig
-from .dynamics import EquationsOfMotion, StateSpace, equations_of_motion, state_space
+from .dynamics import EquationsOfMotion, FirstOrderModel, equations_of_motion, state_space
 from .errors import ConfigError, ModelError, keyed
 from .hydro import FittedHydrodynamics, Hydrodynamics
 from .modal import ModalBasis, modal_basis
@@ -179,7 +179,7 @@ class SegmentModel:
     platform: Platform
     beam: BeamModel
     eom: EquationsOfMotion
-    state_space: StateSpace
+    state_space: FirstOrderModel
     basis: ModalBasis
     settings: CaseSettings = CaseSettings()
 

@@ -2,7 +2,7 @@
 
 from .eom import EquationsOfMotion, coupled_mass_matrix, equations_of_motion
 from .lti import DiscreteSystem
-from .statespace import StateSpace, state_space
+from .statespace import FirstOrderModel, state_space
 
-__all__ = ["DiscreteSystem", "EquationsOfMotion", "StateSpace", "coupled_mass_matrix", "equations_of_motion",
+__all__ = ["DiscreteSystem", "EquationsOfMotion", "FirstOrderModel", "coupled_mass_matrix", "equations_of_motion",
            "state_space"]

@@ -28,8 +28,9 @@ from .eom import EquationsOfMotion
 
 
 @dataclass(frozen=True)
-class StateSpace:
-    """Eq. (2.44) for one segment.
+class FirstOrderModel:
+    """Eq. (2.44) for one segment: the first-order model through the Cholesky factor (not a
+    general LTI system: the exported ones are python-control `StateSpace` objects, :mod:`semisub.export`).
 
     Attributes
     ----------
@@ -57,7 +58,7 @@ class StateSpace:
         return linalg.solve_triangular(self.cholesky, x, trans="T", lower=True)
 
 
-def state_space(eom: EquationsOfMotion) -> StateSpace:
+def state_space(eom: EquationsOfMotion) -> FirstOrderModel:
     """Build A = −L⁻¹𝒦L⁻ᵀ from Eq. (2.37) (Eqs. 2.39–2.45).
 
     Raises
@@ -89,5 +90,5 @@ def state_space(eom: EquationsOfMotion) -> StateSpace:
     linv_k = linalg.solve_triangular(chol, big_k, lower=True)
     a = -linalg.solve_triangular(chol, linv_k.T, lower=True).T
     names = tuple(f"d/dt {d}" for d in eom.dof_names) + tuple(eom.dof_names)
-    return StateSpace(a=a, cholesky=chol, big_mass=big_m, big_stiffness=big_k,
+    return FirstOrderModel(a=a, cholesky=chol, big_mass=big_m, big_stiffness=big_k,
                       state_names=names, eom=eom)

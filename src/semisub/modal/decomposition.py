@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from ..dynamics.statespace import StateSpace
+from ..dynamics.statespace import FirstOrderModel
 from ..errors import ModalError
 
 ModeClass = Literal["rigid", "elastic"]
@@ -213,7 +213,7 @@ def _eigenvalue_conditions(vl: NDArray, vr: NDArray) -> NDArray[np.float64]:
         return 1.0 / s
 
 
-def _describe(ss: StateSpace, vec: NDArray) -> str:
+def _describe(ss: FirstOrderModel, vec: NDArray) -> str:
     n = ss.eom.n_dof
     disp = np.abs(vec[n:])
     return ss.eom.dof_names[int(np.argmax(disp))]
@@ -232,7 +232,7 @@ def _greedy_match(reference: NDArray, values: NDArray) -> NDArray[np.complex128]
     return out
 
 
-def _refuse_defective(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) -> None:
+def _refuse_defective(ss: FirstOrderModel, w: NDArray, vr: NDArray, cond: NDArray) -> None:
     bad = np.flatnonzero(~np.isfinite(cond) | (cond > DEFECTIVE_CONDITION))
     if bad.size:
         shown = ", ".join(f"{w[k].real:.6g}{w[k].imag:+.6g}i" for k in bad[:4])
@@ -260,7 +260,7 @@ def _normalised(v: NDArray, lam: complex, n: int) -> NDArray[np.complex128]:
     return v * np.sqrt(2.0) / np.linalg.norm(v)
 
 
-def _classified_modes(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) -> tuple[list[Mode], NDArray]:
+def _classified_modes(ss: FirstOrderModel, w: NDArray, vr: NDArray, cond: NDArray) -> tuple[list[Mode], NDArray]:
     """Modes in Table 5.2's order and the real modal matrix X (Eq. 4.6a)."""
     n, nr = ss.eom.n_dof, ss.eom.n_rigid
     m_rr = ss.eom.mass[:nr, :nr]
@@ -293,12 +293,12 @@ def _classified_modes(ss: StateSpace, w: NDArray, vr: NDArray, cond: NDArray) ->
     return modes, np.column_stack(cols)
 
 
-def modal_basis(ss: StateSpace) -> ModalBasis:
+def modal_basis(ss: FirstOrderModel) -> ModalBasis:
     """Compute the real biorthonormal modal form of ``ss.a`` (Eqs. 4.2–4.12).
 
     Parameters
     ----------
-    ss : StateSpace
+    ss : FirstOrderModel
 
     Returns
     -------

@@ -1,7 +1,11 @@
-"""The results of a run as an xarray Dataset (NetCDF), one variable per physical quantity.
+"""The results of a run as an xarray Dataset (NetCDF), one variable per physical quantity with a
+``dof`` (or ``rigid_dof``, ``sensor``) dimension, as Capytaine's datasets have.
 
-Every variable carries ``units`` and ``long_name`` (one attribute table, as Capytaine does);
-the design and provenance go into ``attrs`` (JSON strings where structured).
+Every variable and coordinate carries ``units`` and ``long_name`` (one attribute table, as
+Capytaine does; a variable over DOFs of mixed units names each, ``"surge: m; pitch: rad; …"``,
+and the ``*_unit`` coordinates hold them per DOF); CF ``Conventions``, ``source`` and ``history``;
+the design and provenance go into ``attrs`` (JSON strings where structured).  Written with zlib
+compression (:data:`ENCODING`).
 """
 
 from __future__ import annotations
@@ -12,10 +16,46 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
 from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..run import SimulationResult
+
+
+ENCODING = {"zlib": True, "complevel": 5, "shuffle": True}
+"""Compression of every numeric variable of a results file."""
+
+SINGLE = ("displacement", "velocity", "estimated_displacement", "estimated_velocity")
+"""Response records stored in single precision, rounded to 14 mantissa bits (relative error
+≤ 3.1e-5, far below any model error); the controller's inputs and outputs (measurements, force
+estimates, control forces) stay in double precision, rounded to 36 bits (≤ 7.3e-12), so that an
+exported controller replays them to 1e-9.  Rounding the bits that carry no information is what
+lets zlib compress the records (Klöwer et al. 2021, "bit rounding")."""
+
+KEEP_BITS = {"float32": 14, "float64": 36}
+
+
+def bitround(x: NDArray, dtype: str) -> NDArray:
+    """``x`` as ``dtype`` with its mantissa rounded to :data:`KEEP_BITS` bits (round to nearest)."""
+    a = np.ascontiguousarray(x, dtype=dtype)
+    drop = {"float32": 23, "float64": 52}[dtype] - KEEP_BITS[dtype]
+    ui = a.view(np.uint32 if dtype == "float32" else np.uint64)
+    one = ui.dtype.type(1)
+    half = ui.dtype.type(1) << ui.dtype.type(drop - 1)
+    mask = ~((one << ui.dtype.type(drop)) - one)
+    finite = np.isfinite(a)
+    out = np.where(finite, ((ui + half) & mask), ui).astype(ui.dtype)
+    return out.view(a.dtype)
+
+
+def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
+    """``encoding`` for ``to_netcdf``: :data:`ENCODING` on numeric variables, float32 for :data:`SINGLE`."""
+    out = {}
+    for v in list(ds.data_vars) + ["time"]:
+        if ds[v].dtype.kind in "fiuc":
+            out[v] = dict(ENCODING, **({"dtype": "float32"} if v in SINGLE else {}))
+    return out
 
 
 def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any],
@@ -35,42 +75,57 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
     d = result.design
     m = d.model
     names = m.eom.dof_names
+    nr = m.eom.n_rigid
+    sensors = d.observer.sensors
     t = result.forces.t
     case = ["uncontrolled", "controlled"]
-    data: dict[str, Any] = {}
-    attrs: dict[str, dict[str, str]] = {}
-    for k, dof in enumerate(names):
-        disp = np.stack([result.displacement[c][k] for c in case])
-        vel = np.stack([result.velocity[c][k] for c in case])
-        data[dof] = (("case", "time"), disp)
-        attrs[dof] = {"units": dof_unit(dof), "long_name": f"{dof_long_name(dof)} displacement"}
-        data[f"{dof}_velocity"] = (("case", "time"), vel)
-        attrs[f"{dof}_velocity"] = {"units": velocity_unit(dof), "long_name": f"{dof_long_name(dof)} velocity"}
-        data[f"{dof}_estimated"] = (("time",), result.estimated_displacement[k])
-        attrs[f"{dof}_estimated"] = {"units": dof_unit(dof), "long_name": f"observer estimate of {dof} displacement (controlled run)"}
-        data[f"{dof}_velocity_estimated"] = (("time",), result.estimated_velocity_states[k])
-        attrs[f"{dof}_velocity_estimated"] = {"units": velocity_unit(dof), "long_name": f"observer estimate of {dof} velocity (controlled run)"}
-        data[f"control_force_{dof}"] = (("time",), result.control_force[k])
-        attrs[f"control_force_{dof}"] = {"units": force_unit(dof), "long_name": f"control force on {dof} (controlled run)"}
-        if k < m.eom.n_rigid:
-            data[f"excitation_estimated_{dof}"] = (("time",), result.forces.estimated[k])
-            attrs[f"excitation_estimated_{dof}"] = {"units": force_unit(dof), "long_name": f"estimated wave force on {dof} (Eq. 3.15)"}
-            data[f"excitation_actual_{dof}"] = (("time",), result.forces.actual[k])
-            attrs[f"excitation_actual_{dof}"] = {"units": force_unit(dof), "long_name": f"actual force on {dof}: estimated + unmodelled (Eq. 3.16)"}
-    for k, s in enumerate(d.observer.sensors):
-        data[f"measured_{s}_velocity"] = (("time",), result.measured[k])
-        attrs[f"measured_{s}_velocity"] = {"units": velocity_unit(s), "long_name": f"measured {s} velocity with noise (controlled run)"}
-        data[f"estimated_{s}_velocity"] = (("time",), result.estimated_measurement[k])
-        attrs[f"estimated_{s}_velocity"] = {"units": velocity_unit(s), "long_name": f"observer estimate of the {s} velocity measurement"}
-    data["wave_elevation"] = (("time",), result.forces.wave_elevation)
-    attrs["wave_elevation"] = {"units": "m", "long_name": "wave elevation of the simulated segment (Eq. 3.1)"}
-    ds = xr.Dataset(data, coords={"time": t, "case": case})
-    ds["time"].attrs.update(units="s", long_name="time")
-    ds["case"].attrs.update(long_name="uncontrolled or controlled run (same random draws)")
-    for name, a in attrs.items():
-        ds[name].attrs.update(a)
+
+    def per_dof(unit, dofs) -> str:
+        return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
+
+    data: dict[str, Any] = {
+        "displacement": (("case", "dof", "time"), np.stack([result.displacement[c] for c in case])),
+        "velocity": (("case", "dof", "time"), np.stack([result.velocity[c] for c in case])),
+        "estimated_displacement": (("dof", "time"), result.estimated_displacement),
+        "estimated_velocity": (("dof", "time"), result.estimated_velocity_states),
+        "control_force": (("dof", "time"), result.control_force),
+        "excitation_estimated": (("rigid_dof", "time"), result.forces.estimated[:nr]),
+        "excitation_actual": (("rigid_dof", "time"), result.forces.actual[:nr]),
+        "measured_velocity": (("sensor", "time"), result.measured),
+        "wave_elevation": (("time",), result.forces.wave_elevation),
+    }
+    attrs = {
+        "displacement": (per_dof(dof_unit, names), "displacement of each DOF"),
+        "velocity": (per_dof(velocity_unit, names), "velocity of each DOF"),
+        "estimated_displacement": (per_dof(dof_unit, names), "observer estimate of each DOF's displacement (controlled run)"),
+        "estimated_velocity": (per_dof(velocity_unit, names), "observer estimate of each DOF's velocity (controlled run)"),
+        "control_force": (per_dof(force_unit, names), "control force on each DOF (controlled run)"),
+        "excitation_estimated": (per_dof(force_unit, names[:nr]), "estimated wave force on each rigid DOF (Eq. 3.15): the controller's force-estimate input"),
+        "excitation_actual": (per_dof(force_unit, names[:nr]), "actual force on each rigid DOF: estimated + unmodelled (Eq. 3.16)"),
+        "measured_velocity": (per_dof(velocity_unit, sensors), "measured velocity with noise (controlled run): the controller's measurement input"),
+        "wave_elevation": ("m", "wave elevation of the simulated segment (Eq. 3.1)"),
+    }
+    ds = xr.Dataset(data, coords={
+        "time": t, "case": case, "dof": list(names), "rigid_dof": list(names[:nr]), "sensor": list(sensors),
+        "displacement_unit": ("dof", [dof_unit(x) for x in names]),
+        "velocity_unit": ("dof", [velocity_unit(x) for x in names]),
+        "force_unit": ("dof", [force_unit(x) for x in names])})
+    for name in ds.data_vars:
+        if ds[name].dtype.kind == "f":
+            ds[name] = (ds[name].dims, bitround(ds[name].values, "float32" if name in SINGLE else "float64"))
+    for name, (unit, ln) in attrs.items():
+        ds[name].attrs.update(units=unit, long_name=ln)
+    ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
+    ds["case"].attrs.update(units="1", long_name="uncontrolled or controlled run (same random draws)")
+    for c, ln in (("dof", "degree of freedom"), ("rigid_dof", "rigid degree of freedom (wave force)"),
+                  ("sensor", "measured DOF velocity"), ("displacement_unit", "unit of each DOF's displacement"),
+                  ("velocity_unit", "unit of each DOF's velocity"), ("force_unit", "unit of each DOF's force")):
+        ds[c].attrs.update(units="1", long_name=ln)
     ds.attrs.update({
         "title": "semisub single-segment IMSC simulation (dissertation Section 5.3)",
+        "Conventions": "CF-1.10",
+        "source": f"semisub {__version__}: design model of segment {m.segment}, modal observer and IMSC (Chapters 2-4)",
+        "history": f"{_dt.datetime.now(_dt.timezone.utc).isoformat(timespec='seconds')} semisub run (semisub {__version__})",
         "semisub_version": __version__,
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "segment": m.segment,

@@ -22,29 +22,47 @@ LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC
 
 
 def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
-    """Every strategy's records (strategy × time) with units and long names."""
+    """Every strategy's records over (strategy, dof, time), with units, long names and CF
+    attributes (the layout of ``results.nc``, :mod:`semisub.results.dataset`)."""
     strategies = list(e.displacement)
-    data, attrs = {}, {}
-    for k, dof in enumerate(e.dof_names):
-        for kind, rec, unit in (("", e.displacement, dof_unit(dof)), ("_velocity", e.velocity, velocity_unit(dof))):
-            data[f"{dof}{kind}"] = (("strategy", "time"), np.stack([rec[s][k] for s in strategies]))
-            attrs[f"{dof}{kind}"] = {"units": unit, "long_name": f"{dof_long_name(dof)} {'velocity' if kind else 'displacement'} on the truth plant"}
-        data[f"control_force_{dof}"] = (("strategy", "time"), np.stack([e.force[s][k] for s in strategies]))
-        attrs[f"control_force_{dof}"] = {"units": force_unit(dof), "long_name": f"control force on {dof}"}
-        if k < e.truth.n_rigid:
-            data[f"wave_force_{dof}"] = (("time",), e.wave_force[k])
-            attrs[f"wave_force_{dof}"] = {"units": force_unit(dof), "long_name": f"truth wave excitation on {dof}"}
-    for dof in (next(iter(e.wave_frequency.values())) if e.wave_frequency else {}):
-        name = f"{dof}_wave_frequency"
-        data[name] = (("strategy", "time"), np.stack([e.wave_frequency[s][dof] for s in strategies]))
-        attrs[name] = {"units": dof_unit(dof), "long_name": f"{dof_long_name(dof)} displacement above "
-                       f"{e.metrics['wave_frequency_cutoff']:.4g} rad/s (drift removed) on the truth plant"}
-    ds = xr.Dataset(data, coords={"time": e.t, "strategy": strategies})
-    ds["time"].attrs.update(units="s", long_name="time")
-    ds["strategy"].attrs.update(long_name="control strategy (same sea, same noise)")
-    for name, a in attrs.items():
-        ds[name].attrs.update(a)
-    ds.attrs.update({"title": "semisub whole-spectrum evaluation on the Cummins truth plant",
+    names = list(e.dof_names)
+    nr = e.truth.n_rigid
+
+    def per_dof(unit, dofs) -> str:
+        return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
+
+    data = {
+        "displacement": (("strategy", "dof", "time"), np.stack([e.displacement[s] for s in strategies])),
+        "velocity": (("strategy", "dof", "time"), np.stack([e.velocity[s] for s in strategies])),
+        "control_force": (("strategy", "dof", "time"), np.stack([e.force[s] for s in strategies])),
+        "wave_force": (("rigid_dof", "time"), e.wave_force[:nr]),
+    }
+    attrs = {
+        "displacement": (per_dof(dof_unit, names), "displacement on the truth plant"),
+        "velocity": (per_dof(velocity_unit, names), "velocity on the truth plant"),
+        "control_force": (per_dof(force_unit, names), "control force"),
+        "wave_force": (per_dof(force_unit, names[:nr]), "truth wave excitation"),
+    }
+    coords = {"time": e.t, "strategy": strategies, "dof": names, "rigid_dof": names[:nr]}
+    free = list(next(iter(e.wave_frequency.values()))) if e.wave_frequency else []
+    if free:
+        data["wave_frequency_displacement"] = (("strategy", "free_dof", "time"),
+                                               np.stack([[e.wave_frequency[s][d] for d in free] for s in strategies]))
+        attrs["wave_frequency_displacement"] = (per_dof(dof_unit, free), "displacement above "
+                                                f"{e.metrics['wave_frequency_cutoff']:.4g} rad/s (drift removed) on the truth plant")
+        coords["free_dof"] = free
+    ds = xr.Dataset(data, coords=coords)
+    for name, (unit, ln) in attrs.items():
+        ds[name].attrs.update(units=unit, long_name=ln)
+    ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
+    ds["strategy"].attrs.update(units="1", long_name="control strategy (same sea, same noise)")
+    for c, ln in (("dof", "degree of freedom"), ("rigid_dof", "rigid degree of freedom"),
+                  ("free_dof", "unmoored rigid degree of freedom")):
+        if c in ds.coords:
+            ds[c].attrs.update(units="1", long_name=ln)
+    ds.attrs.update({"title": "semisub whole-sea evaluation on the Cummins truth plant",
+                     "Conventions": "CF-1.10", "source": f"semisub {__version__}: Cummins truth plant, strategies of semisub.strategies",
+                     "history": f"semisub evaluate (semisub {__version__})",
                      "semisub_version": __version__, "config_json": cfg_json,
                      "metrics_json": json.dumps(e.metrics)})
     return ds

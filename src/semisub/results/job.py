@@ -17,7 +17,7 @@ from ..design import design_segment
 from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
 from ..pipeline import segment_model
 from ..run import SimulationResult, simulate_segment
-from .dataset import run_dataset
+from .dataset import dataset_encoding, run_dataset
 from .report import render_report, steady_state_factors
 from .summary import design_summary, dof_label, force_quantities, response_quantities, run_summary
 
@@ -94,8 +94,8 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
     with atomic_directory(out) as stage:
         say("dataset")
-        write_netcdf_atomic(run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json"))),
-                            stage / "results.nc")
+        ds = run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json")))
+        write_netcdf_atomic(ds, stage / "results.nc", dataset_encoding(ds))
         say("figures")
         if figures:
             write_figures(result, stage / "figures")

@@ -68,6 +68,8 @@ class RadiationModel:
     r2_damping: float
     r2_added_mass: float = float("nan")
     m_inf_ogilvie: NDArray[np.float64] | None = None
+    pairs: tuple = ()
+    """Each fitted kernel element as ``(i, j, A_ij, B_ij, C_ij)`` (SISO, u̇_j → its share of F_i)."""
 
     @property
     def order(self) -> int:
@@ -197,7 +199,7 @@ def radiation_model(hydro: Hydrodynamics, idx: list[int], *, dt: float = 0.25, t
     ogilvie = np.mean(est, axis=0)
     m_inf = 0.5 * (ogilvie + ogilvie.T)
     nr = len(idx)
-    blocks_a, blocks_b, blocks_c = [], [], []
+    blocks_a, blocks_b, blocks_c, pairs = [], [], [], []
     scale = np.abs(kern).max()
     for i in range(nr):
         for j in range(nr):
@@ -205,6 +207,7 @@ def radiation_model(hydro: Hydrodynamics, idx: list[int], *, dt: float = 0.25, t
             if np.abs(kij).max() <= 1e-9 * scale:
                 continue
             a_, b_, c_ = _fit_siso(kij, t, dt, order)
+            pairs.append((i, j, a_, b_, c_))
             bb = np.zeros((a_.shape[0], nr))
             bb[:, j] = b_[:, 0]
             cc = np.zeros((nr, a_.shape[0]))
@@ -231,7 +234,7 @@ def radiation_model(hydro: Hydrodynamics, idx: list[int], *, dt: float = 0.25, t
             f"order = {order} of the state-space radiation fit is not allowed: the fit is unstable; lower it"
         )
     r2a = _r2(amass.ravel(), (m_inf[None] + zfit.imag / grid[:, None, None]).ravel())
-    return RadiationModel(grid, damp, amass, t, kern, m_inf, ac, bc, cd, r2k, r2c, r2a, ogilvie)
+    return RadiationModel(grid, damp, amass, t, kern, m_inf, ac, bc, cd, r2k, r2c, r2a, ogilvie, tuple(pairs))
 
 
 @dataclass(frozen=True)

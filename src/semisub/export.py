@@ -1,0 +1,207 @@
+r"""Hand the design on: the plant and the controller as named LTI systems (issue 14).
+
+Everything is in physical signals, so that the systems close on each other (and on a simulator's
+plant) without any of this package's coordinates:
+
+* **plant** (continuous): the design model of Eq. (2.37) in the physical state
+  ``x* = [u̇; u]`` (Eq. 2.39): ``ẋ* = 𝓜⁻¹(−𝒦 x* + [F_c + F_e; 0])``; inputs the control force on
+  every DOF and the wave force on every rigid DOF; outputs the sensors' velocities, then every
+  DOF's displacement.  ``plant_discrete`` is its exact zero-order hold at T (Eq. 4.65).
+* **controller** (discrete, at T): the modal observer of Eq. (4.64) and the IMSC gains as one
+  system, ``ẑ(k+1) = (Φ* − Γ*μC*) ẑ + Γ*μ w + Γ* Q_vᵀ F̂_e``, ``F = K_F X ẑ``; inputs the measured
+  velocities w and the force estimates F̂_e (the wave force on each rigid DOF), outputs the
+  control force on every DOF.  It is the controller `semisub run` simulates, matrix for matrix.
+* **gains**: each controlled mode's weight, Riccati solution, gain block and closed-loop
+  eigenvalue (Eqs. 4.33–4.49), and the observer's eigenvalues.
+* **radiation**: the truth plant's state-space radiation memory per DOF pair, in the layout of
+  WEC-Sim's BEMIO (``ss_A[i, j]``, ``ss_B``, ``ss_C``, ``ss_D``, order ``ss_O``), with M∞.
+
+The reference eigenvalues of the discrete closed loop that `semisub run` simulates are stored
+with them, so that a user can check the exported pieces close to the same loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+from .conventions import dof_unit, force_unit, velocity_unit
+from .design import SegmentDesign
+from .dynamics.lti import zoh
+
+
+@dataclass(frozen=True)
+class NamedSystem:
+    """``ẋ = Ax + Bu`` (``dt`` None) or ``x(k+1) = Ax + Bu`` (``dt`` [s]), ``y = Cx + Du``, every
+    signal named and with its unit."""
+
+    name: str
+    a: NDArray[np.float64]
+    b: NDArray[np.float64]
+    c: NDArray[np.float64]
+    d: NDArray[np.float64]
+    dt: float | None
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    state_units: tuple[str, ...]
+    input_units: tuple[str, ...]
+    output_units: tuple[str, ...]
+    description: str = ""
+
+    def to_control(self):
+        """A python-control ``StateSpace`` with the same signal names (``control.feedback``,
+        ``control.interconnect`` work on it directly)."""
+        import control
+
+        args = (self.a, self.b, self.c, self.d) + (() if self.dt is None else (self.dt,))
+        return control.ss(*args, inputs=list(self.inputs), outputs=list(self.outputs), states=list(self.states),
+                          name=self.name)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain arrays and lists (the layout of the .mat and .json files)."""
+        return {"A": self.a, "B": self.b, "C": self.c, "D": self.d, "dt": 0.0 if self.dt is None else self.dt,
+                "states": list(self.states), "inputs": list(self.inputs), "outputs": list(self.outputs),
+                "state_units": list(self.state_units), "input_units": list(self.input_units),
+                "output_units": list(self.output_units), "description": self.description}
+
+
+@dataclass(frozen=True)
+class Export:
+    """Everything :func:`export_design` hands on."""
+
+    plant: NamedSystem
+    plant_discrete: NamedSystem
+    controller: NamedSystem
+    gains: dict[str, Any]
+    closed_loop_eigenvalues: NDArray[np.complex128]
+    time_step: float
+    radiation: dict[str, Any] | None = None
+    attrs: dict[str, Any] = field(default_factory=dict)
+
+    def systems(self) -> dict[str, NamedSystem]:
+        """The named systems by name."""
+        return {s.name: s for s in (self.plant, self.plant_discrete, self.controller)}
+
+    def to_control(self) -> dict[str, Any]:
+        """python-control ``StateSpace`` objects of the plant (continuous and discrete) and the controller."""
+        return {k: s.to_control() for k, s in self.systems().items()}
+
+
+def _plant(design: SegmentDesign) -> NamedSystem:
+    m = design.model
+    eom = m.eom
+    names = eom.dof_names
+    n, nr = eom.n_dof, eom.n_rigid
+    ss = m.state_space
+    l_inv_t = linalg.solve_triangular(ss.cholesky, np.eye(2 * n), trans="T", lower=True)  # L⁻ᵀ
+    a = l_inv_t @ ss.a @ ss.cholesky.T
+    minv = linalg.inv(eom.mass)
+    b_f = np.vstack([minv, np.zeros((n, n))])
+    b = np.hstack([b_f, b_f[:, :nr]])
+    sensors = design.observer.sensors
+    c = np.vstack([np.eye(2 * n)[[names.index(s) for s in sensors]], np.eye(2 * n)[n:]])
+    d = np.zeros((c.shape[0], b.shape[1]))
+    states = tuple(f"{dof} velocity" for dof in names) + tuple(f"{dof} displacement" for dof in names)
+    s_units = tuple(velocity_unit(dof) for dof in names) + tuple(dof_unit(dof) for dof in names)
+    inputs = tuple(f"control force {dof}" for dof in names) + tuple(f"wave force {dof}" for dof in names[:nr])
+    i_units = tuple(force_unit(dof) for dof in names) + tuple(force_unit(dof) for dof in names[:nr])
+    outputs = tuple(f"measured {s} velocity" for s in sensors) + tuple(f"{dof} displacement" for dof in names)
+    o_units = tuple(velocity_unit(s) for s in sensors) + tuple(dof_unit(dof) for dof in names)
+    return NamedSystem("plant", a, b, c, d, None, states, inputs, outputs, s_units, i_units, o_units,
+                       f"design model of segment {m.segment} at Ω = {m.omega:.6g} rad/s (Eq. 2.37), physical "
+                       "state [u̇; u]; outputs: measured velocities (noise-free), displacements")
+
+
+def _controller(design: SegmentDesign, dt: float, integrator: str) -> NamedSystem:
+    m = design.model
+    n, nr = m.eom.n_dof, m.eom.n_rigid
+    names = m.eom.dof_names
+    sc = design.segment_controller(dt, integrator)
+    phi, gam = sc.transition
+    q_v = m.basis.q[:n]
+    a = phi - gam @ sc.mu @ sc.c_star
+    b = np.hstack([gam @ sc.mu, gam @ q_v.T[:, :nr]])
+    c = sc.force_gain
+    d = np.zeros((n, b.shape[1]))
+    states = tuple(f"z{k + 1} ({mode.label})" for mode in m.basis.modes for k in range(mode.columns.start, mode.columns.stop))
+    sensors = sc.sensors
+    inputs = tuple(f"measured {s} velocity" for s in sensors) + tuple(f"estimated wave force {dof}" for dof in names[:nr])
+    i_units = tuple(velocity_unit(s) for s in sensors) + tuple(force_unit(dof) for dof in names[:nr])
+    outputs = tuple(f"control force {dof}" for dof in names)
+    o_units = tuple(force_unit(dof) for dof in names)
+    return NamedSystem("controller", a, b, c, d, dt, states, inputs, outputs, ("modal",) * len(states),
+                       i_units, o_units,
+                       f"modal observer (Eq. 4.64, {integrator}) and IMSC gains (Eq. 4.51) at T = {dt} s; "
+                       "the measurement of step k acts from step k + 1")
+
+
+def _gains(design: SegmentDesign) -> dict[str, Any]:
+    rows = []
+    for d in design.imsc.modes:
+        rows.append({"mode": d.mode.label, "kind": d.mode.kind,
+                     "open_loop": [d.mode.eigenvalue.real, d.mode.eigenvalue.imag],
+                     "closed_loop": [d.closed_loop.real, d.closed_loop.imag], "weight": d.weight,
+                     "riccati": np.asarray(d.riccati).tolist(), "gain": np.asarray(d.gain).tolist(),
+                     "partner": d.partner.label if d.partner is not None else None,
+                     "partner_ratio": d.partner_ratio})
+    ev = design.observer.observer_eigenvalues
+    return {"modes": rows, "observer_eigenvalues": [[float(z.real), float(z.imag)] for z in ev],
+            "observer_gain": design.observer.mu.tolist(), "physical_gain": design.imsc.physical_gain.tolist(),
+            "actuators": list(design.imsc.actuator_dofs), "sensors": list(design.observer.sensors)}
+
+
+def radiation_bemio(truth) -> dict[str, Any]:
+    """The truth plant's radiation memory per DOF pair in BEMIO's layout (arrays padded to the
+    largest order): ``ss_A (nr, nr, o, o)``, ``ss_B (nr, nr, o)``, ``ss_C (nr, nr, o)``,
+    ``ss_D (nr, nr)``, ``ss_O (nr, nr)`` and ``M_inf (nr, nr)``; F_rad,i = −Σ_j C_ij ξ_ij,
+    ξ̇_ij = A_ij ξ_ij + B_ij u̇_j."""
+    rad = truth.radiation
+    nr = truth.n_rigid
+    pairs = rad.pairs
+    o = max((p[2].shape[0] for p in pairs), default=0)
+    ss_a = np.zeros((nr, nr, o, o))
+    ss_b = np.zeros((nr, nr, o))
+    ss_c = np.zeros((nr, nr, o))
+    ss_o = np.zeros((nr, nr), int)
+    for i, j, a_, b_, c_ in pairs:
+        k = a_.shape[0]
+        ss_a[i, j, :k, :k] = a_
+        ss_b[i, j, :k] = b_[:, 0]
+        ss_c[i, j, :k] = c_[0]
+        ss_o[i, j] = k
+    return {"ss_A": ss_a, "ss_B": ss_b, "ss_C": ss_c, "ss_D": np.zeros((nr, nr)), "ss_O": ss_o,
+            "M_inf": rad.m_inf, "dofs": list(truth.dof_names[:nr]),
+            "r2_kernel": rad.r2_kernel, "r2_damping": rad.r2_damping}
+
+
+def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", truth=None) -> Export:
+    """The plant, its discretisation, the controller, the gains and (with ``truth``) the
+    radiation memory of ``design`` (module docstring).
+
+    Parameters
+    ----------
+    design : SegmentDesign
+    dt : float [s]  sampling interval of the controller and the discrete plant.
+    integrator : {"exact", "euler"}  the observer's transition (Eq. 4.64).
+    truth : TruthPlant or None  the Cummins plant whose radiation memory is exported.
+
+    Returns
+    -------
+    Export
+    """
+    plant = _plant(design)
+    phi, gam = zoh(plant.a, dt)
+    pd = NamedSystem("plant_discrete", phi, gam @ plant.b, plant.c, plant.d, dt, plant.states, plant.inputs,
+                     plant.outputs, plant.state_units, plant.input_units, plant.output_units,
+                     plant.description + f"; zero-order hold at T = {dt} s (Eq. 4.65)")
+    ctrl = _controller(design, dt, integrator)
+    ref = np.sort_complex(linalg.eigvals(design.closed_loop(dt, integrator).a))
+    m = design.model
+    return Export(plant, pd, ctrl, _gains(design), ref, float(dt),
+                  radiation_bemio(truth) if truth is not None else None,
+                  {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator})

@@ -1,0 +1,173 @@
+"""Exported plant and controller (issue 14): closed in python-control from the files alone, and
+replayed on the measurements a run recorded.
+
+The file-based tests import no semisub code: they read ``export.nc`` / ``export.mat`` with
+xarray and ``scipy.io.loadmat``, build python-control systems by signal name and compare with
+the reference eigenvalues and the recorded forces.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy import io, linalg, signal
+
+control = pytest.importorskip("control")
+
+ROOT = Path(__file__).resolve().parents[1]
+CH5 = ROOT / "examples" / "chapter5.toml"
+SHORT = ["--set", "simulation.duration=20"]
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    base = tmp_path_factory.mktemp("export")
+    run = _cli("run", str(CH5), "--out", str(base / "run"), "--no-figures", *SHORT)
+    assert run.returncode == 0, run.stderr
+    for fmt in ("netcdf", "mat", "json"):
+        proc = _cli("export", str(CH5), "--out", str(base / fmt), "--format", fmt, *SHORT)
+        assert proc.returncode == 0, proc.stderr
+    return base
+
+
+def _match(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance between two eigenvalue sets, each of ``a`` paired with its nearest unused ``b``."""
+    b = list(b)
+    worst = 0.0
+    for z in sorted(a, key=lambda x: (x.real, x.imag)):
+        k = int(np.argmin([abs(z - w) for w in b]))
+        worst = max(worst, abs(z - b.pop(k)))
+    return worst
+
+
+def _nc_system(path: Path, name: str):
+    with xr.open_dataset(path, group=name, engine="h5netcdf") as ds:
+        dt = float(ds.attrs["dt"])
+        return control.ss(ds["A"].values, ds["B"].values, ds["C"].values, ds["D"].values, dt if dt else 0,
+                          inputs=[str(x) for x in ds["input"].values], outputs=[str(x) for x in ds["output"].values],
+                          name=name)
+
+
+def _mat_system(mat: dict, name: str):
+    s = mat[name]
+    dt = float(s["dt"])
+    return control.ss(np.atleast_2d(s["A"]), np.atleast_2d(s["B"]), np.atleast_2d(s["C"]), np.atleast_2d(s["D"]),
+                      dt if dt else 0, inputs=[str(x).strip() for x in s["inputs"]],
+                      outputs=[str(x).strip() for x in s["outputs"]], name=name)
+
+
+def _closed_loop_eigenvalues(plant, ctrl) -> np.ndarray:
+    """Plant and controller joined by their signal names (measured velocities, control forces)."""
+    exo = [i for i in plant.input_labels if i.startswith("wave force")] + \
+          [i for i in ctrl.input_labels if i.startswith("estimated wave force")]
+    outs = [o for o in plant.output_labels if o.endswith("displacement")]
+    cl = control.interconnect([plant, ctrl], inplist=exo, outlist=outs)
+    return np.linalg.eigvals(cl.A)
+
+
+def test_controller_closed_on_the_plant_from_the_nc_file(exported):
+    path = exported / "netcdf" / "export.nc"
+    with xr.open_dataset(path, engine="h5netcdf") as root:
+        ref = root["closed_loop_eigenvalue_real"].values + 1j * root["closed_loop_eigenvalue_imag"].values
+        assert root.attrs["Conventions"].startswith("CF") and "semisub" in root.attrs["source"]
+    ev = _closed_loop_eigenvalues(_nc_system(path, "plant_discrete"), _nc_system(path, "controller"))
+    assert ev.size == ref.size and _match(ev, ref) < 1e-8
+    # the continuous plant discretised by python-control gives the same discrete plant
+    pc = _nc_system(path, "plant")
+    pd = _nc_system(path, "plant_discrete")
+    assert np.allclose(control.c2d(pc, pd.dt, "zoh").A, pd.A, atol=1e-10)
+
+
+def test_controller_closed_on_the_plant_from_the_mat_file(exported):
+    mat = io.loadmat(exported / "mat" / "export.mat", simplify_cells=True)
+    ev = _closed_loop_eigenvalues(_mat_system(mat, "plant_discrete"), _mat_system(mat, "controller"))
+    ref = np.asarray(mat["closed_loop_eigenvalues"]).ravel()
+    assert _match(ev, ref) < 1e-8
+    gains = json.loads(mat["gains_json"])
+    assert {g["mode"] for g in gains["modes"]} >= {"rigid 2", "rigid 3"}
+
+
+def test_exported_controller_replays_the_recorded_forces(exported):
+    path = exported / "netcdf" / "export.nc"
+    with xr.open_dataset(exported / "run" / "results.nc", engine="h5netcdf") as ds:
+        w = ds["measured_velocity"].values
+        fe = ds["excitation_estimated"].values
+        f = ds["control_force"].values
+        sensors = [str(s) for s in ds["sensor"].values]
+    with xr.open_dataset(path, group="controller", engine="h5netcdf") as c:
+        assert [str(x) for x in c["input"].values] == [f"measured {s} velocity" for s in sensors] + \
+               [f"estimated wave force {d}" for d in ("surge", "pitch")]
+        sysd = (c["A"].values, c["B"].values, c["C"].values, c["D"].values, float(c.attrs["dt"]))
+    _, y, _ = signal.dlsim(sysd, np.vstack([w, fe]).T)
+    err = np.max(np.abs(y.T - f)) / np.max(np.abs(f))
+    assert err < 1e-9
+
+
+def test_json_export_and_radiation_layout(exported):
+    e = json.loads((exported / "json" / "export.json").read_text())
+    assert set(e) >= {"plant", "plant_discrete", "controller", "closed_loop_eigenvalues", "radiation"}
+    ctrl = e["controller"]
+    assert np.asarray(ctrl["A"]).shape == (len(ctrl["states"]),) * 2 and ctrl["dt"] == 0.01
+    assert ctrl["outputs"][:2] == ["control force surge", "control force pitch"]
+    r = e["radiation"]
+    assert np.asarray(r["ss_A"]).shape[:2] == (2, 2) and r["dofs"] == ["surge", "pitch"]
+
+
+def test_results_dataset_has_units_everywhere_and_cf_attributes(exported):
+    with xr.open_dataset(exported / "run" / "results.nc", engine="h5netcdf") as ds:
+        for name, var in ds.variables.items():
+            assert "units" in var.attrs and "long_name" in var.attrs, name
+        assert ds.attrs["Conventions"].startswith("CF") and "history" in ds.attrs and "source" in ds.attrs
+        assert ds["displacement"].dims == ("case", "dof", "time")
+        assert list(ds["displacement_unit"].sel(dof=["surge", "pitch"]).values) == ["m", "rad"]
+        assert ds["control_force"].encoding.get("zlib") or ds["control_force"].encoding.get("compression") == "gzip"
+
+
+def test_python_api_gives_python_control_objects_that_close():
+    from semisub import load_config, segment_model
+    from semisub.design import design_segment
+    from semisub.export import export_design
+
+    cfg = load_config(CH5, ["simulation.duration=20", "sea.segment=3"])
+    d = design_segment(segment_model(cfg))
+    e = export_design(d, cfg.simulation.time_step)
+    sys_ = e.to_control()
+    p, k = sys_["plant_discrete"], sys_["controller"]
+    assert p.input_labels[0] == "control force surge" and k.output_labels[1] == "control force pitch"
+    ev = _closed_loop_eigenvalues(p, k)
+    assert _match(ev, linalg.eigvals(d.closed_loop(cfg.simulation.time_step).a)) < 1e-8
+    # control.feedback on the measured-velocity/force channels gives the same loop
+    n = d.model.eom.n_dof
+    ell = len(d.observer.sensors)
+    fb = control.feedback(p[:ell, :n], k[:, :ell], sign=+1)
+    assert _match(np.linalg.eigvals(fb.A), ev) < 1e-8
+
+
+def test_radiation_in_bemio_layout_reproduces_the_fitted_kernel():
+    from semisub import load_config
+    from semisub.export import radiation_bemio
+    from semisub.pipeline import build_beam, build_hydrodynamics, build_platform
+    from semisub.truth import build_truth_plant
+
+    cfg = load_config(CH5)
+    truth = build_truth_plant(build_platform(cfg.platform), build_beam(cfg.superstructure),
+                              build_hydrodynamics(cfg.hydrodynamics, cfg.platform), order=8)
+    r = radiation_bemio(truth)
+    t = np.linspace(0.0, 60.0, 121)
+    ref = truth.radiation.fitted_kernel(t)
+    for i in range(2):
+        for j in range(2):
+            k = int(r["ss_O"][i, j])
+            a, b, c = r["ss_A"][i, j, :k, :k], r["ss_B"][i, j, :k], r["ss_C"][i, j, :k]
+            kern = np.array([c @ linalg.expm(a * x) @ b for x in t]) if k else np.zeros_like(t)
+            assert np.allclose(kern, ref[:, i, j], atol=1e-9 * np.abs(ref).max())
