@@ -12,7 +12,8 @@ import xarray as xr
 
 from semisub.reference import TABLE_5_2_CLOSED_LOOP_CORRECTED, TABLE_5_2_OBSERVER
 
-from .conftest import EXAMPLE
+from ._markdown import table_problems
+from .conftest import EXAMPLE, ROOT
 
 
 def run(*args):
@@ -57,7 +58,7 @@ def run_dir(tmp_path_factory):
 
 
 def test_run_writes_every_output(run_dir):
-    assert {p.name for p in run_dir.iterdir()} == {"results.nc", "figures", "summary.json", "report.md"}
+    assert {p.name for p in run_dir.iterdir()} == {"results.nc", "figures", "summary.json", "report.md", ".semisub"}
     figs = {p.name for p in (run_dir / "figures").iterdir()}
     for n in range(10, 28):
         assert any(f.startswith(f"fig_5_{n}_") for f in figs), n
@@ -228,3 +229,39 @@ def test_sigterm_is_handled_like_ctrl_c(tmp_path):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_reports_parse_to_their_tables_and_the_readme_matches_the_run(run_dir):
+    import re
+
+    assert table_problems((run_dir / "report.md").read_text()) == []
+    readme = (ROOT / "README.md").read_text()
+    # every figure the README lists for the demo exists after the run
+    listed = re.search(r"\(Figs\. ([0-9.,–; ]+);", readme).group(1)
+    figs = {p.name for p in (run_dir / "figures").iterdir()}
+    for item in (x.strip() for x in listed.split(",")):
+        lo, _, hi = item.partition("–")
+        ch, first = lo.split(".")
+        last = hi.split(".")[1] if hi else first
+        for k in range(int(first), int(last) + 1):
+            assert any(f.startswith(f"fig_{ch}_{k}_") for f in figs), f"Fig. {ch}.{k}"
+    # the README's numbers are the run's
+    claims = json.loads((run_dir / "summary.json").read_text())["run"]["claims"]
+    mean = float(re.search(r"controlled responses ([0-9.]+) % smaller on average", readme).group(1))
+    assert mean == pytest.approx(100 * claims["mean_rms_reduction"], abs=0.05)
+    q = {x["quantity"]: x for x in json.loads((run_dir / "summary.json").read_text())["run"]["quantities"]}
+    pitch = float(re.search(r"\(pitch ([0-9]+) %", readme).group(1))
+    assert pitch == pytest.approx(100 * q["pitch"]["rms_reduction"], abs=0.5)
+
+
+def test_a_folder_semisub_did_not_write_is_not_replaced(tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    proc = run("run", str(EXAMPLE), "--out", str(mine), "--no-figures", "--set", "simulation.duration=5")
+    assert proc.returncode == 2 and "did not write" in proc.stderr.strip().splitlines()[-1]
+    assert (mine / "notes.txt").read_text() == "keep me" and "Traceback" not in proc.stderr
+    out = tmp_path / "out"
+    assert run("run", str(EXAMPLE), "--out", str(out), "--no-figures", "--set", "simulation.duration=5").returncode == 0
+    again = run("run", str(EXAMPLE), "--out", str(out), "--no-figures", "--set", "simulation.duration=5")
+    assert again.returncode == 0 and f"replacing {out}" in again.stderr and (out / ".semisub").is_file()

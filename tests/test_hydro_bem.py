@@ -204,6 +204,9 @@ def hydro_run(tmp_path_factory):
 def test_hydro_cli_and_chapter5_pipeline_with_bem(hydro_run, tmp_path):
     base, common = hydro_run
     assert (base / "h" / "hydro.nc").is_file() and (base / "h" / "hydro.md").is_file()
+    from ._markdown import table_problems
+
+    assert table_problems((base / "h" / "hydro.md").read_text()) == []
     assert len(list((base / "h" / "figures").glob("*.png"))) == 9
     proc = run("run", str(EXAMPLE), "--out", str(tmp_path / "r"), "--set", "hydrodynamics.source=bem",
                "--set", "simulation.duration=5", "--no-figures", *common)

@@ -250,7 +250,7 @@ def test_evaluation_outputs_have_the_curves_and_figures(whole_sea):
     import xarray as xr
 
     out, m = whole_sea
-    assert {p.name for p in out.iterdir()} == {"evaluation.nc", "figures", "summary.json", "report.md"}
+    assert {p.name for p in out.iterdir()} == {"evaluation.nc", "figures", "summary.json", "report.md", ".semisub"}
     figs = {p.name for p in (out / "figures").iterdir()}
     assert {"psd_surge.png", "psd_pitch.png", "filter_bank.png", "rms_reductions.png",
             "controller_frequency_response.png"} <= figs
@@ -272,3 +272,6 @@ def test_evaluation_outputs_have_the_curves_and_figures(whole_sea):
     report = (out / "report.md").read_text()
     assert "At equal effort" in report and "H2 bound" in report and "How to read this report" in report
     assert "What the numbers say" in report and "phase lag" in report
+    from ._markdown import table_problems
+
+    assert table_problems(report) == []

@@ -36,7 +36,7 @@ SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="Override a key: section.key=value (repeatable)."),
 ]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.", metavar="")]
 
 
 def _fail(message: str) -> None:
@@ -72,6 +72,26 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
     """A progress bar over named steps; yields ``step(name)`` to call as each step starts."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    if not err.is_terminal:
+        # piped or logged: one line per finished stage (a transient bar would show nothing, and a
+        # run refused in its first stage prints only its one-line error)
+        import time
+
+        start = time.monotonic()
+        seen_plain: list[str] = []
+
+        def finished() -> None:
+            if seen_plain:
+                err.print(f"{title}: {seen_plain[-1]} done ({time.monotonic() - start:.0f} s)", highlight=False)
+
+        def plain(name: str) -> None:
+            if name in steps and name not in seen_plain:
+                finished()
+                seen_plain.append(name)
+
+        yield plain
+        finished()
+        return
     with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=err,
                   transient=transient) as bar:
         task = bar.add_task(title, total=len(steps))
@@ -275,7 +295,7 @@ def run(
     config: ConfigArg,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/chapter5"),
     set_: SetOpt = None,
-    no_figures: Annotated[bool, typer.Option("--no-figures", help="Skip figures/ (dataset, summary, report only).")] = False,
+    no_figures: Annotated[bool, typer.Option("--no-figures", help="Skip figures/ (dataset, summary, report only).", metavar="")] = False,
 ) -> None:
     """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
     from .results.job import STEPS, run_job
@@ -395,7 +415,7 @@ def export(
     config: ConfigArg,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/export"),
     fmt: Annotated[str, typer.Option("--format", help="netcdf, mat or json.")] = "netcdf",
-    radiation: Annotated[bool, typer.Option("--radiation/--no-radiation",
+    radiation: Annotated[bool, typer.Option("--radiation/--no-radiation", metavar="",
                                             help="Also the truth plant's radiation memory (BEMIO layout).")] = True,
     set_: SetOpt = None,
 ) -> None:

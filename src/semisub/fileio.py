@@ -121,7 +121,24 @@ def check_output_folder(path: str | os.PathLike) -> Path:
         parent = parent.parent
     if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"--out {str(dest)!r} is not allowed: {str(parent)!r} is not writable")
+    if dest.is_dir() and not written_by_semisub(dest):
+        raise OutputError(
+            f"--out {str(dest)!r} is not allowed: it holds files semisub did not write, and the whole "
+            "folder is replaced: choose a new or empty folder")
     return dest
+
+
+MARKER = ".semisub"
+"""The file every output folder carries, so that a later run replaces only what semisub wrote."""
+
+_OUTPUTS = ("results.nc", "evaluation.nc", "summary.json", "report.md", "hydro.nc", "export.nc",
+            "export.mat", "export.json")
+
+
+def written_by_semisub(folder: Path) -> bool:
+    """Empty, or carries :data:`MARKER` (or an output of a version before it)."""
+    entries = [p.name for p in folder.iterdir()]
+    return not entries or MARKER in entries or any(n in entries for n in _OUTPUTS)
 
 
 @contextmanager
@@ -139,8 +156,14 @@ def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
     staging = Path(tempfile.mkdtemp(prefix=_prefix(dest), suffix=".part", dir=dest.parent))
     try:
         yield staging
+        (staging / MARKER).write_text("written by semisub; the next run replaces this folder as a whole\n",
+                                      encoding="utf-8")
         os.chmod(staging, 0o777 & ~_umask())
         old = None
+        if dest.exists() and any(dest.iterdir()):
+            import sys
+
+            print(f"semisub: replacing {dest}", file=sys.stderr)
         if dest.exists():
             old = Path(tempfile.mkdtemp(prefix=_prefix(dest), suffix=".old", dir=dest.parent))
             os.rmdir(old)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..conventions import RIGID_DOFS
 from .plots import new_axes, save_figure
+from .tables import md_cell
 from ..hydro.coefficients import Hydrodynamics
 
 I = {d: k for k, d in enumerate(RIGID_DOFS)}
@@ -119,10 +120,17 @@ def render_hydro_report(rows, info: dict[str, Any]) -> str:
          f"damping {info['symmetry']['radiation_damping']:.2e} (symmetrised before use).\n",
          f"Hydrostatic stiffness about O: heave {info['k_heave']:.4g} N/m (fitted 8.24e6), pitch "
          f"{info['k_pitch']:.4g} N·m/rad (fitted 3.1e9).\n",
+         "## How to read this report\n",
+         "- **BEM**: Capytaine's boundary-element solution on the mesh above; **fitted**: the "
+         "dissertation's curves of Eqs. (5.1)–(5.2), defined for ω ≤ 0.834 rad/s (beyond, '—').",
+         "- **BEM/fitted** is the ratio at each segment centre Ω_i; 1 is agreement. Excitation is "
+         "per unit wave amplitude h (|F_x|/h, |M_ψ|/h).",
+         "- The reciprocity defect measures how far the raw BEM matrices are from symmetric (a "
+         "mesh-convergence indicator); irregular frequencies of the mesh show as isolated spikes.\n",
          "| coefficient | unit | ω [rad/s] | BEM | fitted | BEM/fitted |", "|---|---|---|---|---|---|"]
     for r in rows:
         f = "—" if r["fitted"] is None else f"{r['fitted']:.4g}"
         q = "—" if r["ratio"] is None else f"{r['ratio']:.3f}"
         b = "—" if r["bem"] is None else f"{r['bem']:.4g}"
-        L.append(f"| {r['coefficient']} | {r['unit']} | {r['omega']:.5f} | {b} | {f} | {q} |")
+        L.append(f"| {md_cell(r['coefficient'])} | {r['unit']} | {r['omega']:.5f} | {b} | {f} | {q} |")
     return "\n".join(L) + "\n"

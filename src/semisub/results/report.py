@@ -100,6 +100,20 @@ def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> 
         f"{rsum['time_step']} s, seed {rsum['seed']}, initial state {st.simulation.initial_state}, "
         f"integrator `{st.simulation.integrator}`, observer `{st.observer.method}`/"
         f"`{st.observer.placement}`. See `docs/validation.md` for why each is what it is.\n",
+        "## How to read this report\n",
+        "- **Eigenvalues** [1/s] are of the continuous modal model of this one segment (Eq. 2.44); a "
+        "negative real part decays at that rate, the imaginary part is the frequency [rad/s]. "
+        "*Partner* modes take the dependent control of Eq. (4.26b); *residual* modes are not controlled "
+        "and keep their open-loop values (an undamped beam mode keeps Re λ = 0).",
+        "- **Discrete spectral radius** 1.000…: the sampled loop's largest |z|; exactly 1 for a mode "
+        "with a zero eigenvalue (the unmoored surge position) or an undamped residual mode, which "
+        "neither grow nor decay: not an instability.",
+        "- **RMS reduction**: 1 − RMS(controlled)/RMS(uncontrolled) over the run, both from the same "
+        "random draws; the surge displacement of an unmoored platform includes its slow drift.",
+        "- **Velocity-estimate error**: RMS(estimate − true)/RMS(true) of each measured velocity.",
+        "- The dissertation's numbers (Table 5.2, \"about 50 %\", \"around 10 %\") apply to its Chapter 5 "
+        "case only" + (", which this run is." if dissertation else "; this run is another case, so they are not shown.")
+        + "\n",
     ]
 
 
@@ -143,6 +157,12 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
     return L
 
 
+def _matrix_cell(a: np.ndarray) -> str:
+    """A small matrix on one line of a table cell: rows separated by "; " (``[a, b; c, d]``)."""
+    a = np.atleast_2d(a)
+    return "[" + "; ".join(", ".join(f"{x:.4g}" for x in row) for row in a) + "]"
+
+
 def _gain_section(dsum: dict[str, Any]) -> list[str]:
     L = ["## Gains\n", "| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |",
          "|---|---|---|---|---|---|"]
@@ -150,8 +170,8 @@ def _gain_section(dsum: dict[str, Any]) -> list[str]:
         k = np.array(g["riccati"])
         gg = np.array(g["gain"])
         partner = f"{g['partner']} × {g['partner_ratio']:.4g}" if g["partner"] else "—"
-        L.append(f"| {g['mode']} | {g['weight_name']} = {g['weight']:.6g} | {np.array2string(k, precision=4)} "
-                 f"| {np.array2string(gg, precision=4)} | {_c(g['closed_loop'])} | {partner} |")
+        L.append(f"| {g['mode']} | {g['weight_name']} = {g['weight']:.6g} | {_matrix_cell(k)} "
+                 f"| {_matrix_cell(gg)} | {_c(g['closed_loop'])} | {partner} |")
     L.append("")
     return L
 

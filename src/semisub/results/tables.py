@@ -133,3 +133,8 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
         rows.append({"elements": n, "frequencies": freqs, "relative_errors": errs})
     return {"length": cfg.length, "bending_stiffness": cfg.bending_stiffness,
             "mass_per_length": cfg.mass_per_length, "exact": [float(e) for e in exact], "rows": rows}
+
+
+def md_cell(text: str) -> str:
+    """Text for a Markdown table cell: a literal ``|`` (as in ``|F_x|``) escaped."""
+    return str(text).replace("|", "\\|")
