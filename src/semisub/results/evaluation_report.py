@@ -14,7 +14,7 @@ from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..evaluate import Evaluation
 from ..fileio import write_figure_atomic
-from .plots import new_axes, save_figure
+from .plots import legend_below, new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
           "all_segments": "all-segment IMSC (dissertation)", "whole_sea": "whole-sea IMSC",
@@ -86,18 +86,24 @@ def plot_response_psd(e: Evaluation, dof: str, ax=None):
     for s, rec in e.displacement.items():
         if not np.all(np.isfinite(rec[k])):
             continue
-        # two half-overlapping Hann segments of half the record: Δω ≈ 4π/duration
-        f, p = signal.welch(rec[k], fs=1 / dt, nperseg=max(16, rec[k].size // 2))
-        ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s])
+        # Hann segments of a quarter of the record (Δω = 8π/duration: 0.023 rad/s over 1077 s,
+        # which resolves the 0.24 rad/s pitch resonance from the wave band), half overlapping
+        f, p = signal.welch(rec[k], fs=1 / dt, nperseg=max(16, rec[k].size // 4))
+        ax.semilogy(2 * np.pi * f, p / (2 * np.pi), label=LABELS[s], lw=1.0)
         top = max(top, float(np.max(p / (2 * np.pi))))
-    ax.set_xlim(0, 3.0)
+    hi = float(e.sea_frequencies[-1])
+    ax.set_xlim(0, 1.15 * hi)
+    ax.axvspan(float(e.sea_frequencies[0]), hi, color="0.9", zorder=0, label="sea band (truth components)")
+    w_res = e.metrics.get("whole_sea", {}).get("omega")
+    if w_res:
+        ax.axvline(w_res, color="k", ls=":", lw=0.9, label=f"resonance of the whole-sea model, {w_res:.3g} rad/s")
     if top > 0:
         ax.set_ylim(top * 1e-8, top * 3)
     ax.set_xlabel("ω [rad/s]")
     ax.set_ylabel(f"PSD of {dof} [{dof_unit(dof)}²·s/rad]")
-    ax.set_title(f"Response spectrum of {dof_long_name(dof)}")
+    ax.set_title(f"Response spectrum of {dof_long_name(dof)} (time domain, Welch)")
     ax.grid(alpha=0.3)
-    ax.legend()
+    legend_below(ax, ncol=3)
     return fig
 
 
@@ -119,9 +125,10 @@ def plot_response_time(e: Evaluation, dof: str, ax=None):
             ax.plot(e.t, rec[k], lw=0.8, label=LABELS[s])
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(f"{dof} [{dof_unit(dof)}]")
-    ax.set_title(f"{dof_long_name(dof)} on the truth plant")
+    ax.set_title(f"{dof_long_name(dof)} on the truth plant" + (" (total: wave-frequency motion and drift)"
+                                                              if e.wave_frequency and dof in next(iter(e.wave_frequency.values())) else ""))
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper right")
+    legend_below(ax, ncol=3)
     return fig
 
 
@@ -135,7 +142,7 @@ def plot_filter_bank(e: Evaluation, ax=None):
     ax.set_ylabel("|gain|")
     ax.set_title("Measurement filter bank (one filter per segment)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend_below(ax)
     return fig
 
 
@@ -153,7 +160,7 @@ def plot_controller_response(e: Evaluation, ax=None):
     ax.set_ylabel("|F/w| [N·s/m, N·m·s/rad]")
     ax.set_title("All-segment controller frequency response")
     ax.grid(alpha=0.3)
-    ax.legend()
+    legend_below(ax)
     return fig
 
 
@@ -173,7 +180,7 @@ def plot_rms_reductions(e: Evaluation, ax=None):
     ax.set_ylabel("RMS reduction [%]")
     ax.set_title("RMS reduction on the truth plant")
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(fontsize=8)
+    legend_below(ax, ncol=3)
     return fig
 
 

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..conventions import RIGID_DOFS
-from .plots import new_axes, save_figure
+from .plots import legend_below, new_axes, save_figure
 from .tables import md_cell
 from ..hydro.coefficients import Hydrodynamics
 
@@ -97,13 +97,16 @@ def plot_comparison(bem: Hydrodynamics, fitted: Hydrodynamics, folder: Path, cen
         ax.plot(w, yb, "k-", label="BEM (Capytaine)")
         if any(v is not None for v in yf):
             ax.plot(w, [np.nan if v is None else v for v in yf], "C3--", label="fitted (Section 5.1)")
-        for c in centres:
-            ax.axvline(c, color="0.7", lw=0.6)
+        for k, c in enumerate(centres):
+            ax.axvline(c, color="0.7", lw=0.6, label="segment centres Ω_i" if k == 0 else None)
+        finite = yb[np.isfinite(yb) & (yb > 0)]
+        if finite.size and np.all(yb[np.isfinite(yb)] >= 0) and finite.max() > 100 * np.median(finite):
+            ax.set_yscale("log")  # a coefficient spanning decades (pitch damping) is flat on a linear axis
         ax.set_xlabel("ω [rad/s]")
         ax.set_ylabel(f"[{unit}]")
         ax.set_title(title)
         ax.grid(alpha=0.3)
-        ax.legend()
+        legend_below(ax, ncol=3)
         out.append(save_figure(fig, folder / f"{name}.png"))
     return out
 

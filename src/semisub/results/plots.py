@@ -67,14 +67,25 @@ def plot_partition(spectrum, partition: Partition, highlight: int | None = None,
         mask = (w >= lo) & (w <= hi)
         ax.fill_between(w[mask], s[mask], alpha=0.35 if highlight == k + 1 else 0.15,
                         color=f"C{k % 10}")
-        ax.axvline(partition.centres[k], color=f"C{k % 10}", ls="--", lw=0.8)
+        ax.axvline(partition.centres[k], color=f"C{k % 10}", ls="--", lw=1.6 if highlight == k + 1 else 0.8)
+        if partition.centres[k] < top:
+            ax.text(partition.centres[k], 1.02, f"{k + 1}", transform=ax.get_xaxis_transform(),
+                    ha="center", va="bottom", fontsize=8, color=f"C{k % 10}",
+                    fontweight="bold" if highlight == k + 1 else "normal")
     for e in finite[1:]:
         ax.axvline(e, color="0.4", lw=0.6)
-    ax.set_xlabel("ω [rad/s]")
+        if e < top:
+            ax.text(e, 0.97, f"{e:.3g}", transform=ax.get_xaxis_transform(), rotation=90, ha="right",
+                    va="top", fontsize=7, color="0.3")
+    if highlight is not None:
+        lo, hi = partition.edges[highlight - 1], partition.edges[highlight]
+        ax.plot([], [], color=f"C{(highlight - 1) % 10}", lw=6, alpha=0.5,
+                label=f"segment {highlight} (designed): {lo:.3g}–{hi:.3g} rad/s, Ω = {partition.centres[highlight - 1]:.4g}")
+    ax.set_xlabel("ω [rad/s]  (grey lines: segment edges; numbers on top: segments)")
     ax.set_ylabel("S(ω) [m²·s/rad]")
     ax.set_title(f"{partition.kind.replace('_', '-')} partition, M = {partition.segments} "
-                 "(dashed: centre frequencies Ω_i)")
-    ax.legend()
+                 "(dashed: centre frequencies Ω_i)", pad=14)
+    legend_below(ax, ncol=1)
     ax.set_xlim(0, top)
     return fig
 
@@ -99,8 +110,16 @@ def plot_overlay(t, series, title: str, ylabel: str, ax: Axes | None = None) -> 
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper right")
+    legend_below(ax)
     return fig
+
+
+def legend_below(ax: Axes, ncol: int | None = None) -> None:
+    """The legend under the axes, outside the data (it hides no peak)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False,
+                  ncol=ncol or min(len(handles), 4), fontsize=8)
 
 
 def plot_time_history(t, uncontrolled, controlled, title: str, ylabel: str, ax: Axes | None = None) -> Figure:
@@ -176,7 +195,7 @@ def plot_hydrodynamic_curve(hydro, fn, title: str, ylabel: str, centre: float, a
     ax.set_ylabel(ylabel)
     ax.set_title(f"{title}, source: {hydro.source}")
     ax.grid(alpha=0.3)
-    ax.legend()
+    legend_below(ax)
     return fig
 
 
