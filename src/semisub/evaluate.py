@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import linalg, signal
+from scipy import linalg
 
 from .config import Config
 from .control.h2 import compensator, kalman_predictor_gain, lqr_gain

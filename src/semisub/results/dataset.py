@@ -19,7 +19,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from .._version import __version__
-from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
+from ..conventions import dof_unit, force_unit, velocity_unit
 from ..run import SimulationResult
 
 
