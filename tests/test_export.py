@@ -88,6 +88,22 @@ def test_controller_closed_on_the_plant_from_the_nc_file(exported):
     assert np.allclose(control.c2d(pc, pd.dt, "zoh").A, pd.A, atol=1e-10)
 
 
+def test_continuous_controller_gives_the_designs_closed_loop_and_observer_eigenvalues(exported):
+    path = exported / "netcdf" / "export.nc"
+    with xr.open_dataset(path, engine="h5netcdf") as root:
+        gains = json.loads(root.attrs["gains_json"])
+    ref = np.concatenate([[complex(*z) for z in gains["closed_loop_eigenvalues"]],
+                          [complex(*z) for z in gains["observer_eigenvalues"]]])
+    ev = _closed_loop_eigenvalues(_nc_system(path, "plant"), _nc_system(path, "controller_continuous"))
+    assert ev.size == ref.size
+    # relative to each eigenvalue's size (the beam's reach 640 rad/s)
+    b = list(ref)
+    for z in ev:
+        k = int(np.argmin([abs(z - w) for w in b]))
+        assert abs(z - b[k]) <= 1e-8 * max(1.0, abs(z)), (z, b[k])
+        b.pop(k)
+
+
 def test_controller_closed_on_the_plant_from_the_mat_file(exported):
     mat = io.loadmat(exported / "mat" / "export.mat", simplify_cells=True)
     ev = _closed_loop_eigenvalues(_mat_system(mat, "plant_discrete"), _mat_system(mat, "controller"))
@@ -95,6 +111,10 @@ def test_controller_closed_on_the_plant_from_the_mat_file(exported):
     assert _match(ev, ref) < 1e-8
     gains = json.loads(mat["gains_json"])
     assert {g["mode"] for g in gains["modes"]} >= {"rigid 2", "rigid 3"}
+    design = np.concatenate([[complex(*z) for z in gains["closed_loop_eigenvalues"]],
+                             [complex(*z) for z in gains["observer_eigenvalues"]]])
+    ev_c = _closed_loop_eigenvalues(_mat_system(mat, "plant"), _mat_system(mat, "controller_continuous"))
+    assert _match(ev_c / np.maximum(1.0, np.abs(ev_c)), design / np.maximum(1.0, np.abs(design))) < 1e-8
 
 
 def test_exported_controller_replays_the_recorded_forces(exported):
@@ -115,7 +135,8 @@ def test_exported_controller_replays_the_recorded_forces(exported):
 
 def test_json_export_and_radiation_layout(exported):
     e = json.loads((exported / "json" / "export.json").read_text())
-    assert set(e) >= {"plant", "plant_discrete", "controller", "closed_loop_eigenvalues", "radiation"}
+    assert set(e) >= {"plant", "plant_discrete", "controller", "controller_continuous", "closed_loop_eigenvalues",
+                      "radiation"}
     ctrl = e["controller"]
     assert np.asarray(ctrl["A"]).shape == (len(ctrl["states"]),) * 2 and ctrl["dt"] == 0.01
     assert ctrl["outputs"][:2] == ["control force surge", "control force pitch"]
@@ -131,6 +152,14 @@ def test_results_dataset_has_units_everywhere_and_cf_attributes(exported):
         assert ds["displacement"].dims == ("case", "dof", "time")
         assert list(ds["displacement_unit"].sel(dof=["surge", "pitch"]).values) == ["m", "rad"]
         assert ds["control_force"].encoding.get("zlib") or ds["control_force"].encoding.get("compression") == "gzip"
+
+
+def test_bad_export_format_is_one_line_and_exit_2(tmp_path):
+    proc = _cli("export", str(CH5), "--out", str(tmp_path / "o"), "--format", "xls")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--format = 'xls'" in lines[0] and "netcdf, mat, json" in lines[0]
+    assert not (tmp_path / "o").exists()
 
 
 def test_python_api_gives_python_control_objects_that_close():

@@ -11,6 +11,9 @@ plant) without any of this package's coordinates:
   system, ``ẑ(k+1) = (Φ* − Γ*μC*) ẑ + Γ*μ w + Γ* Q_vᵀ F̂_e``, ``F = K_F X ẑ``; inputs the measured
   velocities w and the force estimates F̂_e (the wave force on each rigid DOF), outputs the
   control force on every DOF.  It is the controller `semisub run` simulates, matrix for matrix.
+* **controller_continuous**: the same observer and gains in continuous time (Eq. 4.53 with the
+  applied forces); closed on the continuous plant it has exactly the design's controlled
+  closed-loop and observer eigenvalues (Eq. 4.60), which are stored in the gains.
 * **gains**: each controlled mode's weight, Riccati solution, gain block and closed-loop
   eigenvalue (Eqs. 4.33–4.49), and the observer's eigenvalues.
 * **radiation**: the truth plant's state-space radiation memory per DOF pair, in the layout of
@@ -77,6 +80,7 @@ class Export:
     plant: NamedSystem
     plant_discrete: NamedSystem
     controller: NamedSystem
+    controller_continuous: NamedSystem
     gains: dict[str, Any]
     closed_loop_eigenvalues: NDArray[np.complex128]
     time_step: float
@@ -85,10 +89,10 @@ class Export:
 
     def systems(self) -> dict[str, NamedSystem]:
         """The named systems by name."""
-        return {s.name: s for s in (self.plant, self.plant_discrete, self.controller)}
+        return {s.name: s for s in (self.plant, self.plant_discrete, self.controller, self.controller_continuous)}
 
     def to_control(self) -> dict[str, Any]:
-        """python-control ``StateSpace`` objects of the plant (continuous and discrete) and the controller."""
+        """python-control ``StateSpace`` objects of the plant and the controller (continuous and discrete)."""
         return {k: s.to_control() for k, s in self.systems().items()}
 
 
@@ -117,10 +121,22 @@ def _plant(design: SegmentDesign) -> NamedSystem:
                        "state [u̇; u]; outputs: measured velocities (noise-free), displacements")
 
 
+def _controller_signals(design: SegmentDesign):
+    """States, inputs and outputs (with units) of the controller, continuous or discrete."""
+    m = design.model
+    names, nr = m.eom.dof_names, m.eom.n_rigid
+    sensors = design.observer.sensors
+    states = tuple(f"z{k + 1} ({mode.label})" for mode in m.basis.modes for k in range(mode.columns.start, mode.columns.stop))
+    inputs = tuple(f"measured {s} velocity" for s in sensors) + tuple(f"estimated wave force {dof}" for dof in names[:nr])
+    i_units = tuple(velocity_unit(s) for s in sensors) + tuple(force_unit(dof) for dof in names[:nr])
+    outputs = tuple(f"control force {dof}" for dof in names)
+    o_units = tuple(force_unit(dof) for dof in names)
+    return states, inputs, outputs, ("modal",) * len(states), i_units, o_units
+
+
 def _controller(design: SegmentDesign, dt: float, integrator: str) -> NamedSystem:
     m = design.model
     n, nr = m.eom.n_dof, m.eom.n_rigid
-    names = m.eom.dof_names
     sc = design.segment_controller(dt, integrator)
     phi, gam = sc.transition
     q_v = m.basis.q[:n]
@@ -128,16 +144,26 @@ def _controller(design: SegmentDesign, dt: float, integrator: str) -> NamedSyste
     b = np.hstack([gam @ sc.mu, gam @ q_v.T[:, :nr]])
     c = sc.force_gain
     d = np.zeros((n, b.shape[1]))
-    states = tuple(f"z{k + 1} ({mode.label})" for mode in m.basis.modes for k in range(mode.columns.start, mode.columns.stop))
-    sensors = sc.sensors
-    inputs = tuple(f"measured {s} velocity" for s in sensors) + tuple(f"estimated wave force {dof}" for dof in names[:nr])
-    i_units = tuple(velocity_unit(s) for s in sensors) + tuple(force_unit(dof) for dof in names[:nr])
-    outputs = tuple(f"control force {dof}" for dof in names)
-    o_units = tuple(force_unit(dof) for dof in names)
-    return NamedSystem("controller", a, b, c, d, dt, states, inputs, outputs, ("modal",) * len(states),
-                       i_units, o_units,
+    return NamedSystem("controller", a, b, c, d, dt, *_controller_signals(design),
                        f"modal observer (Eq. 4.64, {integrator}) and IMSC gains (Eq. 4.51) at T = {dt} s; "
                        "the measurement of step k acts from step k + 1")
+
+
+def _controller_continuous(design: SegmentDesign) -> NamedSystem:
+    """Eq. (4.53) with the applied forces: ``dẑ/dt = (Λ + Q_vᵀK_F X − μC*)ẑ + μ w + Q_vᵀ F̂_e``,
+    ``F = K_F X ẑ``.  Closed on the continuous plant, its eigenvalues are the design's controlled
+    closed loop (Λ + G_a) and observer (Λ − μC*) eigenvalues: the separation of Eq. (4.60)."""
+    m = design.model
+    n, nr = m.eom.n_dof, m.eom.n_rigid
+    basis, obs = m.basis, design.observer
+    q_v = basis.q[:n]
+    force_z = design.imsc.physical_gain @ basis.x
+    a = basis.lam + q_v.T @ force_z - obs.mu @ obs.c_star
+    b = np.hstack([obs.mu, q_v.T[:, :nr]])
+    return NamedSystem("controller_continuous", a, b, force_z, np.zeros((n, b.shape[1])), None,
+                       *_controller_signals(design),
+                       "modal observer (Eq. 4.53) and IMSC gains (Eq. 4.51), continuous: closed on `plant` its "
+                       "eigenvalues are the design's closed-loop and observer eigenvalues (Eq. 4.60)")
 
 
 def _gains(design: SegmentDesign) -> dict[str, Any]:
@@ -150,7 +176,9 @@ def _gains(design: SegmentDesign) -> dict[str, Any]:
                      "partner": d.partner.label if d.partner is not None else None,
                      "partner_ratio": d.partner_ratio})
     ev = design.observer.observer_eigenvalues
+    cl = design.imsc.closed_loop_applied
     return {"modes": rows, "observer_eigenvalues": [[float(z.real), float(z.imag)] for z in ev],
+            "closed_loop_eigenvalues": [[float(z.real), float(z.imag)] for z in cl],
             "observer_gain": design.observer.mu.tolist(), "physical_gain": design.imsc.physical_gain.tolist(),
             "actuators": list(design.imsc.actuator_dofs), "sensors": list(design.observer.sensors)}
 
@@ -202,6 +230,6 @@ def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", t
     ctrl = _controller(design, dt, integrator)
     ref = np.sort_complex(linalg.eigvals(design.closed_loop(dt, integrator).a))
     m = design.model
-    return Export(plant, pd, ctrl, _gains(design), ref, float(dt),
+    return Export(plant, pd, ctrl, _controller_continuous(design), _gains(design), ref, float(dt),
                   radiation_bemio(truth) if truth is not None else None,
                   {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator})
