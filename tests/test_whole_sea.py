@@ -104,18 +104,6 @@ def test_sinusoid_response_and_periodic_state_match_the_recursion():
     assert np.all(np.diag(cov) > 0) and np.allclose(cov, cov.T)
 
 
-def test_sinusoid_response_of_a_defective_loop_takes_the_schur_path():
-    """A Jordan block (eigenvectors of condition 1e31): the resolvent through the Schur form."""
-    a = np.array([[0.9, 1.0, 0.0], [0.0, 0.9, 1.0], [0.0, 0.0, 0.9]])
-    sys_ = DiscreteSystem(a, np.eye(3)[:, :1], np.eye(3), np.zeros((3, 1)), 0.1)
-    omega, u_ph = np.array([0.5, 1.3]), np.array([[1.0 + 0.5j], [0.3 - 1.0j]])
-    k = np.arange(200)
-    u = np.real(np.einsum("cm,ck->km", u_ph, np.exp(1j * np.outer(omega, k * 0.1))))
-    _, y, _ = signal.dlsim((a, sys_.b, sys_.c, sys_.d, 0.1), u, x0=periodic_state(sys_, omega, u_ph))
-    y_ref = np.real(np.einsum("cp,ck->kp", sinusoid_response(sys_, omega, u_ph), np.exp(1j * np.outer(omega, k * 0.1))))
-    assert np.allclose(y, y_ref, atol=1e-10 * np.abs(y_ref).max())
-
-
 def test_noise_covariance_matches_lyapunov_and_leaves_the_drift_out():
     rng = np.random.default_rng(3)
     s1 = _stable_system(rng, n=5, m=2, p=2)

@@ -11,10 +11,9 @@ A loop ``s(k+1) = A s + B u``, ``y = C s + D u`` driven by
   ``P = A P Aᵀ + B Σ Bᵀ`` (the discrete Lyapunov equation).
 
 Both are exact for a linear loop (no record length, no spectral-estimation error).  The
-resolvent is evaluated through the eigen-decomposition of A for all components at once, or,
-when its eigenvectors are ill-conditioned, through one complex Schur form ``A = U T Uᴴ`` with one
-triangular solve per frequency.  A loop with marginal eigenvalues (|z| = 1: the position of an
-unmoored DOF, which a velocity feedback cannot hold) has no stationary noise response in those directions;
+resolvent is evaluated through one complex Schur form ``A = U T Uᴴ``, so each frequency costs one
+triangular solve.  A loop with marginal eigenvalues (|z| = 1: the position of an unmoored DOF,
+which a velocity feedback cannot hold) has no stationary noise response in those directions;
 the noise covariance is taken over the loop's stable invariant subspace (block-diagonalised by a
 Sylvester equation), and the random walk in the marginal directions is the *drift*, reported on
 its own by the caller.
@@ -27,31 +26,6 @@ from numpy.typing import NDArray
 from scipy import linalg
 
 from ..dynamics.lti import DiscreteSystem
-
-
-EIGENVECTOR_CONDITION_LIMIT = 1e8
-"""Above this condition number of the eigenvectors the resolvent is taken through the Schur form."""
-
-
-def _state_phasors(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> NDArray[np.complex128]:
-    """``S_c = (e^{iω_c T}I − A)⁻¹ B U_c`` for every component (n, C).
-
-    Through the eigen-decomposition ``A = V Λ V⁻¹`` when V is well conditioned (one O(n³)
-    factorisation, then O(nC) for all components at once); otherwise through the complex Schur
-    form, one triangular solve per component."""
-    omega = np.asarray(omega, float)
-    bu = sys.b @ np.asarray(inputs, complex).T  # (n, C)
-    z = np.exp(1j * omega * sys.dt)
-    lam, v = linalg.eig(sys.a)
-    if np.linalg.cond(v) < EIGENVECTOR_CONDITION_LIMIT:
-        return v @ (linalg.solve(v, bu) / (z[None, :] - lam[:, None]))
-    t, u = linalg.schur(sys.a.astype(complex), output="complex")
-    rhs = u.conj().T @ bu
-    n = t.shape[0]
-    out = np.empty((n, omega.size), complex)
-    for k in range(omega.size):
-        out[:, k] = linalg.solve_triangular(z[k] * np.eye(n) - t, rhs[:, k], check_finite=False)
-    return u @ out
 
 
 def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> NDArray[np.complex128]:
@@ -67,8 +41,16 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     -------
     (C, p) complex
     """
-    states = _state_phasors(sys, omega, inputs)
-    return (sys.c @ states).T + np.asarray(inputs, complex) @ sys.d.T
+    t, u = linalg.schur(sys.a.astype(complex), output="complex")
+    rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T  # (n, C)
+    cu = sys.c @ u
+    n = t.shape[0]
+    out = np.empty((len(omega), sys.c.shape[0]), complex)
+    for k, w in enumerate(np.asarray(omega, float)):
+        z = np.exp(1j * w * sys.dt)
+        x = linalg.solve_triangular(z * np.eye(n) - t, rhs[:, k], check_finite=False)
+        out[k] = cu @ x + sys.d @ inputs[k]
+    return out
 
 
 def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0) -> NDArray[np.float64]:
@@ -76,8 +58,14 @@ def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int 
     ``Σ_c Re(S_c e^{iω_c kT})`` with ``S_c = (e^{iω_c T}I − A)⁻¹ B U_c``.  Started there, a
     simulation has no start-up transient (a lightly damped mode would otherwise take many
     times 1/(ζω) to settle)."""
-    states = _state_phasors(sys, omega, inputs)
-    return np.real(states @ np.exp(1j * np.asarray(omega, float) * sys.dt * k))
+    t, u = linalg.schur(sys.a.astype(complex), output="complex")
+    rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T
+    n = t.shape[0]
+    acc = np.zeros(n, complex)
+    for c, w in enumerate(np.asarray(omega, float)):
+        z = np.exp(1j * w * sys.dt)
+        acc += linalg.solve_triangular(z * np.eye(n) - t, rhs[:, c], check_finite=False) * z**k
+    return np.real(u @ acc)
 
 
 def sinusoid_covariance(response: NDArray) -> NDArray[np.float64]:
