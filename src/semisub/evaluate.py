@@ -183,8 +183,7 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     """
     ss = model.state_space
     n = model.eom.n_dof
-    b = linalg.solve_triangular(ss.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)
-    x_of = linalg.solve_triangular(ss.cholesky, np.eye(2 * n), trans="T", lower=True)
+    b, x_of = ss.force_input(), ss.to_physical(np.eye(2 * n))
     c = measurement_matrix(model.eom.dof_names, sensors) @ x_of
     phi, gam = zoh(ss.a, dt)
     bd = gam @ b
@@ -198,14 +197,9 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     w[:nr, :nr] = np.diag(np.maximum(force_variance[:nr], 1.0) * period / dt)
     qn = bd @ w @ bd.T
     v = np.diag(np.maximum(noise_rms, 1e-12) ** 2)
-    # Velocity sensors cannot see an unmoored DOF's position (eigenvalue 1 of Φ): a virtual,
-    # infinitely noisy position measurement makes the Riccati equation solvable; its gain
-    # column is negligible and dropped (that position stays unobserved, as it physically is).
+    # velocity sensors cannot see an unmoored DOF's position (eigenvalue 1 of Φ)
     free = [j for j in range(nr) if model.eom.stiffness[j, j] == 0]
-    c_aug = np.vstack([c] + [x_of[n + j][None, :] for j in free])
-    big = 1e6 * max(float(np.abs(np.diag(v)).max()), 1e-30)
-    v_aug = linalg.block_diag(v, *[np.array([[big]]) for _ in free])
-    l = kalman_predictor_gain(phi, c_aug, qn, v_aug)[:, : c.shape[0]]
+    l = kalman_predictor_gain(phi, c, qn, v, unseen=x_of[[n + j for j in free]])
     # x̂(k+1) = (Φ − B_d K − L C) x̂ + L w,  F = −K x̂   (x̂ in x = Lᵀx* coordinates)
     return compensator(phi, bd, c, k, l, dt)
 
@@ -596,8 +590,9 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                                                       ev.duration, say, freqs, start)
     states = {"uncontrolled": states_u, **states}
     force = {"uncontrolled": np.zeros((n, t.size)), **force}
-    margins = {"uncontrolled": _margin(truth_d.a, dt)[0], **margins}
-    worst = {"uncontrolled": _margin(truth_d.a, dt)[1], **worst}
+    unc_margin, unc_worst = _margin(truth_d.a, dt)
+    margins = {"uncontrolled": unc_margin, **margins}
+    worst = {"uncontrolled": unc_worst, **worst}
     say("metrics")
     metrics = _metrics(t[keep], names, {k: v[n : 2 * n, keep] for k, v in states.items()},
                        {k: v[:n, keep] for k, v in states.items()}, {k: v[:, keep] for k, v in force.items()},

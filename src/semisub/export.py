@@ -102,8 +102,7 @@ def _plant(design: SegmentDesign) -> NamedSystem:
     names = eom.dof_names
     n, nr = eom.n_dof, eom.n_rigid
     ss = m.state_space
-    l_inv_t = linalg.solve_triangular(ss.cholesky, np.eye(2 * n), trans="T", lower=True)  # L⁻ᵀ
-    a = l_inv_t @ ss.a @ ss.cholesky.T
+    a = ss.to_physical(ss.a @ ss.cholesky.T)  # L⁻ᵀ A Lᵀ
     minv = linalg.inv(eom.mass)
     b_f = np.vstack([minv, np.zeros((n, n))])
     b = np.hstack([b_f, b_f[:, :nr]])

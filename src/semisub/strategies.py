@@ -159,8 +159,7 @@ class WholeSeaImsc:
         basis = w.basis
         kz = self.force_gain(scale, "modal") @ basis.x                # force per ẑ
         k_drift = self.force_gain(scale, "force_model")
-        p_mod = basis.y.T @ linalg.solve_triangular(w.state_space.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]),
-                                                    lower=True)        # modal force per physical force
+        p_mod = basis.y.T @ w.state_space.force_input()               # modal force per physical force
         g_a = p_mod @ kz
         phi_z, gam_z = observer_transition(basis, g_a, g_a, dt, "exact")
         obs = self.design.observer
@@ -231,15 +230,6 @@ class ForceModelObserver:
         return compensator(self.phi, self.gamma, self.c, -k, self.gain, self.dt)
 
 
-def _design_model_matrices(model: SegmentModel) -> tuple[NDArray, NDArray, NDArray]:
-    """A, B (force per DOF) and the physical-state map x* = L⁻ᵀx of the Eq. (2.44) model."""
-    ss = model.state_space
-    n = model.eom.n_dof
-    b = linalg.solve_triangular(ss.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)
-    x_of = linalg.solve_triangular(ss.cholesky, np.eye(2 * n), trans="T", lower=True)
-    return ss.a, b, x_of
-
-
 def force_model_observer(model: SegmentModel, shaping: ShapingFilter, sensors: tuple[str, ...],
                          noise_rms: NDArray, dt: float) -> ForceModelObserver:
     """The Kalman predictor of ``model`` with the shaping filter's force (:class:`ForceModelObserver`).
@@ -251,27 +241,25 @@ def force_model_observer(model: SegmentModel, shaping: ShapingFilter, sensors: t
     sensors : tuple of str  measured velocities; noise_rms : (ℓ,)  their noise RMS.
     dt : float [s]
     """
-    a, b, x_of = _design_model_matrices(model)
+    ss = model.state_space
     n, nr = model.eom.n_dof, model.eom.n_rigid
+    a, b, x_of = ss.a, ss.force_input(), ss.to_physical(np.eye(2 * n))
     ns = shaping.order
-    aa = np.zeros((2 * n + ns, 2 * n + ns))
-    aa[: 2 * n, : 2 * n] = a
-    aa[: 2 * n, 2 * n :] = b[:, :nr] @ shaping.c
-    aa[2 * n :, 2 * n :] = shaping.a
-    bw = np.vstack([np.zeros((2 * n, shaping.b.shape[1])), shaping.b])
-    bu = np.vstack([b, np.zeros((ns, n))])
+    aa, bu, bw = shaping.driving(a, b, nr)
     phi, gam = zoh(aa, dt)
     _, qd = van_loan(aa, bw, dt)
     c = np.hstack([measurement_matrix(model.eom.dof_names, sensors) @ x_of, np.zeros((len(sensors), ns))])
-    v = np.diag(np.maximum(np.asarray(noise_rms, float), 1e-12 * max(float(np.max(noise_rms)), 1e-30)) ** 2)
-    # An unmoored DOF's position is invisible to velocity sensors and drives nothing: a
-    # virtual, very noisy position sensor makes the filter's Riccati equation solvable.
+    v = noise_variance(noise_rms)
     free = [j for j in range(nr) if not np.any(model.eom.stiffness[:, j])]
-    c_aug = np.vstack([c] + [np.concatenate([x_of[n + j], np.zeros(ns)])[None, :] for j in free])
-    big = 1e6 * float(np.abs(np.diag(v)).max())
-    v_aug = linalg.block_diag(v, *[np.array([[big]]) for _ in free])
-    gain = kalman_predictor_gain(phi, c_aug, qd, v_aug)[:, : len(sensors)]
+    unseen = np.array([np.concatenate([x_of[n + j], np.zeros(ns)]) for j in free]) if free else None
+    gain = kalman_predictor_gain(phi, c, qd, v, unseen=unseen)
     return ForceModelObserver(phi, gam @ bu, c, gain, float(dt))
+
+
+def noise_variance(noise_rms: NDArray) -> NDArray:
+    """Per-sample measurement-noise covariance diag(σ²), a noiseless sensor floored at 1e-12 of the largest σ."""
+    rms = np.asarray(noise_rms, float)
+    return np.diag(np.maximum(rms, 1e-12 * max(float(np.max(rms)), 1e-30)) ** 2)
 
 
 def performance_rows(names: tuple[str, ...], n_rigid: int, free: list[int], wf_index: dict[int, int],
@@ -308,20 +296,13 @@ def h2_problem(a_t: NDArray, b_t: NDArray, n_rigid: int, shaping: ShapingFilter,
     c_z : (q, n_t)  weighted responses; z_scale : (q,)  their uncontrolled RMS.
     force_ref : (N,)  reference force per actuator; r : float  the control weight.
     """
-    nt, ns = a_t.shape[0], shaping.order
-    n = b_t.shape[1]
-    a = np.zeros((nt + ns, nt + ns))
-    a[:nt, :nt] = a_t
-    a[:nt, nt:] = b_t[:, :n_rigid] @ shaping.c
-    a[nt:, nt:] = shaping.a
-    b_u = np.vstack([b_t, np.zeros((ns, n))])
-    b_w = np.vstack([np.zeros((nt, shaping.b.shape[1])), shaping.b])
+    ns = shaping.order
+    a, b_u, b_w = shaping.driving(a_t, b_t, n_rigid)
     c_y = np.hstack([c_meas, np.zeros((c_meas.shape[0], ns))])
     cz = np.hstack([c_z, np.zeros((c_z.shape[0], ns))])
     if not np.all(np.asarray(z_scale) > 0):
         raise DesignError("a weighted response of the H2 bound is zero without control: nothing to weight")
-    v = np.diag(np.maximum(np.asarray(noise_rms, float), 1e-12 * max(float(np.max(noise_rms)), 1e-30)) ** 2)
-    return H2Problem(a, b_u, b_w, c_y, v, cz, np.diag(1.0 / np.asarray(z_scale) ** 2),
+    return H2Problem(a, b_u, b_w, c_y, noise_variance(noise_rms), cz, np.diag(1.0 / np.asarray(z_scale) ** 2),
                      r * np.diag(1.0 / np.asarray(force_ref) ** 2))
 
 

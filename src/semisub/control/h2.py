@@ -79,12 +79,23 @@ def lqr_gain(phi: NDArray, gam: NDArray, q: NDArray, r: NDArray) -> NDArray:
     return linalg.solve(r + gam.T @ p @ gam, gam.T @ p @ phi, assume_a="pos")
 
 
-def kalman_predictor_gain(phi: NDArray, c: NDArray, qd: NDArray, v: NDArray) -> NDArray:
-    """``L`` of the predictor ``ŝ(k+1) = Φŝ + Γu + L(y − Cŝ)`` (module docstring)."""
-    n = phi.shape[0]
+def kalman_predictor_gain(phi: NDArray, c: NDArray, qd: NDArray, v: NDArray,
+                          unseen: NDArray | None = None) -> NDArray:
+    """``L`` of the predictor ``ŝ(k+1) = Φŝ + Γu + L(y − Cŝ)`` (module docstring).
+
+    ``unseen`` (k × n): states the sensors cannot see that have an eigenvalue 1 of Φ (an unmoored
+    DOF's position under velocity sensors), which leave the Riccati equation without a solution.
+    Each gets a virtual sensor with 1e6 × the largest noise variance; its gain column is dropped,
+    so that position stays as unobserved as it physically is.
+    """
+    n, ell = phi.shape[0], c.shape[0]
+    if unseen is not None and len(unseen):
+        big = 1e6 * max(float(np.abs(np.diag(v)).max()), 1e-30)
+        c = np.vstack([c, unseen])
+        v = linalg.block_diag(v, big * np.eye(len(unseen)))
     qd = 0.5 * (qd + qd.T) + 1e-12 * max(float(np.abs(qd).max()), 1e-300) * np.eye(n)
     sig = _dare(phi.T, c.T, qd, v, "Kalman filter")
-    return phi @ sig @ c.T @ linalg.inv(c @ sig @ c.T + v)
+    return (phi @ sig @ c.T @ linalg.inv(c @ sig @ c.T + v))[:, :ell]
 
 
 def compensator(phi: NDArray, gam: NDArray, c: NDArray, k_gain: NDArray, l_gain: NDArray,

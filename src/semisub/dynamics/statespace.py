@@ -57,6 +57,11 @@ class FirstOrderModel:
         """x* = L⁻ᵀ x (Eq. 2.43 inverted); works on (2N,) or (2N, T)."""
         return linalg.solve_triangular(self.cholesky, x, trans="T", lower=True)
 
+    def force_input(self) -> NDArray:
+        """``L⁻¹[I; 0]`` (2N × N): the state derivative per unit physical force on each DOF (Eq. 2.45b)."""
+        n = self.eom.n_dof
+        return linalg.solve_triangular(self.cholesky, np.vstack([np.eye(n), np.zeros((n, n))]), lower=True)
+
 
 def state_space(eom: EquationsOfMotion) -> FirstOrderModel:
     """Build A = −L⁻¹𝒦L⁻ᵀ from Eq. (2.37) (Eqs. 2.39–2.45).

@@ -49,6 +49,11 @@ def bitround(x: NDArray, dtype: str) -> NDArray:
     return out.view(a.dtype)
 
 
+def units_by_dof(unit, dofs) -> str:
+    """The ``units`` of a variable over DOFs of mixed units: ``"surge: m; pitch: rad; …"``."""
+    return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
+
+
 def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     """``encoding`` for ``to_netcdf``: :data:`ENCODING` on numeric variables, float32 for :data:`SINGLE`."""
     out = {}
@@ -80,9 +85,6 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
     t = result.forces.t
     case = ["uncontrolled", "controlled"]
 
-    def per_dof(unit, dofs) -> str:
-        return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
-
     data: dict[str, Any] = {
         "displacement": (("case", "dof", "time"), np.stack([result.displacement[c] for c in case])),
         "velocity": (("case", "dof", "time"), np.stack([result.velocity[c] for c in case])),
@@ -95,14 +97,14 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
         "wave_elevation": (("time",), result.forces.wave_elevation),
     }
     attrs = {
-        "displacement": (per_dof(dof_unit, names), "displacement of each DOF"),
-        "velocity": (per_dof(velocity_unit, names), "velocity of each DOF"),
-        "estimated_displacement": (per_dof(dof_unit, names), "observer estimate of each DOF's displacement (controlled run)"),
-        "estimated_velocity": (per_dof(velocity_unit, names), "observer estimate of each DOF's velocity (controlled run)"),
-        "control_force": (per_dof(force_unit, names), "control force on each DOF (controlled run)"),
-        "excitation_estimated": (per_dof(force_unit, names[:nr]), "estimated wave force on each rigid DOF (Eq. 3.15): the controller's force-estimate input"),
-        "excitation_actual": (per_dof(force_unit, names[:nr]), "actual force on each rigid DOF: estimated + unmodelled (Eq. 3.16)"),
-        "measured_velocity": (per_dof(velocity_unit, sensors), "measured velocity with noise (controlled run): the controller's measurement input"),
+        "displacement": (units_by_dof(dof_unit, names), "displacement of each DOF"),
+        "velocity": (units_by_dof(velocity_unit, names), "velocity of each DOF"),
+        "estimated_displacement": (units_by_dof(dof_unit, names), "observer estimate of each DOF's displacement (controlled run)"),
+        "estimated_velocity": (units_by_dof(velocity_unit, names), "observer estimate of each DOF's velocity (controlled run)"),
+        "control_force": (units_by_dof(force_unit, names), "control force on each DOF (controlled run)"),
+        "excitation_estimated": (units_by_dof(force_unit, names[:nr]), "estimated wave force on each rigid DOF (Eq. 3.15): the controller's force-estimate input"),
+        "excitation_actual": (units_by_dof(force_unit, names[:nr]), "actual force on each rigid DOF: estimated + unmodelled (Eq. 3.16)"),
+        "measured_velocity": (units_by_dof(velocity_unit, sensors), "measured velocity with noise (controlled run): the controller's measurement input"),
         "wave_elevation": ("m", "wave elevation of the simulated segment (Eq. 3.1)"),
     }
     ds = xr.Dataset(data, coords={

@@ -13,6 +13,7 @@ from .._version import __version__
 from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
 from ..evaluate import Evaluation
 from ..fileio import write_figure_atomic
+from .dataset import units_by_dof
 from .plots import legend_below, new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
@@ -27,9 +28,6 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     names = list(e.dof_names)
     nr = e.truth.n_rigid
 
-    def per_dof(unit, dofs) -> str:
-        return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
-
     data = {
         "displacement": (("strategy", "dof", "time"), np.stack([e.displacement[s] for s in strategies])),
         "velocity": (("strategy", "dof", "time"), np.stack([e.velocity[s] for s in strategies])),
@@ -37,17 +35,17 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
         "wave_force": (("rigid_dof", "time"), e.wave_force[:nr]),
     }
     attrs = {
-        "displacement": (per_dof(dof_unit, names), "displacement on the truth plant"),
-        "velocity": (per_dof(velocity_unit, names), "velocity on the truth plant"),
-        "control_force": (per_dof(force_unit, names), "control force"),
-        "wave_force": (per_dof(force_unit, names[:nr]), "truth wave excitation"),
+        "displacement": (units_by_dof(dof_unit, names), "displacement on the truth plant"),
+        "velocity": (units_by_dof(velocity_unit, names), "velocity on the truth plant"),
+        "control_force": (units_by_dof(force_unit, names), "control force"),
+        "wave_force": (units_by_dof(force_unit, names[:nr]), "truth wave excitation"),
     }
     coords = {"time": e.t, "strategy": strategies, "dof": names, "rigid_dof": names[:nr]}
     free = list(next(iter(e.wave_frequency.values()))) if e.wave_frequency else []
     if free:
         data["wave_frequency_displacement"] = (("strategy", "free_dof", "time"),
                                                np.stack([[e.wave_frequency[s][d] for d in free] for s in strategies]))
-        attrs["wave_frequency_displacement"] = (per_dof(dof_unit, free), "displacement above "
+        attrs["wave_frequency_displacement"] = (units_by_dof(dof_unit, free), "displacement above "
                                                 f"{e.metrics['wave_frequency_cutoff']:.4g} rad/s (drift removed) on the truth plant")
         coords["free_dof"] = free
     ds = xr.Dataset(data, coords=coords)

@@ -61,6 +61,18 @@ class ShapingFilter:
         """Number of states."""
         return self.a.shape[0]
 
+    def driving(self, a: NDArray, b: NDArray, n_rigid: int) -> tuple[NDArray, NDArray, NDArray]:
+        """A plant ``ẋ = a x + b f`` with this filter's force added on its first ``n_rigid`` inputs:
+        ``(A, B_u, B_w)`` of the state ``[x; s]``, control input f and the filter's white noise w."""
+        nx, ns = a.shape[0], self.order
+        big = np.zeros((nx + ns, nx + ns))
+        big[:nx, :nx] = a
+        big[:nx, nx:] = b[:, :n_rigid] @ self.c
+        big[nx:, nx:] = self.a
+        b_u = np.vstack([b, np.zeros((ns, b.shape[1]))])
+        b_w = np.vstack([np.zeros((nx, self.b.shape[1])), self.b])
+        return big, b_u, b_w
+
     def response(self, omega: NDArray) -> NDArray[np.complex128]:
         """``C (iωI − A)⁻¹ B`` (F, n, M)."""
         eye = np.eye(self.order)
