@@ -16,7 +16,7 @@ demo: $(STAMP)
 	$(BIN)/semisub run examples/chapter5.toml --out out/chapter5
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q --durations=15
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile --durations=15
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_simulation.py
