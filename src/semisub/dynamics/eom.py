@@ -12,7 +12,9 @@ where ``M_R = diag(m, m, m, I_xx, I_yy, I_zz)`` restricted to the kept DOFs (``B
 centre of mass).  Eq. (2.34b) as printed has the signs of Eq. (2.32b) (multiplied through by
 −1) and is not symmetric; the symmetric form is the one the kinetic energy gives and the one
 Eq. (2.41) needs.  Added mass, damping and hydrostatic stiffness act on the rigid DOFs only
-(Eq. 2.38); the beam has no structural damping, as in the text.
+(Eq. 2.38); the beam has no structural damping in the text (``superstructure.damping_ratio``
+adds it).  Beyond the text: the mooring, the weights of platform and superstructure, and the
+superstructure's geometric stiffness (:func:`restoring_matrix`).
 """
 
 from __future__ import annotations
@@ -71,24 +73,47 @@ class EquationsOfMotion:
 
 
 def coupled_mass_matrix(platform: Platform, beam: BeamModel) -> NDArray[np.float64]:
-    """M* of Eq. (2.34b) over the kept rigid DOFs and the beam DOFs (symmetric form)."""
+    """M* of Eq. (2.34b) over the kept rigid DOFs and the beam DOFs (symmetric form).
+
+    The rigid block is the platform's about O (plus the superstructure's own rigid-body matrix
+    when the platform's mass properties leave it out); the coupling Φ is the beam's
+    (``BeamModel.coupling``: φ on surge, φ̃ on pitch, and the tip body's rows).
+    """
     idx = platform.indices
     nr = len(idx)
     nq = beam.mass.shape[0]
+    rigid = platform.rigid_mass_matrix()
+    if not platform.includes_superstructure:
+        rigid = rigid + beam.rigid_mass
     m = np.zeros((nr + nq, nr + nq))
-    m[:nr, :nr] = platform.rigid_mass_matrix()[np.ix_(idx, idx)]
+    m[:nr, :nr] = rigid[np.ix_(idx, idx)]
     m[nr:, nr:] = beam.mass
-    for k, dof in enumerate(platform.dofs):
-        # The x-bending beam couples to surge (translation, φ) and pitch (first moment, φ̃).
-        if dof == "surge":
-            row = beam.translation_coupling
-        elif dof == "pitch":
-            row = beam.rotation_coupling
-        else:
-            continue
-        m[k, nr:] = row
-        m[nr:, k] = row
+    m[:nr, nr:] = beam.coupling[idx]
+    m[nr:, :nr] = beam.coupling[idx].T
     return m
+
+
+def restoring_matrix(platform: Platform, beam: BeamModel, hydrostatic: NDArray) -> NDArray[np.float64]:
+    """K* of Eq. (2.37): the hydrostatic stiffness K_R (Eq. 2.17b) with the mooring and the weights
+    of platform and superstructure on the rigid block, the beam's K_F, and the stiffness between
+    them of the deflected superstructure's weight (``docs/theory.md``, beyond the text).
+
+    Parameters
+    ----------
+    hydrostatic : (6, 6)  the hydrodynamic source's hydrostatic stiffness about O.
+    """
+    idx = platform.indices
+    nr = len(idx)
+    nq = beam.stiffness.shape[0]
+    rigid = np.asarray(hydrostatic, float) + platform.mooring() + platform.weight_stiffness()
+    if not platform.includes_superstructure:
+        rigid = rigid + platform.gravity * beam.rigid_gravity
+    k = np.zeros((nr + nq, nr + nq))
+    k[:nr, :nr] = rigid[np.ix_(idx, idx)]
+    k[nr:, nr:] = beam.stiffness
+    k[:nr, nr:] = beam.gravity_coupling[idx]
+    k[nr:, :nr] = beam.gravity_coupling[idx].T
+    return k
 
 
 MAGNITUDE_BOUND = 1e4
@@ -181,9 +206,9 @@ def equations_of_motion(
     damping[:nr, :nr] = ca
     if beam.damping is not None:
         damping[nr:, nr:] = beam.damping  # structural damping of the clamped beam (beyond the text)
-    stiffness = np.zeros((n, n))
-    stiffness[:nr, :nr] = kr
-    stiffness[nr:, nr:] = beam.stiffness
+    full_kr = np.zeros((6, 6))
+    full_kr[sel] = kr
+    stiffness = restoring_matrix(platform, beam, full_kr)
     excitation = np.zeros(n, dtype=complex)
     excitation[:nr] = xe
     return EquationsOfMotion(

@@ -112,17 +112,52 @@ def element_rotation_coupling(rho: float, h: float, z_lower: float) -> NDArray[n
 
 
 @dataclass(frozen=True)
+class TipBody:
+    """A rigid body on the tower top (a rotor–nacelle assembly), beyond the text.
+
+    Attributes
+    ----------
+    mass : float [kg]
+    offset : (dx, dz) [m]  its centre of mass from the tower top (x fore-aft, z up).
+    inertia : (Ixx, Iyy, Izz) [kg·m²]  about its own centre of mass; the fore-aft bending sees Iyy.
+    """
+
+    mass: float
+    offset: tuple[float, float] = (0.0, 0.0)
+    inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if not np.isfinite(self.mass) or self.mass < 0:
+            raise ModelError(f"tip_mass = {self.mass!r} is not allowed: must be a finite number >= 0")
+        if any(not np.isfinite(v) for v in self.offset):
+            raise ModelError(f"tip_offset = {list(self.offset)!r} is not allowed: must be finite [dx, dz] in m")
+        if any(not np.isfinite(v) or v < 0 for v in self.inertia):
+            raise ModelError(f"tip_inertia = {list(self.inertia)!r} is not allowed: three finite values >= 0 "
+                             "(Ixx, Iyy, Izz about its centre of mass, kg·m²)")
+
+
+@dataclass(frozen=True)
 class BeamModel:
     """Assembled beam matrices with the clamped base removed.
 
     Attributes
     ----------
-    mass : (2n, 2n)  φ̄, assembled consistent mass.
-    stiffness : (2n, 2n)  K_F, assembled stiffness.
-    translation_coupling : (2n,)  φ, Eq. (5.16a).
-    rotation_coupling : (2n,)  φ̃, Eq. (5.16c).
+    mass : (2n, 2n)  φ̄, assembled consistent mass (with the tip body's elastic block).
+    stiffness : (2n, 2n)  K_F, assembled bending stiffness (plus the geometric stiffness of the
+        axial load when gravity is on).
+    translation_coupling : (2n,)  φ, Eq. (5.16a) (row surge of ``coupling``).
+    rotation_coupling : (2n,)  φ̃, Eq. (5.16c) (row pitch of ``coupling``).
     dof_names : tuple  ``("q1", …, "q2n")``.
     node_heights : (n,)  height of nodes 1..n above the beam base [m] (tip first).
+    coupling : (6, 2n)  the mass coupling of every rigid DOF with the beam DOFs (Eq. 2.34b's Φ).
+    rigid_mass : (6, 6)  the superstructure's own rigid-body mass matrix about O (added to the
+        platform's when ``[platform]`` describes the platform alone).
+    rigid_gravity : (6, 6)  the restoring terms of the superstructure's weight about O, per unit g
+        (``structure.rigid.gravity_stiffness`` with g = 1).
+    gravity_coupling : (6, 2n)  the stiffness between rigid DOFs and beam DOFs from the weight
+        of the deflected superstructure (zero when gravity is off).
+    base_moment : (2n,)  q ↦ fore-aft bending moment at the clamped base [N·m], positive when
+        the beam bends towards +x.
     """
 
     mass: NDArray[np.float64]
@@ -137,11 +172,31 @@ class BeamModel:
     mount_height: float
     damping: NDArray[np.float64] | None = None
     """C_F, structural damping of the base-clamped beam (2n × 2n); None: undamped (Chapter 5)."""
+    coupling: NDArray[np.float64] | None = None
+    rigid_mass: NDArray[np.float64] | None = None
+    rigid_gravity: NDArray[np.float64] | None = None
+    gravity_coupling: NDArray[np.float64] | None = None
+    base_moment: NDArray[np.float64] | None = None
+    tip: TipBody | None = None
+    gravity: bool = False
 
     @property
     def total_mass(self) -> float:
-        """ρL [kg]."""
-        return self.mass_per_length * self.length
+        """Mass of the superstructure (beam and tip body) [kg]."""
+        return float(self.rigid_mass[0, 0]) if self.rigid_mass is not None else self.mass_per_length * self.length
+
+    @property
+    def top_height(self) -> float:
+        """Height of the beam top above O [m]."""
+        return self.mount_height + self.length
+
+
+def _check_elements(elements) -> int:
+    if isinstance(elements, bool) or int(elements) != elements or elements < 1:
+        raise ModelError(
+            f"elements = {elements!r} is not allowed: must be an integer >= 1"
+        )
+    return int(elements)
 
 
 def assemble_beam(
@@ -153,8 +208,12 @@ def assemble_beam(
     mass_matrix: MassMatrixForm = "consistent",
     damping_ratio: float = 0.0,
     damping_model: str = "modal",
+    tip: TipBody | None = None,
+    gravity: float | None = None,
 ) -> BeamModel:
-    """Assemble n Hermite-cubic elements of a base-clamped cantilever (Section 5.2).
+    """Assemble n Hermite-cubic elements of a uniform base-clamped cantilever (Section 5.2).
+
+    The element matrices are the closed forms of Eqs. (5.8), (5.12)–(5.17).
 
     Parameters
     ----------
@@ -167,18 +226,17 @@ def assemble_beam(
     mass_per_length : float
         ρ [kg/m].
     mount_height : float
-        z_E, height of the beam base above the centre of mass O [m].
+        z_E, height of the beam base above the reference point O [m].
     mass_matrix : {"consistent", "dissertation"}
         Element mass form, see :func:`element_mass`.
     damping_ratio : float
         ζ of the base-clamped beam's structural damping, in [0, 1) (beyond the text: 0 in
         Chapter 5, so Table 5.2 is unchanged); see :func:`structural_damping`.
     damping_model : {"modal", "rayleigh"}
+    tip : TipBody or None  a rigid body on the top (beyond the text).
+    gravity : float or None [m/s²]  g for the weight's geometric stiffness (None: off, Chapter 5).
     """
-    if isinstance(elements, bool) or int(elements) != elements or elements < 1:
-        raise ModelError(
-            f"elements = {elements!r} is not allowed: must be an integer >= 1"
-        )
+    n = _check_elements(elements)
     for key, val in (
         ("length", length),
         ("bending_stiffness (E·I)", bending_stiffness),
@@ -186,41 +244,274 @@ def assemble_beam(
     ):
         if not np.isfinite(val) or val <= 0:
             raise ModelError(f"{key} = {val!r} is not allowed: must be a finite number > 0")
-    if not np.isfinite(mount_height):
-        raise ModelError(f"mount_height = {mount_height!r} must be finite")
-    n = int(elements)
     h = length / n
-    ndof = 2 * n
-    full = 2 * (n + 1)  # including the base node, removed at the end
-    mass = np.zeros((full, full))
-    stiff = np.zeros((full, full))
-    phi = np.zeros(full)
-    phit = np.zeros(full)
     me = element_mass(mass_per_length, h, mass_matrix)
     ke = element_stiffness(bending_stiffness, h)
     pe = element_translation_coupling(mass_per_length, h)
-    for e in range(1, n + 1):  # element e joins node e (upper) and node e+1 (lower)
-        upper, lower = e, e + 1
+
+    def element(za: float, zb: float) -> _Element:
+        return _Element(me, ke, pe, element_rotation_coupling(mass_per_length, h, mount_height + za),
+                        _gauss_points(za, zb, lambda s: (np.full_like(s, bending_stiffness),
+                                                         np.full_like(s, mass_per_length))))
+
+    profile = TowerProfile.uniform(length, bending_stiffness, mass_per_length)
+    return _assemble(np.linspace(0.0, length, n + 1), element, profile, mount_height, tip, gravity,
+                     damping_ratio, damping_model, bending_stiffness, mass_per_length)
+
+
+@dataclass(frozen=True)
+class TowerProfile:
+    """A tower's properties along its height, varying linearly between stations (beyond the text).
+
+    Either a steel tube (outer ``diameter`` and wall ``thickness`` linear between stations, with
+    ``youngs_modulus`` and ``density``: ``EI = E π (D⁴ − (D − 2t)⁴)/64``, ``m = ρ π (D − t) t``), or
+    ``bending_stiffness`` and ``mass_per_length`` given directly (linear between stations).
+
+    Attributes
+    ----------
+    z : (k,)  station heights above the tower base, increasing from 0 [m].
+    """
+
+    z: tuple[float, ...]
+    bending_stiffness: tuple[float, ...] | None = None
+    mass_per_length: tuple[float, ...] | None = None
+    diameter: tuple[float, ...] | None = None
+    thickness: tuple[float, ...] | None = None
+    youngs_modulus: float | None = None
+    density: float | None = None
+
+    def __post_init__(self) -> None:
+        z = np.asarray(self.z, float)
+        if z.ndim != 1 or z.size < 2 or z[0] != 0.0 or np.any(np.diff(z) <= 0) or not np.all(np.isfinite(z)):
+            raise ModelError(f"sections z = {list(self.z)!r} is not allowed: at least two stations, "
+                             "the first at 0 (the tower base), strictly increasing, in m")
+        tube = self.diameter is not None
+        pairs = ((("diameter", self.diameter), ("thickness", self.thickness)) if tube else
+                 (("bending_stiffness", self.bending_stiffness), ("mass_per_length", self.mass_per_length)))
+        for key, vals in pairs:
+            if vals is None or len(vals) != z.size or any(not np.isfinite(v) or v <= 0 for v in vals):
+                raise ModelError(f"sections {key} = {vals!r} is not allowed: one finite value > 0 per station")
+        if tube:
+            for d, t in zip(self.diameter, self.thickness):
+                if 2 * t > d:
+                    raise ModelError(f"sections thickness {t!r} is not allowed with diameter {d!r}: a tube's "
+                                     "wall must be at most half its outer diameter")
+            for key in ("youngs_modulus", "density"):
+                v = getattr(self, key)
+                if v is None or not np.isfinite(v) or v <= 0:
+                    raise ModelError(f"{key} = {v!r} is not allowed: a tube section table needs it > 0")
+
+    @classmethod
+    def uniform(cls, length: float, bending_stiffness: float, mass_per_length: float) -> "TowerProfile":
+        return cls((0.0, float(length)), (bending_stiffness,) * 2, (mass_per_length,) * 2)
+
+    @property
+    def length(self) -> float:
+        return float(self.z[-1])
+
+    def at(self, s: NDArray) -> tuple[NDArray, NDArray]:
+        """(EI [N·m²], m [kg/m]) at heights ``s`` above the base."""
+        s = np.asarray(s, float)
+        z = np.asarray(self.z, float)
+        if self.diameter is not None:
+            d = np.interp(s, z, self.diameter)
+            t = np.interp(s, z, self.thickness)
+            ei = self.youngs_modulus * np.pi * (d**4 - (d - 2 * t) ** 4) / 64.0
+            return ei, self.density * np.pi * (d - t) * t
+        return np.interp(s, z, self.bending_stiffness), np.interp(s, z, self.mass_per_length)
+
+    def mass(self) -> float:
+        """∫ m dz [kg] (exact for the quadratic m of a tube with linear D and t)."""
+        return float(sum(np.sum(p.w * p.m) for p in (_gauss_points(a, b, self.at)
+                                                     for a, b in zip(self.z[:-1], self.z[1:]))))
+
+
+GAUSS = np.polynomial.legendre.leggauss(6)
+"""Six Gauss–Legendre points: exact for the tube's polynomial integrands (degree ≤ 11)."""
+
+
+@dataclass(frozen=True)
+class _Points:
+    s: NDArray  # heights above the base
+    w: NDArray  # weights (sum h)
+    t: NDArray  # local coordinate in [0, 1]
+    ei: NDArray
+    m: NDArray
+
+
+def _gauss_points(za: float, zb: float, props) -> _Points:
+    x, w = GAUSS
+    t = 0.5 * (x + 1.0)
+    s = za + (zb - za) * t
+    ei, m = props(s)
+    return _Points(s, 0.5 * (zb - za) * w, t, np.asarray(ei, float), np.asarray(m, float))
+
+
+def _shape(t: NDArray, h: float) -> tuple[NDArray, NDArray, NDArray]:
+    """N, dN/ds, d²N/ds² of the Hermite cubic at local coordinates t (rows: points)."""
+    n = np.stack([1 - 3 * t**2 + 2 * t**3, h * (t - 2 * t**2 + t**3), 3 * t**2 - 2 * t**3, h * (-(t**2) + t**3)], 1)
+    d1 = np.stack([(-6 * t + 6 * t**2) / h, 1 - 4 * t + 3 * t**2, (6 * t - 6 * t**2) / h, -2 * t + 3 * t**2], 1)
+    d2 = np.stack([(-6 + 12 * t) / h**2, (-4 + 6 * t) / h, (6 - 12 * t) / h**2, (-2 + 6 * t) / h], 1)
+    return n, d1, d2
+
+
+@dataclass(frozen=True)
+class _Element:
+    mass: NDArray
+    stiffness: NDArray
+    translation: NDArray
+    rotation: NDArray
+    points: _Points
+
+
+def _split_elements(z: NDArray, elements: int) -> NDArray:
+    """Node heights: ``elements`` elements spread over the sections in proportion to their length
+    (largest remainder, at least one each), so that every station is a node."""
+    lengths = np.diff(z)
+    if elements < lengths.size:
+        raise ModelError(f"elements = {elements} is not allowed: a section table of {lengths.size} sections "
+                         f"needs at least {lengths.size} elements (one per section)")
+    share = lengths / lengths.sum() * elements
+    count = np.maximum(1, np.floor(share).astype(int))
+    while count.sum() < elements:
+        count[np.argmax(share - count)] += 1
+    while count.sum() > elements:
+        count[np.argmax(np.where(count > 1, count - share, -np.inf))] -= 1
+    nodes = [z[0]]
+    for a, b, c in zip(z[:-1], z[1:], count):
+        nodes.extend(np.linspace(a, b, c + 1)[1:])
+    return np.array(nodes)
+
+
+def assemble_tower(
+    profile: TowerProfile,
+    elements: int,
+    mount_height: float,
+    tip: TipBody | None = None,
+    gravity: float | None = None,
+    damping_ratio: float = 0.0,
+    damping_model: str = "modal",
+) -> BeamModel:
+    """A tapered base-clamped tower from a section table, by Gauss quadrature (beyond the text).
+
+    Each element's ``∫ m NᵀN``, ``∫ EI N''ᵀN''``, ``∫ m N`` and ``∫ m z N`` (the integrals of
+    Eqs. 5.8, 5.12–5.17 with m and EI varying along the element) are integrated with six
+    Gauss–Legendre points, exact for a tube whose diameter and wall vary linearly.  For
+    uniform properties the result equals :func:`assemble_beam`'s closed forms (tested).
+
+    Parameters
+    ----------
+    profile : TowerProfile
+    elements : int  n ≥ the number of sections; every station is a node.
+    mount_height : float  height of the tower base above O [m].
+    tip, gravity, damping_ratio, damping_model : see :func:`assemble_beam`.
+    """
+    n = _check_elements(elements)
+    nodes = _split_elements(np.asarray(profile.z, float), n)
+
+    def element(za: float, zb: float) -> _Element:
+        h = zb - za
+        p = _gauss_points(za, zb, profile.at)
+        sh, _, d2 = _shape(p.t, h)
+        wm = p.w * p.m
+        return _Element(np.einsum("k,ki,kj->ij", wm, sh, sh), np.einsum("k,ki,kj->ij", p.w * p.ei, d2, d2),
+                        wm @ sh, (wm * (mount_height + p.s)) @ sh, p)
+
+    ei0, m0 = profile.at(np.array([0.0]))
+    return _assemble(nodes, element, profile, mount_height, tip, gravity, damping_ratio, damping_model,
+                     float(ei0[0]), float(m0[0]))
+
+
+def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: float, tip: TipBody | None,
+              gravity: float | None, damping_ratio: float, damping_model: str, ei_base: float,
+              m_base: float) -> BeamModel:
+    """The one assembly loop: elements bottom-up, nodes renumbered from the tip (Eq. 5.16a)."""
+    from .rigid import gravity_stiffness, rigid_body_mass
+
+    if not np.isfinite(mount_height):
+        raise ModelError(f"mount_height = {mount_height!r} must be finite")
+    if gravity is not None and (not np.isfinite(gravity) or gravity <= 0):
+        raise ModelError(f"gravity = {gravity!r} is not allowed: must be > 0 m/s²")
+    g = 9.81 if gravity is None else float(gravity)
+    n = nodes.size - 1
+    length = float(nodes[-1])
+    full = 2 * (n + 1)
+    # index of node j (tip = 1 … base = n+1) for the element between bottom-up nodes k and k+1
+    node_of = lambda k: n + 1 - k  # noqa: E731  (bottom-up k = 0 is the base, node n+1)
+    mass, stiff, geo = (np.zeros((full, full)) for _ in range(3))
+    coupling = np.zeros((6, full))
+    rigid = np.zeros((6, 6))
+    rgrav = np.zeros((6, 6))
+    tip_mass = tip.mass if tip is not None else 0.0
+    elems = [element(nodes[k], nodes[k + 1]) for k in range(n)]
+    above = np.concatenate([np.cumsum([np.sum(e.points.w * e.points.m) for e in elems][::-1])[::-1][1:], [0.0]])
+    for k, e in enumerate(elems):
+        lower, upper = node_of(k), node_of(k + 1)
         idx = [2 * (lower - 1), 2 * (lower - 1) + 1, 2 * (upper - 1), 2 * (upper - 1) + 1]
-        z_lower = mount_height + (n - e) * h
-        mass[np.ix_(idx, idx)] += me
-        stiff[np.ix_(idx, idx)] += ke
-        phi[idx] += pe
-        phit[idx] += element_rotation_coupling(mass_per_length, h, z_lower)
+        ix = np.ix_(idx, idx)
+        mass[ix] += e.mass
+        stiff[ix] += e.stiffness
+        coupling[0, idx] += e.translation
+        coupling[4, idx] += e.rotation
+        p = e.points
+        for mk, sk in zip(p.w * p.m, p.s):
+            rigid += rigid_body_mass(mk, (0.0, 0.0, mount_height + sk))
+            rgrav += gravity_stiffness(mk, (0.0, 0.0, mount_height + sk), 1.0)
+        if gravity is not None:
+            # P(s) = g (tip mass + ∫_s^L m): compressive axial load; K_G = −∫ P N'ᵀN' ds
+            zb = nodes[k + 1]
+            inner = np.array([np.sum(q.w * q.m) for q in (_gauss_points(s, zb, profile.at) for s in p.s)])
+            load = g * (tip_mass + above[k] + inner)
+            _, d1, _ = _shape(p.t, zb - nodes[k])
+            geo[ix] -= np.einsum("k,ki,kj->ij", p.w * load, d1, d1)
+    grav_coupling = np.zeros((6, full))
+    if gravity is not None:
+        grav_coupling[4] = -g * coupling[0]  # the weight of the deflected beam about O (docs/theory.md)
+    if tip is not None and tip.mass + sum(tip.inertia) > 0:
+        dx, dz = tip.offset
+        m = tip.mass
+        xc, zc = dx, mount_height + length + dz
+        u, th = 0, 1  # node 1 (the tip) is first
+        e_x = np.zeros(6 + full)
+        e_x[[0, 4, 6 + u, 6 + th]] = [1.0, zc, 1.0, dz]
+        e_z = np.zeros(6 + full)
+        e_z[[2, 4, 6 + th]] = [1.0, -xc, -dx]
+        e_r = np.zeros(6 + full)
+        e_r[[4, 6 + th]] = 1.0
+        block = m * np.outer(e_x, e_x) + m * np.outer(e_z, e_z) + tip.inertia[1] * np.outer(e_r, e_r)
+        mass += block[6:, 6:]
+        coupling += block[:6, 6:]
+        rigid += rigid_body_mass(m, (xc, 0.0, zc), tip.inertia)
+        rgrav += gravity_stiffness(m, (xc, 0.0, zc), 1.0)
+        if gravity is not None:
+            geo[th, th] += -g * m * dz  # the offset weight as a pendulum on the top rotation
+            grav_coupling[4, [u, th]] += [-g * m, -g * m * dz]
+    ndof = 2 * n
     keep = slice(0, ndof)  # drop the clamped base node (the last two DOFs)
-    m_f, k_f = mass[keep, keep], stiff[keep, keep]
+    k_total = stiff + geo
+    m_f, k_f = mass[keep, keep], k_total[keep, keep]
+    # The clamp's reaction moment K[θ_base, free] q; the bending moment in the base is its negative.
+    base_moment = -k_total[full - 1, keep]
+    heights = nodes[::-1][:n]
     return BeamModel(
         mass=m_f,
         stiffness=k_f,
-        translation_coupling=phi[keep],
-        rotation_coupling=phit[keep],
+        translation_coupling=coupling[0, keep].copy(),
+        rotation_coupling=coupling[4, keep].copy(),
         dof_names=tuple(f"q{k}" for k in range(1, ndof + 1)),
-        node_heights=np.array([(n - j + 1) * h for j in range(1, n + 1)]),
-        length=float(length),
-        bending_stiffness=float(bending_stiffness),
-        mass_per_length=float(mass_per_length),
+        node_heights=np.asarray(heights, float),
+        length=length,
+        bending_stiffness=float(ei_base),
+        mass_per_length=float(m_base),
         mount_height=float(mount_height),
         damping=structural_damping(m_f, k_f, damping_ratio, damping_model) if damping_ratio else None,
+        coupling=coupling[:, keep].copy(),
+        rigid_mass=rigid,
+        rigid_gravity=rgrav,
+        gravity_coupling=grav_coupling[:, keep].copy(),
+        base_moment=base_moment,
+        tip=tip,
+        gravity=gravity is not None,
     )
 
 

@@ -1,4 +1,11 @@
-"""Rigid platform: inertia about the centre of mass O of the whole structure (Eq. 2.13)."""
+"""Rigid platform: mass properties about the reference point O (Eq. 2.13), mooring, weight.
+
+Chapter 5 puts O at the centre of mass of the whole structure (platform and beam together),
+so the rigid block of M* is diagonal.  Beyond the text, the platform's centre of mass may sit
+anywhere relative to O (``center_of_mass``), its mass properties may describe the platform
+alone (``includes_superstructure = False``: the tower's and the tip body's are then added),
+and a linear mooring stiffness acts on the rigid DOFs.
+"""
 
 from __future__ import annotations
 
@@ -34,6 +41,16 @@ class Platform:
     pitch_inertia: float
     yaw_inertia: float
     dofs: tuple[str, ...] = ("surge", "pitch")
+    center_of_mass: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Its centre of mass relative to O [m] (Chapter 5: O itself)."""
+    includes_superstructure: bool = True
+    """True: mass, inertia and centre of mass are the whole structure's (Table 5.1)."""
+    mooring_stiffness: tuple[tuple[float, ...], ...] | None = None
+    """6×6 linear mooring stiffness about O [N/m, N, N·m/rad], or None."""
+    gravity: float = 9.81
+    """g [m/s²] for the weight's restoring terms."""
+    hydrostatics_include_weight: bool = False
+    """True: the hydrostatic data already hold the platform's own weight terms (−m g z_G …)."""
 
     def __post_init__(self) -> None:
         for key in ("mass", "roll_inertia", "pitch_inertia", "yaw_inertia"):
@@ -49,6 +66,14 @@ class Platform:
                 )
         if len(set(self.dofs)) != len(self.dofs):
             raise ModelError(f"dofs = {list(self.dofs)!r} has duplicates")
+        if len(self.center_of_mass) != 3 or not np.all(np.isfinite(self.center_of_mass)):
+            raise ModelError(f"platform.center_of_mass = {list(self.center_of_mass)!r} is not allowed: "
+                             "three finite coordinates [x, y, z] in m from the reference point")
+        if self.mooring_stiffness is not None:
+            k = np.asarray(self.mooring_stiffness, float)
+            if k.shape != (6, 6) or not np.all(np.isfinite(k)):
+                raise ModelError(f"platform.mooring_stiffness has shape {k.shape}: it must be a finite 6×6 "
+                                 "matrix or six diagonal values (surge … yaw)")
 
     @property
     def indices(self) -> list[int]:
@@ -56,6 +81,20 @@ class Platform:
         return [RIGID_DOFS.index(d) for d in self.dofs]
 
     def rigid_mass_matrix(self) -> NDArray[np.float64]:
-        """Full 6×6 ``diag(m, m, m, I_xx, I_yy, I_zz)``."""
-        m = self.mass
-        return np.diag([m, m, m, self.roll_inertia, self.pitch_inertia, self.yaw_inertia])
+        """Full 6×6 mass matrix about O; ``diag(m, m, m, I_xx, I_yy, I_zz)`` when the centre of mass is O."""
+        from .rigid import rigid_body_mass
+
+        return rigid_body_mass(self.mass, self.center_of_mass,
+                               (self.roll_inertia, self.pitch_inertia, self.yaw_inertia))
+
+    def weight_stiffness(self) -> NDArray[np.float64]:
+        """6×6 restoring terms of the platform's weight about O (zero when the data hold them)."""
+        from .rigid import gravity_stiffness
+
+        if self.hydrostatics_include_weight:
+            return np.zeros((6, 6))
+        return gravity_stiffness(self.mass, self.center_of_mass, self.gravity)
+
+    def mooring(self) -> NDArray[np.float64]:
+        """6×6 mooring stiffness about O (zeros without mooring)."""
+        return np.zeros((6, 6)) if self.mooring_stiffness is None else np.asarray(self.mooring_stiffness, float)

@@ -303,7 +303,7 @@ def build_truth_plant(platform: Platform, beam: BeamModel, hydro: Hydrodynamics,
 
 
 def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: RadiationModel) -> TruthPlant:
-    from ..dynamics.eom import coupled_mass_matrix
+    from ..dynamics.eom import coupled_mass_matrix, restoring_matrix
 
     idx = platform.indices
     nr = len(idx)
@@ -311,9 +311,7 @@ def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: Ra
     n = ms.shape[0]
     mass = ms.copy()
     mass[:nr, :nr] += rad.m_inf
-    stiff = np.zeros((n, n))
-    stiff[:nr, :nr] = np.asarray(hydro.hydrostatic_stiffness)[np.ix_(idx, idx)]
-    stiff[nr:, nr:] = beam.stiffness
+    stiff = restoring_matrix(platform, beam, np.asarray(hydro.hydrostatic_stiffness))
     r = rad.order
     minv = linalg.inv(mass)
     a = np.zeros((2 * n + r, 2 * n + r))
