@@ -189,7 +189,7 @@ def test_radiation_in_bemio_layout_reproduces_the_fitted_kernel():
     from semisub.truth import build_truth_plant
 
     cfg = load_config(CH5)
-    truth = build_truth_plant(build_platform(cfg.platform), build_beam(cfg.superstructure),
+    truth = build_truth_plant(build_platform(cfg), build_beam(cfg),
                               build_hydrodynamics(cfg.hydrodynamics, cfg.platform), order=8)
     r = radiation_bemio(truth)
     t = np.linspace(0.0, 60.0, 121)

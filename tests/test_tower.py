@@ -138,3 +138,26 @@ def test_bad_section_tables_are_refused_by_name(bad, needle):
 
     with pytest.raises(ModelError, match=needle):
         TowerProfile(**bad)
+
+
+def test_nrel_5mw_tower_example_matches_the_published_mass_and_first_fore_aft_frequency():
+    """Acceptance (issue 13): TP-500-38060's tower mass 347,460 kg (1 %) and first fore-aft
+    frequency 0.324 Hz with gravity (3 %), from `semisub beam examples/nrel5mw_tower.toml`."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    toml = Path(__file__).resolve().parents[1] / "examples" / "nrel5mw_tower.toml"
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(toml), "--json"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["tower_mass"] == pytest.approx(347_460, rel=0.01)
+    assert data["gravity"] and data["tip_mass"] == 350_000
+    f1 = data["rows"][-1]["frequencies_hz"][0]
+    assert f1 == pytest.approx(0.324, rel=0.03)
+    # gravity lowers it (the axial load's geometric stiffness), by about 1.8 % here
+    off = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(toml), "--json", "--set",
+                          "superstructure.gravity=false"], capture_output=True, text=True)
+    assert 0.005 < json.loads(off.stdout)["rows"][-1]["frequencies_hz"][0] / f1 - 1 < 0.05

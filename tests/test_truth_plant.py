@@ -24,7 +24,7 @@ def truth(tmp_path_factory):
                                 "hydrodynamics.bem_frequencies=[0.05, 2.0, 40]",
                                 f'hydrodynamics.bem_cache_dir="{cache}"'])
     h = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
-    plant = build_truth_plant(build_platform(cfg.platform), build_beam(cfg.superstructure), h, order=16)
+    plant = build_truth_plant(build_platform(cfg), build_beam(cfg), h, order=16)
     return cfg, h, plant
 
 

@@ -196,43 +196,58 @@ def spectrum(
         out.print(f"figure written to {plot}")
 
 
+TWO_PI = 6.283185307179586
+
+
 @app.command()
 @handles_errors
 def beam(
     config: ConfigArg,
     set_: SetOpt = None,
     json_: JsonOpt = False,
-    elements: Annotated[str, typer.Option(help="Comma-separated element counts.")] = "1,2,4,8,16",
+    elements: Annotated[str, typer.Option(help="Comma-separated element counts (default: 1×, 2×, 4× the "
+                                                "configured count, and a quarter and half of it).")] = "",
     count: Annotated[int, typer.Option(help="Number of frequencies to compare.")] = 3,
 ) -> None:
-    """Base-clamped beam frequencies against Euler–Bernoulli as elements are added."""
+    """Clamped-base superstructure frequencies as elements are added (Euler–Bernoulli beside a uniform beam)."""
     from .results.tables import beam_convergence
 
     cfg = _load(config, set_)
-    try:
-        counts = [int(e) for e in elements.split(",") if e.strip()]
-    except ValueError:
-        _fail(f"--elements {elements!r} is not allowed: use comma-separated integers >= 1")
     top = SuperstructureConfig.model_fields["elements"].metadata
     most = next(m.le for m in top if hasattr(m, "le"))
-    if not counts or min(counts) < 1 or max(counts) > most or count < 1 or count > 2 * min(counts):
-        _fail(f"--elements {elements!r} / --count {count} not allowed: element counts within 1..{most} "
-              "(superstructure.elements), count within 1..2 × the smallest")
-    data = beam_convergence(cfg.superstructure, counts, count)
+    least = max(1, len(cfg.superstructure.sections) - 1)
+    fewest = max(least, -(-count // 2))  # the defaults resolve ``count`` frequencies
+    if elements.strip():
+        try:
+            counts = [int(e) for e in elements.split(",") if e.strip()]
+        except ValueError:
+            _fail(f"--elements {elements!r} is not allowed: use comma-separated integers >= 1")
+    else:
+        n = cfg.superstructure.elements
+        counts = sorted({c for c in (n // 4, n // 2, n, 2 * n, 4 * n) if fewest <= c <= most})
+    if not counts or min(counts) < least or max(counts) > most or count < 1 or count > 2 * min(counts):
+        _fail(f"--elements {elements or counts!r} / --count {count} not allowed: element counts within {least}..{most} "
+              "(superstructure.elements; at least one per section), count within 1..2 × the smallest")
+    data = beam_convergence(cfg, counts, count)
     if json_:
         _json(data)
         return
-    t = Table(title=f"Cantilever (clamped base) frequencies [rad/s], EI = "
-                    f"{data['bending_stiffness']:.4g} N·m², ρ = {data['mass_per_length']} kg/m, "
-                    f"L = {data['length']} m")
+    title = (f"Cantilever (clamped base) frequencies, EI = {data['bending_stiffness']:.4g} N·m², "
+             f"ρ = {data['mass_per_length']:.4g} kg/m, L = {data['length']:g} m" if data["uniform"] else
+             f"Clamped-base superstructure: L = {data['length']:g} m, mass {data['tower_mass']:,.0f} kg"
+             f"{', tip body %s kg' % format(data['tip_mass'], ',.0f') if data['tip_mass'] else ''}"
+             f", gravity {'on' if data['gravity'] else 'off'}")
+    t = Table(title=title)
     t.add_column("elements", justify="right")
     for k in range(count):
-        t.add_column(f"ω{k + 1} (rel. err.)", justify="right")
+        t.add_column(f"f{k + 1} [Hz] (ω [rad/s], rel. to {data['reference']})", justify="right")
     for row in data["rows"]:
-        cells = [f"{w:.5f} ({e:.1e})" if w is not None else "—"
+        cells = [f"{w / TWO_PI:.5f} ({w:.5f}, {e:.1e})" if w is not None and e is not None else
+                 (f"{w / TWO_PI:.5f} ({w:.5f})" if w is not None else "—")
                  for w, e in zip(row["frequencies"], row["relative_errors"])]
         t.add_row(str(row["elements"]), *cells)
-    t.add_row("Euler–Bernoulli", *[f"{w:.5f}" for w in data["exact"]])
+    if data["uniform"]:
+        t.add_row("Euler–Bernoulli", *[f"{w / TWO_PI:.5f} ({w:.5f})" for w in data["exact"]])
     out.print(t)
 
 
@@ -441,7 +456,7 @@ def export(
         if radiation:
             step("truth plant")
             with keyed(order="evaluation.radiation_order"):
-                truth = build_truth_plant(build_platform(cfg.platform), build_beam(cfg.superstructure),
+                truth = build_truth_plant(build_platform(cfg), build_beam(cfg),
                                           build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
                                           order=cfg.evaluation.radiation_order)
         e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)

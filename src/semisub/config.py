@@ -100,8 +100,13 @@ class SeaConfig(_Section):
 class HydrodynamicsConfig(_Section):
     """Where the added mass, damping, stiffness and excitation come from."""
 
-    source: Literal["fitted", "bem", "file"] = "fitted"
+    source: Literal["fitted", "bem", "file", "wamit"] = "fitted"
     file: str | None = None
+    wamit_length: float = Field(1.0, gt=0, le=1e4)
+    """ULEN [m] of WAMIT's nondimensional output (source = 'wamit')."""
+    hydrostatics_include_weight: bool = False
+    """True: the file's hydrostatic stiffness already holds the platform's weight terms (−m g z_G, as
+    WAMIT's .hst and Capytaine's with the body's mass do); false: buoyancy only, semisub adds the weight."""
     water_depth: float = Field(100.0, gt=0, le=12000)
     water_density: float = Field(1025.0, ge=500, le=2000)
     gravity: float = Field(9.81, ge=1, le=30)
@@ -115,8 +120,9 @@ class HydrodynamicsConfig(_Section):
 
     @model_validator(mode="after")
     def _file_given(self) -> "HydrodynamicsConfig":
-        if self.source == "file" and not self.file:
-            raise ValueError("hydrodynamics.file is required when hydrodynamics.source = 'file'")
+        if self.source in ("file", "wamit") and not self.file:
+            raise ValueError(f"hydrodynamics.file is required when hydrodynamics.source = '{self.source}'"
+                             + (" (the path without .1/.3/.hst)" if self.source == "wamit" else ""))
         return self
 
 
@@ -133,6 +139,20 @@ class PlatformConfig(_Section):
     pitch_inertia: float = Field(4.3e10, gt=0, le=1e18)
     yaw_inertia: float = Field(2.6e10, gt=0, le=1e18)
     dofs: tuple[str, ...] = ("surge", "pitch")
+    center_of_mass: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """The platform's centre of mass relative to the reference point O [m]."""
+    includes_superstructure: bool = True
+    """True: mass, inertias and centre of mass are the whole structure's (Table 5.1); false: the
+    platform's alone, and the tower's and tip body's are added."""
+    reference_point: tuple[float, float, float] | None = None
+    """O in the hull's frame (waterline z = 0) [m] for the BEM and for data given about another
+    point; None: the Table 5.1 hull's centre of mass."""
+    mooring_stiffness: tuple[tuple[float, ...], ...] | tuple[float, ...] | None = None
+    """Linear mooring stiffness about O: six diagonal values or a 6×6 matrix [N/m, N, N·m/rad]."""
+    displaced_volume: float | None = Field(None, gt=0, le=1e9)
+    """V [m³], needed only to move hydrostatic data to another reference height."""
+    columns: tuple["ColumnConfig", ...] = ()
+    """The hull as vertical columns (each an upper cylinder on a lower one); () : the Table 5.1 hull."""
 
     @field_validator("dofs")
     @classmethod
@@ -149,6 +169,45 @@ class PlatformConfig(_Section):
         return tuple(d for d in RIGID_DOFS if d in v)
 
 
+class ColumnConfig(_Section):
+    """One vertical column of a multi-column hull (the BEM mesh), waterline at z = 0."""
+
+    x: float = Field(0.0, ge=-1e4, le=1e4)
+    y: float = Field(0.0, ge=-1e4, le=1e4)
+    upper_diameter: float = Field(gt=0, le=1000)
+    upper_draft: float = Field(gt=0, le=1000)
+    lower_diameter: float | None = Field(None, gt=0, le=1000)
+    lower_height: float = Field(0.0, ge=0, le=1000)
+
+    @model_validator(mode="after")
+    def _base(self) -> "ColumnConfig":
+        if self.lower_height > 0 and self.lower_diameter is None:
+            raise ValueError("platform.columns: lower_diameter is required with lower_height > 0")
+        if self.lower_diameter is not None and self.lower_diameter < self.upper_diameter:
+            raise ValueError(f"platform.columns lower_diameter = {self.lower_diameter} is not allowed: must not be "
+                             f"less than upper_diameter = {self.upper_diameter} (a base column under an upper one)")
+        return self
+
+
+class SectionConfig(_Section):
+    """One station of the tower's section table (z above the tower base)."""
+
+    z: float = Field(ge=0, le=1000)
+    diameter: float | None = Field(None, gt=0, le=100)
+    thickness: float | None = Field(None, gt=0, le=10)
+    bending_stiffness: float | None = Field(None, gt=0, le=1e16)
+    mass_per_length: float | None = Field(None, gt=0, le=1e7)
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> "SectionConfig":
+        tube = self.diameter is not None and self.thickness is not None
+        direct = self.bending_stiffness is not None and self.mass_per_length is not None
+        if tube == direct:
+            raise ValueError(f"superstructure.sections at z = {self.z}: give either diameter and thickness (a steel "
+                             "tube) or bending_stiffness and mass_per_length, not both or neither")
+        return self
+
+
 class SuperstructureConfig(_Section):
     """Flexible cantilever (Section 5.2, Table 5.1)."""
 
@@ -163,6 +222,43 @@ class SuperstructureConfig(_Section):
     mass_matrix: Literal["consistent", "dissertation"] = "consistent"
     damping_ratio: float = Field(0.0, ge=0, lt=1)
     damping_model: Literal["modal", "rayleigh"] = "modal"
+    sections: tuple[SectionConfig, ...] = ()
+    """Section table along the height (linear between stations); () : the uniform beam above."""
+    density: float | None = Field(None, gt=0, le=1e5)
+    """Material density of a tube section table [kg/m³] (effective, with paint, bolts, flanges)."""
+    tip_mass: float = Field(0.0, ge=0, le=1e9)
+    tip_offset: tuple[float, float] = (0.0, 0.0)
+    """[dx, dz] of the tip body's centre of mass from the top [m]."""
+    tip_inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Ixx, Iyy, Izz of the tip body about its centre of mass [kg·m²]."""
+    gravity: bool = False
+    """The weight's geometric stiffness of the superstructure (axial load) and its P-delta coupling."""
+
+    @model_validator(mode="after")
+    def _sections(self) -> "SuperstructureConfig":
+        if not self.sections:
+            return self
+        kinds = {s.diameter is not None for s in self.sections}
+        if len(kinds) > 1:
+            raise ValueError("superstructure.sections mixes tube stations and EI/mass stations: use one kind")
+        zs = [s.z for s in self.sections]
+        if len(zs) < 2 or zs[0] != 0 or any(b <= a for a, b in zip(zs, zs[1:])):
+            raise ValueError(f"superstructure.sections z = {zs} is not allowed: at least two stations, the first "
+                             "at 0 (the tower base), strictly increasing [m]")
+        if "length" in self.model_fields_set and abs(self.length - zs[-1]) > 1e-9 * zs[-1]:
+            raise ValueError(f"superstructure.length = {self.length} disagrees with the last section station "
+                             f"z = {zs[-1]}: remove length (the table sets it)")
+        if self.sections[0].diameter is not None and self.density is None:
+            raise ValueError("superstructure.density [kg/m³] is required with a tube section table")
+        if len(self.sections) - 1 > self.elements:
+            raise ValueError(f"superstructure.elements = {self.elements} is not allowed: the section table has "
+                             f"{len(self.sections) - 1} sections and needs at least one element each")
+        return self
+
+    @property
+    def tower_length(self) -> float:
+        """L [m]: the section table's top, or ``length``."""
+        return self.sections[-1].z if self.sections else self.length
 
     @property
     def area_moment(self) -> float:
@@ -440,6 +536,8 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
     return out
 
+
+PlatformConfig.model_rebuild()
 
 SECTIONS = {
     "sea": SeaConfig,

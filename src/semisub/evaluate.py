@@ -485,7 +485,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
             f"the {hydro.source} hydrodynamic data [{wlo:.4g}, {whi:.4g}] rad/s (or leave it unset: the resonance)")
     models = _segment_models(cfg, segs, single)
     say("truth plant")
-    platform, beam = build_platform(cfg.platform), build_beam(cfg.superstructure)
+    platform, beam = build_platform(cfg), build_beam(cfg)
     with keyed(order="evaluation.radiation_order"):
         truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
     n, nr = truth.n_dof, truth.n_rigid

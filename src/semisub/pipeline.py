@@ -76,9 +76,31 @@ def build_geometry(cfg: PlatformConfig):
                         cfg.center_of_gravity_above_base)
 
 
+def reference_point(platform: PlatformConfig) -> tuple[float, float, float]:
+    """O in the hull frame (waterline z = 0): ``platform.reference_point`` or the Table 5.1 hull's
+    centre of mass."""
+    if platform.reference_point is not None:
+        return tuple(float(v) for v in platform.reference_point)
+    return build_geometry(platform).center_of_mass
+
+
+@keyed(**BEM_KEYS)
+def build_mesh(cfg: HydrodynamicsConfig, platform: PlatformConfig):
+    """The hull mesh: the user's file, the configured columns, or the Table 5.1 hull."""
+    from .hydro import bem
+
+    if cfg.bem_mesh_file:
+        return bem.load_user_mesh(cfg.bem_mesh_file)
+    if platform.columns:
+        cols = [bem.Column(c.x, c.y, c.upper_diameter, c.upper_draft, c.lower_diameter, c.lower_height)
+                for c in platform.columns]
+        return bem.columns_mesh(cols, cfg.bem_panel_size)
+    return bem.hull_mesh(build_geometry(platform), cfg.bem_panel_size)
+
+
 @keyed(**BEM_KEYS)
 def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None):
-    """Mesh (generated or the user's), frequency grid and the (cached) BEM result.
+    """Mesh (generated or the user's), frequency grid and the (cached) BEM result, about O.
 
     Parameters
     ----------
@@ -94,15 +116,13 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None)
 
     from .hydro import bem
 
-    geom = build_geometry(platform)
-    mesh = (bem.load_user_mesh(cfg.bem_mesh_file) if cfg.bem_mesh_file
-            else bem.hull_mesh(geom, cfg.bem_panel_size))
+    mesh = build_mesh(cfg, platform)
     grid = bem.frequency_grid(*cfg.bem_frequencies)
     cache = Path(cfg.bem_cache_dir) if cfg.bem_cache_dir else bem.default_cache_dir()
     if cache.exists() and not cache.is_dir():  # refused before the solve, not after it
         raise ConfigError(f"hydrodynamics.bem_cache_dir = {str(cache)!r} is not allowed: it is a file, not a folder")
     return bem.bem_coefficients(mesh, grid, water_depth=cfg.water_depth, rho=cfg.water_density,
-                                g=cfg.gravity, rotation_center=geom.center_of_mass,
+                                g=cfg.gravity, rotation_center=reference_point(platform),
                                 mass=platform.mass, cache_dir=cache, progress=progress)
 
 
@@ -130,11 +150,23 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
             rho=cfg.water_density,
             g=cfg.gravity,
         )
+    platform = platform or PlatformConfig()
+    weight = platform.mass if cfg.hydrostatics_include_weight else 0.0
+    move = dict(rho=cfg.water_density, g=cfg.gravity, volume=platform.displaced_volume, weight_mass=weight)
     if cfg.source == "file":
         from .hydro.tabulated_io import read_hydrodynamics
 
-        return read_hydrodynamics(cfg.file)  # type: ignore[arg-type]
-    return _bem_hydrodynamics(cfg, platform or PlatformConfig(), progress)
+        return read_hydrodynamics(cfg.file, move_to=platform.reference_point, **move)  # type: ignore[arg-type]
+    if cfg.source == "wamit":
+        from .hydro.tabulated_io import moved_to
+        from .hydro.wamit import read_wamit
+
+        with keyed(length="hydrodynamics.wamit_length"):
+            h = read_wamit(cfg.file, length=cfg.wamit_length, rho=cfg.water_density, g=cfg.gravity)
+        if platform.reference_point is None:
+            return h
+        return moved_to(h, -np.asarray(platform.reference_point, float), **move)
+    return _bem_hydrodynamics(cfg, platform, progress)
 
 
 def _bem_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None) -> Hydrodynamics:
@@ -154,16 +186,53 @@ _BEM_MEMO: dict = {}
 
 
 @keyed(dofs="platform.dofs")
-def build_platform(cfg: PlatformConfig) -> Platform:
-    """Rigid platform of Table 5.1 with the kept DOFs."""
-    return Platform(cfg.mass, cfg.roll_inertia, cfg.pitch_inertia, cfg.yaw_inertia, cfg.dofs)
+def build_platform(cfg: Config) -> Platform:
+    """Rigid platform: mass properties about O, kept DOFs, mooring and the weight's terms."""
+    p, hy = cfg.platform, cfg.hydrodynamics
+    return Platform(p.mass, p.roll_inertia, p.pitch_inertia, p.yaw_inertia, p.dofs,
+                    center_of_mass=tuple(p.center_of_mass), includes_superstructure=p.includes_superstructure,
+                    mooring_stiffness=mooring_matrix(p.mooring_stiffness), gravity=hy.gravity,
+                    hydrostatics_include_weight=hy.hydrostatics_include_weight and hy.source in ("file", "wamit"))
+
+
+def mooring_matrix(value) -> tuple | None:
+    """``platform.mooring_stiffness`` as a 6×6 matrix: six values are its diagonal."""
+    if value is None:
+        return None
+    k = np.asarray(value, float)
+    if k.shape == (6,):
+        k = np.diag(k)
+    if k.shape != (6, 6):
+        raise ConfigError(f"platform.mooring_stiffness has shape {k.shape}: give six diagonal values (surge … yaw) "
+                          "or a 6×6 matrix [N/m, N, N·m/rad]")
+    return tuple(map(tuple, k))
 
 
 @keyed(**BEAM_KEYS)
-def build_beam(cfg: SuperstructureConfig) -> BeamModel:
-    """Finite-element cantilever of Section 5.2."""
-    return assemble_beam(cfg.elements, cfg.length, cfg.bending_stiffness, cfg.mass_per_length,
-                         cfg.mount_height, cfg.mass_matrix, cfg.damping_ratio, cfg.damping_model)
+def build_beam(cfg: Config) -> BeamModel:
+    """The superstructure: the uniform beam of Section 5.2, or a tower from its section table, with
+    the tip body and (optionally) the weight's geometric stiffness."""
+    from .structure.beam import TipBody, TowerProfile, assemble_tower
+
+    s = cfg.superstructure
+    tip = TipBody(s.tip_mass, tuple(s.tip_offset), tuple(s.tip_inertia)) if s.tip_mass or any(s.tip_inertia) else None
+    g = cfg.hydrodynamics.gravity if s.gravity else None
+    if not s.sections:
+        return assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
+                             s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g)
+    if s.mass_matrix != "consistent":
+        raise ConfigError("superstructure.mass_matrix = 'dissertation' is not allowed with a section table: the "
+                          "printed entry (4,2) exists only for the uniform element")
+    z = tuple(x.z for x in s.sections)
+    if s.sections[0].diameter is not None:
+        profile = TowerProfile(z, diameter=tuple(x.diameter for x in s.sections),
+                               thickness=tuple(x.thickness for x in s.sections),
+                               youngs_modulus=s.youngs_modulus, density=s.density)
+    else:
+        profile = TowerProfile(z, bending_stiffness=tuple(x.bending_stiffness for x in s.sections),
+                               mass_per_length=tuple(x.mass_per_length for x in s.sections))
+    return assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
+                          damping_ratio=s.damping_ratio, damping_model=s.damping_model)
 
 
 @dataclass(frozen=True)
@@ -235,8 +304,8 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
                 _, _, centre, amp = part.segment(i)
             omega = centre if omega is None else float(omega)
             _check_segment_frequency(cfg, hydro, i, omega)
-            platform = build_platform(cfg.platform)
-            beam = build_beam(cfg.superstructure)
+            platform = build_platform(cfg)
+            beam = build_beam(cfg)
             with keyed(dofs="platform.dofs"):
                 eom = equations_of_motion(platform, beam, hydro, omega)
             ss = state_space(eom)

@@ -146,6 +146,56 @@ def hull_mesh(geom: HullGeometry, panel_size: float):
     return cpt.RotationSymmetricMesh(wedge=wedge, n=n_theta, name="semisub_hull")
 
 
+@dataclass(frozen=True)
+class Column:
+    """A vertical column of a multi-column hull: an upper cylinder, optionally on a wider base.
+
+    Attributes
+    ----------
+    x, y : float  its axis in the hull frame [m].
+    upper_diameter, upper_draft : float  the upper cylinder's diameter and immersed height [m].
+    lower_diameter, lower_height : float  the base cylinder under it (0 height: none) [m].
+    """
+
+    x: float
+    y: float
+    upper_diameter: float
+    upper_draft: float
+    lower_diameter: float | None = None
+    lower_height: float = 0.0
+
+    def geometry(self) -> HullGeometry:
+        """The column as a Table 5.1-shaped hull (a plain cylinder is two equal halves)."""
+        if self.lower_height > 0:
+            return HullGeometry(self.upper_diameter, self.lower_diameter or self.upper_diameter,
+                                self.upper_draft, self.lower_height, 0.0)
+        half = self.upper_draft / 2
+        return HullGeometry(self.upper_diameter, self.upper_diameter, half, half, 0.0)
+
+    @property
+    def displaced_volume(self) -> float:
+        return self.geometry().displaced_volume
+
+
+def columns_mesh(columns: list[Column], panel_size: float):
+    """A multi-column hull (a semisubmersible's columns; pontoons and braces left out) as one mesh:
+    each column an axisymmetric profile like :func:`hull_mesh`, moved to its axis and joined."""
+    cpt = _capytaine()
+    if not columns:
+        raise HydrodynamicsError("platform.columns is empty: give at least one column")
+    parts = [hull_mesh(c.geometry(), panel_size).merged().translated((c.x, c.y, 0.0)) for c in columns]
+    for a in range(len(columns)):
+        for b in range(a + 1, len(columns)):
+            ca, cb = columns[a], columns[b]
+            ra = max(ca.upper_diameter, ca.lower_diameter or 0) / 2
+            rb = max(cb.upper_diameter, cb.lower_diameter or 0) / 2
+            if np.hypot(ca.x - cb.x, ca.y - cb.y) < ra + rb:
+                raise HydrodynamicsError(f"platform.columns {a + 1} and {b + 1} overlap (axes "
+                                         f"{np.hypot(ca.x - cb.x, ca.y - cb.y):.4g} m apart, radii {ra:g} + {rb:g} m): "
+                                         "mesh a hull like that with a mesh file")
+    return parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts, name="semisub_columns")
+
+
 def load_user_mesh(path: str | os.PathLike):
     """A user's hull mesh in any format Capytaine reads (``.stl``, ``.gdf``, ``.pnl``, …)."""
     cpt = _capytaine()

@@ -41,8 +41,19 @@ def _merge_complex(ds: xr.Dataset) -> xr.Dataset:
     return ds
 
 
+def _dof_name(value) -> str:
+    """``Surge``, ``surge`` or a body-prefixed ``platform__Surge`` → ``surge``."""
+    return str(value).split("__")[-1].lower()
+
+
 def _dof_index(values) -> list[int]:
-    names = [str(v).lower() for v in values]
+    bodies = {str(v).split("__")[0] for v in values if "__" in str(v)}
+    if len(bodies) > 1:
+        raise HydrodynamicsError(
+            f"hydrodynamics file describes several bodies ({', '.join(sorted(bodies))}): semisub models one "
+            "rigid platform; give a dataset of that body alone"
+        )
+    names = [_dof_name(v) for v in values]
     unknown = [n for n in names if n not in RIGID_DOFS]
     if unknown:
         raise HydrodynamicsError(
@@ -62,7 +73,7 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
     for name in ("added_mass", "radiation_damping", "excitation_force"):
         if name not in ds:
             raise HydrodynamicsError(f"hydrodynamics file has no variable {name!r}")
-    ds = ds.sortby("omega")
+    ds = _omega_dimension(ds).sortby("omega")
     w = np.asarray(ds["omega"].values, dtype=float)
     nf = w.size
     ma = np.zeros((nf, 6, 6))
@@ -95,6 +106,74 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
                                   present=tuple(d for k, d in enumerate(RIGID_DOFS) if k in have))
 
 
+FREQUENCY_DIMS = ("omega", "freq", "period", "wavenumber", "wavelength")
+
+
+def _omega_dimension(ds: xr.Dataset) -> xr.Dataset:
+    """Capytaine's main frequency coordinate may be any of ``FREQUENCY_DIMS``; make it ω [rad/s]."""
+    if "omega" in ds.dims:
+        return ds
+    dim = next((d for d in FREQUENCY_DIMS if d in ds.dims), None)
+    if dim is None:
+        raise HydrodynamicsError(f"hydrodynamics file has no frequency dimension: expected one of {', '.join(FREQUENCY_DIMS)}")
+    if "omega" in ds.coords:
+        omega = np.asarray(ds["omega"].values, float)
+    elif dim == "freq":
+        omega = 2 * np.pi * np.asarray(ds["freq"].values, float)
+    elif dim == "period":
+        omega = 2 * np.pi / np.asarray(ds["period"].values, float)
+    else:
+        raise HydrodynamicsError(f"hydrodynamics file is over {dim!r} without an 'omega' coordinate: the "
+                                 "dispersion relation needs the depth; save the dataset with omega")
+    out = ds.drop_vars([c for c in ("omega",) if c in ds.coords])
+    return out.assign_coords(omega=(dim, omega)).swap_dims({dim: "omega"})
+
+
+def rotation_center(ds: xr.Dataset) -> tuple[float, float, float] | None:
+    """The dataset's ``rotation_center`` (Capytaine: over (body, space_coordinate)), or None."""
+    if "rotation_center" not in ds.coords and "rotation_center" not in ds:
+        return None
+    rc = np.asarray(ds["rotation_center"].values, float).reshape(-1, 3)
+    if not np.all(np.isfinite(rc[0])):
+        return None
+    return tuple(float(v) for v in rc[0])
+
+
+def moved_to(h: TabulatedHydrodynamics, offset, *, rho: float, g: float, volume: float | None,
+             weight_mass: float = 0.0) -> TabulatedHydrodynamics:
+    """Coefficients about P moved to O, with ``offset`` = P − O [m].
+
+    Radiation and excitation transform with the rigid shift J (``structure.rigid.shift_matrix``):
+    ``A_O = Jᵀ A_P J``, ``X_O = Jᵀ X_P``.  The hydrostatic matrix does too for its waterplane terms,
+    but the moment arm of the buoyancy ρgV (and of a weight m g held in the data) changes with
+    the point: ``ΔC₄₄ = ΔC₅₅ = g (ρV − m) d_z``, ``ΔC₄₆ = −g (ρV − m) d_x``, ``ΔC₅₆ = −g (ρV − m) d_y``
+    (``docs/theory.md``).  V is needed only when the data have a hydrostatic matrix.
+    """
+    from ..structure.rigid import shift_matrix
+
+    d = np.asarray(offset, float)
+    if np.allclose(d, 0.0):
+        return h
+    j = shift_matrix(d)
+    am = np.einsum("ki,fkl,lj->fij", j, h.added_mass_table, j)
+    bd = np.einsum("ki,fkl,lj->fij", j, h.damping_table, j)
+    ex = h.excitation_table @ j
+    k = j.T @ h.stiffness @ j
+    if np.any(h.stiffness):
+        if volume is None:
+            raise HydrodynamicsError(
+                "moving the hydrostatic stiffness to platform.reference_point needs the displaced volume: set "
+                "platform.displaced_volume (or save the dataset with Capytaine's hydrostatics, disp_volume)"
+            )
+        net = g * (rho * volume - weight_mass)
+        k[3, 3] += net * d[2]
+        k[4, 4] += net * d[2]
+        k[3, 5] -= net * d[0]
+        k[4, 5] -= net * d[1]
+    return type(h)(omega=h.omega, added_mass_table=am, damping_table=bd, excitation_table=ex, stiffness=k,
+                   source=h.source, present=h.present)
+
+
 def dataset_from_hydrodynamics(h: TabulatedHydrodynamics) -> xr.Dataset:
     """The inverse of :func:`hydrodynamics_from_dataset` (complex split for NetCDF)."""
     names = [_CAPY_NAMES[d] for d in RIGID_DOFS]
@@ -121,21 +200,34 @@ def dataset_from_hydrodynamics(h: TabulatedHydrodynamics) -> xr.Dataset:
     return ds
 
 
-def read_hydrodynamics(path: str | os.PathLike) -> TabulatedHydrodynamics:
-    """Load a NetCDF file of hydrodynamic coefficients; one-line errors on failure."""
+def read_hydrodynamics(path: str | os.PathLike, *, move_to=None, rho: float = 1025.0, g: float = 9.81,
+                       volume: float | None = None, weight_mass: float = 0.0) -> TabulatedHydrodynamics:
+    """Load a NetCDF file of hydrodynamic coefficients; one-line errors on failure.
+
+    ``move_to``: the model's reference point in the data's frame; the coefficients are moved there
+    from the dataset's ``rotation_center`` (or the frame's origin) with :func:`moved_to`.  None:
+    taken as they are.
+    """
     p = Path(path)
     if not p.is_file():
         raise HydrodynamicsError(f"file = {str(p)!r} does not exist")
     try:
         with xr.open_dataset(p, engine="h5netcdf") as ds:
             ds.load()
-            return hydrodynamics_from_dataset(ds, source="file")
+            h = hydrodynamics_from_dataset(ds, source="file")
+            centre = rotation_center(ds)
+            if volume is None and "disp_volume" in ds:
+                volume = float(np.asarray(ds["disp_volume"].values).ravel()[0])
     except HydrodynamicsError:
         raise
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
         raise HydrodynamicsError(
             f"file = {str(p)!r} is not a readable hydrodynamics NetCDF: {exc}"
         ) from None
+    if move_to is None:
+        return h
+    offset = np.asarray(centre if centre is not None else (0.0, 0.0, 0.0)) - np.asarray(move_to, float)
+    return moved_to(h, offset, rho=rho, g=g, volume=volume, weight_mass=weight_mass)
 
 
 def write_hydrodynamics(h: TabulatedHydrodynamics, path: str | os.PathLike) -> Path:

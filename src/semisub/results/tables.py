@@ -106,11 +106,14 @@ def spectrum_summary(model_partition, spectrum) -> dict[str, Any]:
 
 
 def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
-    """Clamped-base FE frequencies for several element counts against Euler–Bernoulli.
+    """Clamped-base FE frequencies of the configured superstructure for several element counts.
+
+    The exact Euler–Bernoulli frequencies are given beside them when they apply (a uniform beam
+    without tip body or gravity); otherwise the finest count is the reference of the errors.
 
     Parameters
     ----------
-    cfg : SuperstructureConfig
+    cfg : Config
     counts : sequence of int  element counts.
     count : int  frequencies compared.
 
@@ -120,19 +123,33 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
     """
     from scipy import linalg
 
-    from ..structure import assemble_beam, cantilever_frequencies
+    from ..pipeline import build_beam
+    from ..structure import cantilever_frequencies
 
-    exact = cantilever_frequencies(count, cfg.length, cfg.bending_stiffness, cfg.mass_per_length)
+    s = cfg.superstructure
+    uniform = not s.sections and not s.tip_mass and not any(s.tip_inertia) and not s.gravity
+    beams = {n: build_beam(cfg.model_copy(update={"superstructure": s.model_copy(update={"elements": n})}))
+             for n in counts}
+    freqs = {n: np.sqrt(np.maximum(linalg.eigh(b.stiffness, b.mass, eigvals_only=True), 0.0))[:count]
+             for n, b in beams.items()}
+    finest = max(counts)
+    if uniform:
+        exact = [float(e) for e in cantilever_frequencies(count, s.length, s.bending_stiffness, s.mass_per_length)]
+    else:
+        exact = [float(e) for e in freqs[finest]] + [None] * (count - freqs[finest].size)
     rows = []
     for n in counts:
-        b = assemble_beam(n, cfg.length, cfg.bending_stiffness, cfg.mass_per_length, cfg.mount_height,
-                          cfg.mass_matrix)
-        w = np.sqrt(linalg.eigh(b.stiffness, b.mass, eigvals_only=True))[:count]
-        freqs = [float(x) for x in w] + [None] * (count - w.size)
-        errs = [float(abs(x - e) / e) if x is not None else None for x, e in zip(freqs, exact)]
-        rows.append({"elements": n, "frequencies": freqs, "relative_errors": errs})
-    return {"length": cfg.length, "bending_stiffness": cfg.bending_stiffness,
-            "mass_per_length": cfg.mass_per_length, "exact": [float(e) for e in exact], "rows": rows}
+        w = [float(x) for x in freqs[n]] + [None] * (count - freqs[n].size)
+        errs = [float(abs(x - e) / e) if x is not None and e else None for x, e in zip(w, exact)]
+        rows.append({"elements": n, "frequencies": w, "frequencies_hz": [x / (2 * np.pi) if x is not None else None
+                                                                        for x in w],
+                     "relative_errors": errs})
+    b = beams[finest]
+    return {"length": b.length, "bending_stiffness": b.bending_stiffness, "mass_per_length": b.mass_per_length,
+            "tower_mass": float(b.total_mass - (b.tip.mass if b.tip else 0.0)),
+            "tip_mass": float(b.tip.mass) if b.tip else 0.0, "gravity": b.gravity, "uniform": uniform,
+            "reference": "Euler–Bernoulli" if uniform else f"{finest} elements",
+            "exact": exact, "rows": rows}
 
 
 def md_cell(text: str) -> str:
