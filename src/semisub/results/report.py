@@ -198,6 +198,16 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
     L.append(f"\nMean RMS reduction over the {len(rsum['quantities'])} quantities: {_p(cl['mean_rms_reduction'])} "
              f"(median {_p(cl['median_rms_reduction'])})"
              + (" against the dissertation's about 50 %.\n" if dissertation else ".\n"))
+    if rsum.get("structural"):
+        L.append("### What sizes the superstructure\n")
+        L.append("Absolute tower-top motion (platform and bending together) and the base bending moment (the "
+                 "clamp's reaction to the bending and, with gravity, the axial load's stiffness); not in the mean above.\n")
+        L.append("| quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | max uncontrolled | max controlled |")
+        L.append("|---|---|---|---|---|---|---|")
+        for q in rsum["structural"]:
+            L.append(f"| {q['label']} | {q['unit']} | {q['rms_uncontrolled']:.4g} | {q['rms_controlled']:.4g} "
+                     f"| {_p(q['rms_reduction'])} | {q['max_uncontrolled']:.4g} | {q['max_controlled']:.4g} |")
+        L.append("")
     L.append("### Why the reductions are what they are\n")
     L.append("A mode forced at Ω responds through 1/((iΩ − λ)(iΩ − λ̄)); control moves λ, so the most a "
              "controlled mode's steady forced response can shrink is 1 − |D(λ_ol)|/|D(λ_cl)|:\n")

@@ -233,6 +233,54 @@ def _quantity_rows(result: SimulationResult) -> list[dict[str, Any]]:
     return quantities
 
 
+def structural_signals(model, displacement: np.ndarray, velocity: np.ndarray, dt: float) -> dict[str, tuple]:
+    """What sizes a tower, from the DOF records (N × K): name → (unit, long name, series).
+
+    * tower-top fore-aft displacement, absolute: ``x + z_top·θ + q1`` (surge, pitch and the top
+      node's elastic translation; the DOFs the model keeps);
+    * its acceleration, the central difference of the absolute velocity (error ≈ (ω T)²/6,
+      5e-4 at the first fore-aft mode with T = 0.02 s);
+    * tower-base fore-aft bending moment, the clamp's reaction to the elastic (and, with
+      gravity, geometric) stiffness (``BeamModel.base_moment``; the base element's inertia is
+      left out).
+    """
+    names = model.eom.dof_names
+    beam = model.beam
+    nr = len(names) - len(beam.dof_names)
+    q_d, q_v = displacement[nr:], velocity[nr:]
+
+    def absolute(rec, q):
+        out = q[0].copy()
+        if "surge" in names:
+            out = out + rec[names.index("surge")]
+        if "pitch" in names:
+            out = out + beam.top_height * rec[names.index("pitch")]
+        return out
+
+    top_v = absolute(velocity, q_v)
+    out = {"top_displacement": ("m", f"tower-top fore-aft displacement (absolute, z = {beam.top_height:.4g} m)",
+                                absolute(displacement, q_d)),
+           "top_acceleration": ("m/s²", "tower-top fore-aft acceleration (absolute)", np.gradient(top_v, dt))}
+    if beam.base_moment is not None:
+        out["base_moment"] = ("N·m", "tower-base fore-aft bending moment", beam.base_moment @ q_d)
+    return out
+
+
+def _structural_rows(result: SimulationResult) -> list[dict[str, Any]]:
+    """RMS and maximum of :func:`structural_signals`, uncontrolled and controlled."""
+    model = result.design.model
+    runs = {k: structural_signals(model, result.displacement[k], result.velocity[k], result.time_step)
+            for k in ("uncontrolled", "controlled")}
+    rows = []
+    for name, (unit, label, u) in runs["uncontrolled"].items():
+        c = runs["controlled"][name][2]
+        ru, rc = float(_rms(u)), float(_rms(c))
+        rows.append({"quantity": name, "label": label, "unit": unit, "rms_uncontrolled": ru, "rms_controlled": rc,
+                     "rms_reduction": 1.0 - rc / ru if ru > 0 else None,
+                     "max_uncontrolled": float(np.max(np.abs(u))), "max_controlled": float(np.max(np.abs(c)))})
+    return rows
+
+
 def run_summary(result: SimulationResult) -> dict[str, Any]:
     """RMS per quantity, reductions, estimate errors and the two claims of Section 5.3."""
     d = result.design
@@ -265,6 +313,7 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
         "time_step": result.time_step,
         "seed": d.model.settings.seed,
         "quantities": quantities,
+        "structural": _structural_rows(result),
         "control_forces": forces,
         "velocity_estimates": est,
         "claims": {
