@@ -163,7 +163,7 @@ def moved_to(h: TabulatedHydrodynamics, offset, *, rho: float, g: float, volume:
         if volume is None:
             raise HydrodynamicsError(
                 "moving the hydrostatic stiffness to platform.reference_point needs the displaced volume: set "
-                "platform.displaced_volume (or save the dataset with Capytaine's hydrostatics, disp_volume)"
+                "platform.displaced_volume (or save the dataset with Capytaine's hydrostatics, disp_mass)"
             )
         net = g * (rho * volume - weight_mass)
         k[3, 3] += net * d[2]
@@ -218,6 +218,8 @@ def read_hydrodynamics(path: str | os.PathLike, *, move_to=None, rho: float = 10
             centre = rotation_center(ds)
             if volume is None and "disp_volume" in ds:
                 volume = float(np.asarray(ds["disp_volume"].values).ravel()[0])
+            elif volume is None and "disp_mass" in ds:  # Capytaine's hydrostatics: ρV
+                volume = float(np.asarray(ds["disp_mass"].values).ravel()[0]) / float(np.asarray(ds["rho"].values).ravel()[0])
     except HydrodynamicsError:
         raise
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
