@@ -147,3 +147,48 @@ def test_floating_wind_designs_and_runs_with_the_tower_quantities(floating_cfg):
     names = {q["quantity"] for q in rsum["structural"]}
     assert names == {"top_displacement", "top_acceleration", "base_moment"}
     assert all(q["rms_uncontrolled"] > 0 for q in rsum["structural"])
+
+
+def test_a_gmsh_or_stl_mesh_file_is_the_same_hull(tmp_path):
+    """A hull written by meshio as Gmsh .msh (the same quadrilaterals) solves to the same
+    coefficients as the columns it came from; as triangulated .stl it has the same volume."""
+    import meshio
+
+    from semisub.hydro import bem
+
+    cols = [bem.Column(0.0, 0.0, 6.5, 20.0), bem.Column(-28.87, 0.0, 12.0, 14.0, 24.0, 6.0)]
+    mesh = bem.columns_mesh(cols, 6.0)
+    v, f = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+    meshio.write(tmp_path / "hull.msh", meshio.Mesh(v, [("quad", f)]), file_format="gmsh22", binary=False)
+    meshio.write(tmp_path / "hull.stl", meshio.Mesh(v, [("triangle", np.vstack([f[:, [0, 1, 2]], f[:, [0, 2, 3]]]))]))
+    kw = dict(water_depth=200.0, rho=RHO, g=G, rotation_center=(0.0, 0.0, 0.0))
+    grid = np.array([0.5])
+    a = bem.solve_bem(mesh, grid, **kw)
+    b = bem.solve_bem(bem.load_user_mesh(tmp_path / "hull.msh"), grid, **kw)
+    assert _close(b["added_mass"].values, a["added_mass"].values, 1e-6)
+    assert _close(b["hydrostatic_stiffness"].values, a["hydrostatic_stiffness"].values, 1e-9)
+    stl = bem.check_immersed_mesh(bem.load_user_mesh(tmp_path / "hull.stl"))
+    assert stl.volume == pytest.approx(bem.check_immersed_mesh(mesh).volume, rel=1e-9)
+    volume = sum(c.displaced_volume for c in cols)  # the exact cylinders; the mesh is polygonal
+    assert stl.volume == pytest.approx(volume, rel=0.05)
+
+
+@pytest.mark.parametrize("override, needle", [
+    ("platform.mooring_stiffness=[1.0, 2.0, 3.0]", "platform.mooring_stiffness has shape (3,)"),
+    ("superstructure.sections=[{z=1.0, diameter=1.0, thickness=0.1}, {z=5.0, diameter=1.0, thickness=0.1}]",
+     "superstructure.sections z = [1.0, 5.0]"),
+    ("superstructure.tip_inertia=[1.0, -2.0, 0.0]", "superstructure.tip_inertia"),
+    ('hydrodynamics.source="wamit"', "hydrodynamics.file is required"),
+    ("platform.columns=[{x=0.0, y=0.0, upper_diameter=20.0, upper_draft=10.0}, "
+     "{x=5.0, y=0.0, upper_diameter=20.0, upper_draft=10.0}]", "overlap"),
+])
+def test_bad_platform_and_tower_input_is_one_line(override, needle, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    toml = Path(__file__).resolve().parents[1] / "examples" / "floating_wind.toml"
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "modes", str(toml), "--set", override, "--set",
+                           f'hydrodynamics.bem_cache_dir="{tmp_path}"'], capture_output=True, text=True)
+    assert proc.returncode == 2 and needle in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr

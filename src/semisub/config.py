@@ -504,6 +504,12 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             out.append(f"{key}.duration / {key}.time_step = {length / step:.3g} samples is not allowed: at most "
                        f"{MAX_STEPS:.0e} (a record of that length needs {length / step * 8 * 40 / 2**30:.3g} GiB "
                        "or more)")
+    k = cfg.platform.mooring_stiffness
+    if k is not None:
+        shape = (len(k),) if all(isinstance(v, (int, float)) for v in k) else (len(k), *{len(r) for r in k})
+        if shape not in ((6,), (6, 6)):
+            out.append(f"platform.mooring_stiffness has shape {shape}: give six diagonal values (surge … yaw) or a "
+                       "6×6 matrix [N/m, N, N·m/rad]")
     dofs = _model_dofs(cfg)
     for key, names in (("observer.sensors", cfg.observer.sensors), ("control.actuators", cfg.control.actuators)):
         out += dof_name_problems(key, names, dofs)

@@ -37,7 +37,8 @@ BEM_KEYS = {"bem_panel_size": "hydrodynamics.bem_panel_size", "mesh_file": "hydr
             "bem_frequencies": "hydrodynamics.bem_frequencies", "water_depth": "hydrodynamics.water_depth",
             "upper_diameter": "platform.upper_diameter", "lower_diameter": "platform.lower_diameter"}
 BEAM_KEYS = {**{k: f"superstructure.{k}" for k in ("mass_matrix", "elements", "length", "mass_per_length",
-                                                    "mount_height", "damping_ratio", "damping_model")},
+                                                    "mount_height", "damping_ratio", "damping_model", "tip_mass",
+                                                    "tip_offset", "tip_inertia", "youngs_modulus", "density")},
              "bending_stiffness": "superstructure bending stiffness"}
 
 
@@ -275,6 +276,11 @@ def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, om
     )
 
 
+def _overflow(segment: int, exc: Exception) -> ModelError:
+    return ModelError(f"the model of segment {segment} overflowed or produced an invalid number ({exc}): an input "
+                      "is outside the range where the numerics hold (see docs/config.md)")
+
+
 def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None,
                   omega: float | None = None) -> SegmentModel:
     """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
@@ -294,26 +300,27 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     """
     # Overflow or an invalid operation while building the model means an input outside the range
     # where the numerics hold: refuse it rather than return wrong modes (issue 11).
+    try:
+        with np.errstate(over="raise", invalid="raise"):
+            platform = build_platform(cfg)  # the cheap stages first: refused before a BEM solve
+            beam = build_beam(cfg)
+            spec = build_spectrum(cfg.sea)
+            part = build_partition(cfg.sea, spec)
+    except FloatingPointError as exc:
+        raise _overflow(segment or cfg.sea.segment, exc) from None
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)  # a BEM solver keeps its own rules
     try:
         with np.errstate(over="raise", invalid="raise"):
-            spec = build_spectrum(cfg.sea)
-            part = build_partition(cfg.sea, spec)
             i = cfg.sea.segment if segment is None else segment
             with keyed(segment="sea.segment"):
                 _, _, centre, amp = part.segment(i)
             omega = centre if omega is None else float(omega)
             _check_segment_frequency(cfg, hydro, i, omega)
-            platform = build_platform(cfg)
-            beam = build_beam(cfg)
             with keyed(dofs="platform.dofs"):
                 eom = equations_of_motion(platform, beam, hydro, omega)
             ss = state_space(eom)
             basis = modal_basis(ss)
     except FloatingPointError as exc:
-        raise ModelError(
-            f"the model of segment {segment or cfg.sea.segment} overflowed or produced an invalid number "
-            f"({exc}): an input is outside the range where the numerics hold (see docs/config.md)"
-        ) from None
+        raise _overflow(segment or cfg.sea.segment, exc) from None
     return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,
                         settings if settings is not None else cfg.case_settings())

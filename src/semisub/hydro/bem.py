@@ -192,12 +192,18 @@ def columns_mesh(columns: list[Column], panel_size: float):
             if np.hypot(ca.x - cb.x, ca.y - cb.y) < ra + rb:
                 raise HydrodynamicsError(f"platform.columns {a + 1} and {b + 1} overlap (axes "
                                          f"{np.hypot(ca.x - cb.x, ca.y - cb.y):.4g} m apart, radii {ra:g} + {rb:g} m): "
-                                         "mesh a hull like that with a mesh file")
+                                         "give such a hull as a mesh (hydrodynamics.bem_mesh_file)")
     return parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts, name="semisub_columns")
 
 
 def load_user_mesh(path: str | os.PathLike):
-    """A user's hull mesh in any format Capytaine reads (``.stl``, ``.gdf``, ``.pnl``, …)."""
+    """A user's hull mesh in any format Capytaine reads (``.gdf``, Nemoh ``.dat``, ``.pnl``, ``.stl``,
+    …) or meshio reads (``.msh``, ``.vtk``, ``.vtu``, ``.obj``, …).
+
+    Capytaine 3.0 hands meshio the file's extension as the format name, which fails for Gmsh's
+    ``.msh`` (meshio calls it ``gmsh``); such files are read with meshio first and the mesh passed
+    on to Capytaine.
+    """
     cpt = _capytaine()
     p = Path(path)
     if not p.is_file():
@@ -205,9 +211,16 @@ def load_user_mesh(path: str | os.PathLike):
     try:
         return cpt.load_mesh(str(p))
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
-        raise HydrodynamicsError(
-            f"mesh_file = {str(p)!r} cannot be read by Capytaine: {exc}"
-        ) from None
+        first = exc
+    try:
+        import meshio
+
+        return cpt.load_mesh(meshio.read(str(p)))
+    except ImportError:
+        pass
+    except Exception:  # noqa: BLE001 - report Capytaine's own reason
+        pass
+    raise HydrodynamicsError(f"mesh_file = {str(p)!r} cannot be read by Capytaine or meshio: {first}") from None
 
 
 def _faces_of(mesh) -> tuple[np.ndarray, list[list[int]]]:

@@ -49,10 +49,11 @@ def rigid_body_mass(mass: float, position, inertia=None) -> NDArray[np.float64]:
 def gravity_stiffness(mass: float, position, g: float) -> NDArray[np.float64]:
     """6×6 restoring matrix of a weight ``m g`` at ``position`` from O (WAMIT/Capytaine convention)."""
     x, y, z = (float(v) for v in position)
+    w = np.float64(mass) * g  # numpy arithmetic, so an overflow raises under np.errstate
     out = np.zeros((6, 6))
-    out[3, 3] = out[4, 4] = -mass * g * z
-    out[3, 5] = mass * g * x
-    out[4, 5] = mass * g * y
+    out[3, 3] = out[4, 4] = -w * z
+    out[3, 5] = w * x
+    out[4, 5] = w * y
     return out
 
 
