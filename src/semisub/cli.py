@@ -426,6 +426,80 @@ def evaluate(
 
 @app.command()
 @handles_errors
+def sweep(
+    config: ConfigArg,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder (kept: a rerun resumes it).")] = Path("out/sweep"),
+    scheduler: Annotated[str | None, typer.Option("--scheduler", metavar="ADDRESS",
+                                                  help="A Dask distributed scheduler (tcp://host:8786).")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", min=1, max=256,
+                                                help="Local worker processes (default sweep.workers).")] = None,
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
+    import json as _j
+
+    from .fileio import MARKER, write_json_atomic, write_netcdf_atomic, write_text_atomic
+    from .results.dataset import dataset_encoding
+    from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+    from .sweep import plan, run_sweep
+
+    cfg = _load(config, set_)
+    check_output_folder(out_dir)  # before any computation
+    _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / MARKER).write_text("written by semisub sweep; cases/ is reused by the next run\n", encoding="utf-8")
+    with _case_progress("semisub sweep", len(cases)) as tick:
+        run = run_sweep(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
+    ds = sweep_dataset(run, _j.dumps(cfg.model_dump(mode="json")), cfg.sweep.wohler_exponent)
+    summary = sweep_summary(run, ds)
+    write_netcdf_atomic(ds, out_dir / "sweep.nc", dataset_encoding(ds))
+    sweep_figures(ds, out_dir / "figures")
+    write_json_atomic(out_dir / "summary.json", summary)
+    write_text_atomic(out_dir / "report.md", render_sweep_report(ds, summary, cfg.sweep.wohler_exponent,
+                                                                 cfg.sweep.duration))
+    if json_:
+        _json(summary)
+        return
+    for s, rec in summary["site"].items():
+        if s != "uncontrolled":
+            red = rec["rms_reduction"]
+            out.print(f"{s:>8}: site RMS reduction " + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()
+                                                                 if not q.startswith("force_"))
+                      + f"; tower-base DEL {100 * rec['del_reduction']:.1f} %")
+    out.print(f"{run.computed} cases computed, {run.reused} reused; wrote {out_dir}/sweep.nc, {out_dir}/figures/, "
+              f"{out_dir}/summary.json, {out_dir}/report.md")
+
+
+@contextmanager
+def _case_progress(title: str, total: int):
+    """A progress bar over cases (one line per tenth of them when stderr is not a terminal)."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    if not err.is_terminal:
+        shown = {"last": -1}
+
+        def plain(done: int, n: int, reused: int) -> None:
+            step = max(1, n // 10)
+            if done // step != shown["last"] // step or done == n:
+                if done != shown["last"]:
+                    err.print(f"{title}: {done}/{n} cases ({reused} reused)", highlight=False)
+                shown["last"] = done
+
+        yield plain
+        return
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=err, transient=True) as bar:
+        task = bar.add_task(title, total=total)
+
+        def tick(done: int, n: int, reused: int) -> None:
+            bar.update(task, completed=done, description=f"{title} ({reused} reused)")
+
+        yield tick
+
+
+@app.command()
+@handles_errors
 def export(
     config: ConfigArg,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/export"),

@@ -422,6 +422,39 @@ class EvaluationConfig(_Section):
     """The effort scalar's range (multiplies every IMSC weight, or r of LQG and H2)."""
 
 
+class SweepConfig(_Section):
+    """A site: a scatter diagram of sea states × strategies × seeds (``semisub sweep``)."""
+
+    hs: tuple[float, ...] = ()
+    """Significant wave heights of the scatter diagram's rows [m]."""
+    tp: tuple[float, ...] = ()
+    """Peak periods of its columns [s]."""
+    probability: tuple[tuple[float, ...], ...] = ()
+    """Occurrence probability of each (hs, tp) sea state, rows hs, columns tp."""
+    scatter_file: str | None = None
+    """A CSV of ``hs,tp,probability`` rows instead of the three keys above."""
+    spectrum: Literal["jonswap"] = "jonswap"
+    peak_enhancement: float = Field(3.3, ge=1, le=10)
+    """JONSWAP γ of every sea state (1: the Pierson–Moskowitz shape at Tp)."""
+    strategies: tuple[Literal["whole_sea", "whole_sea_fixed", "single_segment"], ...] = ("whole_sea", "whole_sea_fixed")
+    """whole_sea: the whole-sea IMSC designed for each sea state; whole_sea_fixed: designed once at [sea]
+    and evaluated everywhere; single_segment: the dissertation's single-segment IMSC per sea state."""
+    seeds: tuple[int, ...] = (1,)
+    duration: float = Field(10800.0, gt=0, le=1e7)
+    """Duration of the statistics: expected maxima and damage-equivalent loads [s] (3 h)."""
+    wohler_exponent: float = Field(4.0, ge=1, le=20)
+    """m of the S–N curve for the tower-base damage-equivalent load."""
+    equivalent_frequency: float = Field(1.0, gt=0, le=100)
+    """[Hz] N_eq = equivalent_frequency × duration cycles of the damage-equivalent load."""
+    time_domain: tuple[tuple[float, float], ...] | None = None
+    """[hs, tp] sea states also simulated (every strategy and seed) to check the frequency domain and
+    count rainflow cycles; None: the most probable one; []: none."""
+    time_domain_duration: float | None = Field(None, gt=0, le=1e6)
+    """Length of those records [s]; None: one difference period 2π/Δω of the truth sea."""
+    workers: int = Field(2, ge=1, le=256)
+    """Local worker processes (without --scheduler)."""
+
+
 class Config(_Section):
     """The whole configuration; each stage reads its own section."""
 
@@ -467,6 +500,7 @@ class Config(_Section):
     simulation: SimulationConfig = SimulationConfig()
     scenario: ScenarioConfig = ScenarioConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
+    sweep: SweepConfig = SweepConfig()
 
 
 MAX_BEM_FREQUENCIES = 400
@@ -537,6 +571,18 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     single = ev.single_segment or sea.segment
     if single not in segs:
         out.append(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
+    sw = cfg.sweep
+    if sw.probability and (len(sw.probability) != len(sw.hs) or any(len(r) != len(sw.tp) for r in sw.probability)):
+        out.append(f"sweep.probability is {len(sw.probability)} rows of {sorted({len(r) for r in sw.probability})} "
+                   f"values: it needs one row per sweep.hs ({len(sw.hs)}) of one value per sweep.tp ({len(sw.tp)})")
+    elif sw.probability and (any(p < 0 for r in sw.probability for p in r) or sum(map(sum, sw.probability)) <= 0):
+        out.append("sweep.probability is not allowed: values must be >= 0 with a positive sum")
+    if any(h <= 0 for h in sw.hs) or any(t <= 0 for t in sw.tp):
+        out.append(f"sweep.hs = {list(sw.hs)} / sweep.tp = {list(sw.tp)} are not allowed: must be > 0 (m, s)")
+    if sw.scatter_file and (sw.hs or sw.tp or sw.probability):
+        out.append("sweep.scatter_file is not allowed together with sweep.hs/tp/probability: give one of them")
+    if len(set(sw.seeds)) != len(sw.seeds) or len(set(sw.strategies)) != len(sw.strategies):
+        out.append(f"sweep.seeds {list(sw.seeds)} / sweep.strategies {list(sw.strategies)} list an entry twice")
     for o in ev.segment_overrides:
         if o.segment not in segs:
             out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
@@ -555,6 +601,7 @@ SECTIONS = {
     "simulation": SimulationConfig,
     "scenario": ScenarioConfig,
     "evaluation": EvaluationConfig,
+    "sweep": SweepConfig,
 }
 
 

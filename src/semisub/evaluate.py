@@ -457,6 +457,37 @@ def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
     return ref
 
 
+def whole_sea_design(cfg: Config, ref: SegmentModel, hydro, platform, freqs: NDArray, amps: NDArray, exc: NDArray,
+                     shaping, noise_rms: NDArray, clean_rms: NDArray, dt: float):
+    """The whole-sea IMSC for the sea of ``freqs``/``amps`` (``strategies.whole_sea_imsc``): W at the
+    resonance of its least-damped rigid pair (or ``evaluation.whole_sea_frequency``), each pair's
+    owner at its own resonance, each drift mode's at its DOF's force centroid."""
+    ev = cfg.evaluation
+    single = ref.segment
+    settings = relative_settings(ref.settings, ref)
+    build = lambda w: replace(segment_model(cfg, single, omega=w), settings=settings)  # noqa: E731
+    lo, hi = hydro.frequency_range
+    if ev.whole_sea_frequency is not None:
+        ws_model = build(ev.whole_sea_frequency)
+    else:
+        ws_model, _ = resonant_frequency(build, ref.omega, lo, hi)
+    centroid = _force_centroids(freqs, amps, exc, platform.dofs)
+
+    def owner(label: str) -> SegmentModel:
+        """A drift mode's model at its DOF's force centroid; a pair's at its own resonance."""
+        mode = ws_model.basis.find(label)
+        if mode.kind == "real":
+            return build(float(np.clip(centroid[mode.dominant_dof], lo, hi)))
+        if ev.whole_sea_frequency is not None or abs(abs(mode.eigenvalue) - ws_model.omega) < 1e-5:
+            return ws_model  # a fixed design frequency, or W's own pair
+        return resonant_frequency(build, abs(mode.eigenvalue), lo, hi, label=label)[0]
+
+    try:
+        return whole_sea_imsc(ws_model, owner, shaping, noise_rms, clean_rms, dt)
+    except DesignError as exc_:
+        raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc_}") from None
+
+
 def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     """Run every strategy on the truth plant: time domain at the default effort, frequency domain
     at the default and over the effort sweep (module docstring).
@@ -531,28 +562,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     loop = _Loop(truth_d, c_meas, freqs, phasors, noise_rms**2, n, wf_rows, names, nr, perf, effort_dofs)
     say("whole-sea design")
     ref = models[k_single]
-    settings = relative_settings(ref.settings, ref)
-    build = lambda w: replace(segment_model(cfg, single, omega=w), settings=settings)  # noqa: E731
-    lo, hi = hydro.frequency_range
-    if ev.whole_sea_frequency is not None:
-        ws_model = build(ev.whole_sea_frequency)
-    else:
-        ws_model, _ = resonant_frequency(build, ref.omega, lo, hi)
-    centroid = _force_centroids(freqs, amps, exc, platform.dofs)
-
-    def owner(label: str) -> SegmentModel:
-        """A drift mode's model at its DOF's force centroid; a pair's at its own resonance."""
-        mode = ws_model.basis.find(label)
-        if mode.kind == "real":
-            return build(float(np.clip(centroid[mode.dominant_dof], lo, hi)))
-        if ev.whole_sea_frequency is not None or abs(abs(mode.eigenvalue) - ws_model.omega) < 1e-5:
-            return ws_model  # a fixed design frequency, or W's own pair
-        return resonant_frequency(build, abs(mode.eigenvalue), lo, hi, label=label)[0]
-
-    try:
-        whole = whole_sea_imsc(ws_model, owner, shaping, noise_rms, clean_rms, dt)
-    except DesignError as exc:
-        raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc}") from None
+    whole = whole_sea_design(cfg, ref, hydro, platform, freqs, amps, exc, shaping, noise_rms, clean_rms, dt)
     lqg = lambda sc: lqg_controller(ref, sensors, noise_rms, dt, ev.lqr_control_weight * sc,  # noqa: E731
                                     np.var(fwave, axis=1), 2 * np.pi / max(ref.omega, 1e-6))
     unc = loop.statistics(None)

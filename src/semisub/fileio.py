@@ -132,7 +132,7 @@ MARKER = ".semisub"
 """The file every output folder carries, so that a later run replaces only what semisub wrote."""
 
 _OUTPUTS = ("results.nc", "evaluation.nc", "summary.json", "report.md", "hydro.nc", "export.nc",
-            "export.mat", "export.json")
+            "export.mat", "export.json", "sweep.nc")
 
 
 def written_by_semisub(folder: Path) -> bool:

@@ -57,7 +57,7 @@ def units_by_dof(unit, dofs) -> str:
 def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     """``encoding`` for ``to_netcdf``: :data:`ENCODING` on numeric variables, float32 for :data:`SINGLE`."""
     out = {}
-    for v in list(ds.data_vars) + ["time"]:
+    for v in list(ds.data_vars) + (["time"] if "time" in ds.variables else []):
         if ds[v].dtype.kind in "fiuc":
             out[v] = dict(ENCODING, **({"dtype": "float32"} if v in SINGLE else {}))
     return out

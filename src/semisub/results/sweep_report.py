@@ -1,0 +1,248 @@
+"""The sweep's dataset over (hs, tp, strategy, seed, quantity), its site totals, heat maps and report."""
+
+from __future__ import annotations
+
+import datetime as _dt
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .._version import __version__
+from ..conventions import dof_unit, force_unit, velocity_unit
+from ..sweep import STRATEGIES, SweepRun
+from .tables import md_cell
+
+LONG = {"surge_wave_frequency": "wave-frequency surge (drift removed)", "base_moment": "tower-base bending moment"}
+
+
+def quantity_unit(q: str) -> str:
+    if q == "base_moment":
+        return "N·m"
+    if q.startswith("force_"):
+        return force_unit(q[len("force_"):])
+    if q.endswith("_velocity"):
+        return velocity_unit(q[: -len("_velocity")])
+    if q.endswith("_wave_frequency"):
+        return dof_unit(q[: -len("_wave_frequency")])
+    return dof_unit(q)
+
+
+def quantity_label(q: str) -> str:
+    if q in LONG:
+        return LONG[q]
+    if q.startswith("force_"):
+        return f"actuator force on {q[len('force_'):]}"
+    if q.endswith("_velocity"):
+        return f"{q[: -len('_velocity')]} velocity"
+    return q
+
+
+def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
+    """One dataset over (hs, tp, strategy, seed, quantity), NetCDF-ready, with the site totals."""
+    sc = run.scatter
+    strategies = [s for s in STRATEGIES if any(c.strategy == s for c in run.cases)]
+    seeds = sorted({c.seed for c in run.cases})
+    first = run.results[run.cases[0].key]
+    quantities = list(first["rms"])
+    shape = (len(sc.hs), len(sc.tp), len(strategies), len(seeds))
+    rms = np.full(shape + (len(quantities),), np.nan)
+    emax, rms_td = rms.copy(), rms.copy()
+    dirlik, rainflow, margin = (np.full(shape, np.nan) for _ in range(3))
+    hs, tp = list(map(float, sc.hs)), list(map(float, sc.tp))
+    for c in run.cases:
+        r = run.results.get(c.key)
+        if r is None:
+            continue
+        ix = (hs.index(c.hs), tp.index(c.tp), strategies.index(c.strategy), seeds.index(c.seed))
+        margin[ix] = r["stability_margin"]
+        rms[ix] = [np.nan if r["rms"][q] is None else r["rms"][q] for q in quantities]
+        emax[ix] = [np.nan if r["expected_maximum"][q] is None else r["expected_maximum"][q] for q in quantities]
+        dirlik[ix] = np.nan if r["del_dirlik"] is None else r["del_dirlik"]
+        td = r.get("time_domain")
+        if td:
+            rms_td[ix] = [td["rms"][q] for q in quantities]
+            rainflow[ix] = td["del_rainflow"]
+    unc = strategies.index("uncontrolled")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        reduction = 1.0 - rms / rms[:, :, unc : unc + 1]
+        reduction[..., [q.startswith("force_") for q in quantities]] = np.nan  # no force without control
+        del_reduction = 1.0 - dirlik / dirlik[:, :, unc : unc + 1]
+    w = sc.weights
+    held = w > 0  # the states with cases; the others have none and weigh nothing
+    mean_rms = np.zeros(rms.shape[:3] + rms.shape[4:])
+    mean_del = np.zeros(dirlik.shape[:3])
+    mean_rms[held] = rms[held].mean(axis=2)
+    mean_del[held] = dirlik[held].mean(axis=2)
+    site_rms = np.einsum("ij,ijsq->sq", w, mean_rms)
+    site_del = np.einsum("ij,ijs->s", w, mean_del**wohler) ** (1.0 / wohler)
+    units = [quantity_unit(q) for q in quantities]
+    by_q = "; ".join(f"{q}: {u}" for q, u in zip(quantities, units))
+    dims5 = ("hs", "tp", "strategy", "seed", "quantity")
+    dims4 = dims5[:4]
+    ds = xr.Dataset(
+        {
+            "probability": (("hs", "tp"), np.asarray(sc.probability, float),
+                            {"units": "1", "long_name": "occurrence probability of the sea state (as given)"}),
+            "rms": (dims5, rms, {"units": by_q, "long_name": "RMS, frequency domain (exact, steady state)"}),
+            "rms_reduction": (dims5, reduction, {"units": "1", "long_name": "1 − RMS / RMS uncontrolled"}),
+            "expected_maximum": (dims5, emax, {"units": by_q, "long_name": "expected maximum over the stated duration (Davenport), wave-driven part"}),
+            "rms_time_domain": (dims5, rms_td, {"units": by_q, "long_name": "RMS of the time-domain record (checked sea states only)"}),
+            "del_dirlik": (dims4, dirlik, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, Dirlik, m = {wohler:g}"}),
+            "del_rainflow": (dims4, rainflow, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, rainflow of the record, m = {wohler:g}"}),
+            "del_reduction": (dims4, del_reduction, {"units": "1", "long_name": "1 − DEL / DEL uncontrolled (Dirlik)"}),
+            "stability_margin": (dims4, margin, {"units": "1/s", "long_name": "closed-loop stability margin on the truth plant"}),
+            "site_rms": (("strategy", "quantity"), site_rms, {"units": by_q, "long_name": "occurrence-weighted RMS over the site"}),
+            "site_del": (("strategy",), site_del, {"units": "N·m", "long_name": "site damage-equivalent load (Σ p DELᵐ)^(1/m)"}),
+        },
+        coords={
+            "hs": ("hs", hs, {"units": "m", "long_name": "significant wave height"}),
+            "tp": ("tp", tp, {"units": "s", "long_name": "peak period"}),
+            "strategy": ("strategy", strategies, {"units": "1", "long_name": "control strategy"}),
+            "seed": ("seed", seeds, {"units": "1", "long_name": "random seed of the time-domain phases and noise"}),
+            "quantity": ("quantity", quantities, {"units": "1", "long_name": "response or actuator force"}),
+            "quantity_unit": ("quantity", units, {"units": "1", "long_name": "unit of each quantity"}),
+        },
+        attrs={
+            "Conventions": "CF-1.10",
+            "title": "semisub scatter-diagram sweep",
+            "source": f"semisub {__version__}: truth plant (Cummins), frequency-domain statistics, Dirlik and rainflow",
+            "history": f"{_dt.datetime.now(_dt.timezone.utc).isoformat(timespec='seconds')} semisub sweep (semisub {__version__})",
+            "config": config_json,
+        },
+    )
+    return ds
+
+
+def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
+    strategies = list(ds["strategy"].values)
+    unc = ds["site_rms"].sel(strategy="uncontrolled")
+    out: dict[str, Any] = {
+        "cases": len(run.cases), "computed": run.computed, "reused": run.reused, "seconds": run.seconds,
+        "site": {s: {"rms": {q: float(ds["site_rms"].sel(strategy=s, quantity=q)) for q in ds["quantity"].values},
+                     "rms_reduction": {q: float(1 - ds["site_rms"].sel(strategy=s, quantity=q) / unc.sel(quantity=q))
+                                       for q in ds["quantity"].values if not str(q).startswith("force_")},
+                     "del": float(ds["site_del"].sel(strategy=s)),
+                     "del_reduction": float(1 - ds["site_del"].sel(strategy=s) / ds["site_del"].sel(strategy="uncontrolled"))}
+                 for s in strategies},
+    }
+    checks = []
+    td = ds["rms_time_domain"]
+    for c in run.cases:
+        r = run.results.get(c.key, {})
+        t = r.get("time_domain")
+        if not t:
+            continue
+        ratio = {q: (t["rms"][q] / r["rms"][q] if r["rms"][q] else None) for q in r["rms"]}
+        checks.append({"hs": c.hs, "tp": c.tp, "strategy": c.strategy, "seed": c.seed, "duration": t["duration"],
+                       "time_to_frequency": ratio, "del_rainflow": t["del_rainflow"], "del_dirlik": r["del_dirlik"],
+                       "frequency_domain_seconds": r["frequency_domain_seconds"], "time_domain_seconds": t["seconds"]})
+    out["time_domain_checks"] = checks
+    del td
+    return out
+
+
+def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
+    """Heat maps of the reductions over the scatter diagram: one figure per quantity shown."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..fileio import write_figure_atomic
+
+    folder.mkdir(parents=True, exist_ok=True)
+    strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
+    panels = [("rms_reduction", q) for q in ds["quantity"].values if not str(q).startswith("force_")]
+    panels.append(("del_reduction", None))
+    written = []
+    for var, q in panels:
+        fig, axes = plt.subplots(1, len(strategies), figsize=(4.2 * len(strategies) + 1, 3.8), squeeze=False,
+                                 constrained_layout=True)
+        data = ds[var] if q is None else ds[var].sel(quantity=q)
+        data = data.mean("seed")
+        for ax, s in zip(axes[0], strategies):
+            z = 100 * data.sel(strategy=s).values
+            im = ax.imshow(z, origin="lower", cmap="RdBu", vmin=-100, vmax=100, aspect="auto")
+            ax.set_xticks(range(ds.sizes["tp"]), [f"{t:g}" for t in ds["tp"].values])
+            ax.set_yticks(range(ds.sizes["hs"]), [f"{h:g}" for h in ds["hs"].values])
+            ax.set_xlabel("peak period Tp [s]")
+            ax.set_ylabel("significant wave height Hs [m]")
+            ax.set_title(s)
+            p = ds["probability"].values
+            for i in range(z.shape[0]):
+                for j in range(z.shape[1]):
+                    if p[i, j] > 0 and np.isfinite(z[i, j]):
+                        ax.text(j, i, f"{z[i, j]:.0f}", ha="center", va="center", fontsize=8)
+        fig.colorbar(im, ax=axes[0].tolist(), label="reduction [%]")
+        name = "del_tower_base" if q is None else str(q)
+        fig.suptitle(("tower-base damage-equivalent load (Dirlik)" if q is None else
+                      f"RMS {quantity_label(str(q))}") + " reduction over the scatter diagram")
+        path = folder / f"reduction_{name}.png"
+        write_figure_atomic(fig, path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, duration: float) -> str:
+    L = ["# Scatter-diagram sweep\n"]
+    L.append("## How to read this report\n")
+    L.append("Every sea state of the site's scatter diagram (JONSWAP, standard convention) is run on the truth "
+             "plant of `semisub evaluate` for each strategy: `uncontrolled`, `adaptive` (the single-segment IMSC "
+             "designed for that sea state) and `fixed` (designed once at the configuration's `[sea]`). RMS values "
+             "are exact steady-state frequency-domain statistics (seed-independent); the seeds change only the "
+             "time-domain records that check them. Reductions are 1 − controlled/uncontrolled. Expected maxima "
+             f"are over {duration / 3600:g} h (Davenport, wave-driven part). The tower-base damage-equivalent load "
+             f"(DEL, Wöhler exponent m = {wohler:g}, 1 Hz equivalent cycles) comes from Dirlik's spectral method; "
+             "on the checked sea states rainflow counting of the record gives it too. Site totals weight each sea "
+             "state by its occurrence probability (RMS: weighted mean; DEL: (Σ p DELᵐ)^(1/m)).\n")
+    L.append("## Site totals\n")
+    qs = [q for q in ds["quantity"].values]
+    L.append("| strategy | " + " | ".join(md_cell(f"{quantity_label(q)} [{quantity_unit(q)}]") for q in qs)
+             + " | DEL tower base [N·m] |")
+    L.append("|---|" + "---|" * (len(qs) + 1))
+    for s, rec in summary["site"].items():
+        cells = [f"{rec['rms'][q]:.4g} ({100 * rec['rms_reduction'][q]:+.1f} %)"
+                 if s != "uncontrolled" and not q.startswith("force_") else f"{rec['rms'][q]:.4g}" for q in qs]
+        dl = f"{rec['del']:.4g}" + (f" ({100 * rec['del_reduction']:+.1f} %)" if s != "uncontrolled" else "")
+        L.append(f"| {s} | " + " | ".join(cells) + f" | {dl} |")
+    L.append("\n(percentages: reduction against uncontrolled)\n")
+    L.append("## Per sea state\n")
+    main = "pitch" if "pitch" in qs else qs[0]
+    strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
+    L.append(f"RMS {quantity_label(main)} reduction and DEL reduction, mean over seeds.\n")
+    L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL" for s in strategies) + " |")
+    L.append("|---|---|---|" + "---|" * len(strategies))
+    for h in ds["hs"].values:
+        for t in ds["tp"].values:
+            p = float(ds["probability"].sel(hs=h, tp=t))
+            if p <= 0:
+                continue
+            cells = []
+            for s in strategies:
+                r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
+                d = float(ds["del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
+                cells.append(f"{100 * r:.1f} %, {100 * d:.1f} %")
+            L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
+    L.append("\n## Time domain against frequency domain\n")
+    checks = summary["time_domain_checks"]
+    if not checks:
+        L.append("No sea state was simulated (`sweep.time_domain = []`).\n")
+    else:
+        L.append("| Hs [m] | Tp [s] | strategy | seed | record [s] | TD/FD RMS (min … max over quantities) | DEL rainflow / Dirlik | FD [s] | TD [s] |")
+        L.append("|---|---|---|---|---|---|---|---|---|")
+        for c in checks:
+            ratios = [v for v in c["time_to_frequency"].values() if v is not None]
+            rd = c["del_rainflow"] / c["del_dirlik"] if c["del_dirlik"] else float("nan")
+            L.append(f"| {c['hs']:g} | {c['tp']:g} | {c['strategy']} | {c['seed']} | {c['duration']:.0f} | "
+                     f"{min(ratios):.4f} … {max(ratios):.4f} | {rd:.3f} | {c['frequency_domain_seconds']:.3f} | "
+                     f"{c['time_domain_seconds']:.2f} |")
+        L.append("")
+    L.append("## Run\n")
+    L.append(f"{summary['cases']} cases: {summary['computed']} computed, {summary['reused']} reused from `cases/` "
+             f"(a rerun computes only missing or changed cases), {summary['seconds']:.1f} s.\n")
+    L.append("Figures: " + ", ".join(f"`figures/reduction_{q}.png`" for q in qs if not q.startswith("force_"))
+             + ", `figures/reduction_del_tower_base.png`.\n")
+    return "\n".join(L) + "\n"

@@ -1,0 +1,466 @@
+r"""A site, not one sea state: scatter-diagram sweeps on the truth plant (``semisub sweep``).
+
+Cases are (Hs, Tp, strategy, seed) over the scatter diagram of ``[sweep]``; the strategies are
+``uncontrolled`` (the reference of every reduction), ``whole_sea`` (the whole-sea IMSC of
+``semisub evaluate``, its modes' owners, observer and force model designed for each sea state),
+``whole_sea_fixed`` (designed once at the ``[sea]`` of the configuration and evaluated
+everywhere) and ``single_segment`` (the dissertation's IMSC at each sea state's ``sea.segment``).
+Every sea state is a JONSWAP spectrum in the standard convention (m₀ = Hs²/16) with
+``sweep.peak_enhancement``, discretised like ``semisub evaluate``'s truth sea.
+
+Per case, on the Cummins truth plant of ``semisub evaluate`` (built once per worker):
+
+* frequency domain (exact for the linear plant, seed-independent): RMS of each response and
+  actuator force from the sinusoidal covariance plus the sensor noise's Lyapunov part
+  (:mod:`semisub.simulate.frequency`), the expected maximum over ``sweep.duration``
+  (Davenport) and the tower-base damage-equivalent load by Dirlik's method from the spectral
+  moments of the wave-driven response (:mod:`semisub.simulate.fatigue`);
+* time domain, for the sea states of ``sweep.time_domain``: a record of random phases (the
+  seed), started in the sea's steady state, whose RMS checks the frequency domain and whose
+  base-moment rainflow count gives the damage-equivalent load beside Dirlik's.
+
+Each finished case is written atomically as ``cases/<key>.json``, the key a SHA-256 of the
+inputs that case depends on (the uncontrolled cases do not depend on ``[control]``, the fixed
+ones do depend on ``[sea]``): a rerun computes only the cases that are missing or changed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+from ._version import __version__
+from .config import Config, config_from_dict
+from .errors import ConfigError
+from .sea.site import ScatterDiagram, read_scatter_csv
+
+STRATEGIES = ("uncontrolled", "whole_sea", "whole_sea_fixed", "single_segment")
+
+
+@dataclass(frozen=True)
+class Case:
+    hs: float
+    tp: float
+    strategy: str
+    seed: int
+    time_domain: bool
+    key: str = ""
+
+
+def scatter_diagram(cfg: Config) -> ScatterDiagram:
+    sw = cfg.sweep
+    if sw.scatter_file:
+        return read_scatter_csv(sw.scatter_file)
+    if not sw.hs or not sw.tp or not sw.probability:
+        raise ConfigError("sweep.hs, sweep.tp and sweep.probability (or sweep.scatter_file) are required for "
+                          "semisub sweep: the site's scatter diagram")
+    return ScatterDiagram(np.array(sw.hs, float), np.array(sw.tp, float), np.array(sw.probability, float))
+
+
+PLANT_EVALUATION = ("truth_components", "truth_frequency_range", "radiation_order", "time_step")
+"""The [evaluation] keys the truth plant and the truth sea depend on."""
+DESIGN_EVALUATION = ("whole_sea_frequency", "whole_sea_effort", "shaping_resonators")
+
+
+def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
+    """The configuration a case of ``strategy`` depends on (its hash): the uncontrolled cases do not
+    depend on the controller, the fixed design does depend on the configuration's own sea."""
+    data = cfg.model_dump(mode="json")
+    ev = data["evaluation"]
+    out = {k: data[k] for k in ("hydrodynamics", "platform", "superstructure")}
+    out["observer"] = data["observer"]  # the sensors and noise rule (also the uncontrolled sensors' RMS)
+    out["evaluation"] = {k: ev[k] for k in PLANT_EVALUATION}
+    if strategy != "uncontrolled":
+        out.update(control=data["control"], simulation=data["simulation"],
+                   design={k: ev[k] for k in DESIGN_EVALUATION})
+    if strategy == "whole_sea_fixed":
+        out["sea"] = data["sea"]
+    return out
+
+
+def _sweep_keys(cfg: Config) -> dict[str, Any]:
+    sw = cfg.sweep
+    return {"spectrum": sw.spectrum, "gamma": sw.peak_enhancement, "duration": sw.duration,
+            "m": sw.wohler_exponent, "f_eq": sw.equivalent_frequency, "td": sw.time_domain_duration,
+            "segment": cfg.sea.segment, "segments": cfg.sea.segments, "partition": cfg.sea.partition}
+
+
+def case_key(cfg: Config, case: Case) -> str:
+    parts = _inputs_for(cfg, case.strategy)
+    parts.update(sweep=_sweep_keys(cfg), case=[case.hs, case.tp, case.strategy, case.seed, case.time_domain],
+                 version=__version__)
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def plan(cfg: Config) -> tuple[ScatterDiagram, list[Case]]:
+    """The scatter diagram and every case, each with its key."""
+    sc = scatter_diagram(cfg)
+    sw = cfg.sweep
+    td = [sc.most_probable()] if sw.time_domain is None else [tuple(map(float, x)) for x in sw.time_domain]
+    for h, t in td:
+        if h not in set(map(float, sc.hs)) or t not in set(map(float, sc.tp)):
+            raise ConfigError(f"sweep.time_domain names [{h}, {t}], which is not a sea state of the scatter diagram")
+    cases = []
+    for h, t, _ in sc.states():
+        for s in ("uncontrolled",) + tuple(sw.strategies):
+            for seed in sw.seeds:
+                c = Case(h, t, s, int(seed), (h, t) in td)
+                cases.append(Case(**{**asdict(c), "key": case_key(cfg, c)}))
+    return sc, cases
+
+
+# ---------------------------------------------------------------- one case (runs in a worker)
+
+_CONTEXT: dict[str, Any] = {}
+
+
+def _sea_config(cfg: Config, hs: float, tp: float) -> Config:
+    data = cfg.model_dump(mode="json")
+    data["sea"].update(spectrum="jonswap", convention="standard", significant_wave_height=hs, peak_period=tp,
+                       peak_enhancement=cfg.sweep.peak_enhancement, period=None)
+    return config_from_dict(data)
+
+
+@dataclass
+class _Plant:
+    """What every case of one configuration shares: the truth plant and its output rows."""
+
+    cfg: Config
+    hydro: Any
+    platform: Any
+    truth: Any
+    truth_d: Any
+    c_meas: NDArray
+    sensors: tuple[str, ...]
+    rows: dict[str, NDArray]  # quantity → row over [x_truth; F]
+    fixed: Any = None
+
+
+def _plant(cfg_json: str) -> _Plant:
+    key = hashlib.sha256(cfg_json.encode()).hexdigest()
+    if key in _CONTEXT:
+        return _CONTEXT[key]
+    from .evaluate import _augmented_truth, _measurement_matrix
+    from .errors import keyed
+    from .pipeline import build_beam, build_hydrodynamics, build_platform
+    from .simulate.discrete import DiscreteSystem, zoh
+    from .strategies import performance_rows
+    from .truth import build_truth_plant
+
+    cfg = config_from_dict(json.loads(cfg_json))
+    ev = cfg.evaluation
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    platform, beam = build_platform(cfg), build_beam(cfg)
+    with keyed(order="evaluation.radiation_order"):
+        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    n, nr = truth.n_dof, truth.n_rigid
+    free = [j for j in range(nr) if not np.any(truth.stiffness[:, j])]
+    a_t, b_t, wf_rows = _augmented_truth(truth, free, ev.truth_frequency_range[0] / 4.0)
+    nx = a_t.shape[0]
+    phi, gam = zoh(a_t, ev.time_step)
+    truth_d = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), ev.time_step)
+    sensors = tuple(cfg.observer.sensors or truth.dof_names)
+    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
+    names = truth.dof_names
+    ny = nx + n
+    rows: dict[str, NDArray] = {}
+    for q, r in performance_rows(names, nr, free, wf_rows, "q1" if "q1" in names else None):
+        rows[q] = np.eye(ny)[r]
+    base = np.zeros(ny)
+    base[n + nr : 2 * n] = beam.base_moment
+    rows["base_moment"] = base
+    for j in range(nr):
+        rows[f"force_{names[j]}"] = np.eye(ny)[nx + j]
+    ctx = _Plant(cfg, hydro, platform, truth, truth_d, c_meas, sensors, rows)
+    _CONTEXT.clear()  # one configuration per worker at a time
+    _CONTEXT[key] = ctx
+    return ctx
+
+
+def _sea(ctx: _Plant, cfg_s: Config):
+    from .evaluate import _truth_sea
+    from .pipeline import build_partition, build_spectrum
+
+    part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
+    freqs, amps = _truth_sea(cfg_s, ctx.hydro, part)
+    exc = np.array([np.asarray(ctx.hydro.excitation(w))[ctx.platform.indices] for w in freqs])
+    n, nr = ctx.truth.n_dof, ctx.truth.n_rigid
+    phasors = np.zeros((freqs.size, n), complex)
+    phasors[:, :nr] = exc * amps[:, None]
+    return freqs, amps, exc, phasors
+
+
+def _uncontrolled_cov(ctx: _Plant, freqs, phasors) -> tuple[NDArray, NDArray]:
+    from .simulate.frequency import sinusoid_covariance, sinusoid_response
+
+    resp = sinusoid_response(ctx.truth_d, freqs, phasors)
+    n = ctx.truth.n_dof
+    resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
+    return resp, sinusoid_covariance(resp)
+
+
+def _noise_rms(ctx: _Plant, cov: NDArray) -> tuple[NDArray, NDArray]:
+    from .scenario import noise_rms_rule
+
+    nx = ctx.truth_d.a.shape[0]
+    clean = np.sqrt(np.maximum(np.diag(ctx.c_meas @ cov[:nx, :nx] @ ctx.c_meas.T), 0.0))
+    o = ctx.cfg.observer
+    return noise_rms_rule(o.noise_rms, o.noise_fraction, ctx.sensors, clean), clean
+
+
+def _controller(ctx: _Plant, strategy: str, cfg_s: Config, noise: NDArray, clean: NDArray, sea):
+    """The discrete controller of ``strategy`` designed for the sea state of ``cfg_s``."""
+    from .control.multisegment import BandFilter
+    from .design import design_segment
+    from .evaluate import whole_sea_design
+    from .pipeline import segment_model
+    from .sea.shaping import fit_shaping_filter
+    from .strategies import imsc_controller
+
+    ev, seg = ctx.cfg.evaluation, cfg_s.sea.segment
+    ref = segment_model(cfg_s, seg)
+    if strategy == "single_segment":
+        design = design_segment(ref, noise, clean)
+        one = [BandFilter(seg, 0.0, float("inf"), "allpass", None)]
+        return imsc_controller([design], one, ev.time_step, ctx.cfg.simulation.integrator).system
+    freqs, amps, exc, _ = sea
+    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    shaping = fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, ev.shaping_resonators)
+    whole = whole_sea_design(cfg_s, ref, ctx.hydro, ctx.platform, freqs, amps, exc, shaping, noise, clean,
+                             ev.time_step)
+    return whole.controller(ev.whole_sea_effort or 1.0)
+
+
+def _fixed_controller(ctx: _Plant):
+    """The whole-sea design at the configuration's own sea state, with that sea's noise (once per worker)."""
+    if ctx.fixed is None:
+        cfg = ctx.cfg
+        sea = _sea(ctx, cfg)
+        _, cov = _uncontrolled_cov(ctx, sea[0], sea[3])
+        noise, clean = _noise_rms(ctx, cov)
+        ctx.fixed = _controller(ctx, "whole_sea", cfg, noise, clean, sea)
+    return ctx.fixed
+
+
+def run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
+    """The statistics of one case (a plain dict; picklable for process pools and Dask).
+
+    BLAS runs on one thread, so that every worker (inline, process pool, Dask) reproduces the
+    same numbers to the last bit; the parallelism is over cases.
+    """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return _run_case(cfg_json, case)
+
+
+def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
+    from .evaluate import _closed_loop, _margin
+    from .simulate.fatigue import dirlik_del, expected_maximum, rainflow_del, spectral_moments
+    from .simulate.frequency import noise_covariance, periodic_state, sinusoid_covariance, sinusoid_response
+    from .simulate.discrete import simulate_lti
+    from .truth.cummins import wave_forces
+
+    ctx = _plant(cfg_json)
+    start = time.perf_counter()
+    design_seconds = 0.0
+    sw = ctx.cfg.sweep
+    cfg_s = _sea_config(ctx.cfg, case["hs"], case["tp"])
+    sea = _sea(ctx, cfg_s)
+    freqs, amps, exc, phasors = sea
+    resp_u, cov_u = _uncontrolled_cov(ctx, freqs, phasors)
+    noise, clean = _noise_rms(ctx, cov_u)
+    n, nx = ctx.truth.n_dof, ctx.truth_d.a.shape[0]
+    ell = ctx.c_meas.shape[0]
+    if case["strategy"] == "uncontrolled":
+        sys, resp, cov = ctx.truth_d, resp_u, cov_u
+        margin = _margin(ctx.truth_d.a, ctx.truth_d.dt)[0]
+    else:
+        t_design = time.perf_counter()
+        ctrl = (_fixed_controller(ctx) if case["strategy"] == "whole_sea_fixed"
+                else _controller(ctx, case["strategy"], cfg_s, noise, clean, sea))
+        design_seconds = time.perf_counter() - t_design
+        sys = _closed_loop(ctx.truth_d, ctrl, ctx.c_meas)
+        margin = _margin(sys.a, sys.dt)[0]
+        wave = np.hstack([phasors, np.zeros((freqs.size, ell))])
+        resp = sinusoid_response(sys, freqs, wave)
+        cov = sinusoid_covariance(resp)
+        if margin > 0:
+            cov = cov + noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(noise**2)))
+    out: dict[str, Any] = {"stability_margin": margin, "rms": {}, "expected_maximum": {}, "noise_rms": noise.tolist()}
+    for q, row in ctx.rows.items():
+        var = float(row @ cov @ row)
+        mom = spectral_moments(freqs, resp @ row)
+        out["rms"][q] = float(np.sqrt(max(var, 0.0))) if margin > 0 else None
+        out["expected_maximum"][q] = expected_maximum(mom[0], mom[2], sw.duration) if margin > 0 else None
+    n_eq = sw.equivalent_frequency * sw.duration
+    mom = spectral_moments(freqs, resp @ ctx.rows["base_moment"])
+    out["del_dirlik"] = dirlik_del(mom, sw.wohler_exponent, sw.duration, n_eq) if margin > 0 else None
+    out["design_seconds"] = design_seconds
+    out["frequency_domain_seconds"] = time.perf_counter() - start - design_seconds
+    if case["time_domain"] and margin > 0:
+        t0 = time.perf_counter()
+        dt = ctx.truth_d.dt
+        dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+        length = sw.time_domain_duration or 2 * np.pi / dw
+        t = np.arange(0.0, length, dt)
+        rng = np.random.default_rng(case["seed"])
+        phases = rng.uniform(0, 2 * np.pi, freqs.size)
+        fwave = wave_forces(ctx.hydro, ctx.platform.indices, n, freqs, amps, phases, t)
+        start_ph = np.zeros((freqs.size, n), complex)
+        start_ph[:, : ctx.truth.n_rigid] = -1j * exc * (amps * np.exp(1j * phases))[:, None]
+        if case["strategy"] == "uncontrolled":
+            _, y = simulate_lti(sys, fwave, periodic_state(sys, freqs, start_ph))
+            y = np.vstack([y, np.zeros((n, t.size))])
+        else:
+            v = rng.standard_normal((ell, t.size)) * noise[:, None]
+            s0 = periodic_state(sys, freqs, np.hstack([start_ph, np.zeros((freqs.size, ell))]))
+            _, y = simulate_lti(sys, np.vstack([fwave, v]), s0)
+        rec = {q: row @ y for q, row in ctx.rows.items()}
+        out["time_domain"] = {
+            "duration": float(t[-1] + dt),
+            "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
+            "del_rainflow": rainflow_del(rec["base_moment"], sw.wohler_exponent,
+                                         sw.equivalent_frequency * float(t[-1] + dt)),
+            "seconds": time.perf_counter() - t0,
+        }
+    return out
+
+
+# ---------------------------------------------------------------- execution and storage
+
+Progress = Callable[[int, int, int], None]
+"""progress(done, total, reused)"""
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    scatter: ScatterDiagram
+    cases: list[Case]
+    results: dict[str, dict[str, Any]]
+    computed: int
+    reused: int
+    seconds: float
+
+
+def _case_file(folder: Path, case: Case) -> Path:
+    return folder / "cases" / f"{case.key}.json"
+
+
+def load_finished(folder: Path, cases: list[Case]) -> dict[str, dict[str, Any]]:
+    """The results of the cases already written (matching key and case), by key."""
+    done = {}
+    for c in cases:
+        p = _case_file(folder, c)
+        if p.is_file():
+            try:
+                rec = json.loads(p.read_text())
+            except (OSError, ValueError):
+                continue  # an unreadable file is recomputed
+            if rec.get("case", {}).get("key") == c.key:
+                done[c.key] = rec["result"]
+    return done
+
+
+def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: int | None = None,
+              progress: Progress | None = None) -> SweepRun:
+    """Compute every missing case (in parallel), writing each as it finishes."""
+    from .fileio import write_json_atomic
+
+    t0 = time.perf_counter()
+    scatter, cases = plan(cfg)
+    (folder / "cases").mkdir(parents=True, exist_ok=True)
+    results = load_finished(folder, cases)
+    reused = len(results)
+    todo = [c for c in cases if c.key not in results]
+    cfg_json = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
+    say = progress or (lambda *_: None)
+    say(reused, len(cases), reused)
+
+    def finish(case: Case, res: dict[str, Any]) -> None:
+        write_json_atomic(_case_file(folder, case), {"case": asdict(case), "result": res})
+        results[case.key] = res
+        say(len(results), len(cases), reused)
+
+    if todo:
+        # the configuration's own sea state is checked (and its truth sea built) before any worker starts
+        _check_states(cfg, scatter)
+        if scheduler:
+            _run_dask(scheduler, cfg_json, todo, finish)
+        else:
+            _run_local(workers or cfg.sweep.workers, cfg_json, todo, finish)
+    return SweepRun(scatter, cases, results, len(todo), reused, time.perf_counter() - t0)
+
+
+def _check_states(cfg: Config, scatter: ScatterDiagram) -> None:
+    """Each sea state's spectrum and truth grid are valid (a one-line error before any case)."""
+    from .evaluate import _truth_sea
+    from .pipeline import build_hydrodynamics, build_partition, build_spectrum
+
+    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    for h, t, _ in scatter.states():
+        try:
+            cfg_s = _sea_config(cfg, h, t)
+        except ConfigError as exc:
+            raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: {exc}") from None
+        part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
+        _truth_sea(cfg_s, hydro, part)
+        _, _, centre, _ = part.segment(cfg_s.sea.segment)
+        lo, hi = hydro.frequency_range
+        if not lo <= centre <= hi:
+            raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: segment {cfg_s.sea.segment}'s centre "
+                              f"{centre:.4g} rad/s is outside the hydrodynamic data [{lo:.4g}, {hi:.4g}] rad/s")
+
+
+def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
+    if workers <= 1:
+        for c in todo:
+            finish(c, run_case(cfg_json, asdict(c)))
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                               initializer=_quiet_worker)
+    try:
+        futures = {pool.submit(run_case, cfg_json, asdict(c)): c for c in todo}
+        for fut in as_completed(futures):
+            finish(futures[fut], fut.result())
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _quiet_worker() -> None:
+    """Workers print nothing (the parent reports progress); Ctrl-C is the parent's to handle."""
+    import logging
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    logging.getLogger("capytaine").setLevel(logging.ERROR)
+
+
+def _run_dask(address: str, cfg_json: str, todo: list[Case], finish) -> None:
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:  # pragma: no cover - the README's commands install it
+        raise ConfigError("--scheduler needs dask.distributed: pip install -e \".[dask]\"") from None
+    try:
+        client = Client(address, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise ConfigError(f"--scheduler {address!r} cannot be reached: {exc}") from None
+    try:
+        futures = {client.submit(run_case, cfg_json, asdict(c), pure=False, key=f"semisub-case-{c.key}"): c
+                   for c in todo}
+        for fut in as_completed(list(futures)):
+            finish(futures[fut], fut.result())
+    finally:
+        client.close()
