@@ -150,13 +150,13 @@ def test_an_interrupted_sweep_resumes_without_recomputing(uninterrupted, tmp_pat
     out = tmp_path / "resumed"
     proc = _cli(out, cache, "sweep.workers=1")
     deadline = time.monotonic() + 600
-    while time.monotonic() < deadline and len(list((out / "cases").glob("*.json")) if (out / "cases").is_dir() else []) < 5:
+    while time.monotonic() < deadline and len(list((out / "cases").glob("*.json")) if (out / "cases").is_dir() else []) < 8:
         time.sleep(0.2)
     os.kill(proc.pid, signal.SIGKILL)  # a killed process: no chance to clean up
     proc.wait()
     before = {p.name: p.read_bytes() for p in (out / "cases").glob("*.json")}
-    assert 5 <= len(before) < 16 and not list((out / "cases").glob("*.tmp*"))
-    again = _cli(out, cache, "sweep.workers=1")
+    assert 8 <= len(before) < 16 and not list((out / "cases").glob("*.tmp*"))
+    again = _cli(out, cache, "sweep.workers=2")  # the rest on the local process pool
     _, err = again.communicate(timeout=900)
     assert again.returncode == 0, err
     summary = json.loads((out / "summary.json").read_text())
@@ -165,7 +165,7 @@ def test_an_interrupted_sweep_resumes_without_recomputing(uninterrupted, tmp_pat
         assert (out / "cases" / name).read_bytes() == data
     a, b = _dataset(whole), _dataset(out)
     for v in ("rms", "expected_maximum", "del_dirlik", "rms_time_domain", "del_rainflow"):
-        assert np.allclose(a[v].values, b[v].values, rtol=1e-12, equal_nan=True), v
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v  # identical, pool or not
 
 
 def test_a_changed_control_weight_recomputes_only_the_controlled_cases(uninterrupted, tmp_path):
@@ -190,13 +190,13 @@ def test_local_pool_and_dask_cluster_give_identical_numbers(uninterrupted, tmp_p
     cfg = load_config(SITE, TINY + [f'hydrodynamics.bem_cache_dir="{cache}"'])
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         dask_run = run_sweep(cfg, tmp_path / "dask", scheduler=cluster.scheduler_address)
-    pool_run = run_sweep(cfg, tmp_path / "pool", workers=2)
-    assert dask_run.computed == pool_run.computed == 16
+    assert dask_run.computed == 16
+    # the reference ran in one process; the interrupted test's rerun on the local pool (2 workers)
     ref = {c.key: json.loads((whole / "cases" / f"{c.key}.json").read_text())["result"] for c in dask_run.cases}
     for key, r in dask_run.results.items():
-        for other in (pool_run.results[key], ref[key]):
-            assert r["rms"] == other["rms"] and r["del_dirlik"] == other["del_dirlik"]
-            assert r.get("time_domain", {}).get("rms") == other.get("time_domain", {}).get("rms")
+        other = ref[key]
+        assert r["rms"] == other["rms"] and r["del_dirlik"] == other["del_dirlik"]  # to the last bit
+        assert r.get("time_domain", {}).get("rms") == other.get("time_domain", {}).get("rms")
 
 
 def test_bad_sweep_input_is_one_line(tmp_path):

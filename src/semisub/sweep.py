@@ -143,6 +143,7 @@ class _Plant:
     sensors: tuple[str, ...]
     rows: dict[str, NDArray]  # quantity → row over [x_truth; F]
     fixed: Any = None
+    states: dict = None  # (hs, tp) → the sea state's truth sea and uncontrolled response, per worker
 
 
 def _plant(cfg_json: str) -> _Plant:
@@ -180,7 +181,7 @@ def _plant(cfg_json: str) -> _Plant:
     rows["base_moment"] = base
     for j in range(nr):
         rows[f"force_{names[j]}"] = np.eye(ny)[nx + j]
-    ctx = _Plant(cfg, hydro, platform, truth, truth_d, c_meas, sensors, rows)
+    ctx = _Plant(cfg, hydro, platform, truth, truth_d, c_meas, sensors, rows, states={})
     _CONTEXT.clear()  # one configuration per worker at a time
     _CONTEXT[key] = ctx
     return ctx
@@ -206,6 +207,18 @@ def _uncontrolled_cov(ctx: _Plant, freqs, phasors) -> tuple[NDArray, NDArray]:
     n = ctx.truth.n_dof
     resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
     return resp, sinusoid_covariance(resp)
+
+
+def _sea_state(ctx: _Plant, hs: float, tp: float):
+    """The sea state's configuration, truth sea, uncontrolled response and sensor noise (once per
+    worker and sea state: its uncontrolled and controlled cases share them)."""
+    key = (float(hs), float(tp))
+    if key not in ctx.states:
+        cfg_s = _sea_config(ctx.cfg, hs, tp)
+        sea = _sea(ctx, cfg_s)
+        resp_u, cov_u = _uncontrolled_cov(ctx, sea[0], sea[3])
+        ctx.states[key] = (cfg_s, sea, resp_u, cov_u, *_noise_rms(ctx, cov_u))
+    return ctx.states[key]
 
 
 def _noise_rms(ctx: _Plant, cov: NDArray) -> tuple[NDArray, NDArray]:
@@ -274,11 +287,8 @@ def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
     start = time.perf_counter()
     design_seconds = 0.0
     sw = ctx.cfg.sweep
-    cfg_s = _sea_config(ctx.cfg, case["hs"], case["tp"])
-    sea = _sea(ctx, cfg_s)
+    cfg_s, sea, resp_u, cov_u, noise, clean = _sea_state(ctx, case["hs"], case["tp"])
     freqs, amps, exc, phasors = sea
-    resp_u, cov_u = _uncontrolled_cov(ctx, freqs, phasors)
-    noise, clean = _noise_rms(ctx, cov_u)
     n, nx = ctx.truth.n_dof, ctx.truth_d.a.shape[0]
     ell = ctx.c_meas.shape[0]
     if case["strategy"] == "uncontrolled":
