@@ -130,6 +130,10 @@ def test_sweep_outputs_dataset_report_and_figures(uninterrupted):
     assert {"reduction_pitch.png", "reduction_del_tower_base.png"} <= {p.name for p in (out / "figures").iterdir()}
     report = (out / "report.md").read_text()
     assert "How to read this report" in report and "Site totals" in report
+    import re
+
+    named = re.findall(r"`(figures/[^`]+\.png)`", report)
+    assert named and all((out / f).is_file() for f in named)
     from ._markdown import table_problems
 
     assert table_problems(report) == []

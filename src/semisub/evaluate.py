@@ -112,6 +112,20 @@ def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings
                    observer=replace(settings.observer, targets=tuple(targets)))
 
 
+def _check_truth_grid(cfg: Config, partition) -> None:
+    """The truth grid resolves the partition (checked before the hydrodynamics are computed)."""
+    ev = cfg.evaluation
+    lo, hi = ev.truth_frequency_range
+    widths = [b - a for a, b in zip(partition.edges[:-1], partition.edges[1:]) if np.isfinite(b) and a > 0]
+    dw = (hi - lo) / ev.truth_components
+    if widths and dw > min(widths):
+        raise ConfigError(
+            f"evaluation.truth_components = {ev.truth_components} is not allowed: its spacing "
+            f"{dw:.4g} rad/s is coarser than the narrowest segment ({min(widths):.4g} rad/s); "
+            "the truth grid must resolve the partition"
+        )
+
+
 def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
     ev = cfg.evaluation
     lo, hi = ev.truth_frequency_range
@@ -122,16 +136,8 @@ def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
             f"the {hydro.source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: narrow it, or use "
             f"{REMEDY.get(hydro.source, 'hydrodynamics covering it')} as examples/whole_spectrum.toml does"
         )
-    spec = build_spectrum(cfg.sea)
-    fine = equal_frequency_partition(spec, ev.truth_components, lo, hi)
-    widths = [b - a for a, b in zip(partition.edges[:-1], partition.edges[1:]) if np.isfinite(b) and a > 0]
-    dw = (hi - lo) / ev.truth_components
-    if widths and dw > min(widths):
-        raise ConfigError(
-            f"evaluation.truth_components = {ev.truth_components} is not allowed: its spacing "
-            f"{dw:.4g} rad/s is coarser than the narrowest segment ({min(widths):.4g} rad/s); "
-            "the truth grid must resolve the partition"
-        )
+    _check_truth_grid(cfg, partition)
+    fine = equal_frequency_partition(build_spectrum(cfg.sea), ev.truth_components, lo, hi)
     return fine.centres, fine.amplitudes
 
 
@@ -507,6 +513,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("segment designs")
     part = build_partition(cfg.sea, build_spectrum(cfg.sea))
     segs, single = _controlled_segments(cfg, part)
+    _check_truth_grid(cfg, part)  # before the hydrodynamics (a BEM solve) are computed
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     freqs, amps = _truth_sea(cfg, hydro, part)  # checked before any design is computed
     wlo, whi = hydro.frequency_range

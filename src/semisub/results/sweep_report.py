@@ -197,7 +197,10 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
              f"are over {duration / 3600:g} h (Davenport, wave-driven part). The tower-base damage-equivalent load "
              f"(DEL, Wöhler exponent m = {wohler:g}, 1 Hz equivalent cycles) comes from Dirlik's spectral method; "
              "on the checked sea states rainflow counting of the record gives it too. Site totals weight each sea "
-             "state by its occurrence probability (RMS: weighted mean; DEL: (Σ p DELᵐ)^(1/m)).\n")
+             "state by its occurrence probability (RMS: weighted mean; DEL: (Σ p DELᵐ)^(1/m)). The plant and "
+             "controllers are linear and the sensor noise a fraction of each sensor's clean RMS, so a sea state's "
+             "reductions depend on its spectrum's shape (Tp, γ) and not on Hs; Hs scales the responses and the "
+             "weights of the totals.\n")
     L.append("## Site totals\n")
     qs = [q for q in ds["quantity"].values]
     L.append("| strategy | " + " | ".join(md_cell(f"{quantity_label(q)} [{quantity_unit(q)}]") for q in qs)
