@@ -79,18 +79,21 @@ def coupled_mass_matrix(platform: Platform, beam: BeamModel) -> NDArray[np.float
     when the platform's mass properties leave it out); the coupling Φ is the beam's
     (``BeamModel.coupling``: φ on surge, φ̃ on pitch, and the tip body's rows).
     """
-    idx = platform.indices
-    nr = len(idx)
-    nq = beam.mass.shape[0]
     rigid = platform.rigid_mass_matrix()
     if not platform.includes_superstructure:
         rigid = rigid + beam.rigid_mass
-    m = np.zeros((nr + nq, nr + nq))
-    m[:nr, :nr] = rigid[np.ix_(idx, idx)]
-    m[nr:, nr:] = beam.mass
-    m[:nr, nr:] = beam.coupling[idx]
-    m[nr:, :nr] = beam.coupling[idx].T
-    return m
+    return _coupled(platform.indices, rigid, beam.coupling, beam.mass)
+
+
+def _coupled(idx: list[int], rigid: NDArray, coupling: NDArray, beam_block: NDArray) -> NDArray[np.float64]:
+    """``[[rigid (kept DOFs), coupling], [couplingᵀ, beam]]`` (symmetric coupling)."""
+    nr, nq = len(idx), beam_block.shape[0]
+    out = np.zeros((nr + nq, nr + nq))
+    out[:nr, :nr] = rigid[np.ix_(idx, idx)]
+    out[nr:, nr:] = beam_block
+    out[:nr, nr:] = coupling[idx]
+    out[nr:, :nr] = coupling[idx].T
+    return out
 
 
 def restoring_matrix(platform: Platform, beam: BeamModel, hydrostatic: NDArray) -> NDArray[np.float64]:
@@ -102,18 +105,10 @@ def restoring_matrix(platform: Platform, beam: BeamModel, hydrostatic: NDArray) 
     ----------
     hydrostatic : (6, 6)  the hydrodynamic source's hydrostatic stiffness about O.
     """
-    idx = platform.indices
-    nr = len(idx)
-    nq = beam.stiffness.shape[0]
     rigid = np.asarray(hydrostatic, float) + platform.mooring() + platform.weight_stiffness()
     if not platform.includes_superstructure:
         rigid = rigid + platform.gravity * beam.rigid_gravity
-    k = np.zeros((nr + nq, nr + nq))
-    k[:nr, :nr] = rigid[np.ix_(idx, idx)]
-    k[nr:, nr:] = beam.stiffness
-    k[:nr, nr:] = beam.gravity_coupling[idx]
-    k[nr:, :nr] = beam.gravity_coupling[idx].T
-    return k
+    return _coupled(platform.indices, rigid, beam.gravity_coupling, beam.stiffness)
 
 
 MAGNITUDE_BOUND = 1e4
