@@ -85,6 +85,7 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
                 err.print(f"{title}: {seen_plain[-1]} done ({time.monotonic() - start:.0f} s)", highlight=False)
 
         def plain(name: str) -> None:
+            _check_interrupted()
             if name in steps and name not in seen_plain:
                 finished()
                 seen_plain.append(name)
@@ -98,6 +99,7 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
         seen: list[str] = []
 
         def step(name: str) -> None:
+            _check_interrupted()
             if name in steps and name not in seen:
                 seen.append(name)
                 bar.update(task, completed=list(steps).index(name), description=f"{title}: {name}")
@@ -449,8 +451,14 @@ def sweep(
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / MARKER).write_text("written by semisub sweep; cases/ is reused by the next run\n", encoding="utf-8")
-    with _case_progress("semisub sweep", len(cases)) as tick:
-        run = run_sweep(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
+    try:
+        with _case_progress("semisub sweep", len(cases)) as tick:
+            run = run_sweep(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
+    except KeyboardInterrupt:
+        saved = len(list((out_dir / "cases").glob("*.json")))
+        err.print(f"semisub: interrupted; {saved} finished cases are kept in {out_dir}/cases: run the same "
+                  "command again to resume")
+        raise typer.Exit(130) from None
     ds = sweep_dataset(run, _j.dumps(cfg.model_dump(mode="json")), cfg.sweep.wohler_exponent)
     summary = sweep_summary(run, ds)
     write_netcdf_atomic(ds, out_dir / "sweep.nc", dataset_encoding(ds))
@@ -480,6 +488,7 @@ def _case_progress(title: str, total: int):
         shown = {"last": -1}
 
         def plain(done: int, n: int, reused: int) -> None:
+            _check_interrupted()
             step = max(1, n // 10)
             if done // step != shown["last"] // step or done == n:
                 if done != shown["last"]:
@@ -493,6 +502,7 @@ def _case_progress(title: str, total: int):
         task = bar.add_task(title, total=total)
 
         def tick(done: int, n: int, reused: int) -> None:
+            _check_interrupted()
             bar.update(task, completed=done, description=f"{title} ({reused} reused)")
 
         yield tick
@@ -564,9 +574,24 @@ def _configure_process() -> None:
     logging.root.setLevel(logging.WARNING)
 
 
+_INTERRUPTED = {"signal": False}
+
+
 def _terminate(signum, _frame) -> None:
-    """SIGTERM is handled like Ctrl-C: staging is dropped, the old output kept."""
+    """SIGTERM is handled like Ctrl-C: staging is dropped, the old output kept.
+
+    A signal that arrives while Python runs a finaliser (a weakref callback, ``__del__``) has its
+    exception swallowed there ("Exception ignored in …"); the flag makes the next stage boundary
+    (:func:`_check_interrupted`) raise it again.
+    """
+    _INTERRUPTED["signal"] = True
     raise KeyboardInterrupt
+
+
+def _check_interrupted() -> None:
+    """Raise the interruption a finaliser swallowed (see :func:`_terminate`)."""
+    if _INTERRUPTED["signal"]:
+        raise KeyboardInterrupt
 
 
 def main() -> None:
@@ -575,6 +600,14 @@ def main() -> None:
 
     _configure_process()
     signal.signal(signal.SIGTERM, _terminate)
+    default_hook = sys.unraisablehook
+
+    def quiet_interrupts(unraisable) -> None:
+        # an interrupt swallowed in a finaliser is re-raised at the next stage (_check_interrupted)
+        if not isinstance(unraisable.exc_value, KeyboardInterrupt):
+            default_hook(unraisable)
+
+    sys.unraisablehook = quiet_interrupts
     app()
 
 
