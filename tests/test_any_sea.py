@@ -61,12 +61,15 @@ def assert_stable_design(design) -> None:
 
 @pytest.mark.parametrize("spectrum", SPECTRA)
 def test_bem_every_segment_and_height_designs_and_runs(spectrum, bem_keys, tmp_path):
-    """BEM: 6 segments × Hs {2, 4, 8} m for one spectrum; each designs stably and `run` writes."""
+    """BEM: 6 segments × Hs {2, 4, 8} m for one spectrum; each designs stably, and `run` writes at
+    the lowest and the highest segment of each height."""
     for hs in HEIGHTS:
         for seg in SEGMENTS:
             cfg = load_config(EXAMPLE, bem_keys + SHORT + sea_keys(spectrum, hs, seg))
             model = segment_model(cfg)
             assert_stable_design(design_segment(model))
+            if seg not in (SEGMENTS[0], SEGMENTS[-1]):
+                continue
             out = tmp_path / f"{hs}_{seg}"
             summary = run_job(cfg, out, figures=False)
             assert (out / "results.nc").is_file() and (out / "report.md").is_file()

@@ -94,8 +94,9 @@ def _era(markov: NDArray, order: int) -> tuple[NDArray, NDArray, NDArray]:
     """Eigensystem realisation: ``markov[k] ≈ C A^k B`` (k = 0..), MIMO, order ``order``."""
     nk, p, m = markov.shape
     rows = (nk - 1) // 2
-    h0 = np.block([[markov[i + j] for j in range(rows)] for i in range(rows)])
-    h1 = np.block([[markov[i + j + 1] for j in range(rows)] for i in range(rows)])
+    ij = np.add.outer(np.arange(rows), np.arange(rows))  # block (i, j) of the Hankel matrix is markov[i + j]
+    h0 = markov[ij].transpose(0, 2, 1, 3).reshape(rows * p, rows * m)
+    h1 = markov[ij + 1].transpose(0, 2, 1, 3).reshape(rows * p, rows * m)
     u, s, vt = linalg.svd(h0)
     r = min(order, int(np.sum(s > s[0] * 1e-12)))
     if r < 1:
