@@ -25,6 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -44,9 +46,11 @@ def main() -> None:
     long_json = json.dumps(long.model_dump(mode="json"), sort_keys=True)
     run_case(long_json, dict(hs=3.0, tp=9.0, strategy="uncontrolled", seed=1, time_domain=False))
     r = run_case(long_json, dict(hs=3.0, tp=9.0, strategy="whole_sea", seed=1, time_domain=True))
-    fd, td = r["frequency_domain_seconds"], r["time_domain"]["seconds"]
+    repeats = [run_case(long_json, dict(hs=3.0, tp=9.0, strategy="whole_sea", seed=1, time_domain=False))
+               ["frequency_domain_seconds"] for _ in range(5)]
+    fd, td = float(np.median(repeats)), r["time_domain"]["seconds"]  # FD: median of 5 repeats
     print(f"per case (Hs 3 m, Tp 9 s, whole_sea): design {r['design_seconds']:.3f} s (both paths); "
-          f"frequency domain {fd:.3f} s; time domain over {r['time_domain']['duration']:.0f} s: {td:.2f} s; "
+          f"frequency domain {fd:.3f} s (median of 5); time domain over {r['time_domain']['duration']:.0f} s: {td:.2f} s; "
           f"ratio TD/FD = {td / fd:.0f}x")
     print(f"  RMS pitch FD {r['rms']['pitch']:.5g} rad, TD {r['time_domain']['rms']['pitch']:.5g} rad; "
           f"DEL Dirlik {r['del_dirlik']:.5g} N·m, rainflow {r['time_domain']['del_rainflow']:.5g} N·m")

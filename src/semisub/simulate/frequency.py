@@ -43,14 +43,14 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     """
     t, u = linalg.schur(sys.a.astype(complex), output="complex")
     rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T  # (n, C)
-    cu = sys.c @ u
     n = t.shape[0]
-    out = np.empty((len(omega), sys.c.shape[0]), complex)
+    shifted = -t  # z I − T, its diagonal set per component (no new matrix per frequency)
+    diag, where = np.diag(t).copy(), np.diag_indices(n)
+    x = np.empty((n, len(omega)), complex)
     for k, w in enumerate(np.asarray(omega, float)):
-        z = np.exp(1j * w * sys.dt)
-        x = linalg.solve_triangular(z * np.eye(n) - t, rhs[:, k], check_finite=False)
-        out[k] = cu @ x + sys.d @ inputs[k]
-    return out
+        shifted[where] = np.exp(1j * w * sys.dt) - diag
+        x[:, k] = linalg.solve_triangular(shifted, rhs[:, k], check_finite=False)
+    return ((sys.c @ u) @ x).T + np.asarray(inputs, complex) @ sys.d.T
 
 
 def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0) -> NDArray[np.float64]:
