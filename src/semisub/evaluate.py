@@ -126,16 +126,21 @@ def _check_truth_grid(cfg: Config, partition) -> None:
         )
 
 
-def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
-    ev = cfg.evaluation
-    lo, hi = ev.truth_frequency_range
-    hlo, hhi = hydro.frequency_range
+def _check_truth_range(cfg: Config, source: str, hlo: float, hhi: float) -> None:
+    lo, hi = cfg.evaluation.truth_frequency_range
     if lo < hlo or hi > hhi:
         raise ConfigError(
             f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: it must lie within "
-            f"the {hydro.source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: narrow it, or use "
-            f"{REMEDY.get(hydro.source, 'hydrodynamics covering it')} as examples/whole_spectrum.toml does"
+            f"the {source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: narrow it, or "
+            f"{REMEDY.get(source, 'use hydrodynamics covering it')}"
+            + (" as examples/whole_spectrum.toml does" if source == "fitted" else "")
         )
+
+
+def _truth_sea(cfg: Config, hydro, partition) -> tuple[NDArray, NDArray]:
+    ev = cfg.evaluation
+    lo, hi = ev.truth_frequency_range
+    _check_truth_range(cfg, hydro.source, *hydro.frequency_range)
     _check_truth_grid(cfg, partition)
     fine = equal_frequency_partition(build_spectrum(cfg.sea), ev.truth_components, lo, hi)
     return fine.centres, fine.amplitudes
@@ -514,6 +519,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     part = build_partition(cfg.sea, build_spectrum(cfg.sea))
     segs, single = _controlled_segments(cfg, part)
     _check_truth_grid(cfg, part)  # before the hydrodynamics (a BEM solve) are computed
+    if cfg.hydrodynamics.source == "bem":  # the BEM's range is its configured grid
+        _check_truth_range(cfg, "bem", *cfg.hydrodynamics.bem_frequencies[:2])
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     freqs, amps = _truth_sea(cfg, hydro, part)  # checked before any design is computed
     wlo, whi = hydro.frequency_range

@@ -255,10 +255,12 @@ class SegmentModel:
 
 
 REMEDY = {
-    "fitted": "hydrodynamics.source = 'bem' (defined over hydrodynamics.bem_frequencies)",
+    "fitted": "use hydrodynamics.source = 'bem' (defined over hydrodynamics.bem_frequencies)",
     "bem": "widen hydrodynamics.bem_frequencies",
-    "file": "a hydrodynamics.file whose frequencies cover it",
+    "file": "use a hydrodynamics.file whose frequencies cover it",
+    "wamit": "use WAMIT output whose periods cover it",
 }
+"""What to do when the hydrodynamic data do not cover a frequency, per source (a full phrase)."""
 
 
 def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, omega: float) -> None:
@@ -271,8 +273,8 @@ def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, om
         f"sea.segment = {segment} is not allowed: its centre frequency Ω{segment} = {omega:.6g} rad/s "
         f"(Eq. 3.11, {cfg.sea.spectrum}, Hs = {cfg.sea.significant_wave_height:g} m) is outside the "
         f"{hydro.source} hydrodynamic data range [{lo:.6g}, {hi:.6g}] rad/s"
-        f"{' (' + why + ')' if why else ''}: choose another segment or sea, or use "
-        f"{REMEDY.get(hydro.source, 'hydrodynamics covering it')}"
+        f"{' (' + why + ')' if why else ''}: choose another segment or sea, or "
+        f"{REMEDY.get(hydro.source, 'use hydrodynamics covering it')}"
     )
 
 
