@@ -77,6 +77,7 @@ def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
     data = cfg.model_dump(mode="json")
     ev = data["evaluation"]
     out = {k: data[k] for k in ("hydrodynamics", "platform", "superstructure")}
+    out["hydrodynamics"] = {k: v for k, v in out["hydrodynamics"].items() if k != "bem_cache_dir"}  # where, not what
     out["observer"] = data["observer"]  # the sensors and noise rule (also the uncontrolled sensors' RMS)
     out["evaluation"] = {k: ev[k] for k in PLANT_EVALUATION}
     if strategy != "uncontrolled":

@@ -128,7 +128,6 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
                  for s in strategies},
     }
     checks = []
-    td = ds["rms_time_domain"]
     for c in run.cases:
         r = run.results.get(c.key, {})
         t = r.get("time_domain")
@@ -139,7 +138,6 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
                        "time_to_frequency": ratio, "del_rainflow": t["del_rainflow"], "del_dirlik": r["del_dirlik"],
                        "frequency_domain_seconds": r["frequency_domain_seconds"], "time_domain_seconds": t["seconds"]})
     out["time_domain_checks"] = checks
-    del td
     return out
 
 
