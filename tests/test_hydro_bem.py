@@ -204,6 +204,11 @@ def hydro_run(tmp_path_factory):
 def test_hydro_cli_and_chapter5_pipeline_with_bem(hydro_run, tmp_path):
     base, common = hydro_run
     assert (base / "h" / "hydro.nc").is_file() and (base / "h" / "hydro.md").is_file()
+    import xarray as xr
+
+    with xr.open_dataset(base / "h" / "hydro.nc", engine="h5netcdf") as ds:
+        for name, var in ds.variables.items():  # issue 16: every variable and coordinate has units
+            assert "units" in var.attrs and "long_name" in var.attrs, name
     from ._markdown import table_problems
 
     assert table_problems((base / "h" / "hydro.md").read_text()) == []

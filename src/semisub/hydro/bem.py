@@ -534,9 +534,37 @@ def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float
     return BemResult(ds, key, path, False, report)
 
 
+UNITS = {
+    "added_mass": ("kg | kg·m | kg·m² (translation/rotation pairs)", "added mass"),
+    "radiation_damping": ("N·s/m | N·s | N·m·s", "radiation damping"),
+    "excitation_force": ("N/m | N·m/m (per unit wave amplitude)", "excitation force, Froude–Krylov + diffraction (Capytaine: Re(X e^{-iωt}))"),
+    "diffraction_force": ("N/m | N·m/m", "diffraction force"),
+    "Froude_Krylov_force": ("N/m | N·m/m", "Froude–Krylov force"),
+    "hydrostatic_stiffness": ("N/m | N | N·m/rad", "hydrostatic stiffness (buoyancy) about the rotation centre"),
+    "inertia_matrix": ("kg | kg·m | kg·m²", "rigid-body inertia matrix"),
+    "center_of_buoyancy": ("m", "centre of buoyancy"), "draught": ("m", "draught"), "disp_mass": ("kg", "displaced mass"),
+    "disp_volume": ("m³", "displaced volume"), "waterplane_area": ("m²", "waterplane area"),
+    "rotation_center": ("m", "rotation centre of the rigid DOFs"), "center_of_mass": ("m", "centre of mass"),
+    "g": ("m/s²", "gravity"), "rho": ("kg/m³", "water density"), "water_depth": ("m", "water depth"),
+    "forward_speed": ("m/s", "forward speed"), "wave_direction": ("rad", "wave direction"),
+    "omega": ("rad/s", "angular frequency"), "freq": ("Hz", "frequency"), "period": ("s", "period"),
+    "wavenumber": ("rad/m", "wave number"), "wavelength": ("m", "wavelength"),
+    "influenced_dof": ("1", "DOF of the force"), "radiating_dof": ("1", "DOF of the motion"),
+    "space_coordinate": ("1", "x, y, z"), "body": ("1", "body"), "complex": ("1", "real and imaginary part"),
+}
+"""Units and long names of a Capytaine dataset's variables and coordinates (hydro.nc)."""
+
+
 def write_bem_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
-    """Save a BEM Dataset as NetCDF (complex values split, atomic)."""
-    return write_netcdf_atomic(_clean_for_netcdf(ds), path)
+    """Save a BEM Dataset as NetCDF (complex values split, atomic), every known variable and
+    coordinate with ``units`` and ``long_name``."""
+    out = _clean_for_netcdf(ds)
+    for name, var in out.variables.items():
+        if name in UNITS:
+            units, long = UNITS[name]
+            var.attrs.setdefault("units", units)
+            var.attrs.setdefault("long_name", long)
+    return write_netcdf_atomic(out, path)
 
 
 def symmetry_defect(ds: xr.Dataset) -> dict[str, float]:
