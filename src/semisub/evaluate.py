@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -468,6 +468,53 @@ def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
     return ref
 
 
+class TruthSystem(NamedTuple):
+    """The truth plant with a wave-frequency filter on each unmoored DOF, discretised at
+    ``evaluation.time_step``, and the measured velocities."""
+
+    plant: TruthPlant
+    free: list[int]
+    a: NDArray
+    b: NDArray
+    wf_rows: dict[int, int]
+    discrete: DiscreteSystem
+    sensors: tuple[str, ...]
+    c_meas: NDArray
+
+
+def truth_system(cfg: Config, platform, beam, hydro, omega_c: float) -> TruthSystem:
+    """:func:`build_truth_plant` (``evaluation.radiation_order``) with :func:`_augmented_truth` at
+    ``omega_c`` [rad/s], its zero-order hold and the sensors' velocity rows."""
+    ev = cfg.evaluation
+    with keyed(order="evaluation.radiation_order"):
+        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    n, nr = truth.n_dof, truth.n_rigid
+    free = [j for j in range(nr) if not np.any(truth.stiffness[:, j])]
+    a_t, b_t, wf_rows = _augmented_truth(truth, free, omega_c)
+    nx = a_t.shape[0]
+    sensors = tuple(cfg.observer.sensors or truth.dof_names)
+    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
+    phi, gam = zoh(a_t, ev.time_step)
+    discrete = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), ev.time_step)
+    return TruthSystem(truth, free, a_t, b_t, wf_rows, discrete, sensors, c_meas)
+
+
+def sea_phasors(hydro, platform, n: int, freqs: NDArray, amps: NDArray) -> tuple[NDArray, NDArray]:
+    """Excitation per unit amplitude on the rigid DOFs (C, nr) and each component's force phasor
+    on all N DOFs (C, N), Eq. (3.15)."""
+    exc = np.array([np.asarray(hydro.excitation(w))[platform.indices] for w in freqs])
+    phasors = np.zeros((freqs.size, n), complex)
+    phasors[:, : exc.shape[1]] = exc * amps[:, None]
+    return exc, phasors
+
+
+def sea_force_model(cfg: Config, freqs: NDArray, amps: NDArray, exc: NDArray):
+    """The sea's force as a rational model (:func:`fit_shaping_filter`, ``evaluation.shaping_resonators``)."""
+    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    with keyed(resonators="evaluation.shaping_resonators"):
+        return fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, cfg.evaluation.shaping_resonators)
+
+
 def whole_sea_design(cfg: Config, ref: SegmentModel, hydro, platform, freqs: NDArray, amps: NDArray, exc: NDArray,
                      shaping, noise_rms: NDArray, clean_rms: NDArray, dt: float):
     """The whole-sea IMSC for the sea of ``freqs``/``amps`` (``strategies.whole_sea_imsc``): W at the
@@ -531,22 +578,15 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     models = _segment_models(cfg, segs, single)
     say("truth plant")
     platform, beam = build_platform(cfg), build_beam(cfg)
-    with keyed(order="evaluation.radiation_order"):
-        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    truth, free, a_t, b_t, wf_rows, truth_d, sensors, c_meas = truth_system(cfg, platform, beam, hydro, freqs[0] / 4.0)
     n, nr = truth.n_dof, truth.n_rigid
-    free = [j for j in range(nr) if not np.any(truth.stiffness[:, j])]
-    a_t, b_t, wf_rows = _augmented_truth(truth, free, freqs[0] / 4.0)
     nx = a_t.shape[0]
     rng = np.random.default_rng(ev.seed)
     t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
     keep = t >= ev.warmup
     phases = rng.uniform(0, 2 * np.pi, freqs.size)
     fwave = wave_forces(hydro, platform.indices, n, freqs, amps, phases, t)
-    sensors = tuple(cfg.observer.sensors or truth.dof_names)
-    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
-    phi, gam = zoh(a_t, dt)
-    truth_d = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), dt)
-    exc = np.array([np.asarray(hydro.excitation(w))[platform.indices] for w in freqs])  # (C, nr)
+    exc, phasors = sea_phasors(hydro, platform, n, freqs, amps)
     # the time-domain force |X| a sin(ωt + ∠X + p) is Re(U e^{iωt}) with U = −i X a e^{ip}
     start = np.zeros((freqs.size, n), complex)
     start[:, :nr] = -1j * exc * (amps * np.exp(1j * phases))[:, None]
@@ -565,10 +605,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     k_single = segs.index(single)
     say("sea force model")
     dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
-    with keyed(resonators="evaluation.shaping_resonators"):
-        shaping = fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, ev.shaping_resonators)
-    phasors = np.zeros((freqs.size, n), complex)
-    phasors[:, :nr] = exc * amps[:, None]
+    shaping = sea_force_model(cfg, freqs, amps, exc)
     names = truth.dof_names
     tip = "q1" if "q1" in names else None
     perf = performance_rows(names, nr, free, wf_rows, tip)

@@ -197,16 +197,12 @@ def build_platform(cfg: Config) -> Platform:
 
 
 def mooring_matrix(value) -> tuple | None:
-    """``platform.mooring_stiffness`` as a 6×6 matrix: six values are its diagonal."""
+    """``platform.mooring_stiffness`` as a 6×6 matrix: six values are its diagonal (the shape is
+    checked when the configuration loads, and again by :class:`Platform`)."""
     if value is None:
         return None
     k = np.asarray(value, float)
-    if k.shape == (6,):
-        k = np.diag(k)
-    if k.shape != (6, 6):
-        raise ConfigError(f"platform.mooring_stiffness has shape {k.shape}: give six diagonal values (surge … yaw) "
-                          "or a 6×6 matrix [N/m, N, N·m/rad]")
-    return tuple(map(tuple, k))
+    return tuple(map(tuple, np.diag(k) if k.shape == (6,) else k))
 
 
 @keyed(**BEAM_KEYS)

@@ -151,27 +151,21 @@ def _plant(cfg_json: str) -> _Plant:
     key = hashlib.sha256(cfg_json.encode()).hexdigest()
     if key in _CONTEXT:
         return _CONTEXT[key]
-    from .evaluate import _augmented_truth, _measurement_matrix
-    from .errors import keyed
-    from .pipeline import build_beam, build_hydrodynamics, build_platform
-    from .simulate.discrete import DiscreteSystem, zoh
+    from .evaluate import truth_system
+    from .pipeline import build_beam, build_hydrodynamics, build_platform, build_spectrum
+    from .sea import equal_frequency_partition
     from .strategies import performance_rows
-    from .truth import build_truth_plant
 
     cfg = config_from_dict(json.loads(cfg_json))
     ev = cfg.evaluation
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     platform, beam = build_platform(cfg), build_beam(cfg)
-    with keyed(order="evaluation.radiation_order"):
-        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    # the wave-frequency cut-off of `evaluate`: a quarter of the truth grid's first component (the
+    # grid's centres depend on its range and count only, so every sea state shares the plant)
+    first = equal_frequency_partition(build_spectrum(cfg.sea), ev.truth_components, *ev.truth_frequency_range).centres[0]
+    truth, free, _, _, wf_rows, truth_d, sensors, c_meas = truth_system(cfg, platform, beam, hydro, first / 4.0)
     n, nr = truth.n_dof, truth.n_rigid
-    free = [j for j in range(nr) if not np.any(truth.stiffness[:, j])]
-    a_t, b_t, wf_rows = _augmented_truth(truth, free, ev.truth_frequency_range[0] / 4.0)
-    nx = a_t.shape[0]
-    phi, gam = zoh(a_t, ev.time_step)
-    truth_d = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), ev.time_step)
-    sensors = tuple(cfg.observer.sensors or truth.dof_names)
-    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
+    nx = truth_d.a.shape[0]
     names = truth.dof_names
     ny = nx + n
     rows: dict[str, NDArray] = {}
@@ -189,16 +183,12 @@ def _plant(cfg_json: str) -> _Plant:
 
 
 def _sea(ctx: _Plant, cfg_s: Config):
-    from .evaluate import _truth_sea
+    from .evaluate import _truth_sea, sea_phasors
     from .pipeline import build_partition, build_spectrum
 
     part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
     freqs, amps = _truth_sea(cfg_s, ctx.hydro, part)
-    exc = np.array([np.asarray(ctx.hydro.excitation(w))[ctx.platform.indices] for w in freqs])
-    n, nr = ctx.truth.n_dof, ctx.truth.n_rigid
-    phasors = np.zeros((freqs.size, n), complex)
-    phasors[:, :nr] = exc * amps[:, None]
-    return freqs, amps, exc, phasors
+    return (freqs, amps, *sea_phasors(ctx.hydro, ctx.platform, ctx.truth.n_dof, freqs, amps))
 
 
 def _uncontrolled_cov(ctx: _Plant, freqs, phasors) -> tuple[NDArray, NDArray]:
@@ -215,11 +205,15 @@ def _sea_state(ctx: _Plant, hs: float, tp: float):
     worker and sea state: its uncontrolled and controlled cases share them)."""
     key = (float(hs), float(tp))
     if key not in ctx.states:
-        cfg_s = _sea_config(ctx.cfg, hs, tp)
-        sea = _sea(ctx, cfg_s)
-        resp_u, cov_u = _uncontrolled_cov(ctx, sea[0], sea[3])
-        ctx.states[key] = (cfg_s, sea, resp_u, cov_u, *_noise_rms(ctx, cov_u))
+        ctx.states[key] = _state_of(ctx, _sea_config(ctx.cfg, hs, tp))
     return ctx.states[key]
+
+
+def _state_of(ctx: _Plant, cfg_s: Config):
+    """(cfg_s, truth sea, uncontrolled response and covariance, sensor noise RMS, clean RMS)."""
+    sea = _sea(ctx, cfg_s)
+    resp_u, cov_u = _uncontrolled_cov(ctx, sea[0], sea[3])
+    return (cfg_s, sea, resp_u, cov_u, *_noise_rms(ctx, cov_u))
 
 
 def _noise_rms(ctx: _Plant, cov: NDArray) -> tuple[NDArray, NDArray]:
@@ -235,9 +229,8 @@ def _controller(ctx: _Plant, strategy: str, cfg_s: Config, noise: NDArray, clean
     """The discrete controller of ``strategy`` designed for the sea state of ``cfg_s``."""
     from .control.multisegment import BandFilter
     from .design import design_segment
-    from .evaluate import whole_sea_design
+    from .evaluate import sea_force_model, whole_sea_design
     from .pipeline import segment_model
-    from .sea.shaping import fit_shaping_filter
     from .strategies import imsc_controller
 
     ev, seg = ctx.cfg.evaluation, cfg_s.sea.segment
@@ -247,8 +240,7 @@ def _controller(ctx: _Plant, strategy: str, cfg_s: Config, noise: NDArray, clean
         one = [BandFilter(seg, 0.0, float("inf"), "allpass", None)]
         return imsc_controller([design], one, ev.time_step, ctx.cfg.simulation.integrator).system
     freqs, amps, exc, _ = sea
-    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
-    shaping = fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, ev.shaping_resonators)
+    shaping = sea_force_model(ctx.cfg, freqs, amps, exc)
     whole = whole_sea_design(cfg_s, ref, ctx.hydro, ctx.platform, freqs, amps, exc, shaping, noise, clean,
                              ev.time_step)
     return whole.controller(ev.whole_sea_effort or 1.0)
@@ -257,10 +249,7 @@ def _controller(ctx: _Plant, strategy: str, cfg_s: Config, noise: NDArray, clean
 def _fixed_controller(ctx: _Plant):
     """The whole-sea design at the configuration's own sea state, with that sea's noise (once per worker)."""
     if ctx.fixed is None:
-        cfg = ctx.cfg
-        sea = _sea(ctx, cfg)
-        _, cov = _uncontrolled_cov(ctx, sea[0], sea[3])
-        noise, clean = _noise_rms(ctx, cov)
+        cfg, sea, _, _, noise, clean = _state_of(ctx, ctx.cfg)
         ctx.fixed = _controller(ctx, "whole_sea", cfg, noise, clean, sea)
     return ctx.fixed
 

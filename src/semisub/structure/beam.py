@@ -432,7 +432,7 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
         raise ModelError(f"mount_height = {mount_height!r} must be finite")
     if gravity is not None and (not np.isfinite(gravity) or gravity <= 0):
         raise ModelError(f"gravity = {gravity!r} is not allowed: must be > 0 m/s²")
-    g = 9.81 if gravity is None else float(gravity)
+    g = float(gravity) if gravity is not None else 0.0  # used only with gravity on
     n = nodes.size - 1
     length = float(nodes[-1])
     full = 2 * (n + 1)
