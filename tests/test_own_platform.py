@@ -95,9 +95,11 @@ def test_coefficients_moved_to_another_point_match_a_solve_about_it(solved):
     h = hydrodynamics_from_dataset(solved)
     volume = float(solved["disp_mass"].values) / RHO
     moved = moved_to(h, np.subtract((0.0, 0.0, -3.0), other), rho=RHO, g=G, volume=volume)
-    assert _close(moved.added_mass_table, direct.added_mass_table, 1e-6)
-    assert _close(moved.damping_table, direct.damping_table, 1e-6)
-    assert _close(moved.excitation_table, direct.excitation_table, 1e-6)
+    # two separate BEM solves: Capytaine's multithreaded solve repeats only to ~1e-5 (measured,
+    # tests/test_hydro_bem.py), so 1e-4 here; a wrong shift of these 4–5 m offsets is an O(1) error
+    assert _close(moved.added_mass_table, direct.added_mass_table, 1e-4)
+    assert _close(moved.damping_table, direct.damping_table, 1e-4)
+    assert _close(moved.excitation_table, direct.excitation_table, 1e-4)
     assert _close(moved.stiffness, direct.stiffness, 1e-9)
 
 
