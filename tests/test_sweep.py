@@ -210,3 +210,39 @@ def test_bad_sweep_input_is_one_line(tmp_path):
         proc = subprocess.run([sys.executable, "-m", "semisub.cli", "sweep", str(SITE), "--out", str(tmp_path / "o"),
                                "--set", override], capture_output=True, text=True)
         assert proc.returncode == 2 and needle in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+
+
+def test_a_killed_worker_is_one_line_and_the_sweep_resumes(uninterrupted, tmp_path):
+    """A worker process killed mid-sweep: one line, exit 2, the finished cases kept for the rerun."""
+    whole, cache = uninterrupted
+    out = tmp_path / "worker"
+    proc = _cli(out, cache, "sweep.workers=2")
+    deadline = time.monotonic() + 600
+    killed = False
+    while time.monotonic() < deadline and not killed:
+        time.sleep(0.2)
+        done = len(list((out / "cases").glob("*.json"))) if (out / "cases").is_dir() else 0
+        if done >= 2:
+            kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+            workers = [k for k in kids if "spawn_main" in Path(f"/proc/{k}/cmdline").read_text(errors="ignore")]
+            if workers:
+                os.kill(int(workers[0]), signal.SIGKILL)
+                killed = True
+    _, err = proc.communicate(timeout=600)
+    assert killed
+    assert proc.returncode == 2 and "worker process died" in err and "Traceback" not in err, err
+    kept = len(list((out / "cases").glob("*.json")))
+    again = _cli(out, cache, "sweep.workers=2")
+    _, err = again.communicate(timeout=900)
+    assert again.returncode == 0, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["reused"] == kept and summary["computed"] == 16 - kept
+
+
+def test_an_unreachable_scheduler_is_one_line(uninterrupted, tmp_path):
+    _, cache = uninterrupted
+    args = [a for kv in TINY + [f'hydrodynamics.bem_cache_dir="{cache}"', "sweep.seeds=[3]"] for a in ("--set", kv)]
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "sweep", str(SITE), "--out", str(tmp_path / "o"),
+                           "--scheduler", "tcp://127.0.0.1:9", *args], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2 and "--scheduler 'tcp://127.0.0.1:9' cannot be reached" in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1

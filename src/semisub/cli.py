@@ -489,6 +489,9 @@ def _case_progress(title: str, total: int):
 
         def plain(done: int, n: int, reused: int) -> None:
             _check_interrupted()
+            if done == 0:  # nothing yet: a sweep refused before its first case prints only its error
+                shown["last"] = 0
+                return
             step = max(1, n // 10)
             if done // step != shown["last"] // step or done == n:
                 if done != shown["last"]:

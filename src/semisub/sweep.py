@@ -40,7 +40,7 @@ from scipy import linalg
 
 from ._version import __version__
 from .config import Config, config_from_dict
-from .errors import ConfigError
+from .errors import ConfigError, SimulationError
 from .sea.site import ScatterDiagram, read_scatter_csv
 
 STRATEGIES = ("uncontrolled", "whole_sea", "whole_sea_fixed", "single_segment")
@@ -431,10 +431,16 @@ def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
 
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
                                initializer=_quiet_worker)
+    from concurrent.futures.process import BrokenProcessPool
+
     try:
         futures = {pool.submit(run_case, cfg_json, asdict(c)): c for c in todo}
         for fut in as_completed(futures):
             finish(futures[fut], fut.result())
+    except BrokenProcessPool:
+        raise SimulationError("a sweep worker process died (killed, out of memory, or a script calling run_sweep "
+                              "with workers > 1 without `if __name__ == '__main__':`): the finished cases are kept "
+                              "in cases/; run the same command again to resume") from None
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
