@@ -149,7 +149,7 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None,
                                 progress=progress, solve=solve)
 
 
-@keyed(file="hydrodynamics.file", omega="the hydrodynamic data's frequencies")
+@keyed(file="hydrodynamics.file")
 def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | None = None,
                         progress=None) -> Hydrodynamics:
     """The configured hydrodynamic source.

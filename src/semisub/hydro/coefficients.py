@@ -131,10 +131,14 @@ class TabulatedHydrodynamics(Hydrodynamics):
 
     def __post_init__(self) -> None:
         w = np.asarray(self.omega, dtype=float)
-        if w.ndim != 1 or w.size < 1 or np.any(w <= 0) or np.any(np.diff(w) <= 0):
+        if w.ndim != 1 or w.size < 1 or not np.all(np.isfinite(w)) or np.any(w <= 0) or np.any(np.diff(w) <= 0):
+            bad = ("empty" if w.size < 1 else f"{w.ndim}-dimensional" if w.ndim != 1 else
+                   next((f"value {k} is {w[k]:g} rad/s" for k in range(w.size) if not (np.isfinite(w[k]) and w[k] > 0)),
+                        None) or next(f"value {k + 1} ({w[k + 1]:g}) does not exceed value {k} ({w[k]:g})"
+                                      for k in range(w.size - 1) if w[k + 1] <= w[k]))
             raise HydrodynamicsError(
-                f"omega = {w!r} is not allowed: must be a non-empty, strictly "
-                "increasing grid of positive frequencies"
+                f"the {self.source} data's frequency grid ({w.size} values) is not allowed ({bad}): it must be a "
+                "non-empty, strictly increasing grid of positive frequencies [rad/s]"
             )
         n = len(self.dofs)
         for name, arr, shape in (

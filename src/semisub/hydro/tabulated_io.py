@@ -46,61 +46,135 @@ def _dof_name(value) -> str:
     return str(value).split("__")[-1].lower()
 
 
-def _dof_index(values) -> list[int]:
+def _dof_index(values, where: str = "hydrodynamics file", coord: str = "DOF") -> list[int]:
     bodies = {str(v).split("__")[0] for v in values if "__" in str(v)}
     if len(bodies) > 1:
         raise HydrodynamicsError(
-            f"hydrodynamics file describes several bodies ({', '.join(sorted(bodies))}): semisub models one "
+            f"{where} describes several bodies ({', '.join(sorted(bodies))}): semisub models one "
             "rigid platform; give a dataset of that body alone"
         )
     names = [_dof_name(v) for v in values]
     unknown = [n for n in names if n not in RIGID_DOFS]
     if unknown:
         raise HydrodynamicsError(
-            f"hydrodynamics file DOF {unknown[0]!r} is not a rigid DOF: allowed are "
+            f"{where} {coord} {unknown[0]!r} is not a rigid DOF: allowed are "
             f"{', '.join(RIGID_DOFS)}"
         )
+    if len(set(names)) != len(names):
+        twice = next(n for n in names if names.count(n) > 1)
+        raise HydrodynamicsError(f"{where} {coord} lists {twice!r} twice")
     return [RIGID_DOFS.index(n) for n in names]
 
 
-def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> TabulatedHydrodynamics:
-    """Convert a Capytaine-convention dataset into :class:`TabulatedHydrodynamics`.
+VARIABLES = {
+    "added_mass": ("omega", "radiating_dof", "influenced_dof"),
+    "radiation_damping": ("omega", "radiating_dof", "influenced_dof"),
+    "excitation_force": ("omega", "influenced_dof"),
+    "hydrostatic_stiffness": ("influenced_dof", "radiating_dof"),
+}
+"""Every variable a hydrodynamics dataset must hold, with its dimensions (any order)."""
 
-    DOFs absent from the dataset are filled with zeros and left out of ``present``, so that
+HEADING_TOLERANCE = 1e-9
+"""[rad] How close to 0 a dataset's ``wave_direction`` must be to be taken as the head sea."""
+
+
+def _only_dims(var: xr.DataArray, name: str, dims: tuple[str, ...], where: str) -> xr.DataArray:
+    """``var`` over exactly ``dims`` (extra dimensions of length 1 are squeezed, longer ones refused)."""
+    extra = [d for d in var.dims if d not in dims]
+    for d in extra:
+        if var.sizes[d] != 1:
+            raise HydrodynamicsError(f"{where}: {name} varies over {d!r} ({var.sizes[d]} values): semisub takes one "
+                                     f"value of it; select one (ds.sel({d}=…)) and save that")
+        var = var.isel({d: 0})
+    missing = [d for d in dims if d not in var.dims]
+    if missing:
+        raise HydrodynamicsError(f"{where}: {name} has no {missing[0]!r} dimension (it is over {', '.join(var.dims)})")
+    return var.transpose(*dims)
+
+
+def _check_values(var: xr.DataArray, name: str, where: str) -> None:
+    """Finite everywhere, or a one-line error naming the variable and the coordinates of the first gap."""
+    vals = np.asarray(var.values)
+    bad = ~np.isfinite(vals)
+    if bad.any():
+        at = np.argwhere(bad)[0]
+        coords = ", ".join(f"{d} = {_coord_text(var[d].values[k])}" for d, k in zip(var.dims, at) if d in var.coords)
+        raise HydrodynamicsError(f"{where}: {name} is NaN or infinite at {coords or 'an entry'} "
+                                 f"({int(bad.sum())} entries): every coefficient must be given")
+
+
+def _coord_text(v) -> str:
+    return f"{float(v):.6g}" if np.issubdtype(np.asarray(v).dtype, np.number) else str(v)
+
+
+def _head_sea(fx: xr.DataArray, where: str) -> xr.DataArray:
+    if "wave_direction" not in fx.dims:
+        return fx
+    dirs = np.asarray(fx["wave_direction"].values, float)
+    off = np.abs(np.angle(np.exp(1j * dirs)))
+    if off.min() > HEADING_TOLERANCE:
+        shown = ", ".join(f"{np.rad2deg(d):g}" for d in dirs[:8])
+        raise HydrodynamicsError(f"{where} has no wave_direction 0 (head seas along +x): its directions are "
+                                 f"{shown} deg; semisub's waves travel along +x: solve or save the data at 0")
+    return fx.isel(wave_direction=int(np.argmin(off)))
+
+
+def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file", where: str | None = None) -> TabulatedHydrodynamics:
+    """Convert a Capytaine-convention dataset into :class:`TabulatedHydrodynamics`, completely or not at all.
+
+    Every variable of :data:`VARIABLES` is required and must be finite; a DOF coordinate may not
+    repeat; added mass and damping must be over the same DOFs; the excitation must cover every
+    DOF radiated; a ``wave_direction`` of 0 must be present (head seas); a frequency may not repeat.
+    DOFs absent from the dataset are left out of ``present``, so that
     :meth:`TabulatedHydrodynamics.available` refuses a model that asks for them.
+
+    ``where`` names the data in messages (the file); each error is one line.
     """
+    where = where or "hydrodynamics file"
     ds = _merge_complex(ds)
-    for name in ("added_mass", "radiation_damping", "excitation_force"):
+    for name in VARIABLES:
         if name not in ds:
-            raise HydrodynamicsError(f"hydrodynamics file has no variable {name!r}")
-    ds = _omega_dimension(ds).sortby("omega")
+            raise HydrodynamicsError(f"{where} has no variable {name!r}"
+                                     + (": without it the platform would have no restoring"
+                                        if name == "hydrostatic_stiffness" else ""))
+    ds = _omega_dimension(ds, where)
+    w = np.asarray(ds["omega"].values, dtype=float)
+    if not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise HydrodynamicsError(f"{where}: its frequencies must be finite and > 0 (found {w[~(np.isfinite(w) & (w > 0))][0]:g} rad/s)")
+    if np.unique(w).size != w.size:
+        raise HydrodynamicsError(f"{where} gives frequency {w[np.argmax(np.bincount(np.unique(w, return_inverse=True)[1]))]:g} "
+                                 "rad/s twice: each frequency once")
+    ds = ds.sortby("omega")
     w = np.asarray(ds["omega"].values, dtype=float)
     nf = w.size
     ma = np.zeros((nf, 6, 6))
     ca = np.zeros((nf, 6, 6))
     ex = np.zeros((nf, 6), dtype=complex)
     kr = np.zeros((6, 6))
-    am = ds["added_mass"].transpose("omega", "radiating_dof", "influenced_dof")
-    rd = ds["radiation_damping"].transpose("omega", "radiating_dof", "influenced_dof")
-    ri = _dof_index(am["radiating_dof"].values)
-    ii = _dof_index(am["influenced_dof"].values)
+    am = _only_dims(ds["added_mass"], "added_mass", VARIABLES["added_mass"], where)
+    rd = _only_dims(ds["radiation_damping"], "radiation_damping", VARIABLES["radiation_damping"], where)
+    fx = _only_dims(_head_sea(ds["excitation_force"], where), "excitation_force", VARIABLES["excitation_force"], where)
+    hs = _only_dims(ds["hydrostatic_stiffness"], "hydrostatic_stiffness", VARIABLES["hydrostatic_stiffness"], where)
+    for name, var in (("added_mass", am), ("radiation_damping", rd), ("excitation_force", fx),
+                      ("hydrostatic_stiffness", hs)):
+        _check_values(var, name, where)
+    ri = _dof_index(am["radiating_dof"].values, where, "radiating_dof")
+    ii = _dof_index(am["influenced_dof"].values, where, "influenced_dof")
+    if (_dof_index(rd["radiating_dof"].values, where, "radiating_dof") != ri
+            or _dof_index(rd["influenced_dof"].values, where, "influenced_dof") != ii):
+        raise HydrodynamicsError(f"{where}: added_mass and radiation_damping are over different DOFs")
     # Our matrices are indexed [influenced (equation), radiating (motion)].
     ma[np.ix_(range(nf), ii, ri)] = np.swapaxes(am.values, 1, 2).real
     ca[np.ix_(range(nf), ii, ri)] = np.swapaxes(rd.values, 1, 2).real
-    fx = ds["excitation_force"]
-    if "wave_direction" in fx.dims:
-        fx = fx.sel(wave_direction=0.0, method="nearest")
-    fx = fx.transpose("omega", "influenced_dof")
-    ex[:, _dof_index(fx["influenced_dof"].values)] = np.conj(fx.values)
-    if "hydrostatic_stiffness" in ds:
-        hs = ds["hydrostatic_stiffness"]
-        dims = [d for d in hs.dims if d in ("influenced_dof", "radiating_dof")]
-        hs = hs.transpose(*dims)
-        if dims == ["influenced_dof", "radiating_dof"]:
-            kr[np.ix_(_dof_index(hs[dims[0]].values), _dof_index(hs[dims[1]].values))] = hs.values
-        else:
-            kr[np.ix_(_dof_index(hs[dims[1]].values), _dof_index(hs[dims[0]].values))] = hs.values.T
+    fi = _dof_index(fx["influenced_dof"].values, where, "excitation_force influenced_dof")
     have = set(ri) & set(ii)
+    lacking = [RIGID_DOFS[d] for d in sorted(have) if d not in fi]
+    if lacking:
+        raise HydrodynamicsError(f"{where}: excitation_force lacks {', '.join(lacking)}, which the radiation data "
+                                 "describe")
+    ex[:, fi] = np.conj(fx.values)
+    kr[np.ix_(_dof_index(hs["influenced_dof"].values, where, "hydrostatic_stiffness influenced_dof"),
+              _dof_index(hs["radiating_dof"].values, where, "hydrostatic_stiffness radiating_dof"))] = hs.values.real
     return TabulatedHydrodynamics(omega=w, added_mass_table=ma, damping_table=ca,
                                   excitation_table=ex, stiffness=kr, source=source,
                                   present=tuple(d for k, d in enumerate(RIGID_DOFS) if k in have))
@@ -109,13 +183,13 @@ def hydrodynamics_from_dataset(ds: xr.Dataset, source: str = "file") -> Tabulate
 FREQUENCY_DIMS = ("omega", "freq", "period", "wavenumber", "wavelength")
 
 
-def _omega_dimension(ds: xr.Dataset) -> xr.Dataset:
+def _omega_dimension(ds: xr.Dataset, where: str = "hydrodynamics file") -> xr.Dataset:
     """Capytaine's main frequency coordinate may be any of ``FREQUENCY_DIMS``; make it ω [rad/s]."""
     if "omega" in ds.dims:
         return ds
     dim = next((d for d in FREQUENCY_DIMS if d in ds.dims), None)
     if dim is None:
-        raise HydrodynamicsError(f"hydrodynamics file has no frequency dimension: expected one of {', '.join(FREQUENCY_DIMS)}")
+        raise HydrodynamicsError(f"{where} has no frequency dimension: expected one of {', '.join(FREQUENCY_DIMS)}")
     if "omega" in ds.coords:
         omega = np.asarray(ds["omega"].values, float)
     elif dim == "freq":
@@ -123,20 +197,25 @@ def _omega_dimension(ds: xr.Dataset) -> xr.Dataset:
     elif dim == "period":
         omega = 2 * np.pi / np.asarray(ds["period"].values, float)
     else:
-        raise HydrodynamicsError(f"hydrodynamics file is over {dim!r} without an 'omega' coordinate: the "
+        raise HydrodynamicsError(f"{where} is over {dim!r} without an 'omega' coordinate: the "
                                  "dispersion relation needs the depth; save the dataset with omega")
     out = ds.drop_vars([c for c in ("omega",) if c in ds.coords])
     return out.assign_coords(omega=(dim, omega)).swap_dims({dim: "omega"})
 
 
-def rotation_center(ds: xr.Dataset) -> tuple[float, float, float] | None:
-    """The dataset's ``rotation_center`` (Capytaine: over (body, space_coordinate)), or None."""
+def rotation_center(ds: xr.Dataset, where: str = "hydrodynamics file") -> tuple[float, float, float] | None:
+    """The dataset's ``rotation_center`` (Capytaine: over (body, space_coordinate)), or None when it has none.
+
+    A centre that is present but not three finite numbers is refused: taking it as the origin
+    would move the data by that distance without a word.
+    """
     if "rotation_center" not in ds.coords and "rotation_center" not in ds:
         return None
-    rc = np.asarray(ds["rotation_center"].values, float).reshape(-1, 3)
-    if not np.all(np.isfinite(rc[0])):
-        return None
-    return tuple(float(v) for v in rc[0])
+    rc = np.asarray(ds["rotation_center"].values, float).ravel()
+    if rc.size != 3 or not np.all(np.isfinite(rc)):
+        raise HydrodynamicsError(f"{where}: rotation_center = {rc.tolist()} is not allowed: it must be three finite "
+                                 "coordinates [m] (the point the coefficients are about)")
+    return tuple(float(v) for v in rc)
 
 
 def moved_to(h: TabulatedHydrodynamics, offset, *, rho: float, g: float, volume: float | None,
@@ -202,36 +281,47 @@ def dataset_from_hydrodynamics(h: TabulatedHydrodynamics) -> xr.Dataset:
 
 def read_hydrodynamics(path: str | os.PathLike, *, move_to=None, rho: float = 1025.0, g: float = 9.81,
                        volume: float | None = None, weight_mass: float = 0.0) -> TabulatedHydrodynamics:
-    """Load a NetCDF file of hydrodynamic coefficients; one-line errors on failure.
+    """Load a NetCDF file of hydrodynamic coefficients; one-line errors naming the file on failure.
 
     ``move_to``: the model's reference point in the data's frame; the coefficients are moved there
-    from the dataset's ``rotation_center`` (or the frame's origin) with :func:`moved_to`.  None:
-    taken as they are.
+    from the dataset's ``rotation_center`` with :func:`moved_to`; a dataset without one is refused
+    (the point its coefficients are about is unknown).  None: taken as they are.
     """
     p = Path(path)
     if not p.is_file():
         raise HydrodynamicsError(f"file = {str(p)!r} does not exist")
+    where = f"hydrodynamics.file {str(p)!r}"
     try:
         with xr.open_dataset(p, engine="h5netcdf") as ds:
             ds.load()
-            h = hydrodynamics_from_dataset(ds, source="file")
-            centre = rotation_center(ds)
-            if volume is None and "disp_volume" in ds:
-                volume = float(np.asarray(ds["disp_volume"].values).ravel()[0])
-            elif volume is None and "disp_mass" in ds:  # Capytaine's hydrostatics: ρV
-                volume = float(np.asarray(ds["disp_mass"].values).ravel()[0]) / float(np.asarray(ds["rho"].values).ravel()[0])
-    except HydrodynamicsError:
-        raise
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
         raise HydrodynamicsError(
-            f"file = {str(p)!r} is not a readable hydrodynamics NetCDF: {exc}"
+            f"file = {str(p)!r} is not a readable hydrodynamics NetCDF: {str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__}"
         ) from None
+    h = hydrodynamics_from_dataset(ds, source="file", where=where)
+    centre = rotation_center(ds, where)
+    if volume is None and "disp_volume" in ds:
+        volume = float(np.asarray(ds["disp_volume"].values).ravel()[0])
+    elif volume is None and "disp_mass" in ds and "rho" in ds:  # Capytaine's hydrostatics: ρV
+        volume = float(np.asarray(ds["disp_mass"].values).ravel()[0]) / float(np.asarray(ds["rho"].values).ravel()[0])
+    if volume is not None and not (np.isfinite(volume) and volume > 0):
+        raise HydrodynamicsError(f"{where}: its displaced volume {volume:g} m³ is not allowed: must be finite and > 0")
     if move_to is None:
         return h
-    offset = np.asarray(centre if centre is not None else (0.0, 0.0, 0.0)) - np.asarray(move_to, float)
+    if centre is None:
+        raise HydrodynamicsError(
+            f"{where} has no rotation_center: the point its coefficients are about is unknown, so they cannot be "
+            "moved to platform.reference_point; save the dataset with its rotation_center, or leave "
+            "platform.reference_point unset to take the coefficients as they are")
+    offset = np.asarray(centre) - np.asarray(move_to, float)
     return moved_to(h, offset, rho=rho, g=g, volume=volume, weight_mass=weight_mass)
 
 
-def write_hydrodynamics(h: TabulatedHydrodynamics, path: str | os.PathLike) -> Path:
-    """Save tabulated coefficients as NetCDF (atomic write)."""
-    return write_netcdf_atomic(dataset_from_hydrodynamics(h), path)
+def write_hydrodynamics(h: TabulatedHydrodynamics, path: str | os.PathLike, rotation_center=None) -> Path:
+    """Save tabulated coefficients as NetCDF (atomic write), with the point they are about if given."""
+    ds = dataset_from_hydrodynamics(h)
+    if rotation_center is not None:
+        ds = ds.assign_coords(rotation_center=("space_coordinate", np.asarray(rotation_center, float)),
+                              space_coordinate=["x", "y", "z"])
+        ds["rotation_center"].attrs.update(units="m", long_name="point the coefficients are about")
+    return write_netcdf_atomic(ds, path)
