@@ -94,6 +94,7 @@ TINY = ["hydrodynamics.bem_panel_size=6.0", "evaluation.truth_components=60", "e
         "evaluation.shaping_resonators=8", "sweep.hs=[1.35, 3.0]", "sweep.tp=[9.0, 12.0]",
         "sweep.probability=[[0.3, 0.1], [0.4, 0.2]]", 'sweep.strategies=["whole_sea"]', "sweep.seeds=[1, 2]",
         "sweep.time_domain=[[3.0, 9.0]]", "sweep.workers=2"]
+DISTINCT = 2 * 2 + 3 * 2  # the time-domain state per strategy and seed; the other three per strategy
 
 
 def _cli(out: Path, cache: Path, *extra: str, figure_log: Path | None = None) -> subprocess.Popen:
@@ -129,7 +130,8 @@ def test_sweep_outputs_dataset_report_and_figures(uninterrupted):
     for name, var in ds.variables.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["cases"] == 16 and summary["computed"] == 16 and summary["reused"] == 0
+    # 16 cases; outside the time-domain state the seeds share one exact frequency-domain computation
+    assert summary["cases"] == 16 and summary["computed"] == DISTINCT and summary["reused"] == 0
     assert {"reduction_pitch.png", "reduction_del_tower_base.png"} <= {p.name for p in (out / "figures").iterdir()}
     report = (out / "report.md").read_text()
     assert "How to read this report" in report and "Site totals" in report
@@ -161,17 +163,17 @@ def test_an_interrupted_sweep_resumes_without_recomputing(uninterrupted, tmp_pat
     out = tmp_path / "resumed"
     proc = _cli(out, cache, "sweep.workers=1")
     deadline = time.monotonic() + 600
-    while time.monotonic() < deadline and len(list((out / "cases").glob("*.json")) if (out / "cases").is_dir() else []) < 8:
+    while time.monotonic() < deadline and len(list((out / "cases").glob("*.json")) if (out / "cases").is_dir() else []) < 5:
         time.sleep(0.2)
     os.kill(proc.pid, signal.SIGKILL)  # a killed process: no chance to clean up
     proc.wait()
     before = {p.name: p.read_bytes() for p in (out / "cases").glob("*.json")}
-    assert 8 <= len(before) < 16 and not list((out / "cases").glob("*.tmp*"))
+    assert 5 <= len(before) < DISTINCT and not list((out / "cases").glob("*.tmp*"))
     again = _cli(out, cache, "sweep.workers=2")  # the rest on the local process pool
     _, err = again.communicate(timeout=900)
     assert again.returncode == 0, err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["reused"] == len(before) and summary["computed"] == 16 - len(before)
+    assert summary["reused"] == len(before) and summary["computed"] == DISTINCT - len(before)
     for name, data in before.items():  # the finished cases were not rewritten
         assert (out / "cases" / name).read_bytes() == data
     a, b = _dataset(whole), _dataset(out)
@@ -189,7 +191,7 @@ def test_a_changed_control_weight_recomputes_only_the_controlled_cases(uninterru
     _, err = proc.communicate(timeout=900)
     assert proc.returncode == 0, err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["reused"] == 8 and summary["computed"] == 8  # the uncontrolled cases are kept
+    assert summary["reused"] == 5 and summary["computed"] == 5  # the uncontrolled cases are kept
 
 
 def test_local_pool_and_dask_cluster_give_identical_numbers(uninterrupted, tmp_path):
@@ -201,7 +203,7 @@ def test_local_pool_and_dask_cluster_give_identical_numbers(uninterrupted, tmp_p
     cfg = load_config(SITE, TINY + [f'hydrodynamics.bem_cache_dir="{cache}"'])
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         dask_run = run_sweep(cfg, tmp_path / "dask", scheduler=cluster.scheduler_address)
-    assert dask_run.computed == 16
+    assert dask_run.computed == DISTINCT
     # the reference ran in one process; the interrupted test's rerun on the local pool (2 workers)
     ref = {c.key: json.loads((whole / "cases" / f"{c.key}.json").read_text())["result"] for c in dask_run.cases}
     for key, r in dask_run.results.items():
@@ -243,7 +245,7 @@ def test_a_killed_worker_is_one_line_and_the_sweep_resumes(uninterrupted, tmp_pa
     _, err = again.communicate(timeout=900)
     assert again.returncode == 0, err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["reused"] == kept and summary["computed"] == 16 - kept
+    assert summary["reused"] == kept and summary["computed"] == DISTINCT - kept
 
 
 def test_an_unreachable_scheduler_is_one_line(uninterrupted, tmp_path):
@@ -254,3 +256,25 @@ def test_an_unreachable_scheduler_is_one_line(uninterrupted, tmp_path):
                            "--scheduler", "tcp://127.0.0.1:9", *args], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2 and "--scheduler 'tcp://127.0.0.1:9' cannot be reached" in proc.stderr, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_a_hand_edited_case_file_is_recomputed_not_reused(uninterrupted, tmp_path):
+    """Issue 22: a number changed by hand in cases/*.json was used ("0 computed, 8 reused")."""
+    import shutil
+
+    from semisub.config import load_config
+    from semisub.sweep import run_sweep
+
+    whole, cache = uninterrupted
+    out = tmp_path / "edited"
+    shutil.copytree(whole, out)
+    victim = sorted((out / "cases").glob("*.json"))[0]
+    rec = json.loads(victim.read_text())
+    q = next(k for k, v in rec["result"]["rms"].items() if v)
+    original = rec["result"]["rms"][q]
+    rec["result"]["rms"][q] = 4 * original
+    victim.write_text(json.dumps(rec))
+    cfg = load_config(SITE, TINY + [f'hydrodynamics.bem_cache_dir="{cache}"', "sweep.workers=1"])
+    run = run_sweep(cfg, out)
+    assert run.computed == 1 and run.reused == DISTINCT - 1
+    assert run.results[victim.stem]["rms"][q] == original

@@ -109,7 +109,9 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
 
 
 def _json(obj: Any) -> None:
-    sys.stdout.write(json.dumps(obj, indent=2) + "\n")
+    from .fileio import strict_json
+
+    sys.stdout.write(json.dumps(strict_json(obj), indent=2, allow_nan=False) + "\n")
 
 
 def _fmt_complex(z: complex | list[float], digits: int = 4) -> str:
@@ -479,7 +481,10 @@ def sweep(
             out.print(f"{s:>8}: site RMS reduction " + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()
                                                                  if not q.startswith("force_"))
                       + f"; tower-base DEL {100 * rec['del_reduction']:.1f} %")
-    out.print(f"{run.computed} cases computed, {run.reused} reused; wrote {out_dir}/sweep.nc, {out_dir}/figures/, "
+    distinct = run.computed + run.reused
+    out.print(f"{len(run.cases)} cases" + (f" ({distinct} distinct: outside the time-domain states the seeds share the "
+                                           "exact frequency domain)" if distinct < len(run.cases) else "")
+              + f": {run.computed} computed, {run.reused} reused; wrote {out_dir}/sweep.nc, {out_dir}/figures/, "
               f"{out_dir}/summary.json, {out_dir}/report.md")
 
 

@@ -84,9 +84,25 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     return Path(path)
 
 
+def strict_json(obj: Any) -> Any:
+    """``obj`` with every non-finite float (NaN, ±inf) replaced by None: strict JSON has no NaN token
+    (a result that is not a number is ``null``; an unstable loop is said in words by its writer)."""
+    import math
+
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if hasattr(obj, "item") and hasattr(obj, "dtype"):  # a numpy scalar
+        return strict_json(obj.item())
+    return obj
+
+
 def write_json_atomic(path: str | os.PathLike, obj: Any) -> Path:
-    """Write JSON (indented, UTF-8) atomically."""
-    return write_text_atomic(path, json.dumps(obj, indent=2, ensure_ascii=False) + "\n")
+    """Write strict JSON (indented, UTF-8; NaN and inf as null) atomically."""
+    return write_text_atomic(path, json.dumps(strict_json(obj), indent=2, ensure_ascii=False, allow_nan=False) + "\n")
 
 
 def write_netcdf_atomic(ds: Any, path: str | os.PathLike, encoding: dict | None = None) -> Path:

@@ -66,39 +66,77 @@ def scatter_diagram(cfg: Config) -> ScatterDiagram:
     return ScatterDiagram(np.array(sw.hs, float), np.array(sw.tp, float), np.array(sw.probability, float))
 
 
-PLANT_EVALUATION = ("truth_components", "truth_frequency_range", "radiation_order", "time_step")
-"""The [evaluation] keys the truth plant and the truth sea depend on."""
 DESIGN_EVALUATION = ("whole_sea_frequency", "whole_sea_effort", "shaping_resonators", "whole_sea_observer")
+"""The [evaluation] keys of the whole-sea design (not an input of the uncontrolled cases)."""
+
+NOT_INPUTS = {
+    "hydrodynamics": ("bem_cache_dir", "bem_comparison"),
+    "sweep": ("hs", "tp", "probability", "scatter_file", "strategies", "seeds", "time_domain", "workers",
+              "scheduler_timeout"),
+}
+"""Keys that say where or how, or which cases there are, never what one case computes: the only keys
+left out of a case's key.  Every other key of the resolved configuration is in it, so a key added to
+the configuration later is an input until it is listed here."""
+SEA_STATE_KEYS = ("spectrum", "convention", "significant_wave_height", "period", "peak_period", "peak_enhancement")
+"""The [sea] keys each sea state of the scatter diagram replaces (``_sea_config``); the fixed design keeps them."""
 
 
 def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
-    """The configuration a case of ``strategy`` depends on (its hash): the uncontrolled cases do not
-    depend on the controller, the fixed design does depend on the configuration's own sea."""
+    """The resolved configuration a case of ``strategy`` depends on (its hash): all of it but
+    :data:`NOT_INPUTS`; the uncontrolled cases leave out the controller ([control] and the whole-sea
+    design keys), and every strategy but the fixed design leaves out the [sea] keys each sea state
+    replaces.  The contents of the data files (SHA-256) are in it too, not just their paths."""
     data = cfg.model_dump(mode="json")
-    ev = data["evaluation"]
-    out = {k: data[k] for k in ("hydrodynamics", "platform", "superstructure")}
-    out["hydrodynamics"] = {k: v for k, v in out["hydrodynamics"].items()  # where and figures, not what
-                            if k not in ("bem_cache_dir", "bem_comparison")}
-    out["observer"] = data["observer"]  # the sensors and noise rule (also the uncontrolled sensors' RMS)
-    out["evaluation"] = {k: ev[k] for k in PLANT_EVALUATION}
-    if strategy != "uncontrolled":
-        out.update(control=data["control"], simulation=data["simulation"],
-                   design={k: ev[k] for k in DESIGN_EVALUATION})
-    if strategy == "whole_sea_fixed":
-        out["sea"] = data["sea"]
-    return out
+    for section, keys in NOT_INPUTS.items():
+        for k in keys:
+            data[section].pop(k)
+    if strategy == "uncontrolled":
+        data.pop("control")
+        for k in DESIGN_EVALUATION:
+            data["evaluation"].pop(k)
+    if strategy != "whole_sea_fixed":
+        for k in SEA_STATE_KEYS:
+            data["sea"].pop(k)
+    data["data_files"] = data_file_digests(cfg)
+    return data
 
 
-def _sweep_keys(cfg: Config) -> dict[str, Any]:
-    sw = cfg.sweep
-    return {"spectrum": sw.spectrum, "gamma": sw.peak_enhancement, "duration": sw.duration,
-            "m": sw.wohler_exponent, "f_eq": sw.equivalent_frequency, "td": sw.time_domain_duration,
-            "segment": cfg.sea.segment, "segments": cfg.sea.segments, "partition": cfg.sea.partition}
+def data_files(cfg: Config) -> list[Path]:
+    """The files the configured model reads: the hydrodynamic data (a NetCDF, or WAMIT's .1, .3 and
+    .hst) or the BEM mesh."""
+    hy = cfg.hydrodynamics
+    if hy.source == "file":
+        return [Path(hy.file)]
+    if hy.source == "wamit":
+        stem = Path(hy.file)
+        stem = stem.with_suffix("") if stem.suffix in (".1", ".3", ".hst") else stem
+        return [stem.with_suffix(e) for e in (".1", ".3", ".hst")]
+    if hy.source == "bem" and hy.bem_mesh_file:
+        return [Path(hy.bem_mesh_file)]
+    return []
 
 
-def case_key(cfg: Config, case: Case) -> str:
-    parts = _inputs_for(cfg, case.strategy)
-    parts.update(sweep=_sweep_keys(cfg), case=[case.hs, case.tp, case.strategy, case.seed, case.time_domain],
+def file_digest(path: Path) -> str:
+    """SHA-256 of a file's bytes (read in 1 MiB blocks)."""
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def data_file_digests(cfg: Config) -> dict[str, str]:
+    """{path: SHA-256} of :func:`data_files` (a missing file is left for its reader to refuse)."""
+    return {str(p): file_digest(p) for p in data_files(cfg) if p.is_file()}
+
+
+def case_key(cfg: Config, case: Case, inputs: dict[str, Any] | None = None) -> str:
+    """SHA-256 of the case's inputs (:func:`_inputs_for`), the case itself and the version.  A case
+    without a time-domain record is seed-independent (the frequency domain is exact): its key has no
+    seed, so the seeds of such a sea state share one computation."""
+    parts = dict(inputs if inputs is not None else _inputs_for(cfg, case.strategy))
+    seed = case.seed if case.time_domain else None
+    parts.update(case=[case.hs, case.tp, case.strategy, seed, case.time_domain],
                  version=__version__)
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:32]
 
@@ -111,12 +149,14 @@ def plan(cfg: Config) -> tuple[ScatterDiagram, list[Case]]:
     for h, t in td:
         if h not in set(map(float, sc.hs)) or t not in set(map(float, sc.tp)):
             raise ConfigError(f"sweep.time_domain names [{h}, {t}], which is not a sea state of the scatter diagram")
+    strategies = ("uncontrolled",) + tuple(sw.strategies)
+    inputs = {s: _inputs_for(cfg, s) for s in strategies}
     cases = []
     for h, t, _ in sc.states():
-        for s in ("uncontrolled",) + tuple(sw.strategies):
+        for s in strategies:
             for seed in sw.seeds:
                 c = Case(h, t, s, int(seed), (h, t) in td)
-                cases.append(Case(**{**asdict(c), "key": case_key(cfg, c)}))
+                cases.append(Case(**{**asdict(c), "key": case_key(cfg, c, inputs[s])}))
     return sc, cases
 
 
@@ -355,19 +395,77 @@ def _case_file(folder: Path, case: Case) -> Path:
     return folder / "cases" / f"{case.key}.json"
 
 
+CASE_FIELDS = ("stability_margin", "rms", "expected_maximum", "del_dirlik", "noise_rms")
+"""What every case file's result holds (and ``time_domain`` for the checked sea states)."""
+
+
+def _record_digest(case: dict[str, Any], result: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps({"case": case, "result": result}, sort_keys=True,
+                                     allow_nan=False).encode()).hexdigest()
+
+
+def case_record(case: Case, result: dict[str, Any]) -> dict[str, Any]:
+    """What a case file holds: the case, its result and the SHA-256 of both (strict JSON)."""
+    from .fileio import strict_json
+
+    c, r = strict_json(asdict(case)), strict_json(result)
+    return {"case": c, "result": r, "sha256": _record_digest(c, r)}
+
+
+def _record_problem(rec: Any, case: Case) -> str | None:
+    """Why a case file cannot be reused, or None."""
+    if not isinstance(rec, dict) or not isinstance(rec.get("case"), dict) or not isinstance(rec.get("result"), dict):
+        return "not a case record"
+    if rec["case"].get("key") != case.key:
+        return "another case's record"
+    try:
+        digest = _record_digest(rec["case"], rec["result"])
+    except (TypeError, ValueError):
+        return "not strict JSON"
+    if rec.get("sha256") != digest:
+        return "fails its checksum (changed since it was written)"
+    res = rec["result"]
+    missing = [k for k in CASE_FIELDS if k not in res]
+    if missing:
+        return f"lacks {missing[0]!r}"
+    if case.time_domain and res["stability_margin"] is not None and res["stability_margin"] > 0 \
+            and not isinstance(res.get("time_domain"), dict):
+        return "lacks its time-domain record"
+    return None
+
+
 def load_finished(folder: Path, cases: list[Case]) -> dict[str, dict[str, Any]]:
-    """The results of the cases already written (matching key and case), by key."""
-    done = {}
+    """The results of the cases already written (matching key, shape and checksum), by key.
+
+    A case file that fails (unreadable, not strict JSON, another shape, a changed number) is
+    recomputed; one log line says how many and why the first did.
+    """
+    import logging
+
+    done: dict[str, dict[str, Any]] = {}
+    bad: list[tuple[Path, str]] = []
     for c in cases:
         p = _case_file(folder, c)
-        if p.is_file():
-            try:
-                rec = json.loads(p.read_text())
-            except (OSError, ValueError):
-                continue  # an unreadable file is recomputed
-            if rec.get("case", {}).get("key") == c.key:
-                done[c.key] = rec["result"]
+        if c.key in done or not p.is_file():
+            continue
+        try:
+            rec = json.loads(p.read_text(encoding="utf-8"), parse_constant=_no_constant)
+        except (OSError, ValueError) as exc:
+            bad.append((p, f"unreadable ({str(exc)[:60]})"))
+            continue
+        problem = _record_problem(rec, c)
+        if problem:
+            bad.append((p, problem))
+        else:
+            done[c.key] = rec["result"]
+    if bad:
+        logging.getLogger(__name__).warning("%d case file(s) cannot be reused and are recomputed: %s %s",
+                                            len(bad), bad[0][0].name, bad[0][1])
     return done
+
+
+def _no_constant(name: str):
+    raise ValueError(f"{name} is not JSON")
 
 
 def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: int | None = None,
@@ -380,15 +478,15 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
     (folder / "cases").mkdir(parents=True, exist_ok=True)
     results = load_finished(folder, cases)
     reused = len(results)
-    todo = [c for c in cases if c.key not in results]
+    todo = list({c.key: c for c in cases if c.key not in results}.values())  # seed-independent cases once
     cfg_json = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
     say = progress or (lambda *_: None)
-    say(reused, len(cases), reused)
+    say(reused, len(todo) + reused, reused)
 
     def finish(case: Case, res: dict[str, Any]) -> None:
-        write_json_atomic(_case_file(folder, case), {"case": asdict(case), "result": res})
+        write_json_atomic(_case_file(folder, case), case_record(case, res))
         results[case.key] = res
-        say(len(results), len(cases), reused)
+        say(len(results), len(todo) + reused, reused)
 
     if todo:
         # the configuration's own sea state is checked (and its truth sea built) before any worker starts

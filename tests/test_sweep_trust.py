@@ -1,0 +1,133 @@
+"""A resumed sweep reuses only what it can trust (issue 22): case keys over the resolved inputs and
+the data files' contents, case files with their own checksum, strict JSON, seed-independent cases
+computed once.  Each case here was silently wrong or a traceback before.
+
+No solve: the plan (keys) and the case-file reader are checked directly; the end-to-end reuse of
+a changed case file is in ``test_sweep.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from semisub.config import load_config
+from semisub.fileio import write_json_atomic
+from semisub.sweep import NOT_INPUTS, Case, case_record, load_finished, plan
+
+ROOT = Path(__file__).resolve().parents[1]
+SITE = ROOT / "examples" / "site.toml"
+SMALL = ["sweep.hs=[1.5, 3.0]", "sweep.tp=[9.0, 12.0]", "sweep.probability=[[0.3, 0.1], [0.4, 0.2]]",
+         'sweep.strategies=["whole_sea"]', "sweep.time_domain=[[3.0, 9.0]]"]
+
+
+def _keys(*extra):
+    _, cases = plan(load_config(SITE, SMALL + list(extra)))
+    return {(c.hs, c.tp, c.strategy, c.seed): c.key for c in cases}
+
+
+def _hydro_file(tmp_path, scale=1.0):
+    from semisub.hydro import FittedHydrodynamics, TabulatedHydrodynamics
+    from semisub.hydro.tabulated_io import write_hydrodynamics
+
+    f = FittedHydrodynamics()
+    grid = np.linspace(0.2, 0.8, 5)
+    tab = TabulatedHydrodynamics(grid, scale * np.array([f.added_mass(w) for w in grid]),
+                                 np.array([f.radiation_damping(w) for w in grid]),
+                                 np.array([f.excitation(w) for w in grid]), f.hydrostatic_stiffness)
+    return write_hydrodynamics(tab, tmp_path / "hydro.nc")
+
+
+def test_changed_contents_of_the_hydrodynamics_file_change_every_key(tmp_path):
+    path = _hydro_file(tmp_path)
+    args = ["hydrodynamics.source=file", f'hydrodynamics.file="{path}"']
+    before = _keys(*args)
+    _hydro_file(tmp_path, scale=1.01)  # same path, other data
+    after = _keys(*args)
+    assert set(before) == set(after) and not set(before.values()) & set(after.values())
+
+
+def test_sea_frequency_range_and_any_new_key_are_inputs():
+    base = _keys()
+    assert _keys("sea.frequency_range=[0.2, 1.5]") != base  # was missing from the key
+    assert _keys("sea.partition=\"equal_frequency\"", "sea.frequency_range=[0.2, 1.5]") != base
+    assert _keys("scenario.unmodelled_fraction=0.2") != base  # a section no hand-kept list named
+
+
+def test_where_and_how_keys_are_not_inputs(tmp_path):
+    base = _keys()
+    assert _keys(f'hydrodynamics.bem_cache_dir="{tmp_path}"', "sweep.workers=1", "sweep.scheduler_timeout=3") == base
+    assert set(NOT_INPUTS["sweep"]) >= {"workers", "scheduler_timeout"}
+
+
+def test_the_uncontrolled_cases_do_not_depend_on_the_controller():
+    a, b = _keys(), _keys("evaluation.whole_sea_effort=0.2")
+    for k in a:
+        assert (a[k] == b[k]) == (k[2] == "uncontrolled")
+
+
+def test_seeds_share_the_seed_independent_cases():
+    """40 seeds without time-domain states: one computation per sea state and strategy (was 80)."""
+    seeds = "sweep.seeds=[" + ", ".join(str(s) for s in range(1, 41)) + "]"
+    _, cases = plan(load_config(SITE, SMALL[:-1] + ["sweep.time_domain=[]", seeds]))
+    assert len(cases) == 4 * 2 * 40 and len({c.key for c in cases}) == 4 * 2
+    _, cases = plan(load_config(SITE, SMALL + [seeds]))  # the time-domain state keeps its seeds
+    assert len({c.key for c in cases}) == 3 * 2 + 2 * 40
+
+
+def _finished(tmp_path):
+    cfg = load_config(SITE, SMALL)
+    _, cases = plan(cfg)
+    c = cases[1]
+    assert not c.time_domain or c.strategy
+    result = {"stability_margin": 0.01, "rms": {"pitch": 0.0041}, "expected_maximum": {"pitch": 0.02},
+              "del_dirlik": 1.0e5, "noise_rms": [1e-4], "design_seconds": 0.0, "frequency_domain_seconds": 0.1}
+    if c.time_domain:
+        result["time_domain"] = {"duration": 100.0, "rms": {"pitch": 0.004}, "del_rainflow": 1e5, "seconds": 1.0}
+    path = tmp_path / "cases" / f"{c.key}.json"
+    write_json_atomic(path, case_record(c, result))
+    return cases, c, path
+
+
+def test_a_case_file_passes_its_own_checksum(tmp_path):
+    cases, c, _ = _finished(tmp_path)
+    assert load_finished(tmp_path, cases)[c.key]["rms"]["pitch"] == 0.0041
+
+
+@pytest.mark.parametrize("damage", [
+    lambda t: t.replace("0.0041", "0.0159"),  # a hand-edited number was used
+    lambda t: "null",
+    lambda t: "{}",
+    lambda t: json.dumps({k: v for k, v in json.loads(t).items() if k != "result"}),
+    lambda t: t.replace('"stability_margin"', '"margin"'),
+    lambda t: t.replace("0.0041", "NaN"),
+    lambda t: t[: len(t) // 2],
+    lambda t: "[1, 2]",
+])
+def test_a_damaged_case_file_is_recomputed_with_one_warning(tmp_path, damage, caplog):
+    cases, c, path = _finished(tmp_path)
+    path.write_text(damage(path.read_text()))
+    with caplog.at_level(logging.WARNING):
+        done = load_finished(tmp_path, cases)
+    assert c.key not in done
+    assert len(caplog.records) == 1 and "recomputed" in caplog.text and path.name in caplog.text
+
+
+def test_strict_json_writes_nan_as_null(tmp_path):
+    path = write_json_atomic(tmp_path / "s.json", {"a": float("nan"), "b": [1.0, float("inf")], "c": np.float64(2)})
+
+    def refuse(name):
+        raise ValueError(name)
+    assert json.loads(path.read_text(), parse_constant=refuse) == {"a": None, "b": [1.0, None], "c": 2.0}
+
+
+def test_case_record_of_another_case_is_not_reused(tmp_path):
+    cases, c, path = _finished(tmp_path)
+    key = next(x.key for x in cases if x.key != c.key)
+    other = Case(**{**c.__dict__, "key": key})
+    (tmp_path / "cases" / f"{key}.json").write_text(path.read_text())  # a copy under another name
+    assert key not in load_finished(tmp_path, [other])
