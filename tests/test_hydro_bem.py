@@ -163,10 +163,13 @@ def test_bad_meshes_are_refused(tmp_path):
         "hole below the waterline": dict(faces_override=[f for i, f in enumerate(faces) if i != below[0]]),
         "inward normals": dict(faces_override=[list(reversed(f)) for f in faces]),
         "above the free surface": dict(vertices_override=verts + np.array([0.0, 0.0, 2.0])),
+        # issue 22: every 7th panel reversed kept a positive total volume (29 % short) and was solved
+        "oriented against a neighbour": dict(faces_override=[list(reversed(f)) if i % 7 == 0 else list(f)
+                                                             for i, f in enumerate(faces)]),
     }
     for needle, kw in cases.items():
         path = bem.write_gdf(mesh, tmp_path / "bad.gdf", **kw)
-        with pytest.raises(HydrodynamicsError, match=needle.split()[0]):
+        with pytest.raises(HydrodynamicsError, match=needle):
             bem.check_immersed_mesh(bem.load_user_mesh(path))
     # Two capped cylinders stacked: the lower one's top disk and the upper one's bottom disk
     # overlap at z = −15 m (the junction must be an annulus).

@@ -320,7 +320,7 @@ def run(
     from .results.job import STEPS, run_job
 
     cfg = _load(config, set_)
-    check_output_folder(out_dir)  # before any computation
+    check_output_folder(out_dir, "run")  # before any computation
     with _step_progress("semisub run", STEPS) as step:
         summary = run_job(cfg, out_dir, step, figures=not no_figures)
     claims = summary["run"]["claims"]
@@ -350,7 +350,7 @@ def hydro(
     from .results.plots import plot_coefficients
 
     cfg = _load(config, set_)
-    check_output_folder(out_dir)  # before any computation
+    check_output_folder(out_dir, "hydro")  # before any computation
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
@@ -371,7 +371,7 @@ def hydro(
             "frequencies": int(hc.bem_frequencies[2]), "omega_min": lo, "omega_max": hi,
             "from_cache": res.from_cache, "cache": str(res.cache_path), "symmetry": symmetry_defect(res.dataset),
             "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres}
-    with atomic_directory(out_dir) as stage:
+    with atomic_directory(out_dir, "hydro") as stage:
         write_bem_dataset(res.dataset, stage / "hydro.nc")
         figs = plot_coefficients(bem_h, stage / "figures", other=fitted, centres=centres)
         write_json_atomic(stage / "summary.json", {"mesh": info, "table": rows})
@@ -409,12 +409,12 @@ def evaluate(
     from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     cfg = _load(config, set_)
-    check_output_folder(out_dir)  # before any computation
+    check_output_folder(out_dir, "evaluate")  # before any computation
     from .evaluate import STAGES
 
     with _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = run_evaluation(cfg, step)
-    with atomic_directory(out_dir) as stage:
+    with atomic_directory(out_dir, "evaluate") as stage:
         ds = evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json")))
         write_netcdf_atomic(ds, stage / "evaluation.nc", dataset_encoding(ds))
         figs = evaluation_figures(e, stage / "figures")
@@ -445,18 +445,33 @@ def sweep(
     json_: JsonOpt = False,
 ) -> None:
     """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
-    import json as _j
-
-    from .fileio import MARKER, write_json_atomic, write_netcdf_atomic, write_text_atomic
-    from .results.dataset import dataset_encoding
-    from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
-    from .sweep import plan, run_sweep
+    from .fileio import MARKER, release_output
+    from .sweep import plan
 
     cfg = _load(config, set_)
-    check_output_folder(out_dir)  # before any computation
+    if scheduler:
+        from .sweep import check_scheduler_address
+
+        check_scheduler_address(scheduler)
+    check_output_folder(out_dir, "sweep")  # before any computation
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / MARKER).write_text("written by semisub sweep; cases/ is reused by the next run\n", encoding="utf-8")
+    try:
+        _sweep_in(cfg, out_dir, cases, scheduler, workers, json_)
+    finally:
+        release_output(out_dir)
+
+
+def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
+    """The sweep's work once its folder is checked and locked."""
+    import json as _j
+
+    from .fileio import write_json_atomic, write_netcdf_atomic, write_text_atomic
+    from .results.dataset import dataset_encoding
+    from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+    from .sweep import run_sweep
+
     try:
         with _case_progress("semisub sweep", len(cases)) as tick:
             run = run_sweep(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
@@ -544,7 +559,7 @@ def export(
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
     cfg = _load(config, set_)
-    check_output_folder(out_dir)
+    check_output_folder(out_dir, "export")
     with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
         step("design")
         d = design_segment(segment_model(cfg))
@@ -557,7 +572,7 @@ def export(
                                           order=cfg.evaluation.radiation_order)
         e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
         step("writing")
-        with atomic_directory(out_dir) as stage:
+        with atomic_directory(out_dir, "export") as stage:
             path = write_export(e, stage, fmt, _j.dumps(cfg.model_dump(mode="json")))
     out.print(f"wrote {out_dir / path.name}: plant ({e.plant.a.shape[0]} states), controller "
               f"({e.controller.a.shape[0]} states, T = {e.time_step} s), gains"

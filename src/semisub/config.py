@@ -129,7 +129,23 @@ class HydrodynamicsConfig(_Section):
         if self.source in ("file", "wamit") and not self.file:
             raise ValueError(f"hydrodynamics.file is required when hydrodynamics.source = '{self.source}'"
                              + (" (the path without .1/.3/.hst)" if self.source == "wamit" else ""))
+        ignored = [k for k, used in IGNORED_BY_SOURCE.items()
+                   if getattr(self, k) != type(self).model_fields[k].default and self.source not in used]
+        if ignored:
+            k = ignored[0]
+            raise ValueError(f"hydrodynamics.{k} is not allowed with hydrodynamics.source = '{self.source}': that "
+                             f"source ignores it (it is read with source {' or '.join(map(repr, IGNORED_BY_SOURCE[k]))}); "
+                             "remove it or change the source")
         return self
+
+
+IGNORED_BY_SOURCE = {
+    "file": ("file", "wamit"),
+    "wamit_length": ("wamit",),
+    "hydrostatics_include_weight": ("file", "wamit"),
+}
+"""Keys of [hydrodynamics] that only some sources read: set with another source, they are refused
+(a key silently ignored is a number the user believes is in the model)."""
 
 
 class PlatformConfig(_Section):
@@ -189,6 +205,9 @@ class ColumnConfig(_Section):
     def _base(self) -> "ColumnConfig":
         if self.lower_height > 0 and self.lower_diameter is None:
             raise ValueError("platform.columns: lower_diameter is required with lower_height > 0")
+        if self.lower_diameter is not None and self.lower_height == 0:
+            raise ValueError(f"platform.columns lower_diameter = {self.lower_diameter} is not allowed without "
+                             "lower_height > 0: a base column needs its height (it would be ignored)")
         if self.lower_diameter is not None and self.lower_diameter < self.upper_diameter:
             raise ValueError(f"platform.columns lower_diameter = {self.lower_diameter} is not allowed: must not be "
                              f"less than upper_diameter = {self.upper_diameter} (a base column under an upper one)")
@@ -556,6 +575,8 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         if shape not in ((6,), (6, 6)):
             out.append(f"platform.mooring_stiffness has shape {shape}: give six diagonal values (surge … yaw) or a "
                        "6×6 matrix [N/m, N, N·m/rad]")
+        else:
+            out += mooring_problems(k)
     dofs = _model_dofs(cfg)
     for key, names in (("observer.sensors", cfg.observer.sensors), ("control.actuators", cfg.control.actuators)):
         out += dof_name_problems(key, names, dofs)
@@ -593,12 +614,57 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         out.append(f"sweep.hs = {list(sw.hs)} / sweep.tp = {list(sw.tp)} are not allowed: must be > 0 (m, s)")
     if sw.scatter_file and (sw.hs or sw.tp or sw.probability):
         out.append("sweep.scatter_file is not allowed together with sweep.hs/tp/probability: give one of them")
+    if not sw.seeds or not sw.strategies:
+        out.append(f"sweep.{'seeds' if not sw.seeds else 'strategies'} = [] is not allowed: give at least one "
+                   + ("seed" if not sw.seeds else "strategy besides the uncontrolled reference"))
+    bad_seed = [x for x in sw.seeds if not 0 <= x <= 2**63 - 1]
+    if bad_seed:
+        out.append(f"sweep.seeds contains {bad_seed[0]}: seeds are integers 0 … 2⁶³ − 1")
+    dw = (ev.truth_frequency_range[1] - ev.truth_frequency_range[0]) / ev.truth_components  # the bins of the truth sea
+    record = sw.time_domain_duration if sw.time_domain_duration is not None else 2 * math.pi / dw if dw > 0 else 0.0
+    key = "sweep.time_domain_duration" if sw.time_domain_duration is not None else \
+        "sweep.time_domain_duration (unset: one difference period 2π/Δω of the truth sea)"
+    if sw.time_domain != () and record / ev.time_step > MAX_STEPS:
+        out.append(f"{key} = {record:.6g} s is not allowed: {record / ev.time_step:.3g} samples of evaluation.time_step "
+                   f"= {ev.time_step} s, at most {MAX_STEPS:.0e} (the record would need "
+                   f"{record / ev.time_step * 8 * 60 / 2**30:.3g} GiB or more)")
+    elif sw.time_domain != () and record < MIN_STEPS * ev.time_step:
+        out.append(f"{key} = {record:.6g} s is not allowed: a time-domain check needs at least {MIN_STEPS} samples of "
+                   f"evaluation.time_step = {ev.time_step} s (≥ {MIN_STEPS * ev.time_step:g} s)")
     if len(set(sw.seeds)) != len(sw.seeds) or len(set(sw.strategies)) != len(sw.strategies):
         out.append(f"sweep.seeds {list(sw.seeds)} / sweep.strategies {list(sw.strategies)} list an entry twice")
     for o in ev.segment_overrides:
         if o.segment not in segs:
             out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
     return out
+
+
+MOORING_SYMMETRY = 1e-3
+"""Largest |K − Kᵀ| / max |K| a mooring stiffness may have (a linearised mooring is symmetric)."""
+
+
+def mooring_problems(k) -> list[str]:
+    """A mooring stiffness (six diagonal values or 6×6) must be symmetric and positive semi-definite: a
+    negative eigenvalue is a mooring that pushes the platform away (not a mooring)."""
+    m = [[float(v) for v in row] for row in k] if not all(isinstance(v, (int, float)) for v in k) else \
+        [[float(k[i]) if i == j else 0.0 for j in range(6)] for i in range(6)]
+    import numpy as np
+
+    a = np.array(m)
+    scale = float(np.abs(a).max())
+    if scale == 0.0:
+        return []
+    asym = float(np.abs(a - a.T).max()) / scale
+    if asym > MOORING_SYMMETRY:
+        i, j = np.unravel_index(int(np.argmax(np.abs(a - a.T))), a.shape)
+        return [f"platform.mooring_stiffness is not allowed: it is not symmetric (K[{i}][{j}] = {a[i, j]:.6g}, "
+                f"K[{j}][{i}] = {a[j, i]:.6g}; |K − Kᵀ| / max|K| = {asym:.2g} > {MOORING_SYMMETRY:g})"]
+    lam, vec = np.linalg.eigh(0.5 * (a + a.T))
+    if lam[0] < -1e-9 * scale:
+        dof = RIGID_DOFS[int(np.argmax(np.abs(vec[:, 0])))]
+        return [f"platform.mooring_stiffness is not allowed: it is not positive semi-definite (eigenvalue "
+                f"{lam[0]:.6g}, mostly {dof}): a mooring restores, it does not push the platform away"]
+    return []
 
 
 PlatformConfig.model_rebuild()
@@ -735,9 +801,29 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(p)!r} is not valid TOML: {str(exc).splitlines()[0]}") from None
 
 
+PATH_KEYS = (("hydrodynamics", "file"), ("hydrodynamics", "bem_mesh_file"), ("hydrodynamics", "bem_cache_dir"),
+             ("sweep", "scatter_file"))
+"""The keys that name a file or folder: relative paths in a configuration file are relative to that
+file's folder (as ``include`` paths are in any tool); in ``--set`` they are relative to the working
+directory, where the command is typed."""
+
+
+def _resolve_paths(raw: dict[str, Any], folder: Path) -> dict[str, Any]:
+    data = copy.deepcopy(raw)
+    for section, key in PATH_KEYS:
+        node = data.get(section)
+        if isinstance(node, dict) and isinstance(node.get(key), str) and node[key]:
+            p = Path(node[key]).expanduser()
+            node[key] = str(p if p.is_absolute() else (folder / p).resolve())
+    return data
+
+
 def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> Config:
-    """Read, override and validate a configuration (defaults when ``path`` is None)."""
-    raw = read_toml(path) if path is not None else {}
+    """Read, override and validate a configuration (defaults when ``path`` is None).
+
+    Relative paths in the file (:data:`PATH_KEYS`) are taken relative to the file's folder.
+    """
+    raw = _resolve_paths(read_toml(path), Path(path).resolve().parent) if path is not None else {}
     return config_from_dict(apply_overrides(raw, list(overrides or [])))
 
 

@@ -78,9 +78,16 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
-    """Write UTF-8 text atomically."""
+    """Write UTF-8 text atomically (a full disk is one :class:`OutputError` line)."""
+    data = text.encode("utf-8")
+    check_free_space(path, len(data))
     with atomic_path(path) as tmp:
-        tmp.write_text(text, encoding="utf-8")
+        try:
+            tmp.write_bytes(data)
+        except OSError as exc:
+            from .errors import OutputError
+
+            raise OutputError(f"{str(path)!r} cannot be written: {exc.strerror or exc}") from None
     return Path(path)
 
 
@@ -105,11 +112,35 @@ def write_json_atomic(path: str | os.PathLike, obj: Any) -> Path:
     return write_text_atomic(path, json.dumps(strict_json(obj), indent=2, ensure_ascii=False, allow_nan=False) + "\n")
 
 
+SPACE_MARGIN = 16 * 2**20
+"""[bytes] Free space kept beyond an output's estimated size."""
+
+
+def check_free_space(path: str | os.PathLike, size: float) -> None:
+    """Refuse, before writing, an output of ``size`` bytes that the disk under ``path`` cannot hold:
+    HDF5 on a full disk may crash the process instead of raising."""
+    from .errors import OutputError
+
+    folder = Path(path).parent
+    while not folder.exists():
+        folder = folder.parent
+    free = shutil.disk_usage(folder).free
+    if free < size + SPACE_MARGIN:
+        raise OutputError(f"{str(path)!r} cannot be written: it needs about {size / 2**20:.1f} MiB and "
+                          f"{free / 2**20:.1f} MiB are free on that disk; free some space or choose another --out")
+
+
 def write_netcdf_atomic(ds: Any, path: str | os.PathLike, encoding: dict | None = None) -> Path:
     """Write an xarray Dataset to NetCDF (h5netcdf engine) atomically, with ``encoding`` (per
-    variable: compression, dtype)."""
+    variable: compression, dtype), after checking the disk holds its uncompressed size."""
+    check_free_space(path, float(ds.nbytes))
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+        try:
+            ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+        except OSError as exc:
+            from .errors import OutputError
+
+            raise OutputError(f"{str(path)!r} cannot be written: {exc.strerror or exc}") from None
     return Path(path)
 
 
@@ -120,8 +151,13 @@ def write_figure_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Pat
     return Path(path)
 
 
-def check_output_folder(path: str | os.PathLike) -> Path:
-    """Refuse, before any computation, an output folder that cannot be written or replaced.
+def check_output_folder(path: str | os.PathLike, command: str | None = None) -> Path:
+    """Refuse, before any computation, an output folder that cannot be written or replaced, and lock it.
+
+    One folder rule for every command: a folder is replaced (or, by ``sweep``, added to) only by the
+    command that wrote it (:func:`folder_owner`); a second process writing the same folder is refused
+    (:func:`lock_output`).  ``command``: the writing command (``run``, ``hydro``, ``evaluate``,
+    ``export``, ``sweep``); None: any command but ``sweep``.
 
     Raises
     ------
@@ -130,6 +166,100 @@ def check_output_folder(path: str | os.PathLike) -> Path:
     from .errors import OutputError
 
     dest = Path(path)
+    _check_folder(dest)
+    owner = folder_owner(dest) if dest.is_dir() else None
+    command = command or "run"
+    if owner is not None and owner != command and not (owner == "unknown" and command != "sweep"):
+        what = ("a `semisub sweep` folder: its cases/ are the resumable work of the sweep" if owner == "sweep"
+                else "the output of an earlier semisub command" if owner == "unknown"
+                else f"the output of `semisub {owner}`")
+        raise OutputError(f"--out {str(dest)!r} is not allowed: it holds {what}, which `semisub {command}` would "
+                          "replace; choose another folder (or remove that one first)")
+    lock_output(dest)
+    return dest
+
+
+def folder_owner(folder: Path) -> str | None:
+    """The command that wrote ``folder`` (from its :data:`MARKER`; an older folder by what it holds:
+    ``sweep`` or ``unknown``), or None for an empty folder."""
+    marker = folder / MARKER
+    if marker.is_file():
+        words = marker.read_text(encoding="utf-8", errors="replace").split()
+        if len(words) >= 3 and words[:2] == ["written", "by"] and words[2] == "semisub" and len(words) > 3 \
+                and words[3].rstrip(";:,") in COMMANDS:
+            return words[3].rstrip(";:,")
+    if (folder / "cases").is_dir() or (folder / "sweep.nc").is_file():
+        return "sweep"
+    if folder.is_dir() and any(folder.iterdir()):
+        return "unknown"  # a semisub folder of a version before the command was recorded
+    return None
+
+
+COMMANDS = ("run", "hydro", "evaluate", "export", "sweep")
+_LOCKS: dict[str, int] = {}
+
+
+def lock_output(dest: Path) -> None:
+    """Hold an exclusive lock on ``dest`` for the rest of this process (``.NAME.lock`` beside it);
+    a second process asking for the same folder is refused in one line."""
+    import fcntl
+
+    from .errors import OutputError
+
+    key = str(dest.resolve())
+    if key in _LOCKS:
+        return
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    lock = dest.parent / f".{dest.name}.lock"
+    while True:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666 & ~_umask())
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            holder = lock.read_text(errors="replace").strip() if lock.is_file() else "?"
+            raise OutputError(f"--out {str(dest)!r} is not allowed: another semisub process ({holder}) is writing it; "
+                              "wait for it or choose another folder") from None
+        try:
+            same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)  # the holder removed the file while we opened it: lock the new one
+    os.ftruncate(fd, 0)
+    os.write(fd, f"pid {os.getpid()}".encode())
+    _LOCKS[key] = fd
+    if len(_LOCKS) == 1:
+        import atexit
+
+        atexit.register(_release_all)
+
+
+def release_output(dest: Path) -> None:
+    """Give up this process's lock on ``dest`` (its lock file removed); nothing if it holds none."""
+    key = str(Path(dest).resolve())
+    fd = _LOCKS.pop(key, None)
+    if fd is None:
+        return
+    try:
+        lock = Path(key).parent / f".{Path(key).name}.lock"
+        if lock.is_file() and os.stat(lock).st_ino == os.fstat(fd).st_ino:
+            lock.unlink()
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _release_all() -> None:
+    for key in list(_LOCKS):
+        release_output(Path(key))
+
+
+def _check_folder(dest: Path) -> None:
+    from .errors import OutputError
+
     if dest.exists() and not dest.is_dir():
         raise OutputError(f"--out {str(dest)!r} is not allowed: it exists and is not a folder")
     parent = dest.parent
@@ -141,7 +271,6 @@ def check_output_folder(path: str | os.PathLike) -> Path:
         raise OutputError(
             f"--out {str(dest)!r} is not allowed: it holds files semisub did not write, and the whole "
             "folder is replaced: choose a new or empty folder")
-    return dest
 
 
 MARKER = ".semisub"
@@ -158,7 +287,7 @@ def written_by_semisub(folder: Path) -> bool:
 
 
 @contextmanager
-def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
+def atomic_directory(path: str | os.PathLike, command: str = "run") -> Iterator[Path]:
     """Build a directory in a hidden sibling, then swap it for ``path`` as a whole.
 
     The old folder (if any) is renamed aside, the new one renamed into place, and only then is
@@ -166,14 +295,14 @@ def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
     old folder contains (read-only entries included).  On failure or interrupt nothing under
     ``path`` changes; staging left by a killed run is removed by the next one.
     """
-    dest = check_output_folder(path)
+    dest = check_output_folder(path, command)
     dest.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_staging(dest)
     staging = Path(tempfile.mkdtemp(prefix=_prefix(dest), suffix=".part", dir=dest.parent))
     try:
         yield staging
-        (staging / MARKER).write_text("written by semisub; the next run replaces this folder as a whole\n",
-                                      encoding="utf-8")
+        (staging / MARKER).write_text(f"written by semisub {command}; the next `semisub {command}` into it replaces "
+                                      "this folder as a whole\n", encoding="utf-8")
         os.chmod(staging, 0o777 & ~_umask())
         old = None
         if dest.exists() and any(dest.iterdir()):
@@ -194,6 +323,7 @@ def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
             shutil.rmtree(old, onerror=_make_writable_and_retry)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+        release_output(dest)
 
 
 def _make_writable_and_retry(func, path, _exc) -> None:

@@ -104,6 +104,17 @@ def build_mesh(cfg: HydrodynamicsConfig, platform: PlatformConfig):
     return bem.hull_mesh(build_geometry(platform), cfg.bem_panel_size)
 
 
+def _wetted_area(cfg: HydrodynamicsConfig, platform: PlatformConfig) -> float:
+    """Wetted area of the generated hull, with its lid if any [m²] (to estimate the panel count)."""
+    cols = [(c.upper_diameter, c.upper_draft, c.lower_diameter or 0.0, c.lower_height) for c in platform.columns] or \
+        [(platform.upper_diameter, platform.upper_draft, platform.lower_diameter, platform.lower_height)]
+    area = 0.0
+    for du, d, dl, h in cols:
+        area += np.pi * du * d + np.pi * dl * h + np.pi / 4 * max(dl, du) ** 2 + np.pi / 4 * max(dl**2 - du**2, 0.0)
+        area += np.pi / 4 * du**2 if cfg.bem_lid else 0.0
+    return float(area)
+
+
 @keyed(**BEM_KEYS)
 def build_lid(cfg: HydrodynamicsConfig, platform: PlatformConfig, mesh):
     """The lid on the interior waterplane (``hydrodynamics.bem_lid``) of the hull ``build_mesh``
@@ -138,7 +149,13 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None,
 
     from .hydro import bem
 
+    if not cfg.bem_mesh_file:  # the cost before the mesh is even generated (a fine one takes minutes)
+        bem.check_bem_cost(int(_wetted_area(cfg, platform) / cfg.bem_panel_size**2), cfg.bem_frequencies[2])
     mesh = build_mesh(cfg, platform)
+    deepest = -float(bem._faces_of(mesh)[0][:, 2].min())
+    if deepest >= cfg.water_depth:
+        raise ConfigError(f"hydrodynamics.water_depth = {cfg.water_depth:g} m is not allowed for this hull: its draft "
+                          f"is {deepest:.4g} m, so it would reach the seabed; the water must be deeper than the draft")
     grid = bem.frequency_grid(*cfg.bem_frequencies)
     cache = Path(cfg.bem_cache_dir) if cfg.bem_cache_dir else bem.default_cache_dir()
     if cache.exists() and not cache.is_dir():  # refused before the solve, not after it
@@ -369,6 +386,7 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
             part = build_partition(cfg.sea, spec)
     except FloatingPointError as exc:
         raise _overflow(segment or cfg.sea.segment, exc) from None
+    check_buckling(cfg, beam)
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)  # a BEM solver keeps its own rules
     try:
         with np.errstate(over="raise", invalid="raise"):
@@ -383,5 +401,59 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
             basis = modal_basis(ss)
     except FloatingPointError as exc:
         raise _overflow(segment or cfg.sea.segment, exc) from None
+    check_open_loop_stability(basis, eom, omega)
     return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,
                         settings if settings is not None else cfg.case_settings())
+
+
+def critical_load_factor(cfg: Config, beam: BeamModel) -> float | None:
+    """λ_cr: the factor on the superstructure's own weight (and tip body) at which it buckles, from
+    the clamped stiffness with and without the weight's geometric stiffness, ``(K_E + λ K_G) φ = 0``;
+    None with gravity off (no axial load) or no compressive load."""
+    from scipy import linalg
+
+    if not cfg.superstructure.gravity:
+        return None
+    elastic = build_beam(cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(
+        update={"gravity": False})})).stiffness
+    kg = beam.stiffness - elastic
+    mu = linalg.eigh(-0.5 * (kg + kg.T), 0.5 * (elastic + elastic.T), eigvals_only=True)
+    return float(1.0 / mu.max()) if mu.max() > 0 else None
+
+
+def check_buckling(cfg: Config, beam: BeamModel) -> None:
+    """Refuse a superstructure that buckles under its weight (λ_cr ≤ 1), with the critical load beside
+    the applied one; it would otherwise show as a "0.00000 Hz" mode."""
+    lam = critical_load_factor(cfg, beam)
+    if lam is not None and lam <= 1.0:
+        raise ModelError(f"superstructure buckles under its own weight: the critical load is {lam:.3g} × the applied "
+                         f"weight ({beam.total_mass * cfg.hydrodynamics.gravity:.4g} N with the tip body); it must exceed "
+                         "1: stiffen the tower (superstructure.youngs_modulus, sections) or lighten superstructure.tip_mass")
+
+
+STABILITY_TOLERANCE = 1e-7
+"""Re λ above this share of max |λ| is an unstable open-loop mode (an unmoored DOF's λ = 0 is not)."""
+
+
+def check_open_loop_stability(basis: ModalBasis, eom: EquationsOfMotion, omega: float) -> None:
+    """Refuse an open-loop model with a growing mode, naming it: a statically unstable platform (a
+    negative restoring eigenvalue), or negative damping in the data; the design would otherwise
+    blame its own targets."""
+    lam = basis.eigenvalues
+    scale = float(np.abs(lam).max()) or 1.0
+    bad = [m for m in basis.modes if m.eigenvalue.real > STABILITY_TOLERANCE * scale]
+    if not bad:
+        return
+    m = max(bad, key=lambda x: x.eigenvalue.real)
+    what = f"{m.mode_class} {m.number}" + (f" (mostly {m.dominant_dof})" if m.dominant_dof else "")
+    n = eom.n_rigid
+    k = eom.stiffness[:n, :n]
+    kl = np.linalg.eigvals(0.5 * (k + k.T)).real if n else np.array([])
+    if m.kind == "real" and kl.size and kl.min() < 0:
+        j = int(np.argmin(kl))
+        raise ModelError(f"the platform is statically unstable: open-loop mode {what} grows (λ = {m.eigenvalue.real:+.4g} "
+                         f"1/s at ω = {omega:.4g} rad/s); its restoring matrix has the eigenvalue {kl[j]:.4g} < 0 "
+                         "(the weight's overturning moment exceeds the waterplane's and mooring's restoring): check "
+                         "platform.center_of_mass, the hydrostatic data and the mooring")
+    raise ModelError(f"the open-loop model is unstable: mode {what} grows (λ = {m.eigenvalue:.4g} 1/s at ω = {omega:.4g} "
+                     "rad/s): check the damping (negative radiation damping in the data?) and the stiffness")

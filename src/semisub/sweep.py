@@ -488,13 +488,29 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
         results[case.key] = res
         say(len(results), len(todo) + reused, reused)
 
+    if len(todo) > MAX_CASES:
+        raise ConfigError(f"the sweep has {len(todo)} cases to compute ({len(scatter.states())} sea states × "
+                          f"{len(set(c.strategy for c in cases))} strategies, seeds): at most {MAX_CASES} in one run; "
+                          "coarsen the scatter diagram, drop bins of negligible probability or split the site")
     if todo:
+        import logging
+        import os
+
+        n_workers = workers or cfg.sweep.workers
+        cores = os.cpu_count() or 1
+        if not scheduler and n_workers > cores:
+            logging.getLogger(__name__).warning("%d workers asked on %d cores: %d workers (more would only compete "
+                                                "for the cores and the memory)", n_workers, cores, cores)
+            n_workers = cores
+        logging.getLogger(__name__).info("%d cases (%d distinct, %d to compute) on %s", len(cases),
+                                         len(todo) + reused, len(todo),
+                                         scheduler or f"{n_workers} local worker(s)")
         # the configuration's own sea state is checked (and its truth sea built) before any worker starts
         _check_states(cfg, scatter)
         if scheduler:
             _run_dask(scheduler, cfg_json, todo, finish, cfg.sweep.scheduler_timeout)
         else:
-            _run_local(workers or cfg.sweep.workers, cfg_json, todo, finish)
+            _run_local(n_workers, cfg_json, todo, finish)
     return SweepRun(scatter, cases, results, len(todo), reused, time.perf_counter() - t0)
 
 
@@ -543,12 +559,48 @@ def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
 
 
 def _quiet_worker() -> None:
-    """Workers print nothing (the parent reports progress); Ctrl-C is the parent's to handle."""
+    """Workers print nothing (the parent reports progress); Ctrl-C is the parent's to handle; a worker
+    ends when its parent does, however the parent died (``kill -9`` included: Linux's parent-death
+    signal), so a killed sweep leaves no workers behind."""
     import logging
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent()
     logging.getLogger("capytaine").setLevel(logging.ERROR)
+
+
+def _die_with_parent() -> None:
+    import os
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):  # pragma: no cover - another libc
+            pass
+    if os.getppid() == 1:  # the parent died before the signal was armed
+        os._exit(1)
+
+
+MAX_CASES = 20_000
+"""Most cases one sweep computes (a 100 × 100 scatter diagram with two strategies)."""
+SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+"""Dask's communication protocols (``tcp://host:8786``); ``http://`` is a dashboard, not a scheduler."""
+
+
+def check_scheduler_address(address: str) -> None:
+    """Refuse, before connecting, an address that cannot be a Dask scheduler's."""
+    import re
+
+    m = re.fullmatch(r"(?:(?P<scheme>[a-z]+)://)?(?P<host>[^\s:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d{1,5})/?", address)
+    if m is None or (m["scheme"] or "tcp") not in SCHEMES or not 0 < int(m["port"]) < 65536:
+        hint = " (http:// is the dashboard's address, not the scheduler's)" if address.startswith("http") else ""
+        raise ConfigError(f"--scheduler {address!r} is not allowed{hint}: give a Dask scheduler's address, "
+                          "tcp://host:port (e.g. tcp://127.0.0.1:8786)")
 
 
 def _run_dask(address: str, cfg_json: str, todo: list[Case], finish, timeout: float = 10.0) -> None:
@@ -556,10 +608,14 @@ def _run_dask(address: str, cfg_json: str, todo: list[Case], finish, timeout: fl
         from dask.distributed import Client, as_completed
     except ImportError:  # pragma: no cover - the README's commands install it
         raise ConfigError("--scheduler needs dask.distributed: pip install -e \".[dask]\"") from None
+    check_scheduler_address(address)
     try:
         client = Client(address, timeout=f"{timeout:g}s")
     except (OSError, TimeoutError) as exc:
-        raise ConfigError(f"--scheduler {address!r} cannot be reached: {exc}") from None
+        raise ConfigError(f"--scheduler {address!r} cannot be reached: {str(exc).splitlines()[0][:160]}") from None
+    except Exception as exc:  # noqa: BLE001 - a server that is not a Dask scheduler answers anything
+        raise ConfigError(f"--scheduler {address!r} did not answer as a Dask scheduler ({type(exc).__name__}): "
+                          "check the address and port") from None
     try:
         futures = {client.submit(run_case, cfg_json, asdict(c), pure=False, key=f"semisub-case-{c.key}"): c
                    for c in todo}

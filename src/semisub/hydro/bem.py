@@ -281,8 +281,9 @@ class MeshReport:
 def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshReport:
     """Refuse meshes Capytaine would get wrong, with a one-line reason.
 
-    Checks: no vertex above the free surface z = 0; no boundary edge below it (a hole); no
-    duplicated or zero-area panel; positive displaced volume ``∫ z n_z dS`` (outward normals).
+    Checks: no vertex above the free surface z = 0; no boundary edge below it (a hole: not
+    watertight); no duplicated or zero-area panel; every panel oriented like its neighbours (each
+    shared edge traversed once each way); positive displaced volume ``∫ z n_z dS`` (outward normals).
 
     Parameters
     ----------
@@ -308,6 +309,8 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
     ids = {tuple(k): i for i, k in enumerate(key)}
     canon = np.array([ids[tuple(k)] for k in key])
     edges: dict[tuple[int, int], int] = {}
+    directed: dict[tuple[int, int], int] = {}
+    against: list[int] = []  # panels traversing a shared edge the way their neighbour does
     centres = []
     areas = []
     normals = []
@@ -330,6 +333,9 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
             if u != v:
                 e = (min(u, v), max(u, v))
                 edges[e] = edges.get(e, 0) + 1
+                if (u, v) in directed:
+                    against.append(len(areas) - 1)
+                directed[(u, v)] = len(areas) - 1
     cen = np.round(np.array(centres) / (1e-4 * scale)).astype(np.int64)
     if len({tuple(c) for c in cen}) != len(cen):
         raise HydrodynamicsError(f"{label} has duplicated or overlapping panels (same centre)")
@@ -346,6 +352,11 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
                 f"{label} has an edge shared by {count} panels near {verts[u].round(3).tolist()}: "
                 "overlapping or stacked panels"
             )
+    if against:
+        where = np.array(centres)[against[0]].round(3).tolist()
+        raise HydrodynamicsError(
+            f"{label} has {len(set(against))} panel(s) oriented against a neighbour (normals not consistent over "
+            f"the immersed surface; first near {where}): reorder their vertices so every normal points out")
     areas_a = np.array(areas)
     normals_a = np.array(normals)
     _check_overlaps(verts, faces, np.array(centres), normals_a, areas_a, label, tol * scale)
@@ -556,6 +567,43 @@ def default_cache_dir() -> Path:
     return Path(base) / "semisub" / "bem"
 
 
+BEM_BYTES_PER_PANEL2 = 48
+"""[bytes] Dense BEM memory per panel pair: the complex S and D matrices and a factorisation."""
+ANNOUNCE_PANELS = 3000
+"""Panels (hull and lid) above which the solve's size is said before it starts."""
+
+
+def physical_memory() -> float:
+    """Total physical memory [bytes] (the machine's, not the free share)."""
+    try:
+        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return float("inf")
+
+
+def check_bem_cost(panels: int, frequencies: int) -> None:
+    """Refuse a solve whose dense matrices cannot fit in memory, and say the size of a large one, before it
+    starts (a 0.5 m panel size on the Table 5.1 hull is 62,130 panels, ~185 GB)."""
+    need = BEM_BYTES_PER_PANEL2 * float(panels) ** 2
+    ram = physical_memory()
+    if need > 0.8 * ram:
+        raise HydrodynamicsError(
+            f"bem_panel_size gives {panels} panels (hull and lid), whose BEM needs about {need / 2**30:.3g} GiB; "
+            f"this machine has {ram / 2**30:.3g} GiB: use larger panels (memory grows as 1/size⁴)")
+    if panels > ANNOUNCE_PANELS:
+        LOG.warning("BEM: %d panels (hull and lid), about %.2g GiB, %d frequencies: the solve takes a while "
+                    "(cached afterwards)", panels, need / 2**30, frequencies)
+
+
+def _writable_folder(folder: Path) -> bool:
+    """``folder`` exists (created if need be) and a file can be made in it."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return os.access(folder, os.W_OK | os.X_OK)
+
+
 def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float, g: float,
                      rotation_center, mass: float | None = None, cache_dir: Path | None = None,
                      lid=None, progress: Progress | None = None, solve: bool = True) -> BemResult | None:
@@ -571,6 +619,10 @@ def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float
             return BemResult(cached, key, path, True, report)
     if not solve:
         return None
+    check_bem_cost(report.faces + (0 if lid is None else len(_faces_of(lid)[1])), len(omegas))
+    if path is not None and not _writable_folder(path.parent):
+        LOG.warning("BEM cache %s is not writable: solving anyway, the result is kept in memory only", path.parent)
+        path = None
     ds = solve_bem(mesh, omegas, water_depth=water_depth, rho=rho, g=g,
                    rotation_center=rotation_center, mass=mass, lid=lid, progress=progress)
     ds.attrs["semisub_cache_key"] = key
