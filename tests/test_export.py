@@ -62,8 +62,7 @@ def _mat_system(mat: dict, name: str):
     s = mat[name]
     dt = float(s["dt"])
     return control.ss(np.atleast_2d(s["A"]), np.atleast_2d(s["B"]), np.atleast_2d(s["C"]), np.atleast_2d(s["D"]),
-                      dt if dt else 0, inputs=[str(x).strip() for x in s["inputs"]],
-                      outputs=[str(x).strip() for x in s["outputs"]], name=name)
+                      dt if dt else 0, inputs=list(s["inputs"]), outputs=list(s["outputs"]), name=name)
 
 
 def _closed_loop_eigenvalues(plant, ctrl) -> np.ndarray:
@@ -106,6 +105,9 @@ def test_continuous_controller_gives_the_designs_closed_loop_and_observer_eigenv
 
 def test_controller_closed_on_the_plant_from_the_mat_file(exported):
     mat = io.loadmat(exported / "mat" / "export.mat", simplify_cells=True)
+    # signal names are a cell array of strings, each as written (issue 22: a blank-padded char matrix)
+    names = mat["plant"]["inputs"]
+    assert all(isinstance(n, str) and n == n.strip() for n in names) and len(set(map(len, names))) > 1
     ev = _closed_loop_eigenvalues(_mat_system(mat, "plant_discrete"), _mat_system(mat, "controller"))
     ref = np.asarray(mat["closed_loop_eigenvalues"]).ravel()
     assert _match(ev, ref) < 1e-8

@@ -406,6 +406,7 @@ def evaluate(
     from .evaluate import evaluate as run_evaluation
     from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
     from .results.dataset import dataset_encoding
+    from .pipeline import provenance_attrs
     from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     cfg = _load(config, set_)
@@ -416,6 +417,7 @@ def evaluate(
         e = run_evaluation(cfg, step)
     with atomic_directory(out_dir, "evaluate") as stage:
         ds = evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json")))
+        ds.attrs.update(provenance_attrs(cfg))
         write_netcdf_atomic(ds, stage / "evaluation.nc", dataset_encoding(ds))
         figs = evaluation_figures(e, stage / "figures")
         write_json_atomic(stage / "summary.json", e.metrics)
@@ -470,6 +472,7 @@ def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
     from .fileio import write_json_atomic, write_netcdf_atomic, write_text_atomic
     from .results.dataset import dataset_encoding
     from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+    from .pipeline import provenance_attrs
     from .sweep import run_sweep
 
     try:
@@ -481,6 +484,7 @@ def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
                   "command again to resume")
         raise typer.Exit(130) from None
     ds = sweep_dataset(run, _j.dumps(cfg.model_dump(mode="json")), cfg.sweep.wohler_exponent)
+    ds.attrs.update(provenance_attrs(cfg))
     summary = sweep_summary(run, ds)
     write_netcdf_atomic(ds, out_dir / "sweep.nc", dataset_encoding(ds))
     sweep_figures(ds, out_dir / "figures")

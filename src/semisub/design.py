@@ -264,6 +264,12 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
     from .scenario import measurement_noise_rms, sensor_signal_rms
 
     st = model.settings
+    if not st.control.requests:
+        import logging
+
+        logging.getLogger(__name__).warning(
+            "control.modes is empty: no mode is controlled, so the controlled response equals the uncontrolled "
+            "one; list the modes to control (see `semisub modes`)")
     case = resolve_case(model)  # every inconsistency at once, before the noise simulation
     if noise_rms is None:
         if signal_rms is None:

@@ -10,6 +10,7 @@ any error the stage raises about its own parameter (:func:`semisub.errors.keyed`
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path as _Path
 
 import numpy as np
 
@@ -42,9 +43,39 @@ BEAM_KEYS = {**{k: f"superstructure.{k}" for k in ("mass_matrix", "elements", "l
              "bending_stiffness": "superstructure bending stiffness"}
 
 
+def steepness_limit(tp: float) -> float:
+    """The largest sea-state steepness S_p = 2π Hs / (g Tp²) a sea can have before its waves break
+    (DNV-RP-C205 §3.5.5.4): 1/15 for Tp ≤ 8 s, 1/25 for Tp ≥ 15 s, linear between."""
+    return float(np.interp(tp, [8.0, 15.0], [1.0 / 15.0, 1.0 / 25.0]))
+
+
+_STEEP_SAID: set = set()
+
+
+def check_steepness(hs: float, tp: float, g: float = 9.81) -> float:
+    """Say (one log line per sea state) a sea steeper than the breaking limit; return its steepness."""
+    sp = 2 * np.pi * hs / (g * tp**2)
+    limit = steepness_limit(tp)
+    if sp > limit and (hs, tp) not in _STEEP_SAID:
+        import logging
+
+        _STEEP_SAID.add((hs, tp))
+        logging.getLogger(__name__).warning(
+            "the sea Hs = %g m, Tp = %.3g s is steeper than waves can be: S_p = 2πHs/(gTp²) = 1/%.3g beyond the "
+            "breaking limit 1/%.3g (DNV-RP-C205 §3.5.5.4); linear wave theory does not hold there", hs, tp, 1 / sp,
+            1 / limit)
+    return sp
+
+
 @keyed(**SEA_KEYS)
 def build_spectrum(sea: SeaConfig) -> Spectrum:
-    """The configured spectrum in the configured convention."""
+    """The configured spectrum in the configured convention (a sea beyond the breaking limit is said)."""
+    spec = _spectrum(sea)
+    check_steepness(sea.significant_wave_height, 2 * np.pi / spec.peak_frequency)
+    return spec
+
+
+def _spectrum(sea: SeaConfig) -> Spectrum:
     if sea.spectrum == "bretschneider":
         return bretschneider(sea.significant_wave_height, sea.period, sea.convention)
     if sea.spectrum == "pierson_moskowitz":
@@ -457,3 +488,41 @@ def check_open_loop_stability(basis: ModalBasis, eom: EquationsOfMotion, omega: 
                          "platform.center_of_mass, the hydrostatic data and the mooring")
     raise ModelError(f"the open-loop model is unstable: mode {what} grows (λ = {m.eigenvalue:.4g} 1/s at ω = {omega:.4g} "
                      "rad/s): check the damping (negative radiation damping in the data?) and the stiffness")
+
+
+def data_files(cfg: Config) -> list:
+    """The files the configured model reads: the hydrodynamic data (a NetCDF, or WAMIT's .1, .3 and
+    .hst) or the BEM mesh."""
+    hy = cfg.hydrodynamics
+    if hy.source == "file":
+        return [_Path(hy.file)]
+    if hy.source == "wamit":
+        stem = _Path(hy.file)
+        stem = stem.with_suffix("") if stem.suffix in (".1", ".3", ".hst") else stem
+        return [stem.with_suffix(e) for e in (".1", ".3", ".hst")]
+    if hy.source == "bem" and hy.bem_mesh_file:
+        return [_Path(hy.bem_mesh_file)]
+    return []
+
+
+def file_digest(path) -> str:
+    """SHA-256 of a file's bytes (read in 1 MiB blocks)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def data_file_digests(cfg: Config) -> dict[str, str]:
+    """{path: SHA-256} of :func:`data_files` (a missing file is left for its reader to refuse)."""
+    return {str(p): file_digest(p) for p in data_files(cfg) if p.is_file()}
+
+
+def provenance_attrs(cfg: Config) -> dict[str, str]:
+    """Dataset attributes naming the data files a result used, with their SHA-256 (JSON)."""
+    import json
+
+    return {"data_files_sha256": json.dumps(data_file_digests(cfg))}

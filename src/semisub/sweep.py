@@ -97,37 +97,10 @@ def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
     if strategy != "whole_sea_fixed":
         for k in SEA_STATE_KEYS:
             data["sea"].pop(k)
+    from .pipeline import data_file_digests
+
     data["data_files"] = data_file_digests(cfg)
     return data
-
-
-def data_files(cfg: Config) -> list[Path]:
-    """The files the configured model reads: the hydrodynamic data (a NetCDF, or WAMIT's .1, .3 and
-    .hst) or the BEM mesh."""
-    hy = cfg.hydrodynamics
-    if hy.source == "file":
-        return [Path(hy.file)]
-    if hy.source == "wamit":
-        stem = Path(hy.file)
-        stem = stem.with_suffix("") if stem.suffix in (".1", ".3", ".hst") else stem
-        return [stem.with_suffix(e) for e in (".1", ".3", ".hst")]
-    if hy.source == "bem" and hy.bem_mesh_file:
-        return [Path(hy.bem_mesh_file)]
-    return []
-
-
-def file_digest(path: Path) -> str:
-    """SHA-256 of a file's bytes (read in 1 MiB blocks)."""
-    h = hashlib.sha256()
-    with path.open("rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def data_file_digests(cfg: Config) -> dict[str, str]:
-    """{path: SHA-256} of :func:`data_files` (a missing file is left for its reader to refuse)."""
-    return {str(p): file_digest(p) for p in data_files(cfg) if p.is_file()}
 
 
 def case_key(cfg: Config, case: Case, inputs: dict[str, Any] | None = None) -> str:
@@ -505,12 +478,17 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
         logging.getLogger(__name__).info("%d cases (%d distinct, %d to compute) on %s", len(cases),
                                          len(todo) + reused, len(todo),
                                          scheduler or f"{n_workers} local worker(s)")
-        # the configuration's own sea state is checked (and its truth sea built) before any worker starts
-        _check_states(cfg, scatter)
-        if scheduler:
-            _run_dask(scheduler, cfg_json, todo, finish, cfg.sweep.scheduler_timeout)
-        else:
-            _run_local(n_workers, cfg_json, todo, finish)
+        client = _dask_client(scheduler, cfg.sweep.scheduler_timeout) if scheduler else None  # reachable first
+        try:
+            # the configuration's own sea state is checked (and its truth sea built) before any worker starts
+            _check_states(cfg, scatter)
+            if client is not None:
+                _run_dask(client, cfg_json, todo, finish)
+            else:
+                _run_local(n_workers, cfg_json, todo, finish)
+        finally:
+            if client is not None:
+                client.close()
     return SweepRun(scatter, cases, results, len(todo), reused, time.perf_counter() - t0)
 
 
@@ -603,9 +581,10 @@ def check_scheduler_address(address: str) -> None:
                           "tcp://host:port (e.g. tcp://127.0.0.1:8786)")
 
 
-def _run_dask(address: str, cfg_json: str, todo: list[Case], finish, timeout: float = 10.0) -> None:
+def _dask_client(address: str, timeout: float = 10.0):
+    """A connected Dask client, or a one-line :class:`ConfigError` (before any computation)."""
     try:
-        from dask.distributed import Client, as_completed
+        from dask.distributed import Client
     except ImportError:  # pragma: no cover - the README's commands install it
         raise ConfigError("--scheduler needs dask.distributed: pip install -e \".[dask]\"") from None
     check_scheduler_address(address)
@@ -616,10 +595,13 @@ def _run_dask(address: str, cfg_json: str, todo: list[Case], finish, timeout: fl
     except Exception as exc:  # noqa: BLE001 - a server that is not a Dask scheduler answers anything
         raise ConfigError(f"--scheduler {address!r} did not answer as a Dask scheduler ({type(exc).__name__}): "
                           "check the address and port") from None
-    try:
-        futures = {client.submit(run_case, cfg_json, asdict(c), pure=False, key=f"semisub-case-{c.key}"): c
-                   for c in todo}
-        for fut in as_completed(list(futures)):
-            finish(futures[fut], fut.result())
-    finally:
-        client.close()
+    return client
+
+
+def _run_dask(client, cfg_json: str, todo: list[Case], finish) -> None:
+    from dask.distributed import as_completed
+
+    futures = {client.submit(run_case, cfg_json, asdict(c), pure=False, key=f"semisub-case-{c.key}"): c
+               for c in todo}
+    for fut in as_completed(list(futures)):
+        finish(futures[fut], fut.result())

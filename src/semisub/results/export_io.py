@@ -85,13 +85,24 @@ def _root(e: Export, config_json: str) -> xr.Dataset:
     return ds
 
 
+def _cells(obj: Any) -> Any:
+    """Lists of strings as MATLAB cell arrays (an object array), not a blank-padded char matrix."""
+    if isinstance(obj, dict):
+        return {k: _cells(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)) and obj and all(isinstance(v, str) for v in obj):
+        cell = np.empty((len(obj),), dtype=object)
+        cell[:] = list(obj)
+        return cell
+    return obj
+
+
 def _mat_dict(e: Export) -> dict[str, Any]:
-    out: dict[str, Any] = {k: s.as_dict() for k, s in e.systems().items()}
+    out: dict[str, Any] = {k: _cells(s.as_dict()) for k, s in e.systems().items()}
     out["closed_loop_eigenvalues"] = e.closed_loop_eigenvalues
     out["time_step"] = e.time_step
     out["gains_json"] = json.dumps(e.gains)
     if e.radiation is not None:
-        out["radiation"] = dict(e.radiation)
+        out["radiation"] = _cells(dict(e.radiation))
     return out
 
 

@@ -15,7 +15,7 @@ from ..config import Config
 from ..conventions import dof_unit, force_unit, velocity_unit
 from ..design import design_segment
 from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
-from ..pipeline import comparison_hydrodynamics, segment_model
+from ..pipeline import comparison_hydrodynamics, provenance_attrs, segment_model
 from ..run import SimulationResult, simulate_segment
 from .dataset import dataset_encoding, run_dataset
 from .report import render_report, steady_state_factors
@@ -99,6 +99,7 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     with atomic_directory(out) as stage:
         say("dataset")
         ds = run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json")))
+        ds.attrs.update(provenance_attrs(cfg))
         write_netcdf_atomic(ds, stage / "results.nc", dataset_encoding(ds))
         say("figures")
         drawn = write_figures(result, stage / "figures", other) if figures else []

@@ -1,0 +1,239 @@
+"""Physical plausibility, cost and folders (issue 22): refused or said before any solve, each with the
+number that decides it.  Each case here was silently solved, silently wrong or a traceback before.
+
+References: Euler's cantilever buckling load π²EI/(4L²) for the critical load factor; DNV-RP-C205
+§3.5.5.4 for the steepness limit; the rest are refusals whose wording is the contract.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from semisub.config import load_config
+from semisub.errors import ConfigError, HydrodynamicsError, ModelError, OutputError
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "chapter5.toml"
+
+
+def cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=600)
+
+
+def one_line_exit_2(proc, needle):
+    assert proc.returncode == 2, proc.stderr
+    assert needle in proc.stderr and len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr, \
+        proc.stderr
+
+
+# ---------------------------------------------------------------- structure
+
+TOWER = ["superstructure.gravity=true", "superstructure.second_moment_of_area=0.01", "superstructure.youngs_modulus=2e11",
+         "superstructure.length=50", "superstructure.mass_per_length=1e-3", "superstructure.elements=10"]
+
+
+@pytest.mark.parametrize("tip", [1.0e5, 4.0e5])
+def test_critical_load_factor_is_eulers_cantilever(tip):
+    from semisub.pipeline import build_beam, critical_load_factor
+
+    cfg = load_config(None, TOWER + [f"superstructure.tip_mass={tip}"])
+    euler = np.pi**2 * 2e11 * 0.01 / (4 * 50.0**2) / (tip * 9.81)
+    assert critical_load_factor(cfg, build_beam(cfg)) == pytest.approx(euler, rel=1e-5)
+
+
+def test_a_buckled_tower_is_refused_with_its_critical_load():
+    """Was: "0.00000 Hz", exit 0."""
+    proc = cli("modes", str(EXAMPLE), *[a for kv in TOWER + ["superstructure.tip_mass=1e6"] for a in ("--set", kv)])
+    one_line_exit_2(proc, "buckles under its own weight: the critical load is 0.201 × the applied")
+
+
+def test_a_statically_unstable_platform_is_named_not_the_observer():
+    proc = cli("design", str(EXAMPLE), "--set", "platform.center_of_mass=[0, 0, 60]")
+    one_line_exit_2(proc, "the platform is statically unstable")
+    assert "restoring matrix has the eigenvalue" in proc.stderr
+
+
+# ---------------------------------------------------------------- configuration
+
+@pytest.mark.parametrize("override, needle", [
+    ("platform.mooring_stiffness=[1e5, 1e5, 0, 0, 0, -1e8]", "not positive semi-definite (eigenvalue -1e+08, mostly yaw)"),
+    ("platform.mooring_stiffness=[[1e5,0,0,0,5e4,0],[0,1e5,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,1e6,0],"
+     "[0,0,0,0,0,1e6]]", "not symmetric (K[0][4] = 50000"),
+    ('platform.columns=[{upper_diameter = 6.5, upper_draft = 20, lower_diameter = 24}]', "without lower_height"),
+    ('hydrodynamics.file="x.nc"', "hydrodynamics.file is not allowed with hydrodynamics.source = 'fitted'"),
+    ("hydrodynamics.wamit_length=2", "hydrodynamics.wamit_length is not allowed"),
+    ("sweep.seeds=[]", "sweep.seeds = [] is not allowed"),
+    ("sweep.strategies=[]", "sweep.strategies = [] is not allowed"),
+    ("sweep.seeds=[-1]", "sweep.seeds contains -1"),
+    ("sweep.time_domain_duration=1e6", "at most 2e+06"),
+    ("sweep.time_domain_duration=0.01", "at least 10 samples"),
+])
+def test_implausible_configuration_is_refused_at_load(override, needle):
+    with pytest.raises(ConfigError) as err:
+        load_config(EXAMPLE, [override])
+    assert needle in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_symmetric_positive_mooring_is_accepted():
+    load_config(EXAMPLE, ["platform.mooring_stiffness=[[1e5,0,0,0,5e4,0],[0,1e5,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],"
+                          "[5e4,0,0,0,1e6,0],[0,0,0,0,0,1e6]]"])
+
+
+def test_relative_paths_in_a_configuration_file_are_relative_to_it(tmp_path):
+    folder = tmp_path / "site"
+    folder.mkdir()
+    (folder / "scatter.csv").write_text("hs,tp,probability\n2,8,1\n")
+    toml = folder / "site.toml"
+    toml.write_text('[sweep]\nscatter_file = "scatter.csv"\n')
+    cfg = load_config(toml)
+    assert Path(cfg.sweep.scatter_file) == folder / "scatter.csv"
+    assert Path(load_config(toml, ['sweep.scatter_file="other.csv"']).sweep.scatter_file) == Path("other.csv")
+
+
+def test_a_sea_steeper_than_breaking_is_said(caplog):
+    import logging
+
+    from semisub.pipeline import build_spectrum, steepness_limit
+
+    assert steepness_limit(6.0) == pytest.approx(1 / 15) and steepness_limit(20.0) == pytest.approx(1 / 25)
+    assert steepness_limit(11.5) == pytest.approx(0.5 * (1 / 15 + 1 / 25))
+    with caplog.at_level(logging.WARNING):
+        build_spectrum(load_config(None, ['sea.spectrum="jonswap"', "sea.peak_period=4",
+                                          "sea.significant_wave_height=12"]).sea)
+    assert "steeper than waves can be" in caplog.text and "1/2.08" in caplog.text
+
+
+# ---------------------------------------------------------------- hull and BEM cost
+
+def test_a_hull_reaching_the_seabed_is_refused_before_the_solve():
+    pytest.importorskip("capytaine")
+    from semisub.pipeline import build_bem
+
+    cfg = load_config(EXAMPLE, ['hydrodynamics.source="bem"', "hydrodynamics.water_depth=50",
+                                "hydrodynamics.bem_panel_size=10"])  # the Table 5.1 hull's draft is 59 m
+    with pytest.raises(ConfigError, match="draft is 59 m, so it would reach the seabed"):
+        build_bem(cfg.hydrodynamics, cfg.platform)
+
+
+def test_a_bem_that_cannot_fit_in_memory_is_refused_before_the_mesh():
+    proc = cli("modes", str(EXAMPLE), "--set", 'hydrodynamics.source="bem"', "--set", "hydrodynamics.bem_panel_size=0.5")
+    one_line_exit_2(proc, "hydrodynamics.bem_panel_size gives")
+    assert "GiB" in proc.stderr
+
+
+def test_an_unwritable_bem_cache_warns_and_keeps_the_result(tmp_path, caplog):
+    pytest.importorskip("capytaine")
+    import logging
+
+    import capytaine as cpt
+
+    from semisub.hydro import bem
+
+    mesh = cpt.mesh_vertical_cylinder(length=10.0, radius=4.0, center=(0, 0, -5.0), resolution=(2, 8, 4)).immersed_part()
+    with caplog.at_level(logging.WARNING):
+        res = bem.bem_coefficients(mesh, np.array([0.8]), water_depth=50.0, rho=1025.0, g=9.81,
+                                   rotation_center=(0, 0, 0), cache_dir=Path("/proc/semisub-cache"))
+    assert "not writable" in caplog.text and res is not None and res.cache_path is None
+    assert np.all(np.isfinite(res.dataset["added_mass"].values))
+
+
+# ---------------------------------------------------------------- folders
+
+def test_a_sweep_folder_is_not_replaced_by_another_command(tmp_path):
+    out = tmp_path / "site"
+    (out / "cases").mkdir(parents=True)
+    (out / ".semisub").write_text("written by semisub sweep; cases/ is reused by the next run\n")
+    (out / "cases" / "abc.json").write_text("{}")
+    for cmd in ("run", "hydro", "evaluate", "export"):
+        proc = cli(cmd, str(EXAMPLE), "--out", str(out))
+        one_line_exit_2(proc, "a `semisub sweep` folder")
+    assert (out / "cases" / "abc.json").is_file()
+
+
+def test_sweep_does_not_write_into_a_run_folder(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / ".semisub").write_text("written by semisub run; the next `semisub run` into it replaces this folder\n")
+    (out / "report.md").write_text("the run's report")
+    one_line_exit_2(cli("sweep", str(ROOT / "examples" / "site.toml"), "--out", str(out)), "`semisub run`")
+    assert (out / "report.md").read_text() == "the run's report"
+
+
+def test_a_second_writer_of_one_folder_is_refused(tmp_path):
+    from semisub.fileio import check_output_folder, release_output
+
+    out = tmp_path / "busy"
+    check_output_folder(out, "run")  # this process holds the folder
+    try:
+        proc = cli("run", str(EXAMPLE), "--out", str(out), "--set", "simulation.duration=5")
+        one_line_exit_2(proc, "another semisub process")
+    finally:
+        release_output(out)
+    assert not (tmp_path / ".busy.lock").exists()
+
+
+def test_a_full_disk_is_one_line_before_the_write(tmp_path, monkeypatch):
+    import shutil
+
+    import xarray as xr
+
+    from semisub import fileio
+
+    usage = shutil.disk_usage(tmp_path)
+    monkeypatch.setattr(fileio.shutil, "disk_usage", lambda _p: usage._replace(free=1000))
+    ds = xr.Dataset({"x": ("t", np.zeros(1000))})
+    with pytest.raises(OutputError, match="needs about .* MiB and 0.0 MiB are free"):
+        fileio.write_netcdf_atomic(ds, tmp_path / "a.nc")
+    with pytest.raises(OutputError, match="are free"):
+        fileio.write_text_atomic(tmp_path / "a.md", "text")
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------- sweep cost
+
+@pytest.mark.parametrize("address, needle", [
+    ("http://127.0.0.1:8787", "http:// is the dashboard's address"),
+    ("garbage", "is not allowed"),
+    ("tcp://host:99999", "is not allowed"),
+])
+def test_a_scheduler_address_that_cannot_be_dasks_is_refused_first(address, needle):
+    from semisub.sweep import check_scheduler_address
+
+    with pytest.raises(ConfigError, match=needle):
+        check_scheduler_address(address)
+    check_scheduler_address("tcp://127.0.0.1:8786")
+    check_scheduler_address("10.0.0.5:8786")
+
+
+def test_a_non_dask_server_is_one_line(tmp_path):
+    """A server that answers something else (was a traceback asking for a 3 EiB allocation)."""
+    import socket
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    port = srv.getsockname()[1]
+
+    def answer():
+        for _ in range(4):
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                return
+            conn.sendall(b"HTTP/1.1 200 OK\r\n" + b"\xff" * 64)
+            conn.close()
+    threading.Thread(target=answer, daemon=True).start()
+    try:
+        proc = cli("sweep", str(ROOT / "examples" / "site.toml"), "--out", str(tmp_path / "o"),
+                   "--scheduler", f"tcp://127.0.0.1:{port}", "--set", "sweep.scheduler_timeout=2",
+                   "--set", "hydrodynamics.bem_panel_size=8")
+    finally:
+        srv.close()
+    assert proc.returncode == 2 and "--scheduler" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
