@@ -49,8 +49,10 @@ def test_critical_load_factor_is_eulers_cantilever(tip):
 
 def test_a_buckled_tower_is_refused_with_its_critical_load():
     """Was: "0.00000 Hz", exit 0."""
-    proc = cli("modes", str(EXAMPLE), *[a for kv in TOWER + ["superstructure.tip_mass=1e6"] for a in ("--set", kv)])
-    one_line_exit_2(proc, "buckles under its own weight: the critical load is 0.201 × the applied")
+    from semisub.pipeline import segment_model
+
+    with pytest.raises(ModelError, match="buckles under its own weight: the critical load is 0.201 × the applied"):
+        segment_model(load_config(EXAMPLE, TOWER + ["superstructure.tip_mass=1e6"]))
 
 
 def test_a_statically_unstable_platform_is_named_not_the_observer():
@@ -122,9 +124,12 @@ def test_a_hull_reaching_the_seabed_is_refused_before_the_solve():
 
 
 def test_a_bem_that_cannot_fit_in_memory_is_refused_before_the_mesh():
-    proc = cli("modes", str(EXAMPLE), "--set", 'hydrodynamics.source="bem"', "--set", "hydrodynamics.bem_panel_size=0.5")
-    one_line_exit_2(proc, "hydrodynamics.bem_panel_size gives")
-    assert "GiB" in proc.stderr
+    pytest.importorskip("capytaine")
+    from semisub.pipeline import build_bem
+
+    cfg = load_config(EXAMPLE, ['hydrodynamics.source="bem"', "hydrodynamics.bem_panel_size=0.5"])
+    with pytest.raises(HydrodynamicsError, match=r"hydrodynamics.bem_panel_size gives \d+ panels .* GiB"):
+        build_bem(cfg.hydrodynamics, cfg.platform)
 
 
 def test_an_unwritable_bem_cache_warns_and_keeps_the_result(tmp_path, caplog):
@@ -150,9 +155,12 @@ def test_a_sweep_folder_is_not_replaced_by_another_command(tmp_path):
     (out / "cases").mkdir(parents=True)
     (out / ".semisub").write_text("written by semisub sweep; cases/ is reused by the next run\n")
     (out / "cases" / "abc.json").write_text("{}")
+    from semisub.fileio import check_output_folder
+
     for cmd in ("run", "hydro", "evaluate", "export"):
-        proc = cli(cmd, str(EXAMPLE), "--out", str(out))
-        one_line_exit_2(proc, "a `semisub sweep` folder")
+        with pytest.raises(OutputError, match="a `semisub sweep` folder"):
+            check_output_folder(out, cmd)
+    one_line_exit_2(cli("export", str(EXAMPLE), "--out", str(out)), "a `semisub sweep` folder")  # the CLI's contract
     assert (out / "cases" / "abc.json").is_file()
 
 

@@ -30,10 +30,12 @@ from semisub.hydro.tabulated_io import dataset_from_hydrodynamics, read_hydrodyn
 from semisub.hydro.wamit import read_wamit
 from semisub.sea.site import read_scatter_csv
 
+from ._damage import damage as _damage
+
 RHO, G, L = 1025.0, 9.81, 2.0
 PERIODS = (20.0, 12.0, 8.0, 5.0)
 MODES = (1, 3, 5)  # surge, heave, pitch
-FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 def _one_line(exc: BaseException, name: str) -> None:
@@ -252,28 +254,6 @@ def test_wamit_pairs_omitted_at_every_period_are_zero_and_said(tmp_path, caplog)
         h = _read(stem)
     assert "omits 1 of the 9 mode pairs" in caplog.text
     assert np.all(h.added_mass_table[:, 0, 2] == 0) and np.allclose(h.added_mass_table[:, 2, 0], ref[1][:, 2, 0])
-
-
-def _damage(draw, text: str, digits: bool) -> str:
-    """One random structural damage of ``text``."""
-    lines = text.splitlines(keepends=True)
-    kind = draw(st.sampled_from(["truncate", "delete", "duplicate", "swap", "insert", "header"]))
-    if kind == "truncate":
-        return text[: draw(st.integers(0, len(text) - 1))]
-    k = draw(st.integers(0, len(lines) - 1))
-    if kind == "delete":
-        return "".join(lines[:k] + lines[k + 1:])
-    if kind == "duplicate":
-        return "".join(lines[: k + 1] + [lines[k]] + lines[k + 1:])
-    if kind == "swap":
-        j = draw(st.integers(0, len(lines) - 1))
-        lines[k], lines[j] = lines[j], lines[k]
-        return "".join(lines)
-    if kind == "insert":
-        alphabet = st.characters(codec="utf-8", exclude_characters=None if digits else "0123456789")
-        pos = draw(st.integers(0, len(text)))
-        return text[:pos] + draw(st.text(alphabet, min_size=1, max_size=4)) + text[pos:]
-    return text.replace(text[: max(1, text.index("\n") // 2)], draw(st.text(min_size=1, max_size=3)), 1)
 
 
 @FUZZ

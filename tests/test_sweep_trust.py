@@ -14,10 +14,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from semisub.config import load_config
 from semisub.fileio import write_json_atomic
 from semisub.sweep import NOT_INPUTS, Case, case_record, load_finished, plan
+
+from ._damage import damage as _damage
 
 ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "examples" / "site.toml"
@@ -131,3 +135,16 @@ def test_case_record_of_another_case_is_not_reused(tmp_path):
     other = Case(**{**c.__dict__, "key": key})
     (tmp_path / "cases" / f"{key}.json").write_text(path.read_text())  # a copy under another name
     assert key not in load_finished(tmp_path, [other])
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_fuzz_case_file_damage_is_recomputed_or_reads_the_same(tmp_path_factory, data):
+    """Random structural damage of a case file (truncate, delete, duplicate or swap a line, insert
+    bytes, break the first line): it is reused only if its result is exactly the one written."""
+    folder = tmp_path_factory.mktemp("case")
+    cases, c, path = _finished(folder)
+    written = json.loads(path.read_text())["result"]
+    path.write_bytes(_damage(data.draw, path.read_text(), digits=True).encode("utf-8", "surrogateescape"))
+    done = load_finished(folder, cases)
+    assert c.key not in done or done[c.key] == written
