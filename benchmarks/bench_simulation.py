@@ -20,7 +20,7 @@ from scipy import signal
 
 from semisub import load_config, segment_model
 from semisub.design import design_segment
-from semisub.simulate import closed_loop_system, simulate_lti
+from semisub.simulate import simulate_lti
 from semisub.scenario import measurement_noise_rms, scenario_forces
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "chapter5.toml"
@@ -48,7 +48,7 @@ def main() -> None:
         noise_rms = measurement_noise_rms(model)
         design = design_segment(model, noise_rms)
         dt = cfg.simulation.time_step
-        sys = closed_loop_system(design, dt, cfg.simulation.integrator)
+        sys = design.closed_loop(dt, cfg.simulation.integrator)
         forces = scenario_forces(model, design.observer.c.shape[0])
         u = np.vstack([forces.actual, forces.estimated, forces.unit_noise * noise_rms[:, None]])
         t_ours, (_, y_ours) = best_of(lambda: simulate_lti(sys, u), args.repeat)

@@ -103,6 +103,19 @@ def test_continuous_controller_gives_the_designs_closed_loop_and_observer_eigenv
         b.pop(k)
 
 
+def test_every_format_carries_the_configuration_and_the_data_files_digests(exported):
+    """Provenance (issue 22): what was exported from which inputs, in each of the three formats."""
+    with xr.open_dataset(exported / "netcdf" / "export.nc", engine="h5netcdf") as root:
+        nc = dict(root.attrs)
+    mat = io.loadmat(exported / "mat" / "export.mat", simplify_cells=True)
+    js = json.loads((exported / "json" / "export.json").read_text())
+    for name, cfg_json, digests in (("netcdf", nc["config_json"], nc["data_files_sha256"]),
+                                    ("mat", mat["config_json"], mat["attributes"]["data_files_sha256"]),
+                                    ("json", js["config_json"], js["attributes"]["data_files_sha256"])):
+        assert json.loads(cfg_json)["sea"]["segment"] == 2, name
+        assert json.loads(digests) == {}, name  # the Table 5.1 curves read no file
+
+
 def test_controller_closed_on_the_plant_from_the_mat_file(exported):
     mat = io.loadmat(exported / "mat" / "export.mat", simplify_cells=True)
     # signal names are a cell array of strings, each as written (issue 22: a blank-padded char matrix)

@@ -111,6 +111,29 @@ def test_a_sea_steeper_than_breaking_is_said(caplog):
     assert "steeper than waves can be" in caplog.text and "1/2.08" in caplog.text
 
 
+def test_a_site_with_steep_sea_states_is_said_in_one_line(caplog):
+    """Hs 12 m at Tp 4 s and 5 s are beyond the limit (S_p = 1/2.08, 1/3.25 > 1/15); Hs 1 m at any of the
+    periods and Hs 12 m at Tp 20 s (1/52 < 1/25) are not: one warning for the site, naming the two."""
+    import logging
+
+    from semisub import pipeline
+    from semisub.sweep import _check_states, scatter_diagram
+
+    cfg = load_config(EXAMPLE, ["sweep.hs=[1, 12]", "sweep.tp=[4, 5, 20]",
+                                "sweep.probability=[[0.2, 0.2, 0.2], [0.1, 0.1, 0.2]]"])
+    pipeline._STEEP_SAID.clear()
+    with caplog.at_level(logging.WARNING):
+        try:
+            _check_states(cfg, scatter_diagram(cfg))
+        except ConfigError:
+            pass  # a segment outside the data at Tp 4 s is another matter; the steepness line comes first
+    lines = [r.getMessage() for r in caplog.records if "steeper" in r.getMessage()]
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("2 of 6 sea states") and "Hs 12 m / Tp 4 s (1/2.08" in lines[0]
+    assert "Tp 5 s (1/3.25" in lines[0] and "Hs 1 m" not in lines[0]
+    assert "Tp 20 s" not in lines[0]
+
+
 # ---------------------------------------------------------------- hull and BEM cost
 
 def test_a_hull_reaching_the_seabed_is_refused_before_the_solve():

@@ -424,3 +424,80 @@ class _Capture(logging.Handler):
 
     def emit(self, record):
         self.messages.append(record.getMessage())
+
+
+# ---------------------------------------------------------------- hull mesh (WAMIT .gdf)
+
+def _gdf_panels(text: str):
+    """An independent strict reading of a ``.gdf``: title, ULEN g, ISX ISY, NPAN, then exactly
+    4 × NPAN vertices; the panels as sorted vertex tuples (mirrored where ISX/ISY say so), or None
+    where the text is not such a file."""
+    lines = text.splitlines()
+    try:
+        float(lines[1].split()[0]), float(lines[1].split()[1])
+        isx, isy = (int(v) for v in lines[2].split()[:2])
+        npan = int(lines[3].split()[0])
+        numbers = np.array([float(v) for ln in lines[4:] for v in ln.split()])
+    except (IndexError, ValueError):
+        return None
+    if npan <= 0 or numbers.size != 12 * npan or not np.all(np.isfinite(numbers)):
+        return None
+    quads = [numbers.reshape(npan, 4, 3)]
+    if isx:
+        quads.append(quads[0] * [-1, 1, 1])
+    if isy:
+        quads += [q * [1, -1, 1] for q in list(quads)]
+    return _sorted_panels(np.concatenate(quads))
+
+
+def _sorted_panels(quads) -> list:
+    return sorted(tuple(tuple(np.round(v, 5)) for v in q) for q in quads)
+
+
+def _mesh_panels(mesh) -> list:
+    from semisub.hydro.bem import _faces_of
+
+    verts, faces = _faces_of(mesh)
+    return _sorted_panels([verts[list(f) + [f[-1]] * (4 - len(f))] for f in faces])
+
+
+@pytest.fixture(scope="module")
+def hull_gdf(tmp_path_factory):
+    """The Table 5.1 hull at 12 m panels (140 quadrilaterals), written as WAMIT writes a .gdf."""
+    pytest.importorskip("capytaine")
+    from semisub.config import load_config
+    from semisub.hydro.bem import write_gdf
+    from semisub.pipeline import build_mesh
+
+    cfg = load_config(None, ["hydrodynamics.bem_panel_size=12"])
+    return write_gdf(build_mesh(cfg.hydrodynamics, cfg.platform), tmp_path_factory.mktemp("mesh") / "hull.gdf")
+
+
+def test_hull_gdf_reads_back_its_panels(hull_gdf):
+    from semisub.hydro.bem import check_immersed_mesh, load_user_mesh
+
+    mesh = load_user_mesh(hull_gdf)
+    assert _mesh_panels(mesh) == _gdf_panels(hull_gdf.read_text()) and check_immersed_mesh(mesh).faces == 140
+
+
+@FUZZ
+@given(data=st.data())
+def test_fuzz_mesh_damage_is_refused_or_reads_what_the_file_says(hull_gdf, tmp_path_factory, data):
+    """A damaged .gdf is refused in one line naming the file, or read as exactly the panels the
+    damaged text holds (an inserted digit is a new coordinate, which no reader can tell from a real
+    one; the geometry checks then decide)."""
+    from semisub.hydro.bem import check_immersed_mesh, load_user_mesh
+
+    path = tmp_path_factory.mktemp("gdf") / "hull.gdf"
+    damaged = _damage(data.draw, hull_gdf.read_text(), digits=True)
+    path.write_bytes(damaged.encode("utf-8", "surrogateescape"))
+    label = f"mesh_file {str(path)!r}"
+    try:
+        mesh = load_user_mesh(path)
+        check_immersed_mesh(mesh, label)
+    except HydrodynamicsError as exc:
+        _one_line(exc, str(path))
+        return
+    expected = _gdf_panels(damaged.encode("utf-8", "surrogateescape").decode("utf-8", "replace"))
+    assert expected is not None, "a file that is not a complete .gdf was read"
+    assert _mesh_panels(mesh) == expected, "the mesh read is not the one the file holds"

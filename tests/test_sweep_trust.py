@@ -55,6 +55,25 @@ def test_changed_contents_of_the_hydrodynamics_file_change_every_key(tmp_path):
     assert set(before) == set(after) and not set(before.values()) & set(after.values())
 
 
+def test_provenance_names_every_data_file_with_its_sha256(tmp_path):
+    """The digests written into results.nc, evaluation.nc, sweep.nc and the export, against hashlib
+    on the files' bytes; a WAMIT set is its three files."""
+    import hashlib
+
+    from semisub.pipeline import provenance_attrs
+
+    path = _hydro_file(tmp_path)
+    cfg = load_config(SITE, ["hydrodynamics.source=file", f'hydrodynamics.file="{path}"'])
+    assert json.loads(provenance_attrs(cfg)["data_files_sha256"]) == {
+        str(path): hashlib.sha256(path.read_bytes()).hexdigest()}
+    for ext in (".1", ".3", ".hst"):
+        (tmp_path / f"plat{ext}").write_text(f"{ext}\n")
+    cfg = load_config(SITE, ["hydrodynamics.source=wamit", f'hydrodynamics.file="{tmp_path / "plat"}"'])
+    got = json.loads(provenance_attrs(cfg)["data_files_sha256"])
+    assert got == {str(tmp_path / f"plat{e}"): hashlib.sha256(f"{e}\n".encode()).hexdigest()
+                   for e in (".1", ".3", ".hst")}
+
+
 def test_sea_frequency_range_and_any_new_key_are_inputs():
     base = _keys()
     assert _keys("sea.frequency_range=[0.2, 1.5]") != base  # was missing from the key
@@ -148,3 +167,54 @@ def test_fuzz_case_file_damage_is_recomputed_or_reads_the_same(tmp_path_factory,
     path.write_bytes(_damage(data.draw, path.read_text(), digits=True).encode("utf-8", "surrogateescape"))
     done = load_finished(folder, cases)
     assert c.key not in done or done[c.key] == written
+
+
+_PARENT = """
+import os, sys, time
+from semisub.sweep import worker_pool
+if __name__ == "__main__":
+    pool = worker_pool(2)
+    pids = set(pool.submit(os.getpid).result() for _ in range(8))
+    futures = [pool.submit(time.sleep, 600) for _ in range(2)]  # both workers busy for ten minutes
+    print(" ".join(map(str, sorted(pids))), flush=True)
+    time.sleep(600)
+"""
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(")")[-1].split()[0] != "Z"  # a zombie has ended
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="Linux parent-death signal")
+def test_a_sweep_killed_with_sigkill_leaves_no_worker_behind(tmp_path):
+    """``kill -9`` of the process that owns the sweep's workers: no chance to clean up, yet every
+    worker ends (they were orphans computing on for hours before)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "parent.py"
+    script.write_text(_PARENT, encoding="utf-8")
+    parent = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        pids = [int(p) for p in parent.stdout.readline().split()]
+        assert pids and all(_alive(p) for p in pids)
+        os.kill(parent.pid, signal.SIGKILL)
+        parent.wait(timeout=30)
+        deadline = time.monotonic() + 30
+        while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_alive(p) for p in pids), f"workers {pids} outlived their killed parent"
+    finally:
+        parent.kill()
+        for p in pids if "pids" in locals() else []:
+            try:
+                os.kill(p, signal.SIGKILL)
+            except ProcessLookupError:
+                pass

@@ -507,34 +507,61 @@ def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
               f"{out_dir}/summary.json, {out_dir}/report.md")
 
 
+def _remaining(start: float, first: int, done: int, n: int) -> str:
+    """The time left at the rate of the cases computed so far (``""`` before the first one)."""
+    import time
+
+    computed = done - first
+    if computed <= 0 or done >= n:
+        return ""
+    left = (time.perf_counter() - start) / computed * (n - done)
+    return f"about {left / 60:.0f} min left" if left >= 90 else f"about {left:.0f} s left"
+
+
 @contextmanager
 def _case_progress(title: str, total: int):
-    """A progress bar over cases (one line per tenth of them when stderr is not a terminal)."""
+    """A progress bar over cases with the time left at the rate so far; when stderr is not a terminal,
+    one line when computing starts, one after the first computed case (the estimate) and one per tenth."""
+    import time
+
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    clock = {"start": time.perf_counter(), "first": None}
+
+    def remaining(done: int, n: int, reused: int) -> str:
+        if clock["first"] is None:  # the first call: the reused cases are not part of the rate
+            clock["first"], clock["start"] = done, time.perf_counter()
+        return _remaining(clock["start"], clock["first"], done, n)
 
     if not err.is_terminal:
         shown = {"last": -1}
 
         def plain(done: int, n: int, reused: int) -> None:
             _check_interrupted()
-            if done == 0:  # nothing yet: a sweep refused before its first case prints only its error
-                shown["last"] = 0
+            eta = remaining(done, n, reused)
+            if shown["last"] < 0:  # before the first case: what is about to be computed
+                if done < n:
+                    err.print(f"{title}: {n - done} cases to compute ({reused} reused)", highlight=False)
+                shown["last"] = done
                 return
             step = max(1, n // 10)
-            if done // step != shown["last"] // step or done == n:
+            first_computed = done == clock["first"] + 1
+            if first_computed or done // step != shown["last"] // step or done == n:
                 if done != shown["last"]:
-                    err.print(f"{title}: {done}/{n} cases ({reused} reused)", highlight=False)
+                    err.print(f"{title}: {done}/{n} cases ({reused} reused)" + (f", {eta}" if eta else ""),
+                              highlight=False)
                 shown["last"] = done
 
         yield plain
         return
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                  console=err, transient=True) as bar:
-        task = bar.add_task(title, total=total)
+                  TextColumn("{task.fields[eta]}"), console=err, transient=True) as bar:
+        task = bar.add_task(title, total=total, eta="")
 
         def tick(done: int, n: int, reused: int) -> None:
             _check_interrupted()
-            bar.update(task, completed=done, description=f"{title} ({reused} reused)")
+            bar.update(task, completed=done, description=f"{title} ({reused} reused)",
+                       eta=remaining(done, n, reused))
 
         yield tick
 
@@ -556,7 +583,9 @@ def export(
     from .errors import ConfigError
     from .export import export_design
     from .fileio import atomic_directory
-    from .pipeline import build_beam, build_hydrodynamics, build_platform, segment_model
+    from dataclasses import replace
+
+    from .pipeline import build_beam, build_hydrodynamics, build_platform, provenance_attrs, segment_model
     from .results.export_io import FORMATS, write_export
     from .truth import build_truth_plant
 
@@ -575,6 +604,7 @@ def export(
                                           build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
                                           order=cfg.evaluation.radiation_order)
         e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
+        e = replace(e, attrs={**e.attrs, **provenance_attrs(cfg)})
         step("writing")
         with atomic_directory(out_dir, "export") as stage:
             path = write_export(e, stage, fmt, _j.dumps(cfg.model_dump(mode="json")))

@@ -15,6 +15,20 @@ from pathlib import Path
 from typing import Any
 
 
+def fortran_float(text: str) -> float:
+    """A number as text files of this field write it (Fortran's ``1.5D+03`` included)."""
+    return float(text.replace("D", "E").replace("d", "e"))
+
+
+def is_number(text: str) -> bool:
+    """Whether :func:`fortran_float` reads ``text`` (a header is a line with no number in it)."""
+    try:
+        fortran_float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -52,10 +52,14 @@ def steepness_limit(tp: float) -> float:
 _STEEP_SAID: set = set()
 
 
+def steepness(hs: float, tp: float, g: float = 9.81) -> tuple[float, float]:
+    """The sea state's steepness S_p = 2π Hs / (g Tp²) and its breaking limit (:func:`steepness_limit`)."""
+    return 2 * np.pi * hs / (g * tp**2), steepness_limit(tp)
+
+
 def check_steepness(hs: float, tp: float, g: float = 9.81) -> float:
     """Say (one log line per sea state) a sea steeper than the breaking limit; return its steepness."""
-    sp = 2 * np.pi * hs / (g * tp**2)
-    limit = steepness_limit(tp)
+    sp, limit = steepness(hs, tp, g)
     if sp > limit and (hs, tp) not in _STEEP_SAID:
         import logging
 
@@ -194,7 +198,8 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None,
     return bem.bem_coefficients(mesh, grid, water_depth=cfg.water_depth, rho=cfg.water_density,
                                 g=cfg.gravity, rotation_center=reference_point(platform),
                                 mass=platform.mass, cache_dir=cache, lid=build_lid(cfg, platform, mesh),
-                                progress=progress, solve=solve)
+                                progress=progress, solve=solve,
+                                label=f"mesh_file {cfg.bem_mesh_file!r}" if cfg.bem_mesh_file else "the hull mesh")
 
 
 @keyed(file="hydrodynamics.file")

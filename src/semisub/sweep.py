@@ -454,7 +454,6 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
     todo = list({c.key: c for c in cases if c.key not in results}.values())  # seed-independent cases once
     cfg_json = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
     say = progress or (lambda *_: None)
-    say(reused, len(todo) + reused, reused)
 
     def finish(case: Case, res: dict[str, Any]) -> None:
         write_json_atomic(_case_file(folder, case), case_record(case, res))
@@ -482,6 +481,7 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
         try:
             # the configuration's own sea state is checked (and its truth sea built) before any worker starts
             _check_states(cfg, scatter)
+            say(reused, len(todo) + reused, reused)  # the work starts: nothing was said before a refusal
             if client is not None:
                 _run_dask(client, cfg_json, todo, finish)
             else:
@@ -489,6 +489,8 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
         finally:
             if client is not None:
                 client.close()
+    else:
+        say(reused, reused, reused)
     return SweepRun(scatter, cases, results, len(todo), reused, time.perf_counter() - t0)
 
 
@@ -498,11 +500,14 @@ def _check_states(cfg: Config, scatter: ScatterDiagram) -> None:
     from .pipeline import build_hydrodynamics, build_partition, build_spectrum
 
     hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    configs = []
     for h, t, _ in scatter.states():
         try:
-            cfg_s = _sea_config(cfg, h, t)
+            configs.append((h, t, _sea_config(cfg, h, t)))
         except ConfigError as exc:
             raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: {exc}") from None
+    _say_steep(configs)
+    for h, t, cfg_s in configs:
         part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
         _truth_sea(cfg_s, hydro, part)
         _, _, centre, _ = part.segment(cfg_s.sea.segment)
@@ -512,17 +517,35 @@ def _check_states(cfg: Config, scatter: ScatterDiagram) -> None:
                               f"{centre:.4g} rad/s is outside the hydrodynamic data [{lo:.4g}, {hi:.4g}] rad/s")
 
 
+def _say_steep(configs: list) -> None:
+    """One line for every sea state of the site steeper than the breaking limit (instead of one per state)."""
+    import logging
+
+    from .pipeline import _STEEP_SAID, _spectrum, steepness
+
+    steep = []
+    for h, _, cfg_s in configs:
+        tp = 2 * np.pi / _spectrum(cfg_s.sea).peak_frequency
+        sp, limit = steepness(h, tp)
+        if sp > limit:
+            steep.append(f"Hs {h:g} m / Tp {tp:.3g} s (1/{1 / sp:.3g} > 1/{1 / limit:.3g})")
+        _STEEP_SAID.add((h, tp))  # said here, not again per state
+    if steep:
+        shown = ", ".join(steep[:4]) + (f" and {len(steep) - 4} more" if len(steep) > 4 else "")
+        logging.getLogger(__name__).warning(
+            "%d of %d sea states are steeper than waves can be (S_p = 2πHs/(gTp²) beyond the breaking limit of "
+            "DNV-RP-C205 §3.5.5.4; linear wave theory does not hold there): %s", len(steep), len(configs), shown)
+
+
 def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
     if workers <= 1:
         for c in todo:
             finish(c, run_case(cfg_json, asdict(c)))
         return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                               initializer=_quiet_worker)
+    from concurrent.futures import as_completed
     from concurrent.futures.process import BrokenProcessPool
+
+    pool = worker_pool(workers)
 
     try:
         futures = {pool.submit(run_case, cfg_json, asdict(c)): c for c in todo}
@@ -536,6 +559,15 @@ def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
         pool.shutdown(wait=False, cancel_futures=True)
 
 
+def worker_pool(workers: int):
+    """The sweep's local worker processes: spawned (no forked BLAS or Dask state), quiet, and ending
+    with their parent (:func:`_quiet_worker`)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_quiet_worker)
+
+
 def _quiet_worker() -> None:
     """Workers print nothing (the parent reports progress); Ctrl-C is the parent's to handle; a worker
     ends when its parent does, however the parent died (``kill -9`` included: Linux's parent-death
@@ -546,6 +578,7 @@ def _quiet_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent()
     logging.getLogger("capytaine").setLevel(logging.ERROR)
+    logging.getLogger("semisub").setLevel(logging.ERROR)  # the parent said each sea state's warnings
 
 
 def _die_with_parent() -> None:

@@ -258,7 +258,19 @@ def load_user_mesh(path: str | os.PathLike):
         pass
     except Exception:  # noqa: BLE001 - report Capytaine's own reason
         pass
-    raise HydrodynamicsError(f"mesh_file = {str(p)!r} cannot be read by Capytaine or meshio: {first}") from None
+    raise HydrodynamicsError(f"mesh_file = {str(p)!r} cannot be read by Capytaine or meshio: "
+                             f"{_reader_reason(first, p)}") from None
+
+
+def _reader_reason(exc: BaseException, path: Path) -> str:
+    """A reader's error on one line; numpy's ``Line #k`` of a ``.gdf`` counts from after its 4-line
+    header, so it is given as the file's own line number."""
+    import re
+
+    reason = " ".join(str(exc).split()) or type(exc).__name__
+    if path.suffix.lower() == ".gdf":
+        reason = re.sub(r"Line #(\d+)", lambda m: f"line {int(m.group(1)) + 4}", reason)
+    return reason
 
 
 def _faces_of(mesh) -> tuple[np.ndarray, list[list[int]]]:
@@ -606,10 +618,11 @@ def _writable_folder(folder: Path) -> bool:
 
 def bem_coefficients(mesh, omegas: np.ndarray, *, water_depth: float, rho: float, g: float,
                      rotation_center, mass: float | None = None, cache_dir: Path | None = None,
-                     lid=None, progress: Progress | None = None, solve: bool = True) -> BemResult | None:
-    """Check the mesh, then load the coefficients from the cache or solve and cache them
-    (``solve = False``: None where the cache does not hold them)."""
-    report = check_immersed_mesh(mesh, "the hull mesh")
+                     lid=None, progress: Progress | None = None, solve: bool = True,
+                     label: str = "the hull mesh") -> BemResult | None:
+    """Check the mesh (messages name it ``label``), then load the coefficients from the cache or solve
+    and cache them (``solve = False``: None where the cache does not hold them)."""
+    report = check_immersed_mesh(mesh, label)
     key = cache_key(mesh, omegas, water_depth, rho, g, tuple(rotation_center), lid)
     path = None
     if cache_dir is not None:

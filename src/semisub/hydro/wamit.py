@@ -31,6 +31,7 @@ import numpy as np
 
 from ..conventions import RIGID_DOFS
 from ..errors import HydrodynamicsError
+from ..fileio import fortran_float, is_number
 from .coefficients import TabulatedHydrodynamics
 
 LOG = logging.getLogger(__name__)
@@ -40,10 +41,6 @@ HEADING_TOLERANCE = 1e-6
 MODULUS_TOLERANCE = 1e-3
 """Relative disagreement allowed between a ``.3`` line's modulus and its real and imaginary parts
 (the file's own rounding is ~1e-6); more means a damaged line."""
-
-
-def _number(text: str) -> float:
-    return float(text.replace("D", "E").replace("d", "e"))
 
 
 def _lines(path: Path) -> list[tuple[int, list[float]]]:
@@ -66,9 +63,9 @@ def _lines(path: Path) -> list[tuple[int, list[float]]]:
         if not parts:
             continue
         try:
-            vals = [_number(p) for p in parts]
+            vals = [fortran_float(p) for p in parts]
         except ValueError:
-            if n == 1 and not any(_is_number(p) for p in parts):
+            if n == 1 and not any(is_number(p) for p in parts):
                 continue  # a header line
             raise HydrodynamicsError(f"{path} line {n} is not numeric: {line.strip()[:60]!r}") from None
         if not all(math.isfinite(v) for v in vals):
@@ -80,14 +77,6 @@ def _lines(path: Path) -> list[tuple[int, list[float]]]:
         raise HydrodynamicsError(f"{path} line {out[-1][0]} does not end the file with a newline: the file looks "
                                  "truncated (its last number may be cut short)")
     return out
-
-
-def _is_number(text: str) -> bool:
-    try:
-        _number(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _mode(path: Path, n: int, value: float) -> int:

@@ -96,8 +96,10 @@ def _cells(obj: Any) -> Any:
     return obj
 
 
-def _mat_dict(e: Export) -> dict[str, Any]:
+def _mat_dict(e: Export, config_json: str = "{}") -> dict[str, Any]:
     out: dict[str, Any] = {k: _cells(s.as_dict()) for k, s in e.systems().items()}
+    out["config_json"] = config_json
+    out["attributes"] = {k: str(v) for k, v in e.attrs.items()}  # provenance: data files' SHA-256, …
     out["closed_loop_eigenvalues"] = e.closed_loop_eigenvalues
     out["time_step"] = e.time_step
     out["gains_json"] = json.dumps(e.gains)
@@ -140,9 +142,9 @@ def write_export(e: Export, folder: Path, fmt: str = "netcdf", config_json: str 
 
         with atomic_path(path) as tmp:
             with open(tmp, "wb") as fh:
-                io.savemat(fh, _mat_dict(e), do_compression=True, long_field_names=True)
+                io.savemat(fh, _mat_dict(e, config_json), do_compression=True, long_field_names=True)
         return path
-    return write_json_atomic(path, _jsonable(_mat_dict(e)))
+    return write_json_atomic(path, _jsonable(_mat_dict(e, config_json)))
 
 
 def read_system(path: str | Path, name: str) -> NamedSystem:

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ConfigError
+from ..fileio import is_number
 
 
 @dataclass(frozen=True)
@@ -64,17 +65,9 @@ def _scatter_header(fields: list[str]) -> list[str] | None:
     import re
 
     names = [re.sub(r"\s*[\[(].*[\])]\s*$", "", f.strip()).strip().lower() for f in fields]
-    if all(_is_number(f) for f in fields):
+    if all(is_number(f) for f in fields):
         return None
     return names
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def read_scatter_csv(path: str | os.PathLike, key: str = "sweep.scatter_file") -> ScatterDiagram:
