@@ -166,11 +166,12 @@ def test_any_single_override_runs_or_is_refused_in_one_line():
 def test_messages_name_the_right_source():
     """Issue 11's message items: a segment override names its own key, not --set; a tiny weight
     is refused by its range, not by a Hamiltonian on the imaginary axis."""
-    from semisub.evaluate import _segment_models
+    from semisub.experiment import segment_models
+    from semisub.plant import Plant
 
     cfg = load_config(EXAMPLE, ['evaluation.segment_overrides=[{segment = 3, set = ["bogus"]}]'])
     with pytest.raises(ConfigError, match=r"evaluation.segment_overrides.set 'bogus' is not allowed") as err:
-        _segment_models(cfg, [2, 3], 2)
+        segment_models(Plant(cfg), [2, 3], 2)
     assert "--set" not in str(err.value)
     with pytest.raises(ConfigError, match=r"weight = 1e-300 is not allowed: must be within \[1e-12"):
         load_config(EXAMPLE, ['control.modes=[{mode = "elastic 1", weight = 1e-300}]'])

@@ -107,13 +107,14 @@ def test_bad_evaluation_input_exits_2(override, needle, tmp_path, bem8):
 def test_segment_override_replaces_the_carried_rules(bem8):
     pytest.importorskip("capytaine")
     from semisub import design_segment
-    from semisub.evaluate import _segment_models
+    from semisub.experiment import segment_models
+    from semisub.plant import Plant
 
     # The segment models and designs `evaluate` builds (its truth plant and runs are not needed here).
     base = ["hydrodynamics.bem_panel_size=8.0", f'hydrodynamics.bem_cache_dir="{bem8}"',
             "evaluation.duration=5", "evaluation.segments=[2, 3]"]
     cfg = load_config(WHOLE, base + ['evaluation.segment_overrides=[{segment = 3, set = ["control.modes=[{mode = \\"elastic 1\\", weight = 3.0}]", "observer.targets=[]"]}]'])
-    designs = [design_segment(m) for m in _segment_models(cfg, [2, 3], 2)]
+    designs = [design_segment(m) for m in segment_models(Plant(cfg), [2, 3], 2)]
     d3 = designs[1]
     assert [x.mode.label for x in d3.imsc.modes] == ["elastic 1"] and d3.imsc.modes[0].weight == 3.0
     assert [x.mode.label for x in designs[0].imsc.modes][0] == "rigid 2"

@@ -495,7 +495,10 @@ def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
         _json(summary)
         return
     for s, rec in summary["site"].items():
-        if s != "uncontrolled":
+        if s != "uncontrolled" and rec["unstable_sea_states"]:
+            out.print(f"{s:>8}: unstable on the truth plant in {rec['unstable_sea_states']} sea state(s), so it has no "
+                      "site statistics (see stability_margin in sweep.nc)")
+        elif s != "uncontrolled":
             red = rec["rms_reduction"]
             out.print(f"{s:>8}: site RMS reduction " + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()
                                                                  if not q.startswith("force_"))

@@ -465,9 +465,12 @@ class SweepConfig(_Section):
     spectrum: Literal["jonswap"] = "jonswap"
     peak_enhancement: float = Field(3.3, ge=1, le=10)
     """JONSWAP γ of every sea state (1: the Pierson–Moskowitz shape at Tp)."""
-    strategies: tuple[Literal["whole_sea", "whole_sea_fixed", "single_segment"], ...] = ("whole_sea", "whole_sea_fixed")
-    """whole_sea: the whole-sea IMSC designed for each sea state; whole_sea_fixed: designed once at [sea]
-    and evaluated everywhere; single_segment: the dissertation's single-segment IMSC per sea state."""
+    strategies: tuple[Literal["whole_sea", "whole_sea_fixed", "single_segment", "all_segments", "lqg", "h2"], ...] = (
+        "whole_sea", "whole_sea_fixed")
+    """Beside the uncontrolled reference, any of the registry's strategies (semisub.experiment.STRATEGIES):
+    whole_sea designed for each sea state; whole_sea_fixed designed once at [sea] and evaluated
+    everywhere; single_segment, the dissertation's IMSC per sea state; all_segments, every segment's IMSC
+    band-filtered; lqg, the centralised baseline; h2, the bound."""
     seeds: tuple[int, ...] = (1,)
     duration: float = Field(10800.0, gt=0, le=1e7)
     """Duration of the statistics: expected maxima and damage-equivalent loads [s] (3 h)."""

@@ -250,8 +250,8 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
     model : SegmentModel
     noise_rms : (ℓ,) or None
         Measurement-noise RMS per sensor.  None: the rule of
-        :func:`semisub.scenario.measurement_noise_rms` on the model's own scenario (what
-        ``semisub run`` simulates).  Used by ``method = "kalman"`` and as the weights of
+        :func:`semisub.scenario.measurement_noise_rms` on the model's own scenario, its sensors'
+        steady-state RMS from the frequency domain (nothing is simulated).  Used by ``method = "kalman"`` and as the weights of
         ``placement = "min_noise"``.
     signal_rms : (ℓ,) or None
         Each sensor's noise-free signal RMS; weighs the sensors where ``noise_rms`` is all zero

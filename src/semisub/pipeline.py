@@ -50,6 +50,12 @@ def steepness_limit(tp: float) -> float:
 
 
 _STEEP_SAID: set = set()
+"""The sea states (:func:`steep_key`) whose steepness has been said (once per process)."""
+
+
+def steep_key(hs: float, tp: float) -> tuple[float, float]:
+    """A sea state's key in :data:`_STEEP_SAID` (Tp from a peak frequency is not bit-exact)."""
+    return round(float(hs), 6), round(float(tp), 6)
 
 
 def steepness(hs: float, tp: float, g: float = 9.81) -> tuple[float, float]:
@@ -60,10 +66,10 @@ def steepness(hs: float, tp: float, g: float = 9.81) -> tuple[float, float]:
 def check_steepness(hs: float, tp: float, g: float = 9.81) -> float:
     """Say (one log line per sea state) a sea steeper than the breaking limit; return its steepness."""
     sp, limit = steepness(hs, tp, g)
-    if sp > limit and (hs, tp) not in _STEEP_SAID:
+    if sp > limit and steep_key(hs, tp) not in _STEEP_SAID:
         import logging
 
-        _STEEP_SAID.add((hs, tp))
+        _STEEP_SAID.add(steep_key(hs, tp))
         logging.getLogger(__name__).warning(
             "the sea Hs = %g m, Tp = %.3g s is steeper than waves can be: S_p = 2πHs/(gTp²) = 1/%.3g beyond the "
             "breaking limit 1/%.3g (DNV-RP-C205 §3.5.5.4); linear wave theory does not hold there", hs, tp, 1 / sp,
@@ -399,6 +405,9 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
                   omega: float | None = None) -> SegmentModel:
     """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
 
+    One model from a configuration; a command that needs several builds a
+    :class:`semisub.plant.Plant` once and asks it (the stages and data files are then shared).
+
     Parameters
     ----------
     cfg : Config
@@ -412,34 +421,32 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     -------
     SegmentModel
     """
+    from .plant import Plant
+
+    return Plant(cfg).model(segment, omega, settings)
+
+
+def model_from_stages(cfg: Config, platform: Platform, beam: BeamModel, spec: Spectrum, part: Partition,
+                      hydro: Hydrodynamics, segment: int, omega: float | None,
+                      settings: CaseSettings) -> SegmentModel:
+    """The segment model from built stages: equations of motion at ω (default the segment's centre
+    Ω_i, Eq. 3.11), state space (Eq. 2.43) and modal basis, each checked."""
     # Overflow or an invalid operation while building the model means an input outside the range
     # where the numerics hold: refuse it rather than return wrong modes (issue 11).
     try:
         with np.errstate(over="raise", invalid="raise"):
-            platform = build_platform(cfg)  # the cheap stages first: refused before a BEM solve
-            beam = build_beam(cfg)
-            spec = build_spectrum(cfg.sea)
-            part = build_partition(cfg.sea, spec)
-    except FloatingPointError as exc:
-        raise _overflow(segment or cfg.sea.segment, exc) from None
-    check_buckling(cfg, beam)
-    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)  # a BEM solver keeps its own rules
-    try:
-        with np.errstate(over="raise", invalid="raise"):
-            i = cfg.sea.segment if segment is None else segment
             with keyed(segment="sea.segment"):
-                _, _, centre, amp = part.segment(i)
+                _, _, centre, amp = part.segment(segment)
             omega = centre if omega is None else float(omega)
-            _check_segment_frequency(cfg, hydro, i, omega)
+            _check_segment_frequency(cfg, hydro, segment, omega)
             with keyed(dofs="platform.dofs"):
                 eom = equations_of_motion(platform, beam, hydro, omega)
             ss = state_space(eom)
             basis = modal_basis(ss)
     except FloatingPointError as exc:
-        raise _overflow(segment or cfg.sea.segment, exc) from None
+        raise _overflow(segment, exc) from None
     check_open_loop_stability(basis, eom, omega)
-    return SegmentModel(spec, part, i, omega, amp, hydro, platform, beam, eom, ss, basis,
-                        settings if settings is not None else cfg.case_settings())
+    return SegmentModel(spec, part, segment, omega, amp, hydro, platform, beam, eom, ss, basis, settings)
 
 
 def critical_load_factor(cfg: Config, beam: BeamModel) -> float | None:

@@ -41,6 +41,7 @@ from .observer import measurement_matrix
 from .pipeline import SegmentModel
 from .sea.partition import frequency_with_energy_above
 from .simulate import open_loop_system, simulate_lti
+from .simulate.discrete import DiscreteSystem
 
 Progress = Callable[[str], None]
 
@@ -137,9 +138,70 @@ def sensor_names(model: SegmentModel) -> tuple[str, ...]:
     return tuple(model.settings.observer.sensors or model.eom.dof_names)
 
 
-def sensor_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
-    """RMS of each sensor's noise-free signal in the uncontrolled run (same draws as
-    :func:`simulate_segment`)."""
+def scenario_components(m: SegmentModel) -> tuple[NDArray, NDArray]:
+    """The scenario's actual force as sinusoids: frequencies (C,) and force phasors (C, N) whose
+    steady-state response has the scenario's mean square, ``Σ_c |H(ω_c) U_c|²/2`` (phases are
+    irrelevant to it): the estimated force ``|D| h`` at Ω and, for ``band_random``, the band's
+    sub-components scaled as :func:`scenario_forces` scales them (their RMS per DOF
+    ``unmodelled_fraction × |D_j| h/√2``), for ``band_difference`` the band alone."""
+    sc = m.settings.scenario
+    n, nr = m.eom.n_dof, m.eom.n_rigid
+    d = np.asarray(m.eom.excitation, complex)
+    omega, phasors = np.array([m.omega]), (d * m.amplitude)[None, :]
+    if sc.unmodelled not in ("band_random", "band_difference"):
+        return omega, phasors
+    band_w, band_h = _band_components(m, sc.band_components)
+    band = np.zeros((band_w.size, n), complex)
+    for k, (wk, hk) in enumerate(zip(band_w, band_h)):
+        band[k, :nr] = np.asarray(m.hydro.excitation(wk))[m.platform.indices] * hk
+    if sc.unmodelled == "band_difference":
+        return band_w, band
+    rms_band = np.sqrt(np.sum(np.abs(band) ** 2, axis=0) / 2)
+    rms_est = np.abs(d) * m.amplitude / np.sqrt(2.0)
+    scale = np.divide(sc.unmodelled_fraction * rms_est, rms_band, out=np.zeros(n), where=rms_band > 0)
+    return np.concatenate([omega, band_w]), np.vstack([phasors, band * scale])
+
+
+def sensor_signal_rms(model: SegmentModel) -> NDArray[np.float64]:
+    """RMS of each sensor's noise-free signal in the uncontrolled scenario, in steady state and
+    without simulating: the modal plant's response to :func:`scenario_components`
+    (:func:`semisub.simulate.frequency.sinusoid_response`) plus, for ``white`` unmodelled forces,
+    their stationary variance (:func:`_modal_white_variance`, over the stable modes: an unmoored
+    DOF's position is not a velocity sensor's).
+
+    This is the expectation over the scenario's random phases; a simulated record from rest
+    differs by its start-up transient and by the cross terms of its finite length.
+    """
+    from .simulate.frequency import sinusoid_response
+
+    sensors = sensor_names(model)
+    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
+    ol = open_loop_system(model.basis, c_star, model.settings.simulation.time_step)
+    n = model.eom.n_dof
+    sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((len(sensors), n)), ol.dt)
+    omega, phasors = scenario_components(model)
+    var = np.sum(np.abs(sinusoid_response(sys, omega, phasors)) ** 2, axis=0) / 2
+    sc = model.settings.scenario
+    if sc.unmodelled == "white":
+        sigma = sc.unmodelled_fraction * np.abs(model.eom.excitation) * model.amplitude / np.sqrt(2.0)
+        var = var + _modal_white_variance(sys, np.diag(sigma**2))
+    return np.sqrt(np.maximum(var.real, 0.0))
+
+
+def _modal_white_variance(sys: DiscreteSystem, w: NDArray, tol: float = 1e-9) -> NDArray[np.float64]:
+    """Stationary output variance of a diagonal (modal) discrete system under white input of
+    per-sample covariance ``w``: ``P = Φ P Φᴴ + B W Bᴴ`` is ``P_kl = (B W Bᴴ)_kl / (1 − φ_k φ̄_l)``
+    over the modes with ``|φ| < 1 − tol`` (a marginal mode is left out)."""
+    phi = np.diag(sys.a)
+    keep = np.abs(phi) < 1.0 - tol
+    b, c = sys.b[keep], sys.c[:, keep]
+    p = (b @ w @ b.conj().T) / (1.0 - phi[keep][:, None] * phi[keep].conj()[None, :])
+    return np.real(np.einsum("ik,kl,il->i", c, p, c.conj()))
+
+
+def simulated_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
+    """RMS of each sensor's noise-free signal over the simulated uncontrolled record (same draws
+    as :func:`simulate_segment`, from rest): the check of :func:`sensor_signal_rms`."""
     sensors = sensor_names(model)
     c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
     forces = scenario_forces(model, len(sensors))
@@ -176,21 +238,19 @@ def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors:
     return noise_fraction * np.asarray(sig, float)
 
 
-def measurement_noise_rms(model: SegmentModel, method: str = "modal",
-                          signal_rms: NDArray | None = None) -> NDArray[np.float64]:
+def measurement_noise_rms(model: SegmentModel, signal_rms: NDArray | None = None) -> NDArray[np.float64]:
     """Noise RMS per sensor (:func:`noise_rms_rule`) on the design plant's noise-free
     uncontrolled signal (:func:`sensor_signal_rms`).
 
     Parameters
     ----------
     model : SegmentModel
-    method : {"modal", "loop"}
     signal_rms : (ℓ,) or None  precomputed clean RMS.
 
     Returns
     -------
     (ℓ,)
     """
-    sig = (lambda: sensor_signal_rms(model, method)) if signal_rms is None else signal_rms
+    sig = (lambda: sensor_signal_rms(model)) if signal_rms is None else signal_rms
     oc = model.settings.observer
     return noise_rms_rule(oc.noise_rms, oc.noise_fraction, sensor_names(model), sig)

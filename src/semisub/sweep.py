@@ -36,14 +36,15 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import linalg
 
 from ._version import __version__
 from .config import Config, config_from_dict
 from .errors import ConfigError, SimulationError
+from .experiment import STRATEGIES as _REGISTRY
 from .sea.site import ScatterDiagram, read_scatter_csv
 
-STRATEGIES = ("uncontrolled", "whole_sea", "whole_sea_fixed", "single_segment")
+STRATEGIES = tuple(_REGISTRY)
+"""Every strategy a sweep can run (the registry of :mod:`semisub.experiment`), uncontrolled first."""
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,7 @@ NOT_INPUTS = {
 left out of a case's key.  Every other key of the resolved configuration is in it, so a key added to
 the configuration later is an input until it is listed here."""
 SEA_STATE_KEYS = ("spectrum", "convention", "significant_wave_height", "period", "peak_period", "peak_enhancement")
-"""The [sea] keys each sea state of the scatter diagram replaces (``_sea_config``); the fixed design keeps them."""
+"""The [sea] keys each sea state of the scatter diagram replaces (``Plant.sea_state``); the fixed design keeps them."""
 
 
 def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
@@ -138,132 +139,32 @@ def plan(cfg: Config) -> tuple[ScatterDiagram, list[Case]]:
 _CONTEXT: dict[str, Any] = {}
 
 
-def _sea_config(cfg: Config, hs: float, tp: float) -> Config:
-    data = cfg.model_dump(mode="json")
-    data["sea"].update(spectrum="jonswap", convention="standard", significant_wave_height=hs, peak_period=tp,
-                       peak_enhancement=cfg.sweep.peak_enhancement, period=None)
-    return config_from_dict(data)
-
-
-@dataclass
-class _Plant:
-    """What every case of one configuration shares: the truth plant and its output rows."""
-
-    cfg: Config
-    hydro: Any
-    platform: Any
-    truth: Any
-    truth_d: Any
-    c_meas: NDArray
-    sensors: tuple[str, ...]
-    rows: dict[str, NDArray]  # quantity → row over [x_truth; F]
-    fixed: Any = None
-    states: dict = None  # (hs, tp) → the sea state's truth sea and uncontrolled response, per worker
-
-
-def _plant(cfg_json: str) -> _Plant:
+def _experiment(cfg_json: str):
+    """The worker's experiment of one configuration (its plant and truth plant built once, then
+    each sea state once): the configuration travels to a worker as JSON and is validated there once."""
     key = hashlib.sha256(cfg_json.encode()).hexdigest()
-    if key in _CONTEXT:
-        return _CONTEXT[key]
-    from .evaluate import tower_base_row, truth_system
-    from .pipeline import build_beam, build_hydrodynamics, build_platform, build_spectrum
-    from .sea import equal_frequency_partition
-    from .strategies import performance_rows
+    if key not in _CONTEXT:
+        from .experiment import Experiment
+        from .plant import Plant
 
-    cfg = config_from_dict(json.loads(cfg_json))
-    ev = cfg.evaluation
-    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
-    platform, beam = build_platform(cfg), build_beam(cfg)
-    # the wave-frequency cut-off of `evaluate`: a quarter of the truth grid's first component (the
-    # grid's centres depend on its range and count only, so every sea state shares the plant)
-    first = equal_frequency_partition(build_spectrum(cfg.sea), ev.truth_components, *ev.truth_frequency_range).centres[0]
-    truth, free, _, _, wf_rows, truth_d, sensors, c_meas = truth_system(cfg, platform, beam, hydro, first / 4.0)
-    n, nr = truth.n_dof, truth.n_rigid
-    nx = truth_d.a.shape[0]
-    names = truth.dof_names
-    ny = nx + n
-    rows: dict[str, NDArray] = {}
-    for q, r in performance_rows(names, nr, free, wf_rows, "q1" if "q1" in names else None):
-        rows[q] = np.eye(ny)[r]
-    rows["base_moment"] = tower_base_row(beam, n, nr, nx)
-    for j in range(nr):
-        rows[f"force_{names[j]}"] = np.eye(ny)[nx + j]
-    ctx = _Plant(cfg, hydro, platform, truth, truth_d, c_meas, sensors, rows, states={})
-    _CONTEXT.clear()  # one configuration per worker at a time
-    _CONTEXT[key] = ctx
-    return ctx
+        _CONTEXT.clear()  # one configuration per worker at a time
+        _CONTEXT[key] = Experiment(Plant(config_from_dict(json.loads(cfg_json))))
+    return _CONTEXT[key]
 
 
-def _sea(ctx: _Plant, cfg_s: Config):
-    from .evaluate import _truth_sea, sea_phasors
-    from .pipeline import build_partition, build_spectrum
-
-    part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
-    freqs, amps = _truth_sea(cfg_s, ctx.hydro, part)
-    return (freqs, amps, *sea_phasors(ctx.hydro, ctx.platform, ctx.truth.n_dof, freqs, amps))
-
-
-def _uncontrolled_cov(ctx: _Plant, freqs, phasors) -> tuple[NDArray, NDArray]:
-    from .simulate.frequency import sinusoid_covariance, sinusoid_response
-
-    resp = sinusoid_response(ctx.truth_d, freqs, phasors)
-    n = ctx.truth.n_dof
-    resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
-    return resp, sinusoid_covariance(resp)
+def sweep_rows(exp) -> dict[str, NDArray]:
+    """The sweep's quantities as rows over ``[truth state; force]``: the performance responses, the
+    tower-base moment and each rigid DOF's control force."""
+    rows = {q: exp.row(r) for q, r in exp.performance}
+    rows["base_moment"] = exp.base_row
+    for j in range(exp.n_rigid):
+        rows[f"force_{exp.names[j]}"] = exp.row(exp.nx + j)
+    return rows
 
 
-def _sea_state(ctx: _Plant, hs: float, tp: float):
-    """The sea state's configuration, truth sea, uncontrolled response and sensor noise (once per
-    worker and sea state: its uncontrolled and controlled cases share them)."""
-    key = (float(hs), float(tp))
-    if key not in ctx.states:
-        ctx.states[key] = _state_of(ctx, _sea_config(ctx.cfg, hs, tp))
-    return ctx.states[key]
-
-
-def _state_of(ctx: _Plant, cfg_s: Config):
-    """(cfg_s, truth sea, uncontrolled response and covariance, sensor noise RMS, clean RMS)."""
-    sea = _sea(ctx, cfg_s)
-    resp_u, cov_u = _uncontrolled_cov(ctx, sea[0], sea[3])
-    return (cfg_s, sea, resp_u, cov_u, *_noise_rms(ctx, cov_u))
-
-
-def _noise_rms(ctx: _Plant, cov: NDArray) -> tuple[NDArray, NDArray]:
-    from .scenario import noise_rms_rule
-
-    nx = ctx.truth_d.a.shape[0]
-    clean = np.sqrt(np.maximum(np.diag(ctx.c_meas @ cov[:nx, :nx] @ ctx.c_meas.T), 0.0))
-    o = ctx.cfg.observer
-    return noise_rms_rule(o.noise_rms, o.noise_fraction, ctx.sensors, clean), clean
-
-
-def _controller(ctx: _Plant, strategy: str, cfg_s: Config, noise: NDArray, clean: NDArray, sea):
-    """The discrete controller of ``strategy`` designed for the sea state of ``cfg_s``."""
-    from .control.multisegment import BandFilter
-    from .design import design_segment
-    from .evaluate import sea_force_model, whole_sea_design
-    from .pipeline import segment_model
-    from .strategies import imsc_controller
-
-    ev, seg = ctx.cfg.evaluation, cfg_s.sea.segment
-    ref = segment_model(cfg_s, seg)
-    if strategy == "single_segment":
-        design = design_segment(ref, noise, clean)
-        one = [BandFilter(seg, 0.0, float("inf"), "allpass", None)]
-        return imsc_controller([design], one, ev.time_step, ctx.cfg.simulation.integrator).system
-    freqs, amps, exc, _ = sea
-    shaping = sea_force_model(ctx.cfg, freqs, amps, exc)
-    whole = whole_sea_design(cfg_s, ref, ctx.hydro, ctx.platform, freqs, amps, exc, shaping, noise, clean,
-                             ev.time_step)
-    return whole.controller(ev.whole_sea_effort or 1.0)
-
-
-def _fixed_controller(ctx: _Plant):
-    """The whole-sea design at the configuration's own sea state, with that sea's noise (once per worker)."""
-    if ctx.fixed is None:
-        cfg, sea, _, _, noise, clean = _state_of(ctx, ctx.cfg)
-        ctx.fixed = _controller(ctx, "whole_sea", cfg, noise, clean, sea)
-    return ctx.fixed
+def _state(exp, hs: float, tp: float):
+    """The sea state (Hs, Tp) of the scatter diagram: JONSWAP with ``sweep.peak_enhancement``."""
+    return exp.sea_state(exp.plant.sea_state(hs, tp, exp.cfg.sweep.peak_enhancement))
 
 
 def run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
@@ -279,73 +180,82 @@ def run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
 
 
 def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
-    from .evaluate import _closed_loop, _margin
-    from .simulate.fatigue import dirlik_del, expected_maximum, rainflow_del, spectral_moments
-    from .simulate.frequency import noise_covariance, periodic_state, sinusoid_covariance, sinusoid_response
-    from .simulate.discrete import simulate_lti
-    from .truth.cummins import wave_forces
+    from .experiment import controller
 
-    ctx = _plant(cfg_json)
+    exp = _experiment(cfg_json)
     start = time.perf_counter()
-    design_seconds = 0.0
-    sw = ctx.cfg.sweep
-    cfg_s, sea, resp_u, cov_u, noise, clean = _sea_state(ctx, case["hs"], case["tp"])
-    freqs, amps, exc, phasors = sea
-    n, nx = ctx.truth.n_dof, ctx.truth_d.a.shape[0]
-    ell = ctx.c_meas.shape[0]
-    if case["strategy"] == "uncontrolled":
-        sys, resp, cov = ctx.truth_d, resp_u, cov_u
-        margin = _margin(ctx.truth_d.a, ctx.truth_d.dt)[0]
-    else:
-        t_design = time.perf_counter()
-        ctrl = (_fixed_controller(ctx) if case["strategy"] == "whole_sea_fixed"
-                else _controller(ctx, case["strategy"], cfg_s, noise, clean, sea))
-        design_seconds = time.perf_counter() - t_design
-        sys = _closed_loop(ctx.truth_d, ctrl, ctx.c_meas)
-        margin = _margin(sys.a, sys.dt)[0]
-        wave = np.hstack([phasors, np.zeros((freqs.size, ell))])
-        resp = sinusoid_response(sys, freqs, wave)
-        cov = sinusoid_covariance(resp)
-        if margin > 0:
-            cov = cov + noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(noise**2)))
-    out: dict[str, Any] = {"stability_margin": margin, "rms": {}, "expected_maximum": {}, "noise_rms": noise.tolist()}
-    for q, row in ctx.rows.items():
-        var = float(row @ cov @ row)
-        mom = spectral_moments(freqs, resp @ row)
-        out["rms"][q] = float(np.sqrt(max(var, 0.0))) if margin > 0 else None
-        out["expected_maximum"][q] = expected_maximum(mom[0], mom[2], sw.duration) if margin > 0 else None
-    n_eq = sw.equivalent_frequency * sw.duration
-    mom = spectral_moments(freqs, resp @ ctx.rows["base_moment"])
-    out["del_dirlik"] = dirlik_del(mom, sw.wohler_exponent, sw.duration, n_eq) if margin > 0 else None
+    state = _state(exp, case["hs"], case["tp"])
+    t_design = time.perf_counter()
+    ctrl = controller(exp, state, case["strategy"])
+    design_seconds = time.perf_counter() - t_design
+    st = exp.statistics(state, ctrl)
+    out = _frequency_case(exp, state, st)
     out["design_seconds"] = design_seconds
     out["frequency_domain_seconds"] = time.perf_counter() - start - design_seconds
-    if case["time_domain"] and margin > 0:
-        t0 = time.perf_counter()
-        dt = ctx.truth_d.dt
-        dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
-        length = sw.time_domain_duration or 2 * np.pi / dw
-        t = np.arange(0.0, length, dt)
-        rng = np.random.default_rng(case["seed"])
-        phases = rng.uniform(0, 2 * np.pi, freqs.size)
-        fwave = wave_forces(ctx.hydro, ctx.platform.indices, n, freqs, amps, phases, t)
-        start_ph = np.zeros((freqs.size, n), complex)
-        start_ph[:, : ctx.truth.n_rigid] = -1j * exc * (amps * np.exp(1j * phases))[:, None]
-        if case["strategy"] == "uncontrolled":
-            _, y = simulate_lti(sys, fwave, periodic_state(sys, freqs, start_ph))
-            y = np.vstack([y, np.zeros((n, t.size))])
+    if case["time_domain"] and st.stable:
+        out["time_domain"] = _time_domain_case(exp, state, ctrl, case["seed"])
+    return out
+
+
+def _frequency_case(exp, state, st) -> dict[str, Any]:
+    """RMS, expected maximum over ``sweep.duration`` (Davenport) of every quantity and the tower-base
+    DEL by Dirlik's method, from the exact steady state (None for an unstable loop)."""
+    from .simulate.fatigue import dirlik_del, expected_maximum, spectral_moments
+
+    sw = exp.cfg.sweep
+    out: dict[str, Any] = {"stability_margin": st.stability_margin, "rms": {}, "expected_maximum": {},
+                           "noise_rms": state.noise_rms.tolist()}
+    for q, row in sweep_rows(exp).items():
+        out["rms"][q] = st.rms(row)
+        if st.stable:
+            mom = spectral_moments(state.freqs, st.response @ row)
+            out["expected_maximum"][q] = expected_maximum(mom[0], mom[2], sw.duration)
         else:
-            v = rng.standard_normal((ell, t.size)) * noise[:, None]
-            s0 = periodic_state(sys, freqs, np.hstack([start_ph, np.zeros((freqs.size, ell))]))
-            _, y = simulate_lti(sys, np.vstack([fwave, v]), s0)
-        rec = {q: row @ y for q, row in ctx.rows.items()}
-        out["time_domain"] = {
-            "duration": float(t[-1] + dt),
+            out["expected_maximum"][q] = None
+    n_eq = sw.equivalent_frequency * sw.duration
+    out["del_dirlik"] = (dirlik_del(spectral_moments(state.freqs, st.response @ exp.base_row), sw.wohler_exponent,
+                                    sw.duration, n_eq) if st.stable else None)
+    return out
+
+
+def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
+    """A record of random phases (the seed) started in the sea's steady state: RMS of every quantity
+    and the base moment's rainflow DEL."""
+    from .experiment import _closed_loop
+    from .simulate.discrete import simulate_lti
+    from .simulate.fatigue import rainflow_del
+    from .simulate.frequency import periodic_state
+    from .truth.cummins import wave_forces
+
+    t0 = time.perf_counter()
+    sw, n = exp.cfg.sweep, exp.n
+    truth = exp.truth
+    dt = truth.discrete.dt
+    freqs = state.freqs
+    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    t = np.arange(0.0, sw.time_domain_duration or 2 * np.pi / dw, dt)
+    rng = np.random.default_rng(seed)
+    phases = rng.uniform(0, 2 * np.pi, freqs.size)
+    plant = state.plant
+    fwave = wave_forces(plant.hydro, plant.platform.indices, n, freqs, state.amps, phases, t)
+    start_ph = np.zeros((freqs.size, n), complex)
+    start_ph[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
+    if ctrl is None:
+        sys = truth.discrete
+        _, y = simulate_lti(sys, fwave, periodic_state(sys, freqs, start_ph))
+        y = np.vstack([y, np.zeros((n, t.size))])
+    else:
+        ell = truth.c_meas.shape[0]
+        sys = _closed_loop(truth.discrete, ctrl, truth.c_meas)
+        v = rng.standard_normal((ell, t.size)) * state.noise_rms[:, None]
+        s0 = periodic_state(sys, freqs, np.hstack([start_ph, np.zeros((freqs.size, ell))]))
+        _, y = simulate_lti(sys, np.vstack([fwave, v]), s0)
+    rec = {q: row @ y for q, row in sweep_rows(exp).items()}
+    return {"duration": float(t[-1] + dt),
             "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
             "del_rainflow": rainflow_del(rec["base_moment"], sw.wohler_exponent,
                                          sw.equivalent_frequency * float(t[-1] + dt)),
-            "seconds": time.perf_counter() - t0,
-        }
-    return out
+            "seconds": time.perf_counter() - t0}
 
 
 # ---------------------------------------------------------------- execution and storage
@@ -496,45 +406,45 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
 
 def _check_states(cfg: Config, scatter: ScatterDiagram) -> None:
     """Each sea state's spectrum and truth grid are valid (a one-line error before any case)."""
-    from .evaluate import _truth_sea
-    from .pipeline import build_hydrodynamics, build_partition, build_spectrum
+    from .experiment import truth_sea
+    from .plant import Plant
 
-    hydro = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
-    configs = []
+    _say_steep([(h, t) for h, t, _ in scatter.states()])
+    base = Plant(cfg)
+    hydro = base.hydro
+    plants = []
     for h, t, _ in scatter.states():
         try:
-            configs.append((h, t, _sea_config(cfg, h, t)))
+            plants.append((h, t, base.sea_state(h, t, cfg.sweep.peak_enhancement)))
         except ConfigError as exc:
             raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: {exc}") from None
-    _say_steep(configs)
-    for h, t, cfg_s in configs:
-        part = build_partition(cfg_s.sea, build_spectrum(cfg_s.sea))
-        _truth_sea(cfg_s, hydro, part)
-        _, _, centre, _ = part.segment(cfg_s.sea.segment)
+    for h, t, plant in plants:
+        truth_sea(plant.cfg, hydro, plant.spectrum, plant.partition)
+        _, _, centre, _ = plant.partition.segment(plant.cfg.sea.segment)
         lo, hi = hydro.frequency_range
         if not lo <= centre <= hi:
-            raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: segment {cfg_s.sea.segment}'s centre "
+            raise ConfigError(f"sweep sea state Hs = {h:g} m, Tp = {t:g} s: segment {plant.cfg.sea.segment}'s centre "
                               f"{centre:.4g} rad/s is outside the hydrodynamic data [{lo:.4g}, {hi:.4g}] rad/s")
 
 
-def _say_steep(configs: list) -> None:
-    """One line for every sea state of the site steeper than the breaking limit (instead of one per state)."""
+def _say_steep(states: list[tuple[float, float]]) -> None:
+    """One line for every (Hs, Tp) of the site steeper than the breaking limit (instead of one per
+    state; Tp is the JONSWAP peak period the steepness is defined on)."""
     import logging
 
-    from .pipeline import _STEEP_SAID, _spectrum, steepness
+    from .pipeline import _STEEP_SAID, steep_key, steepness
 
     steep = []
-    for h, _, cfg_s in configs:
-        tp = 2 * np.pi / _spectrum(cfg_s.sea).peak_frequency
+    for h, tp in states:
         sp, limit = steepness(h, tp)
         if sp > limit:
             steep.append(f"Hs {h:g} m / Tp {tp:.3g} s (1/{1 / sp:.3g} > 1/{1 / limit:.3g})")
-        _STEEP_SAID.add((h, tp))  # said here, not again per state
+        _STEEP_SAID.add(steep_key(h, tp))  # said here, not again per state
     if steep:
         shown = ", ".join(steep[:4]) + (f" and {len(steep) - 4} more" if len(steep) > 4 else "")
         logging.getLogger(__name__).warning(
             "%d of %d sea states are steeper than waves can be (S_p = 2πHs/(gTp²) beyond the breaking limit of "
-            "DNV-RP-C205 §3.5.5.4; linear wave theory does not hold there): %s", len(steep), len(configs), shown)
+            "DNV-RP-C205 §3.5.5.4; linear wave theory does not hold there): %s", len(steep), len(states), shown)
 
 
 def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:

@@ -11,6 +11,7 @@ import xarray as xr
 
 from .._version import __version__
 from ..conventions import dof_unit, force_unit, velocity_unit
+from ..experiment import STRATEGIES as _REGISTRY
 from ..sweep import STRATEGIES, SweepRun
 from .tables import md_cell
 
@@ -115,6 +116,13 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
     return ds
 
 
+def _unstable_states(ds: xr.Dataset, strategy: str) -> int:
+    """How many sea states the strategy's loop is unstable in (no steady state: its site statistics
+    are undefined)."""
+    m = ds["stability_margin"].sel(strategy=strategy)
+    return int(((m <= 0).any(dim="seed")).sum())
+
+
 def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
     strategies = list(ds["strategy"].values)
     unc = ds["site_rms"].sel(strategy="uncontrolled")
@@ -124,8 +132,10 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
                      "rms_reduction": {q: float(1 - ds["site_rms"].sel(strategy=s, quantity=q) / unc.sel(quantity=q))
                                        for q in ds["quantity"].values if not str(q).startswith("force_")},
                      "del": float(ds["site_del"].sel(strategy=s)),
-                     "del_reduction": float(1 - ds["site_del"].sel(strategy=s) / ds["site_del"].sel(strategy="uncontrolled"))}
+                     "del_reduction": float(1 - ds["site_del"].sel(strategy=s) / ds["site_del"].sel(strategy="uncontrolled")),
+                     "unstable_sea_states": _unstable_states(ds, s)}
                  for s in strategies},
+        "sea_states": int((ds["probability"] > 0).sum()) if "probability" in ds else None,
     }
     checks = []
     for c in run.cases:
@@ -184,12 +194,8 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
     return written
 
 
-STRATEGY_MEANINGS = {
-    "uncontrolled": "the reference, no control",
-    "whole_sea": "the whole-sea IMSC of `semisub evaluate`, designed for each sea state",
-    "whole_sea_fixed": "the whole-sea IMSC designed once, at the configuration's `[sea]`, and used in every sea state",
-    "single_segment": "the dissertation's single-segment IMSC, designed for each sea state's segment",
-}
+STRATEGY_MEANINGS = {name: s.meaning for name, s in _REGISTRY.items()}
+"""What each strategy is, as the registry says it."""
 
 
 def _change(reduction: float) -> str:
@@ -219,11 +225,19 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
              + " | DEL tower base [N·m] |")
     L.append("|---|" + "---|" * (len(qs) + 1))
     for s, rec in summary["site"].items():
+        if rec["unstable_sea_states"]:
+            L.append(f"| {s} | " + " | ".join(["unstable"] * len(qs)) + " | unstable |")
+            continue
         cells = [f"{rec['rms'][q]:.4g} ({_change(rec['rms_reduction'][q])})"
                  if s != "uncontrolled" and not q.startswith("force_") else f"{rec['rms'][q]:.4g}" for q in qs]
         dl = f"{rec['del']:.4g}" + (f" ({_change(rec['del_reduction'])})" if s != "uncontrolled" else "")
         L.append(f"| {s} | " + " | ".join(cells) + f" | {dl} |")
     L.append("\n(in parentheses: the change against uncontrolled, −22 % is 22 % smaller)\n")
+    unstable = {s: rec["unstable_sea_states"] for s, rec in summary["site"].items() if rec["unstable_sea_states"]}
+    if unstable:
+        L.append("Unstable on the truth plant (no steady state, so no RMS, maximum or DEL): "
+                 + "; ".join(f"`{s}` in {k} sea state(s)" for s, k in unstable.items())
+                 + ". Where a loop is unstable its cells below say so.\n")
     L.append("## Per sea state\n")
     main = "pitch" if "pitch" in qs else qs[0]
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
@@ -237,6 +251,9 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                 continue
             cells = []
             for s in strategies:
+                if bool((ds["stability_margin"].sel(hs=h, tp=t, strategy=s) <= 0).any()):
+                    cells.append("unstable")
+                    continue
                 r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
                 d = float(ds["del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
                 cells.append(f"{100 * r:.1f} %, {100 * d:.1f} %")

@@ -1,0 +1,821 @@
+"""One truth-plant experiment, shared by ``semisub evaluate`` and ``semisub sweep``.
+
+* :class:`Experiment` — the independent truth plant of a :class:`~semisub.plant.Plant` (Cummins
+  radiation memory, wave-frequency filters on the unmoored DOFs, its zero-order hold at
+  ``evaluation.time_step``), built once;
+* :class:`SeaState` — what a sea state adds and every strategy in it shares, independent of any
+  seed: the truth sea's components and force phasors (Eq. 3.15), the sensors' clean RMS and noise,
+  the uncontrolled statistics, the sea's force model, and each strategy's design, built once;
+* :data:`STRATEGIES` — the registry: each strategy written once, a function of the experiment and
+  the sea state returning its controller as a function of one effort scalar, with its default
+  effort;
+* :func:`loop_statistics` — the exact steady-state statistics of a loop (waves and sensor noise),
+  with one rule for unstable loops: a loop with a non-positive stability margin has no steady
+  state, so it has no RMS (every one is None) and only its margin is reported.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import linalg
+
+from .config import Config
+from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
+from .control.multisegment import BandFilter, design_filter_bank
+from .design import SegmentDesign, design_segment
+from .errors import ConfigError, DesignError, keyed
+from .observer import measurement_matrix
+from .pipeline import REMEDY, SegmentModel
+from .plant import Plant
+from .scenario import noise_rms_rule
+from .sea import equal_frequency_partition
+from .sea.shaping import fit_shaping_filter
+from .settings import CaseSettings
+from .simulate.discrete import DiscreteSystem, zoh
+from .simulate.frequency import noise_covariance, sinusoid_covariance, sinusoid_response
+from .strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_controller, performance_rows,
+                         resonant_frequency, whole_sea_imsc)
+from .truth import TruthPlant, build_truth_plant
+
+
+def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings:
+    """The reference segment's absolute targets re-expressed relative to its own open loop.
+
+    A real mode's ``closed_loop_eigenvalue`` becomes a ``closed_loop_ratio`` (−0.0400/−0.0276 at
+    the Chapter 5 segment), a pair's ``target_real_part`` a ``real_part_shift``, an absolute
+    observer ``eigenvalue`` a ``shift``; weights, damping-ratio targets and settings that are
+    already relative stay as they are.  Designed with these on another segment, each mode keeps
+    its relation to its own open loop there (the rule by which ``evaluate`` carries one design
+    across the segments).
+
+    Parameters
+    ----------
+    settings : CaseSettings  the reference segment's.
+    ref : SegmentModel  the reference segment.
+
+    Returns
+    -------
+    CaseSettings
+    """
+    def ol(label: str) -> complex:
+        return complex(ref.basis.find(label).eigenvalue)
+
+    requests = []
+    for r in settings.control.requests:
+        if r.closed_loop_eigenvalue is not None and ol(r.label).real != 0:
+            r = replace(r, closed_loop_eigenvalue=None, closed_loop_ratio=r.closed_loop_eigenvalue / ol(r.label).real)
+        elif r.target_real_part is not None:
+            r = replace(r, target_real_part=None, real_part_shift=r.target_real_part - ol(r.label).real)
+        requests.append(r)
+    targets = []
+    for t in settings.observer.targets:
+        if t.eigenvalue is not None:
+            t = replace(t, eigenvalue=None, shift=complex(t.eigenvalue) - ol(t.label))
+        targets.append(t)
+    return replace(settings, control=replace(settings.control, requests=tuple(requests)),
+                   observer=replace(settings.observer, targets=tuple(targets)))
+
+
+def _check_truth_grid(cfg: Config, partition) -> None:
+    """The truth grid resolves the partition (checked before the hydrodynamics are computed)."""
+    ev = cfg.evaluation
+    lo, hi = ev.truth_frequency_range
+    widths = [b - a for a, b in zip(partition.edges[:-1], partition.edges[1:]) if np.isfinite(b) and a > 0]
+    dw = (hi - lo) / ev.truth_components
+    if widths and dw > min(widths):
+        raise ConfigError(
+            f"evaluation.truth_components = {ev.truth_components} is not allowed: its spacing "
+            f"{dw:.4g} rad/s is coarser than the narrowest segment ({min(widths):.4g} rad/s); "
+            "the truth grid must resolve the partition"
+        )
+
+
+def _check_truth_range(cfg: Config, source: str, hlo: float, hhi: float) -> None:
+    """The truth sea and ``evaluation.whole_sea_frequency`` within the hydrodynamic data."""
+    ev = cfg.evaluation
+    if ev.whole_sea_frequency is not None and not hlo <= ev.whole_sea_frequency <= hhi:
+        raise ConfigError(
+            f"evaluation.whole_sea_frequency = {ev.whole_sea_frequency} is not allowed: it must lie within "
+            f"the {source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s (or leave it unset: the resonance)")
+    lo, hi = ev.truth_frequency_range
+    if lo < hlo or hi > hhi:
+        raise ConfigError(
+            f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: it must lie within "
+            f"the {source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: narrow it, or "
+            f"{REMEDY.get(source, 'use hydrodynamics covering it')}"
+            + (" as examples/whole_spectrum.toml does" if source == "fitted" else "")
+        )
+
+
+def truth_sea(cfg: Config, hydro, spectrum, partition) -> tuple[NDArray, NDArray]:
+    """The truth sea: ``evaluation.truth_components`` equal-frequency components over
+    ``evaluation.truth_frequency_range`` (centres [rad/s], amplitudes [m]), checked against the
+    hydrodynamic data and the partition first."""
+    ev = cfg.evaluation
+    lo, hi = ev.truth_frequency_range
+    _check_truth_range(cfg, hydro.source, *hydro.frequency_range)
+    _check_truth_grid(cfg, partition)
+    fine = equal_frequency_partition(spectrum, ev.truth_components, lo, hi)
+    return fine.centres, fine.amplitudes
+
+
+def _closed_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray) -> DiscreteSystem:
+    """Truth + controller, inputs ``[F_wave; v]``, outputs ``[x_truth; F]``."""
+    nx, nc = truth_d.a.shape[0], ctrl.a.shape[0]
+    n = truth_d.b.shape[1]
+    ell = c_meas.shape[0]
+    a = np.block([[truth_d.a + truth_d.b @ ctrl.d @ c_meas, truth_d.b @ ctrl.c],
+                  [ctrl.b @ c_meas, ctrl.a]])
+    b = np.block([[truth_d.b, truth_d.b @ ctrl.d], [np.zeros((nc, n)), ctrl.b]])
+    c = np.block([[np.eye(nx), np.zeros((nx, nc))], [ctrl.d @ c_meas, ctrl.c]])
+    d = np.block([[np.zeros((nx, n)), np.zeros((nx, ell))], [np.zeros((n, n)), ctrl.d]])
+    return DiscreteSystem(a, b, c, d, truth_d.dt)
+
+
+def _margin(a: NDArray, dt: float) -> tuple[float, float]:
+    """Smallest distance from instability, −max Re(log λ)/T (λ = 1 exactly left out), and the
+    frequency [rad/s] of the least stable eigenvalue."""
+    ev = linalg.eigvals(a)
+    ev = ev[np.abs(ev - 1.0) > 1e-9]
+    if not ev.size:
+        return float("inf"), 0.0
+    k = int(np.argmax(np.abs(ev)))
+    return float(-np.log(np.abs(ev[k])) / dt), float(abs(np.angle(ev[k])) / dt)
+
+
+def _measurement_matrix(truth: TruthPlant, sensors: tuple[str, ...]) -> NDArray:
+    c_meas = np.zeros((len(sensors), truth.a.shape[0]))
+    for k, s in enumerate(sensors):
+        c_meas[k, truth.dof_names.index(s)] = 1.0
+    return c_meas
+
+
+def unmoored_dofs(stiffness: NDArray, n_rigid: int) -> list[int]:
+    """The rigid DOFs nothing restores: a zero stiffness column (no force from any displacement
+    of the DOF), as the Chapter 5 platform's surge."""
+    return [j for j in range(n_rigid) if not np.any(np.asarray(stiffness)[:, j])]
+
+
+def _augmented_truth(truth: TruthPlant, free: list[int], omega_c: float) -> tuple[NDArray, NDArray, dict[int, int]]:
+    """The truth plant with a wave-frequency filter on each unmoored DOF's velocity.
+
+    ``ÿ + √2 ω_c ẏ + ω_c² y = u̇_j`` gives ``ẏ = s²/(s² + √2 ω_c s + ω_c²) u_j``: the DOF's
+    displacement above ω_c (a second-order Butterworth high-pass), which velocity sensors can
+    see; what it removes from the displacement is the drift.  Returns A, B and the state row of
+    each filtered displacement.
+    """
+    nx, n = truth.a.shape[0], truth.n_dof
+    k = 2 * len(free)
+    a = np.zeros((nx + k, nx + k))
+    a[:nx, :nx] = truth.a
+    rows = {}
+    for i, j in enumerate(free):
+        r = nx + 2 * i
+        a[r, r + 1] = 1.0
+        a[r + 1, r] = -omega_c**2
+        a[r + 1, r + 1] = -np.sqrt(2) * omega_c
+        a[r + 1, j] = 1.0
+        rows[j] = r + 1
+    b = np.vstack([truth.b, np.zeros((k, n))])
+    return a, b, rows
+
+
+def tower_base_row(beam, n: int, n_rigid: int, nx: int) -> NDArray | None:
+    """The tower-base bending moment as a row over ``[truth state (nx); force (n)]``: the beam's
+    clamp reaction (``BeamModel.base_moment``) on the beam displacements, rows n + n_rigid … 2n of
+    the truth state ``[u̇; u; …]``; None without a superstructure."""
+    if beam.base_moment is None or n <= n_rigid:
+        return None
+    row = np.zeros(nx + n)
+    row[n + n_rigid : 2 * n] = beam.base_moment
+    return row
+
+
+class TruthSystem(NamedTuple):
+    """The truth plant with a wave-frequency filter on each unmoored DOF, discretised at
+    ``evaluation.time_step``, and the measured velocities."""
+
+    plant: TruthPlant
+    free: list[int]
+    a: NDArray
+    b: NDArray
+    wf_rows: dict[int, int]
+    discrete: DiscreteSystem
+    sensors: tuple[str, ...]
+    c_meas: NDArray
+
+
+def truth_system(cfg: Config, platform, beam, hydro, omega_c: float) -> TruthSystem:
+    """:func:`build_truth_plant` (``evaluation.radiation_order``) with :func:`_augmented_truth` at
+    ``omega_c`` [rad/s], its zero-order hold and the sensors' velocity rows."""
+    ev = cfg.evaluation
+    with keyed(order="evaluation.radiation_order"):
+        truth = build_truth_plant(platform, beam, hydro, order=ev.radiation_order)
+    n, nr = truth.n_dof, truth.n_rigid
+    free = unmoored_dofs(truth.stiffness, nr)
+    a_t, b_t, wf_rows = _augmented_truth(truth, free, omega_c)
+    nx = a_t.shape[0]
+    sensors = tuple(cfg.observer.sensors or truth.dof_names)
+    c_meas = np.hstack([_measurement_matrix(truth, sensors), np.zeros((len(sensors), nx - truth.a.shape[0]))])
+    phi, gam = zoh(a_t, ev.time_step)
+    discrete = DiscreteSystem(phi, gam @ b_t, np.eye(nx), np.zeros((nx, n)), ev.time_step)
+    return TruthSystem(truth, free, a_t, b_t, wf_rows, discrete, sensors, c_meas)
+
+
+def sea_phasors(hydro, platform, n: int, freqs: NDArray, amps: NDArray) -> tuple[NDArray, NDArray]:
+    """Excitation per unit amplitude on the rigid DOFs (C, nr) and each component's force phasor
+    on all N DOFs (C, N), Eq. (3.15)."""
+    exc = np.array([np.asarray(hydro.excitation(w))[platform.indices] for w in freqs])
+    phasors = np.zeros((freqs.size, n), complex)
+    phasors[:, : exc.shape[1]] = exc * amps[:, None]
+    return exc, phasors
+
+
+def sea_force_model(cfg: Config, freqs: NDArray, amps: NDArray, exc: NDArray):
+    """The sea's force as a rational model (:func:`fit_shaping_filter`, ``evaluation.shaping_resonators``)."""
+    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    with keyed(resonators="evaluation.shaping_resonators"):
+        return fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, cfg.evaluation.shaping_resonators)
+
+
+def _force_centroids(freqs: NDArray, amps: NDArray, exc: NDArray, dofs) -> dict[str, float]:
+    """Centroid frequency ∫ω S_F dω / ∫S_F dω of the sea's force on each rigid DOF [rad/s]:
+    where a real (drift) mode's owner model is built."""
+    s = np.abs(exc) ** 2 * (amps**2)[:, None]
+    tot = s.sum(axis=0)
+    return {d: float((freqs @ s[:, k]) / tot[k]) if tot[k] > 0 else float(np.mean(freqs)) for k, d in enumerate(dofs)}
+
+
+def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
+    """Reference force per actuator for the H2 weighting: the RMS wave force on each rigid DOF,
+    and on a beam DOF the force that gives it the acceleration the first rigid DOF's wave force
+    gives the platform (M_jj/M_11 of it)."""
+    nr = truth.n_rigid
+    ref = np.empty(truth.n_dof)
+    ref[:nr] = np.maximum(wave_rms[:nr], 1e-12 * max(float(wave_rms[:nr].max()), 1.0))
+    diag = np.diag(truth.mass)
+    ref[nr:] = ref[0] * diag[nr:] / diag[0]
+    return ref
+
+
+def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDArray, dt: float,
+                   r_weight: float, force_variance: NDArray, period: float) -> DiscreteSystem:
+    """Centralised discrete LQG on the design model at Ω, with the same actuators (every DOF's
+    force) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
+    predictor Kalman filter with force noise on the platform DOFs (the waves' variance over one
+    peak period) and the sensors' noise variance.  Designed in discrete time at T, so it is
+    stable on its design model whatever its bandwidth.
+
+    Parameters
+    ----------
+    model : SegmentModel  the design model.
+    sensors : tuple of str  measured velocities.
+    noise_rms : (ℓ,)  measurement-noise RMS per sensor.
+    dt : float [s]  sampling interval.
+    r_weight : float  the control weight r of R = r M⁻¹ T.
+    force_variance : (N,)  wave-force variance per DOF [N², (N·m)²].
+    period : float [s]  the correlation time the force noise is spread over.
+
+    Returns
+    -------
+    DiscreteSystem  inputs w (ℓ), outputs F (N).
+    """
+    ss = model.state_space
+    n = model.eom.n_dof
+    b, x_of = ss.force_input(), ss.to_physical(np.eye(2 * n))
+    c = measurement_matrix(model.eom.dof_names, sensors) @ x_of
+    phi, gam = zoh(ss.a, dt)
+    bd = gam @ b
+    q = np.eye(2 * n) * dt
+    # Effort weighted by the accelerations it causes, R = r M⁻¹: a newton on the 393 kg beam
+    # costs what it does to the beam, not what it would do to the 1.1e8 kg platform.
+    r = r_weight * linalg.inv(model.eom.mass) * dt
+    k = lqr_gain(phi, bd, q, 0.5 * (r + r.T))
+    nr = model.eom.n_rigid
+    w = np.zeros((n, n))
+    w[:nr, :nr] = np.diag(np.maximum(force_variance[:nr], 1.0) * period / dt)
+    qn = bd @ w @ bd.T
+    v = np.diag(np.maximum(noise_rms, 1e-12) ** 2)
+    # velocity sensors cannot see an unmoored DOF's position (eigenvalue 1 of Φ)
+    free = unmoored_dofs(model.eom.stiffness, nr)
+    l = kalman_predictor_gain(phi, c, qn, v, unseen=x_of[[n + j for j in free]])
+    # x̂(k+1) = (Φ − B_d K − L C) x̂ + L w,  F = −K x̂   (x̂ in x = Lᵀx* coordinates)
+    return compensator(phi, bd, c, k, l, dt)
+
+
+def _controlled_segments(cfg: Config, partition) -> tuple[list[int], int]:
+    """The segments ``evaluate`` controls and the single-segment strategy's segment."""
+    ev = cfg.evaluation
+    segs = list(ev.segments) or list(range(1, partition.segments + 1))
+    if len(set(segs)) != len(segs):
+        raise ConfigError(f"evaluation.segments = {segs} lists a segment twice (overlapping bands)")
+    for s in segs:
+        if not 1 <= s <= partition.segments:
+            raise ConfigError(f"evaluation.segments contains {s}: segments are 1..{partition.segments}")
+    single = ev.single_segment or cfg.sea.segment
+    if single not in segs:
+        raise ConfigError(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
+    for o in ev.segment_overrides:
+        if o.segment not in segs:
+            raise ConfigError(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
+    return segs, single
+
+
+def segment_models(plant: Plant, segs: list[int], single: int) -> list[SegmentModel]:
+    """One model per segment: explicit overrides, else the single segment's rules transferred
+    (:func:`relative_settings`)."""
+    from .config import apply_overrides, config_from_dict
+
+    cfg = plant.cfg
+    ref = plant.model(single)
+    overrides: dict[int, list[str]] = {}
+    for o in cfg.evaluation.segment_overrides:
+        overrides.setdefault(o.segment, []).extend(o.set)
+    models = []
+    for s in segs:
+        if s in overrides:  # an override may change any key: its own configuration and plant
+            try:
+                cfg_s = config_from_dict(apply_overrides(cfg.model_dump(mode="json"), overrides[s],
+                                                          source="evaluation.segment_overrides.set"))
+            except ConfigError as exc:
+                raise ConfigError(f"evaluation.segment_overrides (segment {s}): {exc}") from None
+            models.append(Plant(cfg_s).model(s))
+            continue
+        m0 = plant.model(s)
+        models.append(m0 if s == single else replace(m0, settings=relative_settings(ref.settings, ref)))
+    return models
+
+
+# ---------------------------------------------------------------- statistics: one rule
+
+@dataclass(frozen=True)
+class LoopStatistics:
+    """The exact steady state of one loop on the truth plant in one sea state.
+
+    Attributes
+    ----------
+    stability_margin : float [1/s]  −max Re(log z)/T of the loop (> 0: stable).
+    least_stable_frequency : float [rad/s]  where the least stable eigenvalue lies.
+    covariance : (nx + N, nx + N) or None
+        Over ``[truth state; control force]``: the sea's components plus the sensors' noise;
+        None for an unstable loop (it has no steady state).
+    response : (C, nx + N) complex or None  each sea component's phasor of the same vector (the
+        spectra behind spectral moments); None for an unstable loop.
+    """
+
+    stability_margin: float
+    least_stable_frequency: float
+    covariance: NDArray | None
+    response: NDArray | None
+
+    @property
+    def stable(self) -> bool:
+        return self.stability_margin > 0
+
+    def rms(self, row: NDArray) -> float | None:
+        """RMS of the linear combination ``row`` of ``[truth state; force]`` (None: unstable)."""
+        if self.covariance is None:
+            return None
+        return float(np.sqrt(max(float(row @ self.covariance @ row), 0.0)))
+
+    def std(self) -> NDArray | None:
+        """RMS of every entry of ``[truth state; force]`` (None: unstable)."""
+        return None if self.covariance is None else np.sqrt(np.maximum(np.diag(self.covariance), 0.0))
+
+
+def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None) -> LoopStatistics:
+    """Waves (each component exactly, :func:`sinusoid_response`) and, with a controller, the
+    sensors' white noise (:func:`noise_covariance`) through the loop; an unstable loop gets its
+    margin only (module docstring)."""
+    n, nx = truth.plant.n_dof, truth.discrete.a.shape[0]
+    if ctrl is None:
+        sys, ell = truth.discrete, 0
+    else:
+        sys, ell = _closed_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
+    margin, where = _margin(sys.a, sys.dt)
+    if margin <= 0:
+        return LoopStatistics(margin, where, None, None)
+    wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
+    resp = sinusoid_response(sys, state.freqs, wave)
+    if ctrl is None:
+        resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
+    cov = sinusoid_covariance(resp)
+    if ctrl is not None:
+        cov = cov + noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2)))
+    return LoopStatistics(margin, where, cov, resp)
+
+
+# ---------------------------------------------------------------- the sea state
+
+@dataclass(frozen=True, eq=False)
+class SeaState:
+    """Everything of one sea state that does not depend on a seed or a strategy (built once).
+
+    Attributes
+    ----------
+    plant : Plant  the plant in this sea (its segment models).
+    freqs, amps : (C,)  the truth sea's components [rad/s] and amplitudes [m].
+    excitation : (C, nr) complex  excitation per unit amplitude on the rigid DOFs.
+    phasors : (C, N) complex  each component's wave force on every DOF (Eq. 3.15).
+    clean_rms : (ℓ,)  each sensor's RMS without noise, uncontrolled (exact, frequency domain).
+    noise_rms : (ℓ,)  the sensors' noise RMS (``observer.noise_rms`` or ``noise_fraction`` × clean).
+    uncontrolled : LoopStatistics
+    """
+
+    plant: Plant
+    freqs: NDArray
+    amps: NDArray
+    excitation: NDArray
+    phasors: NDArray
+    clean_rms: NDArray
+    noise_rms: NDArray
+    uncontrolled: LoopStatistics
+    designs: dict[str, Any] = field(default_factory=dict)
+    """Each strategy's design in this sea state, once (see :func:`controller_builder`)."""
+
+    @property
+    def cfg(self) -> Config:
+        return self.plant.cfg
+
+    @cached_property
+    def shaping(self):
+        """The sea's force on the rigid DOFs as a rational model (:func:`sea_force_model`)."""
+        return sea_force_model(self.cfg, self.freqs, self.amps, self.excitation)
+
+    @property
+    def force_variance(self) -> NDArray:
+        """The wave force's variance on each DOF, Σ_c |F_c|²/2 [N², (N·m)²]."""
+        return np.sum(np.abs(self.phasors) ** 2, axis=0) / 2
+
+
+class Experiment:
+    """The truth-plant experiment of one plant: built once, then any sea state and any strategy.
+
+    Parameters
+    ----------
+    plant : Plant
+    """
+
+    def __init__(self, plant: Plant) -> None:
+        self.plant = plant
+        cfg = plant.cfg
+        ev = cfg.evaluation
+        _check_truth_grid(cfg, plant.partition)  # before the hydrodynamics (a BEM solve) are computed
+        if cfg.hydrodynamics.source == "bem":  # the BEM's range is its configured grid
+            _check_truth_range(cfg, "bem", *cfg.hydrodynamics.bem_frequencies[:2])
+        # the wave-frequency cut-off: a quarter of the truth grid's first component (the grid's
+        # centres depend on its range and count only, so every sea state shares the plant)
+        first = equal_frequency_partition(plant.spectrum, ev.truth_components, *ev.truth_frequency_range).centres[0]
+        self.cutoff = float(first / 4.0)
+        self.truth = truth_system(cfg, plant.platform, plant.beam, plant.hydro, self.cutoff)
+        t = self.truth.plant
+        self.names = t.dof_names
+        self.n, self.n_rigid = t.n_dof, t.n_rigid
+        self.nx = self.truth.discrete.a.shape[0]
+        self.performance = performance_rows(self.names, self.n_rigid, self.truth.free, self.truth.wf_rows,
+                                            "q1" if "q1" in self.names else None)
+        self.base_row = tower_base_row(plant.beam, self.n, self.n_rigid, self.nx)
+        rigid = self.names[: self.n_rigid]
+        self.effort_dof = "pitch" if "pitch" in rigid else rigid[-1]
+        self._states: dict[str, SeaState] = {}
+
+    @property
+    def cfg(self) -> Config:
+        return self.plant.cfg
+
+    def sea_state(self, plant: Plant | None = None) -> SeaState:
+        """The sea state of ``plant`` (default: the configuration's own sea), built once."""
+        plant = plant or self.plant
+        key = plant.cfg.sea.model_dump_json()
+        if key not in self._states:
+            self._states[key] = self._build_state(plant)
+        return self._states[key]
+
+    def _build_state(self, plant: Plant) -> SeaState:
+        cfg = plant.cfg
+        freqs, amps = truth_sea(cfg, plant.hydro, plant.spectrum, plant.partition)
+        exc, phasors = sea_phasors(plant.hydro, plant.platform, self.n, freqs, amps)
+        empty = SeaState(plant, freqs, amps, exc, phasors, np.zeros(0), np.zeros(len(self.truth.sensors)),
+                         LoopStatistics(0.0, 0.0, None, None))
+        unc = loop_statistics(self.truth, empty, None)
+        sd = unc.std()
+        if sd is None:  # the open-loop model was checked stable; the truth plant must be too
+            raise DesignError(f"the uncontrolled truth plant is unstable (margin {unc.stability_margin:.3g} 1/s): "
+                              "check the radiation fit (evaluation.radiation_order)")
+        c = self.truth.c_meas
+        clean = np.sqrt(np.maximum(np.diag(c @ unc.covariance[: self.nx, : self.nx] @ c.T), 0.0))
+        o = cfg.observer
+        noise = noise_rms_rule(o.noise_rms, o.noise_fraction, self.truth.sensors, clean)
+        return replace(empty, clean_rms=clean, noise_rms=noise, uncontrolled=unc, designs={})
+
+    def statistics(self, state: SeaState, ctrl: DiscreteSystem | None) -> LoopStatistics:
+        """:func:`loop_statistics` of ``ctrl`` (None: uncontrolled) in ``state``."""
+        if ctrl is None:
+            return state.uncontrolled
+        return loop_statistics(self.truth, state, ctrl)
+
+    def row(self, index: int) -> NDArray:
+        """The unit row selecting entry ``index`` of ``[truth state; force]``."""
+        r = np.zeros(self.nx + self.n)
+        r[index] = 1.0
+        return r
+
+
+# ---------------------------------------------------------------- the strategies, each written once
+
+Builder = Callable[[float], DiscreteSystem]
+"""A strategy's controller as a function of its effort scalar (1: the strategy's own weights)."""
+
+
+def single_segment(exp: Experiment, state: SeaState) -> SegmentDesign:
+    """The dissertation's IMSC of one segment (``evaluation.single_segment``, else ``sea.segment``)
+    designed for this sea state's noise (Sections 4.3–4.4)."""
+    if "single_segment" not in state.designs:
+        seg = exp.cfg.evaluation.single_segment or state.cfg.sea.segment
+        model = state.plant.model(seg)
+        try:
+            state.designs["single_segment"] = design_segment(model, state.noise_rms, state.clean_rms)
+        except DesignError as exc:
+            raise DesignError(f"segment {seg} (Ω = {model.omega:.4g} rad/s): {exc}") from None
+    return state.designs["single_segment"]
+
+
+def _single_builder(exp: Experiment, state: SeaState) -> Builder:
+    d = single_segment(exp, state)
+    one = [BandFilter(d.model.segment, 0.0, float("inf"), "allpass", None)]
+    dt, integ = exp.cfg.evaluation.time_step, exp.cfg.simulation.integrator
+    return lambda sc: imsc_controller([d], one, dt, integ, sc).system
+
+
+@dataclass(frozen=True)
+class SegmentBank:
+    """The all-segment scheme's parts: the controlled segments, their models and designs, and the
+    band filters (Fig. 3.2)."""
+
+    segments: list[int]
+    single: int
+    models: list[SegmentModel]
+    designs: list[SegmentDesign]
+    filters: list[BandFilter]
+
+
+def segment_bank(exp: Experiment, state: SeaState) -> SegmentBank:
+    """Every controlled segment's IMSC on band-filtered measurements (designed once per state)."""
+    if "all_segments" not in state.designs:
+        cfg, part = state.cfg, state.plant.partition
+        segs, single = _controlled_segments(cfg, part)
+        models = segment_models(state.plant, segs, single)
+        designs = []
+        for s, m in zip(segs, models):
+            if s == single:
+                designs.append(single_segment(exp, state))
+                continue
+            try:
+                designs.append(design_segment(m, state.noise_rms, state.clean_rms))
+            except DesignError as exc:
+                raise DesignError(f"segment {s} (Ω = {m.omega:.4g} rad/s): {exc}") from None
+        ev = cfg.evaluation
+        edges = [(s, float(part.edges[s - 1]), float(part.edges[s])) for s in segs]
+        if len(segs) == 1 and part.segments == 1:
+            edges = [(segs[0], 0.0, float("inf"))]
+        with keyed(filter_type="evaluation.filter_type", filter_order="evaluation.filter_order",
+                   time_step="evaluation.time_step"):
+            filters = design_filter_bank(edges, ev.time_step, ev.filter_type, ev.filter_order)
+        state.designs["all_segments"] = SegmentBank(segs, single, models, designs, filters)
+    return state.designs["all_segments"]
+
+
+def _all_segments_builder(exp: Experiment, state: SeaState) -> Builder:
+    bank = segment_bank(exp, state)
+    dt, integ = exp.cfg.evaluation.time_step, exp.cfg.simulation.integrator
+    return lambda sc: imsc_controller(bank.designs, bank.filters, dt, integ, sc).system
+
+
+def whole_sea(exp: Experiment, state: SeaState) -> WholeSeaImsc:
+    """The whole-sea IMSC for this sea state (``strategies.whole_sea_imsc``): W at the resonance of
+    its least-damped rigid pair (or ``evaluation.whole_sea_frequency``), each pair's owner at its
+    own resonance, each drift mode's at its DOF's force centroid; designed once per state."""
+    if "whole_sea" not in state.designs:
+        state.designs["whole_sea"] = _whole_sea_design(exp, state)
+    return state.designs["whole_sea"]
+
+
+def _whole_sea_design(exp: Experiment, state: SeaState) -> WholeSeaImsc:
+    ev = exp.cfg.evaluation
+    plant = state.plant
+    ref = single_segment(exp, state).model
+    settings = relative_settings(ref.settings, ref)
+    build = lambda w: plant.model(ref.segment, omega=w, settings=settings)  # noqa: E731
+    lo, hi = plant.hydro.frequency_range
+    if ev.whole_sea_frequency is not None:
+        ws_model = build(ev.whole_sea_frequency)
+    else:
+        ws_model, _ = resonant_frequency(build, ref.omega, lo, hi)
+    centroid = _force_centroids(state.freqs, state.amps, state.excitation, plant.platform.dofs)
+
+    def owner(label: str) -> SegmentModel:
+        """A drift mode's model at its DOF's force centroid; a pair's at its own resonance."""
+        mode = ws_model.basis.find(label)
+        if mode.kind == "real":
+            return build(float(np.clip(centroid[mode.dominant_dof], lo, hi)))
+        if ev.whole_sea_frequency is not None or abs(abs(mode.eigenvalue) - ws_model.omega) < 1e-5:
+            return ws_model  # a fixed design frequency, or W's own pair
+        return resonant_frequency(build, abs(mode.eigenvalue), lo, hi, label=label)[0]
+
+    try:
+        return whole_sea_imsc(ws_model, owner, state.shaping, state.noise_rms, state.clean_rms, ev.time_step,
+                              ev.whole_sea_observer)
+    except DesignError as exc_:
+        raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc_}") from None
+
+
+def _whole_sea_builder(exp: Experiment, state: SeaState) -> Builder:
+    return whole_sea(exp, state).controller
+
+
+def _whole_sea_fixed_builder(exp: Experiment, state: SeaState) -> Builder:
+    return whole_sea(exp, exp.sea_state()).controller  # designed at the configuration's own sea
+
+
+def _lqg_builder(exp: Experiment, state: SeaState) -> Builder:
+    ref = single_segment(exp, state).model
+    ev = exp.cfg.evaluation
+    period = 2 * np.pi / max(ref.omega, 1e-6)
+    return lambda sc: lqg_controller(ref, exp.truth.sensors, state.noise_rms, ev.time_step,
+                                     ev.lqr_control_weight * sc, state.force_variance, period)
+
+
+def h2_weighting(exp: Experiment, state: SeaState) -> tuple[dict[str, float], dict[str, float]]:
+    """The H2 bound's weighting: each response over its uncontrolled RMS, each force over
+    :func:`_force_reference` of the sea's RMS force."""
+    std = state.uncontrolled.std()
+    z_scale = {q: float(std[r]) for q, r in exp.performance}
+    fref = _force_reference(exp.truth.plant, np.sqrt(state.force_variance))
+    return z_scale, dict(zip(exp.names, map(float, fref)))
+
+
+def _h2_builder(exp: Experiment, state: SeaState) -> Builder:
+    t = exp.truth
+    z_scale, f_ref = h2_weighting(exp, state)
+    problem = h2_problem(t.a, t.b, exp.n_rigid, state.shaping, t.c_meas, state.noise_rms,
+                         np.eye(exp.nx)[[r for _, r in exp.performance]], np.array(list(z_scale.values())),
+                         np.array(list(f_ref.values())), exp.cfg.evaluation.h2_control_weight)
+    dt = exp.cfg.evaluation.time_step
+    return lambda sc: h2_bound_controller(problem, dt, sc)
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """One entry of the registry."""
+
+    name: str
+    meaning: str
+    builder: Callable[[Experiment, SeaState], Builder] | None
+    matched: bool = False
+    """True: the default effort spends the single-segment IMSC's RMS force on the effort DOF
+    (``evaluation.whole_sea_effort`` when set)."""
+
+
+STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
+    Strategy("uncontrolled", "no control", None),
+    Strategy("single_segment", "the dissertation's single-segment IMSC, designed for the sea state's segment",
+             _single_builder),
+    Strategy("all_segments", "every segment's IMSC on band-filtered measurements, the forces summed (Fig. 3.2)",
+             _all_segments_builder),
+    Strategy("whole_sea", "the whole-sea IMSC, designed for each sea state", _whole_sea_builder, matched=True),
+    Strategy("whole_sea_fixed", "the whole-sea IMSC designed once, at the configuration's `[sea]`, and used in "
+             "every sea state", _whole_sea_fixed_builder, matched=True),
+    Strategy("lqg", "the centralised LQG on the single segment's model", _lqg_builder),
+    Strategy("h2", "the H2 bound: the H2-optimal controller on the truth plant with the sea's force model",
+             _h2_builder),
+)}
+"""Every strategy, by name, for ``evaluate`` and ``sweep`` alike."""
+
+
+def controller_builder(exp: Experiment, state: SeaState, name: str) -> Builder | None:
+    """Strategy ``name``'s controller in ``state`` as a function of its effort (None: uncontrolled)."""
+    strategy = STRATEGIES[name]
+    if strategy.builder is None:
+        return None
+    key = f"builder:{name}"
+    if key not in state.designs:
+        state.designs[key] = strategy.builder(exp, state)
+    return state.designs[key]
+
+
+def default_effort(exp: Experiment, state: SeaState, name: str) -> float:
+    """The effort scalar a strategy runs at by default: 1, or for the whole-sea IMSC
+    ``evaluation.whole_sea_effort`` if set, else the one that spends the single-segment IMSC's RMS
+    force on the effort DOF in the state it was designed for (an equal-effort comparison)."""
+    strategy = STRATEGIES[name]
+    if not strategy.matched:
+        return 1.0
+    ev = exp.cfg.evaluation
+    if ev.whole_sea_effort is not None:
+        return float(ev.whole_sea_effort)
+    home = exp.sea_state() if name == "whole_sea_fixed" else state
+    key = "effort:whole_sea"
+    if key not in home.designs:
+        home.designs[key] = _matched_effort(exp, home)
+    return home.designs[key]
+
+
+def _matched_effort(exp: Experiment, state: SeaState) -> float:
+    dof = exp.effort_dof
+    reference = single_segment_force(exp, state)
+    found = match_effort(lambda sc: exp.statistics(state, controller_builder(exp, state, "whole_sea")(sc)),
+                         exp.names.index(dof) + exp.nx, reference)
+    if found is None:
+        raise DesignError(
+            f"the whole-sea IMSC cannot reach the single-segment IMSC's RMS {dof} force "
+            f"{reference:.4g} within effort scales 1e-4 … 1e4: set evaluation.whole_sea_effort")
+    return found[0]
+
+
+def single_segment_force(exp: Experiment, state: SeaState) -> float:
+    """The single-segment IMSC's RMS force on the effort DOF in ``state`` (the equal-effort reference)."""
+    key = "force:single_segment"
+    if key not in state.designs:
+        st = exp.statistics(state, controller_builder(exp, state, "single_segment")(1.0))
+        if not st.stable:
+            raise DesignError(f"the single-segment IMSC is unstable on the truth plant (margin "
+                              f"{st.stability_margin:.3g} 1/s): there is no effort to match")
+        state.designs[key] = st.rms(exp.row(exp.nx + exp.names.index(exp.effort_dof)))
+    return state.designs[key]
+
+
+def controller(exp: Experiment, state: SeaState, name: str, effort: float | None = None) -> DiscreteSystem | None:
+    """Strategy ``name``'s controller in ``state`` at ``effort`` (default :func:`default_effort`)."""
+    build = controller_builder(exp, state, name)
+    if build is None:
+        return None
+    return build(default_effort(exp, state, name) if effort is None else effort)
+
+
+def match_effort(stats_at: Callable[[float], LoopStatistics], index: int, target: float,
+                 scales: list[float] | None = None) -> tuple[float, LoopStatistics] | None:
+    """The effort scale at which a strategy's stable loop spends RMS force ``target`` on entry
+    ``index`` of ``[truth state; force]``, and its statistics there (Illinois regula falsi on log
+    scale, bracketed from ``scales`` or by decades from 1); None if no stable scale in 1e-4 … 1e4
+    reaches it.
+
+    Parameters
+    ----------
+    stats_at : callable  effort scale → :class:`LoopStatistics` of the strategy there.
+    index : int  the force's entry.
+    target : float  the RMS force to spend.
+    scales : list of float or None  scales already known to bracket (a trade-off curve's).
+    """
+    cache: dict[float, LoopStatistics | None] = {}
+
+    def stats(log_s: float) -> LoopStatistics | None:
+        if log_s not in cache:
+            try:
+                st = stats_at(float(np.exp(log_s)))
+                cache[log_s] = st if st.stable else None
+            except (DesignError, linalg.LinAlgError, ValueError):
+                cache[log_s] = None
+        return cache[log_s]
+
+    def g(log_s: float) -> float:
+        st = stats(log_s)
+        return np.nan if st is None else float(np.log(max(float(st.std()[index]), 1e-300) / target))
+
+    points = sorted(np.log(scales)) if scales else list(np.log(10.0) * np.arange(-4, 5))
+    vals = [(x, g(x)) for x in points]
+    bracket = next(((a, b) for (a, ga), (b, gb) in zip(vals, vals[1:])
+                    if np.isfinite(ga) and np.isfinite(gb) and ga * gb <= 0), None)
+    if bracket is None:
+        return None
+    x = _illinois(g, *bracket)
+    st = None if x is None else stats(x)
+    return (float(np.exp(x)), st) if st is not None else None
+
+
+def _illinois(g: Callable[[float], float], a: float, b: float) -> float | None:
+    """Illinois (modified regula falsi) on log force against log scale, nearly a straight line:
+    a few evaluations to 1e-4 in the force; an unstable scale inside the bracket ends it (None)."""
+    ga, gb = g(a), g(b)
+    x, gx = (a, ga) if abs(ga) <= abs(gb) else (b, gb)
+    side = 0
+    for _ in range(40):
+        if abs(gx) < 1e-4 or ga == gb:
+            break
+        x = (a * gb - b * ga) / (gb - ga)
+        gx = g(x)
+        if not np.isfinite(gx):
+            return None
+        if gx * gb < 0:
+            a, ga = b, gb
+            side = 0
+        else:
+            ga = ga / 2 if side == -1 else ga
+            side = -1
+        b, gb = x, gx
+    return x

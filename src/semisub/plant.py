@@ -1,0 +1,100 @@
+"""The plant, built once per command from the configuration.
+
+Every command needs the same stages — platform, superstructure, hydrodynamics, the sea's
+partition — and then segment models at several frequencies (the whole-sea design asks for up to
+a dozen per mode while it looks for a resonance).  :class:`Plant` builds the stages once, reads
+the data files once, and keeps each segment model it has built, so a model at the same
+(segment, ω) is never built twice and no configuration is re-validated on the way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from pydantic import ValidationError
+
+from .config import Config, SeaConfig, _format_error
+from .errors import ConfigError
+from .pipeline import (SegmentModel, _overflow, build_beam, build_hydrodynamics, build_partition, build_platform,
+                       build_spectrum, check_buckling, model_from_stages)
+from .settings import CaseSettings
+
+
+class Plant:
+    """Platform, superstructure, hydrodynamics and the sea's partition of one configuration.
+
+    The cheap stages are built (and checked: buckling) at construction; the hydrodynamics, which
+    may be a BEM solve, when first needed.  :meth:`with_sea` gives the plant in another sea state
+    sharing all of them.
+
+    Parameters
+    ----------
+    cfg : Config
+    """
+
+    def __init__(self, cfg: Config, _shared: "Plant | None" = None) -> None:
+        self.cfg = cfg
+        try:
+            with np.errstate(over="raise", invalid="raise"):
+                if _shared is None:
+                    self.platform = build_platform(cfg)
+                    self.beam = build_beam(cfg)
+                else:
+                    self.platform, self.beam = _shared.platform, _shared.beam
+                self.spectrum = build_spectrum(cfg.sea)
+                self.partition = build_partition(cfg.sea, self.spectrum)
+        except FloatingPointError as exc:
+            raise _overflow(cfg.sea.segment, exc) from None
+        if _shared is None:
+            check_buckling(cfg, self.beam)
+        self._shared = _shared
+        self._hydro = None if _shared is None else _shared._hydro
+        self._models: dict[tuple[int, float | None], SegmentModel] = {}
+        self._settings: CaseSettings | None = None
+
+    @property
+    def hydro(self):
+        """The hydrodynamics, read or solved once (shared by every sea state of the plant)."""
+        if self._hydro is None:
+            if self._shared is not None:
+                self._hydro = self._shared.hydro
+            else:
+                self._hydro = build_hydrodynamics(self.cfg.hydrodynamics, self.cfg.platform)
+        return self._hydro
+
+    @property
+    def settings(self) -> CaseSettings:
+        """The configuration's design and run settings."""
+        if self._settings is None:
+            self._settings = self.cfg.case_settings()
+        return self._settings
+
+    def model(self, segment: int | None = None, omega: float | None = None,
+              settings: CaseSettings | None = None) -> SegmentModel:
+        """The segment model of ``segment`` (default ``sea.segment``), its coefficients at ``omega``
+        (default the segment's centre Ω_i), Eq. (3.16); built once per (segment, ω)."""
+        i = self.cfg.sea.segment if segment is None else int(segment)
+        key = (i, None if omega is None else float(omega))
+        if key not in self._models:
+            self._models[key] = model_from_stages(self.cfg, self.platform, self.beam, self.spectrum, self.partition,
+                                                  self.hydro, i, omega, self.settings)
+        m = self._models[key]
+        return m if settings is None else replace(m, settings=settings)
+
+    def with_sea(self, sea: SeaConfig) -> "Plant":
+        """This plant in the sea ``sea`` (the platform, superstructure and hydrodynamics shared)."""
+        return Plant(self.cfg.model_copy(update={"sea": sea}), _shared=self)
+
+    def sea_state(self, hs: float, tp: float, peak_enhancement: float) -> "Plant":
+        """The plant in the JONSWAP sea state (Hs, Tp, γ) of a scatter diagram (standard convention)."""
+        data: dict[str, Any] = self.cfg.sea.model_dump()
+        data.update(spectrum="jonswap", convention="standard", significant_wave_height=hs, peak_period=tp,
+                    peak_enhancement=peak_enhancement, period=None)
+        try:
+            sea = SeaConfig.model_validate(data)
+        except ValidationError as err:
+            raise ConfigError("sea." + _format_error(err, data)) from None
+        return self.with_sea(sea)
