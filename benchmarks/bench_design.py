@@ -5,15 +5,17 @@ times
 
 * the model (spectrum → hydrodynamics → FE beam → state space → modal basis),
 * the modal design (``design_segment``: IMSC gains of every controlled mode and the modal
-  observer; the measurement-noise level is given, since the scenario's noise rule is a
-  simulation timed by ``bench_simulation.py``),
+  observer) with the measurement-noise level given, and the default library path (a fresh model
+  and ``design_segment(model)``, whose noise level is the scenario's steady state from the
+  frequency domain: nothing is simulated),
 * one eigen-decomposition of A with left and right vectors (``scipy.linalg.eig``): the cost the
   modal design is built on,
 * the centralised CARE on the same A with a force on every velocity row
   (``scipy.linalg.solve_continuous_are``, Q = I, R = I), and python-control's ``lqr`` on the same
   matrices,
 
-prints the states, the times, the ratios and the peak memory, and checks that the modal
+prints the states, the times, the ratios (CARE/default: the centralised CARE against the whole
+default path) and the peak memory, and checks that the modal
 design's closed-loop eigenvalues equal the dense eigenvalues of ``A + L⁻¹[K_F; 0]`` built from
 its gains.
 
@@ -74,14 +76,17 @@ def main() -> None:
     sizes = [int(x) for x in args.elements.split(",")]
     print(f"machine: {platform.processor() or platform.machine()}, {resource.getpagesize()} B pages, "
           f"numpy {np.__version__}, python-control {ct.__version__}")
-    head = (f"{'elements':>8} {'states':>6} {'model s':>8} {'design s':>9} {'eig(A) s':>9} {'CARE s':>8} "
-            f"{'lqr s':>8} {'CARE/design':>11} {'lqr/design':>10} {'design/eig':>10} {'peak MB':>8} {'eig check':>9}")
+    head = (f"{'elements':>8} {'states':>6} {'model s':>8} {'design s':>9} {'default s':>9} {'eig(A) s':>9} "
+            f"{'CARE s':>8} {'lqr s':>8} {'CARE/design':>11} {'CARE/default':>12} {'lqr/design':>10} "
+            f"{'design/eig':>10} {'peak MB':>8} {'eig check':>9}")
     print(head)
     for el in sizes:
         cfg = load_config(EXAMPLE, [f"superstructure.elements={el}"])
         t_model, model = timed(lambda: segment_model(cfg))
         ell = model.eom.n_dof
         t_design, design = timed(lambda: design_segment(model, noise_rms=np.full(ell, 1e-3)))
+        # the default library path: a fresh model and the design with its own noise rule (frequency domain)
+        t_default, _ = timed(lambda: design_segment(segment_model(cfg)))
         tracemalloc.start()  # a second, traced design for its peak memory (tracing slows numpy)
         design_segment(model, noise_rms=np.full(ell, 1e-3))
         peak = tracemalloc.get_traced_memory()[1] / 2**20
@@ -99,17 +104,19 @@ def main() -> None:
             care = f"{t_care:7.2f}" + ("!" if why_care else " ")
             lqr = f"{t_lqr:7.2f}" + ("!" if why_lqr else " ")
             r_care, r_lqr = f"{t_care / t_design:11.1f}", f"{t_lqr / t_design:10.1f}"
+            r_default = f"{t_care / t_default:12.1f}"
             notes = [f"    ! {name} failed after the time shown: {why}"
                      for name, why in (("CARE", why_care), ("lqr", why_lqr)) if why]
         else:
             care = lqr = f"{'skipped':>8}"
-            r_care, r_lqr = f"{'—':>11}", f"{'—':>10}"
+            r_care, r_lqr, r_default = f"{'—':>11}", f"{'—':>10}", f"{'—':>12}"
             notes = [f"    centralised solvers skipped above {args.care_max_states} states (--care-max-states)"]
         check = eigen_check(model, design)
         # the dense reference carries rounding of about κ(λ)·ε·‖A‖ (κ up to 1e4 for the rigid
         # modes of the finest beams), the block computation much less
         assert check < 1e-4, f"closed-loop eigenvalues differ from the dense ones by {check:.2e}"
-        print(f"{el:8d} {n2:6d} {t_model:8.2f} {t_design:9.2f} {t_eig:9.2f} {care} {lqr} {r_care} {r_lqr} "
+        print(f"{el:8d} {n2:6d} {t_model:8.2f} {t_design:9.2f} {t_default:9.2f} {t_eig:9.2f} {care} {lqr} {r_care} "
+              f"{r_default} {r_lqr} "
               f"{t_design / t_eig:10.2f} {peak:8.1f} {check:9.1e}", flush=True)
         for line in notes:
             print(line, flush=True)

@@ -135,3 +135,49 @@ def test_sampling_interval_beyond_nyquist_is_refused():
     d = design_segment(m)
     with pytest.raises(SimulationError, match="Nyquist"):
         simulate_segment(d, noise_rms=np.zeros(10))
+
+
+@pytest.mark.parametrize("unmodelled, tol", [("none", 2e-3), ("band_random", 3e-2)])
+def test_the_noise_rule_is_the_simulated_steady_state(example_config, unmodelled, tol):
+    """The measurement-noise level's clean RMS (issue 23: from the frequency domain, nothing
+    simulated) against the modal plant simulated by simulate_lti from its periodic state under the
+    same sinusoids for 3000 s: the cross terms of the band's components average out over the record."""
+    from semisub.scenario import scenario_components, sensor_names, sensor_signal_rms
+    from semisub.observer import measurement_matrix
+    from semisub.simulate.frequency import periodic_state
+
+    cfg = load_config(EXAMPLE, [f'scenario.unmodelled="{unmodelled}"'])
+    m = segment_model(cfg)
+    dt, t = 0.05, np.arange(0.0, 3000.0, 0.05)
+    c_star = measurement_matrix(m.eom.dof_names, sensor_names(m)) @ m.basis.p
+    ol = open_loop_system(m.basis, c_star, dt)
+    sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((c_star.shape[0], m.eom.n_dof)), dt)
+    omega, phasors = scenario_components(m)
+    u = np.real(phasors.T @ np.exp(1j * np.outer(omega, t)))
+    _, y = simulate_lti(sys, u, periodic_state(sys, omega, phasors))
+    simulated = np.sqrt(np.mean(y**2, axis=1))
+    model = segment_model(load_config(EXAMPLE, [f'scenario.unmodelled="{unmodelled}"',
+                                                "simulation.time_step=0.05"]))
+    assert np.allclose(sensor_signal_rms(model), simulated, rtol=tol)
+
+
+def test_the_scenario_components_are_the_scenario_definition(example_model):
+    """scenario_components: the estimated force D h at Ω first, then the band, whose RMS per DOF is
+    unmodelled_fraction × |D_j| h/√2 (what scenario_forces scales its band to, module docstring);
+    and each component's modal response equals the general Schur solve (sinusoid_response)."""
+    from semisub.scenario import _block_solve, scenario_components, sensor_names
+    from semisub.observer import measurement_matrix
+    from semisub.simulate.frequency import sinusoid_response
+
+    m = example_model
+    omega, phasors = scenario_components(m)
+    d = np.asarray(m.eom.excitation)
+    assert omega[0] == m.omega and np.allclose(phasors[0], d * m.amplitude, rtol=1e-15)
+    band = np.sqrt(np.sum(np.abs(phasors[1:]) ** 2, axis=0) / 2)
+    frac = m.settings.scenario.unmodelled_fraction
+    assert np.allclose(band, frac * np.abs(d) * m.amplitude / np.sqrt(2), rtol=1e-12)
+    c_star = measurement_matrix(m.eom.dof_names, sensor_names(m)) @ m.basis.p
+    ol = open_loop_system(m.basis, c_star, 0.01)
+    sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((c_star.shape[0], m.eom.n_dof)), 0.01)
+    fast = (c_star @ _block_solve(sys.a, sys.b @ phasors.T, np.exp(1j * omega * 0.01))).T
+    assert np.allclose(fast, sinusoid_response(sys, omega, phasors), rtol=1e-9, atol=1e-12 * np.abs(fast).max())

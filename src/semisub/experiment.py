@@ -473,6 +473,7 @@ class Experiment:
         # centres depend on its range and count only, so every sea state shares the plant)
         first = equal_frequency_partition(plant.spectrum, ev.truth_components, *ev.truth_frequency_range).centres[0]
         self.cutoff = float(first / 4.0)
+        _check_truth_range(cfg, plant.hydro.source, *plant.hydro.frequency_range)  # before the radiation fit
         self.truth = truth_system(cfg, plant.platform, plant.beam, plant.hydro, self.cutoff)
         t = self.truth.plant
         self.names = t.dof_names

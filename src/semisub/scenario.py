@@ -164,15 +164,15 @@ def scenario_components(m: SegmentModel) -> tuple[NDArray, NDArray]:
 
 def sensor_signal_rms(model: SegmentModel) -> NDArray[np.float64]:
     """RMS of each sensor's noise-free signal in the uncontrolled scenario, in steady state and
-    without simulating: the modal plant's response to :func:`scenario_components`
-    (:func:`semisub.simulate.frequency.sinusoid_response`) plus, for ``white`` unmodelled forces,
-    their stationary variance (:func:`_modal_white_variance`, over the stable modes: an unmoored
-    DOF's position is not a velocity sensor's).
+    without simulating: the discrete modal plant's response to :func:`scenario_components` (the
+    same transfer function as :func:`semisub.simulate.frequency.sinusoid_response`) plus, for ``white`` unmodelled forces,
+    their stationary variance (:func:`semisub.simulate.frequency.noise_covariance`, over the stable
+    modes: an unmoored DOF's position is not a velocity sensor's).
 
     This is the expectation over the scenario's random phases; a simulated record from rest
     differs by its start-up transient and by the cross terms of its finite length.
     """
-    from .simulate.frequency import sinusoid_response
+    from .simulate.frequency import noise_covariance
 
     sensors = sensor_names(model)
     c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
@@ -180,23 +180,42 @@ def sensor_signal_rms(model: SegmentModel) -> NDArray[np.float64]:
     n = model.eom.n_dof
     sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((len(sensors), n)), ol.dt)
     omega, phasors = scenario_components(model)
-    var = np.sum(np.abs(sinusoid_response(sys, omega, phasors)) ** 2, axis=0) / 2
+    # the modal plant is block diagonal (1 × 1 real modes, 2 × 2 pairs): solved block by block
+    modal = _block_solve(sys.a, sys.b @ phasors.T, np.exp(1j * omega * sys.dt))
+    var = np.sum(np.abs(c_star @ modal) ** 2, axis=1) / 2
     sc = model.settings.scenario
     if sc.unmodelled == "white":
         sigma = sc.unmodelled_fraction * np.abs(model.eom.excitation) * model.amplitude / np.sqrt(2.0)
-        var = var + _modal_white_variance(sys, np.diag(sigma**2))
+        var = var + np.diag(noise_covariance(sys, np.diag(sigma**2)))
     return np.sqrt(np.maximum(var.real, 0.0))
 
 
-def _modal_white_variance(sys: DiscreteSystem, w: NDArray, tol: float = 1e-9) -> NDArray[np.float64]:
-    """Stationary output variance of a diagonal (modal) discrete system under white input of
-    per-sample covariance ``w``: ``P = Φ P Φᴴ + B W Bᴴ`` is ``P_kl = (B W Bᴴ)_kl / (1 − φ_k φ̄_l)``
-    over the modes with ``|φ| < 1 − tol`` (a marginal mode is left out)."""
-    phi = np.diag(sys.a)
-    keep = np.abs(phi) < 1.0 - tol
-    b, c = sys.b[keep], sys.c[:, keep]
-    p = (b @ w @ b.conj().T) / (1.0 - phi[keep][:, None] * phi[keep].conj()[None, :])
-    return np.real(np.einsum("ik,kl,il->i", c, p, c.conj()))
+def _block_solve(phi: NDArray, rhs: NDArray, z: NDArray) -> NDArray[np.complex128]:
+    """``(z_c I − Φ)⁻¹ rhs[:, c]`` for every c, Φ block diagonal with 1 × 1 and 2 × 2 blocks (the
+    real modal form): O(n) per frequency instead of a factorisation of Φ."""
+    n = phi.shape[0]
+    pair = np.zeros(n, bool)
+    pair[:-1] = np.abs(phi[np.arange(n - 1), np.arange(1, n)]) + np.abs(phi[np.arange(1, n), np.arange(n - 1)]) > 0
+    out = np.empty(rhs.shape, complex)
+    k = 0
+    starts, singles = [], []
+    while k < n:
+        if pair[k]:
+            starts.append(k)
+            k += 2
+        else:
+            singles.append(k)
+            k += 1
+    s1 = np.asarray(singles, int)
+    out[s1] = rhs[s1] / (z[None, :] - np.diag(phi)[s1, None])
+    if starts:
+        i = np.asarray(starts, int)
+        a, b, c, d = phi[i, i][:, None], phi[i, i + 1][:, None], phi[i + 1, i][:, None], phi[i + 1, i + 1][:, None]
+        det = (z[None, :] - a) * (z[None, :] - d) - b * c
+        r1, r2 = rhs[i], rhs[i + 1]
+        out[i] = ((z[None, :] - d) * r1 + b * r2) / det
+        out[i + 1] = (c * r1 + (z[None, :] - a) * r2) / det
+    return out
 
 
 def simulated_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
