@@ -31,6 +31,7 @@ def main() -> None:
     ap.add_argument("--panel", type=float, default=6.0)
     args = ap.parse_args()
     ev = importlib.import_module("semisub.evaluate")
+    xp = importlib.import_module("semisub.experiment")
     from semisub.config import load_config
 
     period = 2 * np.pi / ((1.9 - 0.15) / args.components)
@@ -40,11 +41,11 @@ def main() -> None:
                        "evaluation.whole_sea_effort=1.0"])
     fd_times: list[float] = []
     td_times: list[float] = []
-    stats, sim = ev._Loop.statistics, ev.simulate_lti
+    stats, sim = xp.loop_statistics, ev.simulate_lti
 
-    def timed_stats(self, ctrl):
+    def timed_stats(*a, **k):
         t0 = time.perf_counter()
-        out = stats(self, ctrl)
+        out = stats(*a, **k)
         fd_times.append(time.perf_counter() - t0)
         return out
 
@@ -54,18 +55,17 @@ def main() -> None:
         td_times.append(time.perf_counter() - t0)
         return out
 
-    ev._Loop.statistics, ev.simulate_lti = timed_stats, timed_sim
+    xp.loop_statistics, ev.simulate_lti = timed_stats, timed_sim
     try:
         t0 = time.perf_counter()
         e = ev.evaluate(cfg)
         total = time.perf_counter() - t0
     finally:
-        ev._Loop.statistics, ev.simulate_lti = stats, sim
+        xp.loop_statistics, ev.simulate_lti = stats, sim
     names = list(e.metrics["strategies"])
-    # evaluate calls: FD uncontrolled, single segment, then the others (in the order of the
-    # strategies); TD: uncontrolled, then each controlled strategy in order
-    fd = dict(zip(["uncontrolled", "single_segment"] + [s for s in names if s not in ("uncontrolled", "single_segment")],
-                  fd_times))
+    # evaluate calls: FD the uncontrolled sea state, then each strategy in order (the equal-effort
+    # search after them); TD: uncontrolled, then each controlled strategy in order
+    fd = dict(zip(names, fd_times))
     td = dict(zip(names, td_times))
     print(f"# {platform.processor() or platform.machine()}, {args.components} sea components, "
           f"{period:.1f} s at T = {cfg.evaluation.time_step} s ({int(period / cfg.evaluation.time_step)} steps); "
@@ -78,6 +78,10 @@ def main() -> None:
         print(f"{s:>16} {fd[s]:14.3f} {td[s]:9.3f} {ratio:9.1f} "
               f"{r['frequency_domain']['performance']['pitch']:13.5g} "
               f"{r['time_to_frequency_ratio']['pitch']:7.4f}")
+    off = {s: e.metrics["strategies"][s]["time_to_frequency_ratio"]["pitch"] for s in names}
+    bad = {s: v for s, v in off.items() if v is None or abs(v - 1) > 0.05}
+    if bad:
+        raise SystemExit(f"time and frequency domain disagree by more than 5 % in RMS pitch: {bad}")
 
 
 if __name__ == "__main__":

@@ -33,16 +33,22 @@ ROOT = Path(__file__).resolve().parents[1]
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=2)
+    ap.add_argument("--smoke", action="store_true",
+                    help="the smallest size (8 m panels, 60 components, two sea states, 600 s records): "
+                         "that it runs and its checks hold, not its timings")
     args = ap.parse_args()
+    small = (["hydrodynamics.bem_panel_size=8.0", "evaluation.truth_components=60", "evaluation.radiation_order=8",
+              "evaluation.shaping_resonators=8", "sweep.hs=[3.0]", "sweep.tp=[9.0, 12.0]",
+              "sweep.probability=[[0.6, 0.4]]"] if args.smoke else [])
     from semisub.config import load_config
     from semisub.sweep import run_case, run_sweep
 
     site = ROOT / "examples" / "site.toml"
-    cfg = load_config(site)
+    cfg = load_config(site, small)
     print(f"# semisub sweep benchmark on {platform.node()} ({platform.machine()}), examples/site.toml")
     cfg_json = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
     run_case(cfg_json, dict(hs=3.0, tp=9.0, strategy="uncontrolled", seed=1, time_domain=False))  # build the plant
-    long = load_config(site, [f"sweep.time_domain_duration={cfg.sweep.duration}"])
+    long = load_config(site, small + [f"sweep.time_domain_duration={600.0 if args.smoke else cfg.sweep.duration}"])
     long_json = json.dumps(long.model_dump(mode="json"), sort_keys=True)
     run_case(long_json, dict(hs=3.0, tp=9.0, strategy="uncontrolled", seed=1, time_domain=False))
     r = run_case(long_json, dict(hs=3.0, tp=9.0, strategy="whole_sea", seed=1, time_domain=True))
@@ -54,8 +60,11 @@ def main() -> None:
           f"ratio TD/FD = {td / fd:.0f}x")
     print(f"  RMS pitch FD {r['rms']['pitch']:.5g} rad, TD {r['time_domain']['rms']['pitch']:.5g} rad; "
           f"DEL Dirlik {r['del_dirlik']:.5g} N·m, rainflow {r['time_domain']['del_rainflow']:.5g} N·m")
+    ratio = r["time_domain"]["rms"]["pitch"] / r["rms"]["pitch"]
+    if abs(ratio - 1) > 0.1:
+        raise SystemExit(f"time-domain RMS pitch is {ratio:.3f} × the frequency domain's (more than 10 % off)")
     over = [f"sweep.seeds={list(range(1, args.seeds + 1))}", "sweep.time_domain=[]"]
-    small = load_config(site, over)
+    small = load_config(site, small + over)
     times = {}
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as d:

@@ -11,6 +11,9 @@ subpackages (``semisub.sea``, ``semisub.hydro``, … ``semisub.simulate``)::
     design = ss.design_segment(model)      # IMSC gains and modal observer
     result = ss.simulate_segment(design)   # uncontrolled and controlled runs, same draws
 
+Each command has its job, the function the CLI calls (same outputs, same folder rule):
+``ss.run_job(cfg, "out/run")``, ``hydro_job``, ``evaluate_job``, ``sweep_job``, ``export_job``.
+
 Importing semisub changes no global state: no Matplotlib backend, no log handler but a
 ``NullHandler`` on the ``semisub`` logger.
 """
@@ -36,7 +39,9 @@ _LAZY = {
     "SegmentDesign": "design", "design_segment": "design",
     "Evaluation": "evaluate", "evaluate": "evaluate",
     "SegmentModel": "pipeline", "segment_model": "pipeline",
-    "run_job": "results.job",
+    "run_job": "results.job", "hydro_job": "results.job", "evaluate_job": "results.job",
+    "sweep_job": "results.job", "export_job": "results.job",
+    "Plant": "plant", "Experiment": "experiment", "STRATEGIES": "experiment",
     "SimulationResult": "run", "simulate_segment": "run",
     "CaseSettings": "settings",
 }
@@ -49,7 +54,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from .design import SegmentDesign, design_segment
     from .evaluate import Evaluation, evaluate
     from .pipeline import SegmentModel, segment_model
-    from .results.job import run_job
+    from .experiment import STRATEGIES, Experiment
+    from .plant import Plant
+    from .results.job import evaluate_job, export_job, hydro_job, run_job, sweep_job
     from .run import SimulationResult, simulate_segment
     from .settings import CaseSettings
 
@@ -71,6 +78,9 @@ logging.getLogger(__name__).addHandler(logging.NullHandler())
 __all__ = [
     "CaseSettings",
     "Config",
+    "Experiment",
+    "Plant",
+    "STRATEGIES",
     "ConfigError",
     "DesignError",
     "Evaluation",
@@ -86,8 +96,12 @@ __all__ = [
     "__version__",
     "design_segment",
     "evaluate",
+    "evaluate_job",
+    "export_job",
+    "hydro_job",
     "load_config",
     "run_job",
     "segment_model",
     "simulate_segment",
+    "sweep_job",
 ]

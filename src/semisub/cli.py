@@ -342,12 +342,7 @@ def hydro(
     """BEM (Capytaine) coefficients of the platform against the fitted curves of Section 5.1."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from .fileio import atomic_directory, write_json_atomic, write_text_atomic
-    from .hydro import FittedHydrodynamics
-    from .hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
-    from .pipeline import build_bem, build_geometry, build_partition, build_spectrum
-    from .results.hydro_report import comparison_table, render_hydro_report
-    from .results.plots import plot_coefficients
+    from .results.job import hydro_job
 
     cfg = _load(config, set_)
     check_output_folder(out_dir, "hydro")  # before any computation
@@ -355,32 +350,14 @@ def hydro(
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
         task = bar.add_task("BEM frequencies", total=int(hc.bem_frequencies[2]))
-        res = build_bem(hc, cfg.platform, progress=lambda k, n: bar.update(task, completed=k, total=n))
+        summary = hydro_job(cfg, out_dir, progress=lambda k, n: bar.update(task, completed=k, total=n))
         bar.update(task, completed=int(hc.bem_frequencies[2]))
-    bem_h = hydrodynamics_from_bem(res.dataset)
-    fitted = FittedHydrodynamics(surge_phase=0.0, pitch_phase=0.0)
-    part = build_partition(cfg.sea, build_spectrum(cfg.sea))
-    lo, hi = bem_h.frequency_range
-    centres = [c for c in part.centres if lo <= c <= hi]
-    rows = comparison_table(bem_h, fitted, centres)
-    geom = build_geometry(cfg.platform)
-    k = bem_h.hydrostatic_stiffness
-    info = {"faces": res.mesh_report.faces, "lid_faces": int(res.dataset.attrs.get("semisub_lid_faces", 0)),
-            "panel_size": hc.bem_panel_size, "volume": res.mesh_report.volume,
-            "exact_volume": geom.displaced_volume, "water_depth": hc.water_depth,
-            "frequencies": int(hc.bem_frequencies[2]), "omega_min": lo, "omega_max": hi,
-            "from_cache": res.from_cache, "cache": str(res.cache_path), "symmetry": symmetry_defect(res.dataset),
-            "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres}
-    with atomic_directory(out_dir, "hydro") as stage:
-        write_bem_dataset(res.dataset, stage / "hydro.nc")
-        figs = plot_coefficients(bem_h, stage / "figures", other=fitted, centres=centres)
-        write_json_atomic(stage / "summary.json", {"mesh": info, "table": rows})
-        write_text_atomic(stage / "hydro.md", render_hydro_report(rows, info, [p.name for p in figs]))
+    info, rows = summary["mesh"], summary["table"]
     if json_:
-        _json({"mesh": info, "table": rows})
+        _json(summary)
         return
     t = Table(title=f"BEM against fitted, {info['faces']} panels, volume {info['volume']:.0f} m³ "
-                    f"({'cache' if res.from_cache else 'solved'})")
+                    f"({'cache' if info['from_cache'] else 'solved'})")
     for col in ("coefficient", "ω [rad/s]", "BEM", "fitted", "BEM/fitted"):
         t.add_column(col, justify="left" if col == "coefficient" else "right")
     for r in rows:
@@ -401,33 +378,22 @@ def evaluate(
     json_: JsonOpt = False,
 ) -> None:
     """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
-    import json as _j
-
-    from .evaluate import evaluate as run_evaluation
-    from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
-    from .results.dataset import dataset_encoding
-    from .pipeline import provenance_attrs
-    from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
+    from .evaluate import STAGES
+    from .results.job import evaluate_job
 
     cfg = _load(config, set_)
     check_output_folder(out_dir, "evaluate")  # before any computation
-    from .evaluate import STAGES
-
     with _step_progress("semisub evaluate", STAGES, transient=True) as step:
-        e = run_evaluation(cfg, step)
-    with atomic_directory(out_dir, "evaluate") as stage:
-        ds = evaluation_dataset(e, _j.dumps(cfg.model_dump(mode="json")))
-        ds.attrs.update(provenance_attrs(cfg))
-        write_netcdf_atomic(ds, stage / "evaluation.nc", dataset_encoding(ds))
-        figs = evaluation_figures(e, stage / "figures")
-        write_json_atomic(stage / "summary.json", e.metrics)
-        write_text_atomic(stage / "report.md", render_evaluation_report(e, [p.name for p in figs]))
+        e = evaluate_job(cfg, out_dir, step)
     if json_:
         _json(e.metrics)
         return
     for s, r in e.metrics["strategies"].items():
         red = r["frequency_domain"]["rms_reduction"]
         tb = r.get("tower_base_moment")
+        if r["stability_margin"] <= 0:
+            out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s: unstable on the truth plant, no steady state")
+            continue
         out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction "
                   + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items())
                   + (f", tower-base moment {100 * tb['rms_reduction']:.1f} %" if tb else ""))
@@ -447,50 +413,22 @@ def sweep(
     json_: JsonOpt = False,
 ) -> None:
     """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
-    from .fileio import MARKER, release_output
-    from .sweep import plan
+    from .results.job import sweep_job
+    from .sweep import check_scheduler_address, plan
 
     cfg = _load(config, set_)
     if scheduler:
-        from .sweep import check_scheduler_address
-
         check_scheduler_address(scheduler)
     check_output_folder(out_dir, "sweep")  # before any computation
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
-    out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / MARKER).write_text("written by semisub sweep; cases/ is reused by the next run\n", encoding="utf-8")
-    try:
-        _sweep_in(cfg, out_dir, cases, scheduler, workers, json_)
-    finally:
-        release_output(out_dir)
-
-
-def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
-    """The sweep's work once its folder is checked and locked."""
-    import json as _j
-
-    from .fileio import write_json_atomic, write_netcdf_atomic, write_text_atomic
-    from .results.dataset import dataset_encoding
-    from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
-    from .pipeline import provenance_attrs
-    from .sweep import run_sweep
-
     try:
         with _case_progress("semisub sweep", len(cases)) as tick:
-            run = run_sweep(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
+            summary = sweep_job(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
     except KeyboardInterrupt:
         saved = len(list((out_dir / "cases").glob("*.json")))
         err.print(f"semisub: interrupted; {saved} finished cases are kept in {out_dir}/cases: run the same "
                   "command again to resume")
         raise typer.Exit(130) from None
-    ds = sweep_dataset(run, _j.dumps(cfg.model_dump(mode="json")), cfg.sweep.wohler_exponent)
-    ds.attrs.update(provenance_attrs(cfg))
-    summary = sweep_summary(run, ds)
-    write_netcdf_atomic(ds, out_dir / "sweep.nc", dataset_encoding(ds))
-    sweep_figures(ds, out_dir / "figures")
-    write_json_atomic(out_dir / "summary.json", summary)
-    write_text_atomic(out_dir / "report.md", render_sweep_report(ds, summary, cfg.sweep.wohler_exponent,
-                                                                 cfg.sweep.duration))
     if json_:
         _json(summary)
         return
@@ -503,11 +441,11 @@ def _sweep_in(cfg, out_dir: Path, cases, scheduler, workers, json_) -> None:
             out.print(f"{s:>8}: site RMS reduction " + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items()
                                                                  if not q.startswith("force_"))
                       + f"; tower-base DEL {100 * rec['del_reduction']:.1f} %")
-    distinct = run.computed + run.reused
-    out.print(f"{len(run.cases)} cases" + (f" ({distinct} distinct: outside the time-domain states the seeds share the "
-                                           "exact frequency domain)" if distinct < len(run.cases) else "")
-              + f": {run.computed} computed, {run.reused} reused; wrote {out_dir}/sweep.nc, {out_dir}/figures/, "
-              f"{out_dir}/summary.json, {out_dir}/report.md")
+    distinct = summary["computed"] + summary["reused"]
+    out.print(f"{summary['cases']} cases" + (f" ({distinct} distinct: outside the time-domain states the seeds share "
+                                             "the exact frequency domain)" if distinct < summary["cases"] else "")
+              + f": {summary['computed']} computed, {summary['reused']} reused; wrote {out_dir}/sweep.nc, "
+              f"{out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
 
 
 def _remaining(start: float, first: int, done: int, n: int) -> str:
@@ -580,38 +518,18 @@ def export(
     set_: SetOpt = None,
 ) -> None:
     """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named."""
-    import json as _j
-
-    from .design import design_segment
     from .errors import ConfigError
-    from .export import export_design
-    from .fileio import atomic_directory
-    from dataclasses import replace
-
-    from .pipeline import build_beam, build_hydrodynamics, build_platform, provenance_attrs, segment_model
-    from .results.export_io import FORMATS, write_export
-    from .truth import build_truth_plant
+    from .results.export_io import FORMATS
+    from .results.job import export_job
 
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
     cfg = _load(config, set_)
     check_output_folder(out_dir, "export")
     with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
-        step("design")
-        d = design_segment(segment_model(cfg))
-        truth = None
-        if radiation:
-            step("truth plant")
-            with keyed(order="evaluation.radiation_order"):
-                truth = build_truth_plant(build_platform(cfg), build_beam(cfg),
-                                          build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
-                                          order=cfg.evaluation.radiation_order)
-        e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
-        e = replace(e, attrs={**e.attrs, **provenance_attrs(cfg)})
-        step("writing")
-        with atomic_directory(out_dir, "export") as stage:
-            path = write_export(e, stage, fmt, _j.dumps(cfg.model_dump(mode="json")))
-    out.print(f"wrote {out_dir / path.name}: plant ({e.plant.a.shape[0]} states), controller "
+        e, path = export_job(cfg, out_dir, fmt, radiation, step)
+    truth = e.radiation
+    out.print(f"wrote {path}: plant ({e.plant.a.shape[0]} states), controller "
               f"({e.controller.a.shape[0]} states, T = {e.time_step} s), gains"
               + (", radiation memory" if truth is not None else ""))
 

@@ -116,6 +116,18 @@ def _mode_list(model: SegmentModel) -> str:
     return ", ".join(f"{c} 1–{k}" if k > 1 else f"{c} 1" for c, k in counts.items())
 
 
+def _resolve_target(t, m: Mode, named: tuple, observed: set, targets: dict, problems: list) -> None:
+    """One observer target into ``targets`` (by mode index), or its problem into ``problems``."""
+    if named and m.index not in observed:
+        problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
+                        f"{', '.join(named)} (or leave it empty: the controlled and targeted modes)")
+        return
+    try:
+        targets[m.index] = t.resolve(m)
+    except SemisubError as exc:
+        problems.append(_as_key(str(exc)))
+
+
 def resolve_case(model: SegmentModel) -> ResolvedCase:
     """Check every mode, sensor and actuator the settings name against the model, at once.
 
@@ -166,14 +178,7 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
     observed = {m.index for m in (find(label, "observer.observed") for label in st.observer.observed) if m}
     targets: dict[int, complex] = {}
     for t, m in unique(st.observer.targets, "observer.targets"):
-        if st.observer.observed and m.index not in observed:
-            problems.append(f"observer.targets names {t.label!r}, which is not observed: observer.observed is "
-                            f"{', '.join(st.observer.observed)} (or leave it empty: the controlled and targeted modes)")
-            continue
-        try:
-            targets[m.index] = t.resolve(m)
-        except SemisubError as exc:
-            problems.append(_as_key(str(exc)))
+        _resolve_target(t, m, st.observer.observed, observed, targets, problems)
     if problems:
         raise DesignError("; ".join(problems))
     return ResolvedCase(tuple(st.observer.sensors or names), targets)

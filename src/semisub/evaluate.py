@@ -225,6 +225,8 @@ def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
     dof = exp.effort_dof
     effort = single_segment_force(exp, state)
     out: dict[str, Any] = {"dof": dof, "force_rms": effort, "reference": "single_segment", "strategies": {}}
+    if effort is None:  # the reference is unstable on the truth plant: there is no effort to match
+        return out
     index = exp.nx + exp.names.index(dof)
     for name in names:
         if name == "uncontrolled":
@@ -378,9 +380,12 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
     return out
 
 
-def h2_cost(stats: dict[str, Any], z_scale: dict[str, float], f_ref: dict[str, float], r: float) -> float:
+def h2_cost(stats: dict[str, Any], z_scale: dict[str, float], f_ref: dict[str, float], r: float) -> float | None:
     """The H2 bound's cost of any loop, ``Σ_q σ_q²/σ_q0² + r Σ_j σ_Fj²/F_ref,j²`` (per unit time),
-    from its frequency-domain statistics: the H2 controller has the least of every linear one."""
+    from its frequency-domain statistics: the H2 controller has the least of every linear one
+    (None for an unstable loop)."""
+    if stats["stability_margin"] <= 0:
+        return None
     resp = sum((stats["performance"][q] / z_scale[q]) ** 2 for q in z_scale)
     return float(resp + r * sum((stats["force_rms"][d] / f_ref[d]) ** 2 for d in f_ref))
 

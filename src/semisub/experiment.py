@@ -730,6 +730,9 @@ def default_effort(exp: Experiment, state: SeaState, name: str) -> float:
 def _matched_effort(exp: Experiment, state: SeaState) -> float:
     dof = exp.effort_dof
     reference = single_segment_force(exp, state)
+    if reference is None:
+        raise DesignError(f"the single-segment IMSC, whose RMS {dof} force the whole-sea IMSC's default effort "
+                          "matches, is unstable on the truth plant: set evaluation.whole_sea_effort")
     found = match_effort(lambda sc: exp.statistics(state, controller_builder(exp, state, "whole_sea")(sc)),
                          exp.names.index(dof) + exp.nx, reference)
     if found is None:
@@ -739,14 +742,12 @@ def _matched_effort(exp: Experiment, state: SeaState) -> float:
     return found[0]
 
 
-def single_segment_force(exp: Experiment, state: SeaState) -> float:
-    """The single-segment IMSC's RMS force on the effort DOF in ``state`` (the equal-effort reference)."""
+def single_segment_force(exp: Experiment, state: SeaState) -> float | None:
+    """The single-segment IMSC's RMS force on the effort DOF in ``state`` (the equal-effort
+    reference); None where that loop is unstable on the truth plant."""
     key = "force:single_segment"
     if key not in state.designs:
         st = exp.statistics(state, controller_builder(exp, state, "single_segment")(1.0))
-        if not st.stable:
-            raise DesignError(f"the single-segment IMSC is unstable on the truth plant (margin "
-                              f"{st.stability_margin:.3g} 1/s): there is no effort to match")
         state.designs[key] = st.rms(exp.row(exp.nx + exp.names.index(exp.effort_dof)))
     return state.designs[key]
 

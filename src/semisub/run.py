@@ -39,6 +39,21 @@ class SimulationResult:
 
 
 
+def _check_growth(cl, m, steps: int) -> NDArray:
+    """The discrete closed loop's eigenvalues; refuses a loop that grows by more than e⁵ over the run."""
+    ev = linalg.eigvals(cl.a)
+    worst = ev[int(np.argmax(np.abs(ev)))]
+    growth = np.log(abs(worst)) * steps
+    if growth > 5.0:
+        raise SimulationError(
+            f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
+            f"{abs(np.angle(worst)) / cl.dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
+            f"control.actuators = {list(m.settings.control.actuators) or 'all DOFs'} the forces spill into "
+            "residual modes: add actuators, control fewer modes or raise the weights"
+        )
+    return ev
+
+
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
                      method: str = "modal", noise_rms: NDArray | None = None) -> SimulationResult:
     """Run the scenario uncontrolled and controlled (same draws) and collect the results.
@@ -73,16 +88,7 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
     say("simulating the controlled platform")
     cl = design.closed_loop(dt, sim.integrator)
-    ev = linalg.eigvals(cl.a)
-    worst = ev[int(np.argmax(np.abs(ev)))]
-    growth = np.log(abs(worst)) * forces.t.size
-    if growth > 5.0:
-        raise SimulationError(
-            f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
-            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
-            f"control.actuators = {list(m.settings.control.actuators) or 'all DOFs'} the forces spill into "
-            "residual modes: add actuators, control fewer modes or raise the weights"
-        )
+    eigenvalues = _check_growth(cl, m, forces.t.size)
     u = np.vstack([forces.actual, forces.estimated, noise])
     _, y = simulate_lti(cl, u, method=method)
     x_cl = y[:n2]
@@ -102,6 +108,6 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
         estimated_measurement=wh,
         control_force=fc,
         noise_rms=np.asarray(noise_rms, float),
-        discrete_closed_loop=linalg.eigvals(cl.a),
+        discrete_closed_loop=eigenvalues,
         time_step=dt,
     )

@@ -238,7 +238,7 @@ def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
                 ln, = ax.loglog([p[0] for p in pts], [p[1] for p in pts], "-", lw=1.3, label=LABELS[s])
                 d = m["strategies"][s]["frequency_domain"]
                 dx = d["force_rms"][dof] if kind == "force" else d["power_mean"]
-                if dx > 0:
+                if dx is not None and dx > 0:  # an unstable default has no point
                     ax.plot([dx], [d["performance"][quantity]], "o", color=ln.get_color(), ms=5)
                 if k == 0:
                     lines.append(ln)
@@ -246,7 +246,7 @@ def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
         if k == 0:
             lines.append(un)
         eq = m["equal_effort"]
-        if kind == "force" and dof == eq["dof"]:
+        if kind == "force" and dof == eq["dof"] and eq["force_rms"] is not None:
             what = "moment" if dof in ("roll", "pitch", "yaw") else "force"
             v = ax.axvline(eq["force_rms"], color="0.4", ls=":", lw=1.0, label=f"equal effort (single segment's RMS {dof} {what})")
             lines.append(v)
@@ -296,6 +296,11 @@ def _g(x: float | None, fmt: str = ".4g") -> str:
     return "—" if x is None or not np.isfinite(x) else format(x, fmt)
 
 
+def _u(x: float | None, fmt: str = ".4g") -> str:
+    """A statistic of a loop, or "unstable" where the loop has none (one rule: docs/validation.md)."""
+    return "unstable" if x is None else format(x, fmt)
+
+
 def _effort_cols(e: Evaluation) -> list[str]:
     return list(e.dof_names[: e.truth.n_rigid])
 
@@ -319,13 +324,36 @@ def _default_table(e: Evaluation, quantities: list[str]) -> list[str]:
     for s, r in m["strategies"].items():
         fd = r["frequency_domain"]
         drift = ", ".join(f"{d} {v:.3g}" for d, v in r["drift_rms"].items()) or "—"
-        base = (f" | {r['tower_base_moment']['rms']:.4g} ({_pct(r['tower_base_moment']['rms_reduction'])})"
+        unstable = fd["stability_margin"] <= 0
+        base = ((" | unstable" if unstable else
+                 f" | {r['tower_base_moment']['rms']:.4g} ({_pct(r['tower_base_moment']['rms_reduction'])})")
                 if tower else "")
         L.append(f"| {LABELS[s]} | {_g(r.get('effort_scale'))} | {r['stability_margin']:.3g} | "
-                 + " | ".join(f"{fd['performance'][q]:.4g} ({_pct(fd['rms_reduction'][q])})" for q in quantities)
-                 + base + " | " + " | ".join(f"{fd['force_rms'][d]:.3g}" for d in rigid)
-                 + f" | {fd['power_mean']:.3g} | {r['h2_cost']:.4g} | {drift} |")
+                 + " | ".join("unstable" if unstable else f"{fd['performance'][q]:.4g} ({_pct(fd['rms_reduction'][q])})"
+                              for q in quantities)
+                 + base + " | " + " | ".join(_u(fd['force_rms'][d], ".3g") for d in rigid)
+                 + f" | {_u(fd['power_mean'], '.3g')} | {_u(r['h2_cost'])} | {drift} |")
     return L
+
+
+def _equal_effort_table(e: Evaluation, quantities: list[str]) -> list[str]:
+    """Each strategy at the single-segment IMSC's RMS force on the effort DOF, above the H2 bound."""
+    eq, names = e.metrics["equal_effort"], e.dof_names
+    dof = eq["dof"]
+    L = [f"## At equal effort: RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
+         f"{eq['force_rms']:.4g} {force_unit(dof)}\n"]
+    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)" for q in quantities)
+             + " | " + " | ".join(f"RMS F {d}" for d in _effort_cols(e)) + " | mean power [W] |")
+    L.append("|---|---|" + "---|" * (len(quantities) + len(_effort_cols(e)) + 1))
+    for s, r in eq["strategies"].items():
+        if r is None:
+            L.append(f"| {LABELS[s]} | not reached by a stable loop |" + " |" * (len(quantities) + len(_effort_cols(e)) + 1))
+            continue
+        L.append(f"| {LABELS[s]} | {r['effort_scale']:.4g} | "
+                 + " | ".join(f"{r['performance'][q]:.4g} (+{_pct(r['above_bound'][q])})" if r["above_bound"][q] is not None
+                              else f"{r['performance'][q]:.4g}" for q in quantities)
+                 + " | " + " | ".join(f"{r['force_rms'][d]:.3g}" for d in _effort_cols(e)) + f" | {r['power_mean']:.3g} |")
+    return L + [""]
 
 
 def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) -> str:
@@ -352,9 +380,12 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "and low-frequency forces. The surge reported is its **wave-frequency** part (a 2nd-order "
          f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
          "velocity); the rest is the drift, reported on its own.",
-         f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
-         f"IMSC's RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
-         f"({eq['force_rms']:.4g} {force_unit(dof)}); only then can one row be called better than another.",
+         (f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
+          f"IMSC's RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
+          f"({eq['force_rms']:.4g} {force_unit(dof)}); only then can one row be called better than another."
+          if eq["force_rms"] is not None else
+          "- **Equal effort**: the single-segment IMSC, whose effort the others would match, is unstable on "
+          "the truth plant, so no strategy is compared at equal effort."),
          "- **H2 bound**: the H2-optimal controller on the truth plant itself, with the sea's force as a "
          "shaping filter, the same sensors and noise, weighting the reported responses (each over its "
          "uncontrolled RMS) against every actuator's force (each over a reference force): no linear "
@@ -383,22 +414,10 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     for s, r in st.items():
         tb = r.get("tower_base_moment")
         L.append(f"| {LABELS[s]} | " + " | ".join(_g(r["time_to_frequency_ratio"][q], ".4f") for q in quantities)
-                 + (f" | {tb['rms_time_domain'] / tb['rms']:.4f}" if tower else "") + " |")
+                 + ((f" | {tb['rms_time_domain'] / tb['rms']:.4f}" if tb["rms"] else " | —") if tower else "") + " |")
     L.append("")
-    L.append(f"## At equal effort: RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
-             f"{eq['force_rms']:.4g} {force_unit(dof)}\n")
-    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)" for q in quantities)
-             + " | " + " | ".join(f"RMS F {d}" for d in _effort_cols(e)) + " | mean power [W] |")
-    L.append("|---|---|" + "---|" * (len(quantities) + len(_effort_cols(e)) + 1))
-    for s, r in eq["strategies"].items():
-        if r is None:
-            L.append(f"| {LABELS[s]} | not reached by a stable loop |" + " |" * (len(quantities) + len(_effort_cols(e)) + 1))
-            continue
-        L.append(f"| {LABELS[s]} | {r['effort_scale']:.4g} | "
-                 + " | ".join(f"{r['performance'][q]:.4g} (+{_pct(r['above_bound'][q])})" if r["above_bound"][q] is not None
-                              else f"{r['performance'][q]:.4g}" for q in quantities)
-                 + " | " + " | ".join(f"{r['force_rms'][d]:.3g}" for d in _effort_cols(e)) + f" | {r['power_mean']:.3g} |")
-    L.append("")
+    L += _equal_effort_table(e, quantities) if eq["force_rms"] is not None else [
+        "## At equal effort\n", "No comparison: the single-segment IMSC is unstable on the truth plant.\n"]
     ws = m["whole_sea"]
     L.append("## The whole-sea IMSC\n")
     L.append(f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "
@@ -486,10 +505,10 @@ def _findings(e: Evaluation, quantities: list[str]) -> list[str]:
                     "wave-frequency forced response as well as on the resonance, while the H2 controller knows "
                     "the truth plant's radiation memory and the sea's force spectrum and spends its effort where "
                     "the weighted response is most sensitive (and uses the other actuators freely)."))
-    h2c = {s: r["h2_cost"] for s, r in st.items()}
+    h2c = {s: r["h2_cost"] for s, r in st.items() if r["h2_cost"] is not None}
     best = min(h2c, key=h2c.get)
-    L.append(f"- H2 cost at the default efforts (lower is better; the bound's own weighting): "
-             + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
+    L.append(f"- H2 cost at the default efforts (lower is better; the bound's own weighting; unstable loops have "
+             "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
     drift = {s: r["drift_rms"] for s, r in st.items() if r["drift_rms"]}
     if drift:
         L.append("- Drift (time domain, not in the tables): " + "; ".join(

@@ -85,6 +85,9 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     -------
     dict  the ``summary.json`` object.
     """
+    from ..fileio import check_output_folder
+
+    check_output_folder(out, "run")
     say = progress or (lambda _m: None)
     say("model and design")
     design = design_segment(segment_model(cfg))
@@ -96,7 +99,7 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
          "simulating the controlled platform": "controlled run"}.get(msg, msg)))
     rsum = run_summary(result)
     summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
-    with atomic_directory(out) as stage:
+    with atomic_directory(out, "run") as stage:
         say("dataset")
         ds = run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json")))
         ds.attrs.update(provenance_attrs(cfg))
@@ -107,3 +110,135 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
         write_json_atomic(stage / "summary.json", summary)
         write_text_atomic(stage / "report.md", render_report(design, dsum, rsum, [p.name for p in drawn], hydro_note))
     return summary
+
+
+# ---------------------------------------------------------------- the other commands' jobs
+
+def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+    """The BEM (Capytaine) of the configured hull against the fitted curves of Section 5.1: write
+    hydro.nc, figures/, summary.json and hydro.md (``semisub hydro``).
+
+    Parameters
+    ----------
+    cfg : Config
+    out : path  the output folder (its folder rule checked and locked first).
+    progress : callable(k, n) or None  the BEM frequencies solved so far.
+
+    Returns
+    -------
+    dict  the ``summary.json`` object: ``mesh`` (panels, volumes, cache, symmetry) and ``table``.
+    """
+    from ..fileio import check_output_folder
+    from ..hydro import FittedHydrodynamics
+    from ..hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
+    from ..pipeline import build_bem, build_geometry, build_partition, build_spectrum
+    from .hydro_report import comparison_table, render_hydro_report
+    from .plots import plot_coefficients
+
+    check_output_folder(out, "hydro")
+    hc = cfg.hydrodynamics
+    res = build_bem(hc, cfg.platform, progress=progress)
+    bem_h = hydrodynamics_from_bem(res.dataset)
+    fitted = FittedHydrodynamics(surge_phase=0.0, pitch_phase=0.0)
+    part = build_partition(cfg.sea, build_spectrum(cfg.sea))
+    lo, hi = bem_h.frequency_range
+    centres = [c for c in part.centres if lo <= c <= hi]
+    rows = comparison_table(bem_h, fitted, centres)
+    k = bem_h.hydrostatic_stiffness
+    info = {"faces": res.mesh_report.faces, "lid_faces": int(res.dataset.attrs.get("semisub_lid_faces", 0)),
+            "panel_size": hc.bem_panel_size, "volume": res.mesh_report.volume,
+            "exact_volume": build_geometry(cfg.platform).displaced_volume, "water_depth": hc.water_depth,
+            "frequencies": int(hc.bem_frequencies[2]), "omega_min": lo, "omega_max": hi,
+            "from_cache": res.from_cache, "cache": str(res.cache_path), "symmetry": symmetry_defect(res.dataset),
+            "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres}
+    summary = {"mesh": info, "table": rows}
+    with atomic_directory(out, "hydro") as stage:
+        write_bem_dataset(res.dataset, stage / "hydro.nc")
+        figs = plot_coefficients(bem_h, stage / "figures", other=fitted, centres=centres)
+        write_json_atomic(stage / "summary.json", summary)
+        write_text_atomic(stage / "hydro.md", render_hydro_report(rows, info, [p.name for p in figs]))
+    return summary
+
+
+def evaluate_job(cfg: Config, out: str | Path, progress: Progress | None = None):
+    """Every strategy on the truth plant (:func:`semisub.evaluate.evaluate`): write evaluation.nc,
+    figures/, summary.json and report.md (``semisub evaluate``); returns the Evaluation."""
+    from ..evaluate import evaluate
+    from ..fileio import check_output_folder
+    from .evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
+
+    check_output_folder(out, "evaluate")
+    e = evaluate(cfg, progress)
+    with atomic_directory(out, "evaluate") as stage:
+        ds = evaluation_dataset(e, json.dumps(cfg.model_dump(mode="json")))
+        ds.attrs.update(provenance_attrs(cfg))
+        write_netcdf_atomic(ds, stage / "evaluation.nc", dataset_encoding(ds))
+        figs = evaluation_figures(e, stage / "figures")
+        write_json_atomic(stage / "summary.json", e.metrics)
+        write_text_atomic(stage / "report.md", render_evaluation_report(e, [p.name for p in figs]))
+    return e
+
+
+def sweep_job(cfg: Config, out: str | Path, scheduler: str | None = None, workers: int | None = None,
+              progress: Callable[[int, int, int], None] | None = None) -> dict[str, Any]:
+    """The site's scatter diagram × strategies × seeds (:func:`semisub.sweep.run_sweep`), resuming the
+    cases ``out/cases`` already holds: write sweep.nc, figures/, summary.json and report.md
+    (``semisub sweep``); returns the summary."""
+    from ..fileio import MARKER, check_output_folder, release_output
+    from ..sweep import check_scheduler_address, plan, run_sweep
+    from .sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+
+    if scheduler:
+        check_scheduler_address(scheduler)
+    out = Path(out)
+    check_output_folder(out, "sweep")
+    try:
+        plan(cfg)  # the scatter diagram and the time-domain states are checked here
+        out.mkdir(parents=True, exist_ok=True)
+        (out / MARKER).write_text("written by semisub sweep; cases/ is reused by the next run\n", encoding="utf-8")
+        run = run_sweep(cfg, out, scheduler=scheduler, workers=workers, progress=progress)
+        ds = sweep_dataset(run, json.dumps(cfg.model_dump(mode="json")), cfg.sweep.wohler_exponent)
+        ds.attrs.update(provenance_attrs(cfg))
+        summary = sweep_summary(run, ds)
+        write_netcdf_atomic(ds, out / "sweep.nc", dataset_encoding(ds))
+        sweep_figures(ds, out / "figures")
+        write_json_atomic(out / "summary.json", summary)
+        write_text_atomic(out / "report.md", render_sweep_report(ds, summary, cfg.sweep.wohler_exponent,
+                                                                 cfg.sweep.duration))
+    finally:
+        release_output(out)
+    return summary
+
+
+def export_job(cfg: Config, out: str | Path, fmt: str = "netcdf", radiation: bool = True,
+               progress: Progress | None = None):
+    """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named, with the
+    truth plant's radiation memory if ``radiation`` (``semisub export``); returns (Export, path)."""
+    from dataclasses import replace
+
+    from ..errors import ConfigError, keyed
+    from ..export import export_design
+    from ..fileio import check_output_folder
+    from ..pipeline import build_beam, build_hydrodynamics, build_platform
+    from ..truth import build_truth_plant
+    from .export_io import FORMATS, write_export
+
+    if fmt not in FORMATS:
+        raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
+    say = progress or (lambda _m: None)
+    check_output_folder(out, "export")
+    say("design")
+    d = design_segment(segment_model(cfg))
+    truth = None
+    if radiation:
+        say("truth plant")
+        with keyed(order="evaluation.radiation_order"):
+            truth = build_truth_plant(build_platform(cfg), build_beam(cfg),
+                                      build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
+                                      order=cfg.evaluation.radiation_order)
+    e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
+    e = replace(e, attrs={**e.attrs, **provenance_attrs(cfg)})
+    say("writing")
+    with atomic_directory(out, "export") as stage:
+        path = write_export(e, stage, fmt, json.dumps(cfg.model_dump(mode="json")))
+    return e, Path(out) / path.name

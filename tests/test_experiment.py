@@ -1,0 +1,117 @@
+"""One experiment for evaluate and sweep (issue 23): the same strategy in the same sea state gives
+the same numbers from both commands, an unstable loop has no statistics, and the plant reads its
+data once."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from semisub.config import load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+SITE = ROOT / "examples" / "site.toml"
+# site.toml's own [sea] is the scatter diagram's bin (Hs 3 m, Tp 9 s, JONSWAP γ 3.3, standard):
+# the evaluation's sea state and the sweep's case are then one and the same sea
+TINY = ["hydrodynamics.bem_panel_size=8.0", "evaluation.truth_components=60", "evaluation.radiation_order=8",
+        "evaluation.shaping_resonators=8", "evaluation.duration=20", "evaluation.effort_points=0",
+        "sweep.hs=[3.0]", "sweep.tp=[9.0]", "sweep.probability=[[1.0]]"]
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    pytest.importorskip("capytaine")
+    cache = tmp_path_factory.mktemp("bem8_exp")
+    return load_config(SITE, TINY + [f'hydrodynamics.bem_cache_dir="{cache}"'])
+
+
+@pytest.fixture(scope="module")
+def evaluated(tiny):
+    from semisub.evaluate import evaluate
+
+    return evaluate(tiny)
+
+
+@pytest.mark.parametrize("strategy", ["single_segment", "all_segments", "whole_sea", "lqg", "h2"])
+def test_evaluate_and_sweep_give_the_same_numbers(tiny, evaluated, strategy):
+    """Each strategy's exact RMS of every performance quantity, from `evaluate` and from a sweep case
+    of the same sea state, to 1e-10 (they were two diverging copies before)."""
+    from semisub.sweep import run_case
+
+    case = run_case(json.dumps(tiny.model_dump(mode="json"), sort_keys=True),
+                    dict(hs=3.0, tp=9.0, strategy=strategy, seed=1, time_domain=False))
+    fd = evaluated.metrics["strategies"][strategy]["frequency_domain"]
+    assert case["stability_margin"] == pytest.approx(fd["stability_margin"], rel=1e-12)
+    if fd["stability_margin"] <= 0:  # unstable in both (site.toml's single segment at effort 1): no numbers
+        assert all(case["rms"][q] is None and v is None for q, v in fd["performance"].items())
+        return
+    for q, v in fd["performance"].items():
+        assert case["rms"][q] == pytest.approx(v, rel=1e-10), q
+    assert case["rms"]["force_pitch"] == pytest.approx(fd["force_rms"]["pitch"], rel=1e-10)
+
+
+def test_the_fixed_design_in_its_own_sea_is_the_whole_sea_design(tiny):
+    from semisub.sweep import run_case
+
+    cfg_json = json.dumps(tiny.model_dump(mode="json"), sort_keys=True)
+    a, b = (run_case(cfg_json, dict(hs=3.0, tp=9.0, strategy=s, seed=1, time_domain=False))
+            for s in ("whole_sea", "whole_sea_fixed"))
+    assert a["rms"] == b["rms"]
+
+
+def test_an_unstable_loop_has_no_statistics(tiny):
+    """One rule (docs/validation.md): positive velocity feedback on the pitch destabilises the loop;
+    its margin is reported, every RMS, maximum and DEL is None."""
+    from semisub.evaluate import frequency_record
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+    from semisub.simulate.discrete import DiscreteSystem
+    from semisub.sweep import _frequency_case
+
+    exp = Experiment(Plant(tiny))
+    state = exp.sea_state()
+    ell, n = len(exp.truth.sensors), exp.n
+    d = np.zeros((n, ell))
+    d[exp.names.index("pitch"), exp.truth.sensors.index("pitch")] = 1e11  # F_ψ = +k ψ̇: negative damping
+    push = DiscreteSystem(np.zeros((1, 1)), np.zeros((1, ell)), np.zeros((n, 1)), d, exp.cfg.evaluation.time_step)
+    st = exp.statistics(state, push)
+    assert st.stability_margin < 0 and not st.stable and st.covariance is None
+    rec = frequency_record(exp, st)
+    assert all(v is None for v in rec["rms"].values()) and rec["power_mean"] is None
+    case = _frequency_case(exp, state, st)
+    assert all(v is None for v in case["rms"].values()) and case["del_dirlik"] is None
+    assert all(v is None for v in case["expected_maximum"].values())
+
+
+def test_the_plant_reads_its_data_once_and_builds_each_model_once(tiny, monkeypatch):
+    from semisub import plant as plant_module
+    from semisub.experiment import Experiment
+
+    calls = []
+    real = plant_module.build_hydrodynamics
+    monkeypatch.setattr(plant_module, "build_hydrodynamics", lambda *a, **k: calls.append(1) or real(*a, **k))
+    p = plant_module.Plant(tiny)
+    exp = Experiment(p)
+    for hs, tp in ((2.0, 8.0), (3.0, 9.0), (4.0, 11.0)):
+        exp.sea_state(p.sea_state(hs, tp, 3.3))
+    assert len(calls) == 1
+    assert p.model(2, omega=0.4) is p.model(2, omega=0.4) and p.model(2) is not p.model(3)
+
+
+def test_a_report_with_unstable_strategies_says_unstable(evaluated, tmp_path):
+    """site.toml's single-segment and all-segment IMSC are unstable on its truth plant at effort 1:
+    the report, the figures and the summary say so instead of printing numbers of a loop with no
+    steady state (they were `nan` or a traceback)."""
+    from semisub.results.evaluation_report import evaluation_figures, render_evaluation_report
+
+    st = evaluated.metrics["strategies"]
+    assert st["single_segment"]["stability_margin"] < 0 and st["single_segment"]["h2_cost"] is None
+    assert evaluated.metrics["equal_effort"]["force_rms"] is None
+    figs = evaluation_figures(evaluated, tmp_path / "figures")
+    report = render_evaluation_report(evaluated, [p.name for p in figs])
+    row = next(ln for ln in report.splitlines() if ln.startswith("| single-segment IMSC"))
+    assert "unstable" in row and "nan" not in report.lower() and "None" not in report
+    assert "no strategy is compared at equal effort" in report
