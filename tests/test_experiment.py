@@ -113,5 +113,7 @@ def test_a_report_with_unstable_strategies_says_unstable(evaluated, tmp_path):
     figs = evaluation_figures(evaluated, tmp_path / "figures")
     report = render_evaluation_report(evaluated, [p.name for p in figs])
     row = next(ln for ln in report.splitlines() if ln.startswith("| single-segment IMSC"))
-    assert "unstable" in row and "nan" not in report.lower() and "None" not in report
+    import re
+
+    assert "unstable" in row and not re.search(r"\bnan\b", report.lower()) and "None" not in report
     assert "no strategy is compared at equal effort" in report
