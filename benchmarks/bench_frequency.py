@@ -29,7 +29,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--components", type=int, default=60)
     ap.add_argument("--panel", type=float, default=6.0)
+    ap.add_argument("--smoke", action="store_true",
+                    help="the smallest size (radiation order 8, 8 resonators, segments 1–3): that it runs and "
+                         "its checks hold, not its timings")
     args = ap.parse_args()
+    smoke = (["evaluation.radiation_order=8", "evaluation.shaping_resonators=8", "evaluation.segments=[1, 2, 3]"]
+             if args.smoke else [])
     ev = importlib.import_module("semisub.evaluate")
     xp = importlib.import_module("semisub.experiment")
     from semisub.config import load_config
@@ -38,7 +43,7 @@ def main() -> None:
     cfg = load_config(ROOT / "examples" / "whole_spectrum.toml",
                       [f"hydrodynamics.bem_panel_size={args.panel}", f"evaluation.truth_components={args.components}",
                        f"evaluation.duration={period:.2f}", "evaluation.effort_points=0",
-                       "evaluation.whole_sea_effort=1.0"])
+                       "evaluation.whole_sea_effort=1.0"] + smoke)
     fd_times: list[float] = []
     td_times: list[float] = []
     stats, sim = xp.loop_statistics, ev.simulate_lti

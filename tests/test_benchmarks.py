@@ -42,7 +42,7 @@ def test_bench_design_smallest(bench_env):
 
 def test_bench_frequency_smallest(bench_env):
     pytest.importorskip("capytaine")
-    out = _bench(bench_env, "bench_frequency.py", "--components", "60", "--panel", "8")
+    out = _bench(bench_env, "bench_frequency.py", "--components", "60", "--panel", "8", "--smoke")
     assert "whole_sea" in out and "time/freq" in out
 
 

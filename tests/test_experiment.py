@@ -117,3 +117,27 @@ def test_a_report_with_unstable_strategies_says_unstable(evaluated, tmp_path):
 
     assert "unstable" in row and not re.search(r"\bnan\b", report.lower()) and "None" not in report
     assert "no strategy is compared at equal effort" in report
+
+
+def test_the_evaluation_numbers_are_typed_variables_of_evaluation_nc(evaluated, tmp_path):
+    """statistics_dataset: summary.json's numbers over (strategy, quantity, effort point) with units,
+    read back from the NetCDF as written; an unstable loop's are NaN (said in each variable's comment)."""
+    import xarray as xr
+
+    from semisub.fileio import write_netcdf_atomic
+    from semisub.results.dataset import dataset_encoding
+    from semisub.results.evaluation_report import evaluation_dataset
+
+    ds = evaluation_dataset(evaluated, "{}")
+    path = write_netcdf_atomic(ds, tmp_path / "evaluation.nc", dataset_encoding(ds))
+    st = evaluated.metrics["strategies"]
+    with xr.open_dataset(path, engine="h5netcdf") as back:
+        for name in ("rms", "rms_reduction", "stability_margin", "force_rms", "tradeoff_rms", "equal_effort_rms"):
+            assert back[name].attrs["units"] and back[name].attrs["long_name"], name
+        for s, r in st.items():
+            for q, v in r["frequency_domain"]["performance"].items():
+                got = float(back["rms"].sel(strategy=s, quantity=q))
+                assert (np.isnan(got) and v is None) or got == pytest.approx(v, rel=1e-12), (s, q)
+            assert float(back["stability_margin"].sel(strategy=s)) == r["stability_margin"]
+        assert np.isnan(back["h2_cost"].sel(strategy="single_segment"))
+        assert "pitch: rad" in back["rms"].attrs["units"]

@@ -21,6 +21,83 @@ LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC
           "lqg": "centralised LQG", "h2": "H2 bound"}
 
 
+UNSTABLE = "NaN where the loop is unstable on the truth plant (no steady state)"
+
+
+def _nan(x: float | None) -> float:
+    return np.nan if x is None else float(x)
+
+
+def statistics_dataset(e: Evaluation) -> xr.Dataset:
+    """The evaluation's numbers as typed variables over (strategy, quantity, effort point): the exact
+    frequency-domain RMS at the default effort, its time-domain check, the reductions, every force,
+    the margins and H2 costs, the trade-off curves and the equal-effort comparison (what
+    ``summary.json`` holds, with units and long names)."""
+    m = e.metrics
+    st = m["strategies"]
+    strategies = list(st)
+    names = list(e.dof_names)
+    rigid = names[: e.truth.n_rigid]
+    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
+    q_units = "; ".join(f"{q}: {quantity_label(q, e.dof_names)[1]}" for q in quantities)
+    fd = {s: st[s]["frequency_domain"] for s in strategies}
+    curves = m["tradeoff"]
+    points = max([len(c["effort_scale"]) for c in curves.values()] + [0])
+
+    def curve(s: str, pick) -> list[float]:
+        c = curves.get(s)
+        vals = [] if c is None else [_nan(v) for v in pick(c)]
+        return vals + [np.nan] * (points - len(vals))
+
+    eq = m["equal_effort"]["strategies"]
+    data = {
+        "stability_margin": (("strategy",), [st[s]["stability_margin"] for s in strategies], "1/s",
+                             "stability margin of the loop on the truth plant, −max Re(log z)/T"),
+        "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in strategies], "1",
+                         "default effort scalar (NaN: uncontrolled)"),
+        "rms": (("strategy", "quantity"), [[_nan(fd[s]["performance"][q]) for q in quantities] for s in strategies],
+                q_units, "exact steady-state RMS at the default effort (frequency domain)"),
+        "rms_time_domain": (("strategy", "quantity"),
+                            [[_nan(fd[s]["performance"][q]) * _nan(st[s]["time_to_frequency_ratio"][q])
+                              for q in quantities] for s in strategies], q_units,
+                            "RMS of the time-domain record at the default effort"),
+        "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in quantities]
+                                                     for s in strategies], "1",
+                          "1 − RMS / uncontrolled RMS (frequency domain)"),
+        "force_rms": (("strategy", "dof"), [[_nan(fd[s]["force_rms"][d]) for d in names] for s in strategies],
+                      units_by_dof(force_unit, names), "RMS control force at the default effort (frequency domain)"),
+        "power_mean": (("strategy",), [_nan(fd[s]["power_mean"]) for s in strategies], "W",
+                       "mean absolute control power Σ E|F_j v_j|"),
+        "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in strategies], "1",
+                    "H2 cost in the bound's weighting (lower is better)"),
+        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s, lambda c: c["effort_scale"])
+                                                                 for s in strategies], "1", "effort scalar of the trade-off curve"),
+        "tradeoff_rms": (("strategy", "effort_point", "quantity"),
+                         [np.array([curve(s, lambda c, q=q: c["performance"][q]) for q in quantities]).T.reshape(points, len(quantities))
+                          for s in strategies], q_units, "RMS along the trade-off curve (frequency domain)"),
+        "tradeoff_force_rms": (("strategy", "effort_point", "rigid_dof"),
+                               [np.array([curve(s, lambda c, d=d: c["force_rms"][d]) for d in rigid]).T.reshape(points, len(rigid))
+                                for s in strategies], units_by_dof(force_unit, rigid), "RMS control force along the trade-off curve"),
+        "equal_effort_scale": (("strategy",), [_nan(eq[s]["effort_scale"]) if eq.get(s) else np.nan for s in strategies],
+                               "1", "effort scalar at which the strategy spends the single-segment IMSC's RMS force "
+                               f"on {m['equal_effort']['dof']}"),
+        "equal_effort_rms": (("strategy", "quantity"), [[_nan(eq[s]["performance"][q]) if eq.get(s) else np.nan
+                                                         for q in quantities] for s in strategies], q_units,
+                             "RMS at equal effort (frequency domain)"),
+    }
+    if all("tower_base_moment" in st[s] for s in strategies):
+        data["tower_base_moment_rms"] = (("strategy",), [_nan(st[s]["tower_base_moment"]["rms"]) for s in strategies],
+                                         "N·m", "RMS tower-base bending moment at the default effort (frequency domain)")
+    ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, (dims, v, _, _) in data.items()},
+                    coords={"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
+                            "dof": names, "rigid_dof": rigid})
+    for k, (_, _, unit, ln) in data.items():
+        ds[k].attrs.update(units=unit, long_name=ln, comment=UNSTABLE)
+    ds["quantity"].attrs.update(units="1", long_name="response quantity (performance output)")
+    ds["effort_point"].attrs.update(units="1", long_name="point of the effort sweep")
+    return ds
+
+
 def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     """Every strategy's records over (strategy, dof, time), with units, long names and CF
     attributes (the layout of ``results.nc``, :mod:`semisub.results.dataset`)."""
@@ -51,6 +128,7 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     for name, (unit, ln) in attrs.items():
         ds[name].attrs.update(units=unit, long_name=ln)
+    ds = ds.merge(statistics_dataset(e))
     ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
     ds["strategy"].attrs.update(units="1", long_name="control strategy (same sea, same noise)")
     for c, ln in (("dof", "degree of freedom"), ("rigid_dof", "rigid degree of freedom"),
