@@ -290,3 +290,41 @@ def test_a_folder_semisub_did_not_write_is_not_replaced(tmp_path):
     assert run("run", str(EXAMPLE), "--out", str(out), "--no-figures", "--set", "simulation.duration=5").returncode == 0
     again = run("run", str(EXAMPLE), "--out", str(out), "--no-figures", "--set", "simulation.duration=5")
     assert again.returncode == 0 and f"replacing {out}" in again.stderr and (out / ".semisub").is_file()
+
+
+def test_run_without_out_writes_beside_its_configuration_name_and_says_the_dissertation_only_for_its_case(tmp_path):
+    """Issue 27: `semisub run CONFIG` without --out wrote out/chapter5 (the demo's output) for any
+    configuration; it writes out/<the configuration's name>.  The "(dissertation: about 50 %)"
+    remark follows only the dissertation's own case (segment 2 of the Hs 4 m sea)."""
+    import shutil
+
+    cfg = tmp_path / "my_platform.toml"
+    shutil.copy(EXAMPLE, cfg)
+    args = ["--no-figures", "--set", "simulation.duration=5", "--set", 'hydrodynamics.bem_comparison="off"']
+    own = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), *args], capture_output=True,
+                         text=True, cwd=tmp_path)
+    assert own.returncode == 0, own.stderr
+    assert (tmp_path / "out" / "my_platform" / "summary.json").is_file() and not (tmp_path / "out" / "chapter5").exists()
+    assert "dissertation: about 50 %" in own.stdout
+    other = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), "--out", str(tmp_path / "o3"), *args,
+                            "--set", "sea.segment=3"], capture_output=True, text=True, cwd=tmp_path)
+    assert other.returncode == 0, other.stderr
+    assert "mean RMS reduction" in other.stdout and "dissertation" not in other.stdout
+
+
+def test_the_readme_beam_command_runs_on_the_chapter5_example():
+    """Issue 27: `semisub beam CONFIG --elements 1,2,4,8` refused the README's own command; one element
+    has two frequencies, so its third is shown as '—' and said."""
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(EXAMPLE), "--elements", "1,2,4,8"],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert "Euler–Bernoulli" in proc.stdout and "n elements have 2n frequencies" in proc.stdout
+    bad = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(EXAMPLE), "--elements", "1,2", "--count", "5"],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2 and "--count 5 is not allowed: within 1..4" in bad.stderr
+
+
+def test_submodules_are_attributes_after_import_semisub():
+    proc = subprocess.run([sys.executable, "-c", "import semisub; print(semisub.export.export_design.__name__)"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.strip() == "export_design", proc.stderr

@@ -61,7 +61,15 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from .settings import CaseSettings
 
 
+SUBMODULES = ("config", "design", "evaluate", "experiment", "export", "hydro", "pipeline", "plant", "results",
+              "run", "scenario", "sea", "simulate", "strategies", "structure", "sweep", "truth", "control",
+              "observer", "modal", "dynamics")
+"""Subpackages reachable as attributes after ``import semisub`` (``semisub.export.export_design``)."""
+
+
 def __getattr__(name: str):
+    if name in SUBMODULES:
+        return import_module(f".{name}", __name__)
     if name in _LAZY:
         value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
         globals()[name] = value

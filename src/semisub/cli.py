@@ -229,9 +229,12 @@ def beam(
     else:
         n = cfg.superstructure.elements
         counts = sorted({c for c in (n // 4, n // 2, n, 2 * n, 4 * n) if fewest <= c <= most})
-    if not counts or min(counts) < least or max(counts) > most or count < 1 or count > 2 * min(counts):
-        _fail(f"--elements {elements or counts!r} / --count {count} not allowed: element counts within {least}..{most} "
-              "(superstructure.elements; at least one per section), count within 1..2 × the smallest")
+    if not counts or min(counts) < least or max(counts) > most:
+        _fail(f"--elements {elements or counts!r} is not allowed: element counts within {least}..{most} "
+              "(superstructure.elements; at least one per section)")
+    if count < 1 or count > 2 * max(counts):
+        _fail(f"--count {count} is not allowed: within 1..{2 * max(counts)} (n elements give 2n frequencies; "
+              f"the finest of --elements has {max(counts)})")
     data = beam_convergence(cfg, counts, count)
     if json_:
         _json(data)
@@ -253,6 +256,8 @@ def beam(
     if data["uniform"]:
         t.add_row("Euler–Bernoulli", *[f"{w / TWO_PI:.5f} ({w:.5f})" for w in data["exact"]])
     out.print(t)
+    if any(w is None for row in data["rows"] for w in row["frequencies"]):
+        out.print("—: n elements have 2n frequencies, so the coarsest counts do not have the higher ones")
 
 
 @app.command()
@@ -312,7 +317,7 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
 @handles_errors
 def run(
     config: ConfigArg,
-    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/chapter5"),
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Output folder (default out/<the configuration's name>).")] = None,
     set_: SetOpt = None,
     no_figures: Annotated[bool, typer.Option("--no-figures", help="Skip figures/ (dataset, summary, report only).", metavar="")] = False,
 ) -> None:
@@ -320,15 +325,17 @@ def run(
     from .results.job import STEPS, run_job
 
     cfg = _load(config, set_)
+    out_dir = out_dir or Path("out") / (Path(config).stem if config else "chapter5")
     check_output_folder(out_dir, "run")  # before any computation
     with _step_progress("semisub run", STEPS) as step:
         summary = run_job(cfg, out_dir, step, figures=not no_figures)
     claims = summary["run"]["claims"]
     figs = "" if no_figures else f"{out_dir}/figures/, "
     out.print(f"wrote {out_dir}/results.nc, {figs}{out_dir}/summary.json, {out_dir}/report.md")
-    out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%} (dissertation: about 50 %); "
-              f"mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%} "
-              f"(dissertation: around 10 %). Read {out_dir}/report.md.")
+    diss = claims.get("dissertation_case", False)  # the dissertation's numbers only beside its own case
+    out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%}" + (" (dissertation: about 50 %)" if diss else "")
+              + f"; mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%}"
+              + (" (dissertation: around 10 %)" if diss else "") + f". Read {out_dir}/report.md.")
 
 
 @app.command()

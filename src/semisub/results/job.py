@@ -98,6 +98,9 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
         {"drawing the scenario": "scenario", "simulating the uncontrolled platform": "uncontrolled run",
          "simulating the controlled platform": "controlled run"}.get(msg, msg)))
     rsum = run_summary(result)
+    from .report import is_dissertation_case
+
+    rsum["claims"]["dissertation_case"] = is_dissertation_case(design)
     summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
     with atomic_directory(out, "run") as stage:
         say("dataset")
