@@ -30,16 +30,18 @@ def main() -> None:
     ap.add_argument("--components", type=int, default=60)
     ap.add_argument("--panel", type=float, default=6.0)
     ap.add_argument("--smoke", action="store_true",
-                    help="the smallest size (radiation order 8, 8 resonators, segments 1–3): that it runs and "
+                    help="the smallest size (the fitted coefficients, no BEM: truth sea 0.15–0.8 rad/s; radiation order 8, 8 "
+                         "resonators, segments 1–3): that it runs and "
                          "its checks hold, not its timings")
     args = ap.parse_args()
-    smoke = (["evaluation.radiation_order=8", "evaluation.shaping_resonators=8", "evaluation.segments=[1, 2, 3]"]
-             if args.smoke else [])
+    smoke = (["evaluation.radiation_order=8", "evaluation.shaping_resonators=8", "evaluation.segments=[1, 2, 3]",
+              'hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]"] if args.smoke else [])
     ev = importlib.import_module("semisub.evaluate")
     xp = importlib.import_module("semisub.experiment")
     from semisub.config import load_config
 
-    period = 2 * np.pi / ((1.9 - 0.15) / args.components)
+    lo, hi = (0.15, 0.8) if args.smoke else (0.15, 1.9)
+    period = 2 * np.pi / ((hi - lo) / args.components)
     cfg = load_config(ROOT / "examples" / "whole_spectrum.toml",
                       [f"hydrodynamics.bem_panel_size={args.panel}", f"evaluation.truth_components={args.components}",
                        f"evaluation.duration={period:.2f}", "evaluation.effort_points=0",
@@ -80,10 +82,16 @@ def main() -> None:
     for s in names:
         r = e.metrics["strategies"][s]
         ratio = td[s] / fd[s] if fd.get(s) else float("nan")
+        if r["stability_margin"] <= 0:
+            print(f"{s:>16} {fd[s]:14.3f} {td[s]:9.3f} {ratio:9.1f} {'unstable':>13} {'—':>7}")
+            continue
         print(f"{s:>16} {fd[s]:14.3f} {td[s]:9.3f} {ratio:9.1f} "
               f"{r['frequency_domain']['performance']['pitch']:13.5g} "
               f"{r['time_to_frequency_ratio']['pitch']:7.4f}")
-    off = {s: e.metrics["strategies"][s]["time_to_frequency_ratio"]["pitch"] for s in names}
+    stable = [s for s in names if e.metrics["strategies"][s]["stability_margin"] > 0]
+    if len(stable) < 2:
+        raise SystemExit(f"only {stable} stable on the truth plant: nothing to compare")
+    off = {s: e.metrics["strategies"][s]["time_to_frequency_ratio"]["pitch"] for s in stable}
     bad = {s: v for s, v in off.items() if v is None or abs(v - 1) > 0.05}
     if bad:
         raise SystemExit(f"time and frequency domain disagree by more than 5 % in RMS pitch: {bad}")

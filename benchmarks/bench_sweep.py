@@ -34,10 +34,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--smoke", action="store_true",
-                    help="the smallest size (8 m panels, 60 components, two sea states, 600 s records): "
+                    help="the smallest size (the fitted coefficients, no BEM; 60 components over 0.15–0.8 rad/s, two sea "
+                         "states, 600 s records): "
                          "that it runs and its checks hold, not its timings")
     args = ap.parse_args()
-    small = (["hydrodynamics.bem_panel_size=8.0", "evaluation.truth_components=60", "evaluation.radiation_order=8",
+    small = (['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]",
+              "evaluation.truth_components=60", "evaluation.radiation_order=8",
               "evaluation.shaping_resonators=8", "sweep.hs=[3.0]", "sweep.tp=[9.0, 12.0]",
               "sweep.probability=[[0.6, 0.4]]"] if args.smoke else [])
     from semisub.config import load_config

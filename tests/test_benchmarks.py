@@ -41,12 +41,10 @@ def test_bench_design_smallest(bench_env):
 
 
 def test_bench_frequency_smallest(bench_env):
-    pytest.importorskip("capytaine")
-    out = _bench(bench_env, "bench_frequency.py", "--components", "60", "--panel", "8", "--smoke")
+    out = _bench(bench_env, "bench_frequency.py", "--components", "60", "--smoke")
     assert "whole_sea" in out and "time/freq" in out
 
 
 def test_bench_sweep_smallest(bench_env):
-    pytest.importorskip("capytaine")
     out = _bench(bench_env, "bench_sweep.py", "--smoke", "--seeds", "1")
     assert "speed-up 1 -> 2 workers" in out and "ratio TD/FD" in out

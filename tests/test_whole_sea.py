@@ -220,7 +220,8 @@ def test_every_controlled_loop_is_stable_on_the_damped_truth_plant(whole_sea):
     _, m = whole_sea
     assert m["structural_damping_ratio"] == 0.01
     for s, r in m["strategies"].items():
-        assert {"stability_margin", "rms", "rms_reduction", "force_rms"} <= r.keys()
+        assert {"stability_margin", "time_domain", "frequency_domain", "time_to_frequency_ratio"} <= r.keys()
+        assert {"rms", "rms_reduction", "force_rms", "max"} <= r["time_domain"].keys()
         if s != "uncontrolled":
             assert r["stability_margin"] > 0, s
 
@@ -266,7 +267,8 @@ def test_evaluation_outputs_have_the_curves_and_figures(whole_sea):
     assert m["radiation_fit"]["r2_kernel"] > 0.99 and m["radiation_fit"]["r2_damping"] > 0.99
     assert len(m["filters"]) == 6
     for r in m["strategies"].values():
-        assert {"rms", "max", "force_rms", "force_peak", "power_mean", "stability_margin"} <= r.keys()
+        assert {"rms", "max", "force_rms", "force_peak", "power_mean", "stable"} <= r["time_domain"].keys()
+        assert {"rms", "force_rms", "power_mean", "performance", "rms_reduction"} <= r["frequency_domain"].keys()
     for q in m["strategies"]["uncontrolled"]["frequency_domain"]["performance"]:
         assert f"tradeoff_{q}.png" in figs
         for c in m["tradeoff"].values():

@@ -313,8 +313,9 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
 
 def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: dict, force: dict,
                       margins: dict, fd: dict, defaults: dict) -> dict[str, Any]:
-    """Per strategy: the time-domain record's statistics beside the exact frequency-domain ones,
-    their ratio, the reductions against the uncontrolled loop and the H2 cost."""
+    """Per strategy: the stability margin and default effort, the time-domain record's statistics
+    (``time_domain``: RMS, maximum, reductions of every DOF, forces, power, drift) beside the exact
+    ones (``frequency_domain``), their ratio, the tower-base moment and the H2 cost."""
     n, keep, names = exp.n, draws.keep, exp.names
     metrics = _metrics(draws.t[keep], names, {k: v[n : 2 * n, keep] for k, v in states.items()},
                        {k: v[:n, keep] for k, v in states.items()}, {k: v[:, keep] for k, v in force.items()},
@@ -322,12 +323,16 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: d
     unc = fd["uncontrolled"]
     z_scale, f_ref = h2_weighting(exp, state)
     r = exp.cfg.evaluation.h2_control_weight
-    for name, rec in metrics["strategies"].items():
+    for name, record in list(metrics["strategies"].items()):
         td, f = _time_statistics(states[name], force[name], keep, exp), fd[name]
-        rec.update(effort_scale=defaults.get(name), drift_rms=td["drift_rms"],
-                   rms_wave_frequency=td["rms_wave_frequency"], frequency_domain=f,
-                   time_to_frequency_ratio={q: _ratio(td["performance"][q], f["performance"][q])
-                                            for q, _ in exp.performance})
+        record.update(drift_rms=td["drift_rms"], rms_wave_frequency=td["rms_wave_frequency"])
+        margin = record.pop("stability_margin")
+        # one meaning per name: the record's statistics under time_domain, the exact ones under
+        # frequency_domain, each with the same keys where they measure the same thing
+        rec = metrics["strategies"][name] = {
+            "stability_margin": margin, "effort_scale": defaults.get(name), "time_domain": record,
+            "frequency_domain": f, "time_to_frequency_ratio": {q: _ratio(td["performance"][q], f["performance"][q])
+                                                               for q, _ in exp.performance}}
         f["rms_reduction"] = {q: _reduction(f["performance"][q], unc["performance"][q]) for q, _ in exp.performance}
         if "tower_base_moment" in f:
             rec["tower_base_moment"] = {"rms": f["tower_base_moment"], "rms_time_domain": td["tower_base_moment"],

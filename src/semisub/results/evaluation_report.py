@@ -254,7 +254,7 @@ def plot_rms_reductions(e: Evaluation, ax=None):
     strategies = [s for s in e.displacement if s != "uncontrolled"]
     width = 0.8 / max(len(strategies), 1)
     for j, s in enumerate(strategies):
-        red = e.metrics["strategies"][s]["rms_reduction"]
+        red = e.metrics["strategies"][s]["time_domain"]["rms_reduction"]
         vals = [100 * (red[d] if red[d] is not None and np.isfinite(red[d]) else np.nan) for d in show]
         ax.bar(np.arange(len(show)) + j * width, vals, width, label=LABELS[s])
     ax.set_xticks(np.arange(len(show)) + width * (len(strategies) - 1) / 2, show)
@@ -401,7 +401,7 @@ def _default_table(e: Evaluation, quantities: list[str]) -> list[str]:
     L = [head, "|" + "---|" * (3 + len(quantities) + int(tower) + len(rigid) + 3)]
     for s, r in m["strategies"].items():
         fd = r["frequency_domain"]
-        drift = ", ".join(f"{d} {v:.3g}" for d, v in r["drift_rms"].items()) or "—"
+        drift = ", ".join(f"{d} {v:.3g}" for d, v in r["time_domain"]["drift_rms"].items()) or "—"
         unstable = fd["stability_margin"] <= 0
         base = ((" | unstable" if unstable else
                  f" | {r['tower_base_moment']['rms']:.4g} ({_pct(r['tower_base_moment']['rms_reduction'])})")
@@ -587,7 +587,7 @@ def _findings(e: Evaluation, quantities: list[str]) -> list[str]:
     best = min(h2c, key=h2c.get)
     L.append(f"- H2 cost at the default efforts (lower is better; the bound's own weighting; unstable loops have "
              "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
-    drift = {s: r["drift_rms"] for s, r in st.items() if r["drift_rms"]}
+    drift = {s: r["time_domain"]["drift_rms"] for s, r in st.items() if r["time_domain"]["drift_rms"]}
     if drift:
         L.append("- Drift (time domain, not in the tables): " + "; ".join(
             f"{LABELS[s]} " + ", ".join(f"{d} {v:.3g} m" for d, v in dd.items()) for s, dd in drift.items()) + ".")
