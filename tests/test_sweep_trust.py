@@ -218,3 +218,14 @@ def test_a_sweep_killed_with_sigkill_leaves_no_worker_behind(tmp_path):
                 os.kill(p, signal.SIGKILL)
             except ProcessLookupError:
                 pass
+
+
+def test_every_strategy_of_the_registry_can_be_swept():
+    """Issue 23: the sweep offered three strategies and `evaluate` six; both use one registry now."""
+    from semisub.experiment import STRATEGIES
+
+    names = [s for s in STRATEGIES if s != "uncontrolled"]
+    _, cases = plan(load_config(SITE, SMALL[:3] + [f"sweep.strategies={json.dumps(names)}", "sweep.time_domain=[]"]))
+    assert {c.strategy for c in cases} == set(STRATEGIES)
+    with pytest.raises(Exception, match="sweep.strategies"):
+        load_config(SITE, ['sweep.strategies=["bogus"]'])
