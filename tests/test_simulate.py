@@ -181,3 +181,9 @@ def test_the_scenario_components_are_the_scenario_definition(example_model):
     sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((c_star.shape[0], m.eom.n_dof)), 0.01)
     fast = (c_star @ _block_solve(sys.a, sys.b @ phasors.T, np.exp(1j * omega * 0.01))).T
     assert np.allclose(fast, sinusoid_response(sys, omega, phasors), rtol=1e-9, atol=1e-12 * np.abs(fast).max())
+    # the continuous modal response against the general complex solve of (iωI − Λ) x = Qᵀ U
+    n = m.eom.n_dof
+    cont = _block_solve(m.basis.lam, m.basis.q[:n].T @ phasors.T, 1j * omega)
+    ref = np.stack([np.linalg.solve(1j * w * np.eye(m.basis.lam.shape[0]) - m.basis.lam, m.basis.q[:n].T @ u)
+                    for w, u in zip(omega, phasors)], axis=1)
+    assert np.allclose(cont, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())

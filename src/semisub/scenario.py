@@ -164,57 +164,77 @@ def scenario_components(m: SegmentModel) -> tuple[NDArray, NDArray]:
 
 def sensor_signal_rms(model: SegmentModel) -> NDArray[np.float64]:
     """RMS of each sensor's noise-free signal in the uncontrolled scenario, in steady state and
-    without simulating: the discrete modal plant's response to :func:`scenario_components` (the
-    same transfer function as :func:`semisub.simulate.frequency.sinusoid_response`) plus, for ``white`` unmodelled forces,
-    their stationary variance (:func:`semisub.simulate.frequency.noise_covariance`, over the stable
-    modes: an unmoored DOF's position is not a velocity sensor's).
+    without simulating: the zero-order-held modal plant's response ``C* (e^{iωT}I − Φ)⁻¹ Γ Qᵀ U``
+    to each of :func:`scenario_components` (Λ block diagonal, so Φ and Γ are computed and solved
+    block by block: no factorisation and no matrix exponential of the whole plant) plus, for ``white`` unmodelled forces, their stationary variance on the
+    discrete plant (:func:`semisub.simulate.frequency.noise_covariance`, over the stable modes: an
+    unmoored DOF's position is not a velocity sensor's).
 
     This is the expectation over the scenario's random phases; a simulated record from rest
     differs by its start-up transient and by the cross terms of its finite length.
     """
-    from .simulate.frequency import noise_covariance
-
     sensors = sensor_names(model)
-    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
-    ol = open_loop_system(model.basis, c_star, model.settings.simulation.time_step)
+    basis = model.basis
+    c_star = measurement_matrix(model.eom.dof_names, sensors) @ basis.p
     n = model.eom.n_dof
-    sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((len(sensors), n)), ol.dt)
     omega, phasors = scenario_components(model)
-    # the modal plant is block diagonal (1 × 1 real modes, 2 × 2 pairs): solved block by block
-    modal = _block_solve(sys.a, sys.b @ phasors.T, np.exp(1j * omega * sys.dt))
+    dt = model.settings.simulation.time_step
+    phi, gam = _block_zoh(basis.lam, dt)  # the zero-order hold `simulate_segment` runs, block by block
+    modal = _block_solve(phi, gam @ (basis.q[:n].T @ phasors.T), np.exp(1j * omega * dt))
     var = np.sum(np.abs(c_star @ modal) ** 2, axis=1) / 2
     sc = model.settings.scenario
     if sc.unmodelled == "white":
+        from .simulate.frequency import noise_covariance
+
+        ol = open_loop_system(basis, c_star, model.settings.simulation.time_step)
+        sys = DiscreteSystem(ol.a, ol.b, c_star, np.zeros((len(sensors), n)), ol.dt)
         sigma = sc.unmodelled_fraction * np.abs(model.eom.excitation) * model.amplitude / np.sqrt(2.0)
         var = var + np.diag(noise_covariance(sys, np.diag(sigma**2)))
     return np.sqrt(np.maximum(var.real, 0.0))
 
 
+def _blocks(a: NDArray) -> list[slice]:
+    """The 1 × 1 and 2 × 2 diagonal blocks of a block-diagonal matrix (the real modal form)."""
+    n = a.shape[0]
+    out, k = [], 0
+    while k < n:
+        size = 2 if k + 1 < n and (a[k, k + 1] != 0 or a[k + 1, k] != 0) else 1
+        out.append(slice(k, k + size))
+        k += size
+    return out
+
+
+def _block_zoh(lam: NDArray, dt: float) -> tuple[NDArray, NDArray]:
+    """Φ = e^{ΛT} and Γ = ∫₀ᵀ e^{Λs} ds (Eq. 4.65) of a block-diagonal Λ, block by block (each from
+    the exponential of its augmented ``[[Λ_b, I], [0, 0]] T``, as :func:`semisub.simulate.zoh`)."""
+    from scipy.linalg import expm
+
+    n = lam.shape[0]
+    phi, gam = np.zeros((n, n)), np.zeros((n, n))
+    for b in _blocks(lam):
+        k = b.stop - b.start
+        aug = np.zeros((2 * k, 2 * k))
+        aug[:k, :k], aug[:k, k:] = lam[b, b] * dt, np.eye(k) * dt
+        e = expm(aug)
+        phi[b, b], gam[b, b] = e[:k, :k], e[:k, k:]
+    return phi, gam
+
+
 def _block_solve(phi: NDArray, rhs: NDArray, z: NDArray) -> NDArray[np.complex128]:
     """``(z_c I − Φ)⁻¹ rhs[:, c]`` for every c, Φ block diagonal with 1 × 1 and 2 × 2 blocks (the
     real modal form): O(n) per frequency instead of a factorisation of Φ."""
-    n = phi.shape[0]
-    pair = np.zeros(n, bool)
-    pair[:-1] = np.abs(phi[np.arange(n - 1), np.arange(1, n)]) + np.abs(phi[np.arange(1, n), np.arange(n - 1)]) > 0
+    blocks = _blocks(phi)
     out = np.empty(rhs.shape, complex)
-    k = 0
-    starts, singles = [], []
-    while k < n:
-        if pair[k]:
-            starts.append(k)
-            k += 2
-        else:
-            singles.append(k)
-            k += 1
-    s1 = np.asarray(singles, int)
+    s1 = np.asarray([b.start for b in blocks if b.stop - b.start == 1], int)
     out[s1] = rhs[s1] / (z[None, :] - np.diag(phi)[s1, None])
-    if starts:
-        i = np.asarray(starts, int)
+    i = np.asarray([b.start for b in blocks if b.stop - b.start == 2], int)
+    if i.size:
         a, b, c, d = phi[i, i][:, None], phi[i, i + 1][:, None], phi[i + 1, i][:, None], phi[i + 1, i + 1][:, None]
-        det = (z[None, :] - a) * (z[None, :] - d) - b * c
+        zz = z[None, :]
+        det = (zz - a) * (zz - d) - b * c
         r1, r2 = rhs[i], rhs[i + 1]
-        out[i] = ((z[None, :] - d) * r1 + b * r2) / det
-        out[i + 1] = (c * r1 + (z[None, :] - a) * r2) / det
+        out[i] = ((zz - d) * r1 + b * r2) / det
+        out[i + 1] = (c * r1 + (zz - a) * r2) / det
     return out
 
 
