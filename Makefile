@@ -22,7 +22,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_simulation.py
-	$(BIN)/python benchmarks/bench_design.py
+	$(BIN)/python benchmarks/bench_design.py --elements 4,40,100,200
 	$(BIN)/python benchmarks/bench_frequency.py
 	$(BIN)/python benchmarks/bench_sweep.py
 

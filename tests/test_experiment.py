@@ -16,16 +16,15 @@ ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "examples" / "site.toml"
 # site.toml's own [sea] is the scatter diagram's bin (Hs 3 m, Tp 9 s, JONSWAP γ 3.3, standard):
 # the evaluation's sea state and the sweep's case are then one and the same sea
-TINY = ["hydrodynamics.bem_panel_size=8.0", "evaluation.truth_components=60", "evaluation.radiation_order=8",
-        "evaluation.shaping_resonators=8", "evaluation.duration=20", "evaluation.effort_points=0",
+TINY = ['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]",  # no BEM solve
+        "evaluation.truth_components=60", "evaluation.radiation_order=8", "evaluation.shaping_resonators=8",
+        "evaluation.duration=20", "evaluation.effort_points=0", "evaluation.segments=[1, 2, 3, 4]",
         "sweep.hs=[3.0]", "sweep.tp=[9.0]", "sweep.probability=[[1.0]]"]
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    pytest.importorskip("capytaine")
-    cache = tmp_path_factory.mktemp("bem8_exp")
-    return load_config(SITE, TINY + [f'hydrodynamics.bem_cache_dir="{cache}"'])
+def tiny():
+    return load_config(SITE, TINY)
 
 
 @pytest.fixture(scope="module")

@@ -543,8 +543,8 @@ def export(
 
 def _configure_process() -> None:
     """What only the command line may decide: a non-interactive Matplotlib backend, and library
-    log records (Capytaine's) on stderr, warnings and above, so that stdout carries only the
-    requested output."""
+    log records on stderr (semisub's from INFO, the progress of long steps such as a cold BEM
+    solve; Capytaine's errors only), so that stdout carries only the requested output."""
     import logging
 
     import matplotlib
@@ -555,7 +555,7 @@ def _configure_process() -> None:
     for name in ("capytaine", "semisub"):
         lg = logging.getLogger(name)
         lg.handlers = [handler]
-        lg.setLevel(logging.WARNING if name == "semisub" else logging.ERROR)
+        lg.setLevel(logging.INFO if name == "semisub" else logging.ERROR)  # semisub's INFO: progress of long steps
         lg.propagate = False
     # Capytaine installs a Rich handler on the *root* logger at import (it writes to stdout) unless
     # the root already has one: give it ours first, so every library's records go to stderr.

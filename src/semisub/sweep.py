@@ -384,9 +384,7 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
             logging.getLogger(__name__).warning("%d workers asked on %d cores: %d workers (more would only compete "
                                                 "for the cores and the memory)", n_workers, cores, cores)
             n_workers = cores
-        logging.getLogger(__name__).info("%d cases (%d distinct, %d to compute) on %s", len(cases),
-                                         len(todo) + reused, len(todo),
-                                         scheduler or f"{n_workers} local worker(s)")
+
         client = _dask_client(scheduler, cfg.sweep.scheduler_timeout) if scheduler else None  # reachable first
         try:
             # the configuration's own sea state is checked (and its truth sea built) before any worker starts

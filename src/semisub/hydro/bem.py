@@ -474,6 +474,24 @@ def cache_key(mesh, omegas: np.ndarray, water_depth: float, rho: float, g: float
 Progress = Callable[[int, int], None]
 
 
+def _logged_progress(panels: int) -> Progress:
+    """Progress of a BEM solve as log lines when no one else shows it (a cold solve takes minutes):
+    the size first, the estimate after the first frequency, then each quarter."""
+    import time
+
+    start = time.perf_counter()
+
+    def say(k: int, n: int) -> None:
+        if k == 1:
+            took = time.perf_counter() - start
+            LOG.info("solving the BEM (Capytaine): %d panels × %d frequencies; the first took %.1f s, about %.0f s "
+                     "left (the result is cached)", panels, n, took, took * (n - 1))
+        elif k == n or k % max(1, n // 4) == 0:
+            LOG.info("BEM: %d of %d frequencies (%.0f s)", k, n, time.perf_counter() - start)
+
+    return say
+
+
 def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATER_DENSITY,
               g: float = GRAVITY, rotation_center=(0.0, 0.0, 0.0), mass: float | None = None,
               lid=None, progress: Progress | None = None) -> xr.Dataset:
@@ -488,13 +506,13 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
                             center_of_mass=rotation_center, mass=mass, name="platform")
     solver = cpt.BEMSolver()
     parts = []
+    say = progress or _logged_progress(len(_faces_of(mesh)[1]) + (0 if lid is None else len(_faces_of(lid)[1])))
     for k, w in enumerate(np.asarray(omegas, float)):
         test = xr.Dataset(coords={"omega": [w], "radiating_dof": list(CAPYTAINE_DOFS),
                                   "wave_direction": [0.0], "water_depth": [water_depth],
                                   "rho": [rho], "g": [g]})
         parts.append(solver.fill_dataset(test, body, progress_bar=False, hydrostatics=False))
-        if progress is not None:
-            progress(k + 1, len(omegas))
+        say(k + 1, len(omegas))
     ds = xr.concat(parts, dim="omega") if len(parts) > 1 else parts[0]
     stiff = body.compute_hydrostatic_stiffness(rho=rho, g=g)
     ds["hydrostatic_stiffness"] = stiff.rename({d: ("influenced_dof" if "influenced" in d else "radiating_dof")
