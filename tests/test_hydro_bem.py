@@ -399,3 +399,18 @@ def test_the_lid_covers_the_interior_waterplane_and_keys_the_cache(with_and_with
     user = bem.generated_lid(mesh.merged())
     assert user is not None and 0.7 * np.pi * r1**2 < user.faces_areas.sum() < np.pi * r1**2
     assert np.allclose(user.vertices[user.faces].reshape(-1, 3)[:, 2], 0.0)
+
+
+def test_a_bem_solve_without_a_progress_bar_is_said(caplog):
+    """Issue 27: a cold BEM solve was silent for minutes. Without a progress callback it logs its size
+    before the first frequency, an estimate after the second and its progress by quarters."""
+    import logging
+
+    import capytaine as cpt
+
+    mesh = cpt.mesh_vertical_cylinder(length=10, radius=5, center=(0, 0, -5), resolution=(2, 8, 3)).immersed_part()
+    with caplog.at_level(logging.INFO, logger="semisub"):
+        bem.solve_bem(mesh, np.array([0.5, 0.8, 1.1, 1.4]), water_depth=50.0)
+    lines = [r.getMessage() for r in caplog.records if r.name == "semisub.hydro.bem"]
+    assert lines[0].startswith(f"solving the BEM (Capytaine): {mesh.nb_faces} panels × 4 frequencies")
+    assert lines[1].startswith("BEM: about") and lines[-1].startswith("BEM: 4 of 4 frequencies")

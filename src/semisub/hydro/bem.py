@@ -476,18 +476,22 @@ Progress = Callable[[int, int], None]
 
 def _logged_progress(panels: int) -> Progress:
     """Progress of a BEM solve as log lines when no one else shows it (a cold solve takes minutes):
-    the size first, the estimate after the first frequency, then each quarter."""
+    the size first, the estimate after the second frequency, then each quarter."""
     import time
 
     start = time.perf_counter()
+    first = {}
 
     def say(k: int, n: int) -> None:
-        if k == 1:
-            took = time.perf_counter() - start
-            LOG.info("solving the BEM (Capytaine): %d panels × %d frequencies; the first took %.1f s, about %.0f s "
-                     "left (the result is cached)", panels, n, took, took * (n - 1))
+        now = time.perf_counter()
+        if k == 0:
+            LOG.info("solving the BEM (Capytaine): %d panels × %d frequencies (the result is cached)", panels, n)
+        elif k == 1:
+            first["t"] = now
+        elif k == 2 and n > 2:  # the first frequency carries the set-up: the second sets the pace
+            LOG.info("BEM: about %.0f s left", (now - first["t"]) * (n - 2))
         elif k == n or k % max(1, n // 4) == 0:
-            LOG.info("BEM: %d of %d frequencies (%.0f s)", k, n, time.perf_counter() - start)
+            LOG.info("BEM: %d of %d frequencies (%.0f s)", k, n, now - start)
 
     return say
 
@@ -507,6 +511,8 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
     solver = cpt.BEMSolver()
     parts = []
     say = progress or _logged_progress(len(_faces_of(mesh)[1]) + (0 if lid is None else len(_faces_of(lid)[1])))
+    if progress is None:
+        say(0, len(omegas))
     for k, w in enumerate(np.asarray(omegas, float)):
         test = xr.Dataset(coords={"omega": [w], "radiating_dof": list(CAPYTAINE_DOFS),
                                   "wave_direction": [0.0], "water_depth": [water_depth],
