@@ -538,13 +538,17 @@ def single_segment(exp: Experiment, state: SeaState) -> SegmentDesign:
     """The dissertation's IMSC of one segment (``evaluation.single_segment``, else ``sea.segment``)
     designed for this sea state's noise (Sections 4.3–4.4)."""
     if "single_segment" not in state.designs:
-        seg = exp.cfg.evaluation.single_segment or state.cfg.sea.segment
+        seg = _single_segment_number(exp, state)
         model = state.plant.model(seg)
         try:
             state.designs["single_segment"] = design_segment(model, state.noise_rms, state.clean_rms)
         except DesignError as exc:
             raise DesignError(f"segment {seg} (Ω = {model.omega:.4g} rad/s): {exc}") from None
     return state.designs["single_segment"]
+
+
+def _single_segment_number(exp: Experiment, state: SeaState) -> int:
+    return exp.cfg.evaluation.single_segment or state.cfg.sea.segment
 
 
 def _single_builder(exp: Experiment, state: SeaState) -> Builder:
@@ -610,7 +614,7 @@ def whole_sea(exp: Experiment, state: SeaState) -> WholeSeaImsc:
 def _whole_sea_design(exp: Experiment, state: SeaState) -> WholeSeaImsc:
     ev = exp.cfg.evaluation
     plant = state.plant
-    ref = single_segment(exp, state).model
+    ref = plant.model(_single_segment_number(exp, state))  # the model only: no design of it is needed
     settings = relative_settings(ref.settings, ref)
     build = lambda w: plant.model(ref.segment, omega=w, settings=settings)  # noqa: E731
     lo, hi = plant.hydro.frequency_range
@@ -645,7 +649,7 @@ def _whole_sea_fixed_builder(exp: Experiment, state: SeaState) -> Builder:
 
 
 def _lqg_builder(exp: Experiment, state: SeaState) -> Builder:
-    ref = single_segment(exp, state).model
+    ref = state.plant.model(_single_segment_number(exp, state))
     ev = exp.cfg.evaluation
     period = 2 * np.pi / max(ref.omega, 1e-6)
     return lambda sc: lqg_controller(ref, exp.truth.sensors, state.noise_rms, ev.time_step,
