@@ -328,3 +328,23 @@ def test_submodules_are_attributes_after_import_semisub():
     proc = subprocess.run([sys.executable, "-c", "import semisub; print(semisub.export.export_design.__name__)"],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.strip() == "export_design", proc.stderr
+
+
+def test_the_dissertations_numbers_follow_only_its_own_coefficients(example_model):
+    """Issue 27: the whole-spectrum run (the Chapter 5 sea and segment on the BEM) was reported as "the
+    dissertation's Chapter 5 case: every number is set beside the dissertation's". Its case needs the
+    dissertation's own (fitted) coefficients too."""
+    from dataclasses import replace
+
+    from semisub.design import design_segment
+    from semisub.hydro import TabulatedHydrodynamics
+    from semisub.results.report import is_dissertation_case
+
+    d = design_segment(example_model)
+    assert is_dissertation_case(d)
+    f = example_model.hydro
+    grid = np.linspace(0.2, 0.8, 7)
+    tab = TabulatedHydrodynamics(grid, np.array([f.added_mass(w) for w in grid]),
+                                 np.array([f.radiation_damping(w) for w in grid]),
+                                 np.array([f.excitation(w) for w in grid]), f.hydrostatic_stiffness)
+    assert not is_dissertation_case(replace(d, model=replace(d.model, hydro=tab)))

@@ -259,7 +259,7 @@ def plot_rms_reductions(e: Evaluation, ax=None):
         ax.bar(np.arange(len(show)) + j * width, vals, width, label=LABELS[s])
     ax.set_xticks(np.arange(len(show)) + width * (len(strategies) - 1) / 2, show)
     ax.set_xlabel("response (DOF)")
-    ax.axhline(50, color="k", ls="--", lw=0.8, label="dissertation: about 50 %")
+    # no "dissertation: about 50 %" line: its number is for one segment's model, not this truth plant
     ax.set_ylabel("RMS reduction [%]")
     ax.set_title("RMS reduction on the truth plant")
     ax.grid(alpha=0.3, axis="y")

@@ -46,10 +46,12 @@ def steady_state_factors(design: SegmentDesign) -> list[dict[str, Any]]:
 
 def is_dissertation_case(design: SegmentDesign) -> bool:
     """True when the run is Chapter 5's case: Table 5.2's layout, segment 2 of six equal-energy
-    segments of the Hs = 4 m Bretschneider sea in the dissertation's convention."""
+    segments of the Hs = 4 m Bretschneider sea in the dissertation's convention, on the
+    dissertation's own (fitted, Section 5.1) hydrodynamic coefficients."""
     m = design.model
     sea = m.settings.sea
-    return (matches_dissertation_layout(m.basis) and m.partition.kind == "equal_energy"
+    return (matches_dissertation_layout(m.basis) and getattr(m.hydro, "source", "fitted") == "fitted"
+            and m.partition.kind == "equal_energy"
             and m.partition.segments == 6 and m.segment == 2 and sea.spectrum == "bretschneider"
             and sea.convention == "dissertation" and abs(sea.significant_wave_height - 4.0) < 1e-12)
 
