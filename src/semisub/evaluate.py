@@ -42,10 +42,6 @@ from .strategies import imsc_controller
 from .truth import TruthPlant
 from .truth.cummins import wave_forces
 
-# re-exported: the helpers that lived here before the experiment was shared with the sweep
-from .experiment import (lqg_controller, relative_settings, sea_force_model, sea_phasors,  # noqa: F401
-                         segment_models, tower_base_row, truth_system)
-
 Progress = Callable[[str], None]
 
 STAGES = ("truth plant", "uncontrolled", "segment designs", "sea force model", "whole-sea design",
@@ -301,9 +297,9 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                            for k in EVALUATED if k != "uncontrolled"}
     say("equal effort")
     metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
-    metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws))
-    metrics["least_stable_frequency"] = worst
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
+    metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
+    metrics["least_stable_frequency"] = worst
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
                       {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
@@ -352,7 +348,7 @@ def _reduction(x: float | None, ref: float | None) -> float | None:
 
 
 def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, controllers: dict,
-                    draws: _Draws) -> dict[str, Any]:
+                    draws: _Draws, allseg: MultiSegmentController) -> dict[str, Any]:
     """What the report says about the designs: radiation fit, force model, whole-sea owners, filters."""
     truth, cfg = exp.truth.plant, exp.cfg
     rigid = exp.names[: exp.n_rigid]
@@ -378,7 +374,6 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
     }
     dt, integ = cfg.evaluation.time_step, cfg.simulation.integrator
     k = bank.segments.index(bank.single)
-    allseg = imsc_controller(bank.designs, bank.filters, dt, integ)
     single = imsc_controller([bank.designs[k]], [BandFilter(bank.single, 0.0, float("inf"), "allpass", None)],
                              dt, integ)
     out.update(_controller_metrics(allseg, single, bank.filters, bank.models, exp.names, exp.truth.sensors, dt))

@@ -40,7 +40,7 @@ from .errors import SimulationError
 from .observer import measurement_matrix
 from .pipeline import SegmentModel
 from .sea.partition import frequency_with_energy_above
-from .simulate import open_loop_system, simulate_lti
+from .simulate import open_loop_system
 from .simulate.discrete import DiscreteSystem
 
 Progress = Callable[[str], None]
@@ -236,18 +236,6 @@ def _block_solve(phi: NDArray, rhs: NDArray, z: NDArray) -> NDArray[np.complex12
         out[i] = ((zz - d) * r1 + b * r2) / det
         out[i + 1] = (c * r1 + (zz - a) * r2) / det
     return out
-
-
-def simulated_signal_rms(model: SegmentModel, method: str = "modal") -> NDArray[np.float64]:
-    """RMS of each sensor's noise-free signal over the simulated uncontrolled record (same draws
-    as :func:`simulate_segment`, from rest): the check of :func:`sensor_signal_rms`."""
-    sensors = sensor_names(model)
-    c_star = measurement_matrix(model.eom.dof_names, sensors) @ model.basis.p
-    forces = scenario_forces(model, len(sensors))
-    _, y = simulate_lti(open_loop_system(model.basis, c_star, model.settings.simulation.time_step),
-                        forces.actual, method=method)
-    clean = y[2 * model.eom.n_dof:]
-    return np.sqrt(np.mean(clean**2, axis=1))
 
 
 def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors: tuple[str, ...],
