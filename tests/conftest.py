@@ -2,9 +2,18 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
-import pytest
+# One BLAS thread, as `make test` sets, before numpy is imported: threaded reductions change the
+# last digits of eigenvalues and Lyapunov solutions of the (non-normal) closed loops by ~1e-7
+# between two runs of the same computation, and the tests that compare two paths (evaluate against
+# sweep to 1e-10) compare the paths, not the thread scheduling.
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
 
 from semisub import load_config, segment_model
 

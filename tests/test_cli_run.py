@@ -348,3 +348,19 @@ def test_the_dissertations_numbers_follow_only_its_own_coefficients(example_mode
                                  np.array([f.radiation_damping(w) for w in grid]),
                                  np.array([f.excitation(w) for w in grid]), f.hydrostatic_stiffness)
     assert not is_dissertation_case(replace(d, model=replace(d.model, hydro=tab)))
+
+
+def test_a_run_that_controls_nothing_says_so(tmp_path):
+    """`run` of a configuration without control.modes (examples/nrel5mw_tower.toml, made for `beam`)
+    says on stdout and in the report that nothing is controlled, instead of an empty gains table
+    beside 0.0 % (issue 27 item 9)."""
+    cfg = ROOT / "examples" / "nrel5mw_tower.toml"
+    proc = run("run", str(cfg), "--out", str(tmp_path / "r"), "--no-figures", "--set", "simulation.duration=10",
+               "--set", "superstructure.elements=4")
+    assert proc.returncode == 0, proc.stderr
+    assert "nothing is controlled: control.modes is empty" in proc.stdout
+    report = (tmp_path / "r" / "report.md").read_text()
+    gains = report.split("## Gains", 1)[1].split("\n## ", 1)[0]
+    assert "**Nothing is controlled**" in gains and "| mode | weight" not in gains
+    assert report.count("**Nothing is controlled**") == 2  # under the header, and for the gains
+    assert table_problems(report) == []

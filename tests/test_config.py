@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import copy
+
 import pytest
 
 from semisub.config import apply_overrides, config_from_dict, known_keys, load_config
 from semisub.errors import ConfigError
 
-from .conftest import EXAMPLE
+from .conftest import EXAMPLE, ROOT
 
 
 def test_example_matches_table_5_1(example_config):
@@ -175,3 +177,71 @@ def test_messages_name_the_right_source():
     assert "--set" not in str(err.value)
     with pytest.raises(ConfigError, match=r"weight = 1e-300 is not allowed: must be within \[1e-12"):
         load_config(EXAMPLE, ['control.modes=[{mode = "elastic 1", weight = 1e-300}]'])
+
+
+def test_one_entry_of_an_array_of_tables_equals_giving_the_whole_array():
+    """`control.modes[pitch].weight=5` gives the configuration of the same file with that entry's
+    rule replaced by hand (its real_part_shift gone), and picks by label, not by position."""
+    import tomllib
+
+    raw = tomllib.loads((ROOT / "examples" / "chapter5.toml").read_text(encoding="utf-8"))
+    by_hand = copy.deepcopy(raw)
+    entry = next(m for m in by_hand["control"]["modes"] if m["mode"] == "pitch")
+    entry.pop("real_part_shift")
+    entry["weight"] = 5.0
+    by_hand["observer"]["targets"][3] = {"mode": "elastic 2", "added_damping_ratio": 0.1}
+    sets = ["control.modes[pitch].weight=5", "observer.targets[ elastic  2 ].added_damping_ratio=0.1"]
+    assert apply_overrides(raw, sets) == by_hand
+    shuffled = copy.deepcopy(raw)
+    shuffled["control"]["modes"].reverse()
+    got = apply_overrides(shuffled, sets[:1])["control"]["modes"]
+    assert [m for m in got if m["mode"] == "pitch"] == [entry] and len(got) == len(raw["control"]["modes"])
+    assert raw["control"]["modes"][1] == {"mode": "pitch", "real_part_shift": -0.0845319}  # the input untouched
+    # a positional array: the 2nd section
+    secs = {"superstructure": {"sections": [{"z": 0.0, "diameter": 6.0}, {"z": 10.0, "diameter": 5.0}]}}
+    assert apply_overrides(secs, ["superstructure.sections[2].diameter=4.5"])["superstructure"]["sections"][1] == \
+        {"z": 10.0, "diameter": 4.5}
+
+
+@pytest.mark.parametrize("item, words", [
+    ("control.modes[roll].weight=5", "no entry of control.modes has mode = 'roll' (entries: surge, pitch"),
+    ("control.modes[pitch]=5", "name a key of the entry"),
+    ("control.modes[pitch.weight=5", "section.array[entry].key=value"),
+    ("control.modes[pitch]].weight=5", "section.array[entry].key=value"),
+    ("control.modes[].weight=5", "section.array[entry].key=value"),
+    ("control[pitch].modes.weight=5", "is not a known key"),
+    ("superstructure.sections[1].z=3", "has no entries: give the whole array"),
+    ("sea.segment[1].x=3", "sea.segment is not an array of tables"),
+    ("control.modes[pitch].wieght=3", "unknown config key"),
+    ("control.modes[pitch].weight=1e99", "weight"),
+])
+def test_hostile_array_entry_overrides_are_refused_in_one_line(item, words):
+    with pytest.raises(ConfigError) as err:
+        load_config(ROOT / "examples" / "chapter5.toml", [item])
+    assert words in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("label", ["0", "3", "99999999999999999999", "-1", "two"])
+def test_a_position_outside_the_array_is_refused(label):
+    secs = {"superstructure": {"sections": [{"z": 0.0}, {"z": 10.0}]}}
+    with pytest.raises(ConfigError, match=r"picked by position here, 1 … 2"):
+        apply_overrides(secs, [f"superstructure.sections[{label}].z=1"])
+
+
+def test_a_duplicated_entry_is_refused_by_name():
+    raw = {"control": {"modes": [{"mode": "pitch", "weight": 1.0}, {"mode": "pitch", "weight": 2.0}]}}
+    with pytest.raises(ConfigError, match=r"2 entries of control.modes have mode = 'pitch'"):
+        apply_overrides(raw, ["control.modes[pitch].weight=3"])
+
+
+def test_the_cli_takes_an_array_entry_and_refuses_a_missing_one():
+    from typer.testing import CliRunner
+
+    from semisub.cli import app
+
+    ok = CliRunner().invoke(app, ["design", str(ROOT / "examples" / "chapter5.toml"), "--json",
+                                  "--set", "simulation.duration=20", "--set", "control.modes[elastic 1].weight=40"])
+    assert ok.exit_code == 0, ok.output
+    bad = CliRunner().invoke(app, ["design", str(ROOT / "examples" / "chapter5.toml"),
+                                   "--set", "control.modes[elastic 9].weight=40"])
+    assert bad.exit_code == 2 and "Traceback" not in bad.output and "elastic 9" in bad.output

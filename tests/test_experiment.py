@@ -140,3 +140,42 @@ def test_the_evaluation_numbers_are_typed_variables_of_evaluation_nc(evaluated, 
             assert float(back["stability_margin"].sel(strategy=s)) == r["stability_margin"]
         assert np.isnan(back["h2_cost"].sel(strategy="single_segment"))
         assert "pitch: rad" in back["rms"].attrs["units"]
+
+
+def _with(evaluated, **values):
+    """The evaluation with some of its typed numbers replaced (``var=(selection, value)`` pairs)."""
+    import dataclasses
+
+    ds = evaluated.statistics.copy(deep=True)
+    for var, changes in values.items():
+        for sel, v in changes:
+            ds[var].loc[sel] = v
+    return dataclasses.replace(evaluated, statistics=ds)
+
+
+def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
+    """The findings' all-segment sentence says "above" with the phase-lag explanation only when the
+    all-segment RMS is higher than the single segment's, and "below" without it otherwise; the
+    time-domain sentence says "within their own spread" only when every ratio is within 3 spreads."""
+    from semisub.results.evaluation_report import _findings, _time_sentence
+
+    ds = evaluated.statistics
+    q = "pitch"
+    reached = [("single_segment", 1.0), ("all_segments", 1.0), ("whole_sea", 1.0), ("h2", 1.0)]
+    base = dict(equal_effort_scale=[({"strategy": s}, v) for s, v in reached],
+                equal_effort_above_bound=[({"strategy": s}, 0.2) for s, _ in reached])
+    worse = _with(evaluated, **base, equal_effort_rms=[({"strategy": "single_segment", "quantity": q}, 0.010),
+                                                         ({"strategy": "all_segments", "quantity": q}, 0.012)])
+    better = _with(evaluated, **base, equal_effort_rms=[({"strategy": "single_segment", "quantity": q}, 0.010),
+                                                          ({"strategy": "all_segments", "quantity": q}, 0.008)])
+    line = [ln for ln in _findings(worse) if "summed all-segment" in ln][0]
+    assert "20.0 % above the single segment's 0.01" in line and "phase lag" in line
+    line = [ln for ln in _findings(better) if "summed all-segment" in ln][0]
+    assert "20.0 % below the single segment's 0.01" in line and "phase lag" not in line
+
+    td = ds["rms_time_domain"].where(np.isfinite(ds["rms"]))
+    near = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 0.5 * ds["rms_record_spread"].values))])
+    far = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 5 * ds["rms_record_spread"].values))])
+    assert td.notnull().any()
+    assert "within their own spread" in _time_sentence(near) and "0.5 standard deviations" in _time_sentence(near)
+    assert "more than the record's spread explains" in _time_sentence(far)

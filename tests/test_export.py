@@ -215,3 +215,43 @@ def test_radiation_in_bemio_layout_reproduces_the_fitted_kernel():
             a, b, c = r["ss_A"][i, j, :k, :k], r["ss_B"][i, j, :k], r["ss_C"][i, j, :k]
             kern = np.array([c @ linalg.expm(a * x) @ b for x in t]) if k else np.zeros_like(t)
             assert np.allclose(kern, ref[:, i, j], atol=1e-9 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("damping", [0.0, 0.01])
+def test_the_closed_loop_by_names_and_its_stability_with_an_unmoored_surge(damping):
+    """Export.closed_loop joins plant and controller by signal names without a warning and gives the
+    loop `semisub run` simulates; Export.stability sets apart the unmoored surge's two integrators
+    (z = 1: the DOF and its estimate), which make a naive max|z| < 1 fail, and counts the undamped
+    beam modes on the unit circle as neutral; python-control's default feedback sign is unstable."""
+    import warnings
+
+    from semisub import load_config, segment_model
+    from semisub.design import design_segment
+    from semisub.export import export_design
+
+    cfg = load_config(CH5, ["simulation.duration=20", "sea.segment=3", f"superstructure.damping_ratio={damping}"])
+    d = design_segment(segment_model(cfg))
+    dt = cfg.simulation.time_step
+    e = export_design(d, dt)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # interconnect warns of any unconnected signal
+        loop = e.closed_loop()
+    ref = linalg.eigvals(d.closed_loop(dt).a)
+    ev = np.linalg.eigvals(loop.A)
+    assert _match(ev, ref) < 1e-8
+    st = e.stability(loop)
+    assert st.unmoored == ("surge",) and st.integrators == 2 and st.stable
+    assert np.sum(np.abs(ref - 1) < 1e-6) == 2  # the two integrators, independently of the helper
+    rest = np.sort(np.abs(ref))[::-1]
+    rest = rest[np.abs(rest - 1) > 1e-6] if damping else rest
+    if damping:  # every beam mode damped: the rest decays, at the rate of the slowest eigenvalue
+        assert st.asymptotic and st.neutral == 0
+        assert st.margin == pytest.approx(-np.log(rest[0]) / dt, rel=1e-6)
+    else:  # ζ = 0: the modes no actuator damps stay on the circle
+        assert not st.asymptotic and st.neutral > 0 and abs(st.margin) < 1e-6
+    n, ell = d.model.eom.n_dof, len(d.observer.sensors)
+    sys_ = e.to_control()
+    p, k = sys_["plant_discrete"], sys_["controller"]
+    wrong = control.feedback(p[:ell, :n], k[:, :ell])  # python-control's default sign = −1
+    assert np.max(np.abs(np.linalg.eigvals(wrong.A))) > 1 + 1e-4
+    assert e.stability(e.closed_loop(discrete=False)).stable

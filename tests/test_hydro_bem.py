@@ -414,3 +414,29 @@ def test_a_bem_solve_without_a_progress_bar_is_said(caplog):
     lines = [r.getMessage() for r in caplog.records if r.name == "semisub.hydro.bem"]
     assert lines[0].startswith(f"solving the BEM (Capytaine): {mesh.nb_faces} panels × 4 frequencies")
     assert lines[1].startswith("BEM: about") and lines[-1].startswith("BEM: 4 of 4 frequencies")
+
+
+def test_hydro_of_another_hull_stands_alone(tmp_path):
+    """`semisub hydro` on a hull that is not Table 5.1's (one column) sets no fitted curves beside the
+    BEM: no fitted or ratio column in the terminal table, the report or summary.json, and none of the
+    Table 5.1 reference numbers (issue 27: OC4 was compared with the Table 5.1 hull's curves)."""
+    from typer.testing import CliRunner
+
+    from semisub.cli import app
+
+    cols = 'platform.columns=[{x = 0.0, y = 0.0, upper_diameter = 20.0, upper_draft = 20.0}]'
+    args = ["hydro", str(EXAMPLE), "--out", str(tmp_path / "h"), *HYDRO_COMMON, "--set", cols,
+            "--set", f'hydrodynamics.bem_cache_dir="{tmp_path / "cache"}"']
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    assert "BEM/fitted" not in res.stdout and "Table 5.1 hull" in res.stdout
+    md = (tmp_path / "h" / "hydro.md").read_text()
+    assert "fitted 8.24e6" not in md and "105,500" not in md and "| BEM/fitted |" not in md
+    assert "describe the Table 5.1 hull, not this one" in md
+    summary = __import__("json").loads((tmp_path / "h" / "summary.json").read_text())
+    assert summary["mesh"]["table_5_1_hull"] is False
+    assert all(r["fitted"] is None and r["ratio"] is None and r["bem"] is not None for r in summary["table"]
+               if r["coefficient"].startswith("added mass"))
+    from ._markdown import table_problems
+
+    assert table_problems(md) == []

@@ -187,3 +187,27 @@ def test_the_scenario_components_are_the_scenario_definition(example_model):
     ref = np.stack([np.linalg.solve(1j * w * np.eye(m.basis.lam.shape[0]) - m.basis.lam, m.basis.q[:n].T @ u)
                     for w, u in zip(omega, phasors)], axis=1)
     assert np.allclose(cont, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("duration", [40.0, 300.0, 2000.0])
+def test_the_record_spread_is_the_spread_of_random_phase_records(duration):
+    """record_rms_spread against a Monte Carlo of the same sum of sinusoids: 4000 phase draws, each
+    record's RMS from a time grid of 25 points per shortest period; the spread agrees within the Monte
+    Carlo's own error (and a record as long as the sea's period, 2π/Δω, has almost none)."""
+    from semisub.simulate.frequency import record_rms_spread
+
+    rng = np.random.default_rng(3)
+    w = np.linspace(0.3, 1.2, 25)
+    c = np.exp(-((w - 0.6) / 0.15) ** 2) + 0.05
+    t = np.linspace(0.0, duration, int(duration * 4.8) + 1)
+    draws = 2000
+    phases = rng.uniform(0, 2 * np.pi, (draws, w.size))
+    # x(t) = Re(Σ c e^{iθ} e^{iωt}): one matrix product for every draw
+    x = np.real((c * np.exp(1j * phases)) @ np.exp(1j * np.outer(w, t)))
+    rms = np.sqrt(np.trapezoid(x**2, t, axis=1) / duration)
+    exact = np.sqrt(0.5 * np.sum(c**2))
+    mc = np.std(rms / exact)
+    predicted = record_rms_spread(c, w, duration)
+    assert predicted == pytest.approx(mc, rel=0.08)  # MC error of a std over 2000 draws ≈ 1.6 %, plus first order
+    period = 2 * np.pi / (w[1] - w[0])
+    assert record_rms_spread(c, w, period) < 0.02 * record_rms_spread(c, w, 40.0)

@@ -34,7 +34,8 @@ err = Console(stderr=True, soft_wrap=True)
 ConfigArg = Annotated[Path, typer.Argument(help="TOML configuration file.", show_default=False)]
 SetOpt = Annotated[
     list[str] | None,
-    typer.Option("--set", help="Override a key: section.key=value (repeatable)."),
+    typer.Option("--set", help="Override a key: section.key=value, or one array entry: "
+                 "control.modes[pitch].weight=5 (repeatable)."),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.", metavar="")]
 
@@ -333,6 +334,9 @@ def run(
     figs = "" if no_figures else f"{out_dir}/figures/, "
     out.print(f"wrote {out_dir}/results.nc, {figs}{out_dir}/summary.json, {out_dir}/report.md")
     diss = claims.get("dissertation_case", False)  # the dissertation's numbers only beside its own case
+    if not summary["design"]["gains"]:
+        out.print("nothing is controlled: control.modes is empty (the controlled run is the uncontrolled one); "
+                  "list the modes to control, see `semisub modes`")
     out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%}" + (" (dissertation: about 50 %)" if diss else "")
               + f"; mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%}"
               + (" (dissertation: around 10 %)" if diss else "") + f". Read {out_dir}/report.md.")
@@ -346,7 +350,7 @@ def hydro(
     set_: SetOpt = None,
     json_: JsonOpt = False,
 ) -> None:
-    """BEM (Capytaine) coefficients of the platform against the fitted curves of Section 5.1."""
+    """BEM (Capytaine) coefficients of the platform (against the fitted curves of Section 5.1 for its hull)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .results.job import hydro_job
@@ -363,15 +367,17 @@ def hydro(
     if json_:
         _json(summary)
         return
-    t = Table(title=f"BEM against fitted, {info['faces']} panels, volume {info['volume']:.0f} m³ "
-                    f"({'cache' if info['from_cache'] else 'solved'})")
-    for col in ("coefficient", "ω [rad/s]", "BEM", "fitted", "BEM/fitted"):
+    ours = info["table_5_1_hull"]
+    t = Table(title=f"BEM{' against fitted' if ours else ' (the fitted curves are for the Table 5.1 hull)'}, "
+                    f"{info['faces']} panels, volume {info['volume']:.0f} m³ ({'cache' if info['from_cache'] else 'solved'})")
+    cols = ("coefficient", "ω [rad/s]", "BEM") + (("fitted", "BEM/fitted") if ours else ())
+    for col in cols:
         t.add_column(col, justify="left" if col == "coefficient" else "right")
     for r in rows:
-        t.add_row(f"{r['coefficient']} [{r['unit']}]", f"{r['omega']:.4f}",
-                  "—" if r["bem"] is None else f"{r['bem']:.4g}",
-                  "—" if r["fitted"] is None else f"{r['fitted']:.4g}",
-                  "—" if r["ratio"] is None else f"{r['ratio']:.3f}")
+        cells = [f"{r['coefficient']} [{r['unit']}]", f"{r['omega']:.4f}", "—" if r["bem"] is None else f"{r['bem']:.4g}"]
+        if ours:
+            cells += ["—" if r["fitted"] is None else f"{r['fitted']:.4g}", "—" if r["ratio"] is None else f"{r['ratio']:.3f}"]
+        t.add_row(*cells)
     out.print(t)
     out.print(f"wrote {out_dir}/hydro.nc, {out_dir}/hydro.md, {out_dir}/summary.json, {out_dir}/figures/")
 
@@ -395,15 +401,17 @@ def evaluate(
     if json_:
         _json(e.metrics)
         return
-    for s, r in e.metrics["strategies"].items():
-        red = r["frequency_domain"]["rms_reduction"]
-        tb = r.get("tower_base_moment")
-        if r["stability_margin"] <= 0:
-            out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s: unstable on the truth plant, no steady state")
+    ds = e.statistics
+    tower = "tower_base_moment_rms_reduction" in ds
+    for s in ds.strategy.values:
+        r = ds.sel(strategy=s)
+        margin = float(r["stability_margin"])
+        if margin <= 0:
+            out.print(f"{s:>15}: margin {margin:.3g} 1/s: unstable on the truth plant, no steady state")
             continue
-        out.print(f"{s:>15}: margin {r['stability_margin']:.3g} 1/s; RMS reduction "
-                  + ", ".join(f"{q} {100 * v:.1f} %" for q, v in red.items())
-                  + (f", tower-base moment {100 * tb['rms_reduction']:.1f} %" if tb else ""))
+        out.print(f"{s:>15}: margin {margin:.3g} 1/s; RMS reduction "
+                  + ", ".join(f"{q} {100 * float(v):.1f} %" for q, v in zip(ds.quantity.values, r["rms_reduction"].values))
+                  + (f", tower-base moment {100 * float(r['tower_base_moment_rms_reduction']):.1f} %" if tower else ""))
     out.print(f"wrote {out_dir}/evaluation.nc, {out_dir}/figures/, {out_dir}/summary.json, {out_dir}/report.md")
 
 

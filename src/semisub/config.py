@@ -704,8 +704,67 @@ def _known_paths(model: type[BaseModel], prefix: str = "") -> list[str]:
     return out
 
 
+ENTRY_KEYS = {"control.modes": "mode", "observer.targets": "mode", "evaluation.segment_overrides": "segment"}
+"""The field that names an entry of an array of tables in ``section.array[label].key=value``
+(any other array's entries are picked by their 1-based position, ``[N]``)."""
+
+EXCLUSIVE = {"control.modes": ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "target_real_part",
+                                "real_part_shift", "target_damping_ratio", "added_damping_ratio"),
+             "observer.targets": ("eigenvalue", "shift", "added_damping_ratio")}
+"""Keys of which an entry holds exactly one: setting one of them replaces the entry's other."""
+
+
+def _split_path(path: str, source: str) -> list[tuple[str, str | None]]:
+    """``control.modes[elastic 1].weight`` → [("control", None), ("modes", "elastic 1"), ("weight", None)]."""
+    import re
+
+    out = []
+    for part in re.split(r"\.(?![^\[]*\])", path.strip()):
+        m = re.fullmatch(r"([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\[\]]+)\])?", part.strip())
+        if m is None:
+            raise ConfigError(f"{source} {path!r} is not allowed: use section.key=value or "
+                              "section.array[entry].key=value")
+        out.append((m.group(1), None if m.group(2) is None else m.group(2).strip()))
+    return out
+
+
+def _same_label(array: str, a: Any, b: str) -> bool:
+    if array.endswith(".modes") or array.endswith(".targets"):
+        try:
+            return _mode_label(str(a), array) == _mode_label(b, array)
+        except ValueError:
+            return str(a) == b
+    return str(a) == b
+
+
+def _entry(node: list, array: str, label: str, source: str, path: str) -> dict:
+    """The one entry of ``array`` that ``label`` names (by its ENTRY_KEYS field, or its position)."""
+    key = ENTRY_KEYS.get(array)
+    entries = [e for e in node if isinstance(e, dict)]
+    if key is not None:
+        hits = [e for e in entries if key in e and _same_label(array, e[key], label)]
+        have = ", ".join(str(e.get(key)) for e in entries) or "none"
+        if not hits:
+            raise ConfigError(f"{source} {path!r}: no entry of {array} has {key} = {label!r} (entries: {have}); "
+                              f"give the whole array to add one")
+        if len(hits) > 1:
+            raise ConfigError(f"{source} {path!r}: {len(hits)} entries of {array} have {key} = {label!r}")
+        return hits[0]
+    if not label.isdigit() or not 1 <= int(label) <= len(entries):
+        raise ConfigError(f"{source} {path!r}: {array} entries are picked by position here, 1 … {len(entries)} "
+                          f"(got {label!r})")
+    return entries[int(label) - 1]
+
+
 def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--set") -> dict[str, Any]:
     """Apply ``section.key=value`` overrides to a raw (unvalidated) config dict (a copy).
+
+    One entry of an array of tables is ``section.array[label].key=value``: the entry whose naming
+    field (:data:`ENTRY_KEYS`: ``control.modes[pitch]``, ``observer.targets[elastic 1]``,
+    ``evaluation.segment_overrides[3]``) equals ``label``, or, for other arrays, the ``label``-th
+    entry (1-based: ``superstructure.sections[2].diameter``).  Setting one of the keys of which an
+    entry holds exactly one (:data:`EXCLUSIVE`, e.g. a mode's ``weight`` or ``real_part_shift``)
+    replaces the entry's other.
 
     ``source`` names where the overrides came from in messages (``--set``, or e.g.
     ``evaluation.segment_overrides.set``).
@@ -715,18 +774,35 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--
         if "=" not in item:
             raise ConfigError(f"{source} {item!r} is not allowed: use section.key=value")
         path, text = item.split("=", 1)
-        keys = path.strip().split(".")
-        if len(keys) < 2 or keys[0] not in _top_level():
+        path = path.strip()
+        keys = _split_path(path, source)
+        if len(keys) < 2 or keys[0][0] not in _top_level() or keys[0][1] is not None:
             raise ConfigError(
                 f"{source} {path!r} is not a known key: use section.key with section one of "
                 f"{', '.join(_top_level())}"
             )
-        node = data
-        for k in keys[:-1]:
-            node = node.setdefault(k, {})
-            if not isinstance(node, dict):
-                raise ConfigError(f"{source} {path!r}: {k!r} is not a section")
-        node[keys[-1]] = _parse_value(text.strip())
+        node: Any = data
+        done: list[str] = []
+        for k, label in keys[:-1]:
+            done.append(k)
+            if label is None:
+                node = node.setdefault(k, {})
+                if not isinstance(node, dict):
+                    raise ConfigError(f"{source} {path!r}: {k!r} is not a section")
+                continue
+            array = ".".join(done)
+            items = node.get(k) if isinstance(node, dict) else None
+            if not isinstance(items, list):
+                raise ConfigError(f"{source} {path!r}: {array} is not an array of tables in this configuration"
+                                  + (" (it has no entries: give the whole array)" if items is None else ""))
+            node = _entry(items, array, label, source, path)
+            last = keys[-1][0]
+            if last in EXCLUSIVE.get(array, ()):
+                for other in EXCLUSIVE[array]:
+                    node.pop(other, None)
+        if keys[-1][1] is not None:
+            raise ConfigError(f"{source} {path!r}: name a key of the entry, e.g. {path}.weight=…")
+        node[keys[-1][0]] = _parse_value(text.strip())
     return data
 
 

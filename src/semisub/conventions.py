@@ -49,6 +49,26 @@ def velocity_unit(name: str) -> str:
     return dof_unit(name) + "/s"
 
 
+def quantity_unit(q: str) -> str:
+    """Unit of a response quantity: a DOF (``pitch``), its velocity (``q1_velocity``), its
+    wave-frequency part (``surge_wave_frequency``), an actuator force (``force_pitch``) or the
+    tower-base bending moment (``base_moment``)."""
+    if q == "base_moment":
+        return "N·m"
+    if q.startswith("force_"):
+        return force_unit(q[len("force_"):])
+    if q.endswith("_velocity"):
+        return velocity_unit(q[: -len("_velocity")])
+    if q.endswith("_wave_frequency"):
+        return dof_unit(q[: -len("_wave_frequency")])
+    return dof_unit(q)
+
+
+def units_by_dof(unit, dofs) -> str:
+    """The ``units`` of a variable over DOFs of mixed units: ``"surge: m; pitch: rad; …"``."""
+    return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
+
+
 def dof_long_name(name: str) -> str:
     """Human-readable name of a DOF for plots and dataset attributes."""
     if name in RIGID_DOFS:

@@ -25,9 +25,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import xarray as xr
 from numpy.typing import NDArray
 
 from .config import Config
+from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError
@@ -37,7 +39,7 @@ from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _ma
 from .pipeline import SegmentModel
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
-from .simulate.frequency import mean_abs_product, periodic_state
+from .simulate.frequency import mean_abs_product, periodic_state, record_rms_spread
 from .strategies import imsc_controller
 from .truth import TruthPlant
 from .truth.cummins import wave_forces
@@ -67,6 +69,10 @@ class Evaluation:
     sea_frequencies: NDArray
     wave_force: NDArray
     metrics: dict[str, Any]
+    """The nested record written as ``summary.json`` (the same numbers as ``statistics``, and the
+    designs' records: radiation fit, force model, whole-sea owners, filters)."""
+    statistics: xr.Dataset
+    """Every strategy's numbers, typed (:func:`statistics_dataset`): what the reports and the CLI read."""
     designs: tuple[SegmentDesign, ...] = ()
     wave_frequency: dict[str, dict[str, NDArray]] | None = None
     """Per strategy, each unmoored DOF's wave-frequency displacement (drift removed)."""
@@ -127,11 +133,14 @@ def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSyst
     return states, force, (margins, worst)
 
 
-def frequency_record(exp: Experiment, st: LoopStatistics) -> dict[str, Any]:
+def frequency_record(exp: Experiment, st: LoopStatistics,
+                     record: tuple[NDArray, float] | None = None) -> dict[str, Any]:
     """A loop's exact steady-state statistics as the summary reports them: RMS of every DOF's
     displacement and velocity (an unmoored DOF's displacement has no steady state: None, its
     wave-frequency part instead), of every force, the mean power Σ E|F_j v_j|, the performance
-    quantities and the tower-base moment; every RMS None for an unstable loop (one rule)."""
+    quantities and the tower-base moment; every RMS None for an unstable loop (one rule).  With
+    ``record = (sea frequencies, record length)``: also the relative spread of each quantity's RMS
+    over a record of that length (:func:`record_rms_spread`)."""
     n, nx, names, wf = exp.n, exp.nx, exp.names, exp.truth.wf_rows
     sd = st.std()
     val = (lambda i: None) if sd is None else (lambda i: float(sd[i]))  # noqa: E731
@@ -147,6 +156,9 @@ def frequency_record(exp: Experiment, st: LoopStatistics) -> dict[str, Any]:
     for j in wf:  # the total displacement includes the noise-driven drift: not stationary
         out["rms"][names[j]] = None
     out["performance"] = {q: val(r) for q, r in exp.performance}
+    if record is not None:  # how far a record of this length strays from the exact RMS
+        out["rms_record_spread"] = {q: None if sd is None else record_rms_spread(
+            np.abs(st.response[:, r]), record[0], record[1], float(sd[r]) ** 2) for q, r in exp.performance}
     if exp.base_row is not None:
         out["tower_base_moment"] = st.rms(exp.base_row)
     return out
@@ -279,7 +291,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("frequency domain")
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
-    fd = {k: frequency_record(exp, exp.statistics(state, controllers.get(k))) for k in EVALUATED}
+    record = (state.freqs, float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step)
+    fd = {k: frequency_record(exp, exp.statistics(state, controllers.get(k)), record) for k in EVALUATED}
     say("time domain")
     states, force, (margins, worst) = _run_strategies(exp.truth.discrete, controllers, exp.truth.c_meas,
                                                       np.vstack([draws.wave, draws.noise]), cfg.evaluation.duration,
@@ -303,7 +316,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
                       {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
-                      draws.wave, metrics, tuple(bank.designs),
+                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid), tuple(bank.designs),
                       {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
 
 
@@ -321,7 +334,8 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: d
     r = exp.cfg.evaluation.h2_control_weight
     for name, record in list(metrics["strategies"].items()):
         td, f = _time_statistics(states[name], force[name], keep, exp), fd[name]
-        record.update(drift_rms=td["drift_rms"], rms_wave_frequency=td["rms_wave_frequency"])
+        record.update(drift_rms=td["drift_rms"], rms_wave_frequency=td["rms_wave_frequency"],
+                      performance=td["performance"])
         margin = record.pop("stability_margin")
         # one meaning per name: the record's statistics under time_domain, the exact ones under
         # frequency_domain, each with the same keys where they measure the same thing
@@ -411,3 +425,121 @@ def _metrics(t, names, disp, vel, force, margins, dt) -> dict[str, Any]:
         }
         out["strategies"][s] = rec
     return out
+
+
+UNSTABLE = "NaN where the loop is unstable on the truth plant (no steady state)"
+
+
+def _nan(x: float | None) -> float:
+    return np.nan if x is None else float(x)
+
+
+def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid: int) -> xr.Dataset:
+    """Every strategy's numbers as typed variables over (strategy, quantity, effort point, DOF):
+    the exact frequency-domain RMS at the default effort and its time-domain check, the reductions,
+    every force, the power, the margins and H2 costs, the drift, the trade-off curves and the
+    equal-effort comparison, each with its unit and long name; NaN where the loop is unstable.
+
+    This is what the reports, the figures and the CLI read (``Evaluation.statistics``); the nested
+    ``metrics`` are kept only for ``summary.json``, holding the same numbers.
+    """
+    st = metrics["strategies"]
+    strategies = list(st)
+    names_ = list(names)
+    rigid = names_[:n_rigid]
+    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
+    q_units = "; ".join(f"{q}: {quantity_unit(q)}" for q in quantities)
+    free = list(st["uncontrolled"]["time_domain"]["drift_rms"])
+    fd = {s: st[s]["frequency_domain"] for s in strategies}
+    curves = metrics["tradeoff"]
+    points = max([len(c["effort_scale"]) for c in curves.values()] + [0])
+    eq = metrics["equal_effort"]
+    eqs = eq["strategies"]
+
+    def curve(s: str, pick) -> list[float]:
+        c = curves.get(s)
+        vals = [] if c is None else [_nan(v) for v in pick(c)]
+        return vals + [np.nan] * (points - len(vals))
+
+    def per_point(s: str, keys: list[str], pick) -> NDArray:
+        return np.array([curve(s, lambda c, k=k: pick(c)[k]) for k in keys]).T.reshape(points, len(keys))
+
+    def at_equal(s: str, pick) -> float:
+        r = eqs.get(s)
+        return np.nan if r is None else _nan(pick(r))
+
+    effort_what = "moment" if eq["dof"] in ("roll", "pitch", "yaw") else "force"
+    data = {
+        "stability_margin": (("strategy",), [st[s]["stability_margin"] for s in strategies], "1/s",
+                             "stability margin of the loop on the truth plant, −max Re(log z)/T"),
+        "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in strategies], "1",
+                         "default effort scalar (NaN: uncontrolled)"),
+        "rms": (("strategy", "quantity"), [[_nan(fd[s]["performance"][q]) for q in quantities] for s in strategies],
+                q_units, "exact steady-state RMS at the default effort (frequency domain)"),
+        "rms_time_domain": (("strategy", "quantity"), [[_nan(st[s]["time_domain"]["performance"][q]) for q in quantities]
+                                                       for s in strategies], q_units,
+                            "RMS of the time-domain record at the default effort"),
+        "rms_record_spread": (("strategy", "quantity"), [[_nan(fd[s]["rms_record_spread"][q]) for q in quantities]
+                                                         for s in strategies], "1",
+                              "relative standard deviation of the RMS of a record as long as the time-domain "
+                              "statistics window, about the exact RMS (the sea's components beat over the record)"),
+        "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in quantities]
+                                                     for s in strategies], "1",
+                          "1 − RMS / uncontrolled RMS (frequency domain)"),
+        "force_rms": (("strategy", "dof"), [[_nan(fd[s]["force_rms"][d]) for d in names_] for s in strategies],
+                      units_by_dof(force_unit, names_), "RMS control force at the default effort (frequency domain)"),
+        "power_mean": (("strategy",), [_nan(fd[s]["power_mean"]) for s in strategies], "W",
+                       "mean absolute control power Σ E|F_j v_j| (frequency domain)"),
+        "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in strategies], "1",
+                    "H2 cost in the bound's weighting (lower is better)"),
+        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s, lambda c: c["effort_scale"])
+                                                                 for s in strategies], "1",
+                                  "effort scalar of the trade-off curve"),
+        "tradeoff_rms": (("strategy", "effort_point", "quantity"),
+                         [per_point(s, quantities, lambda c: c["performance"]) for s in strategies], q_units,
+                         "RMS along the trade-off curve (frequency domain)"),
+        "tradeoff_force_rms": (("strategy", "effort_point", "rigid_dof"),
+                               [per_point(s, rigid, lambda c: c["force_rms"]) for s in strategies],
+                               units_by_dof(force_unit, rigid), "RMS control force along the trade-off curve"),
+        "tradeoff_power_mean": (("strategy", "effort_point"), [curve(s, lambda c: c["power_mean"]) for s in strategies],
+                                "W", "mean absolute control power along the trade-off curve"),
+        "equal_effort_scale": (("strategy",), [at_equal(s, lambda r: r["effort_scale"]) for s in strategies], "1",
+                               f"effort scalar at which the strategy spends the single-segment IMSC's RMS "
+                               f"{eq['dof']} {effort_what} (NaN: not reached by a stable loop)"),
+        "equal_effort_rms": (("strategy", "quantity"), [[at_equal(s, lambda r, q=q: r["performance"][q])
+                                                         for q in quantities] for s in strategies], q_units,
+                             "RMS at equal effort (frequency domain)"),
+        "equal_effort_above_bound": (("strategy", "quantity"),
+                                     [[at_equal(s, lambda r, q=q: r["above_bound"][q]) for q in quantities]
+                                      for s in strategies], "1", "RMS at equal effort over the H2 bound's, minus 1"),
+        "equal_effort_force_rms": (("strategy", "rigid_dof"), [[at_equal(s, lambda r, d=d: r["force_rms"][d])
+                                                                for d in rigid] for s in strategies],
+                                   units_by_dof(force_unit, rigid), "RMS control force at equal effort"),
+        "equal_effort_power_mean": (("strategy",), [at_equal(s, lambda r: r["power_mean"]) for s in strategies], "W",
+                                    "mean absolute control power at equal effort"),
+    }
+    if free:
+        data["drift_rms"] = (("strategy", "free_dof"), [[_nan(st[s]["time_domain"]["drift_rms"][d]) for d in free]
+                                                        for s in strategies], units_by_dof(dof_unit, free),
+                             "RMS of the drift (displacement below the wave-frequency cut-off; time domain)")
+    if all("tower_base_moment" in st[s] for s in strategies):
+        data["tower_base_moment_rms"] = (("strategy",), [_nan(st[s]["tower_base_moment"]["rms"]) for s in strategies],
+                                         "N·m", "RMS tower-base bending moment at the default effort (frequency domain)")
+        data["tower_base_moment_rms_time_domain"] = (
+            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_time_domain"]) for s in strategies], "N·m",
+            "RMS tower-base bending moment of the time-domain record")
+        data["tower_base_moment_rms_reduction"] = (
+            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
+            "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
+    coords = {"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
+              "dof": names_, "rigid_dof": rigid}
+    if free:
+        coords["free_dof"] = free
+    ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, (dims, v, _, _) in data.items()}, coords=coords)
+    for k, (_, _, unit, ln) in data.items():
+        ds[k].attrs.update(units=unit, long_name=ln, comment=UNSTABLE)
+    ds["quantity"].attrs.update(units="1", long_name="response quantity (performance output)")
+    ds["effort_point"].attrs.update(units="1", long_name="point of the effort sweep")
+    ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],
+                    equal_effort_force_rms=_nan(eq["force_rms"]))
+    return ds

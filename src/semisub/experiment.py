@@ -30,6 +30,7 @@ from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from .control.multisegment import BandFilter, design_filter_bank
 from .design import SegmentDesign, design_segment
 from .errors import ConfigError, DesignError, keyed
+from .dynamics.eom import unmoored_dofs
 from .observer import measurement_matrix
 from .pipeline import REMEDY, SegmentModel
 from .plant import Plant
@@ -154,12 +155,6 @@ def _measurement_matrix(truth: TruthPlant, sensors: tuple[str, ...]) -> NDArray:
     for k, s in enumerate(sensors):
         c_meas[k, truth.dof_names.index(s)] = 1.0
     return c_meas
-
-
-def unmoored_dofs(stiffness: NDArray, n_rigid: int) -> list[int]:
-    """The rigid DOFs nothing restores: a zero stiffness column (no force from any displacement
-    of the DOF), as the Chapter 5 platform's surge."""
-    return [j for j in range(n_rigid) if not np.any(np.asarray(stiffness)[:, j])]
 
 
 def _augmented_truth(truth: TruthPlant, free: list[int], omega_c: float) -> tuple[NDArray, NDArray, dict[int, int]]:

@@ -34,6 +34,7 @@ from scipy import linalg
 
 from .conventions import dof_unit, force_unit, velocity_unit
 from .design import SegmentDesign
+from .dynamics.eom import unmoored_dofs
 from .dynamics.lti import zoh
 
 
@@ -74,6 +75,32 @@ class NamedSystem:
 
 
 @dataclass(frozen=True)
+class LoopStability:
+    """:meth:`Export.stability`.
+
+    Attributes
+    ----------
+    stable : bool  no eigenvalue grows: Re(s) < 1e-6 (|z| < 1 + 1e-6) apart from the integrators.
+    asymptotic : bool  every eigenvalue but the integrators decays (margin > 0, none neutral).
+    margin : float [1/s]  −max Re(s) (−log max|z| / T) over the eigenvalues but the integrators.
+    integrators : int  eigenvalues at s = 0 from the unmoored DOFs and their estimates.
+    neutral : int  eigenvalues on the stability boundary within 1e-6 (undamped, uncontrolled modes).
+    unmoored : tuple of str  the DOFs nothing restores.
+    """
+
+    stable: bool
+    asymptotic: bool
+    margin: float
+    integrators: int
+    neutral: int
+    unmoored: tuple[str, ...]
+
+
+TOL = 1e-6
+"""How close to the stability boundary an eigenvalue counts as on it (|z| − 1, or Re(s) in 1/s)."""
+
+
+@dataclass(frozen=True)
 class Export:
     """Everything :func:`export_design` hands on."""
 
@@ -92,8 +119,69 @@ class Export:
         return {s.name: s for s in (self.plant, self.plant_discrete, self.controller, self.controller_continuous)}
 
     def to_control(self) -> dict[str, Any]:
-        """python-control ``StateSpace`` objects of the plant and the controller (continuous and discrete)."""
+        """python-control ``StateSpace`` objects of the plant and the controller (continuous and discrete).
+
+        The controller's output **is** the control force, added to the plant's input ``control
+        force <dof>``: the loop is closed with positive feedback, ``control.feedback(P, K, sign=+1)``
+        on the measured-velocity and control-force channels (python-control's default ``sign=-1``
+        reverses every gain and gives an unstable loop), or by signal names with :meth:`closed_loop`.
+        """
         return {k: s.to_control() for k, s in self.systems().items()}
+
+    def closed_loop(self, discrete: bool = True):
+        """The plant and the controller joined by their signal names with ``control.interconnect``
+        (positive feedback: the controller's output is the force itself).
+
+        Inputs: the wave force on each rigid DOF and the controller's ``estimated wave force``
+        inputs (the dissertation's observer takes an estimate of the wave force, Eq. 4.53; connect
+        them to the wave force, or to your estimator, or leave them at zero); outputs: every DOF's
+        displacement, the measured velocities and the control forces.  Nothing is left unconnected,
+        so python-control warns of nothing.
+
+        Parameters
+        ----------
+        discrete : bool  the discrete plant and controller at ``time_step`` (True) or the continuous pair.
+
+        Returns
+        -------
+        control.StateSpace
+        """
+        import control
+
+        sys_ = self.to_control()
+        plant, ctrl = (sys_["plant_discrete"], sys_["controller"]) if discrete else \
+            (sys_["plant"], sys_["controller_continuous"])
+        inputs = [i for i in plant.input_labels if i.startswith("wave force")] + \
+                 [i for i in ctrl.input_labels if i.startswith("estimated wave force")]
+        outputs = ([o for o in plant.output_labels if o.endswith("displacement")]
+                   + [o for o in plant.output_labels if o.startswith("measured")] + list(ctrl.output_labels))
+        return control.interconnect([plant, ctrl], inplist=inputs, outlist=outputs, inputs=inputs,
+                                    outputs=outputs, name="closed loop")
+
+    def stability(self, loop=None) -> "LoopStability":
+        """Whether the loop (default: :meth:`closed_loop`) is stable, with the unmoored DOFs said.
+
+        An unmoored DOF (no hydrostatic or mooring stiffness, ``unmoored`` in ``attrs``) has no
+        restoring force: its displacement integrates its velocity, and velocity sensors cannot
+        correct the observer's estimate of it, so the loop has an eigenvalue at z = 1 (s = 0) for
+        the DOF and one for its estimate, whatever the controller does.  The pair is defective, so
+        rounding moves it by about √ε ≈ 1e-8 either way, and a naive ``max |z| < 1`` says
+        "unstable".  The check here sets those (at most two per unmoored DOF, within 1e-6 of
+        z = 1) apart and judges the rest; an undamped mode that no actuator damps (the Chapter 5
+        beam has no structural damping) stays on the unit circle and is counted as ``neutral``.
+        """
+        loop = self.closed_loop() if loop is None else loop
+        dt = loop.dt if loop.dt not in (None, 0, True) else None
+        ev = np.linalg.eigvals(np.asarray(loop.A))
+        k = 2 * len(self.attrs.get("unmoored", ()))
+        at_rest = np.abs(ev - 1) if dt else np.abs(ev)
+        integrators = [i for i in np.argsort(at_rest)[:k] if at_rest[i] < TOL]
+        rest = np.delete(ev, integrators)
+        rate = np.log(np.abs(rest)) / dt if dt else rest.real  # Re(s) of each eigenvalue
+        margin = -float(np.max(rate)) if rest.size else np.inf
+        neutral = int(np.count_nonzero(np.abs(rate * (dt or 1.0)) < TOL))
+        return LoopStability(margin > -TOL / (dt or 1.0), margin > 0 and neutral == 0, margin, len(integrators),
+                             neutral, tuple(self.attrs.get("unmoored", ())))
 
 
 def _plant(design: SegmentDesign) -> NamedSystem:
@@ -231,4 +319,11 @@ def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", t
     m = design.model
     return Export(plant, pd, ctrl, _controller_continuous(design), _gains(design), ref, float(dt),
                   radiation_bemio(truth) if truth is not None else None,
-                  {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator})
+                  {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator,
+                   "unmoored": list(_unmoored(design))})
+
+
+def _unmoored(design: SegmentDesign) -> tuple[str, ...]:
+    """The rigid DOFs nothing restores (:func:`unmoored_dofs`)."""
+    eom = design.model.eom
+    return tuple(eom.dof_names[j] for j in unmoored_dofs(eom.stiffness, eom.n_rigid))

@@ -267,6 +267,12 @@ def _bem_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig, progr
 _BEM_MEMO: dict = {}
 
 
+def is_table_5_1_hull(cfg: Config) -> bool:
+    """The configured hull is the dissertation's (Table 5.1: no mesh file, no columns), the one
+    the fitted curves of Section 5.1 describe."""
+    return not (cfg.hydrodynamics.bem_mesh_file or cfg.platform.columns)
+
+
 def comparison_hydrodynamics(cfg: Config, progress=None) -> tuple[Hydrodynamics | None, str]:
     """The second source the run's coefficient figures draw beside the model's, and a sentence
     saying what it is or why there is none (``hydrodynamics.bem_comparison``).
@@ -284,7 +290,7 @@ def comparison_hydrodynamics(cfg: Config, progress=None) -> tuple[Hydrodynamics 
     if mode == "off":
         return None, "hydrodynamics.bem_comparison = \"off\": the model's source alone."
     if hy.source == "bem":
-        if hy.bem_mesh_file or cfg.platform.columns:
+        if not is_table_5_1_hull(cfg):
             return None, "the BEM alone (the fitted curves of Section 5.1 describe the Table 5.1 hull, not this one)."
         return (build_hydrodynamics(hy.model_copy(update={"source": "fitted"})),
                 "the fitted curves of Section 5.1 (for the Table 5.1 hull) are dashed beside the BEM.")

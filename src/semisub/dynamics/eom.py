@@ -219,3 +219,9 @@ def equations_of_motion(
 
 
 __all__ = ["EquationsOfMotion", "coupled_mass_matrix", "equations_of_motion", "RIGID_DOFS"]
+
+
+def unmoored_dofs(stiffness: NDArray, n_rigid: int) -> list[int]:
+    """The rigid DOFs nothing restores: a zero stiffness column (no force from any displacement
+    of the DOF), as the Chapter 5 platform's surge."""
+    return [j for j in range(n_rigid) if not np.any(np.asarray(stiffness)[:, j])]

@@ -19,7 +19,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from .._version import __version__
-from ..conventions import dof_unit, force_unit, velocity_unit
+from ..conventions import dof_unit, force_unit, units_by_dof, velocity_unit
 from ..run import SimulationResult
 
 
@@ -47,11 +47,6 @@ def bitround(x: NDArray, dtype: str) -> NDArray:
     finite = np.isfinite(a)
     out = np.where(finite, ((ui + half) & mask), ui).astype(ui.dtype)
     return out.view(a.dtype)
-
-
-def units_by_dof(unit, dofs) -> str:
-    """The ``units`` of a variable over DOFs of mixed units: ``"surge: m; pitch: rad; …"``."""
-    return "; ".join(f"{dof}: {unit(dof)}" for dof in dofs)
 
 
 def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:

@@ -10,92 +10,14 @@ import xarray as xr
 from scipy import signal
 
 from .._version import __version__
-from ..conventions import dof_long_name, dof_unit, force_unit, velocity_unit
+from ..conventions import dof_long_name, dof_unit, force_unit, units_by_dof, velocity_unit
 from ..evaluate import Evaluation
 from ..fileio import write_figure_atomic
-from .dataset import units_by_dof
 from .plots import legend_below, new_axes, save_figure
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
           "all_segments": "all-segment IMSC (dissertation)", "whole_sea": "whole-sea IMSC",
           "lqg": "centralised LQG", "h2": "H2 bound"}
-
-
-UNSTABLE = "NaN where the loop is unstable on the truth plant (no steady state)"
-
-
-def _nan(x: float | None) -> float:
-    return np.nan if x is None else float(x)
-
-
-def statistics_dataset(e: Evaluation) -> xr.Dataset:
-    """The evaluation's numbers as typed variables over (strategy, quantity, effort point): the exact
-    frequency-domain RMS at the default effort, its time-domain check, the reductions, every force,
-    the margins and H2 costs, the trade-off curves and the equal-effort comparison (what
-    ``summary.json`` holds, with units and long names)."""
-    m = e.metrics
-    st = m["strategies"]
-    strategies = list(st)
-    names = list(e.dof_names)
-    rigid = names[: e.truth.n_rigid]
-    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
-    q_units = "; ".join(f"{q}: {quantity_label(q, e.dof_names)[1]}" for q in quantities)
-    fd = {s: st[s]["frequency_domain"] for s in strategies}
-    curves = m["tradeoff"]
-    points = max([len(c["effort_scale"]) for c in curves.values()] + [0])
-
-    def curve(s: str, pick) -> list[float]:
-        c = curves.get(s)
-        vals = [] if c is None else [_nan(v) for v in pick(c)]
-        return vals + [np.nan] * (points - len(vals))
-
-    eq = m["equal_effort"]["strategies"]
-    data = {
-        "stability_margin": (("strategy",), [st[s]["stability_margin"] for s in strategies], "1/s",
-                             "stability margin of the loop on the truth plant, −max Re(log z)/T"),
-        "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in strategies], "1",
-                         "default effort scalar (NaN: uncontrolled)"),
-        "rms": (("strategy", "quantity"), [[_nan(fd[s]["performance"][q]) for q in quantities] for s in strategies],
-                q_units, "exact steady-state RMS at the default effort (frequency domain)"),
-        "rms_time_domain": (("strategy", "quantity"),
-                            [[_nan(fd[s]["performance"][q]) * _nan(st[s]["time_to_frequency_ratio"][q])
-                              for q in quantities] for s in strategies], q_units,
-                            "RMS of the time-domain record at the default effort"),
-        "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in quantities]
-                                                     for s in strategies], "1",
-                          "1 − RMS / uncontrolled RMS (frequency domain)"),
-        "force_rms": (("strategy", "dof"), [[_nan(fd[s]["force_rms"][d]) for d in names] for s in strategies],
-                      units_by_dof(force_unit, names), "RMS control force at the default effort (frequency domain)"),
-        "power_mean": (("strategy",), [_nan(fd[s]["power_mean"]) for s in strategies], "W",
-                       "mean absolute control power Σ E|F_j v_j|"),
-        "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in strategies], "1",
-                    "H2 cost in the bound's weighting (lower is better)"),
-        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s, lambda c: c["effort_scale"])
-                                                                 for s in strategies], "1", "effort scalar of the trade-off curve"),
-        "tradeoff_rms": (("strategy", "effort_point", "quantity"),
-                         [np.array([curve(s, lambda c, q=q: c["performance"][q]) for q in quantities]).T.reshape(points, len(quantities))
-                          for s in strategies], q_units, "RMS along the trade-off curve (frequency domain)"),
-        "tradeoff_force_rms": (("strategy", "effort_point", "rigid_dof"),
-                               [np.array([curve(s, lambda c, d=d: c["force_rms"][d]) for d in rigid]).T.reshape(points, len(rigid))
-                                for s in strategies], units_by_dof(force_unit, rigid), "RMS control force along the trade-off curve"),
-        "equal_effort_scale": (("strategy",), [_nan(eq[s]["effort_scale"]) if eq.get(s) else np.nan for s in strategies],
-                               "1", "effort scalar at which the strategy spends the single-segment IMSC's RMS force "
-                               f"on {m['equal_effort']['dof']}"),
-        "equal_effort_rms": (("strategy", "quantity"), [[_nan(eq[s]["performance"][q]) if eq.get(s) else np.nan
-                                                         for q in quantities] for s in strategies], q_units,
-                             "RMS at equal effort (frequency domain)"),
-    }
-    if all("tower_base_moment" in st[s] for s in strategies):
-        data["tower_base_moment_rms"] = (("strategy",), [_nan(st[s]["tower_base_moment"]["rms"]) for s in strategies],
-                                         "N·m", "RMS tower-base bending moment at the default effort (frequency domain)")
-    ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, (dims, v, _, _) in data.items()},
-                    coords={"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
-                            "dof": names, "rigid_dof": rigid})
-    for k, (_, _, unit, ln) in data.items():
-        ds[k].attrs.update(units=unit, long_name=ln, comment=UNSTABLE)
-    ds["quantity"].attrs.update(units="1", long_name="response quantity (performance output)")
-    ds["effort_point"].attrs.update(units="1", long_name="point of the effort sweep")
-    return ds
 
 
 def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
@@ -128,7 +50,7 @@ def evaluation_dataset(e: Evaluation, cfg_json: str) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     for name, (unit, ln) in attrs.items():
         ds[name].attrs.update(units=unit, long_name=ln)
-    ds = ds.merge(statistics_dataset(e))
+    ds = ds.merge(e.statistics)
     ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
     ds["strategy"].attrs.update(units="1", long_name="control strategy (same sea, same noise)")
     for c, ln in (("dof", "degree of freedom"), ("rigid_dof", "rigid degree of freedom"),
@@ -247,21 +169,37 @@ def plot_controller_response(e: Evaluation, ax=None):
 
 
 def plot_rms_reductions(e: Evaluation, ax=None):
-    """Bar chart of every strategy's RMS reduction of the rigid DOFs and the first beam nodes."""
+    """Bar chart of every controlled strategy's RMS reduction of each reported response and of the
+    tower-base bending moment: the frequency-domain numbers of the report's first table (an
+    unmoored DOF's wave-frequency part, not its drift; no bar for an unstable loop).
+
+    Parameters
+    ----------
+    e : Evaluation; ax : matplotlib Axes or None
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_axes(ax, (9, 4.5), 110)
-    names = e.dof_names
-    show = list(names[: e.truth.n_rigid]) + [d for d in ("q1", "q2", "q5", "q6") if d in names]
-    strategies = [s for s in e.displacement if s != "uncontrolled"]
+    ds = e.statistics
+    red = ds["rms_reduction"]
+    labels = [quantity_label(str(q), e.dof_names)[0] for q in ds.quantity.values]
+    cols = [red.sel(quantity=q) for q in ds.quantity.values]
+    if "tower_base_moment_rms_reduction" in ds:
+        labels.append("tower-base moment")
+        cols.append(ds["tower_base_moment_rms_reduction"])
+    strategies = [str(s) for s in ds.strategy.values if s != "uncontrolled"]
     width = 0.8 / max(len(strategies), 1)
     for j, s in enumerate(strategies):
-        red = e.metrics["strategies"][s]["time_domain"]["rms_reduction"]
-        vals = [100 * (red[d] if red[d] is not None and np.isfinite(red[d]) else np.nan) for d in show]
-        ax.bar(np.arange(len(show)) + j * width, vals, width, label=LABELS[s])
-    ax.set_xticks(np.arange(len(show)) + width * (len(strategies) - 1) / 2, show)
-    ax.set_xlabel("response (DOF)")
+        ax.bar(np.arange(len(labels)) + j * width, [100 * float(c.sel(strategy=s)) for c in cols], width,
+               label=LABELS[s])
+    ax.set_xticks(np.arange(len(labels)) + width * (len(strategies) - 1) / 2, labels, fontsize=8)
+    ax.set_xlabel("response")
     # no "dissertation: about 50 %" line: its number is for one segment's model, not this truth plant
     ax.set_ylabel("RMS reduction [%]")
-    ax.set_title("RMS reduction on the truth plant")
+    ax.set_title("RMS reduction on the truth plant (frequency domain, default effort)")
+    ax.axhline(0, color="k", lw=0.6)
     ax.grid(alpha=0.3, axis="y")
     legend_below(ax, ncol=3)
     return fig
@@ -287,7 +225,7 @@ def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
 
     Parameters
     ----------
-    e : Evaluation; quantity : str  a key of ``metrics["equal_effort"]["strategies"][s]["performance"]``
+    e : Evaluation; quantity : str  a ``quantity`` of ``e.statistics`` (``pitch``, ``surge_wave_frequency``)
     axes : sequence of 3 matplotlib Axes or None
 
     Returns
@@ -296,37 +234,39 @@ def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
     """
     from matplotlib.figure import Figure
 
-    m = e.metrics
-    rigid = list(e.dof_names[: e.truth.n_rigid])
+    ds = e.statistics
+    rigid = [str(d) for d in ds.rigid_dof.values]
     xs = [("force", d) for d in reversed(rigid)] + [("power", None)]
     if axes is None:
         fig = Figure(figsize=(4.2 * len(xs), 4.6), dpi=110)
         axes = fig.subplots(1, len(xs), sharey=True)
     fig = axes[0].figure
     label, unit = quantity_label(quantity, e.dof_names)
-    base = m["strategies"]["uncontrolled"]["frequency_domain"]["performance"][quantity]
+    base = float(ds["rms"].sel(strategy="uncontrolled", quantity=quantity))
+    eq_dof, eq_force = ds.attrs["equal_effort_dof"], float(ds.attrs["equal_effort_force_rms"])
     lines = []
     for k, (kind, dof) in enumerate(xs):
         ax = axes[k]
-        for s, c in m["tradeoff"].items():
-            x = c["force_rms"][dof] if kind == "force" else c["power_mean"]
-            y = c["performance"][quantity]
-            pts = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and a > 0]  # effort order
-            if pts:
-                ln, = ax.loglog([p[0] for p in pts], [p[1] for p in pts], "-", lw=1.3, label=LABELS[s])
-                d = m["strategies"][s]["frequency_domain"]
-                dx = d["force_rms"][dof] if kind == "force" else d["power_mean"]
-                if dx is not None and dx > 0:  # an unstable default has no point
-                    ax.plot([dx], [d["performance"][quantity]], "o", color=ln.get_color(), ms=5)
+        for s in ds.strategy.values:
+            if s == "uncontrolled":
+                continue
+            one = ds.sel(strategy=s)
+            x = (one["tradeoff_force_rms"].sel(rigid_dof=dof) if kind == "force" else one["tradeoff_power_mean"]).values
+            y = one["tradeoff_rms"].sel(quantity=quantity).values
+            ok = np.isfinite(x) & np.isfinite(y) & (x > 0)  # effort order; NaN: unstable or not computed
+            if ok.any():
+                ln, = ax.loglog(x[ok], y[ok], "-", lw=1.3, label=LABELS[str(s)])
+                dx = float(one["force_rms"].sel(dof=dof) if kind == "force" else one["power_mean"])
+                if np.isfinite(dx) and dx > 0:  # an unstable default has no point
+                    ax.plot([dx], [float(one["rms"].sel(quantity=quantity))], "o", color=ln.get_color(), ms=5)
                 if k == 0:
                     lines.append(ln)
         un = ax.axhline(base, color="k", ls="--", lw=0.9, label="uncontrolled")
         if k == 0:
             lines.append(un)
-        eq = m["equal_effort"]
-        if kind == "force" and dof == eq["dof"] and eq["force_rms"] is not None:
+        if kind == "force" and dof == eq_dof and np.isfinite(eq_force):
             what = "moment" if dof in ("roll", "pitch", "yaw") else "force"
-            v = ax.axvline(eq["force_rms"], color="0.4", ls=":", lw=1.0, label=f"equal effort (single segment's RMS {dof} {what})")
+            v = ax.axvline(eq_force, color="0.4", ls=":", lw=1.0, label=f"equal effort (single segment's RMS {dof} {what})")
             lines.append(v)
         ax.set_xlabel(f"RMS control {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} on {dof} [{force_unit(dof)}]"
                       if kind == "force" else "mean |power| Σ|F·v| [W]")
@@ -359,9 +299,9 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     out.append(save_figure(plot_filter_bank(e), folder / "filter_bank.png"))
     out.append(save_figure(plot_controller_response(e), folder / "controller_frequency_response.png"))
     out.append(save_figure(plot_rms_reductions(e), folder / "rms_reductions.png"))
-    if e.metrics["tradeoff"] and any(c["effort_scale"] for c in e.metrics["tradeoff"].values()):
-        for q in next(iter(e.metrics["strategies"].values()))["frequency_domain"]["performance"]:
-            fig = plot_tradeoff(e, q)
+    if np.isfinite(e.statistics["tradeoff_effort_scale"].values).any():
+        for q in e.statistics.quantity.values:
+            fig = plot_tradeoff(e, str(q))
             out.append(write_figure_atomic(fig, folder / f"tradeoff_{q}.png"))
     return out
 
@@ -374,77 +314,131 @@ def _g(x: float | None, fmt: str = ".4g") -> str:
     return "—" if x is None or not np.isfinite(x) else format(x, fmt)
 
 
-def _u(x: float | None, fmt: str = ".4g") -> str:
-    """A statistic of a loop, or "unstable" where the loop has none (one rule: docs/validation.md)."""
-    return "unstable" if x is None else format(x, fmt)
+def _u(x: float, fmt: str = ".4g") -> str:
+    """A statistic of a loop, or "unstable" where the loop has none (NaN; one rule: docs/validation.md)."""
+    return "unstable" if not np.isfinite(x) else format(x, fmt)
 
 
-def _effort_cols(e: Evaluation) -> list[str]:
-    return list(e.dof_names[: e.truth.n_rigid])
+def _f(da) -> float:
+    return float(da)
 
 
-def _has_tower(strategies: dict) -> bool:
-    """Every strategy reports the tower-base bending moment (the model has a superstructure)."""
-    return all("tower_base_moment" in r for r in strategies.values())
+def _what(dof: str) -> str:
+    return "moment" if dof in ("roll", "pitch", "yaw") else "force"
 
 
-def _default_table(e: Evaluation, quantities: list[str]) -> list[str]:
-    m = e.metrics
-    rigid = _effort_cols(e)
-    tower = _has_tower(m["strategies"])
+def _default_table(e: Evaluation) -> list[str]:
+    ds, names = e.statistics, e.dof_names
+    quantities = [str(q) for q in ds.quantity.values]
+    rigid = [str(d) for d in ds.rigid_dof.values]
+    tower = "tower_base_moment_rms" in ds
+    free = [str(d) for d in ds.free_dof.values] if "free_dof" in ds.coords else []
     head = ("| strategy | effort scale | stability margin [1/s] | "
-            + " | ".join(f"RMS {quantity_label(q, e.dof_names)[0]} [{quantity_label(q, e.dof_names)[1]}] (reduction)"
+            + " | ".join(f"RMS {quantity_label(q, names)[0]} [{quantity_label(q, names)[1]}] (reduction)"
                          for q in quantities)
             + (" | RMS tower-base bending moment [N·m] (reduction)" if tower else "")
             + " | " + " | ".join(f"RMS F {d} [{force_unit(d)}]" for d in rigid)
-            + " | mean power [W] | H2 cost | drift RMS [m] (time domain) |")
-    L = [head, "|" + "---|" * (3 + len(quantities) + int(tower) + len(rigid) + 3)]
-    for s, r in m["strategies"].items():
-        fd = r["frequency_domain"]
-        drift = ", ".join(f"{d} {v:.3g}" for d, v in r["time_domain"]["drift_rms"].items()) or "—"
-        unstable = fd["stability_margin"] <= 0
-        base = ((" | unstable" if unstable else
-                 f" | {r['tower_base_moment']['rms']:.4g} ({_pct(r['tower_base_moment']['rms_reduction'])})")
-                if tower else "")
-        L.append(f"| {LABELS[s]} | {_g(r.get('effort_scale'))} | {r['stability_margin']:.3g} | "
-                 + " | ".join("unstable" if unstable else f"{fd['performance'][q]:.4g} ({_pct(fd['rms_reduction'][q])})"
-                              for q in quantities)
-                 + base + " | " + " | ".join(_u(fd['force_rms'][d], ".3g") for d in rigid)
-                 + f" | {_u(fd['power_mean'], '.3g')} | {_u(r['h2_cost'])} | {drift} |")
+            + " | mean power [W] | H2 cost |" + (" drift RMS [m] (time domain) |" if free else ""))
+    L = [head, "|" + "---|" * (5 + len(quantities) + int(tower) + len(rigid) + int(bool(free)))]
+    for s in ds.strategy.values:
+        r = ds.sel(strategy=s)
+        margin = _f(r["stability_margin"])
+        unstable = margin <= 0
+        cells = [LABELS[str(s)], _g(_f(r["effort_scale"])), f"{margin:.3g}"]
+        cells += ["unstable" if unstable else f"{_f(r['rms'].sel(quantity=q)):.4g} ({_pct(_f(r['rms_reduction'].sel(quantity=q)))})"
+                  for q in quantities]
+        if tower:
+            cells.append("unstable" if unstable else f"{_f(r['tower_base_moment_rms']):.4g} "
+                                                     f"({_pct(_f(r['tower_base_moment_rms_reduction']))})")
+        cells += [_u(_f(r["force_rms"].sel(dof=d)), ".3g") for d in rigid]
+        cells += [_u(_f(r["power_mean"]), ".3g"), _u(_f(r["h2_cost"]))]
+        if free:
+            cells.append(", ".join(f"{d} {_g(_f(r['drift_rms'].sel(free_dof=d)), '.3g')}" for d in free))
+        L.append("| " + " | ".join(cells) + " |")
     return L
 
 
-def _equal_effort_table(e: Evaluation, quantities: list[str]) -> list[str]:
+def _time_table(e: Evaluation) -> list[str]:
+    """The time-domain record's RMS over the exact one, with the spread a record of this length
+    has by itself (the sea's components beat over the record; an unstable loop has neither)."""
+    ds, names = e.statistics, e.dof_names
+    quantities = [str(q) for q in ds.quantity.values]
+    tower = "tower_base_moment_rms" in ds
+    L = ["| strategy | " + " | ".join(quantity_label(q, names)[0] for q in quantities)
+         + (" | tower-base bending moment" if tower else "") + " |",
+         "|---|" + "---|" * (len(quantities) + int(tower))]
+    for s in ds.strategy.values:
+        r = ds.sel(strategy=s)
+        cells = []
+        for q in quantities:
+            ratio = _f(r["rms_time_domain"].sel(quantity=q)) / _f(r["rms"].sel(quantity=q))
+            spread = _f(r["rms_record_spread"].sel(quantity=q))
+            cells.append("—" if not np.isfinite(ratio) else f"{ratio:.3f} (± {100 * spread:.0f} %)"
+                         if np.isfinite(spread) else f"{ratio:.3f}")
+        if tower:
+            cells.append(_g(_f(r["tower_base_moment_rms_time_domain"]) / _f(r["tower_base_moment_rms"]), ".3f"))
+        L.append(f"| {LABELS[str(s)]} | " + " | ".join(cells) + " |")
+    return L
+
+
+def _time_sentence(e: Evaluation) -> str:
+    """What the time-to-frequency ratios say, from the ratios and their spreads."""
+    ds = e.statistics
+    ratio = (ds["rms_time_domain"] / ds["rms"]).values
+    spread = ds["rms_record_spread"].values
+    ok = np.isfinite(ratio) & np.isfinite(spread) & (spread > 0)
+    if not ok.any():
+        return ""
+    z = np.abs(ratio[ok] - 1) / spread[ok]
+    lo, hi = float(np.min(ratio[ok])), float(np.max(ratio[ok]))
+    win = e.metrics["statistics_window"]
+    short = win["length"] < win["difference_period"]
+    L = (f"The ratios lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
+         f"{win['length']:.0f} s about the exact RMS, from the sea's components (their beating is not averaged out"
+         + (f" over a record shorter than the sea's period {win['difference_period']:.0f} s" if short else "")
+         + f"). The largest departure is {float(np.max(z)):.1f} standard deviations")
+    if np.max(z) <= 3:
+        return L + ": the records agree with the exact statistics within their own spread.\n"
+    return L + ": more than the record's spread explains.\n"
+
+
+def _equal_effort_table(e: Evaluation) -> list[str]:
     """Each strategy at the single-segment IMSC's RMS force on the effort DOF, above the H2 bound."""
-    eq, names = e.metrics["equal_effort"], e.dof_names
-    dof = eq["dof"]
-    L = [f"## At equal effort: RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
-         f"{eq['force_rms']:.4g} {force_unit(dof)}\n"]
-    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)" for q in quantities)
-             + " | " + " | ".join(f"RMS F {d}" for d in _effort_cols(e)) + " | mean power [W] |")
-    L.append("|---|---|" + "---|" * (len(quantities) + len(_effort_cols(e)) + 1))
-    for s, r in eq["strategies"].items():
-        if r is None:
-            L.append(f"| {LABELS[s]} | not reached by a stable loop |" + " |" * (len(quantities) + len(_effort_cols(e)) + 1))
+    ds, names = e.statistics, e.dof_names
+    quantities = [str(q) for q in ds.quantity.values]
+    rigid = [str(d) for d in ds.rigid_dof.values]
+    dof = ds.attrs["equal_effort_dof"]
+    L = [f"## At equal effort: RMS {dof} {_what(dof)} {ds.attrs['equal_effort_force_rms']:.4g} {force_unit(dof)}\n"]
+    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)"
+                                                      for q in quantities)
+             + " | " + " | ".join(f"RMS F {d}" for d in rigid) + " | mean power [W] |")
+    L.append("|---|---|" + "---|" * (len(quantities) + len(rigid) + 1))
+    for s in ds.strategy.values:
+        if s == "uncontrolled":
             continue
-        L.append(f"| {LABELS[s]} | {r['effort_scale']:.4g} | "
-                 + " | ".join(f"{r['performance'][q]:.4g} (+{_pct(r['above_bound'][q])})" if r["above_bound"][q] is not None
-                              else f"{r['performance'][q]:.4g}" for q in quantities)
-                 + " | " + " | ".join(f"{r['force_rms'][d]:.3g}" for d in _effort_cols(e)) + f" | {r['power_mean']:.3g} |")
+        r = ds.sel(strategy=s)
+        if not np.isfinite(_f(r["equal_effort_scale"])):
+            L.append(f"| {LABELS[str(s)]} | not reached by a stable loop |" + " |" * (len(quantities) + len(rigid) + 1))
+            continue
+        cells = []
+        for q in quantities:
+            v, above = _f(r["equal_effort_rms"].sel(quantity=q)), _f(r["equal_effort_above_bound"].sel(quantity=q))
+            cells.append(f"{v:.4g} ({'+' if above >= 0 else ''}{_pct(above)})" if np.isfinite(above) else f"{v:.4g}")
+        L.append(f"| {LABELS[str(s)]} | {_f(r['equal_effort_scale']):.4g} | " + " | ".join(cells)
+                 + " | " + " | ".join(f"{_f(r['equal_effort_force_rms'].sel(rigid_dof=d)):.3g}" for d in rigid)
+                 + f" | {_f(r['equal_effort_power_mean']):.3g} |")
     return L + [""]
 
 
 def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) -> str:
-    """The comparison tables and what they say (generated from the numbers), and the list of the
-    ``figures`` (PNG names under ``figures/``) written beside it."""
-    m = e.metrics
-    st = m["strategies"]
-    names = e.dof_names
-    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
+    """The comparison tables and what they say (generated from the numbers of ``e.statistics``),
+    and the list of the ``figures`` (PNG names under ``figures/``) written beside it."""
+    m, ds = e.metrics, e.statistics
     win = m["statistics_window"]
     sf = m["shaping_filter"]
-    eq = m["equal_effort"]
-    dof = eq["dof"]
+    dof = ds.attrs["equal_effort_dof"]
+    target = float(ds.attrs["equal_effort_force_rms"])
+    free = [str(d) for d in ds.free_dof.values] if "free_dof" in ds.coords else []
     L = ["# semisub: the whole sea on an independent truth plant\n",
          "## How to read this report\n",
          "- **Stability margin** [1/s]: −max Re(s) of the closed loop's eigenvalues (log z/T); > 0 is "
@@ -454,14 +448,13 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
          "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
          f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
-         "- **Drift**: the unmoored surge has no restoring force, so its position random-walks under noise "
-         "and low-frequency forces. The surge reported is its **wave-frequency** part (a 2nd-order "
-         f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
-         "velocity); the rest is the drift, reported on its own.",
+         *([f"- **Drift**: the unmoored {', '.join(free)} has no restoring force, so its position random-walks "
+            "under noise and low-frequency forces. What is reported is its **wave-frequency** part (a 2nd-order "
+            f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
+            "velocity); the rest is the drift, reported on its own."] if free else []),
          (f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
-          f"IMSC's RMS {dof} {'moment' if dof in ('roll', 'pitch', 'yaw') else 'force'} "
-          f"({eq['force_rms']:.4g} {force_unit(dof)}); only then can one row be called better than another."
-          if eq["force_rms"] is not None else
+          f"IMSC's RMS {dof} {_what(dof)} ({target:.4g} {force_unit(dof)}); only then can one row be called "
+          "better than another." if np.isfinite(target) else
           "- **Equal effort**: the single-segment IMSC, whose effort the others would match, is unstable on "
           "the truth plant, so no strategy is compared at equal effort."),
          "- **H2 bound**: the H2-optimal controller on the truth plant itself, with the sea's force as a "
@@ -481,20 +474,16 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          + ", ".join(f"{d} {v:.3f}" for d, v in sf["variance_ratio"].items()) + " of the sea's, spectral R² "
          + ", ".join(f"{d} {v:.4f}" for d, v in sf["r2_density"].items()) + ".\n",
          "## Every strategy at its default effort (frequency domain)\n"]
-    L += _default_table(e, quantities)
+    L += _default_table(e)
     L.append("")
     L.append(f"Time domain against frequency domain (ratio of RMS; record {win['length']:.0f} s, the "
              f"sea's difference period 2π/Δω = {win['difference_period']:.0f} s):\n")
-    tower = _has_tower(st)
-    L.append("| strategy | " + " | ".join(quantity_label(q, names)[0] for q in quantities)
-             + (" | tower-base bending moment" if tower else "") + " |")
-    L.append("|---|" + "---|" * (len(quantities) + int(tower)))
-    for s, r in st.items():
-        tb = r.get("tower_base_moment")
-        L.append(f"| {LABELS[s]} | " + " | ".join(_g(r["time_to_frequency_ratio"][q], ".4f") for q in quantities)
-                 + ((f" | {tb['rms_time_domain'] / tb['rms']:.4f}" if tb["rms"] else " | —") if tower else "") + " |")
+    L += _time_table(e)
     L.append("")
-    L += _equal_effort_table(e, quantities) if eq["force_rms"] is not None else [
+    sentence = _time_sentence(e)
+    if sentence:
+        L.append(sentence)
+    L += _equal_effort_table(e) if np.isfinite(target) else [
         "## At equal effort\n", "No comparison: the single-segment IMSC is unstable on the truth plant.\n"]
     ws = m["whole_sea"]
     L.append("## The whole-sea IMSC\n")
@@ -516,7 +505,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states, spectral radius "
              f"{m['controller_eigenvalues_max_abs']:.6f}.\n")
     L.append("## What the numbers say\n")
-    L += _findings(e, quantities)
+    L += _findings(e)
     L += _figure_list(figures or [])
     return "\n".join(L) + "\n"
 
@@ -545,50 +534,62 @@ def _figure_list(figures: list[str]) -> list[str]:
     return L + [""]
 
 
-def _findings(e: Evaluation, quantities: list[str]) -> list[str]:
-    """Statements generated from the numbers (nothing here is fixed text about a result)."""
-    m = e.metrics
-    st, eq = m["strategies"], m["equal_effort"]
-    dof = eq["dof"]
+def _findings(e: Evaluation) -> list[str]:
+    """Statements generated from the numbers of ``e.statistics`` (no fixed text about a result:
+    each comparison's words follow from the numbers it compares)."""
+    ds, names = e.statistics, e.dof_names
+    quantities = [str(q) for q in ds.quantity.values]
+    dof = ds.attrs["equal_effort_dof"]
+    lab = {q: quantity_label(q, names)[0] for q in quantities}
+    margin = ds["stability_margin"]
     L = []
-    unstable = [LABELS[s] for s, r in st.items() if s != "uncontrolled" and r["stability_margin"] <= 0]
+    unstable = [LABELS[str(s)] for s in ds.strategy.values if s != "uncontrolled" and float(margin.sel(strategy=s)) <= 0]
     L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "
              "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}."))
-    one, ws = eq["strategies"].get("single_segment"), eq["strategies"].get("whole_sea")
+
+    def at_equal(s: str) -> dict[str, float] | None:
+        if s not in ds.strategy.values or not np.isfinite(float(ds["equal_effort_scale"].sel(strategy=s))):
+            return None
+        return {q: float(ds["equal_effort_rms"].sel(strategy=s, quantity=q)) for q in quantities}
+
+    one, ws, allseg, bound = at_equal("single_segment"), at_equal("whole_sea"), at_equal("all_segments"), at_equal("h2")
     if one and ws:
-        better = [q for q in quantities if ws["performance"][q] <= one["performance"][q]]
+        better = [q for q in quantities if ws[q] <= one[q]]
         worse = [q for q in quantities if q not in better]
         L.append(f"- At equal effort the whole-sea IMSC is at least as good as the single-segment IMSC on "
-                 f"{', '.join(quantity_label(q, e.dof_names)[0] for q in better) or 'nothing'}"
-                 + (f" and worse on {', '.join(quantity_label(q, e.dof_names)[0] for q in worse)}" if worse else "")
-                 + ": " + ", ".join(f"{quantity_label(q, e.dof_names)[0]} {ws['performance'][q]:.4g} against "
-                                    f"{one['performance'][q]:.4g}" for q in quantities) + ".")
-    allseg = eq["strategies"].get("all_segments")
+                 f"{', '.join(lab[q] for q in better) or 'nothing'}"
+                 + (f" and worse on {', '.join(lab[q] for q in worse)}" if worse else "")
+                 + ": " + ", ".join(f"{lab[q]} {ws[q]:.4g} against {one[q]:.4g}" for q in quantities) + ".")
     q0 = "pitch" if "pitch" in quantities else quantities[0]
     if allseg and one:
-        L.append(f"- The dissertation's summed all-segment scheme, at the same effort, leaves RMS {q0} at "
-                 f"{allseg['performance'][q0]:.4g} against the single segment's {one['performance'][q0]:.4g}: "
-                 "each segment's observer sees only its band, and the band filters' phase lag (table above) "
-                 "reaches the resonance.")
-    bound = eq["strategies"].get("h2")
+        a, b = allseg[q0], one[q0]
+        if a > b:
+            L.append(f"- The dissertation's summed all-segment scheme, at the same effort, leaves RMS {lab[q0]} at "
+                     f"{a:.4g}, {100 * (a / b - 1):.1f} % above the single segment's {b:.4g}: each segment's observer "
+                     "sees only its band, and the band filters' phase lag (table above) enters the loop.")
+        else:
+            L.append(f"- The dissertation's summed all-segment scheme, at the same effort, leaves RMS {lab[q0]} at "
+                     f"{a:.4g}, {100 * (1 - a / b):.1f} % below the single segment's {b:.4g}.")
     if bound and ws:
-        q = "pitch" if "pitch" in quantities else quantities[0]
-        gap = ws["above_bound"][q]
-        L.append(f"- Distance from the H2 bound at equal {dof} effort, RMS {q}: "
-                 + ", ".join(f"{LABELS[s]} +{100 * r['above_bound'][q]:.0f} %" for s, r in eq["strategies"].items()
-                             if r is not None and s != "h2")
+        above = {s: float(ds["equal_effort_above_bound"].sel(strategy=s, quantity=q0)) for s in ds.strategy.values
+                 if s not in ("uncontrolled", "h2") and at_equal(str(s))}
+        gap = above["whole_sea"]
+        L.append(f"- Distance from the H2 bound at equal {dof} effort, RMS {lab[q0]}: "
+                 + ", ".join(f"{LABELS[str(s)]} {'+' if v >= 0 else ''}{100 * v:.0f} %" for s, v in above.items())
                  + f". The whole-sea IMSC is {'within' if gap <= 0.10 else 'not within'} 10 % of it"
                  + ("." if gap <= 0.10 else
-                    ": its gains are per-mode damping designs on free modes (Eqs. 4.33–4.49), which act on the "
-                    "wave-frequency forced response as well as on the resonance, while the H2 controller knows "
-                    "the truth plant's radiation memory and the sea's force spectrum and spends its effort where "
-                    "the weighted response is most sensitive (and uses the other actuators freely)."))
-    h2c = {s: r["h2_cost"] for s, r in st.items() if r["h2_cost"] is not None}
-    best = min(h2c, key=h2c.get)
-    L.append(f"- H2 cost at the default efforts (lower is better; the bound's own weighting; unstable loops have "
-             "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
-    drift = {s: r["time_domain"]["drift_rms"] for s, r in st.items() if r["time_domain"]["drift_rms"]}
-    if drift:
+                    ": its gains are per-mode damping designs on free modes (Eqs. 4.33–4.49), while the H2 "
+                    "controller knows the truth plant's radiation memory and the sea's force spectrum and uses "
+                    "every actuator freely."))
+    h2c = {str(s): float(ds["h2_cost"].sel(strategy=s)) for s in ds.strategy.values}
+    h2c = {s: v for s, v in h2c.items() if np.isfinite(v)}
+    if h2c:
+        best = min(h2c, key=h2c.get)
+        L.append("- H2 cost at the default efforts (lower is better; the bound's own weighting; unstable loops have "
+                 "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
+    if "drift_rms" in ds:
+        free = [str(d) for d in ds.free_dof.values]
         L.append("- Drift (time domain, not in the tables): " + "; ".join(
-            f"{LABELS[s]} " + ", ".join(f"{d} {v:.3g} m" for d, v in dd.items()) for s, dd in drift.items()) + ".")
+            f"{LABELS[str(s)]} " + ", ".join(f"{d} {_g(float(ds['drift_rms'].sel(strategy=s, free_dof=d)), '.3g')} m"
+                                             for d in free) for s in ds.strategy.values) + ".")
     return L

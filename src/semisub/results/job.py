@@ -134,7 +134,7 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
     from ..fileio import check_output_folder
     from ..hydro import FittedHydrodynamics
     from ..hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
-    from ..pipeline import build_bem, build_geometry, build_partition, build_spectrum
+    from ..pipeline import build_bem, build_geometry, build_partition, build_spectrum, is_table_5_1_hull
     from .hydro_report import comparison_table, render_hydro_report
     from .plots import plot_coefficients
 
@@ -142,7 +142,8 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
     hc = cfg.hydrodynamics
     res = build_bem(hc, cfg.platform, progress=progress)
     bem_h = hydrodynamics_from_bem(res.dataset)
-    fitted = FittedHydrodynamics(surge_phase=0.0, pitch_phase=0.0)
+    # the fitted curves of Section 5.1 describe the Table 5.1 hull only: another hull's BEM stands alone
+    fitted = FittedHydrodynamics(surge_phase=0.0, pitch_phase=0.0) if is_table_5_1_hull(cfg) else None
     part = build_partition(cfg.sea, build_spectrum(cfg.sea))
     lo, hi = bem_h.frequency_range
     centres = [c for c in part.centres if lo <= c <= hi]
@@ -153,7 +154,8 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
             "exact_volume": build_geometry(cfg.platform).displaced_volume, "water_depth": hc.water_depth,
             "frequencies": int(hc.bem_frequencies[2]), "omega_min": lo, "omega_max": hi,
             "from_cache": res.from_cache, "cache": str(res.cache_path), "symmetry": symmetry_defect(res.dataset),
-            "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres}
+            "k_heave": float(k[2, 2]), "k_pitch": float(k[4, 4]), "segment_centres": centres,
+            "table_5_1_hull": fitted is not None}
     summary = {"mesh": info, "table": rows}
     with atomic_directory(out, "hydro") as stage:
         write_bem_dataset(res.dataset, stage / "hydro.nc")

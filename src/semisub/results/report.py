@@ -85,6 +85,11 @@ def _mode_physics(design: SegmentDesign) -> list[str]:
     return out
 
 
+NOTHING_CONTROLLED = ("**Nothing is controlled**: `control.modes` is empty, so the controlled run is the "
+                      "uncontrolled one (every reduction is 0 %) and the forces are zero; list the modes to "
+                      "control (`semisub modes CONFIG` shows them) under `[[control.modes]]`.")
+
+
 def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
     m = design.model
     st = m.settings
@@ -102,6 +107,7 @@ def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> 
         f"{rsum['time_step']} s, seed {rsum['seed']}, initial state {st.simulation.initial_state}, "
         f"integrator `{st.simulation.integrator}`, observer `{st.observer.method}`/"
         f"`{st.observer.placement}`. See `docs/validation.md` for why each is what it is.\n",
+        *([NOTHING_CONTROLLED + "\n"] if not design.imsc.modes else []),
         "## How to read this report\n",
         "- **Eigenvalues** [1/s] are of the continuous modal model of this one segment (Eq. 2.44); a "
         "negative real part decays at that rate, the imaginary part is the frequency [rad/s]. "
@@ -146,8 +152,10 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
         if r["role"] == "controlled" and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6:
             L.append(f"{r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}. ")
     L.append(f"\nCombined plant–observer system (Eq. 4.60): stability margin "
-             f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues, leaving out the "
-             f"{dsum['combined_marginal_count']} zero eigenvalues of unmoored DOFs in plant and observer). "
+             f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues"
+             + (f", leaving out the {dsum['combined_marginal_count']} zero eigenvalue"
+                f"{'s' if dsum['combined_marginal_count'] > 1 else ''} of unmoored DOFs in plant and observer"
+                if dsum["combined_marginal_count"] else "") + "). "
              f"Discrete closed loop spectral radius {rsum['discrete_spectral_radius']:.12f}.")
     worst = max((complex(*z) for z in dsum["combined"] if abs(complex(*z)) > 1e-8), key=lambda z: z.real)
     if worst.real > 0:
@@ -166,6 +174,8 @@ def _matrix_cell(a: np.ndarray) -> str:
 
 
 def _gain_section(dsum: dict[str, Any]) -> list[str]:
+    if not dsum["gains"]:
+        return ["## Gains\n", NOTHING_CONTROLLED, ""]
     L = ["## Gains\n", "| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |",
          "|---|---|---|---|---|---|"]
     for g in dsum["gains"]:

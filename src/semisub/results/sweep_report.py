@@ -10,24 +10,12 @@ import numpy as np
 import xarray as xr
 
 from .._version import __version__
-from ..conventions import dof_unit, force_unit, velocity_unit
+from ..conventions import quantity_unit
 from ..experiment import STRATEGIES as _REGISTRY
 from ..sweep import STRATEGIES, SweepRun
 from .tables import md_cell
 
 LONG = {"surge_wave_frequency": "wave-frequency surge (drift removed)", "base_moment": "tower-base bending moment"}
-
-
-def quantity_unit(q: str) -> str:
-    if q == "base_moment":
-        return "N·m"
-    if q.startswith("force_"):
-        return force_unit(q[len("force_"):])
-    if q.endswith("_velocity"):
-        return velocity_unit(q[: -len("_velocity")])
-    if q.endswith("_wave_frequency"):
-        return dof_unit(q[: -len("_wave_frequency")])
-    return dof_unit(q)
 
 
 def quantity_label(q: str) -> str:

@@ -109,3 +109,42 @@ def mean_abs_product(cov: NDArray, i: NDArray, j: NDArray) -> NDArray[np.float64
         rho = np.where(si * sj > 0, cov[i, j] / (si * sj), 0.0)
     rho = np.clip(rho, -1.0, 1.0)
     return 2 * si * sj / np.pi * (np.sqrt(1 - rho**2) + rho * np.arcsin(rho))
+
+
+def record_rms_spread(amplitude: NDArray, omega: NDArray, duration: float,
+                      variance: float | None = None) -> float:
+    """Relative standard deviation of the RMS of a record of ``duration`` T of a sum of sinusoids
+    ``x(t) = Σ_i c_i cos(ω_i t + θ_i)`` with independent uniform phases, about the exact RMS.
+
+    The record's mean square ``σ̂² = (1/T)∫ x² dt`` has the mean ``σ² = Σ c_i²/2`` and, since
+    every product of two components is a sinusoid of the sum or difference frequency with an
+    independent uniform phase, the variance
+
+        Var σ̂² = Σ_i c_i⁴/8 · sinc²(ω_i T) + Σ_{i<j} c_i² c_j²/2 · [sinc²((ω_i − ω_j) T/2) + sinc²((ω_i + ω_j) T/2)]
+
+    (sinc x = sin x / x): the beating of components closer than 2π/T is not averaged out by the
+    record.  To first order the RMS spreads by ``½ √(Var σ̂²) / σ²``; ``variance`` replaces σ²
+    in the denominator when the record also holds other, uncorrelated signals (sensor noise).
+
+    Parameters
+    ----------
+    amplitude : (C,)  |c_i|; omega : (C,) [rad/s]; duration : T [s]; variance : float or None
+
+    Returns
+    -------
+    float  the relative standard deviation of the record's RMS (0 for a record of infinite length).
+    """
+    c2 = np.abs(np.asarray(amplitude, float)) ** 2
+    w = np.asarray(omega, float)
+    s2 = 0.5 * float(np.sum(c2)) if variance is None else float(variance)
+    if s2 <= 0:
+        return 0.0
+
+    def sinc2(x: NDArray) -> NDArray:
+        return np.sinc(x / np.pi) ** 2
+
+    var = float(np.sum(c2**2 / 8 * sinc2(w * duration)))
+    cross = np.outer(c2, c2) / 2 * (sinc2(np.subtract.outer(w, w) * duration / 2)
+                                     + sinc2(np.add.outer(w, w) * duration / 2))
+    var += float(np.sum(np.triu(cross, 1)))
+    return 0.5 * np.sqrt(var) / s2
