@@ -364,3 +364,28 @@ def test_a_run_that_controls_nothing_says_so(tmp_path):
     assert "**Nothing is controlled**" in gains and "| mode | weight" not in gains
     assert report.count("**Nothing is controlled**") == 2  # under the header, and for the gains
     assert table_problems(report) == []
+
+
+@pytest.mark.parametrize("args", [
+    ["modes", "examples/chapter5.toml"], ["spectrum", "examples/chapter5.toml"], ["design", "examples/chapter5.toml"],
+    ["beam", "examples/chapter5.toml", "--elements", "1,2,4,8"], ["beam", "examples/nrel5mw_tower.toml"],
+    ["modes", "examples/chapter5.toml", "--set", "sea.segment=5", "--set", "superstructure.elements=8"],
+])
+def test_terminal_output_fits_80_columns_and_keeps_every_value(args):
+    """No line of a command's terminal output is wider than 80 columns (they were 113–140) and no
+    value is cut: every eigenvalue of --json appears whole in the table."""
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", *args], capture_output=True, text=True, cwd=ROOT, env=env)
+    assert proc.returncode == 0, proc.stderr
+    wide = [ln for ln in proc.stdout.splitlines() if len(ln) > 80]
+    assert wide == []
+    assert "…" not in proc.stdout
+    if args[0] == "modes":
+        data = json.loads(subprocess.run([sys.executable, "-m", "semisub.cli", *args, "--json"], capture_output=True,
+                                         text=True, cwd=ROOT, env=env).stdout)
+        for r in data["modes"]:
+            re_, im_ = r["eigenvalue"]
+            text = f"{re_:.4f}" if abs(im_) < 1e-12 else f"{re_:.4f}±{abs(im_):.4f}i"
+            assert text in proc.stdout, text

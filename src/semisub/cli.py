@@ -28,7 +28,7 @@ app = typer.Typer(
     help="Active control of wave-induced vibration of floating platforms with flexible "
     "superstructures (IMSC, after the dissertation in docs/theory.md).",
 )
-out = Console(soft_wrap=True, markup=False, width=None if sys.stdout.isatty() else 140)
+out = Console(soft_wrap=True, markup=False)  # the terminal's width (COLUMNS, or 80 when not a terminal)
 err = Console(stderr=True, soft_wrap=True)
 
 ConfigArg = Annotated[Path, typer.Argument(help="TOML configuration file.", show_default=False)]
@@ -116,11 +116,21 @@ def _json(obj: Any) -> None:
 
 
 def _fmt_complex(z: complex | list[float], digits: int = 4) -> str:
+    """``-0.0854±0.2090i`` (a pair by its Im ≥ 0 member), ``-0.0400`` (real)."""
     if isinstance(z, list):
         z = complex(z[0], z[1])
     if abs(z.imag) < 1e-12:
         return f"{z.real:.{digits}f}"
-    return f"{z.real:.{digits}f} ± i {abs(z.imag):.{digits}f}"
+    return f"{z.real:.{digits}f}±{abs(z.imag):.{digits}f}i"
+
+
+def _table(title: str) -> Table:
+    """A terminal table that fits 80 columns where its content allows: a rule under the header,
+    one space between columns, no outer border; headers wrap before values, values fold (never
+    cropped) when they do not fit."""
+    from rich import box
+
+    return Table(title=title, box=box.SIMPLE_HEAD, pad_edge=False, padding=0, title_justify="left")
 
 
 @app.command()
@@ -136,30 +146,27 @@ def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> Non
     if json_:
         _json(summary)
         return
-    t = Table(title=f"Open-loop modes, segment {model.segment} of {model.partition.segments}, "
-                    f"Ω = {model.omega:.5f} rad/s")
-    for col in ("mode", "kind", "eigenvalue [1/s]", "ω_n [rad/s]", "ζ", "Table 5.2", "rel. diff."):
-        t.add_column(col, justify="right" if col not in ("mode", "kind") else "left")
+    t = _table(f"Open-loop modes, segment {model.segment} of {model.partition.segments}, "
+               f"Ω = {model.omega:.5f} rad/s (λ [1/s], ω_n [rad/s])")
+    table_5_2 = any("dissertation" in r for r in summary["modes"])  # its layout only
+    # a complex pair shows as re±imi, a real mode as one number (the kind is in --json)
+    for col in ("mode", "λ", "ω_n", "ζ") + (("Table 5.2", "diff.") if table_5_2 else ()):
+        t.add_column(col, justify="right" if col != "mode" else "left", overflow="fold")
     for r in summary["modes"]:
-        t.add_row(
-            r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""), r["kind"],
-            _fmt_complex(r["eigenvalue"]),
-            f"{r['natural_frequency']:.4f}",
-            "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.4g}",
-            _fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
-            f"{r['relative_difference']:.2%}" if "relative_difference" in r else "n/a",
-        )
+        cells = [r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
+                 _fmt_complex(r["eigenvalue"]), f"{r['natural_frequency']:.4f}",
+                 "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}"]
+        if table_5_2:
+            cells += [_fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
+                      f"{r['relative_difference']:.2%}" if "relative_difference" in r else "n/a"]
+        t.add_row(*cells)
     out.print(t)
     res = summary["residuals"]
-    out.print(
-        f"‖P12‖/‖P11‖ = {summary['p12_relative']:.3e}   ‖P32‖/‖P31‖ = {summary['p32_relative']:.3e}"
-        f"   (‖P12‖ = {summary['p_norms']['P12']:.3e}, ‖P32‖ = {summary['p_norms']['P32']:.3e})"
-    )
-    out.print(
-        f"biorthonormality ‖YᵀX − I‖ = {res['biorthonormality']:.2e}, "
-        f"‖YᵀAX − Λ‖/‖A‖ = {res['diagonalisation']:.2e}, "
-        f"‖XΛYᵀ − A‖/‖A‖ = {res['reconstruction']:.2e}, cond(X) = {res['condition']:.3g}"
-    )
+    out.print(f"‖P12‖/‖P11‖ = {summary['p12_relative']:.3e}, ‖P32‖/‖P31‖ = {summary['p32_relative']:.3e}")
+    out.print(f"(‖P12‖ = {summary['p_norms']['P12']:.3e}, ‖P32‖ = {summary['p_norms']['P32']:.3e})")
+    out.print(f"biorthonormality ‖YᵀX − I‖ = {res['biorthonormality']:.2e}, ‖YᵀAX − Λ‖/‖A‖ = "
+              f"{res['diagonalisation']:.2e},")
+    out.print(f"‖XΛYᵀ − A‖/‖A‖ = {res['reconstruction']:.2e}, cond(X) = {res['condition']:.3g}")
 
 
 @app.command()
@@ -188,10 +195,10 @@ def spectrum(
     if json_:
         _json(summary)
         return
-    t = Table(title=f"{summary['spectrum']} ({summary['convention']} convention), "
-                    f"total energy {summary['total_energy']:.5g} m², {part.kind} partition")
+    t = _table(f"{summary['spectrum']} ({summary['convention']}), energy {summary['total_energy']:.5g} m², "
+               f"{part.kind} partition")
     for col in ("segment", "lower edge [rad/s]", "upper edge [rad/s]", "Ω_i [rad/s]", "energy [m²]", "h_i [m]"):
-        t.add_column(col, justify="right")
+        t.add_column(col, justify="right", overflow="fold")
     for k in range(part.segments):
         lo, hi = part.edges[k], part.edges[k + 1]
         t.add_row(str(k + 1), f"{lo:.5f}", "∞" if hi == float("inf") else f"{hi:.5f}",
@@ -240,25 +247,27 @@ def beam(
     if json_:
         _json(data)
         return
-    title = (f"Cantilever (clamped base) frequencies, EI = {data['bending_stiffness']:.4g} N·m², "
+    title = (f"Cantilever frequencies, EI = {data['bending_stiffness']:.4g} N·m², "
              f"ρ = {data['mass_per_length']:.4g} kg/m, L = {data['length']:g} m" if data["uniform"] else
-             f"Clamped-base superstructure: L = {data['length']:g} m, mass {data['tower_mass']:,.0f} kg"
-             f"{', tip body %s kg' % format(data['tip_mass'], ',.0f') if data['tip_mass'] else ''}"
+             f"Clamped base: L = {data['length']:g} m, tower {data['tower_mass']:,.0f} kg"
+             f"{', tip %s kg' % format(data['tip_mass'], ',.0f') if data['tip_mass'] else ''}"
              f", gravity {'on' if data['gravity'] else 'off'}")
-    t = Table(title=title)
-    t.add_column("elements", justify="right")
+    t = _table(title)
+    t.add_column("elements", justify="right", overflow="fold")
     for k in range(count):
-        t.add_column(f"f{k + 1} [Hz] (ω [rad/s], rel. to {data['reference']})", justify="right")
+        t.add_column(f"f{k + 1} [Hz]", justify="right", overflow="fold")
+        t.add_column("rel. diff.", justify="right", overflow="fold")
     for row in data["rows"]:
-        cells = [f"{w / TWO_PI:.5f} ({w:.5f}, {e:.1e})" if w is not None and e is not None else
-                 (f"{w / TWO_PI:.5f} ({w:.5f})" if w is not None else "—")
-                 for w, e in zip(row["frequencies"], row["relative_errors"])]
+        cells = []
+        for w, e in zip(row["frequencies"], row["relative_errors"]):
+            cells += ["—" if w is None else f"{w / TWO_PI:.5f}", "—" if e is None else f"{e:.1e}"]
         t.add_row(str(row["elements"]), *cells)
     if data["uniform"]:
-        t.add_row("Euler–Bernoulli", *[f"{w / TWO_PI:.5f} ({w:.5f})" for w in data["exact"]])
+        t.add_row("Euler–Bernoulli", *[c for w in data["exact"] for c in (f"{w / TWO_PI:.5f}", "")])
     out.print(t)
+    out.print(f"rel. diff.: to {data['reference']} (ω in rad/s and every number: --json)")
     if any(w is None for row in data["rows"] for w in row["frequencies"]):
-        out.print("—: n elements have 2n frequencies, so the coarsest counts do not have the higher ones")
+        out.print("—: n elements give 2n frequencies; the coarsest counts lack the higher ones")
 
 
 @app.command()
@@ -275,43 +284,57 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
     if json_:
         _json(summary)
         return
-    t = Table(title=f"Eigenvalues, segment {d.model.segment}, Ω = {d.model.omega:.5f} rad/s "
-                    f"(closed loop: forces {summary['applied_forces']})")
-    for col in ("mode", "role", "open loop", "Table 5.2", "closed loop", "Table 5.2*", "diff.",
-                "observer", "Table 5.2", "diff."):
-        t.add_column(col, justify="left" if col in ("mode", "role") else "right")
-    for r in summary["modes"]:
-        ref = r.get("dissertation")
-        rd = r.get("relative_difference", {})
-        t.add_row(r["mode"], r["role"], _fmt_complex(r["open_loop"]),
-                  _fmt_complex(ref["open_loop"]) if ref else "n/a",
-                  _fmt_complex(r["closed_loop"]),
-                  _fmt_complex(ref["closed_loop_corrected"]) if ref else "n/a",
-                  f"{rd['closed_loop']:.2%}" if rd else "n/a",
-                  _fmt_complex(r["observer"]),
-                  _fmt_complex(ref["observer"]) if ref else "n/a",
-                  f"{rd['observer']:.2%}" if rd else "n/a")
+    rows = summary["modes"]
+    table_5_2 = any(r.get("dissertation") for r in rows)  # its layout only
+    t = _table(f"Closed loop, segment {d.model.segment}, Ω = {d.model.omega:.5f} rad/s "
+               f"(forces {summary['applied_forces']})")
+    # the open loop is `semisub modes`'s table; here what the design changes
+    for col in ("mode", "role", "closed loop [1/s]") + (("Table 5.2*", "diff.") if table_5_2 else ()):
+        t.add_column(col, justify="left" if col in ("mode", "role") else "right", overflow="fold")
+    for r in rows:
+        ref, rd = r.get("dissertation"), r.get("relative_difference", {})
+        cells = [r["mode"], r["role"], _fmt_complex(r["closed_loop"])]
+        if table_5_2:
+            cells += [_fmt_complex(ref["closed_loop_corrected"]) if ref else "n/a", f"{rd['closed_loop']:.2%}" if rd else "n/a"]
+        t.add_row(*cells)
     out.print(t)
-    out.print("* Table 5.2 closed loop read with the errata (2.4804 → 2.4084, 41.3070 → 41.3667).")
-    g = Table(title="Modal gains (Eqs. 4.42–4.49)")
-    for col in ("mode", "weight", "gain G_r", "closed loop", "partner (Eq. 4.26b)"):
-        g.add_column(col)
+    if table_5_2:
+        out.print("* Table 5.2 closed loop with the errata (2.4804 → 2.4084, 41.3070 → 41.3667).")
+    o = _table("Observer (Eq. 4.60)")
+    for col in ("mode", "observed", "observer [1/s]") + (("Table 5.2", "diff.") if table_5_2 else ()):
+        o.add_column(col, justify="left" if col in ("mode", "observed") else "right", overflow="fold")
+    for r in rows:
+        ref, rd = r.get("dissertation"), r.get("relative_difference", {})
+        cells = [r["mode"], "yes" if r.get("observed") else "no", _fmt_complex(r["observer"])]
+        if table_5_2:
+            cells += [_fmt_complex(ref["observer"]) if ref else "n/a", f"{rd['observer']:.2%}" if rd else "n/a"]
+        o.add_row(*cells)
+    out.print(o)
+    g = _table("Modal gains (Eqs. 4.42–4.49)")
+    for col in ("mode", "weight", "gain G_r", "closed loop"):
+        g.add_column(col, overflow="fold")
+    partners = []
     for row in summary["gains"]:
         gr = "; ".join(" ".join(f"{v:.5g}" for v in line) for line in row["gain"])
-        partner = f"{row['partner']} × {row['partner_ratio']:.4g}" if row["partner"] else "—"
-        g.add_row(row["mode"], f"{row['weight_name']} = {row['weight']:.6g}", f"[{gr}]",
-                  _fmt_complex(row["closed_loop"]), partner)
+        g.add_row(row["mode"], f"{row['weight_name']} = {row['weight']:.6g}", f"[{gr}]", _fmt_complex(row["closed_loop"]))
+        if row["partner"]:
+            partners.append(f"{row['partner']} takes {row['mode']}'s control × {row['partner_ratio']:.4g} (Eq. 4.26b)")
     out.print(g)
+    for line in partners:
+        out.print(line)
     import numpy as np
 
     mu = np.array(summary["mu"]["matrix"])
     rows = [k for k in range(mu.shape[0]) if np.any(mu[k] != 0)]
     out.print(f"G_C over modal coordinates {summary['G_C']['columns']}:")
-    out.print(np.array2string(np.array(summary["G_C"]["matrix"]), precision=5, max_line_width=160))
-    out.print(f"μ ({summary['mu']['method']}), non-zero rows {rows}, sensors {summary['mu']['sensors']}:")
-    out.print(np.array2string(mu[rows], precision=4, max_line_width=160))
-    out.print(f"displacement-row residual of Eq. 4.51: {summary['displacement_residual']:.3g}; "
-              f"combined system (Eq. 4.60) stability margin {summary['combined_stability_margin']:.3g} 1/s")
+    out.print(np.array2string(np.array(summary["G_C"]["matrix"]), precision=5, max_line_width=80))
+    import textwrap
+
+    out.print(textwrap.fill(f"μ ({summary['mu']['method']}), non-zero rows {rows}, sensors "
+                            f"{', '.join(summary['mu']['sensors'])}:", 80))
+    out.print(np.array2string(mu[rows], precision=4, max_line_width=80))
+    out.print(f"displacement-row residual of Eq. 4.51: {summary['displacement_residual']:.3g}")
+    out.print(f"combined system (Eq. 4.60) stability margin {summary['combined_stability_margin']:.3g} 1/s")
 
 
 @app.command()
@@ -368,11 +391,11 @@ def hydro(
         _json(summary)
         return
     ours = info["table_5_1_hull"]
-    t = Table(title=f"BEM{' against fitted' if ours else ' (the fitted curves are for the Table 5.1 hull)'}, "
+    t = _table(f"BEM{' against fitted' if ours else ' (the fitted curves are for the Table 5.1 hull)'}, "
                     f"{info['faces']} panels, volume {info['volume']:.0f} m³ ({'cache' if info['from_cache'] else 'solved'})")
     cols = ("coefficient", "ω [rad/s]", "BEM") + (("fitted", "BEM/fitted") if ours else ())
     for col in cols:
-        t.add_column(col, justify="left" if col == "coefficient" else "right")
+        t.add_column(col, justify="left" if col == "coefficient" else "right", overflow="fold")
     for r in rows:
         cells = [f"{r['coefficient']} [{r['unit']}]", f"{r['omega']:.4f}", "—" if r["bem"] is None else f"{r['bem']:.4g}"]
         if ours:

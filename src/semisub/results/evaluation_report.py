@@ -409,8 +409,9 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
     rigid = [str(d) for d in ds.rigid_dof.values]
     dof = ds.attrs["equal_effort_dof"]
     L = [f"## At equal effort: RMS {dof} {_what(dof)} {ds.attrs['equal_effort_force_rms']:.4g} {force_unit(dof)}\n"]
-    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]} (above H2 bound)"
-                                                      for q in quantities)
+    bound = "h2" in ds.strategy.values and np.isfinite(float(ds["equal_effort_scale"].sel(strategy="h2")))
+    L.append("| strategy | effort scale | " + " | ".join(f"RMS {quantity_label(q, names)[0]}"
+                                                      + (" (above H2 bound)" if bound else "") for q in quantities)
              + " | " + " | ".join(f"RMS F {d}" for d in rigid) + " | mean power [W] |")
     L.append("|---|---|" + "---|" * (len(quantities) + len(rigid) + 1))
     for s in ds.strategy.values:
