@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_design.py --elements 4,40,100,200
 	$(BIN)/python benchmarks/bench_frequency.py
 	$(BIN)/python benchmarks/bench_sweep.py
+	$(BIN)/python benchmarks/bench_bem_symmetry.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info

@@ -1,7 +1,6 @@
 """Linearised mooring stiffness of the OC4 DeepCwind semisubmersible, with MoorPy.
 
-Data (Robertson et al. 2014, NREL/TP-5000-60601, Table 3-5 and Figure 3-3; the values of
-../shared/spec/floating-wind.md): three catenary lines 120° apart, one upwind (at 180°, the
+Data (Robertson et al. 2014, NREL/TP-5000-60601, Table 3-5 and Figure 3-3): three catenary lines 120° apart, one upwind (at 180°, the
 platform's x axis pointing downwind), fairleads 14 m below SWL at 40.87 m radius, anchors at
 200 m depth and 837.6 m radius, unstretched length 835.5 m, diameter 0.0766 m, mass in air
 113.35 kg/m, extensional stiffness 753.6 MN; sea water 1025 kg/m³, MoorPy's g.

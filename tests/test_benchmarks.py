@@ -48,3 +48,8 @@ def test_bench_frequency_smallest(bench_env):
 def test_bench_sweep_smallest(bench_env):
     out = _bench(bench_env, "bench_sweep.py", "--smoke", "--seeds", "1")
     assert "speed-up 1 -> 2 workers" in out and "ratio TD/FD" in out
+
+
+def test_bench_bem_symmetry_smallest(bench_env):
+    out = _bench(bench_env, "bench_bem_symmetry.py", "--smoke")
+    assert out.rstrip().endswith("OK") and "full/symmetric" in out

@@ -277,6 +277,12 @@ def test_reports_parse_to_their_tables_and_the_readme_matches_the_run(run_dir):
     q = {x["quantity"]: x for x in json.loads((run_dir / "summary.json").read_text())["run"]["quantities"]}
     pitch = float(re.search(r"\(pitch ([0-9]+) %", readme).group(1))
     assert pitch == pytest.approx(100 * q["pitch"]["rms_reduction"], abs=0.5)
+    # the velocity-estimate errors: the README's range holds every sensor's, and its mean is the run's
+    lo, hi, m = map(float, re.search(r"velocity-estimate errors ([0-9]+)–([0-9]+) % \(mean\s+([0-9.]+) %",
+                                     readme).groups())
+    errors = [100 * v["estimate_error"] for v in json.loads((run_dir / "summary.json").read_text())["run"]["velocity_estimates"]]
+    assert round(min(errors)) == lo and round(max(errors)) == hi
+    assert m == pytest.approx(100 * claims["mean_velocity_estimate_error"], abs=0.05)
 
 
 def test_a_folder_semisub_did_not_write_is_not_replaced(tmp_path):
@@ -318,7 +324,7 @@ def test_the_readme_beam_command_runs_on_the_chapter5_example():
     proc = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(EXAMPLE), "--elements", "1,2,4,8"],
                           capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    assert "Euler–Bernoulli" in proc.stdout and "n elements have 2n frequencies" in proc.stdout
+    assert "Euler–Bernoulli" in proc.stdout and "n elements give 2n frequencies" in proc.stdout
     bad = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(EXAMPLE), "--elements", "1,2", "--count", "5"],
                          capture_output=True, text=True, cwd=ROOT)
     assert bad.returncode == 2 and "--count 5 is not allowed: within 1..4" in bad.stderr
@@ -389,3 +395,32 @@ def test_terminal_output_fits_80_columns_and_keeps_every_value(args):
             re_, im_ = r["eigenvalue"]
             text = f"{re_:.4f}" if abs(im_) < 1e-12 else f"{re_:.4f}±{abs(im_):.4f}i"
             assert text in proc.stdout, text
+
+
+def test_the_run_reports_mode_sentences_follow_their_numbers(example_model, monkeypatch):
+    """Each controlled mode's regime sentence carries its own steady-state reduction, and the
+    superlative goes to the mode with the largest: change the numbers, the sentence changes."""
+    from semisub.design import design_segment
+    from semisub.results import report
+
+    d = design_segment(example_model)
+    text = " ".join(report._mode_physics(d))
+    true = {f["mode"]: f["steady_state_reduction"] for f in report.steady_state_factors(d)}
+    for mode, v in true.items():
+        assert f"{mode} " in text and f"at most {100 * v:.1f} % at Ω" in text
+    best = max(true, key=true.get)
+    assert f"{best} (Ω/ω_n" in text and "the largest of the controlled modes" in text.split(best, 1)[1].split(")")[0]
+
+    other = min(true, key=true.get)
+    real = report.steady_state_factors
+
+    def swapped(design):
+        rows = real(design)
+        for r in rows:
+            r["steady_state_reduction"] = {best: 0.001, other: 0.9}.get(r["mode"], r["steady_state_reduction"])
+        return rows
+
+    monkeypatch.setattr(report, "steady_state_factors", swapped)
+    text = " ".join(report._mode_physics(d))
+    assert "at most 90.0 % at Ω" in text and "at most 0.1 % at Ω" in text
+    assert "the largest of the controlled modes" not in text.split(best, 1)[1].split(")")[0]

@@ -156,6 +156,19 @@ def test_sweep_outputs_dataset_report_and_figures(uninterrupted):
         assert c["del_rainflow"] / c["del_dirlik"] == pytest.approx(1.0, abs=0.1)
     # the seeds change only the time domain: frequency-domain RMS is seed-independent
     assert np.allclose(ds["rms"].isel(seed=0), ds["rms"].isel(seed=1), equal_nan=True)
+    # one sign convention in both tables: a change −x % is x % smaller, from the dataset's reductions
+    per_state = report.split("## Per sea state", 1)[1].split("\n## ", 1)[0]
+    r = float(ds["rms_reduction"].sel(strategy="whole_sea", quantity="pitch").isel(hs=0, tp=0).mean())
+    want = f"{-100 * r:+.1f} %".replace("-", "−")
+    assert want in per_state and "(−22 % is 22 % smaller" in per_state
+
+
+@pytest.mark.parametrize("values, limit", [([4.0, 12.0, -3.0], 15.0), ([0.2, -0.4], 5.0), ([60.0, -99.0], 100.0),
+                                           ([np.nan, 7.5], 10.0), ([np.nan], 5.0)])
+def test_the_heat_maps_colour_scale_follows_the_values(values, limit):
+    from semisub.results.sweep_report import colour_limit
+
+    assert colour_limit(values) == limit
 
 
 def test_an_interrupted_sweep_resumes_without_recomputing(uninterrupted, tmp_path):

@@ -201,13 +201,70 @@ class Column:
         return self.geometry().displaced_volume
 
 
-def columns_mesh(columns: list[Column], panel_size: float):
-    """A multi-column hull (a semisubmersible's columns; pontoons and braces left out) as one mesh:
-    each column an axisymmetric profile like :func:`hull_mesh`, moved to its axis and joined."""
+def xoz_symmetric(columns: list[Column], tol: float = 1e-9) -> bool:
+    """The layout is symmetric about the xOz plane (y = 0): every column off the plane has a twin
+    of the same shape at (x, −y).  (OC4's is: the upwind column and the main column on the plane,
+    the two downwind columns a pair.)"""
+    def shape(c: Column) -> tuple:
+        return (c.upper_diameter, c.upper_draft, c.lower_diameter or 0.0, c.lower_height)
+
+    for c in columns:
+        if abs(c.y) <= tol:
+            continue
+        twins = [d for d in columns if abs(d.x - c.x) <= tol and abs(d.y + c.y) <= tol and shape(d) == shape(c)]
+        if len(twins) != 1:
+            return False
+    return True
+
+
+def _column_part(c: Column, panel_size: float, lid: bool, wedges: int):
+    """One column's hull (or its lid), revolved with ``wedges`` wedges and moved to its axis."""
+    g = c.geometry()
+    if lid:
+        r1 = g.upper_diameter / 2
+        n_r = max(1, int(np.ceil(r1 / panel_size)))
+        profile = np.column_stack([np.linspace(0.0, r1, n_r + 1), np.full(n_r + 1, LID_HEIGHT)])
+    else:
+        profile = hull_profile(g, panel_size)
+    return _revolved(profile, wedges, "semisub_column_lid" if lid else "semisub_column").merged().translated(
+        (c.x, c.y, 0.0))
+
+
+def _columns(columns: list[Column], panel_size: float, lid: bool, symmetric: bool | None):
     cpt = _capytaine()
+    use = xoz_symmetric(columns) if symmetric is None else symmetric
+    if use and not xoz_symmetric(columns):
+        raise HydrodynamicsError("platform.columns are not symmetric about y = 0: solve them as one mesh")
+    if not use:
+        parts = [_column_part(c, panel_size, lid, _wedges(c.geometry(), panel_size)) for c in columns]
+        return parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts, name="semisub_columns")
+    # the half y ≥ 0: the columns above the plane whole, those on it halved (an even number of wedges
+    # from θ = 0 puts a wedge edge on the plane), mirrored by Capytaine's ReflectionSymmetricMesh
+    parts = []
+    for c in columns:
+        if c.y < -1e-9:
+            continue
+        n = _wedges(c.geometry(), panel_size)
+        n += n % 2
+        m = _column_part(c, panel_size, lid, n)
+        if abs(c.y) <= 1e-9:
+            m = m.extract_faces(np.flatnonzero(m.faces_centers[:, 1] > 0))
+        parts.append(m)
+    half = parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts)
+    return cpt.ReflectionSymmetricMesh(half=half, plane="xOz",
+                                       name="semisub_columns_lid" if lid else "semisub_columns")
+
+
+def columns_mesh(columns: list[Column], panel_size: float, symmetric: bool | None = None):
+    """A multi-column hull (a semisubmersible's columns; pontoons and braces left out) as one mesh:
+    each column an axisymmetric profile like :func:`hull_mesh`, moved to its axis and joined.
+
+    A layout symmetric about y = 0 (:func:`xoz_symmetric`, ``symmetric`` None) is kept as a
+    :class:`capytaine.ReflectionSymmetricMesh` of its half (the columns on the plane with an even
+    number of wedges), which Capytaine solves in about half the time (``benchmarks/bench_bem_symmetry.py``);
+    ``symmetric=False`` gives the same panels as one plain mesh."""
     if not columns:
         raise HydrodynamicsError("platform.columns is empty: give at least one column")
-    parts = [hull_mesh(c.geometry(), panel_size).merged().translated((c.x, c.y, 0.0)) for c in columns]
     for a in range(len(columns)):
         for b in range(a + 1, len(columns)):
             ca, cb = columns[a], columns[b]
@@ -217,14 +274,12 @@ def columns_mesh(columns: list[Column], panel_size: float):
                 raise HydrodynamicsError(f"platform.columns {a + 1} and {b + 1} overlap (axes "
                                          f"{np.hypot(ca.x - cb.x, ca.y - cb.y):.4g} m apart, radii {ra:g} + {rb:g} m): "
                                          "give such a hull as a mesh (hydrodynamics.bem_mesh_file)")
-    return parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts, name="semisub_columns")
+    return _columns(columns, panel_size, False, symmetric)
 
 
-def columns_lid(columns: list[Column], panel_size: float):
-    """The lids of :func:`columns_mesh`, one per column at its axis, joined."""
-    cpt = _capytaine()
-    parts = [hull_lid(c.geometry(), panel_size).merged().translated((c.x, c.y, 0.0)) for c in columns]
-    return parts[0] if len(parts) == 1 else cpt.Mesh.join_meshes(*parts, name="semisub_columns_lid")
+def columns_lid(columns: list[Column], panel_size: float, symmetric: bool | None = None):
+    """The lids of :func:`columns_mesh`, one per column at its axis, with the same symmetry."""
+    return _columns(columns, panel_size, True, symmetric)
 
 
 def generated_lid(mesh):

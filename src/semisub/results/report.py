@@ -57,17 +57,22 @@ def is_dissertation_case(design: SegmentDesign) -> bool:
 
 
 def _mode_physics(design: SegmentDesign) -> list[str]:
-    """Where the forcing frequency Ω lies relative to each controlled mode, grouped by regime."""
+    """Where the forcing frequency Ω lies relative to each controlled mode, grouped by regime, each
+    mode with its own steady-state reduction (:func:`steady_state_factors`): the words follow the
+    numbers (the superlative only for the mode whose reduction is the largest)."""
     w = design.model.omega
+    factor = {f["mode"]: f["steady_state_reduction"] for f in steady_state_factors(design)}
+    best = max(factor, key=factor.get) if factor else None
     out = []
     groups: dict[str, list[str]] = {}
     for d in design.imsc.modes:
         lo, lc = d.mode.eigenvalue, d.closed_loop
+        here = f"at most {_p(factor[d.mode.label])} at Ω"
         if d.mode.kind == "real":
             rate = abs(lo.real)
             where = (f"is forced at Ω ≈ {w / rate:.3g} × its decay rate: its response is mass-controlled and "
-                     "more damping hardly changes it" if w > 3 * rate else
-                     "decays slower than the forcing period, so added damping reduces its response directly")
+                     f"more damping hardly changes it ({here})" if w > 3 * rate else
+                     f"decays slower than the forcing period, so added damping reduces its response directly ({here})")
             out.append(f"{d.mode.label} ({lo.real:.4g} → {lc.real:.4g}) {where}.")
             continue
         ratio = w / abs(lo)
@@ -78,8 +83,10 @@ def _mode_physics(design: SegmentDesign) -> list[str]:
         elif ratio > 2.0:
             regime = "forced far above resonance, where the response is mass-controlled and damping helps little"
         else:
-            regime = "forced near resonance, where added damping reduces the response most"
-        groups.setdefault(regime, []).append(f"{d.mode.label} (Ω/ω_n = {ratio:.3g})")
+            regime = "forced near resonance, where added damping acts on the forced response directly"
+        groups.setdefault(regime, []).append(f"{d.mode.label} (Ω/ω_n = {ratio:.3g}; {here}"
+                                             + ("; the largest of the controlled modes" if d.mode.label == best
+                                                and len(factor) > 1 else "") + ")")
     for regime, labels in groups.items():
         out.append(f"{', '.join(labels)} {'is' if len(labels) == 1 else 'are'} {regime}.")
     return out

@@ -139,6 +139,14 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
     return out
 
 
+def colour_limit(percent) -> float:
+    """The heat maps' symmetric colour limit [%]: the largest |value| shown, rounded up to a step
+    of 5 % (at least 5 %), so that a 4–12 % range is not washed out on a ±100 % scale."""
+    a = np.abs(np.asarray(percent, float))
+    top = float(np.max(a[np.isfinite(a)])) if np.isfinite(a).any() else 0.0
+    return max(5.0, 5.0 * np.ceil(top / 5.0))
+
+
 def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
     """Heat maps of the reductions over the scatter diagram: one figure per quantity shown."""
     import matplotlib
@@ -158,9 +166,10 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
                                  constrained_layout=True)
         data = ds[var] if q is None else ds[var].sel(quantity=q)
         data = data.mean("seed")
+        lim = colour_limit(100 * data.sel(strategy=strategies).values)
         for ax, s in zip(axes[0], strategies):
             z = 100 * data.sel(strategy=s).values
-            im = ax.imshow(z, origin="lower", cmap="RdBu", vmin=-100, vmax=100, aspect="auto")
+            im = ax.imshow(z, origin="lower", cmap="RdBu", vmin=-lim, vmax=lim, aspect="auto")
             ax.set_xticks(range(ds.sizes["tp"]), [f"{t:g}" for t in ds["tp"].values])
             ax.set_yticks(range(ds.sizes["hs"]), [f"{h:g}" for h in ds["hs"].values])
             ax.set_xlabel("peak period Tp [s]")
@@ -229,7 +238,8 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     L.append("## Per sea state\n")
     main = "pitch" if "pitch" in qs else qs[0]
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
-    L.append(f"RMS {quantity_label(main)} reduction and DEL reduction, mean over seeds.\n")
+    L.append(f"Change of RMS {quantity_label(main)} and of the DEL against uncontrolled, mean over seeds "
+             "(−22 % is 22 % smaller, as in the site totals).\n")
     L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL" for s in strategies) + " |")
     L.append("|---|---|---|" + "---|" * len(strategies))
     for h in ds["hs"].values:
@@ -244,7 +254,7 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                     continue
                 r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
                 d = float(ds["del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
-                cells.append(f"{100 * r:.1f} %, {100 * d:.1f} %")
+                cells.append(f"{_change(r)}, {_change(d)}")
             L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
     L.append("\n## Time domain against frequency domain\n")
     checks = summary["time_domain_checks"]
