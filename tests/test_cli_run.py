@@ -257,6 +257,10 @@ def test_reports_parse_to_their_tables_and_the_readme_matches_the_run(run_dir):
     import re
 
     assert table_problems((run_dir / "report.md").read_text()) == []
+    # no two prose lines in a row (Markdown would merge them into one paragraph: issue 27 item 10)
+    lines = (run_dir / "report.md").read_text().splitlines()
+    prose = [bool(ln.strip()) and not ln.lstrip().startswith(("|", "-", "#", "*", "!", "`")) for ln in lines]
+    assert [lines[k] for k in range(1, len(lines)) if prose[k] and prose[k - 1]] == []
     readme = (ROOT / "README.md").read_text()
     # every figure the README lists for the demo exists after the run
     listed = re.search(r"\(Figs\. ([0-9.,–; ]+);", readme).group(1)

@@ -154,10 +154,12 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
             L.append(f"| {r['mode']} | {r['role']} | {_c(r['open_loop'])} | {_c(r['closed_loop'])} | {_c(r['observer'])} |")
     L.append("")
     L.append(f"Modal design (Eq. 4.30) against what forces can realise (Eq. 4.51, velocity rows only): "
-             f"displacement-row residual ‖Yᵀ(I − S)XG‖/‖G‖ = {dsum['displacement_residual']:.3g}. ")
-    for r in rows:
-        if r["role"] == "controlled" and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6:
-            L.append(f"{r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}. ")
+             f"displacement-row residual ‖Yᵀ(I − S)XG‖/‖G‖ = {dsum['displacement_residual']:.3g}.")
+    moved = [r for r in rows if r["role"] == "controlled"
+             and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6]
+    if moved:
+        L.append("\nThe controlled modes whose realised closed loop differs from the modal design:\n")
+        L += [f"- {r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}" for r in moved]
     L.append(f"\nCombined plant–observer system (Eq. 4.60): stability margin "
              f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues"
              + (f", leaving out the {dsum['combined_marginal_count']} zero eigenvalue"
