@@ -105,12 +105,17 @@ def test_actuator_set_shows_spillover(example_model, design):
     # Forces only on the named DOFs.
     idle = [k for k, name in enumerate(m.eom.dof_names) if name not in act]
     assert np.abs(d6.physical_gain[idle]).max() == 0.0
-    # Least squares over the controlled modal forces: the controlled modes still move close
-    # to their design; the forces now reach the residual modes (control spillover, the
-    # residual rows of the modal applied gain) far more than with every DOF actuated.
+    # Least squares over every modal coordinate (designed forces, zero on the residual modes): the
+    # rigid modes, which the platform's surge and pitch actuators reach, stay within 3 % of the
+    # design; the beam modes, which four beam forces cannot all realise, fall short (their error
+    # is reported); the forces stay of the size the every-DOF design uses.  (The earlier fit of the
+    # designed modal forces alone met the design to 0.1 % with 1e8 N·m on the beam's rotation DOFs
+    # and 1e8 × ‖G‖ of spillover: an exact fit through an ill-conditioned Q_v.)
     cl6, cl_all = per_mode(d6.closed_loop_applied), per_mode(design.closed_loop_applied)
-    for k in range(6):
-        assert abs(cl6[k] - cl_all[k]) <= 1e-2 * max(abs(cl_all[k]), 1e-9)
+    for k in range(3):
+        assert abs(cl6[k] - cl_all[k]) <= 3e-2 * max(abs(cl_all[k]), 1e-9)
+    assert all(d6.realisation_error[f"elastic {k}"] > 0.1 for k in (1, 2, 3))
+    assert np.abs(d6.physical_gain).max() < 10 * np.abs(design.physical_gain).max()
     ctrl = list(np.flatnonzero(np.any(d6.gain != 0, axis=0)))  # the controlled modes' columns
     resid = [c for c in range(20) if c not in ctrl]
     spill6 = np.linalg.norm(d6.modal_applied_gain[np.ix_(resid, ctrl)])
@@ -130,3 +135,64 @@ def test_actuator_set_shows_spillover(example_model, design):
     assert np.array_equal(ours[resid], ol[resid])
     with pytest.raises(DesignError, match="actuator DOF .bogus."):
         design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, ("bogus",), m.eom.dof_names)
+
+
+@pytest.mark.parametrize("act", [("surge", "pitch"), ("pitch",), ("q1",), ("surge", "pitch", "q1", "q3")])
+def test_fewer_actuators_than_modal_forces_are_a_least_squares_fit_reported_per_mode(example_model, act):
+    """Eq. 4.51 with a pseudo-inverse: each controlled coordinate's modal forces are fitted by the
+    named actuators; the per-mode realisation error and the residual modes' spillover equal an
+    independent least-squares solve (numpy lstsq) of the same modal-force equations."""
+    m = example_model
+    d = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, act, m.eom.dof_names)
+    n, b = m.eom.n_dof, m.basis
+    q_v = b.q[:n]
+    b_a = np.zeros((n, len(act)))
+    for k, name in enumerate(act):
+        b_a[m.eom.dof_names.index(name), k] = 1.0
+    g = d.gain
+    cols = np.flatnonzero(np.any(g != 0, axis=0))
+    # every modal coordinate: the designed force on the controlled ones, zero on the residual ones
+    f, *_ = np.linalg.lstsq(q_v.T @ b_a, g[:, cols], rcond=None)  # (actuators, |C|)
+    applied = q_v.T @ b_a @ f  # every mode's modal force per controlled coordinate
+    norm = np.linalg.norm(g)
+    for mode in b.modes:
+        r = slice(mode.columns.start, mode.columns.stop)
+        if mode.label in d.realisation_error:
+            want = np.linalg.norm(g[r][:, cols])
+            assert d.realisation_error[mode.label] == pytest.approx(
+                np.linalg.norm(applied[r] - g[r][:, cols]) / want, rel=1e-6, abs=1e-9), mode.label
+        else:
+            assert d.spillover[mode.label] == pytest.approx(np.linalg.norm(applied[r]) / norm, rel=1e-6, abs=1e-12)
+    assert set(d.realisation_error) | set(d.spillover) == {mo.label for mo in b.modes}
+
+
+def test_an_actuator_on_every_dof_is_eq_4_51s_realisation(example_model, design):
+    """With a force on each of the N DOFs the least-squares fit over every modal coordinate is the
+    velocity-row realisation of Eq. 4.51 (the dissertation's): the same residual-mode spillover
+    (~1e-9 of ‖G‖) and the same realisation errors within 0.5 % of each mode's designed force."""
+    m = example_model
+    every = tuple(m.eom.dof_names)
+    d = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, every, m.eom.dof_names)
+    assert max(d.spillover.values()) < 1e-8 and max(design.spillover.values()) < 1e-8
+    for k, v in d.realisation_error.items():
+        assert abs(v - design.realisation_error[k]) < 5e-3, k
+    assert np.allclose(per_mode(d.closed_loop_applied), per_mode(design.closed_loop_applied), rtol=1e-3, atol=1e-6)
+
+
+def test_a_mode_no_actuator_reaches_is_refused_in_one_line(tmp_path):
+    """The Table 5.1 hull is axisymmetric: a heave force has no modal force on the surge and pitch
+    modes, so control.actuators = [heave] with those modes controlled is refused, naming the mode
+    and the DOF that would reach it, before any simulation."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "design", str(root / "examples" / "chapter5.toml"),
+                           "--set", 'platform.dofs=["surge", "heave", "pitch"]', "--set", "hydrodynamics.source=bem",
+                           "--set", "hydrodynamics.bem_panel_size=8.0", "--set", "hydrodynamics.bem_frequencies=[0.2, 0.6, 5]",
+                           "--set", f'hydrodynamics.bem_cache_dir="{tmp_path}"', "--set", 'control.actuators=["heave"]'],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    last = proc.stderr.strip().splitlines()[-1]
+    assert "cannot be reached by control.actuators = ['heave']" in last and "most: surge" in last

@@ -334,6 +334,14 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
                             f"{', '.join(summary['mu']['sensors'])}:", 80))
     out.print(np.array2string(mu[rows], precision=4, max_line_width=80))
     out.print(f"displacement-row residual of Eq. 4.51: {summary['displacement_residual']:.3g}")
+    err, spill = summary["realisation_error"], summary["spillover"]
+    if err:
+        worst = max(err, key=err.get)
+        out.print(f"realisation of the modal design by the forces on {len(summary['actuators'])} DOF(s): "
+                  f"largest error {worst} {err[worst]:.1%}")
+        if spill:
+            out.print(f"largest spillover into a residual mode: {max(spill, key=spill.get)} "
+                      f"{max(spill.values()):.3g} of ‖G‖")
     out.print(f"combined system (Eq. 4.60) stability margin {summary['combined_stability_margin']:.3g} 1/s")
 
 

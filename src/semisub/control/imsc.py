@@ -16,8 +16,9 @@ The physical control force follows from Eq. (4.51): ``X_c* = L Y⁻ᵀ Z = L X Z
 displacement half must vanish (Eq. 2.40e); the *modal design* closed loop
 ``A + X G Yᵀ`` (Eq. 4.30) assumes it does, the *realisable* closed loop ``A + S X G Yᵀ``
 (S keeps the velocity rows) is what a force can actually do.  With a named actuator set the
-forces are the least-squares fit of the controlled modal forces, ``f = (Q_vCᵀ B_a)⁺ Z_C``, and
-the spillover into the residual modes shows in the eigenvalues of ``A + L⁻¹[B_a K_a; 0]``.
+forces are the least-squares fit of the designed modal forces over every modal coordinate
+(zero on the residual modes), ``f = (Q_vᵀ B_a)⁺ G z``; what it misses is reported per mode
+(:func:`realisation`: the controlled modes' realisation error, the residual modes' spillover).
 """
 
 from __future__ import annotations
@@ -235,6 +236,7 @@ class ImscDesign:
     displacement_residual : float
         ‖Yᵀ(I − S)XG‖_F/‖G‖_F: how much of the modal control Eq. (4.51) puts on the
         displacement rows (zero in an exact IMSC design).
+    realisation_error, spillover : dict  :func:`realisation`.
     """
 
     gain: NDArray[np.float64]
@@ -247,6 +249,10 @@ class ImscDesign:
     closed_loop_applied: NDArray[np.complex128]
     displacement_residual: float
     modal_applied_gain: NDArray[np.float64] = field(repr=False)
+    realisation_error: dict[str, float] = field(default_factory=dict)
+    """Per controlled mode (and partner): ‖applied − designed‖/‖designed‖ of its modal force."""
+    spillover: dict[str, float] = field(default_factory=dict)
+    """Per residual mode: the modal force it receives, over ‖G‖ (control spillover)."""
 
     @property
     def controlled_columns(self) -> list[int]:
@@ -371,12 +377,20 @@ def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
     return g, tuple(designs)
 
 
+REACH_TOL = 1e-9
+"""A controlled mode whose modal force from the actuators is below this fraction of the force on
+every DOF cannot be reached (the design refuses it)."""
+
+
 def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuator_dofs: tuple[str, ...],
                         dof_names: tuple[str, ...]) -> NDArray[np.float64]:
     """Force per state x (N × 2N) realising the modal control G (Eq. 4.51).
 
     With no actuator set: the velocity rows of ``L X G Yᵀ``.  With named actuators: the
-    least-squares fit ``f = (Q_vCᵀ B_a)⁺ Z_C`` of the controlled modal forces.
+    least-squares fit ``f = (Q_vᵀ B_a)⁺ G z`` of the designed modal forces over every modal
+    coordinate, zero on the residual modes (Eq. 4.51 with a pseudo-inverse: with fewer actuators
+    than modal forces the fit is not exact, see :func:`realisation`); a controlled mode the
+    actuators do not reach at all is refused.
 
     Parameters
     ----------
@@ -406,8 +420,27 @@ def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuat
     b_a[idx, range(len(idx))] = 1.0
     q_v = basis.q[:n]  # modal force of a physical force F: Z = Q_vᵀ F (Eq. 4.11b)
     cc = list(rows)
-    fit = linalg.pinv(q_v[:, cc].T @ b_a)
-    return b_a @ ((fit @ g[np.ix_(cc, cols)]) @ basis.y[:, cols].T)
+    controlled = set(int(c) for c in cols)
+    for mode in basis.modes:
+        own = [r for r in cc if mode.columns.start <= r < mode.columns.stop]
+        if not own or not controlled & set(range(mode.columns.start, mode.columns.stop)):
+            continue
+        whole = float(np.linalg.norm(q_v[:, own]))
+        reach = float(np.linalg.norm(q_v[:, own].T @ b_a))
+        if whole > 0 and reach <= REACH_TOL * whole:
+            best = dof_names[int(np.argmax(np.max(np.abs(q_v[:, own]), axis=1)))]
+            raise DesignError(
+                f"control mode {mode.label} cannot be reached by control.actuators = {list(actuator_dofs)}: "
+                f"their modal force on it is {reach / whole:.1e} of what a force on every DOF gives; add an "
+                f"actuator on a DOF it moves (most: {best}) or leave the mode out of control.modes"
+            )
+    # least squares over every modal coordinate: the designed modal forces on the controlled modes
+    # and their partners, zero on the residual modes.  Fitting the designed ones alone leaves the
+    # minimum-norm force free to spill into the residual modes (1e7 × ‖G‖ with a force on every DOF
+    # of the Chapter 5 model, through the ill-conditioned Q_v); over every coordinate, with a force on
+    # every DOF it is Eq. 4.51's velocity-row realisation (spillover 2e-9 × ‖G‖ there too).
+    fit = linalg.pinv(q_v.T @ b_a)
+    return b_a @ ((fit @ g[:, cols]) @ basis.y[:, cols].T)
 
 
 def design_imsc(
@@ -453,6 +486,7 @@ def design_imsc(
     applied = y.T @ linalg.solve_triangular(cholesky, applied, lower=True)
     modal_applied = np.zeros((n2, n2))
     modal_applied[:, cols] = applied
+    err, spill = realisation(basis, g, modal_applied, designs)
     lam_cc = basis.lam[np.ix_(cols, cols)]
     block_eigs = lambda e: basis.with_block_eigenvalues(cols, linalg.eigvals(lam_cc + e) if cols else [])  # noqa: E731
     return ImscDesign(
@@ -466,4 +500,35 @@ def design_imsc(
         closed_loop_applied=block_eigs(applied[cols]),                       # A + L⁻¹[K_F; 0]
         displacement_residual=resid,
         modal_applied_gain=modal_applied,
+        realisation_error=err,
+        spillover=spill,
     )
+
+
+def realisation(basis: ModalBasis, g: NDArray, applied: NDArray,
+                designs: tuple[ModeDesign, ...]) -> tuple[dict[str, float], dict[str, float]]:
+    """How well the forces realise the modal design, mode by mode.
+
+    ``applied = Yᵀ L⁻¹ [K_F X; 0]`` is the modal force each modal coordinate receives from the
+    forces actually applied, ``G`` the designed one (Eqs. 4.28–4.32, 4.26b).  For each controlled
+    mode and partner the relative error of its rows, ``‖applied_r − G_r‖/‖G_r‖`` (0 when the
+    forces realise it exactly); for each residual mode the force it receives although it should
+    receive none, ``‖applied_s‖/‖G‖`` (the control spillover that excites it; with an observer it
+    is also what observation spillover can feed back).
+
+    Returns
+    -------
+    (dict, dict)  by mode label: realisation errors, spillover.
+    """
+    norm = float(np.linalg.norm(g)) or 1.0
+    mine = {d.mode.label for d in designs} | {d.partner.label for d in designs if d.partner is not None}
+    err, spill = {}, {}
+    for mode in basis.modes:
+        r = slice(mode.columns.start, mode.columns.stop)
+        if mode.label in mine:
+            want = float(np.linalg.norm(g[r]))
+            got = float(np.linalg.norm(applied[r] - g[r]))
+            err[mode.label] = got / want if want > 0 else got / norm
+        else:
+            spill[mode.label] = float(np.linalg.norm(applied[r])) / norm
+    return err, spill

@@ -47,10 +47,12 @@ def steady_state_factors(design: SegmentDesign) -> list[dict[str, Any]]:
 def is_dissertation_case(design: SegmentDesign) -> bool:
     """True when the run is Chapter 5's case: Table 5.2's layout, segment 2 of six equal-energy
     segments of the Hs = 4 m Bretschneider sea in the dissertation's convention, on the
-    dissertation's own (fitted, Section 5.1) hydrodynamic coefficients."""
+    dissertation's own (fitted, Section 5.1) hydrodynamic coefficients, with its forces on every DOF
+    (Eq. 4.51)."""
     m = design.model
     sea = m.settings.sea
     return (matches_dissertation_layout(m.basis) and getattr(m.hydro, "source", "fitted") == "fitted"
+            and design.imsc.applied == "eq_4_51"
             and m.partition.kind == "equal_energy"
             and m.partition.segments == 6 and m.segment == 2 and sea.spectrum == "bretschneider"
             and sea.convention == "dissertation" and abs(sea.significant_wave_height - 4.0) < 1e-12)
@@ -155,6 +157,7 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
     L.append("")
     L.append(f"Modal design (Eq. 4.30) against what forces can realise (Eq. 4.51, velocity rows only): "
              f"displacement-row residual ‖Yᵀ(I − S)XG‖/‖G‖ = {dsum['displacement_residual']:.3g}.")
+    L += _realisation_lines(dsum)
     moved = [r for r in rows if r["role"] == "controlled"
              and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6]
     if moved:
@@ -180,6 +183,35 @@ def _matrix_cell(a: np.ndarray) -> str:
     """A small matrix on one line of a table cell: rows separated by "; " (``[a, b; c, d]``)."""
     a = np.atleast_2d(a)
     return "[" + "; ".join(", ".join(f"{x:.4g}" for x in row) for row in a) + "]"
+
+
+def _realisation_lines(dsum: dict[str, Any]) -> list[str]:
+    """Per mode, how well the actuators realise the modal design (Eq. 4.51 in least squares) and
+    what the residual modes receive; the sentence is generated from the worst of each."""
+    err, spill = dsum.get("realisation_error") or {}, dsum.get("spillover") or {}
+    if not err:
+        return []
+    acts = ", ".join(dsum["actuators"])
+    L = [f"\nRealisation by the actuators ({acts}; forces {dsum['applied_forces']}): the modal force each mode "
+         "receives against the design, ‖applied − designed‖/‖designed‖ for the controlled modes and their "
+         "partners, and the force a residual mode receives over ‖G‖ (control spillover):\n",
+         "| mode | realisation error | spillover |", "|---|---|---|"]
+    L += [f"| {k} | {_p(v)} | — |" for k, v in err.items()]
+    L += [f"| {k} | — | {v:.3g} |" for k, v in spill.items()]
+    worst = max(err, key=err.get)
+    L.append("")
+    if err[worst] > 0.5:
+        few = len(dsum["actuators"]) < len(err)
+        L.append(f"The actuators realise {worst}'s designed modal force poorly ({_p(err[worst])} error)"
+                 + (f": {len(dsum['actuators'])} actuator(s) for the modal forces of {len(err)} modes, fitted in "
+                    "least squares (Eq. 4.51 with a pseudo-inverse)" if few else "")
+                 + "; its realised closed loop is in the eigenvalue table.")
+    else:
+        L.append(f"The largest realisation error is {worst}'s, {_p(err[worst])}.")
+    if spill:
+        s = max(spill, key=spill.get)
+        L.append(f" The largest spillover goes to {s}, {spill[s]:.3g} of ‖G‖.")
+    return L
 
 
 def _gain_section(dsum: dict[str, Any]) -> list[str]:

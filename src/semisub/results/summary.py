@@ -189,6 +189,8 @@ def design_summary(design: SegmentDesign) -> dict[str, Any]:
         "applied_forces": im.applied,
         "actuators": list(im.actuator_dofs),
         "displacement_residual": im.displacement_residual,
+        "realisation_error": dict(im.realisation_error),
+        "spillover": dict(im.spillover),
         "modes": rows,
         "gains": gains,
         "G_C": {"columns": cc, "matrix": im.gain[np.ix_(cc, cc)].tolist()},
