@@ -159,8 +159,8 @@ def test_a_gmsh_or_stl_mesh_file_is_the_same_hull(tmp_path):
     from semisub.hydro import bem
 
     cols = [bem.Column(0.0, 0.0, 6.5, 20.0), bem.Column(-28.87, 0.0, 12.0, 14.0, 24.0, 6.0)]
-    mesh = bem.columns_mesh(cols, 6.0)  # mirror-symmetric: the file gets the whole hull
-    v, f = np.asarray(mesh.merged().vertices), np.asarray(mesh.merged().faces)
+    mesh = bem.columns_mesh(cols, 6.0, symmetric=False)  # one plain mesh, as the file holds it
+    v, f = np.asarray(mesh.vertices), np.asarray(mesh.faces)
     meshio.write(tmp_path / "hull.msh", meshio.Mesh(v, [("quad", f)]), file_format="gmsh22", binary=False)
     meshio.write(tmp_path / "hull.stl", meshio.Mesh(v, [("triangle", np.vstack([f[:, [0, 1, 2]], f[:, [0, 2, 3]]]))]))
     kw = dict(water_depth=200.0, rho=RHO, g=G, rotation_center=(0.0, 0.0, 0.0))
