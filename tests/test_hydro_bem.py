@@ -440,3 +440,26 @@ def test_hydro_of_another_hull_stands_alone(tmp_path):
     from ._markdown import table_problems
 
     assert table_problems(md) == []
+
+
+def test_a_mirror_symmetric_column_layout_is_solved_as_its_half():
+    """OC4's layout (main and upwind columns on y = 0, the downwind pair at ±y) is kept as a
+    ReflectionSymmetricMesh whose whole is exactly the plain mesh's panels; a layout without a
+    twin is one plain mesh, and asking it to be symmetric is refused."""
+    import capytaine as cpt
+
+    from semisub.errors import HydrodynamicsError
+    from semisub.hydro import bem
+
+    oc4 = [bem.Column(0.0, 0.0, 6.5, 20.0), bem.Column(-28.87, 0.0, 12.0, 14.0, 24.0, 6.0),
+           bem.Column(14.43, 25.0, 12.0, 14.0, 24.0, 6.0), bem.Column(14.43, -25.0, 12.0, 14.0, 24.0, 6.0)]
+    assert bem.xoz_symmetric(oc4)
+    sym, plain = bem.columns_mesh(oc4, 8.0), bem.columns_mesh(oc4, 8.0, symmetric=False)
+    assert isinstance(sym, cpt.ReflectionSymmetricMesh) and sym.half.nb_faces * 2 == plain.nb_faces
+    key = lambda m: np.round(np.sort(np.asarray(m.faces_centers), axis=0), 9)  # noqa: E731
+    assert np.array_equal(key(sym.merged()), key(plain))
+    assert np.isclose(bem.check_immersed_mesh(sym).volume, bem.check_immersed_mesh(plain).volume, rtol=1e-12)
+    lopsided = oc4[:3]
+    assert not bem.xoz_symmetric(lopsided) and not isinstance(bem.columns_mesh(lopsided, 8.0), cpt.ReflectionSymmetricMesh)
+    with pytest.raises(HydrodynamicsError, match="not symmetric about y = 0"):
+        bem.columns_mesh(lopsided, 8.0, symmetric=True)
