@@ -233,6 +233,55 @@ class SectionConfig(_Section):
         return self
 
 
+class MassDamperConfig(_Section):
+    """A mass damper on the superstructure, fore-aft (``[[superstructure.mass_dampers]]``): a
+    tuned mass damper, or with an actuator on its stroke (``control.actuators``) an active or
+    hybrid one.  Its stroke is a DOF of the model named ``name``."""
+
+    name: str | None = None
+    """The stroke's DOF name, ``d1``, ``d2``, … (default: by position)."""
+    mass: float = Field(gt=0, le=1e8)
+    """[kg]"""
+    height: float | None = Field(None, ge=0, le=1000)
+    """[m] above the superstructure's base (default: its top)."""
+    frequency: float | None = Field(None, gt=0, le=100)
+    """[Hz] its own natural frequency on a fixed base, √(k/m)/2π; or give ``stiffness``."""
+    stiffness: float | None = Field(None, gt=0, le=1e12)
+    """[N/m]"""
+    damping_ratio: float | None = Field(None, ge=0, lt=1)
+    """c / (2 √(k m)); or give ``damping`` (default: undamped)."""
+    damping: float | None = Field(None, ge=0, le=1e12)
+    """[N·s/m]"""
+    stroke_limit: float | None = Field(None, gt=0, le=100)
+    """[m] the end stops, ± from the rest position (reported against)."""
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v: str | None) -> str | None:
+        if v is not None and not (v.startswith("d") and v[1:].isdigit() and int(v[1:]) >= 1):
+            raise ValueError(f"superstructure.mass_dampers.name = {v!r} is not allowed: use d1, d2, …")
+        return v
+
+    @model_validator(mode="after")
+    def _one_each(self) -> "MassDamperConfig":
+        if (self.frequency is None) == (self.stiffness is None):
+            raise ValueError("superstructure.mass_dampers: give exactly one of frequency [Hz] and stiffness [N/m] "
+                             f"(got {'both' if self.frequency is not None else 'neither'})")
+        if self.damping_ratio is not None and self.damping is not None:
+            raise ValueError("superstructure.mass_dampers: give at most one of damping_ratio and damping")
+        return self
+
+    def spring(self) -> float:
+        """k [N/m]."""
+        return self.stiffness if self.stiffness is not None else self.mass * (2 * math.pi * self.frequency) ** 2
+
+    def dashpot(self) -> float:
+        """c [N·s/m]."""
+        if self.damping is not None:
+            return self.damping
+        return 2.0 * (self.damping_ratio or 0.0) * math.sqrt(self.spring() * self.mass)
+
+
 class SuperstructureConfig(_Section):
     """Flexible cantilever (Section 5.2, Table 5.1)."""
 
@@ -258,6 +307,25 @@ class SuperstructureConfig(_Section):
     """Ixx, Iyy, Izz of the tip body about its centre of mass [kg·m²]."""
     gravity: bool = False
     """The weight's geometric stiffness of the superstructure (axial load) and its P-delta coupling."""
+    mass_dampers: tuple[MassDamperConfig, ...] = ()
+    """Mass dampers riding on the superstructure (their strokes are DOFs ``d1``, …)."""
+
+    def damper_names(self) -> tuple[str, ...]:
+        """The strokes' DOF names, in order."""
+        return tuple(d.name or f"d{k + 1}" for k, d in enumerate(self.mass_dampers))
+
+    @model_validator(mode="after")
+    def _dampers(self) -> "SuperstructureConfig":
+        names = self.damper_names()
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"superstructure.mass_dampers name {dup[0]!r} twice: give each damper its own name")
+        top = self.sections[-1].z if self.sections else self.length
+        for d, n in zip(self.mass_dampers, names):
+            if d.height is not None and d.height > top:
+                raise ValueError(f"superstructure.mass_dampers {n}: height = {d.height} is not allowed: within 0 … "
+                                 f"{top:g} m (the superstructure's base to its top)")
+        return self
 
     @model_validator(mode="after")
     def _sections(self) -> "SuperstructureConfig":
@@ -546,8 +614,10 @@ MAX_STEPS = 2_000_000
 
 
 def _model_dofs(cfg: "Config") -> list[str]:
-    """The DOF names the configured model will have (rigid DOFs kept, then q1 … q2n)."""
-    return list(cfg.platform.dofs) + [f"q{k}" for k in range(1, 2 * cfg.superstructure.elements + 1)]
+    """The DOF names the configured model will have (rigid DOFs kept, then q1 … q2n, then the mass
+    dampers' strokes)."""
+    return (list(cfg.platform.dofs) + [f"q{k}" for k in range(1, 2 * cfg.superstructure.elements + 1)]
+            + list(cfg.superstructure.damper_names()))
 
 
 def _cross_key_problems(cfg: "Config") -> list[str]:

@@ -36,7 +36,15 @@ def dof_unit(name: str) -> str:
         return "m" if name in TRANSLATIONS else "rad"
     if name.startswith("q") and name[1:].isdigit():
         return "m" if int(name[1:]) % 2 == 1 else "rad"
+    if is_damper(name):
+        return "m"
     raise KeyError(name)
+
+
+def is_damper(name: str) -> bool:
+    """A mass damper's stroke DOF (``d1``, ``d2``, …): its mass's fore-aft displacement relative
+    to the structure [m]."""
+    return name.startswith("d") and name[1:].isdigit()
 
 
 def force_unit(name: str) -> str:
@@ -73,6 +81,8 @@ def dof_long_name(name: str) -> str:
     """Human-readable name of a DOF for plots and dataset attributes."""
     if name in RIGID_DOFS:
         return f"platform {name} {RIGID_SYMBOLS[name]}"
+    if is_damper(name):
+        return f"mass damper {name[1:]} stroke {name}"
     k = int(name[1:])
     node = (k + 1) // 2
     kind = "translation" if k % 2 == 1 else "rotation"

@@ -337,14 +337,16 @@ def mooring_matrix(value) -> tuple | None:
 def build_beam(cfg: Config) -> BeamModel:
     """The superstructure: the uniform beam of Section 5.2, or a tower from its section table, with
     the tip body and (optionally) the weight's geometric stiffness."""
-    from .structure.beam import TipBody, TowerProfile, assemble_tower
+    from .structure.beam import MassDamper, TipBody, TowerProfile, assemble_tower
 
     s = cfg.superstructure
     tip = TipBody(s.tip_mass, tuple(s.tip_offset), tuple(s.tip_inertia)) if s.tip_mass or any(s.tip_inertia) else None
     g = cfg.hydrodynamics.gravity if s.gravity else None
+    dampers = tuple(MassDamper(d.mass, s.tower_length if d.height is None else d.height, d.spring(), d.dashpot(),
+                               d.stroke_limit, name) for d, name in zip(s.mass_dampers, s.damper_names()))
     if not s.sections:
         return assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
-                             s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g)
+                             s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g, dampers=dampers)
     if s.mass_matrix != "consistent":
         raise ConfigError("superstructure.mass_matrix = 'dissertation' is not allowed with a section table: the "
                           "printed entry (4,2) exists only for the uniform element")
@@ -357,7 +359,7 @@ def build_beam(cfg: Config) -> BeamModel:
         profile = TowerProfile(z, bending_stiffness=tuple(x.bending_stiffness for x in s.sections),
                                mass_per_length=tuple(x.mass_per_length for x in s.sections))
     return assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
-                          damping_ratio=s.damping_ratio, damping_model=s.damping_model)
+                          damping_ratio=s.damping_ratio, damping_model=s.damping_model, dampers=dampers)
 
 
 @dataclass(frozen=True)

@@ -20,9 +20,10 @@ def dof_name_problems(key: str, given: tuple[str, ...], dofs: tuple[str, ...] | 
     out = []
     unknown = [d for d in given if d not in dofs]
     if unknown:
-        rigid = [d for d in dofs if not (d.startswith("q") and d[1:].isdigit())]
-        beam = len(dofs) - len(rigid)
-        have = ", ".join(rigid + ([f"q1–q{beam}"] if beam else []))
+        rigid = [d for d in dofs if not (d[:1] in ("q", "d") and d[1:].isdigit())]
+        beam = len([d for d in dofs if d.startswith("q") and d[1:].isdigit()])
+        strokes = [d for d in dofs if d.startswith("d") and d[1:].isdigit()]
+        have = ", ".join(rigid + ([f"q1–q{beam}"] if beam else []) + strokes)
         out.append(f"{key} names {', '.join(map(repr, unknown))}, not DOFs of the model: its DOFs are {have}")
     dups = sorted({d for d in given if list(given).count(d) > 1})
     if dups:

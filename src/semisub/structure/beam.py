@@ -137,6 +137,45 @@ class TipBody:
 
 
 @dataclass(frozen=True)
+class MassDamper:
+    """A mass on a spring and dashpot riding on the superstructure fore-aft (x), beyond the text:
+    a tuned mass damper (TMD), or with a control force between mass and structure an active or
+    hybrid mass damper (issue 24).
+
+    Its DOF is the stroke ``s``, the mass's x-displacement relative to the structure at its
+    height, so the mass moves by ``x_O + z ψ + u(z) + s`` (u the beam's deflection there, by the
+    element's Hermite shape functions): kinetic energy ``½ m (ẋ_O + z ψ̇ + u̇(z) + ṡ)²`` (and the
+    platform's heave), potential ``½ k s²``, dissipation ``½ c ṡ²``.  A control force F between
+    mass and structure does the work ``F δs``: it is the generalised force on ``s`` alone.
+
+    Attributes
+    ----------
+    mass : float [kg]; height : float [m] above the superstructure's base (0 … length);
+    stiffness : float [N/m]; damping : float [N·s/m]; stroke_limit : float or None [m];
+    name : str  the DOF's name (``d1``, ``d2``, …).
+    """
+
+    mass: float
+    height: float
+    stiffness: float
+    damping: float = 0.0
+    stroke_limit: float | None = None
+    name: str = "d1"
+
+    def __post_init__(self) -> None:
+        for key, v, ok, rule in (("mass", self.mass, self.mass > 0, "> 0 kg"),
+                                 ("stiffness", self.stiffness, self.stiffness > 0, "> 0 N/m"),
+                                 ("damping", self.damping, self.damping >= 0, ">= 0 N·s/m")):
+            if not np.isfinite(v) or not ok:
+                raise ModelError(f"mass damper {self.name}: {key} = {v!r} is not allowed: must be finite and {rule}")
+
+    @property
+    def frequency(self) -> float:
+        """Its own natural frequency on a fixed base, √(k/m) [rad/s]."""
+        return float(np.sqrt(self.stiffness / self.mass))
+
+
+@dataclass(frozen=True)
 class BeamModel:
     """Assembled beam matrices with the clamped base removed.
 
@@ -179,6 +218,13 @@ class BeamModel:
     base_moment: NDArray[np.float64] | None = None
     tip: TipBody | None = None
     gravity: bool = False
+    dampers: tuple[MassDamper, ...] = ()
+    """Mass dampers, whose strokes are the last DOFs (``d1``, …) after the beam's ``q``."""
+
+    @property
+    def n_beam(self) -> int:
+        """The beam's own DOFs (q1 … q2n), before the dampers' strokes."""
+        return len(self.dof_names) - len(self.dampers)
 
     @property
     def total_mass(self) -> float:
@@ -210,6 +256,7 @@ def assemble_beam(
     damping_model: str = "modal",
     tip: TipBody | None = None,
     gravity: float | None = None,
+    dampers: tuple[MassDamper, ...] = (),
 ) -> BeamModel:
     """Assemble n Hermite-cubic elements of a uniform base-clamped cantilever (Section 5.2).
 
@@ -235,6 +282,7 @@ def assemble_beam(
     damping_model : {"modal", "rayleigh"}
     tip : TipBody or None  a rigid body on the top (beyond the text).
     gravity : float or None [m/s²]  g for the weight's geometric stiffness (None: off, Chapter 5).
+    dampers : tuple of MassDamper  mass dampers on the beam (beyond the text; their strokes are DOFs).
     """
     n = _check_elements(elements)
     for key, val in (
@@ -256,7 +304,7 @@ def assemble_beam(
 
     profile = TowerProfile.uniform(length, bending_stiffness, mass_per_length)
     return _assemble(np.linspace(0.0, length, n + 1), element, profile, mount_height, tip, gravity,
-                     damping_ratio, damping_model, bending_stiffness, mass_per_length)
+                     damping_ratio, damping_model, bending_stiffness, mass_per_length, dampers)
 
 
 @dataclass(frozen=True)
@@ -391,6 +439,7 @@ def assemble_tower(
     gravity: float | None = None,
     damping_ratio: float = 0.0,
     damping_model: str = "modal",
+    dampers: tuple[MassDamper, ...] = (),
 ) -> BeamModel:
     """A tapered base-clamped tower from a section table, by Gauss quadrature (beyond the text).
 
@@ -404,7 +453,7 @@ def assemble_tower(
     profile : TowerProfile
     elements : int  n ≥ the number of sections; every station is a node.
     mount_height : float  height of the tower base above O [m].
-    tip, gravity, damping_ratio, damping_model : see :func:`assemble_beam`.
+    tip, gravity, damping_ratio, damping_model, dampers : see :func:`assemble_beam`.
     """
     n = _check_elements(elements)
     nodes = _split_elements(np.asarray(profile.z, float), n)
@@ -419,13 +468,14 @@ def assemble_tower(
 
     ei0, m0 = profile.at(np.array([0.0]))
     return _assemble(nodes, element, profile, mount_height, tip, gravity, damping_ratio, damping_model,
-                     float(ei0[0]), float(m0[0]))
+                     float(ei0[0]), float(m0[0]), dampers)
 
 
 def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: float, tip: TipBody | None,
               gravity: float | None, damping_ratio: float, damping_model: str, ei_base: float,
-              m_base: float) -> BeamModel:
-    """The one assembly loop: elements bottom-up, nodes renumbered from the tip (Eq. 5.16a)."""
+              m_base: float, dampers: tuple[MassDamper, ...] = ()) -> BeamModel:
+    """The one assembly loop: elements bottom-up, nodes renumbered from the tip (Eq. 5.16a); the
+    mass dampers' strokes appended after the beam's DOFs (:class:`MassDamper`)."""
     from .rigid import gravity_stiffness, rigid_body_mass
 
     if not np.isfinite(mount_height):
@@ -435,7 +485,9 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
     g = float(gravity) if gravity is not None else 0.0  # used only with gravity on
     n = nodes.size - 1
     length = float(nodes[-1])
-    full = 2 * (n + 1)
+    _check_dampers(dampers, length)
+    nd = len(dampers)
+    full = 2 * (n + 1) + nd  # the beam's nodes (the base's two last among them), then the strokes
     # index of node j (tip = 1 … base = n+1) for the element between bottom-up nodes k and k+1
     node_of = lambda k: n + 1 - k  # noqa: E731  (bottom-up k = 0 is the base, node n+1)
     mass, stiff, geo = (np.zeros((full, full)) for _ in range(3))
@@ -461,7 +513,8 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
             # P(s) = g (tip mass + ∫_s^L m): compressive axial load; K_G = −∫ P N'ᵀN' ds
             zb = nodes[k + 1]
             inner = np.array([np.sum(q.w * q.m) for q in (_gauss_points(s, zb, profile.at) for s in p.s)])
-            load = g * (tip_mass + above[k] + inner)
+            carried = np.array([sum(d.mass for d in dampers if d.height > sk) for sk in p.s])
+            load = g * (tip_mass + above[k] + inner + carried)
             _, d1, _ = _shape(p.t, zb - nodes[k])
             geo[ix] -= np.einsum("k,ki,kj->ij", p.w * load, d1, d1)
     grav_coupling = np.zeros((6, full))
@@ -486,25 +539,61 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
         if gravity is not None:
             geo[th, th] += -g * m * dz  # the offset weight as a pendulum on the top rotation
             grav_coupling[4, [u, th]] += [-g * m, -g * m * dz]
+    for j, d in enumerate(dampers):
+        k, t, h = _element_at(nodes, d.height)
+        lower, upper = node_of(k), node_of(k + 1)
+        idx = [2 * (lower - 1), 2 * (lower - 1) + 1, 2 * (upper - 1), 2 * (upper - 1) + 1]
+        sh, d1, _ = _shape(np.array([t]), h)
+        si = 2 * (n + 1) + j  # the stroke's index
+        z_abs = mount_height + d.height
+        e_x = np.zeros(6 + full)  # ẋ of the damper's mass per generalised velocity
+        e_x[[0, 4]] = [1.0, z_abs]
+        e_x[[6 + i for i in idx]] += sh[0]
+        e_x[6 + si] = 1.0
+        e_z = np.zeros(6 + full)
+        e_z[2] = 1.0  # on the axis: heave only
+        block = d.mass * (np.outer(e_x, e_x) + np.outer(e_z, e_z))
+        mass += block[6:, 6:]
+        coupling += block[:6, 6:]
+        rigid += rigid_body_mass(d.mass, (0.0, 0.0, z_abs))
+        rgrav += gravity_stiffness(d.mass, (0.0, 0.0, z_abs), 1.0)
+        stiff[si, si] += d.stiffness
+        if gravity is not None:
+            # its weight about O as the mass moves with the deflection and the stroke (−g m on
+            # pitch × x, as the beam's own), and the rail tilting with the beam's slope there
+            grav_coupling[4] += -g * block[0, 6:]
+            geo[si, idx] += -g * d.mass * d1[0]
+            geo[idx, si] += -g * d.mass * d1[0]
     ndof = 2 * n
-    keep = slice(0, ndof)  # drop the clamped base node (the last two DOFs)
+    beam_keep = np.arange(ndof)  # drop the clamped base node (its two DOFs)
+    keep = np.concatenate([beam_keep, 2 * (n + 1) + np.arange(nd)]).astype(int)
     k_total = stiff + geo
-    m_f, k_f = mass[keep, keep], k_total[keep, keep]
+    m_f, k_f = mass[np.ix_(keep, keep)], k_total[np.ix_(keep, keep)]
     # The clamp's reaction moment K[θ_base, free] q; the bending moment in the base is its negative.
-    base_moment = -k_total[full - 1, keep]
+    base_moment = -k_total[2 * (n + 1) - 1, keep]
     heights = nodes[::-1][:n]
+    # the tower's structural damping over its own DOFs (its mass block holds the dampers' masses
+    # as if their strokes were locked), the dampers' dashpots on their strokes
+    damping = None
+    if damping_ratio or any(d.damping for d in dampers):
+        damping = np.zeros((ndof + nd, ndof + nd))
+        if damping_ratio:
+            damping[:ndof, :ndof] = structural_damping(m_f[:ndof, :ndof], k_f[:ndof, :ndof], damping_ratio,
+                                                       damping_model)
+        for j, d in enumerate(dampers):
+            damping[ndof + j, ndof + j] += d.damping
     return BeamModel(
         mass=m_f,
         stiffness=k_f,
         translation_coupling=coupling[0, keep].copy(),
         rotation_coupling=coupling[4, keep].copy(),
-        dof_names=tuple(f"q{k}" for k in range(1, ndof + 1)),
+        dof_names=tuple(f"q{k}" for k in range(1, ndof + 1)) + tuple(d.name for d in dampers),
         node_heights=np.asarray(heights, float),
         length=length,
         bending_stiffness=float(ei_base),
         mass_per_length=float(m_base),
         mount_height=float(mount_height),
-        damping=structural_damping(m_f, k_f, damping_ratio, damping_model) if damping_ratio else None,
+        damping=damping,
         coupling=coupling[:, keep].copy(),
         rigid_mass=rigid,
         rigid_gravity=rgrav,
@@ -512,7 +601,26 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
         base_moment=base_moment,
         tip=tip,
         gravity=gravity is not None,
+        dampers=tuple(dampers),
     )
+
+
+def _check_dampers(dampers: tuple[MassDamper, ...], length: float) -> None:
+    names = [d.name for d in dampers]
+    for d in dampers:
+        if not np.isfinite(d.height) or not 0.0 <= d.height <= length:
+            raise ModelError(f"mass damper {d.name}: height = {d.height!r} is not allowed: within 0 … {length:g} m "
+                             "(above the superstructure's base)")
+    dup = sorted({x for x in names if names.count(x) > 1})
+    if dup:
+        raise ModelError(f"mass damper names {dup} are given twice")
+
+
+def _element_at(nodes: NDArray, z: float) -> tuple[int, float, float]:
+    """(bottom-up element index, local coordinate t ∈ [0, 1], element length) at height z."""
+    k = int(np.clip(np.searchsorted(nodes, z, side="right") - 1, 0, nodes.size - 2))
+    h = float(nodes[k + 1] - nodes[k])
+    return k, float((z - nodes[k]) / h), h
 
 
 def structural_damping(mass: NDArray, stiffness: NDArray, damping_ratio: float,

@@ -1,0 +1,134 @@
+"""Mass dampers on the superstructure (issue 24): a mass on a spring and dashpot whose stroke is a
+DOF of the model, checked against closed forms (a tuned damper on a one-mode structure, Den
+Hartog's optimum), against the point mass it becomes when its spring is stiff (the tip body's
+independent assembly, with gravity and on the platform), and its configuration's hostile input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import linalg
+
+from semisub.config import load_config
+from semisub.errors import ConfigError, ModelError
+from semisub.structure.beam import MassDamper, TipBody, assemble_beam
+
+from .conftest import EXAMPLE
+
+L, EI, RHO = 10.0, 1.79e5, 39.3
+
+
+def _first_mode(b):
+    w2, phi = linalg.eigh(b.stiffness, b.mass)
+    v = phi[:, 0] / phi[0, 0]  # unit tip displacement (q1 is the tip's)
+    return float(np.sqrt(w2[0])), float(v @ b.mass @ v)
+
+
+def _frequencies(b) -> np.ndarray:
+    return np.sqrt(linalg.eigh(b.stiffness, b.mass, eigvals_only=True))
+
+
+@pytest.mark.parametrize("mu", [0.005, 0.02, 0.05])
+def test_a_tuned_damper_splits_the_mode_as_the_two_dof_closed_form(mu):
+    """Undamped, tuned to the cantilever's first mode (modal mass M₁ at the tip, ω₁): the model's two
+    lowest frequencies are the 2-DOF system's, mass [[M₁ + m, m], [m, m]], stiffness diag(M₁ω₁², mω₁²)
+    in (tip, stroke), i.e. (ω/ω₁)² = 1 + μ/2 ± √(μ + μ²/4); within 0.2 % (the higher modes)."""
+    base = assemble_beam(16, L, EI, RHO, 0.0)
+    w1, m1 = _first_mode(base)
+    md = mu * m1
+    b = assemble_beam(16, L, EI, RHO, 0.0, dampers=(MassDamper(md, L, md * w1**2),))
+    got = _frequencies(b)[:2]
+    closed = w1 * np.sqrt(1 + mu / 2 + np.array([-1, 1]) * np.sqrt(mu + mu**2 / 4))
+    assert got == pytest.approx(closed, rel=2e-3)
+    m2 = np.array([[m1 + md, md], [md, md]])
+    k2 = np.diag([m1 * w1**2, md * w1**2])
+    assert got == pytest.approx(np.sqrt(linalg.eigh(k2, m2, eigvals_only=True)), rel=2e-3)
+    assert b.dof_names[-1] == "d1" and b.n_beam == 32
+
+
+def test_den_hartogs_optimum_gives_his_peak():
+    """Den Hartog's damper (tuning 1/(1+μ), ζ = √(3μ/(8(1+μ)³))) on an undamped structure: the tip's
+    response to a tip force peaks at √(1 + 2/μ) times the first mode's static compliance 1/(M₁ω₁²)
+    (Den Hartog, Mechanical Vibrations, 1956, §3.3), within 3 % (his optimum is for one mode)."""
+    base = assemble_beam(16, L, EI, RHO, 0.0)
+    w1, m1 = _first_mode(base)
+    mu = 0.02
+    md = mu * m1
+    wd, zeta = w1 / (1 + mu), np.sqrt(3 * mu / (8 * (1 + mu) ** 3))
+    b = assemble_beam(16, L, EI, RHO, 0.0, dampers=(MassDamper(md, L, md * wd**2, 2 * zeta * md * wd),))
+    c = np.zeros_like(b.mass)
+    c[-1, -1] = 2 * zeta * md * wd
+    f = np.zeros(b.mass.shape[0])
+    f[0] = 1.0  # a unit force on the tip's translation (q1)
+    w = np.linspace(0.7 * w1, 1.3 * w1, 4001)
+    amp = [abs(np.linalg.solve(b.stiffness - x**2 * b.mass + 1j * x * c, f)[0]) for x in w]
+    assert np.max(amp) * m1 * w1**2 == pytest.approx(np.sqrt(1 + 2 / mu), rel=0.03)
+    assert b.damping is not None and b.damping[-1, -1] == pytest.approx(2 * zeta * md * wd)
+
+
+@pytest.mark.parametrize("gravity", [None, 9.81])
+def test_a_stiff_damper_is_the_point_mass_it_carries(gravity):
+    """With a spring 1e8 × stiffer than the beam's first mode needs, the damper's mass moves with the
+    top: the beam's frequencies (all but the damper's own), its rigid-body matrix, couplings and
+    weight terms equal those of the same mass as a tip body (assembled independently), to 1e-5."""
+    md = 40.0
+    stiff = MassDamper(md, L, md * (1e4 * 2.37) ** 2)
+    a = assemble_beam(8, L, EI, RHO, 1.0, tip=TipBody(50.0), dampers=(stiff,), gravity=gravity)
+    b = assemble_beam(8, L, EI, RHO, 1.0, tip=TipBody(50.0 + md), gravity=gravity)
+    assert _frequencies(a)[:6] == pytest.approx(_frequencies(b)[:6], rel=1e-5)
+    assert np.allclose(a.rigid_mass, b.rigid_mass, rtol=1e-12, atol=1e-9)
+    assert np.allclose(a.coupling[:, :16], b.coupling, rtol=1e-12, atol=1e-9)
+    if gravity:
+        assert np.allclose(a.rigid_gravity, b.rigid_gravity, rtol=1e-12)
+        assert np.allclose(a.gravity_coupling[:, :16], b.gravity_coupling, rtol=1e-12, atol=1e-9)
+
+
+def test_a_damper_on_the_platform_model_is_a_mode_of_its_own_and_an_actuator(tmp_path):
+    """Through the configuration: the stroke is a DOF (d1) of the segment model, the modes count one
+    pair more, the damper at mid-height splits no mode it is not tuned to, and an actuator on d1
+    alone (an active mass damper) designs with its realisation reported."""
+    from semisub.design import design_segment
+    from semisub.pipeline import segment_model
+
+    damper = 'superstructure.mass_dampers=[{mass = 50.0, frequency = 0.3776, damping_ratio = 0.05}]'
+    plain = segment_model(load_config(EXAMPLE))
+    model = segment_model(load_config(EXAMPLE, [damper]))
+    assert model.eom.dof_names[-1] == "d1" and model.eom.n_dof == plain.eom.n_dof + 1
+    assert len(model.basis.modes) == len(plain.basis.modes) + 1
+    cfg = load_config(EXAMPLE, [damper, 'control.actuators=["d1"]',
+                                'control.modes=[{mode = "elastic 1", added_damping_ratio = 0.05}]',
+                                'observer.targets=[]'])
+    d = design_segment(segment_model(cfg))
+    assert d.imsc.actuator_dofs == ("d1",) and set(d.imsc.realisation_error) >= {"elastic 1"}
+    n = d.model.eom.n_dof
+    assert np.count_nonzero(np.abs(d.imsc.physical_gain).sum(axis=1)) == 1  # only d1 pushes
+    assert np.abs(d.imsc.physical_gain[n - 1]).max() > 0
+
+
+@pytest.mark.parametrize("entry, words", [
+    ("{mass = 20.0}", "exactly one of frequency [Hz] and stiffness [N/m] (got neither)"),
+    ("{mass = 20.0, frequency = 0.4, stiffness = 1e3}", "(got both)"),
+    ("{mass = 20.0, frequency = 0.4, damping = 1.0, damping_ratio = 0.1}", "at most one of damping_ratio and damping"),
+    ("{mass = 20.0, frequency = 0.4, height = 11.0}", "height = 11.0 is not allowed: within 0 … 10 m"),
+    ("{mass = -1.0, frequency = 0.4}", "mass"),
+    ("{mass = 1e12, frequency = 0.4}", "mass"),
+    ("{mass = 20.0, frequency = 0.4, name = \"q3\"}", "use d1, d2"),
+    ("{mass = 20.0, frequency = 0.4, stroke_limit = 0.0}", "stroke_limit"),
+    ("{mass = 20.0, frequency = 0.4, spring = 3.0}", "unknown config key"),
+])
+def test_hostile_mass_dampers_are_refused_in_one_line(entry, words):
+    with pytest.raises(ConfigError) as err:
+        load_config(EXAMPLE, [f"superstructure.mass_dampers=[{entry}]"])
+    assert words in str(err.value) and "\n" not in str(err.value)
+
+
+def test_two_dampers_by_one_name_and_an_actuator_on_a_missing_stroke_are_refused():
+    two = "superstructure.mass_dampers=[{mass = 5.0, frequency = 0.4}, {mass = 5.0, frequency = 2.0, name = \"d1\"}]"
+    with pytest.raises(ConfigError, match="name 'd1' twice"):
+        load_config(EXAMPLE, [two])
+    with pytest.raises(ConfigError, match="control.actuators names 'd2'"):
+        load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = 5.0, frequency = 0.4}]", 'control.actuators=["d2"]'])
+    ok = load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = 5.0, frequency = 0.4}, {mass = 5.0, frequency = 2.0}]"])
+    assert ok.superstructure.damper_names() == ("d1", "d2")
+    with pytest.raises(ModelError, match="height"):
+        assemble_beam(4, L, EI, RHO, 0.0, dampers=(MassDamper(1.0, 12.0, 1.0),))
