@@ -110,7 +110,7 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
     """Clamped-base FE frequencies of the configured superstructure for several element counts.
 
     The exact Euler–Bernoulli frequencies are given beside them when they apply (a uniform beam
-    without tip body or gravity); otherwise the finest count is the reference of the errors.
+    without tip body, gravity or mass dampers); otherwise the finest count is the reference of the errors.
 
     Parameters
     ----------
@@ -128,7 +128,8 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
     from ..structure import cantilever_frequencies
 
     s = cfg.superstructure
-    uniform = not s.sections and not s.tip_mass and not any(s.tip_inertia) and not s.gravity
+    uniform = (not s.sections and not s.tip_mass and not any(s.tip_inertia) and not s.gravity
+               and not s.mass_dampers)
     beams = {n: build_beam(cfg.model_copy(update={"superstructure": s.model_copy(update={"elements": n})}))
              for n in counts}
     freqs = {n: np.sqrt(np.maximum(linalg.eigh(b.stiffness, b.mass, eigvals_only=True), 0.0))[:count]
