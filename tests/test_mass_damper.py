@@ -132,3 +132,61 @@ def test_two_dampers_by_one_name_and_an_actuator_on_a_missing_stroke_are_refused
     assert ok.superstructure.damper_names() == ("d1", "d2")
     with pytest.raises(ModelError, match="height"):
         assemble_beam(4, L, EI, RHO, 0.0, dampers=(MassDamper(1.0, 12.0, 1.0),))
+
+
+@pytest.mark.parametrize("band, rel", [((0.5, 6.0), 0.15), ((2.0, 3.0), None)])
+def test_the_exceedance_probability_is_the_monte_carlo_frequency(band, rel):
+    """Rice's Poisson crossings against 1500 random-phase records of a Gaussian sum: for a broad band
+    the fraction whose |x| reaches 3σ within T agrees within 15 %; for a narrow band the crossings
+    come in clumps (one envelope excursion, several crossings), so Rice overstates it: an upper bound."""
+    from semisub.simulate.fatigue import exceedance_probability
+
+    rng = np.random.default_rng(11)
+    w = np.linspace(*band, 120)
+    c = np.full(w.size, 0.1)
+    m0, m2 = 0.5 * np.sum(c**2), 0.5 * np.sum(c**2 * w**2)
+    t = np.arange(0.0, 60.0, 0.05)
+    hits = 0
+    for _ in range(3):
+        ph = rng.uniform(0, 2 * np.pi, (500, w.size))
+        x = np.real((c * np.exp(1j * ph)) @ np.exp(1j * np.outer(w, t)))
+        hits += int(np.sum(np.max(np.abs(x), axis=1) >= 3 * np.sqrt(m0)))
+    p = exceedance_probability(m0, m2, 3 * np.sqrt(m0), 60.0)
+    if rel is None:
+        assert hits / 1500 < p
+    else:
+        assert hits / 1500 == pytest.approx(p, rel=rel)
+    assert exceedance_probability(m0, m2, 0.0, 1e-9) == pytest.approx(0.0, abs=1e-6)
+    assert exceedance_probability(m0, m2, 10 * np.sqrt(m0), 3600.0) < 1e-15
+
+
+def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
+    """A tuned damper on the site example's tower: evaluate's dataset holds each strategy's RMS
+    stroke (the frequency-domain RMS of d1), its 3-hour expected maximum (Davenport from the
+    stroke's and its velocity's RMS) and the probability of reaching ±limit, and the report's
+    table says which strategies would reach the end stop, from those numbers."""
+    from semisub.evaluate import evaluate
+    from semisub.results.evaluation_report import render_evaluation_report
+    from semisub.simulate.fatigue import expected_maximum
+
+    from .test_experiment import SITE, TINY
+
+    # 20 kg, 5 % of the 10 m beam's mass, tuned near its first mode (0.378 Hz)
+    cfg = load_config(SITE, TINY + ['superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37, '
+                                    'damping_ratio = 0.08, stroke_limit = 0.05}]'])
+    e = evaluate(cfg)
+    ds = e.statistics
+    assert list(ds.damper.values) == ["d1"] and ds["stroke_rms"].attrs["units"] == "m"
+    for s in ds.strategy.values:
+        fd = e.metrics["strategies"][str(s)]["frequency_domain"]
+        sd, sv = fd["rms"]["d1"], fd["rms_velocity"]["d1"]
+        if sd is None:
+            assert np.isnan(ds["stroke_rms"].sel(strategy=s, damper="d1"))
+            continue
+        assert float(ds["stroke_rms"].sel(strategy=s, damper="d1")) == pytest.approx(sd, rel=1e-12)
+        assert float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) == pytest.approx(
+            expected_maximum(sd**2, sv**2, 3 * 3600.0), rel=1e-12)
+    report = render_evaluation_report(e)
+    table = report.split("## Mass damper d1", 1)[1].split("\n## ", 1)[0]
+    over = [s for s in ds.strategy.values if float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) > 0.05]
+    assert ("beyond the ±0.05 m stroke" in table) == bool(over)

@@ -39,6 +39,7 @@ from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _ma
 from .pipeline import SegmentModel
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
+from .simulate.fatigue import exceedance_probability, expected_maximum
 from .simulate.frequency import mean_abs_product, periodic_state, record_rms_spread
 from .strategies import imsc_controller
 from .truth import TruthPlant
@@ -312,6 +313,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
+    metrics["mass_dampers"] = _damper_metrics(exp, fd)
     metrics["least_stable_frequency"] = worst
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
@@ -350,6 +352,31 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: d
         rec["h2_cost"] = h2_cost(f, z_scale, f_ref, r)
     metrics["h2_weighting"] = {"control_weight": r, "response_scale": z_scale, "force_reference": f_ref}
     return metrics
+
+
+DEVICE_DURATION = 3 * 3600.0
+"""[s] The duration of a device's expected maximum and limit exceedance (a 3-hour sea state)."""
+
+
+def _damper_metrics(exp: Experiment, fd: dict) -> dict[str, Any]:
+    """Per mass damper and strategy: the stroke's RMS, its expected 3-hour maximum (Davenport, from
+    the stroke's and its velocity's RMS, m₀ and m₂) and the probability of reaching the end stops
+    within 3 hours (Rice), with the force between mass and structure (None: an unstable loop)."""
+    out: dict[str, Any] = {}
+    for d in exp.plant.beam.dampers:
+        rec: dict[str, Any] = {"mass": d.mass, "height": d.height, "frequency_hz": d.frequency / (2 * np.pi),
+                               "damping": d.damping, "stroke_limit": d.stroke_limit, "strategies": {}}
+        for s, f in fd.items():
+            sd, sv = f["rms"].get(d.name), f["rms_velocity"].get(d.name)
+            ok = sd is not None and sv is not None
+            rec["strategies"][s] = {
+                "stroke_rms": sd if ok else None,
+                "stroke_maximum_3h": expected_maximum(sd**2, sv**2, DEVICE_DURATION) if ok else None,
+                "stroke_exceedance_3h": (exceedance_probability(sd**2, sv**2, d.stroke_limit, DEVICE_DURATION)
+                                         if ok and d.stroke_limit else None),
+                "force_rms": f["force_rms"].get(d.name)}
+        out[d.name] = rec
+    return out
 
 
 def _ratio(a: float | None, b: float | None) -> float | None:
@@ -531,8 +558,19 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         data["tower_base_moment_rms_reduction"] = (
             ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
             "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
+    dampers = metrics.get("mass_dampers") or {}
+    if dampers:
+        dn = list(dampers)
+        for var, unit, ln in (("stroke_rms", "m", "RMS stroke of each mass damper (frequency domain)"),
+                              ("stroke_maximum_3h", "m", "expected largest stroke in 3 hours (Davenport)"),
+                              ("stroke_exceedance_3h", "1", "probability of reaching the stroke limit within 3 "
+                                                           "hours (Rice; NaN: no limit given)")):
+            data[var] = (("strategy", "damper"), [[_nan(dampers[d]["strategies"][s][var]) for d in dn]
+                                                  for s in strategies], unit, ln)
     coords = {"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
               "dof": names_, "rigid_dof": rigid}
+    if dampers:
+        coords["damper"] = list(dampers)
     if free:
         coords["free_dof"] = free
     ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, (dims, v, _, _) in data.items()}, coords=coords)
@@ -540,6 +578,10 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         ds[k].attrs.update(units=unit, long_name=ln, comment=UNSTABLE)
     ds["quantity"].attrs.update(units="1", long_name="response quantity (performance output)")
     ds["effort_point"].attrs.update(units="1", long_name="point of the effort sweep")
+    if dampers:
+        ds["damper"].attrs.update(units="1", long_name="mass damper (its stroke's DOF)")
+        ds["stroke_limit"] = ("damper", np.array([_nan(dampers[d]["stroke_limit"]) for d in dampers], float),
+                              {"units": "m", "long_name": "the damper's stroke limit, ± (NaN: none given)"})
     ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],
                     equal_effort_force_rms=_nan(eq["force_rms"]))
     return ds

@@ -431,6 +431,36 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
     return L + [""]
 
 
+def _damper_table(e: Evaluation) -> list[str]:
+    """Each mass damper's stroke and force under every strategy, against its limit (3 hours)."""
+    ds = e.statistics
+    if "damper" not in ds.coords:
+        return []
+    L = []
+    for d in ds.damper.values:
+        rec = e.metrics["mass_dampers"][str(d)]
+        lim = rec["stroke_limit"]
+        L.append(f"## Mass damper {d}: {rec['mass']:,.0f} kg at {rec['height']:g} m, {rec['frequency_hz']:.4g} Hz"
+                 + (f", stroke limit ±{lim:g} m" if lim else "") + "\n")
+        L.append("| strategy | RMS stroke [m] | expected 3-h maximum [m] | P(limit reached in 3 h) | "
+                 "RMS force on the mass [N] |")
+        L.append("|---|---|---|---|---|")
+        for s in ds.strategy.values:
+            r = ds.sel(strategy=s, damper=d)
+            p = float(r["stroke_exceedance_3h"])
+            L.append(f"| {LABELS[str(s)]} | {_u(float(r['stroke_rms']))} | {_u(float(r['stroke_maximum_3h']))} | "
+                     + ("—" if not lim else _u(p, ".3g")) + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
+        worst = {str(s): float(ds["stroke_maximum_3h"].sel(strategy=s, damper=d)) for s in ds.strategy.values}
+        worst = {k: v for k, v in worst.items() if np.isfinite(v)}
+        if lim and worst:
+            over = [LABELS[k] for k, v in worst.items() if v > lim]
+            L.append("\n" + (f"Expected 3-hour maximum beyond the ±{lim:g} m stroke: {', '.join(over)}: the linear "
+                              "statistics assume no end stop, so these strategies would hit it."
+                              if over else f"Every stable strategy's expected 3-hour maximum is within ±{lim:g} m."))
+        L.append("")
+    return L
+
+
 def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) -> str:
     """The comparison tables and what they say (generated from the numbers of ``e.statistics``),
     and the list of the ``figures`` (PNG names under ``figures/``) written beside it."""
@@ -486,6 +516,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
         L.append(sentence)
     L += _equal_effort_table(e) if np.isfinite(target) else [
         "## At equal effort\n", "No comparison: the single-segment IMSC is unstable on the truth plant.\n"]
+    L += _damper_table(e)
     ws = m["whole_sea"]
     L.append("## The whole-sea IMSC\n")
     L.append(f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "

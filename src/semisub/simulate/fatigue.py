@@ -42,6 +42,18 @@ def expected_maximum(m0: float, m2: float, duration: float) -> float:
     return math.sqrt(m0) * (root + EULER_GAMMA / root)
 
 
+def exceedance_probability(m0: float, m2: float, level: float, duration: float) -> float:
+    """Probability that a zero-mean Gaussian process leaves ±``level`` at least once in ``duration``
+    [s]: up-crossings of +a and down-crossings of −a as a Poisson process of rate
+    ``2 ν₀ exp(−a²/2m₀)`` (Rice 1944), ``P = 1 − exp(−2 ν₀ T exp(−a²/2m₀))``.  Exact for independent
+    crossings (a broad band, high levels); for a narrow band the crossings clump and this is an
+    upper bound (tested against Monte Carlo both ways)."""
+    if m0 <= 0:
+        return 0.0
+    nu0 = math.sqrt(max(m2, 0.0) / m0) / (2 * math.pi)
+    return float(-math.expm1(-2 * nu0 * duration * math.exp(-level**2 / (2 * m0))))
+
+
 def dirlik_del(moments: dict[int, float], m: float, duration: float, n_eq: float) -> float:
     """Damage-equivalent range over ``n_eq`` cycles of ``duration`` [s] of the process (Dirlik)."""
     m0, m1, m2, m4 = (moments[k] for k in (0, 1, 2, 4))
