@@ -190,3 +190,61 @@ def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
     table = report.split("## Mass damper d1", 1)[1].split("\n## ", 1)[0]
     over = [s for s in ds.strategy.values if float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) > 0.05]
     assert ("beyond the ±0.05 m stroke" in table) == bool(over)
+
+
+def test_den_hartog_on_the_coupled_model_and_its_equal_peaks():
+    """`tune_damper` on Chapter 5's model: its platform barely moves at the beam's first mode, so the
+    mode and modal mass at the tip are the clamped cantilever's (0.1 %, 0.5 %); the damper it returns,
+    put into the configuration, gives the tip two response peaks of equal height (Den Hartog's fixed
+    points, within 10 %) at √(1 + 2/μ) of the mode's static compliance (within 8 %)."""
+    import tomllib
+
+    from semisub.pipeline import segment_model
+    from semisub.tmd import tune_damper
+
+    cfg = load_config(EXAMPLE)
+    t = tune_damper(cfg, 10.0)
+    w1, m1 = _first_mode(assemble_beam(cfg.superstructure.elements, L, cfg.superstructure.bending_stiffness,
+                                       cfg.superstructure.mass_per_length, 0.0))
+    assert t.natural_frequency == pytest.approx(w1, rel=1e-3) and t.modal_mass == pytest.approx(m1, rel=5e-3)
+    entry = tomllib.loads(t.toml(10.0, L))["superstructure"]["mass_dampers"][0]
+    assert entry["frequency"] == pytest.approx(t.frequency / (2 * np.pi), rel=1e-5)
+    model = segment_model(load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = %r, frequency = %r, "
+                                                "damping_ratio = %r}]" % (10.0, entry["frequency"],
+                                                                          entry["damping_ratio"])]))
+    eom = model.eom
+    tip = eom.dof_names.index("q1")
+    f = np.zeros(eom.n_dof)
+    f[tip] = 1.0
+    w = np.linspace(0.6 * w1, 1.4 * w1, 6001)
+    amp = np.array([abs(np.linalg.solve(eom.stiffness - x**2 * eom.mass + 1j * x * eom.damping, f)[tip]) for x in w])
+    below, above = amp[w < t.natural_frequency].max(), amp[w >= t.natural_frequency].max()
+    assert below == pytest.approx(above, rel=0.10)
+    assert max(below, above) * t.modal_mass * t.natural_frequency**2 == pytest.approx(np.sqrt(1 + 2 / t.mass_ratio),
+                                                                                      rel=0.08)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--mass", "0"], "mass = 0.0 is not allowed"),
+    (["--mass", "10", "--mode", "elastic 99"], "elastic 99"),
+    (["--mass", "10", "--height", "12"], "height"),
+])
+def test_the_tmd_command_refuses_in_one_line(args, words):
+    from typer.testing import CliRunner
+
+    from semisub.cli import app
+
+    res = CliRunner().invoke(app, ["tmd", str(EXAMPLE), *args])
+    assert res.exit_code == 2 and words in res.output and "Traceback" not in res.output
+
+
+def test_the_attachment_row_is_the_dampers_own_kinematics():
+    """The tuning's displacement row at a height equals the coupling the damper's assembly puts on the
+    beam DOFs there (two independent paths through the shape functions), between nodes and on one."""
+    from semisub.structure.beam import attachment_row
+
+    base = assemble_beam(5, L, EI, RHO, 0.0)
+    for z in (0.0, 3.3, 4.0, 7.77, L):
+        md = 2.0
+        b = assemble_beam(5, L, EI, RHO, 0.0, dampers=(MassDamper(md, z, 100.0),))
+        assert np.allclose((b.coupling[0, :10] - base.coupling[0]) / md, attachment_row(base, z), atol=1e-12), z

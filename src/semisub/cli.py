@@ -347,6 +347,36 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
 
 @app.command()
 @handles_errors
+def tmd(
+    config: ConfigArg,
+    mass: Annotated[float, typer.Option("--mass", help="The damper's mass [kg].")],
+    height: Annotated[float | None, typer.Option("--height", help="[m] above the superstructure's base "
+                                                                  "(default: its top).")] = None,
+    mode: Annotated[str, typer.Option("--mode", help="The mode to tune it to (see `semisub modes`).")] = "elastic 1",
+    set_: SetOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Den Hartog's tuned mass damper for one mode of the coupled model, as a configuration entry."""
+    from .tmd import tune_damper
+
+    cfg = _load(config, set_)
+    t = tune_damper(cfg, mass, height, mode)
+    z = cfg.superstructure.tower_length if height is None else height
+    if json_:
+        _json({"mode": t.mode, "natural_frequency": t.natural_frequency, "modal_mass": t.modal_mass,
+               "mass_ratio": t.mass_ratio, "frequency": t.frequency, "damping_ratio": t.damping_ratio,
+               "stiffness": t.stiffness, "damping": t.damping, "mass": mass, "height": z})
+        return
+    out.print(f"{t.mode}: {t.natural_frequency / TWO_PI:.5g} Hz, modal mass {t.modal_mass:.4g} kg at {z:g} m; "
+              f"μ = {t.mass_ratio:.4g}")
+    out.print(f"Den Hartog: tuned to {t.frequency / TWO_PI:.5g} Hz, damping ratio {t.damping_ratio:.4g} "
+              f"(k = {t.stiffness:.4g} N/m, c = {t.damping:.4g} N·s/m)")
+    out.print("")
+    out.print(t.toml(mass, z), end="")
+
+
+@app.command()
+@handles_errors
 def run(
     config: ConfigArg,
     out_dir: Annotated[Path | None, typer.Option("--out", help="Output folder (default out/<the configuration's name>).")] = None,

@@ -605,6 +605,25 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
     )
 
 
+def attachment_row(beam: BeamModel, height: float) -> NDArray[np.float64]:
+    """The beam DOFs' contribution to the fore-aft displacement at ``height`` above the base,
+    ``u(z) = N(z)·q`` by the element's Hermite shape functions (over the beam's DOFs; zero on the
+    dampers' strokes)."""
+    n = beam.node_heights.size
+    nodes = np.concatenate([[0.0], beam.node_heights[::-1]])
+    if not 0.0 <= height <= nodes[-1] + 1e-9:
+        raise ModelError(f"height = {height!r} is not allowed: within 0 … {nodes[-1]:g} m")
+    k, t, h = _element_at(nodes, min(height, nodes[-1]))
+    sh = _shape(np.array([t]), h)[0][0]
+    row = np.zeros(len(beam.dof_names))
+    lower, upper = n + 1 - k, n - k  # nodes tip = 1 … base = n + 1
+    for node, (a, b) in ((lower, sh[:2]), (upper, sh[2:])):
+        if node <= n:  # the base node is clamped
+            row[2 * (node - 1)] += a
+            row[2 * (node - 1) + 1] += b
+    return row
+
+
 def _check_dampers(dampers: tuple[MassDamper, ...], length: float) -> None:
     names = [d.name for d in dampers]
     for d in dampers:
