@@ -210,7 +210,7 @@ def _realisation_lines(dsum: dict[str, Any]) -> list[str]:
         L.append(f"The largest realisation error is {worst}'s, {_p(err[worst])}.")
     if spill:
         s = max(spill, key=spill.get)
-        L.append(f" The largest spillover goes to {s}, {spill[s]:.3g} of ‖G‖.")
+        L[-1] += f" The largest spillover goes to {s}, {spill[s]:.3g} of ‖G‖."
     return L
 
 
