@@ -32,3 +32,34 @@ def example_config():
 @pytest.fixture(scope="session")
 def example_model(example_config):
     return segment_model(example_config)
+
+
+SHARED_BEM6 = ["hydrodynamics.source=bem", "hydrodynamics.bem_panel_size=6.0",
+               "hydrodynamics.bem_frequencies=[0.1, 2.0, 39]"]
+"""The Table 5.1 hull at 6 m panels over site.toml's and whole_spectrum.toml's grid: the BEM that
+the sweep and whole-sea fixtures both solve."""
+
+
+@pytest.fixture(scope="session")
+def bem6_cache(tmp_path_factory):
+    """One BEM cache of :data:`SHARED_BEM6` for the whole run, shared by the xdist workers: the first
+    fixture that needs it solves it under a file lock, the others wait for it and read it (the cache
+    checks its own key, so a reader never gets another problem's coefficients)."""
+    import fcntl
+    import logging
+
+    logging.getLogger("capytaine").setLevel(logging.ERROR)  # its mesh-resolution advice per frequency
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base  # the run's own folder
+    cache = root / "bem6_shared"
+    cache.mkdir(exist_ok=True)
+    with open(root / "bem6_shared.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            from semisub.pipeline import build_hydrodynamics
+
+            cfg = load_config(EXAMPLE, SHARED_BEM6 + [f'hydrodynamics.bem_cache_dir="{cache}"'])
+            build_hydrodynamics(cfg.hydrodynamics, cfg.platform)  # solved once, then read from the cache
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    return cache

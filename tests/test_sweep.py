@@ -105,9 +105,9 @@ def _cli(out: Path, cache: Path, *extra: str, figure_log: Path | None = None) ->
 
 
 @pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory):
+def uninterrupted(tmp_path_factory, bem6_cache):
     pytest.importorskip("capytaine")
-    cache = tmp_path_factory.mktemp("bem_sweep")
+    cache = bem6_cache  # the 6 m BEM the whole-sea fixture shares
     out = tmp_path_factory.mktemp("sweep") / "whole"
     proc = _cli(out, cache, "sweep.workers=1", figure_log=out.parent / "figures.log")
     _, err = proc.communicate(timeout=900)

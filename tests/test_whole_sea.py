@@ -205,10 +205,10 @@ COARSE = ["hydrodynamics.bem_panel_size=6.0", "evaluation.truth_components=45",
 
 
 @pytest.fixture(scope="module")
-def whole_sea(tmp_path_factory):
+def whole_sea(tmp_path_factory, bem6_cache):
     pytest.importorskip("capytaine")
     out = tmp_path_factory.mktemp("ws") / "out"
-    cache = tmp_path_factory.mktemp("bem6ws")
+    cache = bem6_cache  # the 6 m BEM the sweep's fixture shares
     args = [a for kv in COARSE + [f'hydrodynamics.bem_cache_dir="{cache}"'] for a in ("--set", kv)]
     proc = subprocess.run(checked_cli(out.parent / "figures.log") + ["evaluate", str(WHOLE), "--out", str(out), *args],
                           capture_output=True, text=True, cwd=ROOT)
