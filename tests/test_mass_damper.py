@@ -190,6 +190,10 @@ def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
     table = report.split("## Mass damper d1", 1)[1].split("\n## ", 1)[0]
     over = [s for s in ds.strategy.values if float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) > 0.05]
     assert ("beyond the ±0.05 m stroke" in table) == bool(over)
+    # the passive damper alone against the plant without it, from the two RMS in the dataset
+    a = float(ds["rms"].sel(strategy="uncontrolled", quantity="q1"))
+    b = float(ds["rms_without_dampers"].sel(quantity="q1"))
+    assert f"q1 (beam tip) {100 * (a / b - 1):+.1f} %".replace("-", "−") in table
 
 
 def test_den_hartog_on_the_coupled_model_and_its_equal_peaks():
@@ -248,3 +252,20 @@ def test_the_attachment_row_is_the_dampers_own_kinematics():
         md = 2.0
         b = assemble_beam(5, L, EI, RHO, 0.0, dampers=(MassDamper(md, z, 100.0),))
         assert np.allclose((b.coupling[0, :10] - base.coupling[0]) / md, attachment_row(base, z), atol=1e-12), z
+
+
+def test_the_plant_without_its_dampers_is_the_plant_never_given_them():
+    """Plant.without_dampers: the same platform and hydrodynamics object, the beam of a configuration
+    without dampers (matrix for matrix), and the truth plant's uncontrolled RMS of that configuration."""
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+
+    from .test_experiment import SITE, TINY
+
+    damped = Plant(load_config(SITE, TINY + ["superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37}]"]))
+    bare, plain = damped.without_dampers(), Plant(load_config(SITE, TINY))
+    assert bare.platform is damped.platform and bare.hydro is damped.hydro
+    assert np.array_equal(bare.beam.mass, plain.beam.mass) and bare.beam.dof_names == plain.beam.dof_names
+    a, b = Experiment(bare), Experiment(plain)
+    sa, sb = a.statistics(a.sea_state(), None), b.statistics(b.sea_state(), None)
+    assert np.allclose(sa.std(), sb.std(), rtol=1e-10)

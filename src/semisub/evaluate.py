@@ -314,6 +314,9 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, fd)
+    if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
+        bare = Experiment(exp.plant.without_dampers())
+        metrics["without_dampers"] = frequency_record(bare, bare.statistics(bare.sea_state(), None), record)
     metrics["least_stable_frequency"] = worst
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
@@ -559,6 +562,14 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
             ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
             "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
     dampers = metrics.get("mass_dampers") or {}
+    bare = metrics.get("without_dampers")
+    if bare is not None:
+        data["rms_without_dampers"] = (("quantity",), [_nan(bare["performance"].get(q)) for q in quantities], q_units,
+                                       "exact RMS of the plant without its mass dampers, uncontrolled")
+        if "tower_base_moment" in bare:
+            data["tower_base_moment_rms_without_dampers"] = ((), _nan(bare["tower_base_moment"]), "N·m",
+                                                             "RMS tower-base bending moment without the mass dampers, "
+                                                             "uncontrolled")
     if dampers:
         dn = list(dampers)
         for var, unit, ln in (("stroke_rms", "m", "RMS stroke of each mass damper (frequency domain)"),

@@ -88,6 +88,18 @@ class Plant:
         """This plant in the sea ``sea`` (the platform, superstructure and hydrodynamics shared)."""
         return Plant(self.cfg.model_copy(update={"sea": sea}), _shared=self)
 
+    def without_dampers(self) -> "Plant":
+        """This plant with its superstructure's mass dampers taken off (the platform and the
+        hydrodynamics shared): the reference a passive damper is judged against."""
+        cfg = self.cfg.model_copy(update={"superstructure": self.cfg.superstructure.model_copy(
+            update={"mass_dampers": ()})})
+        bare = Plant.__new__(Plant)
+        bare.cfg, bare.platform, bare.beam = cfg, self.platform, build_beam(cfg)
+        bare.spectrum, bare.partition = self.spectrum, self.partition
+        bare._shared, bare._hydro = self, self._hydro
+        bare._models, bare._settings = {}, None
+        return bare
+
     def sea_state(self, hs: float, tp: float, peak_enhancement: float) -> "Plant":
         """The plant in the JONSWAP sea state (Hs, Tp, γ) of a scatter diagram (standard convention)."""
         data: dict[str, Any] = self.cfg.sea.model_dump()

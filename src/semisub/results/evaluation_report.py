@@ -431,6 +431,23 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
     return L + [""]
 
 
+def _without_dampers_sentence(e: Evaluation) -> str:
+    """What the passive dampers alone do: the uncontrolled plant with them against the same plant
+    and sea without them (generated from the two sets of numbers)."""
+    ds, names = e.statistics, e.dof_names
+    parts = []
+    for q in ds.quantity.values:
+        a, b = float(ds["rms"].sel(strategy="uncontrolled", quantity=q)), float(ds["rms_without_dampers"].sel(quantity=q))
+        if np.isfinite(a) and np.isfinite(b) and b > 0:
+            parts.append(f"{quantity_label(str(q), names)[0]} {100 * (a / b - 1):+.1f} %".replace("-", "−"))
+    if "tower_base_moment_rms_without_dampers" in ds:
+        a, b = float(ds["tower_base_moment_rms"].sel(strategy="uncontrolled")), float(ds["tower_base_moment_rms_without_dampers"])
+        if np.isfinite(a) and b > 0:
+            parts.append(f"tower-base bending moment {100 * (a / b - 1):+.1f} %".replace("-", "−"))
+    return ("The passive damper(s) alone, uncontrolled against the same plant and sea without them (RMS, "
+            "frequency domain): " + ", ".join(parts) + ".")
+
+
 def _damper_table(e: Evaluation) -> list[str]:
     """Each mass damper's stroke and force under every strategy, against its limit (3 hours)."""
     ds = e.statistics
@@ -450,6 +467,8 @@ def _damper_table(e: Evaluation) -> list[str]:
             p = float(r["stroke_exceedance_3h"])
             L.append(f"| {LABELS[str(s)]} | {_u(float(r['stroke_rms']))} | {_u(float(r['stroke_maximum_3h']))} | "
                      + ("—" if not lim else _u(p, ".3g")) + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
+        if "rms_without_dampers" in ds:
+            L.append("\n" + _without_dampers_sentence(e))
         worst = {str(s): float(ds["stroke_maximum_3h"].sel(strategy=s, damper=d)) for s in ds.strategy.values}
         worst = {k: v for k, v in worst.items() if np.isfinite(v)}
         if lim and worst:
