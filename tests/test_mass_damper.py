@@ -190,6 +190,17 @@ def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
     table = report.split("## Mass damper d1", 1)[1].split("\n## ", 1)[0]
     over = [s for s in ds.strategy.values if float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) > 0.05]
     assert ("beyond the ±0.05 m stroke" in table) == bool(over)
+    # the sweep's case of the same sea state reports the same stroke (one experiment)
+    import json
+
+    from semisub.sweep import run_case
+
+    case = run_case(json.dumps(cfg.model_dump(mode="json"), sort_keys=True),
+                    dict(hs=3.0, tp=9.0, strategy="whole_sea", seed=1, time_domain=False))
+    fd = e.metrics["strategies"]["whole_sea"]["frequency_domain"]
+    if fd["rms"]["d1"] is not None:
+        assert case["rms"]["stroke_d1"] == pytest.approx(fd["rms"]["d1"], rel=1e-9)
+        assert case["rms"]["force_d1"] == pytest.approx(fd["force_rms"]["d1"], rel=1e-9)
     # the passive damper alone against the plant without it, from the two RMS in the dataset
     a = float(ds["rms"].sel(strategy="uncontrolled", quantity="q1"))
     b = float(ds["rms_without_dampers"].sel(quantity="q1"))

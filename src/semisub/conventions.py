@@ -59,10 +59,12 @@ def velocity_unit(name: str) -> str:
 
 def quantity_unit(q: str) -> str:
     """Unit of a response quantity: a DOF (``pitch``), its velocity (``q1_velocity``), its
-    wave-frequency part (``surge_wave_frequency``), an actuator force (``force_pitch``) or the
-    tower-base bending moment (``base_moment``)."""
+    wave-frequency part (``surge_wave_frequency``), an actuator force (``force_pitch``), a mass
+    damper's stroke (``stroke_d1``) or the tower-base bending moment (``base_moment``)."""
     if q == "base_moment":
         return "N·m"
+    if q.startswith("stroke_"):
+        return "m"
     if q.startswith("force_"):
         return force_unit(q[len("force_"):])
     if q.endswith("_velocity"):

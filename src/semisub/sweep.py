@@ -154,11 +154,16 @@ def _experiment(cfg_json: str):
 
 def sweep_rows(exp) -> dict[str, NDArray]:
     """The sweep's quantities as rows over ``[truth state; force]``: the performance responses, the
-    tower-base moment and each rigid DOF's control force."""
+    tower-base moment, each rigid DOF's control force, and each mass damper's stroke and the force
+    between its mass and the structure."""
     rows = {q: exp.row(r) for q, r in exp.performance}
     rows["base_moment"] = exp.base_row
     for j in range(exp.n_rigid):
         rows[f"force_{exp.names[j]}"] = exp.row(exp.nx + j)
+    for d in exp.plant.beam.dampers:
+        k = exp.names.index(d.name)
+        rows[f"stroke_{d.name}"] = exp.row(exp.n + k)  # the displacement rows follow the velocities
+        rows[f"force_{d.name}"] = exp.row(exp.nx + k)
     return rows
 
 

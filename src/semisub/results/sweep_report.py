@@ -23,6 +23,8 @@ def quantity_label(q: str) -> str:
         return LONG[q]
     if q.startswith("force_"):
         return f"actuator force on {q[len('force_'):]}"
+    if q.startswith("stroke_"):
+        return f"stroke of mass damper {q[len('stroke_'):]}"
     if q.endswith("_velocity"):
         return f"{q[: -len('_velocity')]} velocity"
     return q
