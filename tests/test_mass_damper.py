@@ -280,3 +280,58 @@ def test_the_plant_without_its_dampers_is_the_plant_never_given_them():
     a, b = Experiment(bare), Experiment(plain)
     sa, sb = a.statistics(a.sea_state(), None), b.statistics(b.sea_state(), None)
     assert np.allclose(sa.std(), sb.std(), rtol=1e-10)
+
+
+def test_equal_stroke_matches_each_strategys_stroke_to_the_passive_dampers(tmp_path):
+    """evaluate's equal-stroke comparison: every strategy reached has, at its matched effort, the
+    passive damper's RMS stroke (recomputed from its controller at that effort, independently of
+    the matching); the report's sentence carries the table's numbers."""
+    from semisub.evaluate import evaluate
+    from semisub.experiment import Experiment, controller_builder
+    from semisub.plant import Plant
+    from semisub.results.evaluation_report import render_evaluation_report
+
+    from .test_experiment import SITE, TINY
+
+    cfg = load_config(SITE, TINY + ['superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37, damping_ratio = 0.08}]',
+                                    'control.actuators=["d1"]', 'control.modes=[{mode = "elastic 1", weight = 10.0}]',
+                                    'observer.targets=[{mode = "elastic 1", added_damping_ratio = 0.1}]',
+                                    'evaluation.segment_overrides=[]'])
+    e = evaluate(cfg)
+    ds = e.statistics
+    target = float(ds.attrs["equal_stroke_rms"])
+    assert target > 0 and ds.attrs["equal_stroke_damper"] == "d1"
+    exp = Experiment(Plant(cfg))
+    state = exp.sea_state()
+    k = exp.n + exp.names.index("d1")
+    reached = 0
+    for s in ds.strategy.values:
+        sc = float(ds["equal_stroke_scale"].sel(strategy=s))
+        if s == "uncontrolled" or not np.isfinite(sc):
+            continue
+        st = exp.statistics(state, controller_builder(exp, state, str(s))(sc))
+        assert float(st.std()[k]) == pytest.approx(target, rel=2e-3), s
+        reached += 1
+    assert reached >= 1
+    report = render_evaluation_report(e)
+    assert "At the passive damper's RMS stroke" in report
+
+
+def test_a_controlled_mode_without_an_observer_gain_is_said(caplog):
+    """A controlled mode with no observer target has no measurement gain: on the truth plant, with
+    no wave-force estimate, its estimate and control stay zero. The design says so on the log."""
+    import logging
+
+    from semisub.design import design_segment
+    from semisub.pipeline import segment_model
+
+    sets = ['control.modes=[{mode = "elastic 1", weight = 10.0}]', "observer.targets=[]"]
+    with caplog.at_level(logging.WARNING, logger="semisub.design"):
+        d = design_segment(segment_model(load_config(EXAMPLE, sets)))
+    assert any("elastic 1 is controlled but has no measurement gain" in r.getMessage() for r in caplog.records)
+    m = d.model.basis.find("elastic 1")
+    assert not np.any(d.observer.mu[m.columns.start : m.columns.stop])
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="semisub.design"):
+        design_segment(segment_model(load_config(EXAMPLE)))
+    assert not [r for r in caplog.records if "measurement gain" in r.getMessage()]

@@ -8,6 +8,7 @@ design is the same bit for bit whichever way it is asked for.
 
 from __future__ import annotations
 
+import logging
 import re
 from dataclasses import dataclass
 
@@ -270,8 +271,6 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
 
     st = model.settings
     if not st.control.requests:
-        import logging
-
         logging.getLogger(__name__).warning(
             "control.modes is empty: no mode is controlled, so the controlled response equals the uncontrolled "
             "one; list the modes to control (see `semisub modes`)")
@@ -299,5 +298,15 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
     with keyed(sensor="observer.sensors: sensor", sensors="observer.sensors"):
         obs = design_observer(model.basis, model.eom.dof_names, sensors, observed, g_model,
                               imsc.modal_applied_gain, targets=targets, options=options)
+    blind = [d.mode.label for d in imsc.modes
+             if not np.any(obs.mu[d.mode.columns.start : d.mode.columns.stop])]
+    if blind:
+        logging.getLogger(__name__).warning(
+            "observer: %s %s controlled but %s no measurement gain (no observer.targets entry): %s "
+            "estimate follows the model and the wave-force estimate only, so where none is given "
+            "(evaluate's and sweep's truth plant) %s control is zero; give %s observer target",
+            ", ".join(blind), "is" if len(blind) == 1 else "are", "has" if len(blind) == 1 else "have",
+            "its" if len(blind) == 1 else "their", "its" if len(blind) == 1 else "their",
+            "it an" if len(blind) == 1 else "them")
     return SegmentDesign(model, imsc, obs, np.asarray(noise_rms, float))
 

@@ -234,32 +234,61 @@ def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
     dof = exp.effort_dof
     effort = single_segment_force(exp, state)
     out: dict[str, Any] = {"dof": dof, "force_rms": effort, "reference": "single_segment", "strategies": {}}
-    if effort is None:  # the reference is unstable on the truth plant: there is no effort to match
+    if not effort:  # the reference is unstable on the truth plant (or spends nothing): nothing to match
+        out["force_rms"] = None
         return out
-    index = exp.nx + exp.names.index(dof)
+    out["strategies"] = _matched(exp, state, names, exp.nx + exp.names.index(dof), effort, curves, defaults, fd,
+                                 lambda f: f["force_rms"][dof], same=("single_segment",))
+    return out
+
+
+def _equal_stroke(exp: Experiment, state: SeaState, names: tuple[str, ...], curves: dict,
+                  defaults: dict[str, float], fd: dict) -> dict[str, Any] | None:
+    """Each controlled strategy with the effort at which the first mass damper's RMS stroke is the
+    passive damper's (the uncontrolled plant's): what active control buys over the passive damper
+    at the same stroke (issue 24).  None without a damper."""
+    dampers = exp.plant.beam.dampers
+    if not dampers:
+        return None
+    d = dampers[0].name
+    stroke = fd["uncontrolled"]["rms"][d]
+    out: dict[str, Any] = {"damper": d, "stroke_rms": stroke, "reference": "uncontrolled", "strategies": {}}
+    if stroke:
+        out["strategies"] = _matched(exp, state, names, exp.n + exp.names.index(d), stroke, curves, defaults, fd,
+                                     lambda f: f["rms"][d])
+    return out
+
+
+def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: int, target: float, curves: dict,
+             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = ()) -> dict[str, Any]:
+    """Each controlled strategy at the effort scale where entry ``index`` of ``[truth state; force]``
+    has the RMS ``target`` (:func:`match_effort`; its default effort where it already has it, within
+    0.1 %): responses, forces, power, tower-base moment and the distance above the H2 bound's."""
+    found_at: dict[str, Any] = {}
     for name in names:
         if name == "uncontrolled":
             continue
         fdn = fd[name]
-        if name == "single_segment" or (fdn["force_rms"][dof] is not None and
-                                        abs(fdn["force_rms"][dof] / effort - 1) < 1e-3):
+        now = current(fdn)
+        if name in same or (now is not None and abs(now / target - 1) < 1e-3):
             found = (defaults[name], fdn)
         else:
             build = controller_builder(exp, state, name)
-            hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, effort,
+            hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, target,
                                curves.get(name, {}).get("effort_scale"))
             found = None if hit is None else (hit[0], frequency_record(exp, hit[1]))
-        out["strategies"][name] = None if found is None else {
+        found_at[name] = None if found is None else {
             "effort_scale": found[0], "performance": found[1]["performance"],
             "force_rms": found[1]["force_rms"], "power_mean": found[1]["power_mean"],
-            "stability_margin": found[1]["stability_margin"]}
-    bound = out["strategies"].get("h2")
-    for rec in out["strategies"].values():
+            "stability_margin": found[1]["stability_margin"],
+            "tower_base_moment": found[1].get("tower_base_moment")}
+    bound = found_at.get("h2")
+    for rec in found_at.values():
         if rec is not None:
             rec["above_bound"] = {q: (v / bound["performance"][q] - 1 if bound and v is not None
                                       and bound["performance"][q] else None)
                                   for q, v in rec["performance"].items()}
-    return out
+    return found_at
 
 
 def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
@@ -311,6 +340,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                            for k in EVALUATED if k != "uncontrolled"}
     say("equal effort")
     metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
+    metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, fd)
@@ -562,6 +592,27 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
             ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
             "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
     dampers = metrics.get("mass_dampers") or {}
+    es = metrics.get("equal_stroke")
+    if es is not None:
+        ess = es["strategies"]
+
+        def at_stroke(s: str, pick) -> float:
+            r = ess.get(s)
+            return np.nan if r is None else _nan(pick(r))
+
+        data["equal_stroke_scale"] = (("strategy",), [at_stroke(s, lambda r: r["effort_scale"]) for s in strategies],
+                                      "1", f"effort scalar at which the strategy's RMS stroke of {es['damper']} is the "
+                                           "passive damper's (NaN: not reached by a stable loop)")
+        data["equal_stroke_rms"] = (("strategy", "quantity"), [[at_stroke(s, lambda r, q=q: r["performance"][q])
+                                                                for q in quantities] for s in strategies], q_units,
+                                    "RMS at the passive damper's stroke (frequency domain)")
+        data["equal_stroke_tower_base_moment_rms"] = (
+            ("strategy",), [at_stroke(s, lambda r: r["tower_base_moment"]) for s in strategies], "N·m",
+            "RMS tower-base bending moment at the passive damper's stroke")
+        data["equal_stroke_force_rms"] = (("strategy", "dof"), [[at_stroke(s, lambda r, d=d: r["force_rms"][d])
+                                                                 for d in names_] for s in strategies],
+                                          units_by_dof(force_unit, names_), "RMS control force at the passive "
+                                                                            "damper's stroke")
     bare = metrics.get("without_dampers")
     if bare is not None:
         data["rms_without_dampers"] = (("quantity",), [_nan(bare["performance"].get(q)) for q in quantities], q_units,
@@ -591,6 +642,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
     ds["effort_point"].attrs.update(units="1", long_name="point of the effort sweep")
     if dampers:
         ds["damper"].attrs.update(units="1", long_name="mass damper (its stroke's DOF)")
+        if es is not None:
+            ds.attrs.update(equal_stroke_damper=es["damper"], equal_stroke_rms=_nan(es["stroke_rms"]))
         ds["stroke_limit"] = ("damper", np.array([_nan(dampers[d]["stroke_limit"]) for d in dampers], float),
                               {"units": "m", "long_name": "the damper's stroke limit, ± (NaN: none given)"})
     ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],

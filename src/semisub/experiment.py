@@ -478,7 +478,11 @@ class Experiment:
                                             "q1" if "q1" in self.names else None)
         self.base_row = tower_base_row(plant.beam, self.n, self.n_rigid, self.nx)
         rigid = self.names[: self.n_rigid]
-        self.effort_dof = "pitch" if "pitch" in rigid else rigid[-1]
+        # the DOF whose RMS force the strategies are compared at: the pitch moment, or with named
+        # actuators the pitch among them, else the first (an active mass damper: its stroke's force)
+        acts = tuple(plant.cfg.control.actuators)
+        self.effort_dof = (("pitch" if "pitch" in acts else acts[0]) if acts else
+                           "pitch" if "pitch" in rigid else rigid[-1])
         self._states: dict[str, SeaState] = {}
 
     @property

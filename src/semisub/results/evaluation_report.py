@@ -431,6 +431,11 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
     return L + [""]
 
 
+def _signed(change: float) -> str:
+    """A relative change as a signed percentage, with a true minus sign (``−3.2 %``, ``+1.0 %``)."""
+    return f"{100 * change:+.1f} %".replace("-", "−")
+
+
 def _without_dampers_sentence(e: Evaluation) -> str:
     """What the passive dampers alone do: the uncontrolled plant with them against the same plant
     and sea without them (generated from the two sets of numbers)."""
@@ -439,13 +444,50 @@ def _without_dampers_sentence(e: Evaluation) -> str:
     for q in ds.quantity.values:
         a, b = float(ds["rms"].sel(strategy="uncontrolled", quantity=q)), float(ds["rms_without_dampers"].sel(quantity=q))
         if np.isfinite(a) and np.isfinite(b) and b > 0:
-            parts.append(f"{quantity_label(str(q), names)[0]} {100 * (a / b - 1):+.1f} %".replace("-", "−"))
+            parts.append(f"{quantity_label(str(q), names)[0]} {_signed(a / b - 1)}")
     if "tower_base_moment_rms_without_dampers" in ds:
         a, b = float(ds["tower_base_moment_rms"].sel(strategy="uncontrolled")), float(ds["tower_base_moment_rms_without_dampers"])
         if np.isfinite(a) and b > 0:
-            parts.append(f"tower-base bending moment {100 * (a / b - 1):+.1f} %".replace("-", "−"))
+            parts.append(f"tower-base bending moment {_signed(a / b - 1)}")
     return ("The passive damper(s) alone, uncontrolled against the same plant and sea without them (RMS, "
             "frequency domain): " + ", ".join(parts) + ".")
+
+
+def _equal_stroke_lines(e: Evaluation) -> list[str]:
+    """Every controlled strategy at the passive damper's RMS stroke: what active control buys over
+    the passive damper at the same stroke (a sentence generated from the table's numbers)."""
+    ds, names = e.statistics, e.dof_names
+    d, stroke = ds.attrs["equal_stroke_damper"], float(ds.attrs["equal_stroke_rms"])
+    tower = "tower_base_moment_rms" in ds
+    base = float(ds["tower_base_moment_rms"].sel(strategy="uncontrolled")) if tower else np.nan
+    L = [f"\nAt the passive damper's RMS stroke ({stroke:.4g} m on {d}; each strategy's effort scaled to it):\n",
+         "| strategy | effort scale | " + ("RMS tower-base moment [N·m] (change) | " if tower else "")
+         + " | ".join(f"RMS {quantity_label(str(q), names)[0]}" for q in ds.quantity.values) + f" | RMS force on {d} [N] |",
+         "|---|---|" + ("---|" if tower else "") + "---|" * (len(ds.quantity) + 1)]
+    best = None
+    for s in ds.strategy.values:
+        if s == "uncontrolled":
+            continue
+        r = ds.sel(strategy=s)
+        sc = float(r["equal_stroke_scale"])
+        if not np.isfinite(sc):
+            L.append(f"| {LABELS[str(s)]} | not reached by a stable loop |" + " |" * (len(ds.quantity) + 1 + int(tower)))
+            continue
+        m = float(r["equal_stroke_tower_base_moment_rms"]) if tower else np.nan
+        cells = [LABELS[str(s)], f"{sc:.4g}"]
+        if tower:
+            cells.append(f"{m:.4g} ({_signed(m / base - 1)})")
+            if best is None or m < best[1]:
+                best = (str(s), m)
+        cells += [f"{float(r['equal_stroke_rms'].sel(quantity=q)):.4g}" for q in ds.quantity.values]
+        cells.append(f"{float(r['equal_stroke_force_rms'].sel(dof=d)):.3g}")
+        L.append("| " + " | ".join(cells) + " |")
+    if best is not None and "tower_base_moment_rms_without_dampers" in ds:
+        bare = float(ds["tower_base_moment_rms_without_dampers"])
+        L.append(f"\nAt that stroke the lowest RMS tower-base moment is {LABELS[best[0]]}'s, "
+                 f"{_signed(best[1] / bare - 1)} against the plant without the damper; the passive damper gives "
+                 f"{_signed(base / bare - 1)}.")
+    return L
 
 
 def _damper_table(e: Evaluation) -> list[str]:
@@ -469,6 +511,8 @@ def _damper_table(e: Evaluation) -> list[str]:
                      + ("—" if not lim else _u(p, ".3g")) + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
         if "rms_without_dampers" in ds:
             L.append("\n" + _without_dampers_sentence(e))
+        if "equal_stroke_scale" in ds and ds.attrs.get("equal_stroke_damper") == str(d):
+            L += _equal_stroke_lines(e)
         worst = {str(s): float(ds["stroke_maximum_3h"].sel(strategy=s, damper=d)) for s in ds.strategy.values}
         worst = {k: v for k, v in worst.items() if np.isfinite(v)}
         if lim and worst:
