@@ -508,7 +508,8 @@ def _damper_table(e: Evaluation) -> list[str]:
             r = ds.sel(strategy=s, damper=d)
             p = float(r["stroke_exceedance_3h"])
             L.append(f"| {LABELS[str(s)]} | {_u(float(r['stroke_rms']))} | {_u(float(r['stroke_maximum_3h']))} | "
-                     + ("—" if not lim else _u(p, ".3g")) + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
+                     + ("—" if not lim else "< 1e-9" if 0 <= p < 1e-9 else _u(p, ".3g"))
+                     + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
         if "rms_without_dampers" in ds:
             L.append("\n" + _without_dampers_sentence(e))
         if "equal_stroke_scale" in ds and ds.attrs.get("equal_stroke_damper") == str(d):
