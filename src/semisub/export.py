@@ -173,7 +173,8 @@ class Export:
         loop = self.closed_loop() if loop is None else loop
         dt = loop.dt if loop.dt not in (None, 0, True) else None
         ev = np.linalg.eigvals(np.asarray(loop.A))
-        k = 2 * len(self.attrs.get("unmoored", ()))
+        unmoored = self.unmoored
+        k = 2 * len(unmoored)
         at_rest = np.abs(ev - 1) if dt else np.abs(ev)
         integrators = [i for i in np.argsort(at_rest)[:k] if at_rest[i] < TOL]
         rest = np.delete(ev, integrators)
@@ -181,7 +182,12 @@ class Export:
         margin = -float(np.max(rate)) if rest.size else np.inf
         neutral = int(np.count_nonzero(np.abs(rate * (dt or 1.0)) < TOL))
         return LoopStability(margin > -TOL / (dt or 1.0), margin > 0 and neutral == 0, margin, len(integrators),
-                             neutral, tuple(self.attrs.get("unmoored", ())))
+                             neutral, unmoored)
+
+    @property
+    def unmoored(self) -> tuple[str, ...]:
+        """The DOFs nothing restores (``attrs["unmoored"]``, comma-separated)."""
+        return tuple(x for x in str(self.attrs.get("unmoored", "")).split(",") if x)
 
 
 def _plant(design: SegmentDesign) -> NamedSystem:
@@ -320,7 +326,7 @@ def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", t
     return Export(plant, pd, ctrl, _controller_continuous(design), _gains(design), ref, float(dt),
                   radiation_bemio(truth) if truth is not None else None,
                   {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator,
-                   "unmoored": list(_unmoored(design))})
+                   "unmoored": ",".join(_unmoored(design))})  # a string: NetCDF and MATLAB attributes
 
 
 def _unmoored(design: SegmentDesign) -> tuple[str, ...]:
