@@ -18,8 +18,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def bench_env(tmp_path_factory):
-    env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path_factory.mktemp("bench_cache")))  # one BEM cache, not the user's
-    return env
+    fresh = tmp_path_factory.mktemp("bench_cache")  # semisub's BEM cache: one of its own, not the user's
+    # Capytaine keeps its Green-function tables (8 MB, about 40 s to compute) under the same root:
+    # the benchmarks share the user's, so that only the first use on a machine pays for them
+    real = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "capytaine"
+    real.mkdir(parents=True, exist_ok=True)
+    (fresh / "capytaine").symlink_to(real, target_is_directory=True)
+    return dict(os.environ, XDG_CACHE_HOME=str(fresh))
 
 
 def _bench(env, script: str, *args: str) -> str:
