@@ -335,3 +335,51 @@ def test_a_controlled_mode_without_an_observer_gain_is_said(caplog):
     with caplog.at_level(logging.WARNING, logger="semisub.design"):
         design_segment(segment_model(load_config(EXAMPLE)))
     assert not [r for r in caplog.records if "measurement gain" in r.getMessage()]
+
+
+SOFT = ["superstructure.youngs_modulus=7.6e9", "superstructure.damping_ratio=0.01",
+        "evaluation.truth_frequency_range=[0.15, 1.9]", "evaluation.truth_components=60"]
+"""Chapter 5 with its beam softened until the first mode (0.50 rad/s) lies in the wave band, and
+1 % structural damping (an undamped beam has no steady state on the truth plant); on the shared
+6 m BEM (the fitted curves of Section 5.1 are not causal, so their Cummins plant is not theirs:
+26 % apart here, where the BEM's agree to 0.1 %)."""
+
+
+@pytest.fixture(scope="module")
+def soft(bem6_cache):
+    from .conftest import SHARED_BEM6
+
+    return load_config(EXAMPLE, SOFT + SHARED_BEM6 + [f'hydrodynamics.bem_cache_dir="{bem6_cache}"'])
+
+
+def test_the_base_moment_in_the_sea_is_the_truth_plants(soft):
+    """`tmd.base_moment_rms` (the hydrodynamics at each component's frequency, solved directly)
+    against the Cummins truth plant's exact steady state (radiation memory fitted by a state space),
+    the same sea: within 1 % (0.06 % here)."""
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+    from semisub.tmd import base_moment_rms
+
+    exp = Experiment(Plant(soft))
+    state = exp.sea_state()
+    assert base_moment_rms(soft) == pytest.approx(state.uncontrolled.rms(exp.base_row), rel=0.01)
+
+
+def test_the_optimised_damper_beats_den_hartog_and_a_grid_around_it(soft):
+    """On the softened Chapter 5 beam the damper matters (Den Hartog's halves the RMS tower-base
+    moment: 9,250 → 4,704 N·m, the optimum 4,644); the optimiser's point is no worse than Den Hartog's, off the search range's edges, and a
+    5 × 5 grid of ±3 % in frequency and ±20 % in damping around it finds nothing 0.1 % lower."""
+    from semisub.experiment import truth_sea
+    from semisub.plant import Plant
+    from semisub.structure.beam import MassDamper
+    from semisub.tmd import base_moment_rms, optimise_damper
+
+    cfg = soft
+    o = optimise_damper(cfg, 10.0)
+    assert o.rms_den_hartog < 0.6 * o.rms_without and o.rms <= o.rms_den_hartog and not o.at_bound
+    p = Plant(cfg)
+    w, a = truth_sea(cfg, p.hydro, p.spectrum, p.partition)
+    best = min(base_moment_rms(cfg, (MassDamper(10.0, L, 10.0 * (o.frequency * f) ** 2,
+                                                2 * o.damping_ratio * z * 10.0 * o.frequency * f),), w, a)
+               for f in np.linspace(0.97, 1.03, 5) for z in np.linspace(0.8, 1.2, 5))
+    assert best >= o.rms * (1 - 1e-3)

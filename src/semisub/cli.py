@@ -353,24 +353,45 @@ def tmd(
     height: Annotated[float | None, typer.Option("--height", help="[m] above the superstructure's base "
                                                                   "(default: its top).")] = None,
     mode: Annotated[str, typer.Option("--mode", help="The mode to tune it to (see `semisub modes`).")] = "elastic 1",
+    optimise: Annotated[bool, typer.Option("--optimise", help="Then optimise its frequency and damping for the RMS "
+                                                             "tower-base moment in the configured sea.",
+                                           metavar="")] = False,
     set_: SetOpt = None,
     json_: JsonOpt = False,
 ) -> None:
     """Den Hartog's tuned mass damper for one mode of the coupled model, as a configuration entry."""
-    from .tmd import tune_damper
+    from dataclasses import replace
+
+    from .tmd import optimise_damper, tune_damper
 
     cfg = _load(config, set_)
-    t = tune_damper(cfg, mass, height, mode)
+    o = optimise_damper(cfg, mass, height, mode) if optimise else None
+    t = o.tuning if o else tune_damper(cfg, mass, height, mode)
     z = cfg.superstructure.tower_length if height is None else height
     if json_:
-        _json({"mode": t.mode, "natural_frequency": t.natural_frequency, "modal_mass": t.modal_mass,
-               "mass_ratio": t.mass_ratio, "frequency": t.frequency, "damping_ratio": t.damping_ratio,
-               "stiffness": t.stiffness, "damping": t.damping, "mass": mass, "height": z})
+        data = {"mode": t.mode, "natural_frequency": t.natural_frequency, "modal_mass": t.modal_mass,
+                "mass_ratio": t.mass_ratio, "frequency": t.frequency, "damping_ratio": t.damping_ratio,
+                "stiffness": t.stiffness, "damping": t.damping, "mass": mass, "height": z}
+        if o:
+            data["optimum"] = {"frequency": o.frequency, "damping_ratio": o.damping_ratio,
+                               "base_moment_rms": o.rms, "base_moment_rms_den_hartog": o.rms_den_hartog,
+                               "base_moment_rms_without": o.rms_without, "evaluations": o.evaluations,
+                               "at_bound": list(o.at_bound)}
+        _json(data)
         return
     out.print(f"{t.mode}: {t.natural_frequency / TWO_PI:.5g} Hz, modal mass {t.modal_mass:.4g} kg at {z:g} m; "
               f"μ = {t.mass_ratio:.4g}")
     out.print(f"Den Hartog: tuned to {t.frequency / TWO_PI:.5g} Hz, damping ratio {t.damping_ratio:.4g} "
               f"(k = {t.stiffness:.4g} N/m, c = {t.damping:.4g} N·s/m)")
+    if o:
+        out.print(f"RMS tower-base moment in the sea: {o.rms_without:.4g} N·m without, {o.rms_den_hartog:.4g} with "
+                  f"Den Hartog's, {o.rms:.4g} at the optimum ({o.frequency / TWO_PI:.5g} Hz, ζ {o.damping_ratio:.4g}; "
+                  f"{o.evaluations} evaluations)")
+        if o.at_bound:
+            out.print(f"the optimum's {' and '.join(o.at_bound)} lie on the search range's edge: in this sea the "
+                      "damper helps most kept out of the way")
+        t = replace(t, frequency=o.frequency, damping_ratio=o.damping_ratio, stiffness=mass * o.frequency**2,
+                    damping=2 * o.damping_ratio * mass * o.frequency, mode=t.mode + ", optimised")
     out.print("")
     out.print(t.toml(mass, z), end="")
 

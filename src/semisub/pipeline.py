@@ -334,7 +334,7 @@ def mooring_matrix(value) -> tuple | None:
 
 
 @keyed(**BEAM_KEYS)
-def build_beam(cfg: Config) -> BeamModel:
+def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
     """The superstructure: the uniform beam of Section 5.2, or a tower from its section table, with
     the tip body and (optionally) the weight's geometric stiffness."""
     from .structure.beam import MassDamper, TipBody, TowerProfile, assemble_tower
@@ -342,8 +342,10 @@ def build_beam(cfg: Config) -> BeamModel:
     s = cfg.superstructure
     tip = TipBody(s.tip_mass, tuple(s.tip_offset), tuple(s.tip_inertia)) if s.tip_mass or any(s.tip_inertia) else None
     g = cfg.hydrodynamics.gravity if s.gravity else None
-    dampers = tuple(MassDamper(d.mass, s.tower_length if d.height is None else d.height, d.spring(), d.dashpot(),
-                               d.stroke_limit, name) for d, name in zip(s.mass_dampers, s.damper_names()))
+    if dampers is None:  # the configured ones (a tuning study gives its own)
+        dampers = tuple(MassDamper(d.mass, s.tower_length if d.height is None else d.height, d.spring(),
+                                   d.dashpot(), d.stroke_limit, name)
+                        for d, name in zip(s.mass_dampers, s.damper_names()))
     if not s.sections:
         return assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
                              s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g, dampers=dampers)

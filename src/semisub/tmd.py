@@ -99,3 +99,87 @@ def tune_damper(cfg: Config, mass: float, height: float | None = None, mode: str
     wn = float(np.sqrt(max(w2[k], 0.0)))
     wd, zeta = den_hartog(wn, modal_mass, mass)
     return Tuning(mode, wn, modal_mass, mass / modal_mass, wd, zeta, mass * wd**2, 2 * zeta * mass * wd)
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """The damper's spring and dashpot that minimise the RMS tower-base bending moment in the
+    configured sea (:func:`optimise_damper`), beside Den Hartog's start."""
+
+    tuning: Tuning
+    frequency: float
+    """√(k/m) [rad/s] at the optimum."""
+    damping_ratio: float
+    rms: float
+    """RMS tower-base bending moment there [N·m]."""
+    rms_den_hartog: float
+    rms_without: float
+    """Without the damper [N·m]."""
+    evaluations: int
+    at_bound: tuple[str, ...] = ()
+    """The parameters whose optimum lies on the search range's edge (:data:`BOUNDS`,
+    :data:`DAMPING_BOUNDS`): the objective wants the damper further off (e.g. locked)."""
+
+
+def base_moment_rms(cfg: Config, dampers: tuple = (), omegas=None, amps=None) -> float:
+    """RMS tower-base bending moment of the uncontrolled plant with ``dampers`` (``MassDamper``)
+    in the truth sea of ``evaluation`` (``truth_components`` over ``truth_frequency_range``),
+    exact in the frequency domain with the hydrodynamics at each component's frequency:
+    ``x(ω) = [K − ω²M(ω) + iωC(ω)]⁻¹ X(ω) a``, ``σ² = Σ ½ |b·q(ω)|²``."""
+    from .experiment import truth_sea
+
+    from .pipeline import build_beam
+
+    plant = Plant(cfg)
+    beam = plant.beam if not dampers else build_beam(cfg, dampers=dampers)
+    if omegas is None:
+        omegas, amps = truth_sea(cfg, plant.hydro, plant.spectrum, plant.partition)
+    total = 0.0
+    for w, a in zip(np.asarray(omegas, float), np.asarray(amps, float)):
+        eom = equations_of_motion(plant.platform, beam, plant.hydro, float(w))
+        lhs = eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping
+        x = np.linalg.solve(lhs, eom.excitation * a)
+        total += 0.5 * abs(beam.base_moment @ x[eom.n_rigid:]) ** 2
+    return float(np.sqrt(total))
+
+
+def optimise_damper(cfg: Config, mass: float, height: float | None = None, mode: str = "elastic 1",
+                    max_evaluations: int = 80) -> Optimum:
+    """Den Hartog's damper (:func:`tune_damper`), then its frequency and damping ratio optimised
+    (Nelder–Mead on log f and log ζ) for the RMS tower-base bending moment of the uncontrolled
+    plant in the configured truth sea (:func:`base_moment_rms`; issue 24)."""
+    from scipy import optimize
+
+    from .experiment import truth_sea
+    from .structure.beam import MassDamper
+
+    t = tune_damper(cfg, mass, height, mode)
+    plain = cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(update={"mass_dampers": ()})})
+    plant = Plant(plain)
+    z = plant.beam.length if height is None else float(height)
+    omegas, amps = truth_sea(plain, plant.hydro, plant.spectrum, plant.partition)
+    count = [0]
+
+    def rms(p) -> float:
+        w, zeta = float(np.exp(p[0])), float(np.exp(p[1]))
+        if zeta >= 1.0:
+            return np.inf
+        count[0] += 1
+        d = MassDamper(mass, z, mass * w**2, 2 * zeta * mass * w)
+        return base_moment_rms(plain, (d,), omegas, amps)
+
+    start = np.log([t.frequency, t.damping_ratio])
+    bounds = [(start[0] + np.log(BOUNDS[0]), start[0] + np.log(BOUNDS[1])), tuple(np.log(DAMPING_BOUNDS))]
+    res = optimize.minimize(rms, np.clip(start, *np.array(bounds).T), method="Nelder-Mead", bounds=bounds,
+                            options={"maxfev": max_evaluations, "xatol": 1e-3, "fatol": 1e-6})
+    w, zeta = np.exp(res.x)
+    edge = [name for name, x, (lo, hi) in zip(("frequency", "damping ratio"), res.x, bounds)
+            if min(x - lo, hi - x) < 1e-2]
+    return Optimum(t, float(w), float(zeta), float(res.fun), rms(start), base_moment_rms(plain, (), omegas, amps),
+                   count[0], tuple(edge))
+
+
+BOUNDS = (0.5, 2.0)
+"""The frequency search range, × Den Hartog's."""
+DAMPING_BOUNDS = (0.005, 0.5)
+"""The damping-ratio search range."""
