@@ -245,3 +245,20 @@ def test_the_cli_takes_an_array_entry_and_refuses_a_missing_one():
     bad = CliRunner().invoke(app, ["design", str(ROOT / "examples" / "chapter5.toml"),
                                    "--set", "control.modes[elastic 9].weight=40"])
     assert bad.exit_code == 2 and "Traceback" not in bad.output and "elastic 9" in bad.output
+
+
+@pytest.mark.parametrize("item, words", [
+    ("sea.segment=3\nsea.segment=9", "one override per --set"),
+    ('control.modes[pitch].mode="elastic 4"', "which --set cannot change"),
+    ("superstructure.sections[٢].z=3", "has no entries"),
+])
+def test_more_hostile_overrides_from_the_review(item, words):
+    with pytest.raises(ConfigError) as err:
+        load_config(ROOT / "examples" / "chapter5.toml", [item])
+    assert words in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("bad", ["control.modes[pitch].weight=5", [5], [None]])
+def test_overrides_from_python_must_be_a_list_of_strings(bad):
+    with pytest.raises(ConfigError, match="section.key=value"):
+        load_config(ROOT / "examples" / "chapter5.toml", bad)

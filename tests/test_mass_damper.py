@@ -383,3 +383,23 @@ def test_the_optimised_damper_beats_den_hartog_and_a_grid_around_it(soft):
                                                 2 * o.damping_ratio * z * 10.0 * o.frequency * f),), w, a)
                for f in np.linspace(0.97, 1.03, 5) for z in np.linspace(0.8, 1.2, 5))
     assert best >= o.rms * (1 - 1e-3)
+
+
+def test_a_passive_damper_stays_passive_under_the_default_actuators():
+    """control.actuators = [] means forces on every DOF, but not between a damper's mass and the
+    structure: its stroke gets no force unless named (the review found the stroke actuated)."""
+    from semisub.design import design_segment
+    from semisub.pipeline import segment_model
+
+    d = design_segment(segment_model(load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37}]"])))
+    assert "d1" not in d.imsc.actuator_dofs and len(d.imsc.actuator_dofs) == d.model.eom.n_dof - 1
+    assert not np.any(d.imsc.physical_gain[d.model.eom.dof_names.index("d1")])
+    active = design_segment(segment_model(load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37}]",
+                                                                'control.actuators=["surge", "pitch", "d1"]'])))
+    assert active.imsc.actuator_dofs == ("surge", "pitch", "d1")
+
+
+@pytest.mark.parametrize("name", ["d01", "d０", "d1000", "d²"])
+def test_damper_names_beyond_d1_to_d999_are_refused(name):
+    with pytest.raises(ConfigError, match="use d1, d2"):
+        load_config(EXAMPLE, [f'superstructure.mass_dampers=[{{mass = 5.0, frequency = 0.4, name = "{name}"}}]'])

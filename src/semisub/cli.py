@@ -19,7 +19,7 @@ from rich.table import Table
 
 from .fileio import check_output_folder
 from .config import Config, SuperstructureConfig, load_config
-from .errors import SemisubError, keyed
+from .errors import ConfigError, SemisubError, keyed
 
 app = typer.Typer(
     add_completion=False,
@@ -35,7 +35,7 @@ ConfigArg = Annotated[Path, typer.Argument(help="TOML configuration file.", show
 SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="Override a key: section.key=value, or one array entry: "
-                 "control.modes[pitch].weight=5 (repeatable)."),
+                 "control.modes\\[pitch].weight=5 (repeatable)."),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.", metavar="")]
 
@@ -349,8 +349,8 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
 @handles_errors
 def tmd(
     config: ConfigArg,
-    mass: Annotated[float, typer.Option("--mass", help="The damper's mass [kg].")],
-    height: Annotated[float | None, typer.Option("--height", help="[m] above the superstructure's base "
+    mass: Annotated[float, typer.Option("--mass", help="The damper's mass, kg.")],
+    height: Annotated[float | None, typer.Option("--height", help="Metres above the superstructure's base "
                                                                   "(default: its top).")] = None,
     mode: Annotated[str, typer.Option("--mode", help="The mode to tune it to (see `semisub modes`).")] = "elastic 1",
     optimise: Annotated[bool, typer.Option("--optimise", help="Then optimise its frequency and damping for the RMS "
@@ -365,15 +365,19 @@ def tmd(
     from .tmd import optimise_damper, tune_damper
 
     cfg = _load(config, set_)
-    o = optimise_damper(cfg, mass, height, mode) if optimise else None
+    try:
+        o = optimise_damper(cfg, mass, height, mode) if optimise else None
+    except ConfigError as exc:  # its sea is the evaluation's truth sea: say so
+        raise ConfigError(f"--optimise uses the evaluation's truth sea: {exc}") from None
     t = o.tuning if o else tune_damper(cfg, mass, height, mode)
     z = cfg.superstructure.tower_length if height is None else height
     if json_:
-        data = {"mode": t.mode, "natural_frequency": t.natural_frequency, "modal_mass": t.modal_mass,
-                "mass_ratio": t.mass_ratio, "frequency": t.frequency, "damping_ratio": t.damping_ratio,
+        # frequencies in Hz, as the configuration's `frequency` key means
+        data = {"mode": t.mode, "natural_frequency_hz": t.natural_frequency / TWO_PI, "modal_mass": t.modal_mass,
+                "mass_ratio": t.mass_ratio, "frequency_hz": t.frequency / TWO_PI, "damping_ratio": t.damping_ratio,
                 "stiffness": t.stiffness, "damping": t.damping, "mass": mass, "height": z}
         if o:
-            data["optimum"] = {"frequency": o.frequency, "damping_ratio": o.damping_ratio,
+            data["optimum"] = {"frequency_hz": o.frequency / TWO_PI, "damping_ratio": o.damping_ratio,
                                "base_moment_rms": o.rms, "base_moment_rms_den_hartog": o.rms_den_hartog,
                                "base_moment_rms_without": o.rms_without, "evaluations": o.evaluations,
                                "at_bound": list(o.at_bound)}

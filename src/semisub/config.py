@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 import tomllib
 from pathlib import Path
 from typing import Any, Literal
@@ -258,8 +259,8 @@ class MassDamperConfig(_Section):
     @field_validator("name")
     @classmethod
     def _name(cls, v: str | None) -> str | None:
-        if v is not None and not (v.startswith("d") and v[1:].isdigit() and int(v[1:]) >= 1):
-            raise ValueError(f"superstructure.mass_dampers.name = {v!r} is not allowed: use d1, d2, …")
+        if v is not None and not re.fullmatch(r"d[1-9][0-9]{0,2}", v):
+            raise ValueError(f"superstructure.mass_dampers.name = {v!r} is not allowed: use d1, d2, … d999")
         return v
 
     @model_validator(mode="after")
@@ -370,7 +371,8 @@ def _mode_label(v: str, key: str) -> str:
     if str(v) in RIGID_DOFS:
         return str(v)
     parts = str(v).split()
-    if len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not parts[1].isdigit() or int(parts[1]) < 1:
+    if (len(parts) != 2 or parts[0] not in ("rigid", "elastic") or not (parts[1].isascii() and parts[1].isdigit())
+            or int(parts[1]) < 1):
         raise ValueError(
             f"{key} = {v!r} is not allowed: use 'rigid N', 'elastic N' (N >= 1, see `semisub modes`) "
             f"or a rigid DOF ({', '.join(RIGID_DOFS)}) for the rigid mode it dominates"
@@ -820,7 +822,7 @@ def _entry(node: list, array: str, label: str, source: str, path: str) -> dict:
         if len(hits) > 1:
             raise ConfigError(f"{source} {path!r}: {len(hits)} entries of {array} have {key} = {label!r}")
         return hits[0]
-    if not label.isdigit() or not 1 <= int(label) <= len(entries):
+    if not (label.isascii() and label.isdigit()) or not 1 <= int(label) <= len(entries):
         raise ConfigError(f"{source} {path!r}: {array} entries are picked by position here, 1 … {len(entries)} "
                           f"(got {label!r})")
     return entries[int(label) - 1]
@@ -840,7 +842,13 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--
     ``evaluation.segment_overrides.set``).
     """
     data = copy.deepcopy(raw)
+    if isinstance(overrides, str):
+        raise ConfigError(f"{source}: give a list of 'section.key=value' strings, not one string ({overrides!r})")
     for item in overrides:
+        if not isinstance(item, str):
+            raise ConfigError(f"{source} {item!r} is not allowed: each override is a 'section.key=value' string")
+        if "\n" in item or "\r" in item:
+            raise ConfigError(f"{source} {item.splitlines()[0]!r}…: one override per --set (the value holds a line break)")
         if "=" not in item:
             raise ConfigError(f"{source} {item!r} is not allowed: use section.key=value")
         path, text = item.split("=", 1)
@@ -872,6 +880,10 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--
                     node.pop(other, None)
         if keys[-1][1] is not None:
             raise ConfigError(f"{source} {path!r}: name a key of the entry, e.g. {path}.weight=…")
+        picked = [".".join(k for k, _ in keys[:i + 1]) for i, (_, lab) in enumerate(keys) if lab is not None]
+        if picked and ENTRY_KEYS.get(picked[-1]) == keys[-1][0] and keys[-2][1] is not None:
+            raise ConfigError(f"{source} {path!r}: the entry is named by its {keys[-1][0]}, which --set cannot "
+                              f"change; give the whole {picked[-1]} array")
         node[keys[-1][0]] = _parse_value(text.strip())
     return data
 

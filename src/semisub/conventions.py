@@ -44,7 +44,7 @@ def dof_unit(name: str) -> str:
 def is_damper(name: str) -> bool:
     """A mass damper's stroke DOF (``d1``, ``d2``, …): its mass's fore-aft displacement relative
     to the structure [m]."""
-    return name.startswith("d") and name[1:].isdigit()
+    return name.startswith("d") and name[1:].isascii() and name[1:].isdigit()
 
 
 def force_unit(name: str) -> str:

@@ -219,6 +219,17 @@ def _kalman_noise(model: SegmentModel, noise_rms: NDArray | None, n_sensors: int
     return q_v.T @ w_phys @ q_v, v
 
 
+def actuators_of(model: SegmentModel) -> tuple[str, ...]:
+    """The actuated DOFs: ``control.actuators``, or with none named every DOF (Eq. 4.51's velocity
+    rows, ``()``), except that a mass damper stays passive unless its stroke is named: with dampers
+    on the model the default is every DOF but their strokes (fitted in least squares)."""
+    named = tuple(model.settings.control.actuators)
+    if named or not model.beam.dampers:
+        return named
+    strokes = {d.name for d in model.beam.dampers}
+    return tuple(d for d in model.eom.dof_names if d not in strokes)
+
+
 def design_gains(model: SegmentModel, scale: float = 1.0, *, checked: bool = False,
                  base: ImscDesign | None = None) -> ImscDesign:
     """The IMSC gains alone (Eqs. 4.28–4.52) for ``model``'s controlled modes.
@@ -244,7 +255,7 @@ def design_gains(model: SegmentModel, scale: float = 1.0, *, checked: bool = Fal
         requests = [ModeRequest.of(d.mode.label, weight=d.weight * scale) for d in base.modes]
     ss = model.state_space
     with keyed(**{"actuator DOF": "control.actuators: DOF"}):
-        return design_imsc(model.basis, ss.a, ss.cholesky, requests, st.control.actuators, model.eom.dof_names)
+        return design_imsc(model.basis, ss.a, ss.cholesky, requests, actuators_of(model), model.eom.dof_names)
 
 
 def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,

@@ -12,6 +12,7 @@ and dashpot on the truth plant for the RMS tower-base moment is the next step (i
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass
 
@@ -23,6 +24,10 @@ from .dynamics.eom import equations_of_motion
 from .errors import ModelError
 from .plant import Plant
 from .structure.beam import attachment_row
+
+LOG = logging.getLogger(__name__)
+MAX_MASS = 1e8
+"""[kg] The largest damper mass (the configuration's limit)."""
 
 
 @dataclass(frozen=True)
@@ -64,15 +69,23 @@ def tune_damper(cfg: Config, mass: float, height: float | None = None, mode: str
     -------
     Tuning
     """
-    if not math.isfinite(mass) or mass <= 0:
-        raise ModelError(f"mass = {mass!r} is not allowed: must be > 0 kg")
+    if not math.isfinite(mass) or not 0 < mass <= MAX_MASS:
+        raise ModelError(f"mass = {mass!r} is not allowed: a finite mass in (0, {MAX_MASS:g}] kg "
+                         "(superstructure.mass_dampers.mass)")
+    if cfg.superstructure.mass_dampers:
+        LOG.info("tuning on the model without its %d configured mass damper(s): the new damper replaces them",
+                 len(cfg.superstructure.mass_dampers))
     plain = cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(update={"mass_dampers": ()})})
     plant = Plant(plain)
     beam, platform = plant.beam, plant.platform
     z = beam.length if height is None else float(height)
     lo, hi = plant.hydro.frequency_range
     # the added mass at the mode's own frequency ω_n, as far as the hydrodynamic data reach
-    wn = abs(plant.model(plain.sea.segment).basis.find(mode).eigenvalue)
+    found = plant.model(plain.sea.segment).basis.find(mode)
+    if found.kind != "complex":
+        raise ModelError(f"mode {mode!r} ({found.label}) does not oscillate (a real eigenvalue, "
+                         f"{found.eigenvalue.real:.4g} 1/s): a tuned mass damper needs a mode with a natural frequency")
+    wn = abs(found.eigenvalue)
     omega = float(np.clip(wn, lo, hi))
     for _ in range(20):
         wn = abs(plant.model(plain.sea.segment, omega=omega).basis.find(mode).eigenvalue)
@@ -96,6 +109,11 @@ def tune_damper(cfg: Config, mass: float, height: float | None = None, mode: str
                          "damper there cannot be tuned to it")
     v = phi[:, k] / x
     modal_mass = float(v @ eom.mass @ v)
+    total = float(eom.structural_mass[0, 0]) if eom.structural_mass.size else float(np.trace(eom.mass))
+    if modal_mass > 1e3 * total:
+        raise ModelError(f"{mode} barely moves the point {z:g} m above the superstructure's base fore-aft (modal "
+                         f"mass there {modal_mass:.3g} kg, {modal_mass / total:.3g} × the whole structure's): a "
+                         "damper there cannot be tuned to it; place it higher")
     wn = float(np.sqrt(max(w2[k], 0.0)))
     wd, zeta = den_hartog(wn, modal_mass, mass)
     return Tuning(mode, wn, modal_mass, mass / modal_mass, wd, zeta, mass * wd**2, 2 * zeta * mass * wd)

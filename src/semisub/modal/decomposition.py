@@ -162,7 +162,7 @@ class ModalBasis:
         (``"pitch"``: the rigid mode that DOF dominates; of several, e.g. the zero and the
         decaying surge mode of an unmoored platform, the one with the largest |λ|)."""
         parts = label.split()
-        if len(parts) == 2 and parts[0] in ("rigid", "elastic") and parts[1].isdigit():
+        if len(parts) == 2 and parts[0] in ("rigid", "elastic") and parts[1].isascii() and parts[1].isdigit():
             return self.mode(parts[0], int(parts[1]))
         same = [m for m in self.modes if m.dominant_dof == label]
         if not same:
