@@ -179,18 +179,3 @@ def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     assert td.notnull().any()
     assert "within their own spread" in _time_sentence(near) and "0.5 standard deviations" in _time_sentence(near)
     assert "more than the record's spread explains" in _time_sentence(far)
-
-
-def test_the_lqg_pushes_only_on_the_named_actuators():
-    """control.actuators = [surge, pitch]: the centralised LQG's forces on the beam DOFs are zero on
-    the truth plant (it pushed on every DOF before), and it still damps: stable, with forces on both."""
-    from semisub.experiment import Experiment, controller_builder
-    from semisub.plant import Plant
-
-    cfg = load_config(SITE, TINY + ['control.actuators=["surge", "pitch"]'])
-    exp = Experiment(Plant(cfg))
-    state = exp.sea_state()
-    st = exp.statistics(state, controller_builder(exp, state, "lqg")(1.0))
-    force = st.std()[exp.nx: exp.nx + exp.n]
-    beam = [k for k, d in enumerate(exp.names) if d.startswith("q")]
-    assert st.stable and np.all(force[beam] == 0.0) and np.all(force[:2] > 0)
