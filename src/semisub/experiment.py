@@ -28,7 +28,7 @@ from scipy import linalg
 from .config import Config
 from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from .control.multisegment import BandFilter, design_filter_bank
-from .design import SegmentDesign, actuators_of, design_segment
+from .design import SegmentDesign, design_segment
 from .errors import ConfigError, DesignError, keyed
 from .dynamics.eom import unmoored_dofs
 from .observer import measurement_matrix
@@ -261,8 +261,8 @@ def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
 
 def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDArray, dt: float,
                    r_weight: float, force_variance: NDArray, period: float) -> DiscreteSystem:
-    """Centralised discrete LQG on the design model at Ω, with the same actuators as the IMSC
-    (``control.actuators``; by default every DOF's force but a mass damper's stroke) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
+    """Centralised discrete LQG on the design model at Ω, with the same actuators (every DOF's
+    force) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
     predictor Kalman filter with force noise on the platform DOFs (the waves' variance over one
     peak period) and the sensors' noise variance.  Designed in discrete time at T, so it is
     stable on its design model whatever its bandwidth.
@@ -291,11 +291,7 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
     # Effort weighted by the accelerations it causes, R = r M⁻¹: a newton on the 393 kg beam
     # costs what it does to the beam, not what it would do to the 1.1e8 kg platform.
     r = r_weight * linalg.inv(model.eom.mass) * dt
-    # the same actuators as the IMSC (design.actuators_of): forces on the others stay zero
-    acts = actuators_of(model) or model.eom.dof_names
-    sel = np.eye(n)[:, [model.eom.dof_names.index(d) for d in acts]]
-    r_a = sel.T @ r @ sel
-    k = sel @ lqr_gain(phi, bd @ sel, q, 0.5 * (r_a + r_a.T))
+    k = lqr_gain(phi, bd, q, 0.5 * (r + r.T))
     nr = model.eom.n_rigid
     w = np.zeros((n, n))
     w[:nr, :nr] = np.diag(np.maximum(force_variance[:nr], 1.0) * period / dt)
