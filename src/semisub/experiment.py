@@ -261,8 +261,10 @@ def _force_reference(truth: TruthPlant, wave_rms: NDArray) -> NDArray:
 
 def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDArray, dt: float,
                    r_weight: float, force_variance: NDArray, period: float) -> DiscreteSystem:
-    """Centralised discrete LQG on the design model at Ω, with the same actuators (every DOF's
-    force) and sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
+    """Centralised discrete LQG on the design model at Ω, with a force on every DOF (a mass
+    damper's stroke included) whatever ``control.actuators`` names (restricted to named actuators
+    its regulator Riccati equation loses stabilisability where an unmoored DOF's drift is out of
+    their reach: not designed yet, issue 24) and the same sensors: LQR with Q = I·T in x = Lᵀx*, R = r I·T (``solve_discrete_are``) and a
     predictor Kalman filter with force noise on the platform DOFs (the waves' variance over one
     peak period) and the sensors' noise variance.  Designed in discrete time at T, so it is
     stable on its design model whatever its bandwidth.
