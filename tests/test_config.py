@@ -262,3 +262,16 @@ def test_more_hostile_overrides_from_the_review(item, words):
 def test_overrides_from_python_must_be_a_list_of_strings(bad):
     with pytest.raises(ConfigError, match="section.key=value"):
         load_config(ROOT / "examples" / "chapter5.toml", bad)
+
+
+@pytest.mark.parametrize("item, where", [
+    ("control.modes[pitch].nonsense=5", "'control.modes[pitch].nonsense'"),
+    ("control.modes[pitch].weight=", "control.modes[pitch].weight = ''"),
+    ("superstructure.mass_dampers=[{mass = 0.0, frequency = 1.0}]", "superstructure.mass_dampers[1].mass = 0.0"),
+])
+def test_errors_name_an_entry_as_set_takes_it(item, where):
+    """A validation error inside an array of tables names the entry by its label or 1-based position,
+    the way --set takes it, not by pydantic's 0-based index (the review found control.modes.1.weight)."""
+    with pytest.raises(ConfigError) as err:
+        load_config(ROOT / "examples" / "chapter5.toml", [item])
+    assert where in str(err.value)

@@ -892,9 +892,29 @@ def _top_level() -> list[str]:
     return list(Config.model_fields)
 
 
+def _user_path(loc: tuple, data: Any) -> str:
+    """A validation location as the user writes it: an entry of an array of tables by its label
+    (``control.modes[pitch].weight``) or its 1-based position (``superstructure.sections[2].z``),
+    as ``--set`` takes them, instead of pydantic's 0-based ``control.modes.1.weight``."""
+    out: list[str] = []
+    node = data
+    for part in loc:
+        if isinstance(part, int) and out:
+            array = ".".join(p.split("[")[0] for p in out)
+            entry = node[part] if isinstance(node, list) and 0 <= part < len(node) else None
+            key = ENTRY_KEYS.get(array)
+            label = entry.get(key) if isinstance(entry, dict) and key else None
+            out[-1] += f"[{label}]" if label is not None else f"[{part + 1}]"
+            node = entry
+            continue
+        out.append(str(part))
+        node = node.get(part) if isinstance(node, dict) else None
+    return ".".join(out)
+
+
 def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
     e = err.errors()[0]
-    loc = ".".join(str(p) for p in e["loc"])
+    loc = _user_path(tuple(e["loc"]), data)
     msg = e["msg"]
     if msg.startswith("Value error, "):
         return msg[len("Value error, "):]
