@@ -362,7 +362,7 @@ def test_the_base_moment_in_the_sea_is_the_truth_plants(soft):
 
     exp = Experiment(Plant(soft))
     state = exp.sea_state()
-    assert base_moment_rms(soft) == pytest.approx(state.uncontrolled.rms(exp.base_row), rel=0.01)
+    assert base_moment_rms(Plant(soft)) == pytest.approx(state.uncontrolled.rms(exp.base_row), rel=0.01)
 
 
 def test_the_optimised_damper_beats_den_hartog_and_a_grid_around_it(soft):
@@ -379,7 +379,7 @@ def test_the_optimised_damper_beats_den_hartog_and_a_grid_around_it(soft):
     assert o.rms_den_hartog < 0.6 * o.rms_without and o.rms <= o.rms_den_hartog and not o.at_bound
     p = Plant(cfg)
     w, a = truth_sea(cfg, p.hydro, p.spectrum, p.partition)
-    best = min(base_moment_rms(cfg, (MassDamper(10.0, L, 10.0 * (o.frequency * f) ** 2,
+    best = min(base_moment_rms(p, (MassDamper(10.0, L, 10.0 * (o.frequency * f) ** 2,
                                                 2 * o.damping_ratio * z * 10.0 * o.frequency * f),), w, a)
                for f in np.linspace(0.97, 1.03, 5) for z in np.linspace(0.8, 1.2, 5))
     assert best >= o.rms * (1 - 1e-3)

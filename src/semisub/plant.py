@@ -23,6 +23,11 @@ from .pipeline import (SegmentModel, _overflow, build_beam, build_hydrodynamics,
 from .settings import CaseSettings
 
 
+def without_dampers(cfg: Config) -> Config:
+    """The configuration with ``superstructure.mass_dampers`` emptied."""
+    return cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(update={"mass_dampers": ()})})
+
+
 class Plant:
     """Platform, superstructure, hydrodynamics and the sea's partition of one configuration.
 
@@ -91,8 +96,9 @@ class Plant:
     def without_dampers(self) -> "Plant":
         """This plant with its superstructure's mass dampers taken off (the platform and the
         hydrodynamics shared): the reference a passive damper is judged against."""
-        cfg = self.cfg.model_copy(update={"superstructure": self.cfg.superstructure.model_copy(
-            update={"mass_dampers": ()})})
+        if not self.cfg.superstructure.mass_dampers:
+            return self
+        cfg = without_dampers(self.cfg)
         bare = Plant.__new__(Plant)
         bare.cfg, bare.platform, bare.beam = cfg, self.platform, build_beam(cfg)
         bare.spectrum, bare.partition = self.spectrum, self.partition

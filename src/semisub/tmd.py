@@ -22,7 +22,7 @@ from scipy import linalg
 from .config import Config
 from .dynamics.eom import equations_of_motion
 from .errors import ModelError
-from .plant import Plant
+from .plant import Plant, without_dampers
 from .structure.beam import attachment_row
 
 LOG = logging.getLogger(__name__)
@@ -69,14 +69,23 @@ def tune_damper(cfg: Config, mass: float, height: float | None = None, mode: str
     -------
     Tuning
     """
+    return _tune(_plain_plant(cfg, mass), mass, height, mode)
+
+
+def _plain_plant(cfg: Config, mass: float) -> Plant:
+    """The plant to tune a damper of ``mass`` on: the configuration without its dampers (said)."""
     if not math.isfinite(mass) or not 0 < mass <= MAX_MASS:
         raise ModelError(f"mass = {mass!r} is not allowed: a finite mass in (0, {MAX_MASS:g}] kg "
                          "(superstructure.mass_dampers.mass)")
     if cfg.superstructure.mass_dampers:
         LOG.info("tuning on the model without its %d configured mass damper(s): the new damper replaces them",
                  len(cfg.superstructure.mass_dampers))
-    plain = cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(update={"mass_dampers": ()})})
-    plant = Plant(plain)
+    return Plant(without_dampers(cfg))
+
+
+def _tune(plant: Plant, mass: float, height: float | None, mode: str) -> Tuning:
+    """:func:`tune_damper` on a plant without dampers (its data read once by the caller)."""
+    plain = plant.cfg
     beam, platform = plant.beam, plant.platform
     z = beam.length if height is None else float(height)
     lo, hi = plant.hydro.frequency_range
@@ -139,19 +148,18 @@ class Optimum:
     :data:`DAMPING_BOUNDS`): the objective wants the damper further off (e.g. locked)."""
 
 
-def base_moment_rms(cfg: Config, dampers: tuple = (), omegas=None, amps=None) -> float:
-    """RMS tower-base bending moment of the uncontrolled plant with ``dampers`` (``MassDamper``)
-    in the truth sea of ``evaluation`` (``truth_components`` over ``truth_frequency_range``),
-    exact in the frequency domain with the hydrodynamics at each component's frequency:
+def base_moment_rms(plant: Plant, dampers: tuple = (), omegas=None, amps=None) -> float:
+    """RMS tower-base bending moment of the uncontrolled ``plant`` with ``dampers`` (``MassDamper``;
+    none: the plant's own superstructure) in the truth sea of ``evaluation`` (``truth_components``
+    over ``truth_frequency_range``, or the given ``omegas`` and ``amps``), exact in the frequency
+    domain with the hydrodynamics at each component's frequency:
     ``x(ω) = [K − ω²M(ω) + iωC(ω)]⁻¹ X(ω) a``, ``σ² = Σ ½ |b·q(ω)|²``."""
     from .experiment import truth_sea
-
     from .pipeline import build_beam
 
-    plant = Plant(cfg)
-    beam = plant.beam if not dampers else build_beam(cfg, dampers=dampers)
+    beam = plant.beam if not dampers else build_beam(plant.cfg, dampers=dampers)
     if omegas is None:
-        omegas, amps = truth_sea(cfg, plant.hydro, plant.spectrum, plant.partition)
+        omegas, amps = truth_sea(plant.cfg, plant.hydro, plant.spectrum, plant.partition)
     total = 0.0
     for w, a in zip(np.asarray(omegas, float), np.asarray(amps, float)):
         eom = equations_of_motion(plant.platform, beam, plant.hydro, float(w))
@@ -171,11 +179,10 @@ def optimise_damper(cfg: Config, mass: float, height: float | None = None, mode:
     from .experiment import truth_sea
     from .structure.beam import MassDamper
 
-    t = tune_damper(cfg, mass, height, mode)
-    plain = cfg.model_copy(update={"superstructure": cfg.superstructure.model_copy(update={"mass_dampers": ()})})
-    plant = Plant(plain)
+    plant = _plain_plant(cfg, mass)  # read once: the tuning and every evaluation below share it
+    t = _tune(plant, mass, height, mode)
     z = plant.beam.length if height is None else float(height)
-    omegas, amps = truth_sea(plain, plant.hydro, plant.spectrum, plant.partition)
+    omegas, amps = truth_sea(plant.cfg, plant.hydro, plant.spectrum, plant.partition)
     count = [0]
 
     def rms(p) -> float:
@@ -184,7 +191,7 @@ def optimise_damper(cfg: Config, mass: float, height: float | None = None, mode:
             return np.inf
         count[0] += 1
         d = MassDamper(mass, z, mass * w**2, 2 * zeta * mass * w)
-        return base_moment_rms(plain, (d,), omegas, amps)
+        return base_moment_rms(plant, (d,), omegas, amps)
 
     start = np.log([t.frequency, t.damping_ratio])
     bounds = [(start[0] + np.log(BOUNDS[0]), start[0] + np.log(BOUNDS[1])), tuple(np.log(DAMPING_BOUNDS))]
@@ -193,7 +200,7 @@ def optimise_damper(cfg: Config, mass: float, height: float | None = None, mode:
     w, zeta = np.exp(res.x)
     edge = [name for name, x, (lo, hi) in zip(("frequency", "damping ratio"), res.x, bounds)
             if min(x - lo, hi - x) < 1e-2]
-    return Optimum(t, float(w), float(zeta), float(res.fun), rms(start), base_moment_rms(plain, (), omegas, amps),
+    return Optimum(t, float(w), float(zeta), float(res.fun), rms(start), base_moment_rms(plant, (), omegas, amps),
                    count[0], tuple(edge))
 
 
