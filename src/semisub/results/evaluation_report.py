@@ -14,6 +14,7 @@ from ..conventions import dof_long_name, dof_unit, force_unit, units_by_dof, vel
 from ..evaluate import Evaluation
 from ..fileio import write_figure_atomic
 from .plots import legend_below, new_axes, save_figure
+from .tables import signed_percent
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
           "all_segments": "all-segment IMSC (dissertation)", "whole_sea": "whole-sea IMSC",
@@ -431,11 +432,6 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
     return L + [""]
 
 
-def _signed(change: float) -> str:
-    """A relative change as a signed percentage, with a true minus sign (``−3.2 %``, ``+1.0 %``)."""
-    return f"{100 * change:+.1f} %".replace("-", "−")
-
-
 def _without_dampers_sentence(e: Evaluation) -> str:
     """What the passive dampers alone do: the uncontrolled plant with them against the same plant
     and sea without them (generated from the two sets of numbers)."""
@@ -444,11 +440,11 @@ def _without_dampers_sentence(e: Evaluation) -> str:
     for q in ds.quantity.values:
         a, b = float(ds["rms"].sel(strategy="uncontrolled", quantity=q)), float(ds["rms_without_dampers"].sel(quantity=q))
         if np.isfinite(a) and np.isfinite(b) and b > 0:
-            parts.append(f"{quantity_label(str(q), names)[0]} {_signed(a / b - 1)}")
+            parts.append(f"{quantity_label(str(q), names)[0]} {signed_percent(a / b - 1)}")
     if "tower_base_moment_rms_without_dampers" in ds:
         a, b = float(ds["tower_base_moment_rms"].sel(strategy="uncontrolled")), float(ds["tower_base_moment_rms_without_dampers"])
         if np.isfinite(a) and b > 0:
-            parts.append(f"tower-base bending moment {_signed(a / b - 1)}")
+            parts.append(f"tower-base bending moment {signed_percent(a / b - 1)}")
     return ("The passive damper(s) alone, uncontrolled against the same plant and sea without them (RMS, "
             "frequency domain): " + ", ".join(parts) + ".")
 
@@ -476,7 +472,7 @@ def _equal_stroke_lines(e: Evaluation) -> list[str]:
         m = float(r["equal_stroke_tower_base_moment_rms"]) if tower else np.nan
         cells = [LABELS[str(s)], f"{sc:.4g}"]
         if tower:
-            cells.append(f"{m:.4g} ({_signed(m / base - 1)})")
+            cells.append(f"{m:.4g} ({signed_percent(m / base - 1)})")
             if best is None or m < best[1]:
                 best = (str(s), m)
         cells += [f"{float(r['equal_stroke_rms'].sel(quantity=q)):.4g}" for q in ds.quantity.values]
@@ -485,8 +481,8 @@ def _equal_stroke_lines(e: Evaluation) -> list[str]:
     if best is not None and "tower_base_moment_rms_without_dampers" in ds:
         bare = float(ds["tower_base_moment_rms_without_dampers"])
         L.append(f"\nAt that stroke the lowest RMS tower-base moment is {LABELS[best[0]]}'s, "
-                 f"{_signed(best[1] / bare - 1)} against the plant without the damper; the passive damper gives "
-                 f"{_signed(base / bare - 1)}.")
+                 f"{signed_percent(best[1] / bare - 1)} against the plant without the damper; the passive damper gives "
+                 f"{signed_percent(base / bare - 1)}.")
     return L
 
 

@@ -13,7 +13,7 @@ from .._version import __version__
 from ..conventions import quantity_unit
 from ..experiment import STRATEGIES as _REGISTRY
 from ..sweep import STRATEGIES, SweepRun
-from .tables import md_cell
+from .tables import md_cell, signed_percent
 
 LONG = {"surge_wave_frequency": "wave-frequency surge (drift removed)", "base_moment": "tower-base bending moment"}
 
@@ -199,7 +199,7 @@ STRATEGY_MEANINGS = {name: s.meaning for name, s in _REGISTRY.items()}
 
 def _change(reduction: float) -> str:
     """A reduction r as the signed change −r (a smaller response reads as a minus)."""
-    return f"{-100 * reduction:+.1f} %".replace("-", "−")
+    return signed_percent(-reduction)
 
 
 def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, duration: float) -> str:

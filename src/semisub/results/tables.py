@@ -200,3 +200,8 @@ def coefficient(h, kind: str, which: tuple[str, ...], omega: float) -> float | N
         return float(getattr(h, kind)(omega)[i[which[0]], i[which[1]]])
     except Exception:  # noqa: BLE001 - outside a source's range
         return None
+
+
+def signed_percent(change: float) -> str:
+    """A relative change as a signed percentage, with a true minus sign (``−3.2 %``, ``+1.0 %``)."""
+    return f"{100 * change:+.1f} %".replace("-", "−")
