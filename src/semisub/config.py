@@ -177,6 +177,18 @@ class PlatformConfig(_Section):
     """V [m³], needed only to move hydrostatic data to another reference height."""
     columns: tuple["ColumnConfig", ...] = ()
     """The hull as vertical columns (each an upper cylinder on a lower one); () : the Table 5.1 hull."""
+    members: tuple["MemberConfig", ...] = ()
+    """Slender members (pontoons, braces, the columns' drag, heave plates) by the Morison equation,
+    their drag linearised per sea state (``semisub.hydro.morison``); () : none."""
+
+    @field_validator("members")
+    @classmethod
+    def _member_names(cls, v: tuple) -> tuple:
+        names = [m.name for m in v if m.name]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"platform.members name {dup[0]!r} twice: give each member its own name")
+        return v
 
     @field_validator("dofs")
     @classmethod
@@ -214,6 +226,72 @@ class ColumnConfig(_Section):
             raise ValueError(f"platform.columns lower_diameter = {self.lower_diameter} is not allowed: must not be "
                              f"less than upper_diameter = {self.upper_diameter} (a base column under an upper one)")
         return self
+
+
+class MemberConfig(_Section):
+    """One slender cylinder of the hull (``[[platform.members]]``), in the hull's frame (z up, the
+    still-water level z = 0, as ``platform.columns`` and the mesh; O is ``platform.reference_point``): its drag always; its inertia, buoyancy and waterplane too unless the
+    potential-flow model already holds it (``potential_flow = true``)."""
+
+    name: str | None = Field(None, min_length=1, max_length=64)
+    end_a: tuple[float, float, float]
+    """[m] one end."""
+    end_b: tuple[float, float, float]
+    """[m] the other end."""
+    diameter: float = Field(gt=0, le=200)
+    """[m]"""
+    drag_coefficient: float = Field(0.0, ge=0, le=20)
+    """C_D across the axis (OC4: 0.56 main column, 0.61 upper columns, 0.68 base columns, 0.63 pontoons)."""
+    end_drag_coefficients: tuple[float, float] = (0.0, 0.0)
+    """Axial C_D of the flat ends at end_a and end_b on the area πD²/4 (OC4's heave plates: 9.6 under
+    the base columns)."""
+    added_mass_coefficient: float | None = Field(None, ge=0, le=10)
+    """C_a across the axis (default 1, a circular cylinder's); only for a member outside the
+    potential-flow model."""
+    potential_flow: bool = False
+    """true: the member is part of the potential-flow hull (a column of ``platform.columns``, or in
+    the WAMIT/file data), so only its drag is added."""
+    strip_length: float = Field(1.0, gt=0, le=100)
+    """[m] the largest strip of the discretisation (HydroDyn's MDivSize)."""
+
+    @field_validator("end_a", "end_b")
+    @classmethod
+    def _finite_end(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if not all(math.isfinite(x) and abs(x) <= 1e4 for x in v):
+            raise ValueError(f"{list(v)} is not allowed: three finite coordinates within ±10 km of O")
+        return v
+
+    @field_validator("end_drag_coefficients")
+    @classmethod
+    def _end_drag(cls, v: tuple[float, float]) -> tuple[float, float]:
+        if not all(math.isfinite(x) and 0 <= x <= 50 for x in v):
+            raise ValueError(f"{list(v)} is not allowed: two axial drag coefficients in [0, 50]")
+        return v
+
+    @model_validator(mode="after")
+    def _member(self) -> "MemberConfig":
+        what = f"platform.members {self.name!r}" if self.name else "platform.members"
+        if math.dist(self.end_a, self.end_b) < 1e-6:
+            raise ValueError(f"{what}: end_a = end_b = {list(self.end_a)}: a member needs a length")
+        if self.potential_flow and self.added_mass_coefficient is not None:
+            raise ValueError(f"{what}: added_mass_coefficient = {self.added_mass_coefficient} is not allowed with "
+                             "potential_flow = true: the potential-flow model holds its added mass")
+        if min(self.end_a[2], self.end_b[2]) >= 0:
+            raise ValueError(f"{what}: both ends at or above the still-water level (z = {self.end_a[2]}, "
+                             f"{self.end_b[2]}): nothing of it is wetted")
+        if self.potential_flow and self.drag_coefficient == 0 and not any(self.end_drag_coefficients):
+            raise ValueError(f"{what}: potential_flow = true with no drag_coefficient or end_drag_coefficients adds "
+                             "nothing: give its drag or remove it")
+        return self
+
+    def member(self):
+        """The numerics' :class:`~semisub.hydro.morison.Member`."""
+        from .hydro.morison import Member
+
+        ca = 0.0 if self.potential_flow else (1.0 if self.added_mass_coefficient is None
+                                              else self.added_mass_coefficient)
+        return Member(self.end_a, self.end_b, self.diameter, self.drag_coefficient, ca, self.end_drag_coefficients,
+                      self.potential_flow, self.strip_length, self.name or "")
 
 
 class SectionConfig(_Section):

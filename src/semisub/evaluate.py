@@ -402,9 +402,16 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
         bare = Experiment(exp.plant.without_dampers())
         metrics["without_dampers"] = frequency_record(bare, bare.statistics(bare.sea_state(), None), record)
+    members = getattr(exp.plant.hydro, "model", None) is not None
+    if members:
+        say("quadratic drag")
+        metrics["quadratic_drag"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
+                                                       limits=False, drag=True)
+        metrics["members"] = _member_metrics(exp)
     if any(a.force_limit or a.rate_limit for a in exp.actuators) or exp.stops:
         say("saturated run")
-        metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins)
+        metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
+                                                  drag=members)
     metrics["least_stable_frequency"] = worst
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
@@ -503,11 +510,36 @@ def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | No
                             "sway": wd.coefficient[:, 1].tolist(), "energy_defect": wd.energy_defect.tolist()}}
 
 
+def _member_metrics(exp: Experiment) -> dict[str, Any]:
+    """The members' drag linearisation (:func:`semisub.loads.linearise_members`): its steps, the
+    linear damping it gives each kept rigid DOF beside the radiation damping at the sea's peak,
+    and the largest RMS relative speeds it was linearised at."""
+    h = exp.plant.hydro
+    idx, dofs = exp.plant.platform.indices, exp.plant.platform.dofs
+    spec = exp.plant.spectrum
+    lo, hi = h.frequency_range
+    peak = float(np.clip(spec.peak_frequency, lo, hi))
+    rad = np.asarray(h.radiation_damping(peak), float)
+    st, lin = h.model.strips, h.linearisation
+    names = [m.name or f"member {i + 1}" for i, m in enumerate(h.model.members)]
+    per = {}
+    for i, nm in enumerate(names):
+        sel = st.member == i
+        per[nm] = {"strips": int(sel.sum()),
+                   "rms_relative_speed": float(lin.strip_rms[sel].max()) if sel.any() else None}
+    return {"iterations": h.iterations, "peak_frequency": peak,
+            "viscous_damping": {d: float(h.viscous_damping[j, j]) for d, j in zip(dofs, idx)},
+            "radiation_damping_at_peak": {d: float(rad[j, j]) for d, j in zip(dofs, idx)},
+            "end_rms_relative_speed": [float(v) for v in lin.end_rms],
+            "members": per}
+
+
 def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, states: dict,
-                       force: dict, margins: dict) -> dict[str, Any]:
+                       force: dict, margins: dict, *, limits: bool = True, drag: bool = False) -> dict[str, Any]:
     """Every stable strategy at its default effort, rerun on the same draws with the actuators'
-    force and rate limits and the dampers' end stops (:func:`semisub.simulate.devices.saturated_run`):
-    how often each limit is reached and what the limits cost in RMS against the linear record.
+    force and rate limits and the dampers' end stops (``limits``) and with the members' quadratic
+    drag in place of its linearisation (``drag``; :func:`semisub.simulate.devices.saturated_run`):
+    how often each limit is reached and what the nonlinearities cost in RMS against the linear record.
 
     Per strategy (None: unstable): the record's RMS of every performance quantity and of the
     tower-base moment with the limits (``rms``), over the linear record's (``rms_ratio``), the
@@ -533,8 +565,16 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controll
                                   t_lead), draws.wave])
     rng = np.random.default_rng([exp.cfg.evaluation.seed, 1])
     noise = np.hstack([rng.standard_normal((draws.noise.shape[0], lead)) * state.noise_rms[:, None], draws.noise])
-    out: dict[str, Any] = {"record_hours": hours, "lead_in": lead * dt,
-                           "end_stop_stiffness": {s.name: s.stiffness for s in exp.stops}, "strategies": {}}
+    stops = exp.stops if limits else ()
+    quad = None
+    if drag:
+        from .simulate.drag import QuadraticDrag
+
+        h = plant.hydro
+        quad = QuadraticDrag(h.model, h.linearisation, plant.platform.indices, state.freqs, state.amps, draws.phases,
+                             np.concatenate([t_lead, draws.t]))
+    out: dict[str, Any] = {"record_hours": hours, "lead_in": lead * dt, "quadratic_drag": drag, "limits": limits,
+                           "end_stop_stiffness": {s.name: s.stiffness for s in stops}, "strategies": {}}
     for name in EVALUATED:
         ctrl = controllers.get(name)
         if name != "uncontrolled" and (ctrl is None or margins.get(name, -1.0) <= 0):
@@ -549,8 +589,9 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controll
             s0 = periodic_state(cl, state.freqs, np.hstack([draws.start, np.zeros((draws.start.shape[0], ell))]), -lead)
             x0, z0 = s0[:nx], s0[nx:]
         with np.errstate(all="ignore"):
-            run = saturated_run(truth.discrete, truth.c_meas, ctrl, exp.actuators if ctrl is not None else (),
-                                exp.stops, wave, noise, x0, z0, record_from=lead)
+            run = saturated_run(truth.discrete, truth.c_meas, ctrl,
+                                exp.actuators if ctrl is not None and limits else (), stops, wave, noise, x0, z0,
+                                record_from=lead, drag=quad)
         lin_x, lin_f = states[name][:, keep], force[name][:, keep]
         x, f = run.states[:, keep], run.force[:, keep]
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(f))):
@@ -569,6 +610,9 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controll
             rec["tower_base_moment_ratio"] = _ratio(rec["tower_base_moment"], float(np.sqrt(np.mean(m_lin**2))))
             rec["tower_base_del"] = rainflow_del(m_sat, sw.wohler_exponent, n_eq)
             rec["tower_base_del_linear"] = rainflow_del(m_lin, sw.wohler_exponent, n_eq)
+        if not limits:
+            out["strategies"][name] = rec
+            continue
         u = run.actuator_force[:, keep]
         rec["actuators"] = {a.name: {"force_maximum": float(np.max(np.abs(u[j]))) if u.size else 0.0,
                                      "force_limit": a.force_limit, "rate_limit": a.rate_limit,

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 
 from .dynamics.eom import equations_of_motion, unmoored_dofs
 from .errors import HydrodynamicsError
+from .hydro.morison import DragLinearisation, MemberHydrodynamics, MorisonModel
 
 DRIFT_DOFS = ("surge", "sway")
 
@@ -134,3 +135,54 @@ def _static(k: NDArray, f: NDArray, free: list[int]) -> NDArray:
     x = np.zeros(k.shape[0])
     x[keep] = np.linalg.solve(k[np.ix_(keep, keep)], f[keep])
     return x
+
+
+def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray, amps: NDArray, *,
+                      tol: float = 1e-4, max_iter: int = 200, relax: float = 0.5) -> MemberHydrodynamics:
+    """The hydrodynamics ``base`` with the members of ``model`` added, their drag linearised at the
+    uncontrolled coupled model's response in the sea of components ``amps`` [m] at ``freqs``
+    [rad/s] (:mod:`semisub.hydro.morison`): a fixed point of the equivalent linear drag and the
+    response it gives, iterated from the drag of the fluid's velocity on a platform at rest, each
+    step relaxed by ``relax``, until the largest change of any strip's or end's coefficient is
+    below ``tol`` of the largest.
+
+    Raises
+    ------
+    HydrodynamicsError  no fixed point within ``max_iter`` steps (the error names the worst member).
+    """
+    freqs, amps = np.asarray(freqs, float), np.asarray(amps, float)
+    idx = platform.indices
+    nr = len(idx)
+    st = model.strips
+    zero = DragLinearisation(np.zeros((st.position.shape[0], 2, 2)), np.zeros(st.end_area.size),
+                             np.zeros(st.position.shape[0]), np.zeros(st.end_area.size))
+    still = MemberHydrodynamics(base, model, zero)
+    z0, x0 = [], []
+    for w in freqs:
+        eom = equations_of_motion(platform, beam, still, float(w))
+        z0.append(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping)
+        x0.append(eom.excitation)
+    z0, x0 = np.array(z0), np.array(x0)
+    n = z0.shape[1]
+    sel = np.ix_(idx, idx)
+    lin = model.drag_coefficients(amps, *model.relative_velocity(freqs, np.zeros((freqs.size, 6))))
+    scale = max(float(np.abs(lin.strip).max(initial=0.0)), float(np.abs(lin.end).max(initial=0.0)), 1e-300)
+    for it in range(1, max_iter + 1):
+        b6 = model.damping(lin)
+        xd = model.drag_excitation(freqs, lin)
+        z = z0.copy()
+        z[:, :nr, :nr] += 1j * freqs[:, None, None] * b6[sel][None]
+        f = x0.copy()
+        f[:, :nr] += xd[:, idx]
+        x = np.linalg.solve(z, f[:, :, None])[:, :, 0]
+        vel = np.zeros((freqs.size, 6), complex)
+        vel[:, idx] = 1j * freqs[:, None] * x[:, :nr]
+        new = model.drag_coefficients(amps, *model.relative_velocity(freqs, vel))
+        change = max(float(np.abs(new.strip - lin.strip).max(initial=0.0)),
+                     float(np.abs(new.end - lin.end).max(initial=0.0))) / scale
+        if change <= tol:
+            return MemberHydrodynamics(base, model, new, it)
+        lin = DragLinearisation(lin.strip + relax * (new.strip - lin.strip), lin.end + relax * (new.end - lin.end),
+                                new.strip_rms, new.end_rms)
+    raise HydrodynamicsError(f"platform.members: the drag linearisation did not settle in {max_iter} steps "
+                             f"(last relative change {change:.3g} > {tol:g})")

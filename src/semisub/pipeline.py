@@ -315,6 +315,33 @@ def comparison_hydrodynamics(cfg: Config, progress=None) -> tuple[Hydrodynamics 
 
 
 @keyed(dofs="platform.dofs")
+def build_members(cfg: Config):
+    """The hull's members (``platform.members``) as a :class:`~semisub.hydro.morison.MorisonModel`, or None."""
+    if not cfg.platform.members:
+        return None
+    from .hydro.morison import MorisonModel
+
+    h = cfg.hydrodynamics
+    with keyed(member="platform.members"):
+        return MorisonModel(tuple(m.member() for m in cfg.platform.members), h.water_density, h.gravity,
+                            h.water_depth, reference_point(cfg.platform))
+
+
+def linearisation_sea(cfg: Config, hydro: Hydrodynamics, spectrum: Spectrum) -> tuple[np.ndarray, np.ndarray]:
+    """The sea the members' drag is linearised in: the truth sea's ``evaluation.truth_components``
+    equal-frequency components over ``evaluation.truth_frequency_range`` within the hydrodynamic data
+    (centres [rad/s], amplitudes [m])."""
+    lo, hi = cfg.evaluation.truth_frequency_range
+    hlo, hhi = hydro.frequency_range
+    lo, hi = max(lo, hlo), min(hi, hhi)
+    if not lo < hi:
+        raise ConfigError(f"evaluation.truth_frequency_range = {list(cfg.evaluation.truth_frequency_range)} does not "
+                          f"overlap the {hydro.source} hydrodynamic data [{hlo:.4g}, {hhi:.4g}] rad/s: the members' "
+                          "drag is linearised in that sea")
+    fine = equal_frequency_partition(spectrum, cfg.evaluation.truth_components, lo, hi)
+    return fine.centres, fine.amplitudes
+
+
 def build_platform(cfg: Config) -> Platform:
     """Rigid platform: mass properties about O, kept DOFs, mooring and the weight's terms."""
     p, hy = cfg.platform, cfg.hydrodynamics

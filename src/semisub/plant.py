@@ -10,6 +10,7 @@ the data files once, and keeps each segment model it has built, so a model at th
 from __future__ import annotations
 
 from dataclasses import replace
+import logging
 from typing import Any
 
 import numpy as np
@@ -18,9 +19,11 @@ from pydantic import ValidationError
 
 from .config import Config, SeaConfig, _format_error
 from .errors import ConfigError
-from .pipeline import (SegmentModel, _overflow, build_beam, build_hydrodynamics, build_partition, build_platform,
-                       build_spectrum, check_buckling, model_from_stages)
+from .pipeline import (SegmentModel, _overflow, build_beam, build_hydrodynamics, build_members, build_partition,
+                       build_platform, build_spectrum, check_buckling, linearisation_sea, model_from_stages)
 from .settings import CaseSettings
+
+_LOG = logging.getLogger(__name__)
 
 
 def without_dampers(cfg: Config) -> Config:
@@ -60,18 +63,37 @@ class Plant:
         if _shared is None:
             check_buckling(cfg, self.beam)
         self._shared = _shared
-        self._hydro = None if _shared is None else _shared._hydro
+        self._base = None if _shared is None else _shared._base
+        self._members = build_members(cfg) if _shared is None else _shared._members
+        self._hydro = None
         self._models: dict[tuple[int, float | None], SegmentModel] = {}
         self._settings: CaseSettings | None = None
 
     @property
-    def hydro(self):
-        """The hydrodynamics, read or solved once (shared by every sea state of the plant)."""
-        if self._hydro is None:
+    def base_hydro(self):
+        """The configured hydrodynamic source, read or solved once (shared by every sea state)."""
+        if self._base is None:
             if self._shared is not None:
-                self._hydro = self._shared.hydro
+                self._base = self._shared.base_hydro
             else:
-                self._hydro = build_hydrodynamics(self.cfg.hydrodynamics, self.cfg.platform)
+                self._base = build_hydrodynamics(self.cfg.hydrodynamics, self.cfg.platform)
+        return self._base
+
+    @property
+    def hydro(self):
+        """The hydrodynamics of this plant in its sea: the source, and with ``platform.members`` the
+        members added, their drag linearised in this sea (:func:`semisub.loads.linearise_members`)."""
+        if self._hydro is None:
+            base = self.base_hydro
+            if self._members is None:
+                self._hydro = base
+            else:
+                from .loads import linearise_members
+
+                freqs, amps = linearisation_sea(self.cfg, base, self.spectrum)
+                self._hydro = linearise_members(self.platform, self.beam, base, self._members, freqs, amps)
+                _LOG.info("members' drag linearised in %d steps (RMS relative speed up to %.3g m/s)",
+                          self._hydro.iterations, float(np.max(self._hydro.linearisation.strip_rms, initial=0.0)))
         return self._hydro
 
     @property
@@ -106,7 +128,8 @@ class Plant:
         bare = Plant.__new__(Plant)
         bare.cfg, bare.platform, bare.beam = cfg, self.platform, build_beam(cfg)
         bare.spectrum, bare.partition = self.spectrum, self.partition
-        bare._shared, bare._hydro = self, self._hydro
+        bare._shared, bare._base, bare._members = self, self._base, self._members
+        bare._hydro = None if self._members is not None else self._hydro
         bare._models, bare._settings = {}, None
         return bare
 

@@ -199,6 +199,8 @@ def equations_of_motion(
     mass[:nr, :nr] += 0.5 * (ma + ma.T)
     damping = np.zeros((n, n))
     damping[:nr, :nr] = ca
+    if hydro.viscous_damping is not None:  # the members' linearised drag (hydro/morison.py, beyond the text)
+        damping[:nr, :nr] += np.asarray(hydro.viscous_damping, float)[sel]
     if beam.damping is not None:
         damping[nr:, nr:] = beam.damping  # structural damping of the clamped beam (beyond the text)
     full_kr = np.zeros((6, 6))

@@ -52,6 +52,9 @@ class Hydrodynamics(ABC):
 
     dofs: tuple[str, ...] = RIGID_DOFS
     source: str = "abstract"
+    viscous_damping: NDArray[np.float64] | None = None
+    """A damping constant in ω beside the radiation damping (the members' linearised drag,
+    :mod:`semisub.hydro.morison`), 6×6 [N·s/m, N·s, N·m·s]; None: none."""
 
     @property
     @abstractmethod

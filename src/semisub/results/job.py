@@ -224,7 +224,7 @@ def export_job(cfg: Config, out: str | Path, fmt: str = "netcdf", radiation: boo
     from ..errors import ConfigError, keyed
     from ..export import export_design
     from ..fileio import check_output_folder
-    from ..pipeline import build_beam, build_hydrodynamics, build_platform
+    from ..plant import Plant
     from ..truth import build_truth_plant
     from .export_io import FORMATS, write_export
 
@@ -233,14 +233,13 @@ def export_job(cfg: Config, out: str | Path, fmt: str = "netcdf", radiation: boo
     say = progress or (lambda _m: None)
     check_output_folder(out, "export")
     say("design")
-    d = design_segment(segment_model(cfg))
+    plant = Plant(cfg)
+    d = design_segment(plant.model())
     truth = None
     if radiation:
         say("truth plant")
         with keyed(order="evaluation.radiation_order"):
-            truth = build_truth_plant(build_platform(cfg), build_beam(cfg),
-                                      build_hydrodynamics(cfg.hydrodynamics, cfg.platform),
-                                      order=cfg.evaluation.radiation_order)
+            truth = build_truth_plant(plant.platform, plant.beam, plant.hydro, order=cfg.evaluation.radiation_order)
     e = export_design(d, cfg.simulation.time_step, cfg.simulation.integrator, truth)
     e = replace(e, attrs={**e.attrs, **provenance_attrs(cfg)})
     say("writing")

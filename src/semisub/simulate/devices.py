@@ -212,7 +212,7 @@ def _entries(flags: NDArray) -> NDArray:
 
 def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem | None,
                   actuators: tuple[Actuator, ...], stops: tuple[EndStop, ...], wave: NDArray, noise: NDArray,
-                  x0: NDArray, z0: NDArray | None = None, record_from: int = 0) -> SaturatedRun:
+                  x0: NDArray, z0: NDArray | None = None, record_from: int = 0, drag=None) -> SaturatedRun:
     """The closed loop stepped sample by sample with the actuators' limits and the end stops.
 
     Parameters
@@ -225,6 +225,8 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
     wave : (N, K)  the wave force; x0 : (nx,), z0 : (nz,)  the starting states.
     record_from : int  the first sample of the record (before it a lead-in): the records returned
         and the limits' counts start there.
+    drag : :class:`semisub.simulate.drag.QuadraticDrag` or None  the members' quadratic drag in
+        place of its linearisation (its correction added to the rigid DOFs' force each sample).
 
     Each sample: the controller's force split into the actuators' (``B⁺ F``) and the rest; each
     actuator's force moved at most ``rate_limit·T`` from the last sample's, then clipped at
@@ -270,6 +272,8 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
             f = b @ u + rest
         fs[:, k] = f
         total = wave[:, k] + f
+        if drag is not None:
+            total[: len(drag.idx)] += drag.force(k, x[: len(drag.idx)])
         for i, (j, limit, ks, cs) in enumerate(sd):
             s, v = x[n + j], x[j]
             if abs(s) > limit:

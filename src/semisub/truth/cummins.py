@@ -269,6 +269,8 @@ class TruthPlant:
         sel = np.ix_(idx, idx)
         m[:nr, :nr] += np.asarray(hydro.added_mass(omega))[sel]
         c[:nr, :nr] = np.asarray(hydro.radiation_damping(omega))[sel]
+        if hydro.viscous_damping is not None:
+            c[:nr, :nr] += np.asarray(hydro.viscous_damping, float)[sel]
         return linalg.inv(-omega**2 * m + 1j * omega * c + self.stiffness)
 
 
@@ -321,10 +323,13 @@ def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: Ra
     sel_r[:nr, :nr] = np.eye(nr)
     a[:n, n : 2 * n] = -minv @ stiff
     a[:n, 2 * n :] = -minv @ sel_r @ rad.c
+    c_other = np.zeros((n, n))
     if beam.damping is not None:  # structural damping of the tower/beam (superstructure.damping_ratio)
-        c_struct = np.zeros((n, n))
-        c_struct[nr:, nr:] = beam.damping
-        a[:n, :n] = -minv @ c_struct
+        c_other[nr:, nr:] = beam.damping
+    if hydro.viscous_damping is not None:  # the members' linearised drag, constant in ω (no memory)
+        c_other[:nr, :nr] = np.asarray(hydro.viscous_damping, float)[np.ix_(idx, idx)]
+    if np.any(c_other):
+        a[:n, :n] = -minv @ c_other
     a[n : 2 * n, :n] = np.eye(n)
     a[2 * n :, :nr] = rad.b
     a[2 * n :, 2 * n :] = rad.a

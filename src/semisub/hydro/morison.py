@@ -1,0 +1,448 @@
+r"""Slender members by the Morison equation, their viscous drag linearised stochastically.
+
+A member is a straight cylinder between two points of the hull (its ends), of diameter D, cut into
+strips of length ``dl`` below the still-water level (nothing above it is wetted: no stretching).
+On each strip, with ``P = I − e eᵀ`` the projection across its axis ``e`` and ``v_r = u − ẋ_s``
+the fluid's velocity relative to the strip's:
+
+* **drag** (every member): ``f_D = ½ ρ C_D D dl |P v_r| P v_r`` (Morison, O'Brien, Johnson &
+  Schaaf 1950); at a flat end (a heave plate) the axial drag ``½ ρ C_D,end (πD²/4) |v_a| v_a``
+  with ``v_a = n·v_r`` along the end's normal, as HydroDyn's axial coefficients;
+* **inertia** (members not in the potential-flow model, ``potential = false``): the
+  Froude–Krylov and diffraction force across the axis ``ρ V (1 + C_a) P u̇``, along it the
+  incident wave's dynamic pressure on each submerged end ``−p A n`` (n out of the member; for a
+  fully submerged member ``≈ ρ V e eᵀ u̇``, and where it ends on another body the pressure the
+  other body's model puts on the patch it covers is cancelled), the added mass ``ρ C_a V P`` and the
+  buoyancy's restoring terms of the submerged volume (with the waterplane of a member that
+  pierces the surface).  A member in the BEM (``potential = true``) has its inertia there.
+
+**Stochastic (equivalent) linearisation.**  In an irregular sea the relative velocity of a strip
+is a zero-mean Gaussian vector across its axis with covariance Σ; the linear force ``B v_r`` that
+minimises the mean-square error against ``c |v| v`` (``c = ½ρ C_D D dl``) is
+``B = c E[|v| I + v vᵀ/|v|]`` (Atalik & Utku 1976; Stein's lemma), in closed form by elliptic
+integrals in Σ's principal axes (:func:`equivalent_drag`).  For a velocity in one direction it is Borgman's (1967)
+``√(8/π) c σ``, the value RAFT and the OC4 frequency-domain codes use per direction.  The
+strips' ``B`` give the platform a damping ``Σ Tᵀ P B P T`` and an excitation ``Σ Tᵀ P B P u``
+(the fluid's own velocity drags the body), ``T = [I, −[r]×]`` the rigid-body velocity map at the
+strip.  Σ depends on the response, which depends on B: :func:`semisub.loads.linearise_members`
+iterates the two to a fixed point (as RAFT does).
+
+Conventions: waves of unit amplitude travelling along +x (heading 0) in depth h, semisub's
+phase convention (``η = Im(e^{i(ωt − kx)})``, :mod:`semisub.hydro.coefficients`): the horizontal
+velocity ``ω cosh k(z+h)/sinh kh η`` and the vertical ``iω sinh k(z+h)/sinh kh η``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import special
+
+from ..errors import HydrodynamicsError
+from .coefficients import Hydrodynamics
+
+SQRT_8_PI = float(np.sqrt(8.0 / np.pi))
+
+
+@dataclass(frozen=True)
+class Member:
+    """One slender cylinder of the hull.
+
+    Attributes
+    ----------
+    end_a, end_b : (3,) [m]  its ends in the hull's frame (z up, still-water level z = 0; the BEM mesh's).
+    diameter : float [m]
+    drag : float  C_D across the axis.
+    added_mass : float  C_a across the axis (members outside the potential-flow model only).
+    end_drag : (2,)  axial C_D at end_a and at end_b (a flat end or a heave plate; 0: none).
+    potential : bool  True: the potential-flow model holds its inertia (only its drag is added).
+    strip : float [m]  largest strip length.
+    name : str
+    """
+
+    end_a: tuple[float, float, float]
+    end_b: tuple[float, float, float]
+    diameter: float
+    drag: float = 0.0
+    added_mass: float = 0.0
+    end_drag: tuple[float, float] = (0.0, 0.0)
+    potential: bool = True
+    strip: float = 1.0
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        a, b = np.asarray(self.end_a, float), np.asarray(self.end_b, float)
+        what = self.name or "member"
+        if a.shape != (3,) or b.shape != (3,) or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            raise HydrodynamicsError(f"{what}: end_a and end_b must be three finite coordinates [x, y, z] in m")
+        if np.linalg.norm(b - a) <= 1e-9 * max(1.0, self.diameter):
+            raise HydrodynamicsError(f"{what}: end_a = end_b = {list(map(float, a))}: a member needs a length")
+        for key in ("diameter", "strip"):
+            if not (np.isfinite(getattr(self, key)) and getattr(self, key) > 0):
+                raise HydrodynamicsError(f"{what}: {key} = {getattr(self, key)!r} is not allowed: must be > 0")
+        for key in ("drag", "added_mass"):
+            if not (np.isfinite(getattr(self, key)) and getattr(self, key) >= 0):
+                raise HydrodynamicsError(f"{what}: {key} = {getattr(self, key)!r} is not allowed: must be ≥ 0")
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(np.subtract(self.end_b, self.end_a)))
+
+
+@dataclass(frozen=True)
+class Strips:
+    """The wetted strips and ends of a set of members (arrays over strips S and ends E)."""
+
+    position: NDArray       # (S, 3) strip centres
+    axis: NDArray           # (S, 3) unit axes
+    length: NDArray         # (S,)
+    diameter: NDArray       # (S,)
+    drag: NDArray           # (S,)
+    added_mass: NDArray     # (S,)
+    inertia: NDArray        # (S,) bool: strip-theory inertia (not in the potential-flow model)
+    member: NDArray         # (S,) index of the member
+    end_position: NDArray   # (E, 3)
+    end_normal: NDArray     # (E, 3)
+    end_area: NDArray       # (E,)
+    end_drag: NDArray       # (E,)
+    waterplane: tuple = ()  # ((x, y, area), …) of members piercing the surface outside the BEM
+    cap_position: NDArray = field(default_factory=lambda: np.zeros((0, 3)))  # submerged ends of
+    cap_normal: NDArray = field(default_factory=lambda: np.zeros((0, 3)))    # strip-theory members,
+    cap_area: NDArray = field(default_factory=lambda: np.zeros(0))           # normal out of the member
+
+    @property
+    def volume(self) -> NDArray:
+        return np.pi * self.diameter**2 / 4 * self.length
+
+
+def discretise(members: tuple[Member, ...]) -> Strips:
+    """Cut each member's wetted part (z ≤ 0) into strips no longer than its ``strip``."""
+    pos, ax, ln, dia, cd, ca, inert, idx = [], [], [], [], [], [], [], []
+    epos, enorm, earea, ecd, wp = [], [], [], [], []
+    cpos, cnorm, carea = [], [], []
+    for m, mem in enumerate(members):
+        a, b = np.asarray(mem.end_a, float), np.asarray(mem.end_b, float)
+        e = (b - a) / np.linalg.norm(b - a)
+        for end, point, sign in ((0, a, -1.0), (1, b, 1.0)):
+            if mem.end_drag[end] > 0 and point[2] < 0:
+                epos.append(point), enorm.append(sign * e), earea.append(np.pi * mem.diameter**2 / 4)
+                ecd.append(mem.end_drag[end])
+            if not mem.potential and point[2] < 0:
+                cpos.append(point), cnorm.append(sign * e), carea.append(np.pi * mem.diameter**2 / 4)
+        # the wetted part: s in [s0, s1] of a + s (b − a)
+        za, zb = a[2], b[2]
+        if za >= 0 and zb >= 0:
+            continue
+        s0, s1 = 0.0, 1.0
+        if (za < 0) != (zb < 0):
+            s_cut = za / (za - zb)
+            s0, s1 = (0.0, s_cut) if za < 0 else (s_cut, 1.0)
+            if not mem.potential:
+                p = a + s_cut * (b - a)
+                wp.append((float(p[0]), float(p[1]), float(np.pi * mem.diameter**2 / 4 / max(abs(e[2]), 1e-12))))
+        wet = (s1 - s0) * mem.length
+        n = max(1, int(np.ceil(wet / mem.strip - 1e-9)))
+        s = s0 + (s1 - s0) * (np.arange(n) + 0.5) / n
+        pos.extend(a + si * (b - a) for si in s)
+        ax.extend([e] * n), ln.extend([wet / n] * n), dia.extend([mem.diameter] * n)
+        cd.extend([mem.drag] * n), ca.extend([mem.added_mass] * n), inert.extend([not mem.potential] * n)
+        idx.extend([m] * n)
+    arr = lambda v, shape: np.asarray(v, float).reshape(shape)  # noqa: E731
+    return Strips(arr(pos, (-1, 3)), arr(ax, (-1, 3)), arr(ln, (-1,)), arr(dia, (-1,)), arr(cd, (-1,)),
+                  arr(ca, (-1,)), np.asarray(inert, bool), np.asarray(idx, int), arr(epos, (-1, 3)),
+                  arr(enorm, (-1, 3)), arr(earea, (-1,)), arr(ecd, (-1,)), tuple(wp),
+                  arr(cpos, (-1, 3)), arr(cnorm, (-1, 3)), arr(carea, (-1,)))
+
+
+def wavenumber(omega: NDArray, depth: float, g: float) -> NDArray:
+    """k of ω² = g k tanh kh (Newton from the deep-water value; h = inf: k = ω²/g)."""
+    w = np.atleast_1d(np.asarray(omega, float))
+    k = w**2 / g
+    if not np.isfinite(depth):
+        return k
+    k = np.maximum(k, w / np.sqrt(g * depth))  # start above the root for shallow water
+    for _ in range(100):
+        t = np.tanh(k * depth)
+        f = g * k * t - w**2
+        df = g * t + g * k * depth * (1 - t**2)
+        step = f / df
+        k = k - step
+        if np.all(np.abs(step) <= 1e-14 * k):
+            break
+    return k
+
+
+def rigid_transform(points: NDArray) -> NDArray:
+    """T (P, 3, 6): the velocity at each point from the six rigid velocities about O, ``v + θ̇ × r``."""
+    p = np.atleast_2d(points)
+    t = np.zeros((p.shape[0], 3, 6))
+    t[:, :, :3] = np.eye(3)
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    # θ × r = −r × θ: rows of −[r]×
+    t[:, 0, 4], t[:, 0, 5] = z, -y
+    t[:, 1, 3], t[:, 1, 5] = -z, x
+    t[:, 2, 3], t[:, 2, 4] = y, -x
+    return t
+
+
+def fluid_velocity(omega: NDArray, points: NDArray, depth: float, g: float) -> NDArray[np.complex128]:
+    """The incident wave's velocity per unit amplitude (C, P, 3) at the points (z ≤ 0), module docstring."""
+    w = np.atleast_1d(np.asarray(omega, float))
+    k = wavenumber(w, depth, g)[:, None]
+    p = np.atleast_2d(points)
+    z = np.minimum(p[None, :, 2], 0.0)
+    if np.isfinite(depth):
+        if np.any(p[:, 2] < -depth - 1e-9):
+            raise HydrodynamicsError(f"a member reaches z = {p[:, 2].min():.4g} m, below the sea bed at "
+                                     f"−{depth:g} m (hydrodynamics.water_depth)")
+        decay = np.exp(-2 * k * depth)
+        horiz = (np.exp(k * z) + np.exp(-k * (z + 2 * depth))) / (1 - decay)
+        vert = (np.exp(k * z) - np.exp(-k * (z + 2 * depth))) / (1 - decay)
+    else:
+        horiz = vert = np.exp(k * z)
+    eta = np.exp(-1j * k * p[None, :, 0])
+    out = np.zeros((w.size, p.shape[0], 3), complex)
+    out[:, :, 0] = w[:, None] * horiz * eta
+    out[:, :, 2] = 1j * w[:, None] * vert * eta
+    return out
+
+
+def fluid_pressure(omega: NDArray, points: NDArray, depth: float, g: float) -> NDArray[np.complex128]:
+    """The incident wave's dynamic pressure per unit amplitude and ρg (C, P), ``cosh k(z+h)/cosh kh η``."""
+    w = np.atleast_1d(np.asarray(omega, float))
+    k = wavenumber(w, depth, g)[:, None]
+    p = np.atleast_2d(points)
+    z = np.minimum(p[None, :, 2], 0.0)
+    if np.isfinite(depth):
+        decay = (np.exp(k * z) + np.exp(-k * (z + 2 * depth))) / (1 + np.exp(-2 * k * depth))
+    else:
+        decay = np.exp(k * z)
+    return decay * np.exp(-1j * k * p[None, :, 0])
+
+
+def transverse_basis(axis: NDArray) -> NDArray:
+    """(S, 2, 3): two unit vectors across each axis."""
+    ref = np.where(np.abs(axis[:, 2:3]) < 0.9, np.array([[0.0, 0.0, 1.0]]), np.array([[1.0, 0.0, 0.0]]))
+    p1 = np.cross(axis, ref)
+    p1 /= np.linalg.norm(p1, axis=1, keepdims=True)
+    p2 = np.cross(axis, p1)
+    return np.stack([p1, p2], axis=1)
+
+
+def equivalent_drag(cov: NDArray) -> NDArray:
+    """``E[|v| I + v vᵀ/|v|]`` (S, 2, 2) for zero-mean Gaussian v of covariance ``cov`` (S, 2, 2),
+    the equivalent linear drag per unit ``c`` (module docstring).
+
+    In Σ's principal axes (σ₁ ≥ σ₂, ``m = 1 − σ₂²/σ₁²``) with v = r(σ₁ cos φ, σ₂ sin φ), r Rayleigh
+    and φ uniform, the expectations are complete elliptic integrals: ``E|v| = √(2/π) σ₁ E(m)``,
+    ``E[v₁²/|v|] = √(2/π) σ₁ (E − (1 − m)K)/m``, ``E[v₂²/|v|] = √(2/π) (σ₂²/σ₁)(K − E)/m``; 1-D
+    (m = 1): ``2 E|v₁| = √(8/π) σ₁``, Borgman's value; isotropic (m → 0): ``(3/2)√(π/2) σ``.
+    """
+    cov = 0.5 * (cov + np.swapaxes(cov, 1, 2))
+    lam, q = np.linalg.eigh(cov)  # ascending
+    s2, s1 = np.sqrt(np.maximum(lam[:, 0], 0.0)), np.sqrt(np.maximum(lam[:, 1], 0.0))
+    pos = s1 > 0
+    m = np.where(pos, 1.0 - np.divide(s2**2, s1**2, out=np.zeros_like(s1), where=pos), 1.0)
+    ms = np.clip(m, 1e-6, 1.0)
+    ee = special.ellipe(ms)
+    kk = np.where(ms < 1.0, special.ellipk(np.minimum(ms, 1.0 - 1e-300)), 0.0)
+    one_m_k = np.where(ms < 1.0, (1.0 - ms) * kk, 0.0)
+    c = np.sqrt(2.0 / np.pi)
+    speed = c * s1 * ee
+    d1 = speed + c * s1 * (ee - one_m_k) / ms
+    d2 = speed + np.where(s2 > 0, c * np.divide(s2**2, s1, out=np.zeros_like(s1), where=pos) * (kk - ee) / ms, 0.0)
+    diag = np.zeros_like(cov)
+    diag[:, 0, 0], diag[:, 1, 1] = d2, d1  # eigh's order: the smaller first
+    return q @ diag @ np.swapaxes(q, 1, 2)
+
+
+@dataclass(frozen=True)
+class MorisonModel:
+    """The members of a hull in water of density ``rho``, depth ``depth`` (module docstring); their
+    coordinates in the hull's frame (z up, still-water level z = 0), the rigid DOFs about ``origin``."""
+
+    members: tuple[Member, ...]
+    rho: float
+    g: float
+    depth: float
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """O, the point the rigid DOFs are about, in the members' frame (the hull's: still-water level z = 0)."""
+    strips: Strips = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "strips", discretise(self.members))
+        if np.isfinite(self.depth):
+            low = [m.name or f"member {i + 1}" for i, m in enumerate(self.members)
+                   if min(m.end_a[2], m.end_b[2]) < -self.depth - 1e-9]
+            if low:
+                raise HydrodynamicsError(f"{low[0]} reaches below the sea bed at −{self.depth:g} m "
+                                         "(hydrodynamics.water_depth)")
+
+    def transform(self, points: NDArray) -> NDArray:
+        """T (P, 3, 6) at points of the hull's frame (:func:`rigid_transform` about O)."""
+        return rigid_transform(np.atleast_2d(points) - np.asarray(self.origin, float))
+
+    # -- the inertia of the strip-theory members ------------------------------------------------
+    def _inertia_parts(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """The strip-theory strips' projections P (S', 3, 3), volumes, C_a and axes."""
+        st = self.strips
+        e = st.axis[st.inertia]
+        proj = np.eye(3)[None] - e[:, :, None] * e[:, None, :]
+        return proj, st.volume[st.inertia], st.added_mass[st.inertia], e
+
+    @property
+    def added_mass(self) -> NDArray:
+        """6×6 added mass ``Σ Tᵀ ρ C_a V P T`` of the strip-theory members [kg, kg·m, kg·m²]."""
+        st = self.strips
+        proj, vol, ca, _ = self._inertia_parts()
+        t = self.transform(st.position[st.inertia])
+        m3 = self.rho * (ca * vol)[:, None, None] * proj
+        return np.einsum("sia,sij,sjb->ab", t, m3, t)
+
+    def inertia_excitation(self, omega: NDArray) -> NDArray[np.complex128]:
+        """Froude–Krylov and diffraction force (C, 6) per unit amplitude: ``Σ Tᵀ ρV(1+C_a)P u̇`` over
+        the strips and ``−Σ Tᵀ p A n`` over the submerged ends (module docstring)."""
+        st = self.strips
+        w = np.atleast_1d(np.asarray(omega, float))
+        out = np.zeros((w.size, 6), complex)
+        if st.inertia.any():
+            proj, vol, ca, _ = self._inertia_parts()
+            m3 = self.rho * (vol * (1 + ca))[:, None, None] * proj
+            acc = 1j * w[:, None, None] * fluid_velocity(w, st.position[st.inertia], self.depth, self.g)
+            out += np.einsum("sia,sij,csj->ca", self.transform(st.position[st.inertia]), m3, acc)
+        if st.cap_area.size:
+            p = self.rho * self.g * fluid_pressure(w, st.cap_position, self.depth, self.g)  # (C, E)
+            f = -(p[:, :, None] * (st.cap_area[:, None] * st.cap_normal)[None])            # (C, E, 3)
+            out += np.einsum("eia,cei->ca", self.transform(st.cap_position), f)
+        return out
+
+    @property
+    def hydrostatic_stiffness(self) -> NDArray:
+        """6×6 restoring of the strip-theory members' buoyancy ``ρ g V`` at their strips (roll and
+        pitch ``ρgVz``, the yaw couplings ``−ρgVx``, ``−ρgVy``) and their waterplanes (a point
+        area ``πD²/4 / |e_z|`` at each piercing point, its own second moment πD⁴/64 left out), about O
+        (x, y, z from O)."""
+        st = self.strips
+        k = np.zeros((6, 6))
+        rg = self.rho * self.g
+        o = np.asarray(self.origin, float)
+        for (x, y, z), v in zip(st.position[st.inertia] - o, st.volume[st.inertia]):
+            k[3, 3] += rg * v * z
+            k[4, 4] += rg * v * z
+            k[3, 5] -= rg * v * x
+            k[4, 5] -= rg * v * y
+        for x, y, a in ((x - o[0], y - o[1], a) for x, y, a in st.waterplane):
+            k[2, 2] += rg * a
+            k[2, 3] += rg * a * y
+            k[2, 4] -= rg * a * x
+            k[3, 3] += rg * a * y**2
+            k[4, 4] += rg * a * x**2
+            k[3, 4] -= rg * a * x * y
+        k[3, 2], k[4, 2], k[4, 3] = k[2, 3], k[2, 4], k[3, 4]
+        return k
+
+    # -- drag -----------------------------------------------------------------------------------
+    def relative_velocity(self, omega: NDArray, rigid_velocity: NDArray) -> tuple[NDArray, NDArray]:
+        """Per unit amplitude, the relative velocity ``u − T ẋ`` across each strip (C, S, 2) and along
+        each end's normal (C, E); ``rigid_velocity`` (C, 6) complex."""
+        st = self.strips
+        w = np.atleast_1d(np.asarray(omega, float))
+        xd = np.asarray(rigid_velocity, complex).reshape(w.size, 6)
+        vs = fluid_velocity(w, st.position, self.depth, self.g) - np.einsum("sia,ca->csi", self.transform(st.position), xd)
+        across = np.einsum("ski,csi->csk", transverse_basis(st.axis), vs) if st.position.size else np.zeros((w.size, 0, 2))
+        if st.end_position.size:
+            ve = fluid_velocity(w, st.end_position, self.depth, self.g) - np.einsum(
+                "eia,ca->cei", self.transform(st.end_position), xd)
+            along = np.einsum("ei,cei->ce", st.end_normal, ve)
+        else:
+            along = np.zeros((w.size, 0))
+        return across, along
+
+    def drag_coefficients(self, amps: NDArray, across: NDArray, along: NDArray) -> "DragLinearisation":
+        """The strips' and ends' equivalent linear drag for the sea of component amplitudes ``amps``
+        (C,) and their relative velocities per unit amplitude (:meth:`relative_velocity`)."""
+        st = self.strips
+        a2 = 0.5 * np.asarray(amps, float) ** 2
+        cov = np.einsum("c,csk,csl->skl", a2, across, across.conj()).real
+        c = 0.5 * self.rho * st.drag * st.diameter * st.length
+        b_strip = c[:, None, None] * equivalent_drag(cov)
+        sig_end = np.sqrt(np.einsum("c,ce->e", a2, np.abs(along) ** 2))
+        b_end = 0.5 * self.rho * st.end_drag * st.end_area * SQRT_8_PI * sig_end
+        return DragLinearisation(b_strip, b_end, np.sqrt(np.maximum(np.trace(cov, axis1=1, axis2=2), 0.0)), sig_end)
+
+    def _drag_maps(self) -> tuple[NDArray, NDArray]:
+        """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends."""
+        st = self.strips
+        strip_map = np.einsum("ski,sia->ska", transverse_basis(st.axis), self.transform(st.position)) \
+            if st.position.size else np.zeros((0, 2, 6))
+        end_map = np.einsum("ei,eia->ea", st.end_normal, self.transform(st.end_position)) \
+            if st.end_position.size else np.zeros((0, 6))
+        return strip_map, end_map
+
+    def damping(self, lin: "DragLinearisation") -> NDArray:
+        """6×6 ``Σ Tᵀ P B P T`` of the linearised drag [N·s/m, N·s, N·m·s]."""
+        sm, em = self._drag_maps()
+        return np.einsum("ska,skl,slb->ab", sm, lin.strip, sm) + np.einsum("ea,e,eb->ab", em, lin.end, em)
+
+    def drag_excitation(self, omega: NDArray, lin: "DragLinearisation") -> NDArray[np.complex128]:
+        """(C, 6) the linearised drag of the fluid's own velocity per unit amplitude, ``Σ Tᵀ P B P u``."""
+        across, along = self.relative_velocity(omega, np.zeros((np.atleast_1d(omega).size, 6)))
+        sm, em = self._drag_maps()
+        return np.einsum("ska,skl,csl->ca", sm, lin.strip, across) + np.einsum("ea,e,ce->ca", em, lin.end, along)
+
+
+@dataclass(frozen=True)
+class DragLinearisation:
+    """Equivalent linear drag of each strip (S, 2, 2) [N·s/m] across its axis and each end (E,)
+    along its normal, with the RMS relative speeds they were linearised at [m/s]."""
+
+    strip: NDArray
+    end: NDArray
+    strip_rms: NDArray
+    end_rms: NDArray
+
+
+class MemberHydrodynamics(Hydrodynamics):
+    """A hydrodynamic source with a hull's members added (module docstring): the added mass, the
+    hydrostatics and the excitation of the strip-theory members, the linearised drag's excitation,
+    and its damping as :attr:`viscous_damping` (constant in ω, kept apart from the radiation
+    damping so that the truth plant's radiation memory is fitted to radiation alone)."""
+
+    def __init__(self, base: Hydrodynamics, model: MorisonModel, lin: DragLinearisation,
+                 iterations: int = 0) -> None:
+        self.base, self.model, self.linearisation, self.iterations = base, model, lin, iterations
+        self.source = base.source
+        self.dofs = base.dofs
+        self.far_field = getattr(base, "far_field", None)
+        self._added = model.added_mass
+        self._stiff = np.asarray(base.hydrostatic_stiffness, float) + model.hydrostatic_stiffness
+        self.viscous_damping = model.damping(lin)
+
+    @property
+    def frequency_range(self) -> tuple[float, float]:
+        return self.base.frequency_range
+
+    @property
+    def hydrostatic_stiffness(self) -> NDArray:
+        return self._stiff
+
+    def added_mass(self, omega: float) -> NDArray:
+        return np.asarray(self.base.added_mass(omega), float) + self._added
+
+    def radiation_damping(self, omega: float) -> NDArray:
+        return self.base.radiation_damping(omega)
+
+    def excitation(self, omega: float) -> NDArray[np.complex128]:
+        return np.asarray(self.base.excitation(omega), complex) + self.member_excitation(omega)[0]
+
+    def member_excitation(self, omega) -> NDArray[np.complex128]:
+        """(C, 6) the members' part of the excitation: inertia and linearised drag."""
+        return self.model.inertia_excitation(omega) + self.model.drag_excitation(omega, self.linearisation)
+
+    def available(self, dofs: tuple[str, ...]) -> None:
+        self.base.available(dofs)
+
+    def check_frequency(self, omega: float) -> float:
+        return self.base.check_frequency(omega)

@@ -1,0 +1,193 @@
+"""Members by the Morison equation and their stochastically linearised drag (issue 25), against
+closed forms (MacCamy–Fuchs in long waves, Borgman's √(8/π)σ, hydrostatics of a cylinder),
+Monte Carlo, and the quadratic drag itself in the time domain."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import special
+
+from semisub.hydro.coefficients import TabulatedHydrodynamics
+from semisub.hydro.morison import (Member, MorisonModel, equivalent_drag, fluid_pressure, fluid_velocity,
+                                   rigid_transform, wavenumber)
+
+RHO, G = 1025.0, 9.81
+
+
+def test_a_slender_cylinder_feels_the_maccamy_fuchs_force_in_long_waves():
+    """Strip theory with C_a = 1 (C_M = 2) on a bottom-mounted cylinder of radius a is MacCamy &
+    Fuchs' exact force ``4ρg tanh(kh) / (k² H₁'(ka))`` as ka → 0: within (ka)² in magnitude, and in
+    semisub's convention (the complex conjugate of e^{−iωt}'s) leading the wave by 90°."""
+    h, a = 30.0, 0.5
+    m = MorisonModel((Member((0, 0, -h), (0, 0, 2.0), 2 * a, added_mass=1.0, potential=False, strip=0.05),), RHO, G, h)
+    for w in (0.3, 0.6, 1.0):
+        k = wavenumber(w, h, G)[0]
+        exact = np.conj(4 * RHO * G * np.tanh(k * h) / (k**2 * special.h1vp(1, k * a)))
+        f = m.inertia_excitation(w)[0, 0]
+        assert abs(f - exact) / abs(exact) < 2 * (k * a) ** 2 + 2e-4
+        assert np.angle(f, deg=True) == pytest.approx(90.0, abs=1e-9)
+
+
+def test_the_kinematics_satisfy_the_linear_wave_relations():
+    """Dispersion ω² = gk tanh kh; at the surface w = iωη and p = ρgη; on the sea bed w = 0; deep
+    water the limit of finite depth."""
+    w, h = np.array([0.2, 0.8, 2.0]), 50.0
+    k = wavenumber(w, h, G)
+    np.testing.assert_allclose(G * k * np.tanh(k * h), w**2, rtol=1e-12)
+    pts = np.array([[3.0, 0.0, 0.0], [3.0, 0.0, -h]])
+    u = fluid_velocity(w, pts, h, G)
+    eta = np.exp(-1j * k * 3.0)
+    np.testing.assert_allclose(u[:, 0, 2], 1j * w * eta, rtol=1e-12)
+    np.testing.assert_allclose(u[:, 1, 2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(fluid_pressure(w, pts[:1], h, G)[:, 0], eta, rtol=1e-12)
+    deep = fluid_velocity(w[1:], np.array([[0.0, 0.0, -10.0]]), np.inf, G)
+    np.testing.assert_allclose(fluid_velocity(w[1:], np.array([[0.0, 0.0, -10.0]]), 5000.0, G), deep, rtol=1e-10)
+
+
+def test_the_equivalent_drag_has_the_closed_forms_and_matches_monte_carlo():
+    """1-D: Borgman's √(8/π)σ along, E|v| across; isotropic: (3/2)√(π/2)σ; any covariance: the
+    Monte Carlo mean of |v|I + vvᵀ/|v| (4·10⁶ samples, 0.3 %); rotation-equivariant."""
+    b = equivalent_drag(np.array([[[4.0, 0.0], [0.0, 0.0]]]))[0]
+    np.testing.assert_allclose(b, [[np.sqrt(8 / np.pi) * 2.0, 0.0], [0.0, np.sqrt(2 / np.pi) * 2.0]], rtol=1e-12)
+    iso = equivalent_drag(np.array([[[2.25, 0.0], [0.0, 2.25]]]))[0]
+    np.testing.assert_allclose(iso, 1.5 * np.sqrt(np.pi / 2) * 1.5 * np.eye(2), rtol=1e-6)
+    cov = np.array([[2.0, 0.7], [0.7, 0.5]])
+    v = np.random.default_rng(7).standard_normal((4_000_000, 2)) @ np.linalg.cholesky(cov).T
+    sp = np.linalg.norm(v, axis=1)
+    mc = (sp[:, None, None] * np.eye(2) + v[:, :, None] * v[:, None, :] / sp[:, None, None]).mean(axis=0)
+    got = equivalent_drag(cov[None])[0]
+    np.testing.assert_allclose(got, mc, rtol=3e-3, atol=3e-3 * np.abs(mc).max())
+    r = np.array([[np.cos(0.4), -np.sin(0.4)], [np.sin(0.4), np.cos(0.4)]])
+    np.testing.assert_allclose(equivalent_drag((r @ cov @ r.T)[None])[0], r @ got @ r.T, rtol=1e-10, atol=1e-12)
+    assert np.all(equivalent_drag(np.zeros((1, 2, 2))) == 0)
+
+
+def test_the_rigid_transform_is_the_velocity_and_its_transpose_the_generalised_force():
+    r = np.array([[1.0, -2.0, 3.0]])
+    t = rigid_transform(r)[0]
+    theta, v = np.array([0.1, -0.3, 0.2]), np.array([1.0, 2.0, 3.0])
+    np.testing.assert_allclose(t @ np.r_[v, theta], v + np.cross(theta, r[0]), rtol=1e-14)
+    f = np.array([5.0, -1.0, 2.0])
+    np.testing.assert_allclose(t.T @ f, np.r_[f, np.cross(r[0], f)], rtol=1e-14)
+
+
+def test_the_strip_hydrostatics_and_added_mass_are_the_cylinders():
+    """A vertical strip-theory cylinder of radius R and draft d at x₀ through the surface:
+    K33 = ρgπR², K35 = −ρgπR²x₀, K55 = ρgπR²(x₀² − d²/2) (the waterplane a point area; its own
+    second moment πR⁴/4 is left out); its submerged volume 3 m below O shifts K55 by ρgV·3.
+    A horizontal pontoon along x: added mass ρC_aV across (sway, heave), none along (surge)."""
+    r, d, x0 = 0.6, 12.0, 20.0
+    mem = Member((x0, 0, -d), (x0, 0, 4.0), 2 * r, potential=False, added_mass=1.0)
+    k = MorisonModel((mem,), RHO, G, 200.0).hydrostatic_stiffness
+    a = np.pi * r**2
+    assert k[2, 2] == pytest.approx(RHO * G * a, rel=1e-12)
+    assert k[2, 4] == pytest.approx(-RHO * G * a * x0, rel=1e-12)
+    assert k[4, 4] == pytest.approx(RHO * G * a * (x0**2 - d**2 / 2), rel=1e-12)
+    k3 = MorisonModel((mem,), RHO, G, 200.0, origin=(0.0, 0.0, 3.0)).hydrostatic_stiffness
+    assert k3[4, 4] - k[4, 4] == pytest.approx(-RHO * G * a * d * 3.0, rel=1e-12)
+    pont = Member((-10, 0, -17.0), (10, 0, -17.0), 1.6, potential=False, added_mass=1.0, strip=0.5)
+    ma = MorisonModel((pont,), RHO, G, 200.0).added_mass
+    vol = np.pi * 0.8**2 * 20
+    np.testing.assert_allclose(np.diag(ma)[:3], [0.0, RHO * vol, RHO * vol], rtol=1e-12, atol=1e-6)
+    # pitch about O: only the heave velocity −θx is across the axis, the surge θz along it: ρV⟨x²⟩
+    strips_x = -10 + 0.5 * (np.arange(40) + 0.5)
+    assert ma[4, 4] == pytest.approx(RHO * vol * np.mean(strips_x**2), rel=1e-12)
+
+
+def test_only_the_wetted_part_is_cut_into_strips():
+    """A brace through the surface: wetted length |z_a|/|e_z|, strips no longer than asked; a member
+    in the potential-flow model adds drag but no inertia, buoyancy or waterplane."""
+    brace = Member((0, 0, -16.0), (12.0, 0, 8.0), 1.6, drag=0.63, potential=False, strip=1.0)
+    st = MorisonModel((brace,), RHO, G, 200.0).strips
+    e_z = 24.0 / np.hypot(12.0, 24.0)
+    assert st.length.sum() == pytest.approx(16.0 / e_z, rel=1e-12)
+    assert st.length.max() <= 1.0 and np.all(st.position[:, 2] < 0)
+    col = MorisonModel((Member((0, 0, -20.0), (0, 0, 10.0), 6.5, drag=0.56),), RHO, G, 200.0)
+    assert not np.any(col.hydrostatic_stiffness) and not np.any(col.added_mass)
+    assert not np.any(col.inertia_excitation(np.array([0.5])))
+
+
+def _spar(cd_end: float = 6.0):
+    """A heave-only spar of diameter 10 m and draft 30 m, strip theory, a heave plate under it."""
+    from semisub.structure.beam import assemble_beam
+    from semisub.structure.platform import Platform
+
+    mem = Member((0, 0, -30.0), (0, 0, 5.0), 10.0, drag=0.0, end_drag=(cd_end, 0.0), potential=False)
+    model = MorisonModel((mem,), RHO, G, 300.0)
+    vol = np.pi * 25 * 30
+    w = np.linspace(0.1, 2.0, 40)
+    z6 = np.zeros((w.size, 6, 6))
+    base = TabulatedHydrodynamics(w, z6, z6, np.zeros((w.size, 6), complex), np.zeros((6, 6)), source="file")
+    platform = Platform(RHO * vol, 1e10, 1e10, 1e10, dofs=("heave",))
+    beam = assemble_beam(2, 1.0, 1.0, 1e-3, 0.0)
+    return model, base, platform, beam
+
+
+def _sea(n: int = 120):
+    from semisub.sea import Jonswap, equal_frequency_partition
+
+    part = equal_frequency_partition(Jonswap(4.0, 12.0, 3.3), n, 0.25, 1.6)
+    return part.centres, part.amplitudes
+
+
+def test_the_linearised_drag_is_a_fixed_point_of_the_response():
+    """Recomputed from the response it gives, the equivalent drag is the one returned (1e-3), and
+    it is Borgman's √(8/π) c σ of the heave plate's relative speed."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.loads import linearise_members
+
+    model, base, platform, beam = _spar()
+    freqs, amps = _sea()
+    h = linearise_members(platform, beam, base, model, freqs, amps)
+    assert h.iterations > 1
+    vel = np.zeros((freqs.size, 6), complex)
+    for i, w in enumerate(freqs):
+        eom = equations_of_motion(platform, beam, h, float(w))
+        x = np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, eom.excitation)
+        vel[i, 2] = 1j * w * x[0]
+    again = model.drag_coefficients(amps, *model.relative_velocity(freqs, vel))
+    np.testing.assert_allclose(again.end, h.linearisation.end, rtol=1e-3)
+    c = 0.5 * RHO * 6.0 * np.pi * 25
+    assert h.viscous_damping[2, 2] == pytest.approx(np.sqrt(8 / np.pi) * c * again.end_rms[0], rel=1e-3)
+
+
+def test_the_quadratic_drag_in_the_time_domain_agrees_with_its_linearisation():
+    """The spar's heave at resonance in the band (ω_n ≈ 0.57 rad/s), damped by the heave plate's
+    drag alone: the RMS of the time-domain run with the quadratic drag itself within 5 % of the
+    linearised frequency domain, and the linear run (no correction) within 1 % (the sampling)."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.dynamics.lti import DiscreteSystem, zoh
+    from semisub.loads import linearise_members
+    from semisub.simulate.devices import saturated_run
+    from semisub.simulate.drag import QuadraticDrag
+
+    model, base, platform, beam = _spar()
+    freqs, amps = _sea()
+    h = linearise_members(platform, beam, base, model, freqs, amps)
+    sig2 = 0.0
+    for w, a in zip(freqs, amps):
+        eom = equations_of_motion(platform, beam, h, float(w))
+        x = np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, eom.excitation)
+        sig2 += 0.5 * a**2 * abs(x[0]) ** 2
+    eom = equations_of_motion(platform, beam, h, 1.0)  # M, C, K constant in ω here
+    n = eom.n_dof
+    minv = np.linalg.inv(eom.mass)
+    a_c = np.block([[-minv @ eom.damping, -minv @ eom.stiffness], [np.eye(n), np.zeros((n, n))]])
+    dt = 0.2
+    phi, gam = zoh(a_c, dt)
+    sysd = DiscreteSystem(phi, gam @ np.vstack([minv, np.zeros((n, n))]), np.eye(2 * n), np.zeros((2 * n, n)), dt)
+    t = np.arange(0.0, 2.5 * 3600.0, dt)
+    phases = np.random.default_rng(3).uniform(0, 2 * np.pi, freqs.size)
+    exc = np.array([h.excitation(w) for w in freqs])[:, 2]
+    wave = np.zeros((n, t.size))
+    wave[0] = (exc[:, None] * (amps * np.exp(1j * phases))[:, None] * np.exp(1j * np.outer(freqs, t))).imag.sum(0)
+    quad = QuadraticDrag(model, h.linearisation, platform.indices, freqs, amps, phases, t)
+    keep = t >= 600.0
+    runs = {}
+    for name, drag in (("linear", None), ("quadratic", quad)):
+        run = saturated_run(sysd, np.zeros((0, 2 * n)), None, (), (), wave, np.zeros((0, t.size)),
+                            np.zeros(2 * n), record_from=0, drag=drag)
+        runs[name] = float(np.sqrt(np.mean(run.states[n, keep] ** 2)))
+    assert runs["linear"] == pytest.approx(np.sqrt(sig2), rel=0.01)
+    assert runs["quadratic"] == pytest.approx(np.sqrt(sig2), rel=0.05)
