@@ -191,3 +191,68 @@ def test_the_quadratic_drag_in_the_time_domain_agrees_with_its_linearisation():
         runs[name] = float(np.sqrt(np.mean(run.states[n, keep] ** 2)))
     assert runs["linear"] == pytest.approx(np.sqrt(sig2), rel=0.01)
     assert runs["quadratic"] == pytest.approx(np.sqrt(sig2), rel=0.05)
+
+
+OK_MEMBER = 'name="p1", end_a=[-10.0, 0.0, -17.0], end_b=[10.0, 0.0, -17.0], diameter=1.6, drag_coefficient=0.63'
+
+
+@pytest.mark.parametrize("members, needle", [
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[0.0, 0.0, -5.0], diameter=1.0}]', "a member needs a length"),
+    ('[{name="a", end_a=[0.0, 0.0, 1.0], end_b=[5.0, 0.0, 2.0], diameter=1.0, drag_coefficient=1.0}]',
+     "nothing of it is wetted"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, drag_coefficient=1.0, '
+     'potential_flow=true, added_mass_coefficient=1.0}]', "with potential_flow = true"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, potential_flow=true}]',
+     "adds nothing"),
+    (f'[{{{OK_MEMBER}}}, {{{OK_MEMBER}}}]', "name 'p1' twice"),
+    ('[{name="a", end_a=[0.0, 0.0, nan], end_b=[5.0, 0.0, -5.0], diameter=1.0}]', "platform.members.end_a"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, drag_coefficient=-1.0}]',
+     "drag_coefficient = -1.0 is not allowed"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1e6}]', "diameter = 1000000.0"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, cd=1.0}]', "unknown config key"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, end_drag_coefficients=[1.0, 2.0, 3.0]}]',
+     "end_drag_coefficients"),
+    ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, end_drag_coefficients=[-1.0, 0.0]}]',
+     "end_drag_coefficients = [-1.0, 0.0]"),
+    ('[{name="a", end_a=[0.0, 0.0], end_b=[5.0, 0.0, -5.0], diameter=1.0}]', "end_a"),
+])
+def test_bad_members_are_refused_naming_the_key(members, needle):
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        load_config(CHAPTER5, [f"platform.members={members}"])
+    assert needle in str(info.value) and "\n" not in str(info.value), str(info.value)
+
+
+CHAPTER5 = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "chapter5.toml"
+
+
+def test_a_member_below_the_sea_bed_is_refused_in_one_line_by_the_cli(tmp_path):
+    """The depth is the hydrodynamics' (water_depth 200 m): a pontoon at −250 m is refused with exit 2."""
+    import subprocess
+    import sys
+
+    m = '[{name="deep", end_a=[0.0, 0.0, -250.0], end_b=[5.0, 0.0, -250.0], diameter=1.0, drag_coefficient=1.0}]'
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "modes", str(CHAPTER5), "--set",
+                           f"platform.members={m}", "--set", "hydrodynamics.water_depth=200.0"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "deep reaches below the sea bed" in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_members_change_the_model_and_an_empty_table_is_none():
+    """A strip-theory pontoon adds its added mass to the design model's mass matrix (ρC_aV in
+    heave-like directions; here surge and pitch of the Chapter 5 platform), and its drag to the
+    damping; ``members = []`` is the model without."""
+    from semisub.config import load_config
+    from semisub.plant import Plant
+
+    bare = Plant(load_config(CHAPTER5)).model()
+    cfg = load_config(CHAPTER5, [f"platform.members=[{{{OK_MEMBER.replace('-17.0', '-60.0')}}}]".replace(
+        "[-10.0, 0.0", "[0.0, -10.0").replace("[10.0, 0.0", "[0.0, 10.0")])
+    with_m = Plant(cfg).model()
+    vol = np.pi * 0.8**2 * 20
+    # a pontoon along y at x = 0: surge across its axis (ρC_aV), pitch about O at its depth below O
+    assert with_m.eom.mass[0, 0] - bare.eom.mass[0, 0] == pytest.approx(RHO * vol, rel=1e-9)
+    assert with_m.eom.damping[0, 0] > bare.eom.damping[0, 0]

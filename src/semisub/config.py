@@ -256,21 +256,23 @@ class MemberConfig(_Section):
 
     @field_validator("end_a", "end_b")
     @classmethod
-    def _finite_end(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+    def _finite_end(cls, v: tuple[float, float, float], info) -> tuple[float, float, float]:
         if not all(math.isfinite(x) and abs(x) <= 1e4 for x in v):
-            raise ValueError(f"{list(v)} is not allowed: three finite coordinates within ±10 km of O")
+            raise ValueError(f"platform.members.{info.field_name} = {list(v)} is not allowed: three finite "
+                             "coordinates [x, y, z] in m within ±10 km")
         return v
 
     @field_validator("end_drag_coefficients")
     @classmethod
     def _end_drag(cls, v: tuple[float, float]) -> tuple[float, float]:
         if not all(math.isfinite(x) and 0 <= x <= 50 for x in v):
-            raise ValueError(f"{list(v)} is not allowed: two axial drag coefficients in [0, 50]")
+            raise ValueError(f"platform.members.end_drag_coefficients = {list(v)} is not allowed: two axial drag "
+                             "coefficients in [0, 50] (end_a, end_b)")
         return v
 
     @model_validator(mode="after")
     def _member(self) -> "MemberConfig":
-        what = f"platform.members {self.name!r}" if self.name else "platform.members"
+        what = f"platform.members {self.name!r}" if self.name else f"platform.members (end_a = {list(self.end_a)})"
         if math.dist(self.end_a, self.end_b) < 1e-6:
             raise ValueError(f"{what}: end_a = end_b = {list(self.end_a)}: a member needs a length")
         if self.potential_flow and self.added_mass_coefficient is not None:

@@ -924,6 +924,28 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         data["wave_drift_offset"] = (("dof",), [np.nan if off is None else off[d] for d in names_],
                                      units_by_dof(dof_unit, names_),
                                      "mean offset under the mean drift force, K⁻¹F̄ (NaN: a loaded DOF is unmoored)")
+    mem = metrics.get("members")
+    if mem:
+        data["viscous_damping"] = (("rigid_dof",), [mem["viscous_damping"][d] for d in rigid], "N·s/m | N·m·s",
+                                   "the members' linearised drag damping (diagonal; stochastic linearisation)")
+        data["radiation_damping_at_peak"] = (("rigid_dof",), [mem["radiation_damping_at_peak"][d] for d in rigid],
+                                             "N·s/m | N·m·s", "radiation damping at the sea's peak (diagonal)")
+    quad = metrics.get("quadratic_drag")
+    if quad:
+        qs = quad["strategies"]
+
+        def qpick(s: str, f) -> float:
+            r = qs.get(s)
+            return np.nan if not r or r.get("diverged") else _nan(f(r))
+
+        data["quadratic_drag_rms_ratio"] = (
+            ("strategy", "quantity"), [[qpick(s, lambda r, q=q: r["rms_ratio"][q]) for q in quantities]
+                                       for s in strategies], "1",
+            "RMS with the members' quadratic drag (time domain) over the linearised loop's (same draws)")
+        if "tower_base_moment_rms" in data:
+            data["quadratic_drag_tower_base_moment_ratio"] = (
+                ("strategy",), [qpick(s, lambda r: r.get("tower_base_moment_ratio")) for s in strategies], "1",
+                "RMS tower-base bending moment with the quadratic drag over the linearised loop's")
     dampers = metrics.get("mass_dampers") or {}
     es = metrics.get("equal_stroke")
     if es is not None:
