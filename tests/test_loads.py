@@ -45,3 +45,35 @@ def test_the_mean_offset_is_the_truth_plants_static_response():
     eom = equations_of_motion(exp.plant.platform, exp.plant.beam, exp.plant.hydro, 0.5)
     ours = _static(eom.stiffness, f, [])
     assert np.abs(ours - dc).max() <= 1e-6 * np.abs(dc).max()
+
+
+def test_the_slow_drift_through_the_truth_plant_is_the_coupled_models(bem6_cache):
+    """A moored Table 5.1 hull with a drag member: the Cummins truth plant's response to Newman's
+    slow-drift force (its principal components per bin of the difference frequency) against the
+    frequency-domain coupled model solved bin by bin (coefficients at the bin's frequency, clipped to
+    the BEM grid): surge RMS within 2 %; the mean under the mean drift force is K⁻¹F̄ (1e-6)."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+
+    from .conftest import SHARED_BEM6
+
+    member = ('platform.members=[{name="leg", end_a=[30.0, 0.0, -59.0], end_b=[30.0, 0.0, 5.0], diameter=6.0, '
+              'drag_coefficient=1.0}]')
+    cfg = load_config(SITE, TINY + SHARED_BEM6 + [f'hydrodynamics.bem_cache_dir="{bem6_cache}"',
+                                                  "platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]", member])
+    exp = Experiment(Plant(cfg))
+    state = exp.sea_state()
+    d, wd = exp.drift_statistics(state, None), state.drift
+    n = exp.n
+    np.testing.assert_allclose(d.mean[n: 2 * n], wd.offset, rtol=1e-6, atol=1e-9 * np.abs(wd.offset).max())
+    mu, amp = wd.slow_components(exp.names)
+    p = exp.plant
+    lo, hi = p.hydro.frequency_range
+    var = 0.0
+    for w, a in zip(mu, amp):
+        eom = equations_of_motion(p.platform, p.beam, p.hydro, float(np.clip(w, lo, hi)))
+        var += 0.5 * abs(np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, a)[0]) ** 2
+    assert d.rms(exp.row(n)) == pytest.approx(np.sqrt(var), rel=0.02)
+    # the force's principal components carry its variance
+    assert np.sum(amp[:, 0] ** 2) / 2 == pytest.approx(wd.slow_force_rms[0] ** 2, rel=1e-9)

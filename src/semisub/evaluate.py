@@ -393,7 +393,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, fd, state)
-    metrics["wave_drift"] = _wave_drift_metrics(exp, state)
+    metrics["wave_drift"] = _wave_drift_metrics(exp, state, controllers)
     metrics["actuators"] = {a.name: {"kind": a.kind, "column": dict(zip(exp.names, map(float, a.column))),
                                      "bandwidth_hz": None if a.bandwidth is None else a.bandwidth / (2 * np.pi),
                                      "dead_time": a.delay_samples(ev.time_step) * ev.time_step,
@@ -489,19 +489,32 @@ def _damper_metrics(exp: Experiment, fd: dict, state: SeaState) -> dict[str, Any
     return out
 
 
-def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | None:
+def _wave_drift_metrics(exp: Experiment, state: SeaState, controllers: dict) -> dict[str, Any] | None:
     """The mean and slow drift of the plant in the truth sea (:mod:`semisub.loads`; issue 25), where
     the hydrodynamics have a far field (a BEM solve): the mean force, the mean offset of every DOF
     (None for an unmoored one), the slow-drift force's RMS, and the far field's energy defect over
-    the sea's band (its quality: zero for a body that absorbs nothing)."""
-    from .loads import DRIFT_DOFS, wave_drift
+    the sea's band (its quality: zero for a body that absorbs nothing); per strategy on the truth
+    plant (:meth:`Experiment.drift_statistics`) the mean and the slow-drift RMS of every performance
+    quantity and of the tower-base moment (None: unstable, or a loaded DOF unmoored)."""
+    from .loads import DRIFT_DOFS
 
-    plant = state.plant
-    if getattr(plant.hydro, "far_field", None) is None:
+    wd = state.drift
+    if wd is None:
         return None
-    wd = wave_drift(plant.platform, plant.beam, plant.hydro, state.freqs, state.amps)
     band = (wd.omega >= state.freqs[0]) & (wd.omega <= state.freqs[-1])
-    return {"mean_force": dict(zip(DRIFT_DOFS, map(float, wd.mean_force))),
+    loops = {}
+    for name in EVALUATED:
+        ds_ = exp.drift_statistics(state, controllers.get(name))
+        if ds_ is None:
+            loops[name] = None
+            continue
+        rec = {"mean": {q: float(ds_.mean @ exp.row(r)) for q, r in exp.performance},
+               "slow_rms": {q: ds_.rms(exp.row(r)) for q, r in exp.performance}}
+        if exp.base_row is not None:
+            rec["tower_base_moment_mean"] = float(ds_.mean @ exp.base_row)
+            rec["tower_base_moment_slow_rms"] = ds_.rms(exp.base_row)
+        loops[name] = rec
+    return {"strategies": loops,"mean_force": dict(zip(DRIFT_DOFS, map(float, wd.mean_force))),
             "slow_force_rms": dict(zip(DRIFT_DOFS, map(float, wd.slow_force_rms))),
             "offset": None if wd.offset is None else dict(zip(exp.names, map(float, wd.offset))),
             "unmoored": list(wd.unmoored),
@@ -920,6 +933,26 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
                                          "mean wave drift force in the truth sea (far field, second order)")
         data["wave_drift_slow_force_rms"] = (("drift_dof",), [drift["slow_force_rms"][d] for d in dd], "N",
                                              "RMS slow-drift force (Newman's approximation)")
+        loops = drift.get("strategies") or {}
+
+        def dpick(s_: str, f) -> float:
+            r = loops.get(s_)
+            return np.nan if r is None else _nan(f(r))
+
+        if any(loops.get(s_) for s_ in strategies):
+            data["slow_drift_rms"] = (("strategy", "quantity"), [[dpick(s_, lambda r, q=q: r["slow_rms"][q])
+                                                                   for q in quantities] for s_ in strategies],
+                                      q_units, "RMS response to the slow-drift force on the truth plant (Newman)")
+            data["wave_drift_mean_response"] = (("strategy", "quantity"), [[dpick(s_, lambda r, q=q: r["mean"][q])
+                                                                             for q in quantities] for s_ in strategies],
+                                                q_units, "mean response to the mean drift force (the loop's static gain)")
+            if "tower_base_moment_rms" in data:
+                data["slow_drift_tower_base_moment_rms"] = (
+                    ("strategy",), [dpick(s_, lambda r: r.get("tower_base_moment_slow_rms")) for s_ in strategies],
+                    "N·m", "RMS tower-base bending moment from the slow-drift force")
+                data["wave_drift_tower_base_moment_mean"] = (
+                    ("strategy",), [dpick(s_, lambda r: r.get("tower_base_moment_mean")) for s_ in strategies],
+                    "N·m", "mean tower-base bending moment under the mean drift force")
         off = drift["offset"]
         data["wave_drift_offset"] = (("dof",), [np.nan if off is None else off[d] for d in names_],
                                      units_by_dof(dof_unit, names_),

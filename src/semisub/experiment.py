@@ -436,6 +436,21 @@ def _check_positive(noise: NDArray, waves: NDArray, states: int) -> None:
                           "control.dead_time or fewer actuators make the loop smaller")
 
 
+@dataclass(frozen=True)
+class DriftStatistics:
+    """The second-order wave loads through one loop (:meth:`Experiment.drift_statistics`): the mean
+    of ``[truth state; force]`` under the mean drift force and the covariance of its slow-drift
+    part (independent of the first-order waves' part: Newman's force is second order in the
+    Gaussian sea), at the difference frequencies ``frequencies`` [rad/s]."""
+
+    mean: NDArray
+    covariance: NDArray
+    frequencies: NDArray
+
+    def rms(self, row: NDArray) -> float:
+        return float(np.sqrt(max(float(row @ self.covariance @ row), 0.0)))
+
+
 # ---------------------------------------------------------------- the sea state
 
 @dataclass(frozen=True, eq=False)
@@ -477,6 +492,17 @@ class SeaState:
     def force_variance(self) -> NDArray:
         """The wave force's variance on each DOF, Σ_c |F_c|²/2 [N², (N·m)²]."""
         return np.sum(np.abs(self.phasors) ** 2, axis=0) / 2
+
+    @cached_property
+    def drift(self):
+        """The wave drift of this sea (:func:`semisub.loads.wave_drift`): None where the
+        hydrodynamics have no far field (not a BEM solve)."""
+        from .loads import wave_drift
+
+        p = self.plant
+        if getattr(p.hydro, "far_field", None) is None:
+            return None
+        return wave_drift(p.platform, p.beam, p.hydro, self.freqs, self.amps)
 
 
 class Experiment:
@@ -568,6 +594,39 @@ class Experiment:
         if ctrl is None:
             return state.uncontrolled
         return loop_statistics(self.truth, state, ctrl, self.reported_rows)
+
+    def drift_statistics(self, state: SeaState, ctrl: DiscreteSystem | None) -> "DriftStatistics | None":
+        """The second-order wave loads through the loop of ``ctrl`` (None: uncontrolled): the mean
+        response to the mean drift force (the loop's static gain) and the covariance of the response
+        to the slow-drift force (Newman's, :meth:`semisub.loads.WaveDrift.slow_components`), over
+        ``[truth state; force]``.  None: no drift (no far field), a loaded DOF without restoring
+        (no static state), or an unstable loop."""
+        wd = state.drift
+        if wd is None or wd.unmoored:
+            return None
+        n = self.n
+        if ctrl is None:
+            sys, ell = self.truth.discrete, 0
+        else:
+            sys, ell = _closed_loop(self.truth.discrete, ctrl, self.truth.c_meas), self.truth.c_meas.shape[0]
+        if _margin(sys.a, sys.dt)[0] <= 0:
+            return None
+        from .loads import DRIFT_DOFS
+
+        mean_in = np.zeros(n + ell)
+        for k, d in enumerate(DRIFT_DOFS):
+            if d in self.names:
+                mean_in[self.names.index(d)] = wd.mean_force[k]
+        static = sys.c @ np.linalg.solve(np.eye(sys.a.shape[0]) - sys.a, sys.b @ mean_in) + sys.d @ mean_in
+        mu, amp = wd.slow_components(self.names)
+        if mu.size:
+            resp = sinusoid_response(sys, mu, np.hstack([amp.astype(complex), np.zeros((mu.size, ell))]))
+        else:
+            resp = np.zeros((0, sys.c.shape[0]), complex)
+        if ctrl is None:
+            static = np.concatenate([static, np.zeros(n)])
+            resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
+        return DriftStatistics(static, sinusoid_covariance(resp), mu)
 
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""

@@ -43,7 +43,8 @@ class WaveDrift:
         no restoring (unmoored: the mean force pushes it away).
     slow_force_rms : (2,) [N]  RMS of the slow-drift force.
     difference_frequency : (P,) [rad/s], slow_force_spectrum : (P, 2) [N²·s/rad]  on bins of the
-        difference frequency.
+        difference frequency, each one component spacing wide; slow_force_cross : (P, 2, 2) the
+        cross-spectral matrix of (F_x, F_y) on the same bins.
     energy_defect : (F,)  the optical theorem's defect of the far field at each frequency (zero
         for a body that absorbs no energy; the structure's damping and the controller absorb some).
     unmoored : tuple of str  the loaded DOFs without restoring.
@@ -58,6 +59,35 @@ class WaveDrift:
     slow_force_spectrum: NDArray
     energy_defect: NDArray
     unmoored: tuple[str, ...]
+    slow_force_cross: NDArray | None = None
+
+    @property
+    def bin_width(self) -> float:
+        """The difference-frequency bins' width [rad/s]."""
+        mu = self.difference_frequency
+        return float(mu[1] - mu[0]) if mu.size > 1 else 2.0 * float(mu[0]) if mu.size else 0.0
+
+    def slow_components(self, dofs: tuple[str, ...]) -> tuple[NDArray, NDArray]:
+        """The slow-drift force as independent sinusoids on the model's DOFs ``dofs``: per bin of the
+        difference frequency, the principal components of its cross-spectral matrix S (a bin of
+        variance ``S dμ`` is a sinusoid of amplitude ``√(2 S dμ)``).  Returns the frequencies (Q,)
+        [rad/s] and the force amplitudes (Q, N) [N] (real: a phase common to a component's DOFs)."""
+        cross = self.slow_force_cross
+        dw = self.bin_width
+        where = [dofs.index(d) if d in dofs else None for d in DRIFT_DOFS]
+        freqs, rows = [], []
+        for mu, s in zip(self.difference_frequency, cross):
+            lam, vec = np.linalg.eigh(0.5 * (s + s.T))
+            for k in range(lam.size):
+                if lam[k] <= 1e-12 * max(float(lam.max()), 1e-300):
+                    continue
+                row = np.zeros(len(dofs))
+                for c, j in enumerate(where):
+                    if j is not None:
+                        row[j] = np.sqrt(2.0 * lam[k] * dw) * vec[c, k]
+                freqs.append(mu)
+                rows.append(row)
+        return np.array(freqs), np.array(rows).reshape(-1, len(dofs))
 
 
 def motion_per_amplitude(platform, beam, hydro, omega: float) -> NDArray[np.complex128]:
@@ -88,7 +118,7 @@ def wave_drift(platform, beam, hydro, freqs: NDArray, amps: NDArray) -> WaveDrif
     if freqs.min() < w[0] - 1e-12 or freqs.max() > w[-1] + 1e-12:
         raise HydrodynamicsError(f"the sea's components [{freqs.min():.4g}, {freqs.max():.4g}] rad/s reach beyond the "
                                  f"BEM's far field [{w[0]:.4g}, {w[-1]:.4g}] rad/s: widen hydrodynamics.bem_frequencies")
-    mean, rms, mu, spec = drift_in_sea(freqs, amps, w, coef)
+    mean, rms, mu, spec, cross = drift_in_sea(freqs, amps, w, coef, cross=True)
     eom = equations_of_motion(platform, beam, hydro, float(np.clip(freqs[np.argmax(amps)], w[0], w[-1])))
     names = eom.dof_names
     force = np.zeros(eom.n_dof)
@@ -98,11 +128,11 @@ def wave_drift(platform, beam, hydro, freqs: NDArray, amps: NDArray) -> WaveDrif
     free = unmoored_dofs(eom.stiffness, eom.n_rigid)
     loaded_free = tuple(names[f] for f in free if names[f] in DRIFT_DOFS and abs(force[f]) > 0)
     offset = None if loaded_free else _static(eom.stiffness, force, free)
-    return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free)
+    return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free, cross)
 
 
-def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDArray
-                 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDArray, cross: bool = False
+                 ) -> tuple[NDArray, ...]:
     """The mean force ``Σ_c D(ω_c) a_c²``, the slow-drift force's RMS ``√(2 Σ_{i<j} a_i² a_j² T_ij²)``
     with ``T_ij = D((ω_i + ω_j)/2)`` (Newman), and its spectrum on bins of the difference frequency
     one component spacing wide (module docstring); ``coefficient`` (F, m) on ``omega`` (F,),
@@ -110,7 +140,8 @@ def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDA
 
     Returns
     -------
-    mean (m,) [N], rms (m,) [N], difference frequencies (P,) [rad/s], spectrum (P, m) [N²·s/rad]
+    mean (m,) [N], rms (m,) [N], difference frequencies (P,) [rad/s], spectrum (P, m) [N²·s/rad],
+    and with ``cross`` the cross-spectral matrices (P, m, m) [N²·s/rad]
     """
     freqs, amps = np.asarray(freqs, float), np.asarray(amps, float)
     coef = np.asarray(coefficient, float).reshape(len(omega), -1)
@@ -126,7 +157,12 @@ def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDA
     idx = np.clip(np.digitize(mu, edges) - 1, 0, edges.size - 2)
     spec = np.zeros((edges.size - 1, m))
     np.add.at(spec, idx, power)
-    return mean, np.sqrt(power.sum(axis=0)), 0.5 * (edges[:-1] + edges[1:]), spec / dw
+    out = (mean, np.sqrt(power.sum(axis=0)), 0.5 * (edges[:-1] + edges[1:]), spec / dw)
+    if not cross:
+        return out
+    cs = np.zeros((edges.size - 1, m, m))
+    np.add.at(cs, idx, 2 * (amps[i] ** 2 * amps[j] ** 2)[:, None, None] * t[:, :, None] * t[:, None, :])
+    return (*out, cs / dw)
 
 
 def _static(k: NDArray, f: NDArray, free: list[int]) -> NDArray:

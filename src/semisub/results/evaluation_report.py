@@ -767,10 +767,42 @@ def _wave_drift_lines(e: Evaluation) -> list[str]:
         L.append("Its mean offset (the static solution of the coupled stiffness): " + ", ".join(parts) + ".")
     if m["energy_defect_max"] is not None:
         L.append(f"The far field conserves energy to {100 * m['energy_defect_max']:.2g} % over the sea's band (the "
-                 "optical theorem; a coarse mesh or the structure's damping shows here). The slow-drift response needs "
-                 "the viscous damping at the difference frequencies, not yet modelled; the controllers do not see "
-                 "these loads.")
+                 "optical theorem; a coarse mesh or the structure's damping shows here).")
+    if "slow_drift_rms" in ds:
+        L += _load_split(e)
     L.append("")
+    return L
+
+
+def _load_split(e: Evaluation) -> list[str]:
+    """Each strategy's response split by load on the truth plant: the first-order waves (the tables
+    above), the slow drift and the mean drift; the split's sentences generated from the numbers."""
+    ds = e.statistics
+    qs = [str(q) for q in ds.quantity.values]
+    tower = "slow_drift_tower_base_moment_rms" in ds
+    L = ["", "Each response split by load on the truth plant (the tables above are the first-order waves'; the "
+         "slow-drift force is second order, independent of them, so the total RMS about the mean is "
+         "√(waves² + slow²)). The controllers were designed for the waves alone:\n",
+         "| strategy | quantity | waves RMS | slow-drift RMS | mean |", "|---|---|---|---|---|"]
+    rows = [(q, ds["rms"], ds["slow_drift_rms"], ds["wave_drift_mean_response"]) for q in qs]
+    for s_ in ds.strategy.values:
+        for q, w, sl, mn in rows:
+            a, b, c = (float(v.sel(strategy=s_, quantity=q)) for v in (w, sl, mn))
+            if not np.isfinite(b):
+                continue
+            L.append(f"| {s_} | {q} | {a:.4g} | {b:.4g} | {c:.4g} |")
+        if tower:
+            a = float(ds["tower_base_moment_rms"].sel(strategy=s_))
+            b = float(ds["slow_drift_tower_base_moment_rms"].sel(strategy=s_))
+            c = float(ds["wave_drift_tower_base_moment_mean"].sel(strategy=s_))
+            if np.isfinite(b):
+                L.append(f"| {s_} | tower-base moment [N·m] | {a:.4g} | {b:.4g} | {c:.4g} |")
+    unc = ds["slow_drift_rms"].sel(strategy="uncontrolled")
+    wav = ds["rms"].sel(strategy="uncontrolled")
+    big = [q for q in qs if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
+    L.append("")
+    L.append(("Uncontrolled, the slow drift exceeds the waves' RMS in " + ", ".join(big) + "." if big else
+              "Uncontrolled, the waves' RMS exceeds the slow drift's in every quantity."))
     return L
 
 
