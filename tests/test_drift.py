@@ -80,3 +80,19 @@ def test_finite_depth_drift_of_the_fixed_bottom_mounted_cylinder_is_the_exact_on
 def test_angles_that_do_not_cover_the_circle_are_refused():
     with pytest.raises(HydrodynamicsError, match=r"increase over \[0, 2π\]"):
         mean_drift(np.linspace(0.1, 6.0, 10), np.ones(10), 0.0, 1.0, np.inf, RHO, G)
+
+
+@pytest.mark.parametrize("depth", [np.inf, 4.0])
+def test_the_far_fields_checks_compare_it_with_the_near_field(floating, depth):
+    """FarField.checks: the fixed cylinder's optical theorem (2 %), and each DOF's radiated power
+    through a large circle against ½ω²C_jj of Capytaine's radiation damping (5 % of the largest; the
+    finite-depth factor K is what makes the 4 m case agree)."""
+    from semisub.hydro.drift import far_field_from_dataset
+
+    ds, _ = floating[depth]
+    ff = far_field_from_dataset(ds.assign_coords(water_depth=[depth]))
+    damping = ds["radiation_damping"].transpose("omega", "radiating_dof", "influenced_dof").values
+    defect, power = ff.checks(damping)
+    assert np.all(np.abs(defect) < 0.02)
+    for j in (0, 2, 4):
+        assert np.max(np.abs(power[:, j, 0] - power[:, j, 1])) < 0.05 * np.max(power[:, j, 1]), j

@@ -64,7 +64,7 @@ def test_the_slow_drift_through_the_truth_plant_is_the_coupled_models(bem6_cache
                                                   "platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]", member])
     exp = Experiment(Plant(cfg))
     state = exp.sea_state()
-    d, wd = exp.drift_statistics(state, None), state.drift
+    d, wd = exp.load_statistics(state, None, state.loads["wave_drift"]), state.drift
     n = exp.n
     np.testing.assert_allclose(d.mean[n: 2 * n], wd.offset, rtol=1e-6, atol=1e-9 * np.abs(wd.offset).max())
     mu, amp = wd.slow_components(exp.names)

@@ -652,6 +652,59 @@ class SegmentOverrideConfig(_Section):
     set: tuple[str, ...] = ()
 
 
+class WindConfig(_Section):
+    """Wind on a rotor at the superstructure's top (``[wind]``, ``semisub.sea.wind``): its mean
+    thrust, its aerodynamic damping and its turbulent thrust, in the design model (the damping)
+    and on the truth plant (all three)."""
+
+    mean_speed: float = Field(0.0, ge=0, le=80)
+    """[m/s] the one-hour mean at ``reference_height``; 0: no wind."""
+    reference_height: float = Field(10.0, gt=0, le=1000)
+    """[m] above the still-water level."""
+    shear_exponent: float = Field(0.14, ge=0, le=1)
+    """α of the power-law profile (IEC 61400-3: 0.14 offshore)."""
+    air_density: float = Field(1.225, gt=0, le=5)
+    """[kg/m³]"""
+    spectrum: Literal["kaimal", "froya", "none"] = "kaimal"
+    """The turbulence at the hub: Kaimal (IEC 61400-1, for a rotor), Frøya (NORSOK N-003 / ISO
+    19901-1, for platforms and superstructures) or none (the mean wind alone)."""
+    turbulence_intensity: float | None = Field(None, gt=0, le=1)
+    """σ_u / U at the hub for Kaimal (required with it); Frøya has its own."""
+    rotor_diameter: float | None = Field(None, gt=0, le=500)
+    """[m] the rotor's diameter (NREL 5-MW: 126)."""
+    hub_height: float = Field(0.0, ge=-50, le=50)
+    """[m] the hub centre above the superstructure's top (NREL 5-MW on OC4: 90 − 87.6 = 2.4)."""
+    thrust_coefficient: float | None = Field(None, ge=0, le=3)
+    """C_T at the mean hub speed (operating NREL 5-MW near rated ≈ 0.75; a parked, feathered rotor
+    ≈ 0.05–0.1)."""
+    thrust_derivative: float | None = Field(None, ge=-1e8, le=1e8)
+    """dT/dU [N·s/m] at the operating point (an operating rotor's controller makes it differ from
+    ρ_a A C_T U, even negative above rated); default ρ_a A C_T U."""
+    components: int = Field(2000, ge=10, le=100000)
+    """Sinusoids carrying the turbulence on the truth plant, log-spaced over ``frequency_range``."""
+    frequency_range: tuple[float, float] = (0.001, 20.0)
+    """[rad/s] of the turbulent thrust's components."""
+
+    @model_validator(mode="after")
+    def _wind(self) -> "WindConfig":
+        if self.mean_speed == 0:
+            return self
+        if self.rotor_diameter is None or self.thrust_coefficient is None:
+            raise ValueError(f"wind.mean_speed = {self.mean_speed} needs wind.rotor_diameter and "
+                             "wind.thrust_coefficient: the thrust acts on a rotor (tower drag is not modelled yet)")
+        if self.spectrum == "kaimal" and self.turbulence_intensity is None:
+            raise ValueError("wind.spectrum = 'kaimal' needs wind.turbulence_intensity (σ_u/U at the hub, e.g. "
+                             "IEC class B: 0.14 (0.75 U + 5.6)/U), or spectrum = 'froya' or 'none'")
+        if self.spectrum != "kaimal" and self.turbulence_intensity is not None:
+            raise ValueError(f"wind.turbulence_intensity is not allowed with wind.spectrum = {self.spectrum!r}: "
+                             "only Kaimal's spectrum reads it")
+        lo, hi = self.frequency_range
+        if not (0 < lo < hi):
+            raise ValueError(f"wind.frequency_range = {list(self.frequency_range)} is not allowed: use [min > 0, "
+                             "max > min] in rad/s")
+        return self
+
+
 class EvaluationConfig(_Section):
     """Whole-spectrum evaluation on the independent truth plant (``semisub evaluate``)."""
 
@@ -775,6 +828,7 @@ class Config(_Section):
     scenario: ScenarioConfig = ScenarioConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
     sweep: SweepConfig = SweepConfig()
+    wind: WindConfig = WindConfig()
 
 
 MAX_BEM_FREQUENCIES = 400

@@ -393,7 +393,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, fd, state)
-    metrics["wave_drift"] = _wave_drift_metrics(exp, state, controllers)
+    metrics["wave_drift"] = _wave_drift_metrics(exp, state)
+    metrics["loads"] = _load_metrics(exp, state, controllers)
     metrics["actuators"] = {a.name: {"kind": a.kind, "column": dict(zip(exp.names, map(float, a.column))),
                                      "bandwidth_hz": None if a.bandwidth is None else a.bandwidth / (2 * np.pi),
                                      "dead_time": a.delay_samples(ev.time_step) * ev.time_step,
@@ -489,38 +490,63 @@ def _damper_metrics(exp: Experiment, fd: dict, state: SeaState) -> dict[str, Any
     return out
 
 
-def _wave_drift_metrics(exp: Experiment, state: SeaState, controllers: dict) -> dict[str, Any] | None:
+def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | None:
     """The mean and slow drift of the plant in the truth sea (:mod:`semisub.loads`; issue 25), where
     the hydrodynamics have a far field (a BEM solve): the mean force, the mean offset of every DOF
     (None for an unmoored one), the slow-drift force's RMS, and the far field's energy defect over
-    the sea's band (its quality: zero for a body that absorbs nothing); per strategy on the truth
-    plant (:meth:`Experiment.drift_statistics`) the mean and the slow-drift RMS of every performance
-    quantity and of the tower-base moment (None: unstable, or a loaded DOF unmoored)."""
+    the sea's band (its quality: zero for a body that absorbs nothing)."""
     from .loads import DRIFT_DOFS
 
     wd = state.drift
     if wd is None:
         return None
     band = (wd.omega >= state.freqs[0]) & (wd.omega <= state.freqs[-1])
-    loops = {}
-    for name in EVALUATED:
-        ds_ = exp.drift_statistics(state, controllers.get(name))
-        if ds_ is None:
-            loops[name] = None
-            continue
-        rec = {"mean": {q: float(ds_.mean @ exp.row(r)) for q, r in exp.performance},
-               "slow_rms": {q: ds_.rms(exp.row(r)) for q, r in exp.performance}}
-        if exp.base_row is not None:
-            rec["tower_base_moment_mean"] = float(ds_.mean @ exp.base_row)
-            rec["tower_base_moment_slow_rms"] = ds_.rms(exp.base_row)
-        loops[name] = rec
-    return {"strategies": loops,"mean_force": dict(zip(DRIFT_DOFS, map(float, wd.mean_force))),
+    return {"mean_force": dict(zip(DRIFT_DOFS, map(float, wd.mean_force))),
             "slow_force_rms": dict(zip(DRIFT_DOFS, map(float, wd.slow_force_rms))),
             "offset": None if wd.offset is None else dict(zip(exp.names, map(float, wd.offset))),
             "unmoored": list(wd.unmoored),
             "energy_defect_max": float(np.max(np.abs(wd.energy_defect[band]))) if band.any() else None,
+            "diffraction_defect_max": float(np.max(np.abs(wd.diffraction_defect[band]))) if band.any() else None,
+            "radiated_power_error": {d: (float(np.max(np.abs(wd.radiated_power[band, j, 0] - wd.radiated_power[band, j, 1]))
+                                               / np.max(wd.radiated_power[band, j, 1]))
+                                         if band.any() and np.max(wd.radiated_power[band, j, 1]) > 0 else None)
+                                     for d, j in zip(exp.plant.platform.dofs, exp.plant.platform.indices)},
             "coefficient": {"omega": wd.omega.tolist(), "surge": wd.coefficient[:, 0].tolist(),
                             "sway": wd.coefficient[:, 1].tolist(), "energy_defect": wd.energy_defect.tolist()}}
+
+
+def _load_metrics(exp: Experiment, state: SeaState, controllers: dict) -> dict[str, Any] | None:
+    """Each load beside the first-order waves (:attr:`SeaState.loads`: the wave drift, the wind)
+    through every strategy's loop on the truth plant (:meth:`Experiment.load_statistics`): the mean
+    (None: a loaded DOF has no restoring) and the RMS of every performance quantity, every DOF's
+    displacement and the tower-base moment (None: an unstable loop)."""
+    if not state.loads:
+        return None
+    out: dict[str, Any] = {}
+    for key, load in state.loads.items():
+        loops = {}
+        for name in EVALUATED:
+            st = exp.load_statistics(state, controllers.get(name), load)
+            if st is None:
+                loops[name] = None
+                continue
+            rec = {"mean": {q: st.mean_of(exp.row(r)) for q, r in exp.performance},
+                   "rms": {q: st.rms(exp.row(r)) for q, r in exp.performance},
+                   "mean_displacement": {d: st.mean_of(exp.row(exp.n + j)) for j, d in enumerate(exp.names)}}
+            if exp.base_row is not None:
+                rec["tower_base_moment_mean"] = st.mean_of(exp.base_row)
+                rec["tower_base_moment_rms"] = st.rms(exp.base_row)
+            loops[name] = rec
+        force = {d: float(np.sqrt(np.sum(load.amplitudes[:, j] ** 2) / 2)) for j, d in enumerate(exp.names)}
+        out[key] = {"long_name": load.long_name, "mean_force": dict(zip(exp.names, map(float, load.mean))),
+                    "force_rms": force, "components": int(load.frequencies.size), "strategies": loops}
+    if exp.plant.rotor is not None:
+        from .pipeline import build_rotor
+
+        thrust, _, z_hub = build_rotor(exp.cfg, exp.plant.beam)
+        out["wind"]["rotor"] = {"hub_height": z_hub, "hub_speed": thrust.hub_speed, "mean_thrust": thrust.mean_thrust,
+                                "thrust_derivative": thrust.derivative, "area": thrust.area}
+    return out
 
 
 def _member_metrics(exp: Experiment) -> dict[str, Any]:
@@ -933,30 +959,39 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
                                          "mean wave drift force in the truth sea (far field, second order)")
         data["wave_drift_slow_force_rms"] = (("drift_dof",), [drift["slow_force_rms"][d] for d in dd], "N",
                                              "RMS slow-drift force (Newman's approximation)")
-        loops = drift.get("strategies") or {}
-
-        def dpick(s_: str, f) -> float:
-            r = loops.get(s_)
-            return np.nan if r is None else _nan(f(r))
-
-        if any(loops.get(s_) for s_ in strategies):
-            data["slow_drift_rms"] = (("strategy", "quantity"), [[dpick(s_, lambda r, q=q: r["slow_rms"][q])
-                                                                   for q in quantities] for s_ in strategies],
-                                      q_units, "RMS response to the slow-drift force on the truth plant (Newman)")
-            data["wave_drift_mean_response"] = (("strategy", "quantity"), [[dpick(s_, lambda r, q=q: r["mean"][q])
-                                                                             for q in quantities] for s_ in strategies],
-                                                q_units, "mean response to the mean drift force (the loop's static gain)")
-            if "tower_base_moment_rms" in data:
-                data["slow_drift_tower_base_moment_rms"] = (
-                    ("strategy",), [dpick(s_, lambda r: r.get("tower_base_moment_slow_rms")) for s_ in strategies],
-                    "N·m", "RMS tower-base bending moment from the slow-drift force")
-                data["wave_drift_tower_base_moment_mean"] = (
-                    ("strategy",), [dpick(s_, lambda r: r.get("tower_base_moment_mean")) for s_ in strategies],
-                    "N·m", "mean tower-base bending moment under the mean drift force")
         off = drift["offset"]
         data["wave_drift_offset"] = (("dof",), [np.nan if off is None else off[d] for d in names_],
                                      units_by_dof(dof_unit, names_),
                                      "mean offset under the mean drift force, K⁻¹F̄ (NaN: a loaded DOF is unmoored)")
+    loads = metrics.get("loads")
+    if loads:
+        keys = list(loads)
+
+        def lpick(k: str, s_: str, f) -> float:
+            r = loads[k]["strategies"].get(s_)
+            if r is None:
+                return np.nan
+            v = f(r)
+            return np.nan if v is None else _nan(v)
+
+        data["load_rms"] = (("load", "strategy", "quantity"),
+                            [[[lpick(k, s_, lambda r, q=q: r["rms"][q]) for q in quantities] for s_ in strategies]
+                             for k in keys], q_units, "RMS response to each load beside the first-order waves")
+        data["load_mean"] = (("load", "strategy", "quantity"),
+                             [[[lpick(k, s_, lambda r, q=q: r["mean"][q]) for q in quantities] for s_ in strategies]
+                              for k in keys], q_units, "mean response to each load (the loop's static gain; NaN: "
+                                                       "a loaded DOF without restoring)")
+        data["load_mean_displacement"] = (
+            ("load", "strategy", "dof"), [[[lpick(k, s_, lambda r, d=d: r["mean_displacement"][d]) for d in names_]
+                                           for s_ in strategies] for k in keys],
+            units_by_dof(dof_unit, names_), "mean displacement of every DOF under each load (offset, tilt)")
+        if "tower_base_moment_rms" in data:
+            data["load_tower_base_moment_rms"] = (
+                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_rms")) for s_ in strategies]
+                                       for k in keys], "N·m", "RMS tower-base bending moment from each load")
+            data["load_tower_base_moment_mean"] = (
+                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_mean")) for s_ in strategies]
+                                       for k in keys], "N·m", "mean tower-base bending moment under each load")
     mem = metrics.get("members")
     if mem:
         data["viscous_damping"] = (("rigid_dof",), [mem["viscous_damping"][d] for d in rigid], "N·s/m | N·m·s",
@@ -1029,6 +1064,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         coords["actuator"] = list(metrics["actuators"])
     if drift:
         coords["drift_dof"] = list(drift["mean_force"])
+    if metrics.get("loads"):
+        coords["load"] = list(metrics["loads"])
     if dampers:
         coords["damper"] = list(dampers)
     if free:

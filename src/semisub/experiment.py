@@ -437,18 +437,32 @@ def _check_positive(noise: NDArray, waves: NDArray, states: int) -> None:
 
 
 @dataclass(frozen=True)
-class DriftStatistics:
-    """The second-order wave loads through one loop (:meth:`Experiment.drift_statistics`): the mean
-    of ``[truth state; force]`` under the mean drift force and the covariance of its slow-drift
-    part (independent of the first-order waves' part: Newman's force is second order in the
-    Gaussian sea), at the difference frequencies ``frequencies`` [rad/s]."""
+class Load:
+    """A load on the truth plant beside the first-order waves, independent of them: a mean force on
+    every DOF (N,) and a fluctuating part as independent sinusoids at ``frequencies`` (Q,) [rad/s]
+    with real force amplitudes (Q, N) (a phase common to a sinusoid's DOFs)."""
 
+    name: str
     mean: NDArray
-    covariance: NDArray
     frequencies: NDArray
+    amplitudes: NDArray
+    long_name: str = ""
+
+
+@dataclass(frozen=True)
+class LoadStatistics:
+    """One :class:`Load` through one loop (:meth:`Experiment.load_statistics`): the mean of
+    ``[truth state; force]`` (None: a loaded DOF has no restoring) and the covariance of the
+    fluctuating part."""
+
+    mean: NDArray | None
+    covariance: NDArray
 
     def rms(self, row: NDArray) -> float:
         return float(np.sqrt(max(float(row @ self.covariance @ row), 0.0)))
+
+    def mean_of(self, row: NDArray) -> float | None:
+        return None if self.mean is None else float(self.mean @ row)
 
 
 # ---------------------------------------------------------------- the sea state
@@ -492,6 +506,30 @@ class SeaState:
     def force_variance(self) -> NDArray:
         """The wave force's variance on each DOF, Σ_c |F_c|²/2 [N², (N·m)²]."""
         return np.sum(np.abs(self.phasors) ** 2, axis=0) / 2
+
+    @cached_property
+    def loads(self) -> dict[str, Load]:
+        """The loads beside the first-order waves in this sea on the truth plant's DOFs: the second-
+        order wave drift (``wave_drift``: the mean drift force, Newman's slow drift; where the
+        hydrodynamics have a far field) and the wind on the rotor (``wind``: its mean thrust and its
+        turbulent thrust ``(dT/dU) u`` at the hub; ``[wind]``)."""
+        from .loads import DRIFT_DOFS
+
+        p = self.plant
+        names = tuple(p.platform.dofs) + p.beam.dof_names
+        out: dict[str, Load] = {}
+        wd = self.drift
+        if wd is not None:
+            mean = np.zeros(len(names))
+            for k, d in enumerate(DRIFT_DOFS):
+                if d in names:
+                    mean[names.index(d)] = wd.mean_force[k]
+            mu, amp = wd.slow_components(names)
+            out["wave_drift"] = Load("wave_drift", mean, mu, amp, "second-order wave drift (mean, Newman slow drift)")
+        wind = p.rotor
+        if wind is not None:
+            out["wind"] = Load("wind", *wind, "wind on the rotor (mean thrust, turbulent thrust)")
+        return out
 
     @cached_property
     def drift(self):
@@ -595,15 +633,11 @@ class Experiment:
             return state.uncontrolled
         return loop_statistics(self.truth, state, ctrl, self.reported_rows)
 
-    def drift_statistics(self, state: SeaState, ctrl: DiscreteSystem | None) -> "DriftStatistics | None":
-        """The second-order wave loads through the loop of ``ctrl`` (None: uncontrolled): the mean
-        response to the mean drift force (the loop's static gain) and the covariance of the response
-        to the slow-drift force (Newman's, :meth:`semisub.loads.WaveDrift.slow_components`), over
-        ``[truth state; force]``.  None: no drift (no far field), a loaded DOF without restoring
-        (no static state), or an unstable loop."""
-        wd = state.drift
-        if wd is None or wd.unmoored:
-            return None
+    def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load") -> "LoadStatistics | None":
+        """A load beside the first-order waves (:attr:`SeaState.loads`) through the loop of ``ctrl``
+        (None: uncontrolled): the mean of ``[truth state; force]`` under its mean force (the loop's
+        static gain; None where a loaded DOF has no restoring) and the covariance of the response to
+        its fluctuating part (independent sinusoids).  None: an unstable loop."""
         n = self.n
         if ctrl is None:
             sys, ell = self.truth.discrete, 0
@@ -611,22 +645,21 @@ class Experiment:
             sys, ell = _closed_loop(self.truth.discrete, ctrl, self.truth.c_meas), self.truth.c_meas.shape[0]
         if _margin(sys.a, sys.dt)[0] <= 0:
             return None
-        from .loads import DRIFT_DOFS
-
-        mean_in = np.zeros(n + ell)
-        for k, d in enumerate(DRIFT_DOFS):
-            if d in self.names:
-                mean_in[self.names.index(d)] = wd.mean_force[k]
-        static = sys.c @ np.linalg.solve(np.eye(sys.a.shape[0]) - sys.a, sys.b @ mean_in) + sys.d @ mean_in
-        mu, amp = wd.slow_components(self.names)
-        if mu.size:
-            resp = sinusoid_response(sys, mu, np.hstack([amp.astype(complex), np.zeros((mu.size, ell))]))
+        mean = None
+        free = set(self.truth.free)
+        if not any(abs(load.mean[j]) > 0 for j in free):
+            u = np.concatenate([load.mean, np.zeros(ell)])
+            mean = sys.c @ np.linalg.solve(np.eye(sys.a.shape[0]) - sys.a, sys.b @ u) + sys.d @ u
+            if ctrl is None:
+                mean = np.concatenate([mean, np.zeros(n)])
+        if load.frequencies.size:
+            amp = np.hstack([load.amplitudes.astype(complex), np.zeros((load.frequencies.size, ell))])
+            resp = sinusoid_response(sys, load.frequencies, amp)
         else:
             resp = np.zeros((0, sys.c.shape[0]), complex)
         if ctrl is None:
-            static = np.concatenate([static, np.zeros(n)])
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
-        return DriftStatistics(static, sinusoid_covariance(resp), mu)
+        return LoadStatistics(mean, sinusoid_covariance(resp))
 
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""

@@ -45,8 +45,10 @@ class WaveDrift:
     difference_frequency : (P,) [rad/s], slow_force_spectrum : (P, 2) [N²·s/rad]  on bins of the
         difference frequency, each one component spacing wide; slow_force_cross : (P, 2, 2) the
         cross-spectral matrix of (F_x, F_y) on the same bins.
-    energy_defect : (F,)  the optical theorem's defect of the far field at each frequency (zero
-        for a body that absorbs no energy; the structure's damping and the controller absorb some).
+    energy_defect : (F,)  the optical theorem's defect of the far field at each frequency for the
+        coupled model's motion (zero for a body that absorbs no energy and feels no force outside
+        the BEM; drag, the structure's damping and strip-theory members make it non-zero), and
+        :meth:`semisub.hydro.drift.FarField.checks` the clean checks of the far field itself.
     unmoored : tuple of str  the loaded DOFs without restoring.
     """
 
@@ -60,6 +62,11 @@ class WaveDrift:
     energy_defect: NDArray
     unmoored: tuple[str, ...]
     slow_force_cross: NDArray | None = None
+    diffraction_defect: NDArray | None = None
+    """(F,) the fixed body's optical-theorem defect (:meth:`semisub.hydro.drift.FarField.checks`)."""
+    radiated_power: NDArray | None = None
+    """(F, 6, 2) each DOF's radiated power per unit motion from the far field and from the radiation
+    damping (:meth:`semisub.hydro.drift.FarField.checks`)."""
 
     @property
     def bin_width(self) -> float:
@@ -128,7 +135,9 @@ def wave_drift(platform, beam, hydro, freqs: NDArray, amps: NDArray) -> WaveDrif
     free = unmoored_dofs(eom.stiffness, eom.n_rigid)
     loaded_free = tuple(names[f] for f in free if names[f] in DRIFT_DOFS and abs(force[f]) > 0)
     offset = None if loaded_free else _static(eom.stiffness, force, free)
-    return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free, cross)
+    ff = hydro.far_field
+    dd, rr = ff.checks(np.array([np.asarray(hydro.radiation_damping(float(x)), float) for x in w]))
+    return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free, cross, dd, rr)
 
 
 def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDArray, cross: bool = False

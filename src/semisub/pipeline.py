@@ -374,8 +374,9 @@ def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
                                    d.dashpot(), d.stroke_limit, name, d.force_limit)
                         for d, name in zip(s.mass_dampers, s.damper_names()))
     if not s.sections:
-        return assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
+        beam = assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
                              s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g, dampers=dampers)
+        return _with_rotor(cfg, beam)
     if s.mass_matrix != "consistent":
         raise ConfigError("superstructure.mass_matrix = 'dissertation' is not allowed with a section table: the "
                           "printed entry (4,2) exists only for the uniform element")
@@ -387,8 +388,40 @@ def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
     else:
         profile = TowerProfile(z, bending_stiffness=tuple(x.bending_stiffness for x in s.sections),
                                mass_per_length=tuple(x.mass_per_length for x in s.sections))
-    return assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
-                          damping_ratio=s.damping_ratio, damping_model=s.damping_model, dampers=dampers)
+    return _with_rotor(cfg, assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
+                                           damping_ratio=s.damping_ratio, damping_model=s.damping_model,
+                                           dampers=dampers))
+
+
+def build_rotor(cfg: Config, beam: BeamModel):
+    """The rotor's thrust in the configured wind (``[wind]``) and its hub's fore-aft row over the six
+    rigid DOFs and the superstructure's (:func:`semisub.structure.beam.fore_aft_row`), or None
+    without wind."""
+    w = cfg.wind
+    if w.mean_speed == 0:
+        return None
+    from .sea.wind import RotorThrust, power_law
+    from .structure.beam import fore_aft_row
+
+    row = fore_aft_row(beam, beam.length, w.hub_height)
+    z_hub = float(reference_point(cfg.platform)[2]) + beam.mount_height + beam.length + w.hub_height
+    with keyed(height="wind.hub_height"):
+        u_hub = float(power_law(z_hub, w.mean_speed, w.reference_height, w.shear_exponent))
+    thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
+                                          w.thrust_derivative)
+    return thrust, row, z_hub
+
+
+def _with_rotor(cfg: Config, beam: BeamModel) -> BeamModel:
+    """The superstructure with the rotor's aerodynamic damping ``(dT/dU) r rᵀ`` on its hub's
+    fore-aft velocity (``semisub.sea.wind``)."""
+    rotor = build_rotor(cfg, beam)
+    if rotor is None:
+        return beam
+    from dataclasses import replace
+
+    thrust, row, _ = rotor
+    return replace(beam, external_damping=thrust.derivative * np.outer(row, row))
 
 
 @dataclass(frozen=True)

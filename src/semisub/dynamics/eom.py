@@ -203,6 +203,7 @@ def equations_of_motion(
         damping[:nr, :nr] += np.asarray(hydro.viscous_damping, float)[sel]
     if beam.damping is not None:
         damping[nr:, nr:] = beam.damping  # structural damping of the clamped beam (beyond the text)
+    damping += external_damping(platform, beam)  # a rotor's aerodynamic damping (semisub.sea.wind)
     full_kr = np.zeros((6, 6))
     full_kr[sel] = kr
     stiffness = restoring_matrix(platform, beam, full_kr)
@@ -221,6 +222,16 @@ def equations_of_motion(
 
 
 __all__ = ["EquationsOfMotion", "coupled_mass_matrix", "equations_of_motion", "RIGID_DOFS"]
+
+
+def external_damping(platform: Platform, beam: BeamModel) -> NDArray[np.float64]:
+    """The superstructure's ``external_damping`` (a rotor's aerodynamic damping) over the model's DOFs
+    (kept rigid DOFs, then the superstructure's); zeros without."""
+    n = len(platform.indices) + len(beam.dof_names)
+    if beam.external_damping is None:
+        return np.zeros((n, n))
+    sel = list(platform.indices) + [6 + j for j in range(len(beam.dof_names))]
+    return np.asarray(beam.external_damping, float)[np.ix_(sel, sel)]
 
 
 def unmoored_dofs(stiffness: NDArray, n_rigid: int) -> list[int]:

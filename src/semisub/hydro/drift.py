@@ -128,6 +128,32 @@ class FarField:
             out[i] = mean_drift(self.theta, amp, self.heading, self.wavenumber[i], self.depth, self.rho, self.g)
         return out
 
+    def checks(self, damping: NDArray) -> tuple[NDArray, NDArray]:
+        """The far field against the near field, independent of any motion: the fixed body's optical
+        theorem defect ``((1/π)∫|𝒜_D|² + 2 Re 𝒜_D(β)) / (1/π)∫|𝒜_D|²`` (F,), and per rigid DOF the power
+        its unit motion radiates through a large circle, ``(ρ g C_g / πk) ∫|𝒜_R|² dθ``, with the same
+        power from the radiation damping ``damping`` (F, 6, 6), ``½ω² C_jj`` ((F, 6, 2): far, near).
+        The defect is 0 and the powers equal for an exact solution: the mesh's error shows here."""
+        inside = (self.theta >= 0) & (self.theta <= 2 * np.pi)
+        t = self.theta[inside]
+        defect = np.empty(self.omega.size)
+        power = np.zeros((self.omega.size, 6, 2))
+        c = np.asarray(damping, float)
+        for i, w in enumerate(self.omega):
+            k = float(self.wavenumber[i])
+            args = (w, k, self.depth, self.g)
+            dif = far_field_amplitude(self.diffraction[i], self.radiation[i], np.zeros(6), *args)
+            defect[i] = energy_defect(self.theta, dif, self.heading)
+            kh = k * self.depth if np.isfinite(self.depth) else np.inf
+            cg = 0.5 * w / k * (1 + (2 * kh / np.sinh(2 * kh) if kh < 30 else 0.0))
+            for j in range(6):
+                x = np.zeros(6, complex)
+                x[j] = 1.0
+                rad = far_field_amplitude(self.diffraction[i], self.radiation[i], x, *args) - dif
+                power[i, j, 0] = self.rho * self.g * cg / (np.pi * k) * np.trapezoid(np.abs(rad[inside]) ** 2, t)
+                power[i, j, 1] = 0.5 * w**2 * c[i, j, j]
+        return defect, power
+
     def energy_defects(self, rao: NDArray) -> NDArray[np.float64]:
         """:func:`energy_defect` at each frequency for ``rao`` (F, 6), relative to the energy of
         the diffraction and radiation parts."""

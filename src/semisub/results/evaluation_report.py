@@ -765,90 +765,66 @@ def _wave_drift_lines(e: Evaluation) -> list[str]:
         off = {str(d): float(ds["wave_drift_offset"].sel(dof=d)) for d in ds.dof.values}
         parts = [f"{d} {v:.4g} {dof_unit(d)}" for d, v in off.items() if d in e.dof_names[: e.truth.n_rigid]]
         L.append("Its mean offset (the static solution of the coupled stiffness): " + ", ".join(parts) + ".")
-    if m["energy_defect_max"] is not None:
-        L.append(f"The far field conserves energy to {100 * m['energy_defect_max']:.2g} % over the sea's band (the "
-                 "optical theorem; a coarse mesh or the structure's damping shows here).")
-    if "slow_drift_rms" in ds:
-        L += _load_split(e)
+    if m.get("diffraction_defect_max") is not None:
+        rr = {d: v for d, v in m["radiated_power_error"].items() if v is not None}
+        L.append(f"The far field against the near field over the sea's band (a mesh's error shows here): the fixed "
+                 f"body's optical theorem holds to {100 * m['diffraction_defect_max']:.2g} %; the power each DOF's "
+                 "motion radiates through a large circle differs from its radiation damping's by at most "
+                 + ", ".join(f"{d} {100 * v:.2g} %" for d, v in rr.items()) + " of the damping's largest over the band.")
     L.append("")
     return L
 
 
-def _load_split(e: Evaluation) -> list[str]:
-    """Each strategy's response split by load on the truth plant: the first-order waves (the tables
-    above), the slow drift and the mean drift; the split's sentences generated from the numbers."""
-    ds = e.statistics
-    qs = [str(q) for q in ds.quantity.values]
-    tower = "slow_drift_tower_base_moment_rms" in ds
-    L = ["", "Each response split by load on the truth plant (the tables above are the first-order waves'; the "
-         "slow-drift force is second order, independent of them, so the total RMS about the mean is "
-         "√(waves² + slow²)). The controllers were designed for the waves alone:\n",
-         "| strategy | quantity | waves RMS | slow-drift RMS | mean |", "|---|---|---|---|---|"]
-    rows = [(q, ds["rms"], ds["slow_drift_rms"], ds["wave_drift_mean_response"]) for q in qs]
-    for s_ in ds.strategy.values:
-        for q, w, sl, mn in rows:
-            a, b, c = (float(v.sel(strategy=s_, quantity=q)) for v in (w, sl, mn))
-            if not np.isfinite(b):
-                continue
-            L.append(f"| {s_} | {q} | {a:.4g} | {b:.4g} | {c:.4g} |")
-        if tower:
-            a = float(ds["tower_base_moment_rms"].sel(strategy=s_))
-            b = float(ds["slow_drift_tower_base_moment_rms"].sel(strategy=s_))
-            c = float(ds["wave_drift_tower_base_moment_mean"].sel(strategy=s_))
-            if np.isfinite(b):
-                L.append(f"| {s_} | tower-base moment [N·m] | {a:.4g} | {b:.4g} | {c:.4g} |")
-    unc = ds["slow_drift_rms"].sel(strategy="uncontrolled")
-    wav = ds["rms"].sel(strategy="uncontrolled")
-    big = [q for q in qs if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
-    L.append("")
-    L.append(("Uncontrolled, the slow drift exceeds the waves' RMS in " + ", ".join(big) + "." if big else
-              "Uncontrolled, the waves' RMS exceeds the slow drift's in every quantity."))
-    return L
-
-
-def _member_lines(e: Evaluation) -> list[str]:
-    """The members' linearised drag and its check against the quadratic drag (issue 25), from the
-    dataset's numbers."""
-    ds, m = e.statistics, e.metrics.get("members")
-    if not m or "viscous_damping" not in ds:
+def _load_lines(e: Evaluation) -> list[str]:
+    """Each response split by load on the truth plant (issue 25): the first-order waves (the tables
+    above), and each load beside them (:attr:`semisub.experiment.SeaState.loads`), their RMS and
+    means; the sentences generated from the numbers."""
+    ds, m = e.statistics, e.metrics.get("loads")
+    if not m or "load_rms" not in ds:
         return []
-    rigid = [str(d) for d in ds.rigid_dof.values]
-    L = ["## Members: viscous drag (Morison, beyond the text)\n",
-         f"The members' drag linearised in this sea (the uncontrolled response, a fixed point reached in "
-         f"{m['iterations']} steps), against the radiation damping at the sea's peak ({m['peak_frequency']:.3g} rad/s):\n",
-         "| DOF | drag damping | radiation damping at the peak | ratio |", "|---|---|---|---|"]
-    for d in rigid:
-        b, c = float(ds["viscous_damping"].sel(rigid_dof=d)), float(ds["radiation_damping_at_peak"].sel(rigid_dof=d))
-        unit = "N·s/m" if dof_unit(d) == "m" else "N·m·s"
-        L.append(f"| {d} | {b:.4g} {unit} | {c:.4g} {unit} | {_g(b / c if c > 0 else None, '.3g')} |")
-    speeds = {k: v["rms_relative_speed"] for k, v in m["members"].items() if v["rms_relative_speed"] is not None}
-    if speeds:
-        top = max(speeds, key=speeds.get)
-        L.append(f"\nThe largest RMS relative speed across a member: {speeds[top]:.3g} m/s ({top}).")
-    if "quadratic_drag_rms_ratio" in ds:
-        L += ["", "The check: every stable strategy rerun in the time domain on the same draws with the quadratic "
-              "drag itself in place of its linearisation (RMS ratio, quadratic over linearised):\n"]
-        qs = [str(q) for q in ds.quantity.values]
-        tower = "quadratic_drag_tower_base_moment_ratio" in ds
-        L.append("| strategy | " + " | ".join(qs) + (" | tower-base moment |" if tower else " |"))
-        L.append("|---|" + "---|" * (len(qs) + tower))
-        worst = (0.0, None, None)
-        for s_ in ds.strategy.values:
-            r = ds["quadratic_drag_rms_ratio"].sel(strategy=s_)
-            vals = [float(r.sel(quantity=q)) for q in qs]
-            if tower:
-                vals.append(float(ds["quadratic_drag_tower_base_moment_ratio"].sel(strategy=s_)))
-            if not np.all(np.isfinite(vals)):
-                L.append(f"| {s_} | " + " | ".join("unstable" for _ in vals) + " |")
+    loads = [str(k) for k in ds.load.values]
+    qs = [str(q) for q in ds.quantity.values]
+    tower = "load_tower_base_moment_rms" in ds
+    L = ["## Loads beside the waves (beyond the text)\n"]
+    if "wind" in m and m["wind"].get("rotor"):
+        r = m["wind"]["rotor"]
+        L.append(f"Wind on the rotor: {r['hub_speed']:.3g} m/s at the hub ({r['hub_height']:.4g} m above the still-water "
+                 f"level), mean thrust {r['mean_thrust']:.4g} N, dT/dU = {r['thrust_derivative']:.4g} N·s/m (the "
+                 "aerodynamic damping on the hub's fore-aft velocity, in the design model and the truth plant).")
+    L.append("Each load is independent of the first-order waves (second order, or another source), so the total RMS "
+             "about the mean is the root sum of squares of the columns. The controllers were designed for the "
+             "waves; the loads' fluctuating parts pass through the same loops:\n")
+    head = "| strategy | quantity | waves RMS | " + " | ".join(f"{k} RMS | {k} mean" for k in loads) + " |"
+    L += [head, "|---|---|---|" + "---|---|" * len(loads)]
+
+    def cell(v: float) -> str:
+        return f"{v:.4g}" if np.isfinite(v) else "—"
+
+    for s_ in ds.strategy.values:
+        for q in qs + (["tower-base moment [N·m]"] if tower else []):
+            if q in qs:
+                w = float(ds["rms"].sel(strategy=s_, quantity=q))
+                vals = [(float(ds["load_rms"].sel(load=k, strategy=s_, quantity=q)),
+                         float(ds["load_mean"].sel(load=k, strategy=s_, quantity=q))) for k in loads]
+            else:
+                w = float(ds["tower_base_moment_rms"].sel(strategy=s_))
+                vals = [(float(ds["load_tower_base_moment_rms"].sel(load=k, strategy=s_)),
+                         float(ds["load_tower_base_moment_mean"].sel(load=k, strategy=s_))) for k in loads]
+            if not np.isfinite(w) and not any(np.isfinite(v[0]) for v in vals):
                 continue
-            L.append(f"| {s_} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
-            k = int(np.argmax(np.abs(np.array(vals) - 1)))
-            if abs(vals[k] - 1) > abs(worst[0]):
-                worst = (vals[k] - 1, str(s_), (qs + ["tower-base moment"])[k])
-        if worst[1] is not None:
-            L.append(f"\nThe largest departure: {100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}). Both runs share "
-                     "the draws; the drag is linearised at the uncontrolled response, so a controller that changes "
-                     "the response sees a drag the linearisation did not.")
+            L.append(f"| {s_} | {q} | {cell(w)} | " + " | ".join(f"{cell(a)} | {cell(b)}" for a, b in vals) + " |")
+    L.append("")
+    rigid = [d for d in e.dof_names[: e.truth.n_rigid]]
+    for k in loads:
+        off = ds["load_mean_displacement"].sel(load=k, strategy="uncontrolled")
+        parts = [f"{d} {float(off.sel(dof=d)):.4g} {dof_unit(d)}" for d in rigid if np.isfinite(float(off.sel(dof=d)))]
+        if parts:
+            L.append(f"Uncontrolled mean offset and tilt under {k}: " + ", ".join(parts) + ".")
+        unc = ds["load_rms"].sel(load=k, strategy="uncontrolled")
+        wav = ds["rms"].sel(strategy="uncontrolled")
+        big = [q for q in qs if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
+        L.append(f"Uncontrolled, {k}'s RMS exceeds the waves' in " + ", ".join(big) + "." if big else
+                 f"Uncontrolled, the waves' RMS exceeds {k}'s in every quantity.")
     L.append("")
     return L
 
@@ -912,6 +888,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     L += _device_table(e)
     L += _member_lines(e)
     L += _wave_drift_lines(e)
+    L += _load_lines(e)
     ws = m["whole_sea"]
     L.append("## The whole-sea IMSC\n")
     L.append(f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "

@@ -222,6 +222,9 @@ class BeamModel:
     gravity: bool = False
     dampers: tuple[MassDamper, ...] = ()
     """Mass dampers, whose strokes are the last DOFs (``d1``, …) after the beam's ``q``."""
+    external_damping: NDArray[np.float64] | None = None
+    """A damping over the six rigid DOFs and the superstructure's (6 + N_s square) from what acts
+    on it (a rotor's aerodynamic damping, :mod:`semisub.sea.wind`); None: none."""
 
     @property
     def n_beam(self) -> int:
@@ -607,22 +610,34 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
     )
 
 
-def attachment_row(beam: BeamModel, height: float) -> NDArray[np.float64]:
+def attachment_row(beam: BeamModel, height: float, derivative: int = 0) -> NDArray[np.float64]:
     """The beam DOFs' contribution to the fore-aft displacement at ``height`` above the base,
     ``u(z) = N(z)·q`` by the element's Hermite shape functions (over the beam's DOFs; zero on the
-    dampers' strokes)."""
+    dampers' strokes); ``derivative = 1``: its slope ``u'(z) = N'(z)·q``."""
     n = beam.node_heights.size
     nodes = np.concatenate([[0.0], beam.node_heights[::-1]])
     if not 0.0 <= height <= nodes[-1] + 1e-9:
         raise ModelError(f"height = {height!r} is not allowed: within 0 … {nodes[-1]:g} m")
     k, t, h = _element_at(nodes, min(height, nodes[-1]))
-    sh = _shape(np.array([t]), h)[0][0]
+    sh = _shape(np.array([t]), h)[derivative][0]
     row = np.zeros(len(beam.dof_names))
     lower, upper = n + 1 - k, n - k  # nodes tip = 1 … base = n + 1
     for node, (a, b) in ((lower, sh[:2]), (upper, sh[2:])):
         if node <= n:  # the base node is clamped
             row[2 * (node - 1)] += a
             row[2 * (node - 1) + 1] += b
+    return row
+
+
+def fore_aft_row(beam: BeamModel, height: float, above: float = 0.0) -> NDArray[np.float64]:
+    """The fore-aft displacement of a point ``above`` [m] over the superstructure's section at
+    ``height`` above its base (rigidly carried by it: a hub over the tower top), over the six rigid
+    DOFs and the superstructure's (6 + N_s): ``surge + z·pitch + u(height) + above·u'(height)``,
+    z the point's height above O."""
+    row = np.zeros(6 + len(beam.dof_names))
+    row[0] = 1.0
+    row[4] = beam.mount_height + height + above
+    row[6:] = attachment_row(beam, height) + above * attachment_row(beam, height, derivative=1)
     return row
 
 

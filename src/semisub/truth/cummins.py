@@ -306,7 +306,7 @@ def build_truth_plant(platform: Platform, beam: BeamModel, hydro: Hydrodynamics,
 
 
 def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: RadiationModel) -> TruthPlant:
-    from ..dynamics.eom import coupled_mass_matrix, restoring_matrix
+    from ..dynamics.eom import coupled_mass_matrix, external_damping, restoring_matrix
 
     idx = platform.indices
     nr = len(idx)
@@ -328,6 +328,7 @@ def _assemble(platform: Platform, beam: BeamModel, hydro: Hydrodynamics, rad: Ra
         c_other[nr:, nr:] = beam.damping
     if hydro.viscous_damping is not None:  # the members' linearised drag, constant in ω (no memory)
         c_other[:nr, :nr] = np.asarray(hydro.viscous_damping, float)[np.ix_(idx, idx)]
+    c_other += external_damping(platform, beam)  # a rotor's aerodynamic damping
     if np.any(c_other):
         a[:n, :n] = -minv @ c_other
     a[n : 2 * n, :n] = np.eye(n)

@@ -1,0 +1,147 @@
+"""Wind on a rotor (issue 25): the spectra against their closed forms, the thrust and its
+aerodynamic damping against ρ_a A C_T U, the damping a tower mode gains against first-order
+perturbation theory, and the mean thrust's static response against K⁻¹F."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from semisub.config import load_config
+from semisub.errors import ConfigError
+from semisub.sea.wind import RotorThrust, froya, kaimal, kaimal_length, power_law, turbulence_components
+
+from .test_experiment import SITE, TINY
+
+WIND = ["wind.mean_speed=11.4", "wind.reference_height=90.0", "wind.rotor_diameter=126.0",
+        "wind.thrust_coefficient=0.75", "wind.turbulence_intensity=0.17", "wind.hub_height=2.4"]
+
+
+def test_kaimals_spectrum_carries_its_variance_and_both_fall_as_the_inertial_subrange():
+    """∫S dω = σ² (IEC 61400-1's Kaimal); at high frequency both Kaimal and Frøya fall as ω^(−5/3)."""
+    sigma, u, z = 1.9, 11.4, 90.0
+    var = integrate.quad(lambda w: kaimal(w, u, sigma, z), 0, np.inf, limit=400)[0]
+    assert var == pytest.approx(sigma**2, rel=1e-6)
+    assert kaimal_length(90.0) == pytest.approx(340.2) and kaimal_length(30.0) == pytest.approx(170.1)
+    w = np.array([200.0, 400.0])
+    for s in (kaimal(w, u, sigma, z), froya(w, 10.0, z)):
+        assert np.log(s[1] / s[0]) / np.log(2.0) == pytest.approx(-5 / 3, rel=0.01)
+
+
+def test_froya_at_10_m_in_a_10_m_per_s_wind_is_norsoks_expression():
+    """NORSOK N-003 Eq. (A.12) at z = 10 m, U₀ = 10 m/s: S(f) = 320 / (1 + (172 f)^0.468)^(5/(3·0.468))."""
+    f = np.array([0.001, 0.01, 0.1])
+    expected = 320.0 / (1 + (172 * f) ** 0.468) ** (5 / (3 * 0.468))
+    np.testing.assert_allclose(froya(2 * np.pi * f, 10.0, 10.0) * 2 * np.pi, expected, rtol=1e-12)
+
+
+def test_sinusoids_carry_the_spectrum():
+    w = np.geomspace(0.001, 20.0, 4000)
+    s = kaimal(w, 11.4, 1.9, 90.0)
+    amp = turbulence_components(s, w)
+    var = integrate.quad(lambda x: kaimal(x, 11.4, 1.9, 90.0), w[0], w[-1], limit=400)[0]
+    assert np.sum(amp**2) / 2 == pytest.approx(var, rel=2e-3)
+
+
+def test_thrust_and_its_derivative_are_the_momentum_theory_ones():
+    t = RotorThrust.from_coefficient(126.0, 0.75, 11.4, 1.225)
+    area = np.pi * 63.0**2
+    assert t.mean_thrust == pytest.approx(0.5 * 1.225 * area * 0.75 * 11.4**2, rel=1e-12)
+    assert t.derivative == pytest.approx(1.225 * area * 0.75 * 11.4, rel=1e-12)
+    assert RotorThrust.from_coefficient(126.0, 0.75, 11.4, 1.225, derivative=-2e4).derivative == -2e4
+    parked = RotorThrust.from_coefficient(126.0, 0.05, 40.0, 1.225)
+    assert parked.derivative == pytest.approx(1.225 * area * 0.05 * 40.0, rel=1e-12)
+    assert power_law(90.0, 11.4, 90.0, 0.14) == pytest.approx(11.4)
+    assert power_law(10.0, 11.4, 90.0, 0.14) == pytest.approx(11.4 * (1 / 9) ** 0.14)
+
+
+def _tower_mode_damping(cfg):
+    """(ω, ζ) of the first elastic mode, and its undamped shape and M, C, ω² for perturbation theory."""
+    from scipy import linalg
+
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.plant import Plant
+
+    p = Plant(cfg)
+    m = p.model()
+    ev = complex(m.basis.find("elastic 1").eigenvalue)
+    eom = equations_of_motion(p.platform, p.beam, p.hydro, m.omega)
+    w2, phi = linalg.eigh(eom.stiffness, eom.mass)
+    k = int(np.argmin(np.abs(np.sqrt(np.maximum(w2, 0)) - abs(ev))))
+    return abs(ev), -ev.real / abs(ev), phi[:, k], eom, np.sqrt(w2[k])
+
+
+def test_the_rotors_damping_raises_the_tower_modes_damping_as_perturbation_theory_says():
+    """The aerodynamic damping c r rᵀ on the hub's fore-aft velocity: the first tower mode's damping
+    ratio rises by φᵀCφ/(2ωφᵀMφ) of it (first order; 10 %), with r the hub's fore-aft displacement
+    of the mode (surge + z_hub·pitch + u(top) + Δz·u'(top)); the eom's damping grows by exactly
+    c r rᵀ."""
+    from semisub.pipeline import build_rotor
+    from semisub.plant import Plant
+
+    base = load_config(SITE, TINY + ["platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]",
+                                     "superstructure.mass_per_length=4000.0", "superstructure.length=60.0",
+                                     "superstructure.second_moment_of_area=0.3"])
+    windy = load_config(SITE, TINY + ["platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]",
+                                      "superstructure.mass_per_length=4000.0", "superstructure.length=60.0",
+                                      "superstructure.second_moment_of_area=0.3",
+                                      "wind.mean_speed=8.0", "wind.reference_height=100.0", "wind.rotor_diameter=60.0",
+                                      "wind.thrust_coefficient=0.3", "wind.spectrum='none'"])
+    w0, z0, phi, eom0, wn = _tower_mode_damping(base)
+    w1, z1, _, eom1, _ = _tower_mode_damping(windy)
+    thrust, row, z_hub = build_rotor(windy, Plant(windy).beam)
+    sel = [0, 4] + [6 + j for j in range(eom0.n_dof - 2)]
+    r = row[sel]
+    np.testing.assert_allclose(eom1.damping - eom0.damping, thrust.derivative * np.outer(r, r), rtol=1e-12,
+                               atol=1e-9 * thrust.derivative)
+    added = thrust.derivative * (r @ phi) ** 2 / (2 * wn * (phi @ eom0.mass @ phi))
+    assert z1 - z0 == pytest.approx(added, rel=0.10)
+    assert z1 > z0
+
+
+def test_the_mean_thrust_tilts_the_platform_by_k_inverse_f(tmp_path):
+    """The wind load's mean through the uncontrolled truth plant is the static solution of the coupled
+    stiffness under T̄ at the hub (1e-6); the turbulent thrust's force RMS is dT/dU σ_u."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.experiment import Experiment
+    from semisub.loads import _static
+    from semisub.plant import Plant
+
+    cfg = load_config(SITE, TINY + ["platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]",
+                                    "superstructure.mass_per_length=4000.0", "superstructure.length=60.0",
+                                    "superstructure.second_moment_of_area=0.3", "wind.mean_speed=8.0",
+                                    "wind.reference_height=100.0", "wind.rotor_diameter=60.0",
+                                    "wind.thrust_coefficient=0.3", "wind.turbulence_intensity=0.1",
+                                    "wind.frequency_range=[0.0001, 60.0]", "wind.components=6000"])
+    exp = Experiment(Plant(cfg))
+    state = exp.sea_state()
+    load = state.loads["wind"]
+    st = exp.load_statistics(state, None, load)
+    eom = equations_of_motion(exp.plant.platform, exp.plant.beam, exp.plant.hydro, 0.5)
+    x = _static(eom.stiffness, load.mean, [])
+    n = exp.n
+    np.testing.assert_allclose(st.mean[n: 2 * n], x, rtol=1e-6, atol=1e-9 * np.abs(x).max())
+    from semisub.pipeline import build_rotor
+
+    thrust, row, _ = build_rotor(cfg, exp.plant.beam)
+    surge_force = np.sqrt(np.sum(load.amplitudes[:, 0] ** 2) / 2)
+    assert surge_force == pytest.approx(thrust.derivative * 0.1 * thrust.hub_speed, rel=0.01)
+
+
+@pytest.mark.parametrize("override, needle", [
+    (["wind.mean_speed=10.0"], "needs wind.rotor_diameter and wind.thrust_coefficient"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7"],
+     "needs wind.turbulence_intensity"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7", "wind.spectrum='froya'",
+      "wind.turbulence_intensity=0.1"], "only Kaimal's spectrum reads it"),
+    (["wind.mean_speed=-1.0"], "wind.mean_speed = -1.0"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7", "wind.spectrum='none'",
+      "wind.frequency_range=[1.0, 0.5]"], "wind.frequency_range"),
+    (["wind.spectrum='davenport'"], "wind.spectrum"),
+    (["wind.gust=3.0"], "unknown config key"),
+])
+def test_bad_wind_is_refused_naming_the_key(override, needle):
+    with pytest.raises(ConfigError) as info:
+        load_config(SITE, TINY + override)
+    assert needle in str(info.value) and "\n" not in str(info.value), str(info.value)
