@@ -22,9 +22,16 @@ TINY = ['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15
         "sweep.hs=[3.0]", "sweep.tp=[9.0]", "sweep.probability=[[1.0]]"]
 
 
+LOADS = ['platform.members=[{name="leg", end_a=[30.0, 0.0, -59.0], end_b=[30.0, 0.0, 5.0], diameter=6.0, '
+         'drag_coefficient=1.0}]',
+         "wind.mean_speed=5.0", "wind.rotor_diameter=2.0", "wind.thrust_coefficient=0.5", "wind.turbulence_intensity=0.15"]
+"""A drag member and a small rotor in a wind (issue 25): the evaluation and the sweep see the same
+members' linearisation and the rotor's damping; the report gets its loads sections."""
+
+
 @pytest.fixture(scope="module")
 def tiny():
-    return load_config(SITE, TINY)
+    return load_config(SITE, TINY + LOADS)
 
 
 @pytest.fixture(scope="module")
@@ -179,3 +186,21 @@ def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     assert td.notnull().any()
     assert "within their own spread" in _time_sentence(near) and "0.5 standard deviations" in _time_sentence(near)
     assert "more than the record's spread explains" in _time_sentence(far)
+
+
+def test_the_report_has_the_members_and_the_loads_beside_the_waves(evaluated):
+    """Issue 25 on the report: the members' linearised damping with the quadratic-drag check (the
+    uncontrolled loop within 5 % of its linearisation), and the wind's rotor and load split, each
+    number the dataset's."""
+    from semisub.results.evaluation_report import render_evaluation_report
+
+    text = render_evaluation_report(evaluated)
+    ds = evaluated.statistics
+    assert "## Members: viscous drag" in text and "## Loads beside the waves" in text
+    q = ds["quadratic_drag_rms_ratio"].sel(strategy="uncontrolled")
+    assert np.all(np.abs(q.values - 1) < 0.05)
+    r = evaluated.metrics["loads"]["wind"]["rotor"]
+    assert f"mean thrust {r['mean_thrust']:.4g} N" in text
+    w = float(ds["load_rms"].sel(load="wind", strategy="uncontrolled", quantity="pitch"))
+    assert np.isfinite(w) and w > 0 and f"| uncontrolled | pitch | " in text
+    assert "viscous_damping" in ds and ds["viscous_damping"].attrs["units"]

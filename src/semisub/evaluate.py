@@ -394,7 +394,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, fd, state)
     metrics["wave_drift"] = _wave_drift_metrics(exp, state)
-    metrics["loads"] = _load_metrics(exp, state, controllers)
+    metrics["loads"] = _load_metrics(exp, state, controllers, fd)
     metrics["actuators"] = {a.name: {"kind": a.kind, "column": dict(zip(exp.names, map(float, a.column))),
                                      "bandwidth_hz": None if a.bandwidth is None else a.bandwidth / (2 * np.pi),
                                      "dead_time": a.delay_samples(ev.time_step) * ev.time_step,
@@ -515,7 +515,7 @@ def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | No
                             "sway": wd.coefficient[:, 1].tolist(), "energy_defect": wd.energy_defect.tolist()}}
 
 
-def _load_metrics(exp: Experiment, state: SeaState, controllers: dict) -> dict[str, Any] | None:
+def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict) -> dict[str, Any] | None:
     """Each load beside the first-order waves (:attr:`SeaState.loads`: the wave drift, the wind)
     through every strategy's loop on the truth plant (:meth:`Experiment.load_statistics`): the mean
     (None: a loaded DOF has no restoring) and the RMS of every performance quantity, every DOF's
@@ -526,7 +526,9 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict) -> dict[s
     for key, load in state.loads.items():
         loops = {}
         for name in EVALUATED:
-            st = exp.load_statistics(state, controllers.get(name), load)
+            # one rule: a loop without statistics (unstable, or an inaccurate steady state) has none here
+            st = None if any(v is None for v in fd[name]["performance"].values()) else \
+                exp.load_statistics(state, controllers.get(name), load)
             if st is None:
                 loops[name] = None
                 continue

@@ -782,7 +782,7 @@ def _load_lines(e: Evaluation) -> list[str]:
     ds, m = e.statistics, e.metrics.get("loads")
     if not m or "load_rms" not in ds:
         return []
-    loads = [str(k) for k in ds.load.values]
+    loads = [str(k) for k in ds["load"].values]
     qs = [str(q) for q in ds.quantity.values]
     tower = "load_tower_base_moment_rms" in ds
     L = ["## Loads beside the waves (beyond the text)\n"]
@@ -825,6 +825,53 @@ def _load_lines(e: Evaluation) -> list[str]:
         big = [q for q in qs if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
         L.append(f"Uncontrolled, {k}'s RMS exceeds the waves' in " + ", ".join(big) + "." if big else
                  f"Uncontrolled, the waves' RMS exceeds {k}'s in every quantity.")
+    L.append("")
+    return L
+
+
+def _member_lines(e: Evaluation) -> list[str]:
+    """The members' linearised drag and its check against the quadratic drag (issue 25), from the
+    dataset's numbers."""
+    ds, m = e.statistics, e.metrics.get("members")
+    if not m or "viscous_damping" not in ds:
+        return []
+    rigid = [str(d) for d in ds.rigid_dof.values]
+    L = ["## Members: viscous drag (Morison, beyond the text)\n",
+         f"The members' drag linearised in this sea (the uncontrolled response, a fixed point reached in "
+         f"{m['iterations']} steps), against the radiation damping at the sea's peak ({m['peak_frequency']:.3g} rad/s):\n",
+         "| DOF | drag damping | radiation damping at the peak | ratio |", "|---|---|---|---|"]
+    for d in rigid:
+        b, c = float(ds["viscous_damping"].sel(rigid_dof=d)), float(ds["radiation_damping_at_peak"].sel(rigid_dof=d))
+        unit = "N·s/m" if dof_unit(d) == "m" else "N·m·s"
+        L.append(f"| {d} | {b:.4g} {unit} | {c:.4g} {unit} | {_g(b / c if c > 0 else None, '.3g')} |")
+    speeds = {k: v["rms_relative_speed"] for k, v in m["members"].items() if v["rms_relative_speed"] is not None}
+    if speeds:
+        top = max(speeds, key=speeds.get)
+        L.append(f"\nThe largest RMS relative speed across a member: {speeds[top]:.3g} m/s ({top}).")
+    if "quadratic_drag_rms_ratio" in ds:
+        L += ["", "The check: every stable strategy rerun in the time domain on the same draws with the quadratic "
+              "drag itself in place of its linearisation (RMS ratio, quadratic over linearised):\n"]
+        qs = [str(q) for q in ds.quantity.values]
+        tower = "quadratic_drag_tower_base_moment_ratio" in ds
+        L.append("| strategy | " + " | ".join(qs) + (" | tower-base moment |" if tower else " |"))
+        L.append("|---|" + "---|" * (len(qs) + tower))
+        worst = (0.0, None, None)
+        for s_ in ds.strategy.values:
+            r = ds["quadratic_drag_rms_ratio"].sel(strategy=s_)
+            vals = [float(r.sel(quantity=q)) for q in qs]
+            if tower:
+                vals.append(float(ds["quadratic_drag_tower_base_moment_ratio"].sel(strategy=s_)))
+            if not np.all(np.isfinite(vals)):
+                L.append(f"| {s_} | " + " | ".join("unstable" for _ in vals) + " |")
+                continue
+            L.append(f"| {s_} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
+            k = int(np.argmax(np.abs(np.array(vals) - 1)))
+            if abs(vals[k] - 1) > abs(worst[0]):
+                worst = (vals[k] - 1, str(s_), (qs + ["tower-base moment"])[k])
+        if worst[1] is not None:
+            L.append(f"\nThe largest departure: {100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}). Both runs share "
+                     "the draws; the drag is linearised at the uncontrolled response, so a controller that changes "
+                     "the response sees a drag the linearisation did not.")
     L.append("")
     return L
 

@@ -36,6 +36,9 @@ class QuadraticDrag:
         self._basis = transverse_basis(st.axis) if st.position.size else np.zeros((0, 2, 3))
         tr = model.transform(st.position)[:, :, self.idx] if st.position.size else np.zeros((0, 3, len(idx)))
         self._map = np.einsum("ski,sia->ska", self._basis, tr)                 # (S, 2, nr)
+        self._map_flat = np.ascontiguousarray(self._map.reshape(-1, len(idx)))  # (2S, nr)
+        self._map_t1 = np.ascontiguousarray(self._map[:, 0, :].T)               # (nr, S)
+        self._map_t2 = np.ascontiguousarray(self._map[:, 1, :].T)
         te = model.transform(st.end_position)[:, :, self.idx] if st.end_position.size else np.zeros((0, 3, len(idx)))
         self._emap = np.einsum("ei,eia->ea", st.end_normal, te)                 # (E, nr)
         self._c = 0.5 * model.rho * st.drag * st.diameter * st.length
@@ -49,26 +52,36 @@ class QuadraticDrag:
         # per component, the transverse (S·2) and the normal (E) fluid velocity per unit e^{iωt}
         self._ua = (np.einsum("ski,csi->csk", self._basis, ua).reshape(w.size, -1) * coef)
         self._ue = np.einsum("ei,cei->ce", st.end_normal, ue) * coef
-        self._w = w
+        # components that carry nothing at any strip are left out (below 1e-6 of the largest amplitude)
+        mag = np.maximum(np.abs(self._ua).max(axis=1, initial=0.0), np.abs(self._ue).max(axis=1, initial=0.0))
+        keep = mag > 1e-6 * max(float(mag.max(initial=0.0)), 1e-300)
+        self._w = w[keep]
+        self._ua_re, self._ua_im = np.ascontiguousarray(self._ua[keep].real.T), np.ascontiguousarray(self._ua[keep].imag.T)
+        self._ue_re, self._ue_im = np.ascontiguousarray(self._ue[keep].real.T), np.ascontiguousarray(self._ue[keep].imag.T)
         self._start = -(2 * _CHUNK)
         self._fa = self._fe = None
 
     def _chunk(self, k: int) -> None:
-        """The fluid's velocities over the samples from k (``Im Σ U e^{i(ωt+p)}``)."""
+        """The fluid's velocities over the samples from k: ``Im Σ U e^{iωt} = Σ Re U sin ωt + Im U cos ωt``."""
         self._start = k
-        e = np.exp(1j * np.outer(self._w, self.t[k:k + _CHUNK]))                 # (C, K')
-        self._fa = (self._ua.T @ e).imag.T.reshape(-1, *self._map.shape[:2])     # (K', S, 2)
-        self._fe = (self._ue.T @ e).imag.T                                       # (K', E)
+        ph = np.outer(self._w, self.t[k:k + _CHUNK])                              # (C, K')
+        sn, cs = np.sin(ph), np.cos(ph)
+        self._fa = (self._ua_re @ sn + self._ua_im @ cs).T.reshape(-1, *self._map.shape[:2])  # (K', S, 2)
+        self._fe = (self._ue_re @ sn + self._ue_im @ cs).T                                      # (K', E)
 
     def force(self, k: int, velocity: NDArray) -> NDArray:
         """Δf (nr,) at sample k for the kept rigid DOFs' velocity (nr,)."""
         if not self._start <= k < self._start + _CHUNK:
             self._chunk(k)
         j = k - self._start
-        v = self._fa[j] - self._map @ velocity                                    # (S, 2)
-        speed = np.sqrt((v**2).sum(axis=1))
-        f = (self._c * speed)[:, None] * v - np.einsum("skl,sl->sk", self._b, v)
-        out = np.einsum("ska,sk->a", self._map, f)
+        fa = self._fa[j]
+        body = self._map_flat @ velocity
+        v1, v2 = fa[:, 0] - body[0::2], fa[:, 1] - body[1::2]
+        cs = self._c * np.sqrt(v1 * v1 + v2 * v2)
+        b = self._b
+        f1 = cs * v1 - (b[:, 0, 0] * v1 + b[:, 0, 1] * v2)
+        f2 = cs * v2 - (b[:, 1, 0] * v1 + b[:, 1, 1] * v2)
+        out = self._map_t1 @ f1 + self._map_t2 @ f2
         if self._ce.size:
             va = self._fe[j] - self._emap @ velocity
             out += self._emap.T @ ((self._ce * np.abs(va) - self._be) * va)
