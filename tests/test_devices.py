@@ -282,6 +282,24 @@ def test_the_damper_example_is_the_floating_wind_example_with_a_damper():
     assert a == b
 
 
+def test_the_operating_example_is_the_floating_wind_example_in_wind():
+    """examples/floating_wind_operating.toml is floating_wind.toml with [wind] (the NREL 5-MW at rated):
+    every other section the same; its rated thrust ½ρAC_TU² is the published ~800 kN (within 2 %)."""
+    from pathlib import Path
+
+    from semisub.pipeline import build_beam, build_rotor
+
+    root = Path(__file__).resolve().parents[1] / "examples"
+    a = load_config(root / "floating_wind.toml").model_dump(mode="json")
+    cfg = load_config(root / "floating_wind_operating.toml")
+    b = cfg.model_dump(mode="json")
+    assert b.pop("wind")["mean_speed"] == 11.4 and a.pop("wind")["mean_speed"] == 0.0
+    assert a == b
+    thrust, _, z_hub = build_rotor(cfg, build_beam(cfg))
+    assert z_hub == pytest.approx(90.0, abs=1e-6) and thrust.hub_speed == pytest.approx(11.4)
+    assert thrust.mean_thrust == pytest.approx(8.0e5, rel=0.02)
+
+
 def test_the_sweeps_plant_without_dampers_is_the_plant_never_given_them():
     """sweep.strategies = ["without_dampers"]: the case is the uncontrolled plant of the configuration
     without the damper, loaded on its own (1e-12); its damper quantities are None; naming it without

@@ -256,3 +256,134 @@ def test_members_change_the_model_and_an_empty_table_is_none():
     # a pontoon along y at x = 0: surge across its axis (ρC_aV), pitch about O at its depth below O
     assert with_m.eom.mass[0, 0] - bare.eom.mass[0, 0] == pytest.approx(RHO * vol, rel=1e-9)
     assert with_m.eom.damping[0, 0] > bare.eom.damping[0, 0]
+
+
+def test_the_drag_about_a_current_matches_monte_carlo_and_the_steady_limits():
+    """With a mean relative velocity μ: E[|V|I + VVᵀ/|V|] and E[|V|V] within 0.5 % and 1 % of Monte
+    Carlo (3·10⁶ samples); the axial closed forms against quadrature of the normal density (1e-8);
+    a steady current alone: the force c|U|U and the damping c(|U|I + UUᵀ/|U|) exactly."""
+    from scipy import integrate, stats
+
+    from semisub.hydro.morison import axial_drag_with_mean, equivalent_drag_with_mean
+
+    rng = np.random.default_rng(2)
+    for mu, cov in ((np.array([0.5, 0.0]), np.array([[1.0, 0.2], [0.2, 0.4]])),
+                    (np.array([2.0, 1.0]), np.array([[0.3, 0.1], [0.1, 0.2]]))):
+        v = mu + rng.standard_normal((3_000_000, 2)) @ np.linalg.cholesky(cov).T
+        sp = np.linalg.norm(v, axis=1)
+        mc = (sp[:, None, None] * np.eye(2) + v[:, :, None] * v[:, None, :] / sp[:, None, None]).mean(axis=0)
+        b, f = equivalent_drag_with_mean(mu[None], cov[None])
+        assert np.abs(b[0] - mc).max() < 5e-3 * np.abs(mc).max()
+        assert np.abs(f[0] - (sp[:, None] * v).mean(axis=0)).max() < 1e-2 * np.abs(f[0]).max()
+    for mu, sg in ((0.3, 1.0), (-1.0, 0.5), (2.0, 0.1)):
+        pdf = stats.norm(mu, sg).pdf
+        lo, hi = mu - 12 * sg, mu + 12 * sg
+        cut = [0.0] if lo < 0 < hi else None
+        e2 = 2 * integrate.quad(lambda x: abs(x) * pdf(x), lo, hi, points=cut, epsabs=1e-13, epsrel=1e-12)[0]
+        evv = integrate.quad(lambda x: abs(x) * x * pdf(x), lo, hi, points=cut, epsabs=1e-13, epsrel=1e-12)[0]
+        b, f = axial_drag_with_mean(np.array([mu]), np.array([sg]))
+        assert b[0] == pytest.approx(e2, rel=1e-8) and f[0] == pytest.approx(evv, rel=1e-8)
+    u = np.array([[0.6, -0.8]])
+    b, f = equivalent_drag_with_mean(u, np.zeros((1, 2, 2)))
+    np.testing.assert_allclose(f[0], 1.0 * u[0], rtol=1e-12)
+    np.testing.assert_allclose(b[0], np.eye(2) + np.outer(u[0], u[0]), rtol=1e-12)
+
+
+def _moored_leg(current: float):
+    """A surge-only platform on a 2e5 N/m spring with one vertical drag leg (D 4 m, C_D 1.2, 25 m
+    draft), in a current along x."""
+    from semisub.structure.beam import assemble_beam
+    from semisub.structure.platform import Platform
+
+    mem = Member((0, 0, -25.0), (0, 0, 5.0), 4.0, drag=1.2, potential=False, added_mass=1.0)
+    model = MorisonModel((mem,), RHO, G, 300.0, current=(current, 0.0, 0.0))
+    w = np.linspace(0.05, 2.0, 40)
+    z6 = np.zeros((w.size, 6, 6))
+    k = np.zeros((6, 6))
+    k[0, 0] = 2e5
+    base = TabulatedHydrodynamics(w, z6, z6, np.zeros((w.size, 6), complex), k, source="file")
+    return model, base, Platform(4e5, 1e10, 1e10, 1e10, dofs=("surge",)), assemble_beam(2, 1.0, 1.0, 1e-3, 0.0)
+
+
+def test_a_current_adds_its_mean_drag_and_damps_the_waves_response_as_the_quadratic_drag_does():
+    """The leg in Hs 4 m waves with a 0.6 m/s current: the linearised surge RMS against the time
+    domain with the quadratic drag of U + v_r (5 %, the current's mean drag F̄ taken to the statics);
+    F̄ above ½ρC_DDL U|U| (the waves add to it) and the current raises the linear damping."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.dynamics.lti import DiscreteSystem, zoh
+    from semisub.loads import linearise_members
+    from semisub.simulate.devices import saturated_run
+    from semisub.simulate.drag import QuadraticDrag
+
+    freqs, amps = _sea(100)
+    model, base, platform, beam = _moored_leg(0.6)
+    h = linearise_members(platform, beam, base, model, freqs, amps)
+    m0, b0, p0, be0 = _moored_leg(0.0)
+    h0 = linearise_members(p0, be0, b0, m0, freqs, amps)
+    assert h.viscous_damping[0, 0] > h0.viscous_damping[0, 0]
+    steady = 0.5 * RHO * 1.2 * 4.0 * 25.0 * 0.6**2
+    assert steady < h.current_force[0] < 3 * steady
+    sig2 = 0.0
+    for w, a in zip(freqs, amps):
+        eom = equations_of_motion(platform, beam, h, float(w))
+        x = np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, eom.excitation)
+        sig2 += 0.5 * a**2 * abs(x[0]) ** 2
+    eom = equations_of_motion(platform, beam, h, 1.0)
+    n = eom.n_dof
+    minv = np.linalg.inv(eom.mass)
+    a_c = np.block([[-minv @ eom.damping, -minv @ eom.stiffness], [np.eye(n), np.zeros((n, n))]])
+    dt = 0.2
+    phi, gam = zoh(a_c, dt)
+    sysd = DiscreteSystem(phi, gam @ np.vstack([minv, np.zeros((n, n))]), np.eye(2 * n), np.zeros((2 * n, n)), dt)
+    t = np.arange(0.0, 2.5 * 3600.0, dt)
+    phases = np.random.default_rng(5).uniform(0, 2 * np.pi, freqs.size)
+    exc = np.array([h.excitation(w) for w in freqs])[:, 0]
+    wave = np.zeros((n, t.size))
+    wave[0] = (exc[:, None] * (amps * np.exp(1j * phases))[:, None] * np.exp(1j * np.outer(freqs, t))).imag.sum(0)
+    quad = QuadraticDrag(model, h.linearisation, platform.indices, freqs, amps, phases, t)
+    run = saturated_run(sysd, np.zeros((0, 2 * n)), None, (), (), wave, np.zeros((0, t.size)), np.zeros(2 * n),
+                        drag=quad)
+    x = run.states[n, t >= 600.0]
+    assert np.sqrt(np.mean((x - x.mean()) ** 2)) == pytest.approx(np.sqrt(sig2), rel=0.05)
+
+
+@pytest.mark.parametrize("override, needle", [
+    (["current.speed=1.0"], "needs platform.members with a drag coefficient"),
+    (["current.speed=-1.0"], "current.speed = -1.0"),
+    (["current.speed=100.0"], "current.speed = 100.0"),
+    (["current.heading=720.0"], "current.heading = 720.0"),
+    (["current.profile='linear'"], "unknown config key"),
+])
+def test_bad_current_is_refused_naming_the_key(override, needle):
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        load_config(CHAPTER5, override)
+    assert needle in str(info.value) and "\n" not in str(info.value), str(info.value)
+
+
+def test_a_current_gives_the_platform_its_mean_offset_through_the_truth_plant():
+    """A moored site platform with a drag leg in a 1 m/s current: the current is a load whose mean
+    through the uncontrolled truth plant is K⁻¹F̄ (1e-6) and pushes downstream."""
+    from semisub.config import load_config
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.experiment import Experiment
+    from semisub.loads import _static
+    from semisub.plant import Plant
+
+    from .test_experiment import SITE, TINY
+
+    leg = ('platform.members=[{name="leg", end_a=[30.0, 0.0, -59.0], end_b=[30.0, 0.0, 5.0], diameter=6.0, '
+           'drag_coefficient=1.0}]')
+    cfg = load_config(SITE, TINY + [leg, "current.speed=1.0", "platform.mooring_stiffness=[2e6, 0, 0, 0, 5e10, 0]"])
+    exp = Experiment(Plant(cfg))
+    state = exp.sea_state()
+    load = state.loads["current"]
+    assert load.mean[0] > 0.5 * RHO * 1.0 * 6.0 * 59.0  # at least the steady drag ½ρC_D D L U²
+    st = exp.load_statistics(state, None, load)
+    eom = equations_of_motion(exp.plant.platform, exp.plant.beam, exp.plant.hydro, 0.5)
+    x = _static(eom.stiffness, load.mean, [])
+    n = exp.n
+    np.testing.assert_allclose(st.mean[n: 2 * n], x, rtol=1e-6, atol=1e-9 * np.abs(x).max())
+    assert x[0] > 0

@@ -652,6 +652,20 @@ class SegmentOverrideConfig(_Section):
     set: tuple[str, ...] = ()
 
 
+class CurrentConfig(_Section):
+    """A uniform current under the still-water level (``[current]``): its mean drag on the members
+    (``platform.members``, relative velocity) and the drag linearised about it."""
+
+    speed: float = Field(0.0, ge=0, le=10)
+    """[m/s]; 0: none."""
+    heading: float = Field(0.0, ge=-360, le=360)
+    """[deg] the direction it flows towards, from +x (the waves' direction) towards +y."""
+
+    def velocity(self) -> tuple[float, float, float]:
+        h = math.radians(self.heading)
+        return (self.speed * math.cos(h), self.speed * math.sin(h), 0.0)
+
+
 class WindConfig(_Section):
     """Wind on a rotor at the superstructure's top (``[wind]``, ``semisub.sea.wind``): its mean
     thrust, its aerodynamic damping and its turbulent thrust, in the design model (the damping)
@@ -829,6 +843,7 @@ class Config(_Section):
     evaluation: EvaluationConfig = EvaluationConfig()
     sweep: SweepConfig = SweepConfig()
     wind: WindConfig = WindConfig()
+    current: CurrentConfig = CurrentConfig()
 
 
 MAX_BEM_FREQUENCIES = 400
@@ -848,6 +863,10 @@ def _model_dofs(cfg: "Config") -> list[str]:
 
 def _cross_key_problems(cfg: "Config") -> list[str]:
     out: list[str] = []
+    if cfg.current.speed > 0 and not any(m.drag_coefficient > 0 or any(m.end_drag_coefficients)
+                                         for m in cfg.platform.members):
+        out.append(f"current.speed = {cfg.current.speed} needs platform.members with a drag coefficient: the "
+                   "current acts through the members' drag (give the columns as members with potential_flow = true)")
     sea, hy, ev, sim = cfg.sea, cfg.hydrodynamics, cfg.evaluation, cfg.simulation
     if sea.frequency_range is not None:
         lo, hi = sea.frequency_range

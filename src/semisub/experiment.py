@@ -511,8 +511,9 @@ class SeaState:
     def loads(self) -> dict[str, Load]:
         """The loads beside the first-order waves in this sea on the truth plant's DOFs: the second-
         order wave drift (``wave_drift``: the mean drift force, Newman's slow drift; where the
-        hydrodynamics have a far field) and the wind on the rotor (``wind``: its mean thrust and its
-        turbulent thrust ``(dT/dU) u`` at the hub; ``[wind]``)."""
+        hydrodynamics have a far field), the current's mean drag on the members (``current``) and
+        the wind on the rotor (``wind``: its mean thrust and its turbulent thrust ``(dT/dU) u`` at
+        the hub; ``[wind]``)."""
         from .loads import DRIFT_DOFS
 
         p = self.plant
@@ -526,6 +527,12 @@ class SeaState:
                     mean[names.index(d)] = wd.mean_force[k]
             mu, amp = wd.slow_components(names)
             out["wave_drift"] = Load("wave_drift", mean, mu, amp, "second-order wave drift (mean, Newman slow drift)")
+        cur = getattr(p.hydro, "current_force", None)
+        if cur is not None and np.any(cur):
+            mean = np.zeros(len(names))
+            mean[: len(p.platform.indices)] = cur[p.platform.indices]
+            out["current"] = Load("current", mean, np.zeros(0), np.zeros((0, len(names))),
+                                  "current's mean drag on the members")
         wind = p.rotor
         if wind is not None:
             out["wind"] = Load("wind", *wind, "wind on the rotor (mean thrust, turbulent thrust)")

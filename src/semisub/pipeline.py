@@ -324,7 +324,7 @@ def build_members(cfg: Config):
     h = cfg.hydrodynamics
     with keyed(member="platform.members"):
         return MorisonModel(tuple(m.member() for m in cfg.platform.members), h.water_density, h.gravity,
-                            h.water_depth, reference_point(cfg.platform))
+                            h.water_depth, reference_point(cfg.platform), cfg.current.velocity())
 
 
 def linearisation_sea(cfg: Config, hydro: Hydrodynamics, spectrum: Spectrum) -> tuple[np.ndarray, np.ndarray]:

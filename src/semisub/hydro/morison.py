@@ -258,6 +258,55 @@ def equivalent_drag(cov: NDArray) -> NDArray:
     return q @ diag @ np.swapaxes(q, 1, 2)
 
 
+_GH_N = 48
+_GH_X, _GH_W = np.polynomial.hermite_e.hermegauss(_GH_N)
+_GH_W = _GH_W / _GH_W.sum()  # expectations over a standard normal
+
+
+def _quadrature(mean: NDArray, cov: NDArray) -> tuple[NDArray, NDArray]:
+    """Gauss–Hermite estimates of ``(E[|V|I + VVᵀ/|V|], E[|V|V])`` for V ~ N(mean, cov) (S, 2)."""
+    lam, q = np.linalg.eigh(0.5 * (cov + np.swapaxes(cov, 1, 2)))
+    s = np.sqrt(np.maximum(lam, 0.0))                                   # (S, 2)
+    z1, z2 = np.meshgrid(_GH_X, _GH_X, indexing="ij")
+    wts = np.outer(_GH_W, _GH_W)
+    # V = mean + Q diag(s) z at every node: (S, N, N, 2)
+    loc = np.stack([s[:, 0, None, None] * z1, s[:, 1, None, None] * z2], axis=-1)
+    v = mean[:, None, None, :] + np.einsum("skl,sijl->sijk", q, loc)
+    speed = np.sqrt((v**2).sum(axis=-1))
+    safe = np.where(speed > 0, speed, 1.0)
+    jac = (speed[..., None, None] * np.eye(2) + v[..., :, None] * v[..., None, :] / safe[..., None, None])
+    b = np.einsum("ij,sijkl->skl", wts, jac)
+    f = np.einsum("ij,sijk->sk", wts, speed[..., None] * v)
+    return b, f
+
+
+def equivalent_drag_with_mean(mean: NDArray, cov: NDArray) -> tuple[NDArray, NDArray]:
+    """For V ~ N(mean, cov) across a strip (S, 2; S, 2, 2): the equivalent linear drag per unit c,
+    ``E[|V|I + VVᵀ/|V|]`` (S, 2, 2), and the mean drag per unit c, ``E[|V|V]`` (S, 2) — a current
+    under the waves.  By Gauss–Hermite quadrature (48² nodes) in Σ's principal axes, its error at the
+    kink |V| = 0 taken out by the closed form at zero mean (:func:`equivalent_drag`): the quadrature's
+    result less its own at zero mean plus the exact one."""
+    mean = np.asarray(mean, float)
+    cov = np.asarray(cov, float)
+    b, f = _quadrature(mean, cov)
+    b0, _ = _quadrature(np.zeros_like(mean), cov)
+    return b - b0 + equivalent_drag(cov), f
+
+
+def axial_drag_with_mean(mean: NDArray, sigma: NDArray) -> tuple[NDArray, NDArray]:
+    """For V ~ N(μ, σ²) along an end's normal: ``E[2|V|]`` and ``E[|V|V]`` in closed form (per unit c):
+    with ``a = μ/σ``, ``E|V| = σ√(2/π)e^{−a²/2} + μ(1 − 2Φ(−a))`` and
+    ``E[|V|V] = (μ² + σ²)(1 − 2Φ(−a)) + μσ√(2/π)e^{−a²/2}``; zero mean: ``√(8/π)σ`` and 0."""
+    mu, sg = np.asarray(mean, float), np.asarray(sigma, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.where(sg > 0, mu / np.where(sg > 0, sg, 1.0), np.sign(mu) * np.inf)
+    phi = np.exp(-0.5 * np.where(np.isfinite(a), a, 0.0) ** 2) * np.isfinite(a)
+    erf = 1 - 2 * special.ndtr(-a)
+    e_abs = sg * np.sqrt(2 / np.pi) * phi + mu * erf
+    e_vv = (mu**2 + sg**2) * erf + mu * sg * np.sqrt(2 / np.pi) * phi
+    return 2 * e_abs, e_vv
+
+
 @dataclass(frozen=True)
 class MorisonModel:
     """The members of a hull in water of density ``rho``, depth ``depth`` (module docstring); their
@@ -269,6 +318,8 @@ class MorisonModel:
     depth: float
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """O, the point the rigid DOFs are about, in the members' frame (the hull's: still-water level z = 0)."""
+    current: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """A uniform current's velocity [m/s] under the still-water level (its mean relative velocity)."""
     strips: Strips = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -360,17 +411,42 @@ class MorisonModel:
             along = np.zeros((w.size, 0))
         return across, along
 
+    def current_velocity(self) -> tuple[NDArray, NDArray]:
+        """The current's velocity across each strip (S, 2) and along each end's normal (E,)."""
+        st = self.strips
+        u = np.asarray(self.current, float)
+        across = np.einsum("ski,i->sk", transverse_basis(st.axis), u) if st.position.size else np.zeros((0, 2))
+        return across, st.end_normal @ u if st.end_area.size else np.zeros(0)
+
     def drag_coefficients(self, amps: NDArray, across: NDArray, along: NDArray) -> "DragLinearisation":
         """The strips' and ends' equivalent linear drag for the sea of component amplitudes ``amps``
-        (C,) and their relative velocities per unit amplitude (:meth:`relative_velocity`)."""
+        (C,) and their relative velocities per unit amplitude (:meth:`relative_velocity`), about the
+        current's mean relative velocity (:attr:`current`; its mean drag with it)."""
         st = self.strips
         a2 = 0.5 * np.asarray(amps, float) ** 2
         cov = np.einsum("c,csk,csl->skl", a2, across, across.conj()).real
         c = 0.5 * self.rho * st.drag * st.diameter * st.length
-        b_strip = c[:, None, None] * equivalent_drag(cov)
         sig_end = np.sqrt(np.einsum("c,ce->e", a2, np.abs(along) ** 2))
-        b_end = 0.5 * self.rho * st.end_drag * st.end_area * SQRT_8_PI * sig_end
-        return DragLinearisation(b_strip, b_end, np.sqrt(np.maximum(np.trace(cov, axis1=1, axis2=2), 0.0)), sig_end)
+        ce = 0.5 * self.rho * st.end_drag * st.end_area
+        mu_s, mu_e = self.current_velocity()
+        if not np.any(self.current):
+            b_strip = c[:, None, None] * equivalent_drag(cov)
+            b_end = ce * SQRT_8_PI * sig_end
+            f_strip, f_end = np.zeros((c.size, 2)), np.zeros(ce.size)
+        else:
+            bs, fs = equivalent_drag_with_mean(mu_s, cov) if c.size else (np.zeros((0, 2, 2)), np.zeros((0, 2)))
+            be, fe = axial_drag_with_mean(mu_e, sig_end)
+            b_strip, f_strip = c[:, None, None] * bs, c[:, None] * fs
+            b_end, f_end = ce * be, ce * fe
+        return DragLinearisation(b_strip, b_end, np.sqrt(np.maximum(np.trace(cov, axis1=1, axis2=2), 0.0)), sig_end,
+                                 f_strip, f_end)
+
+    def mean_force(self, lin: "DragLinearisation") -> NDArray:
+        """(6,) the current's mean drag on the platform, ``Σ Tᵀ P F̄_s`` and the ends' [N, N·m]."""
+        if lin.strip_mean is None:
+            return np.zeros(6)
+        sm, em = self._drag_maps()
+        return np.einsum("ska,sk->a", sm, lin.strip_mean) + em.T @ lin.end_mean
 
     def _drag_maps(self) -> tuple[NDArray, NDArray]:
         """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends."""
@@ -402,6 +478,10 @@ class DragLinearisation:
     end: NDArray
     strip_rms: NDArray
     end_rms: NDArray
+    strip_mean: NDArray | None = None
+    """(S, 2) the current's mean drag across each strip [N] (None: no current)."""
+    end_mean: NDArray | None = None
+    """(E,) the same along each end's normal."""
 
 
 class MemberHydrodynamics(Hydrodynamics):
@@ -419,6 +499,8 @@ class MemberHydrodynamics(Hydrodynamics):
         self._added = model.added_mass
         self._stiff = np.asarray(base.hydrostatic_stiffness, float) + model.hydrostatic_stiffness
         self.viscous_damping = model.damping(lin)
+        self.current_force = model.mean_force(lin)
+        """(6,) the current's mean drag on the members [N, N·m] (zero without a current)."""
 
     @property
     def frequency_range(self) -> tuple[float, float]:

@@ -8,7 +8,9 @@ the damping ``B`` and the excitation ``B u`` of the fluid's velocity, i.e. the l
            + Σ_e Tᵀ n\,[c_e\,|v_a|\,v_a − b_e v_a]
 
 to the same plant's input gives the plant with the quadratic drag itself (Morison), the fluid's
-velocity at every strip summed from the same sea components and phases as the wave force.  The
+velocity at every strip summed from the same sea components and phases as the wave force.  With a
+current U the quadratic term takes ``U + v_r`` and the linear one the fluctuation alone, less the
+current's mean drag F̄ (which the plant's statics carry, not its time-domain input).  The
 force is held over each sample (explicit): the drag's own time scale (the platform's mass over
 its linear drag, minutes) is far longer than a sample.
 """
@@ -44,6 +46,10 @@ class QuadraticDrag:
         self._c = 0.5 * model.rho * st.drag * st.diameter * st.length
         self._ce = 0.5 * model.rho * st.end_drag * st.end_area
         self._b, self._be = lin.strip, lin.end
+        # a current: the mean relative velocity and the mean drag the linear plant leaves to the statics
+        self._mu, self._mue = model.current_velocity()
+        self._fs = lin.strip_mean if lin.strip_mean is not None else np.zeros((st.position.shape[0], 2))
+        self._fem = lin.end_mean if lin.end_mean is not None else np.zeros(st.end_area.size)
         w = np.asarray(freqs, float)
         coef = (np.asarray(amps, float) * np.exp(1j * np.asarray(phases, float)))[:, None]
         ua = fluid_velocity(w, st.position, model.depth, model.g) if st.position.size else np.zeros((w.size, 0, 3))
@@ -76,13 +82,15 @@ class QuadraticDrag:
         j = k - self._start
         fa = self._fa[j]
         body = self._map_flat @ velocity
-        v1, v2 = fa[:, 0] - body[0::2], fa[:, 1] - body[1::2]
+        w1, w2 = fa[:, 0] - body[0::2], fa[:, 1] - body[1::2]      # the fluctuating relative velocity
+        v1, v2 = w1 + self._mu[:, 0], w2 + self._mu[:, 1]          # with the current's mean
         cs = self._c * np.sqrt(v1 * v1 + v2 * v2)
         b = self._b
-        f1 = cs * v1 - (b[:, 0, 0] * v1 + b[:, 0, 1] * v2)
-        f2 = cs * v2 - (b[:, 1, 0] * v1 + b[:, 1, 1] * v2)
+        f1 = cs * v1 - (b[:, 0, 0] * w1 + b[:, 0, 1] * w2) - self._fs[:, 0]
+        f2 = cs * v2 - (b[:, 1, 0] * w1 + b[:, 1, 1] * w2) - self._fs[:, 1]
         out = self._map_t1 @ f1 + self._map_t2 @ f2
         if self._ce.size:
-            va = self._fe[j] - self._emap @ velocity
-            out += self._emap.T @ ((self._ce * np.abs(va) - self._be) * va)
+            wa = self._fe[j] - self._emap @ velocity
+            va = wa + self._mue
+            out += self._emap.T @ (self._ce * np.abs(va) * va - self._be * wa - self._fem)
         return out
