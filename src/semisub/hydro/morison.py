@@ -187,39 +187,35 @@ def rigid_transform(points: NDArray) -> NDArray:
     return t
 
 
-def fluid_velocity(omega: NDArray, points: NDArray, depth: float, g: float) -> NDArray[np.complex128]:
-    """The incident wave's velocity per unit amplitude (C, P, 3) at the points (z ≤ 0), module docstring."""
+def _wave_terms(omega: NDArray, points: NDArray, depth: float, g: float):
+    """ω (C,), the elevation ``e^{−ikx}`` (C, P) and the depth terms ``e^{kz}``, ``e^{−k(z+2h)}`` and
+    ``e^{−2kh}`` (zero in deep water) of a unit wave at the points (z ≤ 0, not below the sea bed)."""
     w = np.atleast_1d(np.asarray(omega, float))
     k = wavenumber(w, depth, g)[:, None]
     p = np.atleast_2d(points)
+    if np.isfinite(depth) and np.any(p[:, 2] < -depth - 1e-9):
+        raise HydrodynamicsError(f"a member reaches z = {p[:, 2].min():.4g} m, below the sea bed at "
+                                 f"−{depth:g} m (hydrodynamics.water_depth)")
     z = np.minimum(p[None, :, 2], 0.0)
-    if np.isfinite(depth):
-        if np.any(p[:, 2] < -depth - 1e-9):
-            raise HydrodynamicsError(f"a member reaches z = {p[:, 2].min():.4g} m, below the sea bed at "
-                                     f"−{depth:g} m (hydrodynamics.water_depth)")
-        decay = np.exp(-2 * k * depth)
-        horiz = (np.exp(k * z) + np.exp(-k * (z + 2 * depth))) / (1 - decay)
-        vert = (np.exp(k * z) - np.exp(-k * (z + 2 * depth))) / (1 - decay)
-    else:
-        horiz = vert = np.exp(k * z)
-    eta = np.exp(-1j * k * p[None, :, 0])
-    out = np.zeros((w.size, p.shape[0], 3), complex)
-    out[:, :, 0] = w[:, None] * horiz * eta
-    out[:, :, 2] = 1j * w[:, None] * vert * eta
+    up = np.exp(k * z)
+    down, bed = (np.exp(-k * (z + 2 * depth)), np.exp(-2 * k * depth)) if np.isfinite(depth) else (0.0 * up, 0.0 * k)
+    return w, np.exp(-1j * k * p[None, :, 0]), up, down, bed
+
+
+def fluid_velocity(omega: NDArray, points: NDArray, depth: float, g: float) -> NDArray[np.complex128]:
+    """The incident wave's velocity per unit amplitude (C, P, 3) at the points (z ≤ 0), module docstring:
+    ``cosh k(z+h)/sinh kh`` and ``sinh k(z+h)/sinh kh`` written without overflow."""
+    w, eta, up, down, bed = _wave_terms(omega, points, depth, g)
+    out = np.zeros((w.size, eta.shape[1], 3), complex)
+    out[:, :, 0] = w[:, None] * (up + down) / (1 - bed) * eta
+    out[:, :, 2] = 1j * w[:, None] * (up - down) / (1 - bed) * eta
     return out
 
 
 def fluid_pressure(omega: NDArray, points: NDArray, depth: float, g: float) -> NDArray[np.complex128]:
     """The incident wave's dynamic pressure per unit amplitude and ρg (C, P), ``cosh k(z+h)/cosh kh η``."""
-    w = np.atleast_1d(np.asarray(omega, float))
-    k = wavenumber(w, depth, g)[:, None]
-    p = np.atleast_2d(points)
-    z = np.minimum(p[None, :, 2], 0.0)
-    if np.isfinite(depth):
-        decay = (np.exp(k * z) + np.exp(-k * (z + 2 * depth))) / (1 + np.exp(-2 * k * depth))
-    else:
-        decay = np.exp(k * z)
-    return decay * np.exp(-1j * k * p[None, :, 0])
+    _, eta, up, down, bed = _wave_terms(omega, points, depth, g)
+    return (up + down) / (1 + bed) * eta
 
 
 def transverse_basis(axis: NDArray) -> NDArray:
