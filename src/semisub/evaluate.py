@@ -1089,6 +1089,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         ds["actuator_kind"].attrs.update(units="1", long_name="force (on a DOF), mass_damper (its stroke) or thruster")
     if "drift_dof" in ds.coords:
         ds["drift_dof"].attrs.update(units="1", long_name="horizontal DOF of the wave drift force")
+    if "load" in ds.coords:
+        ds["load"].attrs.update(units="1", long_name="load beside the first-order waves (wave_drift, current, wind)")
     ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],
                     equal_effort_force_rms=_nan(eq["force_rms"]))
     return ds
