@@ -87,8 +87,9 @@ def test_an_unstable_loop_has_no_statistics(tiny):
     assert st.stability_margin < 0 and not st.stable and st.covariance is None
     rec = frequency_record(exp, st)
     assert all(v is None for v in rec["rms"].values()) and rec["power_mean"] is None
-    case = _frequency_case(exp, state, st)
+    case = _frequency_case(exp, state, st, push)
     assert all(v is None for v in case["rms"].values()) and case["del_dirlik"] is None
+    assert case["loads"] is None  # the wind's load has no statistics through an unstable loop either
     assert all(v is None for v in case["expected_maximum"].values())
 
 
@@ -204,3 +205,28 @@ def test_the_report_has_the_members_and_the_loads_beside_the_waves(evaluated):
     w = float(ds["load_rms"].sel(load="wind", strategy="uncontrolled", quantity="pitch"))
     assert np.isfinite(w) and w > 0 and f"| uncontrolled | pitch | " in text
     assert "viscous_damping" in ds and ds["viscous_damping"].attrs["units"]
+
+
+def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated, tmp_path):
+    """A sweep of a configuration with a rotor in wind: a case's loads' RMS is the evaluation's wind
+    RMS through the same loop (1e-8), the RMS with the waves is √(waves² + wind²), the DEL of both
+    exceeds the waves' alone; the site dataset and report carry the DEL with the loads."""
+    from semisub.results.sweep_report import render_sweep_report, sweep_dataset, sweep_summary
+    from semisub.sweep import run_case, run_sweep
+
+    case = run_case(json.dumps(tiny.model_dump(mode="json"), sort_keys=True),
+                    dict(hs=3.0, tp=9.0, strategy="lqg", seed=1, time_domain=False))
+    ld = case["loads"]
+    assert ld["names"] == ["wind"] and ld["del_dirlik"] > case["del_dirlik"]
+    w = case["rms"]["pitch"]
+    assert ld["rms_with_waves"]["pitch"] == pytest.approx(np.hypot(w, ld["rms"]["pitch"]), rel=1e-12)
+    ref = float(evaluated.statistics["load_rms"].sel(load="wind", strategy="lqg", quantity="pitch"))
+    assert ld["rms"]["pitch"] == pytest.approx(ref, rel=1e-8)
+    cfg = tiny.model_copy(update={"sweep": tiny.sweep.model_copy(update={"strategies": ("lqg",),
+                                                                         "time_domain": (), "workers": 1})})
+    run = run_sweep(cfg, tmp_path)
+    ds = sweep_dataset(run, "{}", cfg.sweep.wohler_exponent)
+    assert float(ds["site_del_with_loads"].sel(strategy="uncontrolled")) > float(ds["site_del"].sel(strategy="uncontrolled"))
+    assert ds["rms_with_loads"].attrs["units"] and "wind" in ds["rms_loads"].attrs["long_name"]
+    text = render_sweep_report(ds, sweep_summary(run, ds), cfg.sweep.wohler_exponent, cfg.sweep.duration)
+    assert "With the loads beside them (wind" in text

@@ -108,7 +108,8 @@ def _finished(tmp_path):
     c = cases[1]
     assert not c.time_domain or c.strategy
     result = {"stability_margin": 0.01, "rms": {"pitch": 0.0041}, "expected_maximum": {"pitch": 0.02},
-              "del_dirlik": 1.0e5, "noise_rms": [1e-4], "design_seconds": 0.0, "frequency_domain_seconds": 0.1}
+              "del_dirlik": 1.0e5, "noise_rms": [1e-4], "loads": None, "design_seconds": 0.0,
+              "frequency_domain_seconds": 0.1}
     if c.time_domain:
         result["time_domain"] = {"duration": 100.0, "rms": {"pitch": 0.004}, "del_rainflow": 1e5, "seconds": 1.0}
     path = tmp_path / "cases" / f"{c.key}.json"

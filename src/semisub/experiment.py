@@ -457,6 +457,8 @@ class LoadStatistics:
 
     mean: NDArray | None
     covariance: NDArray
+    response: NDArray | None = None
+    """(Q, nx + N) complex: each sinusoid's phasor of ``[truth state; force]`` (the spectra)."""
 
     def rms(self, row: NDArray) -> float:
         return float(np.sqrt(max(float(row @ self.covariance @ row), 0.0)))
@@ -666,7 +668,7 @@ class Experiment:
             resp = np.zeros((0, sys.c.shape[0]), complex)
         if ctrl is None:
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
-        return LoadStatistics(mean, sinusoid_covariance(resp))
+        return LoadStatistics(mean, sinusoid_covariance(resp), resp)
 
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""
@@ -681,16 +683,45 @@ class Experiment:
         r[self.nx:] = self.actuator_inverse[j]
         return r
 
-    def base_moment_del(self, freqs: NDArray, st: LoopStatistics) -> float | None:
+    def base_moment_del(self, freqs: NDArray, st: LoopStatistics,
+                        loads: tuple[tuple[NDArray, "LoadStatistics"], ...] = ()) -> float | None:
         """The tower-base bending moment's damage-equivalent load over ``sweep.duration`` (Dirlik, from
-        the waves' part of the loop's steady state at the sea's component frequencies ``freqs``;
-        ``sweep.wohler_exponent`` and
-        ``sweep.equivalent_frequency``); None for an unstable loop or without a superstructure."""
+        the waves' part of the loop's steady state at the sea's component frequencies ``freqs``, and
+        with ``loads`` — pairs of a load's frequencies and its statistics through the same loop — the
+        fluctuating parts of those loads beside it, independent sinusoids all; ``sweep.wohler_exponent``
+        and ``sweep.equivalent_frequency``); None for an unstable loop or without a superstructure."""
         if self.base_row is None or not st.stable:
             return None
         sw = self.cfg.sweep
-        return dirlik_del(spectral_moments(freqs, st.response @ self.base_row), sw.wohler_exponent,
-                          sw.duration, sw.equivalent_frequency * sw.duration)
+        w = np.concatenate([freqs] + [f for f, _ in loads])
+        y = np.concatenate([st.response @ self.base_row] + [ls.response @ self.base_row for _, ls in loads])
+        return dirlik_del(spectral_moments(w, y), sw.wohler_exponent, sw.duration, sw.equivalent_frequency * sw.duration)
+
+    def loads_through(self, state: SeaState, ctrl: DiscreteSystem | None, st: LoopStatistics,
+                      rows: dict[str, NDArray]) -> dict[str, Any] | None:
+        """Every load of ``state`` through the loop of ``ctrl`` together (a sweep's case): their summed
+        mean (None where one has none) and fluctuating RMS of each of ``rows``, the RMS with the waves'
+        (√(waves² + loads²)) and the tower-base DEL of waves and loads together; None without loads or
+        for a loop without statistics."""
+        if not state.loads or not st.stable:
+            return None
+        parts = []
+        for load in state.loads.values():
+            ls = self.load_statistics(state, ctrl, load)
+            if ls is None:
+                return None
+            parts.append((load.frequencies, ls))
+        cov = sum(ls.covariance for _, ls in parts)
+        out: dict[str, Any] = {"names": list(state.loads), "rms": {}, "mean": {}, "rms_with_waves": {}}
+        for q, row in rows.items():
+            var = max(float(row @ cov @ row), 0.0)
+            out["rms"][q] = float(np.sqrt(var))
+            means = [ls.mean_of(row) for _, ls in parts]
+            out["mean"][q] = None if any(m is None for m in means) else float(sum(means))
+            w = st.rms(row)
+            out["rms_with_waves"][q] = None if w is None else float(np.sqrt(w**2 + var))
+        out["del_dirlik"] = self.base_moment_del(state.freqs, st, tuple(parts))
+        return out
 
 
 # ---------------------------------------------------------------- the strategies, each written once

@@ -204,7 +204,7 @@ def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
     ctrl = controller(exp, state, case["strategy"])
     design_seconds = time.perf_counter() - t_design
     st = exp.statistics(state, ctrl)
-    out = _frequency_case(exp, state, st)
+    out = _frequency_case(exp, state, st, ctrl)
     out["design_seconds"] = design_seconds
     out["frequency_domain_seconds"] = time.perf_counter() - start - design_seconds
     if case["time_domain"] and st.stable:
@@ -226,10 +226,13 @@ def _bare_case(exp, case: dict[str, Any]) -> dict[str, Any]:
     start = time.perf_counter()
     state = _state(bare, case["hs"], case["tp"])
     st = bare.statistics(state, None)
-    out = _frequency_case(bare, state, st)
+    out = _frequency_case(bare, state, st, None)
     keys = list(sweep_rows(exp))
     for part in ("rms", "expected_maximum"):
         out[part] = {q: out[part].get(q) for q in keys}
+    if out["loads"] is not None:
+        for part in ("rms", "mean", "rms_with_waves"):
+            out["loads"][part] = {q: out["loads"][part].get(q) for q in keys}
     out["design_seconds"] = 0.0
     out["frequency_domain_seconds"] = time.perf_counter() - start
     if case["time_domain"]:
@@ -239,9 +242,11 @@ def _bare_case(exp, case: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _frequency_case(exp, state, st) -> dict[str, Any]:
+def _frequency_case(exp, state, st, ctrl) -> dict[str, Any]:
     """RMS, expected maximum over ``sweep.duration`` (Davenport) of every quantity and the tower-base
-    DEL by Dirlik's method, from the exact steady state (None for an unstable loop)."""
+    DEL by Dirlik's method, from the exact steady state (None for an unstable loop); with loads
+    beside the waves (wave drift, current, wind: :meth:`Experiment.loads_through`) their mean, RMS,
+    the RMS with the waves' and the DEL of both (``loads``; None without)."""
     from .simulate.fatigue import expected_maximum, spectral_moments
 
     sw = exp.cfg.sweep
@@ -255,6 +260,7 @@ def _frequency_case(exp, state, st) -> dict[str, Any]:
         else:
             out["expected_maximum"][q] = None
     out["del_dirlik"] = exp.base_moment_del(state.freqs, st)
+    out["loads"] = exp.loads_through(state, ctrl, st, sweep_rows(exp))
     return out
 
 
@@ -318,7 +324,7 @@ def _case_file(folder: Path, case: Case) -> Path:
     return folder / "cases" / f"{case.key}.json"
 
 
-CASE_FIELDS = ("stability_margin", "rms", "expected_maximum", "del_dirlik", "noise_rms")
+CASE_FIELDS = ("stability_margin", "rms", "expected_maximum", "del_dirlik", "noise_rms", "loads")
 """What every case file's result holds (and ``time_domain`` for the checked sea states)."""
 
 

@@ -41,6 +41,10 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
     rms = np.full(shape + (len(quantities),), np.nan)
     emax, rms_td = rms.copy(), rms.copy()
     dirlik, rainflow, margin = (np.full(shape, np.nan) for _ in range(3))
+    with_loads = any(run.results.get(c.key, {}).get("loads") for c in run.cases)
+    rms_loads, mean_loads, rms_total = rms.copy(), rms.copy(), rms.copy()
+    dirlik_loads = dirlik.copy()
+    load_names: list[str] = []
     hs, tp = list(map(float, sc.hs)), list(map(float, sc.tp))
     for c in run.cases:
         r = run.results.get(c.key)
@@ -51,6 +55,12 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
         rms[ix] = [np.nan if r["rms"].get(q) is None else r["rms"][q] for q in quantities]
         emax[ix] = [np.nan if r["expected_maximum"].get(q) is None else r["expected_maximum"][q] for q in quantities]
         dirlik[ix] = np.nan if r["del_dirlik"] is None else r["del_dirlik"]
+        ld = r.get("loads")
+        if ld:
+            load_names = ld["names"]
+            for arr, part in ((rms_loads, "rms"), (mean_loads, "mean"), (rms_total, "rms_with_waves")):
+                arr[ix] = [np.nan if ld[part].get(q) is None else ld[part][q] for q in quantities]
+            dirlik_loads[ix] = np.nan if ld["del_dirlik"] is None else ld["del_dirlik"]
         td = r.get("time_domain")
         if td:
             rms_td[ix] = [np.nan if td["rms"].get(q) is None else td["rms"][q] for q in quantities]
@@ -68,6 +78,10 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
     mean_del[held] = dirlik[held].mean(axis=2)
     site_rms = np.einsum("ij,ijsq->sq", w, mean_rms)
     site_del = np.einsum("ij,ijs->s", w, mean_del**wohler) ** (1.0 / wohler)
+    if with_loads:
+        mean_del_l = np.zeros(dirlik.shape[:3])
+        mean_del_l[held] = dirlik_loads[held].mean(axis=2)
+        site_del_loads = np.einsum("ij,ijs->s", w, mean_del_l**wohler) ** (1.0 / wohler)
     units = [quantity_unit(q) for q in quantities]
     by_q = "; ".join(f"{q}: {u}" for q, u in zip(quantities, units))
     dims5 = ("hs", "tp", "strategy", "seed", "quantity")
@@ -86,6 +100,13 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
             "stability_margin": (dims4, margin, {"units": "1/s", "long_name": "closed-loop stability margin on the truth plant"}),
             "site_rms": (("strategy", "quantity"), site_rms, {"units": by_q, "long_name": "occurrence-weighted RMS over the site"}),
             "site_del": (("strategy",), site_del, {"units": "N·m", "long_name": "site damage-equivalent load (Σ p DELᵐ)^(1/m)"}),
+            **({"rms_loads": (dims5, rms_loads, {"units": by_q, "long_name": "RMS of the loads beside the waves ("
+                                                 + ", ".join(load_names) + "), frequency domain"}),
+                "mean_loads": (dims5, mean_loads, {"units": by_q, "long_name": "mean response to those loads (NaN: a loaded DOF without restoring)"}),
+                "rms_with_loads": (dims5, rms_total, {"units": by_q, "long_name": "RMS about the mean of the waves and those loads, √(waves² + loads²)"}),
+                "del_dirlik_with_loads": (dims4, dirlik_loads, {"units": "N·m", "long_name": f"tower-base DEL of the waves and those loads, Dirlik, m = {wohler:g}"}),
+                "site_del_with_loads": (("strategy",), site_del_loads, {"units": "N·m", "long_name": "site DEL of the waves and those loads"})}
+               if with_loads else {}),
         },
         coords={
             "hs": ("hs", hs, {"units": "m", "long_name": "significant wave height"}),
@@ -123,7 +144,9 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
                                        for q in ds["quantity"].values if not str(q).startswith("force_")},
                      "del": float(ds["site_del"].sel(strategy=s)),
                      "del_reduction": float(1 - ds["site_del"].sel(strategy=s) / ds["site_del"].sel(strategy="uncontrolled")),
-                     "unstable_sea_states": _unstable_states(ds, s)}
+                     "unstable_sea_states": _unstable_states(ds, s),
+                     **({"del_with_loads": float(ds["site_del_with_loads"].sel(strategy=s))}
+                        if "site_del_with_loads" in ds else {})}
                  for s in strategies},
         "sea_states": int((ds["probability"] > 0).sum()) if "probability" in ds else None,
     }
@@ -234,6 +257,20 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
         dl = f"{rec['del']:.4g}" + (f" ({_change(rec['del_reduction'])})" if s != "uncontrolled" else "")
         L.append(f"| {s} | " + " | ".join(cells) + f" | {dl} |")
     L.append("\n(in parentheses: the change against uncontrolled, −22 % is 22 % smaller)\n")
+    if "site_del_with_loads" in ds:
+        names = ds["rms_loads"].attrs["long_name"].split("(")[1].split(")")[0]
+        L.append(f"The table is the first-order waves'. With the loads beside them ({names}: their fluctuating "
+                 "parts through the same loops, independent of the waves), the site DEL of the tower base is:\n")
+        L.append("| strategy | DEL waves [N·m] | DEL waves and loads [N·m] | ratio |")
+        L.append("|---|---|---|---|")
+        for s_, rec in summary["site"].items():
+            if rec["unstable_sea_states"]:
+                L.append(f"| {s_} | unstable | unstable | — |")
+                continue
+            a, b = rec["del"], rec["del_with_loads"]
+            L.append(f"| {s_} | {a:.4g} | {b:.4g} | {b / a:.3f} |" if np.isfinite(a) and a > 0 and np.isfinite(b)
+                     else f"| {s_} | {a:.4g} | {b:.4g} | — |")
+        L.append("")
     unstable = {s: rec["unstable_sea_states"] for s, rec in summary["site"].items() if rec["unstable_sea_states"]}
     if unstable:
         L.append("Unstable on the truth plant (no steady state, so no RMS, maximum or DEL): "
