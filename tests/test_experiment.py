@@ -230,3 +230,26 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
     assert ds["rms_with_loads"].attrs["units"] and "wind" in ds["rms_loads"].attrs["long_name"]
     text = render_sweep_report(ds, sweep_summary(run, ds), cfg.sweep.wohler_exponent, cfg.sweep.duration)
     assert "With the loads beside them (wind" in text
+
+
+def test_the_drag_about_a_loops_own_response_is_its_fixed_point(tiny):
+    """Experiment.self_consistent_drag under the LQG: recomputed from the loop it returns, the drag is
+    the one returned (2e-3), and the loop rebuilt with it has the statistics returned (1e-12).  (It
+    differs from the plant's linearisation even uncontrolled: the fitted source's added mass and
+    damping are not a causal pair, and the truth plant's radiation memory makes them one.)"""
+    from semisub.experiment import Experiment, controller, loop_statistics
+    from semisub.plant import Plant
+
+    exp = Experiment(Plant(tiny))
+    state = exp.sea_state()
+    h = exp.plant.hydro
+    ctrl = controller(exp, state, "lqg")
+    st, lin, steps = exp.self_consistent_drag(state, ctrl)
+    truth, sea = exp.with_drag(state, lin)
+    again = loop_statistics(truth, sea, ctrl, exp.reported_rows)
+    assert again.rms(exp.row(0)) == pytest.approx(st.rms(exp.row(0)), rel=1e-12)
+    vel = np.zeros((state.freqs.size, 6), complex)
+    amps = np.where(state.amps > 0, state.amps, 1.0)[:, None]
+    vel[:, exp.plant.platform.indices] = np.where(state.amps[:, None] > 0, again.response[:, : exp.n_rigid] / amps, 0)
+    new = h.model.drag_coefficients(state.amps, *h.model.relative_velocity(state.freqs, vel))
+    np.testing.assert_allclose(new.strip, lin.strip, rtol=2e-3, atol=2e-3 * np.abs(lin.strip).max())

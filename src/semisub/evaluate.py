@@ -20,6 +20,8 @@ is the distance of its least stable eigenvalue from the unit circle, as a rate.
 
 from __future__ import annotations
 
+import logging
+
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -409,6 +411,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         metrics["quadratic_drag"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
                                                        limits=False, drag=True)
         metrics["members"] = _member_metrics(exp)
+        say("drag about each loop")
+        metrics["members"]["self_consistent"] = _self_consistent_metrics(exp, state, controllers, fd)
     if any(a.force_limit or a.rate_limit for a in exp.actuators) or exp.stops:
         say("saturated run")
         metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
@@ -548,6 +552,34 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
         thrust, _, z_hub = build_rotor(exp.cfg, exp.plant.beam)
         out["wind"]["rotor"] = {"hub_height": z_hub, "hub_speed": thrust.hub_speed, "mean_thrust": thrust.mean_thrust,
                                 "thrust_derivative": thrust.derivative, "area": thrust.area}
+    return out
+
+
+def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict) -> dict[str, Any]:
+    """Every stable strategy with the members' drag linearised about its own loop's response
+    (:meth:`Experiment.self_consistent_drag`) instead of the uncontrolled one's: the steps, and the
+    RMS of every performance quantity and of the tower-base moment over the plant-linearised loop's
+    (None: no statistics)."""
+    out: dict[str, Any] = {}
+    for name in EVALUATED:
+        ref = fd[name]
+        if any(v is None for v in ref["performance"].values()):
+            out[name] = None
+            continue
+        try:
+            res = exp.self_consistent_drag(state, controllers.get(name))
+        except DesignError as exc:
+            logging.getLogger(__name__).warning("%s: %s", name, exc)
+            res = None
+        if res is None:
+            out[name] = None
+            continue
+        st, _, steps = res
+        rec = {"iterations": steps,
+               "rms_ratio": {q: _ratio(st.rms(exp.row(r)), ref["performance"][q]) for q, r in exp.performance}}
+        if exp.base_row is not None and ref.get("tower_base_moment") is not None:
+            rec["tower_base_moment_ratio"] = _ratio(st.rms(exp.base_row), ref["tower_base_moment"])
+        out[name] = rec
     return out
 
 
@@ -1000,6 +1032,20 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
                                    "the members' linearised drag damping (diagonal; stochastic linearisation)")
         data["radiation_damping_at_peak"] = (("rigid_dof",), [mem["radiation_damping_at_peak"][d] for d in rigid],
                                              "N·s/m | N·m·s", "radiation damping at the sea's peak (diagonal)")
+    sc = (metrics.get("members") or {}).get("self_consistent")
+    if sc:
+        def spick(s_: str, f) -> float:
+            r = sc.get(s_)
+            return np.nan if r is None else _nan(f(r))
+
+        data["self_consistent_drag_rms_ratio"] = (
+            ("strategy", "quantity"), [[spick(s_, lambda r, q=q: r["rms_ratio"][q]) for q in quantities]
+                                       for s_ in strategies], "1",
+            "RMS with the members' drag linearised about the loop's own response over the plant's (uncontrolled) linearisation")
+        if "tower_base_moment_rms" in data:
+            data["self_consistent_drag_tower_base_moment_ratio"] = (
+                ("strategy",), [spick(s_, lambda r: r.get("tower_base_moment_ratio")) for s_ in strategies], "1",
+                "RMS tower-base moment with the drag linearised about the loop's own response over the plant's")
     quad = metrics.get("quadratic_drag")
     if quad:
         qs = quad["strategies"]

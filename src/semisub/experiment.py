@@ -670,6 +670,62 @@ class Experiment:
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
         return LoadStatistics(mean, sinusoid_covariance(resp), resp)
 
+    def with_drag(self, state: SeaState, lin) -> tuple["TruthSystem", SeaState]:
+        """The truth system and sea state with the members' drag linearised as ``lin`` in place of
+        the plant's (:class:`semisub.hydro.morison.DragLinearisation`): the damping ``Σ TᵀPBPT`` in
+        the truth plant's velocity block (``−M⁻¹ΔC``) and the drag's excitation in the sea's phasors;
+        the radiation memory, the mass and the stiffness are the plant's."""
+        h = self.plant.hydro
+        model, idx, nr, n = h.model, self.plant.platform.indices, self.n_rigid, self.n
+        sel = np.ix_(idx, idx)
+        dc = np.zeros((n, n))
+        dc[:nr, :nr] = (model.damping(lin) - h.viscous_damping)[sel]
+        minv = np.linalg.inv(self.truth.plant.mass)
+        a = self.truth.a.copy()
+        a[:n, :n] -= minv @ dc
+        phi, gam = zoh(a, self.cfg.evaluation.time_step)
+        d = self.truth.discrete
+        truth = self.truth._replace(a=a, discrete=DiscreteSystem(phi, gam @ self.truth.b, d.c, d.d, d.dt))
+        dx = (model.drag_excitation(state.freqs, lin) - model.drag_excitation(state.freqs, h.linearisation))[:, idx]
+        exc = state.excitation + dx
+        phasors = state.phasors.copy()
+        phasors[:, :nr] = exc * state.amps[:, None]
+        return truth, replace(state, excitation=exc, phasors=phasors, designs=state.designs)
+
+    def self_consistent_drag(self, state: SeaState, ctrl: DiscreteSystem | None, *, tol: float = 1e-3,
+                             max_iter: int = 60, relax: float = 0.5):
+        """The members' drag linearised about the loop of ``ctrl``'s own response on the truth plant
+        (not the uncontrolled one's): a fixed point of the equivalent drag
+        (:meth:`semisub.hydro.morison.MorisonModel.drag_coefficients`) and the closed loop's rigid
+        velocities in the truth sea, from the plant's linearisation.  Returns ``(statistics of the
+        loop with it, its DragLinearisation, steps)``; None where the plant has no members or the
+        loop has no statistics on the way (unstable)."""
+        h = self.plant.hydro
+        model = getattr(h, "model", None)
+        if model is None:
+            return None
+        idx, nr = self.plant.platform.indices, self.n_rigid
+        lin = h.linearisation
+        st = self.statistics(state, ctrl)
+        scale = max(float(np.abs(lin.strip).max(initial=0.0)), float(np.abs(lin.end).max(initial=0.0)), 1e-300)
+        for it in range(1, max_iter + 1):
+            if not st.stable:
+                return None
+            vel = np.zeros((state.freqs.size, 6), complex)
+            amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
+            vel[:, idx] = np.where(state.amps[:, None] > 0, st.response[:, :nr] / amp, 0.0)
+            new = model.drag_coefficients(state.amps, *model.relative_velocity(state.freqs, vel))
+            change = max(float(np.abs(new.strip - lin.strip).max(initial=0.0)),
+                         float(np.abs(new.end - lin.end).max(initial=0.0))) / scale
+            lin = type(lin)(lin.strip + relax * (new.strip - lin.strip), lin.end + relax * (new.end - lin.end),
+                            new.strip_rms, new.end_rms, new.strip_mean, new.end_mean)
+            truth, sea = self.with_drag(state, lin)
+            st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None)
+            if change <= tol:
+                return st, lin, it
+        raise DesignError(f"the members' drag linearised about this loop did not settle in {max_iter} steps "
+                          f"(last relative change {change:.3g})")
+
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""
         r = np.zeros(self.nx + self.n)

@@ -872,6 +872,18 @@ def _member_lines(e: Evaluation) -> list[str]:
             L.append(f"\nThe largest departure: {100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}). Both runs share "
                      "the draws; the drag is linearised at the uncontrolled response, so a controller that changes "
                      "the response sees a drag the linearisation did not.")
+    if "self_consistent_drag_rms_ratio" in ds:
+        qs = [str(q) for q in ds.quantity.values]
+        tower = "self_consistent_drag_tower_base_moment_ratio" in ds
+        L += ["", "The drag linearised about each loop's own response instead (a fixed point on the truth plant with "
+              "the loop closed): RMS over the tables' (the uncontrolled linearisation):\n",
+              "| strategy | " + " | ".join(qs) + (" | tower-base moment |" if tower else " |"),
+              "|---|" + "---|" * (len(qs) + tower)]
+        for s_ in ds.strategy.values:
+            vals = [float(ds["self_consistent_drag_rms_ratio"].sel(strategy=s_, quantity=q)) for q in qs]
+            if tower:
+                vals.append(float(ds["self_consistent_drag_tower_base_moment_ratio"].sel(strategy=s_)))
+            L.append(f"| {s_} | " + " | ".join(f"{v:.3f}" if np.isfinite(v) else "—" for v in vals) + " |")
     L.append("")
     return L
 
