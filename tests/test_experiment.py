@@ -203,7 +203,7 @@ def test_the_report_has_the_members_and_the_loads_beside_the_waves(evaluated):
     r = evaluated.metrics["loads"]["wind"]["rotor"]
     assert f"mean thrust {r['mean_thrust']:.4g} N" in text
     w = float(ds["load_rms"].sel(load="wind", strategy="uncontrolled", quantity="pitch"))
-    assert np.isfinite(w) and w > 0 and f"| uncontrolled | pitch | " in text
+    assert np.isfinite(w) and w > 0 and "| uncontrolled | pitch [rad] | " in text
     assert "viscous_damping" in ds and ds["viscous_damping"].attrs["units"]
 
 

@@ -215,6 +215,20 @@ OK_MEMBER = 'name="p1", end_a=[-10.0, 0.0, -17.0], end_b=[10.0, 0.0, -17.0], dia
     ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, end_drag_coefficients=[-1.0, 0.0]}]',
      "end_drag_coefficients = [-1.0, 0.0]"),
     ('[{name="a", end_a=[0.0, 0.0], end_b=[5.0, 0.0, -5.0], diameter=1.0}]', "end_a"),
+    ('[{end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, drag_coefficient=1.0}, '
+     '{end_a=[5.0, 0.0, -5.0], end_b=[0.0, 0.0, -5.0], diameter=1.0, drag_coefficient=0.5}]', "its drag would count twice"),
+    ('[{name="a", end_a=[0.0, 0.0, -60.0], end_b=[0.0, 0.0, 5.0], diameter=1.0, drag_coefficient=1.0, '
+     'strip_length=1e-3}]', "strips, more than 20000"),
+    ('[{name="a", end_a=[-5000.0, 0.0, -50.0], end_b=[5000.0, 0.0, -50.0], diameter=6.0, drag_coefficient=1.0}]',
+     "at most 1000 m"),
+    ('[{name="a", end_a=[0.0, 0.0, -1e-6], end_b=[60.0, 0.0, -1e-6], diameter=6.0, drag_coefficient=1.0}]',
+     "reaches above the still-water level"),
+    ('[{name="a", end_a=[0.0, 0.0, -1.0], end_b=[60.0, 0.0, 1.0], diameter=1.0, drag_coefficient=1.0}]',
+     "within 60° of the vertical"),
+    ('[{name="a", end_a=[0.0, 0.0, -10.0], end_b=[0.0, 0.0, 5.0], diameter=200.0, drag_coefficient=1.0}]',
+     "strip theory needs a slender member"),
+    ('[{name="a", end_a=[30.0, 0.0, -59.0], end_b=[30.0, 0.0, 5.0], diameter=6.0, potential_flow=true, '
+     'end_drag_coefficients=[0.0, 9.6]}]', "that end is dry"),
 ])
 def test_bad_members_are_refused_naming_the_key(members, needle):
     from semisub.config import load_config
@@ -237,7 +251,7 @@ def test_a_member_below_the_sea_bed_is_refused_in_one_line_by_the_cli(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "semisub.cli", "modes", str(CHAPTER5), "--set",
                            f"platform.members={m}", "--set", "hydrodynamics.water_depth=200.0"],
                           capture_output=True, text=True)
-    assert proc.returncode == 2 and "deep reaches below the sea bed" in proc.stderr, proc.stderr
+    assert proc.returncode == 2 and "platform.members[1] 'deep' reaches z = -250 m, below the sea bed" in proc.stderr, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
 
 

@@ -139,9 +139,38 @@ def test_the_mean_thrust_tilts_the_platform_by_k_inverse_f(tmp_path):
     (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7", "wind.spectrum='none'",
       "wind.frequency_range=[1.0, 0.5]"], "wind.frequency_range"),
     (["wind.spectrum='davenport'"], "wind.spectrum"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7", "wind.spectrum='none'",
+      "wind.frequency_range=[1e-300, 1e300]"], "1e-5 ≤ min < max ≤ 1000"),
+    (["wind.reference_height=1e-6"], "wind.reference_height = 1e-06"),
     (["wind.gust=3.0"], "unknown config key"),
 ])
 def test_bad_wind_is_refused_naming_the_key(override, needle):
     with pytest.raises(ConfigError) as info:
         load_config(SITE, TINY + override)
     assert needle in str(info.value) and "\n" not in str(info.value), str(info.value)
+
+
+def test_an_implausible_hub_speed_and_a_dry_hub_are_refused_naming_the_keys():
+    from semisub.plant import Plant
+
+    for override, needle in ((["wind.mean_speed=60.0", "wind.reference_height=1.0", "wind.shear_exponent=1.0"],
+                              "at the hub"),
+                             (["wind.hub_height=-50.0"], "puts the hub at z =")):
+        cfg = load_config(SITE, TINY + ["wind.mean_speed=5.0", "wind.rotor_diameter=2.0", "wind.thrust_coefficient=0.5",
+                                        "wind.turbulence_intensity=0.15"] + override)
+        with pytest.raises(ConfigError, match=needle):
+            Plant(cfg).model()
+
+
+def test_a_negative_aerodynamic_damping_that_destabilises_is_named(tmp_path):
+    """dT/dU < 0 (a rotor above rated) that makes the open loop unstable: the refusal names
+    wind.thrust_derivative, not the hydrodynamic data alone; exit 2, one line."""
+    import subprocess
+    import sys
+
+    args = ['hydrodynamics.source="fitted"', "wind.mean_speed=5.0", "wind.rotor_diameter=2.0",
+            "wind.thrust_coefficient=0.5", "wind.turbulence_intensity=0.15", "wind.thrust_derivative=-20.0"]
+    proc = subprocess.run([sys.executable, "-m", "semisub.cli", "modes", str(SITE)] + [a for x in args for a in ("--set", x)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "wind.thrust_derivative = -20.0" in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1

@@ -188,6 +188,17 @@ class PlatformConfig(_Section):
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise ValueError(f"platform.members name {dup[0]!r} twice: give each member its own name")
+        seen: dict = {}
+        for k, m in enumerate(v, start=1):
+            key = (tuple(sorted((tuple(m.end_a), tuple(m.end_b)))), m.diameter)
+            if key in seen:
+                raise ValueError(f"platform.members[{k}] repeats platform.members[{seen[key]}] (the same ends and "
+                                 f"diameter {m.diameter} m): its drag would count twice")
+            seen[key] = k
+        strips = sum(m.strips() for m in v)
+        if strips > MAX_STRIPS:
+            raise ValueError(f"platform.members give {strips} strips, more than {MAX_STRIPS}: raise their "
+                             "strip_length (1 m is HydroDyn's) or merge members")
         return v
 
     @field_validator("dofs")
@@ -226,6 +237,10 @@ class ColumnConfig(_Section):
             raise ValueError(f"platform.columns lower_diameter = {self.lower_diameter} is not allowed: must not be "
                              f"less than upper_diameter = {self.upper_diameter} (a base column under an upper one)")
         return self
+
+
+MAX_STRIPS = 20000
+"""Most strips all members may give (the linearisation holds strips × sea components arrays)."""
 
 
 class MemberConfig(_Section):
@@ -270,11 +285,42 @@ class MemberConfig(_Section):
                              "coefficients in [0, 50] (end_a, end_b)")
         return v
 
+    def strips(self) -> int:
+        """The number of strips its wetted part is cut into (as ``hydro.morison.discretise``)."""
+        za, zb = self.end_a[2], self.end_b[2]
+        if za >= 0 and zb >= 0:
+            return 0
+        length = math.dist(self.end_a, self.end_b)
+        wet = length if za < 0 and zb < 0 else length * (-min(za, zb)) / abs(za - zb)
+        return max(1, math.ceil(wet / self.strip_length - 1e-9))
+
     @model_validator(mode="after")
     def _member(self) -> "MemberConfig":
         what = f"platform.members {self.name!r}" if self.name else f"platform.members (end_a = {list(self.end_a)})"
-        if math.dist(self.end_a, self.end_b) < 1e-6:
+        length = math.dist(self.end_a, self.end_b)
+        if length < 1e-6:
             raise ValueError(f"{what}: end_a = end_b = {list(self.end_a)}: a member needs a length")
+        if length > 1000:
+            raise ValueError(f"{what}: its length {length:.4g} m is not allowed: a hull's member is at most 1000 m")
+        za, zb = self.end_a[2], self.end_b[2]
+        ez = abs(za - zb) / length
+        top = max(za, zb)
+        if top < 0 and top + 0.5 * self.diameter * math.sqrt(max(1 - ez**2, 0.0)) > 0:
+            raise ValueError(f"{what}: its surface reaches above the still-water level (axis at z = {top:g} m, "
+                             f"diameter {self.diameter} m) while both ends are under it: a member is wholly under "
+                             "water or crosses the surface")
+        if (za < 0) != (zb < 0) and not self.potential_flow and ez < 0.5:
+            raise ValueError(f"{what}: it crosses the surface {math.degrees(math.acos(ez)):.0f}° from the vertical: "
+                             "its waterplane is taken as a point area πD²/4/|e_z|, which needs it within 60° of the "
+                             "vertical; split it at the surface, or set potential_flow = true if the BEM holds it")
+        if not self.potential_flow and self.diameter > length:
+            raise ValueError(f"{what}: diameter {self.diameter} m exceeds its length {length:.4g} m: strip theory "
+                             "needs a slender member (give a short, wide body as potential_flow = true, its drag "
+                             "as end_drag_coefficients)")
+        for k, (cd, z) in enumerate(zip(self.end_drag_coefficients, (za, zb))):
+            if cd > 0 and z >= 0:
+                raise ValueError(f"{what}: end_drag_coefficients[{k + 1}] = {cd} at end_{'ab'[k]} (z = {z:g} m) is not "
+                                 "allowed: that end is dry")
         if self.potential_flow and self.added_mass_coefficient is not None:
             raise ValueError(f"{what}: added_mass_coefficient = {self.added_mass_coefficient} is not allowed with "
                              "potential_flow = true: the potential-flow model holds its added mass")
@@ -673,7 +719,7 @@ class WindConfig(_Section):
 
     mean_speed: float = Field(0.0, ge=0, le=80)
     """[m/s] the one-hour mean at ``reference_height``; 0: no wind."""
-    reference_height: float = Field(10.0, gt=0, le=1000)
+    reference_height: float = Field(10.0, ge=1, le=1000)
     """[m] above the still-water level."""
     shear_exponent: float = Field(0.14, ge=0, le=1)
     """α of the power-law profile (IEC 61400-3: 0.14 offshore)."""
@@ -697,7 +743,7 @@ class WindConfig(_Section):
     components: int = Field(2000, ge=10, le=100000)
     """Sinusoids carrying the turbulence on the truth plant, log-spaced over ``frequency_range``."""
     frequency_range: tuple[float, float] = (0.001, 20.0)
-    """[rad/s] of the turbulent thrust's components."""
+    """[rad/s] of the turbulent thrust's components, within [1e-5, 1000]."""
 
     @model_validator(mode="after")
     def _wind(self) -> "WindConfig":
@@ -713,9 +759,9 @@ class WindConfig(_Section):
             raise ValueError(f"wind.turbulence_intensity is not allowed with wind.spectrum = {self.spectrum!r}: "
                              "only Kaimal's spectrum reads it")
         lo, hi = self.frequency_range
-        if not (0 < lo < hi):
-            raise ValueError(f"wind.frequency_range = {list(self.frequency_range)} is not allowed: use [min > 0, "
-                             "max > min] in rad/s")
+        if not (1e-5 <= lo < hi <= 1000.0):
+            raise ValueError(f"wind.frequency_range = {list(self.frequency_range)} is not allowed: use [min, max] "
+                             "in rad/s with 1e-5 ≤ min < max ≤ 1000")
         return self
 
 
@@ -993,6 +1039,8 @@ PlatformConfig.model_rebuild()
 
 SECTIONS = {
     "sea": SeaConfig,
+    "wind": WindConfig,
+    "current": CurrentConfig,
     "hydrodynamics": HydrodynamicsConfig,
     "platform": PlatformConfig,
     "superstructure": SuperstructureConfig,

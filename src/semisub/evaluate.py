@@ -51,9 +51,11 @@ from .truth.cummins import wave_forces
 Progress = Callable[[str], None]
 
 STAGES = ("truth plant", "uncontrolled", "segment designs", "sea force model", "whole-sea design",
-          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort", "saturated run")
-"""The stages :func:`evaluate` announces through ``progress``, in order (the last only where an
-actuator has a force or rate limit or a mass damper a stroke limit)."""
+          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort", "quadratic drag",
+          "drag about each loop", "saturated run")
+"""The stages :func:`evaluate` announces through ``progress``, in order (the drag's only with
+``platform.members``; the last only where an actuator has a force or rate limit or a mass damper a
+stroke limit)."""
 
 EVALUATED = ("uncontrolled", "single_segment", "all_segments", "whole_sea", "lqg", "h2")
 """The strategies ``evaluate`` compares (``whole_sea_fixed`` is ``whole_sea`` in the configuration's own sea)."""

@@ -30,10 +30,10 @@ from .config import Config
 from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from .control.multisegment import BandFilter, design_filter_bank
 from .design import SegmentDesign, actuator_set, check_dead_times, design_segment
-from .errors import ConfigError, DesignError, keyed
+from .errors import ConfigError, DesignError, ModelError, keyed
 from .dynamics.eom import unmoored_dofs
 from .observer import measurement_matrix
-from .pipeline import REMEDY, SegmentModel
+from .pipeline import REMEDY, SegmentModel, negative_damping_hint
 from .plant import Plant
 from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
@@ -572,7 +572,10 @@ class Experiment:
         first = equal_frequency_partition(plant.spectrum, ev.truth_components, *ev.truth_frequency_range).centres[0]
         self.cutoff = float(first / 4.0)
         _check_truth_range(cfg, plant.hydro.source, *plant.hydro.frequency_range)  # before the radiation fit
-        self.truth = truth_system(cfg, plant.platform, plant.beam, plant.hydro, self.cutoff)
+        try:
+            self.truth = truth_system(cfg, plant.platform, plant.beam, plant.hydro, self.cutoff)
+        except ModelError as exc:
+            raise ModelError(str(exc) + negative_damping_hint(cfg)) from None
         t = self.truth.plant
         self.names = t.dof_names
         self.n, self.n_rigid = t.n_dof, t.n_rigid

@@ -405,8 +405,14 @@ def build_rotor(cfg: Config, beam: BeamModel):
 
     row = fore_aft_row(beam, beam.length, w.hub_height)
     z_hub = float(reference_point(cfg.platform)[2]) + beam.mount_height + beam.length + w.hub_height
-    with keyed(height="wind.hub_height"):
-        u_hub = float(power_law(z_hub, w.mean_speed, w.reference_height, w.shear_exponent))
+    if z_hub <= 0:
+        raise ConfigError(f"wind.hub_height = {w.hub_height} puts the hub at z = {z_hub:.4g} m, not above the "
+                          "still-water level (the superstructure's top plus wind.hub_height)")
+    u_hub = float(power_law(z_hub, w.mean_speed, w.reference_height, w.shear_exponent))
+    if u_hub > 100.0:
+        raise ConfigError(f"wind.mean_speed = {w.mean_speed} m/s at wind.reference_height = {w.reference_height} m with "
+                          f"wind.shear_exponent = {w.shear_exponent} gives {u_hub:.4g} m/s at the hub ({z_hub:.4g} m): "
+                          "not allowed above 100 m/s")
     thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
                                           w.thrust_derivative)
     return thrust, row, z_hub
@@ -515,7 +521,10 @@ def model_from_stages(cfg: Config, platform: Platform, beam: BeamModel, spec: Sp
             basis = modal_basis(ss)
     except FloatingPointError as exc:
         raise _overflow(segment, exc) from None
-    check_open_loop_stability(basis, eom, omega)
+    try:
+        check_open_loop_stability(basis, eom, omega)
+    except ModelError as exc:
+        raise ModelError(str(exc) + negative_damping_hint(cfg)) from None
     return SegmentModel(spec, part, segment, omega, amp, hydro, platform, beam, eom, ss, basis, settings)
 
 
@@ -546,6 +555,15 @@ def check_buckling(cfg: Config, beam: BeamModel) -> None:
 
 STABILITY_TOLERANCE = 1e-7
 """Re λ above this share of max |λ| is an unstable open-loop mode (an unmoored DOF's λ = 0 is not)."""
+
+
+def negative_damping_hint(cfg: Config) -> str:
+    """What a configuration adds to a refusal for instability: a negative aerodynamic damping."""
+    w = cfg.wind
+    if w.mean_speed > 0 and w.thrust_derivative is not None and w.thrust_derivative < 0:
+        return (f"; wind.thrust_derivative = {w.thrust_derivative} N·s/m is a negative aerodynamic damping on the "
+                "hub's fore-aft velocity, which this model does not survive")
+    return ""
 
 
 def check_open_loop_stability(basis: ModalBasis, eom: EquationsOfMotion, omega: float) -> None:

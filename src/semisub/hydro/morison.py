@@ -321,11 +321,12 @@ class MorisonModel:
     def __post_init__(self) -> None:
         object.__setattr__(self, "strips", discretise(self.members))
         if np.isfinite(self.depth):
-            low = [m.name or f"member {i + 1}" for i, m in enumerate(self.members)
-                   if min(m.end_a[2], m.end_b[2]) < -self.depth - 1e-9]
-            if low:
-                raise HydrodynamicsError(f"{low[0]} reaches below the sea bed at −{self.depth:g} m "
-                                         "(hydrodynamics.water_depth)")
+            for i, m in enumerate(self.members):
+                z = min(m.end_a[2], m.end_b[2])
+                if z < -self.depth - 1e-9:
+                    what = f"platform.members[{i + 1}]" + (f" {m.name!r}" if m.name else "")
+                    raise HydrodynamicsError(f"{what} reaches z = {z:g} m, below the sea bed at −{self.depth:g} m "
+                                             "(hydrodynamics.water_depth)")
 
     def transform(self, points: NDArray) -> NDArray:
         """T (P, 3, 6) at points of the hull's frame (:func:`rigid_transform` about O)."""

@@ -797,32 +797,44 @@ def _load_lines(e: Evaluation) -> list[str]:
     head = "| strategy | quantity | waves RMS | " + " | ".join(f"{k} RMS | {k} mean" for k in loads) + " |"
     L += [head, "|---|---|---|" + "---|---|" * len(loads)]
 
-    def cell(v: float) -> str:
-        return f"{v:.4g}" if np.isfinite(v) else "—"
+    def cell(v: float, scale: float = 0.0) -> str:
+        if not np.isfinite(v):
+            return "—"
+        return "0" if abs(v) <= 1e-9 * scale else f"{v:.4g}"
 
     for s_ in ds.strategy.values:
-        for q in qs + (["tower-base moment [N·m]"] if tower else []):
+        for q in qs + (["tower-base moment"] if tower else []):
             if q in qs:
+                label, unit = quantity_label(q, e.dof_names)
                 w = float(ds["rms"].sel(strategy=s_, quantity=q))
                 vals = [(float(ds["load_rms"].sel(load=k, strategy=s_, quantity=q)),
                          float(ds["load_mean"].sel(load=k, strategy=s_, quantity=q))) for k in loads]
             else:
+                label, unit = "tower-base moment", "N·m"
                 w = float(ds["tower_base_moment_rms"].sel(strategy=s_))
                 vals = [(float(ds["load_tower_base_moment_rms"].sel(load=k, strategy=s_)),
                          float(ds["load_tower_base_moment_mean"].sel(load=k, strategy=s_))) for k in loads]
             if not np.isfinite(w) and not any(np.isfinite(v[0]) for v in vals):
                 continue
-            L.append(f"| {s_} | {q} | {cell(w)} | " + " | ".join(f"{cell(a)} | {cell(b)}" for a, b in vals) + " |")
+            big = max([abs(x) for v in vals for x in v if np.isfinite(x)] + ([w] if np.isfinite(w) else []) + [0.0])
+            L.append(f"| {s_} | {label} [{unit}] | {cell(w)} | "
+                     + " | ".join(f"{cell(a)} | {cell(b, big)}" for a, b in vals) + " |")
     L.append("")
     rigid = [d for d in e.dof_names[: e.truth.n_rigid]]
     for k in loads:
         off = ds["load_mean_displacement"].sel(load=k, strategy="uncontrolled")
-        parts = [f"{d} {float(off.sel(dof=d)):.4g} {dof_unit(d)}" for d in rigid if np.isfinite(float(off.sel(dof=d)))]
+        top = max([abs(float(off.sel(dof=d))) for d in rigid if np.isfinite(float(off.sel(dof=d)))] + [0.0])
+        parts = [f"{d} {cell(float(off.sel(dof=d)), top)} {dof_unit(d)}" for d in rigid
+                 if np.isfinite(float(off.sel(dof=d)))]
         if parts:
             L.append(f"Uncontrolled mean offset and tilt under {k}: " + ", ".join(parts) + ".")
         unc = ds["load_rms"].sel(load=k, strategy="uncontrolled")
         wav = ds["rms"].sel(strategy="uncontrolled")
-        big = [q for q in qs if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
+        big = [quantity_label(q, e.dof_names)[0] for q in qs
+               if np.isfinite(float(unc.sel(quantity=q))) and float(unc.sel(quantity=q)) > float(wav.sel(quantity=q))]
+        if tower and float(ds["load_tower_base_moment_rms"].sel(load=k, strategy="uncontrolled")) > \
+                float(ds["tower_base_moment_rms"].sel(strategy="uncontrolled")):
+            big.append("the tower-base moment")
         L.append(f"Uncontrolled, {k}'s RMS exceeds the waves' in " + ", ".join(big) + "." if big else
                  f"Uncontrolled, the waves' RMS exceeds {k}'s in every quantity.")
     L.append("")
@@ -842,7 +854,7 @@ def _member_lines(e: Evaluation) -> list[str]:
          "| DOF | drag damping | radiation damping at the peak | ratio |", "|---|---|---|---|"]
     for d in rigid:
         b, c = float(ds["viscous_damping"].sel(rigid_dof=d)), float(ds["radiation_damping_at_peak"].sel(rigid_dof=d))
-        unit = "N·s/m" if dof_unit(d) == "m" else "N·m·s"
+        unit = "N·s/m" if dof_unit(d) == "m" else "N·m·s/rad"
         L.append(f"| {d} | {b:.4g} {unit} | {c:.4g} {unit} | {_g(b / c if c > 0 else None, '.3g')} |")
     speeds = {k: v["rms_relative_speed"] for k, v in m["members"].items() if v["rms_relative_speed"] is not None}
     if speeds:
