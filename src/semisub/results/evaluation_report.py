@@ -460,7 +460,7 @@ def _time_sentence(e: Evaluation) -> str:
     lo, hi = float(np.min(ratio[ok])), float(np.max(ratio[ok]))
     win = e.metrics["statistics_window"]
     short = win["length"] < win["difference_period"]
-    L = (f"The ratios lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
+    L = (f"The ratios with a record spread lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
          f"{win['length']:.0f} s about the exact RMS, from the sea's components (their beating is not averaged out"
          + (f" over a record shorter than the sea's period {win['difference_period']:.0f} s" if short else "")
          + f"). The largest departure is {float(np.max(z)):.1f} standard deviations")
@@ -837,6 +837,17 @@ def _load_lines(e: Evaluation) -> list[str]:
             big.append("the tower-base moment")
         L.append(f"Uncontrolled, {k}'s RMS exceeds the waves' in " + ", ".join(big) + "." if big else
                  f"Uncontrolled, the waves' RMS exceeds {k}'s in every quantity.")
+        worse = []
+        for s_ in ds.strategy.values:
+            if s_ == "uncontrolled":
+                continue
+            for q in qs:
+                a, b = float(ds["load_rms"].sel(load=k, strategy=s_, quantity=q)), float(unc.sel(quantity=q))
+                if np.isfinite(a) and np.isfinite(b) and b > 0 and a > 2 * b:
+                    worse.append(f"{s_} {quantity_label(q, e.dof_names)[0]} {a / b:.3g} ×")
+        if worse:
+            L.append(f"Strategies that more than double {k}'s RMS against uncontrolled (a load their design did not "
+                     "see): " + "; ".join(worse) + ".")
     L.append("")
     return L
 
@@ -912,9 +923,9 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     L = ["# semisub: the whole sea on an independent truth plant\n",
          "## How to read this report\n",
          "- **Stability margin** [1/s]: −max Re(s) of the closed loop's eigenvalues (log z/T); > 0 is "
-         "asymptotically stable. With structural damping ζ = "
-         f"{m['structural_damping_ratio']:g} in the tower, no loop can exceed the damping of its least damped "
-         "uncontrolled mode, so small positive margins are expected.",
+         "asymptotically stable. The uncontrolled margin is its least damped mode's (the tower's structural "
+         f"damping is ζ = {m['structural_damping_ratio']:g}); a loop raises it only by damping that mode, and "
+         "modes it does not control keep theirs, so small positive margins are expected.",
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
          "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
          f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
