@@ -130,7 +130,11 @@ def test_the_mean_thrust_tilts_the_platform_by_k_inverse_f(tmp_path):
 
 
 @pytest.mark.parametrize("override, needle", [
-    (["wind.mean_speed=10.0"], "needs wind.rotor_diameter and wind.thrust_coefficient"),
+    (["wind.mean_speed=10.0"], "needs something for it to act on"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0"], "go together"),
+    (["wind.mean_speed=10.0", "wind.tower_drag_coefficient=0.6", "wind.spectrum='none'", "wind.hub_height=2.0"],
+     "not allowed without a rotor"),
+    (["wind.tower_drag_coefficient=-0.5"], "wind.tower_drag_coefficient = -0.5"),
     (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7"],
      "needs wind.turbulence_intensity"),
     (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7", "wind.spectrum='froya'",
@@ -174,3 +178,40 @@ def test_a_negative_aerodynamic_damping_that_destabilises_is_named(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "wind.thrust_derivative = -20.0" in proc.stderr, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_the_towers_drag_is_the_integral_of_its_strips():
+    """A uniform tower (width D) in a power-law wind, no rotor: the mean drag force on surge is
+    ½ρ_aC_D D ∫U(z)²dz over its height above the still-water level (closed form, 1e-3 with 4 strips
+    per element), its moment about O ∫z ½ρ_aC_D D U² dz the pitch entry; the damping on surge is
+    ρ_aC_D D ∫U dz; a section-table tower's diameters are read from the table."""
+    from semisub.pipeline import build_beam, build_wind, reference_point
+
+    over = ["wind.mean_speed=20.0", "wind.reference_height=10.0", "wind.shear_exponent=0.14",
+            "wind.tower_drag_coefficient=0.6", "wind.spectrum='none'", "superstructure.elements=20"]
+    cfg = load_config(SITE, TINY + over)
+    beam = build_beam(cfg)
+    wl = build_wind(cfg, beam)
+    s = cfg.superstructure
+    z0 = reference_point(cfg.platform)[2] + beam.mount_height
+    lo, hi = max(z0, 0.0), z0 + beam.length
+    a = 0.14
+    c = 1.225 * 0.6 * s.section_width
+    u2 = lambda z: (20.0 * (z / 10.0) ** a) ** 2  # noqa: E731
+    f = 0.5 * c * integrate.quad(u2, lo, hi)[0]
+    m = 0.5 * c * integrate.quad(lambda z: u2(z) * (z - reference_point(cfg.platform)[2]), lo, hi)[0]
+    damp = c * integrate.quad(lambda z: np.sqrt(u2(z)), lo, hi)[0]
+    assert wl.mean[0] == pytest.approx(f, rel=1e-3)
+    assert wl.mean[4] == pytest.approx(m, rel=1e-3)
+    assert wl.damping[0, 0] == pytest.approx(damp, rel=1e-3)
+    from pathlib import Path
+
+    fw = load_config(Path(__file__).resolve().parents[1] / "examples" / "floating_wind.toml",
+                     ["wind.mean_speed=11.4", "wind.reference_height=90.0", "wind.tower_drag_coefficient=0.5",
+                      "wind.spectrum='none'"])
+    wl2 = build_wind(fw, build_beam(fw))
+    # the OC4 tower from 10 m to 87.6 m, diameter 6.5 → 3.87 m linear, U = 11.4 (z/90)^0.14
+    zz = np.linspace(10.0, 87.6, 4001)
+    d = 6.5 + (3.87 - 6.5) * (zz - 10.0) / 77.6
+    ref = 0.5 * 1.225 * 0.5 * np.trapezoid(d * (11.4 * (zz / 90.0) ** 0.14) ** 2, zz)
+    assert wl2.mean[0] == pytest.approx(ref, rel=1e-3)

@@ -740,6 +740,9 @@ class WindConfig(_Section):
     thrust_derivative: float | None = Field(None, ge=-1e8, le=1e8)
     """dT/dU [N·s/m] at the operating point (an operating rotor's controller makes it differ from
     ρ_a A C_T U, even negative above rated); default ρ_a A C_T U."""
+    tower_drag_coefficient: float = Field(0.0, ge=0, le=3)
+    """C_D of the superstructure's sections across the wind (a tube ≈ 0.5–0.7; 0: no tower drag), on
+    its diameters (``superstructure.sections``) or the uniform beam's ``section_width``."""
     components: int = Field(2000, ge=10, le=100000)
     """Sinusoids carrying the turbulence on the truth plant, log-spaced over ``frequency_range``."""
     frequency_range: tuple[float, float] = (0.001, 20.0)
@@ -749,9 +752,15 @@ class WindConfig(_Section):
     def _wind(self) -> "WindConfig":
         if self.mean_speed == 0:
             return self
-        if self.rotor_diameter is None or self.thrust_coefficient is None:
-            raise ValueError(f"wind.mean_speed = {self.mean_speed} needs wind.rotor_diameter and "
-                             "wind.thrust_coefficient: the thrust acts on a rotor (tower drag is not modelled yet)")
+        if (self.rotor_diameter is None) != (self.thrust_coefficient is None):
+            raise ValueError("wind.rotor_diameter and wind.thrust_coefficient go together: give both (a rotor) or "
+                             "neither")
+        if self.rotor_diameter is None and self.tower_drag_coefficient == 0:
+            raise ValueError(f"wind.mean_speed = {self.mean_speed} needs something for it to act on: "
+                             "wind.rotor_diameter and wind.thrust_coefficient (a rotor) or wind.tower_drag_coefficient")
+        if self.rotor_diameter is None and (self.thrust_derivative is not None or self.hub_height != 0):
+            raise ValueError("wind.thrust_derivative and wind.hub_height are not allowed without a rotor "
+                             "(wind.rotor_diameter)")
         if self.spectrum == "kaimal" and self.turbulence_intensity is None:
             raise ValueError("wind.spectrum = 'kaimal' needs wind.turbulence_intensity (σ_u/U at the hub, e.g. "
                              "IEC class B: 0.14 (0.75 U + 5.6)/U), or spectrum = 'froya' or 'none'")

@@ -548,10 +548,11 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
         force = {d: float(np.sqrt(np.sum(load.amplitudes[:, j] ** 2) / 2)) for j, d in enumerate(exp.names)}
         out[key] = {"long_name": load.long_name, "mean_force": dict(zip(exp.names, map(float, load.mean))),
                     "force_rms": force, "components": int(load.frequencies.size), "strategies": loops}
-    if exp.plant.rotor is not None:
-        from .pipeline import build_rotor
+    from .pipeline import build_rotor
 
-        thrust, _, z_hub = build_rotor(exp.cfg, exp.plant.beam)
+    rot = build_rotor(exp.cfg, exp.plant.beam) if "wind" in out else None
+    if rot is not None:
+        thrust, _, z_hub = rot
         out["wind"]["rotor"] = {"hub_height": z_hub, "hub_speed": thrust.hub_speed, "mean_thrust": thrust.mean_thrust,
                                 "thrust_derivative": thrust.derivative, "area": thrust.area}
     return out

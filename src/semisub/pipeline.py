@@ -14,6 +14,8 @@ from pathlib import Path as _Path
 
 import numpy as np
 
+from numpy.typing import NDArray
+
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig
 from .dynamics import EquationsOfMotion, FirstOrderModel, equations_of_motion, state_space
 from .errors import ConfigError, ModelError, SemisubError, keyed
@@ -394,13 +396,13 @@ def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
 
 
 def build_rotor(cfg: Config, beam: BeamModel):
-    """The rotor's thrust in the configured wind (``[wind]``) and its hub's fore-aft row over the six
-    rigid DOFs and the superstructure's (:func:`semisub.structure.beam.fore_aft_row`), or None
-    without wind."""
+    """The rotor's thrust in the configured wind (``[wind]``), its hub's fore-aft row over the six
+    rigid DOFs and the superstructure's (:func:`semisub.structure.beam.fore_aft_row`) and the hub's
+    height above the still-water level; None without wind or without a rotor."""
     w = cfg.wind
-    if w.mean_speed == 0:
+    if w.mean_speed == 0 or w.rotor_diameter is None:
         return None
-    from .sea.wind import RotorThrust, power_law
+    from .sea.wind import RotorThrust
     from .structure.beam import fore_aft_row
 
     row = fore_aft_row(beam, beam.length, w.hub_height)
@@ -408,26 +410,98 @@ def build_rotor(cfg: Config, beam: BeamModel):
     if z_hub <= 0:
         raise ConfigError(f"wind.hub_height = {w.hub_height} puts the hub at z = {z_hub:.4g} m, not above the "
                           "still-water level (the superstructure's top plus wind.hub_height)")
-    u_hub = float(power_law(z_hub, w.mean_speed, w.reference_height, w.shear_exponent))
-    if u_hub > 100.0:
-        raise ConfigError(f"wind.mean_speed = {w.mean_speed} m/s at wind.reference_height = {w.reference_height} m with "
-                          f"wind.shear_exponent = {w.shear_exponent} gives {u_hub:.4g} m/s at the hub ({z_hub:.4g} m): "
-                          "not allowed above 100 m/s")
+    u_hub = _wind_speed(cfg, z_hub, "the hub")
     thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
                                           w.thrust_derivative)
     return thrust, row, z_hub
 
 
-def _with_rotor(cfg: Config, beam: BeamModel) -> BeamModel:
-    """The superstructure with the rotor's aerodynamic damping ``(dT/dU) r rᵀ`` on its hub's
-    fore-aft velocity (``semisub.sea.wind``)."""
+def _wind_speed(cfg: Config, z: float, what: str) -> float:
+    """U(z) of the profile, refused above 100 m/s."""
+    from .sea.wind import power_law
+
+    w = cfg.wind
+    u = float(power_law(z, w.mean_speed, w.reference_height, w.shear_exponent))
+    if u > 100.0:
+        raise ConfigError(f"wind.mean_speed = {w.mean_speed} m/s at wind.reference_height = {w.reference_height} m with "
+                          f"wind.shear_exponent = {w.shear_exponent} gives {u:.4g} m/s at {what} ({z:.4g} m): "
+                          "not allowed above 100 m/s")
+    return u
+
+
+@dataclass(frozen=True)
+class WindLoads:
+    """The wind on the superstructure over the six rigid DOFs and its own (6 + N_s): the mean force
+    (the rotor's thrust at its hub, the sections' drag ``½ρ_a C_D D U(z)² dz``), the aerodynamic
+    damping ``(dT/dU) r_hub r_hubᵀ + Σ ρ_a C_D D U dz r rᵀ``, and the force per unit fluctuation u of
+    the wind ``(dT/dU) r_hub + Σ ρ_a C_D D U dz r`` (the turbulence taken fully coherent over the
+    height, conservative); ``height`` [m] above the still-water level where the turbulence is taken
+    (the hub, or the superstructure's top) and the mean speed there."""
+
+    mean: NDArray
+    damping: NDArray
+    per_speed: NDArray
+    height: float
+    speed: float
+
+
+TOWER_STRIPS_PER_ELEMENT = 4
+
+
+def build_wind(cfg: Config, beam: BeamModel) -> WindLoads | None:
+    """:class:`WindLoads` of the configured wind on the rotor and the superstructure's sections; None
+    without wind."""
+    w = cfg.wind
+    if w.mean_speed == 0:
+        return None
+    from .structure.beam import fore_aft_row
+
+    n = 6 + len(beam.dof_names)
+    mean, damping, per_u = np.zeros(n), np.zeros((n, n)), np.zeros(n)
     rotor = build_rotor(cfg, beam)
-    if rotor is None:
+    z0 = float(reference_point(cfg.platform)[2]) + beam.mount_height
+    if rotor is not None:
+        thrust, row, z_hub = rotor
+        mean += thrust.mean_thrust * row
+        damping += thrust.derivative * np.outer(row, row)
+        per_u += thrust.derivative * row
+        height, speed = z_hub, thrust.hub_speed
+    else:
+        height = z0 + beam.length
+        speed = _wind_speed(cfg, max(height, 1e-9), "the superstructure's top") if height > 0 else 0.0
+    if w.tower_drag_coefficient > 0:
+        s = cfg.superstructure
+        if s.sections and s.sections[0].diameter is None:
+            raise ConfigError("wind.tower_drag_coefficient needs the superstructure's diameters: its section table "
+                              "gives bending_stiffness and mass_per_length only")
+        nodes = np.concatenate([[0.0], beam.node_heights[::-1]])
+        k = TOWER_STRIPS_PER_ELEMENT
+        t = (np.arange(k) + 0.5) / k
+        zs = np.concatenate([a + (b - a) * t for a, b in zip(nodes[:-1], nodes[1:])])
+        dz = np.concatenate([np.full(k, (b - a) / k) for a, b in zip(nodes[:-1], nodes[1:])])
+        dia = (np.interp(zs, [x.z for x in s.sections], [x.diameter for x in s.sections]) if s.sections
+               else np.full(zs.size, s.section_width))
+        for z, h, d in zip(zs, dz, dia):
+            za = z0 + z
+            if za <= 0:
+                continue  # below the still-water level: no wind
+            u = _wind_speed(cfg, za, "the superstructure")
+            r = fore_aft_row(beam, float(z))
+            c = w.air_density * w.tower_drag_coefficient * d * h
+            mean += 0.5 * c * u**2 * r
+            damping += c * u * np.outer(r, r)
+            per_u += c * u * r
+    return WindLoads(mean, damping, per_u, float(height), float(speed))
+
+
+def _with_rotor(cfg: Config, beam: BeamModel) -> BeamModel:
+    """The superstructure with the wind's aerodynamic damping (:class:`WindLoads`; ``semisub.sea.wind``)."""
+    loads = build_wind(cfg, beam)
+    if loads is None:
         return beam
     from dataclasses import replace
 
-    thrust, row, _ = rotor
-    return replace(beam, external_damping=thrust.derivative * np.outer(row, row))
+    return replace(beam, external_damping=loads.damping)
 
 
 @dataclass(frozen=True)

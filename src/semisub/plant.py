@@ -98,32 +98,29 @@ class Plant:
 
     @property
     def rotor(self) -> tuple | None:
-        """The wind on the rotor over the model's DOFs (``[wind]``, :mod:`semisub.sea.wind`): the mean
-        thrust's generalised force (N,), and the turbulent thrust ``(dT/dU) u`` at the hub as
-        independent sinusoids, their frequencies (Q,) [rad/s] and force amplitudes (Q, N); None
-        without wind."""
-        from .pipeline import build_rotor
+        """The wind on the superstructure over the model's DOFs (``[wind]``, :func:`semisub.pipeline.build_wind`):
+        the mean force (N,), and the turbulent part ``f_u u`` as independent sinusoids, their
+        frequencies (Q,) [rad/s] and force amplitudes (Q, N); None without wind."""
+        from .pipeline import build_wind
 
-        rot = build_rotor(self.cfg, self.beam)
-        if rot is None:
+        wl = build_wind(self.cfg, self.beam)
+        if wl is None:
             return None
         from .sea.wind import froya, kaimal, power_law, turbulence_components
 
-        thrust, row, z_hub = rot
         sel = list(self.platform.indices) + [6 + j for j in range(len(self.beam.dof_names))]
-        r = row[sel]
         w = self.cfg.wind
-        mean = thrust.mean_thrust * r
-        if w.spectrum == "none":
-            return mean, np.zeros(0), np.zeros((0, r.size))
+        mean, per_u = wl.mean[sel], wl.per_speed[sel]
+        if w.spectrum == "none" or wl.speed <= 0:
+            return mean, np.zeros(0), np.zeros((0, per_u.size))
         omega = np.geomspace(*w.frequency_range, w.components)
         if w.spectrum == "kaimal":
-            s = kaimal(omega, thrust.hub_speed, w.turbulence_intensity * thrust.hub_speed, z_hub)
+            s = kaimal(omega, wl.speed, w.turbulence_intensity * wl.speed, wl.height)
         else:
             u10 = float(power_law(10.0, w.mean_speed, w.reference_height, w.shear_exponent))
-            s = froya(omega, u10, z_hub)
-        amp = thrust.derivative * turbulence_components(s, omega)
-        return mean, omega, amp[:, None] * r[None, :]
+            s = froya(omega, u10, wl.height)
+        amp = turbulence_components(s, omega)
+        return mean, omega, amp[:, None] * per_u[None, :]
 
     @property
     def settings(self) -> CaseSettings:
