@@ -504,3 +504,85 @@ def test_fuzz_mesh_damage_is_refused_or_reads_what_the_file_says(hull_gdf, tmp_p
     expected = _gdf_panels(damaged.encode("utf-8", "surrogateescape").decode("utf-8", "replace"))
     assert expected is not None, "a file that is not a complete .gdf was read"
     assert _mesh_panels(mesh) == expected, "the mesh read is not the one the file holds"
+
+
+# ---------------------------------------------------------------- WAMIT .8 / .9 mean drift
+
+DRIFT = {20.0: (0.05, 0.0), 12.0: (0.4, 0.01), 8.0: (1.3, -0.02), 5.0: (2.1, 0.0)}
+"""Nondimensional head-sea mean drift F̄/(ρgL) in surge and sway per period (a plausible shape)."""
+
+
+def _write_drift(stem, ext=".8", headings=((0.0, 0.0), (30.0, 30.0)), modes=(1, 2, 3)):
+    lines = []
+    for per, (fx, fy) in DRIFT.items():
+        for b1, b2 in headings:
+            for i in modes:
+                v = {1: fx, 2: fy, 3: 0.3}[i] * (1.0 if b1 == 0 else 0.5)
+                lines.append(f"{per:14.6E} {b1:10.3f} {b2:10.3f} {i:5d} {abs(v):14.6E} "
+                             f"{(0.0 if v >= 0 else 180.0):10.3f} {v:14.6E} {0.0:14.6E}")
+    path = stem.with_suffix(ext)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_wamit_mean_drift_reads_back_as_written(tmp_path):
+    """F̄ = F̄_nd ρ g L per unit amplitude² (WAMIT manual §4.7), head sea only, increasing ω; the
+    moments and heave are not taken; a sway WAMIT omits is zero with a log line."""
+    from semisub.hydro.wamit import read_wamit_drift
+
+    path = _write_drift(tmp_path / "plat")
+    omega, coef = read_wamit_drift(path, length=L, rho=RHO, g=G)
+    per = np.array(sorted(DRIFT, reverse=True))
+    np.testing.assert_allclose(omega, 2 * np.pi / per, rtol=1e-12)
+    ref = np.array([DRIFT[p] for p in per]) * RHO * G * L
+    np.testing.assert_allclose(coef, ref, rtol=1e-6, atol=1e-9)
+    _write_drift(tmp_path / "nosway", modes=(1,))
+    omega2, coef2 = read_wamit_drift(tmp_path / "nosway.8", length=L, rho=RHO, g=G)
+    assert np.all(coef2[:, 1] == 0)
+
+
+@pytest.mark.parametrize("fn, words", [
+    (lambda ls: ls[:-1] + [ls[-1].rsplit(None, 1)[0]], "has 7 numbers, not 8"),
+    (lambda ls: ls + ls[:1], "repeats period 20"),
+    (lambda ls: [x for x in ls if not (x.startswith(f"{8.0:14.6E}") and f"{0.0:10.3f} {1:5d}" in x)],
+     "lacks mode 1 at period 8"),
+    (lambda ls: [x for x in ls if f"{0.0:10.3f} {0.0:10.3f}" not in x], "no surge mean drift in the unidirectional"),
+    (lambda ls: [ls[0].replace(ls[0].split()[4], "9.000000E+00", 1)] + ls[1:], "modulus 9 disagrees"),
+    (lambda ls: ls[:1] + ["20.0 0.0 0.0 1 x 0.0 1.0 0.0"] + ls[1:], "is not numeric"),
+    (lambda ls: ls + [f"{-1.0:14.6E} {0.0:10.3f} {0.0:10.3f} {1:5d} 1.0 0.0 1.0 0.0"], "period -1 s is not allowed"),
+])
+def test_wamit_mean_drift_damage_is_refused_naming_the_file_and_line(tmp_path, fn, words):
+    from semisub.hydro.wamit import read_wamit_drift
+
+    path = _write_drift(tmp_path / "plat")
+    _edit(path, fn)
+    with pytest.raises(HydrodynamicsError) as err:
+        read_wamit_drift(path, length=L, rho=RHO, g=G)
+    _one_line(err.value, str(path))
+    assert words in str(err.value)
+
+
+def test_the_wamit_source_carries_the_drift_file_it_is_told_to_read(wamit, tmp_path):
+    """hydrodynamics.wamit_drift = 'pressure' reads the .9 beside the .1/.3/.hst; the loads' drift
+    coefficients are the file's; a missing .9 is refused naming it; the key with another source is
+    refused."""
+    from semisub.config import load_config
+    from semisub.loads import drift_coefficients
+    from semisub.pipeline import build_hydrodynamics, build_platform
+
+    stem, _ = wamit
+    _write_drift(stem, ".9")
+    from pathlib import Path
+
+    chapter5 = Path(__file__).resolve().parents[1] / "examples" / "chapter5.toml"
+    cfg = load_config(chapter5, ['hydrodynamics.source="wamit"', f'hydrodynamics.file="{stem}"',
+                                 f"hydrodynamics.wamit_length={L}", f"hydrodynamics.water_density={RHO}",
+                                 f"hydrodynamics.gravity={G}", 'hydrodynamics.wamit_drift="pressure"'])
+    h = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    w, coef, defect = drift_coefficients(build_platform(cfg), None, h)
+    np.testing.assert_allclose(coef[:, 0], [DRIFT[p][0] * RHO * G * L for p in sorted(DRIFT, reverse=True)], rtol=1e-6)
+    stem.with_suffix(".9").unlink()
+    with pytest.raises(HydrodynamicsError, match=r"\.9' does not exist"):
+        build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    with pytest.raises(ConfigError, match="hydrodynamics.wamit_drift is not allowed with hydrodynamics.source = 'fitted'"):
+        load_config(chapter5, ['hydrodynamics.wamit_drift="momentum"'])

@@ -106,6 +106,9 @@ class HydrodynamicsConfig(_Section):
     file: str | None = None
     wamit_length: float = Field(1.0, gt=0, le=1e4)
     """ULEN [m] of WAMIT's nondimensional output (source = 'wamit')."""
+    wamit_drift: Literal["none", "momentum", "pressure"] = "none"
+    """WAMIT's mean drift force to read beside the .1/.3/.hst: the .8 (momentum) or .9 (pressure)
+    file; its coefficients are WAMIT's for its own body's motion (source = 'wamit')."""
     hydrostatics_include_weight: bool = False
     """True: the file's hydrostatic stiffness already holds the platform's weight terms (−m g z_G, as
     WAMIT's .hst and Capytaine's with the body's mass do); false: buoyancy only, semisub adds the weight."""
@@ -144,6 +147,7 @@ class HydrodynamicsConfig(_Section):
 IGNORED_BY_SOURCE = {
     "file": ("file", "wamit"),
     "wamit_length": ("wamit",),
+    "wamit_drift": ("wamit",),
     "hydrostatics_include_weight": ("file", "wamit"),
 }
 """Keys of [hydrodynamics] that only some sources read: set with another source, they are refused

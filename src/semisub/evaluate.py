@@ -511,11 +511,15 @@ def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | No
             "slow_force_rms": dict(zip(DRIFT_DOFS, map(float, wd.slow_force_rms))),
             "offset": None if wd.offset is None else dict(zip(exp.names, map(float, wd.offset))),
             "unmoored": list(wd.unmoored),
-            "energy_defect_max": float(np.max(np.abs(wd.energy_defect[band]))) if band.any() else None,
-            "diffraction_defect_max": float(np.max(np.abs(wd.diffraction_defect[band]))) if band.any() else None,
+            "source": wd.source,
+            "energy_defect_max": (float(np.max(np.abs(wd.energy_defect[band]))) if band.any() and wd.source != "table"
+                                  else None),
+            "diffraction_defect_max": (float(np.max(np.abs(wd.diffraction_defect[band])))
+                                       if band.any() and wd.diffraction_defect is not None else None),
             "radiated_power_error": {d: (float(np.max(np.abs(wd.radiated_power[band, j, 0] - wd.radiated_power[band, j, 1]))
                                                / np.max(wd.radiated_power[band, j, 1]))
-                                         if band.any() and np.max(wd.radiated_power[band, j, 1]) > 0 else None)
+                                         if band.any() and wd.radiated_power is not None
+                                         and np.max(wd.radiated_power[band, j, 1]) > 0 else None)
                                      for d, j in zip(exp.plant.platform.dofs, exp.plant.platform.indices)},
             "coefficient": {"omega": wd.omega.tolist(), "surge": wd.coefficient[:, 0].tolist(),
                             "sway": wd.coefficient[:, 1].tolist(), "energy_defect": wd.energy_defect.tolist()}}

@@ -547,7 +547,7 @@ class SeaState:
         from .loads import wave_drift
 
         p = self.plant
-        if getattr(p.hydro, "far_field", None) is None:
+        if getattr(p.hydro, "far_field", None) is None and getattr(p.hydro, "drift_table", None) is None:
             return None
         return wave_drift(p.platform, p.beam, p.hydro, self.freqs, self.amps)
 

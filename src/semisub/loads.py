@@ -67,6 +67,9 @@ class WaveDrift:
     radiated_power: NDArray | None = None
     """(F, 6, 2) each DOF's radiated power per unit motion from the far field and from the radiation
     damping (:meth:`semisub.hydro.drift.FarField.checks`)."""
+    source: str = "far field"
+    """"far field": semisub's from the BEM's Kochin functions on the coupled model's motion;
+    "table": a data file's coefficients (WAMIT's .8/.9, for its own body's motion)."""
 
     @property
     def bin_width(self) -> float:
@@ -108,8 +111,12 @@ def drift_coefficients(platform, beam, hydro) -> tuple[NDArray, NDArray, NDArray
     """(ω, D (F, 2), energy defect (F,)) on the BEM grid for the coupled model's motion."""
     ff = getattr(hydro, "far_field", None)
     if ff is None:
+        table = getattr(hydro, "drift_table", None)
+        if table is not None:  # the data's own coefficients (WAMIT's .8/.9, for its body's motion)
+            w, coef = table
+            return np.asarray(w, float), np.asarray(coef, float), np.zeros(len(w))
         raise HydrodynamicsError(f"hydrodynamics.source = {hydro.source!r} has no far field (Kochin functions): wave "
-                                 "drift needs hydrodynamics.source = 'bem'")
+                                 "drift needs hydrodynamics.source = 'bem' or WAMIT's .8/.9 (hydrodynamics.wamit_drift)")
     rao = np.zeros((ff.omega.size, 6), complex)
     for i, w in enumerate(ff.omega):
         x = motion_per_amplitude(platform, beam, hydro, float(w))
@@ -123,8 +130,11 @@ def wave_drift(platform, beam, hydro, freqs: NDArray, amps: NDArray) -> WaveDrif
     w, coef, defect = drift_coefficients(platform, beam, hydro)
     freqs, amps = np.asarray(freqs, float), np.asarray(amps, float)
     if freqs.min() < w[0] - 1e-12 or freqs.max() > w[-1] + 1e-12:
+        where = ("BEM's far field", "widen hydrodynamics.bem_frequencies") if getattr(hydro, "far_field", None) \
+            is not None else ("mean drift file's periods", "give the .8/.9 file over the sea's band, or narrow "
+                              "evaluation.truth_frequency_range")
         raise HydrodynamicsError(f"the sea's components [{freqs.min():.4g}, {freqs.max():.4g}] rad/s reach beyond the "
-                                 f"BEM's far field [{w[0]:.4g}, {w[-1]:.4g}] rad/s: widen hydrodynamics.bem_frequencies")
+                                 f"{where[0]} [{w[0]:.4g}, {w[-1]:.4g}] rad/s: {where[1]}")
     mean, rms, mu, spec, cross = drift_in_sea(freqs, amps, w, coef, cross=True)
     eom = equations_of_motion(platform, beam, hydro, float(np.clip(freqs[np.argmax(amps)], w[0], w[-1])))
     names = eom.dof_names
@@ -135,7 +145,9 @@ def wave_drift(platform, beam, hydro, freqs: NDArray, amps: NDArray) -> WaveDrif
     free = unmoored_dofs(eom.stiffness, eom.n_rigid)
     loaded_free = tuple(names[f] for f in free if names[f] in DRIFT_DOFS and abs(force[f]) > 0)
     offset = None if loaded_free else _static(eom.stiffness, force, free)
-    ff = hydro.far_field
+    ff = getattr(hydro, "far_field", None)
+    if ff is None:  # a data file's table: no far field to check, no coupled-motion energy balance
+        return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free, cross, None, None, "table")
     dd, rr = ff.checks(np.array([np.asarray(hydro.radiation_damping(float(x)), float) for x in w]))
     return WaveDrift(w, coef, mean, offset, rms, mu, spec, defect, loaded_free, cross, dd, rr)
 

@@ -247,9 +247,20 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
 
         with keyed(length="hydrodynamics.wamit_length"):
             h = read_wamit(cfg.file, length=cfg.wamit_length, rho=cfg.water_density, g=cfg.gravity)
-        if platform.reference_point is None:
-            return h
-        return moved_to(h, -np.asarray(platform.reference_point, float), **move)
+        if platform.reference_point is not None:
+            h = moved_to(h, -np.asarray(platform.reference_point, float), **move)
+        if cfg.wamit_drift != "none":
+            from dataclasses import replace as _replace
+
+            from .hydro.wamit import read_wamit_drift
+
+            stem = _Path(cfg.file)
+            stem = stem.with_suffix("") if stem.suffix in (".1", ".3", ".hst") else stem
+            with keyed(length="hydrodynamics.wamit_length"):
+                table = read_wamit_drift(stem.with_suffix(".8" if cfg.wamit_drift == "momentum" else ".9"),
+                                         length=cfg.wamit_length, rho=cfg.water_density, g=cfg.gravity)
+            h = _replace(h, drift_table=table)  # forces: the same about any reference point
+        return h
     return _bem_hydrodynamics(cfg, platform, progress)
 
 

@@ -119,6 +119,9 @@ class TabulatedHydrodynamics(Hydrodynamics):
     source: str = "file"
     dofs: tuple[str, ...] = field(default=RIGID_DOFS)
     present: tuple[str, ...] | None = None
+    drift_table: tuple | None = field(default=None, compare=False, repr=False)
+    """(ω (F,), D (F, 2)) the mean drift force per unit amplitude² in surge and sway as a data file
+    gives it (WAMIT's .8/.9, for its own body's motion); None: none."""
     far_field: object | None = field(default=None, compare=False, repr=False)
     """The Kochin functions (:class:`semisub.hydro.drift.FarField`) where the source has them
     (a BEM solve); None: no mean drift forces from this source."""

@@ -493,6 +493,7 @@ class MemberHydrodynamics(Hydrodynamics):
         self.source = base.source
         self.dofs = base.dofs
         self.far_field = getattr(base, "far_field", None)
+        self.drift_table = getattr(base, "drift_table", None)
         self._added = model.added_mass
         self._stiff = np.asarray(base.hydrostatic_stiffness, float) + model.hydrostatic_stiffness
         self.viscous_damping = model.damping(lin)

@@ -10,7 +10,12 @@ water density ρ and gravity g stated by the user (``hydrodynamics.wamit_length`
 * ``.3``: ``PER β I |X̄| arg X̄ Re X̄ Im X̄``; ``X = X̄ ρ g L^m`` per unit wave amplitude, m = 2 for
   forces and 3 for moments; the heading β = 0 is taken;
 * ``.hst``: ``I J C̄(I,J)``; ``C = C̄ ρ g L^k`` with k = 2, 3, 4 (required: without it the platform
-  would have no restoring).
+  would have no restoring);
+* ``.8`` (momentum conservation) or ``.9`` (pressure integration), the mean drift force, read on
+  request (:func:`read_wamit_drift`): ``PER β₁ β₂ I |F̄| arg F̄ Re F̄ Im F̄``, ``F̄ = F̄_nd ρ g L`` per
+  unit wave amplitude squared for forces (``ρ g L²`` for moments); the unidirectional head sea
+  β₁ = β₂ = 0 and the horizontal modes 1, 2 are taken.  They are WAMIT's for its own body's
+  motion (its ``.frc``), not semisub's coupled model's.
 
 I is the mode of the force and J that of the motion.  WAMIT's time dependence is ``e^{iωt}``,
 so its complex excitation is the complex conjugate of Capytaine's (Capytaine's own exporter,
@@ -245,3 +250,63 @@ def read_wamit(stem: str | os.PathLike, *, length: float = 1.0, rho: float, g: f
     stiff = _restoring(stem.with_suffix(".hst"), dofs, rho, g, length)
     return TabulatedHydrodynamics(omega=omega, added_mass_table=am, damping_table=bd, excitation_table=ex,
                                   stiffness=stiff, source="wamit", present=tuple(RIGID_DOFS[d] for d in dofs))
+
+
+def read_wamit_drift(path: str | os.PathLike, *, length: float = 1.0, rho: float, g: float):
+    """A WAMIT ``.8`` or ``.9`` file's mean drift force in head seas (module docstring), read
+    completely or refused.
+
+    Returns
+    -------
+    omega : (F,) [rad/s] increasing; coefficient : (F, 2) [N/m²]  surge and sway per unit amplitude².
+
+    Raises
+    ------
+    HydrodynamicsError  one line naming the file and line: missing, short or long, repeated or
+        non-numeric lines, no unidirectional 0° heading, no surge, an entry given at some periods
+        and not others, a modulus that disagrees with the real and imaginary parts.  Sway omitted at
+        every period (WAMIT omits zeros) is taken as zero with one log line.
+    """
+    path = Path(path)
+    lines = _lines(path)
+    entries: dict[tuple[float, int], tuple[float, int]] = {}
+    headings = set()
+    for n, vals in lines:
+        if len(vals) != 8:
+            raise HydrodynamicsError(f"{path} line {n} has {len(vals)} numbers, not 8 (PER BETA1 BETA2 I |F| PHASE Re Im)")
+        per, b1, b2 = vals[0], vals[1], vals[2]
+        if per <= 0:
+            raise HydrodynamicsError(f"{path} line {n}: period {per:g} s is not allowed: the mean drift needs periods > 0")
+        i = _mode(path, n, vals[3])
+        headings.add((b1, b2))
+        if abs((b1 + 180.0) % 360.0 - 180.0) > HEADING_TOLERANCE or abs((b2 + 180.0) % 360.0 - 180.0) > HEADING_TOLERANCE:
+            continue
+        if i not in (0, 1):
+            continue  # heave, the moments: not used
+        mod, re, im = vals[4], vals[6], vals[7]
+        if abs(math.hypot(re, im) - abs(mod)) > MODULUS_TOLERANCE * max(abs(mod), 1e-12) + 1e-9:
+            raise HydrodynamicsError(f"{path} line {n}: modulus {mod:g} disagrees with the real and imaginary parts "
+                                     f"({re:g}, {im:g}): a damaged line")
+        if (per, i) in entries:
+            raise HydrodynamicsError(f"{path} line {n} repeats period {per:g} s, mode {i + 1} of line "
+                                     f"{entries[(per, i)][1]}: each entry once")
+        entries[(per, i)] = (re, n)
+    if not any(k[1] == 0 for k in entries):
+        shown = ", ".join(f"({a:g}, {b:g})" for a, b in sorted(headings)[:6])
+        raise HydrodynamicsError(f"{path} has no surge mean drift in the unidirectional head sea (BETA1 = BETA2 = 0°); "
+                                 f"its headings are {shown}")
+    periods = sorted({k[0] for k in entries}, reverse=True)
+    for i in sorted({k[1] for k in entries}):
+        lacking = [per for per in periods if (per, i) not in entries]
+        if lacking:
+            raise HydrodynamicsError(f"{path} lacks mode {i + 1} at period {lacking[0]:g} s, which it gives at other "
+                                     "periods: a line is missing")
+    if not any(k[1] == 1 for k in entries):
+        LOG.warning("%s gives no sway mean drift at heading 0°: taken as zero (WAMIT omits zeros)", path)
+    omega = 2 * np.pi / np.array(periods, float)
+    coef = np.zeros((omega.size, 2))
+    for f, per in enumerate(periods):
+        for i in (0, 1):
+            if (per, i) in entries:
+                coef[f, i] = entries[(per, i)][0] * rho * g * length
+    return omega, coef

@@ -755,9 +755,12 @@ def _wave_drift_lines(e: Evaluation) -> list[str]:
         return []
     fx = float(ds["wave_drift_mean_force"].sel(drift_dof="surge"))
     sx = float(ds["wave_drift_slow_force_rms"].sel(drift_dof="surge"))
+    origin = ("WAMIT's mean drift file (its coefficients for its own body's motion, not the coupled model's)"
+              if m.get("source") == "table" else "The far field of the BEM")
+    tail = "" if m.get("source") == "table" else ", on the coupled model's motion"
     L = ["## Wave drift (second order, beyond the text)\n",
-         f"The far field of the BEM gives a mean drift force of {fx:.4g} N in surge and a slow-drift force of RMS "
-         f"{sx:.4g} N (Newman's approximation) in this sea, on the coupled model's motion."]
+         f"{origin} gives a mean drift force of {fx:.4g} N in surge and a slow-drift force of RMS "
+         f"{sx:.4g} N (Newman's approximation) in this sea{tail}."]
     if m["unmoored"]:
         L.append(f"{', '.join(m['unmoored'])} has no restoring: the mean force pushes the platform away, no static "
                  "offset exists, and a mooring or dynamic positioning must take it.")
