@@ -122,11 +122,12 @@ def test_floating_wind_rigid_natural_frequencies_are_near_oc4_phase_ii(floating_
     Phase II free-decay values (Robertson et al. 2014, Fig. 3): heave 0.0578 Hz within 3 %; surge
     0.0093 Hz and pitch 0.0373 Hz within 10 % (a 5 m mesh without the pontoons and braces, whose
     buoyancy lowers the pitch stiffness; docs/validation.md has the 3 m mesh's numbers)."""
-    from semisub.pipeline import segment_model
+    from semisub.plant import Plant
     from semisub.strategies import resonant_frequency
 
+    plant = Plant(floating_cfg)  # one plant: the members' drag linearised once, each model built once
     for label, published, tol in (("heave", 0.0578, 0.03), ("surge", 0.0093, 0.10), ("pitch", 0.0373, 0.10)):
-        m, _ = resonant_frequency(lambda w: segment_model(floating_cfg, omega=w), 0.3, 0.05, 3.0, label=label)
+        m, _ = resonant_frequency(lambda w: plant.model(omega=w), 0.3, 0.05, 3.0, label=label)
         f = abs(m.basis.find(label).eigenvalue) / (2 * np.pi)
         assert f == pytest.approx(published, rel=tol), label
 
