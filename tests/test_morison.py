@@ -152,19 +152,16 @@ def test_the_linearised_drag_is_a_fixed_point_of_the_response():
     assert h.viscous_damping[2, 2] == pytest.approx(np.sqrt(8 / np.pi) * c * again.end_rms[0], rel=1e-3)
 
 
-def test_the_quadratic_drag_in_the_time_domain_agrees_with_its_linearisation():
-    """The spar's heave at resonance in the band (ω_n ≈ 0.57 rad/s), damped by the heave plate's
-    drag alone: the RMS of the time-domain run with the quadratic drag itself within 5 % of the
-    linearised frequency domain, and the linear run (no correction) within 1 % (the sampling)."""
+def _linearised_and_time_domain(model, platform, beam, h, freqs, amps, column: int, seed: int, drags):
+    """For a one-DOF platform: the linearised frequency-domain RMS of its displacement, and the RMS of
+    the time-domain records (after 600 s) of the same linear plant stepped with each of ``drags``
+    (None: the linear plant itself; ``"quadratic"``: the members' quadratic drag), the wave force of
+    ``h``'s excitation on ``column`` with random phases (``seed``)."""
     from semisub.dynamics.eom import equations_of_motion
     from semisub.dynamics.lti import DiscreteSystem, zoh
-    from semisub.loads import linearise_members
     from semisub.simulate.devices import saturated_run
     from semisub.simulate.drag import QuadraticDrag
 
-    model, base, platform, beam = _spar()
-    freqs, amps = _sea()
-    h = linearise_members(platform, beam, base, model, freqs, amps)
     sig2 = 0.0
     for w, a in zip(freqs, amps):
         eom = equations_of_motion(platform, beam, h, float(w))
@@ -178,19 +175,34 @@ def test_the_quadratic_drag_in_the_time_domain_agrees_with_its_linearisation():
     phi, gam = zoh(a_c, dt)
     sysd = DiscreteSystem(phi, gam @ np.vstack([minv, np.zeros((n, n))]), np.eye(2 * n), np.zeros((2 * n, n)), dt)
     t = np.arange(0.0, 2.5 * 3600.0, dt)
-    phases = np.random.default_rng(3).uniform(0, 2 * np.pi, freqs.size)
-    exc = np.array([h.excitation(w) for w in freqs])[:, 2]
+    phases = np.random.default_rng(seed).uniform(0, 2 * np.pi, freqs.size)
+    exc = np.array([h.excitation(w) for w in freqs])[:, column]
     wave = np.zeros((n, t.size))
     wave[0] = (exc[:, None] * (amps * np.exp(1j * phases))[:, None] * np.exp(1j * np.outer(freqs, t))).imag.sum(0)
-    quad = QuadraticDrag(model, h.linearisation, platform.indices, freqs, amps, phases, t)
     keep = t >= 600.0
-    runs = {}
-    for name, drag in (("linear", None), ("quadratic", quad)):
-        run = saturated_run(sysd, np.zeros((0, 2 * n)), None, (), (), wave, np.zeros((0, t.size)),
-                            np.zeros(2 * n), record_from=0, drag=drag)
-        runs[name] = float(np.sqrt(np.mean(run.states[n, keep] ** 2)))
-    assert runs["linear"] == pytest.approx(np.sqrt(sig2), rel=0.01)
-    assert runs["quadratic"] == pytest.approx(np.sqrt(sig2), rel=0.05)
+    out = []
+    for drag in drags:
+        quad = None if drag is None else QuadraticDrag(model, h.linearisation, platform.indices, freqs, amps, phases, t)
+        run = saturated_run(sysd, np.zeros((0, 2 * n)), None, (), (), wave, np.zeros((0, t.size)), np.zeros(2 * n),
+                            drag=quad)
+        x = run.states[n, keep]
+        out.append(float(np.sqrt(np.mean((x - x.mean()) ** 2))))
+    return float(np.sqrt(sig2)), out
+
+
+def test_the_quadratic_drag_in_the_time_domain_agrees_with_its_linearisation():
+    """The spar's heave at resonance in the band (ω_n ≈ 0.57 rad/s), damped by the heave plate's
+    drag alone: the RMS of the time-domain run with the quadratic drag itself within 5 % of the
+    linearised frequency domain, and the linear run (no correction) within 1 % (the sampling)."""
+    from semisub.loads import linearise_members
+
+    model, base, platform, beam = _spar()
+    freqs, amps = _sea()
+    h = linearise_members(platform, beam, base, model, freqs, amps)
+    fd, (linear, quadratic) = _linearised_and_time_domain(model, platform, beam, h, freqs, amps, 2, 3,
+                                                          (None, "quadratic"))
+    assert linear == pytest.approx(fd, rel=0.01)
+    assert quadratic == pytest.approx(fd, rel=0.05)
 
 
 OK_MEMBER = 'name="p1", end_a=[-10.0, 0.0, -17.0], end_b=[10.0, 0.0, -17.0], diameter=1.6, drag_coefficient=0.63'
@@ -324,11 +336,7 @@ def test_a_current_adds_its_mean_drag_and_damps_the_waves_response_as_the_quadra
     domain with the quadratic drag of U + v_r (7 %; 5.0 % here, the linearisation low as without a
     current; the current's mean drag F̄ taken to the statics);
     F̄ above ½ρC_DDL U|U| (the waves add to it) and the current raises the linear damping."""
-    from semisub.dynamics.eom import equations_of_motion
-    from semisub.dynamics.lti import DiscreteSystem, zoh
     from semisub.loads import linearise_members
-    from semisub.simulate.devices import saturated_run
-    from semisub.simulate.drag import QuadraticDrag
 
     freqs, amps = _sea(100)
     model, base, platform, beam = _moored_leg(0.6)
@@ -338,28 +346,8 @@ def test_a_current_adds_its_mean_drag_and_damps_the_waves_response_as_the_quadra
     assert h.viscous_damping[0, 0] > h0.viscous_damping[0, 0]
     steady = 0.5 * RHO * 1.2 * 4.0 * 25.0 * 0.6**2
     assert steady < h.current_force[0] < 3 * steady
-    sig2 = 0.0
-    for w, a in zip(freqs, amps):
-        eom = equations_of_motion(platform, beam, h, float(w))
-        x = np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, eom.excitation)
-        sig2 += 0.5 * a**2 * abs(x[0]) ** 2
-    eom = equations_of_motion(platform, beam, h, 1.0)
-    n = eom.n_dof
-    minv = np.linalg.inv(eom.mass)
-    a_c = np.block([[-minv @ eom.damping, -minv @ eom.stiffness], [np.eye(n), np.zeros((n, n))]])
-    dt = 0.2
-    phi, gam = zoh(a_c, dt)
-    sysd = DiscreteSystem(phi, gam @ np.vstack([minv, np.zeros((n, n))]), np.eye(2 * n), np.zeros((2 * n, n)), dt)
-    t = np.arange(0.0, 2.5 * 3600.0, dt)
-    phases = np.random.default_rng(5).uniform(0, 2 * np.pi, freqs.size)
-    exc = np.array([h.excitation(w) for w in freqs])[:, 0]
-    wave = np.zeros((n, t.size))
-    wave[0] = (exc[:, None] * (amps * np.exp(1j * phases))[:, None] * np.exp(1j * np.outer(freqs, t))).imag.sum(0)
-    quad = QuadraticDrag(model, h.linearisation, platform.indices, freqs, amps, phases, t)
-    run = saturated_run(sysd, np.zeros((0, 2 * n)), None, (), (), wave, np.zeros((0, t.size)), np.zeros(2 * n),
-                        drag=quad)
-    x = run.states[n, t >= 600.0]
-    assert np.sqrt(np.mean((x - x.mean()) ** 2)) == pytest.approx(np.sqrt(sig2), rel=0.07)  # 5.0 % measured
+    fd, (quadratic,) = _linearised_and_time_domain(model, platform, beam, h, freqs, amps, 0, 5, ("quadratic",))
+    assert quadratic == pytest.approx(fd, rel=0.07)  # 5.0 % measured
 
 
 @pytest.mark.parametrize("override, needle", [

@@ -813,6 +813,24 @@ def _device_variables(data: dict, metrics: dict, strategies: list[str], quantiti
             data[f"end_stop_{key}"] = (("strategy", "damper"), vals, unit, ln)
 
 
+def _ratio_variables(data: dict, prefix: str, records: dict, strategies: list[str], quantities: list[str],
+                     what: str) -> None:
+    """``{prefix}_rms_ratio`` (strategy, quantity) and, with a tower, ``{prefix}_tower_base_moment_ratio``
+    (strategy) from per-strategy records of ``rms_ratio`` and ``tower_base_moment_ratio`` (NaN where a
+    strategy has none, or its run diverged)."""
+    def pick(s_: str, f) -> float:
+        r = records.get(s_)
+        return np.nan if not r or r.get("diverged") else _nan(f(r))
+
+    data[f"{prefix}_rms_ratio"] = (("strategy", "quantity"), [[pick(s_, lambda r, q=q: r["rms_ratio"][q])
+                                                               for q in quantities] for s_ in strategies], "1",
+                                   "RMS with " + what)
+    if "tower_base_moment_rms" in data:
+        data[f"{prefix}_tower_base_moment_ratio"] = (
+            ("strategy",), [pick(s_, lambda r: r.get("tower_base_moment_ratio")) for s_ in strategies], "1",
+            "RMS tower-base bending moment with " + what)
+
+
 def _ratio(a: float | None, b: float | None) -> float | None:
     return a / b if a is not None and b else None
 
@@ -1041,34 +1059,13 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
                                              "N·s/m | N·m·s", "radiation damping at the sea's peak (diagonal)")
     sc = (metrics.get("members") or {}).get("self_consistent")
     if sc:
-        def spick(s_: str, f) -> float:
-            r = sc.get(s_)
-            return np.nan if r is None else _nan(f(r))
-
-        data["self_consistent_drag_rms_ratio"] = (
-            ("strategy", "quantity"), [[spick(s_, lambda r, q=q: r["rms_ratio"][q]) for q in quantities]
-                                       for s_ in strategies], "1",
-            "RMS with the members' drag linearised about the loop's own response over the plant's (uncontrolled) linearisation")
-        if "tower_base_moment_rms" in data:
-            data["self_consistent_drag_tower_base_moment_ratio"] = (
-                ("strategy",), [spick(s_, lambda r: r.get("tower_base_moment_ratio")) for s_ in strategies], "1",
-                "RMS tower-base moment with the drag linearised about the loop's own response over the plant's")
+        _ratio_variables(data, "self_consistent_drag", sc, strategies, quantities,
+                         "the members' drag linearised about the loop's own response over the plant's (uncontrolled) "
+                         "linearisation")
     quad = metrics.get("quadratic_drag")
     if quad:
-        qs = quad["strategies"]
-
-        def qpick(s: str, f) -> float:
-            r = qs.get(s)
-            return np.nan if not r or r.get("diverged") else _nan(f(r))
-
-        data["quadratic_drag_rms_ratio"] = (
-            ("strategy", "quantity"), [[qpick(s, lambda r, q=q: r["rms_ratio"][q]) for q in quantities]
-                                       for s in strategies], "1",
-            "RMS with the members' quadratic drag (time domain) over the linearised loop's (same draws)")
-        if "tower_base_moment_rms" in data:
-            data["quadratic_drag_tower_base_moment_ratio"] = (
-                ("strategy",), [qpick(s, lambda r: r.get("tower_base_moment_ratio")) for s in strategies], "1",
-                "RMS tower-base bending moment with the quadratic drag over the linearised loop's")
+        _ratio_variables(data, "quadratic_drag", quad["strategies"], strategies, quantities,
+                         "the members' quadratic drag (time domain) over the linearised loop's (same draws)")
     dampers = metrics.get("mass_dampers") or {}
     es = metrics.get("equal_stroke")
     if es is not None:

@@ -535,7 +535,7 @@ class SeaState:
             mean[: len(p.platform.indices)] = cur[p.platform.indices]
             out["current"] = Load("current", mean, np.zeros(0), np.zeros((0, len(names))),
                                   "current's mean drag on the members")
-        wind = p.rotor
+        wind = p.wind_load
         if wind is not None:
             out["wind"] = Load("wind", *wind, "wind on the rotor (mean thrust, turbulent thrust)")
         return out
@@ -710,7 +710,7 @@ class Experiment:
         idx, nr = self.plant.platform.indices, self.n_rigid
         lin = h.linearisation
         st = self.statistics(state, ctrl)
-        scale = max(float(np.abs(lin.strip).max(initial=0.0)), float(np.abs(lin.end).max(initial=0.0)), 1e-300)
+        scale = lin.largest()
         for it in range(1, max_iter + 1):
             if not st.stable:
                 return None
@@ -718,10 +718,8 @@ class Experiment:
             amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
             vel[:, idx] = np.where(state.amps[:, None] > 0, st.response[:, :nr] / amp, 0.0)
             new = model.drag_coefficients(state.amps, *model.relative_velocity(state.freqs, vel))
-            change = max(float(np.abs(new.strip - lin.strip).max(initial=0.0)),
-                         float(np.abs(new.end - lin.end).max(initial=0.0))) / scale
-            lin = type(lin)(lin.strip + relax * (new.strip - lin.strip), lin.end + relax * (new.end - lin.end),
-                            new.strip_rms, new.end_rms, new.strip_mean, new.end_mean)
+            change = new.change(lin, scale)
+            lin = lin.toward(new, relax)
             truth, sea = self.with_drag(state, lin)
             st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None)
             if change <= tol:

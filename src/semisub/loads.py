@@ -220,10 +220,9 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         z0.append(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping)
         x0.append(eom.excitation)
     z0, x0 = np.array(z0), np.array(x0)
-    n = z0.shape[1]
     sel = np.ix_(idx, idx)
     lin = model.drag_coefficients(amps, *model.relative_velocity(freqs, np.zeros((freqs.size, 6))))
-    scale = max(float(np.abs(lin.strip).max(initial=0.0)), float(np.abs(lin.end).max(initial=0.0)), 1e-300)
+    scale = lin.largest()
     for it in range(1, max_iter + 1):
         b6 = model.damping(lin)
         xd = model.drag_excitation(freqs, lin)
@@ -235,11 +234,9 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         vel = np.zeros((freqs.size, 6), complex)
         vel[:, idx] = 1j * freqs[:, None] * x[:, :nr]
         new = model.drag_coefficients(amps, *model.relative_velocity(freqs, vel))
-        change = max(float(np.abs(new.strip - lin.strip).max(initial=0.0)),
-                     float(np.abs(new.end - lin.end).max(initial=0.0))) / scale
+        change = new.change(lin, scale)
         if change <= tol:
             return MemberHydrodynamics(base, model, new, it)
-        lin = DragLinearisation(lin.strip + relax * (new.strip - lin.strip), lin.end + relax * (new.end - lin.end),
-                                new.strip_rms, new.end_rms)
+        lin = lin.toward(new, relax)
     raise HydrodynamicsError(f"platform.members: the drag linearisation did not settle in {max_iter} steps "
                              f"(last relative change {change:.3g} > {tol:g})")

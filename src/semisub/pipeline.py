@@ -389,7 +389,7 @@ def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
     if not s.sections:
         beam = assemble_beam(s.elements, s.length, s.bending_stiffness, s.mass_per_length, s.mount_height,
                              s.mass_matrix, s.damping_ratio, s.damping_model, tip=tip, gravity=g, dampers=dampers)
-        return _with_rotor(cfg, beam)
+        return _with_wind(cfg, beam)
     if s.mass_matrix != "consistent":
         raise ConfigError("superstructure.mass_matrix = 'dissertation' is not allowed with a section table: the "
                           "printed entry (4,2) exists only for the uniform element")
@@ -401,7 +401,7 @@ def build_beam(cfg: Config, dampers: tuple | None = None) -> BeamModel:
     else:
         profile = TowerProfile(z, bending_stiffness=tuple(x.bending_stiffness for x in s.sections),
                                mass_per_length=tuple(x.mass_per_length for x in s.sections))
-    return _with_rotor(cfg, assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
+    return _with_wind(cfg, assemble_tower(profile, s.elements, s.mount_height, tip=tip, gravity=g,
                                            damping_ratio=s.damping_ratio, damping_model=s.damping_model,
                                            dampers=dampers))
 
@@ -505,7 +505,7 @@ def build_wind(cfg: Config, beam: BeamModel) -> WindLoads | None:
     return WindLoads(mean, damping, per_u, float(height), float(speed))
 
 
-def _with_rotor(cfg: Config, beam: BeamModel) -> BeamModel:
+def _with_wind(cfg: Config, beam: BeamModel) -> BeamModel:
     """The superstructure with the wind's aerodynamic damping (:class:`WindLoads`; ``semisub.sea.wind``)."""
     loads = build_wind(cfg, beam)
     if loads is None:

@@ -97,7 +97,7 @@ class Plant:
         return self._hydro
 
     @property
-    def rotor(self) -> tuple | None:
+    def wind_load(self) -> tuple | None:
         """The wind on the superstructure over the model's DOFs (``[wind]``, :func:`semisub.pipeline.build_wind`):
         the mean force (N,), and the turbulent part ``f_u u`` as independent sinusoids, their
         frequencies (Q,) [rad/s] and force amplitudes (Q, N); None without wind."""

@@ -480,6 +480,21 @@ class DragLinearisation:
     end_mean: NDArray | None = None
     """(E,) the same along each end's normal."""
 
+    def largest(self) -> float:
+        """The largest coefficient of any strip or end (the scale of :meth:`change`)."""
+        return max(float(np.abs(self.strip).max(initial=0.0)), float(np.abs(self.end).max(initial=0.0)), 1e-300)
+
+    def change(self, other: "DragLinearisation", scale: float) -> float:
+        """The largest change of any coefficient from ``other``, over ``scale``."""
+        return max(float(np.abs(self.strip - other.strip).max(initial=0.0)),
+                   float(np.abs(self.end - other.end).max(initial=0.0))) / scale
+
+    def toward(self, new: "DragLinearisation", relax: float) -> "DragLinearisation":
+        """A relaxed step of a fixed-point iteration: the coefficients ``relax`` of the way to ``new``'s,
+        with ``new``'s speeds and mean drag."""
+        return DragLinearisation(self.strip + relax * (new.strip - self.strip), self.end + relax * (new.end - self.end),
+                                 new.strip_rms, new.end_rms, new.strip_mean, new.end_mean)
+
 
 class MemberHydrodynamics(Hydrodynamics):
     """A hydrodynamic source with a hull's members added (module docstring): the added mass, the

@@ -35,12 +35,13 @@ class QuadraticDrag:
         st = model.strips
         self.idx = list(idx)
         self.t = np.asarray(t, float)
-        self._basis = transverse_basis(st.axis) if st.position.size else np.zeros((0, 2, 3))
+        basis = transverse_basis(st.axis) if st.position.size else np.zeros((0, 2, 3))
         tr = model.transform(st.position)[:, :, self.idx] if st.position.size else np.zeros((0, 3, len(idx)))
-        self._map = np.einsum("ski,sia->ska", self._basis, tr)                 # (S, 2, nr)
-        self._map_flat = np.ascontiguousarray(self._map.reshape(-1, len(idx)))  # (2S, nr)
-        self._map_t1 = np.ascontiguousarray(self._map[:, 0, :].T)               # (nr, S)
-        self._map_t2 = np.ascontiguousarray(self._map[:, 1, :].T)
+        across = np.einsum("ski,sia->ska", basis, tr)                           # (S, 2, nr)
+        self._strips = across.shape[0]
+        self._map_flat = np.ascontiguousarray(across.reshape(-1, len(idx)))     # (2S, nr)
+        self._map_t1 = np.ascontiguousarray(across[:, 0, :].T)                  # (nr, S)
+        self._map_t2 = np.ascontiguousarray(across[:, 1, :].T)
         te = model.transform(st.end_position)[:, :, self.idx] if st.end_position.size else np.zeros((0, 3, len(idx)))
         self._emap = np.einsum("ei,eia->ea", st.end_normal, te)                 # (E, nr)
         self._c = 0.5 * model.rho * st.drag * st.diameter * st.length
@@ -56,14 +57,14 @@ class QuadraticDrag:
         ue = fluid_velocity(w, st.end_position, model.depth, model.g) if st.end_position.size \
             else np.zeros((w.size, 0, 3))
         # per component, the transverse (S·2) and the normal (E) fluid velocity per unit e^{iωt}
-        self._ua = (np.einsum("ski,csi->csk", self._basis, ua).reshape(w.size, -1) * coef)
-        self._ue = np.einsum("ei,cei->ce", st.end_normal, ue) * coef
+        u_across = np.einsum("ski,csi->csk", basis, ua).reshape(w.size, -1) * coef
+        u_along = np.einsum("ei,cei->ce", st.end_normal, ue) * coef
         # components that carry nothing at any strip are left out (below 1e-6 of the largest amplitude)
-        mag = np.maximum(np.abs(self._ua).max(axis=1, initial=0.0), np.abs(self._ue).max(axis=1, initial=0.0))
+        mag = np.maximum(np.abs(u_across).max(axis=1, initial=0.0), np.abs(u_along).max(axis=1, initial=0.0))
         keep = mag > 1e-6 * max(float(mag.max(initial=0.0)), 1e-300)
         self._w = w[keep]
-        self._ua_re, self._ua_im = np.ascontiguousarray(self._ua[keep].real.T), np.ascontiguousarray(self._ua[keep].imag.T)
-        self._ue_re, self._ue_im = np.ascontiguousarray(self._ue[keep].real.T), np.ascontiguousarray(self._ue[keep].imag.T)
+        self._ua_re, self._ua_im = np.ascontiguousarray(u_across[keep].real.T), np.ascontiguousarray(u_across[keep].imag.T)
+        self._ue_re, self._ue_im = np.ascontiguousarray(u_along[keep].real.T), np.ascontiguousarray(u_along[keep].imag.T)
         self._start = -(2 * _CHUNK)
         self._fa = self._fe = None
 
@@ -72,7 +73,7 @@ class QuadraticDrag:
         self._start = k
         ph = np.outer(self._w, self.t[k:k + _CHUNK])                              # (C, K')
         sn, cs = np.sin(ph), np.cos(ph)
-        self._fa = (self._ua_re @ sn + self._ua_im @ cs).T.reshape(-1, *self._map.shape[:2])  # (K', S, 2)
+        self._fa = (self._ua_re @ sn + self._ua_im @ cs).T.reshape(-1, self._strips, 2)  # (K', S, 2)
         self._fe = (self._ue_re @ sn + self._ue_im @ cs).T                                      # (K', E)
 
     def force(self, k: int, velocity: NDArray) -> NDArray:
