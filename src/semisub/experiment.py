@@ -391,23 +391,33 @@ class LoopStatistics:
         return None if self.covariance is None else np.sqrt(np.maximum(np.diag(self.covariance), 0.0))
 
 
-def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None,
-                    reported: NDArray | None = None) -> LoopStatistics:
-    """Waves (each component exactly, :func:`sinusoid_response`) and, with a controller, the
-    sensors' white noise (:func:`noise_covariance`) through the loop; an unstable loop gets its
-    margin only (module docstring)."""
-    n, nx = truth.plant.n_dof, truth.discrete.a.shape[0]
+def _wave_loop(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None):
+    """The loop of ``ctrl`` on the truth plant (None: the plant alone), its margin and least stable
+    frequency, and each sea component's phasor of ``[truth state; force]`` (None: unstable)."""
+    n = truth.plant.n_dof
     if ctrl is None:
         sys, ell = truth.discrete, 0
     else:
         sys, ell = _closed_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
     margin, where = _margin(sys.a, sys.dt)
     if margin <= 0:
-        return LoopStatistics(margin, where, None, None)
+        return sys, margin, where, None
     wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
     resp = sinusoid_response(sys, state.freqs, wave)
     if ctrl is None:
         resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
+    return sys, margin, where, resp
+
+
+def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None,
+                    reported: NDArray | None = None) -> LoopStatistics:
+    """Waves (each component exactly, :func:`sinusoid_response`) and, with a controller, the
+    sensors' white noise (:func:`noise_covariance`) through the loop; an unstable loop gets its
+    margin only (module docstring)."""
+    n = truth.plant.n_dof
+    sys, margin, where, resp = _wave_loop(truth, state, ctrl)
+    if resp is None:
+        return LoopStatistics(margin, where, None, None)
     cov = sinusoid_covariance(resp)
     if ctrl is not None:
         noise = noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2)))
@@ -710,20 +720,25 @@ class Experiment:
         idx, nr = self.plant.platform.indices, self.n_rigid
         lin = h.linearisation
         st = self.statistics(state, ctrl)
+        if not st.stable:
+            return None
+        resp = st.response
         scale = lin.largest()
         for it in range(1, max_iter + 1):
-            if not st.stable:
-                return None
+            # the iteration needs the waves' phasors only; the noise's steady state once, at the end
             vel = np.zeros((state.freqs.size, 6), complex)
             amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
-            vel[:, idx] = np.where(state.amps[:, None] > 0, st.response[:, :nr] / amp, 0.0)
+            vel[:, idx] = np.where(state.amps[:, None] > 0, resp[:, :nr] / amp, 0.0)
             new = model.drag_coefficients(state.amps, *model.relative_velocity(state.freqs, vel))
             change = new.change(lin, scale)
             lin = lin.toward(new, relax)
             truth, sea = self.with_drag(state, lin)
-            st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None)
+            _, _, _, resp = _wave_loop(truth, sea, ctrl)
+            if resp is None:
+                return None
             if change <= tol:
-                return st, lin, it
+                st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None)
+                return (st, lin, it) if st.stable else None
         raise DesignError(f"the members' drag linearised about this loop did not settle in {max_iter} steps "
                           f"(last relative change {change:.3g})")
 
