@@ -205,6 +205,10 @@ def test_the_report_has_the_members_and_the_loads_beside_the_waves(evaluated):
     w = float(ds["load_rms"].sel(load="wind", strategy="uncontrolled", quantity="pitch"))
     assert np.isfinite(w) and w > 0 and "| uncontrolled | pitch [rad] | " in text
     assert "viscous_damping" in ds and ds["viscous_damping"].attrs["units"]
+    lf = evaluated.metrics["loads_force_model"]
+    assert (f"model the fluctuating part of the wind load: {lf['resonators']} resonators" in text
+            and "its cost (column below) includes them" in text)
+    assert "Time domain with the waves and every load together" in text
 
 
 def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated, tmp_path):
@@ -253,3 +257,83 @@ def test_the_drag_about_a_loops_own_response_is_its_fixed_point(tiny):
     vel[:, exp.plant.platform.indices] = np.where(state.amps[:, None] > 0, again.response[:, : exp.n_rigid] / amps, 0)
     new = h.model.drag_coefficients(state.amps, *h.model.relative_velocity(state.freqs, vel))
     np.testing.assert_allclose(new.strip, lin.strip, rtol=2e-3, atol=2e-3 * np.abs(lin.strip).max())
+
+
+def test_the_h2_bound_designed_for_the_loads_costs_least_with_them(tiny, evaluated):
+    """The H2 bound that models the wind's turbulence beside the waves (``evaluation.loads_in_design``,
+    the default) has, on the truth plant with waves and wind, a lower cost of its own weighting than
+    the bound designed for the waves alone, and the least of every strategy in ``evaluate``; its
+    tower-top velocity from the wind is below the waves-only bound's."""
+    from semisub.evaluate import h2_cost
+    from semisub.experiment import Experiment, controller, h2_weighting
+    from semisub.plant import Plant
+
+    def cost_and_wind(exp, state, ctrl):
+        z, f = h2_weighting(exp, state)
+        st = exp.statistics(state, ctrl)
+        waves = {"stability_margin": st.stability_margin,
+                 "performance": {q: st.rms(exp.row(r)) for q, r in exp.performance},
+                 "force_rms": {d: st.rms(exp.row(exp.nx + k)) for k, d in enumerate(exp.names)}}
+        ls = exp.load_statistics(state, ctrl, state.loads["wind"])
+        wind = {"rms": {q: ls.rms(exp.row(r)) for q, r in exp.performance},
+                "force_rms": {d: ls.rms(exp.row(exp.nx + k)) for k, d in enumerate(exp.names)}}
+        return h2_cost(waves, z, f, exp.cfg.evaluation.h2_control_weight, [wind]), wind["rms"]["q1_velocity"]
+
+    exp = Experiment(Plant(tiny))
+    state = exp.sea_state()
+    assert [ld.name for ld in state.design_loads] == ["wind"]
+    blind_cfg = tiny.model_copy(update={"evaluation": tiny.evaluation.model_copy(update={"loads_in_design": False})})
+    blind = Experiment(Plant(blind_cfg))
+    blind_ctrl = controller(blind, blind.sea_state(), "h2")
+    aware, aware_wind = cost_and_wind(exp, state, controller(exp, state, "h2"))
+    other, other_wind = cost_and_wind(exp, state, blind_ctrl)
+    assert aware < other and aware_wind < 0.5 * other_wind
+    costs = {s: r["h2_cost"] for s, r in evaluated.metrics["strategies"].items() if r["h2_cost"] is not None}
+    assert evaluated.metrics["h2_weighting"]["loads"] == ["wind"]
+    assert costs["h2"] == pytest.approx(aware, rel=1e-9) and costs["h2"] == min(costs.values())
+    lf = evaluated.metrics["loads_force_model"]
+    assert lf["loads"] == ["wind"] and all(0 < v <= 1 for v in lf["variance_ratio"].values())
+
+
+def test_the_time_domain_with_the_loads_is_their_steady_state(tiny, evaluated):
+    """The loads in the time domain (issue 25): the moored plant stepped from the steady state under
+    the waves, the wind's mean thrust and its turbulent sinusoids is, at every sample, the sum of
+    each part's steady response (the mean's static response and each phasor's, from the loop's
+    transfer function) to 1e-8 of its range; on the unmoored plant the mean thrust has no static
+    state and the record is started without it.  In ``evaluate`` every stable loop's record has the
+    frequency domain's statistics beside it."""
+    from semisub.evaluate import _draws, _load_draws
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+    from semisub.simulate.discrete import simulate_lti
+    from semisub.simulate.frequency import periodic_state, sinusoid_response
+
+    moored = tiny.model_copy(update={"platform": tiny.platform.model_copy(
+        update={"mooring_stiffness": (2e5, 0.0, 0.0, 0.0, 0.0, 0.0)})})
+    exp = Experiment(Plant(moored))
+    state = exp.sea_state()
+    draws, ld = _draws(exp, state), _load_draws(exp, state)
+    assert ld.static and np.any(ld.mean) and ld.omega.size == state.loads["wind"].frequencies.size
+    sys = exp.truth.discrete
+    omega, start = ld.start(state.freqs, draws.start)
+    x, _ = simulate_lti(sys, draws.wave + ld.force(draws.t), periodic_state(sys, omega, start))
+    static = np.linalg.solve(np.eye(sys.a.shape[0]) - sys.a, sys.b @ ld.mean)
+    y = sinusoid_response(sys, np.concatenate([state.freqs, ld.omega]), np.vstack([draws.start, ld.phasors]))
+    ref = static[:, None] + np.real(y.T @ np.exp(1j * np.outer(np.concatenate([state.freqs, ld.omega]), draws.t)))
+    rows = [r for _, r in exp.performance]
+    span = np.ptp(ref[rows], axis=1)[:, None]
+    assert np.all(np.abs(x[rows] - ref[rows]) <= 1e-8 * span + 1e-14)
+    free = Experiment(Plant(tiny))
+    unmoored = _load_draws(free, free.sea_state())
+    assert not unmoored.static and unmoored.start(state.freqs, draws.start)[0].size == omega.size - 1
+    td = evaluated.metrics["loads_time_domain"]
+    assert td["static_start"] is False
+    ds = evaluated.statistics
+    for name, rec in td["strategies"].items():
+        if rec is None:
+            assert evaluated.metrics["strategies"][name]["stability_margin"] <= 0 or \
+                evaluated.metrics["loads"]["wind"]["strategies"][name] is None
+            continue
+        for q, v in rec["std_ratio"].items():  # a 20 s record of 160 s waves of wind: the plumbing, not the statistics
+            assert 0.5 < v < 2.0 and float(ds["loads_time_std_ratio"].sel(strategy=name, quantity=q)) == v
+            assert rec["mean_frequency_domain"][q] is None  # the unmoored surge under the mean thrust

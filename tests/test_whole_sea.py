@@ -18,7 +18,7 @@ from scipy import integrate, linalg, signal
 
 from semisub.control.h2 import H2Problem, h2_controller, kalman_predictor_gain, lqr_gain
 from semisub.dynamics.lti import DiscreteSystem, zoh
-from semisub.sea.shaping import fit_shaping_filter, van_loan
+from semisub.sea.shaping import combined, fit_line_force_model, fit_shaping_filter, van_loan
 from semisub.simulate.frequency import (mean_abs_product, noise_covariance, periodic_state,
                                         sinusoid_covariance, sinusoid_response)
 
@@ -86,6 +86,60 @@ def test_shaping_filter_refuses_bad_input():
         fit_shaping_filter(w, 0 * s, x)
     with pytest.raises(ModelError, match="increasing"):
         fit_shaping_filter(w[::-1], s, x)
+
+
+def _lines(rng, q=400):
+    """Independent sinusoids of a rank-2 load on 3 DOFs: a Kaimal-like decay of one direction and a
+    second, differently directed component beside it, on a log grid 0.01–5 rad/s."""
+    mu = np.geomspace(0.01, 5.0, q)
+    amp = np.zeros((2 * q, 3))
+    one = np.sqrt(2 * 1e6 * mu / (1 + 50 * mu) ** (5 / 3) * np.gradient(mu))
+    amp[:q] = one[:, None] * np.array([1.0, 40.0, 0.0])
+    amp[q:] = 0.3 * one[:, None] * rng.standard_normal(3)
+    return np.concatenate([mu, mu]), amp
+
+
+def test_the_loads_force_model_carries_the_lines_covariance_exactly():
+    """The loads' resonator bank (one resonator per principal component of each band): its steady
+    covariance (continuous Lyapunov equation of the whole bank, an independent computation) is the
+    lines' Σ a aᵀ/2, cross-DOF terms and all, to 1e-9; with a lower limit the kept variance is the
+    lines' above it; the variance per band has R² > 0.8 at 16 centres (the resonators' skirts
+    spill into their neighbours: the price of the exact covariance); beside the waves' model
+    (``combined``) the two covariances add."""
+    mu, amp = _lines(np.random.default_rng(3))
+    f = fit_line_force_model(mu, amp, resonators=16, floor=1e-12)
+    p = linalg.solve_continuous_lyapunov(f.a, -f.b @ f.b.T)
+    true = amp.T @ amp / 2
+    assert np.allclose(f.c @ p @ f.c.T, true, rtol=1e-9, atol=1e-9 * np.abs(true).max())
+    assert np.allclose(f.variance_ratio, 1.0, atol=1e-9) and np.all(f.r2 > 0.8)
+    assert f.centres.size > 16  # rank 2: more than one resonator per band
+    cut = fit_line_force_model(mu, amp, resonators=16, lowest=0.1, floor=1e-12)
+    above = np.sum(amp[mu > 0.1] ** 2, axis=0) / 2
+    assert np.allclose(cut.variance_ratio, above / np.diag(true), rtol=1e-9)
+    assert cut.centres.min() > 0.1
+    w, s, x = _sea()
+    waves = fit_shaping_filter(w, s, x, resonators=8)
+    both = combined(waves, f)
+    pb = linalg.solve_continuous_lyapunov(both.a, -both.b @ both.b.T)
+    pw = linalg.solve_continuous_lyapunov(waves.a, -waves.b @ waves.b.T)
+    expect = true.copy()
+    expect[:2, :2] += waves.c @ pw @ waves.c.T
+    assert np.allclose(both.c @ pb @ both.c.T, expect, rtol=1e-8, atol=1e-9 * np.abs(expect).max())
+
+
+def test_the_loads_force_model_refuses_what_it_cannot_model():
+    from semisub.errors import ModelError
+
+    mu, amp = _lines(np.random.default_rng(4), q=20)
+    with pytest.raises(ModelError, match="resonators"):
+        fit_line_force_model(mu, amp, resonators=0)
+    with pytest.raises(ModelError, match="no fluctuating force"):
+        fit_line_force_model(mu, 0 * amp)
+    with pytest.raises(ModelError, match="above 10 rad/s"):
+        fit_line_force_model(mu, amp, lowest=10.0)
+    one = fit_line_force_model(np.array([0.5]), np.array([[1.0, 2.0]]), resonators=8)  # a single line
+    assert one.centres.tolist() == [0.5]
+    assert np.allclose(one.variance_ratio, 1.0)
 
 
 def test_sinusoid_response_and_periodic_state_match_the_recursion():

@@ -804,6 +804,11 @@ class EvaluationConfig(_Section):
     """Which observer estimates the whole-sea IMSC's modes: "mixed" the drift modes by the Kalman
     predictor with the sea's force model and the rest by the modal observer; "force_model" every mode
     by that predictor; "modal" every mode by the modal observer (Eqs. 4.53–4.60)."""
+    loads_in_design: bool = True
+    """Whether the whole-sea IMSC's force-model observer and the H2 bound model the loads beside the
+    waves (the wind's turbulence, the slow drift: ``[wind]``, the members' drift) as well as the waves'
+    force, and the H2 bound weights each response by its uncontrolled RMS with them (false: the waves
+    alone, as the dissertation; the loads still act on the truth plant)."""
     h2_control_weight: float = Field(1.0, ge=1e-12, le=1e12)
     """r of the H2 bound's weighting (responses over their uncontrolled RMS, forces over a reference)."""
     shaping_resonators: int = Field(16, ge=2, le=64)

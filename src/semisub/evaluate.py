@@ -51,10 +51,10 @@ from .truth.cummins import wave_forces
 Progress = Callable[[str], None]
 
 STAGES = ("truth plant", "uncontrolled", "segment designs", "sea force model", "whole-sea design",
-          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort", "quadratic drag",
-          "drag about each loop", "saturated run")
-"""The stages :func:`evaluate` announces through ``progress``, in order (the drag's only with
-``platform.members``; the last only where an actuator has a force or rate limit or a mass damper a
+          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort",
+          "time domain with the loads", "quadratic drag", "drag about each loop", "saturated run")
+"""The stages :func:`evaluate` announces through ``progress``, in order (the loads' only with a load
+beside the waves; the drag's only with ``platform.members``; the last only where an actuator has a force or rate limit or a mass damper a
 stroke limit)."""
 
 EVALUATED = ("uncontrolled", "single_segment", "all_segments", "whole_sea", "lqg", "h2")
@@ -230,6 +230,77 @@ def _draws(exp: Experiment, state: SeaState) -> _Draws:
     return _Draws(t, t >= ev.warmup, fwave, start, noise, phases)
 
 
+@dataclass(frozen=True)
+class _LoadDraws:
+    """The loads beside the waves as a time-domain force (``evaluation.seed``, drawn apart from the
+    sea's so that a sea without loads keeps its draws): their mean and sinusoids, ``Re(U e^{iμt})``."""
+
+    mean: NDArray       # (N,)
+    omega: NDArray      # (P,) [rad/s]
+    phasors: NDArray    # (P, N) complex
+    static: bool        # whether the mean has a static state (no loaded DOF without restoring)
+
+    def force(self, t: NDArray) -> NDArray:
+        """(N, K) at the times ``t``."""
+        return self.mean[:, None] + np.real(self.phasors.T @ np.exp(1j * np.outer(self.omega, t)))
+
+    def start(self, omega: NDArray, phasors: NDArray) -> tuple[NDArray, NDArray]:
+        """The waves' ``(omega, phasors)`` for :func:`periodic_state` with these loads' (the mean as
+        the sinusoid of frequency 0, where it has a static state)."""
+        w = [omega, self.omega] + ([np.zeros(1)] if self.static and np.any(self.mean) else [])
+        u = [phasors, self.phasors] + ([self.mean[None, :].astype(complex)] if len(w) == 3 else [])
+        return np.concatenate(w), np.vstack(u)
+
+
+def _load_draws(exp: Experiment, state: SeaState) -> _LoadDraws | None:
+    if not state.loads:
+        return None
+    rng = np.random.default_rng([exp.cfg.evaluation.seed, 2])
+    mean = sum(ld.mean for ld in state.loads.values())
+    omega = np.concatenate([ld.frequencies for ld in state.loads.values()])
+    amp = np.vstack([ld.amplitudes for ld in state.loads.values()])
+    phasors = amp * np.exp(1j * rng.uniform(0, 2 * np.pi, omega.size))[:, None]
+    static = not any(abs(mean[j]) > 0 for j in exp.truth.free)
+    return _LoadDraws(np.asarray(mean, float), omega, phasors, static)
+
+
+def _loads_time_domain(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, margins: dict,
+                       fd: dict, loads: dict) -> dict[str, Any] | None:
+    """Every stable loop simulated on the truth plant with the waves and every load together (their
+    mean and sinusoids, :class:`_LoadDraws`; from the steady state of both), each performance
+    quantity's record mean and standard deviation beside the frequency domain's: the loads' summed
+    mean and ``√(waves² + Σ loads²)`` (independent parts)."""
+    ld = _load_draws(exp, state)
+    if ld is None:
+        return None
+    t, keep = draws.t, draws.keep
+    u = draws.wave + ld.force(t)
+    omega, start = ld.start(state.freqs, draws.start)
+    stable = {k: c for k, c in controllers.items() if margins.get(k, -1.0) > 0}
+    states, _, _ = _run_strategies(exp.truth.discrete, stable, exp.truth.c_meas, np.vstack([u, draws.noise]),
+                                   exp.cfg.evaluation.duration, lambda _m: None, omega, start)
+    states["uncontrolled"], _ = simulate_lti(exp.truth.discrete, u, periodic_state(exp.truth.discrete, omega, start))
+    out: dict[str, Any] = {"static_start": ld.static, "strategies": {}}
+    for name in EVALUATED:
+        recs = [loads[k]["strategies"].get(name) for k in loads if isinstance(loads[k], dict) and "strategies" in loads[k]]
+        if name not in states or any(r is None for r in recs) or any(v is None for v in fd[name]["performance"].values()):
+            out["strategies"][name] = None
+            continue
+        x = states[name][:, keep]
+        rec: dict[str, Any] = {"mean": {}, "std": {}, "mean_frequency_domain": {}, "std_frequency_domain": {},
+                               "std_ratio": {}}
+        for q, r in exp.performance:
+            rec["mean"][q] = float(np.mean(x[r]))
+            rec["std"][q] = float(np.std(x[r]))
+            means = [lr["mean"][q] for lr in recs]
+            rec["mean_frequency_domain"][q] = None if any(m is None for m in means) else float(sum(means))
+            sd = float(np.sqrt(fd[name]["performance"][q] ** 2 + sum(lr["rms"][q] ** 2 for lr in recs)))
+            rec["std_frequency_domain"][q] = sd
+            rec["std_ratio"][q] = _ratio(rec["std"][q], sd)
+        out["strategies"][name] = rec
+    return out
+
+
 def _time_statistics(states: NDArray, force: NDArray, keep: NDArray, exp: Experiment) -> dict[str, Any]:
     """The quantities of :func:`frequency_record` from a simulated record (t ≥ warm-up)."""
     n, names, wf = exp.n, exp.names, exp.truth.wf_rows
@@ -399,6 +470,16 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics["mass_dampers"] = _damper_metrics(exp, fd, state)
     metrics["wave_drift"] = _wave_drift_metrics(exp, state)
     metrics["loads"] = _load_metrics(exp, state, controllers, fd)
+    if metrics["loads"]:
+        say("time domain with the loads")
+        metrics["loads_time_domain"] = _loads_time_domain(exp, state, draws, controllers, margins, fd, metrics["loads"])
+    if state.design_loads:  # the H2 bound's cost of the disturbance it was designed for: waves and loads
+        z_scale, f_ref = h2_weighting(exp, state)
+        designed = [k for k, ld in state.loads.items() if ld in state.design_loads]
+        for name, rec in metrics["strategies"].items():
+            rec["h2_cost"] = h2_cost(fd[name], z_scale, f_ref, ev.h2_control_weight,
+                                     [metrics["loads"][k]["strategies"][name] for k in designed])
+        metrics["h2_weighting"]["loads"] = designed
     metrics["actuators"] = {a.name: {"kind": a.kind, "column": dict(zip(exp.names, map(float, a.column))),
                                      "bandwidth_hz": None if a.bandwidth is None else a.bandwidth / (2 * np.pi),
                                      "dead_time": a.delay_samples(ev.time_step) * ev.time_step,
@@ -544,6 +625,7 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
                 continue
             rec = {"mean": {q: st.mean_of(exp.row(r)) for q, r in exp.performance},
                    "rms": {q: st.rms(exp.row(r)) for q, r in exp.performance},
+                   "force_rms": {d: st.rms(exp.row(exp.nx + k)) for k, d in enumerate(exp.names)},
                    "mean_displacement": {d: st.mean_of(exp.row(exp.n + j)) for j, d in enumerate(exp.names)}}
             if exp.base_row is not None:
                 rec["tower_base_moment_mean"] = st.mean_of(exp.base_row)
@@ -854,6 +936,7 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
                            "band": [float(shaping.centres[0]), float(shaping.centres[-1])],
                            "variance_ratio": dict(zip(rigid, map(float, shaping.variance_ratio))),
                            "r2_density": dict(zip(rigid, map(float, shaping.r2)))},
+        "loads_force_model": _loads_model_metrics(exp, state),
         "whole_sea": {"omega": whole.omega, "owners": whole.owners(),
                       "controller_states": int(controllers["whole_sea"].a.shape[0]),
                       "closed_loop": {d.mode.label: [d.closed_loop.real, abs(d.closed_loop.imag)]
@@ -873,14 +956,34 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
     return out
 
 
-def h2_cost(stats: dict[str, Any], z_scale: dict[str, float], f_ref: dict[str, float], r: float) -> float | None:
+def _loads_model_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | None:
+    """The loads' force model the designs see (:attr:`SeaState.loads_force_model`): which loads, its
+    size and band, and per loaded DOF its variance over the loads' and the R² of its variance per band."""
+    lf = state.loads_force_model
+    if lf is None:
+        return None
+    loaded = [k for k, d in enumerate(exp.names) if any(np.any(ld.amplitudes[:, k]) for ld in state.design_loads)]
+    return {"loads": [k for k, ld in state.loads.items() if ld in state.design_loads],
+            "resonators": int(lf.centres.size), "states": lf.order,
+            "band": [float(lf.centres.min()), float(lf.centres.max())],
+            "variance_ratio": {exp.names[k]: float(lf.variance_ratio[k]) for k in loaded},
+            "r2_band_variance": {exp.names[k]: float(lf.r2[k]) for k in loaded}}
+
+
+def h2_cost(stats: dict[str, Any], z_scale: dict[str, float], f_ref: dict[str, float], r: float,
+            loads: list[dict[str, Any] | None] = ()) -> float | None:
     """The H2 bound's cost of any loop, ``Σ_q σ_q²/σ_q0² + r Σ_j σ_Fj²/F_ref,j²`` (per unit time),
-    from its frequency-domain statistics: the H2 controller has the least of every linear one
-    (None for an unstable loop, or one without statistics)."""
+    from its frequency-domain statistics, with each of ``loads`` (a load's record of the same loop,
+    :func:`_load_metrics`: independent of the waves, so the variances add) where the bound was
+    designed for them: the H2 controller has the least of every linear one (None for an unstable
+    loop, or one without statistics)."""
     if stats["stability_margin"] <= 0 or any(v is None for v in stats["performance"].values()):
         return None
-    resp = sum((stats["performance"][q] / z_scale[q]) ** 2 for q in z_scale)
-    return float(resp + r * sum((stats["force_rms"][d] / f_ref[d]) ** 2 for d in f_ref))
+    if any(ld is None for ld in loads):
+        return None
+    var = {q: stats["performance"][q] ** 2 + sum(ld["rms"][q] ** 2 for ld in loads) for q in z_scale}
+    fvar = {d: stats["force_rms"][d] ** 2 + sum(ld["force_rms"][d] ** 2 for ld in loads) for d in f_ref}
+    return float(sum(var[q] / z_scale[q] ** 2 for q in z_scale) + r * sum(fvar[d] / f_ref[d] ** 2 for d in f_ref))
 
 
 def _metrics(t, names, disp, vel, force, margins, dt) -> dict[str, Any]:
@@ -1051,6 +1154,18 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
             data["load_tower_base_moment_mean"] = (
                 ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_mean")) for s_ in strategies]
                                        for k in keys], "N·m", "mean tower-base bending moment under each load")
+    ltd = metrics.get("loads_time_domain")
+    if ltd:
+        def tpick(s_: str, q: str, key: str) -> float:
+            r = ltd["strategies"].get(s_)
+            return np.nan if r is None else _nan(r[key][q])
+
+        data["loads_time_std_ratio"] = (
+            ("strategy", "quantity"), [[tpick(s_, q, "std_ratio") for q in quantities] for s_ in strategies], "1",
+            "standard deviation of the record with waves and loads over the frequency domain's √(waves² + Σ loads²)")
+        data["loads_time_mean"] = (
+            ("strategy", "quantity"), [[tpick(s_, q, "mean") for q in quantities] for s_ in strategies], q_units,
+            "mean of the record with waves and loads")
     mem = metrics.get("members")
     if mem:
         data["viscous_damping"] = (("rigid_dof",), [mem["viscous_damping"][d] for d in rigid], "N·s/m | N·m·s",

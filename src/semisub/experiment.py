@@ -37,7 +37,7 @@ from .pipeline import REMEDY, SegmentModel, negative_damping_hint
 from .plant import Plant
 from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
-from .sea.shaping import fit_shaping_filter
+from .sea.shaping import combined, fit_line_force_model, fit_shaping_filter
 from .settings import CaseSettings
 from .simulate.devices import device_block, end_stop, in_series, input_matrix
 from .simulate.fatigue import dirlik_del, spectral_moments
@@ -504,6 +504,8 @@ class SeaState:
     uncontrolled: LoopStatistics
     designs: dict[str, Any] = field(default_factory=dict)
     """Each strategy's design in this sea state, once (see :func:`controller_builder`)."""
+    cutoff: float = 0.0
+    """[rad/s] The truth plant's wave-frequency cut-off (:class:`Experiment`)."""
 
     @property
     def cfg(self) -> Config:
@@ -513,6 +515,34 @@ class SeaState:
     def shaping(self):
         """The sea's force on the rigid DOFs as a rational model (:func:`sea_force_model`)."""
         return sea_force_model(self.cfg, self.freqs, self.amps, self.excitation)
+
+    @cached_property
+    def design_loads(self) -> tuple[Load, ...]:
+        """The loads whose fluctuating part the designs model (``evaluation.loads_in_design``)."""
+        if not self.cfg.evaluation.loads_in_design:
+            return ()
+        return tuple(ld for ld in self.loads.values() if ld.frequencies.size and np.any(ld.amplitudes))
+
+    @cached_property
+    def force_model(self):
+        """The disturbance the whole-sea force-model observer and the H2 bound model: the waves'
+        :attr:`shaping` on the rigid DOFs, with the :attr:`design_loads`' fluctuating force on every
+        DOF beside it (:func:`semisub.sea.shaping.fit_line_force_model`, ``evaluation.shaping_resonators``
+        centres; the loads' sinusoids below the wave-frequency cut-off, quasi-static to the loop, left
+        out) where there are any."""
+        if not self.design_loads:
+            return self.shaping
+        return combined(self.shaping, self.loads_force_model)
+
+    @cached_property
+    def loads_force_model(self):
+        """The :attr:`design_loads`' fluctuating force as one rational model (None: no such load)."""
+        if not self.design_loads:
+            return None
+        mu = np.concatenate([ld.frequencies for ld in self.design_loads])
+        amp = np.vstack([ld.amplitudes for ld in self.design_loads])
+        with keyed(resonators="evaluation.shaping_resonators"):
+            return fit_line_force_model(mu, amp, self.cfg.evaluation.shaping_resonators, lowest=self.cutoff)
 
     @property
     def force_variance(self) -> NDArray:
@@ -637,7 +667,7 @@ class Experiment:
         freqs, amps = truth_sea(cfg, plant.hydro, plant.spectrum, plant.partition)
         exc, phasors = sea_phasors(plant.hydro, plant.platform, self.n, freqs, amps)
         empty = SeaState(plant, freqs, amps, exc, phasors, np.zeros(0), np.zeros(len(self.truth.sensors)),
-                         LoopStatistics(0.0, 0.0, None, None))
+                         LoopStatistics(0.0, 0.0, None, None), cutoff=self.cutoff)
         unc = loop_statistics(self.truth, empty, None)
         sd = unc.std()
         if sd is None:  # the open-loop model was checked stable; the truth plant must be too
@@ -902,7 +932,7 @@ def _whole_sea_design(exp: Experiment, state: SeaState) -> WholeSeaImsc:
         return resonant_frequency(build, abs(mode.eigenvalue), lo, hi, label=label)[0]
 
     try:
-        return whole_sea_imsc(ws_model, owner, state.shaping, state.noise_rms, state.clean_rms, ev.time_step,
+        return whole_sea_imsc(ws_model, owner, state.force_model, state.noise_rms, state.clean_rms, ev.time_step,
                               ev.whole_sea_observer)
     except DesignError as exc_:
         raise DesignError(f"whole-sea design at Ω = {ws_model.omega:.4g} rad/s: {exc_}") from None
@@ -925,10 +955,16 @@ def _lqg_builder(exp: Experiment, state: SeaState) -> Builder:
 
 
 def h2_weighting(exp: Experiment, state: SeaState) -> tuple[dict[str, float], dict[str, float]]:
-    """The H2 bound's weighting: each response over its uncontrolled RMS, each force over
-    :func:`_force_reference` of the sea's RMS force."""
+    """The H2 bound's weighting: each response over its uncontrolled RMS (with the fluctuating part
+    of the :attr:`SeaState.design_loads` beside the waves'), each force over :func:`_force_reference`
+    of the sea's RMS force."""
     std = state.uncontrolled.std()
-    z_scale = {q: float(std[r]) for q, r in exp.performance}
+    var = {q: float(std[r]) ** 2 for q, r in exp.performance}
+    for load in state.design_loads:
+        ls = exp.load_statistics(state, None, load)
+        for q, r in exp.performance:
+            var[q] += ls.rms(exp.row(r)) ** 2
+    z_scale = {q: float(np.sqrt(v)) for q, v in var.items()}
     fref = _force_reference(exp.truth.plant, np.sqrt(state.force_variance))
     return z_scale, dict(zip(exp.names, map(float, fref)))
 
@@ -936,7 +972,7 @@ def h2_weighting(exp: Experiment, state: SeaState) -> tuple[dict[str, float], di
 def _h2_builder(exp: Experiment, state: SeaState) -> Builder:
     t = exp.truth
     z_scale, f_ref = h2_weighting(exp, state)
-    problem = h2_problem(t.a, t.b, exp.n_rigid, state.shaping, t.c_meas, state.noise_rms,
+    problem = h2_problem(t.a, t.b, state.force_model, t.c_meas, state.noise_rms,
                          np.eye(exp.nx)[[r for _, r in exp.performance]], np.array(list(z_scale.values())),
                          np.array(list(f_ref.values())), exp.cfg.evaluation.h2_control_weight)
     dt = exp.cfg.evaluation.time_step

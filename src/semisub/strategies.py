@@ -260,7 +260,7 @@ def force_model_observer(model: SegmentModel, shaping: ShapingFilter, sensors: t
     n, nr = model.eom.n_dof, model.eom.n_rigid
     a, b, x_of = ss.a, ss.force_input(), ss.to_physical(np.eye(2 * n))
     ns = shaping.order
-    aa, bu, bw = shaping.driving(a, b, nr)
+    aa, bu, bw = shaping.driving(a, b)
     phi, gam = zoh(aa, dt)
     _, qd = van_loan(aa, bw, dt)
     c = np.hstack([measurement_matrix(model.eom.dof_names, sensors) @ x_of, np.zeros((len(sensors), ns))])
@@ -298,21 +298,21 @@ def performance_rows(names: tuple[str, ...], n_rigid: int, free: list[int], wf_i
     return rows
 
 
-def h2_problem(a_t: NDArray, b_t: NDArray, n_rigid: int, shaping: ShapingFilter, c_meas: NDArray,
+def h2_problem(a_t: NDArray, b_t: NDArray, shaping: ShapingFilter, c_meas: NDArray,
                noise_rms: NDArray, c_z: NDArray, z_scale: NDArray, force_ref: NDArray, r: float) -> H2Problem:
     """The truth plant with the shaping filter of the sea's force, for :func:`h2_controller`.
 
     Parameters
     ----------
     a_t, b_t : the (augmented) truth plant, force input per DOF.
-    n_rigid : int  the wave force acts on the first n_rigid DOFs.
-    shaping : ShapingFilter
+    shaping : ShapingFilter  the disturbance's model: the sea's force on the rigid DOFs, with the
+        loads' on every DOF where the design sees them (:func:`semisub.sea.shaping.combined`).
     c_meas : (ℓ, n_t)  measured velocities; noise_rms : (ℓ,)
     c_z : (q, n_t)  weighted responses; z_scale : (q,)  their uncontrolled RMS.
     force_ref : (N,)  reference force per actuator; r : float  the control weight.
     """
     ns = shaping.order
-    a, b_u, b_w = shaping.driving(a_t, b_t, n_rigid)
+    a, b_u, b_w = shaping.driving(a_t, b_t)
     c_y = np.hstack([c_meas, np.zeros((c_meas.shape[0], ns))])
     cz = np.hstack([c_z, np.zeros((c_z.shape[0], ns))])
     if not np.all(np.asarray(z_scale) > 0):

@@ -794,9 +794,13 @@ def _load_lines(e: Evaluation) -> list[str]:
         L.append(f"Wind on the rotor: {r['hub_speed']:.3g} m/s at the hub ({r['hub_height']:.4g} m above the still-water "
                  f"level), mean thrust {r['mean_thrust']:.4g} N, dT/dU = {r['thrust_derivative']:.4g} N·s/m (the "
                  "aerodynamic damping on the hub's fore-aft velocity, in the design model and the truth plant).")
+    lf = e.metrics.get("loads_force_model")
+    seen = (f"The whole-sea IMSC's force-model observer and the H2 bound were designed with the fluctuating part of "
+            f"{', '.join(lf['loads'])} beside the waves; every other design saw the waves alone." if lf else
+            "The controllers were designed for the waves alone.")
     L.append("Each load is independent of the first-order waves (second order, or another source), so the total RMS "
-             "about the mean is the root sum of squares of the columns. The controllers were designed for the "
-             "waves; the loads' fluctuating parts pass through the same loops:\n")
+             f"about the mean is the root sum of squares of the columns. {seen} The loads pass through the same "
+             "loops:\n")
     head = "| strategy | quantity | waves RMS | " + " | ".join(f"{k} RMS | {k} mean" for k in loads) + " |"
     L += [head, "|---|---|---|" + "---|---|" * len(loads)]
 
@@ -849,10 +853,27 @@ def _load_lines(e: Evaluation) -> list[str]:
                 if np.isfinite(a) and np.isfinite(b) and b > 0 and a > 2 * b:
                     worse.append(f"{s_} {quantity_label(q, e.dof_names)[0]} {a / b:.3g} ×")
         if worse:
-            L.append(f"Strategies that more than double {k}'s RMS against uncontrolled (a load their design did not "
-                     "see): " + "; ".join(worse) + ".")
+            L.append(f"Strategies that more than double {k}'s RMS against uncontrolled: " + "; ".join(worse) + ".")
+    if "loads_time_std_ratio" in ds:
+        r = ds["loads_time_std_ratio"]
+        dev = np.abs(r.values - 1)
+        if np.any(np.isfinite(dev)):
+            i, j = np.unravel_index(np.nanargmax(dev), dev.shape)
+            td = e.metrics["loads_time_domain"]
+            L.append(f"Time domain with the waves and every load together ({win_length(e):.0f} s record, from the "
+                     + ("steady state of both" if td["static_start"] else
+                        "waves' and the loads' fluctuating steady state; the mean load has no static state on the "
+                        "unmoored DOFs, so the record holds its start-up")
+                     + f"): each quantity's standard deviation over the frequency domain's √(waves² + Σ loads²) is "
+                     f"within {100 * float(dev[i, j]):.1f} % for every stable loop (the largest: "
+                     f"{r.strategy.values[i]}, {quantity_label(str(r.quantity.values[j]), e.dof_names)[0]}).")
     L.append("")
     return L
+
+
+def win_length(e: Evaluation) -> float:
+    """The statistics window of the time-domain records [s]."""
+    return float(e.metrics["statistics_window"]["length"])
 
 
 def _member_lines(e: Evaluation) -> list[str]:
@@ -914,6 +935,20 @@ def _member_lines(e: Evaluation) -> list[str]:
     return L
 
 
+def _loads_model_sentence(lf: dict | None, cutoff: float) -> str:
+    """What the designs know of the loads beside the waves (``evaluation.loads_in_design``)."""
+    if lf is None:
+        return ""
+    share = ", ".join(f"{d} {100 * v:.0f} %" for d, v in lf["variance_ratio"].items())
+    return (f" Beside it, the same two designs model the fluctuating part of the {', '.join(lf['loads'])} load: "
+            f"{lf['resonators']} resonators ({lf['states']} states) over {lf['band'][0]:.3g}–{lf['band'][1]:.3g} rad/s "
+            f"carrying its whole variance above the cut-off {cutoff:.3g} rad/s ({share} of each loaded DOF's; "
+            "the rest is slower, quasi-static to the loop); R² of the variance per band "
+            + ", ".join(f"{d} {v:.3f}" for d, v in lf["r2_band_variance"].items())
+            + ". The H2 bound weights each response by its uncontrolled RMS with these loads, and its cost "
+            "(column below) includes them.")
+
+
 def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) -> str:
     """The comparison tables and what they say (generated from the numbers of ``e.statistics``),
     and the list of the ``figures`` (PNG names under ``figures/``) written beside it."""
@@ -956,7 +991,8 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          f"Force model of the sea (H2 bound and the whole-sea observer): {sf['resonators']} fourth-order "
          f"resonators ({sf['states']} states) over {sf['band'][0]:.3g}–{sf['band'][1]:.3g} rad/s, variance "
          + ", ".join(f"{d} {v:.3f}" for d, v in sf["variance_ratio"].items()) + " of the sea's, spectral R² "
-         + ", ".join(f"{d} {v:.4f}" for d, v in sf["r2_density"].items()) + ".\n",
+         + ", ".join(f"{d} {v:.4f}" for d, v in sf["r2_density"].items()) + "."
+         + _loads_model_sentence(m.get("loads_force_model"), m["wave_frequency_cutoff"]) + "\n",
          "## Every strategy at its default effort (frequency domain)\n"]
     L += _default_table(e)
     L.append("")
