@@ -121,6 +121,11 @@ def test_cross_key_ranges_are_refused_when_loading_all_at_once(overrides, needle
     ('control.modes=[{mode = "elastic 1", bogus = 1}]', "closed_loop_ratio"),
     ("hydrodynamics.bem_frequencies=[0.1, 2.0, 100000]", "count <= 400"),
     ("hydrodynamics.bem_frequencies=[0.1, 2.0, 1]", "2 <= count"),
+    # a fixed-length list one short names the list and the length it needs (not a missing index)
+    ("superstructure.tip_offset=[1.0]", "superstructure.tip_offset = [1.0] is not allowed: give 2 values (it has 1)"),
+    ('platform.members=[{name = "a", end_a = [0.0, 0.0], end_b = [1.0, 0.0, -5.0], diameter = 1.0}]',
+     "end_a = [0.0, 0.0] is not allowed: give 3 values (it has 2)"),
+    ("evaluation.effort_range=[1.0]", "give 2 values (it has 1)"),
 ])
 def test_unphysical_or_mistyped_values_are_refused_at_load(override, needle):
     """Issue 11 items 6–8 and the message keys: booleans are not numbers, physical inputs are

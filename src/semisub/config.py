@@ -1236,9 +1236,30 @@ def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
         allowed = ", ".join(model.model_fields) if model else ""
         return f"unknown config key {loc!r}: allowed keys here are {allowed}"
     value = e.get("input")
+    if e["type"] == "missing" and e["loc"] and isinstance(e["loc"][-1], int) and isinstance(value, (list, tuple)):
+        # a fixed-length list one short: name the list and its length, not pydantic's missing index
+        loc = _user_path(tuple(e["loc"][:-1]), data)
+        want = _tuple_length(e["loc"][:-1])
+        return (f"{loc} = {list(value)!r} is not allowed: give {want if want else 'more'} values "
+                f"(it has {len(value)})")
     if isinstance(value, dict):
         value = "{…}"
     return f"{loc} = {value!r} is not allowed: {msg[0].lower() + msg[1:]}"
+
+
+def _tuple_length(loc: tuple) -> int | None:
+    """The fixed length of the tuple field at a validation location (None: not a fixed-length tuple)."""
+    import typing
+
+    model = _model_at(loc[:-1]) if loc else None
+    field = model.model_fields.get(str(loc[-1])) if model is not None else None
+    if field is None:
+        return None
+    for ann in [field.annotation, *typing.get_args(field.annotation)]:
+        args = typing.get_args(ann)
+        if typing.get_origin(ann) is tuple and args and Ellipsis not in args:
+            return len(args)
+    return None
 
 
 def _model_at(loc: tuple) -> type[BaseModel] | None:
