@@ -25,6 +25,7 @@ LAYERS: dict[str, int] = {
     "simulate": 5, "truth": 5,
     "settings": 6, "config": 6, "pipeline": 6, "scenario": 6, "design": 6, "run": 6, "evaluate": 6,
     "strategies": 6, "export": 6, "sweep": 6, "plant": 6, "experiment": 6, "tmd": 6, "loads": 6,
+    "openfast": 6,
     "results": 7,
     "cli": 8, "__init__": 8,
 }

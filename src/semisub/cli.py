@@ -637,6 +637,37 @@ def export(
               + (", radiation memory" if truth is not None else ""))
 
 
+@app.command("import-openfast")
+@handles_errors
+def import_openfast(
+    deck: Annotated[Path, typer.Argument(help="The deck's OpenFAST main input file (.fst).", show_default=False)],
+    out_file: Annotated[Path, typer.Option("--out", help="The semisub configuration to write (.toml).")],
+    force: Annotated[bool, typer.Option("--force", help="Replace an existing file.")] = False,
+) -> None:
+    """A semisub configuration from an OpenFAST v4 deck: ElastoDyn, HydroDyn (WAMIT), SeaState and
+    MoorDyn (linearised by MoorPy); each value's source in a comment, what is not modelled on stderr."""
+    from .errors import ConfigError
+
+    if out_file.suffix != ".toml":
+        raise ConfigError(f"--out {str(out_file)!r} is not allowed: the configuration is a .toml file")
+    if out_file.exists() and not force:
+        raise ConfigError(f"--out {str(out_file)!r} exists: give --force to replace it")
+    try:
+        from .openfast import write_config
+    except ImportError as exc:
+        raise ConfigError(f"import-openfast needs openfast-io and MoorPy ({exc.name} is missing): "
+                          "pip install 'semisub[openfast]'") from None
+    imp = write_config(deck, out_file)
+    if imp.left_out:
+        err.print(f"semisub import-openfast: not imported ({len(imp.left_out)}; listed at the top of the file):",
+                  highlight=False)
+        for line in imp.left_out:
+            err.print(f"  - {line}", highlight=False, markup=False)
+    for line in imp.notes:
+        err.print(f"semisub import-openfast: {line}", highlight=False, markup=False)
+    out.print(f"wrote {out_file}")
+
+
 def _configure_process() -> None:
     """What only the command line may decide: a non-interactive Matplotlib backend, and library
     log records on stderr (semisub's from INFO, the progress of long steps such as a cold BEM

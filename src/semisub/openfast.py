@@ -1,0 +1,636 @@
+"""An OpenFAST deck as a semisub configuration (``semisub import-openfast``, issue 26).
+
+The deck's files are read by openfast-io (the field's reader of OpenFAST input files; version 4.1
+reads OpenFAST v4 files) and every scalar semisub takes from them is checked against the file's
+own line naming it: openfast-io reads by position, so a deck of another OpenFAST version would
+otherwise be read silently wrong.  What is taken, from where:
+
+* ElastoDyn: the platform's mass, centre of mass and inertias about it; the rigid DOFs switched
+  on among surge, heave and pitch (semisub's model is the fore-aft plane); the tower's base and top
+  heights and its structural damping; the tower file's distributed mass and fore-aft stiffness
+  times their adjustment factors (``superstructure.sections``); the rotor–nacelle assembly as the
+  tip body: hub, nacelle, yaw bearing and blades (integrated from the blade file as ElastoDyn
+  does, over ``BldNodes`` elements at their midpoints) at their centre of mass, with the inertia
+  about it (the rotor's about a lateral axis is half its polar inertia; the nacelle a point mass
+  in pitch, as in ElastoDyn).
+* The main file and SeaState: gravity, water density and depth (the same in both, or refused),
+  and the sea state's Hs and Tp as a JONSWAP sea.
+* HydroDyn: the WAMIT files of ``PotFile`` with ``WAMITULEN`` and the reference point, the
+  displaced volume, the added linear stiffness (into the mooring stiffness, both linear restoring
+  about O), the mean drift file on request (``MnDrift``/``NewmanApp`` 8 or 9), and the members as
+  ``platform.members`` (ends, diameter, drag and added-mass coefficients from the simple,
+  depth-based (at the member's mid-depth) or member-based tables, the joints' axial drag on the
+  ends, ``MDivSize`` as the strip length, ``PropPot``).
+* MoorDyn: the lines linearised by MoorPy about the undisplaced platform (its analytic Jacobian of
+  the lines' force, about the reference point).
+
+Everything else the deck holds (blade and drivetrain flexibility, side-to-side modes, sway, roll
+and yaw, aerodynamics and control, second-order wave loads, the additional damping and preload)
+is listed, one line each, in :attr:`Imported.left_out`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import ConfigError
+
+READER = "openfast-io 4.1 (OpenFAST v4 input files)"
+PLANAR = ("surge", "heave", "pitch")
+ED_DOFS = {"surge": "PtfmSgDOF", "sway": "PtfmSwDOF", "heave": "PtfmHvDOF", "roll": "PtfmRDOF",
+           "pitch": "PtfmPDOF", "yaw": "PtfmYDOF"}
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*(\(\d+\))?$")
+
+
+class DeckError(ConfigError):
+    """A deck semisub cannot import: one line naming the file (and line or parameter)."""
+
+
+@dataclass
+class Imported:
+    """A configuration read from a deck: ``values`` (the nested TOML tables), ``sources`` (dotted
+    key → the deck's file and parameter), and what the deck holds that semisub does not model."""
+
+    values: dict[str, Any]
+    sources: dict[str, str]
+    left_out: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+# ---------------------------------------------------------------- reading, checked by name
+
+def _named_lines(path: Path) -> dict[str, tuple[int, str]]:
+    """Each ``value NAME - description`` line of an OpenFAST input file: NAME → (line number, value)."""
+    out: dict[str, tuple[int, str]] = {}
+    for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        parts = line.split()
+        if len(parts) >= 2 and _NAME.match(parts[1]) and _key(parts[1]) not in out:
+            out[_key(parts[1])] = (k, parts[0])
+    return out
+
+
+def _key(name: str) -> str:
+    """A parameter's name with its index unbracketed (``BldFile(1)`` and ``BldFile1`` are one name:
+    OpenFAST's own decks and openfast-io's writer spell them both ways)."""
+    return name.replace("(", "").replace(")", "")
+
+
+def _same(token: str, value: Any) -> bool:
+    t = token.strip().strip('"').strip("'")
+    if isinstance(value, bool):
+        return t.lower() in (("true", "t") if value else ("false", "f"))
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        try:
+            x = float(t.replace("D", "E").replace("d", "e"))
+        except ValueError:
+            return False
+        return math.isclose(x, float(value), rel_tol=1e-9, abs_tol=1e-12)
+    return t == str(value).strip().strip('"').strip("'")
+
+
+class _File:
+    """One deck file as openfast-io read it, its values checked by name on access."""
+
+    def __init__(self, path: Path, values: dict[str, Any], kind: str) -> None:
+        self.path, self.values, self.kind = path, values, kind
+        self.lines = _named_lines(path)
+        self.tokens = {_key(t) for line in path.read_text(encoding="utf-8", errors="replace").splitlines()
+                       for t in line.split() if _NAME.match(t)}
+
+    def __call__(self, name: str, key: str | None = None) -> Any:
+        """The value of parameter ``name`` (openfast-io's ``key``), refused unless the file's line
+        naming it holds the same value."""
+        key = key or name
+        if key not in self.values:
+            raise DeckError(f"{self.path}: openfast-io has no {name!r}: not an OpenFAST v4 {self.kind} file ({READER})")
+        value = self.values[key]
+        hit = self.lines.get(_key(name))
+        if isinstance(value, np.ndarray) or (isinstance(value, (list, tuple)) and len(value) > 1):
+            if _key(name) not in self.tokens:  # a matrix or a list: its name ends its first row
+                raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST v4 {self.kind} file ({READER})")
+            return value
+        if hit is None:
+            raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST v4 {self.kind} file ({READER} "
+                            "reads by position, and the layout differs)")
+        line, token = hit
+        probe = value[0] if isinstance(value, (list, tuple)) and len(value) == 1 else value
+        if isinstance(probe, str) and not _same(token, probe):  # a path openfast-io joined to the deck's folder
+            t = token.strip().strip('"').strip("'")
+            if t and (Path(probe) == Path(t) or str(Path(probe)).endswith(str(Path(t)))):
+                return value
+        if not isinstance(probe, (list, tuple, np.ndarray)) and not _same(token, probe):
+            raise DeckError(f"{self.path}, line {line}: {name} = {token} in the file, but {READER} read {probe!r}: "
+                            f"the {self.kind} file's layout is another OpenFAST version's")
+        return value
+
+    def number(self, name: str, key: str | None = None) -> float:
+        """:meth:`__call__` of a parameter that must be a finite number (openfast-io returns what it
+        cannot parse as the text itself)."""
+        value = self(name, key)
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            x = float("nan")
+        if not math.isfinite(x):
+            raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {value!r} is not "
+                            "a finite number")
+        return x
+
+    def where(self, name: str) -> str:
+        line = self.lines.get(_key(name), (None,))[0]
+        return f"{self.path.name}: {name}" + (f" (line {line})" if line else "")
+
+
+def _is_default(value: Any) -> bool:
+    return isinstance(value, str) and value.strip().strip('"').strip("'").lower() == "default"
+
+
+def _resolve(base: Path, name: str, what: str, param: str) -> Path:
+    p = Path(name)
+    p = p if p.is_absolute() else (base.parent / p)
+    if not p.is_file():
+        raise DeckError(f"{base}: {param} = {name!r} names {p}, which does not exist ({what})")
+    return p
+
+
+def _read(reader, method: str, path: Path, kind: str, *args) -> None:
+    try:
+        getattr(reader, method)(str(path), *args)
+    except (ValueError, IndexError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        raise DeckError(f"{path}: {READER} cannot read it as an OpenFAST v4 {kind} file "
+                        f"({type(exc).__name__}: {exc})") from None
+
+
+def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
+    """The deck's files semisub reads, by openfast-io: ``{"Fst", "ElastoDyn", "ElastoDynTower",
+    "ElastoDynBlade", "SeaState", "HydroDyn", "MoorDyn"}`` as :class:`_File` (None where the deck
+    has none of that module)."""
+    from openfast_io.FAST_reader import InputReader_OpenFAST
+
+    fst = Path(fst)
+    if not fst.is_file():
+        raise DeckError(f"{fst}: no such OpenFAST main input file")
+    r = InputReader_OpenFAST()
+    r.FAST_InputFile, r.FAST_directory = fst.name, str(fst.parent)
+    try:
+        r.read_MainInput()
+    except (ValueError, IndexError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        raise DeckError(f"{fst}: {READER} cannot read it as an OpenFAST v4 main input file "
+                        f"({type(exc).__name__}: {exc})") from None
+    vt = r.fst_vt
+    out: dict[str, Any] = {"Fst": _File(fst, vt["Fst"], "main input")}
+    f = out["Fst"]
+    if f("CompElast") not in (1, 2):
+        raise DeckError(f"{fst}: CompElast = {f('CompElast')} is not allowed: semisub reads ElastoDyn (1 or 2)")
+    ed_path = _resolve(fst, f("EDFile"), "the ElastoDyn file", "EDFile")
+    _read(r, "read_ElastoDyn", ed_path, "ElastoDyn")
+    ed = out["ElastoDyn"] = _File(ed_path, vt["ElastoDyn"], "ElastoDyn")
+    tw_path = _resolve(ed_path, ed("TwrFile"), "the tower file", "TwrFile")
+    _read(r, "read_ElastoDynTower", tw_path, "ElastoDyn tower")
+    out["ElastoDynTower"] = _File(tw_path, vt["ElastoDynTower"], "ElastoDyn tower")
+    out["ElastoDynBlade"] = []
+    for k in range(1, int(ed("NumBl")) + 1):
+        bp = _resolve(ed_path, ed(f"BldFile{k}"), f"blade {k}'s file", f"BldFile{k}")
+        r2 = InputReader_OpenFAST()
+        _read(r2, "read_ElastoDynBlade", bp, "ElastoDyn blade")
+        blade = r2.fst_vt["ElastoDynBlade"]
+        out["ElastoDynBlade"].append(_File(bp, blade[0] if isinstance(blade, list) else blade, "ElastoDyn blade"))
+    out["SeaState"] = out["HydroDyn"] = out["MoorDyn"] = None
+    if f("CompSeaSt") == 1:
+        sp = _resolve(fst, f("SeaStFile"), "the SeaState file", "SeaStFile")
+        _read(r, "read_SeaState", sp, "SeaState")
+        out["SeaState"] = _File(sp, vt["SeaState"], "SeaState")
+    if f("CompHydro") == 1:
+        hp = _resolve(fst, f("HydroFile"), "the HydroDyn file", "HydroFile")
+        _read(r, "read_HydroDyn", hp, "HydroDyn")
+        out["HydroDyn"] = _File(hp, vt["HydroDyn"], "HydroDyn")
+    mooring = f("CompMooring")
+    if mooring == 3:
+        mp_ = _resolve(fst, f("MooringFile"), "the MoorDyn file", "MooringFile")
+        _read(r, "read_MoorDyn", mp_, "MoorDyn")
+        out["MoorDyn"] = _File(mp_, vt["MoorDyn"], "MoorDyn")
+    elif mooring not in (0, 3):
+        raise DeckError(f"{fst}: CompMooring = {mooring} is not read: semisub linearises MoorDyn (3) with MoorPy; "
+                        "give the mooring as MoorDyn, or platform.mooring_stiffness by hand")
+    return out
+
+
+# ---------------------------------------------------------------- the structure
+
+def _blade_mass(blade: _File, length: float, nodes: int) -> tuple[float, float, float]:
+    """(mass, ∫m r dr, ∫m r² dr) of one blade over ``nodes`` equal elements at their midpoints (r from
+    the blade root), the distributed mass density times AdjBlMs, as ElastoDyn integrates it."""
+    frac = np.asarray(blade.values["BlFract"], float)
+    dens = np.asarray(blade.values["BMassDen"], float) * blade.number("AdjBlMs")
+    if frac.size != int(blade("NBlInpSt")) or dens.size != frac.size:
+        raise DeckError(f"{blade.path}: NBlInpSt = {blade('NBlInpSt')} but the table has {frac.size} rows")
+    if np.any(np.diff(frac) <= 0) or frac[0] != 0 or frac[-1] != 1 or np.any(dens < 0):
+        raise DeckError(f"{blade.path}: the blade table's BlFract must rise from 0 to 1 and BMassDen be ≥ 0")
+    dr = length / nodes
+    rc = (np.arange(nodes) + 0.5) * dr
+    m = np.interp(rc / length, frac, dens) * dr
+    return float(m.sum()), float(m @ rc), float(m @ rc**2)
+
+
+def _rotor_nacelle(deck: dict, sources: dict) -> tuple[float, tuple[float, float], tuple[float, float, float]]:
+    """The tip body: mass, centre of mass (dx downwind, dz up) from the tower top, inertias about it."""
+    ed = deck["ElastoDyn"]
+    tip, hub_r = ed.number("TipRad"), ed.number("HubRad")
+    tilt = math.radians(ed.number("ShftTilt"))
+    over, twr2 = ed.number("OverHang"), ed.number("Twr2Shft")
+
+    def along(s: float) -> tuple[float, float]:  # a point s along the shaft from the yaw axis
+        return s * math.cos(tilt), twr2 + s * math.sin(tilt)
+
+    points = [(ed.number("NacMass"), (ed.number("NacCMxn"), ed.number("NacCMzn"))),
+              (ed.number("YawBrMass"), (0.0, 0.0)),
+              (ed.number("HubMass"), along(over + ed.number("HubCM")))]
+    polar = ed.number("HubIner")
+    for k, blade in enumerate(deck["ElastoDynBlade"], start=1):
+        mass, first, second = _blade_mass(blade, tip - hub_r, int(ed("BldNodes")))
+        mass += float(ed(f"TipMass({k})", f"TipMass({k})"))
+        r_cm = hub_r + (first + float(ed(f"TipMass({k})")) * (tip - hub_r)) / mass if mass > 0 else hub_r
+        cone = math.radians(float(ed(f"PreCone({k})")))
+        points.append((mass, along(over + r_cm * math.sin(cone))))
+        polar += (second + 2 * hub_r * first + hub_r**2 * (mass - float(ed(f"TipMass({k})")))
+                  + float(ed(f"TipMass({k})")) * tip**2) * math.cos(cone) ** 2
+    total = sum(m for m, _ in points)
+    if total <= 0:
+        raise DeckError(f"{ed.path}: the rotor, nacelle and yaw bearing have no mass (HubMass, NacMass, YawBrMass)")
+    cx = sum(m * p[0] for m, p in points) / total
+    cz = sum(m * p[1] for m, p in points) / total
+    d2 = lambda p: ((p[0] - cx) ** 2, (p[1] - cz) ** 2)  # noqa: E731
+    iyy = 0.5 * polar + sum(m * (d2(p)[0] + d2(p)[1]) for m, p in points)
+    ixx = polar + sum(m * d2(p)[1] for m, p in points)
+    izz = ed.number("NacYIner") + 0.5 * polar + sum(m * d2(p)[0] for m, p in points)
+    src = (f"{ed.path.name}: HubMass, NacMass, YawBrMass, NacCMxn/zn, OverHang, Twr2Shft, ShftTilt, HubCM, "
+           f"PreCone, TipRad, HubRad, HubIner, NacYIner, BldNodes; {deck['ElastoDynBlade'][0].path.name}: BMassDen × AdjBlMs")
+    for k in ("tip_mass", "tip_offset", "tip_inertia"):
+        sources[f"superstructure.{k}"] = src
+    return total, (cx, cz), (ixx, iyy, izz)
+
+
+def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) -> None:
+    ed, tw = deck["ElastoDyn"], deck["ElastoDynTower"]
+    base, top = ed.number("TowerBsHt"), ed.number("TowerHt")
+    if top <= base:
+        raise DeckError(f"{ed.where('TowerHt')} = {top} m is not above TowerBsHt = {base} m: the tower has no length")
+    n = int(tw("NTwInpSt"))
+    frac = np.asarray(tw.values["HtFract"], float)
+    mass = np.asarray(tw.values["TMassDen"], float) * tw.number("AdjTwMa")
+    ei = np.asarray(tw.values["TwFAStif"], float) * tw.number("AdjFASt")
+    if not (frac.size == mass.size == ei.size == n):
+        raise DeckError(f"{tw.path}: NTwInpSt = {n} but the distributed properties have {frac.size} rows")
+    if frac[0] != 0 or frac[-1] != 1 or np.any(np.diff(frac) <= 0):
+        raise DeckError(f"{tw.path}: HtFract must rise from 0 to 1 (it is {frac.tolist()})")
+    if np.any(mass <= 0) or np.any(ei <= 0) or not np.all(np.isfinite(mass * ei)):
+        raise DeckError(f"{tw.path}: TMassDen and TwFAStif must be > 0 and finite at every station")
+    length = top - base
+    s = values.setdefault("superstructure", {})
+    s.update(elements=max(10, n - 1), mount_height=base - ref_z, length=length, gravity=True,
+             damping_ratio=tw.number("TwrFADmp(1)", "TwrFADmp1") / 100.0,
+             sections=[{"z": float(f * length), "bending_stiffness": float(b), "mass_per_length": float(m)}
+                       for f, b, m in zip(frac, ei, mass)])
+    sources["superstructure.mount_height"] = f"{ed.path.name}: TowerBsHt − PtfmRefzt"
+    sources["superstructure.length"] = f"{ed.path.name}: TowerHt − TowerBsHt"
+    sources["superstructure.damping_ratio"] = f"{tw.path.name}: TwrFADmp(1) / 100"
+    sources["superstructure.sections"] = f"{tw.path.name}: HtFract × length, TwFAStif × AdjFASt, TMassDen × AdjTwMa"
+    sources["superstructure.elements"] = "semisub: one element per station interval, at least 10"
+    if tw.number("TwrFADmp(2)", "TwrFADmp2") != tw.number("TwrFADmp(1)", "TwrFADmp1"):
+        left.append(f"{tw.path.name}: TwrFADmp(2) = {tw('TwrFADmp(2)', 'TwrFADmp2')} % (semisub gives every tower "
+                    f"mode the first's {tw('TwrFADmp(1)', 'TwrFADmp1')} %)")
+    if not ed("TwFADOF1"):
+        left.append(f"{ed.path.name}: TwFADOF1 = False (semisub's tower bends fore-aft)")
+    left.append(f"{tw.path.name}: side-to-side tower modes (TwSSStif, TwSSDOF; semisub's model is fore-aft)")
+
+
+# ---------------------------------------------------------------- the mooring (MoorPy)
+
+def _mooring(deck: dict, ref: tuple[float, float, float], rho: float, g: float, depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """MoorDyn's lines linearised by MoorPy about the undisplaced platform: (6×6 stiffness about
+    the reference point, the lines' force on it at rest)."""
+    import moorpy as mp
+
+    md = deck["MoorDyn"]
+    v = md.values
+    names = list(v.get("Name", []))
+    ms = mp.System(depth=depth, rho=rho, g=g)
+    for k, name in enumerate(names):
+        d, mass = float(v["Diam"][k]), float(v["MassDen"][k])
+        ea = v["EA"][k][0] if isinstance(v["EA"][k], (list, tuple)) else v["EA"][k]
+        if v.get("NonLinearEA", [None] * len(names))[k] not in (None, "", "-"):
+            raise DeckError(f"{md.path}: line type {name!r} has a nonlinear EA table, which MoorPy's linearisation "
+                            "here does not read")
+        if not (d > 0 and mass > 0 and float(ea) > 0):
+            raise DeckError(f"{md.path}: line type {name!r} needs Diam, MassDen and EA > 0 (got {d}, {mass}, {ea})")
+        wet = (mass - rho * math.pi / 4 * d**2) * g
+        ms.setLineType(dnommm=d * 1e3, name=str(name), d_vol=d, mass=mass, w=wet, EA=float(ea))
+    ms.addBody(-1, np.array([*ref, 0.0, 0.0, 0.0]))
+    ids = [int(i) for i in v["Point_ID"]]
+    index = {}
+    for k, pid in enumerate(ids):
+        kind = str(v["Attachment"][k]).lower()
+        pos = np.array([float(v["X"][k]), float(v["Y"][k]), float(v["Z"][k])])
+        if kind == "fixed":
+            ms.addPoint(1, pos)
+        elif kind in ("vessel", "coupled"):
+            ms.addPoint(1, pos)
+            ms.bodyList[0].attachPoint(len(ms.pointList), pos - np.asarray(ref))
+        else:
+            raise DeckError(f"{md.path}: point {pid} is attached as {v['Attachment'][k]!r}: semisub's MoorPy "
+                            "linearisation reads Fixed and Vessel points only")
+        index[pid] = len(ms.pointList)
+    for k, lid in enumerate(v["Line_ID"]):
+        a, b = int(v["AttachA"][k]), int(v["AttachB"][k])
+        if a not in index or b not in index:
+            raise DeckError(f"{md.path}: line {lid} attaches to point {a if a not in index else b}, which is not defined")
+        if str(v["LineType"][k]) not in names:
+            raise DeckError(f"{md.path}: line {lid} has line type {v['LineType'][k]!r}, which is not defined")
+        ms.addLine(float(v["UnstrLen"][k]), str(v["LineType"][k]), pointA=index[a], pointB=index[b])
+    try:
+        ms.initialize()
+        ms.solveEquilibrium()
+        k6 = np.asarray(ms.getCoupledStiffnessA(lines_only=True), float)
+        force = np.asarray(ms.bodyList[0].getForces(lines_only=True), float)
+    except Exception as exc:  # noqa: BLE001 - MoorPy's catenary solver raises plain Exceptions
+        raise DeckError(f"{md.path}: MoorPy cannot solve these lines at the undisplaced platform ({exc})") from None
+    if k6.shape != (6, 6) or not np.all(np.isfinite(k6)):
+        raise DeckError(f"{md.path}: MoorPy's stiffness of these lines is not a finite 6×6 matrix")
+    return k6, force
+
+
+# ---------------------------------------------------------------- hydrodynamics and members
+
+def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, float, float]:
+    """(C_D, C_a, and the member-based axial C_D at each end) of member k by its MCoefMod."""
+    v = hd.values
+    mod = int(v["MCoefMod"][k])
+    mid = v["MemberID"][k]
+    if mod == 1:
+        return float(v["CylSimplCd"]), float(v["CylSimplCa"]), 0.0, 0.0
+    if mod == 2:
+        z = np.asarray(v["CylDpth"], float)
+        if z.size == 0:
+            raise DeckError(f"{hd.path}: member {mid} uses the depth-based coefficients (MCoefMod = 2), but there are none")
+        order = np.argsort(z)
+        pick = lambda key: float(np.interp(zmid, z[order], np.asarray(v[key], float)[order]))  # noqa: E731
+        return pick("CylDpthCd"), pick("CylDpthCa"), 0.0, 0.0
+    if mod == 3:
+        ids = list(v["MemberID_HydCCyl"])
+        if mid not in ids:
+            raise DeckError(f"{hd.path}: member {mid} uses member-based coefficients (MCoefMod = 3), but the table has no row for it")
+        j = ids.index(mid)
+        cd = 0.5 * (float(v["CylMemberCd1"][j]) + float(v["CylMemberCd2"][j]))
+        ca = 0.5 * (float(v["CylMemberCa1"][j]) + float(v["CylMemberCa2"][j]))
+        return cd, ca, float(v["CylMemberAxCd1"][j]), float(v["CylMemberAxCd2"][j])
+    raise DeckError(f"{hd.path}: member {mid} has MCoefMod = {mod}: allowed are 1 (simple), 2 (depth-based), 3 (member-based)")
+
+
+def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dict]:
+    v = hd.values
+    joints = {int(j): (float(x), float(y), float(z), int(a))
+              for j, x, y, z, a in zip(v["JointID"], v["Jointxi"], v["Jointyi"], v["Jointzi"], v["JointAxID"])}
+    axial = {int(i): float(cd) for i, cd in zip(v["AxCoefID"], v["AxCd"])}
+    props = {int(i): float(d) for i, d in zip(v["CylPropSetID"], v["CylPropD"])}
+    out = []
+    for k, mid in enumerate(v["MemberID"]):
+        if int(v.get("MSecGeom", [1] * (k + 1))[k]) != 1:
+            raise DeckError(f"{hd.path}: member {mid} is rectangular (MSecGeom = 2): semisub's members are circular")
+        ends = []
+        for side in ("1", "2"):
+            j = int(v[f"MJointID{side}"][k])
+            if j not in joints:
+                raise DeckError(f"{hd.path}: member {mid} names joint {j} (MJointID{side}), which is not in the joint table")
+            ends.append(joints[j])
+        diam = []
+        for side in ("1", "2"):
+            p = int(v[f"MPropSetID{side}"][k])
+            if p not in props:
+                raise DeckError(f"{hd.path}: member {mid} names property set {p} (MPropSetID{side}), which is not defined")
+            diam.append(props[p])
+        zmid = 0.5 * (ends[0][2] + ends[1][2])
+        cd, ca, ax1, ax2 = _member_coefficients(hd, k, zmid)
+        a_end = [axial.get(ends[0][3], 0.0) + ax1, axial.get(ends[1][3], 0.0) + ax2]
+        if ends[0][3] not in axial or ends[1][3] not in axial:
+            raise DeckError(f"{hd.path}: member {mid}'s joints name an axial coefficient set (JointAxID) that is not defined")
+        m = {"name": f"member {mid}", "end_a": [e - r for e, r in zip(ends[0][:3], ref)],
+             "end_b": [e - r for e, r in zip(ends[1][:3], ref)], "diameter": 0.5 * (diam[0] + diam[1]),
+             "drag_coefficient": cd, "end_drag_coefficients": a_end,
+             "potential_flow": bool(v["PropPot"][k]), "strip_length": float(v["MDivSize"][k])}
+        if not m["potential_flow"]:
+            m["added_mass_coefficient"] = ca
+        if diam[0] != diam[1]:
+            left.append(f"{hd.path.name}: member {mid} tapers from {diam[0]} m to {diam[1]} m (given its mean diameter)")
+        out.append(m)
+    return out
+
+
+# ---------------------------------------------------------------- the import
+
+def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
+    """The semisub configuration of the deck whose main input file is ``fst`` (module docstring),
+    its paths relative to ``out``'s folder."""
+    deck = read_deck(fst)
+    f, ed, ss, hd = deck["Fst"], deck["ElastoDyn"], deck["SeaState"], deck["HydroDyn"]
+    values: dict[str, Any] = {}
+    src: dict[str, str] = {}
+    left: list[str] = []
+    notes: list[str] = []
+    if hd is None:
+        raise DeckError(f"{f.path}: CompHydro = 0: semisub needs HydroDyn's potential-flow data (WAMIT files)")
+    if hd("PotMod") != 1:
+        raise DeckError(f"{hd.where('PotMod')}: PotMod = {hd('PotMod')} is not allowed: semisub reads WAMIT output (PotMod = 1)")
+    if hd("NBody") != 1:
+        raise DeckError(f"{hd.where('NBody')}: NBody = {hd('NBody')} is not allowed: semisub models one floating body")
+    # environment: the main file's, the same in SeaState
+    g, rho, depth = f.number("Gravity"), f.number("WtrDens"), f.number("WtrDpth")
+    if f.number("MSL2SWL") != 0.0:
+        raise DeckError(f"{f.where('MSL2SWL')} = {f('MSL2SWL')} is not allowed: WAMIT data need MSL2SWL = 0")
+    if ss is not None:
+        for name, val in (("WtrDens", rho), ("WtrDpth", depth), ("MSL2SWL", 0.0)):
+            if _is_default(ss(name)):  # SeaState's "default": the main file's
+                continue
+            if not math.isclose(ss.number(name), val, rel_tol=1e-9, abs_tol=1e-12):
+                raise DeckError(f"{ss.where(name)} = {ss(name)} differs from {f.where(name)} = {val}: which one is the sea?")
+    ref = (float(hd("PtfmRefxt")[0]), float(hd("PtfmRefyt")[0]), float(hd("PtfmRefzt")[0]))
+    if not math.isclose(ed.number("PtfmRefzt"), ref[2], abs_tol=1e-9):
+        raise DeckError(f"{ed.where('PtfmRefzt')} = {ed('PtfmRefzt')} m differs from {hd.where('PtfmRefzt')} = {ref[2]} m")
+    if float(hd("PtfmRefztRot")[0]) != 0.0:
+        raise DeckError(f"{hd.where('PtfmRefztRot')} = {hd('PtfmRefztRot')[0]}° is not allowed: semisub's hull frame is the deck's")
+    # the platform
+    dofs = [d for d in PLANAR if ed(ED_DOFS[d])]
+    if not dofs:
+        raise DeckError(f"{ed.path}: PtfmSgDOF, PtfmHvDOF and PtfmPDOF are all False: semisub models at least one "
+                        "of surge, heave and pitch")
+    for d in ("sway", "roll", "yaw"):
+        if ed(ED_DOFS[d]):
+            left.append(f"{ed.path.name}: {ED_DOFS[d]} = True ({d}: semisub's model is the fore-aft plane)")
+    for name in ("PtfmXYIner", "PtfmYZIner", "PtfmXZIner"):
+        if float(ed(name)) != 0.0:
+            left.append(f"{ed.path.name}: {name} = {ed(name)} kg·m² (the products of inertia)")
+    values["platform"] = {
+        "includes_superstructure": False, "mass": ed.number("PtfmMass"),
+        "center_of_mass": [ed.number("PtfmCMxt") - ref[0], ed.number("PtfmCMyt") - ref[1], ed.number("PtfmCMzt") - ref[2]],
+        "roll_inertia": ed.number("PtfmRIner"), "pitch_inertia": ed.number("PtfmPIner"),
+        "yaw_inertia": ed.number("PtfmYIner"), "reference_point": list(ref), "dofs": dofs,
+        "displaced_volume": float(hd("PtfmVol0")[0])}
+    src.update({"platform.mass": ed.where("PtfmMass"), "platform.center_of_mass": f"{ed.path.name}: PtfmCMxt/yt/zt − PtfmRef",
+                "platform.roll_inertia": ed.where("PtfmRIner"), "platform.pitch_inertia": ed.where("PtfmPIner"),
+                "platform.yaw_inertia": ed.where("PtfmYIner"), "platform.reference_point": f"{hd.path.name}: PtfmRefxt/yt/zt",
+                "platform.dofs": f"{ed.path.name}: PtfmSgDOF, PtfmHvDOF, PtfmPDOF",
+                "platform.displaced_volume": hd.where("PtfmVol0"),
+                "platform.includes_superstructure": "ElastoDyn: PtfmMass is the platform's alone"})
+    # the mooring and the added stiffness, both linear restoring about O
+    k6 = np.asarray(hd("AddCLin"), float).reshape(6, 6)
+    if deck["MoorDyn"] is not None:
+        km, force = _mooring(deck, ref, rho, g, depth)
+        k6 = k6 + km
+        notes.append(f"{deck['MoorDyn'].path.name}: MoorPy's lines at rest pull {force[2]:.4g} N vertically "
+                     f"(buoyancy {rho * g * float(hd('PtfmVol0')[0]):.4g} N, weights are ElastoDyn's)")
+        src["platform.mooring_stiffness"] = (f"{deck['MoorDyn'].path.name}: the lines linearised by MoorPy about the undisplaced "
+                                             f"platform + {hd.path.name}: AddCLin")
+    elif np.any(k6):
+        src["platform.mooring_stiffness"] = hd.where("AddCLin")
+    if np.any(k6):
+        values["platform"]["mooring_stiffness"] = [[float(x) for x in row] for row in k6]
+    for name, what in (("AddF0", "the additional preload"), ("AddBLin", "the additional linear damping"),
+                       ("AddBQuad", "the additional quadratic drag")):
+        if np.any(np.asarray(hd(name), float)):
+            left.append(f"{hd.path.name}: {name} ({what}; semisub has no such key: give the drag as members)")
+    members = _members(hd, ref, left) if int(hd("NMembers")) else []
+    if members:
+        values["platform"]["members"] = members
+        src["platform.members"] = f"{hd.path.name}: members, joints (JointAxID → AxCd), CylPropD, coefficients, MDivSize, PropPot"
+    for name, what in (("NMGDepths", "marine growth"), ("NFillGroups", "filled members")):
+        if int(hd(name)):
+            left.append(f"{hd.path.name}: {name} = {hd(name)} ({what})")
+    # the potential-flow data
+    hd("PotFile")  # checked against its line; OpenFAST takes the line's path relative to the HydroDyn file
+    pot = Path(hd.lines[_key("PotFile")][1].strip().strip('"').strip("'"))
+    pot = pot if pot.is_absolute() else hd.path.parent / pot
+    for ext in (".1", ".3", ".hst"):
+        if not Path(str(pot) + ext).is_file():
+            raise DeckError(f"{hd.where('PotFile')} = {hd('PotFile')[0]!r}: {pot}{ext} does not exist (the WAMIT files)")
+    rel = os.path.relpath(pot.resolve(), Path(out).resolve().parent)
+    values["hydrodynamics"] = {"source": "wamit", "file": rel, "wamit_length": float(hd("WAMITULEN")[0]),
+                               "water_density": rho, "water_depth": depth, "gravity": g}
+    src.update({"hydrodynamics.file": hd.where("PotFile"), "hydrodynamics.wamit_length": hd.where("WAMITULEN"),
+                "hydrodynamics.water_density": f.where("WtrDens"), "hydrodynamics.water_depth": f.where("WtrDpth"),
+                "hydrodynamics.gravity": f.where("Gravity"), "hydrodynamics.source": f"{hd.path.name}: PotMod = 1"})
+    drift = {8: "momentum", 9: "pressure"}
+    for name in ("MnDrift", "NewmanApp"):
+        n = int(hd(name))
+        if n in drift:
+            values["hydrodynamics"]["wamit_drift"] = drift[n]
+            src["hydrodynamics.wamit_drift"] = hd.where(name)
+        elif n:
+            left.append(f"{hd.path.name}: {name} = {n} (WAMIT's .{n} second-order file; semisub reads .8 and .9)")
+    for name in ("DiffQTF", "SumQTF"):
+        if int(hd(name)):
+            left.append(f"{hd.path.name}: {name} = {hd(name)} (full second-order QTF)")
+    # the sea
+    if ss is not None:
+        hs, tp = ss.number("WaveHs"), ss.number("WaveTp")
+        if hs > 0 and tp > 0:
+            values["sea"] = {"spectrum": "jonswap", "convention": "standard", "significant_wave_height": hs, "peak_period": tp}
+            src["sea.significant_wave_height"], src["sea.peak_period"] = ss.where("WaveHs"), ss.where("WaveTp")
+            shape = str(ss("WavePkShp")).strip('"').upper()
+            if shape != "DEFAULT":
+                values["sea"]["peak_enhancement"] = float(shape)
+                src["sea.peak_enhancement"] = ss.where("WavePkShp")
+            if int(ss("WaveMod")) != 2:
+                left.append(f"{ss.path.name}: WaveMod = {ss('WaveMod')} (semisub's sea here is a JONSWAP of the deck's Hs and Tp)")
+        if int(ss("CurrMod")):
+            left.append(f"{ss.path.name}: CurrMod = {ss('CurrMod')} (the current: give [current])")
+    # the superstructure
+    _tower(deck, ref[2], values, src, left)
+    mass, (cx, cz), inertia = _rotor_nacelle(deck, src)
+    values["superstructure"].update(tip_mass=mass, tip_offset=[cx, cz], tip_inertia=list(inertia))
+    for name, what in (("FlapDOF1", "blade flap modes"), ("EdgeDOF", "blade edge modes"),
+                       ("DrTrDOF", "drivetrain torsion"), ("GenDOF", "the generator's rotation"),
+                       ("YawDOF", "nacelle yaw"), ("TeetDOF", "teeter")):
+        if ed(name):
+            left.append(f"{ed.path.name}: {name} = True ({what}; semisub's rotor and nacelle are one rigid tip body)")
+    if f("CompAero"):
+        left.append(f"{f.path.name}: CompAero = {f('CompAero')} (aerodynamics: give [wind] with rotor_diameter = "
+                    f"{2 * float(ed('TipRad')):g} m and a thrust coefficient for the rotor's thrust and damping)")
+    if f("CompServo"):
+        left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller)")
+    if int(f("CompElast")) == 2:
+        left.append(f"{f.path.name}: CompElast = 2 (BeamDyn blades; their mass is taken from ElastoDyn's blade files)")
+    return Imported(values, src, left, notes)
+
+
+# ---------------------------------------------------------------- the TOML file
+
+def _toml(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        x = float(v)
+        return repr(x) if math.isfinite(x) else "nan"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + " }"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    raise TypeError(f"no TOML for {type(v).__name__}")
+
+
+def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
+    """The configuration file: every imported number with its source (deck file and parameter) in a
+    comment, what the deck holds that semisub does not model listed at the top."""
+    lines = [f"# semisub configuration imported from the OpenFAST deck {Path(fst).name} (semisub import-openfast;",
+             f"# read by {READER}). Each value's comment names the deck file and parameter it comes from.",
+             "# Not imported (semisub does not model it):"] + [f"#   - {x}" for x in imp.left_out] + [""]
+    for table, body in imp.values.items():
+        arrays = {k: v for k, v in body.items() if k == "members"}
+        lines.append(f"[{table}]")
+        for key, val in body.items():
+            if key in arrays:
+                continue
+            where = imp.sources.get(f"{table}.{key}")
+            if key in ("sections", "mooring_stiffness") and isinstance(val, list):
+                lines.append(f"{key} = [" + (f"  # {where}" if where else ""))
+                lines += [f"    {_toml(x)}," for x in val]
+                lines.append("]")
+                continue
+            lines.append(f"{key} = {_toml(val)}" + (f"  # {where}" if where else ""))
+        for key, rows in arrays.items():
+            where = imp.sources.get(f"{table}.{key}")
+            lines.append("")
+            if where:
+                lines.append(f"# {table}.{key}: {where}")
+            for row in rows:
+                lines.append(f"[[{table}.{key}]]")
+                lines += [f"{k} = {_toml(x)}" for k, x in row.items()]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
+    """Import ``fst`` and write the configuration to ``out`` atomically, after checking that semisub
+    loads it (a refused configuration is never written)."""
+    import tomllib
+
+    from .config import _resolve_paths, config_from_dict
+    from .fileio import write_text_atomic
+
+    imp = import_openfast(fst, out)
+    text = render_toml(imp, fst)
+    try:  # its paths relative to its own folder, as load_config reads them
+        config_from_dict(_resolve_paths(tomllib.loads(text), Path(out).resolve().parent))
+    except ConfigError as exc:
+        raise DeckError(f"the configuration imported from {fst} is refused: {exc}") from None
+    write_text_atomic(out, text)
+    return imp

@@ -1,0 +1,252 @@
+"""`semisub import-openfast` (issue 26): an OpenFAST deck of the OC4 DeepCwind + NREL 5-MW written
+by openfast-io's own writer (``tests/data/oc4_openfast``, made by its ``make_deck.py`` from the
+public data of ``examples/floating_wind.toml``; WAMIT files by Capytaine) imports to a
+configuration with the hand-written example's frequencies, round-trips through openfast-io, and
+damaged decks are refused in one line naming the file and parameter."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("openfast_io")
+pytest.importorskip("moorpy")
+
+from semisub.config import _resolve_paths, config_from_dict, load_config  # noqa: E402
+from semisub.errors import ConfigError  # noqa: E402
+from semisub.openfast import DeckError, import_openfast, write_config  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+DECK = ROOT / "tests" / "data" / "oc4_openfast"
+FST = "oc4semi.fst"
+EXAMPLE = ROOT / "examples" / "floating_wind.toml"
+
+
+@pytest.fixture
+def deck(tmp_path) -> Path:
+    """A copy of the deck to damage."""
+    dest = tmp_path / "deck"
+    shutil.copytree(DECK, dest, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    return dest
+
+
+@pytest.fixture(scope="module")
+def imported(tmp_path_factory):
+    out = tmp_path_factory.mktemp("imported") / "oc4.toml"
+    imp = write_config(DECK / FST, out)
+    return imp, out
+
+
+def _edit(path: Path, name: str, value: str) -> None:
+    """Replace the value on the line naming ``name``."""
+    lines = path.read_text().splitlines()
+    for k, line in enumerate(lines):
+        parts = line.split()
+        if len(parts) > 1 and parts[1] == name:
+            lines[k] = line.replace(parts[0], value, 1)
+            break
+    else:
+        raise AssertionError(f"{name} not in {path}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _example_on_the_decks_wamit_files():
+    """examples/floating_wind.toml with the deck's WAMIT files in place of its BEM solve."""
+    data = tomllib.loads(EXAMPLE.read_text())
+    h = data["hydrodynamics"]
+    for key in ("bem_panel_size", "bem_frequencies"):
+        h.pop(key, None)
+    h.update(source="wamit", file=str(DECK / "HydroData" / "oc4semi"), wamit_length=1.0)
+    return config_from_dict(_resolve_paths(data, EXAMPLE.parent))
+
+
+def _frequencies(cfg) -> dict[str, float]:
+    from semisub.plant import Plant
+    from semisub.strategies import resonant_frequency
+
+    plant = Plant(cfg)
+    out = {}
+    for label, guess in (("heave", 0.36), ("surge", 0.055), ("pitch", 0.25), ("elastic 1", 2.7)):
+        m, _ = resonant_frequency(lambda w: plant.model(omega=w), guess, 0.05, 3.0, label=label)
+        out[label] = abs(m.basis.find(label).eigenvalue) / (2 * np.pi)
+    return out
+
+
+def test_the_imported_deck_has_the_hand_written_examples_frequencies(imported):
+    """The issue's check: the rigid-body and first tower frequencies of the imported configuration
+    and of the hand-written example (on the same WAMIT files) within 1 %: the platform, tower, tip
+    body and mooring are the example's, read from ElastoDyn, the tower and blade files and
+    MoorDyn (through MoorPy)."""
+    _, out = imported
+    got = _frequencies(load_config(out))
+    ref = _frequencies(_example_on_the_decks_wamit_files())
+    for label in ref:
+        assert got[label] == pytest.approx(ref[label], rel=0.01), label
+
+
+def test_every_imported_number_names_its_source_and_is_the_decks(imported):
+    """The values against the deck's own numbers (independent: the public data the deck was written
+    from): platform mass and inertias, the tower's stations (EI and m of the 6.5 → 3.87 m tube), the
+    blade mass ElastoDyn integrates (17,537 kg at AdjBlMs 1.04536 over 17 nodes; TP-500-38060's
+    17,740 kg is AdjBlMs 1.057344's), MoorPy's surge stiffness (70.1 kN/m, examples/oc4_mooring.py),
+    the members (16, the heave plates' axial C_D 9.6 on their bottom ends); each has a comment."""
+    imp, out = imported
+    text = out.read_text()
+    p, s = imp.values["platform"], imp.values["superstructure"]
+    assert p["mass"] == 1.3473e7 and p["pitch_inertia"] == 6.827e9 and p["center_of_mass"] == [0.0, 0.0, -13.46]
+    assert p["dofs"] == ["surge", "heave", "pitch"] and p["includes_superstructure"] is False
+    assert np.isclose(p["mooring_stiffness"][0][0], 70133.7, rtol=2e-3)
+    assert s["mount_height"] == 10.0 and np.isclose(s["length"], 77.6) and s["damping_ratio"] == 0.01
+    d, t = 6.5, 0.027
+    assert np.isclose(s["sections"][0]["bending_stiffness"], 2.1e11 * np.pi / 64 * (d**4 - (d - 2 * t) ** 4), rtol=1e-9)
+    assert np.isclose(s["sections"][0]["mass_per_length"], 8500 * np.pi / 4 * (d**2 - (d - 2 * t) ** 2), rtol=1e-9)
+    blades = s["tip_mass"] - 56780.0 - 240000.0
+    assert blades / 3 == pytest.approx(17537.0, rel=1e-3)
+    members = p["members"]
+    ex = tomllib.loads(EXAMPLE.read_text())["platform"]["members"]
+    assert len(members) == len(ex) == 16
+    for m, e in zip(members, ex):
+        assert m["end_a"] == pytest.approx(e["end_a"]) and m["end_b"] == pytest.approx(e["end_b"])
+        assert m["drag_coefficient"] == e["drag_coefficient"] and m["diameter"] == e["diameter"]
+        assert m["end_drag_coefficients"] == list(e.get("end_drag_coefficients", [0.0, 0.0]))
+        assert m["potential_flow"] == e.get("potential_flow", False)
+    for key in ("mass = 13473000.0  # oc4semi_ElastoDyn.dat: PtfmMass (line", "# oc4semi_HydroDyn.dat: PotFile",
+                "# oc4semi_MoorDyn.dat: the lines linearised by MoorPy", "# oc4semi_ElastoDyn_tower.dat: TwrFADmp(1) / 100"):
+        assert key in text, key
+    assert any("CompAero = 2" in x and "rotor_diameter = 126 m" in x for x in imp.left_out)
+    assert any("PtfmYDOF = True" in x for x in imp.left_out)
+    assert all(f"#   - {x}" in text for x in imp.left_out)
+
+
+def test_the_deck_round_trips_through_openfast_io(deck, imported, tmp_path):
+    """Read by openfast-io, written back by its writer, imported again: every value semisub uses is
+    the same (the reader, the writer and the import agree)."""
+    from openfast_io.FAST_reader import InputReader_OpenFAST
+    from openfast_io.FAST_writer import InputWriter_OpenFAST
+
+    r = InputReader_OpenFAST()
+    r.FAST_InputFile, r.FAST_directory = FST, str(deck)
+    r.read_MainInput()
+    r.read_ElastoDyn(str(deck / r.fst_vt["Fst"]["EDFile"]))
+    r.read_ElastoDynTower(str(deck / r.fst_vt["ElastoDyn"]["TwrFile"]))
+    r.read_ElastoDynBlade(str(deck / r.fst_vt["ElastoDyn"]["BldFile1"]))
+    r.read_SeaState(str(deck / r.fst_vt["Fst"]["SeaStFile"]))
+    r.read_HydroDyn(str(deck / r.fst_vt["Fst"]["HydroFile"]))
+    r.read_MoorDyn(str(deck / r.fst_vt["Fst"]["MooringFile"]))
+    vt = r.fst_vt
+    vt["ElastoDynBlade"] = vt["ElastoDynBlade"][0] if isinstance(vt["ElastoDynBlade"], list) else vt["ElastoDynBlade"]
+    vt["HydroDyn"]["PotFile"] = ["HydroData/oc4semi"]
+    w = InputWriter_OpenFAST()
+    again = tmp_path / "again"
+    again.mkdir()
+    shutil.copytree(deck / "HydroData", again / "HydroData")
+    w.fst_vt, w.FAST_runDirectory, w.FAST_namingOut = vt, str(again), "rt"
+    for k in (1, 2, 3):
+        vt["ElastoDyn"][f"BldFile{k}"] = "rt_ElastoDyn_blade.dat"
+    for step in (w.write_ElastoDynBlade, w.write_ElastoDynTower, w.write_ElastoDyn, w.write_SeaState,
+                 w.write_HydroDyn, w.write_MoorDyn, w.write_MainInput):
+        step()
+    first, _ = imported
+    second = import_openfast(again / "rt.fst", tmp_path / "rt.toml")
+    a, b = dict(first.values), dict(second.values)
+    a["hydrodynamics"] = {k: v for k, v in a["hydrodynamics"].items() if k != "file"}
+    b["hydrodynamics"] = {k: v for k, v in b["hydrodynamics"].items() if k != "file"}
+    assert a == b
+
+
+def _refused(fst: Path, tmp_path: Path, *needles: str) -> str:
+    with pytest.raises(ConfigError) as err:
+        write_config(fst, tmp_path / "out.toml")
+    msg = str(err.value)
+    assert "\n" not in msg and all(n in msg for n in needles), msg
+    assert not (tmp_path / "out.toml").exists()  # nothing written
+    return msg
+
+
+def test_a_missing_referenced_file_is_refused_naming_the_parameter(deck, tmp_path):
+    (deck / "oc4semi_ElastoDyn_tower.dat").unlink()
+    _refused(deck / FST, tmp_path, "TwrFile", "oc4semi_ElastoDyn_tower.dat", "does not exist")
+    (deck / "HydroData" / "oc4semi.3").unlink()
+    shutil.copy(DECK / "oc4semi_ElastoDyn_tower.dat", deck)
+    _refused(deck / FST, tmp_path, "PotFile", "oc4semi.3", "does not exist")
+    _refused(deck / "nothing.fst", tmp_path, "nothing.fst")
+
+
+def test_unsupported_options_are_refused_naming_the_parameter(deck, tmp_path):
+    hd = deck / "oc4semi_HydroDyn.dat"
+    _edit(hd, "PotMod", "2")
+    _refused(deck / FST, tmp_path, "PotMod = 2", "PotMod = 1")
+    _edit(hd, "PotMod", "1")
+    _edit(deck / FST, "CompMooring", "1")
+    _refused(deck / FST, tmp_path, "CompMooring = 1", "MoorDyn")
+    _edit(deck / FST, "CompMooring", "3")
+    _edit(deck / "oc4semi_SeaState.dat", "WtrDens", "1000.0")
+    _refused(deck / FST, tmp_path, "WtrDens", "differs")
+
+
+def test_a_deck_of_another_layout_is_refused_not_misread(deck, tmp_path):
+    """openfast-io reads by position: a line inserted in ElastoDyn (another OpenFAST version's
+    layout) would shift every value after it; the name check refuses it at the first value that
+    is not on its own line."""
+    ed = deck / "oc4semi_ElastoDyn.dat"
+    lines = ed.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if " NumBl " in f" {ln} ")
+    lines.insert(k, "0.0                    PitchDOF    - a parameter of another version")
+    ed.write_text("\n".join(lines) + "\n")
+    msg = _refused(deck / FST, tmp_path, "oc4semi_ElastoDyn.dat")
+    assert "another OpenFAST version" in msg or "cannot read it" in msg
+
+
+def test_damaged_and_implausible_values_are_refused(deck, tmp_path):
+    ed = deck / "oc4semi_ElastoDyn.dat"
+    _edit(ed, "PtfmMass", "heavy")
+    _refused(deck / FST, tmp_path, "oc4semi_ElastoDyn.dat")
+    _edit(ed, "PtfmMass", "-5.0")  # implausible: the configuration's own check names the key
+    _refused(deck / FST, tmp_path, "platform.mass")
+    shutil.copy(DECK / "oc4semi_ElastoDyn.dat", ed)
+    _edit(ed, "TowerHt", "5.0")
+    _refused(deck / FST, tmp_path, "TowerHt", "TowerBsHt")
+    shutil.copy(DECK / "oc4semi_ElastoDyn.dat", ed)
+    for name in ("PtfmSgDOF", "PtfmHvDOF", "PtfmPDOF"):
+        _edit(ed, name, "False")
+    _refused(deck / FST, tmp_path, "PtfmSgDOF", "all False")
+    md = deck / "oc4semi_MoorDyn.dat"
+    text = md.read_text().replace("1          chain         1           2  ", "1          chain         1           9  ")
+    md.write_text(text)
+    shutil.copy(DECK / "oc4semi_ElastoDyn.dat", ed)
+    _refused(deck / FST, tmp_path, "oc4semi_MoorDyn.dat", "point 9")
+
+
+def test_a_dof_switched_off_in_elastodyn_is_left_out(deck, tmp_path):
+    _edit(deck / "oc4semi_ElastoDyn.dat", "PtfmHvDOF", "False")
+    imp = write_config(deck / FST, tmp_path / "out.toml")
+    assert imp.values["platform"]["dofs"] == ["surge", "pitch"]
+    assert load_config(tmp_path / "out.toml").platform.dofs == ("surge", "pitch")
+
+
+def test_the_command_writes_the_file_and_refuses_in_one_line(tmp_path):
+    def cli(*args):
+        return subprocess.run([sys.executable, "-m", "semisub.cli", "import-openfast", *args],
+                              capture_output=True, text=True, cwd=tmp_path)
+
+    ok = cli(str(DECK / FST), "--out", "oc4.toml")
+    assert ok.returncode == 0, ok.stderr
+    assert ok.stdout.strip() == "wrote oc4.toml" and "not imported" in ok.stderr
+    assert load_config(tmp_path / "oc4.toml").hydrodynamics.source == "wamit"
+    again = cli(str(DECK / FST), "--out", "oc4.toml")
+    assert again.returncode == 2 and "--force" in again.stderr and "Traceback" not in again.stderr
+    bad = cli(str(tmp_path / "missing.fst"), "--out", "x.toml")
+    assert bad.returncode == 2 and "missing.fst" in bad.stderr and "Traceback" not in bad.stderr
+    assert not (tmp_path / "x.toml").exists()
+    wrong = cli(str(DECK / FST), "--out", "oc4.json")
+    assert wrong.returncode == 2 and ".toml" in wrong.stderr
+
+
+def test_deck_errors_are_config_errors():
+    assert issubclass(DeckError, ConfigError)
