@@ -122,6 +122,17 @@ def test_every_imported_number_names_its_source_and_is_the_decks(imported):
     assert any("CompAero = 2" in x and "rotor_diameter = 126 m" in x for x in imp.left_out)
     assert any("PtfmYDOF = True" in x for x in imp.left_out)
     assert all(f"#   - {x}" in text for x in imp.left_out)
+    # a starting design on the modes the model has (surge has the mooring's restoring), said to be semisub's
+    modes = imp.values["control"]["modes"]
+    assert [m["mode"] for m in modes] == ["surge", "heave", "pitch", "elastic 1"]
+    assert "semisub's starting design, not the deck's" in text
+    # each shift is 5 % of the mode's natural frequency in the design model (semisub modes), its observer 3 × that
+    from semisub.pipeline import segment_model
+
+    model = segment_model(load_config(out))
+    for m, t in zip(modes, imp.values["observer"]["targets"]):
+        w = abs(model.basis.find(m["mode"]).eigenvalue)
+        assert m["real_part_shift"] == pytest.approx(-0.05 * w, rel=1e-9) and t["shift"][0] == pytest.approx(3 * m["real_part_shift"])
 
 
 def test_the_deck_round_trips_through_openfast_io(deck, imported, tmp_path):
@@ -228,6 +239,16 @@ def test_a_dof_switched_off_in_elastodyn_is_left_out(deck, tmp_path):
     imp = write_config(deck / FST, tmp_path / "out.toml")
     assert imp.values["platform"]["dofs"] == ["surge", "pitch"]
     assert load_config(tmp_path / "out.toml").platform.dofs == ("surge", "pitch")
+    assert [m["mode"] for m in imp.values["control"]["modes"]] == ["surge", "pitch", "elastic 1"]
+
+
+def test_an_unmoored_deck_controls_no_drift_mode(deck, tmp_path):
+    """Without MoorDyn (CompMooring = 0) and without added stiffness the platform has no surge
+    restoring: no mooring stiffness is written, and the starting design leaves the surge drift alone."""
+    _edit(deck / FST, "CompMooring", "0")
+    imp = write_config(deck / FST, tmp_path / "out.toml")
+    assert "mooring_stiffness" not in imp.values["platform"]
+    assert [m["mode"] for m in imp.values["control"]["modes"]] == ["heave", "pitch", "elastic 1"]
 
 
 def test_the_command_writes_the_file_and_refuses_in_one_line(tmp_path):

@@ -565,7 +565,44 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller)")
     if int(f("CompElast")) == 2:
         left.append(f"{f.path.name}: CompElast = 2 (BeamDyn blades; their mass is taken from ElastoDyn's blade files)")
+    moored = "mooring_stiffness" in values["platform"]
+    controlled = [d for d in dofs if d != "surge" or moored] + ["elastic 1"]
+    values["control"], values["observer"] = _starting_design(values, controlled, Path(out).resolve().parent)
+    src["control.modes"] = (f"semisub's starting design, not the deck's: each mode's real part shifted by "
+                            f"{STARTING_DAMPING:g} × its natural frequency (about +{STARTING_DAMPING:.0%} of critical) on "
+                            "each rigid mode with restoring and the first tower mode, at the design segment (see semisub modes)")
+    src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
     return Imported(values, src, left, notes)
+
+
+STARTING_DAMPING = 0.05
+"""The imported configuration's starting design shifts each controlled mode's real part by this
+times its natural frequency (for a lightly damped mode, that much more critical damping)."""
+OBSERVER_FACTOR = 3.0
+"""Its observer targets: each controlled mode's shift this many times the control's."""
+
+
+def _starting_design(values: dict, controlled: list[str], folder: Path) -> tuple[dict, dict]:
+    """``[control]`` and ``[observer]`` of a starting design on the imported model: the modes'
+    natural frequencies from its design segment's model (``semisub modes``)."""
+    from .config import _resolve_paths, config_from_dict
+    from .errors import ModalError, SemisubError
+    from .pipeline import segment_model
+
+    try:
+        model = segment_model(config_from_dict(_resolve_paths(values, folder)))
+    except SemisubError as exc:
+        raise DeckError(f"the configuration imported from the deck is refused: {str(exc).splitlines()[0]}") from None
+    modes, targets = [], []
+    for label in controlled:
+        try:
+            w = abs(model.basis.find(label).eigenvalue)
+        except ModalError:
+            continue  # a mode this model does not have
+        shift = -STARTING_DAMPING * float(w)
+        modes.append({"mode": label, "real_part_shift": shift})
+        targets.append({"mode": label, "shift": [OBSERVER_FACTOR * shift, 0.0]})
+    return {"modes": modes}, {"method": "place", "targets": targets}
 
 
 # ---------------------------------------------------------------- the TOML file
@@ -594,7 +631,7 @@ def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
              f"# read by {READER}). Each value's comment names the deck file and parameter it comes from.",
              "# Not imported (semisub does not model it):"] + [f"#   - {x}" for x in imp.left_out] + [""]
     for table, body in imp.values.items():
-        arrays = {k: v for k, v in body.items() if k == "members"}
+        arrays = {k: v for k, v in body.items() if k in ("members", "modes", "targets")}
         lines.append(f"[{table}]")
         for key, val in body.items():
             if key in arrays:
