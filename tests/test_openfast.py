@@ -271,3 +271,55 @@ def test_the_command_writes_the_file_and_refuses_in_one_line(tmp_path):
 
 def test_deck_errors_are_config_errors():
     assert issubclass(DeckError, ConfigError)
+
+
+def _skew_damping(deck: Path, factor: float = 1.1) -> None:
+    """Scale WAMIT's surge–pitch damping B(5,1) (only that one of the pair) at every period."""
+    one = deck / "HydroData" / "oc4semi.1"
+    rows = []
+    for line in one.read_text().splitlines():
+        p = line.split()
+        if len(p) == 5 and p[1] == "5" and p[2] == "1":
+            p[4] = f"{float(p[4]) * factor:.6e}"
+            line = "\t".join(p)
+        rows.append(line)
+    one.write_text("\n".join(rows) + "\n")
+
+
+def test_asymmetric_wamit_data_are_refused_or_their_symmetric_part_taken_when_asked(deck, tmp_path):
+    """A file whose damping breaks reciprocity beyond 1 % is refused with the remedy named; with
+    hydrodynamics.symmetric_part = true the tables are exactly the symmetric parts of what the file
+    says (computed here from the raw read), and the importer asks for them itself, saying so."""
+    from semisub.hydro.wamit import read_wamit
+    from semisub.pipeline import build_hydrodynamics, segment_model
+
+    _skew_damping(deck)
+    stem = deck / "HydroData" / "oc4semi"
+    raw = read_wamit(stem, length=1.0, rho=1025.0, g=9.80665)
+    value, _, what = raw.asymmetry()
+    assert what == "damping" and value > 0.01
+    data = tomllib.loads(EXAMPLE.read_text())
+    for key in ("bem_panel_size", "bem_frequencies"):
+        data["hydrodynamics"].pop(key)
+    data["hydrodynamics"].update(source="wamit", file=str(stem))
+    with pytest.raises(Exception, match="symmetric_part = true"):
+        segment_model(config_from_dict(data))
+    data["hydrodynamics"]["symmetric_part"] = True
+    cfg = config_from_dict(data)
+    h = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
+    assert np.allclose(h.damping_table, 0.5 * (raw.damping_table + np.swapaxes(raw.damping_table, 1, 2)), rtol=1e-12)
+    assert h.asymmetry()[0] < 1e-12
+    imp = write_config(deck / FST, tmp_path / "out.toml")
+    assert imp.values["hydrodynamics"]["symmetric_part"] is True
+    assert any("asymmetric" in n for n in imp.notes) and "symmetric_part = true  # the deck's WAMIT damping" in \
+        (tmp_path / "out.toml").read_text()
+
+
+def test_symmetric_wamit_data_are_taken_as_they_are(imported):
+    imp, _ = imported
+    assert "symmetric_part" not in imp.values["hydrodynamics"]
+
+
+def test_symmetric_part_is_refused_where_no_file_is_read():
+    with pytest.raises(ConfigError, match="symmetric_part"):
+        load_config(EXAMPLE, ["hydrodynamics.symmetric_part=true"])

@@ -109,6 +109,10 @@ class HydrodynamicsConfig(_Section):
     wamit_drift: Literal["none", "momentum", "pressure"] = "none"
     """WAMIT's mean drift force to read beside the .1/.3/.hst: the .8 (momentum) or .9 (pressure)
     file; its coefficients are WAMIT's for its own body's motion (source = 'wamit')."""
+    symmetric_part: bool = False
+    """True: take the symmetric parts of the file's added mass and damping (reciprocity makes them
+    symmetric; a panel method only to its discretisation), saying the largest asymmetry on stderr;
+    false: a matrix more than 1 % asymmetric is refused (source = 'file' or 'wamit')."""
     hydrostatics_include_weight: bool = False
     """True: the file's hydrostatic stiffness already holds the platform's weight terms (−m g z_G, as
     WAMIT's .hst and Capytaine's with the body's mass do); false: buoyancy only, semisub adds the weight."""
@@ -149,6 +153,7 @@ IGNORED_BY_SOURCE = {
     "wamit_length": ("wamit",),
     "wamit_drift": ("wamit",),
     "hydrostatics_include_weight": ("file", "wamit"),
+    "symmetric_part": ("file", "wamit"),
 }
 """Keys of [hydrodynamics] that only some sources read: set with another source, they are refused
 (a key silently ignored is a number the user believes is in the model)."""

@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ConfigError
+from .errors import ConfigError, SemisubError
 
 READER = "openfast-io 4.1 (OpenFAST v4 input files)"
 PLANAR = ("surge", "heave", "pitch")
@@ -524,6 +524,19 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     src.update({"hydrodynamics.file": hd.where("PotFile"), "hydrodynamics.wamit_length": hd.where("WAMITULEN"),
                 "hydrodynamics.water_density": f.where("WtrDens"), "hydrodynamics.water_depth": f.where("WtrDpth"),
                 "hydrodynamics.gravity": f.where("Gravity"), "hydrodynamics.source": f"{hd.path.name}: PotMod = 1"})
+    from .dynamics.eom import SYMMETRY_TOLERANCE
+    from .hydro.wamit import read_wamit
+
+    try:
+        value, w_asym, what = read_wamit(pot, length=float(hd("WAMITULEN")[0]), rho=rho, g=g).asymmetry()
+    except SemisubError as exc:
+        raise DeckError(f"{hd.where('PotFile')}: {str(exc).splitlines()[0]}") from None
+    if value > SYMMETRY_TOLERANCE:
+        values["hydrodynamics"]["symmetric_part"] = True
+        src["hydrodynamics.symmetric_part"] = (f"the deck's WAMIT {what} is {100 * value:.2g} % asymmetric (at "
+                                               f"{w_asym:.3g} rad/s): semisub takes the symmetric parts")
+        notes.append(f"{pot.name}: the WAMIT {what} is {100 * value:.2g} % asymmetric at {w_asym:.3g} rad/s; the "
+                     "configuration takes the symmetric parts (hydrodynamics.symmetric_part = true)")
     drift = {8: "momentum", 9: "pressure"}
     for name in ("MnDrift", "NewmanApp"):
         n = int(hd(name))
@@ -586,7 +599,7 @@ def _starting_design(values: dict, controlled: list[str], folder: Path) -> tuple
     """``[control]`` and ``[observer]`` of a starting design on the imported model: the modes'
     natural frequencies from its design segment's model (``semisub modes``)."""
     from .config import _resolve_paths, config_from_dict
-    from .errors import ModalError, SemisubError
+    from .errors import ModalError
     from .pipeline import segment_model
 
     try:

@@ -9,11 +9,11 @@ any error the stage raises about its own parameter (:func:`semisub.errors.keyed`
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path as _Path
 
 import numpy as np
-
 from numpy.typing import NDArray
 
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig
@@ -240,7 +240,7 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
     if cfg.source == "file":
         from .hydro.tabulated_io import read_hydrodynamics
 
-        return read_hydrodynamics(cfg.file, move_to=platform.reference_point, **move)  # type: ignore[arg-type]
+        return _symmetric_if_asked(cfg, read_hydrodynamics(cfg.file, move_to=platform.reference_point, **move))  # type: ignore[arg-type]
     if cfg.source == "wamit":
         from .hydro.tabulated_io import moved_to
         from .hydro.wamit import read_wamit
@@ -260,8 +260,20 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
                 table = read_wamit_drift(stem.with_suffix(".8" if cfg.wamit_drift == "momentum" else ".9"),
                                          length=cfg.wamit_length, rho=cfg.water_density, g=cfg.gravity)
             h = _replace(h, drift_table=table)  # forces: the same about any reference point
-        return h
+        return _symmetric_if_asked(cfg, h)
     return _bem_hydrodynamics(cfg, platform, progress)
+
+
+def _symmetric_if_asked(cfg: HydrodynamicsConfig, h):
+    """``h`` with its symmetric parts where ``hydrodynamics.symmetric_part`` asks, saying what the
+    file's largest asymmetry was."""
+    if not cfg.symmetric_part:
+        return h
+    value, w, what = h.asymmetry()
+    logging.getLogger("semisub").warning(
+        "hydrodynamics.symmetric_part: %s's largest relative asymmetry %.3g (%s at %.4g rad/s) is removed",
+        cfg.file, value, what, w)
+    return h.symmetric()
 
 
 def _bem_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None) -> Hydrodynamics:

@@ -127,7 +127,8 @@ def _check_matrix(name: str, mat: NDArray, names: tuple[str, ...], w: float, *, 
         raise ModelError(
             f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric: entry ({names[i]}, {names[j]}) = "
             f"{mat[i, j]:.6g} against ({names[j]}, {names[i]}) = {mat[j, i]:.6g} (relative asymmetry "
-            f"{diff[i, j] / top:.3g} > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric"
+            f"{diff[i, j] / top:.3g} > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric "
+            "(data from a file: hydrodynamics.symmetric_part = true takes its symmetric part)"
         )
     if semi_definite:
         ev, vec = np.linalg.eigh(0.5 * (mat + mat.T))

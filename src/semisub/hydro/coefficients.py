@@ -126,6 +126,25 @@ class TabulatedHydrodynamics(Hydrodynamics):
     """The Kochin functions (:class:`semisub.hydro.drift.FarField`) where the source has them
     (a BEM solve); None: no mean drift forces from this source."""
 
+    def asymmetry(self) -> tuple[float, float, str]:
+        """The largest relative asymmetry ``|A_ij − A_ji| / max|A|`` of the added mass and damping
+        tables over the grid: (value, ω [rad/s], which table)."""
+        worst = (0.0, float(self.omega[0]) if self.omega.size else 0.0, "added mass")
+        for what, tab in (("added mass", self.added_mass_table), ("damping", self.damping_table)):
+            top = np.maximum(np.abs(tab).max(axis=(1, 2)), 1e-300)
+            rel = np.abs(tab - np.swapaxes(tab, 1, 2)).max(axis=(1, 2)) / top
+            k = int(np.argmax(rel))
+            if rel[k] > worst[0]:
+                worst = (float(rel[k]), float(self.omega[k]), what)
+        return worst
+
+    def symmetric(self) -> "TabulatedHydrodynamics":
+        """The same data with the added mass and damping replaced by their symmetric parts."""
+        from dataclasses import replace
+
+        sym = lambda a: 0.5 * (a + np.swapaxes(a, 1, 2))  # noqa: E731
+        return replace(self, added_mass_table=sym(self.added_mass_table), damping_table=sym(self.damping_table))
+
     def available(self, dofs: tuple[str, ...]) -> None:
         """Raise if a requested DOF is unknown or absent from the data (zero-filled)."""
         super().available(dofs)
