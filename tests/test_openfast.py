@@ -123,6 +123,14 @@ def test_every_imported_number_names_its_source_and_is_the_decks(imported):
     assert any("PtfmYDOF = True" in x for x in imp.left_out)
     assert all(f"#   - {x}" in text for x in imp.left_out)
     # a starting design on the modes the model has (surge has the mooring's restoring), said to be semisub's
+    # the design segment: nearest the spectral peak 2π/Tp among the centres the WAMIT data cover
+    from semisub.pipeline import build_partition, build_spectrum
+
+    sea = load_config(out).sea
+    assert sea.significant_wave_height == 6.0 and sea.peak_period == 10.0 and sea.peak_enhancement == 2.87
+    centres = build_partition(sea, build_spectrum(sea)).centres
+    covered = [k for k in range(1, 7) if 0.05 <= centres[k - 1] <= 3.0]
+    assert sea.segment == min(covered, key=lambda k: abs(centres[k - 1] - 2 * np.pi / 10.0))
     modes = imp.values["control"]["modes"]
     assert [m["mode"] for m in modes] == ["surge", "heave", "pitch", "elastic 1"]
     assert "semisub's starting design, not the deck's" in text

@@ -528,7 +528,8 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     from .hydro.wamit import read_wamit
 
     try:
-        value, w_asym, what = read_wamit(pot, length=float(hd("WAMITULEN")[0]), rho=rho, g=g).asymmetry()
+        wamit = read_wamit(pot, length=float(hd("WAMITULEN")[0]), rho=rho, g=g)
+        value, w_asym, what = wamit.asymmetry()
     except SemisubError as exc:
         raise DeckError(f"{hd.where('PotFile')}: {str(exc).splitlines()[0]}") from None
     if value > SYMMETRY_TOLERANCE:
@@ -560,6 +561,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                 src["sea.peak_enhancement"] = ss.where("WavePkShp")
             if int(ss("WaveMod")) != 2:
                 left.append(f"{ss.path.name}: WaveMod = {ss('WaveMod')} (semisub's sea here is a JONSWAP of the deck's Hs and Tp)")
+            _design_segment(values["sea"], src, wamit.frequency_range)
         if int(ss("CurrMod")):
             left.append(f"{ss.path.name}: CurrMod = {ss('CurrMod')} (the current: give [current])")
     # the superstructure
@@ -593,6 +595,26 @@ STARTING_DAMPING = 0.05
 times its natural frequency (for a lightly damped mode, that much more critical damping)."""
 OBSERVER_FACTOR = 3.0
 """Its observer targets: each controlled mode's shift this many times the control's."""
+
+
+def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> None:
+    """``sea.segment``: of the equal-energy segments whose centre the WAMIT data cover, the one whose
+    centre is nearest the spectral peak 2π/Tp (the dissertation's default, segment 2, may lie below a
+    WAMIT file's first frequency)."""
+    from .config import SeaConfig
+    from .pipeline import build_partition, build_spectrum
+
+    cfg = SeaConfig(**sea)
+    centres = build_partition(cfg, build_spectrum(cfg)).centres
+    lo, hi = data_range
+    inside = [k for k, c in enumerate(centres, start=1) if lo <= c <= hi]
+    if not inside:
+        raise DeckError(f"none of the sea's {len(centres)} segment centres ({centres.min():.3g}–{centres.max():.3g} rad/s) "
+                        f"lies in the WAMIT data's range [{lo:.3g}, {hi:.3g}] rad/s")
+    peak = 2 * math.pi / float(sea["peak_period"])
+    sea["segment"] = min(inside, key=lambda k: abs(centres[k - 1] - peak))
+    src["sea.segment"] = (f"semisub: of the {len(centres)} equal-energy segments, the one whose centre is nearest the "
+                          f"spectral peak {peak:.3g} rad/s within the WAMIT data")
 
 
 def _starting_design(values: dict, controlled: list[str], folder: Path) -> tuple[dict, dict]:
