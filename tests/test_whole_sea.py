@@ -421,3 +421,22 @@ def test_the_wave_drift_of_the_unmoored_hull_is_said_and_its_far_field_conserves
     report = (out / "report.md").read_text()
     assert "surge has no restoring: the mean force pushes the platform away" in report
     assert f"{wd['mean_force']['surge']:.4g} N in surge" in report
+
+
+def test_the_resonance_search_starts_inside_the_hydrodynamic_data():
+    """A pair whose natural frequency lies below the data's first frequency (the IEA 15-MW
+    platform's surge, 0.046 rad/s, on WAMIT data from 0.05 rad/s) is searched from the data's edge:
+    no model is asked for outside the data (found on ROSCO's UMaineSemi deck, issue 26)."""
+    from types import SimpleNamespace
+
+    from semisub.strategies import resonant_frequency
+
+    asked = []
+
+    def build(w):
+        asked.append(w)
+        mode = SimpleNamespace(kind="complex", eigenvalue=complex(-1e-3, 0.046), mode_class="rigid", damping_ratio=0.02)
+        return SimpleNamespace(basis=SimpleNamespace(find=lambda label: mode, modes=[mode]))
+
+    _, w = resonant_frequency(build, 0.046, 0.05, 5.0, label="surge")
+    assert min(asked) >= 0.05 and w == 0.05

@@ -554,18 +554,23 @@ REMEDY = {
 """What to do when the hydrodynamic data do not cover a frequency, per source (a full phrase)."""
 
 
-def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, omega: float) -> None:
-    """Refuse a segment centre outside the hydrodynamic data, saying where Ω comes from."""
+def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, omega: float,
+                             centre: bool = True) -> None:
+    """Refuse a segment centre (or, ``centre`` False, another frequency a model is asked for)
+    outside the hydrodynamic data, saying where Ω comes from."""
     lo, hi = hydro.frequency_range
     if lo <= omega <= hi:
         return
     why = getattr(hydro, "range_note", "")
+    data = (f"the {hydro.source} hydrodynamic data range [{lo:.6g}, {hi:.6g}] rad/s"
+            f"{' (' + why + ')' if why else ''}")
+    if not centre:
+        raise ConfigError(f"a model of segment {segment} at ω = {omega:.6g} rad/s is asked for, outside {data}: "
+                          f"{REMEDY.get(hydro.source, 'use hydrodynamics covering it')}")
     raise ConfigError(
         f"sea.segment = {segment} is not allowed: its centre frequency Ω{segment} = {omega:.6g} rad/s "
-        f"(Eq. 3.11, {cfg.sea.spectrum}, Hs = {cfg.sea.significant_wave_height:g} m) is outside the "
-        f"{hydro.source} hydrodynamic data range [{lo:.6g}, {hi:.6g}] rad/s"
-        f"{' (' + why + ')' if why else ''}: choose another segment or sea, or "
-        f"{REMEDY.get(hydro.source, 'use hydrodynamics covering it')}"
+        f"(Eq. 3.11, {cfg.sea.spectrum}, Hs = {cfg.sea.significant_wave_height:g} m) is outside "
+        f"{data}: choose another segment or sea, or {REMEDY.get(hydro.source, 'use hydrodynamics covering it')}"
     )
 
 
@@ -610,8 +615,9 @@ def model_from_stages(cfg: Config, platform: Platform, beam: BeamModel, spec: Sp
         with np.errstate(over="raise", invalid="raise"):
             with keyed(segment="sea.segment"):
                 _, _, centre, amp = part.segment(segment)
+            at_centre = omega is None
             omega = centre if omega is None else float(omega)
-            _check_segment_frequency(cfg, hydro, segment, omega)
+            _check_segment_frequency(cfg, hydro, segment, omega, at_centre)
             with keyed(dofs="platform.dofs"):
                 eom = equations_of_motion(platform, beam, hydro, omega)
             ss = state_space(eom)

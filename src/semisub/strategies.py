@@ -67,7 +67,7 @@ def resonant_frequency(build, omega0: float, lo: float, hi: float, label: str | 
     mode ``label`` (a complex rigid mode), or the least-damped rigid pair; a model without one is
     built at ``omega0``.
     """
-    omega = float(omega0)
+    omega = float(np.clip(omega0, lo, hi))  # a start outside the data (a pair below their first frequency) too
     m = build(omega)
     for _ in range(iterations):
         if label is not None:
