@@ -219,21 +219,27 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
     from semisub.sweep import run_case, run_sweep
 
     case = run_case(json.dumps(tiny.model_dump(mode="json"), sort_keys=True),
-                    dict(hs=3.0, tp=9.0, strategy="lqg", seed=1, time_domain=False))
+                    dict(hs=3.0, tp=9.0, strategy="lqg", seed=1, time_domain=True))
     ld = case["loads"]
+    # the time-domain check with the loads too: the same record plus the wind, whose DEL exceeds the
+    # waves' record's, and the frequency domain's DEL of both beside it in the report
+    tdl = case["time_domain"]["with_loads"]
+    assert tdl["del_rainflow"] > case["time_domain"]["del_rainflow"]
+    assert 0.5 < tdl["std"]["pitch"] / np.hypot(case["rms"]["pitch"], ld["rms"]["pitch"]) < 2.0
     assert ld["names"] == ["wind"] and ld["del_dirlik"] > case["del_dirlik"]
     w = case["rms"]["pitch"]
     assert ld["rms_with_waves"]["pitch"] == pytest.approx(np.hypot(w, ld["rms"]["pitch"]), rel=1e-12)
     ref = float(evaluated.statistics["load_rms"].sel(load="wind", strategy="lqg", quantity="pitch"))
     assert ld["rms"]["pitch"] == pytest.approx(ref, rel=1e-8)
     cfg = tiny.model_copy(update={"sweep": tiny.sweep.model_copy(update={"strategies": ("lqg",),
-                                                                         "time_domain": (), "workers": 1})})
+                                                                         "time_domain": ((3.0, 9.0),), "workers": 1})})
     run = run_sweep(cfg, tmp_path)
     ds = sweep_dataset(run, "{}", cfg.sweep.wohler_exponent)
     assert float(ds["site_del_with_loads"].sel(strategy="uncontrolled")) > float(ds["site_del"].sel(strategy="uncontrolled"))
     assert ds["rms_with_loads"].attrs["units"] and "wind" in ds["rms_loads"].attrs["long_name"]
     text = render_sweep_report(ds, sweep_summary(run, ds), cfg.sweep.wohler_exponent, cfg.sweep.duration)
     assert "With the loads beside them (wind" in text
+    assert "with the loads |" in text and np.isfinite(ds["del_rainflow_with_loads"].sel(strategy="lqg")).any()
 
 
 def test_the_drag_about_a_loops_own_response_is_its_fixed_point(tiny):
@@ -302,7 +308,8 @@ def test_the_time_domain_with_the_loads_is_their_steady_state(tiny, evaluated):
     transfer function) to 1e-8 of its range; on the unmoored plant the mean thrust has no static
     state and the record is started without it.  In ``evaluate`` every stable loop's record has the
     frequency domain's statistics beside it."""
-    from semisub.evaluate import _draws, _load_draws
+    from semisub.evaluate import _draws
+    from semisub.experiment import load_draws
     from semisub.experiment import Experiment
     from semisub.plant import Plant
     from semisub.simulate.discrete import simulate_lti
@@ -312,7 +319,7 @@ def test_the_time_domain_with_the_loads_is_their_steady_state(tiny, evaluated):
         update={"mooring_stiffness": (2e5, 0.0, 0.0, 0.0, 0.0, 0.0)})})
     exp = Experiment(Plant(moored))
     state = exp.sea_state()
-    draws, ld = _draws(exp, state), _load_draws(exp, state)
+    draws, ld = _draws(exp, state), load_draws(exp, state, exp.cfg.evaluation.seed)
     assert ld.static and np.any(ld.mean) and ld.omega.size == state.loads["wind"].frequencies.size
     sys = exp.truth.discrete
     omega, start = ld.start(state.freqs, draws.start)
@@ -324,7 +331,7 @@ def test_the_time_domain_with_the_loads_is_their_steady_state(tiny, evaluated):
     span = np.ptp(ref[rows], axis=1)[:, None]
     assert np.all(np.abs(x[rows] - ref[rows]) <= 1e-8 * span + 1e-14)
     free = Experiment(Plant(tiny))
-    unmoored = _load_draws(free, free.sea_state())
+    unmoored = load_draws(free, free.sea_state(), free.cfg.evaluation.seed)
     assert not unmoored.static and unmoored.start(state.freqs, draws.start)[0].size == omega.size - 1
     td = evaluated.metrics["loads_time_domain"]
     assert td["static_start"] is False

@@ -35,7 +35,7 @@ from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError
-from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _margin,
+from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _margin, load_draws,
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
@@ -230,47 +230,13 @@ def _draws(exp: Experiment, state: SeaState) -> _Draws:
     return _Draws(t, t >= ev.warmup, fwave, start, noise, phases)
 
 
-@dataclass(frozen=True)
-class _LoadDraws:
-    """The loads beside the waves as a time-domain force (``evaluation.seed``, drawn apart from the
-    sea's so that a sea without loads keeps its draws): their mean and sinusoids, ``Re(U e^{iμt})``."""
-
-    mean: NDArray       # (N,)
-    omega: NDArray      # (P,) [rad/s]
-    phasors: NDArray    # (P, N) complex
-    static: bool        # whether the mean has a static state (no loaded DOF without restoring)
-
-    def force(self, t: NDArray) -> NDArray:
-        """(N, K) at the times ``t``."""
-        return self.mean[:, None] + np.real(self.phasors.T @ np.exp(1j * np.outer(self.omega, t)))
-
-    def start(self, omega: NDArray, phasors: NDArray) -> tuple[NDArray, NDArray]:
-        """The waves' ``(omega, phasors)`` for :func:`periodic_state` with these loads' (the mean as
-        the sinusoid of frequency 0, where it has a static state)."""
-        w = [omega, self.omega] + ([np.zeros(1)] if self.static and np.any(self.mean) else [])
-        u = [phasors, self.phasors] + ([self.mean[None, :].astype(complex)] if len(w) == 3 else [])
-        return np.concatenate(w), np.vstack(u)
-
-
-def _load_draws(exp: Experiment, state: SeaState) -> _LoadDraws | None:
-    if not state.loads:
-        return None
-    rng = np.random.default_rng([exp.cfg.evaluation.seed, 2])
-    mean = sum(ld.mean for ld in state.loads.values())
-    omega = np.concatenate([ld.frequencies for ld in state.loads.values()])
-    amp = np.vstack([ld.amplitudes for ld in state.loads.values()])
-    phasors = amp * np.exp(1j * rng.uniform(0, 2 * np.pi, omega.size))[:, None]
-    static = not any(abs(mean[j]) > 0 for j in exp.truth.free)
-    return _LoadDraws(np.asarray(mean, float), omega, phasors, static)
-
-
 def _loads_time_domain(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, margins: dict,
                        fd: dict, loads: dict) -> dict[str, Any] | None:
     """Every stable loop simulated on the truth plant with the waves and every load together (their
-    mean and sinusoids, :class:`_LoadDraws`; from the steady state of both), each performance
+    mean and sinusoids, :class:`semisub.experiment.LoadDraws`; from the steady state of both), each performance
     quantity's record mean and standard deviation beside the frequency domain's: the loads' summed
     mean and ``√(waves² + Σ loads²)`` (independent parts)."""
-    ld = _load_draws(exp, state)
+    ld = load_draws(exp, state, exp.cfg.evaluation.seed)
     if ld is None:
         return None
     t, keep = draws.t, draws.keep

@@ -592,6 +592,42 @@ class SeaState:
         return wave_drift(p.platform, p.beam, p.hydro, self.freqs, self.amps)
 
 
+@dataclass(frozen=True)
+class LoadDraws:
+    """The loads beside the waves (:attr:`SeaState.loads`) as a time-domain force: their summed mean
+    and every sinusoid, ``Re(U e^{iμt})`` with a random phase (:func:`load_draws`)."""
+
+    mean: NDArray       # (N,)
+    omega: NDArray      # (P,) [rad/s]
+    phasors: NDArray    # (P, N) complex
+    static: bool        # whether the mean has a static state (no loaded DOF without restoring)
+
+    def force(self, t: NDArray) -> NDArray:
+        """(N, K) at the times ``t``."""
+        return self.mean[:, None] + np.real(self.phasors.T @ np.exp(1j * np.outer(self.omega, t)))
+
+    def start(self, omega: NDArray, phasors: NDArray) -> tuple[NDArray, NDArray]:
+        """The waves' ``(omega, phasors)`` for :func:`periodic_state` with these loads' (the mean as
+        the sinusoid of frequency 0, where it has a static state)."""
+        w = [omega, self.omega] + ([np.zeros(1)] if self.static and np.any(self.mean) else [])
+        u = [phasors, self.phasors] + ([self.mean[None, :].astype(complex)] if len(w) == 3 else [])
+        return np.concatenate(w), np.vstack(u)
+
+
+def load_draws(exp: "Experiment", state: SeaState, seed: int) -> LoadDraws | None:
+    """The loads of ``state`` with phases of the seed ``[seed, 2]``: drawn apart from the sea's, so that
+    a sea without loads keeps its draws (None: no load)."""
+    if not state.loads:
+        return None
+    rng = np.random.default_rng([seed, 2])
+    mean = sum(ld.mean for ld in state.loads.values())
+    omega = np.concatenate([ld.frequencies for ld in state.loads.values()])
+    amp = np.vstack([ld.amplitudes for ld in state.loads.values()])
+    phasors = amp * np.exp(1j * rng.uniform(0, 2 * np.pi, omega.size))[:, None]
+    static = not any(abs(mean[j]) > 0 for j in exp.truth.free)
+    return LoadDraws(np.asarray(mean, float), omega, phasors, static)
+
+
 class Experiment:
     """The truth-plant experiment of one plant: built once, then any sea state and any strategy.
 

@@ -266,8 +266,10 @@ def _frequency_case(exp, state, st, ctrl) -> dict[str, Any]:
 
 def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     """A record of random phases (the seed) started in the sea's steady state: RMS of every quantity
-    and the base moment's rainflow DEL."""
-    from .experiment import _closed_loop
+    and the base moment's rainflow DEL; with loads beside the waves, the same record with them too
+    (:func:`semisub.experiment.load_draws` of the seed), each quantity's standard deviation and the
+    base moment's rainflow DEL of waves and loads together."""
+    from .experiment import _closed_loop, load_draws
     from .simulate.discrete import simulate_lti
     from .simulate.fatigue import rainflow_del
     from .simulate.frequency import periodic_state
@@ -286,22 +288,30 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     fwave = wave_forces(plant.hydro, plant.platform.indices, n, freqs, state.amps, phases, t)
     start_ph = np.zeros((freqs.size, n), complex)
     start_ph[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
-    if ctrl is None:
-        sys = truth.discrete
-        _, y = simulate_lti(sys, fwave, periodic_state(sys, freqs, start_ph))
-        y = np.vstack([y, np.zeros((n, t.size))])
-    else:
-        ell = truth.c_meas.shape[0]
-        sys = _closed_loop(truth.discrete, ctrl, truth.c_meas)
-        v = rng.standard_normal((ell, t.size)) * state.noise_rms[:, None]
-        s0 = periodic_state(sys, freqs, np.hstack([start_ph, np.zeros((freqs.size, ell))]))
-        _, y = simulate_lti(sys, np.vstack([fwave, v]), s0)
-    rec = {q: row @ y for q, row in sweep_rows(exp).items()}
-    return {"duration": float(t[-1] + dt),
-            "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
-            "del_rainflow": rainflow_del(rec["base_moment"], sw.wohler_exponent,
-                                         sw.equivalent_frequency * float(t[-1] + dt)),
-            "seconds": time.perf_counter() - t0}
+    ell = 0 if ctrl is None else truth.c_meas.shape[0]
+    sys = truth.discrete if ctrl is None else _closed_loop(truth.discrete, ctrl, truth.c_meas)
+    v = rng.standard_normal((ell, t.size)) * state.noise_rms[:, None] if ell else np.zeros((0, t.size))
+
+    def record(force: NDArray, omega: NDArray, phasors: NDArray) -> dict[str, NDArray]:
+        s0 = periodic_state(sys, omega, np.hstack([phasors, np.zeros((omega.size, ell))]))
+        _, y = simulate_lti(sys, np.vstack([force, v]), s0)
+        if ctrl is None:
+            y = np.vstack([y, np.zeros((n, t.size))])
+        return {q: row @ y for q, row in sweep_rows(exp).items()}
+
+    cycles = sw.equivalent_frequency * float(t[-1] + dt)
+    rec = record(fwave, freqs, start_ph)
+    out = {"duration": float(t[-1] + dt),
+           "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
+           "del_rainflow": rainflow_del(rec["base_moment"], sw.wohler_exponent, cycles)}
+    ld = load_draws(exp, state, seed)
+    if ld is not None:
+        both = record(fwave + ld.force(t), *ld.start(freqs, start_ph))
+        out["with_loads"] = {"std": {q: float(np.std(s)) for q, s in both.items()},
+                             "mean": {q: float(np.mean(s)) for q, s in both.items()},
+                             "del_rainflow": rainflow_del(both["base_moment"], sw.wohler_exponent, cycles)}
+    out["seconds"] = time.perf_counter() - t0
+    return out
 
 
 # ---------------------------------------------------------------- execution and storage
@@ -360,6 +370,8 @@ def _record_problem(rec: Any, case: Case) -> str | None:
     if case.time_domain and res["stability_margin"] is not None and res["stability_margin"] > 0 \
             and not isinstance(res.get("time_domain"), dict):
         return "lacks its time-domain record"
+    if isinstance(res.get("time_domain"), dict) and res.get("loads") and "with_loads" not in res["time_domain"]:
+        return "lacks its time-domain record with the loads (written by an earlier semisub)"
     return None
 
 

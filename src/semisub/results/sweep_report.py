@@ -43,7 +43,7 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
     dirlik, rainflow, margin = (np.full(shape, np.nan) for _ in range(3))
     with_loads = any(run.results.get(c.key, {}).get("loads") for c in run.cases)
     rms_loads, mean_loads, rms_total = rms.copy(), rms.copy(), rms.copy()
-    dirlik_loads = dirlik.copy()
+    dirlik_loads, rainflow_loads = dirlik.copy(), dirlik.copy()
     load_names: list[str] = []
     hs, tp = list(map(float, sc.hs)), list(map(float, sc.tp))
     for c in run.cases:
@@ -65,6 +65,8 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
         if td:
             rms_td[ix] = [np.nan if td["rms"].get(q) is None else td["rms"][q] for q in quantities]
             rainflow[ix] = td["del_rainflow"]
+            if td.get("with_loads"):
+                rainflow_loads[ix] = td["with_loads"]["del_rainflow"]
     unc = strategies.index("uncontrolled")
     with np.errstate(invalid="ignore", divide="ignore"):
         reduction = 1.0 - rms / rms[:, :, unc : unc + 1]
@@ -105,7 +107,9 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
                 "mean_loads": (dims5, mean_loads, {"units": by_q, "long_name": "mean response to those loads (NaN: a loaded DOF without restoring)"}),
                 "rms_with_loads": (dims5, rms_total, {"units": by_q, "long_name": "RMS about the mean of the waves and those loads, √(waves² + loads²)"}),
                 "del_dirlik_with_loads": (dims4, dirlik_loads, {"units": "N·m", "long_name": f"tower-base DEL of the waves and those loads, Dirlik, m = {wohler:g}"}),
-                "site_del_with_loads": (("strategy",), site_del_loads, {"units": "N·m", "long_name": "site DEL of the waves and those loads"})}
+                "site_del_with_loads": (("strategy",), site_del_loads, {"units": "N·m", "long_name": "site DEL of the waves and those loads"}),
+                "del_rainflow_with_loads": (dims4, rainflow_loads, {"units": "N·m", "long_name": "tower-base DEL of the record "
+                                            f"with the waves and those loads, rainflow, m = {wohler:g}"})}
                if with_loads else {}),
         },
         coords={
@@ -159,6 +163,8 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
         ratio = {q: (t["rms"][q] / r["rms"][q] if r["rms"][q] else None) for q in r["rms"]}
         checks.append({"hs": c.hs, "tp": c.tp, "strategy": c.strategy, "seed": c.seed, "duration": t["duration"],
                        "time_to_frequency": ratio, "del_rainflow": t["del_rainflow"], "del_dirlik": r["del_dirlik"],
+                       "del_rainflow_with_loads": (t.get("with_loads") or {}).get("del_rainflow"),
+                       "del_dirlik_with_loads": (r.get("loads") or {}).get("del_dirlik"),
                        "frequency_domain_seconds": r["frequency_domain_seconds"], "time_domain_seconds": t["seconds"]})
     out["time_domain_checks"] = checks
     return out
@@ -302,14 +308,18 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     if not checks:
         L.append("No sea state was simulated (`sweep.time_domain = []`).\n")
     else:
-        L.append("| Hs [m] | Tp [s] | strategy | seed | record [s] | TD/FD RMS (min … max over quantities) | DEL rainflow / Dirlik | FD [s] | TD [s] |")
-        L.append("|---|---|---|---|---|---|---|---|---|")
+        loads = any(c.get("del_rainflow_with_loads") is not None for c in checks)
+        L.append("| Hs [m] | Tp [s] | strategy | seed | record [s] | TD/FD RMS (min … max over quantities) | DEL rainflow / Dirlik |"
+                 + (" with the loads |" if loads else "") + " FD [s] | TD [s] |")
+        L.append("|---|---|---|---|---|---|---|" + ("---|" if loads else "") + "---|---|")
         for c in checks:
             ratios = [v for v in c["time_to_frequency"].values() if v is not None]
             rd = c["del_rainflow"] / c["del_dirlik"] if c["del_dirlik"] else float("nan")
+            rl = (c["del_rainflow_with_loads"] / c["del_dirlik_with_loads"]
+                  if c.get("del_rainflow_with_loads") is not None and c.get("del_dirlik_with_loads") else float("nan"))
             L.append(f"| {c['hs']:g} | {c['tp']:g} | {c['strategy']} | {c['seed']} | {c['duration']:.0f} | "
-                     f"{min(ratios):.4f} … {max(ratios):.4f} | {rd:.3f} | {c['frequency_domain_seconds']:.3f} | "
-                     f"{c['time_domain_seconds']:.2f} |")
+                     f"{min(ratios):.4f} … {max(ratios):.4f} | {rd:.3f} | " + (f"{rl:.3f} | " if loads else "")
+                     + f"{c['frequency_domain_seconds']:.3f} | {c['time_domain_seconds']:.2f} |")
         L.append("")
     L.append("## Run\n")
     L.append(f"{summary['cases']} cases: {summary['computed']} computed, {summary['reused']} reused from `cases/` "
