@@ -331,3 +331,106 @@ def test_symmetric_wamit_data_are_taken_as_they_are(imported):
 def test_symmetric_part_is_refused_where_no_file_is_read():
     with pytest.raises(ConfigError, match="symmetric_part"):
         load_config(EXAMPLE, ["hydrodynamics.symmetric_part=true"])
+
+
+def _replace_line(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, 1))
+
+
+@pytest.mark.parametrize("file, name, value, needles", [
+    ("oc4semi_ElastoDyn.dat", "BldNodes", "0", ("BldNodes", "= 0", "[1, 1000]")),
+    ("oc4semi_ElastoDyn.dat", "NumBl", "0", ("NumBl", "= 0", "[1, 3]")),
+    ("oc4semi_ElastoDyn.dat", "BldNodes", "1000000000", ("BldNodes", "[1, 1000]")),
+    ("oc4semi_ElastoDyn.dat", "HubMass", "-56780.0", ("HubMass", "≥ 0")),
+    ("oc4semi_ElastoDyn.dat", "TipRad", "1.0", ("TipRad", "HubRad < TipRad")),
+    ("oc4semi_ElastoDyn.dat", "PreCone(1)", "1e300", ("PreCone(1)", "−90°")),
+    ("oc4semi_ElastoDyn.dat", "PtfmMass", "nan", ("PtfmMass", "not a finite number")),
+    ("oc4semi_ElastoDyn.dat", "PtfmMass", "-1.0", ("PtfmMass", "platform.mass")),
+    ("oc4semi_ElastoDyn_tower.dat", "NTwInpSt", "0", ("NTwInpSt",)),
+    ("oc4semi_ElastoDyn_tower.dat", "NTwInpSt", "2001", ("oc4semi_ElastoDyn_tower.dat",)),
+    ("oc4semi_SeaState.dat", "WavePkShp", "abc", ("WavePkShp", "[1, 10]")),
+    ("oc4semi_SeaState.dat", "WaveHs", "100.0", ("WaveHs", "Hs 100 m")),
+    ("oc4semi.fst", "CompSub", "1", ("CompSub", "= 1", "substructure")),
+    ("oc4semi.fst", "WtrDpth", "-200.0", ("WtrDpth", "> 0")),
+])
+def test_hostile_values_are_refused_in_one_line(deck, tmp_path, file, name, value, needles):
+    """The hostile review's findings (helper round, issue 26): each refused in one line naming the
+    file and parameter, nothing written; before, tracebacks, a hang or a silently vanished blade."""
+    _edit(deck / file, name, value)
+    _refused(deck / FST, tmp_path, *needles)
+
+
+def test_a_moordyn_file_cut_short_is_refused_not_hung(deck, tmp_path):
+    """openfast-io's MoorDyn reader loops forever at the end of a file cut inside a table; the import
+    refuses it within seconds (in a subprocess with a timeout, so a hang fails the test)."""
+    md = deck / "oc4semi_MoorDyn.dat"
+    md.write_text("\n".join(md.read_text().splitlines()[:13]) + "\n")
+    code = ("import sys; from semisub.openfast import write_config\n"
+            f"try:\n    write_config({str(deck / FST)!r}, {str(tmp_path / 'o.toml')!r})\n"
+            "except Exception as e:\n    print(type(e).__name__, e); sys.exit(3)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 3 and "DeckError" in proc.stdout and "oc4semi_MoorDyn.dat" in proc.stdout
+
+
+def test_duplicated_ids_are_refused(deck, tmp_path):
+    hd = deck / "oc4semi_HydroDyn.dat"
+    text = hd.read_text().replace("29                     NJoints", "30                     NJoints")
+    text = text.replace("     1          0.0         0.0        -20.0         1           0     \n",
+                        "     1          0.0         0.0        -20.0         1           0     \n"
+                        "     1          0.0         0.0        -15.0         1           0     \n", 1)
+    hd.write_text(text)
+    _refused(deck / FST, tmp_path, "joint 1 is defined twice")
+    shutil.copy(DECK / "oc4semi_HydroDyn.dat", hd)
+    md = deck / "oc4semi_MoorDyn.dat"
+    lines = md.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.split()[:1] == ["chain"])
+    lines.insert(k + 1, lines[k].replace("113.3500", "226.7000"))
+    md.write_text("\n".join(lines) + "\n")
+    _refused(deck / FST, tmp_path, "oc4semi_MoorDyn.dat")
+
+
+def test_an_anchor_below_the_sea_bed_is_refused(deck, tmp_path):
+    _replace_line(deck / "oc4semi_MoorDyn.dat", "-837.6000    0.0000     -200.0000", "-837.6000    0.0000     -300.0000")
+    _refused(deck / FST, tmp_path, "point 1", "sea bed")
+
+
+def test_what_the_sea_state_says_that_semisub_does_not_use_is_listed(deck, tmp_path):
+    _edit(deck / "oc4semi_SeaState.dat", "WaveDir", "90.0")
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert any("WaveDir = 90.0" in x for x in imp.left_out)
+    _edit(deck / FST, "CompSeaSt", "0")
+    imp = write_config(deck / FST, tmp_path / "b.toml")
+    assert any("CompSeaSt = 0" in x and "default [sea]" in x for x in imp.left_out) and "sea" not in imp.values
+
+
+def test_end_coefficients_that_differ_are_said_and_a_flag_must_be_one(deck, tmp_path):
+    hd = deck / "oc4semi_HydroDyn.dat"
+    _replace_line(hd, "     1         0.56        0.56 ", "     1         0.30        1.20 ")
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert imp.values["platform"]["members"][0]["drag_coefficient"] == pytest.approx(0.75)
+    assert any("member 1's coefficients differ" in x for x in imp.left_out)
+    shutil.copy(DECK / "oc4semi_HydroDyn.dat", hd)
+    text = hd.read_text()
+    k = text.index("True", text.index("NMembers"))
+    hd.write_text(text[:k] + "Maybe" + text[k + 4:])
+    _refused(deck / FST, tmp_path, "PropPot")
+
+
+def test_a_path_with_a_space_is_refused_saying_so(deck, tmp_path):
+    (deck / "oc4semi_ElastoDyn.dat").rename(deck / "my ED.dat")
+    _replace_line(deck / FST, '"oc4semi_ElastoDyn.dat"', '"my ED.dat"')
+    _refused(deck / FST, tmp_path, "EDFile", "space")
+
+
+def test_the_deck_is_never_overwritten(deck, tmp_path):
+    ed = deck / "oc4semi_ElastoDyn.dat"
+    before = ed.read_bytes()
+    (deck / "oc4semi_ElastoDyn.dat").rename(deck / "ed.toml")
+    _replace_line(deck / FST, '"oc4semi_ElastoDyn.dat"', '"ed.toml"')
+    with pytest.raises(ConfigError, match="is a file of the deck"):
+        write_config(deck / FST, deck / "ed.toml")
+    assert (deck / "ed.toml").read_bytes() == before
+    with pytest.raises(ConfigError, match="is a folder"):
+        write_config(deck / FST, tmp_path)

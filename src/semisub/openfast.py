@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .errors import ConfigError, SemisubError
 
@@ -62,6 +63,8 @@ class Imported:
     sources: dict[str, str]
     left_out: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    files: tuple[Path, ...] = ()
+    """Every file of the deck that was read (never to be overwritten by the configuration)."""
 
 
 # ---------------------------------------------------------------- reading, checked by name
@@ -71,6 +74,13 @@ def _named_lines(path: Path) -> dict[str, tuple[int, str]]:
     out: dict[str, tuple[int, str]] = {}
     for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
         parts = line.split()
+        if line.lstrip()[:1] in ('"', "'"):  # a quoted value: the name follows its closing quote
+            q = line.lstrip()[0]
+            head, sep, rest = line.lstrip()[1:].partition(q)
+            if sep and " " in head and rest.split() and _NAME.match(rest.split()[0]):
+                raise DeckError(f"{path}, line {k}: {rest.split()[0]} = {q}{head}{q}: a path with a space is not read by "
+                                f"{READER}; rename the file or folder")
+            parts = [q + head + q] + rest.split() if sep else parts
         if len(parts) >= 2 and _NAME.match(parts[1]) and _key(parts[1]) not in out:
             out[_key(parts[1])] = (k, parts[0])
     return out
@@ -91,6 +101,8 @@ def _same(token: str, value: Any) -> bool:
             x = float(t.replace("D", "E").replace("d", "e"))
         except ValueError:
             return False
+        if math.isnan(x) and math.isnan(float(value)):
+            return True
         return math.isclose(x, float(value), rel_tol=1e-9, abs_tol=1e-12)
     return t == str(value).strip().strip('"').strip("'")
 
@@ -125,6 +137,9 @@ class _File:
             t = token.strip().strip('"').strip("'")
             if t and (Path(probe) == Path(t) or str(Path(probe)).endswith(str(Path(t)))):
                 return value
+        if isinstance(probe, bool) and token.strip('"').lower() not in ("true", "false", "t", "f"):
+            raise DeckError(f"{self.path}, line {line}: {name} = {token} is not allowed: True or False "
+                            f"({READER} would read it as False)")
         if not isinstance(probe, (list, tuple, np.ndarray)) and not _same(token, probe):
             raise DeckError(f"{self.path}, line {line}: {name} = {token} in the file, but {READER} read {probe!r}: "
                             f"the {self.kind} file's layout is another OpenFAST version's")
@@ -160,12 +175,33 @@ def _resolve(base: Path, name: str, what: str, param: str) -> Path:
     return p
 
 
-def _read(reader, method: str, path: Path, kind: str, *args) -> None:
+def _bounded_readline(f):
+    """openfast-io's ``readline_filterComments`` (the next line that is not empty or a comment),
+    refusing the end of the file where openfast-io's loops forever (a MoorDyn file cut short)."""
+    while True:
+        raw = f.readline()
+        if raw == "":
+            raise ValueError("the file ends inside a section")
+        line = raw.strip()
+        if line and line[0] != "!":
+            return line
+
+
+def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = True) -> None:
+    import openfast_io.FAST_reader as fr
+
+    if path.stat().st_size == 0:
+        raise DeckError(f"{path}: the {kind} file is empty")
+    original = fr.readline_filterComments
+    fr.readline_filterComments = _bounded_readline
     try:
-        getattr(reader, method)(str(path), *args)
-    except (ValueError, IndexError, KeyError, TypeError, UnicodeDecodeError) as exc:
+        with np.errstate(all="ignore"):
+            getattr(reader, method)(*((str(path),) if with_path else ()), *args)
+    except Exception as exc:  # noqa: BLE001 - openfast-io raises anything, a bare Exception included
         raise DeckError(f"{path}: {READER} cannot read it as an OpenFAST v4 {kind} file "
-                        f"({type(exc).__name__}: {exc})") from None
+                        f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
+    finally:
+        fr.readline_filterComments = original
 
 
 def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
@@ -179,11 +215,7 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
         raise DeckError(f"{fst}: no such OpenFAST main input file")
     r = InputReader_OpenFAST()
     r.FAST_InputFile, r.FAST_directory = fst.name, str(fst.parent)
-    try:
-        r.read_MainInput()
-    except (ValueError, IndexError, KeyError, TypeError, UnicodeDecodeError) as exc:
-        raise DeckError(f"{fst}: {READER} cannot read it as an OpenFAST v4 main input file "
-                        f"({type(exc).__name__}: {exc})") from None
+    _read(r, "read_MainInput", fst, "main input", with_path=False)
     vt = r.fst_vt
     out: dict[str, Any] = {"Fst": _File(fst, vt["Fst"], "main input")}
     f = out["Fst"]
@@ -192,16 +224,33 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
     ed_path = _resolve(fst, f("EDFile"), "the ElastoDyn file", "EDFile")
     _read(r, "read_ElastoDyn", ed_path, "ElastoDyn")
     ed = out["ElastoDyn"] = _File(ed_path, vt["ElastoDyn"], "ElastoDyn")
+    for name, lo, hi in (("NumBl", 1, 3), ("BldNodes", 1, 1000), ("TwrNodes", 1, 1000)):
+        v = ed(name)
+        if not isinstance(v, (int, np.integer)) or not lo <= int(v) <= hi:
+            raise DeckError(f"{ed.where(name)} = {v!r} is not allowed: an integer within [{lo}, {hi}]")
+    for name, what in (("CompSub", "semisub has no substructure model (SubDyn, ExtPtfm): it imports a floating "
+                                   "platform as ElastoDyn's rigid one (CompSub = 0)"),
+                       ("MHK", "semisub has no marine hydrokinetic turbine (MHK = 0)")):
+        if name in f.values and f(name):
+            raise DeckError(f"{f.where(name)} = {f(name)} is not read: {what}")
     tw_path = _resolve(ed_path, ed("TwrFile"), "the tower file", "TwrFile")
     _read(r, "read_ElastoDynTower", tw_path, "ElastoDyn tower")
     out["ElastoDynTower"] = _File(tw_path, vt["ElastoDynTower"], "ElastoDyn tower")
+    n_tw = out["ElastoDynTower"]("NTwInpSt")
+    if not isinstance(n_tw, (int, np.integer)) or not 2 <= int(n_tw) <= MAX_STATIONS:
+        raise DeckError(f"{out['ElastoDynTower'].where('NTwInpSt')} = {n_tw!r} is not allowed: 2 … {MAX_STATIONS} "
+                        "stations (each is a node of semisub's tower)")
     out["ElastoDynBlade"] = []
     for k in range(1, int(ed("NumBl")) + 1):
         bp = _resolve(ed_path, ed(f"BldFile{k}"), f"blade {k}'s file", f"BldFile{k}")
         r2 = InputReader_OpenFAST()
         _read(r2, "read_ElastoDynBlade", bp, "ElastoDyn blade")
         blade = r2.fst_vt["ElastoDynBlade"]
-        out["ElastoDynBlade"].append(_File(bp, blade[0] if isinstance(blade, list) else blade, "ElastoDyn blade"))
+        bf = _File(bp, blade[0] if isinstance(blade, list) else blade, "ElastoDyn blade")
+        nb = bf("NBlInpSt")
+        if not isinstance(nb, (int, np.integer)) or not 2 <= int(nb) <= 10000:
+            raise DeckError(f"{bf.where('NBlInpSt')} = {nb!r} is not allowed: 2 … 10000 stations")
+        out["ElastoDynBlade"].append(bf)
     out["SeaState"] = out["HydroDyn"] = out["MoorDyn"] = None
     if f("CompSeaSt") == 1:
         sp = _resolve(fst, f("SeaStFile"), "the SeaState file", "SeaStFile")
@@ -224,15 +273,38 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
 
 # ---------------------------------------------------------------- the structure
 
+MAX_STATIONS = 501
+"""Tower stations semisub takes (each a node: 500 elements, ``superstructure.elements``' bound)."""
+
+
+def _column(f: _File, key: str) -> NDArray:
+    """A table column as finite numbers, or refused naming the file and column."""
+    try:
+        col = np.asarray(f.values[key], float)
+    except (KeyError, TypeError, ValueError):
+        raise DeckError(f"{f.path}: the {key} column is missing or not all numbers") from None
+    if not np.all(np.isfinite(col)):
+        raise DeckError(f"{f.path}: the {key} column has a value that is not a finite number")
+    return col
+
+
+def _unique(f: _File, key: str, what: str) -> list:
+    ids = list(f.values.get(key, []))
+    dup = sorted({i for i in ids if ids.count(i) > 1}, key=str)
+    if dup:
+        raise DeckError(f"{f.path}: {what} {dup[0]} is defined twice ({key})")
+    return ids
+
+
 def _blade_mass(blade: _File, length: float, nodes: int) -> tuple[float, float, float]:
     """(mass, ∫m r dr, ∫m r² dr) of one blade over ``nodes`` equal elements at their midpoints (r from
     the blade root), the distributed mass density times AdjBlMs, as ElastoDyn integrates it."""
-    frac = np.asarray(blade.values["BlFract"], float)
-    dens = np.asarray(blade.values["BMassDen"], float) * blade.number("AdjBlMs")
+    frac = _column(blade, "BlFract")
+    dens = _column(blade, "BMassDen") * blade.number("AdjBlMs")
     if frac.size != int(blade("NBlInpSt")) or dens.size != frac.size:
         raise DeckError(f"{blade.path}: NBlInpSt = {blade('NBlInpSt')} but the table has {frac.size} rows")
-    if np.any(np.diff(frac) <= 0) or frac[0] != 0 or frac[-1] != 1 or np.any(dens < 0):
-        raise DeckError(f"{blade.path}: the blade table's BlFract must rise from 0 to 1 and BMassDen be ≥ 0")
+    if np.any(np.diff(frac) <= 0) or frac[0] != 0 or frac[-1] != 1 or np.any(dens < 0) or blade.number("AdjBlMs") <= 0:
+        raise DeckError(f"{blade.path}: the blade table's BlFract must rise from 0 to 1, BMassDen be ≥ 0 and AdjBlMs > 0")
     dr = length / nodes
     rc = (np.arange(nodes) + 0.5) * dr
     m = np.interp(rc / length, frac, dens) * dr
@@ -243,6 +315,18 @@ def _rotor_nacelle(deck: dict, sources: dict) -> tuple[float, tuple[float, float
     """The tip body: mass, centre of mass (dx downwind, dz up) from the tower top, inertias about it."""
     ed = deck["ElastoDyn"]
     tip, hub_r = ed.number("TipRad"), ed.number("HubRad")
+    if not 0 <= hub_r < tip:
+        raise DeckError(f"{ed.where('TipRad')} = {tip} m and HubRad = {hub_r} m are not allowed: 0 ≤ HubRad < TipRad")
+    for name in ("HubMass", "HubIner", "NacMass", "NacYIner", "YawBrMass") + tuple(f"TipMass({k})" for k in (1, 2, 3)):
+        if name.startswith("TipMass") and int(name[-2]) > len(deck["ElastoDynBlade"]):
+            continue
+        if ed.number(name) < 0:
+            raise DeckError(f"{ed.where(name)} = {ed(name)} is not allowed: must be ≥ 0")
+    for k in range(1, len(deck["ElastoDynBlade"]) + 1):
+        if not abs(ed.number(f"PreCone({k})")) < 90:
+            raise DeckError(f"{ed.where(f'PreCone({k})')} = {ed(f'PreCone({k})')}° is not allowed: within (−90°, 90°)")
+    if not abs(ed.number("ShftTilt")) < 90:
+        raise DeckError(f"{ed.where('ShftTilt')} = {ed('ShftTilt')}° is not allowed: within (−90°, 90°)")
     tilt = math.radians(ed.number("ShftTilt"))
     over, twr2 = ed.number("OverHang"), ed.number("Twr2Shft")
 
@@ -283,9 +367,9 @@ def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) ->
     if top <= base:
         raise DeckError(f"{ed.where('TowerHt')} = {top} m is not above TowerBsHt = {base} m: the tower has no length")
     n = int(tw("NTwInpSt"))
-    frac = np.asarray(tw.values["HtFract"], float)
-    mass = np.asarray(tw.values["TMassDen"], float) * tw.number("AdjTwMa")
-    ei = np.asarray(tw.values["TwFAStif"], float) * tw.number("AdjFASt")
+    frac = _column(tw, "HtFract")
+    mass = _column(tw, "TMassDen") * tw.number("AdjTwMa")
+    ei = _column(tw, "TwFAStif") * tw.number("AdjFASt")
     if not (frac.size == mass.size == ei.size == n):
         raise DeckError(f"{tw.path}: NTwInpSt = {n} but the distributed properties have {frac.size} rows")
     if frac[0] != 0 or frac[-1] != 1 or np.any(np.diff(frac) <= 0):
@@ -294,7 +378,7 @@ def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) ->
         raise DeckError(f"{tw.path}: TMassDen and TwFAStif must be > 0 and finite at every station")
     length = top - base
     s = values.setdefault("superstructure", {})
-    s.update(elements=max(10, n - 1), mount_height=base - ref_z, length=length, gravity=True,
+    s.update(elements=min(max(10, n - 1), MAX_STATIONS - 1), mount_height=base - ref_z, length=length, gravity=True,
              damping_ratio=tw.number("TwrFADmp(1)", "TwrFADmp1") / 100.0,
              sections=[{"z": float(f * length), "bending_stiffness": float(b), "mass_per_length": float(m)}
                        for f, b, m in zip(frac, ei, mass)])
@@ -320,11 +404,20 @@ def _mooring(deck: dict, ref: tuple[float, float, float], rho: float, g: float, 
 
     md = deck["MoorDyn"]
     v = md.values
-    names = list(v.get("Name", []))
+    for key in ("Name", "Point_ID", "Line_ID", "Attachment", "X", "Y", "Z", "AttachA", "AttachB", "UnstrLen"):
+        if key not in v:
+            raise DeckError(f"{md.path}: no {key} column: the line types, points and lines tables are all needed")
+    names = _unique(md, "Name", "line type")
+    _unique(md, "Point_ID", "point")
+    _unique(md, "Line_ID", "line")
     ms = mp.System(depth=depth, rho=rho, g=g)
     for k, name in enumerate(names):
-        d, mass = float(v["Diam"][k]), float(v["MassDen"][k])
-        ea = v["EA"][k][0] if isinstance(v["EA"][k], (list, tuple)) else v["EA"][k]
+        try:
+            d, mass = float(v["Diam"][k]), float(v["MassDen"][k])
+            ea = float(v["EA"][k][0] if isinstance(v["EA"][k], (list, tuple)) else v["EA"][k])
+        except (TypeError, ValueError, IndexError, KeyError):
+            raise DeckError(f"{md.path}: line type {name!r} needs numbers for Diam, MassDen and EA (a nonlinear EA "
+                            "table is not read)") from None
         if v.get("NonLinearEA", [None] * len(names))[k] not in (None, "", "-"):
             raise DeckError(f"{md.path}: line type {name!r} has a nonlinear EA table, which MoorPy's linearisation "
                             "here does not read")
@@ -337,7 +430,13 @@ def _mooring(deck: dict, ref: tuple[float, float, float], rho: float, g: float, 
     index = {}
     for k, pid in enumerate(ids):
         kind = str(v["Attachment"][k]).lower()
-        pos = np.array([float(v["X"][k]), float(v["Y"][k]), float(v["Z"][k])])
+        try:
+            pos = np.array([float(v["X"][k]), float(v["Y"][k]), float(v["Z"][k])])
+        except (TypeError, ValueError):
+            raise DeckError(f"{md.path}: point {pid}'s X, Y, Z are not all numbers") from None
+        if not np.all(np.isfinite(pos)) or pos[2] < -depth - 1e-6 or pos[2] > 0:
+            raise DeckError(f"{md.path}: point {pid} at z = {pos[2]:g} m is not allowed: between the sea bed (−{depth:g} m) "
+                            "and the still-water level")
         if kind == "fixed":
             ms.addPoint(1, pos)
         elif kind in ("vessel", "coupled"):
@@ -389,12 +488,34 @@ def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, 
         j = ids.index(mid)
         cd = 0.5 * (float(v["CylMemberCd1"][j]) + float(v["CylMemberCd2"][j]))
         ca = 0.5 * (float(v["CylMemberCa1"][j]) + float(v["CylMemberCa2"][j]))
+        if v["CylMemberCd1"][j] != v["CylMemberCd2"][j] or v["CylMemberCa1"][j] != v["CylMemberCa2"][j]:
+            _NOTES.append(f"{hd.path.name}: member {mid}'s coefficients differ at its ends (Cd {v['CylMemberCd1'][j]} / "
+                          f"{v['CylMemberCd2'][j]}, Ca {v['CylMemberCa1'][j]} / {v['CylMemberCa2'][j]}): given their means")
         return cd, ca, float(v["CylMemberAxCd1"][j]), float(v["CylMemberAxCd2"][j])
     raise DeckError(f"{hd.path}: member {mid} has MCoefMod = {mod}: allowed are 1 (simple), 2 (depth-based), 3 (member-based)")
 
 
+def _table_rows(path: Path, count: str, n: int) -> list[list[str]]:
+    """The ``n`` rows of the table whose count line names ``count`` (after its two header lines),
+    as the file's own tokens."""
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    for k, line in enumerate(lines):
+        parts = line.split()
+        if len(parts) > 1 and parts[1] == count:
+            return [ln.split() for ln in lines[k + 3 : k + 3 + n]]
+    return []
+
+
+_NOTES: list[str] = []
+"""What the member table's reading gave up (one import at a time; emptied before each)."""
+
+
 def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dict]:
     v = hd.values
+    for key, what in (("JointID", "joint"), ("CylPropSetID", "property set"), ("AxCoefID", "axial coefficient set"),
+                      ("MemberID", "member"), ("MemberID_HydCCyl", "member-coefficient row for member")):
+        _unique(hd, key, what)
+    rows = _table_rows(hd.path, "NMembers", int(hd("NMembers")))
     joints = {int(j): (float(x), float(y), float(z), int(a))
               for j, x, y, z, a in zip(v["JointID"], v["Jointxi"], v["Jointyi"], v["Jointzi"], v["JointAxID"])}
     axial = {int(i): float(cd) for i, cd in zip(v["AxCoefID"], v["AxCd"])}
@@ -420,6 +541,10 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
         a_end = [axial.get(ends[0][3], 0.0) + ax1, axial.get(ends[1][3], 0.0) + ax2]
         if ends[0][3] not in axial or ends[1][3] not in axial:
             raise DeckError(f"{hd.path}: member {mid}'s joints name an axial coefficient set (JointAxID) that is not defined")
+        flag = rows[k][10] if k < len(rows) and len(rows[k]) > 10 else ""
+        if flag.lower() not in ("true", "false", "t", "f"):
+            raise DeckError(f"{hd.path}: member {mid}'s PropPot = {flag!r} is not allowed: True or False "
+                            f"({READER} would read it as False)")
         m = {"name": f"member {mid}", "end_a": [e - r for e, r in zip(ends[0][:3], ref)],
              "end_b": [e - r for e, r in zip(ends[1][:3], ref)], "diameter": 0.5 * (diam[0] + diam[1]),
              "drag_coefficient": cd, "end_drag_coefficients": a_end,
@@ -451,6 +576,9 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         raise DeckError(f"{hd.where('NBody')}: NBody = {hd('NBody')} is not allowed: semisub models one floating body")
     # environment: the main file's, the same in SeaState
     g, rho, depth = f.number("Gravity"), f.number("WtrDens"), f.number("WtrDpth")
+    for name, v in (("Gravity", g), ("WtrDens", rho), ("WtrDpth", depth)):
+        if v <= 0:
+            raise DeckError(f"{f.where(name)} = {v:g} is not allowed: must be > 0")
     if f.number("MSL2SWL") != 0.0:
         raise DeckError(f"{f.where('MSL2SWL')} = {f('MSL2SWL')} is not allowed: WAMIT data need MSL2SWL = 0")
     if ss is not None:
@@ -504,7 +632,9 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                        ("AddBQuad", "the additional quadratic drag")):
         if np.any(np.asarray(hd(name), float)):
             left.append(f"{hd.path.name}: {name} ({what}; semisub has no such key: give the drag as members)")
+    _NOTES.clear()
     members = _members(hd, ref, left) if int(hd("NMembers")) else []
+    left.extend(_NOTES)
     if members:
         values["platform"]["members"] = members
         src["platform.members"] = f"{hd.path.name}: members, joints (JointAxID → AxCd), CylPropD, coefficients, MDivSize, PropPot"
@@ -550,14 +680,30 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if int(hd(name)):
             left.append(f"{hd.path.name}: {name} = {hd(name)} (full second-order QTF)")
     # the sea
+    if ss is None:
+        left.append(f"{f.path.name}: CompSeaSt = 0 (no sea state in the deck: the configuration has semisub's default "
+                    "[sea]; give yours)")
     if ss is not None:
         hs, tp = ss.number("WaveHs"), ss.number("WaveTp")
+        if not (hs > 0 and tp > 0):
+            left.append(f"{ss.path.name}: WaveHs = {hs:g} m, WaveTp = {tp:g} s (no sea state: the configuration has "
+                        "semisub's default [sea]; give yours)")
+        if ss.number("WaveDir") != 0.0:
+            left.append(f"{ss.path.name}: WaveDir = {ss('WaveDir')}° (semisub's sea comes from ahead, along the "
+                        "platform's x axis)")
         if hs > 0 and tp > 0:
             values["sea"] = {"spectrum": "jonswap", "convention": "standard", "significant_wave_height": hs, "peak_period": tp}
             src["sea.significant_wave_height"], src["sea.peak_period"] = ss.where("WaveHs"), ss.where("WaveTp")
             shape = str(ss("WavePkShp")).strip('"').upper()
             if shape != "DEFAULT":
-                values["sea"]["peak_enhancement"] = float(shape)
+                try:
+                    gamma = float(shape)
+                except ValueError:
+                    gamma = float("nan")
+                if not 1.0 <= gamma <= 10.0:
+                    raise DeckError(f"{ss.where('WavePkShp')} = {ss('WavePkShp')} is not allowed: DEFAULT or a JONSWAP "
+                                    "peak-shape parameter within [1, 10]")
+                values["sea"]["peak_enhancement"] = gamma
                 src["sea.peak_enhancement"] = ss.where("WavePkShp")
             if int(ss("WaveMod")) != 2:
                 left.append(f"{ss.path.name}: WaveMod = {ss('WaveMod')} (semisub's sea here is a JONSWAP of the deck's Hs and Tp)")
@@ -582,12 +728,14 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         left.append(f"{f.path.name}: CompElast = 2 (BeamDyn blades; their mass is taken from ElastoDyn's blade files)")
     moored = "mooring_stiffness" in values["platform"]
     controlled = [d for d in dofs if d != "surge" or moored] + ["elastic 1"]
-    values["control"], values["observer"] = _starting_design(values, controlled, Path(out).resolve().parent)
+    values["control"], values["observer"] = _starting_design(values, controlled, Path(out).resolve().parent, src)
     src["control.modes"] = (f"semisub's starting design, not the deck's: each mode's real part shifted by "
                             f"{STARTING_DAMPING:g} × its natural frequency (about +{STARTING_DAMPING:.0%} of critical) on "
                             "each rigid mode with restoring and the first tower mode, at the design segment (see semisub modes)")
     src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
-    return Imported(values, src, left, notes)
+    files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
+    files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
+    return Imported(values, src, left, notes, tuple(files))
 
 
 STARTING_DAMPING = 0.05
@@ -604,7 +752,12 @@ def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> No
     from .config import SeaConfig
     from .pipeline import build_partition, build_spectrum
 
-    cfg = SeaConfig(**sea)
+    try:
+        cfg = SeaConfig(**sea)
+    except ValueError as exc:  # pydantic's ValidationError is a ValueError
+        raise DeckError(f"{src.get('sea.significant_wave_height', 'SeaState')}: the deck's sea state (Hs "
+                        f"{sea['significant_wave_height']:g} m, Tp {sea['peak_period']:g} s) is refused: "
+                        f"{str(exc).splitlines()[-1].strip()}") from None
     centres = build_partition(cfg, build_spectrum(cfg)).centres
     lo, hi = data_range
     inside = [k for k, c in enumerate(centres, start=1) if lo <= c <= hi]
@@ -617,7 +770,7 @@ def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> No
                           f"spectral peak {peak:.3g} rad/s within the WAMIT data")
 
 
-def _starting_design(values: dict, controlled: list[str], folder: Path) -> tuple[dict, dict]:
+def _starting_design(values: dict, controlled: list[str], folder: Path, src: dict) -> tuple[dict, dict]:
     """``[control]`` and ``[observer]`` of a starting design on the imported model: the modes'
     natural frequencies from its design segment's model (``semisub modes``)."""
     from .config import _resolve_paths, config_from_dict
@@ -627,7 +780,7 @@ def _starting_design(values: dict, controlled: list[str], folder: Path) -> tuple
     try:
         model = segment_model(config_from_dict(_resolve_paths(values, folder)))
     except SemisubError as exc:
-        raise DeckError(f"the configuration imported from the deck is refused: {str(exc).splitlines()[0]}") from None
+        raise DeckError(f"the configuration imported from the deck is refused: {_from_deck(exc, src)}") from None
     modes, targets = [], []
     for label in controlled:
         try:
@@ -690,19 +843,53 @@ def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
     return "\n".join(lines)
 
 
+def _from_deck(exc: Exception, sources: dict[str, str]) -> str:
+    """A configuration refusal with the deck's file and parameter the refused key came from."""
+    msg = str(exc).splitlines()[0]
+    m = re.match(r"([a-z_]+\.[a-z_]+)", msg)
+    where = sources.get(m.group(1)) if m else None
+    return (f"{where}: " if where else "") + msg
+
+
+def _check_finite(values: Any, sources: dict[str, str], key: str = "") -> None:
+    """Every number of the configuration finite, or refused naming its key and source."""
+    if isinstance(values, dict):
+        for k, v in values.items():
+            _check_finite(v, sources, f"{key}.{k}" if key else k)
+    elif isinstance(values, (list, tuple)):
+        for v in values:
+            _check_finite(v, sources, key)
+    elif isinstance(values, (float, np.floating)) and not math.isfinite(float(values)):
+        top = ".".join(key.split(".")[:2])
+        raise DeckError(f"{sources.get(top, 'the deck')}: {key} = {values} is not a finite number (an implausible value "
+                        "in the deck)")
+
+
 def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     """Import ``fst`` and write the configuration to ``out`` atomically, after checking that semisub
-    loads it (a refused configuration is never written)."""
+    loads it (a refused configuration is never written; a deck file is never overwritten)."""
     import tomllib
 
     from .config import _resolve_paths, config_from_dict
     from .fileio import write_text_atomic
 
-    imp = import_openfast(fst, out)
+    out = Path(out)
+    if out.is_dir():
+        raise DeckError(f"--out {str(out)!r} is a folder: give the configuration file's name")
+    with np.errstate(all="ignore"):  # an implausible number is refused below by name, not warned about
+        imp = import_openfast(fst, out)
+    read = {p.resolve() for p in imp.files}
+    if out.resolve() in read:
+        raise DeckError(f"--out {str(out)!r} is a file of the deck: write the configuration elsewhere")
+    _check_finite(imp.values, imp.sources)
     text = render_toml(imp, fst)
     try:  # its paths relative to its own folder, as load_config reads them
-        config_from_dict(_resolve_paths(tomllib.loads(text), Path(out).resolve().parent))
+        config_from_dict(_resolve_paths(tomllib.loads(text), out.resolve().parent))
     except ConfigError as exc:
-        raise DeckError(f"the configuration imported from {fst} is refused: {exc}") from None
+        raise DeckError(f"the configuration imported from {fst} is refused: {_from_deck(exc, imp.sources)}") from None
+    folder = out.resolve().parent
+    folder.mkdir(parents=True, exist_ok=True)
+    if not os.access(folder, os.W_OK):
+        raise DeckError(f"--out {str(out)!r}: its folder {folder} is not writable")
     write_text_atomic(out, text)
     return imp
