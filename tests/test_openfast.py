@@ -106,6 +106,11 @@ def test_every_imported_number_names_its_source_and_is_the_decks(imported):
     d, t = 6.5, 0.027
     assert np.isclose(s["sections"][0]["bending_stiffness"], 2.1e11 * np.pi / 64 * (d**4 - (d - 2 * t) ** 4), rtol=1e-9)
     assert np.isclose(s["sections"][0]["mass_per_length"], 8500 * np.pi / 4 * (d**2 - (d - 2 * t) ** 2), rtol=1e-9)
+    tower = np.trapezoid([x["mass_per_length"] for x in s["sections"]], [x["z"] for x in s["sections"]])
+    assert tower == pytest.approx(249_718, rel=1e-3)  # TP-5000-60601's floating tower mass
+    # the deck at rest: buoyancy ρgV₀ against the weights and MoorPy's lines, within 0.01 % (the OC4 balance)
+    note = next(x for x in imp.notes if "unbalanced" in x)
+    assert abs(float(note.split("(")[2].split("%")[0])) < 0.01
     blades = s["tip_mass"] - 56780.0 - 240000.0
     assert blades / 3 == pytest.approx(17537.0, rel=1e-3)
     members = p["members"]

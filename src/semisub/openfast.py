@@ -617,11 +617,11 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                 "platform.includes_superstructure": "ElastoDyn: PtfmMass is the platform's alone"})
     # the mooring and the added stiffness, both linear restoring about O
     k6 = np.asarray(hd("AddCLin"), float).reshape(6, 6)
+    lines_fz = 0.0
     if deck["MoorDyn"] is not None:
         km, force = _mooring(deck, ref, rho, g, depth)
         k6 = k6 + km
-        notes.append(f"{deck['MoorDyn'].path.name}: MoorPy's lines at rest pull {force[2]:.4g} N vertically "
-                     f"(buoyancy {rho * g * float(hd('PtfmVol0')[0]):.4g} N, weights are ElastoDyn's)")
+        lines_fz = float(force[2])
         src["platform.mooring_stiffness"] = (f"{deck['MoorDyn'].path.name}: the lines linearised by MoorPy about the undisplaced "
                                              f"platform + {hd.path.name}: AddCLin")
     elif np.any(k6):
@@ -714,6 +714,15 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     _tower(deck, ref[2], values, src, left)
     mass, (cx, cz), inertia = _rotor_nacelle(deck, src)
     values["superstructure"].update(tip_mass=mass, tip_offset=[cx, cz], tip_inertia=list(inertia))
+    # the vertical balance at rest: buoyancy against the weights, the lines and the preload
+    sec = values["superstructure"]["sections"]
+    tower = float(np.trapezoid([x["mass_per_length"] for x in sec], [x["z"] for x in sec]))
+    buoyancy = rho * g * float(hd("PtfmVol0")[0])
+    weight = g * (float(values["platform"]["mass"]) + tower + mass)
+    net = buoyancy - weight + lines_fz + float(np.asarray(hd("AddF0"), float).ravel()[2])
+    notes.append(f"at rest: buoyancy ρgV₀ {buoyancy:.4g} N, weights (platform, tower {tower:.4g} kg, rotor–nacelle) "
+                 f"{weight:.4g} N, lines {lines_fz:.4g} N: {net:+.3g} N unbalanced ({100 * net / buoyancy:+.2g} % of the "
+                 "buoyancy; semisub's model is linear about the undisplaced platform)")
     for name, what in (("FlapDOF1", "blade flap modes"), ("EdgeDOF", "blade edge modes"),
                        ("DrTrDOF", "drivetrain torsion"), ("GenDOF", "the generator's rotation"),
                        ("YawDOF", "nacelle yaw"), ("TeetDOF", "teeter")):
