@@ -207,8 +207,10 @@ def test_unsupported_options_are_refused_naming_the_parameter(deck, tmp_path):
     _edit(hd, "PotMod", "2")
     _refused(deck / FST, tmp_path, "PotMod = 2", "PotMod = 1")
     _edit(hd, "PotMod", "1")
-    _edit(deck / FST, "CompMooring", "1")
-    _refused(deck / FST, tmp_path, "CompMooring = 1", "MoorDyn")
+    _edit(deck / FST, "CompMooring", "4")
+    _refused(deck / FST, tmp_path, "CompMooring = 4", "MoorDyn (3) and MAP++ (1)")
+    _edit(deck / FST, "CompMooring", "1")  # MAP++ named, but the file is MoorDyn's
+    _refused(deck / FST, tmp_path, "oc4semi_MoorDyn.dat")
     _edit(deck / FST, "CompMooring", "3")
     _edit(deck / "oc4semi_SeaState.dat", "WtrDens", "1000.0")
     _refused(deck / FST, tmp_path, "WtrDens", "differs")
@@ -439,3 +441,27 @@ def test_the_deck_is_never_overwritten(deck, tmp_path):
     assert (deck / "ed.toml").read_bytes() == before
     with pytest.raises(ConfigError, match="is a folder"):
         write_config(deck / FST, tmp_path)
+
+
+def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
+    """The deck's mooring as MAP++ (one line and MAP's ``repeat 120 240``, the anchor at ``depth``,
+    written by openfast-io's writer) gives MoorDyn's stiffness and the same balance: the repeat
+    rotates the line about the vertical axis, ``depth`` is the sea bed."""
+    from openfast_io.FAST_writer import InputWriter_OpenFAST
+
+    w = InputWriter_OpenFAST()
+    w.FAST_runDirectory, w.FAST_namingOut = str(deck), "oc4semi"
+    w.fst_vt = {"MAP": {"LineType": ["chain"], "Diam": [0.0766], "MassDenInAir": [113.35], "EA": [753.6e6],
+                        "CB": [1.0], "CIntDamp": [0.0], "Ca": [0.0], "Cdn": [0.0], "Cdt": [0.0],
+                        "Node": [1, 2], "Type": ["fix", "Vessel"], "X": [-837.6, -40.87], "Y": [0.0, 0.0],
+                        "Z": ["depth", -14.0], "M": [0.0, 0.0], "B": [0.0, 0.0], "FX": [0.0, 0.0], "FY": [0.0, 0.0],
+                        "FZ": [0.0, 0.0], "Line": [1], "UnstrLen": [835.5], "NodeAnch": [1], "NodeFair": [2],
+                        "Flags": [[]], "Option": [["repeat", "120", "240"]]},
+                "Fst": {}}
+    w.write_MAP()
+    name = w.fst_vt["Fst"]["MooringFile"]
+    _edit(deck / FST, "CompMooring", "1")
+    _replace_line(deck / FST, '"oc4semi_MoorDyn.dat"', f'"{name}"')
+    a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
+    b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
+    assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())

@@ -251,7 +251,7 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
         if not isinstance(nb, (int, np.integer)) or not 2 <= int(nb) <= 10000:
             raise DeckError(f"{bf.where('NBlInpSt')} = {nb!r} is not allowed: 2 … 10000 stations")
         out["ElastoDynBlade"].append(bf)
-    out["SeaState"] = out["HydroDyn"] = out["MoorDyn"] = None
+    out["SeaState"] = out["HydroDyn"] = out["MoorDyn"] = out["MAP"] = None
     if f("CompSeaSt") == 1:
         sp = _resolve(fst, f("SeaStFile"), "the SeaState file", "SeaStFile")
         _read(r, "read_SeaState", sp, "SeaState")
@@ -265,9 +265,13 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
         mp_ = _resolve(fst, f("MooringFile"), "the MoorDyn file", "MooringFile")
         _read(r, "read_MoorDyn", mp_, "MoorDyn")
         out["MoorDyn"] = _File(mp_, vt["MoorDyn"], "MoorDyn")
-    elif mooring not in (0, 3):
-        raise DeckError(f"{fst}: CompMooring = {mooring} is not read: semisub linearises MoorDyn (3) with MoorPy; "
-                        "give the mooring as MoorDyn, or platform.mooring_stiffness by hand")
+    elif mooring == 1:
+        mp_ = _resolve(fst, f("MooringFile"), "the MAP++ file", "MooringFile")
+        _read(r, "read_MAP", mp_, "MAP++")
+        out["MAP"] = _File(mp_, vt["MAP"], "MAP++")
+    elif mooring != 0:
+        raise DeckError(f"{fst}: CompMooring = {mooring} is not read: semisub linearises MoorDyn (3) and MAP++ (1) "
+                        "with MoorPy; give the mooring so, or platform.mooring_stiffness by hand")
     return out
 
 
@@ -397,12 +401,30 @@ def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) ->
 
 # ---------------------------------------------------------------- the mooring (MoorPy)
 
-def _mooring(deck: dict, ref: tuple[float, float, float], rho: float, g: float, depth: float) -> tuple[np.ndarray, np.ndarray]:
-    """MoorDyn's lines linearised by MoorPy about the undisplaced platform: (6×6 stiffness about
-    the reference point, the lines' force on it at rest)."""
-    import moorpy as mp
+@dataclass
+class _Lines:
+    """A mooring as MoorPy takes it: line types (name, diameter, mass per length in air, EA), points
+    (ID, "fixed" or "vessel", position in the hull's frame) and lines (ID, type, point A, point B,
+    unstretched length)."""
 
-    md = deck["MoorDyn"]
+    path: Path
+    types: list[tuple[str, float, float, float]]
+    points: list[tuple[int, str, NDArray]]
+    lines: list[tuple[Any, str, int, int, float]]
+
+
+def _number(path: Path, what: str, x: Any) -> float:
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        v = float("nan")
+    if not math.isfinite(v):
+        raise DeckError(f"{path}: {what} = {x!r} is not a finite number")
+    return v
+
+
+def _moordyn_lines(md: _File) -> _Lines:
+    """MoorDyn's line types, points and lines (Fixed and Vessel points)."""
     v = md.values
     for key in ("Name", "Point_ID", "Line_ID", "Attachment", "X", "Y", "Z", "AttachA", "AttachB", "UnstrLen"):
         if key not in v:
@@ -410,58 +432,108 @@ def _mooring(deck: dict, ref: tuple[float, float, float], rho: float, g: float, 
     names = _unique(md, "Name", "line type")
     _unique(md, "Point_ID", "point")
     _unique(md, "Line_ID", "line")
-    ms = mp.System(depth=depth, rho=rho, g=g)
+    types = []
     for k, name in enumerate(names):
-        try:
-            d, mass = float(v["Diam"][k]), float(v["MassDen"][k])
-            ea = float(v["EA"][k][0] if isinstance(v["EA"][k], (list, tuple)) else v["EA"][k])
-        except (TypeError, ValueError, IndexError, KeyError):
-            raise DeckError(f"{md.path}: line type {name!r} needs numbers for Diam, MassDen and EA (a nonlinear EA "
-                            "table is not read)") from None
         if v.get("NonLinearEA", [None] * len(names))[k] not in (None, "", "-"):
             raise DeckError(f"{md.path}: line type {name!r} has a nonlinear EA table, which MoorPy's linearisation "
                             "here does not read")
-        if not (d > 0 and mass > 0 and float(ea) > 0):
-            raise DeckError(f"{md.path}: line type {name!r} needs Diam, MassDen and EA > 0 (got {d}, {mass}, {ea})")
-        wet = (mass - rho * math.pi / 4 * d**2) * g
-        ms.setLineType(dnommm=d * 1e3, name=str(name), d_vol=d, mass=mass, w=wet, EA=float(ea))
-    ms.addBody(-1, np.array([*ref, 0.0, 0.0, 0.0]))
-    ids = [int(i) for i in v["Point_ID"]]
-    index = {}
-    for k, pid in enumerate(ids):
+        ea = v["EA"][k][0] if isinstance(v["EA"][k], (list, tuple)) else v["EA"][k]
+        types.append((str(name), _number(md.path, f"line type {name!r} Diam", v["Diam"][k]),
+                      _number(md.path, f"line type {name!r} MassDen", v["MassDen"][k]),
+                      _number(md.path, f"line type {name!r} EA (a nonlinear EA table is not read)", ea)))
+    points = []
+    for k, pid in enumerate(v["Point_ID"]):
         kind = str(v["Attachment"][k]).lower()
-        try:
-            pos = np.array([float(v["X"][k]), float(v["Y"][k]), float(v["Z"][k])])
-        except (TypeError, ValueError):
-            raise DeckError(f"{md.path}: point {pid}'s X, Y, Z are not all numbers") from None
-        if not np.all(np.isfinite(pos)) or pos[2] < -depth - 1e-6 or pos[2] > 0:
-            raise DeckError(f"{md.path}: point {pid} at z = {pos[2]:g} m is not allowed: between the sea bed (−{depth:g} m) "
-                            "and the still-water level")
-        if kind == "fixed":
-            ms.addPoint(1, pos)
-        elif kind in ("vessel", "coupled"):
-            ms.addPoint(1, pos)
-            ms.bodyList[0].attachPoint(len(ms.pointList), pos - np.asarray(ref))
-        else:
+        if kind not in ("fixed", "vessel", "coupled"):
             raise DeckError(f"{md.path}: point {pid} is attached as {v['Attachment'][k]!r}: semisub's MoorPy "
                             "linearisation reads Fixed and Vessel points only")
+        pos = np.array([_number(md.path, f"point {pid} {c}", v[c][k]) for c in ("X", "Y", "Z")])
+        points.append((int(pid), "fixed" if kind == "fixed" else "vessel", pos))
+    lines = [(lid, str(v["LineType"][k]), int(v["AttachA"][k]), int(v["AttachB"][k]),
+              _number(md.path, f"line {lid} UnstrLen", v["UnstrLen"][k])) for k, lid in enumerate(v["Line_ID"])]
+    return _Lines(md.path, types, points, lines)
+
+
+def _map_lines(mp_: _File, depth: float) -> _Lines:
+    """MAP++'s line dictionary, nodes (fix and Vessel; ``depth`` for the sea bed) and lines, each line
+    repeated about the vertical axis at the angles of the ``repeat`` option."""
+    v = mp_.values
+    for key in ("LineType", "Node", "Type", "X", "Y", "Z", "Line", "NodeAnch", "NodeFair", "UnstrLen"):
+        if key not in v:
+            raise DeckError(f"{mp_.path}: no {key} column: the line dictionary, nodes and lines are all needed")
+    names = _unique(mp_, "LineType", "line type")
+    _unique(mp_, "Node", "node")
+    _unique(mp_, "Line", "line")
+    types = [(str(n), _number(mp_.path, f"line type {n!r} Diam", v["Diam"][k]),
+              _number(mp_.path, f"line type {n!r} MassDenInAir", v["MassDenInAir"][k]),
+              _number(mp_.path, f"line type {n!r} EA", v["EA"][k])) for k, n in enumerate(names)]
+    base = []
+    for k, nid in enumerate(v["Node"]):
+        kind = str(v["Type"][k]).lower()
+        if kind not in ("fix", "fixed", "vessel"):
+            raise DeckError(f"{mp_.path}: node {nid} is of type {v['Type'][k]!r}: semisub's MoorPy linearisation reads "
+                            "fix and Vessel nodes only")
+        z = -depth if str(v["Z"][k]).strip().lower() == "depth" else _number(mp_.path, f"node {nid} Z", v["Z"][k])
+        pos = np.array([_number(mp_.path, f"node {nid} X", v["X"][k]), _number(mp_.path, f"node {nid} Y", v["Y"][k]), z])
+        base.append((int(nid), "fixed" if kind.startswith("fix") else "vessel", pos))
+    angles = [0.0]
+    for opt in v.get("Option", []):
+        if opt and str(opt[0]).lower() == "repeat":
+            angles += [_number(mp_.path, "the repeat option's angle", a) for a in opt[1:]]
+    points, lines = [], []
+    top = max(nid for nid, _, _ in base)
+    for r, ang in enumerate(angles):
+        c, s_ = math.cos(math.radians(ang)), math.sin(math.radians(ang))
+        rot = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+        points += [(nid + r * top, kind, rot @ pos) for nid, kind, pos in base]
+        lines += [(f"{lid}" + (f" (repeat {ang:g}°)" if r else ""), str(v["LineType"][k]), int(v["NodeAnch"][k]) + r * top,
+                   int(v["NodeFair"][k]) + r * top, _number(mp_.path, f"line {lid} UnstrLen", v["UnstrLen"][k]))
+                  for k, lid in enumerate(v["Line"])]
+    return _Lines(mp_.path, types, points, lines)
+
+
+def _mooring(lines: _Lines, ref: tuple[float, float, float], rho: float, g: float, depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """The lines linearised by MoorPy about the undisplaced platform: (6×6 stiffness about the
+    reference point, the lines' force on it at rest)."""
+    import moorpy as mp
+
+    path = lines.path
+    ms = mp.System(depth=depth, rho=rho, g=g)
+    names = [t[0] for t in lines.types]
+    for name, d, mass, ea in lines.types:
+        if not (d > 0 and mass > 0 and ea > 0):
+            raise DeckError(f"{path}: line type {name!r} needs a diameter, a mass per length and EA > 0 (got {d}, {mass}, {ea})")
+        wet = (mass - rho * math.pi / 4 * d**2) * g
+        ms.setLineType(dnommm=d * 1e3, name=name, d_vol=d, mass=mass, w=wet, EA=ea)
+    ms.addBody(-1, np.array([*ref, 0.0, 0.0, 0.0]))
+    index = {}
+    for pid, kind, pos in lines.points:
+        if pos[2] < -depth - 1e-6 or pos[2] > 0:
+            raise DeckError(f"{path}: point {pid} at z = {pos[2]:g} m is not allowed: between the sea bed (−{depth:g} m) "
+                            "and the still-water level")
+        ms.addPoint(1, pos)
+        if kind == "vessel":
+            ms.bodyList[0].attachPoint(len(ms.pointList), pos - np.asarray(ref))
         index[pid] = len(ms.pointList)
-    for k, lid in enumerate(v["Line_ID"]):
-        a, b = int(v["AttachA"][k]), int(v["AttachB"][k])
+    if not any(kind == "vessel" for _, kind, _ in lines.points):
+        raise DeckError(f"{path}: no line is attached to the platform (no Vessel point)")
+    for lid, ltype, a, b, length in lines.lines:
         if a not in index or b not in index:
-            raise DeckError(f"{md.path}: line {lid} attaches to point {a if a not in index else b}, which is not defined")
-        if str(v["LineType"][k]) not in names:
-            raise DeckError(f"{md.path}: line {lid} has line type {v['LineType'][k]!r}, which is not defined")
-        ms.addLine(float(v["UnstrLen"][k]), str(v["LineType"][k]), pointA=index[a], pointB=index[b])
+            raise DeckError(f"{path}: line {lid} attaches to point {a if a not in index else b}, which is not defined")
+        if ltype not in names:
+            raise DeckError(f"{path}: line {lid} has line type {ltype!r}, which is not defined")
+        if not length > 0:
+            raise DeckError(f"{path}: line {lid} has an unstretched length of {length:g} m: must be > 0")
+        ms.addLine(length, ltype, pointA=index[a], pointB=index[b])
     try:
         ms.initialize()
         ms.solveEquilibrium()
         k6 = np.asarray(ms.getCoupledStiffnessA(lines_only=True), float)
         force = np.asarray(ms.bodyList[0].getForces(lines_only=True), float)
     except Exception as exc:  # noqa: BLE001 - MoorPy's catenary solver raises plain Exceptions
-        raise DeckError(f"{md.path}: MoorPy cannot solve these lines at the undisplaced platform ({exc})") from None
-    if k6.shape != (6, 6) or not np.all(np.isfinite(k6)):
-        raise DeckError(f"{md.path}: MoorPy's stiffness of these lines is not a finite 6×6 matrix")
+        raise DeckError(f"{path}: MoorPy cannot solve these lines at the undisplaced platform ({exc})") from None
+    if k6.shape != (6, 6) or not np.all(np.isfinite(k6)) or not np.all(np.isfinite(force)):
+        raise DeckError(f"{path}: MoorPy's stiffness of these lines is not a finite 6×6 matrix")
     return k6, force
 
 
@@ -618,11 +690,13 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     # the mooring and the added stiffness, both linear restoring about O
     k6 = np.asarray(hd("AddCLin"), float).reshape(6, 6)
     lines_fz = 0.0
-    if deck["MoorDyn"] is not None:
-        km, force = _mooring(deck, ref, rho, g, depth)
+    moor = deck["MoorDyn"] or deck["MAP"]
+    if moor is not None:
+        lines = _moordyn_lines(moor) if deck["MoorDyn"] is not None else _map_lines(moor, depth)
+        km, force = _mooring(lines, ref, rho, g, depth)
         k6 = k6 + km
         lines_fz = float(force[2])
-        src["platform.mooring_stiffness"] = (f"{deck['MoorDyn'].path.name}: the lines linearised by MoorPy about the undisplaced "
+        src["platform.mooring_stiffness"] = (f"{moor.path.name}: the lines linearised by MoorPy about the undisplaced "
                                              f"platform + {hd.path.name}: AddCLin")
     elif np.any(k6):
         src["platform.mooring_stiffness"] = hd.where("AddCLin")
