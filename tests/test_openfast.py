@@ -465,3 +465,34 @@ def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
     a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
     b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
     assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())
+
+
+def test_hydrodyns_added_linear_damping_is_the_platforms_and_damps_heave_as_it_should(deck, tmp_path):
+    """AddBLin becomes platform.added_damping; in the model it adds −B₃₃/(2 M₃₃) to the heave mode's
+    real part (heave decoupled: M₃₃ the structure's mass and added mass at the mode's frequency),
+    checked against the eigenvalues of the model with and without it (1 %)."""
+    from semisub.pipeline import segment_model
+
+    hd = deck / "oc4semi_HydroDyn.dat"
+    lines = hd.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if "AddBLin" in ln)
+    lines[k + 2] = "           0.0            0.0            2e5            0.0            0.0            0.0"  # B₃₃
+    hd.write_text("\n".join(lines) + "\n")
+    imp = write_config(deck / FST, tmp_path / "b.toml")
+    b = np.asarray(imp.values["platform"]["added_damping"])
+    assert b[2, 2] == 2e5 and np.count_nonzero(b) == 1
+    assert not any("AddBLin" in x for x in imp.left_out)
+    with_b = segment_model(load_config(tmp_path / "b.toml"))
+    without = segment_model(load_config(tmp_path / "b.toml", ["platform.added_damping=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"]))
+    m33 = with_b.eom.mass[1, 1]
+    shift = with_b.basis.find("heave").eigenvalue.real - without.basis.find("heave").eigenvalue.real
+    assert shift == pytest.approx(-2e5 / (2 * m33), rel=0.01)
+
+
+@pytest.mark.parametrize("value, needle", [
+    ("[1.0, 2.0]", r"shape \(2,\)"),
+    ("[0.0, 0.0, -1e5, 0.0, 0.0, 0.0]", "not positive semi-definite"),
+])
+def test_a_bad_added_damping_is_refused(value, needle):
+    with pytest.raises(ConfigError, match=needle):
+        load_config(EXAMPLE, [f"platform.added_damping={value}"])

@@ -182,6 +182,9 @@ class PlatformConfig(_Section):
     point; None: the Table 5.1 hull's centre of mass."""
     mooring_stiffness: tuple[tuple[float, ...], ...] | tuple[float, ...] | None = None
     """Linear mooring stiffness about O: six diagonal values or a 6×6 matrix [N/m, N, N·m/rad]."""
+    added_damping: tuple[tuple[float, ...], ...] | tuple[float, ...] | None = None
+    """A linear damping on the platform about O beside the radiation's and the members' (OpenFAST's
+    HydroDyn AddBLin): six diagonal values or a 6×6 matrix [N·s/m, N·s, N·m·s/rad]; None: none."""
     displaced_volume: float | None = Field(None, gt=0, le=1e9)
     """V [m³], needed only to move hydrostatic data to another reference height."""
     columns: tuple["ColumnConfig", ...] = ()
@@ -964,6 +967,15 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                        "6×6 matrix [N/m, N, N·m/rad]")
         else:
             out += mooring_problems(k)
+    b = cfg.platform.added_damping
+    if b is not None:
+        shape = (len(b),) if all(isinstance(v, (int, float)) for v in b) else (len(b), *{len(r) for r in b})
+        if shape not in ((6,), (6, 6)):
+            out.append(f"platform.added_damping has shape {shape}: give six diagonal values (surge … yaw) or a "
+                       "6×6 matrix [N·s/m, N·s, N·m·s/rad]")
+        else:
+            out += mooring_problems(b, "platform.added_damping", "a damping dissipates, it does not feed energy in",
+                                    symmetric=False)
     dofs = _model_dofs(cfg)
     for key, names, have in (("observer.sensors", cfg.observer.sensors, dofs),
                              ("control.actuators", cfg.control.actuators, dofs + list(cfg.control.thruster_names()))):
@@ -1034,9 +1046,12 @@ MOORING_SYMMETRY = 1e-3
 """Largest |K − Kᵀ| / max |K| a mooring stiffness may have (a linearised mooring is symmetric)."""
 
 
-def mooring_problems(k) -> list[str]:
+def mooring_problems(k, key: str = "platform.mooring_stiffness",
+                     why: str = "a mooring restores, it does not push the platform away",
+                     symmetric: bool = True) -> list[str]:
     """A mooring stiffness (six diagonal values or 6×6) must be symmetric and positive semi-definite: a
-    negative eigenvalue is a mooring that pushes the platform away (not a mooring)."""
+    negative eigenvalue is a mooring that pushes the platform away (not a mooring).  With ``key`` another
+    matrix of that form (a damping: its symmetric part positive semi-definite, ``symmetric`` False)."""
     m = [[float(v) for v in row] for row in k] if not all(isinstance(v, (int, float)) for v in k) else \
         [[float(k[i]) if i == j else 0.0 for j in range(6)] for i in range(6)]
     import numpy as np
@@ -1045,16 +1060,18 @@ def mooring_problems(k) -> list[str]:
     scale = float(np.abs(a).max())
     if scale == 0.0:
         return []
+    if not np.all(np.isfinite(a)):
+        return [f"{key} is not allowed: every entry must be a finite number"]
     asym = float(np.abs(a - a.T).max()) / scale
-    if asym > MOORING_SYMMETRY:
+    if symmetric and asym > MOORING_SYMMETRY:
         i, j = np.unravel_index(int(np.argmax(np.abs(a - a.T))), a.shape)
-        return [f"platform.mooring_stiffness is not allowed: it is not symmetric (K[{i}][{j}] = {a[i, j]:.6g}, "
+        return [f"{key} is not allowed: it is not symmetric (K[{i}][{j}] = {a[i, j]:.6g}, "
                 f"K[{j}][{i}] = {a[j, i]:.6g}; |K − Kᵀ| / max|K| = {asym:.2g} > {MOORING_SYMMETRY:g})"]
     lam, vec = np.linalg.eigh(0.5 * (a + a.T))
     if lam[0] < -1e-9 * scale:
         dof = RIGID_DOFS[int(np.argmax(np.abs(vec[:, 0])))]
-        return [f"platform.mooring_stiffness is not allowed: it is not positive semi-definite (eigenvalue "
-                f"{lam[0]:.6g}, mostly {dof}): a mooring restores, it does not push the platform away"]
+        return [f"{key} is not allowed: it is not positive semi-definite (eigenvalue "
+                f"{lam[0]:.6g}, mostly {dof}): {why}"]
     return []
 
 

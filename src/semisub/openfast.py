@@ -702,10 +702,14 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         src["platform.mooring_stiffness"] = hd.where("AddCLin")
     if np.any(k6):
         values["platform"]["mooring_stiffness"] = [[float(x) for x in row] for row in k6]
-    for name, what in (("AddF0", "the additional preload"), ("AddBLin", "the additional linear damping"),
-                       ("AddBQuad", "the additional quadratic drag")):
+    b_lin = np.asarray(hd("AddBLin"), float).reshape(6, 6)
+    if np.any(b_lin):
+        values["platform"]["added_damping"] = [[float(x) for x in row] for row in b_lin]
+        src["platform.added_damping"] = hd.where("AddBLin")
+    for name, what in (("AddF0", "the additional preload: a mean load semisub does not add"),
+                       ("AddBQuad", "the additional quadratic drag: give the drag as members, whose drag is linearised")):
         if np.any(np.asarray(hd(name), float)):
-            left.append(f"{hd.path.name}: {name} ({what}; semisub has no such key: give the drag as members)")
+            left.append(f"{hd.path.name}: {name} ({what})")
     _NOTES.clear()
     members = _members(hd, ref, left) if int(hd("NMembers")) else []
     left.extend(_NOTES)
@@ -908,7 +912,7 @@ def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
             if key in arrays:
                 continue
             where = imp.sources.get(f"{table}.{key}")
-            if key in ("sections", "mooring_stiffness") and isinstance(val, list):
+            if key in ("sections", "mooring_stiffness", "added_damping") and isinstance(val, list):
                 lines.append(f"{key} = [" + (f"  # {where}" if where else ""))
                 lines += [f"    {_toml(x)}," for x in val]
                 lines.append("]")

@@ -372,7 +372,8 @@ def build_platform(cfg: Config) -> Platform:
     p, hy = cfg.platform, cfg.hydrodynamics
     return Platform(p.mass, p.roll_inertia, p.pitch_inertia, p.yaw_inertia, p.dofs,
                     center_of_mass=tuple(p.center_of_mass), includes_superstructure=p.includes_superstructure,
-                    mooring_stiffness=mooring_matrix(p.mooring_stiffness), gravity=hy.gravity,
+                    mooring_stiffness=mooring_matrix(p.mooring_stiffness), added_damping=mooring_matrix(p.added_damping),
+                    gravity=hy.gravity,
                     hydrostatics_include_weight=hy.hydrostatics_include_weight and hy.source in ("file", "wamit"))
 
 

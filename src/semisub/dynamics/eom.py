@@ -226,13 +226,18 @@ __all__ = ["EquationsOfMotion", "coupled_mass_matrix", "equations_of_motion", "R
 
 
 def external_damping(platform: Platform, beam: BeamModel) -> NDArray[np.float64]:
-    """The superstructure's ``external_damping`` (a rotor's aerodynamic damping) over the model's DOFs
-    (kept rigid DOFs, then the superstructure's); zeros without."""
+    """The damping from outside the hydrodynamics and the structure over the model's DOFs (kept
+    rigid DOFs, then the superstructure's): the superstructure's ``external_damping`` (a rotor's
+    aerodynamic damping) and the platform's added linear damping (``platform.added_damping``,
+    HydroDyn's AddBLin); zeros without."""
     n = len(platform.indices) + len(beam.dof_names)
+    out = np.zeros((n, n))
+    nr = len(platform.indices)
+    out[:nr, :nr] = platform.damping()[np.ix_(platform.indices, platform.indices)]
     if beam.external_damping is None:
-        return np.zeros((n, n))
+        return out
     sel = list(platform.indices) + [6 + j for j in range(len(beam.dof_names))]
-    return np.asarray(beam.external_damping, float)[np.ix_(sel, sel)]
+    return out + np.asarray(beam.external_damping, float)[np.ix_(sel, sel)]
 
 
 def unmoored_dofs(stiffness: NDArray, n_rigid: int) -> list[int]:

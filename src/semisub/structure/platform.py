@@ -47,6 +47,8 @@ class Platform:
     """True: mass, inertia and centre of mass are the whole structure's (Table 5.1)."""
     mooring_stiffness: tuple[tuple[float, ...], ...] | None = None
     """6×6 linear mooring stiffness about O [N/m, N, N·m/rad], or None."""
+    added_damping: tuple[tuple[float, ...], ...] | None = None
+    """6×6 linear damping on the platform about O beside the radiation's [N·s/m, N·s, N·m·s/rad], or None."""
     gravity: float = 9.81
     """g [m/s²] for the weight's restoring terms."""
     hydrostatics_include_weight: bool = False
@@ -69,6 +71,11 @@ class Platform:
         if len(self.center_of_mass) != 3 or not np.all(np.isfinite(self.center_of_mass)):
             raise ModelError(f"platform.center_of_mass = {list(self.center_of_mass)!r} is not allowed: "
                              "three finite coordinates [x, y, z] in m from the reference point")
+        if self.added_damping is not None:
+            b = np.asarray(self.added_damping, float)
+            if b.shape != (6, 6) or not np.all(np.isfinite(b)):
+                raise ModelError(f"platform.added_damping has shape {b.shape}: it must be a finite 6×6 matrix or six "
+                                 "diagonal values (surge … yaw)")
         if self.mooring_stiffness is not None:
             k = np.asarray(self.mooring_stiffness, float)
             if k.shape != (6, 6) or not np.all(np.isfinite(k)):
@@ -94,6 +101,10 @@ class Platform:
         if self.hydrostatics_include_weight:
             return np.zeros((6, 6))
         return gravity_stiffness(self.mass, self.center_of_mass, self.gravity)
+
+    def damping(self) -> NDArray[np.float64]:
+        """6×6 added linear damping about O (zeros without)."""
+        return np.zeros((6, 6)) if self.added_damping is None else np.asarray(self.added_damping, float)
 
     def mooring(self) -> NDArray[np.float64]:
         """6×6 mooring stiffness about O (zeros without mooring)."""
