@@ -43,7 +43,18 @@ from numpy.typing import NDArray
 
 from .errors import ConfigError, SemisubError
 
-READER = "openfast-io 4.1 (OpenFAST v4 input files)"
+def _reader_name() -> str:
+    try:
+        from importlib.metadata import version
+
+        return f"openfast-io {version('openfast-io')}"
+    except Exception:  # noqa: BLE001 - not installed: the import says so where it is needed
+        return "openfast-io"
+
+
+READER = f"{_reader_name()} (OpenFAST v4.0–4.1 input files)"
+"""Who reads the deck: the installed openfast-io (``pip install 'semisub[openfast]'`` installs 4.1, which
+reads the v4.0–4.1 layout; 4.2 and 5.0 read later layouts, and a deck of another layout is refused)."""
 PLANAR = ("surge", "heave", "pitch")
 ED_DOFS = {"surge": "PtfmSgDOF", "sway": "PtfmSwDOF", "heave": "PtfmHvDOF", "roll": "PtfmRDOF",
            "pitch": "PtfmPDOF", "yaw": "PtfmYDOF"}
