@@ -496,3 +496,17 @@ def test_hydrodyns_added_linear_damping_is_the_platforms_and_damps_heave_as_it_s
 def test_a_bad_added_damping_is_refused(value, needle):
     with pytest.raises(ConfigError, match=needle):
         load_config(EXAMPLE, [f"platform.added_damping={value}"])
+
+
+def test_fortran_exponents_are_read_and_an_unbalanced_deck_is_said(deck, tmp_path):
+    """OpenFAST reads ``1.3473D7`` (Fortran's exponent) as 1.3473e7, so does the import; a deck whose
+    weights and lines do not balance its buoyancy at rest (here 10 % more platform mass) is listed:
+    semisub's model is linear about the undisplaced platform."""
+    ed = deck / "oc4semi_ElastoDyn.dat"
+    _edit(ed, "PtfmMass", "1.3473D7")
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert imp.values["platform"]["mass"] == 1.3473e7
+    assert not any("out of vertical balance" in x for x in imp.left_out)
+    _edit(ed, "PtfmMass", "1.48203D7")
+    imp = write_config(deck / FST, tmp_path / "b.toml")
+    assert any("out of vertical balance" in x for x in imp.left_out)

@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import ConfigError, SemisubError
+from .fileio import fortran_float
 
 def _reader_name() -> str:
     try:
@@ -112,7 +113,7 @@ def _same(token: str, value: Any) -> bool:
             x = float(t.replace("D", "E").replace("d", "e"))
         except ValueError:
             return False
-        if math.isnan(x) and math.isnan(float(value)):
+        if math.isnan(x) and isinstance(value, (float, np.floating)) and math.isnan(float(value)):
             return True
         return math.isclose(x, float(value), rel_tol=1e-9, abs_tol=1e-12)
     return t == str(value).strip().strip('"').strip("'")
@@ -161,7 +162,7 @@ class _File:
         cannot parse as the text itself)."""
         value = self(name, key)
         try:
-            x = float(value)
+            x = fortran_float(value) if isinstance(value, str) else float(value)  # 1.3473D7 as OpenFAST reads it
         except (TypeError, ValueError):
             x = float("nan")
         if not math.isfinite(x):
@@ -809,6 +810,10 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     buoyancy = rho * g * float(hd("PtfmVol0")[0])
     weight = g * (float(values["platform"]["mass"]) + tower + mass)
     net = buoyancy - weight + lines_fz + float(np.asarray(hd("AddF0"), float).ravel()[2])
+    if abs(net) > BALANCE * buoyancy:
+        left.append(f"the deck at rest is out of vertical balance by {net:+.3g} N ({100 * net / buoyancy:+.2g} % of the "
+                    "buoyancy): the platform would heave to a new equilibrium, which semisub's model, linear about the "
+                    "undisplaced platform, does not find")
     notes.append(f"at rest: buoyancy ρgV₀ {buoyancy:.4g} N, weights (platform, tower {tower:.4g} kg, rotor–nacelle) "
                  f"{weight:.4g} N, lines {lines_fz:.4g} N: {net:+.3g} N unbalanced ({100 * net / buoyancy:+.2g} % of the "
                  "buoyancy; semisub's model is linear about the undisplaced platform)")
@@ -836,6 +841,8 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     return Imported(values, src, left, notes, tuple(files))
 
 
+BALANCE = 0.01
+"""The share of the buoyancy a deck may be out of vertical balance at rest before it is listed."""
 STARTING_DAMPING = 0.05
 """The imported configuration's starting design shifts each controlled mode's real part by this
 times its natural frequency (for a lightly damped mode, that much more critical damping)."""
