@@ -510,3 +510,68 @@ def test_fortran_exponents_are_read_and_an_unbalanced_deck_is_said(deck, tmp_pat
     _edit(ed, "PtfmMass", "1.48203D7")
     imp = write_config(deck / FST, tmp_path / "b.toml")
     assert any("out of vertical balance" in x for x in imp.left_out)
+
+
+@pytest.mark.parametrize("file, name, value, needles", [
+    ("oc4semi_HydroDyn.dat", "NewmanApp", "abc", ("NewmanApp", "an integer")),
+    ("oc4semi_HydroDyn.dat", "PtfmVol0", "0.0", ("PtfmVol0", "> 0")),
+    ("oc4semi_HydroDyn.dat", "WAMITULEN", "abc", ("WAMITULEN",)),
+    ("oc4semi_SeaState.dat", "WaveHs", "31.0", ("WaveHs", "Hs (0, 30] m")),
+    ("oc4semi_SeaState.dat", "WaveHs", "-6.0", ("WaveHs", "negative")),
+    ("oc4semi_SeaState.dat", "WaveMod", "abc", ("WaveMod", "an integer")),
+])
+def test_second_round_values_are_refused_in_one_line(deck, tmp_path, file, name, value, needles):
+    """The second hostile round's findings: a switch or a list value as text, a zero volume, a sea
+    out of semisub's range (the range said), negative Hs."""
+    _edit(deck / file, name, value)
+    _refused(deck / FST, tmp_path, *needles)
+
+
+def test_openfasts_t_and_f_are_read_as_openfast_reads_them(deck, tmp_path):
+    """OpenFAST reads T as True; openfast-io only "true" (else False): the file's word decides."""
+    _edit(deck / "oc4semi_ElastoDyn.dat", "PtfmPDOF", "T")
+    hd = deck / "oc4semi_HydroDyn.dat"
+    text = hd.read_text()
+    k = text.index("True", text.index("NMembers"))
+    hd.write_text(text[:k] + "T   " + text[k + 4:])
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert "pitch" in imp.values["platform"]["dofs"] and imp.values["platform"]["members"][0]["potential_flow"] is True
+
+
+def test_moordyn_lines_to_rods_and_options_of_their_own_are_refused(deck, tmp_path):
+    md = deck / "oc4semi_MoorDyn.dat"
+    _replace_line(md, "1          chain         1           2  ", "1          chain         R1          2  ")
+    _refused(deck / FST, tmp_path, "line 1 attaches to 'R1'")
+    shutil.copy(DECK / "oc4semi_MoorDyn.dat", md)
+    _replace_line(md, "0.001000 DTM", "250.0 WtrDpth     - depth\n              0.001000 DTM")
+    _refused(deck / FST, tmp_path, "WtrDpth", "main file")
+    shutil.copy(DECK / "oc4semi_MoorDyn.dat", md)
+    _replace_line(md, "753600000.0000", "1e30")
+    _refused(deck / FST, tmp_path, "not plausible", "EA")
+
+
+def test_a_map_line_takes_its_own_type_from_the_dictionary(deck, tmp_path):
+    """openfast-io renames MAP's line dictionary after the lines' types (and its writer writes one row
+    per line); the import takes the dictionary as the file gives it: a dictionary [rope, chain] with
+    the line on chain is chain's."""
+    from openfast_io.FAST_writer import InputWriter_OpenFAST
+
+    w = InputWriter_OpenFAST()
+    w.FAST_runDirectory, w.FAST_namingOut = str(deck), "oc4semi"
+    w.fst_vt = {"MAP": {"LineType": ["chain"], "Diam": [0.0766], "MassDenInAir": [113.35], "EA": [753.6e6],
+                        "CB": [1.0], "CIntDamp": [0.0], "Ca": [0.0], "Cdn": [0.0], "Cdt": [0.0],
+                        "Node": [1, 2], "Type": ["fix", "Vessel"], "X": [-837.6, -40.87], "Y": [0.0, 0.0],
+                        "Z": ["depth", -14.0], "M": [0.0, 0.0], "B": [0.0, 0.0], "FX": [0.0, 0.0], "FY": [0.0, 0.0],
+                        "FZ": [0.0, 0.0], "Line": [1], "UnstrLen": [835.5], "NodeAnch": [1], "NodeFair": [2],
+                        "Flags": [[]], "Option": [["repeat", "120", "240"]]},
+                "Fst": {}}
+    w.write_MAP()
+    lines = (deck / "oc4semi_MAP.dat").read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.split()[:1] == ["chain"])  # its writer writes one row per line
+    lines.insert(k, "   rope         0.2        30.0     100000000.0 1.0         0.0         0.0         0.0         0.0")
+    (deck / "oc4semi_MAP.dat").write_text("\n".join(lines) + "\n")
+    _edit(deck / FST, "CompMooring", "1")
+    _replace_line(deck / FST, '"oc4semi_MoorDyn.dat"', '"oc4semi_MAP.dat"')
+    a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
+    b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
+    assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())

@@ -149,9 +149,12 @@ class _File:
             t = token.strip().strip('"').strip("'")
             if t and (Path(probe) == Path(t) or str(Path(probe)).endswith(str(Path(t)))):
                 return value
-        if isinstance(probe, bool) and token.strip('"').lower() not in ("true", "false", "t", "f"):
-            raise DeckError(f"{self.path}, line {line}: {name} = {token} is not allowed: True or False "
-                            f"({READER} would read it as False)")
+        if isinstance(probe, bool):
+            t = token.strip('"').lower()
+            if t not in ("true", "false", "t", "f"):
+                raise DeckError(f"{self.path}, line {line}: {name} = {token} is not allowed: True or False "
+                                f"({READER} would read it as False)")
+            return t in ("true", "t")  # OpenFAST reads T as True; openfast-io only "true"
         if not isinstance(probe, (list, tuple, np.ndarray)) and not _same(token, probe):
             raise DeckError(f"{self.path}, line {line}: {name} = {token} in the file, but {READER} read {probe!r}: "
                             f"the {self.kind} file's layout is another OpenFAST version's")
@@ -169,6 +172,32 @@ class _File:
             raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {value!r} is not "
                             "a finite number")
         return x
+
+    def first(self, name: str) -> float:
+        """The first (one body's) value of a per-body list parameter, a finite number or refused."""
+        value = self(name)
+        v = value[0] if isinstance(value, (list, tuple, np.ndarray)) and len(value) else value
+        try:
+            x = fortran_float(v) if isinstance(v, str) else float(v)
+        except (TypeError, ValueError):
+            x = float("nan")
+        if not math.isfinite(x):
+            raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {v!r} is not a finite number")
+        return x
+
+    def integer(self, name: str) -> int:
+        """:meth:`__call__` of a parameter that must be an integer (a switch or a count)."""
+        value = self(name)
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+            try:
+                x = float(fortran_float(value) if isinstance(value, str) else value)
+            except (TypeError, ValueError):
+                x = float("nan")
+            if not (math.isfinite(x) and x == int(x)):
+                raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {value!r} is not "
+                                "allowed: an integer")
+            return int(x)
+        return int(value)
 
     def where(self, name: str) -> str:
         line = self.lines.get(_key(name), (None,))[0]
@@ -289,6 +318,8 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
 
 # ---------------------------------------------------------------- the structure
 
+MAX_EA = 1e13
+"""[N] The largest line stiffness EA semisub linearises (the stiffest chains and rods are ~1e10 N)."""
 MAX_STATIONS = 501
 """Tower stations semisub takes (each a node: 500 elements, ``superstructure.elements``' bound)."""
 
@@ -435,6 +466,18 @@ def _number(path: Path, what: str, x: Any) -> float:
     return v
 
 
+def _point_id(path: Path, line: Any, attach: Any) -> int:
+    """A line end's point ID (MoorDyn's R…/P… ends on rods and other objects are not read)."""
+    try:
+        x = float(attach)
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not (math.isfinite(x) and x == int(x)):
+        raise DeckError(f"{path}: line {line} attaches to {attach!r}: semisub reads lines between points (an integer "
+                        "point ID), not rods or bodies")
+    return int(x)
+
+
 def _moordyn_lines(md: _File) -> _Lines:
     """MoorDyn's line types, points and lines (Fixed and Vessel points)."""
     v = md.values
@@ -461,8 +504,12 @@ def _moordyn_lines(md: _File) -> _Lines:
                             "linearisation reads Fixed and Vessel points only")
         pos = np.array([_number(md.path, f"point {pid} {c}", v[c][k]) for c in ("X", "Y", "Z")])
         points.append((int(pid), "fixed" if kind == "fixed" else "vessel", pos))
-    lines = [(lid, str(v["LineType"][k]), int(v["AttachA"][k]), int(v["AttachB"][k]),
+    lines = [(lid, str(v["LineType"][k]), _point_id(md.path, lid, v["AttachA"][k]), _point_id(md.path, lid, v["AttachB"][k]),
               _number(md.path, f"line {lid} UnstrLen", v["UnstrLen"][k])) for k, lid in enumerate(v["Line_ID"])]
+    for key, name in (("WtrDpth", "its water depth"), ("rhoW", "its water density"), ("g", "its gravity")):
+        if key.upper() in [str(o).upper() for o in v.get("option_names", [])]:
+            raise DeckError(f"{md.path}: the option {key} sets {name} apart from the main file's: give the main file's "
+                            "value alone (semisub's MoorPy uses the main file's)")
     return _Lines(md.path, types, points, lines)
 
 
@@ -473,12 +520,24 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
     for key in ("LineType", "Node", "Type", "X", "Y", "Z", "Line", "NodeAnch", "NodeFair", "UnstrLen"):
         if key not in v:
             raise DeckError(f"{mp_.path}: no {key} column: the line dictionary, nodes and lines are all needed")
-    names = _unique(mp_, "LineType", "line type")
+    rows = _section_rows(mp_.path, "LINE DICTIONARY")
+    names = [r[0] for r in rows]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise DeckError(f"{mp_.path}: line type {dup[0]!r} is defined twice in the line dictionary")
+    if len(rows) != len(v["Diam"]) or any(len(r) < 4 for r in rows):
+        raise DeckError(f"{mp_.path}: the line dictionary's rows do not match what {READER} read")
+    types = [(n, _number(mp_.path, f"line type {n!r} Diam", r[1]), _number(mp_.path, f"line type {n!r} MassDenInAir", r[2]),
+              _number(mp_.path, f"line type {n!r} EA", r[3])) for n, r in zip(names, rows)]
     _unique(mp_, "Node", "node")
     _unique(mp_, "Line", "line")
-    types = [(str(n), _number(mp_.path, f"line type {n!r} Diam", v["Diam"][k]),
-              _number(mp_.path, f"line type {n!r} MassDenInAir", v["MassDenInAir"][k]),
-              _number(mp_.path, f"line type {n!r} EA", v["EA"][k])) for k, n in enumerate(names)]
+    line_rows = _section_rows(mp_.path, "LINE PROPERTIES")
+    line_types = [r[1] if len(r) > 1 else "" for r in line_rows]
+    if len(line_types) != len(v["Line"]):
+        raise DeckError(f"{mp_.path}: the line properties' rows do not match what {READER} read")
+    if any(len(r) > 5 for r in line_rows):
+        _NOTES.append(f"{mp_.path.name}: the lines' flags ({', '.join(sorted({f for r in line_rows for f in r[5:]}))}) are "
+                      "not read (MoorPy's catenaries about the undisplaced platform)")
     base = []
     for k, nid in enumerate(v["Node"]):
         kind = str(v["Type"][k]).lower()
@@ -492,13 +551,20 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
     for opt in v.get("Option", []):
         if opt and str(opt[0]).lower() == "repeat":
             angles += [_number(mp_.path, "the repeat option's angle", a) for a in opt[1:]]
+    known = {nid for nid, _, _ in base}
+    for k, lid in enumerate(v["Line"]):
+        for end in ("NodeAnch", "NodeFair"):
+            if _point_id(mp_.path, lid, v[end][k]) not in known:
+                raise DeckError(f"{mp_.path}: line {lid}'s {end} = {v[end][k]} names no node of the file")
+    if len(set(a % 360.0 for a in angles)) != len(angles):
+        raise DeckError(f"{mp_.path}: the repeat option {angles[1:]} repeats a line onto itself (0° or 360° or twice)")
     points, lines = [], []
     top = max(nid for nid, _, _ in base)
     for r, ang in enumerate(angles):
         c, s_ = math.cos(math.radians(ang)), math.sin(math.radians(ang))
         rot = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
         points += [(nid + r * top, kind, rot @ pos) for nid, kind, pos in base]
-        lines += [(f"{lid}" + (f" (repeat {ang:g}°)" if r else ""), str(v["LineType"][k]), int(v["NodeAnch"][k]) + r * top,
+        lines += [(f"{lid}" + (f" (repeat {ang:g}°)" if r else ""), line_types[k], int(v["NodeAnch"][k]) + r * top,
                    int(v["NodeFair"][k]) + r * top, _number(mp_.path, f"line {lid} UnstrLen", v["UnstrLen"][k]))
                   for k, lid in enumerate(v["Line"])]
     return _Lines(mp_.path, types, points, lines)
@@ -515,6 +581,9 @@ def _mooring(lines: _Lines, ref: tuple[float, float, float], rho: float, g: floa
     for name, d, mass, ea in lines.types:
         if not (d > 0 and mass > 0 and ea > 0):
             raise DeckError(f"{path}: line type {name!r} needs a diameter, a mass per length and EA > 0 (got {d}, {mass}, {ea})")
+        if ea > MAX_EA or d > 10 or mass > 1e5:
+            raise DeckError(f"{path}: line type {name!r} (d {d:g} m, {mass:g} kg/m, EA {ea:g} N) is not plausible: EA up to "
+                            f"{MAX_EA:g} N, d up to 10 m, mass up to 1e5 kg/m (MoorPy's catenary loses accuracy beyond)")
         wet = (mass - rho * math.pi / 4 * d**2) * g
         ms.setLineType(dnommm=d * 1e3, name=name, d_vol=d, mass=mass, w=wet, EA=ea)
     ms.addBody(-1, np.array([*ref, 0.0, 0.0, 0.0]))
@@ -579,6 +648,22 @@ def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, 
     raise DeckError(f"{hd.path}: member {mid} has MCoefMod = {mod}: allowed are 1 (simple), 2 (depth-based), 3 (member-based)")
 
 
+def _section_rows(path: Path, title: str) -> list[list[str]]:
+    """The data rows of the section headed ``---- TITLE ----`` (after its two header lines, up to
+    the next ``---`` line), as the file's own tokens."""
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    for k, line in enumerate(lines):
+        if line.startswith("-") and title in line.upper():
+            out = []
+            for ln in lines[k + 3:]:
+                if ln.startswith("---"):
+                    break
+                if ln.split():
+                    out.append(ln.split())
+            return out
+    raise DeckError(f"{path}: no {title} section")
+
+
 def _table_rows(path: Path, count: str, n: int) -> list[list[str]]:
     """The ``n`` rows of the table whose count line names ``count`` (after its two header lines),
     as the file's own tokens."""
@@ -591,7 +676,7 @@ def _table_rows(path: Path, count: str, n: int) -> list[list[str]]:
 
 
 _NOTES: list[str] = []
-"""What the member table's reading gave up (one import at a time; emptied before each)."""
+"""What the member and mooring tables' reading gave up (one import at a time; emptied before each)."""
 
 
 def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dict]:
@@ -599,7 +684,7 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
     for key, what in (("JointID", "joint"), ("CylPropSetID", "property set"), ("AxCoefID", "axial coefficient set"),
                       ("MemberID", "member"), ("MemberID_HydCCyl", "member-coefficient row for member")):
         _unique(hd, key, what)
-    rows = _table_rows(hd.path, "NMembers", int(hd("NMembers")))
+    rows = _table_rows(hd.path, "NMembers", hd.integer("NMembers"))
     joints = {int(j): (float(x), float(y), float(z), int(a))
               for j, x, y, z, a in zip(v["JointID"], v["Jointxi"], v["Jointyi"], v["Jointzi"], v["JointAxID"])}
     axial = {int(i): float(cd) for i, cd in zip(v["AxCoefID"], v["AxCd"])}
@@ -629,10 +714,11 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
         if flag.lower() not in ("true", "false", "t", "f"):
             raise DeckError(f"{hd.path}: member {mid}'s PropPot = {flag!r} is not allowed: True or False "
                             f"({READER} would read it as False)")
+        potential = flag.lower() in ("true", "t")  # the file's word, as OpenFAST reads it
         m = {"name": f"member {mid}", "end_a": [e - r for e, r in zip(ends[0][:3], ref)],
              "end_b": [e - r for e, r in zip(ends[1][:3], ref)], "diameter": 0.5 * (diam[0] + diam[1]),
              "drag_coefficient": cd, "end_drag_coefficients": a_end,
-             "potential_flow": bool(v["PropPot"][k]), "strip_length": float(v["MDivSize"][k])}
+             "potential_flow": potential, "strip_length": float(v["MDivSize"][k])}
         if not m["potential_flow"]:
             m["added_mass_coefficient"] = ca
         if diam[0] != diam[1]:
@@ -647,6 +733,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     """The semisub configuration of the deck whose main input file is ``fst`` (module docstring),
     its paths relative to ``out``'s folder."""
     deck = read_deck(fst)
+    _NOTES.clear()
     f, ed, ss, hd = deck["Fst"], deck["ElastoDyn"], deck["SeaState"], deck["HydroDyn"]
     values: dict[str, Any] = {}
     src: dict[str, str] = {}
@@ -671,11 +758,15 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                 continue
             if not math.isclose(ss.number(name), val, rel_tol=1e-9, abs_tol=1e-12):
                 raise DeckError(f"{ss.where(name)} = {ss(name)} differs from {f.where(name)} = {val}: which one is the sea?")
-    ref = (float(hd("PtfmRefxt")[0]), float(hd("PtfmRefyt")[0]), float(hd("PtfmRefzt")[0]))
+    ref = (hd.first("PtfmRefxt"), hd.first("PtfmRefyt"), hd.first("PtfmRefzt"))
     if not math.isclose(ed.number("PtfmRefzt"), ref[2], abs_tol=1e-9):
         raise DeckError(f"{ed.where('PtfmRefzt')} = {ed('PtfmRefzt')} m differs from {hd.where('PtfmRefzt')} = {ref[2]} m")
-    if float(hd("PtfmRefztRot")[0]) != 0.0:
+    if hd.first("PtfmRefztRot") != 0.0:
         raise DeckError(f"{hd.where('PtfmRefztRot')} = {hd('PtfmRefztRot')[0]}° is not allowed: semisub's hull frame is the deck's")
+    if not hd.first("PtfmVol0") > 0:
+        raise DeckError(f"{hd.where('PtfmVol0')} = {hd.first('PtfmVol0'):g} m³ is not allowed: the displaced volume must be > 0")
+    if not hd.first("WAMITULEN") > 0:
+        raise DeckError(f"{hd.where('WAMITULEN')} = {hd.first('WAMITULEN'):g} m is not allowed: must be > 0")
     # the platform
     dofs = [d for d in PLANAR if ed(ED_DOFS[d])]
     if not dofs:
@@ -692,7 +783,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         "center_of_mass": [ed.number("PtfmCMxt") - ref[0], ed.number("PtfmCMyt") - ref[1], ed.number("PtfmCMzt") - ref[2]],
         "roll_inertia": ed.number("PtfmRIner"), "pitch_inertia": ed.number("PtfmPIner"),
         "yaw_inertia": ed.number("PtfmYIner"), "reference_point": list(ref), "dofs": dofs,
-        "displaced_volume": float(hd("PtfmVol0")[0])}
+        "displaced_volume": hd.first("PtfmVol0")}
     src.update({"platform.mass": ed.where("PtfmMass"), "platform.center_of_mass": f"{ed.path.name}: PtfmCMxt/yt/zt − PtfmRef",
                 "platform.roll_inertia": ed.where("PtfmRIner"), "platform.pitch_inertia": ed.where("PtfmPIner"),
                 "platform.yaw_inertia": ed.where("PtfmYIner"), "platform.reference_point": f"{hd.path.name}: PtfmRefxt/yt/zt",
@@ -722,14 +813,12 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                        ("AddBQuad", "the additional quadratic drag: give the drag as members, whose drag is linearised")):
         if np.any(np.asarray(hd(name), float)):
             left.append(f"{hd.path.name}: {name} ({what})")
-    _NOTES.clear()
-    members = _members(hd, ref, left) if int(hd("NMembers")) else []
-    left.extend(_NOTES)
+    members = _members(hd, ref, left) if hd.integer("NMembers") else []
     if members:
         values["platform"]["members"] = members
         src["platform.members"] = f"{hd.path.name}: members, joints (JointAxID → AxCd), CylPropD, coefficients, MDivSize, PropPot"
     for name, what in (("NMGDepths", "marine growth"), ("NFillGroups", "filled members")):
-        if int(hd(name)):
+        if hd.integer(name):
             left.append(f"{hd.path.name}: {name} = {hd(name)} ({what})")
     # the potential-flow data
     hd("PotFile")  # checked against its line; OpenFAST takes the line's path relative to the HydroDyn file
@@ -739,7 +828,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if not Path(str(pot) + ext).is_file():
             raise DeckError(f"{hd.where('PotFile')} = {hd('PotFile')[0]!r}: {pot}{ext} does not exist (the WAMIT files)")
     rel = os.path.relpath(pot.resolve(), Path(out).resolve().parent)
-    values["hydrodynamics"] = {"source": "wamit", "file": rel, "wamit_length": float(hd("WAMITULEN")[0]),
+    values["hydrodynamics"] = {"source": "wamit", "file": rel, "wamit_length": hd.first("WAMITULEN"),
                                "water_density": rho, "water_depth": depth, "gravity": g}
     src.update({"hydrodynamics.file": hd.where("PotFile"), "hydrodynamics.wamit_length": hd.where("WAMITULEN"),
                 "hydrodynamics.water_density": f.where("WtrDens"), "hydrodynamics.water_depth": f.where("WtrDpth"),
@@ -748,7 +837,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     from .hydro.wamit import read_wamit
 
     try:
-        wamit = read_wamit(pot, length=float(hd("WAMITULEN")[0]), rho=rho, g=g)
+        wamit = read_wamit(pot, length=hd.first("WAMITULEN"), rho=rho, g=g)
         value, w_asym, what = wamit.asymmetry()
     except SemisubError as exc:
         raise DeckError(f"{hd.where('PotFile')}: {str(exc).splitlines()[0]}") from None
@@ -760,14 +849,14 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                      "configuration takes the symmetric parts (hydrodynamics.symmetric_part = true)")
     drift = {8: "momentum", 9: "pressure"}
     for name in ("MnDrift", "NewmanApp"):
-        n = int(hd(name))
+        n = hd.integer(name)
         if n in drift:
             values["hydrodynamics"]["wamit_drift"] = drift[n]
             src["hydrodynamics.wamit_drift"] = hd.where(name)
         elif n:
             left.append(f"{hd.path.name}: {name} = {n} (WAMIT's .{n} second-order file; semisub reads .8 and .9)")
     for name in ("DiffQTF", "SumQTF"):
-        if int(hd(name)):
+        if hd.integer(name):
             left.append(f"{hd.path.name}: {name} = {hd(name)} (full second-order QTF)")
     # the sea
     if ss is None:
@@ -775,6 +864,8 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                     "[sea]; give yours)")
     if ss is not None:
         hs, tp = ss.number("WaveHs"), ss.number("WaveTp")
+        if hs < 0 or tp < 0:
+            raise DeckError(f"{ss.path}: WaveHs = {hs:g} m, WaveTp = {tp:g} s is not allowed: neither may be negative")
         if not (hs > 0 and tp > 0):
             left.append(f"{ss.path.name}: WaveHs = {hs:g} m, WaveTp = {tp:g} s (no sea state: the configuration has "
                         "semisub's default [sea]; give yours)")
@@ -795,10 +886,10 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                                     "peak-shape parameter within [1, 10]")
                 values["sea"]["peak_enhancement"] = gamma
                 src["sea.peak_enhancement"] = ss.where("WavePkShp")
-            if int(ss("WaveMod")) != 2:
+            if ss.integer("WaveMod") != 2:
                 left.append(f"{ss.path.name}: WaveMod = {ss('WaveMod')} (semisub's sea here is a JONSWAP of the deck's Hs and Tp)")
             _design_segment(values["sea"], src, wamit.frequency_range)
-        if int(ss("CurrMod")):
+        if ss.integer("CurrMod"):
             left.append(f"{ss.path.name}: CurrMod = {ss('CurrMod')} (the current: give [current])")
     # the superstructure
     _tower(deck, ref[2], values, src, left)
@@ -807,7 +898,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     # the vertical balance at rest: buoyancy against the weights, the lines and the preload
     sec = values["superstructure"]["sections"]
     tower = float(np.trapezoid([x["mass_per_length"] for x in sec], [x["z"] for x in sec]))
-    buoyancy = rho * g * float(hd("PtfmVol0")[0])
+    buoyancy = rho * g * hd.first("PtfmVol0")
     weight = g * (float(values["platform"]["mass"]) + tower + mass)
     net = buoyancy - weight + lines_fz + float(np.asarray(hd("AddF0"), float).ravel()[2])
     if abs(net) > BALANCE * buoyancy:
@@ -836,6 +927,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                             f"{STARTING_DAMPING:g} × its natural frequency (about +{STARTING_DAMPING:.0%} of critical) on "
                             "each rigid mode with restoring and the first tower mode, at the design segment (see semisub modes)")
     src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
+    left.extend(_NOTES)
     files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
     files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
     return Imported(values, src, left, notes, tuple(files))
@@ -860,9 +952,12 @@ def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> No
     try:
         cfg = SeaConfig(**sea)
     except ValueError as exc:  # pydantic's ValidationError is a ValueError
+        errs = getattr(exc, "errors", lambda: [])()
+        why = "; ".join(f"{'Hs' if e['loc'][0] == 'significant_wave_height' else 'Tp'}: {e['msg'].lower()}"
+                        for e in errs if e.get("loc") and e["loc"][0] in ("significant_wave_height", "peak_period"))
         raise DeckError(f"{src.get('sea.significant_wave_height', 'SeaState')}: the deck's sea state (Hs "
                         f"{sea['significant_wave_height']:g} m, Tp {sea['peak_period']:g} s) is refused: "
-                        f"{str(exc).splitlines()[-1].strip()}") from None
+                        f"{why or str(exc).splitlines()[1].strip()} (semisub's seas: Hs (0, 30] m, Tp [1, 40] s)") from None
     centres = build_partition(cfg, build_spectrum(cfg)).centres
     lo, hi = data_range
     inside = [k for k, c in enumerate(centres, start=1) if lo <= c <= hi]
@@ -982,7 +1077,13 @@ def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     if out.is_dir():
         raise DeckError(f"--out {str(out)!r} is a folder: give the configuration file's name")
     with np.errstate(all="ignore"):  # an implausible number is refused below by name, not warned about
-        imp = import_openfast(fst, out)
+        try:
+            imp = import_openfast(fst, out)
+        except (ValueError, TypeError, ZeroDivisionError, IndexError, KeyError, OverflowError) as exc:
+            if isinstance(exc, ConfigError):
+                raise
+            raise DeckError(f"{fst}: a value of the deck cannot be used ({type(exc).__name__}: "
+                            f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
     read = {p.resolve() for p in imp.files}
     if out.resolve() in read:
         raise DeckError(f"--out {str(out)!r} is a file of the deck: write the configuration elsewhere")
@@ -993,7 +1094,10 @@ def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     except ConfigError as exc:
         raise DeckError(f"the configuration imported from {fst} is refused: {_from_deck(exc, imp.sources)}") from None
     folder = out.resolve().parent
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DeckError(f"--out {str(out)!r}: its folder cannot be made ({exc.strerror})") from None
     if not os.access(folder, os.W_OK):
         raise DeckError(f"--out {str(out)!r}: its folder {folder} is not writable")
     write_text_atomic(out, text)
