@@ -443,10 +443,9 @@ def test_the_deck_is_never_overwritten(deck, tmp_path):
         write_config(deck / FST, tmp_path)
 
 
-def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
-    """The deck's mooring as MAP++ (one line and MAP's ``repeat 120 240``, the anchor at ``depth``,
-    written by openfast-io's writer) gives MoorDyn's stiffness and the same balance: the repeat
-    rotates the line about the vertical axis, ``depth`` is the sea bed."""
+def _write_map(deck: Path) -> None:
+    """The deck's mooring as MAP++ by openfast-io's writer (one line, ``repeat 120 240``, the anchor at
+    ``depth``), and the main file pointed at it."""
     from openfast_io.FAST_writer import InputWriter_OpenFAST
 
     w = InputWriter_OpenFAST()
@@ -459,9 +458,15 @@ def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
                         "Flags": [[]], "Option": [["repeat", "120", "240"]]},
                 "Fst": {}}
     w.write_MAP()
-    name = w.fst_vt["Fst"]["MooringFile"]
     _edit(deck / FST, "CompMooring", "1")
-    _replace_line(deck / FST, '"oc4semi_MoorDyn.dat"', f'"{name}"')
+    _replace_line(deck / FST, '"oc4semi_MoorDyn.dat"', f'"{w.fst_vt["Fst"]["MooringFile"]}"')
+
+
+def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
+    """The deck's mooring as MAP++ (one line and MAP's ``repeat 120 240``, the anchor at ``depth``,
+    written by openfast-io's writer) gives MoorDyn's stiffness and the same balance: the repeat
+    rotates the line about the vertical axis, ``depth`` is the sea bed."""
+    _write_map(deck)
     a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
     b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
     assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())
@@ -554,24 +559,11 @@ def test_a_map_line_takes_its_own_type_from_the_dictionary(deck, tmp_path):
     """openfast-io renames MAP's line dictionary after the lines' types (and its writer writes one row
     per line); the import takes the dictionary as the file gives it: a dictionary [rope, chain] with
     the line on chain is chain's."""
-    from openfast_io.FAST_writer import InputWriter_OpenFAST
-
-    w = InputWriter_OpenFAST()
-    w.FAST_runDirectory, w.FAST_namingOut = str(deck), "oc4semi"
-    w.fst_vt = {"MAP": {"LineType": ["chain"], "Diam": [0.0766], "MassDenInAir": [113.35], "EA": [753.6e6],
-                        "CB": [1.0], "CIntDamp": [0.0], "Ca": [0.0], "Cdn": [0.0], "Cdt": [0.0],
-                        "Node": [1, 2], "Type": ["fix", "Vessel"], "X": [-837.6, -40.87], "Y": [0.0, 0.0],
-                        "Z": ["depth", -14.0], "M": [0.0, 0.0], "B": [0.0, 0.0], "FX": [0.0, 0.0], "FY": [0.0, 0.0],
-                        "FZ": [0.0, 0.0], "Line": [1], "UnstrLen": [835.5], "NodeAnch": [1], "NodeFair": [2],
-                        "Flags": [[]], "Option": [["repeat", "120", "240"]]},
-                "Fst": {}}
-    w.write_MAP()
+    _write_map(deck)
     lines = (deck / "oc4semi_MAP.dat").read_text().splitlines()
     k = next(i for i, ln in enumerate(lines) if ln.split()[:1] == ["chain"])  # its writer writes one row per line
     lines.insert(k, "   rope         0.2        30.0     100000000.0 1.0         0.0         0.0         0.0         0.0")
     (deck / "oc4semi_MAP.dat").write_text("\n".join(lines) + "\n")
-    _edit(deck / FST, "CompMooring", "1")
-    _replace_line(deck / FST, '"oc4semi_MoorDyn.dat"', '"oc4semi_MAP.dat"')
     a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
     b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
     assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())

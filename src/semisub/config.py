@@ -959,23 +959,19 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             out.append(f"{key}.duration / {key}.time_step = {length / step:.3g} samples is not allowed: at most "
                        f"{MAX_STEPS:.0e} (a record of that length needs {length / step * 8 * 40 / 2**30:.3g} GiB "
                        "or more)")
-    k = cfg.platform.mooring_stiffness
-    if k is not None:
-        shape = (len(k),) if all(isinstance(v, (int, float)) for v in k) else (len(k), *{len(r) for r in k})
+    for key, value, units, why, symmetric in (
+            ("platform.mooring_stiffness", cfg.platform.mooring_stiffness, "N/m, N, N·m/rad",
+             "a mooring restores, it does not push the platform away", True),
+            ("platform.added_damping", cfg.platform.added_damping, "N·s/m, N·s, N·m·s/rad",
+             "a damping dissipates, it does not feed energy in", False)):
+        if value is None:
+            continue
+        shape = (len(value),) if all(isinstance(v, (int, float)) for v in value) else \
+            (len(value), *{len(r) for r in value})
         if shape not in ((6,), (6, 6)):
-            out.append(f"platform.mooring_stiffness has shape {shape}: give six diagonal values (surge … yaw) or a "
-                       "6×6 matrix [N/m, N, N·m/rad]")
+            out.append(f"{key} has shape {shape}: give six diagonal values (surge … yaw) or a 6×6 matrix [{units}]")
         else:
-            out += mooring_problems(k)
-    b = cfg.platform.added_damping
-    if b is not None:
-        shape = (len(b),) if all(isinstance(v, (int, float)) for v in b) else (len(b), *{len(r) for r in b})
-        if shape not in ((6,), (6, 6)):
-            out.append(f"platform.added_damping has shape {shape}: give six diagonal values (surge … yaw) or a "
-                       "6×6 matrix [N·s/m, N·s, N·m·s/rad]")
-        else:
-            out += mooring_problems(b, "platform.added_damping", "a damping dissipates, it does not feed energy in",
-                                    symmetric=False)
+            out += mooring_problems(value, key, why, symmetric=symmetric)
     dofs = _model_dofs(cfg)
     for key, names, have in (("observer.sensors", cfg.observer.sensors, dofs),
                              ("control.actuators", cfg.control.actuators, dofs + list(cfg.control.thruster_names()))):

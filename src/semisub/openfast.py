@@ -163,41 +163,31 @@ class _File:
     def number(self, name: str, key: str | None = None) -> float:
         """:meth:`__call__` of a parameter that must be a finite number (openfast-io returns what it
         cannot parse as the text itself)."""
-        value = self(name, key)
-        try:
-            x = fortran_float(value) if isinstance(value, str) else float(value)  # 1.3473D7 as OpenFAST reads it
-        except (TypeError, ValueError):
-            x = float("nan")
-        if not math.isfinite(x):
-            raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {value!r} is not "
-                            "a finite number")
-        return x
+        return self._finite(name, self(name, key))
 
     def first(self, name: str) -> float:
         """The first (one body's) value of a per-body list parameter, a finite number or refused."""
         value = self(name)
-        v = value[0] if isinstance(value, (list, tuple, np.ndarray)) and len(value) else value
-        try:
-            x = fortran_float(v) if isinstance(v, str) else float(v)
-        except (TypeError, ValueError):
-            x = float("nan")
-        if not math.isfinite(x):
-            raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {v!r} is not a finite number")
-        return x
+        return self._finite(name, value[0] if isinstance(value, (list, tuple, np.ndarray)) and len(value) else value)
 
     def integer(self, name: str) -> int:
         """:meth:`__call__` of a parameter that must be an integer (a switch or a count)."""
         value = self(name)
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-            try:
-                x = float(fortran_float(value) if isinstance(value, str) else value)
-            except (TypeError, ValueError):
-                x = float("nan")
-            if not (math.isfinite(x) and x == int(x)):
-                raise DeckError(f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}: {name} = {value!r} is not "
-                                "allowed: an integer")
-            return int(x)
-        return int(value)
+        if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)):
+            return int(value)
+        x = _as_float(value)
+        if not (math.isfinite(x) and x == int(x)):
+            raise DeckError(f"{self._at(name)}: {name} = {value!r} is not allowed: an integer")
+        return int(x)
+
+    def _finite(self, name: str, value: Any) -> float:
+        x = _as_float(value)
+        if not math.isfinite(x):
+            raise DeckError(f"{self._at(name)}: {name} = {value!r} is not a finite number")
+        return x
+
+    def _at(self, name: str) -> str:
+        return f"{self.path}, line {self.lines.get(_key(name), ('?',))[0]}"
 
     def where(self, name: str) -> str:
         line = self.lines.get(_key(name), (None,))[0]
@@ -456,11 +446,16 @@ class _Lines:
     lines: list[tuple[Any, str, int, int, float]]
 
 
-def _number(path: Path, what: str, x: Any) -> float:
+def _as_float(x: Any) -> float:
+    """A value as a number, OpenFAST's way (Fortran's ``1.3473D7`` included); NaN where it is none."""
     try:
-        v = float(x)
+        return fortran_float(x) if isinstance(x, str) else float(x)
     except (TypeError, ValueError):
-        v = float("nan")
+        return float("nan")
+
+
+def _number(path: Path, what: str, x: Any) -> float:
+    v = _as_float(x)
     if not math.isfinite(v):
         raise DeckError(f"{path}: {what} = {x!r} is not a finite number")
     return v
@@ -468,10 +463,7 @@ def _number(path: Path, what: str, x: Any) -> float:
 
 def _point_id(path: Path, line: Any, attach: Any) -> int:
     """A line end's point ID (MoorDyn's R…/P… ends on rods and other objects are not read)."""
-    try:
-        x = float(attach)
-    except (TypeError, ValueError):
-        x = float("nan")
+    x = _as_float(attach)
     if not (math.isfinite(x) and x == int(x)):
         raise DeckError(f"{path}: line {line} attaches to {attach!r}: semisub reads lines between points (an integer "
                         "point ID), not rods or bodies")
