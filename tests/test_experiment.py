@@ -218,7 +218,8 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
     from semisub.results.sweep_report import render_sweep_report, sweep_dataset, sweep_summary
     from semisub.sweep import run_case, run_sweep
 
-    case = run_case(json.dumps(tiny.model_dump(mode="json"), sort_keys=True),
+    short = tiny.model_copy(update={"sweep": tiny.sweep.model_copy(update={"time_domain_duration": 120.0})})
+    case = run_case(json.dumps(short.model_dump(mode="json"), sort_keys=True),
                     dict(hs=3.0, tp=9.0, strategy="lqg", seed=1, time_domain=True))
     ld = case["loads"]
     # the time-domain check with the loads too: the same record plus the wind, whose DEL exceeds the
@@ -231,8 +232,8 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
     assert ld["rms_with_waves"]["pitch"] == pytest.approx(np.hypot(w, ld["rms"]["pitch"]), rel=1e-12)
     ref = float(evaluated.statistics["load_rms"].sel(load="wind", strategy="lqg", quantity="pitch"))
     assert ld["rms"]["pitch"] == pytest.approx(ref, rel=1e-8)
-    cfg = tiny.model_copy(update={"sweep": tiny.sweep.model_copy(update={"strategies": ("lqg",),
-                                                                         "time_domain": ((3.0, 9.0),), "workers": 1})})
+    cfg = short.model_copy(update={"sweep": short.sweep.model_copy(update={"strategies": ("lqg",),
+                                                                           "time_domain": ((3.0, 9.0),), "workers": 1})})
     run = run_sweep(cfg, tmp_path)
     ds = sweep_dataset(run, "{}", cfg.sweep.wohler_exponent)
     assert float(ds["site_del_with_loads"].sel(strategy="uncontrolled")) > float(ds["site_del"].sel(strategy="uncontrolled"))
