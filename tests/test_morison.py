@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy import special
 
+from semisub.errors import HydrodynamicsError
 from semisub.hydro.coefficients import TabulatedHydrodynamics
 from semisub.hydro.morison import (Member, MorisonModel, equivalent_drag, fluid_pressure, fluid_velocity,
                                    rigid_transform, wavenumber)
@@ -390,3 +391,104 @@ def test_a_current_gives_the_platform_its_mean_offset_through_the_truth_plant():
     n = exp.n
     np.testing.assert_allclose(st.mean[n: 2 * n], x, rtol=1e-6, atol=1e-9 * np.abs(x).max())
     assert x[0] > 0
+
+
+# -- the platform's own quadratic drag (platform.quadratic_damping, HydroDyn's AddBQuad) ------------
+
+def test_the_platforms_quadratic_drag_linearises_to_the_least_squares_fit_of_correlated_velocities():
+    """B_eq = B_q diag(√(8/π) σ_j) (Stein's lemma) against an independent least-squares fit of
+    ``−B_q |ẋ| ẋ`` on 400 000 samples of the same correlated Gaussian velocities, off-diagonal
+    terms of B_q included (1 %: the sampling)."""
+    bq = np.zeros((6, 6))
+    bq[0, 0], bq[2, 2], bq[4, 4], bq[0, 4], bq[4, 0] = 3e5, 2e6, 4e9, 1e7, 5e6
+    model = MorisonModel((), RHO, G, 200.0, quadratic_damping=tuple(map(tuple, bq)))
+    rng = np.random.default_rng(7)
+    freqs, amps = np.linspace(0.3, 1.2, 8), rng.uniform(0.2, 1.0, 8)
+    vel = (rng.standard_normal((8, 6)) + 1j * rng.standard_normal((8, 6))) * np.array([0.3, 0, 0.2, 0, 0.01, 0])
+    lin = model.linearise(amps, freqs, vel)
+    cov = np.einsum("c,ca,cb->ab", 0.5 * amps**2, vel, vel.conj()).real
+    keep = [0, 2, 4]
+    x = np.zeros((400_000, 6))
+    x[:, keep] = rng.multivariate_normal(np.zeros(3), cov[np.ix_(keep, keep)], 400_000)
+    f = -(np.abs(x) * x) @ bq.T
+    fit = -np.linalg.lstsq(x[:, keep], f, rcond=None)[0].T  # f ≈ −B x
+    np.testing.assert_allclose(lin.rigid[:, keep], fit, rtol=0.01, atol=0.01 * np.abs(fit).max())
+    assert lin.rigid_rms[keep] == pytest.approx(np.sqrt(np.diag(cov)[keep]), rel=1e-12)
+    np.testing.assert_allclose(model.damping(lin), lin.rigid, rtol=1e-12)  # no members: the platform's alone
+
+
+def _quadratic_spar(b33: float = 6.0 * 0.5 * RHO * np.pi * 25):
+    """The spar of :func:`_spar` with no heave plate, its heave damped by ``platform.quadratic_damping``
+    B₃₃ alone (by default the plate's ½ρC_D A of C_D 6 on the spar's own velocity)."""
+    from semisub.structure.beam import assemble_beam
+    from semisub.structure.platform import Platform
+
+    bq = np.zeros((6, 6))
+    bq[2, 2] = b33
+    mem = Member((0, 0, -30.0), (0, 0, 5.0), 10.0, drag=0.0, potential=False)
+    model = MorisonModel((mem,), RHO, G, 300.0, quadratic_damping=tuple(map(tuple, bq)))
+    vol = np.pi * 25 * 30
+    w = np.linspace(0.1, 2.0, 40)
+    z6 = np.zeros((w.size, 6, 6))
+    base = TabulatedHydrodynamics(w, z6, z6, np.zeros((w.size, 6), complex), np.zeros((6, 6)), source="file")
+    return model, base, Platform(RHO * vol, 1e10, 1e10, 1e10, dofs=("heave",)), assemble_beam(2, 1.0, 1.0, 1e-3, 0.0)
+
+
+def test_the_platforms_quadratic_drag_is_a_fixed_point_of_the_response_and_checks_in_the_time_domain():
+    """The spar heaving at resonance on the platform's own quadratic drag alone: recomputed from the
+    response it gives, B_eq = √(8/π) σ_ẋ B₃₃ (1e-3); the time-domain run with the quadratic drag
+    itself within 5 % of the linearised frequency domain, the linear run within 1 %."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.loads import linearise_members
+
+    model, base, platform, beam = _quadratic_spar()
+    freqs, amps = _sea()
+    h = linearise_members(platform, beam, base, model, freqs, amps)
+    assert h.iterations > 1
+    sig2 = 0.0
+    for w, a in zip(freqs, amps):
+        eom = equations_of_motion(platform, beam, h, float(w))
+        x = np.linalg.solve(eom.stiffness - w**2 * eom.mass + 1j * w * eom.damping, eom.excitation)
+        sig2 += 0.5 * a**2 * abs(w * x[0]) ** 2
+    b33 = model.quadratic[2, 2]
+    assert h.viscous_damping[2, 2] == pytest.approx(np.sqrt(8 / np.pi) * b33 * np.sqrt(sig2), rel=1e-3)
+    assert h.linearisation.rigid_rms[2] == pytest.approx(np.sqrt(sig2), rel=1e-3)
+    fd, (linear, quadratic) = _linearised_and_time_domain(model, platform, beam, h, freqs, amps, 2, 3,
+                                                          (None, "quadratic"))
+    assert linear == pytest.approx(fd, rel=0.01)
+    assert quadratic == pytest.approx(fd, rel=0.05)
+
+
+def test_a_platform_quadratic_drag_of_the_wrong_shape_is_refused():
+    with pytest.raises(HydrodynamicsError, match=r"quadratic_damping has shape \(3, 3\)"):
+        MorisonModel((), RHO, G, 200.0, quadratic_damping=((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0)))
+
+
+@pytest.mark.parametrize("value, needle", [
+    ("[1.0, 2.0]", "platform.quadratic_damping has shape (2,)"),
+    ("[0.0, 0.0, -1e5, 0.0, 0.0, 0.0]", "platform.quadratic_damping is not allowed: it is not positive semi-definite"),
+    ("[0.0, 0.0, nan, 0.0, 0.0, 0.0]", "platform.quadratic_damping = nan is not allowed"),
+    ('"big"', "platform.quadratic_damping"),
+    ("[[1.0, 0.0], [0.0, 1.0]]", "platform.quadratic_damping has shape (2, 2)"),
+])
+def test_a_bad_platform_quadratic_drag_is_refused_naming_the_key(value, needle):
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        load_config(CHAPTER5, [f"platform.quadratic_damping={value}"])
+    assert needle in str(info.value) and "\n" not in str(info.value), str(info.value)
+
+
+def test_a_platform_quadratic_drag_alone_damps_the_configured_model():
+    """Without members, ``platform.quadratic_damping`` on pitch gives the Chapter 5 platform a
+    pitch damping, linearised in its sea: the viscous damping is B_eq's and only on pitch."""
+    from semisub.config import load_config
+    from semisub.plant import Plant
+
+    cfg = load_config(CHAPTER5, ['hydrodynamics.source="fitted"',
+                                 "platform.quadratic_damping=[0.0, 0.0, 0.0, 0.0, 5e10, 0.0]"])
+    h = Plant(cfg).hydro
+    b = h.viscous_damping
+    assert b[4, 4] > 0 and np.count_nonzero(b) == 1
+    assert b[4, 4] == pytest.approx(np.sqrt(8 / np.pi) * 5e10 * h.linearisation.rigid_rms[4], rel=1e-12)

@@ -12,6 +12,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -492,6 +494,33 @@ def test_hydrodyns_added_linear_damping_is_the_platforms_and_damps_heave_as_it_s
     m33 = with_b.eom.mass[1, 1]
     shift = with_b.basis.find("heave").eigenvalue.real - without.basis.find("heave").eigenvalue.real
     assert shift == pytest.approx(-2e5 / (2 * m33), rel=0.01)
+
+
+def test_hydrodyns_added_quadratic_drag_is_the_platforms_and_is_linearised_in_the_sea(deck, tmp_path):
+    """AddBQuad becomes platform.quadratic_damping (its source on its comment, not left out); the
+    model linearises it at the platform's own RMS velocity, B_eq = √(8/π) σ B (Stein), beside the
+    members' drag, and the heave damping grows by exactly that."""
+    from semisub.plant import Plant
+
+    hd = deck / "oc4semi_HydroDyn.dat"
+    lines = hd.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if "AddBQuad" in ln)
+    lines[k + 2] = "           0.0            0.0            5e6            0.0            0.0            0.0"  # B₃₃
+    hd.write_text("\n".join(lines) + "\n")
+    imp = write_config(deck / FST, tmp_path / "q.toml")
+    b = np.asarray(imp.values["platform"]["quadratic_damping"])
+    assert b[2, 2] == 5e6 and np.count_nonzero(b) == 1
+    assert not any("AddBQuad" in x for x in imp.left_out)
+    assert imp.sources["platform.quadratic_damping"].startswith("oc4semi_HydroDyn.dat")
+    assert "AddBQuad" in imp.sources["platform.quadratic_damping"]
+    text = (tmp_path / "q.toml").read_text().splitlines()
+    at = next(i for i, ln in enumerate(text) if ln.startswith("quadratic_damping"))
+    assert "AddBQuad" in " ".join(text[max(at - 2, 0):at + 1])  # the source on its comment
+    with_q = Plant(load_config(tmp_path / "q.toml")).hydro
+    lin = with_q.linearisation
+    assert lin.rigid[2, 2] == pytest.approx(np.sqrt(8 / np.pi) * 5e6 * lin.rigid_rms[2], rel=1e-12)
+    members = with_q.model.damping(replace(lin, rigid=np.zeros((6, 6))))
+    assert with_q.viscous_damping[2, 2] == pytest.approx(members[2, 2] + lin.rigid[2, 2], rel=1e-12)
 
 
 @pytest.mark.parametrize("value, needle", [

@@ -185,6 +185,11 @@ class PlatformConfig(_Section):
     added_damping: tuple[tuple[float, ...], ...] | tuple[float, ...] | None = None
     """A linear damping on the platform about O beside the radiation's and the members' (OpenFAST's
     HydroDyn AddBLin): six diagonal values or a 6×6 matrix [N·s/m, N·s, N·m·s/rad]; None: none."""
+    quadratic_damping: tuple[tuple[float, ...], ...] | tuple[float, ...] | None = None
+    """A quadratic drag on the platform's own velocity about O, ``f_i = −Σ_j B_ij |ẋ_j| ẋ_j``
+    (OpenFAST's HydroDyn AddBQuad): six diagonal values or a 6×6 matrix [N·s²/m², N·s², N·m·s²/rad²],
+    linearised stochastically per sea state with the members' drag (``semisub.hydro.morison``), the
+    quadratic drag itself in the time-domain check; None: none."""
     displaced_volume: float | None = Field(None, gt=0, le=1e9)
     """V [m³], needed only to move hydrostatic data to another reference height."""
     columns: tuple["ColumnConfig", ...] = ()
@@ -963,7 +968,9 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             ("platform.mooring_stiffness", cfg.platform.mooring_stiffness, "N/m, N, N·m/rad",
              "a mooring restores, it does not push the platform away", True),
             ("platform.added_damping", cfg.platform.added_damping, "N·s/m, N·s, N·m·s/rad",
-             "a damping dissipates, it does not feed energy in", False)):
+             "a damping dissipates, it does not feed energy in", False),
+            ("platform.quadratic_damping", cfg.platform.quadratic_damping, "N·s²/m², N·s², N·m·s²/rad²",
+             "a drag dissipates, it does not feed energy in", False)):
         if value is None:
             continue
         shape = (len(value),) if all(isinstance(v, (int, float)) for v in value) else \

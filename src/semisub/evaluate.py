@@ -641,7 +641,8 @@ def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict
 def _member_metrics(exp: Experiment) -> dict[str, Any]:
     """The members' drag linearisation (:func:`semisub.loads.linearise_members`): its steps, the
     linear damping it gives each kept rigid DOF beside the radiation damping at the sea's peak,
-    and the largest RMS relative speeds it was linearised at."""
+    and the largest RMS relative speeds it was linearised at; with ``platform.quadratic_damping``
+    its equivalent damping and the RMS velocities of its own linearisation."""
     h = exp.plant.hydro
     idx, dofs = exp.plant.platform.indices, exp.plant.platform.dofs
     spec = exp.plant.spectrum
@@ -659,7 +660,12 @@ def _member_metrics(exp: Experiment) -> dict[str, Any]:
             "viscous_damping": {d: float(h.viscous_damping[j, j]) for d, j in zip(dofs, idx)},
             "radiation_damping_at_peak": {d: float(rad[j, j]) for d, j in zip(dofs, idx)},
             "end_rms_relative_speed": [float(v) for v in lin.end_rms],
-            "members": per}
+            "members": per,
+            # the platform's own quadratic drag (platform.quadratic_damping), its B_eq's diagonal and
+            # the RMS velocities it was linearised at; None without it
+            "quadratic_damping": None if not np.any(h.model.quadratic) else {
+                d: {"equivalent_damping": float(lin.rigid[j, j]), "rms_velocity": float(lin.rigid_rms[j])}
+                for d, j in zip(dofs, idx)}}
 
 
 def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, states: dict,

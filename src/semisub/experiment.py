@@ -795,7 +795,7 @@ class Experiment:
             vel = np.zeros((state.freqs.size, 6), complex)
             amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
             vel[:, idx] = np.where(state.amps[:, None] > 0, resp[:, :nr] / amp, 0.0)
-            new = model.drag_coefficients(state.amps, *model.relative_velocity(state.freqs, vel))
+            new = model.linearise(state.amps, state.freqs, vel)
             change = new.change(lin, scale)
             lin = lin.toward(new, relax)
             truth, sea = self.with_drag(state, lin)

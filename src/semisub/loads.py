@@ -221,7 +221,7 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         x0.append(eom.excitation)
     z0, x0 = np.array(z0), np.array(x0)
     sel = np.ix_(idx, idx)
-    lin = model.drag_coefficients(amps, *model.relative_velocity(freqs, np.zeros((freqs.size, 6))))
+    lin = model.linearise(amps, freqs, np.zeros((freqs.size, 6)))
     scale = lin.largest()
     for it in range(1, max_iter + 1):
         b6 = model.damping(lin)
@@ -233,7 +233,7 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         x = np.linalg.solve(z, f[:, :, None])[:, :, 0]
         vel = np.zeros((freqs.size, 6), complex)
         vel[:, idx] = 1j * freqs[:, None] * x[:, :nr]
-        new = model.drag_coefficients(amps, *model.relative_velocity(freqs, vel))
+        new = model.linearise(amps, freqs, vel)
         change = new.change(lin, scale)
         if change <= tol:
             return MemberHydrodynamics(base, model, new, it)

@@ -801,10 +801,12 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     if np.any(b_lin):
         values["platform"]["added_damping"] = [[float(x) for x in row] for row in b_lin]
         src["platform.added_damping"] = hd.where("AddBLin")
-    for name, what in (("AddF0", "the additional preload: a mean load semisub does not add"),
-                       ("AddBQuad", "the additional quadratic drag: give the drag as members, whose drag is linearised")):
-        if np.any(np.asarray(hd(name), float)):
-            left.append(f"{hd.path.name}: {name} ({what})")
+    b_quad = np.asarray(hd("AddBQuad"), float).reshape(6, 6)
+    if np.any(b_quad):  # HydroDyn: F = −AddBQuad (|q̇| q̇) on the platform's own velocity about O
+        values["platform"]["quadratic_damping"] = [[float(x) for x in row] for row in b_quad]
+        src["platform.quadratic_damping"] = hd.where("AddBQuad")
+    if np.any(np.asarray(hd("AddF0"), float)):
+        left.append(f"{hd.path.name}: AddF0 (the additional preload: a mean load semisub does not add)")
     members = _members(hd, ref, left) if hd.integer("NMembers") else []
     if members:
         values["platform"]["members"] = members
@@ -1017,7 +1019,7 @@ def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
             if key in arrays:
                 continue
             where = imp.sources.get(f"{table}.{key}")
-            if key in ("sections", "mooring_stiffness", "added_damping") and isinstance(val, list):
+            if key in ("sections", "mooring_stiffness", "added_damping", "quadratic_damping") and isinstance(val, list):
                 lines.append(f"{key} = [" + (f"  # {where}" if where else ""))
                 lines += [f"    {_toml(x)}," for x in val]
                 lines.append("]")

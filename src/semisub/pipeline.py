@@ -341,15 +341,18 @@ def comparison_hydrodynamics(cfg: Config, progress=None) -> tuple[Hydrodynamics 
 
 @keyed(dofs="platform.dofs")
 def build_members(cfg: Config):
-    """The hull's members (``platform.members``) as a :class:`~semisub.hydro.morison.MorisonModel`, or None."""
-    if not cfg.platform.members:
+    """The hull's members (``platform.members``) and the platform's own quadratic drag
+    (``platform.quadratic_damping``) as a :class:`~semisub.hydro.morison.MorisonModel`, or None."""
+    p = cfg.platform
+    bq = None if p.quadratic_damping is None else mooring_matrix(p.quadratic_damping)
+    if not p.members and bq is None:
         return None
     from .hydro.morison import MorisonModel
 
     h = cfg.hydrodynamics
     with keyed(member="platform.members"):
-        return MorisonModel(tuple(m.member() for m in cfg.platform.members), h.water_density, h.gravity,
-                            h.water_depth, reference_point(cfg.platform), cfg.current.velocity())
+        return MorisonModel(tuple(m.member() for m in p.members), h.water_density, h.gravity,
+                            h.water_depth, reference_point(p), cfg.current.velocity(), bq)
 
 
 def linearisation_sea(cfg: Config, hydro: Hydrodynamics, spectrum: Spectrum) -> tuple[np.ndarray, np.ndarray]:

@@ -92,8 +92,13 @@ class Plant:
 
                 freqs, amps = linearisation_sea(self.cfg, base, self.spectrum)
                 self._hydro = linearise_members(self.platform, self.beam, base, self._members, freqs, amps)
-                _LOG.info("members' drag linearised in %d steps (RMS relative speed up to %.3g m/s)",
-                          self._hydro.iterations, float(np.max(self._hydro.linearisation.strip_rms, initial=0.0)))
+                lin = self._hydro.linearisation
+                what = (["members' drag"] if self._members.members else []) + \
+                    (["the platform's quadratic drag"] if np.any(self._members.quadratic) else [])
+                speed = [f"RMS relative speed up to {float(np.max(lin.strip_rms, initial=0.0)):.3g} m/s"] \
+                    if self._members.members else []
+                _LOG.info("%s linearised in %d steps%s", " and ".join(what), self._hydro.iterations,
+                          f" ({speed[0]})" if speed else "")
         return self._hydro
 
     @property

@@ -27,6 +27,13 @@ strips' ``B`` give the platform a damping ``Σ Tᵀ P B P T`` and an excitation 
 strip.  Σ depends on the response, which depends on B: :func:`semisub.loads.linearise_members`
 iterates the two to a fixed point (as RAFT does).
 
+**A quadratic drag on the platform itself** (OpenFAST HydroDyn's ``AddBQuad``,
+``platform.quadratic_damping``): ``f_i = −Σ_j B_q,ij |ẋ_j| ẋ_j`` on the rigid DOFs' own velocity
+about O (not relative to the fluid).  For a zero-mean Gaussian ẋ of covariance Σ, Stein's lemma
+gives ``E[|ẋ_j| ẋ_j ẋᵀ] = 2 E|ẋ_j| Σ_j· = √(8/π) σ_j Σ_j·``, so the linear damping that minimises
+the mean-square error is exactly ``B_eq = B_q diag(√(8/π) σ_j)`` (each column scaled by its own
+DOF's RMS velocity, off-diagonal terms included), iterated with the members' in the same fixed point.
+
 Conventions: waves of unit amplitude travelling along +x (heading 0) in depth h, semisub's
 phase convention (``η = Im(e^{i(ωt − kx)})``, :mod:`semisub.hydro.coefficients`): the horizontal
 velocity ``ω cosh k(z+h)/sinh kh η`` and the vertical ``iω sinh k(z+h)/sinh kh η``.
@@ -316,10 +323,18 @@ class MorisonModel:
     """O, the point the rigid DOFs are about, in the members' frame (the hull's: still-water level z = 0)."""
     current: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """A uniform current's velocity [m/s] under the still-water level (its mean relative velocity)."""
+    quadratic_damping: tuple[tuple[float, ...], ...] | None = None
+    """B_q (6×6) of the platform's own quadratic drag ``−B_q |ẋ| ẋ`` about O (module docstring;
+    HydroDyn's AddBQuad) [N·s²/m², N·s², N·m·s²/rad²]; None: none."""
     strips: Strips = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strips", discretise(self.members))
+        if self.quadratic_damping is not None:
+            bq = np.asarray(self.quadratic_damping, float)
+            if bq.shape != (6, 6) or not np.all(np.isfinite(bq)):
+                raise HydrodynamicsError(f"platform.quadratic_damping has shape {bq.shape}: it must be a finite 6×6 "
+                                         "matrix or six diagonal values (surge … yaw)")
         if np.isfinite(self.depth):
             for i, m in enumerate(self.members):
                 z = min(m.end_a[2], m.end_b[2])
@@ -415,12 +430,29 @@ class MorisonModel:
         across = np.einsum("ski,i->sk", transverse_basis(st.axis), u) if st.position.size else np.zeros((0, 2))
         return across, st.end_normal @ u if st.end_area.size else np.zeros(0)
 
-    def drag_coefficients(self, amps: NDArray, across: NDArray, along: NDArray) -> "DragLinearisation":
+    @property
+    def quadratic(self) -> NDArray:
+        """B_q (6×6) of :attr:`quadratic_damping` (zeros without it)."""
+        return np.zeros((6, 6)) if self.quadratic_damping is None else np.asarray(self.quadratic_damping, float)
+
+    def linearise(self, amps: NDArray, omega: NDArray, rigid_velocity: NDArray) -> "DragLinearisation":
+        """The equivalent linear drag of the strips, the ends and the platform's own quadratic drag
+        for the sea of component amplitudes ``amps`` (C,) at ``omega`` [rad/s] and the platform's
+        rigid velocity per unit amplitude there (C, 6) (:meth:`drag_coefficients`)."""
+        return self.drag_coefficients(amps, *self.relative_velocity(omega, rigid_velocity), rigid_velocity)
+
+    def drag_coefficients(self, amps: NDArray, across: NDArray, along: NDArray,
+                          rigid_velocity: NDArray | None = None) -> "DragLinearisation":
         """The strips' and ends' equivalent linear drag for the sea of component amplitudes ``amps``
         (C,) and their relative velocities per unit amplitude (:meth:`relative_velocity`), about the
-        current's mean relative velocity (:attr:`current`; its mean drag with it)."""
+        current's mean relative velocity (:attr:`current`; its mean drag with it); with
+        :attr:`quadratic_damping`, its ``B_eq = B_q diag(√(8/π) σ_j)`` at the RMS of the rigid
+        velocity ``rigid_velocity`` (C, 6) per unit amplitude (module docstring; None: at rest)."""
         st = self.strips
         a2 = 0.5 * np.asarray(amps, float) ** 2
+        sig_rigid = np.zeros(6) if rigid_velocity is None else np.sqrt(
+            np.einsum("c,ca->a", a2, np.abs(np.asarray(rigid_velocity, complex).reshape(-1, 6)) ** 2))
+        rigid = self.quadratic * (SQRT_8_PI * sig_rigid)[None, :]
         cov = np.einsum("c,csk,csl->skl", a2, across, across.conj()).real
         c = 0.5 * self.rho * st.drag * st.diameter * st.length
         sig_end = np.sqrt(np.einsum("c,ce->e", a2, np.abs(along) ** 2))
@@ -436,7 +468,7 @@ class MorisonModel:
             b_strip, f_strip = c[:, None, None] * bs, c[:, None] * fs
             b_end, f_end = ce * be, ce * fe
         return DragLinearisation(b_strip, b_end, np.sqrt(np.maximum(np.trace(cov, axis1=1, axis2=2), 0.0)), sig_end,
-                                 f_strip, f_end)
+                                 f_strip, f_end, rigid, sig_rigid)
 
     def mean_force(self, lin: "DragLinearisation") -> NDArray:
         """(6,) the current's mean drag on the platform, ``Σ Tᵀ P F̄_s`` and the ends' [N, N·m]."""
@@ -455,9 +487,11 @@ class MorisonModel:
         return strip_map, end_map
 
     def damping(self, lin: "DragLinearisation") -> NDArray:
-        """6×6 ``Σ Tᵀ P B P T`` of the linearised drag [N·s/m, N·s, N·m·s]."""
+        """6×6 ``Σ Tᵀ P B P T`` of the linearised drag [N·s/m, N·s, N·m·s], with the platform's own
+        (``B_eq`` of :attr:`quadratic_damping`)."""
         sm, em = self._drag_maps()
-        return np.einsum("ska,skl,slb->ab", sm, lin.strip, sm) + np.einsum("ea,e,eb->ab", em, lin.end, em)
+        return (np.einsum("ska,skl,slb->ab", sm, lin.strip, sm) + np.einsum("ea,e,eb->ab", em, lin.end, em)
+                + lin.rigid)
 
     def drag_excitation(self, omega: NDArray, lin: "DragLinearisation") -> NDArray[np.complex128]:
         """(C, 6) the linearised drag of the fluid's own velocity per unit amplitude, ``Σ Tᵀ P B P u``."""
@@ -479,21 +513,31 @@ class DragLinearisation:
     """(S, 2) the current's mean drag across each strip [N] (None: no current)."""
     end_mean: NDArray | None = None
     """(E,) the same along each end's normal."""
+    rigid: NDArray = field(default_factory=lambda: np.zeros((6, 6)))
+    """(6, 6) ``B_eq`` of the platform's own quadratic drag about O [N·s/m, N·s, N·m·s] (zeros: none)."""
+    rigid_rms: NDArray = field(default_factory=lambda: np.zeros(6))
+    """(6,) the RMS rigid velocities it was linearised at [m/s, rad/s]."""
 
     def largest(self) -> float:
         """The largest coefficient of any strip or end (the scale of :meth:`change`)."""
         return max(float(np.abs(self.strip).max(initial=0.0)), float(np.abs(self.end).max(initial=0.0)), 1e-300)
 
     def change(self, other: "DragLinearisation", scale: float) -> float:
-        """The largest change of any coefficient from ``other``, over ``scale``."""
-        return max(float(np.abs(self.strip - other.strip).max(initial=0.0)),
-                   float(np.abs(self.end - other.end).max(initial=0.0))) / scale
+        """The largest change of any strip's or end's coefficient from ``other``, over ``scale``, or
+        of a column of the platform's own ``B_eq`` over that column's largest (whichever is larger)."""
+        members = max(float(np.abs(self.strip - other.strip).max(initial=0.0)),
+                      float(np.abs(self.end - other.end).max(initial=0.0))) / scale
+        col = np.maximum(np.abs(self.rigid).max(axis=0), np.abs(other.rigid).max(axis=0))
+        d = np.abs(self.rigid - other.rigid).max(axis=0)
+        rigid = float(np.max(np.divide(d, col, out=np.zeros(6), where=col > 0)))
+        return max(members, rigid)
 
     def toward(self, new: "DragLinearisation", relax: float) -> "DragLinearisation":
         """A relaxed step of a fixed-point iteration: the coefficients ``relax`` of the way to ``new``'s,
         with ``new``'s speeds and mean drag."""
         return DragLinearisation(self.strip + relax * (new.strip - self.strip), self.end + relax * (new.end - self.end),
-                                 new.strip_rms, new.end_rms, new.strip_mean, new.end_mean)
+                                 new.strip_rms, new.end_rms, new.strip_mean, new.end_mean,
+                                 self.rigid + relax * (new.rigid - self.rigid), new.rigid_rms)
 
 
 class MemberHydrodynamics(Hydrodynamics):

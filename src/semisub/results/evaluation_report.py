@@ -895,6 +895,13 @@ def _member_lines(e: Evaluation) -> list[str]:
     if speeds:
         top = max(speeds, key=speeds.get)
         L.append(f"\nThe largest RMS relative speed across a member: {speeds[top]:.3g} m/s ({top}).")
+    q = m.get("quadratic_damping")
+    if q:
+        parts = [f"{d} {v['equivalent_damping']:.4g} {'N·s/m' if dof_unit(d) == 'm' else 'N·m·s/rad'} at "
+                 f"{v['rms_velocity']:.3g} {dof_unit(d)}/s RMS" for d, v in q.items() if v["equivalent_damping"] > 0]
+        if parts:
+            L.append("\nOf the drag damping, the platform's own quadratic drag (platform.quadratic_damping, "
+                     "√(8/π) σ B_q per DOF) gives " + "; ".join(parts) + ".")
     if "quadratic_drag_rms_ratio" in ds:
         L += ["", "The check: every stable strategy rerun in the time domain on the same draws with the quadratic "
               "drag itself in place of its linearisation (RMS ratio, quadratic over linearised):\n"]

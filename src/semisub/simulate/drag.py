@@ -11,6 +11,8 @@ to the same plant's input gives the plant with the quadratic drag itself (Moriso
 velocity at every strip summed from the same sea components and phases as the wave force.  With a
 current U the quadratic term takes ``U + v_r`` and the linear one the fluctuation alone, less the
 current's mean drag F̄ (which the plant's statics carry, not its time-domain input).  The
+platform's own quadratic drag (``platform.quadratic_damping``, :mod:`semisub.hydro.morison`) adds
+``−B_q |ẋ| ẋ + B_eq ẋ`` on its rigid velocity.  The
 force is held over each sample (explicit): the drag's own time scale (the platform's mass over
 its linear drag, minutes) is far longer than a sample.
 """
@@ -47,6 +49,9 @@ class QuadraticDrag:
         self._c = 0.5 * model.rho * st.drag * st.diameter * st.length
         self._ce = 0.5 * model.rho * st.end_drag * st.end_area
         self._b, self._be = lin.strip, lin.end
+        sel = np.ix_(self.idx, self.idx)
+        self._bq, self._beq = model.quadratic[sel], np.asarray(lin.rigid, float)[sel]
+        self._rigid = bool(np.any(self._bq))
         # a current: the mean relative velocity and the mean drag the linear plant leaves to the statics
         self._mu, self._mue = model.current_velocity()
         self._fs = lin.strip_mean if lin.strip_mean is not None else np.zeros((st.position.shape[0], 2))
@@ -94,4 +99,6 @@ class QuadraticDrag:
             wa = self._fe[j] - self._emap @ velocity
             va = wa + self._mue
             out += self._emap.T @ (self._ce * np.abs(va) * va - self._be * wa - self._fem)
+        if self._rigid:
+            out += self._beq @ velocity - self._bq @ (np.abs(velocity) * velocity)
         return out
