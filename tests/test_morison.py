@@ -492,3 +492,25 @@ def test_a_platform_quadratic_drag_alone_damps_the_configured_model():
     b = h.viscous_damping
     assert b[4, 4] > 0 and np.count_nonzero(b) == 1
     assert b[4, 4] == pytest.approx(np.sqrt(8 / np.pi) * 5e10 * h.linearisation.rigid_rms[4], rel=1e-12)
+
+
+def test_the_time_domain_force_of_a_platform_quadratic_drag_alone_is_its_nonlinear_remainder():
+    """With no members, the time-domain correction at a velocity ẋ is exactly ``B_eq ẋ − B_q(|ẋ| ẋ)``
+    on the kept DOFs (B_q coupling surge and pitch), whatever the sea (the drag is on the platform's
+    own velocity)."""
+    from semisub.simulate.drag import QuadraticDrag
+
+    bq = np.zeros((6, 6))
+    bq[0, 0], bq[4, 4], bq[0, 4], bq[4, 0] = 9.23e5, 1.68e10, -8.92e6, -8.92e6
+    model = MorisonModel((), RHO, G, 200.0, quadratic_damping=tuple(map(tuple, bq)))
+    freqs, amps = _sea(40)
+    vel = np.zeros((freqs.size, 6), complex)
+    vel[:, 0], vel[:, 4] = 0.3j * freqs, 0.01j * freqs
+    lin = model.linearise(amps, freqs, vel)
+    idx = [0, 2, 4]
+    t = np.arange(0.0, 10.0, 0.1)
+    quad = QuadraticDrag(model, lin, idx, freqs, amps, np.zeros(freqs.size), t)
+    for k, v in ((0, np.array([0.2, -0.1, 0.01])), (57, np.array([-0.5, 0.3, -0.02]))):
+        sel = np.ix_(idx, idx)
+        expect = lin.rigid[sel] @ v - bq[sel] @ (np.abs(v) * v)
+        np.testing.assert_allclose(quad.force(k, v), expect, rtol=1e-12)

@@ -614,7 +614,9 @@ def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict
     """Every stable strategy with the members' drag linearised about its own loop's response
     (:meth:`Experiment.self_consistent_drag`) instead of the uncontrolled one's: the steps, and the
     RMS of every performance quantity and of the tower-base moment over the plant-linearised loop's
-    (None: no statistics)."""
+    (None: no statistics); under ``harmonics`` the same with the drag's second- and third-order
+    terms added through that loop (:meth:`Experiment.drag_harmonics`): the frequency domain's
+    counterpart of the time domain with the quadratic drag itself."""
     out: dict[str, Any] = {}
     for name in EVALUATED:
         ref = fd[name]
@@ -629,11 +631,19 @@ def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict
         if res is None:
             out[name] = None
             continue
-        st, _, steps = res
+        st, lin, steps = res
         rec = {"iterations": steps,
                "rms_ratio": {q: _ratio(st.rms(exp.row(r)), ref["performance"][q]) for q, r in exp.performance}}
         if exp.base_row is not None and ref.get("tower_base_moment") is not None:
             rec["tower_base_moment_ratio"] = _ratio(st.rms(exp.base_row), ref["tower_base_moment"])
+        # and the drag's second- and third-order terms through the same loop (semisub.hydro.harmonics)
+        cov = exp.drag_harmonics(state, controllers.get(name), lin)
+        if cov is not None:
+            both = LoopStatistics(st.stability_margin, st.least_stable_frequency, st.covariance + cov, st.response)
+            rec["harmonics"] = {"rms_ratio": {q: _ratio(both.rms(exp.row(r)), ref["performance"][q])
+                                              for q, r in exp.performance}}
+            if "tower_base_moment_ratio" in rec:
+                rec["harmonics"]["tower_base_moment_ratio"] = _ratio(both.rms(exp.base_row), ref["tower_base_moment"])
         out[name] = rec
     return out
 
@@ -1149,6 +1159,11 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         _ratio_variables(data, "self_consistent_drag", sc, strategies, quantities,
                          "the members' drag linearised about the loop's own response over the plant's (uncontrolled) "
                          "linearisation")
+        harm = {k: v["harmonics"] for k, v in sc.items() if v and "harmonics" in v}
+        if harm:
+            _ratio_variables(data, "harmonic_drag", harm, strategies, quantities,
+                             "the drag linearised about the loop's own response and its second- and third-order "
+                             "(Wiener–Hermite) terms (frequency domain) over the plant's linearisation")
     quad = metrics.get("quadratic_drag")
     if quad:
         _ratio_variables(data, "quadratic_drag", quad["strategies"], strategies, quantities,

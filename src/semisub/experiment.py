@@ -808,6 +808,39 @@ class Experiment:
         raise DesignError(f"the members' drag linearised about this loop did not settle in {max_iter} steps "
                           f"(last relative change {change:.3g})")
 
+    def drag_harmonics(self, state: SeaState, ctrl: DiscreteSystem | None, lin=None) -> NDArray | None:
+        """The covariance of ``[truth state; force]`` that the quadratic drag's second- and third-order
+        terms (:mod:`semisub.hydro.harmonics`, what its linearisation leaves out) add through the loop
+        of ``ctrl`` (None: uncontrolled), the drag linearised as ``lin`` (None: the plant's, about the
+        uncontrolled response; else :meth:`with_drag`'s truth plant with it) and the platform moving
+        as that loop makes it.  None: no members or quadratic drag, or an unstable loop."""
+        from .hydro.harmonics import harmonic_force
+
+        h = self.plant.hydro
+        model = getattr(h, "model", None)
+        if model is None:
+            return None
+        truth, sea = (self.truth, state) if lin is None else self.with_drag(state, lin)
+        sys, _, _, resp = _wave_loop(truth, sea, ctrl)
+        if resp is None:
+            return None
+        idx, nr, n = self.plant.platform.indices, self.n_rigid, self.n
+        vel = np.zeros((sea.freqs.size, 6), complex)
+        amp = np.where(sea.amps > 0, sea.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
+        vel[:, idx] = np.where(sea.amps[:, None] > 0, resp[:, :nr] / amp, 0.0)
+        hf = harmonic_force(model, sea.freqs, sea.amps, vel, idx)
+        p = resp.shape[1]
+        if not hf.frequency.size:
+            return np.zeros((p, p))
+        ell = sys.b.shape[1] - n
+        unit = np.zeros((nr, n + ell))
+        unit[:, :nr] = np.eye(nr)
+        gain = sinusoid_response(sys, np.repeat(hf.frequency, nr), np.tile(unit, (hf.frequency.size, 1)))
+        gain = gain.reshape(hf.frequency.size, nr, -1)                         # (B, nr, outputs)
+        if ctrl is None:
+            gain = np.concatenate([gain, np.zeros((*gain.shape[:2], n))], axis=2)  # no control force
+        return np.einsum("bap,bac,bcq->pq", gain, hf.power, gain.conj()).real
+
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""
         r = np.zeros(self.nx + self.n)

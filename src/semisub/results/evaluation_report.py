@@ -938,7 +938,49 @@ def _member_lines(e: Evaluation) -> list[str]:
             if tower:
                 vals.append(float(ds["self_consistent_drag_tower_base_moment_ratio"].sel(strategy=s_)))
             L.append(f"| {s_} | " + " | ".join(f"{v:.3f}" if np.isfinite(v) else "—" for v in vals) + " |")
+    L += _harmonic_lines(ds)
     L.append("")
+    return L
+
+
+def _harmonic_lines(ds) -> list[str]:
+    """The frequency domain with the drag's harmonics against the time domain with the quadratic
+    drag itself (both over the tables' frequency domain), and the largest departure, from the
+    dataset's numbers."""
+    if "harmonic_drag_rms_ratio" not in ds:
+        return []
+    qs = [str(q) for q in ds.quantity.values]
+    tower = "harmonic_drag_tower_base_moment_ratio" in ds
+    td = "quadratic_drag_rms_ratio" in ds
+    beside = ", and the time domain's with the quadratic drag beside it (FD / TD)" if td else ""
+    L = ["", "The frequency domain with the drag's harmonics: linearised about each loop's own response, with the "
+         "second- and third-order (Wiener–Hermite) terms of the quadratic drag, which no linearisation has, put "
+         f"through the loop (`semisub.hydro.harmonics`). RMS over the tables'{beside}:\n",
+         "| strategy | " + " | ".join(qs) + (" | tower-base moment |" if tower else " |"),
+         "|---|" + "---|" * (len(qs) + tower)]
+    worst = (0.0, None, None)
+    for s_ in ds.strategy.values:
+        fd = [float(ds["harmonic_drag_rms_ratio"].sel(strategy=s_, quantity=q)) for q in qs]
+        tdv = [float(ds["quadratic_drag_rms_ratio"].sel(strategy=s_, quantity=q)) for q in qs] if td else [np.nan] * len(qs)
+        if tower:
+            fd.append(float(ds["harmonic_drag_tower_base_moment_ratio"].sel(strategy=s_)))
+            tdv.append(float(ds["quadratic_drag_tower_base_moment_ratio"].sel(strategy=s_))
+                       if "quadratic_drag_tower_base_moment_ratio" in ds else np.nan)
+        cells = []
+        for k, (a, b) in enumerate(zip(fd, tdv)):
+            if not np.isfinite(a):
+                cells.append("—")
+                continue
+            cells.append(f"{a:.3f}" + (f" / {b:.3f}" if np.isfinite(b) else ""))
+            if np.isfinite(b) and abs(b / a - 1) > abs(worst[0]):
+                worst = (b / a - 1, str(s_), (qs + ["tower-base moment"])[k])
+        L.append(f"| {s_} | " + " | ".join(cells) + " |")
+    if worst[1] is not None:
+        spread = ds["rms_record_spread"].sel(strategy=worst[1]) if "rms_record_spread" in ds else None
+        sp = "" if spread is None or worst[2] not in qs else \
+            f"; the RMS of a record this long spreads by {100 * float(spread.sel(quantity=worst[2])):.1f} % (one standard deviation) about the exact one by itself"
+        L.append(f"\nThe time domain with the quadratic drag departs from this frequency domain by at most "
+                 f"{100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}{sp}).")
     return L
 
 

@@ -78,7 +78,7 @@ class QuadraticDrag:
         self._start = k
         ph = np.outer(self._w, self.t[k:k + _CHUNK])                              # (C, K')
         sn, cs = np.sin(ph), np.cos(ph)
-        self._fa = (self._ua_re @ sn + self._ua_im @ cs).T.reshape(-1, self._strips, 2)  # (K', S, 2)
+        self._fa = (self._ua_re @ sn + self._ua_im @ cs).T.reshape(ph.shape[1], self._strips, 2)  # (K', S, 2)
         self._fe = (self._ue_re @ sn + self._ue_im @ cs).T                                      # (K', E)
 
     def force(self, k: int, velocity: NDArray) -> NDArray:
