@@ -514,3 +514,17 @@ def test_the_time_domain_force_of_a_platform_quadratic_drag_alone_is_its_nonline
         sel = np.ix_(idx, idx)
         expect = lin.rigid[sel] @ v - bq[sel] @ (np.abs(v) * v)
         np.testing.assert_allclose(quad.force(k, v), expect, rtol=1e-12)
+
+
+def test_an_absurd_platform_quadratic_drag_is_refused_naming_its_key():
+    """1e300 N·s²/m² on surge overflows the fixed point: refused in one line naming
+    platform.quadratic_damping (not the members, which this configuration has none of)."""
+    from semisub.config import load_config
+    from semisub.plant import Plant
+
+    cfg = load_config(CHAPTER5, ['hydrodynamics.source="fitted"',
+                                 "platform.quadratic_damping=[1e300, 0.0, 0.0, 0.0, 0.0, 0.0]"])
+    with np.errstate(all="ignore"), pytest.raises(HydrodynamicsError) as info:
+        Plant(cfg).hydro
+    msg = str(info.value)
+    assert msg.startswith("platform.quadratic_damping:") and "members" not in msg and "\n" not in msg

@@ -126,7 +126,8 @@ def test_every_imported_number_names_its_source_and_is_the_decks(imported):
     for key in ("mass = 13473000.0  # oc4semi_ElastoDyn.dat: PtfmMass (line", "# oc4semi_HydroDyn.dat: PotFile",
                 "# oc4semi_MoorDyn.dat: the lines linearised by MoorPy", "# oc4semi_ElastoDyn_tower.dat: TwrFADmp(1) / 100"):
         assert key in text, key
-    assert any("CompAero = 2" in x and "rotor_diameter = 126 m" in x for x in imp.left_out)
+    assert not any("CompAero" in x for x in imp.left_out)  # the aerodynamics are the [wind] now
+    assert any("CompServo = 1" in x and "rotor performance table" in x for x in imp.left_out)
     assert any("PtfmYDOF = True" in x for x in imp.left_out)
     assert all(f"#   - {x}" in text for x in imp.left_out)
     # a starting design on the modes the model has (surge has the mooring's restoring), said to be semisub's
@@ -165,6 +166,8 @@ def test_the_deck_round_trips_through_openfast_io(deck, imported, tmp_path):
     r.read_SeaState(str(deck / r.fst_vt["Fst"]["SeaStFile"]))
     r.read_HydroDyn(str(deck / r.fst_vt["Fst"]["HydroFile"]))
     r.read_MoorDyn(str(deck / r.fst_vt["Fst"]["MooringFile"]))
+    r.read_InflowWind()
+    r.read_ServoDyn()
     vt = r.fst_vt
     vt["ElastoDynBlade"] = vt["ElastoDynBlade"][0] if isinstance(vt["ElastoDynBlade"], list) else vt["ElastoDynBlade"]
     vt["HydroDyn"]["PotFile"] = ["HydroData/oc4semi"]
@@ -172,11 +175,14 @@ def test_the_deck_round_trips_through_openfast_io(deck, imported, tmp_path):
     again = tmp_path / "again"
     again.mkdir()
     shutil.copytree(deck / "HydroData", again / "HydroData")
+    for name in ("oc4semi_DISCON.IN", "Cp_Ct_Cq.NREL5MW.txt"):  # the controller's files (not openfast-io's)
+        shutil.copyfile(deck / name, again / name)
+    vt["ServoDyn"]["DLL_InFile"] = "oc4semi_DISCON.IN"
     w.fst_vt, w.FAST_runDirectory, w.FAST_namingOut = vt, str(again), "rt"
     for k in (1, 2, 3):
         vt["ElastoDyn"][f"BldFile{k}"] = "rt_ElastoDyn_blade.dat"
     for step in (w.write_ElastoDynBlade, w.write_ElastoDynTower, w.write_ElastoDyn, w.write_SeaState,
-                 w.write_HydroDyn, w.write_MoorDyn, w.write_MainInput):
+                 w.write_HydroDyn, w.write_MoorDyn, w.write_InflowWind, w.write_ServoDyn, w.write_MainInput):
         step()
     first, _ = imported
     second = import_openfast(again / "rt.fst", tmp_path / "rt.toml")
@@ -596,3 +602,137 @@ def test_a_map_line_takes_its_own_type_from_the_dictionary(deck, tmp_path):
     a = write_config(DECK / FST, tmp_path / "moordyn.toml").values["platform"]["mooring_stiffness"]
     b = write_config(deck / FST, tmp_path / "map.toml").values["platform"]["mooring_stiffness"]
     assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())
+
+
+# -- the wind on the rotor: InflowWind's steady wind, the controller's rotor performance table ------
+
+def _table(path: Path):
+    """ROSCO's Cp_Ct_Cq table read independently of semisub (numpy on the file's sections)."""
+    lines = path.read_text().splitlines()
+    at = {key: next(i for i, ln in enumerate(lines) if key in ln) for key in
+          ("Pitch angle vector", "TSR vector", "Thrust coefficient", "Torque coefficient")}
+    pitch = np.array(lines[at["Pitch angle vector"] + 1].split(), float)
+    tsr = np.array(lines[at["TSR vector"] + 1].split(), float)
+    rows = [ln.split() for ln in lines[at["Thrust coefficient"] + 1:at["Torque coefficient"]] if ln.strip()]
+    return pitch, tsr, np.array(rows, float)
+
+
+def test_the_rotor_is_imported_as_the_wind_with_its_thrust_from_the_controllers_table(imported):
+    """InflowWind's steady 11.4 m/s at 90 m (PLExp 0.14) and the rotor of ElastoDyn (TipRad 63 m, the
+    hub 2.4 m above the tower top: the 5-MW's 90 m) become [wind]; C_T at the deck's 12.1 rpm and 0°
+    pitch is the controller's table's (against scipy's linear interpolation of the table read
+    independently, 1 %), its thrust the 5-MW's published rated thrust (about 800 kN, TP-500-38060;
+    10 %), and dT/dU the table's at that rotor speed and pitch (a central difference of
+    ½ρAU²C_T(ΩR/U), 2 %)."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    imp, out = imported
+    w = imp.values["wind"]
+    assert (w["mean_speed"], w["reference_height"], w["shear_exponent"], w["spectrum"]) == (11.4, 90.0, 0.14, "none")
+    assert w["rotor_diameter"] == 126.0 and w["hub_height"] == pytest.approx(2.4, abs=1e-4)
+    pitch, tsr, ct = _table(DECK / "Cp_Ct_Cq.NREL5MW.txt")
+    table = RegularGridInterpolator((tsr, pitch), ct)
+    omega, r, u = 12.1 * 2 * np.pi / 60, 63.0, 11.4
+    assert w["thrust_coefficient"] == pytest.approx(float(table([omega * r / u, 0.0])[0]), rel=0.01)
+    area = np.pi * r**2
+    assert 0.5 * 1.225 * area * u**2 * w["thrust_coefficient"] == pytest.approx(8.0e5, rel=0.10)
+    thrust = lambda v: 0.5 * 1.225 * area * v**2 * float(table([omega * r / v, 0.0])[0])  # noqa: E731
+    assert w["thrust_derivative"] == pytest.approx((thrust(u + 0.3) - thrust(u - 0.3)) / 0.6, rel=0.02)
+    text = out.read_text()
+    assert "thrust_coefficient = " in text and "# Cp_Ct_Cq.NREL5MW.txt at TSR" in text
+    assert any("C_T 0.742" in x for x in imp.notes)
+    cfg = load_config(out)  # and the configuration takes it
+    assert cfg.wind.thrust_coefficient == w["thrust_coefficient"]
+
+
+@pytest.mark.parametrize("edit, needles", [
+    (("oc4semi_InflowWind.dat", "HWindSpeed", "200.0"), ("oc4semi_InflowWind.dat", "HWindSpeed", "[0, 80]")),
+    (("oc4semi_InflowWind.dat", "PLExp", "-0.2"), ("PLExp", "[0, 1]")),
+    (("oc4semi_InflowWind.dat", "HWindSpeed", "fast"), ("HWindSpeed",)),
+    (("oc4semi.fst", "InflowFile", '"missing_InflowWind.dat"'), ("InflowFile", "does not exist")),
+    (("oc4semi_ServoDyn.dat", "DLL_InFile", '"missing_DISCON.IN"'), ("DLL_InFile", "does not exist")),
+])
+def test_a_bad_wind_or_controller_file_is_refused_naming_it(deck, tmp_path, edit, needles):
+    _edit(deck / edit[0], edit[1], edit[2])
+    _refused(deck / FST, tmp_path, *needles)
+
+
+def _damage_table(deck: Path, how: str) -> None:
+    path = deck / "Cp_Ct_Cq.NREL5MW.txt"
+    lines = path.read_text().splitlines()
+    ct = next(i for i, ln in enumerate(lines) if "Thrust coefficient" in ln)
+    first = next(i for i in range(ct + 1, len(lines)) if lines[i].strip())
+    if how == "row short":
+        lines[first] = " ".join(lines[first].split()[:-1])
+    elif how == "not a number":
+        lines[first] = lines[first].replace(lines[first].split()[3], "x0.5", 1)
+    elif how == "row missing":
+        del lines[first]
+    elif how == "count":
+        k = next(i for i, ln in enumerate(lines) if "Pitch angle vector" in ln)
+        lines[k] = lines[k].replace("36 entries", "35 entries")
+    elif how == "falling":
+        k = next(i for i, ln in enumerate(lines) if "TSR vector" in ln) + 1
+        v = lines[k].split()
+        v[1], v[2] = v[2], v[1]
+        lines[k] = "   ".join(v)
+    elif how == "no thrust":
+        lines[ct] = "# Something else"
+    elif how == "twice":
+        lines.insert(ct, "#  Thrust coefficient")
+    elif how == "huge":
+        lines[first] = lines[first].replace(lines[first].split()[3], "1e6", 1)
+    path.write_text("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("how, needles", [
+    ("row short", ("Cp_Ct_Cq.NREL5MW.txt, line", "one number per pitch angle (36)")),
+    ("not a number", ("Cp_Ct_Cq.NREL5MW.txt, line", "one number per pitch angle")),
+    ("row missing", ("rows, one per TSR (26)",)),
+    ("count", ("the header says 35 entries, the vector has 36",)),
+    ("falling", ("TSR vector", "rising")),
+    ("no thrust", ("no '# Thrust coefficient' section",)),
+    ("twice", ("a second",)),
+    ("huge", ("beyond ±10",)),
+])
+def test_a_damaged_rotor_performance_table_is_refused_naming_its_line(deck, tmp_path, how, needles):
+    _damage_table(deck, how)
+    _refused(deck / FST, tmp_path, *needles)
+
+
+@pytest.mark.parametrize("change, needle", [
+    ('"Cp_Ct_Cq.NREL5MW.txt"      ! PerfFileName', "PerfFileName lines"),       # removed
+    (None, "2 PerfFileName lines"),                                             # twice
+])
+def test_a_controller_input_without_one_performance_table_is_refused(deck, tmp_path, change, needle):
+    path = deck / "oc4semi_DISCON.IN"
+    text = path.read_text()
+    line = next(ln for ln in text.splitlines() if "! PerfFileName" in ln)
+    path.write_text(text.replace(line, "") if change else text + line + "\n")
+    _refused(deck / FST, tmp_path, needle)
+
+
+def test_a_missing_performance_table_is_refused(deck, tmp_path):
+    (deck / "Cp_Ct_Cq.NREL5MW.txt").unlink()
+    _refused(deck / FST, tmp_path, "PerfFileName", "does not exist")
+
+
+@pytest.mark.parametrize("file, name, value, needle", [
+    ("oc4semi_InflowWind.dat", "WindType", "3", "WindType = 3 (a wind file"),
+    ("oc4semi_ServoDyn.dat", "PCMode", "0", "no ROSCO controller with a rotor performance table"),
+    ("oc4semi_ElastoDyn.dat", "RotSpeed", "80.0", "outside Cp_Ct_Cq.NREL5MW.txt's table"),
+])
+def test_a_rotor_semisub_cannot_read_the_thrust_of_is_listed_not_guessed(deck, tmp_path, file, name, value, needle):
+    """A turbulent wind file, no controller table, or an operating point off the table: no [wind]
+    is written (a rotor needs its C_T), and the list says what to give by hand."""
+    _edit(deck / file, name, value)
+    imp = write_config(deck / FST, tmp_path / "w.toml")
+    assert "wind" not in imp.values
+    assert any(needle in x for x in imp.left_out), imp.left_out
+    load_config(tmp_path / "w.toml")  # still a configuration
+
+
+def test_still_air_writes_no_wind(deck, tmp_path):
+    _edit(deck / "oc4semi_InflowWind.dat", "HWindSpeed", "0.0")
+    imp = write_config(deck / FST, tmp_path / "w.toml")
+    assert "wind" not in imp.values and any("still air" in x for x in imp.notes)

@@ -238,5 +238,7 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         if change <= tol:
             return MemberHydrodynamics(base, model, new, it)
         lin = lin.toward(new, relax)
-    raise HydrodynamicsError(f"platform.members: the drag linearisation did not settle in {max_iter} steps "
+    keys = " and ".join((["platform.members"] if model.members else [])
+                        + (["platform.quadratic_damping"] if np.any(model.quadratic) else []))
+    raise HydrodynamicsError(f"{keys}: the drag linearisation did not settle in {max_iter} steps "
                              f"(last relative change {change:.3g} > {tol:g})")

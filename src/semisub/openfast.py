@@ -99,9 +99,10 @@ def _named_lines(path: Path) -> dict[str, tuple[int, str]]:
 
 
 def _key(name: str) -> str:
-    """A parameter's name with its index unbracketed (``BldFile(1)`` and ``BldFile1`` are one name:
-    OpenFAST's own decks and openfast-io's writer spell them both ways)."""
-    return name.replace("(", "").replace(")", "")
+    """A parameter's name with its index unbracketed and its case folded (``BldFile(1)`` and
+    ``BldFile1``, ``PLexp`` and ``PLExp`` are one name: OpenFAST reads names so, and its own decks
+    and openfast-io's writer spell them both ways)."""
+    return name.replace("(", "").replace(")", "").lower()
 
 
 def _same(token: str, value: Any) -> bool:
@@ -237,8 +238,9 @@ def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = T
 
 def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
     """The deck's files semisub reads, by openfast-io: ``{"Fst", "ElastoDyn", "ElastoDynTower",
-    "ElastoDynBlade", "SeaState", "HydroDyn", "MoorDyn"}`` as :class:`_File` (None where the deck
-    has none of that module)."""
+    "ElastoDynBlade", "SeaState", "HydroDyn", "MoorDyn", "MAP", "InflowWind", "ServoDyn"}`` as
+    :class:`_File` (None where the deck has none of that module; InflowWind and ServoDyn only with
+    aerodynamics)."""
     from openfast_io.FAST_reader import InputReader_OpenFAST
 
     fst = Path(fst)
@@ -303,6 +305,15 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
     elif mooring != 0:
         raise DeckError(f"{fst}: CompMooring = {mooring} is not read: semisub linearises MoorDyn (3) and MAP++ (1) "
                         "with MoorPy; give the mooring so, or platform.mooring_stiffness by hand")
+    out["InflowWind"] = out["ServoDyn"] = None
+    if f("CompAero") and f("CompInflow") == 1:  # the wind on the rotor: [wind]
+        ip = _resolve(fst, f("InflowFile"), "the InflowWind file", "InflowFile")
+        _read(r, "read_InflowWind", ip, "InflowWind", with_path=False)
+        out["InflowWind"] = _File(ip, vt["InflowWind"], "InflowWind")
+        if f("CompServo") == 1:  # its controller's rotor performance table
+            sp = _resolve(fst, f("ServoFile"), "the ServoDyn file", "ServoFile")
+            _read(r, "read_ServoDyn", sp, "ServoDyn", with_path=False)
+            out["ServoDyn"] = _File(sp, vt["ServoDyn"], "ServoDyn")
     return out
 
 
@@ -908,10 +919,11 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if ed(name):
             left.append(f"{ed.path.name}: {name} = True ({what}; semisub's rotor and nacelle are one rigid tip body)")
     if f("CompAero"):
-        left.append(f"{f.path.name}: CompAero = {f('CompAero')} (aerodynamics: give [wind] with rotor_diameter = "
-                    f"{2 * float(ed('TipRad')):g} m and a thrust coefficient for the rotor's thrust and damping)")
+        _wind(deck, values, src, left, notes)
     if f("CompServo"):
-        left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller)")
+        used = " (its rotor performance table gives the thrust; its pitch and torque control are not modelled)" \
+            if "thrust_derivative" in values.get("wind", {}) else ""
+        left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller{used})")
     if int(f("CompElast")) == 2:
         left.append(f"{f.path.name}: CompElast = 2 (BeamDyn blades; their mass is taken from ElastoDyn's blade files)")
     moored = "mooring_stiffness" in values["platform"]
@@ -925,6 +937,163 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
     files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
     return Imported(values, src, left, notes, tuple(files))
+
+
+# ---------------------------------------------------------------- the wind on the rotor
+
+def _perf_file_name(discon: Path) -> tuple[str, int]:
+    """The rotor performance table a ROSCO controller input (DISCON.IN) names: its
+    ``"FILE"  ! PerfFileName`` line's value and line number (refused if absent or given twice)."""
+    if not discon.is_file():
+        raise DeckError(f"{discon}: no such controller input file (ServoDyn's DLL_InFile)")
+    hits = []
+    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        value, bang, rest = line.partition("!")
+        if bang and rest.split()[:1] == ["PerfFileName"]:
+            hits.append((value.strip().strip('"').strip("'"), k))
+    if len(hits) != 1:
+        raise DeckError(f"{discon}: {'no' if not hits else f'{len(hits)}'} PerfFileName lines (ROSCO's controller input "
+                        "names its rotor performance table once)")
+    return hits[0]
+
+
+def _rotor_performance(path: Path) -> tuple[NDArray, NDArray, NDArray]:
+    """ROSCO's rotor performance table (``Cp_Ct_Cq``): the pitch angles [deg], the tip-speed ratios
+    and C_T (TSR × pitch), read section by section (``# Pitch angle vector, N entries``, ``# TSR
+    vector, N entries``, ``# Thrust coefficient``) and refused, naming the file and line, unless
+    each vector has the entries its header says, rising, and the table one finite row of one value
+    per pitch angle for every TSR."""
+    if not path.is_file():
+        raise DeckError(f"{path}: no such rotor performance table (the controller input's PerfFileName)")
+    sections: dict[str, tuple[int, str, list[tuple[int, list[str]]]]] = {}
+    current = None
+    for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        text = line.strip()
+        if text.startswith("#"):
+            low = text.lower()
+            current = next((name for name, key in (("pitch", "pitch angle vector"), ("tsr", "tsr vector"),
+                                                   ("ct", "thrust coefficient"), ("cp", "power coefficient"),
+                                                   ("cq", "torque coefficient"), ("u", "wind speed vector"))
+                            if key in low), None)
+            if current is not None:
+                if current in sections:
+                    raise DeckError(f"{path}, line {k}: a second {text.lstrip('# ')!r} section")
+                sections[current] = (k, text, [])
+            continue
+        if text and current is not None:
+            sections[current][2].append((k, text.split()))
+    for name, what in (("pitch", "# Pitch angle vector"), ("tsr", "# TSR vector"), ("ct", "# Thrust coefficient")):
+        if name not in sections:
+            raise DeckError(f"{path}: no {what!r} section: not a ROSCO rotor performance table")
+
+    def vector(name: str) -> NDArray:
+        k, head, rows = sections[name]
+        vals = [(line, tok) for line, toks in rows for tok in toks]
+        try:
+            x = np.array([float(t) for _, t in vals])
+        except ValueError:
+            bad = next((line, t) for line, t in vals if not _is_float(t))
+            raise DeckError(f"{path}, line {bad[0]}: {bad[1]!r} is not a number") from None
+        m = re.search(r"(\d+)\s+entries", head)
+        if m and int(m.group(1)) != x.size:
+            raise DeckError(f"{path}, line {k}: the header says {m.group(1)} entries, the vector has {x.size}")
+        if x.size < 4 or not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
+            raise DeckError(f"{path}, line {k}: {head.lstrip('# ')!r} must be at least 4 finite values, rising")
+        return x
+
+    pitch, tsr = vector("pitch"), vector("tsr")
+    k, _, rows = sections["ct"]
+    if len(rows) != tsr.size:
+        raise DeckError(f"{path}, line {k}: the thrust coefficient has {len(rows)} rows, one per TSR ({tsr.size}) needed")
+    ct = np.empty((tsr.size, pitch.size))
+    for i, (line, toks) in enumerate(rows):
+        if len(toks) != pitch.size or not all(_is_float(t) for t in toks):
+            raise DeckError(f"{path}, line {line}: {len(toks)} values, one number per pitch angle ({pitch.size}) needed")
+        ct[i] = [float(t) for t in toks]
+        if not np.all(np.isfinite(ct[i])) or np.any(np.abs(ct[i]) > 10):
+            raise DeckError(f"{path}, line {line}: a thrust coefficient beyond ±10 or not finite: not a rotor's")
+    return pitch, tsr, ct
+
+
+def _is_float(t: str) -> bool:
+    try:
+        float(t)
+    except ValueError:
+        return False
+    return True
+
+
+def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
+    """``[wind]`` from the deck's aerodynamics (module docstring): InflowWind's steady wind, the
+    rotor's diameter and hub height from ElastoDyn, and C_T and dT/dU from the controller's rotor
+    performance table at the deck's initial rotor speed and pitch."""
+    f, ed, iw, sd = deck["Fst"], deck["ElastoDyn"], deck["InflowWind"], deck["ServoDyn"]
+    if iw is None:
+        left.append(f"{f.path.name}: CompAero = {f('CompAero')} with CompInflow = {f('CompInflow')} (no InflowWind "
+                    "wind to import: give [wind])")
+        return
+    wt = iw.integer("WindType")
+    if wt != 1:
+        left.append(f"{iw.where('WindType')}: WindType = {wt} (a wind file, not InflowWind's steady wind: give "
+                    "wind.mean_speed, wind.spectrum and the rotor's wind.thrust_coefficient by hand)")
+        return
+    u, z_ref, alpha = iw.number("HWindSpeed"), iw.number("RefHt"), iw.number("PLExp")
+    for name, x, lo, hi in (("HWindSpeed", u, 0.0, 80.0), ("RefHt", z_ref, 1.0, 1000.0), ("PLExp", alpha, 0.0, 1.0)):
+        if not lo <= x <= hi:
+            raise DeckError(f"{iw.where(name)} = {x:g} is not allowed: within [{lo:g}, {hi:g}]")
+    if u == 0:
+        notes.append(f"{iw.where('HWindSpeed')} = 0: still air, no [wind]")
+        return
+    tip, tilt = ed.number("TipRad"), math.radians(ed.number("ShftTilt"))
+    hub = ed.number("Twr2Shft") + ed.number("OverHang") * math.sin(tilt)   # above the tower top
+    rho_a = f.number("AirDens")
+    if not (0 < tip <= 250 and 0 < rho_a <= 5):
+        raise DeckError(f"{ed.where('TipRad')} = {tip:g} m, {f.where('AirDens')} = {rho_a:g} kg/m³: not a rotor in air")
+    z_hub = ed.number("TowerHt") + hub
+    u_hub = u * (z_hub / z_ref) ** alpha
+    wind: dict[str, Any] = {"mean_speed": u, "reference_height": z_ref, "shear_exponent": alpha, "air_density": rho_a,
+                            "spectrum": "none"}
+    src.update({"wind.mean_speed": iw.where("HWindSpeed"), "wind.reference_height": iw.where("RefHt"),
+                "wind.shear_exponent": iw.where("PLExp"), "wind.air_density": f.where("AirDens"),
+                "wind.spectrum": f"{iw.where('WindType')} = 1: a steady wind (give a spectrum for its turbulence)"})
+    perf = None
+    if sd is not None and sd.integer("PCMode") == 5 and sd.integer("VSContrl") == 5:
+        discon = _resolve(sd.path, sd("DLL_InFile"), "the controller input file", "DLL_InFile")
+        name, line = _perf_file_name(discon)
+        perf = _resolve(discon, name, "the rotor performance table", f"PerfFileName (line {line})")
+    if perf is None:
+        left.append(f"{f.path.name}: CompAero = {f('CompAero')}: the rotor's thrust (no ROSCO controller with a rotor "
+                    f"performance table in ServoDyn: give wind.rotor_diameter = {2 * tip:g} m, wind.hub_height = "
+                    f"{hub:.4g} m and wind.thrust_coefficient at {u_hub:.4g} m/s)")
+        return
+    pitch_tab, tsr_tab, ct_tab = _rotor_performance(perf)
+    omega = ed.number("RotSpeed") * 2 * math.pi / 60.0
+    pitch = ed.number("BlPitch(1)", "BlPitch1") if "BlPitch1" in ed.values else ed.first("BlPitch")
+    lam = omega * tip / u_hub
+    if not (tsr_tab[0] <= lam <= tsr_tab[-1] and pitch_tab[0] <= pitch <= pitch_tab[-1]):
+        left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
+                    f"TSR {lam:.3g}, outside {perf.name}'s table (TSR {tsr_tab[0]:g}–{tsr_tab[-1]:g}, pitch "
+                    f"{pitch_tab[0]:g}–{pitch_tab[-1]:g}°): give wind.rotor_diameter = {2 * tip:g} m and "
+                    "wind.thrust_coefficient by hand")
+        return
+    from scipy.interpolate import RectBivariateSpline
+
+    spline = RectBivariateSpline(tsr_tab, pitch_tab, ct_tab)
+    ct = float(spline.ev(lam, pitch))
+    dct = float(spline.ev(lam, pitch, dx=1))
+    area = math.pi * tip**2
+    dtdu = rho_a * area * u_hub * (ct - 0.5 * lam * dct)  # T = ½ρAU²C_T(ΩR/U), Ω and pitch held
+    wind.update(rotor_diameter=2 * tip, hub_height=hub, thrust_coefficient=ct, thrust_derivative=dtdu)
+    at = f"{perf.name} at TSR {lam:.4g} (RotSpeed {ed('RotSpeed')} rpm, R = TipRad, U_hub {u_hub:.4g} m/s) and pitch {pitch:g}°"
+    src.update({"wind.rotor_diameter": f"{ed.path.name}: 2 × TipRad (the performance table's radius)",
+                "wind.hub_height": f"{ed.path.name}: Twr2Shft + OverHang·sin(ShftTilt), above TowerHt",
+                "wind.thrust_coefficient": f"{at}, bicubic",
+                "wind.thrust_derivative": f"{at}: ρ A U (C_T − ½ λ dC_T/dλ), the rotor at its speed and pitch "
+                                          "(the controller's own response, which changes dT/dU above rated, left out)"})
+    notes.append(f"the rotor: {u_hub:.4g} m/s at the hub ({z_hub:.4g} m), TSR {lam:.3g}, pitch {pitch:g}°: C_T {ct:.3f}, "
+                 f"thrust {0.5 * rho_a * area * u_hub**2 * ct:.4g} N, dT/dU {dtdu:.4g} N·s/m (ρ A C_T U would be "
+                 f"{rho_a * area * ct * u_hub:.4g})")
+    values["wind"] = wind
 
 
 BALANCE = 0.01

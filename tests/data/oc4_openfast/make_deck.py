@@ -8,9 +8,16 @@ inertias, the tower (D 6.5 → 3.87 m, t 27 → 19 mm, ρ 8500 kg/m³, E 210 GPa
 rotor and nacelle, the blade (r-test's ``NRELOffshrBsline5MW_Blade.dat``), the OC4 Morison members
 of the example (member-based coefficients, the heave plates' axial C_D on their joints), the
 MoorDyn lines of ``examples/oc4_mooring.py``, and the hull's WAMIT files by Capytaine (5 m panels,
-30 frequencies 0.05–3 rad/s, ``HydroData/oc4semi``).  Run: ``python make_deck.py TEMPLATE_DIR BLADE``.
+30 frequencies 0.05–3 rad/s, ``HydroData/oc4semi``).  The wind: InflowWind's steady 11.4 m/s at the
+90 m hub (the 5-MW's rated, ``examples/floating_wind_operating.toml``), the rotor at its rated
+12.1 rpm and 0° pitch, and ServoDyn's ROSCO controller with ROSCO's own NREL-5MW controller input
+and rotor performance table (``Examples/Test_Cases/NREL-5MW/DISCON.IN`` and
+``Cp_Ct_Cq.NREL5MW.txt``, Apache-2.0, copied as ``oc4semi_DISCON.IN`` and
+``Cp_Ct_Cq.NREL5MW.txt``).  Run: ``python make_deck.py TEMPLATE_DIR BLADE ROSCO_NREL5MW_DIR``
+(TEMPLATE_DIR's ``../IEA-15-240-RWT/IEA-15-240-RWT_InflowFile.dat`` beside it, as in ROSCO).
 """
 
+import shutil
 import sys
 from pathlib import Path
 
@@ -23,7 +30,7 @@ HERE = Path(__file__).resolve().parent
 EXAMPLE = HERE.parents[2] / "examples" / "floating_wind.toml"
 
 
-def main(template: Path, blade: Path) -> None:
+def main(template: Path, blade: Path, rosco_5mw: Path) -> None:
     r = InputReader_OpenFAST()
     r.FAST_directory = str(template)
     r.FAST_InputFile = "IEA-15-240-RWT-UMaineSemi.fst"
@@ -34,6 +41,8 @@ def main(template: Path, blade: Path) -> None:
     r.read_HydroDyn(str(template / "IEA-15-240-RWT-UMaineSemi_HydroDyn.dat"))
     r.read_SeaState(str(template / "IEA-15-240-RWT-UMaineSemi_SeaState.dat"))
     r.read_MoorDyn(str(template / "IEA-15-240-RWT-UMaineSemi_MoorDyn.dat"))
+    r.read_InflowWind()
+    r.read_ServoDyn()
     vt = r.fst_vt
     ex = tomllib.loads(EXAMPLE.read_text())
 
@@ -132,6 +141,16 @@ def main(template: Path, blade: Path) -> None:
               Line_ID=[ln[0] for ln in lines], LineType=["chain"] * 3, AttachA=[ln[1] for ln in lines],
               AttachB=[ln[2] for ln in lines], UnstrLen=[835.5] * 3, NumSegs=[20] * 3, Outputs=["-"] * 3)
 
+    vt["InflowWind"].update(WindType=1, HWindSpeed=11.4, RefHt=90.0, PLExp=0.14)
+    for key in ("FileName_Uni", "FileName_BTS", "FileNameRoot", "FileName_u", "FileName_v", "FileName_w"):
+        vt["InflowWind"][key] = "none"  # openfast-io joins them to the template's folder
+    ed["FurlFile"] = "unused"
+    ed.update(RotSpeed=12.1, BlPitch1=0.0, BlPitch2=0.0, BlPitch3=0.0)
+    vt["ServoDyn"].update(PCMode=5, VSContrl=5, DLL_InFile="oc4semi_DISCON.IN")
+    discon = (rosco_5mw / "DISCON.IN").read_text()
+    (HERE / "oc4semi_DISCON.IN").write_text(discon)  # its PerfFileName: "Cp_Ct_Cq.NREL5MW.txt", beside it
+    shutil.copyfile(rosco_5mw / "Cp_Ct_Cq.NREL5MW.txt", HERE / "Cp_Ct_Cq.NREL5MW.txt")
+
     if isinstance(vt["ElastoDynBlade"], list):  # one blade file for the three
         vt["ElastoDynBlade"] = vt["ElastoDynBlade"][0]
     for k in (1, 2, 3):
@@ -146,8 +165,10 @@ def main(template: Path, blade: Path) -> None:
     w.write_SeaState()
     w.write_HydroDyn()
     w.write_MoorDyn()
+    w.write_InflowWind()
+    w.write_ServoDyn()
     w.write_MainInput()
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]), Path(sys.argv[2]))
+    main(Path(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3]))
