@@ -921,7 +921,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     if f("CompAero"):
         _wind(deck, values, src, left, notes)
     if f("CompServo"):
-        used = " (its rotor performance table gives the thrust; its pitch and torque control are not modelled)" \
+        used = ": its rotor performance table gives the thrust; its pitch and torque control are not modelled" \
             if "thrust_derivative" in values.get("wind", {}) else ""
         left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller{used})")
     if int(f("CompElast")) == 2:
