@@ -470,6 +470,10 @@ def test_a_platform_quadratic_drag_of_the_wrong_shape_is_refused():
     ("[0.0, 0.0, nan, 0.0, 0.0, 0.0]", "platform.quadratic_damping = nan is not allowed"),
     ('"big"', "platform.quadratic_damping"),
     ("[[1.0, 0.0], [0.0, 1.0]]", "platform.quadratic_damping has shape (2, 2)"),
+    ("[[1,0,0,0,0,0],[0,1,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]",
+     "platform.quadratic_damping row 2 has 5 values"),
+    ("[[true,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]",
+     "must be a number"),
 ])
 def test_a_bad_platform_quadratic_drag_is_refused_naming_the_key(value, needle):
     from semisub.config import load_config
@@ -517,14 +521,17 @@ def test_the_time_domain_force_of_a_platform_quadratic_drag_alone_is_its_nonline
 
 
 def test_an_absurd_platform_quadratic_drag_is_refused_naming_its_key():
-    """1e300 N·s²/m² on surge overflows the fixed point: refused in one line naming
-    platform.quadratic_damping (not the members, which this configuration has none of)."""
+    """1e300 and 1e-320 N·s²/m² on surge (beyond any hull's; the second a denormal that stalls the
+    fixed point) and a skew B_q whose symmetric part passes but which feeds energy in: refused when
+    the configuration loads, in one line naming platform.quadratic_damping."""
     from semisub.config import load_config
-    from semisub.plant import Plant
+    from semisub.errors import ConfigError
 
-    cfg = load_config(CHAPTER5, ['hydrodynamics.source="fitted"',
-                                 "platform.quadratic_damping=[1e300, 0.0, 0.0, 0.0, 0.0, 0.0]"])
-    with np.errstate(all="ignore"), pytest.raises(HydrodynamicsError) as info:
-        Plant(cfg).hydro
-    msg = str(info.value)
-    assert msg.startswith("platform.quadratic_damping:") and "members" not in msg and "\n" not in msg
+    skew = "[[1e6,0,0,0,5e9,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[-5e9,0,0,0,1e10,0],[0,0,0,0,0,0]]"
+    for value, needle in (("[1e300, 0.0, 0.0, 0.0, 0.0, 0.0]", "within [1e-06, 1e+14]"),
+                          ("[1e-320, 0.0, 0.0, 0.0, 0.0, 0.0]", "within [1e-06, 1e+14]"),
+                          (skew, "not symmetric")):
+        with pytest.raises(ConfigError) as info:
+            load_config(CHAPTER5, ['hydrodynamics.source="fitted"', f"platform.quadratic_damping={value}"])
+        msg = str(info.value)
+        assert msg.startswith("platform.quadratic_damping") and needle in msg and "\n" not in msg, msg

@@ -451,6 +451,23 @@ def test_the_deck_is_never_overwritten(deck, tmp_path):
         write_config(deck / FST, tmp_path)
 
 
+@pytest.mark.parametrize("name, line", [("Cp_Ct_Cq.NREL5MW.txt", '"Cp_Ct_Cq.NREL5MW.txt"      ! PerfFileName'),
+                                        ("oc4semi_DISCON.IN", None)])
+def test_the_controllers_files_are_never_overwritten(deck, name, line):
+    """The controller input and its rotor performance table are files of the deck too: ``--out`` onto
+    either (renamed .toml) is refused, the file untouched."""
+    new = deck / (Path(name).stem + ".toml")
+    (deck / name).rename(new)
+    if line is not None:
+        _replace_line(deck / "oc4semi_DISCON.IN", line, f'"{new.name}"      ! PerfFileName')
+    else:
+        _edit(deck / "oc4semi_ServoDyn.dat", "DLL_InFile", f'"{new.name}"')
+    before = new.read_bytes()
+    with pytest.raises(ConfigError, match="is a file of the deck"):
+        write_config(deck / FST, new)
+    assert new.read_bytes() == before
+
+
 def _write_map(deck: Path) -> None:
     """The deck's mooring as MAP++ by openfast-io's writer (one line, ``repeat 120 240``, the anchor at
     ``depth``), and the main file pointed at it."""
@@ -682,18 +699,39 @@ def _damage_table(deck: Path, how: str) -> None:
         lines.insert(ct, "#  Thrust coefficient")
     elif how == "huge":
         lines[first] = lines[first].replace(lines[first].split()[3], "1e6", 1)
+    elif how == "fortran":  # ROSCO's controller reads Fortran's D exponent: so does the import
+        lines[first] = lines[first].replace(lines[first].split()[3], "0.5D0", 1)
+    elif how in ("cp row missing", "cq nan", "swapped", "pitch huge"):
+        cp = next(i for i, ln in enumerate(lines) if "Power coefficient" in ln)
+        cq = next(i for i, ln in enumerate(lines) if "Torque coefficient" in ln)
+        if how == "cp row missing":
+            del lines[next(i for i in range(cp + 1, len(lines)) if lines[i].strip())]
+        elif how == "cq nan":
+            k = next(i for i in range(cq + 1, len(lines)) if lines[i].strip())
+            lines[k] = lines[k].replace(lines[k].split()[2], "nan", 1)
+        elif how == "swapped":  # the thrust table before the power table: ROSCO would read them swapped
+            lines[cp], lines[ct] = lines[ct], lines[cp]
+        else:
+            k = next(i for i, ln in enumerate(lines) if "Pitch angle vector" in ln) + 1
+            v = lines[k].split()
+            v[-1] = "1e300"
+            lines[k] = "   ".join(v)
     path.write_text("\n".join(lines) + "\n")
 
 
 @pytest.mark.parametrize("how, needles", [
-    ("row short", ("Cp_Ct_Cq.NREL5MW.txt, line", "one number per pitch angle (36)")),
-    ("not a number", ("Cp_Ct_Cq.NREL5MW.txt, line", "one number per pitch angle")),
+    ("row short", ("Cp_Ct_Cq.NREL5MW.txt, line", "one per pitch angle (36)")),
+    ("not a number", ("Cp_Ct_Cq.NREL5MW.txt, line", "'x0.5' is not a finite number")),
     ("row missing", ("rows, one per TSR (26)",)),
     ("count", ("the header says 35 entries, the vector has 36",)),
     ("falling", ("TSR vector", "rising")),
     ("no thrust", ("no '# Thrust coefficient' section",)),
     ("twice", ("a second",)),
     ("huge", ("beyond ±10",)),
+    ("cp row missing", ("power coefficient has 25 rows",)),
+    ("cq nan", ("'nan' is not a finite number",)),
+    ("swapped", ("out of ROSCO's order",)),
+    ("pitch huge", ("Pitch angle vector", "within (-90, 90]")),
 ])
 def test_a_damaged_rotor_performance_table_is_refused_naming_its_line(deck, tmp_path, how, needles):
     _damage_table(deck, how)
@@ -736,3 +774,57 @@ def test_still_air_writes_no_wind(deck, tmp_path):
     _edit(deck / "oc4semi_InflowWind.dat", "HWindSpeed", "0.0")
     imp = write_config(deck / FST, tmp_path / "w.toml")
     assert "wind" not in imp.values and any("still air" in x for x in imp.notes)
+
+
+def test_a_fortran_exponent_in_the_table_is_read_as_rosco_reads_it(deck, tmp_path):
+    _damage_table(deck, "fortran")
+    imp = write_config(deck / FST, tmp_path / "w.toml")
+    assert "wind" in imp.values
+
+
+def test_the_tables_size_must_be_the_controllers(deck, tmp_path):
+    """ROSCO reads the table by position with the controller input's PerfTableSize: a table of
+    another size is refused naming both."""
+    path = deck / "oc4semi_DISCON.IN"
+    line = next(ln for ln in path.read_text().splitlines() if "! PerfTableSize" in ln)
+    _replace_line(path, line, line.replace("36      26", "30      20"))
+    _refused(deck / FST, tmp_path, "36 pitch angles and 26 tip-speed ratios", "PerfTableSize says 30 and 20")
+
+
+@pytest.mark.parametrize("file, name, value, needles", [
+    ("oc4semi_InflowWind.dat", "WindType", "9", ("WindType", "= 9 is not allowed", "one of 1, 2, 3")),
+    ("oc4semi.fst", "CompAero", "9", ("CompAero", "= 9 is not allowed")),
+    ("oc4semi_ServoDyn.dat", "PCMode", "9", ("PCMode", "= 9 is not allowed")),
+    ("oc4semi_ElastoDyn.dat", "TowerHt", "40.0", ("TowerHt", "not above the still-water level")),
+    ("oc4semi_ElastoDyn.dat", "TipRad", "1e300", ("TipRad", "within [0, 250]")),
+    ("oc4semi_ElastoDyn.dat", "OverHang", "1e200", ("OverHang", "within [-100, 100]")),
+    ("oc4semi_ServoDyn.dat", "DLL_InFile", '""', ("DLL_InFile is empty",)),
+    ("oc4semi_ServoDyn.dat", "DLL_InFile", '"HydroData"', ("DLL_InFile", "which is not a file")),
+])
+def test_bad_rotor_or_switch_values_are_refused_in_one_line(deck, tmp_path, file, name, value, needles):
+    if name == "TowerHt":
+        _edit(deck / "oc4semi_ElastoDyn.dat", "TowerBsHt", "10.0")
+        _edit(deck / "oc4semi_ElastoDyn.dat", "Twr2Shft", "-45.0")
+    _edit(deck / file, name, value)
+    _refused(deck / FST, tmp_path, *needles)
+
+
+def test_the_performance_file_name_is_read_whatever_its_case_and_blade_pitches_that_differ_are_listed(deck, tmp_path):
+    path = deck / "oc4semi_DISCON.IN"
+    _replace_line(path, "! PerfFileName", "! perffilename")
+    _edit(deck / "oc4semi_ElastoDyn.dat", "BlPitch(2)", "10.0")
+    imp = write_config(deck / FST, tmp_path / "w.toml")
+    assert "wind" in imp.values
+    assert any("the blades' pitches differ" in x for x in imp.left_out)
+
+
+def test_a_rotor_the_wind_pulls_upwind_is_listed_and_the_list_gives_the_wind(deck, tmp_path):
+    """At 30° pitch the table's C_T is negative: listed, not refused; the listed remedy gives the
+    wind the deck holds (mean speed, height, shear, air), not only the rotor."""
+    _edit(deck / "oc4semi_ElastoDyn.dat", "BlPitch(1)", "30.0")
+    for k in (2, 3):
+        _edit(deck / "oc4semi_ElastoDyn.dat", f"BlPitch({k})", "30.0")
+    imp = write_config(deck / FST, tmp_path / "w.toml")
+    assert "wind" not in imp.values
+    item = next(x for x in imp.left_out if "C_T = " in x)
+    assert "< 0" in item and "mean_speed = 11.4" in item and "reference_height = 90" in item

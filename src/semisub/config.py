@@ -43,6 +43,13 @@ def _is_number_field(annotation: Any) -> bool:
     return any(_is_number_field(a) for a in typing.get_args(annotation) if a is not type(None))
 
 
+def _flat(value: Any) -> list:
+    """Every entry of a value, lists of lists (a matrix's rows) flattened."""
+    if not isinstance(value, (list, tuple)):
+        return [value]
+    return [x for v in value for x in _flat(v)]
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
@@ -53,8 +60,7 @@ class _Section(BaseModel):
         if isinstance(data, dict):
             for name, field in cls.model_fields.items():
                 value = data.get(name)
-                values = value if isinstance(value, (list, tuple)) else [value]
-                if _is_number_field(field.annotation) and any(isinstance(v, bool) for v in values):
+                if _is_number_field(field.annotation) and any(isinstance(v, bool) for v in _flat(value)):
                     shown = json.dumps(value)
                     raise ValueError(f"{cls._section_key()}{name} = {shown} is not allowed: must be a number")
         return data
@@ -768,6 +774,12 @@ class WindConfig(_Section):
     @model_validator(mode="after")
     def _wind(self) -> "WindConfig":
         if self.mean_speed == 0:
+            if self.rotor_diameter is not None or self.tower_drag_coefficient > 0:
+                import logging
+
+                logging.getLogger("semisub").warning(
+                    "wind.mean_speed = 0: no wind, so the rotor and the tower drag of [wind] act on nothing "
+                    "(give wind.mean_speed for them to)")
             return self
         if (self.rotor_diameter is None) != (self.thrust_coefficient is None):
             raise ValueError("wind.rotor_diameter and wind.thrust_coefficient go together: give both (a rotor) or "
@@ -970,15 +982,28 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             ("platform.added_damping", cfg.platform.added_damping, "N·s/m, N·s, N·m·s/rad",
              "a damping dissipates, it does not feed energy in", False),
             ("platform.quadratic_damping", cfg.platform.quadratic_damping, "N·s²/m², N·s², N·m·s²/rad²",
-             "a drag dissipates, it does not feed energy in", False)):
+             "a drag dissipates, it does not feed energy in (and one on the platform's own velocity is symmetric, "
+             "as HydroDyn's AddBQuad of a real hull is)", True)):
         if value is None:
             continue
-        shape = (len(value),) if all(isinstance(v, (int, float)) for v in value) else \
-            (len(value), *{len(r) for r in value})
+        flat = all(isinstance(v, (int, float)) for v in value)
+        ragged = [k for k, r in enumerate(value, start=1) if not flat and len(r) != 6]
+        if ragged and len(value) == 6:
+            k = ragged[0]
+            out.append(f"{key} row {k} has {len(value[k - 1])} values: a 6×6 matrix needs six in each row [{units}]")
+            continue
+        shape = (len(value),) if flat else (len(value), *sorted({len(r) for r in value}))
         if shape not in ((6,), (6, 6)):
             out.append(f"{key} has shape {shape}: give six diagonal values (surge … yaw) or a 6×6 matrix [{units}]")
-        else:
-            out += mooring_problems(value, key, why, symmetric=symmetric)
+            continue
+        out += mooring_problems(value, key, why, symmetric=symmetric)
+        if key == "platform.quadratic_damping":
+            entries = [abs(float(x)) for x in _flat(value) if x != 0]
+            bad = [x for x in entries if not QUADRATIC_DAMPING_RANGE[0] <= x <= QUADRATIC_DAMPING_RANGE[1]]
+            if bad:
+                out.append(f"{key} has an entry of magnitude {bad[0]:.3g} [{units}]: nonzero entries must lie within "
+                           f"[{QUADRATIC_DAMPING_RANGE[0]:g}, {QUADRATIC_DAMPING_RANGE[1]:g}] (a 15-MW semisubmersible's "
+                           "largest is 4.8e10)")
     dofs = _model_dofs(cfg)
     for key, names, have in (("observer.sensors", cfg.observer.sensors, dofs),
                              ("control.actuators", cfg.control.actuators, dofs + list(cfg.control.thruster_names()))):
@@ -1047,6 +1072,11 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
 
 MOORING_SYMMETRY = 1e-3
 """Largest |K − Kᵀ| / max |K| a mooring stiffness may have (a linearised mooring is symmetric)."""
+
+
+QUADRATIC_DAMPING_RANGE = (1e-6, 1e14)
+"""The magnitudes a nonzero entry of ``platform.quadratic_damping`` may have [SI]: the IEA 15-MW
+semisubmersible's AddBQuad runs from 9.2e5 (surge) to 4.8e10 (yaw)."""
 
 
 def mooring_problems(k, key: str = "platform.mooring_stiffness",

@@ -150,6 +150,8 @@ class _File:
             t = token.strip().strip('"').strip("'")
             if t and (Path(probe) == Path(t) or str(Path(probe)).endswith(str(Path(t)))):
                 return value
+            if not t:  # the file gives an empty name (openfast-io joined it to the folder)
+                return ""
         if isinstance(probe, bool):
             t = token.strip('"').lower()
             if t not in ("true", "false", "t", "f"):
@@ -200,8 +202,12 @@ def _is_default(value: Any) -> bool:
 
 
 def _resolve(base: Path, name: str, what: str, param: str) -> Path:
+    if not str(name).strip().strip('"').strip("'"):
+        raise DeckError(f"{base}: {param} is empty: it must name {what}")
     p = Path(name)
     p = p if p.is_absolute() else (base.parent / p)
+    if p.exists() and not p.is_file():
+        raise DeckError(f"{base}: {param} = {name!r} names {p}, which is not a file ({what})")
     if not p.is_file():
         raise DeckError(f"{base}: {param} = {name!r} names {p}, which does not exist ({what})")
     return p
@@ -319,6 +325,8 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
 
 # ---------------------------------------------------------------- the structure
 
+MAX_TIP_RADIUS = 250.0
+"""[m] The largest rotor radius semisub imports (the largest turbines built are near 150 m)."""
 MAX_EA = 1e13
 """[N] The largest line stiffness EA semisub linearises (the stiffest chains and rods are ~1e10 N)."""
 MAX_STATIONS = 501
@@ -375,6 +383,9 @@ def _rotor_nacelle(deck: dict, sources: dict) -> tuple[float, tuple[float, float
             raise DeckError(f"{ed.where(f'PreCone({k})')} = {ed(f'PreCone({k})')}° is not allowed: within (−90°, 90°)")
     if not abs(ed.number("ShftTilt")) < 90:
         raise DeckError(f"{ed.where('ShftTilt')} = {ed('ShftTilt')}° is not allowed: within (−90°, 90°)")
+    for name, lo, hi in (("TipRad", 0.0, MAX_TIP_RADIUS), ("OverHang", -100.0, 100.0), ("Twr2Shft", -50.0, 50.0)):
+        if not lo <= ed.number(name) <= hi:
+            raise DeckError(f"{ed.where(name)} = {ed(name)} m is not allowed: within [{lo:g}, {hi:g}] m")
     tilt = math.radians(ed.number("ShftTilt"))
     over, twr2 = ed.number("OverHang"), ed.number("Twr2Shft")
 
@@ -935,34 +946,54 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
     left.extend(_NOTES)
     files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
+    files += deck.get("extra", [])  # the controller input and its rotor performance table
     files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
     return Imported(values, src, left, notes, tuple(files))
 
 
 # ---------------------------------------------------------------- the wind on the rotor
 
-def _perf_file_name(discon: Path) -> tuple[str, int]:
+def _perf_file_name(discon: Path) -> tuple[str, int, tuple[int, int] | None]:
     """The rotor performance table a ROSCO controller input (DISCON.IN) names: its
-    ``"FILE"  ! PerfFileName`` line's value and line number (refused if absent or given twice)."""
+    ``"FILE"  ! PerfFileName`` line's value and line number (refused if absent or given twice), and
+    its ``NP NT  ! PerfTableSize`` (pitch angles, tip-speed ratios; None where the file has none)."""
     if not discon.is_file():
         raise DeckError(f"{discon}: no such controller input file (ServoDyn's DLL_InFile)")
-    hits = []
+    hits, size = [], []
     for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
         value, bang, rest = line.partition("!")
-        if bang and rest.split()[:1] == ["PerfFileName"]:
+        name = rest.split()[0].lower() if bang and rest.split() else ""
+        if name == "perffilename":
             hits.append((value.strip().strip('"').strip("'"), k))
+        elif name == "perftablesize":
+            size.append((value.split(), k))
     if len(hits) != 1:
         raise DeckError(f"{discon}: {'no' if not hits else f'{len(hits)}'} PerfFileName lines (ROSCO's controller input "
                         "names its rotor performance table once)")
-    return hits[0]
+    if len(size) > 1:
+        raise DeckError(f"{discon}, line {size[1][1]}: a second PerfTableSize line")
+    dims = None
+    if size:
+        toks, k = size[0]
+        if len(toks) != 2 or not all(t.isdigit() for t in toks):
+            raise DeckError(f"{discon}, line {k}: PerfTableSize = {' '.join(toks)!r} is not allowed: two counts "
+                            "(pitch angles, tip-speed ratios)")
+        dims = (int(toks[0]), int(toks[1]))
+    return hits[0][0], hits[0][1], dims
 
 
-def _rotor_performance(path: Path) -> tuple[NDArray, NDArray, NDArray]:
+_PERF_SECTIONS = (("pitch", "pitch angle vector"), ("tsr", "tsr vector"), ("u", "wind speed vector"),
+                  ("cp", "power coefficient"), ("ct", "thrust coefficient"), ("cq", "torque coefficient"))
+"""ROSCO's rotor performance table's sections, in the order its controller reads them."""
+
+
+def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple[NDArray, NDArray, NDArray]:
     """ROSCO's rotor performance table (``Cp_Ct_Cq``): the pitch angles [deg], the tip-speed ratios
-    and C_T (TSR × pitch), read section by section (``# Pitch angle vector, N entries``, ``# TSR
-    vector, N entries``, ``# Thrust coefficient``) and refused, naming the file and line, unless
-    each vector has the entries its header says, rising, and the table one finite row of one value
-    per pitch angle for every TSR."""
+    and C_T (TSR × pitch).  ROSCO's controller reads the file by position, so semisub refuses it,
+    naming the file and line, unless it holds the pitch vector, the TSR vector and the power,
+    thrust and torque tables in that order, each vector the entries its header says (and the
+    controller input's PerfTableSize, ``size``), rising and plausible (pitch within ±90°, TSR
+    within (0, 100]), and each table one finite row of one value per pitch angle for every TSR."""
     if not path.is_file():
         raise DeckError(f"{path}: no such rotor performance table (the controller input's PerfFileName)")
     sections: dict[str, tuple[int, str, list[tuple[int, list[str]]]]] = {}
@@ -971,10 +1002,7 @@ def _rotor_performance(path: Path) -> tuple[NDArray, NDArray, NDArray]:
         text = line.strip()
         if text.startswith("#"):
             low = text.lower()
-            current = next((name for name, key in (("pitch", "pitch angle vector"), ("tsr", "tsr vector"),
-                                                   ("ct", "thrust coefficient"), ("cp", "power coefficient"),
-                                                   ("cq", "torque coefficient"), ("u", "wind speed vector"))
-                            if key in low), None)
+            current = next((name for name, key in _PERF_SECTIONS if key in low), None)
             if current is not None:
                 if current in sections:
                     raise DeckError(f"{path}, line {k}: a second {text.lstrip('# ')!r} section")
@@ -982,51 +1010,77 @@ def _rotor_performance(path: Path) -> tuple[NDArray, NDArray, NDArray]:
             continue
         if text and current is not None:
             sections[current][2].append((k, text.split()))
-    for name, what in (("pitch", "# Pitch angle vector"), ("tsr", "# TSR vector"), ("ct", "# Thrust coefficient")):
-        if name not in sections:
-            raise DeckError(f"{path}: no {what!r} section: not a ROSCO rotor performance table")
+    for name, key in _PERF_SECTIONS:
+        if name != "u" and name not in sections:
+            raise DeckError(f"{path}: no '# {key.capitalize()}' section: not a ROSCO rotor performance table")
+    order = [n for n, _ in _PERF_SECTIONS if n in sections]
+    lines = [sections[n][0] for n in order]
+    if lines != sorted(lines):
+        raise DeckError(f"{path}, line {max(sections[n][0] for n in order)}: the sections are out of ROSCO's order "
+                        "(pitch, TSR, wind speed, power, thrust, torque), which its controller reads by position")
 
-    def vector(name: str) -> NDArray:
+    def numbers(line: int, toks: list[str]) -> NDArray:
+        x = np.array([_as_float(t) for t in toks])
+        bad = np.flatnonzero(~np.isfinite(x))
+        if bad.size:
+            raise DeckError(f"{path}, line {line}: {toks[bad[0]]!r} is not a finite number")
+        return x
+
+    def vector(name: str, lo: float, hi: float) -> NDArray:
         k, head, rows = sections[name]
-        vals = [(line, tok) for line, toks in rows for tok in toks]
-        try:
-            x = np.array([float(t) for _, t in vals])
-        except ValueError:
-            bad = next((line, t) for line, t in vals if not _is_float(t))
-            raise DeckError(f"{path}, line {bad[0]}: {bad[1]!r} is not a number") from None
+        x = np.concatenate([numbers(line, toks) for line, toks in rows]) if rows else np.zeros(0)
         m = re.search(r"(\d+)\s+entries", head)
         if m and int(m.group(1)) != x.size:
             raise DeckError(f"{path}, line {k}: the header says {m.group(1)} entries, the vector has {x.size}")
-        if x.size < 4 or not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
-            raise DeckError(f"{path}, line {k}: {head.lstrip('# ')!r} must be at least 4 finite values, rising")
+        if x.size < 4 or np.any(np.diff(x) <= 0) or x[0] <= lo or x[-1] > hi:
+            raise DeckError(f"{path}, line {k}: {head.lstrip('# ')!r} must be at least 4 values, rising, within "
+                            f"({lo:g}, {hi:g}]")
         return x
 
-    pitch, tsr = vector("pitch"), vector("tsr")
-    k, _, rows = sections["ct"]
-    if len(rows) != tsr.size:
-        raise DeckError(f"{path}, line {k}: the thrust coefficient has {len(rows)} rows, one per TSR ({tsr.size}) needed")
-    ct = np.empty((tsr.size, pitch.size))
-    for i, (line, toks) in enumerate(rows):
-        if len(toks) != pitch.size or not all(_is_float(t) for t in toks):
-            raise DeckError(f"{path}, line {line}: {len(toks)} values, one number per pitch angle ({pitch.size}) needed")
-        ct[i] = [float(t) for t in toks]
-        if not np.all(np.isfinite(ct[i])) or np.any(np.abs(ct[i]) > 10):
-            raise DeckError(f"{path}, line {line}: a thrust coefficient beyond ±10 or not finite: not a rotor's")
-    return pitch, tsr, ct
+    pitch, tsr = vector("pitch", -90.0, 90.0), vector("tsr", 0.0, 100.0)
+    if size is not None and size != (pitch.size, tsr.size):
+        raise DeckError(f"{path}: {pitch.size} pitch angles and {tsr.size} tip-speed ratios, but the controller "
+                        f"input's PerfTableSize says {size[0]} and {size[1]}: ROSCO would read another table")
+    tables = {}
+    for name in ("cp", "ct", "cq"):
+        k, head, rows = sections[name]
+        if len(rows) != tsr.size:
+            raise DeckError(f"{path}, line {k}: the {head.lstrip('# ').lower()} has {len(rows)} rows, one per TSR "
+                            f"({tsr.size}) needed")
+        table = np.empty((tsr.size, pitch.size))
+        for i, (line, toks) in enumerate(rows):
+            if len(toks) != pitch.size:
+                raise DeckError(f"{path}, line {line}: {len(toks)} values, one per pitch angle ({pitch.size}) needed")
+            table[i] = numbers(line, toks)
+            limit = 10.0 if name == "ct" else 100.0  # Cp and Cq run far negative at high TSR and pitch
+            if np.any(np.abs(table[i]) > limit):
+                raise DeckError(f"{path}, line {line}: a {head.lstrip('# ').lower()} beyond ±{limit:g}: not a rotor's")
+        tables[name] = table
+    return pitch, tsr, tables["ct"]
 
 
-def _is_float(t: str) -> bool:
-    try:
-        float(t)
-    except ValueError:
-        return False
-    return True
+_SWITCHES = (("Fst", "CompAero", (0, 1, 2, 3)), ("Fst", "CompInflow", (0, 1, 2)), ("Fst", "CompServo", (0, 1)),
+             ("InflowWind", "WindType", (1, 2, 3, 4, 5, 6, 7)), ("ServoDyn", "PCMode", (0, 3, 4, 5)),
+             ("ServoDyn", "VSContrl", (0, 1, 3, 4, 5)))
+"""The switches the wind's import reads and the values OpenFAST allows them."""
+
+
+def _check_switches(deck: dict) -> None:
+    for kind, name, allowed in _SWITCHES:
+        f = deck.get(kind)
+        if f is None:
+            continue
+        v = f.integer(name)
+        if v not in allowed:
+            raise DeckError(f"{f.where(name)} = {v} is not allowed: one of {', '.join(map(str, allowed))}")
 
 
 def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     """``[wind]`` from the deck's aerodynamics (module docstring): InflowWind's steady wind, the
     rotor's diameter and hub height from ElastoDyn, and C_T and dT/dU from the controller's rotor
-    performance table at the deck's initial rotor speed and pitch."""
+    performance table at the deck's initial rotor speed and pitch.  Where the thrust cannot be
+    read, no ``[wind]`` is written and the list gives every value the deck does give."""
+    _check_switches(deck)
     f, ed, iw, sd = deck["Fst"], deck["ElastoDyn"], deck["InflowWind"], deck["ServoDyn"]
     if iw is None:
         left.append(f"{f.path.name}: CompAero = {f('CompAero')} with CompInflow = {f('CompInflow')} (no InflowWind "
@@ -1047,40 +1101,56 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     tip, tilt = ed.number("TipRad"), math.radians(ed.number("ShftTilt"))
     hub = ed.number("Twr2Shft") + ed.number("OverHang") * math.sin(tilt)   # above the tower top
     rho_a = f.number("AirDens")
-    if not (0 < tip <= 250 and 0 < rho_a <= 5):
+    if not (0 < tip <= MAX_TIP_RADIUS and 0 < rho_a <= 5):
         raise DeckError(f"{ed.where('TipRad')} = {tip:g} m, {f.where('AirDens')} = {rho_a:g} kg/m³: not a rotor in air")
     z_hub = ed.number("TowerHt") + hub
+    if not z_hub > tip:
+        raise DeckError(f"{ed.where('TowerHt')} = {ed('TowerHt')} m with Twr2Shft, OverHang and ShftTilt puts the hub "
+                        f"at {z_hub:.4g} m, not above the still-water level by the rotor's radius {tip:g} m")
     u_hub = u * (z_hub / z_ref) ** alpha
     wind: dict[str, Any] = {"mean_speed": u, "reference_height": z_ref, "shear_exponent": alpha, "air_density": rho_a,
                             "spectrum": "none"}
+    given = (f"[wind] mean_speed = {u:g}, reference_height = {z_ref:g}, shear_exponent = {alpha:g}, air_density = "
+             f"{rho_a:g}, rotor_diameter = {2 * tip:g}, hub_height = {hub:.4g} and thrust_coefficient (C_T at "
+             f"{u_hub:.4g} m/s at the hub)")
     src.update({"wind.mean_speed": iw.where("HWindSpeed"), "wind.reference_height": iw.where("RefHt"),
                 "wind.shear_exponent": iw.where("PLExp"), "wind.air_density": f.where("AirDens"),
                 "wind.spectrum": f"{iw.where('WindType')} = 1: a steady wind (give a spectrum for its turbulence)"})
     perf = None
     if sd is not None and sd.integer("PCMode") == 5 and sd.integer("VSContrl") == 5:
         discon = _resolve(sd.path, sd("DLL_InFile"), "the controller input file", "DLL_InFile")
-        name, line = _perf_file_name(discon)
+        name, line, size = _perf_file_name(discon)
         perf = _resolve(discon, name, "the rotor performance table", f"PerfFileName (line {line})")
+        deck.setdefault("extra", []).extend([discon, perf])
     if perf is None:
         left.append(f"{f.path.name}: CompAero = {f('CompAero')}: the rotor's thrust (no ROSCO controller with a rotor "
-                    f"performance table in ServoDyn: give wind.rotor_diameter = {2 * tip:g} m, wind.hub_height = "
-                    f"{hub:.4g} m and wind.thrust_coefficient at {u_hub:.4g} m/s)")
+                    f"performance table in ServoDyn: give {given})")
         return
-    pitch_tab, tsr_tab, ct_tab = _rotor_performance(perf)
+    pitch_tab, tsr_tab, ct_tab = _rotor_performance(perf, size)
     omega = ed.number("RotSpeed") * 2 * math.pi / 60.0
-    pitch = ed.number("BlPitch(1)", "BlPitch1") if "BlPitch1" in ed.values else ed.first("BlPitch")
+    n_bl = len(deck["ElastoDynBlade"])
+    pitches = [ed.number(f"BlPitch({k})", f"BlPitch{k}") for k in range(1, n_bl + 1)]
+    pitch = pitches[0]
+    if any(p_ != pitch for p_ in pitches[1:]):
+        left.append(f"{ed.path.name}: BlPitch = {', '.join(f'{p_:g}' for p_ in pitches)}° (the blades' pitches differ: "
+                    "the thrust is read at blade 1's)")
     lam = omega * tip / u_hub
     if not (tsr_tab[0] <= lam <= tsr_tab[-1] and pitch_tab[0] <= pitch <= pitch_tab[-1]):
         left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
                     f"TSR {lam:.3g}, outside {perf.name}'s table (TSR {tsr_tab[0]:g}–{tsr_tab[-1]:g}, pitch "
-                    f"{pitch_tab[0]:g}–{pitch_tab[-1]:g}°): give wind.rotor_diameter = {2 * tip:g} m and "
-                    "wind.thrust_coefficient by hand")
+                    f"{pitch_tab[0]:g}–{pitch_tab[-1]:g}°): give {given}")
         return
     from scipy.interpolate import RectBivariateSpline
 
     spline = RectBivariateSpline(tsr_tab, pitch_tab, ct_tab)
     ct = float(spline.ev(lam, pitch))
     dct = float(spline.ev(lam, pitch, dx=1))
+    if not (math.isfinite(ct) and math.isfinite(dct)):
+        raise DeckError(f"{perf}: its thrust coefficient at TSR {lam:.4g} and pitch {pitch:g}° is not a finite number")
+    if ct < 0:
+        left.append(f"{perf.name}: C_T = {ct:.3g} < 0 at TSR {lam:.3g} and pitch {pitch:g}° (a rotor the wind pulls "
+                    f"upwind, which semisub's [wind] does not take: give {given})")
+        return
     area = math.pi * tip**2
     dtdu = rho_a * area * u_hub * (ct - 0.5 * lam * dct)  # T = ½ρAU²C_T(ΩR/U), Ω and pitch held
     wind.update(rotor_diameter=2 * tip, hub_height=hub, thrust_coefficient=ct, thrust_derivative=dtdu)

@@ -16,7 +16,7 @@ from pathlib import Path as _Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig
+from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, _flat
 from .dynamics import EquationsOfMotion, FirstOrderModel, equations_of_motion, state_space
 from .errors import ConfigError, ModelError, SemisubError, keyed
 from .hydro import FittedHydrodynamics, Hydrodynamics
@@ -344,7 +344,7 @@ def build_members(cfg: Config):
     """The hull's members (``platform.members``) and the platform's own quadratic drag
     (``platform.quadratic_damping``) as a :class:`~semisub.hydro.morison.MorisonModel`, or None."""
     p = cfg.platform
-    bq = None if p.quadratic_damping is None else mooring_matrix(p.quadratic_damping)
+    bq = None if p.quadratic_damping is None or not any(_flat(p.quadratic_damping)) else mooring_matrix(p.quadratic_damping)
     if not p.members and bq is None:
         return None
     from .hydro.morison import MorisonModel

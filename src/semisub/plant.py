@@ -97,8 +97,9 @@ class Plant:
                     (["the platform's quadratic drag"] if np.any(self._members.quadratic) else [])
                 speed = [f"RMS relative speed up to {float(np.max(lin.strip_rms, initial=0.0)):.3g} m/s"] \
                     if self._members.members else []
-                _LOG.info("%s linearised in %d steps%s", " and ".join(what), self._hydro.iterations,
-                          f" ({speed[0]})" if speed else "")
+                if what:
+                    _LOG.info("%s linearised in %d steps%s", " and ".join(what), self._hydro.iterations,
+                              f" ({speed[0]})" if speed else "")
         return self._hydro
 
     @property
