@@ -978,9 +978,11 @@ def _harmonic_lines(ds) -> list[str]:
     if worst[1] is not None:
         spread = ds["rms_record_spread"].sel(strategy=worst[1]) if "rms_record_spread" in ds else None
         sp = "" if spread is None or worst[2] not in qs else \
-            f"; the RMS of a record this long spreads by {100 * float(spread.sel(quantity=worst[2])):.1f} % (one standard deviation) about the exact one by itself"
+            (f" Over a record this long the linear record's RMS alone spreads by "
+             f"{100 * float(spread.sel(quantity=worst[2])):.1f} % (one standard deviation) about the exact one; the "
+             "harmonics' part of the quadratic record, lines at 2–3 × the wave frequencies, is not in that spread.")
         L.append(f"\nThe time domain with the quadratic drag departs from this frequency domain by at most "
-                 f"{100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}{sp}).")
+                 f"{100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}).{sp}")
     return L
 
 
