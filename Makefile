@@ -26,6 +26,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_frequency.py
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_bem_symmetry.py
+	$(BIN)/python benchmarks/bench_harmonics.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info

@@ -58,3 +58,8 @@ def test_bench_sweep_smallest(bench_env):
 def test_bench_bem_symmetry_smallest(bench_env):
     out = _bench(bench_env, "bench_bem_symmetry.py", "--smoke")
     assert out.rstrip().endswith("OK") and "full/symmetric" in out
+
+
+def test_bench_harmonics_smallest(bench_env):
+    out = _bench(bench_env, "bench_harmonics.py", "--smoke")
+    assert out.rstrip().endswith("OK") and "time/frequency" in out
