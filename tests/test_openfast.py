@@ -497,17 +497,23 @@ def test_a_map_mooring_is_the_same_as_the_moordyn_one(deck, tmp_path):
     assert np.allclose(b, a, rtol=1e-9, atol=1e-6 * np.abs(a).max())
 
 
+def _set_b33(deck: Path, name: str, value: str) -> None:
+    """The deck's HydroDyn 6×6 matrix ``name`` (AddBLin, AddBQuad) with ``value`` as its heave entry
+    B₃₃ alone (the third row, whose line follows the one naming the matrix by two)."""
+    hd = deck / "oc4semi_HydroDyn.dat"
+    lines = hd.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if name in ln)
+    lines[k + 2] = "   ".join(["0.0", "0.0", value, "0.0", "0.0", "0.0"])
+    hd.write_text("\n".join(lines) + "\n")
+
+
 def test_hydrodyns_added_linear_damping_is_the_platforms_and_damps_heave_as_it_should(deck, tmp_path):
     """AddBLin becomes platform.added_damping; in the model it adds −B₃₃/(2 M₃₃) to the heave mode's
     real part (heave decoupled: M₃₃ the structure's mass and added mass at the mode's frequency),
     checked against the eigenvalues of the model with and without it (1 %)."""
     from semisub.pipeline import segment_model
 
-    hd = deck / "oc4semi_HydroDyn.dat"
-    lines = hd.read_text().splitlines()
-    k = next(i for i, ln in enumerate(lines) if "AddBLin" in ln)
-    lines[k + 2] = "           0.0            0.0            2e5            0.0            0.0            0.0"  # B₃₃
-    hd.write_text("\n".join(lines) + "\n")
+    _set_b33(deck, "AddBLin", "2e5")
     imp = write_config(deck / FST, tmp_path / "b.toml")
     b = np.asarray(imp.values["platform"]["added_damping"])
     assert b[2, 2] == 2e5 and np.count_nonzero(b) == 1
@@ -525,11 +531,7 @@ def test_hydrodyns_added_quadratic_drag_is_the_platforms_and_is_linearised_in_th
     members' drag, and the heave damping grows by exactly that."""
     from semisub.plant import Plant
 
-    hd = deck / "oc4semi_HydroDyn.dat"
-    lines = hd.read_text().splitlines()
-    k = next(i for i, ln in enumerate(lines) if "AddBQuad" in ln)
-    lines[k + 2] = "           0.0            0.0            5e6            0.0            0.0            0.0"  # B₃₃
-    hd.write_text("\n".join(lines) + "\n")
+    _set_b33(deck, "AddBQuad", "5e6")
     imp = write_config(deck / FST, tmp_path / "q.toml")
     b = np.asarray(imp.values["platform"]["quadratic_damping"])
     assert b[2, 2] == 5e6 and np.count_nonzero(b) == 1

@@ -771,6 +771,15 @@ class Experiment:
         phasors[:, :nr] = exc * state.amps[:, None]
         return truth, replace(state, excitation=exc, phasors=phasors, designs=state.designs)
 
+    def _rigid_velocity(self, state: SeaState, resp: NDArray) -> NDArray:
+        """(C, 6) the platform's rigid velocity per unit wave amplitude from a loop's phasors ``resp``
+        of ``[truth state; force]`` (the kept DOFs' velocities lead the state; zero where a
+        component has no amplitude)."""
+        vel = np.zeros((state.freqs.size, 6), complex)
+        amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
+        vel[:, self.plant.platform.indices] = np.where(state.amps[:, None] > 0, resp[:, :self.n_rigid] / amp, 0.0)
+        return vel
+
     def self_consistent_drag(self, state: SeaState, ctrl: DiscreteSystem | None, *, tol: float = 1e-3,
                              max_iter: int = 60, relax: float = 0.5):
         """The members' drag linearised about the loop of ``ctrl``'s own response on the truth plant
@@ -783,7 +792,6 @@ class Experiment:
         model = getattr(h, "model", None)
         if model is None:
             return None
-        idx, nr = self.plant.platform.indices, self.n_rigid
         lin = h.linearisation
         st = self.statistics(state, ctrl)
         if not st.stable:
@@ -792,10 +800,7 @@ class Experiment:
         scale = lin.largest()
         for it in range(1, max_iter + 1):
             # the iteration needs the waves' phasors only; the noise's steady state once, at the end
-            vel = np.zeros((state.freqs.size, 6), complex)
-            amp = np.where(state.amps > 0, state.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
-            vel[:, idx] = np.where(state.amps[:, None] > 0, resp[:, :nr] / amp, 0.0)
-            new = model.linearise(state.amps, state.freqs, vel)
+            new = model.linearise(state.amps, state.freqs, self._rigid_velocity(state, resp))
             change = new.change(lin, scale)
             lin = lin.toward(new, relax)
             truth, sea = self.with_drag(state, lin)
@@ -825,10 +830,7 @@ class Experiment:
         if resp is None:
             return None
         idx, nr, n = self.plant.platform.indices, self.n_rigid, self.n
-        vel = np.zeros((sea.freqs.size, 6), complex)
-        amp = np.where(sea.amps > 0, sea.amps, 1.0)[:, None]  # per unit amplitude, semisub's phasors
-        vel[:, idx] = np.where(sea.amps[:, None] > 0, resp[:, :nr] / amp, 0.0)
-        hf = harmonic_force(model, sea.freqs, sea.amps, vel, idx)
+        hf = harmonic_force(model, sea.freqs, sea.amps, self._rigid_velocity(sea, resp), idx)
         p = resp.shape[1]
         if not hf.frequency.size:
             return np.zeros((p, p))
