@@ -1,6 +1,6 @@
 """Benchmark: the quadratic drag's harmonics in the frequency domain against the time domain, one run.
 
-``semisub evaluate`` gives the drag's second- and third-order terms (the part no linearisation has)
+``semisub evaluate`` gives the drag's second- and third-order terms and its ends' fifth order and up (the part no linearisation has)
 in the frequency domain (``semisub.hydro.harmonics.harmonic_force``).  The baseline is the time
 domain: the exact ``c|v|v − Bv`` of every strip and end at each sample
 (``semisub.simulate.drag.QuadraticDrag``) over a record, its variance by band.  This builds the

@@ -632,7 +632,7 @@ def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict
     (:meth:`Experiment.self_consistent_drag`) instead of the uncontrolled one's: the steps, and the
     RMS of every performance quantity and of the tower-base moment over the plant-linearised loop's
     (None: no statistics); under ``harmonics`` the same with the drag's second- and third-order
-    terms added through that loop (:meth:`Experiment.drag_harmonics`): the frequency domain's
+    terms (and its ends' fifth order and up) added through that loop (:meth:`Experiment.drag_harmonics`): the frequency domain's
     counterpart of the time domain with the quadratic drag itself."""
     out: dict[str, Any] = {}
     for name in EVALUATED:
@@ -1180,7 +1180,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         if harm:
             _ratio_variables(data, "harmonic_drag", harm, strategies, quantities,
                              "the drag linearised about the loop's own response and its second- and third-order "
-                             "(Wiener–Hermite) terms (frequency domain) over the plant's linearisation")
+                             "(Wiener–Hermite) terms, its ends' fifth order and up (frequency domain) over the "
+                             "plant's linearisation")
     quad = metrics.get("quadratic_drag")
     if quad:
         _ratio_variables(data, "quadratic_drag", quad["strategies"], strategies, quantities,

@@ -844,7 +844,7 @@ class Experiment:
 
     def drag_harmonics(self, state: SeaState, ctrl: DiscreteSystem | None, lin=None) -> NDArray | None:
         """The covariance of ``[truth state; force]`` that the quadratic drag's second- and third-order
-        terms (:mod:`semisub.hydro.harmonics`, what its linearisation leaves out) add through the loop
+        terms (and its ends' fifth order and up) (:mod:`semisub.hydro.harmonics`, what its linearisation leaves out) add through the loop
         of ``ctrl`` (None: uncontrolled), the drag linearised as ``lin`` (None: the plant's, about the
         uncontrolled response; else :meth:`with_drag`'s truth plant with it) and the platform moving
         as that loop makes it.  None: no members or quadratic drag, or an unstable loop."""

@@ -964,7 +964,8 @@ def _harmonic_lines(ds) -> list[str]:
     td = "quadratic_drag_rms_ratio" in ds
     beside = ", and the time domain's with the quadratic drag beside it (FD / TD)" if td else ""
     L = ["", "The frequency domain with the drag's harmonics: linearised about each loop's own response, with the "
-         "second- and third-order (Wiener–Hermite) terms of the quadratic drag, which no linearisation has, put "
+         "second- and third-order (Wiener–Hermite) terms of the quadratic drag, and the heave plates' and other "
+         "one-directional elements' fifth order and up in closed form, which no linearisation has, put "
          f"through the loop (`semisub.hydro.harmonics`). RMS over the tables'{beside}:\n",
          "| strategy | " + " | ".join(qs) + (" | tower-base moment |" if tower else " |"),
          "|---|" + "---|" * (len(qs) + tower)]
@@ -990,7 +991,7 @@ def _harmonic_lines(ds) -> list[str]:
         sp = "" if spread is None or worst[2] not in qs else \
             (f" Over a record this long the linear record's RMS alone spreads by "
              f"{100 * float(spread.sel(quantity=worst[2])):.1f} % (one standard deviation) about the exact one; the "
-             "harmonics' part of the quadratic record, lines at 2–3 × the wave frequencies, is not in that spread.")
+             "harmonics' part of the quadratic record, lines at 2–5 × the wave frequencies, is not in that spread.")
         L.append(f"\nThe time domain with the quadratic drag departs from this frequency domain by at most "
                  f"{100 * worst[0]:+.1f} % ({worst[1]}, {worst[2]}).{sp}")
     return L
