@@ -410,11 +410,10 @@ def run(
     no_figures: Annotated[bool, typer.Option("--no-figures", help="Skip figures/ (dataset, summary, report only).", metavar="")] = False,
 ) -> None:
     """Design, simulate 120 s uncontrolled and controlled, write results.nc, figures, report."""
-    from .results.job import STEPS, run_job
-
     cfg = _load(config, set_)
     out_dir = out_dir or Path("out") / (Path(config).stem if config else "chapter5")
     check_output_folder(out_dir, "run")  # before any computation
+    from .results.job import STEPS, run_job  # after the checks: a refused run does not wait for its import
     beside = unsimulated_loads(cfg)
     if beside:
         err.print(f"semisub run: the loads beside the waves ({', '.join(beside)}) are not simulated by run (the "
@@ -459,10 +458,9 @@ def hydro(
     """BEM (Capytaine) coefficients of the platform (against the fitted curves of Section 5.1 for its hull)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from .results.job import hydro_job
-
     cfg = _load(config, set_)
     check_output_folder(out_dir, "hydro")  # before any computation
+    from .results.job import hydro_job  # after the checks: a refused run does not wait for its import
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
@@ -497,11 +495,10 @@ def evaluate(
     json_: JsonOpt = False,
 ) -> None:
     """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
-    from .evaluate import STAGES
-    from .results.job import evaluate_job
-
     cfg = _load(config, set_)
     check_output_folder(out_dir, "evaluate")  # before any computation
+    from .evaluate import STAGES  # after the checks: a refused run does not wait for its import
+    from .results.job import evaluate_job
     with _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = evaluate_job(cfg, out_dir, step)
     if json_:
@@ -534,7 +531,6 @@ def sweep(
     json_: JsonOpt = False,
 ) -> None:
     """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
-    from .results.job import sweep_job
     from .sweep import check_scheduler_address, plan
 
     cfg = _load(config, set_)
@@ -542,6 +538,7 @@ def sweep(
         check_scheduler_address(scheduler)
     check_output_folder(out_dir, "sweep")  # before any computation
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
+    from .results.job import sweep_job  # after the checks: a refused sweep does not wait for its import
     try:
         with _case_progress("semisub sweep", len(cases)) as tick:
             summary = sweep_job(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)

@@ -778,11 +778,12 @@ class Experiment:
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
         return LoadStatistics(mean, sinusoid_covariance(resp), resp)
 
-    def with_drag(self, state: SeaState, lin) -> tuple["TruthSystem", SeaState]:
+    def with_drag(self, state: SeaState, lin, fluid=None) -> tuple["TruthSystem", SeaState]:
         """The truth system and sea state with the members' drag linearised as ``lin`` in place of
         the plant's (:class:`semisub.hydro.morison.DragLinearisation`): the damping ``Σ TᵀPBPT`` in
         the truth plant's velocity block (``−M⁻¹ΔC``) and the drag's excitation in the sea's phasors;
-        the radiation memory, the mass and the stiffness are the plant's."""
+        the radiation memory, the mass and the stiffness are the plant's (``fluid``: the model's
+        ``fluid_relative_velocity`` at the sea's frequencies, if already known)."""
         h = self.plant.hydro
         model, idx, nr, n = h.model, self.plant.platform.indices, self.n_rigid, self.n
         sel = np.ix_(idx, idx)
@@ -794,7 +795,8 @@ class Experiment:
         phi, gam = zoh(a, self.cfg.evaluation.time_step)
         d = self.truth.discrete
         truth = self.truth._replace(a=a, discrete=DiscreteSystem(phi, gam @ self.truth.b, d.c, d.d, d.dt))
-        dx = (model.drag_excitation(state.freqs, lin) - model.drag_excitation(state.freqs, h.linearisation))[:, idx]
+        fluid = model.fluid_relative_velocity(state.freqs) if fluid is None else fluid
+        dx = (model.drag_excitation(state.freqs, lin, fluid) - model.drag_excitation(state.freqs, h.linearisation, fluid))[:, idx]
         exc = state.excitation + dx
         phasors = state.phasors.copy()
         phasors[:, :nr] = exc * state.amps[:, None]
@@ -827,12 +829,13 @@ class Experiment:
             return None
         resp = st.response
         scale = lin.largest()
+        fluid = model.fluid_relative_velocity(state.freqs)  # the same in every step
         for it in range(1, max_iter + 1):
             # the iteration needs the waves' phasors only; the noise's steady state once, at the end
-            new = model.linearise(state.amps, state.freqs, self._rigid_velocity(state, resp))
+            new = model.linearise(state.amps, state.freqs, self._rigid_velocity(state, resp), fluid)
             change = new.change(lin, scale)
             lin = lin.toward(new, relax)
-            truth, sea = self.with_drag(state, lin)
+            truth, sea = self.with_drag(state, lin, fluid)
             _, _, _, resp = _wave_loop(truth, sea, ctrl)
             if resp is None:
                 return None

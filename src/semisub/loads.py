@@ -221,11 +221,12 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         x0.append(eom.excitation)
     z0, x0 = np.array(z0), np.array(x0)
     sel = np.ix_(idx, idx)
-    lin = model.linearise(amps, freqs, np.zeros((freqs.size, 6)))
+    fluid = model.fluid_relative_velocity(freqs)  # the same in every step
+    lin = model.linearise(amps, freqs, np.zeros((freqs.size, 6)), fluid)
     scale = lin.largest()
     for it in range(1, max_iter + 1):
         b6 = model.damping(lin)
-        xd = model.drag_excitation(freqs, lin)
+        xd = model.drag_excitation(freqs, lin, fluid)
         z = z0.copy()
         z[:, :nr, :nr] += 1j * freqs[:, None, None] * b6[sel][None]
         f = x0.copy()
@@ -233,7 +234,7 @@ def linearise_members(platform, beam, base, model: MorisonModel, freqs: NDArray,
         x = np.linalg.solve(z, f[:, :, None])[:, :, 0]
         vel = np.zeros((freqs.size, 6), complex)
         vel[:, idx] = 1j * freqs[:, None] * x[:, :nr]
-        new = model.linearise(amps, freqs, vel)
+        new = model.linearise(amps, freqs, vel, fluid)
         change = new.change(lin, scale)
         if change <= tol:
             return MemberHydrodynamics(base, model, new, it)

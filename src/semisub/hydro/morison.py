@@ -42,6 +42,7 @@ velocity ``ω cosh k(z+h)/sinh kh η`` and the vertical ``iω sinh k(z+h)/sinh k
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -370,16 +371,28 @@ class MorisonModel:
         st = self.strips
         w = np.atleast_1d(np.asarray(omega, float))
         out = np.zeros((w.size, 6), complex)
+        strip_map, cap_map = self._excitation_maps
+        if st.inertia.any():
+            acc = 1j * w[:, None, None] * fluid_velocity(w, st.position[st.inertia], self.depth, self.g)
+            out += np.einsum("sja,csj->ca", strip_map, acc)
+        if st.cap_area.size:
+            p = self.rho * self.g * fluid_pressure(w, st.cap_position, self.depth, self.g)  # (C, E)
+            out -= p @ cap_map
+        return out
+
+    @cached_property
+    def _excitation_maps(self) -> tuple[NDArray, NDArray]:
+        """The geometry of :meth:`inertia_excitation`, computed once: ``Tᵀ ρV(1+C_a)P`` per strip
+        (S', 3, 6) and ``Tᵀ A n`` per submerged end (E, 6)."""
+        st = self.strips
+        strip_map = np.zeros((0, 3, 6))
         if st.inertia.any():
             proj, vol, ca, _ = self._inertia_parts()
             m3 = self.rho * (vol * (1 + ca))[:, None, None] * proj
-            acc = 1j * w[:, None, None] * fluid_velocity(w, st.position[st.inertia], self.depth, self.g)
-            out += np.einsum("sia,sij,csj->ca", self.transform(st.position[st.inertia]), m3, acc)
-        if st.cap_area.size:
-            p = self.rho * self.g * fluid_pressure(w, st.cap_position, self.depth, self.g)  # (C, E)
-            f = -(p[:, :, None] * (st.cap_area[:, None] * st.cap_normal)[None])            # (C, E, 3)
-            out += np.einsum("eia,cei->ca", self.transform(st.cap_position), f)
-        return out
+            strip_map = np.einsum("sia,sij->sja", self.transform(st.position[st.inertia]), m3)
+        cap_map = np.einsum("eia,ei->ea", self.transform(st.cap_position), st.cap_area[:, None] * st.cap_normal) \
+            if st.cap_area.size else np.zeros((0, 6))
+        return strip_map, cap_map
 
     @property
     def hydrostatic_stiffness(self) -> NDArray:
@@ -407,27 +420,34 @@ class MorisonModel:
         return k
 
     # -- drag -----------------------------------------------------------------------------------
-    def relative_velocity(self, omega: NDArray, rigid_velocity: NDArray) -> tuple[NDArray, NDArray]:
-        """Per unit amplitude, the relative velocity ``u − T ẋ`` across each strip (C, S, 2) and along
-        each end's normal (C, E); ``rigid_velocity`` (C, 6) complex."""
+    def fluid_relative_velocity(self, omega: NDArray) -> tuple[NDArray, NDArray]:
+        """Per unit amplitude, the incident wave's velocity ``u`` across each strip (C, S, 2) and along
+        each end's normal (C, E): :meth:`relative_velocity` of a platform at rest, which depends on the
+        frequencies only (a fixed point over the motion computes it once)."""
         st = self.strips
         w = np.atleast_1d(np.asarray(omega, float))
-        xd = np.asarray(rigid_velocity, complex).reshape(w.size, 6)
-        vs = fluid_velocity(w, st.position, self.depth, self.g) - np.einsum("sia,ca->csi", self.transform(st.position), xd)
-        across = np.einsum("ski,csi->csk", transverse_basis(st.axis), vs) if st.position.size else np.zeros((w.size, 0, 2))
-        if st.end_position.size:
-            ve = fluid_velocity(w, st.end_position, self.depth, self.g) - np.einsum(
-                "eia,ca->cei", self.transform(st.end_position), xd)
-            along = np.einsum("ei,cei->ce", st.end_normal, ve)
-        else:
-            along = np.zeros((w.size, 0))
+        across = np.einsum("ski,csi->csk", self._bases, fluid_velocity(w, st.position, self.depth, self.g)) \
+            if st.position.size else np.zeros((w.size, 0, 2))
+        along = np.einsum("ei,cei->ce", st.end_normal, fluid_velocity(w, st.end_position, self.depth, self.g)) \
+            if st.end_position.size else np.zeros((w.size, 0))
         return across, along
+
+    def relative_velocity(self, omega: NDArray, rigid_velocity: NDArray,
+                          fluid: tuple[NDArray, NDArray] | None = None) -> tuple[NDArray, NDArray]:
+        """Per unit amplitude, the relative velocity ``u − T ẋ`` across each strip (C, S, 2) and along
+        each end's normal (C, E); ``rigid_velocity`` (C, 6) complex; ``fluid`` the
+        :meth:`fluid_relative_velocity` at ``omega`` if already known."""
+        w = np.atleast_1d(np.asarray(omega, float))
+        xd = np.asarray(rigid_velocity, complex).reshape(w.size, 6)
+        across, along = self.fluid_relative_velocity(w) if fluid is None else fluid
+        sm, em = self._drag_maps()
+        return across - np.einsum("ska,ca->csk", sm, xd), along - xd @ em.T
 
     def current_velocity(self) -> tuple[NDArray, NDArray]:
         """The current's velocity across each strip (S, 2) and along each end's normal (E,)."""
         st = self.strips
         u = np.asarray(self.current, float)
-        across = np.einsum("ski,i->sk", transverse_basis(st.axis), u) if st.position.size else np.zeros((0, 2))
+        across = np.einsum("ski,i->sk", self._bases, u) if st.position.size else np.zeros((0, 2))
         return across, st.end_normal @ u if st.end_area.size else np.zeros(0)
 
     @property
@@ -435,11 +455,13 @@ class MorisonModel:
         """B_q (6×6) of :attr:`quadratic_damping` (zeros without it)."""
         return np.zeros((6, 6)) if self.quadratic_damping is None else np.asarray(self.quadratic_damping, float)
 
-    def linearise(self, amps: NDArray, omega: NDArray, rigid_velocity: NDArray) -> "DragLinearisation":
+    def linearise(self, amps: NDArray, omega: NDArray, rigid_velocity: NDArray,
+                  fluid: tuple[NDArray, NDArray] | None = None) -> "DragLinearisation":
         """The equivalent linear drag of the strips, the ends and the platform's own quadratic drag
         for the sea of component amplitudes ``amps`` (C,) at ``omega`` [rad/s] and the platform's
-        rigid velocity per unit amplitude there (C, 6) (:meth:`drag_coefficients`)."""
-        return self.drag_coefficients(amps, *self.relative_velocity(omega, rigid_velocity), rigid_velocity)
+        rigid velocity per unit amplitude there (C, 6) (:meth:`drag_coefficients`; ``fluid`` as in
+        :meth:`relative_velocity`)."""
+        return self.drag_coefficients(amps, *self.relative_velocity(omega, rigid_velocity, fluid), rigid_velocity)
 
     def drag_coefficients(self, amps: NDArray, across: NDArray, along: NDArray,
                           rigid_velocity: NDArray | None = None) -> "DragLinearisation":
@@ -477,27 +499,41 @@ class MorisonModel:
         sm, em = self._drag_maps()
         return np.einsum("ska,sk->a", sm, lin.strip_mean) + em.T @ lin.end_mean
 
-    def _drag_maps(self) -> tuple[NDArray, NDArray]:
-        """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends."""
+    @cached_property
+    def _bases(self) -> NDArray:
+        """(S, 2, 3) :func:`transverse_basis` of the strips' axes (geometry: computed once)."""
+        return transverse_basis(self.strips.axis) if self.strips.position.size else np.zeros((0, 2, 3))
+
+    @cached_property
+    def _maps(self) -> tuple[NDArray, NDArray]:
         st = self.strips
-        strip_map = np.einsum("ski,sia->ska", transverse_basis(st.axis), self.transform(st.position)) \
+        strip_map = np.einsum("ski,sia->ska", self._bases, self.transform(st.position)) \
             if st.position.size else np.zeros((0, 2, 6))
         end_map = np.einsum("ei,eia->ea", st.end_normal, self.transform(st.end_position)) \
             if st.end_position.size else np.zeros((0, 6))
         return strip_map, end_map
 
+    def _drag_maps(self) -> tuple[NDArray, NDArray]:
+        """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends
+        (geometry: computed once per model)."""
+        return self._maps
+
     def damping(self, lin: "DragLinearisation") -> NDArray:
         """6×6 ``Σ Tᵀ P B P T`` of the linearised drag [N·s/m, N·s, N·m·s], with the platform's own
         (``B_eq`` of :attr:`quadratic_damping`)."""
         sm, em = self._drag_maps()
-        return (np.einsum("ska,skl,slb->ab", sm, lin.strip, sm) + np.einsum("ea,e,eb->ab", em, lin.end, em)
-                + lin.rigid)
+        pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)  # (P B)ᵀ… per strip, then one product
+        return pb.T @ sm.reshape(-1, 6) + (em.T * lin.end) @ em + lin.rigid
 
-    def drag_excitation(self, omega: NDArray, lin: "DragLinearisation") -> NDArray[np.complex128]:
-        """(C, 6) the linearised drag of the fluid's own velocity per unit amplitude, ``Σ Tᵀ P B P u``."""
-        across, along = self.relative_velocity(omega, np.zeros((np.atleast_1d(omega).size, 6)))
+    def drag_excitation(self, omega: NDArray, lin: "DragLinearisation",
+                        fluid: tuple[NDArray, NDArray] | None = None) -> NDArray[np.complex128]:
+        """(C, 6) the linearised drag of the fluid's own velocity per unit amplitude, ``Σ Tᵀ P B P u``
+        (``fluid`` as in :meth:`relative_velocity`)."""
+        across, along = self.fluid_relative_velocity(omega) if fluid is None else fluid
         sm, em = self._drag_maps()
-        return np.einsum("ska,skl,csl->ca", sm, lin.strip, across) + np.einsum("ea,e,ce->ca", em, lin.end, along)
+        pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)
+        w = np.atleast_1d(omega).size
+        return across.reshape(w, -1) @ pb + (along * lin.end) @ em
 
 
 @dataclass(frozen=True)
