@@ -21,7 +21,7 @@ LAYERS: dict[str, int] = {
     "sea": 1, "hydro": 1, "structure": 1,
     "dynamics": 2,
     "modal": 3,
-    "control": 4, "observer": 4,
+    "control": 4, "observer": 4, "requests": 4,
     "simulate": 5, "truth": 5,
     "settings": 6, "config": 6, "pipeline": 6, "scenario": 6, "design": 6, "run": 6, "evaluate": 6,
     "strategies": 6, "export": 6, "sweep": 6, "plant": 6, "experiment": 6, "tmd": 6, "loads": 6,

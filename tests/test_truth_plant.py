@@ -14,15 +14,12 @@ from semisub.simulate import DiscreteSystem, simulate_lti, zoh  # noqa: E402
 from semisub.truth import build_truth_plant  # noqa: E402
 from semisub.truth.cummins import wave_forces  # noqa: E402
 
-from .conftest import EXAMPLE  # noqa: E402
+from .conftest import EXAMPLE, SHARED_BEM6  # noqa: E402
 
 
 @pytest.fixture(scope="module")
-def truth(tmp_path_factory):
-    cache = tmp_path_factory.mktemp("bem")
-    cfg = load_config(EXAMPLE, ["hydrodynamics.source=bem", "hydrodynamics.bem_panel_size=6.0",
-                                "hydrodynamics.bem_frequencies=[0.05, 2.0, 40]",
-                                f'hydrodynamics.bem_cache_dir="{cache}"'])
+def truth(bem6_cache):
+    cfg = load_config(EXAMPLE, SHARED_BEM6 + [f'hydrodynamics.bem_cache_dir="{bem6_cache}"'])  # the run's shared solve
     h = build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     plant = build_truth_plant(build_platform(cfg), build_beam(cfg), h, order=16)
     return cfg, h, plant

@@ -18,8 +18,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from .control.imsc import ModeRequest, mode_settings_error
-from .observer.modal import ObserverTarget, target_settings_error
+from .requests import ModeRequest, ObserverTarget, mode_settings_error, target_settings_error
 from .conventions import RIGID_DOFS
 from .errors import ConfigError
 from .settings import (

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .control.imsc import ModeRequest
+from .requests import ModeRequest
 
 
 def dof_name_problems(key: str, given: tuple[str, ...], dofs: tuple[str, ...] | list[str]) -> list[str]:

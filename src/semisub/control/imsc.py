@@ -29,11 +29,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-import math
-from typing import Any
-
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
+from ..requests import MODE_SETTINGS, WEIGHT_RANGE, ModeRequest, mode_settings_error  # noqa: F401  (re-exported)
 from .riccati import (
     pair_gain,
     pair_weight_for_target,
@@ -42,86 +40,8 @@ from .riccati import (
 )
 
 
-MODE_SETTINGS = ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "target_real_part",
-                 "real_part_shift", "target_damping_ratio", "added_damping_ratio")
-"""The ways to set a controlled mode's weight; exactly one is given per mode.
-
-Absolute: ``weight`` (R* of a real mode, R22 of a pair), ``closed_loop_eigenvalue`` (real
-modes), ``target_real_part`` and ``target_damping_ratio`` (pairs).  Relative to the mode's own
-open-loop eigenvalue, so that one setting means the same in every segment and sea:
-``closed_loop_ratio`` (real modes, λ_cl/λ_ol), ``real_part_shift`` (either kind,
-Re λ_cl − Re λ_ol < 0) and ``added_damping_ratio`` (pairs, ζ_cl − ζ_ol > 0).
-"""
-
-WEIGHT_RANGE = (1e-12, 1e15)
-"""Control weights whose Riccati solutions stay representable (1/R enters Eq. 4.48 squared)."""
-
 REAL_SETTINGS = ("weight", "closed_loop_eigenvalue", "closed_loop_ratio", "real_part_shift")
 PAIR_SETTINGS = ("weight", "target_real_part", "real_part_shift", "target_damping_ratio", "added_damping_ratio")
-
-
-def mode_settings_error(label: str, values: Any) -> str | None:
-    """The one-line reason a controlled mode's settings are invalid, or None.
-
-    ``values`` has the attributes of :data:`MODE_SETTINGS` (a :class:`ModeRequest` or a
-    configuration entry).  Only what can be checked without the model.
-    """
-    given = [k for k in MODE_SETTINGS if getattr(values, k, None) is not None]
-    if len(given) != 1:
-        return (f"control mode {label}: give exactly one of {', '.join(MODE_SETTINGS)} "
-                f"(got {', '.join(given) or 'none'})")
-    name, v = given[0], getattr(values, given[0])
-    if not math.isfinite(v):
-        return f"control mode {label}: {name} = {v!r} is not allowed: must be finite"
-    rules = {"weight": (WEIGHT_RANGE[0] <= v <= WEIGHT_RANGE[1],
-                        f"must be within [{WEIGHT_RANGE[0]:g}, {WEIGHT_RANGE[1]:g}] (R* or R22 of Eqs. 4.35, 4.38)"),
-             "closed_loop_eigenvalue": (v < 0, "must be < 0"),
-             "target_real_part": (v < 0, "must be < 0"),
-             "real_part_shift": (v < 0, "must be < 0 (left of the open loop)"),
-             "target_damping_ratio": (0 < v < 1, "must be within (0, 1)"),
-             "added_damping_ratio": (0 < v < 1, "must be within (0, 1)"),
-             "closed_loop_ratio": (abs(v) > 1, "must be > 1 (faster than the open loop; < −1 for an unstable mode)")}
-    ok, why = rules[name]
-    if not ok:
-        return f"control mode {label}: {name} = {v!r} is not allowed: {why}"
-    return None
-
-
-@dataclass(frozen=True)
-class ModeRequest:
-    """What the configuration asks for one mode (exactly one of :data:`MODE_SETTINGS`)."""
-
-    mode_class: str
-    number: int
-    weight: float | None = None
-    closed_loop_eigenvalue: float | None = None
-    target_real_part: float | None = None
-    target_damping_ratio: float | None = None
-    closed_loop_ratio: float | None = None
-    real_part_shift: float | None = None
-    added_damping_ratio: float | None = None
-    dof: str | None = None
-    """A rigid DOF naming the mode instead of (mode_class, number): see ``ModalBasis.find``."""
-
-    @property
-    def label(self) -> str:
-        return self.dof if self.dof is not None else f"{self.mode_class} {self.number}"
-
-    @classmethod
-    def of(cls, label: str, **settings: float | None) -> "ModeRequest":
-        """From a configuration label: ``"rigid 2"``, ``"elastic 1"`` or a rigid DOF name."""
-        parts = label.split()
-        if len(parts) == 2 and parts[1].isdigit():
-            return cls(parts[0], int(parts[1]), **settings)
-        return cls("rigid", 0, dof=label, **settings)
-
-    @property
-    def setting(self) -> tuple[str, float]:
-        """The one setting given, as (name, value)."""
-        for k in MODE_SETTINGS:
-            if getattr(self, k) is not None:
-                return k, float(getattr(self, k))
-        raise DesignError(f"control mode {self.label}: give exactly one of {', '.join(MODE_SETTINGS)}")
 
 
 def _damping_ratio(lam: complex) -> float:

@@ -29,6 +29,7 @@ from scipy.linalg import lapack
 
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
+from ..requests import TARGET_SETTINGS, ObserverTarget, _cfmt, _target_form_problem, target_settings_error  # noqa: F401
 
 
 def measurement_matrix(dof_names: tuple[str, ...], sensors: tuple[str, ...]) -> NDArray[np.float64]:
@@ -398,78 +399,6 @@ def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c
     """
     return np.block([[lam + g_applied, g_applied],
                      [g - g_applied, lam + g - g_applied - mu @ c_star]])
-
-
-TARGET_SETTINGS = ("eigenvalue", "shift", "added_damping_ratio")
-"""The ways to give an observer target; exactly one per mode."""
-
-
-def target_settings_error(label: str, values) -> str | None:
-    """The one-line reason an observer target's settings are invalid (model-free checks), or None."""
-    given = [k for k in TARGET_SETTINGS if getattr(values, k, None) is not None]
-    if len(given) != 1:
-        return (f"observer target {label}: give exactly one of {', '.join(TARGET_SETTINGS)} "
-                f"(got {', '.join(given) or 'none'})")
-    v = values.added_damping_ratio
-    if v is not None and not 0 < v < 1:
-        return f"observer target {label}: added_damping_ratio = {v!r} is not allowed: must be within (0, 1)"
-    return None
-
-
-@dataclass(frozen=True)
-class ObserverTarget:
-    """One mode's observer eigenvalue (Im ≥ 0 member for a pair): absolute, or relative to the
-    mode's open loop (a shift ``Δre + iΔim``, or an added damping ratio at the same natural
-    frequency), so that one setting means the same in every segment and sea."""
-
-    label: str
-    eigenvalue: complex | None = None
-    shift: complex | None = None
-    added_damping_ratio: float | None = None
-
-    def resolve(self, mode: Mode) -> complex:
-        """The absolute target for ``mode`` (Im ≥ 0), checked: Re < 0, the kind's form."""
-        problem = target_settings_error(self.label, self)
-        if problem:
-            raise DesignError(problem)
-        ol = complex(mode.eigenvalue)
-        if self.eigenvalue is not None:
-            t, what = complex(self.eigenvalue), f"eigenvalue = {_cfmt(complex(self.eigenvalue))}"
-        elif self.shift is not None:
-            t, what = ol + complex(self.shift), f"shift = {_cfmt(complex(self.shift))}"
-        else:
-            wn = abs(ol)
-            zeta = (-ol.real / wn if wn > 0 else 1.0) + float(self.added_damping_ratio)  # type: ignore[arg-type]
-            what = f"added_damping_ratio = {self.added_damping_ratio!r}"
-            if mode.kind == "real" or zeta >= 1:
-                raise DesignError(
-                    f"observer target {self.label}: {what} is not allowed: the open loop is "
-                    f"{_cfmt(ol)} 1/s; an added damping ratio needs a complex mode and a closed-loop "
-                    f"ζ < 1 (open loop ζ = {-ol.real / wn if wn else 1.0:.6g})")
-            t = complex(-zeta * wn, wn * np.sqrt(1 - zeta**2))
-        t = complex(t.real, abs(t.imag) if mode.kind == "complex" else t.imag)
-        problem = _target_form_problem(mode, t)
-        if problem:
-            raise DesignError(f"observer target {self.label}: {what} is not allowed: {problem}")
-        return t
-
-
-def _target_form_problem(mode: Mode, t: complex) -> str | None:
-    """Why ``t`` cannot be the observer eigenvalue of ``mode`` (its kind, or Re ≥ 0), or None;
-    keeping the open-loop value is always allowed."""
-    ol = complex(mode.eigenvalue)
-    if mode.kind == "real" and t.imag != 0:
-        return f"the mode is real (open loop {_cfmt(ol)} 1/s), its target must be real"
-    if mode.kind == "complex" and t.imag == 0:
-        return f"the mode is a pair (open loop {_cfmt(ol)} 1/s), its target needs Im ≠ 0"
-    if t.real >= 0 and abs(t - ol) > 1e-12 * max(1.0, abs(ol)):
-        return (f"the open loop is {_cfmt(ol)} 1/s and an observer eigenvalue needs Re < 0 (a negative "
-                f"real part; shift Δre < {-ol.real:.6g})")
-    return None
-
-
-def _cfmt(z: complex) -> str:
-    return f"{z.real:.6g}" if z.imag == 0 else f"{z.real:.6g}{z.imag:+.6g}i"
 
 
 @dataclass(frozen=True)
