@@ -138,10 +138,10 @@ def _table(title: str) -> Table:
 @handles_errors
 def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop eigenvalues of the chosen segment beside Table 5.2, with P12/P32 norms."""
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .pipeline import segment_model
     from .results.tables import modes_summary
 
-    cfg = _load(config, set_)
     model = segment_model(cfg)
     summary = modes_summary(model)
     if json_:
@@ -179,10 +179,10 @@ def spectrum(
     plot: Annotated[Path | None, typer.Option("--plot", help="Write the spectrum with its partition as PNG.")] = None,
 ) -> None:
     """Segment edges, centre frequencies and amplitudes of the partitioned spectrum."""
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .pipeline import build_partition, build_spectrum
     from .results.tables import spectrum_summary
 
-    cfg = _load(config, set_)
     spec = build_spectrum(cfg.sea)
     part = build_partition(cfg.sea, spec)
     summary = spectrum_summary(part, spec)
@@ -223,9 +223,9 @@ def beam(
     count: Annotated[int, typer.Option(help="Number of frequencies to compare.")] = 3,
 ) -> None:
     """Clamped-base superstructure frequencies as elements are added (Euler–Bernoulli beside a uniform beam)."""
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .results.tables import beam_convergence
 
-    cfg = _load(config, set_)
     top = SuperstructureConfig.model_fields["elements"].metadata
     most = next(m.le for m in top if hasattr(m, "le"))
     least = max(1, len(cfg.superstructure.sections) - 1)
@@ -275,11 +275,11 @@ def beam(
 @handles_errors
 def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop, closed-loop and observer eigenvalues beside Table 5.2, with G_C and μ."""
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .design import design_segment
     from .pipeline import segment_model
     from .results.summary import design_summary
 
-    cfg = _load(config, set_)
     d = design_segment(segment_model(cfg))
     summary = design_summary(d)
     if json_:
@@ -363,9 +363,9 @@ def tmd(
     """Den Hartog's tuned mass damper for one mode of the coupled model, as a configuration entry."""
     from dataclasses import replace
 
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .tmd import optimise_damper, tune_damper
 
-    cfg = _load(config, set_)
     try:
         o = optimise_damper(cfg, mass, height, mode) if optimise else None
     except ConfigError as exc:  # its sea is the evaluation's truth sea: say so
@@ -531,9 +531,9 @@ def sweep(
     json_: JsonOpt = False,
 ) -> None:
     """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .sweep import check_scheduler_address, plan
 
-    cfg = _load(config, set_)
     if scheduler:
         check_scheduler_address(scheduler)
     check_output_folder(out_dir, "sweep")  # before any computation
@@ -639,12 +639,12 @@ def export(
     """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named."""
     from .errors import ConfigError
     from .results.export_io import FORMATS
-    from .results.job import export_job
 
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
     cfg = _load(config, set_)
     check_output_folder(out_dir, "export")
+    from .results.job import export_job  # after the checks: a refused export does not wait for its import
     with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
         e, path = export_job(cfg, out_dir, fmt, radiation, step)
     truth = e.radiation
