@@ -136,6 +136,29 @@ def test_importing_semisub_changes_no_global_state():
     assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr
 
 
+def test_a_refused_configuration_never_loads_the_numerics():
+    """The CLI and the configuration import no scipy, xarray, matplotlib or Capytaine, and a command
+    refused by its configuration returns before it imports them (a refused `evaluate` took 3.6 s
+    of imports before the check; the configuration took 0.84 s while it imported the design)."""
+    heavy = ("scipy", "xarray", "matplotlib", "capytaine", "dask")
+    code = (
+        "import sys\n"
+        "import semisub.cli, semisub.config\n"
+        f"heavy = {heavy!r}\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & set(heavy)))\n"
+        "sys.argv = ['semisub', 'evaluate', sys.argv[1], '--out', sys.argv[2], '--set', 'evaluation.filter_order=0']\n"
+        "try:\n"
+        "    semisub.cli.main()\n"
+        "except SystemExit as e:\n"
+        "    print(e.code, sorted({m.split('.')[0] for m in sys.modules} & set(heavy)))\n"
+    )
+    example = SRC.parents[1] / "examples" / "chapter5.toml"
+    res = subprocess.run([sys.executable, "-c", code, str(example), str(SRC.parents[1] / "never-written")],
+                         capture_output=True, text=True, timeout=120)
+    assert res.stdout.splitlines() == ["[]", "2 []"], (res.stdout, res.stderr)
+    assert "filter_order" in res.stderr
+
+
 def test_plot_functions_draw_into_a_given_axes_and_return_its_figure(example_model):
     from matplotlib.figure import Figure
 

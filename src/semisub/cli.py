@@ -689,10 +689,12 @@ def _configure_process() -> None:
     log records on stderr (semisub's from INFO, the progress of long steps such as a cold BEM
     solve; Capytaine's errors only), so that stdout carries only the requested output."""
     import logging
+    import os
 
-    import matplotlib
-
-    matplotlib.use("Agg")
+    if "matplotlib" in sys.modules:
+        sys.modules["matplotlib"].use("Agg")
+    else:  # the same, without the 0.4 s import for a command that draws nothing or is refused
+        os.environ["MPLBACKEND"] = "Agg"
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("%(name)s: %(levelname)s: %(message)s"))
     for name in ("capytaine", "semisub"):
