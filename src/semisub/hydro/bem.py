@@ -37,6 +37,7 @@ import logging
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -569,18 +570,30 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
         )
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=rotation_center),
                             center_of_mass=rotation_center, mass=mass, name="platform")
+    from capytaine.io.xarray import assemble_dataset, kochin_data_array, problems_from_dataset
+
     solver = cpt.BEMSolver()
-    parts = []
     say = progress or _logged_progress(len(_faces_of(mesh)[1]) + (0 if lid is None else len(_faces_of(lid)[1])))
     if progress is None:
         say(0, len(omegas))
+    # Capytaine's fill_dataset per frequency (for the progress), but with its dataset assembled once
+    # at the end: assembling a dataset costs about 0.3 s, whatever its size, and was half the solve
+    # of a coarse mesh.  The Kochin functions are taken per frequency, and each solve's sources are
+    # then dropped, so a fine mesh over many frequencies keeps no more than one frequency's detail.
+    results, kochin = [], []
+    attrs = {"start_of_computation": datetime.now().isoformat(), **solver.exportable_settings}
     for k, w in enumerate(np.asarray(omegas, float)):
         test = xr.Dataset(coords={"omega": [w], "radiating_dof": list(CAPYTAINE_DOFS),
                                   "wave_direction": [0.0], "water_depth": [water_depth],
                                   "rho": [rho], "g": [g], "theta": KOCHIN_THETA})
-        parts.append(solver.fill_dataset(test, body, progress_bar=False, hydrostatics=False))
+        solved = solver.solve_all(problems_from_dataset(test, body), keep_details=True, progress_bar=False)
+        kochin.append(kochin_data_array(solved, test.coords["theta"]))
+        for r in solved:
+            r.sources = r.potential = r.pressure = None
+        results += solved
         say(k + 1, len(omegas))
-    ds = xr.concat(parts, dim="omega") if len(parts) > 1 else parts[0]
+    ds = assemble_dataset(results, attrs=attrs, hydrostatics=False)
+    ds.update(xr.concat(kochin, dim="omega") if len(kochin) > 1 else kochin[0])
     stiff = body.compute_hydrostatic_stiffness(rho=rho, g=g)
     ds["hydrostatic_stiffness"] = stiff.rename({d: ("influenced_dof" if "influenced" in d else "radiating_dof")
                                                 for d in stiff.dims})
