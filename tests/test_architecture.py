@@ -136,27 +136,33 @@ def test_importing_semisub_changes_no_global_state():
     assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr
 
 
-def test_a_refused_configuration_never_loads_the_numerics():
-    """The CLI and the configuration import no scipy, xarray, matplotlib or Capytaine, and a command
-    refused by its configuration returns before it imports them (a refused `evaluate` took 3.6 s
-    of imports before the check; the configuration took 0.84 s while it imported the design)."""
+def test_a_refused_configuration_never_loads_the_numerics(tmp_path):
+    """The CLI and the configuration import no scipy, xarray, matplotlib, Capytaine or Dask, and every
+    command refused by its configuration returns before it imports them (a refused `evaluate` took
+    3.6 s of imports before its check; the configuration 0.84 s while it imported the design)."""
     heavy = ("scipy", "xarray", "matplotlib", "capytaine", "dask")
-    code = (
+    commands = {"modes": [], "spectrum": [], "beam": [], "design": [], "run": ["--out", "o"],
+                "hydro": ["--out", "o"], "evaluate": ["--out", "o"], "sweep": ["--out", "o"],
+                "export": ["--out", "o"], "tmd": ["--mass", "10"]}
+    probe = (
         "import sys\n"
+        f"heavy = set({heavy!r})\n"
         "import semisub.cli, semisub.config\n"
-        f"heavy = {heavy!r}\n"
-        "print(sorted({m.split('.')[0] for m in sys.modules} & set(heavy)))\n"
-        "sys.argv = ['semisub', 'evaluate', sys.argv[1], '--out', sys.argv[2], '--set', 'evaluation.filter_order=0']\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & heavy))\n"
         "try:\n"
         "    semisub.cli.main()\n"
         "except SystemExit as e:\n"
-        "    print(e.code, sorted({m.split('.')[0] for m in sys.modules} & set(heavy)))\n"
+        "    print(e.code, sorted({m.split('.')[0] for m in sys.modules} & heavy))\n"
     )
     example = SRC.parents[1] / "examples" / "chapter5.toml"
-    res = subprocess.run([sys.executable, "-c", code, str(example), str(SRC.parents[1] / "never-written")],
-                         capture_output=True, text=True, timeout=120)
-    assert res.stdout.splitlines() == ["[]", "2 []"], (res.stdout, res.stderr)
-    assert "filter_order" in res.stderr
+    procs = {c: subprocess.Popen([sys.executable, "-c", probe, c, str(example), *extra, "--set", "evaluation.filter_order=0"],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+             for c, extra in commands.items()}
+    for c, p in procs.items():
+        out, err = p.communicate(timeout=120)
+        assert out.splitlines() == ["[]", "2 []"], (c, out, err)
+        assert "filter_order" in err.strip().splitlines()[-1], (c, err)
+    assert not (tmp_path / "o").exists()
 
 
 def test_plot_functions_draw_into_a_given_axes_and_return_its_figure(example_model):

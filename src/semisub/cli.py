@@ -638,13 +638,14 @@ def export(
 ) -> None:
     """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named."""
     from .errors import ConfigError
+
+    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
     from .results.export_io import FORMATS
 
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
-    cfg = _load(config, set_)
     check_output_folder(out_dir, "export")
-    from .results.job import export_job  # after the checks: a refused export does not wait for its import
+    from .results.job import export_job
     with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
         e, path = export_job(cfg, out_dir, fmt, radiation, step)
     truth = e.radiation

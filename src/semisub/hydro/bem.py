@@ -594,6 +594,7 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
         say(k + 1, len(omegas))
     ds = assemble_dataset(results, attrs=attrs, hydrostatics=False)
     ds.update(xr.concat(kochin, dim="omega") if len(kochin) > 1 else kochin[0])
+    ds = ds.sel(omega=np.asarray(omegas, float))  # in the order asked (assemble_dataset sorts)
     stiff = body.compute_hydrostatic_stiffness(rho=rho, g=g)
     ds["hydrostatic_stiffness"] = stiff.rename({d: ("influenced_dof" if "influenced" in d else "radiating_dof")
                                                 for d in stiff.dims})

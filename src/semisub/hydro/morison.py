@@ -532,8 +532,7 @@ class MorisonModel:
         across, along = self.fluid_relative_velocity(omega) if fluid is None else fluid
         sm, em = self._drag_maps()
         pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)
-        w = np.atleast_1d(omega).size
-        return across.reshape(w, -1) @ pb + (along * lin.end) @ em
+        return across.reshape(across.shape[0], -1) @ pb + (along * lin.end) @ em
 
 
 @dataclass(frozen=True)
