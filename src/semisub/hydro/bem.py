@@ -577,9 +577,9 @@ def solve_bem(mesh, omegas: np.ndarray, *, water_depth: float, rho: float = WATE
     if progress is None:
         say(0, len(omegas))
     # Capytaine's fill_dataset per frequency (for the progress), but with its dataset assembled once
-    # at the end: assembling a dataset costs about 0.3 s, whatever its size, and was half the solve
-    # of a coarse mesh.  The Kochin functions are taken per frequency, and each solve's sources are
-    # then dropped, so a fine mesh over many frequencies keeps no more than one frequency's detail.
+    # at the end: the assembly has a fixed cost per call (about 0.09 s, 12 % of a coarse mesh's
+    # solve).  The Kochin functions are taken per frequency, and each solve's sources are then
+    # dropped, so a fine mesh over many frequencies keeps no more than one frequency's detail.
     results, kochin = [], []
     attrs = {"start_of_computation": datetime.now().isoformat(), **solver.exportable_settings}
     for k, w in enumerate(np.asarray(omegas, float)):

@@ -73,7 +73,7 @@ def drag_elements(model: MorisonModel, omega: NDArray, rigid_velocity: NDArray, 
     vel = np.asarray(rigid_velocity, complex).reshape(w.size, 6)
     across, along = model.relative_velocity(w, vel)
     mu_s, mu_e = model.current_velocity()
-    sm, em = model._drag_maps()
+    sm, em = model._drag_maps
     parts_v, parts_mu, parts_c, parts_m, parts_1 = [], [], [], [], []
     if across.shape[1]:
         parts_1.append(np.zeros(across.shape[1], bool))

@@ -440,7 +440,7 @@ class MorisonModel:
         w = np.atleast_1d(np.asarray(omega, float))
         xd = np.asarray(rigid_velocity, complex).reshape(w.size, 6)
         across, along = self.fluid_relative_velocity(w) if fluid is None else fluid
-        sm, em = self._drag_maps()
+        sm, em = self._drag_maps
         return across - np.einsum("ska,ca->csk", sm, xd), along - xd @ em.T
 
     def current_velocity(self) -> tuple[NDArray, NDArray]:
@@ -496,7 +496,7 @@ class MorisonModel:
         """(6,) the current's mean drag on the platform, ``Σ Tᵀ P F̄_s`` and the ends' [N, N·m]."""
         if lin.strip_mean is None:
             return np.zeros(6)
-        sm, em = self._drag_maps()
+        sm, em = self._drag_maps
         return np.einsum("ska,sk->a", sm, lin.strip_mean) + em.T @ lin.end_mean
 
     @cached_property
@@ -505,7 +505,9 @@ class MorisonModel:
         return transverse_basis(self.strips.axis) if self.strips.position.size else np.zeros((0, 2, 3))
 
     @cached_property
-    def _maps(self) -> tuple[NDArray, NDArray]:
+    def _drag_maps(self) -> tuple[NDArray, NDArray]:
+        """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends
+        (geometry: computed once per model)."""
         st = self.strips
         strip_map = np.einsum("ski,sia->ska", self._bases, self.transform(st.position)) \
             if st.position.size else np.zeros((0, 2, 6))
@@ -513,16 +515,11 @@ class MorisonModel:
             if st.end_position.size else np.zeros((0, 6))
         return strip_map, end_map
 
-    def _drag_maps(self) -> tuple[NDArray, NDArray]:
-        """(S, 2, 6) the transverse components of T at the strips; (E, 6) the normal one at the ends
-        (geometry: computed once per model)."""
-        return self._maps
-
     def damping(self, lin: "DragLinearisation") -> NDArray:
         """6×6 ``Σ Tᵀ P B P T`` of the linearised drag [N·s/m, N·s, N·m·s], with the platform's own
         (``B_eq`` of :attr:`quadratic_damping`)."""
-        sm, em = self._drag_maps()
-        pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)  # (P B)ᵀ… per strip, then one product
+        sm, em = self._drag_maps
+        pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)  # rows (strip, l): the sum over strips as one product
         return pb.T @ sm.reshape(-1, 6) + (em.T * lin.end) @ em + lin.rigid
 
     def drag_excitation(self, omega: NDArray, lin: "DragLinearisation",
@@ -530,7 +527,7 @@ class MorisonModel:
         """(C, 6) the linearised drag of the fluid's own velocity per unit amplitude, ``Σ Tᵀ P B P u``
         (``fluid`` as in :meth:`relative_velocity`)."""
         across, along = self.fluid_relative_velocity(omega) if fluid is None else fluid
-        sm, em = self._drag_maps()
+        sm, em = self._drag_maps
         pb = np.einsum("ska,skl->sla", sm, lin.strip).reshape(-1, 6)
         return across.reshape(across.shape[0], -1) @ pb + (along * lin.end) @ em
 
