@@ -66,6 +66,9 @@ def handles_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _load(config: Path, overrides: list[str] | None) -> Config:
+    """The validated configuration. Every command calls this, and checks its output folder, before it
+    imports the numerics, so that a refused file returns in well under a second
+    (``tests/test_architecture.py``)."""
     return load_config(config, overrides or [])
 
 
@@ -138,7 +141,7 @@ def _table(title: str) -> Table:
 @handles_errors
 def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop eigenvalues of the chosen segment beside Table 5.2, with P12/P32 norms."""
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .pipeline import segment_model
     from .results.tables import modes_summary
 
@@ -179,7 +182,7 @@ def spectrum(
     plot: Annotated[Path | None, typer.Option("--plot", help="Write the spectrum with its partition as PNG.")] = None,
 ) -> None:
     """Segment edges, centre frequencies and amplitudes of the partitioned spectrum."""
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .pipeline import build_partition, build_spectrum
     from .results.tables import spectrum_summary
 
@@ -223,7 +226,7 @@ def beam(
     count: Annotated[int, typer.Option(help="Number of frequencies to compare.")] = 3,
 ) -> None:
     """Clamped-base superstructure frequencies as elements are added (Euler–Bernoulli beside a uniform beam)."""
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .results.tables import beam_convergence
 
     top = SuperstructureConfig.model_fields["elements"].metadata
@@ -275,7 +278,7 @@ def beam(
 @handles_errors
 def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop, closed-loop and observer eigenvalues beside Table 5.2, with G_C and μ."""
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .design import design_segment
     from .pipeline import segment_model
     from .results.summary import design_summary
@@ -363,7 +366,7 @@ def tmd(
     """Den Hartog's tuned mass damper for one mode of the coupled model, as a configuration entry."""
     from dataclasses import replace
 
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .tmd import optimise_damper, tune_damper
 
     try:
@@ -413,7 +416,7 @@ def run(
     cfg = _load(config, set_)
     out_dir = out_dir or Path("out") / (Path(config).stem if config else "chapter5")
     check_output_folder(out_dir, "run")  # before any computation
-    from .results.job import STEPS, run_job  # after the checks: a refused run does not wait for its import
+    from .results.job import STEPS, run_job
     beside = unsimulated_loads(cfg)
     if beside:
         err.print(f"semisub run: the loads beside the waves ({', '.join(beside)}) are not simulated by run (the "
@@ -460,7 +463,7 @@ def hydro(
 
     cfg = _load(config, set_)
     check_output_folder(out_dir, "hydro")  # before any computation
-    from .results.job import hydro_job  # after the checks: a refused run does not wait for its import
+    from .results.job import hydro_job
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
@@ -497,7 +500,7 @@ def evaluate(
     """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
     cfg = _load(config, set_)
     check_output_folder(out_dir, "evaluate")  # before any computation
-    from .evaluate import STAGES  # after the checks: a refused run does not wait for its import
+    from .evaluate import STAGES
     from .results.job import evaluate_job
     with _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = evaluate_job(cfg, out_dir, step)
@@ -531,14 +534,14 @@ def sweep(
     json_: JsonOpt = False,
 ) -> None:
     """A site's scatter diagram × strategies × seeds on the truth plant; resumable, on Dask if asked."""
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .sweep import check_scheduler_address, plan
 
     if scheduler:
         check_scheduler_address(scheduler)
     check_output_folder(out_dir, "sweep")  # before any computation
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
-    from .results.job import sweep_job  # after the checks: a refused sweep does not wait for its import
+    from .results.job import sweep_job
     try:
         with _case_progress("semisub sweep", len(cases)) as tick:
             summary = sweep_job(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
@@ -639,7 +642,7 @@ def export(
     """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named."""
     from .errors import ConfigError
 
-    cfg = _load(config, set_)  # first: a refused file does not wait for the numerics' imports
+    cfg = _load(config, set_)
     from .results.export_io import FORMATS
 
     if fmt not in FORMATS:
