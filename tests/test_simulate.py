@@ -256,3 +256,23 @@ def test_the_static_state_of_a_loop_with_an_integrator_holds_the_free_position_a
     u = np.array([1.0, f])
     np.testing.assert_allclose(static_state(sys, u), np.linalg.solve(np.eye(4) - ad, bd @ u), rtol=1e-12)
     np.testing.assert_allclose(static_state(sys, u)[:2], [1.0 / k, f / k], rtol=1e-9)
+
+
+def test_a_stable_loop_has_its_static_state_however_ill_conditioned():
+    """An asymptotically stable loop always has one steady state under a constant input. A strongly
+    non-normal one (eigenvalues 0.5, a coupling of 1e13: cond(I − A) ≈ 4e26, beyond the cut that
+    takes near-singular loops for integrators) got none, and `evaluate` stopped with a traceback on
+    the floating examples' loads in the time domain. The closed form, by back substitution:
+    x₂ = b₂/0.5, x₁ = (b₁ + 1e13 x₂)/0.5; a true integrator beside it still has none."""
+    from semisub.simulate.discrete import DiscreteSystem
+    from semisub.simulate.frequency import periodic_state, static_state
+
+    a = np.array([[0.5, 1e13], [0.0, 0.5]])
+    sys = DiscreteSystem(a, np.eye(2), np.eye(2), np.zeros((2, 2)), 0.1)
+    x = static_state(sys, np.array([1.0, 1.0]))
+    assert x is not None
+    np.testing.assert_allclose(x, [(1.0 + 1e13 * 2.0) / 0.5, 2.0], rtol=1e-12)
+    np.testing.assert_allclose(periodic_state(sys, np.array([0.0]), np.array([[1.0, 1.0]])), x, rtol=1e-12)
+    # an integrator (eigenvalue 1) driven by the constant input: still no static state
+    b = np.array([[1.0, 1e13], [0.0, 0.5]])
+    assert static_state(DiscreteSystem(b, np.eye(2), np.eye(2), np.zeros((2, 2)), 0.1), np.array([1.0, 1.0])) is None

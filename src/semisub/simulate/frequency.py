@@ -82,6 +82,11 @@ def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int 
 
 
 STATIC_RESIDUAL = 1e-8
+
+STABLE_STEP = 1e-10
+"""A loop whose slowest mode decays by less than this per step (|z| ≥ 1 − 1e-10, a time constant of
+more than 1e10 steps) is taken as marginal by :func:`static_state`: an integrator's eigenvalue 1 is
+computed within about 1e-15 of it, the slowest stable loop semisub designs decays many orders faster."""
 """The largest residual ``|(I − A) s − B u|`` relative to ``|B u|`` a static state may leave."""
 
 
@@ -95,16 +100,31 @@ def static_state(sys: DiscreteSystem, u: NDArray, pinned=()) -> NDArray[np.float
     ``pinned`` (the free DOFs' positions) are then held at zero, as :func:`semisub.loads._static`
     holds them: ``[I − A; E_pinned] s = [B u; 0]`` by least squares, a full-rank system whatever
     other slow modes the loop has.  Without pins, the minimum-norm solution (integrators cut at 1e-12
-    of the largest singular value).  None: no state leaves a residual below
-    :data:`STATIC_RESIDUAL` of ``|B u|`` (the input drives an integrator)."""
+    of the largest singular value).  An asymptotically stable loop (every eigenvalue inside the unit
+    circle) always has its one steady state, however slow its slowest mode and however
+    ill-conditioned ``I − A`` is for that: where the cut integrators leave a residual, it is solved
+    for directly.  None: no state leaves a residual below :data:`STATIC_RESIDUAL` of ``|B u|`` (the
+    input drives an integrator)."""
     a = np.asarray(sys.a, float)
     n = a.shape[0]
     bu = np.asarray(sys.b, float) @ np.asarray(u, float)
     m = np.eye(n) - a
     try:
-        return np.linalg.solve(m, bu) if np.linalg.cond(m) < 1e12 else _static_lstsq(m, bu, list(pinned))
+        if np.linalg.cond(m) < 1e12:
+            return np.linalg.solve(m, bu)
     except np.linalg.LinAlgError:
-        return _static_lstsq(m, bu, list(pinned))
+        pass
+    x = _static_lstsq(m, bu, list(pinned))
+    if x is None and np.max(np.abs(linalg.eigvals(a)), initial=0.0) < 1.0 - STABLE_STEP:
+        try:
+            x = np.linalg.solve(m, bu)
+        except np.linalg.LinAlgError:
+            return None
+        # a backward-stable solve's residual is of order ε |I − A| |s|: judged against that, not |B u|
+        scale = float(np.linalg.norm(m, 2) * np.linalg.norm(x)) + float(np.linalg.norm(bu))
+        if not np.all(np.isfinite(x)) or np.linalg.norm(m @ x - bu) > STATIC_RESIDUAL * max(scale, np.finfo(float).tiny):
+            return None
+    return x
 
 
 def _static_lstsq(m: NDArray, bu: NDArray, pinned: list[int]) -> NDArray[np.float64] | None:
