@@ -431,3 +431,77 @@ def test_the_trade_off_curves_carry_each_actuators_peak_force(limited):
     assert ok.any()
     ratio = peak.values[ok] / rms.values[ok]
     assert np.all(ratio >= 1.0) and np.all(ratio <= 6.0)
+
+
+RUN = ['hydrodynamics.bem_comparison="off"', "simulation.duration=20"]
+PAIR = "control.thrusters=[{{position = [0.0, 0.0, -20.0]{a}}}, {{position = [0.0, 0.0, 20.0]{b}}}]"
+
+
+def _run_design(extra):
+    from semisub.design import design_segment
+    from semisub.pipeline import segment_model
+
+    cfg = load_config(ROOT_EXAMPLE, RUN + extra)
+    return design_segment(segment_model(cfg))
+
+
+ROOT_EXAMPLE = SITE.parent / "chapter5.toml"
+
+
+def test_semisub_run_steps_ideal_actuators_exactly_as_its_linear_loop():
+    """Issue 38, case 2: the sample-by-sample run `semisub run` uses for actuators with dynamics or
+    limits reduces, with ideal ones, to the one discrete LTI closed loop (Section 4.5) to round-off."""
+    from semisub.design import actuator_set
+    from semisub.run import _device_run, simulate_segment
+    from semisub.scenario import scenario_forces
+
+    d = _run_design([PAIR.format(a="", b="")])
+    m = d.model
+    lin = simulate_segment(d)
+    assert lin.actuator_force is None  # ideal thrusters: the LTI path
+    forces = scenario_forces(m, d.observer.c.shape[0])
+    noise = forces.unit_noise * d.noise_rms[:, None]
+    run, _ = _device_run(d, forces, noise, actuator_set(m), (), 0.01, "exact")
+    n = m.eom.n_dof
+    x = m.basis.p @ run.states
+    scale = np.abs(lin.displacement["controlled"]).max()
+    assert np.abs(x[n:] - lin.displacement["controlled"]).max() < 1e-10 * scale
+    assert np.abs(run.force - lin.control_force).max() < 1e-10 * np.abs(lin.control_force).max()
+
+
+def test_semisub_run_honours_a_thrusters_force_limit_and_dead_time(caplog):
+    """Issue 38, case 2: a 1 kN thruster delivers at most 1 kN in `semisub run` (it delivered 63.6 kN)
+    and says how often it was at its limit; a dead time of three samples delivers the command of
+    three samples before (the command recomputed from the recorded observer state, K_F X ẑ)."""
+    import logging
+
+    from semisub.design import actuator_set
+    from semisub.run import _device_run, simulate_segment
+    from semisub.scenario import scenario_forces
+
+    free = simulate_segment(_run_design([PAIR.format(a="", b="")]))
+    d = _run_design([PAIR.format(a=", force_limit = 1e3", b="")])
+    with caplog.at_level(logging.WARNING):
+        r = simulate_segment(d)
+    u = r.actuator_force
+    assert np.abs(free.control_force).max() > 1e4  # the unlimited design asks for far more
+    assert np.abs(u[0]).max() <= 1e3 * (1 + 1e-12) and r.at_force_limit[0] > 0.1
+    assert r.at_force_limit[1] == 0.0
+    np.testing.assert_allclose(r.control_force, np.column_stack([a.column for a in r.actuators]) @ u, atol=1e-6)
+    assert any("t1 was at its force limit (1000 N)" in rec.message for rec in caplog.records)
+
+    d = _run_design([PAIR.format(a="", b=""), "control.dead_time=0.03"])
+    m = d.model
+    acts = actuator_set(m)
+    assert [a.delay_samples(0.01) for a in acts] == [3, 3]
+    forces = scenario_forces(m, d.observer.c.shape[0])
+    run, a_lin = _device_run(d, forces, forces.unit_noise * d.noise_rms[:, None], acts, (), 0.01, "exact")
+    n2 = 2 * m.eom.n_dof
+    command = d.imsc.physical_gain @ m.basis.x @ run.controller_states[:n2]
+    b = np.column_stack([a.column for a in acts])
+    wanted = np.linalg.pinv(b) @ command
+    np.testing.assert_allclose(run.actuator_force[:, 3:], wanted[:, :-3], atol=1e-9 * np.abs(wanted).max())
+    assert np.abs(run.actuator_force[:, :3]).max() < 1e-9 * np.abs(wanted).max()  # nothing before the delay
+    assert a_lin.shape[0] == 2 * n2 + 6  # the linear loop the growth check sees carries the delay lines
+    r = simulate_segment(d)
+    assert r.discrete_closed_loop.size == 2 * n2 + 6

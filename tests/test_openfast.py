@@ -972,3 +972,30 @@ def test_a_member_above_the_water_is_listed_not_refused(deck, tmp_path):
     imp = write_config(deck / FST, tmp_path / "a.toml")
     assert len(imp.values["platform"]["members"]) == 16
     assert any("member 17 lies above the still-water level" in x for x in imp.left_out)
+
+
+def test_closed_loop_eigenvalues_keep_their_modes_when_a_design_moves_one_past_another(imported):
+    """Issue 38, case 1: pitch weighted so hard (R22 = 5) that its closed-loop eigenvalue lands
+    nearer heave's open-loop one than its own.  Each labelled closed-loop eigenvalue must be the one
+    whose eigenvector lives in that mode's modal coordinates: checked on the whole 2N × 2N modal
+    closed loop Λ + G_a (scipy's eigenvectors, no block extraction), and in the `--json` rows."""
+    from scipy import linalg
+
+    from semisub.design import design_segment
+    from semisub.pipeline import segment_model
+    from semisub.results.summary import design_summary
+
+    _, out = imported
+    d = design_segment(segment_model(load_config(out, ["control.modes[pitch].weight=5"])))
+    b = d.model.basis
+    w, v = linalg.eig(b.lam + d.imsc.modal_applied_gain)
+    share = np.abs(v) ** 2 / np.sum(np.abs(v) ** 2, axis=0)
+    rows = {r["mode"]: complex(*r["closed_loop"]) for r in design_summary(d)["modes"]}
+    pitch, heave = b.find("pitch"), b.find("heave")
+    for mode in (pitch, heave):
+        cols = slice(mode.columns.start, mode.columns.stop)
+        mine = w[np.argmax(share[cols].sum(axis=0) * (w.imag >= 0))]
+        assert abs(rows[mode.label] - mine) < 1e-9 * abs(mine)
+    # the case is the one that fooled nearest-eigenvalue matching: heave's closed loop is nearer
+    # pitch's open loop than pitch's own closed loop is
+    assert abs(rows[heave.label] - pitch.eigenvalue) < abs(rows[pitch.label] - pitch.eigenvalue)

@@ -6,6 +6,7 @@ The uncontrolled and the controlled platform are run from the same random draws
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,23 +36,80 @@ class SimulationResult:
     noise_rms: NDArray[np.float64]
     discrete_closed_loop: NDArray[np.complex128]
     time_step: float
+    actuators: tuple = ()
+    """The actuators the forces went through (:class:`semisub.simulate.devices.Actuator`)."""
+    actuator_force: NDArray[np.float64] | None = None
+    """(m, K) [N]  each actuator's force, when their dynamics or limits were simulated."""
+    at_force_limit: NDArray[np.float64] | None = None
+    """(m,)  fraction of the samples each actuator spent at its force limit."""
+    at_rate_limit: NDArray[np.float64] | None = None
+    """(m,)  fraction at its rate limit."""
 
 
 
 
-def _check_growth(cl, m, steps: int) -> NDArray:
+def _check_growth(a: NDArray, dt: float, m, steps: int) -> NDArray:
     """The discrete closed loop's eigenvalues; refuses a loop that grows by more than e⁵ over the run."""
-    ev = linalg.eigvals(cl.a)
+    ev = linalg.eigvals(a)
     worst = ev[int(np.argmax(np.abs(ev)))]
     growth = np.log(abs(worst)) * steps
     if growth > 5.0:
         raise SimulationError(
             f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
-            f"{abs(np.angle(worst)) / cl.dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
+            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
             f"control.actuators = {list(m.settings.control.actuators) or 'all DOFs'} the forces spill into "
             "residual modes: add actuators, control fewer modes or raise the weights"
         )
     return ev
+
+
+def _needs_devices(actuators: tuple, stops: tuple) -> bool:
+    """Whether the run must step the actuators' dynamics and limits (else one LTI system)."""
+    return bool(stops) or any(not a.ideal or a.force_limit is not None or a.rate_limit is not None
+                              for a in actuators)
+
+
+def _observer_controller(design: SegmentDesign, dt: float, integrator: str):
+    """The modal observer and IMSC forces as one discrete controller (Eqs. 4.58, 4.64):
+    inputs ``[w; F_e]`` (measured velocities, the force the observer is told of), state ẑ (2N),
+    output the commanded force ``F_c = K_F X ẑ`` on the model's DOFs (N)."""
+    from .simulate import DiscreteSystem
+
+    b = design.model.basis
+    n = b.n_dof
+    phi_o, gam_o = design.observer_transition(dt, integrator)
+    mu, cs = design.observer.mu, design.observer.c_star
+    a = phi_o - gam_o @ mu @ cs
+    bb = np.hstack([gam_o @ mu, gam_o @ b.q[:n].T])
+    c = design.imsc.physical_gain @ b.x
+    return DiscreteSystem(a, bb, c, np.zeros((n, bb.shape[1])), dt)
+
+
+def _device_run(design: SegmentDesign, forces: ScenarioForces, noise: NDArray, actuators: tuple,
+                stops: tuple, dt: float, integrator: str):
+    """The controlled run stepped sample by sample through the actuators' dead time, bandwidth,
+    force and rate limits and the dampers' end stops (:func:`semisub.simulate.devices.saturated_run`),
+    the modal plant exact (Eq. 4.65).  Returns the run and the linear loop's discrete eigenvalues
+    (the devices' delay and lag in it, the limits not)."""
+    from .simulate import DiscreteSystem
+    from .simulate.devices import device_block, in_series, saturated_run
+    from .simulate.discrete import zoh
+
+    b = design.model.basis
+    n = b.n_dof
+    n2 = 2 * n
+    phi, gam = zoh(b.lam, dt)
+    plant = DiscreteSystem(phi, gam @ b.q[:n].T, b.p, np.zeros((n2, n)), dt)
+    ctrl = in_series(_observer_controller(design, dt, integrator), device_block(actuators, n, dt))
+    cs = design.observer.c_star
+    ell = cs.shape[0]
+    # the linear loop (limits apart): plant state z, controller state s, force F = C_c s + D_c w
+    dc = ctrl.d[:, :ell]
+    a_lin = np.block([[phi + plant.b @ dc @ cs, plant.b @ ctrl.c], [ctrl.b[:, :ell] @ cs, ctrl.a]])
+    with np.errstate(all="ignore"):
+        run = saturated_run(plant, cs, ctrl, actuators, stops, forces.actual, noise, np.zeros(n2),
+                            known=forces.estimated, physical=b.p, record_controller=True)
+    return run, a_lin
 
 
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
@@ -86,16 +144,52 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     if noise_rms is None:
         noise_rms = design.noise_rms
     noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
-    say("simulating the controlled platform")
-    cl = design.closed_loop(dt, sim.integrator)
-    eigenvalues = _check_growth(cl, m, forces.t.size)
-    u = np.vstack([forces.actual, forces.estimated, noise])
-    _, y = simulate_lti(cl, u, method=method)
-    x_cl = y[:n2]
-    xh = y[n2 : 2 * n2]
-    w = y[2 * n2 : 2 * n2 + ell]
-    wh = y[2 * n2 + ell : 2 * n2 + 2 * ell]
-    fc = y[2 * n2 + 2 * ell :]
+    from .design import actuator_set, check_dead_times
+    from .simulate.devices import end_stop
+
+    actuators = actuator_set(m)
+    check_dead_times(actuators, dt, "simulation.time_step")
+    names = m.eom.dof_names
+    stops = tuple(end_stop(d.name, names.index(d.name), d.stroke_limit, d.mass, dt)
+                  for d in m.beam.dampers if d.stroke_limit is not None)
+    extra = {}
+    if _needs_devices(actuators, stops):
+        say("simulating the controlled platform through its actuators' dynamics and limits")
+        run, a_lin = _device_run(design, forces, noise, actuators, stops, dt, sim.integrator)
+        eigenvalues = _check_growth(a_lin, dt, m, forces.t.size)
+        z, zh = run.states, run.controller_states[:n2]
+        b = m.basis
+        cs = design.observer.c_star
+        x_cl, xh = b.p @ z, b.p @ zh
+        w = cs @ z + noise
+        wh = cs @ zh
+        fc = run.force  # what the actuators delivered (the end stops' force apart)
+        extra = dict(actuator_force=run.actuator_force, at_force_limit=run.force_limited,
+                     at_rate_limit=run.rate_limited)
+        log = logging.getLogger(__name__)
+        for j, a in enumerate(actuators):
+            said = [f"at its {what} limit ({lim:g} {unit}) {100 * frac:.1f} % of the run"
+                    for what, lim, unit, frac in (("force", a.force_limit, "N", run.force_limited[j]),
+                                                  ("rate", a.rate_limit, "N/s", run.rate_limited[j]))
+                    if lim is not None and frac > 0]
+            if said:
+                log.warning("actuator %s was %s; the forces reported are those it delivered", a.name,
+                            " and ".join(said))
+        for i, st in enumerate(stops):
+            if run.stop_events[i]:
+                log.warning("mass damper %s hit its end stops (± %g m) %d times", st.name, st.limit,
+                            int(run.stop_events[i]))
+    else:
+        say("simulating the controlled platform")
+        cl = design.closed_loop(dt, sim.integrator)
+        eigenvalues = _check_growth(cl.a, dt, m, forces.t.size)
+        u = np.vstack([forces.actual, forces.estimated, noise])
+        _, y = simulate_lti(cl, u, method=method)
+        x_cl = y[:n2]
+        xh = y[n2 : 2 * n2]
+        w = y[2 * n2 : 2 * n2 + ell]
+        wh = y[2 * n2 + ell : 2 * n2 + 2 * ell]
+        fc = y[2 * n2 + 2 * ell :]
     return SimulationResult(
         design=design,
         forces=forces,
@@ -110,4 +204,6 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
         noise_rms=np.asarray(noise_rms, float),
         discrete_closed_loop=eigenvalues,
         time_step=dt,
+        actuators=actuators,
+        **extra,
     )

@@ -415,7 +415,7 @@ def design_imsc(
     modal_applied[:, cols] = applied
     err, spill = realisation(basis, g, modal_applied, designs)
     lam_cc = basis.lam[np.ix_(cols, cols)]
-    block_eigs = lambda e: basis.with_block_eigenvalues(cols, linalg.eigvals(lam_cc + e) if cols else [])  # noqa: E731
+    block_eigs = lambda e: basis.with_block_eigenvalues(cols, lam_cc + e)  # noqa: E731
     return ImscDesign(
         gain=g,
         modes=designs,

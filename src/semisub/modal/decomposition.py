@@ -146,15 +146,24 @@ class ModalBasis:
         eigenvalue, in mode order: each open-loop λ takes its nearest remaining value."""
         return _greedy_match(self.eigenvalues, np.asarray(values, complex))
 
-    def with_block_eigenvalues(self, columns: list[int], values: NDArray) -> NDArray[np.complex128]:
+    def with_block_eigenvalues(self, columns: list[int], block: NDArray) -> NDArray[np.complex128]:
         """The 2N eigenvalues, in mode order, of ``Λ + E`` whose perturbation E is non-zero only
         in the columns ``columns`` (or only in those rows): such a matrix is block triangular,
-        its eigenvalues are ``values`` (those of the block ``(Λ + E)[columns, columns]``) and
-        the open-loop ones of every other mode.  ``columns`` must hold whole modes."""
+        its eigenvalues are those of ``block = (Λ + E)[columns, columns]`` and the open-loop ones
+        of every other mode.  ``columns`` must hold whole modes.
+
+        Each eigenvalue of the block goes to the mode whose modal coordinates carry most of its
+        eigenvector (an assignment that maximises the total share, one slot per coordinate), not
+        to the nearest open-loop eigenvalue: a strong design can move one mode's eigenvalue next
+        to another's (the OC4 pitch mode controlled onto the heave frequency), and the nearest
+        value would then swap the two modes' labels.  Within a pair the member with Im ≥ 0 comes
+        first, as in :attr:`eigenvalues`."""
         out = self.eigenvalues.astype(complex)
         cols = list(columns)
-        if cols:
-            out[cols] = _greedy_match(out[cols], np.asarray(values, complex))
+        if not cols:
+            return out
+        values, vectors = linalg.eig(np.asarray(block))
+        out[cols] = _assign_by_vectors(self.modes, cols, out[cols], values, vectors)
         return out
 
     def find(self, label: str) -> Mode:
@@ -229,6 +238,44 @@ def _greedy_match(reference: NDArray, values: NDArray) -> NDArray[np.complex128]
         k = int(np.argmin(d))
         out[i] = pool[k]
         free[k] = False
+    return out
+
+
+def _assign_by_vectors(modes, cols: list[int], reference: NDArray, values: NDArray,
+                       vectors: NDArray) -> NDArray[np.complex128]:
+    """The eigenvalues ``values`` (eigenvectors ``vectors`` over the modal coordinates ``cols``)
+    in the slots of ``cols``: each goes to a coordinate of the mode holding the largest share of
+    its eigenvector's energy (:func:`scipy.optimize.linear_sum_assignment` over the slots), then,
+    within each mode, nearest to its open-loop values (``reference``)."""
+    from scipy.optimize import linear_sum_assignment
+
+    owner = np.empty(len(cols), int)
+    for k, c in enumerate(cols):
+        owner[k] = next(i for i, m in enumerate(modes) if m.columns.start <= c < m.columns.stop)
+    energy = np.abs(vectors) ** 2
+    energy = energy / np.maximum(energy.sum(axis=0, keepdims=True), 1e-300)
+    share = np.zeros((len(cols), len(values)))  # slot k (of mode owner[k]) × eigenvalue j
+    for k in range(len(cols)):
+        share[k] = energy[owner == owner[k]].sum(axis=0)
+    slot, which = linear_sum_assignment(-share)
+    taken = np.empty(len(cols), complex)
+    taken[slot] = values[which]
+    # a conjugate pair has equal shares everywhere: keep its members in one mode
+    for k in range(len(cols)):
+        z = taken[k]
+        if z.imag <= 0:
+            continue
+        mate = np.flatnonzero(owner == owner[k])
+        if np.any(np.isclose(taken[mate], z.conjugate(), rtol=1e-12, atol=0)):
+            continue
+        j = int(np.argmin(np.abs(taken - z.conjugate())))
+        free = [m for m in mate if m != k and not np.isclose(taken[m], z, rtol=1e-12, atol=0)]
+        if free:
+            taken[free[0]], taken[j] = taken[j], taken[free[0]]
+    out = np.empty(len(cols), complex)
+    for i in np.unique(owner):
+        k = np.flatnonzero(owner == i)
+        out[k] = _greedy_match(reference[k], taken[k])
     return out
 
 

@@ -534,7 +534,7 @@ def _observer_eigenvalues(basis: ModalBasis, mu: NDArray, c_star: NDArray) -> ND
     cols = [c for m in basis.modes if any(r in rows for r in range(m.columns.start, m.columns.stop))
             for c in range(m.columns.start, m.columns.stop)]
     block = basis.lam[np.ix_(cols, cols)] - mu[cols] @ c_star[:, cols]
-    return basis.with_block_eigenvalues(cols, linalg.eigvals(block) if cols else [])
+    return basis.with_block_eigenvalues(cols, block)
 
 
 def design_observer(

@@ -189,6 +189,7 @@ class SaturatedRun:
     force_limited : (m,)  fraction of samples at the force limit; rate_limited : (m,)  at the rate limit.
     force_events, rate_events : (m,)  entries into that limit.
     stop_events : (s,)  impacts on the end stops (entries beyond the limit); stop_fraction : (s,).
+    controller_states : (nz, K) or None  the controller's state (``record_controller``).
     """
 
     states: NDArray
@@ -201,6 +202,7 @@ class SaturatedRun:
     rate_events: NDArray
     stop_events: NDArray
     stop_fraction: NDArray
+    controller_states: NDArray | None = None
 
 
 def _entries(flags: NDArray) -> NDArray:
@@ -212,7 +214,9 @@ def _entries(flags: NDArray) -> NDArray:
 
 def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem | None,
                   actuators: tuple[Actuator, ...], stops: tuple[EndStop, ...], wave: NDArray, noise: NDArray,
-                  x0: NDArray, z0: NDArray | None = None, record_from: int = 0, drag=None) -> SaturatedRun:
+                  x0: NDArray, z0: NDArray | None = None, record_from: int = 0, drag=None, *,
+                  known: NDArray | None = None, physical: NDArray | None = None,
+                  record_controller: bool = False) -> SaturatedRun:
     """The closed loop stepped sample by sample with the actuators' limits and the end stops.
 
     Parameters
@@ -227,6 +231,11 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
         and the limits' counts start there.
     drag : :class:`semisub.simulate.drag.QuadraticDrag` or None  the members' quadratic drag in
         place of its linearisation (its correction added to the rigid DOFs' force each sample).
+    known : (p, K) or None  further controller inputs known at each sample (after the
+        measurements: the force the observer of Eq. (4.58) is told of, in ``semisub run``).
+    physical : (2N, nx) or None  the physical state ``[velocity; displacement]`` from the plant's
+        state (the end stops read it); None: the plant's first 2N states are physical.
+    record_controller : bool  also return the controller's state at every sample.
 
     Each sample: the controller's force split into the actuators' (``B⁺ F``) and the rest; each
     actuator's force moved at most ``rate_limit·T`` from the last sample's, then clipped at
@@ -249,6 +258,9 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
     beyond = np.zeros((len(stops), k_steps), bool)
     x = np.array(x0, float)
     z = None if ctrl is None else (np.zeros(ctrl.a.shape[0]) if z0 is None else np.array(z0, float))
+    zs = np.empty((z.size, k_steps)) if record_controller and z is not None else None
+    rows = np.eye(2 * n, nx) if physical is None else np.asarray(physical, float)
+    sd_rows = [(rows[s.dof], rows[n + s.dof]) for s in stops]
     prev = None
     sd = [(s.dof, s.limit, s.stiffness, s.damping) for s in stops]
     phi, gam = truth.a, truth.b
@@ -257,6 +269,10 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
         f = np.zeros(n)
         if ctrl is not None:
             y = c_meas @ x + noise[:, k]
+            if known is not None:
+                y = np.concatenate([y, known[:, k]])
+            if zs is not None:
+                zs[:, k] = z
             fc = ctrl.c @ z + ctrl.d @ y
             z = ctrl.a @ z + ctrl.b @ y
             u = p @ fc
@@ -275,7 +291,7 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
         if drag is not None:
             total[: len(drag.idx)] += drag.force(k, x[: len(drag.idx)])
         for i, (j, limit, ks, cs) in enumerate(sd):
-            s, v = x[n + j], x[j]
+            s, v = sd_rows[i][1] @ x, sd_rows[i][0] @ x
             if abs(s) > limit:
                 beyond[i, k] = True
                 stop_f[i, k] = -(ks * (s - math.copysign(limit, s)) + cs * v)
@@ -284,4 +300,5 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
     r = slice(record_from, None)
     at_f, at_r, beyond = at_f[:, r], at_r[:, r], beyond[:, r]
     return SaturatedRun(xs[:, r], fs[:, r], stop_f[:, r], us[:, r], at_f.mean(axis=1), at_r.mean(axis=1),
-                        _entries(at_f), _entries(at_r), _entries(beyond), beyond.mean(axis=1))
+                        _entries(at_f), _entries(at_r), _entries(beyond), beyond.mean(axis=1),
+                        None if zs is None else zs[:, r])
