@@ -535,3 +535,59 @@ def test_an_absurd_platform_quadratic_drag_is_refused_naming_its_key():
             load_config(CHAPTER5, ['hydrodynamics.source="fitted"', f"platform.quadratic_damping={value}"])
         msg = str(info.value)
         assert msg.startswith("platform.quadratic_damping") and needle in msg and "\n" not in msg, msg
+
+
+def _pair_matrix(b11: float, b55: float, b15: float, b51: float) -> str:
+    rows = [[0.0] * 6 for _ in range(6)]
+    rows[0][0], rows[4][4], rows[0][4], rows[4][0] = b11, b55, b15, b51
+    return "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in r) + "]" for r in rows) + "]"
+
+
+@pytest.mark.parametrize("key", ["platform.quadratic_damping", "platform.mooring_stiffness"])
+def test_an_asymmetry_is_judged_on_its_own_pairs_scale_not_the_largest_entry(key):
+    """Issue 38, case 3: surge–pitch entries 10 % of √(B₁₁B₅₅) apart (1e8 against 1e9) were 1e-4 of the
+    largest entry (1e12, pitch's, in other units) and passed; on the pair's own scale they are refused.
+    The same coupling, symmetric, loads; an entry that makes the matrix indefinite only once scaled by
+    its diagonal (|B₁₅| > √(B₁₁B₅₅)) is refused as not positive semi-definite."""
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    base = ['hydrodynamics.source="fitted"']
+    with pytest.raises(ConfigError) as info:
+        load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 2e8, 1e8)}"])
+    msg = str(info.value)
+    assert msg.startswith(key) and "not symmetric (surge–pitch" in msg and "\n" not in msg, msg
+    load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 2e8, 2e8)}"])
+    with pytest.raises(ConfigError, match="not positive semi-definite"):  # 1.1e9 > √(1e6 · 1e12) = 1e9
+        load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 1.1e9, 1.1e9)}"])
+
+
+@pytest.mark.parametrize("key", ["platform.quadratic_damping", "platform.added_damping"])
+def test_a_damping_on_a_dof_the_model_does_not_keep_is_refused_not_dropped(key):
+    """Issue 38, case 3: the Chapter 5 model keeps surge and pitch; a damping on heave (or coupling
+    heave to pitch) would be dropped without a word.  Refused naming the entry, its DOFs and the rule."""
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    coupled = [[0.0] * 6 for _ in range(6)]
+    coupled[2][2], coupled[4][4], coupled[2][4], coupled[4][2] = 1e6, 1e10, 1e3, 1e3
+    text = "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in r) + "]" for r in coupled) + "]"
+    for value, entry in (("[0.0, 0.0, 1e6, 0.0, 0.0, 0.0]", "[2][2] (heave–heave) = 1e+06"),
+                         (text, "[2][2] (heave–heave) = 1e+06")):
+        with pytest.raises(ConfigError) as info:
+            load_config(CHAPTER5, ['hydrodynamics.source="fitted"', f"{key}={value}"])
+        msg = str(info.value)
+        assert msg.startswith(key + entry) and "does not keep heave" in msg and "\n" not in msg, msg
+
+
+@pytest.mark.parametrize("key", ["platform.mooring_stiffness", "platform.added_damping"])
+def test_an_implausibly_large_platform_matrix_is_refused_as_such(key):
+    """Issue 38 (unclear): mooring_stiffness = [1e30, …] was answered with the advice for a zero
+    stiffness (an unmoored DOF); it is refused for its size, naming the bound."""
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        load_config(CHAPTER5, ['hydrodynamics.source="fitted"', f"{key}=[1e30, 0.0, 0.0, 0.0, 0.0, 0.0]"])
+    msg = str(info.value)
+    assert msg.startswith(f"{key} has an entry of magnitude 1e+30") and "at most 1e+13" in msg, msg

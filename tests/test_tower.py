@@ -161,3 +161,84 @@ def test_nrel_5mw_tower_example_matches_the_published_mass_and_first_fore_aft_fr
     off = subprocess.run([sys.executable, "-m", "semisub.cli", "beam", str(toml), "--json", "--set",
                           "superstructure.gravity=false"], capture_output=True, text=True)
     assert 0.005 < json.loads(off.stdout)["rows"][-1]["frequencies_hz"][0] / f1 - 1 < 0.05
+
+
+def _stepped_roots(l1, l2, ei1, m1, ei2, m2, count):
+    """Exact ω of a clamped-free beam of two uniform segments (EI₁, m₁ below the step at l₁; EI₂, m₂
+    above it): W, W', EI W'' and EI W''' continuous at the step, W = W' = 0 at the base, W'' = W''' = 0
+    at the tip; the 8 × 8 determinant's roots."""
+
+    def rows(b, x):
+        c, s, ch, sh = np.cos(b * x), np.sin(b * x), np.cosh(b * x), np.sinh(b * x)
+        return np.array([[c, s, ch, sh], b * np.array([-s, c, sh, ch]),
+                         b**2 * np.array([-c, -s, ch, sh]), b**3 * np.array([s, -c, sh, ch])])
+
+    def det(w):
+        b1, b2 = (w**2 * m1 / ei1) ** 0.25, (w**2 * m2 / ei2) ** 0.25
+        a = np.zeros((8, 8))
+        a[0:2, 0:4] = rows(b1, 0.0)[0:2]
+        at1, at0 = rows(b1, l1), rows(b2, 0.0)
+        scale = np.array([1.0, 1.0, ei1 / ei2, ei1 / ei2])[:, None]
+        a[2:6, 0:4] = scale * at1
+        a[2:6, 4:8] = -at0
+        a[6:8, 4:8] = rows(b2, l2)[2:4]
+        return linalg.det(a) / (np.cosh(b1 * l1) * np.cosh(b2 * l2))
+
+    grid = np.linspace(0.05, 200.0, 20000)
+    vals = [det(w) for w in grid]
+    return np.array([optimize.brentq(det, a, b, xtol=1e-13) for a, b, fa, fb in zip(grid, grid[1:], vals, vals[1:])
+                     if fa * fb < 0][:count])
+
+
+@pytest.mark.parametrize("gap", [1e-3, 1e-6])
+def test_a_table_with_a_step_is_meshed_by_the_beam_not_by_the_table(gap):
+    """Issue 38, case 6: a change of section written as two stations a millimetre (or a micron) apart,
+    as WISDEM and RAFT write them, became an element of that length: 0 Hz, then frequencies that jumped
+    with the element count.  The step lies inside an element, integrated piecewise exactly; the
+    frequencies converge from above (a Ritz method) to the exact stepped beam's (8 × 8 determinant)."""
+    l1, l2, ei1, m1, ei2, m2 = 40.0, 47.6, 6.0e11, 5.0e3, 2.0e11, 2.5e3
+    z = (0.0, l1, l1 + gap, l1 + l2)
+    prof = TowerProfile(z, (ei1, ei1, ei2, ei2), (m1, m1, m2, m2))
+    exact = _stepped_roots(l1, l2, ei1, m1, ei2, m2, 3)
+    errors = []
+    for n in (5, 10, 20, 40):
+        w = _frequencies(assemble_tower(prof, n, 0.0), 3)
+        errors.append((w - exact) / exact)
+    errors = np.array(errors)
+    assert np.all(errors > -1e-4)                       # upper bounds, to the 1 mm transition's share
+    assert np.all(np.diff(errors[:, 0]) <= 1e-12)       # the first converges monotonically
+    assert np.abs(errors[-1]).max() < 2e-4               # 40 elements: within 0.02 % of the exact step
+
+
+def test_the_configuration_counts_a_tables_step_as_no_section():
+    """A table of three spans and two steps needs three elements, not five, and meshes at its spans."""
+    from pathlib import Path
+
+    from semisub.config import load_config
+    from semisub.errors import ConfigError
+    from semisub.pipeline import build_beam
+
+    tower = Path(__file__).resolve().parents[1] / "examples" / "nrel5mw_tower.toml"
+    st = [(0.0, 6.0, 0.035), (30.0, 5.3, 0.035), (30.001, 5.3, 0.03), (60.0, 4.6, 0.03), (60.001, 4.6, 0.025),
+          (87.6, 3.87, 0.025)]
+    table = "superstructure.sections=[" + ", ".join(f"{{z = {z}, diameter = {d}, thickness = {t}}}" for z, d, t in st) + "]"
+    beam = build_beam(load_config(tower, [table, "superstructure.elements=3"]))
+    np.testing.assert_allclose(np.sort(beam.node_heights), [30.0, 60.0, 87.6], atol=0.0011)
+    with pytest.raises(ConfigError, match="has 3 sections and needs at least one element each"):
+        load_config(tower, [table, "superstructure.elements=2"])
+
+
+def test_semisub_beam_refuses_a_tower_its_weight_buckles():
+    """Issue 38, case 6: `semisub beam` printed f1 = 0 Hz for a tower whose 2e7 kg tip body buckles it
+    (Euler: the critical factor 0.57 < 1, from the tower's own stiffness); `modes` and `design` refused."""
+    from pathlib import Path
+
+    from semisub.config import load_config
+    from semisub.errors import ModelError
+    from semisub.results.tables import beam_convergence
+
+    tower = Path(__file__).resolve().parents[1] / "examples" / "nrel5mw_tower.toml"
+    with pytest.raises(ModelError, match="buckles under its own weight"):
+        beam_convergence(load_config(tower, ["superstructure.tip_mass=2e7"]), [5, 10], 3)
+    ok = beam_convergence(load_config(tower), [5, 10], 3)
+    assert min(ok["rows"][0]["frequencies"]) > 1.0  # rad/s: the loaded tower's first is ~2

@@ -231,7 +231,10 @@ def beam(
 
     top = SuperstructureConfig.model_fields["elements"].metadata
     most = next(m.le for m in top if hasattr(m, "le"))
-    least = max(1, len(cfg.superstructure.sections) - 1)
+    from .conventions import mesh_stations
+
+    zs = [s.z for s in cfg.superstructure.sections]
+    least = max(1, len(mesh_stations(zs, cfg.superstructure.elements)) - 1 if zs else 1)
     fewest = max(least, -(-count // 2))  # the defaults resolve ``count`` frequencies
     if elements.strip():
         try:

@@ -19,7 +19,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .requests import ModeRequest, ObserverTarget, mode_settings_error, target_settings_error
-from .conventions import RIGID_DOFS
+from .conventions import RIGID_DOFS, mesh_stations
 from .errors import ConfigError
 from .settings import (
     CaseSettings,
@@ -541,9 +541,10 @@ class SuperstructureConfig(_Section):
                              f"z = {zs[-1]}: remove length (the table sets it)")
         if self.sections[0].diameter is not None and self.density is None:
             raise ValueError("superstructure.density [kg/m³] is required with a tube section table")
-        if len(self.sections) - 1 > self.elements:
+        spans = len(mesh_stations(zs, self.elements)) - 1  # a table's steps are not spans (conventions)
+        if spans > self.elements:
             raise ValueError(f"superstructure.elements = {self.elements} is not allowed: the section table has "
-                             f"{len(self.sections) - 1} sections and needs at least one element each")
+                             f"{spans} sections and needs at least one element each")
         if "length" not in self.model_fields_set:
             # the table sets it: so that the resolved configuration, dumped and read again (a sweep's
             # worker, a segment override), holds the length the table gives, not the default 10 m
@@ -1040,7 +1041,23 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         if shape not in ((6,), (6, 6)):
             out.append(f"{key} has shape {shape}: give six diagonal values (surge … yaw) or a 6×6 matrix [{units}]")
             continue
+        big = max(abs(float(x)) for x in _flat(value)) if value else 0.0
+        if key != "platform.quadratic_damping" and big > MAX_PLATFORM_MATRIX:
+            out.append(f"{key} has an entry of magnitude {big:.3g} [{units}]: at most {MAX_PLATFORM_MATRIX:g} (a "
+                       "15-MW semisubmersible's largest is about 1e10; a fixed foundation's 1e12)")
+            continue
         out += mooring_problems(value, key, why, symmetric=symmetric)
+        if key != "platform.mooring_stiffness":  # a damping on a DOF the model does not keep would be lost
+            full = ([[float(value[i]) if i == j else 0.0 for j in range(6)] for i in range(6)] if flat
+                    else [[float(v) for v in r] for r in value])
+            lost = [(i, j) for i in range(6) for j in range(6) if full[i][j] != 0
+                    and (RIGID_DOFS[i] not in cfg.platform.dofs or RIGID_DOFS[j] not in cfg.platform.dofs)]
+            if lost:
+                i, j = lost[0]
+                gone = RIGID_DOFS[i] if RIGID_DOFS[i] not in cfg.platform.dofs else RIGID_DOFS[j]
+                out.append(f"{key}[{i}][{j}] ({RIGID_DOFS[i]}–{RIGID_DOFS[j]}) = {full[i][j]:g} is not allowed: "
+                           f"platform.dofs {list(cfg.platform.dofs)} does not keep {gone}, so it would be dropped "
+                           f"(give 0 in the rows and columns of {gone}, or keep {gone})")
         if key == "platform.quadratic_damping":
             entries = [abs(float(x)) for x in _flat(value) if x != 0]
             bad = [x for x in entries if not QUADRATIC_DAMPING_RANGE[0] <= x <= QUADRATIC_DAMPING_RANGE[1]]
@@ -1125,8 +1142,13 @@ MAX_STATIC_LOAD = 1e12
 """The largest magnitude an entry of ``platform.static_load`` may have [N, N·m]."""
 
 
+MAX_PLATFORM_MATRIX = 1e13
+"""The largest magnitude an entry of ``platform.mooring_stiffness`` or ``added_damping`` may have [SI]."""
+
+
 MOORING_SYMMETRY = 1e-3
-"""Largest |K − Kᵀ| / max |K| a mooring stiffness may have (a linearised mooring is symmetric)."""
+"""Largest |K_ij − K_ji| / √(|K_ii K_jj|) a mooring stiffness (or a quadratic damping) may have: a
+linearised mooring is symmetric, each pair judged on its own two DOFs' scale."""
 
 
 QUADRATIC_DAMPING_RANGE = (1e-6, 1e14)
@@ -1145,21 +1167,43 @@ def mooring_problems(k, key: str = "platform.mooring_stiffness",
     import numpy as np
 
     a = np.array(m)
-    scale = float(np.abs(a).max())
-    if scale == 0.0:
-        return []
     if not np.all(np.isfinite(a)):
         return [f"{key} is not allowed: every entry must be a finite number"]
-    asym = float(np.abs(a - a.T).max()) / scale
+    if float(np.abs(a).max()) == 0.0:
+        return []
+    # each pair on its own scale: the DOFs' units differ (N/m, N, N·m/rad), so an entry is judged
+    # against √(|K_ii K_jj|) of its own two DOFs, not against the largest entry of the matrix
+    diag = np.sqrt(np.abs(np.diag(a)))
+    pair = np.outer(diag, diag)
+    own = np.maximum(pair, np.maximum(np.abs(a), np.abs(a.T)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = np.where(own > 0, np.abs(a - a.T) / own, 0.0)
+    asym = float(rel.max())
     if symmetric and asym > MOORING_SYMMETRY:
-        i, j = np.unravel_index(int(np.argmax(np.abs(a - a.T))), a.shape)
-        return [f"{key} is not allowed: it is not symmetric (K[{i}][{j}] = {a[i, j]:.6g}, "
-                f"K[{j}][{i}] = {a[j, i]:.6g}; |K − Kᵀ| / max|K| = {asym:.2g} > {MOORING_SYMMETRY:g})"]
-    lam, vec = np.linalg.eigh(0.5 * (a + a.T))
-    if lam[0] < -1e-9 * scale:
-        dof = RIGID_DOFS[int(np.argmax(np.abs(vec[:, 0])))]
-        return [f"{key} is not allowed: it is not positive semi-definite (eigenvalue "
-                f"{lam[0]:.6g}, mostly {dof}): {why}"]
+        i, j = np.unravel_index(int(np.argmax(rel)), a.shape)
+        return [f"{key} is not allowed: it is not symmetric ({RIGID_DOFS[i]}–{RIGID_DOFS[j]}: K[{i}][{j}] = "
+                f"{a[i, j]:.6g}, K[{j}][{i}] = {a[j, i]:.6g}; |K_ij − K_ji| / √(|K_ii K_jj|) = {asym:.2g} > "
+                f"{MOORING_SYMMETRY:g})"]
+    sym = 0.5 * (a + a.T)
+    neg = [k for k in range(6) if sym[k, k] < 0]
+    if neg:
+        return [f"{key} is not allowed: it is not positive semi-definite (its {RIGID_DOFS[neg[0]]} diagonal entry is "
+                f"{sym[neg[0], neg[0]]:.6g}): {why}"]
+    # positive semi-definite, judged on the matrix scaled by its own diagonal (D^-1/2 K D^-1/2, a
+    # congruence: the same signature in every unit); a DOF with a zero diagonal needs a zero row
+    zero = [k for k in range(6) if sym[k, k] == 0]
+    coupled = [(i, j) for i in zero for j in range(6) if sym[i, j] != 0]
+    if coupled:
+        i, j = coupled[0]
+        return [f"{key} is not allowed: it is not positive semi-definite ({RIGID_DOFS[i]} has a zero diagonal but "
+                f"couples to {RIGID_DOFS[j]}, K[{i}][{j}] = {sym[i, j]:.6g}): {why}"]
+    live = [k for k in range(6) if sym[k, k] > 0]
+    d = np.sqrt(np.diag(sym)[live])
+    lam, vec = np.linalg.eigh(sym[np.ix_(live, live)] / np.outer(d, d))
+    if lam[0] < -1e-9:
+        dof = RIGID_DOFS[live[int(np.argmax(np.abs(vec[:, 0])))]]
+        return [f"{key} is not allowed: it is not positive semi-definite (eigenvalue {lam[0]:.3g} of the matrix "
+                f"scaled by its diagonal, mostly {dof}): {why}"]
     return []
 
 

@@ -96,3 +96,23 @@ def dof_long_name(name: str) -> str:
     node = (k + 1) // 2
     kind = "translation" if k % 2 == 1 else "rotation"
     return f"beam node {node} (from tip) {kind} {name}"
+
+
+STEP_FRACTION = 0.1
+"""A tower section shorter than this share of the mean element length ``L/n`` is a step in the table
+(WISDEM and RAFT write a change of wall thickness as two stations a millimetre apart), not a span
+of the beam: it gets no element of its own; its stations lie inside an element, which the
+assembly integrates piecewise, exactly (:func:`semisub.structure.beam.assemble_tower`)."""
+
+
+def mesh_stations(z: list[float], elements: int) -> list[float]:
+    """The stations of a tower table that are nodes of an ``elements``-element mesh: every station,
+    except those closer than :data:`STEP_FRACTION` × L/n to the last node kept or to the top (the
+    base and the top always kept).  The configuration counts sections with it, the assembly meshes
+    with it, so both agree on how many elements a table needs."""
+    gap = STEP_FRACTION * (z[-1] - z[0]) / max(elements, 1)
+    kept = [z[0]]
+    for x in z[1:-1]:
+        if x - kept[-1] >= gap and z[-1] - x >= gap:
+            kept.append(x)
+    return kept + [z[-1]]

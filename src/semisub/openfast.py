@@ -867,14 +867,20 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         src["platform.mooring_stiffness"] = hd.where("AddCLin")
     if np.any(k6):
         values["platform"]["mooring_stiffness"] = [[float(x) for x in row] for row in k6]
-    b_lin = np.asarray(hd("AddBLin"), float).reshape(6, 6)
-    if np.any(b_lin):
-        values["platform"]["added_damping"] = [[float(x) for x in row] for row in b_lin]
-        src["platform.added_damping"] = hd.where("AddBLin")
-    b_quad = np.asarray(hd("AddBQuad"), float).reshape(6, 6)
-    if np.any(b_quad):  # HydroDyn: F = −AddBQuad (|q̇| q̇) on the platform's own velocity about O
-        values["platform"]["quadratic_damping"] = [[float(x) for x in row] for row in b_quad]
-        src["platform.quadratic_damping"] = hd.where("AddBQuad")
+    kept = [RIGID_DOFS.index(d) for d in dofs]
+    for name, key in (("AddBLin", "added_damping"), ("AddBQuad", "quadratic_damping")):
+        # HydroDyn: F = −AddBLin q̇ and −AddBQuad (|q̇| q̇) on the platform's own velocity about O; the
+        # rows and columns of the DOFs semisub does not keep are listed, not carried
+        b6 = np.asarray(hd(name), float).reshape(6, 6)
+        cut = [RIGID_DOFS[k] for k in range(6) if k not in kept and (np.any(b6[k]) or np.any(b6[:, k]))]
+        if cut:
+            left.append(f"{hd.where(name)}: the entries on {', '.join(cut)} (not kept: platform.dofs)")
+        mask = np.zeros((6, 6), bool)
+        mask[np.ix_(kept, kept)] = True
+        b6 = np.where(mask, b6, 0.0)
+        if np.any(b6):
+            values["platform"][key] = [[float(x) for x in row] for row in b6]
+            src[f"platform.{key}"] = hd.where(name)
     members = _members(hd, ref, left) if hd.integer("NMembers") else []
     if members:
         values["platform"]["members"] = members

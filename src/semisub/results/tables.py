@@ -124,16 +124,24 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
     """
     from scipy import linalg
 
-    from ..pipeline import build_beam
+    from ..errors import ModelError
+    from ..pipeline import build_beam, check_buckling
     from ..structure import cantilever_frequencies
 
     s = cfg.superstructure
     uniform = (not s.sections and not s.tip_mass and not any(s.tip_inertia) and not s.gravity
                and not s.mass_dampers)
-    beams = {n: build_beam(cfg.model_copy(update={"superstructure": s.model_copy(update={"elements": n})}))
-             for n in counts}
-    freqs = {n: np.sqrt(np.maximum(linalg.eigh(b.stiffness, b.mass, eigvals_only=True), 0.0))[:count]
-             for n, b in beams.items()}
+    cfgs = {n: cfg.model_copy(update={"superstructure": s.model_copy(update={"elements": n})}) for n in counts}
+    beams = {n: build_beam(c) for n, c in cfgs.items()}
+    check_buckling(cfgs[max(counts)], beams[max(counts)])  # a buckled tower has no frequencies to give
+    freqs = {}
+    for n, b in beams.items():
+        lam = linalg.eigh(b.stiffness, b.mass, eigvals_only=True)
+        if lam[0] <= 0:
+            raise ModelError(f"superstructure with {n} elements has a stiffness that is not positive definite "
+                             f"(ω² = {lam[0]:.3g}): its weight buckles it at that mesh; stiffen the tower or lighten "
+                             "superstructure.tip_mass")
+        freqs[n] = np.sqrt(lam)[:count]
     finest = max(counts)
     if uniform:
         exact = [float(e) for e in cantilever_frequencies(count, s.length, s.bending_stiffness, s.mass_per_length)]

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..conventions import mesh_stations
 from ..errors import ModelError
 
 
@@ -392,12 +393,18 @@ class _Points:
     m: NDArray
 
 
-def _gauss_points(za: float, zb: float, props) -> _Points:
+def _gauss_points(za: float, zb: float, props, breaks=()) -> _Points:
+    """Six Gauss points on each piece of ``[za, zb]`` cut at the stations ``breaks`` inside it: the
+    properties are linear between stations, so each piece's integrands are polynomials and the rule
+    is exact over an element that holds a station (a step in the table, two stations a millimetre
+    apart, inside an element of the beam's own size)."""
     x, w = GAUSS
-    t = 0.5 * (x + 1.0)
-    s = za + (zb - za) * t
+    inner = [b for b in breaks if za < b < zb]
+    cuts = [za, *inner, zb]
+    s = np.concatenate([a + (b - a) * 0.5 * (x + 1.0) for a, b in zip(cuts[:-1], cuts[1:])])
+    ww = np.concatenate([0.5 * (b - a) * w for a, b in zip(cuts[:-1], cuts[1:])])
     ei, m = props(s)
-    return _Points(s, 0.5 * (zb - za) * w, t, np.asarray(ei, float), np.asarray(m, float))
+    return _Points(s, ww, (s - za) / (zb - za), np.asarray(ei, float), np.asarray(m, float))
 
 
 def _shape(t: NDArray, h: float) -> tuple[NDArray, NDArray, NDArray]:
@@ -419,7 +426,10 @@ class _Element:
 
 def _split_elements(z: NDArray, elements: int) -> NDArray:
     """Node heights: ``elements`` elements spread over the sections in proportion to their length
-    (largest remainder, at least one each), so that every station is a node."""
+    (largest remainder, at least one each), so that every station is a node, except a station
+    closer to the last node than a tenth of the mean element (:func:`semisub.conventions.mesh_stations`): the mesh
+    follows the beam, not the table's steps."""
+    z = np.array(mesh_stations([float(x) for x in z], elements))
     lengths = np.diff(z)
     if elements < lengths.size:
         raise ModelError(f"elements = {elements} is not allowed: a section table of {lengths.size} sections "
@@ -465,7 +475,7 @@ def assemble_tower(
 
     def element(za: float, zb: float) -> _Element:
         h = zb - za
-        p = _gauss_points(za, zb, profile.at)
+        p = _gauss_points(za, zb, profile.at, profile.z)
         sh, _, d2 = _shape(p.t, h)
         wm = p.w * p.m
         return _Element(np.einsum("k,ki,kj->ij", wm, sh, sh), np.einsum("k,ki,kj->ij", p.w * p.ei, d2, d2),
@@ -517,7 +527,7 @@ def _assemble(nodes: NDArray, element, profile: TowerProfile, mount_height: floa
         if gravity is not None:
             # P(s) = g (tip mass + ∫_s^L m): compressive axial load; K_G = −∫ P N'ᵀN' ds
             zb = nodes[k + 1]
-            inner = np.array([np.sum(q.w * q.m) for q in (_gauss_points(s, zb, profile.at) for s in p.s)])
+            inner = np.array([np.sum(q.w * q.m) for q in (_gauss_points(s, zb, profile.at, profile.z) for s in p.s)])
             carried = np.array([sum(d.mass for d in dampers if d.height > sk) for sk in p.s])
             load = g * (tip_mass + above[k] + inner + carried)
             _, d1, _ = _shape(p.t, zb - nodes[k])
