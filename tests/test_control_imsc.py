@@ -143,17 +143,25 @@ def test_fewer_actuators_than_modal_forces_are_a_least_squares_fit_reported_per_
     named actuators; the per-mode realisation error and the residual modes' spillover equal an
     independent least-squares solve (numpy lstsq) of the same modal-force equations."""
     m = example_model
-    d = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, act, m.eom.dof_names)
     n, b = m.eom.n_dof, m.basis
     q_v = b.q[:n]
     b_a = np.zeros((n, len(act)))
     for k, name in enumerate(act):
         b_a[m.eom.dof_names.index(name), k] = 1.0
-    g = d.gain
+    g = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, (), m.eom.dof_names).gain
     cols = np.flatnonzero(np.any(g != 0, axis=0))
     # every modal coordinate: the designed force on the controlled ones, zero on the residual ones
     f, *_ = np.linalg.lstsq(q_v.T @ b_a, g[:, cols], rcond=None)  # (actuators, |C|)
     applied = q_v.T @ b_a @ f  # every mode's modal force per controlled coordinate
+    controlled = [mo for mo in b.modes if np.any(g[:, mo.columns.start:mo.columns.stop])]
+    share = {mo.label: np.sum(applied[mo.columns][:, [list(cols).index(c) for c in range(mo.columns.start, mo.columns.stop)]]
+                              * g[mo.columns][:, mo.columns]) / np.sum(g[mo.columns] ** 2) for mo in controlled}
+    nothing = [label for label, v in share.items() if v <= 0.01]
+    if nothing:  # issue 38, case 7: a mode the actuators give nothing is refused, not "controlled"
+        with pytest.raises(DesignError, match=f"control mode {nothing[0]} .*is not realised"):
+            design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, act, m.eom.dof_names)
+        return
+    d = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, act, m.eom.dof_names)
     norm = np.linalg.norm(g)
     for mode in b.modes:
         r = slice(mode.columns.start, mode.columns.stop)
@@ -196,3 +204,20 @@ def test_a_mode_no_actuator_reaches_is_refused_in_one_line(tmp_path):
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     last = proc.stderr.strip().splitlines()[-1]
     assert "cannot be reached by control.actuators = ['heave']" in last and "most: surge" in last
+
+
+def test_a_mode_the_actuators_do_not_realise_is_refused_not_labelled_controlled(example_model):
+    """Issue 38, case 7: one force on the beam tip (q1) cannot move the decaying surge mode: the
+    least-squares force gives it nothing (realisation error 100 %), and the design used to succeed
+    calling the mode "controlled".  The error is checked independently: the modal force the q1
+    column can give the surge mode, Q_vᵀ e_q1 on its coordinates, is what the fit distributes."""
+    m = example_model
+    names = m.eom.dof_names
+    with pytest.raises(DesignError) as info:
+        design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, ("q1",), names)
+    msg = str(info.value)
+    assert "control mode rigid 2 (surge) is not realised by control.actuators = ['q1']" in msg, msg
+    assert "most: surge" in msg and "\n" not in msg
+    # every DOF: each controlled mode is realised (Eq. 4.51 on the velocity rows)
+    full = design_imsc(m.basis, m.state_space.a, m.state_space.cholesky, REQUESTS, (), names)
+    assert max(full.realisation_error[d.mode.label] for d in full.modes) < 0.05

@@ -119,6 +119,23 @@ def _json(obj: Any) -> None:
     sys.stdout.write(json.dumps(strict_json(obj), indent=2, allow_nan=False) + "\n")
 
 
+def _mode_name(row: dict) -> str:
+    """A mode as a reader knows it: ``rigid 2 (pitch)``, ``elastic 1`` (its label alone)."""
+    dof = row.get("dominant_dof")
+    return row["mode"] + (f" ({dof})" if dof and row["mode"].startswith("rigid") else "")
+
+
+def _hz_zeta(z: complex | list[float]) -> tuple[str, str]:
+    """A (closed-loop) eigenvalue's natural frequency in Hz and damping ratio, for tables meant for
+    reading (the data files keep rad/s)."""
+    if isinstance(z, list):
+        z = complex(z[0], z[1])
+    w = abs(z)
+    if w == 0:
+        return "0", "—"
+    return f"{w / 6.283185307179586:.4g}", (f"{-z.real / w:.3g}" if abs(z.imag) > 1e-12 else "real")
+
+
 def _fmt_complex(z: complex | list[float], digits: int = 4) -> str:
     """``-0.0854±0.2090i`` (a pair by its Im ≥ 0 member), ``-0.0400`` (real)."""
     if isinstance(z, list):
@@ -151,14 +168,16 @@ def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> Non
         _json(summary)
         return
     t = _table(f"Open-loop modes, segment {model.segment} of {model.partition.segments}, "
-               f"Ω = {model.omega:.5f} rad/s (λ [1/s], ω_n [rad/s])")
+               f"Ω = {model.omega:.5f} rad/s (λ [1/s], ω_n [rad/s], f_n [Hz], T_n [s])")
     table_5_2 = any("dissertation" in r for r in summary["modes"])  # its layout only
     # a complex pair shows as re±imi, a real mode as one number (the kind is in --json)
-    for col in ("mode", "λ", "ω_n", "ζ") + (("Table 5.2", "diff.") if table_5_2 else ()):
+    for col in ("mode", "λ", "ω_n", "f_n", "T_n", "ζ") + (("Table 5.2", "diff.") if table_5_2 else ()):
         t.add_column(col, justify="right" if col != "mode" else "left", overflow="fold")
     for r in summary["modes"]:
+        wn = r["natural_frequency"]
         cells = [r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
-                 _fmt_complex(r["eigenvalue"]), f"{r['natural_frequency']:.4f}",
+                 _fmt_complex(r["eigenvalue"]), f"{wn:.4f}", f"{wn / TWO_PI:.4g}",
+                 f"{TWO_PI / wn:.4g}" if wn > 0 else "∞",
                  "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}"]
         if table_5_2:
             cells += [_fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
@@ -296,23 +315,31 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
     t = _table(f"Closed loop, segment {d.model.segment}, Ω = {d.model.omega:.5f} rad/s "
                f"(forces {summary['applied_forces']})")
     # the open loop is `semisub modes`'s table; here what the design changes
-    for col in ("mode", "role", "closed loop [1/s]") + (("Table 5.2*", "diff.") if table_5_2 else ()):
+    for col in ("mode", "role", "misfit", "closed loop [1/s]", "f [Hz]", "ζ"):
         t.add_column(col, justify="left" if col in ("mode", "role") else "right", overflow="fold")
     for r in rows:
-        ref, rd = r.get("dissertation"), r.get("relative_difference", {})
-        cells = [r["mode"], r["role"], _fmt_complex(r["closed_loop"])]
-        if table_5_2:
-            cells += [_fmt_complex(ref["closed_loop_corrected"]) if ref else "n/a", f"{rd['closed_loop']:.2%}" if rd else "n/a"]
-        t.add_row(*cells)
+        err = r.get("realisation_error")
+        t.add_row(_mode_name(r), r["role"], "—" if err is None else f"{err:.1%}", _fmt_complex(r["closed_loop"]),
+                  *_hz_zeta(r["closed_loop"]))
     out.print(t)
+    out.print("misfit: the realisation error of Eq. 4.51, ‖applied − designed‖/‖designed‖ modal force of the mode")
     if table_5_2:
+        c = _table("Beside Table 5.2 (closed loop)")
+        for col in ("mode", "closed loop [1/s]", "Table 5.2*", "diff."):
+            c.add_column(col, justify="left" if col == "mode" else "right", overflow="fold")
+        for r in rows:
+            ref, rd = r.get("dissertation"), r.get("relative_difference", {})
+            c.add_row(_mode_name(r), _fmt_complex(r["closed_loop"]),
+                      _fmt_complex(ref["closed_loop_corrected"]) if ref else "n/a",
+                      f"{rd['closed_loop']:.2%}" if rd else "n/a")
+        out.print(c)
         out.print("* Table 5.2 closed loop with the errata (2.4804 → 2.4084, 41.3070 → 41.3667).")
     o = _table("Observer (Eq. 4.60)")
     for col in ("mode", "observed", "observer [1/s]") + (("Table 5.2", "diff.") if table_5_2 else ()):
         o.add_column(col, justify="left" if col in ("mode", "observed") else "right", overflow="fold")
     for r in rows:
         ref, rd = r.get("dissertation"), r.get("relative_difference", {})
-        cells = [r["mode"], "yes" if r.get("observed") else "no", _fmt_complex(r["observer"])]
+        cells = [_mode_name(r), "yes" if r.get("observed") else "no", _fmt_complex(r["observer"])]
         if table_5_2:
             cells += [_fmt_complex(ref["observer"]) if ref else "n/a", f"{rd['observer']:.2%}" if rd else "n/a"]
         o.add_row(*cells)

@@ -297,6 +297,10 @@ def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
     return g, tuple(designs)
 
 
+UNREALISED = 0.01
+"""A controlled mode whose applied modal force carries at most this share of its designed one (the
+projection ⟨a_r, g_r⟩/‖g_r‖² of its rows) is refused: the actuators do not control it."""
+
 REACH_TOL = 1e-9
 """A controlled mode whose modal force from the actuators is below this fraction of the force on
 every DOF cannot be reached (the design refuses it)."""
@@ -414,6 +418,24 @@ def design_imsc(
     modal_applied = np.zeros((n2, n2))
     modal_applied[:, cols] = applied
     err, spill = realisation(basis, g, modal_applied, designs)
+    share = {}
+    for d in designs:  # the designed modal force's share the applied one carries: ⟨a_r, g_r⟩/‖g_r‖²
+        r = slice(d.mode.columns.start, d.mode.columns.stop)
+        want = float(np.sum(g[r] ** 2))
+        share[d.mode.label] = float(np.sum(modal_applied[r] * g[r])) / want if want > 0 else 1.0
+    unrealised = [d.mode for d in designs if share[d.mode.label] <= UNREALISED]
+    if unrealised and actuator_dofs:
+        m = unrealised[0]
+        q_own = np.max(np.abs(basis.q[:n, m.columns.start:m.columns.stop]), axis=1)
+        free = [k for k, d in enumerate(dof_names) if d not in actuator_dofs]
+        best = (m.dominant_dof if m.dominant_dof not in actuator_dofs else
+                dof_names[max(free, key=lambda k: q_own[k])] if free else "another DOF")
+        name = f"{m.label} ({m.dominant_dof})" if m.mode_class == "rigid" else m.label
+        raise DesignError(
+            f"control mode {name} is not realised by control.actuators = {list(actuator_dofs)}: the forces they "
+            f"can apply give it {share[m.label]:.1%} of its designed modal force (realisation error "
+            f"{err[m.label]:.1%}), shared with the other controlled modes; add an actuator on a DOF it moves (most: "
+            f"{best}) or leave the mode out of control.modes")
     lam_cc = basis.lam[np.ix_(cols, cols)]
     block_eigs = lambda e: basis.with_block_eigenvalues(cols, lam_cc + e)  # noqa: E731
     return ImscDesign(

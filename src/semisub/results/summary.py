@@ -123,7 +123,9 @@ def _mode_rows(design: SegmentDesign) -> list[dict[str, Any]]:
     for k, mode in enumerate(b.modes):
         row: dict[str, Any] = {
             "mode": mode.label,
+            "dominant_dof": mode.dominant_dof,
             "role": "controlled" if mode.index in controlled else ("partner" if mode.index in partners else "residual"),
+            "realisation_error": im.realisation_error.get(mode.label),
             "observed": mode.index in observed,
             "open_loop": _pair(ol[k]),
             "closed_loop": _pair(cl[k]),
