@@ -433,7 +433,8 @@ def test_the_trade_off_curves_carry_each_actuators_peak_force(limited):
     assert np.all(ratio >= 1.0) and np.all(ratio <= 6.0)
 
 
-RUN = ['hydrodynamics.bem_comparison="off"', "simulation.duration=20"]
+RUN = ['hydrodynamics.bem_comparison="off"', "simulation.duration=20",  # thrusters move the platform's modes
+       'control.modes=[{mode = "surge", closed_loop_eigenvalue = -0.04}, {mode = "pitch", weight = 66.7}]']
 PAIR = "control.thrusters=[{{position = [0.0, 0.0, -20.0]{a}}}, {{position = [0.0, 0.0, 20.0]{b}}}]"
 
 

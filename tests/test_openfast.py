@@ -977,8 +977,9 @@ def test_a_member_above_the_water_is_listed_not_refused(deck, tmp_path):
 def test_closed_loop_eigenvalues_keep_their_modes_when_a_design_moves_one_past_another(imported):
     """Issue 38, case 1: pitch weighted so hard (R22 = 5) that its closed-loop eigenvalue lands
     nearer heave's open-loop one than its own.  Each labelled closed-loop eigenvalue must be the one
-    whose eigenvector lives in that mode's modal coordinates: checked on the whole 2N × 2N modal
-    closed loop Λ + G_a (scipy's eigenvectors, no block extraction), and in the `--json` rows."""
+    that participates most in that mode's modal coordinates (left and right eigenvectors): checked on
+    the whole 2N × 2N modal closed loop Λ + G_a (scipy's eigenvectors, no block extraction), and in the
+    `--json` rows."""
     from scipy import linalg
 
     from semisub.design import design_segment
@@ -988,8 +989,9 @@ def test_closed_loop_eigenvalues_keep_their_modes_when_a_design_moves_one_past_a
     _, out = imported
     d = design_segment(segment_model(load_config(out, ["control.modes[pitch].weight=5"])))
     b = d.model.basis
-    w, v = linalg.eig(b.lam + d.imsc.modal_applied_gain)
-    share = np.abs(v) ** 2 / np.sum(np.abs(v) ** 2, axis=0)
+    w, vl, vr = linalg.eig(b.lam + d.imsc.modal_applied_gain, left=True, right=True)
+    part = np.abs(vl.conj() * vr / np.sum(vl.conj() * vr, axis=0))  # participation factors
+    share = part / part.sum(axis=0)
     rows = {r["mode"]: complex(*r["closed_loop"]) for r in design_summary(d)["modes"]}
     pitch, heave = b.find("pitch"), b.find("heave")
     for mode in (pitch, heave):

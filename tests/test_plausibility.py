@@ -64,9 +64,9 @@ def test_a_statically_unstable_platform_is_named_not_the_observer():
 # ---------------------------------------------------------------- configuration
 
 @pytest.mark.parametrize("override, needle", [
-    ("platform.mooring_stiffness=[1e5, 1e5, 0, 0, 0, -1e8]", "not positive semi-definite (eigenvalue -1e+08, mostly yaw)"),
+    ("platform.mooring_stiffness=[1e5, 1e5, 0, 0, 0, -1e8]", "not positive semi-definite (its yaw diagonal entry is -1e+08)"),
     ("platform.mooring_stiffness=[[1e5,0,0,0,5e4,0],[0,1e5,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,1e6,0],"
-     "[0,0,0,0,0,1e6]]", "not symmetric (K[0][4] = 50000"),
+     "[0,0,0,0,0,1e6]]", "not symmetric (surge–pitch: K[0][4] = 50000"),
     ('platform.columns=[{upper_diameter = 6.5, upper_draft = 20, lower_diameter = 24}]', "without lower_height"),
     ('hydrodynamics.file="x.nc"', "hydrodynamics.file is not allowed with hydrodynamics.source = 'fitted'"),
     ("hydrodynamics.wamit_length=2", "hydrodynamics.wamit_length is not allowed"),

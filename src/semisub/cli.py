@@ -168,22 +168,27 @@ def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> Non
         _json(summary)
         return
     t = _table(f"Open-loop modes, segment {model.segment} of {model.partition.segments}, "
-               f"Ω = {model.omega:.5f} rad/s (λ [1/s], ω_n [rad/s], f_n [Hz], T_n [s])")
+               f"Ω = {model.omega:.5f} rad/s")
     table_5_2 = any("dissertation" in r for r in summary["modes"])  # its layout only
     # a complex pair shows as re±imi, a real mode as one number (the kind is in --json)
-    for col in ("mode", "λ", "ω_n", "f_n", "T_n", "ζ") + (("Table 5.2", "diff.") if table_5_2 else ()):
+    for col in ("mode", "λ [1/s]", "ω_n [rad/s]", "f_n [Hz]", "T_n [s]", "ζ"):
         t.add_column(col, justify="right" if col != "mode" else "left", overflow="fold")
     for r in summary["modes"]:
         wn = r["natural_frequency"]
-        cells = [r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
-                 _fmt_complex(r["eigenvalue"]), f"{wn:.4f}", f"{wn / TWO_PI:.4g}",
-                 f"{TWO_PI / wn:.4g}" if wn > 0 else "∞",
-                 "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}"]
-        if table_5_2:
-            cells += [_fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
-                      f"{r['relative_difference']:.2%}" if "relative_difference" in r else "n/a"]
-        t.add_row(*cells)
+        t.add_row(r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
+                  _fmt_complex(r["eigenvalue"]), f"{wn:.4f}", f"{wn / TWO_PI:.4g}",
+                  f"{TWO_PI / wn:.4g}" if wn > 0 else "∞",
+                  "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}")
     out.print(t)
+    if table_5_2:
+        c = _table("Beside Table 5.2 (open loop)")
+        for col in ("mode", "λ [1/s]", "Table 5.2", "diff."):
+            c.add_column(col, justify="right" if col != "mode" else "left", overflow="fold")
+        for r in summary["modes"]:
+            c.add_row(r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
+                      _fmt_complex(r["eigenvalue"]), _fmt_complex(r["dissertation"]) if "dissertation" in r else "n/a",
+                      f"{r['relative_difference']:.2%}" if "relative_difference" in r else "n/a")
+        out.print(c)
     res = summary["residuals"]
     out.print(f"‖P12‖/‖P11‖ = {summary['p12_relative']:.3e}, ‖P32‖/‖P31‖ = {summary['p32_relative']:.3e}")
     out.print(f"(‖P12‖ = {summary['p_norms']['P12']:.3e}, ‖P32‖ = {summary['p_norms']['P32']:.3e})")
@@ -322,7 +327,7 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
         t.add_row(_mode_name(r), r["role"], "—" if err is None else f"{err:.1%}", _fmt_complex(r["closed_loop"]),
                   *_hz_zeta(r["closed_loop"]))
     out.print(t)
-    out.print("misfit: the realisation error of Eq. 4.51, ‖applied − designed‖/‖designed‖ modal force of the mode")
+    out.print("misfit: Eq. 4.51's realisation error of the mode's modal force")
     if table_5_2:
         c = _table("Beside Table 5.2 (closed loop)")
         for col in ("mode", "closed loop [1/s]", "Table 5.2*", "diff."):

@@ -412,7 +412,10 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
     record = (state.freqs, float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step)
-    fd = {k: frequency_record(exp, exp.statistics(state, controllers.get(k)), record) for k in EVALUATED}
+    stats = {k: exp.statistics(state, controllers.get(k)) for k in EVALUATED}
+    for k, st in stats.items():
+        say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
+    fd = {k: frequency_record(exp, st, record) for k, st in stats.items()}
     say("time domain")
     states, force, (margins, worst) = _run_strategies(exp.truth.discrete, controllers, exp.truth.c_meas,
                                                       np.vstack([draws.wave, draws.noise]), cfg.evaluation.duration,
@@ -572,9 +575,31 @@ def _wave_drift_metrics(exp: Experiment, state: SeaState) -> dict[str, Any] | No
                             "sway": wd.coefficient[:, 1].tolist(), "energy_defect": wd.energy_defect.tolist()}}
 
 
+LOAD_COUNT_KEYS = {"wind": "wind.components"}
+"""The configuration key that sets each load's count of sinusoids."""
+
 LINEAR_TILT = float(np.radians(10.0))
 """[rad] The mean roll, pitch or yaw beyond which a load's mean offset is said to leave the range of
 semisub's model, linear about the undisplaced platform (its hydrostatics and lines taken there)."""
+
+
+def say_resolution(name: str, grid, count: int, key: str, what: str) -> None:
+    """One line on stderr when a loop's resonance inside a sum of sinusoids' band is narrower than
+    their spacing resolves (:func:`semisub.simulate.frequency.grid_resolution`): by how much its
+    variance depends on where the components fall, and the count of ``key`` that resolves it (the
+    local spacing goes as 1/count, for equal and for log-spaced components alike)."""
+    if grid is None:
+        return
+    from .simulate.frequency import GRID_TOLERANCE, resolving_spacing
+
+    err, wr, sigma, gap = grid
+    need = int(np.ceil(count * gap / resolving_spacing(sigma)))
+    low = 1.0 - np.tanh(np.pi * sigma / gap)
+    logging.getLogger(__name__).warning(
+        "%s: %s's components (spacing %.3g rad/s at %.4g rad/s) do not resolve this loop's resonance there "
+        "(half-width %.3g rad/s): its frequency-domain variance may be off by −%.0f %% to +%.0f %%, depending on where "
+        "the components fall; %s ≥ %d (now %d) resolves it to %.0f %%", name, what, gap, wr, sigma, 100 * low,
+        100 * err, key, need, count, 100 * GRID_TOLERANCE)
 
 
 def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict) -> dict[str, Any] | None:
@@ -594,6 +619,8 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
             if st is None:
                 loops[name] = None
                 continue
+            say_resolution(name, st.grid, load.frequencies.size, LOAD_COUNT_KEYS.get(key, f"the {key} load's count"),
+                           f"the {key} load")
             rec = {"mean": {q: st.mean_of(exp.row(r)) for q, r in exp.performance},
                    "rms": {q: st.rms(exp.row(r)) for q, r in exp.performance},
                    "force_rms": {d: st.rms(exp.row(exp.nx + k)) for k, d in enumerate(exp.names)},

@@ -42,7 +42,8 @@ from .settings import CaseSettings
 from .simulate.devices import device_block, end_stop, in_series, input_matrix
 from .simulate.fatigue import dirlik_del, spectral_moments
 from .simulate.discrete import DiscreteSystem, zoh
-from .simulate.frequency import noise_covariance, sinusoid_covariance, sinusoid_response, static_state
+from .simulate.frequency import (grid_resolution, noise_covariance, resolving_spacing, sinusoid_covariance,
+                                 sinusoid_response, static_state)
 from .strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_controller, performance_rows,
                          resonant_frequency, whole_sea_imsc)
 from .truth import TruthPlant, build_truth_plant
@@ -142,10 +143,10 @@ def _closed_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray)
     return DiscreteSystem(a, b, c, d, truth_d.dt)
 
 
-def _margin(a: NDArray, dt: float) -> tuple[float, float]:
+def _margin(a: NDArray, dt: float, ev: NDArray | None = None) -> tuple[float, float]:
     """Smallest distance from instability, −max Re(log λ)/T (λ = 1 exactly left out), and the
-    frequency [rad/s] of the least stable eigenvalue."""
-    ev = linalg.eigvals(a)
+    frequency [rad/s] of the least stable eigenvalue (``ev``: the eigenvalues of ``a``, if known)."""
+    ev = linalg.eigvals(a) if ev is None else ev
     ev = ev[np.abs(ev - 1.0) > 1e-9]
     if not ev.size:
         return float("inf"), 0.0
@@ -367,12 +368,16 @@ class LoopStatistics:
         None for an unstable loop (it has no steady state).
     response : (C, nx + N) complex or None  each sea component's phasor of the same vector (the
         spectra behind spectral moments); None for an unstable loop.
+    grid : (error, ω_r, σ, Δ) or None  the loop's least resolved resonance inside the sea's band
+        (:func:`semisub.simulate.frequency.grid_resolution`): the share by which its variance may
+        depend on where the components fall; None when every one is resolved.
     """
 
     stability_margin: float
     least_stable_frequency: float
     covariance: NDArray | None
     response: NDArray | None
+    grid: tuple[float, float, float, float] | None = None
 
     @property
     def stable(self) -> bool:
@@ -399,14 +404,15 @@ def _wave_loop(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | N
         sys, ell = truth.discrete, 0
     else:
         sys, ell = _closed_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
-    margin, where = _margin(sys.a, sys.dt)
+    ev = linalg.eigvals(sys.a)
+    margin, where = _margin(sys.a, sys.dt, ev)
     if margin <= 0:
-        return sys, margin, where, None
+        return sys, margin, where, None, None
     wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
     resp = sinusoid_response(sys, state.freqs, wave)
     if ctrl is None:
         resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
-    return sys, margin, where, resp
+    return sys, margin, where, resp, grid_resolution(ev, sys.dt, state.freqs)
 
 
 def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None,
@@ -415,7 +421,7 @@ def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSyste
     sensors' white noise (:func:`noise_covariance`) through the loop; an unstable loop gets its
     margin only (module docstring)."""
     n = truth.plant.n_dof
-    sys, margin, where, resp = _wave_loop(truth, state, ctrl)
+    sys, margin, where, resp, grid = _wave_loop(truth, state, ctrl)
     if resp is None:
         return LoopStatistics(margin, where, None, None)
     cov = sinusoid_covariance(resp)
@@ -429,7 +435,7 @@ def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSyste
             logging.getLogger(__name__).warning("%s: this loop has no statistics", exc)
             return LoopStatistics(margin, where, None, None)
         cov = cov + noise
-    return LoopStatistics(margin, where, cov, resp)
+    return LoopStatistics(margin, where, cov, resp, grid)
 
 
 def _check_positive(noise: NDArray, waves: NDArray, states: int) -> None:
@@ -468,6 +474,8 @@ class LoadStatistics:
     mean: NDArray | None
     covariance: NDArray
     response: NDArray | None = None
+    grid: tuple[float, float, float, float] | None = None
+    """The loop's least resolved resonance within the load's components (:attr:`LoopStatistics.grid`)."""
     """(Q, nx + N) complex: each sinusoid's phasor of ``[truth state; force]`` (the spectra)."""
 
     def rms(self, row: NDArray) -> float:
@@ -758,7 +766,8 @@ class Experiment:
             sys, ell = self.truth.discrete, 0
         else:
             sys, ell = _closed_loop(self.truth.discrete, ctrl, self.truth.c_meas), self.truth.c_meas.shape[0]
-        if _margin(sys.a, sys.dt)[0] <= 0:
+        ev = linalg.eigvals(sys.a)
+        if _margin(sys.a, sys.dt, ev)[0] <= 0:
             return None
         mean = None
         free = set(self.truth.free)
@@ -776,7 +785,7 @@ class Experiment:
             resp = np.zeros((0, sys.c.shape[0]), complex)
         if ctrl is None:
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
-        return LoadStatistics(mean, sinusoid_covariance(resp), resp)
+        return LoadStatistics(mean, sinusoid_covariance(resp), resp, grid_resolution(ev, sys.dt, load.frequencies))
 
     def with_drag(self, state: SeaState, lin, fluid=None) -> tuple["TruthSystem", SeaState]:
         """The truth system and sea state with the members' drag linearised as ``lin`` in place of
@@ -836,7 +845,7 @@ class Experiment:
             change = new.change(lin, scale)
             lin = lin.toward(new, relax)
             truth, sea = self.with_drag(state, lin, fluid)
-            _, _, _, resp = _wave_loop(truth, sea, ctrl)
+            _, _, _, resp, _ = _wave_loop(truth, sea, ctrl)
             if resp is None:
                 return None
             if change <= tol:
@@ -858,7 +867,7 @@ class Experiment:
         if model is None:
             return None
         truth, sea = (self.truth, state) if lin is None else self.with_drag(state, lin)
-        sys, _, _, resp = _wave_loop(truth, sea, ctrl)
+        sys, _, _, resp, _ = _wave_loop(truth, sea, ctrl)
         if resp is None:
             return None
         idx, nr, n = self.plant.platform.indices, self.n_rigid, self.n

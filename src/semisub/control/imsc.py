@@ -428,7 +428,7 @@ def design_imsc(
         m = unrealised[0]
         q_own = np.max(np.abs(basis.q[:n, m.columns.start:m.columns.stop]), axis=1)
         free = [k for k, d in enumerate(dof_names) if d not in actuator_dofs]
-        best = (m.dominant_dof if m.dominant_dof not in actuator_dofs else
+        best = (m.dominant_dof if m.dominant_dof and m.dominant_dof not in actuator_dofs else
                 dof_names[max(free, key=lambda k: q_own[k])] if free else "another DOF")
         name = f"{m.label} ({m.dominant_dof})" if m.mode_class == "rigid" else m.label
         raise DesignError(

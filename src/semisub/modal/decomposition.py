@@ -153,8 +153,10 @@ class ModalBasis:
         of every other mode.  ``columns`` must hold whole modes.
 
         Each eigenvalue of the block goes to the mode whose modal coordinates carry most of its
-        eigenvector (an assignment that maximises the total share, one slot per coordinate), not
-        to the nearest open-loop eigenvalue: a strong design can move one mode's eigenvalue next
+        participation factors ``p_kj = |l̄_kj r_kj|/|lⱼᴴ rⱼ|`` (left and right eigenvectors together,
+        as for a perturbation in the columns (a control) so in the rows (an observer); an assignment
+        that maximises the total share, one slot per coordinate), not to the nearest open-loop
+        eigenvalue: a strong design can move one mode's eigenvalue next
         to another's (the OC4 pitch mode controlled onto the heave frequency), and the nearest
         value would then swap the two modes' labels.  Within a pair the member with Im ≥ 0 comes
         first, as in :attr:`eigenvalues`."""
@@ -162,8 +164,11 @@ class ModalBasis:
         cols = list(columns)
         if not cols:
             return out
-        values, vectors = linalg.eig(np.asarray(block))
-        out[cols] = _assign_by_vectors(self.modes, cols, out[cols], values, vectors)
+        values, left, right = linalg.eig(np.asarray(block), left=True, right=True)
+        scale = np.sum(left.conj() * right, axis=0)  # lᴴr of each eigenvalue
+        scale = np.where(np.abs(scale) > 0, scale, 1.0)
+        participation = np.abs(left.conj() * right / scale)  # p_kj = |l̄_kj r_kj / lⱼᴴrⱼ|
+        out[cols] = _assign_by_vectors(self.modes, cols, out[cols], values, participation)
         return out
 
     def find(self, label: str) -> Mode:
@@ -242,17 +247,17 @@ def _greedy_match(reference: NDArray, values: NDArray) -> NDArray[np.complex128]
 
 
 def _assign_by_vectors(modes, cols: list[int], reference: NDArray, values: NDArray,
-                       vectors: NDArray) -> NDArray[np.complex128]:
-    """The eigenvalues ``values`` (eigenvectors ``vectors`` over the modal coordinates ``cols``)
-    in the slots of ``cols``: each goes to a coordinate of the mode holding the largest share of
-    its eigenvector's energy (:func:`scipy.optimize.linear_sum_assignment` over the slots), then,
-    within each mode, nearest to its open-loop values (``reference``)."""
+                       weights: NDArray) -> NDArray[np.complex128]:
+    """The eigenvalues ``values`` (their participation ``weights`` ≥ 0 over the modal coordinates
+    ``cols``, one column each) in the slots of ``cols``: each goes to a coordinate of the mode
+    holding the largest share of its weight (:func:`scipy.optimize.linear_sum_assignment` over the
+    slots), then, within each mode, nearest to its open-loop values (``reference``)."""
     from scipy.optimize import linear_sum_assignment
 
     owner = np.empty(len(cols), int)
     for k, c in enumerate(cols):
         owner[k] = next(i for i, m in enumerate(modes) if m.columns.start <= c < m.columns.stop)
-    energy = np.abs(vectors) ** 2
+    energy = np.asarray(weights, float)
     energy = energy / np.maximum(energy.sum(axis=0, keepdims=True), 1e-300)
     share = np.zeros((len(cols), len(values)))  # slot k (of mode owner[k]) × eigenvalue j
     for k in range(len(cols)):

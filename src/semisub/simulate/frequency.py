@@ -53,6 +53,51 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     return ((sys.c @ u) @ x).T + np.asarray(inputs, complex) @ sys.d.T
 
 
+GRID_TOLERANCE = 0.02
+"""The largest share by which a resonance's variance may depend on where a sum of sinusoids' components
+fall (:func:`grid_resolution`) before a statistic is said to be unresolved."""
+
+
+def grid_resolution(eigenvalues: NDArray, dt: float, omega: NDArray) -> tuple[float, float, float, float] | None:
+    r"""How well components at ``omega`` resolve the resonances of a discrete loop with ``eigenvalues``.
+
+    A resonance ``λ = −σ ± iω_r`` (``λ = log(z)/T``) shapes a response spectrum like a Lorentzian of
+    half-width σ; sampled by components spaced Δ near ω_r (a sum of sinusoids, each standing for its
+    bin), Poisson's summation gives the sampled share of its variance as
+    ``(1 − q²)/(1 − 2q cos θ + q²)`` with ``q = e^{−2πσ/Δ}`` and θ the components' offset from the peak:
+    between ``tanh(πσ/Δ)`` and ``coth(πσ/Δ)`` of the exact one.  The worst in-band resonance's
+    upper error ``coth(πσ/Δ) − 1`` is returned with where it lies, or None when every resonance
+    inside the components' band is resolved to :data:`GRID_TOLERANCE`.
+
+    Returns
+    -------
+    (error, ω_r [rad/s], σ [1/s], Δ [rad/s]) or None
+    """
+    w = np.sort(np.asarray(omega, float))
+    if w.size < 2:
+        return None
+    z = np.asarray(eigenvalues, complex)
+    z = z[(np.abs(z) > 0) & (np.abs(z - 1.0) > 1e-12)]
+    lam = np.log(z) / dt
+    sigma, wr = -lam.real, np.abs(lam.imag)
+    inside = (sigma > 0) & (wr >= w[0]) & (wr <= w[-1])
+    if not np.any(inside):
+        return None
+    gap = np.interp(wr[inside], 0.5 * (w[1:] + w[:-1]), np.diff(w))
+    x = np.pi * sigma[inside] / gap
+    err = np.where(x < 20, 1.0 / np.tanh(np.minimum(x, 20)) - 1.0, 0.0)
+    k = int(np.argmax(err))
+    if err[k] <= GRID_TOLERANCE:
+        return None
+    return float(err[k]), float(wr[inside][k]), float(sigma[inside][k]), float(gap[k])
+
+
+def resolving_spacing(sigma: float, tol: float = GRID_TOLERANCE) -> float:
+    """The component spacing Δ [rad/s] at which a resonance of half-width σ is resolved to ``tol``
+    (``coth(πσ/Δ) − 1 = tol``, :func:`grid_resolution`)."""
+    return float(np.pi * sigma / np.arctanh(1.0 / (1.0 + tol)))
+
+
 def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0) -> NDArray[np.float64]:
     """The state at step k of the steady periodic solution under the sinusoids (n,):
     ``Σ_c Re(S_c e^{iω_c kT})`` with ``S_c = (e^{iω_c T}I − A)⁻¹ B U_c``.  Started there, a
