@@ -376,16 +376,23 @@ def test_an_ill_conditioned_loop_has_no_statistics_rather_than_wrong_ones(limite
     assert good.stable and good.covariance is not None
     seen = {}
 
-    def refuse(noise, waves, states):
-        seen["rows"] = noise.size
-        raise DesignError("the steady-state covariance of this loop is not positive (test)")
+    def refuse(noise, waves, states, remedy):
+        seen["rows"], seen["remedy"] = noise.size, remedy
+        raise DesignError(f"the steady-state covariance of this loop is not positive (test); {remedy}")
 
     monkeypatch.setattr(ex, "_check_positive", refuse)
     with caplog.at_level(logging.WARNING, logger="semisub.experiment"):
-        st = exp.statistics(state, ctrl)
+        st = exp.statistics(state, ctrl, "lqg")
     assert st.stability_margin == good.stability_margin and st.covariance is None and not st.stable
     assert seen["rows"] == exp.reported_rows.shape[0]  # the reported statistics are the ones checked
-    assert any("no statistics" in r.getMessage() for r in caplog.records)
+    # issue 38 (unclear): the warning names the strategy, and the dead time only where one is configured
+    msg = next(r.getMessage() for r in caplog.records if "no statistics" in r.getMessage())
+    assert msg.startswith("strategy lqg: ") and "control.dead_time (its delay lines are" in msg, msg
+    cfg0 = load_config(SITE, TINY + ["evaluation.duration=120"])
+    exp0 = ex.Experiment(Plant(cfg0))
+    st0 = exp0.sea_state()
+    exp0.statistics(st0, ex.controller(exp0, st0, "lqg"), "lqg")
+    assert "dead_time" not in seen["remedy"] and "control.actuators" in seen["remedy"]
 
 
 def test_review_findings_stay_fixed(caplog):

@@ -1001,3 +1001,37 @@ def test_closed_loop_eigenvalues_keep_their_modes_when_a_design_moves_one_past_a
     # the case is the one that fooled nearest-eigenvalue matching: heave's closed loop is nearer
     # pitch's open loop than pitch's own closed loop is
     assert abs(rows[heave.label] - pitch.eigenvalue) < abs(rows[pitch.label] - pitch.eigenvalue)
+
+
+def test_a_sum_of_sinusoids_too_coarse_for_the_loops_resonances_is_said(imported, caplog):
+    """Issue 38, cases 4–5, on the imported OC4 deck without its members (no drag): (a) ten log-spaced
+    wind components give a wind surge RMS far below 2000 components' (the surge resonance at 0.055
+    rad/s falls between them), and the wind's grid says so, naming wind.components; 2000 resolve it;
+    (b) the heave resonance (0.36 rad/s, half-width 4e-4 1/s) is narrower than the truth sea's
+    spacing (300 over 1.75 rad/s): said with the count that resolves it."""
+    import logging
+
+    from semisub.evaluate import say_resolution
+    from semisub.experiment import Experiment
+    from semisub.plant import Plant
+
+    _, out = imported
+    rms = {}
+    for n in (10, 2000):
+        cfg = load_config(out, [f"wind.components={n}", "platform.members=[]", 'wind.spectrum="kaimal"',
+                                "wind.turbulence_intensity=0.14"])
+        exp = Experiment(Plant(cfg))
+        st = exp.sea_state()
+        ls = exp.load_statistics(st, None, st.loads["wind"])
+        rms[n] = ls.rms(exp.row(exp.n + exp.names.index("surge")))
+        if n == 10:
+            err, wr, sigma, gap = ls.grid
+            assert wr == pytest.approx(0.055, rel=0.05) and err > 1.0
+            with caplog.at_level(logging.WARNING):
+                say_resolution("uncontrolled", ls.grid, n, "wind.components", "the wind load")
+            assert "wind.components ≥" in caplog.text and "(now 10)" in caplog.text
+        else:
+            assert ls.grid is None
+        sea = st.uncontrolled.grid
+        assert sea is not None and sea[1] == pytest.approx(0.36, rel=0.01) and sea[2] < 1e-3
+    assert rms[10] < 0.6 * rms[2000]  # the error the grid warns of is real

@@ -281,37 +281,51 @@ def test_a_stable_loop_has_its_static_state_however_ill_conditioned():
 def test_the_grid_resolution_bound_is_what_a_sum_of_sinusoids_does_to_a_resonance():
     """Issue 38, cases 4–5: a lightly damped oscillator (ω_n = 0.36 rad/s, ζ = 0.2 %: the OC4 heave
     without drag) driven by a white spectrum sampled by equal components, the components' variance
-    against the exact integral ∫|H|² dω/… over offsets of the grid: it ranges over [tanh x, coth x]
-    (x = πσ/Δ, Poisson's summation) and :func:`grid_resolution` returns coth x − 1; a fine grid is
-    resolved (None)."""
+    against the exact integral over offsets of the grid: it ranges over [tanh x, coth x] (x = πσ/Δ,
+    Poisson's summation); :func:`grid_resolution` gives coth x − 1 for the displacement the resonance
+    carries, nothing for a second, well damped oscillator the same input drives alone, and a grid at
+    :func:`resolving_spacing` is resolved (None) to the tolerance it promises."""
+    from scipy import linalg
+
     from semisub.dynamics.lti import DiscreteSystem
     from semisub.simulate.discrete import zoh
     from semisub.simulate.frequency import GRID_TOLERANCE, grid_resolution, resolving_spacing, sinusoid_response
 
     wn, zeta, dt = 0.36, 0.002, 0.05
-    a = np.array([[-2 * zeta * wn, -wn**2], [1.0, 0.0]])
+    osc = lambda w, z: np.array([[-2 * z * w, -w**2], [1.0, 0.0]])  # noqa: E731  [velocity; displacement]
+    a = linalg.block_diag(osc(wn, zeta), osc(0.5, 0.3))
     phi, gam = zoh(a, dt)
-    sys = DiscreteSystem(phi, gam @ np.array([[1.0], [0.0]]), np.eye(2), np.zeros((2, 1)), dt)
-    ev = np.linalg.eigvals(phi)
+
+    def system(drive):
+        return DiscreteSystem(phi, gam @ np.array(drive, float).reshape(4, 1), np.eye(4), np.zeros((4, 1)), dt)
+
     sigma = zeta * wn
     lo, hi = 0.1, 0.8
 
-    def variance(spacing, offset):
+    def variance(sys, spacing, offset):
         w = np.arange(lo + offset * spacing, hi, spacing)
         y = sinusoid_response(sys, w, np.ones((w.size, 1)))
-        return np.sum(np.abs(y[:, 1]) ** 2) * spacing  # displacement, S = 1: Σ|H|² Δ
+        return w, np.sum(np.abs(y) ** 2, axis=0) * spacing / 2  # S = 1/2 per rad/s: Σ|H|²|U|²/2, |U|² = Δ
 
-    exact = variance(sigma / 40, 0.0)  # 40 components per half-width: the integral to 1e-9
+    both = system([1.0, 0.0, 1.0, 0.0])
+    exact = variance(both, sigma / 40, 0.0)[1]  # 40 components per half-width: the integral to 1e-9
     gap = 3.0 * sigma
     x = np.pi * sigma / gap
-    ratios = np.array([variance(gap, o) / exact for o in np.linspace(0, 1, 41)])
+    ratios = np.array([variance(system([1.0, 0, 0, 0]), gap, o)[1][1] / exact[1] for o in np.linspace(0, 1, 41)])
     assert ratios.max() == pytest.approx(1 / np.tanh(x), rel=0.02)   # the resonance dominates
     assert ratios.min() == pytest.approx(np.tanh(x), rel=0.05)
-    err, wr, s, d = grid_resolution(ev, dt, np.arange(lo, hi, gap))
+    ev = np.linalg.eigvals(phi)
+    rows = np.eye(4)[[1, 3]]  # the two displacements
+    w, var = variance(both, gap, 0.5)
+    err, wr, s, d = grid_resolution(both, ev, w, np.sqrt(gap) * np.ones((w.size, 1)), rows, var[[1, 3]])
     assert (wr, s, d) == (pytest.approx(wn * np.sqrt(1 - zeta**2), rel=1e-6), pytest.approx(sigma, rel=1e-6),
                           pytest.approx(gap, rel=1e-9))
-    assert err == pytest.approx(1 / np.tanh(x) - 1, rel=1e-6)
+    assert 0.5 * (1 / np.tanh(x) - 1) <= err <= 1 / np.tanh(x) - 1
+    other = system([0.0, 0.0, 1.0, 0.0])  # the input drives the damped oscillator only
+    w, var = variance(other, gap, 0.5)
+    assert grid_resolution(other, ev, w, np.sqrt(gap) * np.ones((w.size, 1)), rows, var[[1, 3]]) is None
     fine = resolving_spacing(sigma)
-    assert grid_resolution(ev, dt, np.arange(lo, hi, 0.99 * fine)) is None
-    worst = max(abs(variance(fine, o) / exact - 1) for o in np.linspace(0, 1, 21))
+    w, var = variance(both, 0.99 * fine, 0.5)
+    assert grid_resolution(both, ev, w, np.sqrt(0.99 * fine) * np.ones((w.size, 1)), rows, var[[1, 3]]) is None
+    worst = max(abs(variance(system([1.0, 0, 0, 0]), fine, o)[1][1] / exact[1] - 1) for o in np.linspace(0, 1, 21))
     assert worst <= 1.05 * GRID_TOLERANCE  # resolved to the tolerance it promises

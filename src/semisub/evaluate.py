@@ -412,7 +412,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
     record = (state.freqs, float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step)
-    stats = {k: exp.statistics(state, controllers.get(k)) for k in EVALUATED}
+    stats = {k: exp.statistics(state, controllers.get(k), k) for k in EVALUATED}
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
     fd = {k: frequency_record(exp, st, record) for k, st in stats.items()}

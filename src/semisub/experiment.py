@@ -407,38 +407,44 @@ def _wave_loop(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | N
     ev = linalg.eigvals(sys.a)
     margin, where = _margin(sys.a, sys.dt, ev)
     if margin <= 0:
-        return sys, margin, where, None, None
+        return sys, margin, where, None, (ev, None)
     wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
     resp = sinusoid_response(sys, state.freqs, wave)
     if ctrl is None:
         resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
-    return sys, margin, where, resp, grid_resolution(ev, sys.dt, state.freqs)
+    return sys, margin, where, resp, (ev, wave)
 
 
 def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None,
-                    reported: NDArray | None = None) -> LoopStatistics:
+                    reported: NDArray | None = None, resolution: bool = True, label: str = "this loop",
+                    remedy: str = "fewer actuators or observed modes make the loop smaller") -> LoopStatistics:
     """Waves (each component exactly, :func:`sinusoid_response`) and, with a controller, the
     sensors' white noise (:func:`noise_covariance`) through the loop; an unstable loop gets its
-    margin only (module docstring)."""
+    margin only (module docstring).  ``label`` names the loop and ``remedy`` what shrinks it, in
+    the warning for a steady state that lost its accuracy."""
     n = truth.plant.n_dof
-    sys, margin, where, resp, grid = _wave_loop(truth, state, ctrl)
+    sys, margin, where, resp, (ev, wave) = _wave_loop(truth, state, ctrl)
     if resp is None:
         return LoopStatistics(margin, where, None, None)
     cov = sinusoid_covariance(resp)
+    grid = None
+    if reported is not None and resolution:
+        grid = grid_resolution(sys, ev, state.freqs, wave, reported, np.einsum("ij,jk,ik->i", reported, cov, reported))
     if ctrl is not None:
         noise = noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2)))
         rows = np.eye(noise.shape[0]) if reported is None else reported
         try:
             _check_positive(np.einsum("ij,jk,ik->i", rows, noise, rows), np.einsum("ij,jk,ik->i", rows, cov, rows),
-                            sys.a.shape[0])
+                            sys.a.shape[0], remedy)
         except DesignError as exc:  # no statistics rather than wrong ones
-            logging.getLogger(__name__).warning("%s: this loop has no statistics", exc)
+            logging.getLogger(__name__).warning("%s: %s; it has no statistics", label, exc)
             return LoopStatistics(margin, where, None, None)
         cov = cov + noise
     return LoopStatistics(margin, where, cov, resp, grid)
 
 
-def _check_positive(noise: NDArray, waves: NDArray, states: int) -> None:
+def _check_positive(noise: NDArray, waves: NDArray, states: int,
+                    remedy: str = "fewer actuators or observed modes make the loop smaller") -> None:
     """The noise part of a reported statistic's steady-state variance is not negative beyond 5 % of
     its variance: a Lyapunov solution that lost its accuracy is refused, not clamped.  (A loop with a
     mode close to the unit circle, the unmoored drift's estimate, carries errors of about 1 % of a
@@ -447,9 +453,9 @@ def _check_positive(noise: NDArray, waves: NDArray, states: int) -> None:
     bad = noise < -0.05 * (np.abs(waves) + np.abs(noise))
     if np.any(bad):
         k = int(np.flatnonzero(bad)[0])
-        raise DesignError(f"the steady-state covariance of this {states}-state loop is not positive (variance "
-                          f"{noise[k]:.3g} of entry {k}): the Lyapunov solution lost its accuracy; a shorter "
-                          "control.dead_time or fewer actuators make the loop smaller")
+        raise DesignError(f"the steady-state noise covariance of its {states}-state loop is not positive (variance "
+                          f"{noise[k]:.3g} of reported statistic {k}): the Lyapunov solution lost its accuracy; "
+                          f"{remedy}")
 
 
 @dataclass(frozen=True)
@@ -739,7 +745,7 @@ class Experiment:
         exc, phasors = sea_phasors(plant.hydro, plant.platform, self.n, freqs, amps)
         empty = SeaState(plant, freqs, amps, exc, phasors, np.zeros(0), np.zeros(len(self.truth.sensors)),
                          LoopStatistics(0.0, 0.0, None, None), cutoff=self.cutoff)
-        unc = loop_statistics(self.truth, empty, None)
+        unc = loop_statistics(self.truth, empty, None, self.reported_rows)
         sd = unc.std()
         if sd is None:  # the open-loop model was checked stable; the truth plant must be too
             raise DesignError(f"the uncontrolled truth plant is unstable (margin {unc.stability_margin:.3g} 1/s): "
@@ -750,11 +756,17 @@ class Experiment:
         noise = noise_rms_rule(o.noise_rms, o.noise_fraction, self.truth.sensors, clean)
         return replace(empty, clean_rms=clean, noise_rms=noise, uncontrolled=unc, designs={})
 
-    def statistics(self, state: SeaState, ctrl: DiscreteSystem | None) -> LoopStatistics:
-        """:func:`loop_statistics` of ``ctrl`` (None: uncontrolled) in ``state``."""
+    def statistics(self, state: SeaState, ctrl: DiscreteSystem | None, name: str = "a loop") -> LoopStatistics:
+        """:func:`loop_statistics` of ``ctrl`` (None: uncontrolled) in ``state``; ``name`` (the
+        strategy) names it in a warning."""
         if ctrl is None:
             return state.uncontrolled
-        return loop_statistics(self.truth, state, ctrl, self.reported_rows)
+        delayed = [a for a in self.actuators if a.dead_time > 0]
+        remedy = ("a shorter control.dead_time (its delay lines are "
+                  f"{sum(a.delay_samples(self.cfg.evaluation.time_step) for a in delayed)} of the states) or fewer "
+                  "actuators make the loop smaller" if delayed else
+                  "fewer actuators (control.actuators) or observed modes (observer.targets) make the loop smaller")
+        return loop_statistics(self.truth, state, ctrl, self.reported_rows, label=f"strategy {name}", remedy=remedy)
 
     def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load") -> "LoadStatistics | None":
         """A load beside the first-order waves (:attr:`SeaState.loads`) through the loop of ``ctrl``
@@ -785,7 +797,17 @@ class Experiment:
             resp = np.zeros((0, sys.c.shape[0]), complex)
         if ctrl is None:
             resp = np.hstack([resp, np.zeros((resp.shape[0], n))])
-        return LoadStatistics(mean, sinusoid_covariance(resp), resp, grid_resolution(ev, sys.dt, load.frequencies))
+        cov = sinusoid_covariance(resp)
+        rows = self.reported_rows
+        amp_in = np.hstack([load.amplitudes.astype(complex), np.zeros((load.frequencies.size, ell))])
+        # judged against what a reader sees of each statistic: the load's variance beside the waves'
+        # (the uncontrolled sea's): a resonance the load barely drives is no error worth a word
+        var = np.einsum("ij,jk,ik->i", rows, cov, rows)
+        unc = state.uncontrolled.covariance
+        if unc is not None and unc.shape == cov.shape:
+            var = var + np.einsum("ij,jk,ik->i", rows, unc, rows)
+        grid = grid_resolution(sys, ev, load.frequencies, amp_in, rows, var) if load.frequencies.size else None
+        return LoadStatistics(mean, cov, resp, grid)
 
     def with_drag(self, state: SeaState, lin, fluid=None) -> tuple["TruthSystem", SeaState]:
         """The truth system and sea state with the members' drag linearised as ``lin`` in place of
@@ -849,7 +871,8 @@ class Experiment:
             if resp is None:
                 return None
             if change <= tol:
-                st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None)
+                st = loop_statistics(truth, sea, ctrl, self.reported_rows if ctrl is not None else None,
+                                     resolution=False)
                 return (st, lin, it) if st.stable else None
         raise DesignError(f"the members' drag linearised about this loop did not settle in {max_iter} steps "
                           f"(last relative change {change:.3g})")

@@ -58,38 +58,81 @@ GRID_TOLERANCE = 0.02
 fall (:func:`grid_resolution`) before a statistic is said to be unresolved."""
 
 
-def grid_resolution(eigenvalues: NDArray, dt: float, omega: NDArray) -> tuple[float, float, float, float] | None:
-    r"""How well components at ``omega`` resolve the resonances of a discrete loop with ``eigenvalues``.
+def grid_resolution(sys: DiscreteSystem, eigenvalues: NDArray, omega: NDArray, inputs: NDArray,
+                    rows: NDArray, variance: NDArray) -> tuple[float, float, float, float] | None:
+    r"""How well components at ``omega`` resolve the resonances of a discrete loop, for the
+    statistics ``rows`` of its outputs.
 
-    A resonance ``λ = −σ ± iω_r`` (``λ = log(z)/T``) shapes a response spectrum like a Lorentzian of
+    A resonance ``λ = −σ + iω_r`` (``λ = log(z)/T``) shapes a response spectrum like a Lorentzian of
     half-width σ; sampled by components spaced Δ near ω_r (a sum of sinusoids, each standing for its
     bin), Poisson's summation gives the sampled share of its variance as
     ``(1 − q²)/(1 − 2q cos θ + q²)`` with ``q = e^{−2πσ/Δ}`` and θ the components' offset from the peak:
-    between ``tanh(πσ/Δ)`` and ``coth(πσ/Δ)`` of the exact one.  The worst in-band resonance's
-    upper error ``coth(πσ/Δ) − 1`` is returned with where it lies, or None when every resonance
-    inside the components' band is resolved to :data:`GRID_TOLERANCE`.
+    between ``tanh(πσ/Δ)`` and ``coth(πσ/Δ)`` of the exact one.  What that does to a statistic
+    depends on how much of its variance the resonance carries: near the pole the response is
+    ``C r (lᴴ B U)/(e^{iωT} − z)`` (right and left eigenvectors, ``lᴴr = 1``), so over an input
+    spectral density ``S = |lᴴBU|²/(2Δ)`` (from the nearest components) its variance is
+    ``|row C r|² S π/(σ T²)``.  The resonance's error ``coth(πσ/Δ) − 1`` times that share of the
+    statistic's variance (at most 1), worst over the statistics and the in-band resonances, is
+    returned with where it lies, or None when it is within :data:`GRID_TOLERANCE`.
+
+    Parameters
+    ----------
+    sys : DiscreteSystem  the loop (its outputs are what ``rows`` combine; fewer outputs than the
+        rows' width are padded with zeros, the uncontrolled loop's absent forces).
+    eigenvalues : (n,) complex  of ``sys.a``.
+    omega : (C,) [rad/s]; inputs : (C, m) complex  the components and their input phasors.
+    rows : (R, p); variance : (R,)  the statistics and their variance over the components.
 
     Returns
     -------
     (error, ω_r [rad/s], σ [1/s], Δ [rad/s]) or None
     """
-    w = np.sort(np.asarray(omega, float))
+    order = np.argsort(np.asarray(omega, float))
+    w = np.asarray(omega, float)[order]
+    u = np.asarray(inputs, complex)[order]
     if w.size < 2:
         return None
     z = np.asarray(eigenvalues, complex)
-    z = z[(np.abs(z) > 0) & (np.abs(z - 1.0) > 1e-12)]
-    lam = np.log(z) / dt
-    sigma, wr = -lam.real, np.abs(lam.imag)
+    keep = (np.abs(z) > 0) & (np.abs(z - 1.0) > 1e-12) & (z.imag > 0)
+    z = z[keep]
+    lam = np.log(z) / sys.dt
+    sigma, wr = -lam.real, lam.imag
     inside = (sigma > 0) & (wr >= w[0]) & (wr <= w[-1])
-    if not np.any(inside):
-        return None
-    gap = np.interp(wr[inside], 0.5 * (w[1:] + w[:-1]), np.diff(w))
-    x = np.pi * sigma[inside] / gap
-    err = np.where(x < 20, 1.0 / np.tanh(np.minimum(x, 20)) - 1.0, 0.0)
-    k = int(np.argmax(err))
-    if err[k] <= GRID_TOLERANCE:
-        return None
-    return float(err[k]), float(wr[inside][k]), float(sigma[inside][k]), float(gap[k])
+    gap = np.interp(wr, 0.5 * (w[1:] + w[:-1]), np.diff(w))
+    x = np.pi * np.where(inside, sigma, 0.0) / gap
+    bound = np.where(inside & (x < 20), 1.0 / np.tanh(np.clip(x, 1e-300, 20)) - 1.0, 0.0)
+    var = np.asarray(variance, float)
+    best = None
+    n = sys.a.shape[0]
+    todo = np.flatnonzero(bound > GRID_TOLERANCE)
+    if todo.size > 8:  # many: one dense eigensolve with both eigenvectors is cheaper than an LU each
+        zz, left, right = linalg.eig(sys.a, left=True, right=True)
+        pick = [int(np.argmin(np.abs(zz - z[k]))) for k in todo]
+        vectors = {k: (right[:, j], left[:, j]) for k, j in zip(todo, pick)}
+    else:
+        vectors = {}
+        for k in todo:  # inverse iteration on A − zI: the right and left eigenvectors of z
+            lu = linalg.lu_factor(sys.a - z[k] * (1 + 1e-12) * np.eye(n), check_finite=False)
+            r = l = np.ones(n, complex)
+            for _ in range(2):
+                r = linalg.lu_solve(lu, r / np.linalg.norm(r), check_finite=False)
+                l = linalg.lu_solve(lu, l / np.linalg.norm(l), trans=2, check_finite=False)
+            vectors[k] = (r, l)
+    for k in todo:
+        r, l = vectors[k]
+        dot = np.vdot(l, r)
+        if not np.isfinite(dot) or dot == 0:
+            continue
+        near = np.argsort(np.abs(w - wr[k]))[:2]
+        dens = np.mean(np.abs(u[near] @ sys.b.T @ l.conj()) ** 2 / 2 / gap[k]) / abs(dot) ** 2
+        cr = sys.c @ r
+        cr = np.concatenate([cr, np.zeros(rows.shape[1] - cr.size)]) if cr.size < rows.shape[1] else cr
+        resonant = np.abs(rows @ cr) ** 2 * dens * np.pi / (sigma[k] * sys.dt**2)
+        share = np.where(var > 0, np.minimum(resonant / np.where(var > 0, var, 1.0), 1.0), 0.0)
+        err = float(bound[k] * share.max()) if share.size else 0.0
+        if err > GRID_TOLERANCE and (best is None or err > best[0]):
+            best = (err, float(wr[k]), float(sigma[k]), float(gap[k]))
+    return best
 
 
 def resolving_spacing(sigma: float, tol: float = GRID_TOLERANCE) -> float:
