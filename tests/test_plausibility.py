@@ -51,8 +51,34 @@ def test_a_buckled_tower_is_refused_with_its_critical_load():
     """Was: "0.00000 Hz", exit 0."""
     from semisub.pipeline import segment_model
 
-    with pytest.raises(ModelError, match="buckles under its own weight: the critical load is 0.201 × the applied"):
+    with pytest.raises(ModelError, match="buckles under its weight: the critical load is 0.201 × the applied") as info:
         segment_model(load_config(EXAMPLE, TOWER + ["superstructure.tip_mass=1e6"]))
+    assert "most of the load is superstructure.tip_mass" in str(info.value)
+
+
+def test_a_tower_buckled_by_its_mass_dampers_names_them_not_the_tip_body():
+    """Issue 38, case 8: the key that causes it, not a neighbouring one."""
+    from semisub.pipeline import segment_model
+
+    with pytest.raises(ModelError) as info:
+        segment_model(load_config(EXAMPLE, TOWER + ["superstructure.tip_mass=1e3", "superstructure.mass_dampers=[{mass = "
+                                                    "1e6, frequency = 0.3, damping_ratio = 0.1}]"]))
+    msg = str(info.value)
+    assert "buckles under its weight" in msg and "most of the load is superstructure.mass_dampers" in msg, msg
+
+
+def test_a_rotor_whose_blades_reach_the_water_is_refused_naming_its_diameter():
+    """Issue 38, case 8: a 300 m rotor on a hub 90 m above the water."""
+    from pathlib import Path
+
+    from semisub.pipeline import build_beam, build_wind
+
+    op = Path(__file__).resolve().parents[1] / "examples" / "floating_wind_operating.toml"
+    cfg = load_config(op, ["wind.rotor_diameter=300"])
+    with pytest.raises(ConfigError) as info:
+        build_wind(cfg, build_beam(cfg))
+    msg = str(info.value)
+    assert msg.startswith("wind.rotor_diameter = 300 is not allowed") and "at most 180 m" in msg, msg
 
 
 def test_a_statically_unstable_platform_is_named_not_the_observer():

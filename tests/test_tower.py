@@ -238,7 +238,7 @@ def test_semisub_beam_refuses_a_tower_its_weight_buckles():
     from semisub.results.tables import beam_convergence
 
     tower = Path(__file__).resolve().parents[1] / "examples" / "nrel5mw_tower.toml"
-    with pytest.raises(ModelError, match="buckles under its own weight"):
+    with pytest.raises(ModelError, match="buckles under its weight"):
         beam_convergence(load_config(tower, ["superstructure.tip_mass=2e7"]), [5, 10], 3)
     ok = beam_convergence(load_config(tower), [5, 10], 3)
     assert min(ok["rows"][0]["frequencies"]) > 1.0  # rad/s: the loaded tower's first is ~2

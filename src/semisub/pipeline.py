@@ -437,6 +437,11 @@ def build_rotor(cfg: Config, beam: BeamModel):
     if z_hub <= 0:
         raise ConfigError(f"wind.hub_height = {w.hub_height} puts the hub at z = {z_hub:.4g} m, not above the "
                           "still-water level (the superstructure's top plus wind.hub_height)")
+    if w.rotor_diameter / 2 >= z_hub:
+        raise ConfigError(f"wind.rotor_diameter = {w.rotor_diameter:g} is not allowed with the hub at z = {z_hub:.4g} m "
+                          f"(the superstructure's top plus wind.hub_height = {w.hub_height:g}): its blades, of radius "
+                          f"{w.rotor_diameter / 2:.4g} m, would reach below the still-water level; at most "
+                          f"{2 * z_hub:.4g} m at this hub height")
     u_hub = _wind_speed(cfg, z_hub, "the hub")
     thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
                                           w.thrust_derivative)
@@ -655,9 +660,17 @@ def check_buckling(cfg: Config, beam: BeamModel) -> None:
     the applied one; it would otherwise show as a "0.00000 Hz" mode."""
     lam = critical_load_factor(cfg, beam)
     if lam is not None and lam <= 1.0:
-        raise ModelError(f"superstructure buckles under its own weight: the critical load is {lam:.3g} × the applied "
-                         f"weight ({beam.total_mass * cfg.hydrodynamics.gravity:.4g} N with the tip body); it must exceed "
-                         "1: stiffen the tower (superstructure.youngs_modulus, sections) or lighten superstructure.tip_mass")
+        s = cfg.superstructure
+        tip, dampers = float(s.tip_mass), float(sum(d.mass for d in s.mass_dampers))
+        own = float(beam.total_mass) - tip - dampers
+        # the key that loads it most (the tip body at the top weighs most per kilogram)
+        parts = {"superstructure.tip_mass": tip, "superstructure.mass_dampers (their mass)": dampers,
+                 "its own weight (superstructure.sections, density)": 0.5 * own}
+        cause = max(parts, key=parts.get)
+        raise ModelError(f"superstructure buckles under its weight: the critical load is {lam:.3g} × the applied one "
+                         f"(tower {own:.4g} kg, tip body {tip:.4g} kg, mass dampers {dampers:.4g} kg, "
+                         f"{beam.total_mass * cfg.hydrodynamics.gravity:.4g} N in all); it must exceed 1: most of the "
+                         f"load is {cause}: lighten it, or stiffen the tower (superstructure.youngs_modulus, sections)")
 
 
 STABILITY_TOLERANCE = 1e-7
