@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from semisub.config import load_config
+from semisub.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 SITE = ROOT / "examples" / "site.toml"
@@ -389,3 +390,32 @@ def test_the_time_domain_with_the_loads_is_their_steady_state(tiny, evaluated):
         for q, v in rec["std_ratio"].items():  # a 20 s record of 160 s waves of wind: the plumbing, not the statistics
             assert 0.5 < v < 2.0 and float(ds["loads_time_std_ratio"].sel(strategy=name, quantity=q)) == v
             assert rec["mean_frequency_domain"][q] is None  # the unmoored surge under the mean thrust
+
+
+def test_a_sum_of_sinusoids_is_streamed_and_an_evaluation_too_large_for_the_machine_is_refused(monkeypatch):
+    """Issue 38 (the traceback): wind.components = 100000 allocated a (components × samples) array and
+    died of numpy's memory error.  The time-domain sum now goes block by block (the same force to
+    round-off as the one-array formula), and an evaluation whose kept responses exceed the budget is
+    refused before computing, naming the key and the most it may be."""
+    import semisub.experiment as ex
+
+    rng = np.random.default_rng(3)
+    omega = rng.uniform(0.01, 2.0, 37)
+    phasors = rng.standard_normal((37, 4)) + 1j * rng.standard_normal((37, 4))
+    draws = ex.LoadDraws(np.arange(4.0), omega, phasors, True)
+    t = np.linspace(0.0, 100.0, 501)
+    direct = np.arange(4.0)[:, None] + np.real(phasors.T @ np.exp(1j * np.outer(omega, t)))
+    monkeypatch.setattr(ex, "STREAM_BYTES", 16 * 501 * 5)  # blocks of five sinusoids
+    np.testing.assert_allclose(draws.force(t), direct, rtol=0, atol=1e-12 * np.abs(direct).max())
+
+    cfg = load_config(SITE, TINY + ["wind.mean_speed=10", "wind.rotor_diameter=50", "wind.thrust_coefficient=0.7",
+                                    "wind.turbulence_intensity=0.1", "wind.components=100000"])
+    monkeypatch.setattr(ex, "memory_budget", lambda: 2.0**30)
+    with pytest.raises(ConfigError) as info:
+        ex.check_memory(cfg, 800)
+    msg = str(info.value)
+    per = 16.0 * 800 * ex.KEPT_LOOPS
+    rest = per * 60 + 8.0 * 800 * ex.KEPT_LOOPS * cfg.evaluation.duration / cfg.evaluation.time_step
+    assert msg.startswith("wind.components = 100000 is not allowed for this model") and "\n" not in msg, msg
+    assert f"at most {int((2.0**30 - rest) / per)} here" in msg, msg
+    ex.check_memory(load_config(SITE, TINY), 800)  # the example itself fits

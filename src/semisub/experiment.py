@@ -628,6 +628,10 @@ def static_load(platform, beam) -> NDArray | None:
     return mean if np.any(mean) else None
 
 
+STREAM_BYTES = 64 * 2**20
+"""The largest temporary a sum of sinusoids over a record may hold at once [bytes]."""
+
+
 @dataclass(frozen=True)
 class LoadDraws:
     """The loads beside the waves (:attr:`SeaState.loads`) as a time-domain force: their summed mean
@@ -640,8 +644,15 @@ class LoadDraws:
     free: tuple[int, ...] = ()  # the DOFs without restoring
 
     def force(self, t: NDArray) -> NDArray:
-        """(N, K) at the times ``t``."""
-        return self.mean[:, None] + np.real(self.phasors.T @ np.exp(1j * np.outer(self.omega, t)))
+        """(N, K) at the times ``t``, summed over blocks of sinusoids so that no (P, K) array is held
+        (a wind of 1e5 components over a 3-hour record would need 100 GiB at once)."""
+        t = np.asarray(t, float)
+        out = np.repeat(self.mean[:, None], t.size, axis=1).astype(float)
+        block = max(1, int(STREAM_BYTES // (16 * max(t.size, 1))))
+        for a in range(0, self.omega.size, block):
+            w, u = self.omega[a : a + block], self.phasors[a : a + block]
+            out += np.real(u.T @ np.exp(1j * np.outer(w, t)))
+        return out
 
     def start(self, omega: NDArray, phasors: NDArray) -> tuple[NDArray, NDArray]:
         """The waves' ``(omega, phasors)`` for :func:`periodic_state` with these loads' (the mean as
@@ -667,6 +678,50 @@ def load_draws(exp: "Experiment", state: SeaState, seed: int) -> LoadDraws | Non
     free = tuple(sorted(exp.truth.free))
     static = not any(abs(mean[j]) > 0 for j in free)
     return LoadDraws(np.asarray(mean, float), omega, phasors, static, free)
+
+
+MEMORY_SHARE = 0.4
+"""The share of the machine's memory an evaluation's large arrays may take (:func:`check_memory`)."""
+
+KEPT_LOOPS = 8
+"""Loops whose frequency-domain responses and time-domain records an evaluation holds at once."""
+
+
+def memory_budget() -> float:
+    """[bytes] :data:`MEMORY_SHARE` of this machine's physical memory (4 GiB where it cannot be read)."""
+    import os
+
+    try:
+        return MEMORY_SHARE * os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 4 * 2.0**30
+
+
+def check_memory(cfg: Config, outputs: int) -> None:
+    """Refuse, before computing, an evaluation whose largest arrays exceed :func:`memory_budget`:
+    each loop's phasor of every sea and load component over its ``outputs`` (truth states and
+    forces, complex) and its time-domain record (real), for :data:`KEPT_LOOPS` loops; the refusal
+    names the key that makes it large and the most it may be for this model."""
+    ev, w = cfg.evaluation, cfg.wind
+    wind = w.components if w.mean_speed > 0 and w.spectrum != "none" else 0
+    steps = ev.duration / ev.time_step
+    parts = {"evaluation.truth_components": (ev.truth_components, 16.0 * outputs * KEPT_LOOPS),
+             "wind.components": (wind, 16.0 * outputs * KEPT_LOOPS),
+             "evaluation.duration": (steps, 8.0 * outputs * KEPT_LOOPS)}
+    need = sum(count * per for count, per in parts.values())
+    budget = memory_budget()
+    if need <= budget:
+        return
+    key = max(parts, key=lambda k: parts[k][0] * parts[k][1])
+    count, per = parts[key]
+    rest = need - count * per
+    most = max(0.0, (budget - rest) / per)
+    shown = {"evaluation.duration": (ev.duration, f"{most * ev.time_step:.4g} s"),
+             "evaluation.truth_components": (ev.truth_components, f"{int(most)}"),
+             "wind.components": (w.components, f"{int(most)}")}[key]
+    raise ConfigError(f"{key} = {shown[0]:g} is not allowed for this model: its {KEPT_LOOPS} loops' responses over "
+                      f"{outputs} states and forces would hold about {need / 2**30:.3g} GiB, beyond "
+                      f"{budget / 2**30:.3g} GiB ({MEMORY_SHARE:.0%} of this machine's memory); at most {shown[1]} here")
 
 
 class Experiment:
@@ -697,6 +752,7 @@ class Experiment:
         self.names = t.dof_names
         self.n, self.n_rigid = t.n_dof, t.n_rigid
         self.nx = self.truth.discrete.a.shape[0]
+        check_memory(cfg, self.nx + self.n)
         self.performance = performance_rows(self.names, self.n_rigid, self.truth.free, self.truth.wf_rows,
                                             "q1" if "q1" in self.names else None)
         self.base_row = tower_base_row(plant.beam, self.n, self.n_rigid, self.nx)

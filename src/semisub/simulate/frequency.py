@@ -42,15 +42,23 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     (C, p) complex
     """
     t, u = linalg.schur(sys.a.astype(complex), output="complex")
-    rhs = (u.conj().T @ sys.b) @ np.asarray(inputs, complex).T  # (n, C)
+    ub = u.conj().T @ sys.b
+    cu = sys.c @ u
+    inputs = np.asarray(inputs, complex)
+    omega = np.asarray(omega, float)
     n = t.shape[0]
     shifted = -t  # z I − T, its diagonal set per component (no new matrix per frequency)
     diag, where = np.diag(t).copy(), np.diag_indices(n)
-    x = np.empty((n, len(omega)), complex)
-    for k, w in enumerate(np.asarray(omega, float)):
-        shifted[where] = np.exp(1j * w * sys.dt) - diag
-        x[:, k] = linalg.solve_triangular(shifted, rhs[:, k], check_finite=False)
-    return ((sys.c @ u) @ x).T + np.asarray(inputs, complex) @ sys.d.T
+    out = np.empty((omega.size, cu.shape[0]), complex)
+    block = max(1, int(64 * 2**20 // (16 * max(n, 1))))  # the state phasors held: 64 MiB at most
+    for a in range(0, omega.size, block):
+        rhs = ub @ inputs[a : a + block].T  # (n, block)
+        x = np.empty_like(rhs)
+        for k, w in enumerate(omega[a : a + block]):
+            shifted[where] = np.exp(1j * w * sys.dt) - diag
+            x[:, k] = linalg.solve_triangular(shifted, rhs[:, k], check_finite=False)
+        out[a : a + block] = (cu @ x).T
+    return out + inputs @ sys.d.T
 
 
 GRID_TOLERANCE = 0.02
