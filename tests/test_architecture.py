@@ -17,7 +17,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "semisub"
 
 # Lower number = lower layer.  A module may import only from its own layer or below.
 LAYERS: dict[str, int] = {
-    "errors": 0, "conventions": 0, "fileio": 0, "reference": 0, "_version": 0,
+    "errors": 0, "conventions": 0, "fileio": 0, "reference": 0, "_version": 0, "matrices": 0,
     "sea": 1, "hydro": 1, "structure": 1,
     "dynamics": 2,
     "modal": 3,

@@ -141,3 +141,33 @@ def test_unphysical_hydrodynamic_data_are_refused_naming_the_entry(example_model
     h = TabulatedHydrodynamics(grid, am, c, x, k)
     with pytest.raises(ModelError, match=needle):
         equations_of_motion(example_model.platform, example_model.beam, h, 0.32)
+
+
+def test_a_bem_damping_that_feeds_energy_in_is_blamed_on_the_discretisation(example_model):
+    """Issue 38 (unclear): `semisub tmd` on a coarse BEM was refused as "radiation_damping … not
+    positive semi-definite" with the advice for a negative physical damping; from a BEM the cause is
+    the mesh or the grid, and the refusal says which keys refine them.  The check is on each pair's
+    own scale: a surge–pitch coupling 1.2 × √(C₁₁C₅₅) (indefinite) is found although it is 1e-3 of
+    the pitch diagonal in its own units."""
+    from semisub.dynamics.eom import equations_of_motion
+    from semisub.errors import ModelError
+
+    m = example_model
+
+    class Bem:  # the example's coefficients, said to come from a BEM, with a damping that is not PSD
+        source = "bem"
+
+        def __getattr__(self, name):
+            return getattr(m.hydro, name)
+
+        def radiation_damping(self, omega):
+            c = np.array(m.hydro.radiation_damping(omega), float)
+            c[0, 0], c[4, 4] = 1e6, 1e12
+            c[0, 4] = c[4, 0] = 1.2e9
+            return c
+
+    equations_of_motion(m.platform, m.beam, m.hydro, m.omega)  # the example's own passes
+    with pytest.raises(ModelError) as info:
+        equations_of_motion(m.platform, m.beam, Bem(), m.omega)
+    msg = str(info.value)
+    assert "radiation_damping" in msg and "not positive semi-definite" in msg and "bem_panel_size" in msg, msg

@@ -245,9 +245,10 @@ def test_a_full_disk_is_one_line_before_the_write(tmp_path, monkeypatch):
     usage = shutil.disk_usage(tmp_path)
     monkeypatch.setattr(fileio.shutil, "disk_usage", lambda _p: usage._replace(free=1000))
     ds = xr.Dataset({"x": ("t", np.zeros(1000))})
-    with pytest.raises(OutputError, match="needs about .* MiB and 0.0 MiB are free"):
+    with pytest.raises(OutputError, match="needs about 7.81 KiB and semisub keeps 16 MiB free beside it, but only "
+                                          "1000 B are free"):  # issue 38: was "0.0 MiB and 0.0 MiB"
         fileio.write_netcdf_atomic(ds, tmp_path / "a.nc")
-    with pytest.raises(OutputError, match="are free"):
+    with pytest.raises(OutputError, match="needs about 4 B .* only 1000 B are free"):
         fileio.write_text_atomic(tmp_path / "a.md", "text")
     assert list(tmp_path.iterdir()) == []
 
@@ -294,3 +295,44 @@ def test_a_non_dask_server_is_one_line(tmp_path):
     finally:
         srv.close()
     assert proc.returncode == 2 and "--scheduler" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_a_folder_where_a_file_belongs_is_named_as_itself(tmp_path):
+    """Issue 38 (unclear): a folder in place of a sweep's case file was named by the hidden temporary
+    beside it; the write is refused naming the path it meant, and nothing is left behind."""
+    from semisub import fileio
+
+    (tmp_path / "case.json").mkdir()
+    with pytest.raises(OutputError) as info:
+        fileio.write_json_atomic(tmp_path / "case.json", {"a": 1})
+    msg = str(info.value)
+    assert msg.startswith(f"{str(tmp_path / 'case.json')!r} cannot be written: a folder is there") and ".part" not in msg
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.json"]
+
+
+def test_a_mesh_path_that_is_a_folder_or_read_by_nothing_is_refused_at_load(tmp_path):
+    """Issue 38 (unclear): a folder given as the mesh "did not exist"; a mesh under a source that reads
+    none, with the comparison off, was ignored without a word."""
+    (tmp_path / "hull").mkdir()
+    (tmp_path / "hull.stl").write_text("solid x\nendsolid x\n")
+    with pytest.raises(ConfigError, match="hydrodynamics.bem_mesh_file = .* is a folder: give the hull's mesh file"):
+        load_config(EXAMPLE, [f'hydrodynamics.bem_mesh_file="{tmp_path / "hull"}"', 'hydrodynamics.source="bem"'])
+    with pytest.raises(ConfigError, match="nothing reads the mesh"):
+        load_config(EXAMPLE, [f'hydrodynamics.bem_mesh_file="{tmp_path / "hull.stl"}"',
+                              'hydrodynamics.bem_comparison="off"'])
+
+
+@pytest.mark.parametrize("sets, words", [
+    (["sweep.hs=[2.0, 3.0]", "sweep.tp=[8.0]", "sweep.probability=[[-0.5], [1.5]]"],
+     "sweep.probability[0][0] = -0.5 (Hs 2 m, Tp 8 s) is not allowed"),
+    (["sweep.hs=[2.0, 2.0]", "sweep.tp=[8.0]", "sweep.probability=[[0.5], [0.5]]"],
+     "sweep.hs lists 2 twice (entries 0 and 1)"),
+])
+def test_a_bad_scatter_bin_is_named_with_its_value_and_bin(sets, words):
+    """Issue 38 (unclear): a negative probability and a repeated Hs were refused without the value or the bin."""
+    from semisub.sweep import plan
+
+    site = Path(__file__).resolve().parents[1] / "examples" / "site.toml"
+    with pytest.raises(ConfigError) as info:
+        plan(load_config(site, sets))
+    assert words in str(info.value), str(info.value)

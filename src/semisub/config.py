@@ -167,6 +167,20 @@ class HydrodynamicsConfig(_Section):
         if self.source in ("file", "wamit") and not self.file:
             raise ValueError(f"hydrodynamics.file is required when hydrodynamics.source = '{self.source}'"
                              + (" (the path without .1/.3/.hst)" if self.source == "wamit" else ""))
+        if self.bem_mesh_file:
+            from pathlib import Path as _P
+
+            mesh = _P(self.bem_mesh_file)
+            if mesh.is_dir():
+                raise ValueError(f"hydrodynamics.bem_mesh_file = {self.bem_mesh_file!r} is a folder: give the hull's mesh "
+                                 "file (.gdf, .dat, .pnl, .stl, .msh, .vtk, …)")
+            if not mesh.is_file():
+                raise ValueError(f"hydrodynamics.bem_mesh_file = {self.bem_mesh_file!r} does not exist")
+            if self.source != "bem" and self.bem_comparison == "off":
+                raise ValueError(f"hydrodynamics.bem_mesh_file is not allowed with hydrodynamics.source = "
+                                 f"'{self.source}' and bem_comparison = 'off': nothing reads the mesh (the BEM solves "
+                                 "it with source = 'bem', or draws it beside the curves with bem_comparison); remove "
+                                 "it or use it")
         ignored = [k for k, used in IGNORED_BY_SOURCE.items()
                    if getattr(self, k) != type(self).model_fields[k].default and self.source not in used]
         if ignored:
@@ -254,6 +268,28 @@ class PlatformConfig(_Section):
         if strips > MAX_STRIPS:
             raise ValueError(f"platform.members give {strips} strips, more than {MAX_STRIPS}: raise their "
                              "strip_length (1 m is HydroDyn's) or merge members")
+        return v
+
+    @field_validator("mooring_stiffness", "added_damping", "quadratic_damping", mode="before")
+    @classmethod
+    def _six_or_six_by_six(cls, v, info):
+        """Six numbers or six rows of six, said in those words (not pydantic's type text)."""
+        if v is None or not isinstance(v, (list, tuple)):
+            return v
+        rows = [isinstance(x, (list, tuple)) for x in v]
+        key = f"platform.{info.field_name}"
+        if any(rows) and not all(rows):
+            k = rows.index(False) if rows[0] else rows.index(True)
+            raise ValueError(f"{key} mixes numbers and rows (entry {k + 1} is {v[k]!r}): give six diagonal values "
+                             "(surge … yaw) or a 6×6 matrix, six rows of six")
+        if all(rows) and v:
+            lengths = [len(r) for r in v]
+            if len(v) != 6:
+                raise ValueError(f"{key} has {len(v)} rows: a 6×6 matrix needs six rows of six values (or give six "
+                                 "diagonal values, surge … yaw)")
+            bad = next((k for k, n in enumerate(lengths) if n != 6), None)
+            if bad is not None:
+                raise ValueError(f"{key} row {bad + 1} has {lengths[bad]} values: a 6×6 matrix needs six in each row")
         return v
 
     @field_validator("static_load")
@@ -1104,8 +1140,12 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     if sw.probability and (len(sw.probability) != len(sw.hs) or any(len(r) != len(sw.tp) for r in sw.probability)):
         out.append(f"sweep.probability is {len(sw.probability)} rows of {sorted({len(r) for r in sw.probability})} "
                    f"values: it needs one row per sweep.hs ({len(sw.hs)}) of one value per sweep.tp ({len(sw.tp)})")
-    elif sw.probability and (any(p < 0 for r in sw.probability for p in r) or sum(map(sum, sw.probability)) <= 0):
-        out.append("sweep.probability is not allowed: values must be >= 0 with a positive sum")
+    elif sw.probability and any(p < 0 for r in sw.probability for p in r):
+        i, j = next((i, j) for i, r in enumerate(sw.probability) for j, p in enumerate(r) if p < 0)
+        out.append(f"sweep.probability[{i}][{j}] = {sw.probability[i][j]:g} (Hs {sw.hs[i]:g} m, Tp {sw.tp[j]:g} s) is "
+                   "not allowed: a probability is >= 0")
+    elif sw.probability and sum(map(sum, sw.probability)) <= 0:
+        out.append("sweep.probability is not allowed: every value is 0; the sum must be positive")
     if any(h <= 0 for h in sw.hs) or any(t <= 0 for t in sw.tp):
         out.append(f"sweep.hs = {list(sw.hs)} / sweep.tp = {list(sw.tp)} are not allowed: must be > 0 (m, s)")
     if sw.scatter_file and (sw.hs or sw.tp or sw.probability):
@@ -1171,40 +1211,24 @@ def mooring_problems(k, key: str = "platform.mooring_stiffness",
         return [f"{key} is not allowed: every entry must be a finite number"]
     if float(np.abs(a).max()) == 0.0:
         return []
-    # each pair on its own scale: the DOFs' units differ (N/m, N, N·m/rad), so an entry is judged
-    # against √(|K_ii K_jj|) of its own two DOFs, not against the largest entry of the matrix
-    diag = np.sqrt(np.abs(np.diag(a)))
-    pair = np.outer(diag, diag)
-    own = np.maximum(pair, np.maximum(np.abs(a), np.abs(a.T)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rel = np.where(own > 0, np.abs(a - a.T) / own, 0.0)
-    asym = float(rel.max())
+    from .matrices import indefinite_direction, pair_asymmetry
+
+    asym, i, j = pair_asymmetry(a)
     if symmetric and asym > MOORING_SYMMETRY:
-        i, j = np.unravel_index(int(np.argmax(rel)), a.shape)
         return [f"{key} is not allowed: it is not symmetric ({RIGID_DOFS[i]}–{RIGID_DOFS[j]}: K[{i}][{j}] = "
                 f"{a[i, j]:.6g}, K[{j}][{i}] = {a[j, i]:.6g}; |K_ij − K_ji| / √(|K_ii K_jj|) = {asym:.2g} > "
                 f"{MOORING_SYMMETRY:g})"]
-    sym = 0.5 * (a + a.T)
-    neg = [k for k in range(6) if sym[k, k] < 0]
-    if neg:
-        return [f"{key} is not allowed: it is not positive semi-definite (its {RIGID_DOFS[neg[0]]} diagonal entry is "
-                f"{sym[neg[0], neg[0]]:.6g}): {why}"]
-    # positive semi-definite, judged on the matrix scaled by its own diagonal (D^-1/2 K D^-1/2, a
-    # congruence: the same signature in every unit); a DOF with a zero diagonal needs a zero row
-    zero = [k for k in range(6) if sym[k, k] == 0]
-    coupled = [(i, j) for i in zero for j in range(6) if sym[i, j] != 0]
-    if coupled:
-        i, j = coupled[0]
-        return [f"{key} is not allowed: it is not positive semi-definite ({RIGID_DOFS[i]} has a zero diagonal but "
-                f"couples to {RIGID_DOFS[j]}, K[{i}][{j}] = {sym[i, j]:.6g}): {why}"]
-    live = [k for k in range(6) if sym[k, k] > 0]
-    d = np.sqrt(np.diag(sym)[live])
-    lam, vec = np.linalg.eigh(sym[np.ix_(live, live)] / np.outer(d, d))
-    if lam[0] < -1e-9:
-        dof = RIGID_DOFS[live[int(np.argmax(np.abs(vec[:, 0])))]]
-        return [f"{key} is not allowed: it is not positive semi-definite (eigenvalue {lam[0]:.3g} of the matrix "
-                f"scaled by its diagonal, mostly {dof}): {why}"]
-    return []
+    why_not = indefinite_direction(a)
+    if why_not is None:
+        return []
+    kind, k, x = why_not
+    if kind == "diagonal":
+        what = f"its {RIGID_DOFS[k]} diagonal entry is {x:.6g}"
+    elif kind == "coupled":
+        what = f"{RIGID_DOFS[k]} has a zero diagonal but couples to {RIGID_DOFS[x]}, K[{k}][{x}] = {a[k, x]:.6g}"
+    else:
+        what = f"eigenvalue {x:.3g} of the matrix scaled by its diagonal, mostly {RIGID_DOFS[k]}"
+    return [f"{key} is not allowed: it is not positive semi-definite ({what}): {why}"]
 
 
 PlatformConfig.model_rebuild()

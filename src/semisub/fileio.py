@@ -77,7 +77,12 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     The file gets the permissions a plain write would give (0666 less the umask), not
     ``mkstemp``'s 0600; stale temporaries of killed runs are removed first.
     """
+    from .errors import OutputError
+
     p = Path(path)
+    if p.is_dir():  # refused before anything is computed into it, and named as itself, not its temporary
+        raise OutputError(f"{str(p)!r} cannot be written: a folder is there; remove or rename it, or choose "
+                          "another --out")
     p.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_staging(p)
     fd, tmp = tempfile.mkstemp(prefix=_prefix(p), suffix=".part", dir=p.parent)
@@ -86,7 +91,10 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     try:
         yield tmp_path
         os.chmod(tmp_path, 0o666 & ~_umask())
-        os.replace(tmp_path, p)
+        try:
+            os.replace(tmp_path, p)
+        except OSError as exc:
+            raise OutputError(f"{str(p)!r} cannot be written: {exc.strerror or exc}") from None
     finally:
         tmp_path.unlink(missing_ok=True)
 
@@ -140,8 +148,17 @@ def check_free_space(path: str | os.PathLike, size: float) -> None:
         folder = folder.parent
     free = shutil.disk_usage(folder).free
     if free < size + SPACE_MARGIN:
-        raise OutputError(f"{str(path)!r} cannot be written: it needs about {size / 2**20:.1f} MiB and "
-                          f"{free / 2**20:.1f} MiB are free on that disk; free some space or choose another --out")
+        raise OutputError(f"{str(path)!r} cannot be written: it needs about {_size(size)} and semisub keeps "
+                          f"{_size(SPACE_MARGIN)} free beside it, but only {_size(free)} are free on that disk; free "
+                          "some space or choose another --out")
+
+
+def _size(n: float) -> str:
+    """A byte count as a reader takes it in: ``812 B``, ``3.4 KiB``, ``16 MiB``, ``2.1 GiB``."""
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{int(n)} B"
 
 
 def write_netcdf_atomic(ds: Any, path: str | os.PathLike, encoding: dict | None = None) -> Path:

@@ -116,28 +116,33 @@ MAGNITUDE_BOUND = 1e4
 
 
 def _check_matrix(name: str, mat: NDArray, names: tuple[str, ...], w: float, *, semi_definite: bool = False,
-                  bound: float | None = None, bound_what: str = "") -> None:
+                  bound: float | None = None, bound_what: str = "", hint: str = "") -> None:
     """The same rules for every hydrodynamic matrix: symmetric (reciprocity; Eq. 2.41 needs it),
-    positive semi-definite where it must not be an energy source, and of a plausible size; the
-    refusal names the worst entry."""
+    positive semi-definite where it must not be an energy source, and of a plausible size; each
+    pair judged on its own DOFs' scale (:mod:`semisub.matrices`: the DOFs' units differ); the
+    refusal names the worst entry, and ``hint`` what in the data's source can cause it."""
+    from ..matrices import indefinite_direction, pair_asymmetry
+
     top = max(float(np.max(np.abs(mat))), 1e-300)
-    diff = np.abs(mat - mat.T)
-    i, j = np.unravel_index(int(np.argmax(diff)), diff.shape)
-    if diff[i, j] / top > SYMMETRY_TOLERANCE:
+    asym, i, j = pair_asymmetry(mat)
+    if asym > SYMMETRY_TOLERANCE:
         raise ModelError(
             f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric: entry ({names[i]}, {names[j]}) = "
             f"{mat[i, j]:.6g} against ({names[j]}, {names[i]}) = {mat[j, i]:.6g} (relative asymmetry "
-            f"{diff[i, j] / top:.3g} > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric "
-            "(data from a file: hydrodynamics.symmetric_part = true takes its symmetric part)"
+            f"{asym:.3g} of √(|diagonals|) > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric "
+            "(data from a file: hydrodynamics.symmetric_part = true takes its symmetric part)" + hint
         )
     if semi_definite:
-        ev, vec = np.linalg.eigh(0.5 * (mat + mat.T))
-        if ev[0] < -SYMMETRY_TOLERANCE * top:
-            k = int(np.argmax(np.abs(vec[:, 0])))
+        bad = indefinite_direction(mat, SYMMETRY_TOLERANCE)
+        if bad is not None:
+            kind, k, x = bad
+            what = (f"diagonal {x:.6g} of {names[k]}" if kind == "diagonal" else
+                    f"{names[k]} has a zero diagonal but couples to {names[x]}" if kind == "coupled" else
+                    f"eigenvalue {x:.3g} of the matrix scaled by its diagonal, mostly {names[k]} "
+                    f"(diagonal {mat[k, k]:.6g})")
             raise ModelError(
-                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not positive semi-definite: eigenvalue "
-                f"{ev[0]:.6g}, mostly {names[k]} (diagonal {mat[k, k]:.6g}); a negative damping feeds energy "
-                "into the platform (an unstable open loop)"
+                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not positive semi-definite: {what}; a negative "
+                "damping feeds energy into the platform (an unstable open loop)" + hint
             )
     if bound is not None and top > bound:
         i, j = np.unravel_index(int(np.argmax(np.abs(mat))), mat.shape)
@@ -145,6 +150,12 @@ def _check_matrix(name: str, mat: NDArray, names: tuple[str, ...], w: float, *, 
             f"hydrodynamics.{name} at ω = {w:.6g} rad/s has entry ({names[i]}, {names[j]}) = {mat[i, j]:.6g}, "
             f"more than {MAGNITUDE_BOUND:g} × {bound_what}: check the data's units"
         )
+
+
+BEM_HINT = ("; from Capytaine's BEM this is the panel method's error, not the hull's: a coarse mesh "
+            "(hydrodynamics.bem_panel_size) or a frequency grid interpolated across a sharp feature "
+            "(hydrodynamics.bem_frequencies): refine them")
+"""What a refusal of BEM data adds: the cause is the discretisation."""
 
 
 def equations_of_motion(
@@ -192,9 +203,11 @@ def equations_of_motion(
             )
     names = tuple(platform.dofs)
     scale = float(np.max(np.abs(ms[:nr, :nr])))
-    _check_matrix("added_mass", ma, names, w, bound=MAGNITUDE_BOUND * scale, bound_what="the platform's own mass matrix")
-    _check_matrix("radiation_damping", ca, names, w, semi_definite=True)
-    _check_matrix("hydrostatic_stiffness", kr, names, w, semi_definite=False)
+    hint = BEM_HINT if getattr(hydro, "source", None) == "bem" else ""
+    _check_matrix("added_mass", ma, names, w, bound=MAGNITUDE_BOUND * scale, bound_what="the platform's own mass matrix",
+                  hint=hint)
+    _check_matrix("radiation_damping", ca, names, w, semi_definite=True, hint=hint)
+    _check_matrix("hydrostatic_stiffness", kr, names, w, semi_definite=False, hint=hint)
     ca = 0.5 * (ca + ca.T)
     mass = ms.copy()
     mass[:nr, :nr] += 0.5 * (ma + ma.T)

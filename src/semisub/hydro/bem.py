@@ -300,6 +300,8 @@ def load_user_mesh(path: str | os.PathLike):
     """
     cpt = _capytaine()
     p = Path(path)
+    if p.is_dir():
+        raise HydrodynamicsError(f"mesh_file = {str(p)!r} is a folder: give the hull's mesh file")
     if not p.is_file():
         raise HydrodynamicsError(f"mesh_file = {str(p)!r} does not exist")
     try:

@@ -32,10 +32,19 @@ class ScatterDiagram:
         if p.shape != (len(self.hs), len(self.tp)):
             raise ConfigError(f"sweep.probability has shape {p.shape}: it needs ({len(self.hs)}, {len(self.tp)}) "
                               "(rows sweep.hs, columns sweep.tp)")
-        if np.any(p < 0) or not np.all(np.isfinite(p)) or p.sum() <= 0:
-            raise ConfigError("sweep.probability is not allowed: values must be finite and >= 0 with a positive sum")
-        if len(set(self.hs)) != len(self.hs) or len(set(self.tp)) != len(self.tp):
-            raise ConfigError("sweep.hs / sweep.tp list a value twice")
+        bad = np.argwhere(~np.isfinite(p) | (p < 0))
+        if bad.size:
+            i, j = (int(x) for x in bad[0])
+            raise ConfigError(f"sweep.probability[{i}][{j}] = {p[i, j]:g} (Hs {self.hs[i]:g} m, Tp {self.tp[j]:g} s) is "
+                              "not allowed: a probability is a finite number >= 0")
+        if p.sum() <= 0:
+            raise ConfigError("sweep.probability is not allowed: every value is 0; the sum must be positive")
+        for key, values in (("sweep.hs", list(self.hs)), ("sweep.tp", list(self.tp))):
+            twice = sorted({float(v) for v in values if values.count(v) > 1})
+            if twice:
+                at = [k for k, v in enumerate(values) if v == twice[0]]
+                raise ConfigError(f"{key} lists {twice[0]:g} twice (entries {at[0]} and {at[1]}): each bin once; "
+                                  "merge the two rows' (columns') probabilities into one")
 
     @property
     def weights(self) -> NDArray[np.float64]:
