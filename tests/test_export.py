@@ -255,3 +255,30 @@ def test_the_closed_loop_by_names_and_its_stability_with_an_unmoored_surge(dampi
     wrong = control.feedback(p[:ell, :n], k[:, :ell])  # python-control's default sign = −1
     assert np.max(np.abs(np.linalg.eigvals(wrong.A))) > 1 + 1e-4
     assert e.stability(e.closed_loop(discrete=False)).stable
+
+
+def test_a_thruster_design_is_handed_on_as_thruster_commands_with_its_allocation():
+    """Issue 38 (unclear): `semisub export` of a thruster configuration handed on generalised DOF
+    forces only.  Now also the controller whose outputs are the two thrusters' commands and the
+    allocation B (their generalised force per newton, r × d): B times the commands is the
+    controller's force on every DOF, for any state and input (the IMSC forces lie in B's range)."""
+    from semisub import load_config, segment_model
+    from semisub.design import design_segment
+    from semisub.export import export_design
+
+    sets = ["simulation.duration=20", 'hydrodynamics.bem_comparison="off"',
+            "control.thrusters=[{position = [0.0, 0.0, -20.0]}, {position = [0.0, 0.0, 20.0]}]",
+            'control.modes=[{mode = "surge", closed_loop_eigenvalue = -0.04}, {mode = "pitch", weight = 66.7}]']
+    cfg = load_config(CH5, sets)
+    e = export_design(design_segment(segment_model(cfg)), cfg.simulation.time_step)
+    cmd, ctrl = e.controller_commands, e.controller
+    assert cmd.outputs == ("command t1", "command t2") and cmd.output_units == ("N", "N")
+    alloc = e.gains["allocation"]
+    b = np.array(alloc["columns"])
+    assert alloc["actuators"] == ["t1", "t2"] and alloc["dofs"][:2] == ["surge", "pitch"]
+    np.testing.assert_allclose(b[:2], [[1.0, 1.0], [-20.0, 20.0]])  # r × x̂ = (0, z, 0): pitch arm z
+    rng = np.random.default_rng(1)
+    x, u = rng.standard_normal((ctrl.a.shape[0], 5)), rng.standard_normal((ctrl.b.shape[1], 5))
+    force = ctrl.c @ x + ctrl.d @ u
+    np.testing.assert_allclose(b @ (cmd.c @ x + cmd.d @ u), force, atol=1e-9 * np.abs(force).max())
+    assert "controller_commands" in e.to_control()

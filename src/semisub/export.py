@@ -113,10 +113,14 @@ class Export:
     time_step: float
     radiation: dict[str, Any] | None = None
     attrs: dict[str, Any] = field(default_factory=dict)
+    controller_commands: NamedSystem | None = None
+    """The controller with each actuator's command as output (thrusters, a damper's stroke actuator,
+    forces on DOFs): ``u = B⁺ F``, the allocation ``B`` (generalised force per newton) in ``gains``."""
 
     def systems(self) -> dict[str, NamedSystem]:
         """The named systems by name."""
-        return {s.name: s for s in (self.plant, self.plant_discrete, self.controller, self.controller_continuous)}
+        out = (self.plant, self.plant_discrete, self.controller, self.controller_continuous, self.controller_commands)
+        return {s.name: s for s in out if s is not None}
 
     def to_control(self) -> dict[str, Any]:
         """python-control ``StateSpace`` objects of the plant and the controller (continuous and discrete).
@@ -242,6 +246,28 @@ def _controller(design: SegmentDesign, dt: float, integrator: str) -> NamedSyste
                        "the measurement of step k acts from step k + 1")
 
 
+def _allocation(design: SegmentDesign) -> tuple[tuple, NDArray]:
+    """The actuators the forces go through and their columns ``B`` (N × m): generalised force on the
+    model's DOFs per newton of each (:func:`semisub.design.actuator_set`)."""
+    from .design import actuator_set
+    from .simulate.devices import input_matrix
+
+    acts = actuator_set(design.model)
+    return acts, input_matrix(acts, design.model.eom.n_dof)
+
+
+def _controller_commands(ctrl: NamedSystem, acts: tuple, b: NDArray) -> NamedSystem:
+    """``ctrl`` with the actuators' commands ``u = B⁺ F`` as outputs (the IMSC's forces lie in B's
+    range, so ``B u = F`` exactly)."""
+    p = np.linalg.pinv(b)
+    names = tuple(f"command {a.name}" for a in acts)
+    units = tuple(force_unit(a.name) if a.kind == "force" else "N" for a in acts)
+    return NamedSystem("controller_commands", ctrl.a, ctrl.b, p @ ctrl.c, p @ ctrl.d, ctrl.dt, ctrl.states, ctrl.inputs,
+                       names, ctrl.state_units, ctrl.input_units, units,
+                       ctrl.description + "; outputs: each actuator's command u = B⁺ F (gains.allocation: B, the "
+                       "generalised force per newton of each)")
+
+
 def _controller_continuous(design: SegmentDesign) -> NamedSystem:
     """Eq. (4.53) with the applied forces: ``dẑ/dt = (Λ + Q_vᵀK_F X − μC*)ẑ + μ w + Q_vᵀ F̂_e``,
     ``F = K_F X ẑ``.  Closed on the continuous plant, its eigenvalues are the design's controlled
@@ -323,10 +349,17 @@ def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", t
     ctrl = _controller(design, dt, integrator)
     ref = np.sort_complex(linalg.eigvals(design.closed_loop(dt, integrator).a))
     m = design.model
-    return Export(plant, pd, ctrl, _controller_continuous(design), _gains(design), ref, float(dt),
+    acts, b = _allocation(design)
+    gains = _gains(design)
+    gains["allocation"] = {"actuators": [a.name for a in acts], "kinds": [a.kind for a in acts],
+                           "dofs": list(m.eom.dof_names), "columns": b.tolist(),
+                           "description": "B[dof][actuator]: generalised force on each DOF per newton of each "
+                                          "actuator; the control force F = B u"}
+    return Export(plant, pd, ctrl, _controller_continuous(design), gains, ref, float(dt),
                   radiation_bemio(truth) if truth is not None else None,
                   {"segment": m.segment, "omega_rad_per_s": m.omega, "integrator": integrator,
-                   "unmoored": ",".join(_unmoored(design))})  # a string: NetCDF and MATLAB attributes
+                   "unmoored": ",".join(_unmoored(design))},  # a string: NetCDF and MATLAB attributes
+                  _controller_commands(ctrl, acts, b))
 
 
 def _unmoored(design: SegmentDesign) -> tuple[str, ...]:
