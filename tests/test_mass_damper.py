@@ -204,7 +204,7 @@ def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
     # the passive damper alone against the plant without it, from the two RMS in the dataset
     a = float(ds["rms"].sel(strategy="uncontrolled", quantity="q1"))
     b = float(ds["rms_without_dampers"].sel(quantity="q1"))
-    assert f"q1 (beam tip) {100 * (a / b - 1):+.1f} %".replace("-", "−") in table
+    assert f"q1 (tower top) {100 * (a / b - 1):+.1f} %".replace("-", "−") in table
 
 
 def test_den_hartog_on_the_coupled_model_and_its_equal_peaks():

@@ -14,6 +14,7 @@ from ..conventions import dof_long_name, dof_unit, force_unit, units_by_dof, vel
 from ..evaluate import LINEAR_TILT, Evaluation
 from ..fileio import write_figure_atomic
 from .plots import legend_below, new_axes, save_figure
+from .summary import in_degrees
 from .tables import signed_percent
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
@@ -215,9 +216,9 @@ def quantity_label(q: str, names: tuple[str, ...]) -> tuple[str, str]:
         if q.endswith("_" + suffix):
             dof = q[: -len(suffix) - 1]
             unit = velocity_unit(dof) if suffix == "velocity" else dof_unit(dof)
-            tip = " (beam tip)" if dof == "q1" else ""
+            tip = " (tower top)" if dof == "q1" else ""
             return fmt.format(dof=dof) + tip, unit
-    return q + (" (beam tip)" if q == "q1" else ""), dof_unit(q)
+    return q + (" (tower top)" if q == "q1" else ""), dof_unit(q)
 
 
 def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
@@ -412,7 +413,8 @@ def _default_table(e: Evaluation) -> list[str]:
         unstable = margin <= 0
         cells = [LABELS[str(s)], _g(_f(r["effort_scale"])), f"{margin:.3g}"]
         cells += ["unstable" if unstable else "no statistics" if not np.isfinite(_f(r['rms'].sel(quantity=q))) else
-                  f"{_f(r['rms'].sel(quantity=q)):.4g} ({_pct(_f(r['rms_reduction'].sel(quantity=q)))})"
+                  f"{in_degrees(_f(r['rms'].sel(quantity=q)), quantity_label(q, names)[1])} "
+                  f"({_pct(_f(r['rms_reduction'].sel(quantity=q)))})"
                   for q in quantities]
         if tower:
             cells.append("unstable" if unstable else f"{_f(r['tower_base_moment_rms']):.4g} "

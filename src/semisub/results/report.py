@@ -8,6 +8,7 @@ import numpy as np
 
 from ..design import SegmentDesign
 from ..reference import CENTRE_FREQUENCY_SEGMENT_2
+from .summary import in_degrees
 from .tables import COEFFICIENTS, matches_dissertation_layout
 
 
@@ -239,8 +240,8 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
         L.append("| quantity | unit | RMS uncontrolled | RMS controlled | RMS reduction | max reduction | reduction, last half |")
         L.append("|---|---|---|---|---|---|---|")
     for q in rsum["quantities"]:
-        common = (f"| {q['quantity']} | {q['unit']} | {q['rms_uncontrolled']:.4g} | {q['rms_controlled']:.4g} "
-                  f"| {_p(q['rms_reduction'])} |")
+        common = (f"| {q.get('name', q['quantity'])} | {q['unit']} | {in_degrees(q['rms_uncontrolled'], q['unit'])} | "
+                  f"{in_degrees(q['rms_controlled'], q['unit'])} | {_p(q['rms_reduction'])} |")
         tail = f" {_p(q['max_reduction'])} | {_p(q['rms_reduction_second_half'])} |"
         if dissertation:
             dd = None if q["rms_reduction"] is None else q["rms_reduction"] - 0.5
@@ -264,10 +265,11 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
     L.append("### Why the reductions are what they are\n")
     L.append("A mode forced at Ω responds through 1/((iΩ − λ)(iΩ − λ̄)); control moves λ, so the most a "
              "controlled mode's steady forced response can shrink is 1 − |D(λ_ol)|/|D(λ_cl)|:\n")
-    L.append("| mode | ω_n [rad/s] | open loop | closed loop | steady-state reduction at Ω |")
-    L.append("|---|---|---|---|---|")
+    L.append("| mode | ω_n [rad/s] | f_n [Hz] | open loop | closed loop | steady-state reduction at Ω |")
+    L.append("|---|---|---|---|---|---|")
     for f in steady_state_factors(design):
-        L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
+        L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {f['natural_frequency'] / (2 * np.pi):.4g} | "
+                 f"{_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
     L.append("\n" + " ".join(_mode_physics(design)) + " Measurement noise fed back through the observers "
              "excites lightly damped modes near their resonances: how much depends on the noise level and on "
              "which of the many pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")

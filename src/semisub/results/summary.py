@@ -54,6 +54,33 @@ def dof_label(model, dof: str) -> str:
     return dof_long_name(dof)
 
 
+def response_name(model, dof: str) -> str:
+    """A DOF as an engineer names it in a table: ``pitch``, ``top deflection (q1)``, ``top rotation
+    (q2)``, ``deflection at z = 46.5 m (q5)`` (heights above the superstructure's base), a damper's
+    ``stroke d1``."""
+    if dof in model.beam.dof_names:
+        k = int(dof[1:])
+        node = (k + 1) // 2
+        what = "deflection" if k % 2 else "rotation"
+        if node == 1:
+            return f"top {what} ({dof})"
+        z = float(model.beam.node_heights[node - 1])
+        return f"{what} at z = {z:.3g} m ({dof})"
+    if dof.startswith("d") and dof[1:].isdigit():
+        return f"damper stroke {dof}"
+    return dof
+
+
+def in_degrees(value: float | None, unit: str) -> str:
+    """``value`` with its unit, and in degrees beside a radian (``0.04392 rad (2.52°)``): SI in the
+    data files, degrees for the reader."""
+    if value is None:
+        return "—"
+    if unit in ("rad", "rad/s"):
+        return f"{value:.4g} ({np.degrees(value):.3g}°{'/s' if unit == 'rad/s' else ''})"
+    return f"{value:.4g}"
+
+
 def response_quantities(model) -> list[tuple[str | None, str, str]]:
     """(figure, DOF, kind) of every response shown: each rigid DOF and the beam's tip and
     mid-length node, displacement and velocity.  The dissertation's figure numbers (Figs.
@@ -222,6 +249,7 @@ def _quantity_rows(result: SimulationResult) -> list[dict[str, Any]]:
         quantities.append({
             "figure": fig,
             "quantity": dof if kind == "displacement" else f"d/dt {dof}",
+            "name": response_name(model, dof) if kind == "displacement" else f"d/dt {response_name(model, dof)}",
             "dof": dof,
             "label": dof_label(model, dof),
             "kind": kind,
