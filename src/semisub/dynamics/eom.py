@@ -118,31 +118,31 @@ MAGNITUDE_BOUND = 1e4
 def _check_matrix(name: str, mat: NDArray, names: tuple[str, ...], w: float, *, semi_definite: bool = False,
                   bound: float | None = None, bound_what: str = "", hint: str = "") -> None:
     """The same rules for every hydrodynamic matrix: symmetric (reciprocity; Eq. 2.41 needs it),
-    positive semi-definite where it must not be an energy source, and of a plausible size; each
-    pair judged on its own DOFs' scale (:mod:`semisub.matrices`: the DOFs' units differ); the
-    refusal names the worst entry, and ``hint`` what in the data's source can cause it."""
-    from ..matrices import indefinite_direction, pair_asymmetry
+    positive semi-definite where it must not be an energy source, and of a plausible size; the
+    refusal names the worst entry, and ``hint`` what in the data's source can cause it.
 
+    Judged against the largest entry, unlike the configuration's platform matrices
+    (:mod:`semisub.matrices`, pair by pair): a panel method's coefficients carry a discretisation
+    error of that size in every entry (a near-zero heave damping of −940 N·s/m beside 1e9 in pitch,
+    a 2.6 % surge–pitch asymmetry of a 10 m mesh), which the open-loop stability check weighs."""
     top = max(float(np.max(np.abs(mat))), 1e-300)
-    asym, i, j = pair_asymmetry(mat)
-    if asym > SYMMETRY_TOLERANCE:
+    diff = np.abs(mat - mat.T)
+    i, j = np.unravel_index(int(np.argmax(diff)), diff.shape)
+    if diff[i, j] / top > SYMMETRY_TOLERANCE:
         raise ModelError(
             f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not symmetric: entry ({names[i]}, {names[j]}) = "
             f"{mat[i, j]:.6g} against ({names[j]}, {names[i]}) = {mat[j, i]:.6g} (relative asymmetry "
-            f"{asym:.3g} of √(|diagonals|) > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric "
+            f"{diff[i, j] / top:.3g} > {SYMMETRY_TOLERANCE:g}); reciprocity and Eq. (2.41) need it symmetric "
             "(data from a file: hydrodynamics.symmetric_part = true takes its symmetric part)" + hint
         )
     if semi_definite:
-        bad = indefinite_direction(mat, SYMMETRY_TOLERANCE)
-        if bad is not None:
-            kind, k, x = bad
-            what = (f"diagonal {x:.6g} of {names[k]}" if kind == "diagonal" else
-                    f"{names[k]} has a zero diagonal but couples to {names[x]}" if kind == "coupled" else
-                    f"eigenvalue {x:.3g} of the matrix scaled by its diagonal, mostly {names[k]} "
-                    f"(diagonal {mat[k, k]:.6g})")
+        ev, vec = np.linalg.eigh(0.5 * (mat + mat.T))
+        if ev[0] < -SYMMETRY_TOLERANCE * top:
+            k = int(np.argmax(np.abs(vec[:, 0])))
             raise ModelError(
-                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not positive semi-definite: {what}; a negative "
-                "damping feeds energy into the platform (an unstable open loop)" + hint
+                f"hydrodynamics.{name} at ω = {w:.6g} rad/s is not positive semi-definite: eigenvalue "
+                f"{ev[0]:.6g}, mostly {names[k]} (diagonal {mat[k, k]:.6g}); a negative damping feeds energy "
+                "into the platform (an unstable open loop)" + hint
             )
     if bound is not None and top > bound:
         i, j = np.unravel_index(int(np.argmax(np.abs(mat))), mat.shape)

@@ -14,8 +14,7 @@ from ..conventions import dof_long_name, dof_unit, force_unit, units_by_dof, vel
 from ..evaluate import LINEAR_TILT, Evaluation
 from ..fileio import write_figure_atomic
 from .plots import legend_below, new_axes, save_figure
-from .summary import in_degrees
-from .tables import signed_percent
+from .tables import in_degrees, signed_percent
 
 LABELS = {"uncontrolled": "uncontrolled", "single_segment": "single-segment IMSC",
           "all_segments": "all-segment IMSC (dissertation)", "whole_sea": "whole-sea IMSC",

@@ -8,8 +8,7 @@ import numpy as np
 
 from ..design import SegmentDesign
 from ..reference import CENTRE_FREQUENCY_SEGMENT_2
-from .summary import in_degrees
-from .tables import COEFFICIENTS, matches_dissertation_layout
+from .tables import COEFFICIENTS, in_degrees, matches_dissertation_layout
 
 
 def _c(z: list[float] | None, digits: int = 4) -> str:

@@ -71,16 +71,6 @@ def response_name(model, dof: str) -> str:
     return dof
 
 
-def in_degrees(value: float | None, unit: str) -> str:
-    """``value`` with its unit, and in degrees beside a radian (``0.04392 rad (2.52°)``): SI in the
-    data files, degrees for the reader."""
-    if value is None:
-        return "—"
-    if unit in ("rad", "rad/s"):
-        return f"{value:.4g} ({np.degrees(value):.3g}°{'/s' if unit == 'rad/s' else ''})"
-    return f"{value:.4g}"
-
-
 def response_quantities(model) -> list[tuple[str | None, str, str]]:
     """(figure, DOF, kind) of every response shown: each rigid DOF and the beam's tip and
     mid-length node, displacement and velocity.  The dissertation's figure numbers (Figs.

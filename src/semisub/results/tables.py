@@ -162,6 +162,16 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
             "exact": exact, "rows": rows}
 
 
+def in_degrees(value: float | None, unit: str) -> str:
+    """``value`` with its unit, and in degrees beside a radian (``0.04392 rad (2.52°)``): SI in the
+    data files, degrees for the reader."""
+    if value is None:
+        return "—"
+    if unit in ("rad", "rad/s"):
+        return f"{value:.4g} ({np.degrees(value):.3g}°{'/s' if unit == 'rad/s' else ''})"
+    return f"{value:.4g}"
+
+
 def md_cell(text: str) -> str:
     """Text for a Markdown table cell: a literal ``|`` (as in ``|F_x|``) escaped."""
     return str(text).replace("|", "\\|")
