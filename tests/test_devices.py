@@ -513,3 +513,28 @@ def test_semisub_run_honours_a_thrusters_force_limit_and_dead_time(caplog):
     assert a_lin.shape[0] == 2 * n2 + 6  # the linear loop the growth check sees carries the delay lines
     r = simulate_segment(d)
     assert r.discrete_closed_loop.size == 2 * n2 + 6
+
+
+def test_a_loop_that_grows_within_a_short_run_is_refused_and_the_actuators_are_in_the_dataset():
+    """Hostile round (issue 38): a 0.99 s dead time on two thrusters makes elastic 4 grow at 0.052 1/s;
+    a 20 s run passed the old e⁵-over-the-run rule and reported a 92.5 % pitch "reduction".  Refused
+    now (e^1.04 over the run > e^0.5).  And results.nc carries each actuator's delivered force, its
+    limits and the share of the run at them (they were in report.md only)."""
+    from semisub.errors import SimulationError
+    from semisub.results.dataset import run_dataset
+    from semisub.results.summary import design_summary, run_summary
+    from semisub.run import simulate_segment
+
+    fast = 'control.modes=[{mode = "surge", closed_loop_eigenvalue = -0.04}, {mode = "pitch", weight = 0.01}]'
+    d = _run_design([PAIR.format(a="", b=""), fast, "control.dead_time=0.99"])
+    with pytest.raises(SimulationError, match=r"unstable: .* grows at 0.052\d* 1/s .*control.dead_time = 0.99 s"):
+        simulate_segment(d)
+    d = _run_design([PAIR.format(a=", force_limit = 1e3", b=", rate_limit = 1e3")])
+    r = simulate_segment(d)
+    ds = run_dataset(r, design_summary(d), run_summary(r))
+    assert list(ds["actuator"].values) == ["t1", "t2"] and ds["actuator_force"].attrs["units"] == "t1: N; t2: N"
+    np.testing.assert_allclose(ds["actuator_force"].values, r.actuator_force, rtol=1e-6, atol=1e-9)  # bit-rounded
+    assert ds["actuator_force_limit"].values[0] == 1e3 and np.isnan(ds["actuator_force_limit"].values[1])
+    assert ds["actuator_at_force_limit"].values[0] == pytest.approx(r.at_force_limit[0])
+    assert ds["actuator_at_rate_limit"].values[1] > 0.5
+    np.testing.assert_allclose(ds["actuator_column"].values @ r.actuator_force, r.control_force, atol=1e-6)

@@ -218,7 +218,7 @@ OK_MEMBER = 'name="p1", end_a=[-10.0, 0.0, -17.0], end_b=[10.0, 0.0, -17.0], dia
     ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, potential_flow=true}]',
      "adds nothing"),
     (f'[{{{OK_MEMBER}}}, {{{OK_MEMBER}}}]', "name 'p1' twice"),
-    ('[{name="a", end_a=[0.0, 0.0, nan], end_b=[5.0, 0.0, -5.0], diameter=1.0}]', "platform.members.end_a"),
+    ('[{name="a", end_a=[0.0, 0.0, nan], end_b=[5.0, 0.0, -5.0], diameter=1.0}]', "platform.members[1].end_a"),
     ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1.0, drag_coefficient=-1.0}]',
      "drag_coefficient = -1.0 is not allowed"),
     ('[{name="a", end_a=[0.0, 0.0, -5.0], end_b=[5.0, 0.0, -5.0], diameter=1e6}]', "diameter = 1000000.0"),
@@ -557,7 +557,7 @@ def test_an_asymmetry_is_judged_on_its_own_pairs_scale_not_the_largest_entry(key
     with pytest.raises(ConfigError) as info:
         load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 2e8, 1e8)}"])
     msg = str(info.value)
-    assert msg.startswith(key) and "not symmetric (surge–pitch" in msg and "\n" not in msg, msg
+    assert msg.startswith(key) and "not symmetric (surge–pitch =" in msg and "\n" not in msg, msg
     load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 2e8, 2e8)}"])
     with pytest.raises(ConfigError, match="not positive semi-definite"):  # 1.1e9 > √(1e6 · 1e12) = 1e9
         load_config(CHAPTER5, base + [f"{key}={_pair_matrix(1e6, 1e12, 1.1e9, 1.1e9)}"])
@@ -573,8 +573,8 @@ def test_a_damping_on_a_dof_the_model_does_not_keep_is_refused_not_dropped(key):
     coupled = [[0.0] * 6 for _ in range(6)]
     coupled[2][2], coupled[4][4], coupled[2][4], coupled[4][2] = 1e6, 1e10, 1e3, 1e3
     text = "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in r) + "]" for r in coupled) + "]"
-    for value, entry in (("[0.0, 0.0, 1e6, 0.0, 0.0, 0.0]", "[2][2] (heave–heave) = 1e+06"),
-                         (text, "[2][2] (heave–heave) = 1e+06")):
+    for value, entry in (("[0.0, 0.0, 1e6, 0.0, 0.0, 0.0]", " heave–heave entry = 1e+06"),
+                         (text, " heave–heave entry = 1e+06")):
         with pytest.raises(ConfigError) as info:
             load_config(CHAPTER5, ['hydrodynamics.source="fitted"', f"{key}={value}"])
         msg = str(info.value)

@@ -92,7 +92,7 @@ def test_a_statically_unstable_platform_is_named_not_the_observer():
 @pytest.mark.parametrize("override, needle", [
     ("platform.mooring_stiffness=[1e5, 1e5, 0, 0, 0, -1e8]", "not positive semi-definite (its yaw diagonal entry is -1e+08)"),
     ("platform.mooring_stiffness=[[1e5,0,0,0,5e4,0],[0,1e5,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,1e6,0],"
-     "[0,0,0,0,0,1e6]]", "not symmetric (surge–pitch: K[0][4] = 50000"),
+     "[0,0,0,0,0,1e6]]", "not symmetric (surge–pitch = 50000"),
     ('platform.columns=[{upper_diameter = 6.5, upper_draft = 20, lower_diameter = 24}]', "without lower_height"),
     ('hydrodynamics.file="x.nc"', "hydrodynamics.file is not allowed with hydrodynamics.source = 'fitted'"),
     ("hydrodynamics.wamit_length=2", "hydrodynamics.wamit_length is not allowed"),
@@ -324,9 +324,9 @@ def test_a_mesh_path_that_is_a_folder_or_read_by_nothing_is_refused_at_load(tmp_
 
 @pytest.mark.parametrize("sets, words", [
     (["sweep.hs=[2.0, 3.0]", "sweep.tp=[8.0]", "sweep.probability=[[-0.5], [1.5]]"],
-     "sweep.probability[0][0] = -0.5 (Hs 2 m, Tp 8 s) is not allowed"),
+     "sweep.probability row 1, column 1 (Hs 2 m, Tp 8 s) = -0.5 is not allowed"),
     (["sweep.hs=[2.0, 2.0]", "sweep.tp=[8.0]", "sweep.probability=[[0.5], [0.5]]"],
-     "sweep.hs lists 2 twice (entries 0 and 1)"),
+     "sweep.hs lists 2 twice (entries 1 and 2)"),
 ])
 def test_a_bad_scatter_bin_is_named_with_its_value_and_bin(sets, words):
     """Issue 38 (unclear): a negative probability and a repeated Hs were refused without the value or the bin."""
@@ -336,3 +336,64 @@ def test_a_bad_scatter_bin_is_named_with_its_value_and_bin(sets, words):
     with pytest.raises(ConfigError) as info:
         plan(load_config(site, sets))
     assert words in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("config, sets, words", [
+    ("chapter5.toml", ["control.thrusters=[{position=[0.0,0.0,-20.0]},{position=[0.0,0.0,20.0], rate_limit=nan}]"],
+     "control.thrusters[2].rate_limit = nan is not allowed"),
+    ("chapter5.toml", ['control.thrusters=[{position=[0.0,0.0,-20.0], direction="yaw"}]'],
+     "control.thrusters[1].direction = 'yaw' is not allowed: input should be 'surge', 'sway' or 'heave'"),
+    ("chapter5.toml", ["platform.mooring_stiffness=1e5"], "platform.mooring_stiffness = 100000.0 is not allowed: give six"),
+    ("nrel5mw_tower.toml", ["superstructure.sections=[{z=0.0, diameter=6.0, thickness=3.1},{z=87.6, diameter=3.87, "
+                            "thickness=0.02}]"], "superstructure.sections[1].thickness = 3.1 is not allowed with diameter"),
+    ("chapter5.toml", ["superstructure.mass_dampers=[{mass=1e4, frequency=0.3}, {mass=1e4, frequency=0.3, stiffness=1e5}]"],
+     "superstructure.mass_dampers[2].frequency / stiffness: give exactly one"),
+])
+def test_hostile_round_keys_are_named_as_set_takes_them(config, sets, words):
+    """Issue 38's own hostile round: a thruster's key without its index, pydantic's union tags in a
+    key (``direction.literal[…]``, ``mooring_stiffness.tuple[…]``), a tube's wall and a damper's
+    exclusive keys without the entry."""
+    with pytest.raises(ConfigError) as info:
+        load_config(ROOT / "examples" / config, sets)
+    msg = str(info.value)
+    assert msg.startswith(words) and "\n" not in msg, msg
+
+
+def test_hostile_round_a_hub_under_water_names_the_key_that_put_it_there(tmp_path):
+    """A negative superstructure.mount_height put the hub under water and wind.hub_height (2.4, the
+    default-valued one) was blamed; a folder as the WAMIT files and a reader's words mapped to the
+    wrong key ("Unknown hydrodynamics.file format")."""
+    from semisub.pipeline import build_beam, build_wind
+
+    op = ROOT / "examples" / "floating_wind_operating.toml"
+    cfg = load_config(op, ["superstructure.mount_height=-100.0"])
+    with pytest.raises(ConfigError) as info:
+        build_wind(cfg, build_beam(cfg))
+    assert str(info.value).startswith("superstructure.mount_height = -100 puts the hub at z = -20 m"), str(info.value)
+    (tmp_path / "hull").mkdir()
+    with pytest.raises(ConfigError, match="hydrodynamics.file = .* is a folder: give the WAMIT files' path"):
+        load_config(EXAMPLE, ['hydrodynamics.source="wamit"', f'hydrodynamics.file="{tmp_path / "hull"}"'])
+    from semisub.errors import HydrodynamicsError, keyed
+
+    with pytest.raises(HydrodynamicsError) as info:
+        with keyed(mesh_file="hydrodynamics.bem_mesh_file", file="hydrodynamics.file"):
+            raise HydrodynamicsError("mesh_file = 'x.dat' cannot be read: Unknown file format 'dat'")
+    assert str(info.value) == "hydrodynamics.bem_mesh_file = 'x.dat' cannot be read: Unknown file format 'dat'"
+
+
+def test_a_mooring_coupling_to_a_dof_the_model_holds_fixed_is_said(caplog):
+    """Hostile round: a surge–heave coupling on the Chapter 5 model (heave not kept) was dropped
+    without a word; the entries wholly on held DOFs (the examples' sway, roll, yaw) are the
+    constraint's and need none."""
+    import logging
+
+    from semisub.pipeline import build_platform
+
+    k = "[[1e5,0,9e4,0,0,0],[0,0,0,0,0,0],[9e4,0,1e5,0,0,0],[0,0,0,0,0,0],[0,0,0,0,1e8,0],[0,0,0,0,0,0]]"
+    with caplog.at_level(logging.WARNING):
+        build_platform(load_config(EXAMPLE, [f"platform.mooring_stiffness={k}"]))
+    assert "couples surge–heave to DOFs platform.dofs ['surge', 'pitch'] does not keep" in caplog.text
+    caplog.clear()
+    with caplog.at_level(logging.WARNING):
+        build_platform(load_config(ROOT / "examples" / "floating_wind.toml"))
+    assert "couples" not in caplog.text

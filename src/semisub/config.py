@@ -167,6 +167,13 @@ class HydrodynamicsConfig(_Section):
         if self.source in ("file", "wamit") and not self.file:
             raise ValueError(f"hydrodynamics.file is required when hydrodynamics.source = '{self.source}'"
                              + (" (the path without .1/.3/.hst)" if self.source == "wamit" else ""))
+        if self.file and self.source in ("file", "wamit"):
+            from pathlib import Path as _P
+
+            if _P(self.file).is_dir():
+                raise ValueError(f"hydrodynamics.file = {self.file!r} is a folder: give "
+                                 + ("the coefficients' file (.nc)" if self.source == "file" else
+                                    "the WAMIT files' path without .1/.3/.hst (e.g. HydroData/hull)"))
         if self.bem_mesh_file:
             from pathlib import Path as _P
 
@@ -274,10 +281,13 @@ class PlatformConfig(_Section):
     @classmethod
     def _six_or_six_by_six(cls, v, info):
         """Six numbers or six rows of six, said in those words (not pydantic's type text)."""
-        if v is None or not isinstance(v, (list, tuple)):
+        key = f"platform.{info.field_name}"
+        if v is not None and not isinstance(v, (list, tuple)):
+            raise ValueError(f"{key} = {v!r} is not allowed: give six diagonal values (surge … yaw) or a 6×6 matrix, "
+                             "six rows of six")
+        if v is None:
             return v
         rows = [isinstance(x, (list, tuple)) for x in v]
-        key = f"platform.{info.field_name}"
         if any(rows) and not all(rows):
             k = rows.index(False) if rows[0] else rows.index(True)
             raise ValueError(f"{key} mixes numbers and rows (entry {k + 1} is {v[k]!r}): give six diagonal values "
@@ -461,6 +471,9 @@ class SectionConfig(_Section):
         if tube == direct:
             raise ValueError(f"superstructure.sections at z = {self.z}: give either diameter and thickness (a steel "
                              "tube) or bending_stiffness and mass_per_length, not both or neither")
+        if tube and 2 * self.thickness > self.diameter:
+            raise ValueError(f"@thickness = {self.thickness:g} is not allowed with diameter = {self.diameter:g} (z = "
+                             f"{self.z:g} m): a tube's wall is at most half its outer diameter [m]")
         return self
 
 
@@ -499,10 +512,10 @@ class MassDamperConfig(_Section):
     @model_validator(mode="after")
     def _one_each(self) -> "MassDamperConfig":
         if (self.frequency is None) == (self.stiffness is None):
-            raise ValueError("superstructure.mass_dampers: give exactly one of frequency [Hz] and stiffness [N/m] "
+            raise ValueError("@frequency / stiffness: give exactly one of frequency [Hz] and stiffness [N/m] "
                              f"(got {'both' if self.frequency is not None else 'neither'})")
         if self.damping_ratio is not None and self.damping is not None:
-            raise ValueError("superstructure.mass_dampers: give at most one of damping_ratio and damping")
+            raise ValueError("@damping_ratio / damping: give at most one of them (got both)")
         return self
 
     def spring(self) -> float:
@@ -1091,7 +1104,7 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             if lost:
                 i, j = lost[0]
                 gone = RIGID_DOFS[i] if RIGID_DOFS[i] not in cfg.platform.dofs else RIGID_DOFS[j]
-                out.append(f"{key}[{i}][{j}] ({RIGID_DOFS[i]}–{RIGID_DOFS[j]}) = {full[i][j]:g} is not allowed: "
+                out.append(f"{key} {RIGID_DOFS[i]}–{RIGID_DOFS[j]} entry = {full[i][j]:g} is not allowed: "
                            f"platform.dofs {list(cfg.platform.dofs)} does not keep {gone}, so it would be dropped "
                            f"(give 0 in the rows and columns of {gone}, or keep {gone})")
         if key == "platform.quadratic_damping":
@@ -1142,8 +1155,8 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                    f"values: it needs one row per sweep.hs ({len(sw.hs)}) of one value per sweep.tp ({len(sw.tp)})")
     elif sw.probability and any(p < 0 for r in sw.probability for p in r):
         i, j = next((i, j) for i, r in enumerate(sw.probability) for j, p in enumerate(r) if p < 0)
-        out.append(f"sweep.probability[{i}][{j}] = {sw.probability[i][j]:g} (Hs {sw.hs[i]:g} m, Tp {sw.tp[j]:g} s) is "
-                   "not allowed: a probability is >= 0")
+        out.append(f"sweep.probability row {i + 1}, column {j + 1} (Hs {sw.hs[i]:g} m, Tp {sw.tp[j]:g} s) = "
+                   f"{sw.probability[i][j]:g} is not allowed: a probability is >= 0")
     elif sw.probability and sum(map(sum, sw.probability)) <= 0:
         out.append("sweep.probability is not allowed: every value is 0; the sum must be positive")
     if any(h <= 0 for h in sw.hs) or any(t <= 0 for t in sw.tp):
@@ -1215,8 +1228,8 @@ def mooring_problems(k, key: str = "platform.mooring_stiffness",
 
     asym, i, j = pair_asymmetry(a)
     if symmetric and asym > MOORING_SYMMETRY:
-        return [f"{key} is not allowed: it is not symmetric ({RIGID_DOFS[i]}–{RIGID_DOFS[j]}: K[{i}][{j}] = "
-                f"{a[i, j]:.6g}, K[{j}][{i}] = {a[j, i]:.6g}; |K_ij − K_ji| / √(|K_ii K_jj|) = {asym:.2g} > "
+        return [f"{key} is not allowed: it is not symmetric ({RIGID_DOFS[i]}–{RIGID_DOFS[j]} = {a[i, j]:.6g}, "
+                f"{RIGID_DOFS[j]}–{RIGID_DOFS[i]} = {a[j, i]:.6g}; |K_ij − K_ji| / √(|K_ii K_jj|) = {asym:.2g} > "
                 f"{MOORING_SYMMETRY:g})"]
     why_not = indefinite_direction(a)
     if why_not is None:
@@ -1225,7 +1238,7 @@ def mooring_problems(k, key: str = "platform.mooring_stiffness",
     if kind == "diagonal":
         what = f"its {RIGID_DOFS[k]} diagonal entry is {x:.6g}"
     elif kind == "coupled":
-        what = f"{RIGID_DOFS[k]} has a zero diagonal but couples to {RIGID_DOFS[x]}, K[{k}][{x}] = {a[k, x]:.6g}"
+        what = f"{RIGID_DOFS[k]} has a zero diagonal but couples to {RIGID_DOFS[x]} ({a[k, x]:.6g})"
     else:
         what = f"eigenvalue {x:.3g} of the matrix scaled by its diagonal, mostly {RIGID_DOFS[k]}"
     return [f"{key} is not allowed: it is not positive semi-definite ({what}): {why}"]
@@ -1390,6 +1403,9 @@ def _user_path(loc: tuple, data: Any) -> str:
     out: list[str] = []
     node = data
     for part in loc:
+        if isinstance(part, str) and ("[" in part or part.startswith(("literal", "tuple", "list", "float", "int"))) \
+                and out and not (isinstance(node, dict) and part in node):
+            continue  # a tag of pydantic's union members (``tuple[float, ...]``, ``literal['surge', …]``)
         if isinstance(part, int) and out:
             array = ".".join(p.split("[")[0] for p in out)
             entry = node[part] if isinstance(node, list) and 0 <= part < len(node) else None
@@ -1470,12 +1486,20 @@ def config_from_dict(data: dict[str, Any]) -> Config:
 
 
 def _reject_nonfinite(data: Any, prefix: str = "") -> None:
+    """Refuse NaN and ±inf anywhere, naming the key as ``--set`` takes it: an entry of an array of
+    tables by its label or 1-based position (``control.thrusters[2].rate_limit``)."""
     if isinstance(data, dict):
         for k, v in data.items():
             _reject_nonfinite(v, f"{prefix}{k}.")
     elif isinstance(data, list):
-        for v in data:
-            _reject_nonfinite(v, prefix)
+        tables = any(isinstance(v, dict) for v in data)
+        for k, v in enumerate(data):
+            if tables and isinstance(v, dict):
+                key = ENTRY_KEYS.get(".".join(p.split("[")[0] for p in prefix[:-1].split(".")))
+                label = v.get(key) if key else None
+                _reject_nonfinite(v, f"{prefix[:-1]}[{label if label is not None else k + 1}].")
+            else:
+                _reject_nonfinite(v, prefix)
     elif isinstance(data, float) and not math.isfinite(data):
         raise ConfigError(f"{prefix[:-1]} = {data!r} is not allowed: must be finite")
 

@@ -56,15 +56,18 @@ def keyed(**keys: str) -> Iterator[None]:
     orchestration, which knows where each value came from, maps them back:
     ``with keyed(time_step="simulation.time_step"): …`` turns that message into
     ``simulation.time_step = 5 s is not allowed …``.  The first whole-word occurrence of each
-    parameter is replaced; the error keeps its class.
+    parameter before the message's first ": " is replaced; the error keeps its class.
     """
     try:
         yield
     except SemisubError as exc:
         msg = str(exc)
-        new = msg
+        # a message names its parameter before its explanation: only the part before the first ": "
+        # is searched, so that a reader's own words after it ("Unknown file format …") stay its own
+        head, sep, tail = msg.partition(": ")
+        new = head
         for param, key in keys.items():
             new = re.sub(rf"(?<![\w.]){re.escape(param)}(?![\w.])", key, new, count=1)
-        if new == msg:
+        if new == head:
             raise
-        raise type(exc)(new) from None
+        raise type(exc)(new + sep + tail) from None

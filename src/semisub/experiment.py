@@ -631,6 +631,10 @@ def static_load(platform, beam) -> NDArray | None:
 STREAM_BYTES = 64 * 2**20
 """The largest temporary a sum of sinusoids over a record may hold at once [bytes]."""
 
+SLOW_TERMS = 2e9
+"""Sinusoid-samples beyond which the sum of the loads' sinusoids is said to take a while (about 1e7
+terms a second on one core)."""
+
 
 @dataclass(frozen=True)
 class LoadDraws:
@@ -649,6 +653,11 @@ class LoadDraws:
         t = np.asarray(t, float)
         out = np.repeat(self.mean[:, None], t.size, axis=1).astype(float)
         block = max(1, int(STREAM_BYTES // (16 * max(t.size, 1))))
+        terms = float(self.omega.size) * t.size
+        if terms > SLOW_TERMS:
+            logging.getLogger(__name__).warning(
+                "the loads' %d sinusoids over %d samples are %.2g terms to sum (about %.0f s here); fewer components "
+                "(wind.components) are quicker", self.omega.size, t.size, terms, terms / 1e7)
         for a in range(0, self.omega.size, block):
             w, u = self.omega[a : a + block], self.phasors[a : a + block]
             out += np.real(u.T @ np.exp(1j * np.outer(w, t)))

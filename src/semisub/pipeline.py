@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, _flat
+from .conventions import RIGID_DOFS
 from .dynamics import EquationsOfMotion, FirstOrderModel, equations_of_motion, state_space
 from .errors import ConfigError, ModelError, SemisubError, keyed
 from .hydro import FittedHydrodynamics, Hydrodynamics
@@ -373,6 +374,17 @@ def linearisation_sea(cfg: Config, hydro: Hydrodynamics, spectrum: Spectrum) -> 
 def build_platform(cfg: Config) -> Platform:
     """Rigid platform: mass properties about O, kept DOFs, mooring and the weight's terms."""
     p, hy = cfg.platform, cfg.hydrodynamics
+    if p.mooring_stiffness is not None:
+        # the lines' full matrix restricted to the kept DOFs: the entries wholly on DOFs the model holds
+        # fixed are the constraint's; a coupling of a kept DOF to a held one is a force the model loses
+        k = np.asarray(mooring_matrix(p.mooring_stiffness))
+        kept = [j for j, d in enumerate(RIGID_DOFS) if d in p.dofs]
+        lost = sorted({(RIGID_DOFS[i], RIGID_DOFS[j]) for i in kept for j in range(6) if j not in kept
+                       and (k[i, j] != 0 or k[j, i] != 0)})
+        if lost:
+            logging.getLogger(__name__).warning(
+                "platform.mooring_stiffness couples %s to DOFs platform.dofs %s does not keep: the model holds them "
+                "fixed, so those couplings are left out", ", ".join(f"{a}–{b}" for a, b in lost), list(p.dofs))
     return Platform(p.mass, p.roll_inertia, p.pitch_inertia, p.yaw_inertia, p.dofs,
                     center_of_mass=tuple(p.center_of_mass), includes_superstructure=p.includes_superstructure,
                     mooring_stiffness=mooring_matrix(p.mooring_stiffness), added_damping=mooring_matrix(p.added_damping),
@@ -433,10 +445,15 @@ def build_rotor(cfg: Config, beam: BeamModel):
     from .structure.beam import fore_aft_row
 
     row = fore_aft_row(beam, beam.length, w.hub_height)
-    z_hub = float(reference_point(cfg.platform)[2]) + beam.mount_height + beam.length + w.hub_height
+    z0 = float(reference_point(cfg.platform)[2])
+    z_hub = z0 + beam.mount_height + beam.length + w.hub_height
     if z_hub <= 0:
-        raise ConfigError(f"wind.hub_height = {w.hub_height} puts the hub at z = {z_hub:.4g} m, not above the "
-                          "still-water level (the superstructure's top plus wind.hub_height)")
+        terms = {"superstructure.mount_height": beam.mount_height, "wind.hub_height": w.hub_height,
+                 "platform.reference_point (its height above the water)": z0}
+        key = min(terms, key=terms.get)  # the most negative part puts the hub under water
+        raise ConfigError(f"{key} = {terms[key]:g} puts the hub at z = {z_hub:.4g} m, not above the still-water "
+                          f"level (reference point {z0:.4g} m + superstructure.mount_height {beam.mount_height:g} m + "
+                          f"the tower, {beam.length:g} m tall, + wind.hub_height {w.hub_height:g} m)")
     if w.rotor_diameter / 2 >= z_hub:
         raise ConfigError(f"wind.rotor_diameter = {w.rotor_diameter:g} is not allowed with the hub at z = {z_hub:.4g} m "
                           f"(the superstructure's top plus wind.hub_height = {w.hub_height:g}): its blades, of radius "

@@ -48,17 +48,41 @@ class SimulationResult:
 
 
 
+GROWTH_RATE = 1e-6
+"""[1/s] The growth rate ln|z|/T above which a discrete closed loop is said to be unstable (an
+undamped residual mode moved by the round-off of its spillover grows at 1e-10 1/s: a doubling time
+of centuries, marginal)."""
+
+RUN_GROWTH = 0.5
+"""The growth ln(|z|^K) over the run beyond which it is refused: an unstable mode grown by e^0.5
+(65 %) within the record dominates what the record says (a 20 s run once reported a 92 % pitch
+"reduction" of a loop growing at 0.05 1/s)."""
+
+
 def _check_growth(a: NDArray, dt: float, m, steps: int) -> NDArray:
-    """The discrete closed loop's eigenvalues; refuses a loop that grows by more than e⁵ over the run."""
+    """The discrete closed loop's eigenvalues; refuses a loop that grows by more than
+    e^:data:`RUN_GROWTH` over the run, and says one that grows faster than :data:`GROWTH_RATE`
+    but too slowly to show within it (the run's statistics hold for its length only)."""
     ev = linalg.eigvals(a)
     worst = ev[int(np.argmax(np.abs(ev)))]
-    growth = np.log(abs(worst)) * steps
-    if growth > 5.0:
+    rate = np.log(abs(worst)) / dt
+    growth = rate * dt * steps
+    if RUN_GROWTH >= growth and rate > GROWTH_RATE:
+        logging.getLogger(__name__).warning(
+            "the discrete closed loop is unstable, slowly: |z| = %.9f at %.4g rad/s grows at %.3g 1/s (doubling in "
+            "%.3g s, e^%.2g over this run): the run's numbers hold for its %.4g s, not for a longer record; the "
+            "forces spill into an undamped residual mode (damp it, or add actuators)", abs(worst),
+            abs(np.angle(worst)) / dt, rate, np.log(2) / rate, growth, steps * dt)
+    if growth > RUN_GROWTH:
+        acts = list(m.settings.control.actuators) or "all DOFs"
+        delay = m.settings.control.dead_time
         raise SimulationError(
             f"the discrete closed loop is unstable: eigenvalue |z| = {abs(worst):.9f} at "
-            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows by e^{growth:.3g} over the run; with "
-            f"control.actuators = {list(m.settings.control.actuators) or 'all DOFs'} the forces spill into "
-            "residual modes: add actuators, control fewer modes or raise the weights"
+            f"{abs(np.angle(worst)) / dt:.4g} rad/s grows at {rate:.3g} 1/s (e^{growth:.3g} over the run); with "
+            f"control.actuators = {acts}"
+            + (f" and control.dead_time = {delay:g} s" if delay else "")
+            + " the forces spill into residual modes or come too late: add actuators, control fewer modes, raise "
+            "the weights" + (" or shorten the dead time" if delay else "")
         )
     return ev
 

@@ -288,6 +288,8 @@ def read_hydrodynamics(path: str | os.PathLike, *, move_to=None, rho: float = 10
     (the point its coefficients are about is unknown).  None: taken as they are.
     """
     p = Path(path)
+    if p.is_dir():
+        raise HydrodynamicsError(f"file = {str(p)!r} is a folder: give the coefficients' file (.nc)")
     if not p.is_file():
         raise HydrodynamicsError(f"file = {str(p)!r} does not exist")
     where = f"hydrodynamics.file {str(p)!r}"

@@ -54,6 +54,9 @@ def _lines(path: Path) -> list[tuple[int, list[float]]]:
     A first line without a single number in it is a header and skipped; any other line that does
     not parse (a typo, a truncated number, bytes that are not text) is refused, naming the line.
     """
+    if path.is_dir():
+        raise HydrodynamicsError(f"hydrodynamics.file: WAMIT file {str(path)!r} is a folder: give the files' path "
+                                 "without .1/.3/.hst (e.g. HydroData/hull)")
     if not path.is_file():
         raise HydrodynamicsError(f"hydrodynamics.file: WAMIT file {str(path)!r} does not exist")
     raw = path.read_bytes()

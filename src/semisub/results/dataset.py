@@ -58,6 +58,12 @@ def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     return out
 
 
+def _dissertation(design) -> bool:
+    from .report import is_dissertation_case
+
+    return bool(is_dissertation_case(design))
+
+
 def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any],
                 config_json: str = "{}") -> xr.Dataset:
     """Time series of both runs, estimates, measurements, forces; design and configuration in attrs.
@@ -102,7 +108,34 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
         "measured_velocity": (units_by_dof(velocity_unit, sensors), "measured velocity with noise (controlled run): the controller's measurement input"),
         "wave_elevation": ("m", "wave elevation of the simulated segment (Eq. 3.1)"),
     }
-    ds = xr.Dataset(data, coords={
+    acts = result.actuators
+    coords_extra: dict[str, Any] = {}
+    if acts:  # each actuator's force as delivered (after its dynamics and limits when simulated)
+        b = np.column_stack([a.column for a in acts])
+        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        a_units = [force_unit(a.name) if a.kind == "force" else "N" for a in acts]
+        data["actuator_force"] = (("actuator", "time"), u)
+        attrs["actuator_force"] = (units_by_dof(lambda k: a_units[[a.name for a in acts].index(k)], [a.name for a in acts]),
+                                   "force each actuator delivered (controlled run; after its dead time, bandwidth and "
+                                   "limits)")
+        data["actuator_column"] = (("dof", "actuator"), b)
+        attrs["actuator_column"] = ("mixed: N/N on a translation, N·m/N on a rotation",
+                                    "generalised force on each DOF per newton of each actuator (B)")
+        nan = float("nan")
+        for key, ln, unit in (("force_limit", "actuator force limit (NaN: none)", "N"),
+                              ("rate_limit", "actuator rate limit (NaN: none)", "N/s"),
+                              ("bandwidth", "actuator first-order bandwidth (NaN: instantaneous)", "rad/s"),
+                              ("dead_time", "actuator dead time (control.dead_time and its own)", "s")):
+            data[f"actuator_{key}"] = (("actuator",), np.array([nan if getattr(a, key) is None else float(getattr(a, key))
+                                                                for a in acts]))
+            attrs[f"actuator_{key}"] = (unit, ln)
+        for key, values, ln in (("at_force_limit", result.at_force_limit, "fraction of the run at the force limit"),
+                                ("at_rate_limit", result.at_rate_limit, "fraction of the run at the rate limit")):
+            if values is not None:
+                data[f"actuator_{key}"] = (("actuator",), np.asarray(values, float))
+                attrs[f"actuator_{key}"] = ("1", ln)
+        coords_extra = {"actuator": [a.name for a in acts], "actuator_kind": ("actuator", [a.kind for a in acts])}
+    ds = xr.Dataset(data, coords={**coords_extra,
         "time": t, "case": case, "dof": list(names), "rigid_dof": list(names[:nr]), "sensor": list(sensors),
         "displacement_unit": ("dof", [dof_unit(x) for x in names]),
         "velocity_unit": ("dof", [velocity_unit(x) for x in names]),
@@ -114,12 +147,15 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
         ds[name].attrs.update(units=unit, long_name=ln)
     ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
     ds["case"].attrs.update(units="1", long_name="uncontrolled or controlled run (same random draws)")
+    if acts:
+        ds["actuator"].attrs.update(units="1", long_name="actuator (a DOF force, a mass damper's stroke, a thruster)")
+        ds["actuator_kind"].attrs.update(units="1", long_name="kind of each actuator")
     for c, ln in (("dof", "degree of freedom"), ("rigid_dof", "rigid degree of freedom (wave force)"),
                   ("sensor", "measured DOF velocity"), ("displacement_unit", "unit of each DOF's displacement"),
                   ("velocity_unit", "unit of each DOF's velocity"), ("force_unit", "unit of each DOF's force")):
         ds[c].attrs.update(units="1", long_name=ln)
     ds.attrs.update({
-        "title": "semisub single-segment IMSC simulation (dissertation Section 5.3)",
+        "title": "semisub single-segment IMSC simulation" + (" (dissertation Section 5.3)" if _dissertation(d) else ""),
         "Conventions": "CF-1.10",
         "source": f"semisub {__version__}: design model of segment {m.segment}, modal observer and IMSC (Chapters 2-4)",
         "history": f"{_dt.datetime.now(_dt.timezone.utc).isoformat(timespec='seconds')} semisub run (semisub {__version__})",

@@ -96,7 +96,9 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     dsum = design_summary(design)
     result = simulate_segment(design, progress=lambda msg: say(
         {"drawing the scenario": "scenario", "simulating the uncontrolled platform": "uncontrolled run",
-         "simulating the controlled platform": "controlled run"}.get(msg, msg)))
+         "simulating the controlled platform": "controlled run",
+         "simulating the controlled platform through its actuators' dynamics and limits":
+             "controlled run (through the actuators' dynamics and limits)"}.get(msg, msg)))
     rsum = run_summary(result)
     from .report import is_dissertation_case
 

@@ -275,6 +275,27 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
     return L
 
 
+def _actuator_section(acts: list[dict[str, Any]]) -> list[str]:
+    """Each actuator's force as it delivered it (after its dead time, bandwidth and limits when
+    those are configured), how long it spent at each limit, and a mass damper's stroke."""
+    def num(v, unit="", fmt=".4g"):
+        return "—" if v is None else f"{v:{fmt}}{(' ' + unit) if unit else ''}"
+
+    def share(a, what):
+        lim, frac = a[f"{what}_limit"], a.get(f"at_{what}_limit")
+        return "—" if lim is None else f"{lim:.4g} {'N' if what == 'force' else 'N/s'}" + (
+            "" if frac is None else f", {100 * frac:.1f} % of the run at it")
+
+    L = ["## Actuators\n", "| actuator | kind | RMS force | max force | force limit | rate limit | bandwidth [rad/s] "
+         "| dead time [s] | RMS stroke [m] | max stroke [m] |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for a in acts:
+        L.append(f"| {a['actuator']} | {a['kind'].replace('_', ' ')} | {num(a['rms'], a['unit'])} | "
+                 f"{num(a['max'], a['unit'])} | {share(a, 'force')} | {share(a, 'rate')} | {num(a['bandwidth'])} | "
+                 f"{a['dead_time']:g} | {num(a.get('stroke_rms'))} | {num(a.get('stroke_max'))} |")
+    L.append("")
+    return L
+
+
 def _estimate_section(rsum: dict[str, Any], dissertation: bool) -> list[str]:
     L = ["## Velocity estimates\n"]
     L.append(("The dissertation: RMS(measured − estimated) about 10 % of RMS(measured) after 120 s. " if dissertation else "")
@@ -331,11 +352,22 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
     diss = is_dissertation_case(design)
     L = _header(design, rsum, diss) + _eigenvalue_section(dsum, rsum, diss) + _gain_section(dsum)
     L += _response_section(design, rsum, diss) + _estimate_section(rsum, diss)
-    L.append("## Control forces" + (" (Figs. 5.22–5.27)\n" if diss else "\n"))
-    L.append(("| figure " if diss else "") + "| DOF | unit | RMS | max |")
-    L.append(("|---" if diss else "") + "|---|---|---|---|")
-    for f in rsum["control_forces"]:
-        L.append((f"| {f['figure']} " if diss else "") + f"| {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
+    acts = rsum.get("actuators") or []
+    devices = [a for a in acts if a["kind"] != "force"]
+    if devices or any(a["force_limit"] or a["dead_time"] or a["bandwidth"] for a in acts):
+        L += _actuator_section(acts)
+    shown = [f for f in rsum["control_forces"] if not devices or f["rms"] > 0]
+    L.append(("## Control forces" if not devices else "## Generalised control force on the DOFs")
+             + (" (Figs. 5.22–5.27)\n" if diss else "\n"))
+    if devices:
+        L.append("What the actuators above push on each DOF of the figures (DOFs they do not move left out).\n")
+    if shown:
+        L.append(("| figure " if diss else "") + "| DOF | unit | RMS | max |")
+        L.append(("|---" if diss else "") + "|---|---|---|---|")
+        for f in shown:
+            L.append((f"| {f['figure']} " if diss else "") + f"| {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
+    else:
+        L.append("None of the figures' DOFs receives a force from the actuators.")
     L.append("")
     L += _figure_section(figures or [], hydro_note)
     return "\n".join(L) + "\n"

@@ -327,6 +327,22 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
         f = result.control_force[k]
         forces.append({"figure": fig, "dof": dof, "label": dof_label(d.model, dof), "unit": force_unit(dof),
                        "rms": float(_rms(f)), "max": float(np.max(np.abs(f)))})
+    acts = []
+    if result.actuators:
+        b = np.column_stack([a.column for a in result.actuators])
+        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        for j, a in enumerate(result.actuators):
+            row = {"actuator": a.name, "kind": a.kind, "unit": force_unit(a.name) if a.kind == "force" else "N",
+                   "rms": float(_rms(u[j])), "max": float(np.max(np.abs(u[j]))) if u.shape[1] else 0.0,
+                   "force_limit": a.force_limit, "rate_limit": a.rate_limit, "dead_time": a.dead_time,
+                   "bandwidth": a.bandwidth,
+                   "at_force_limit": None if result.at_force_limit is None else float(result.at_force_limit[j]),
+                   "at_rate_limit": None if result.at_rate_limit is None else float(result.at_rate_limit[j])}
+            if a.kind == "mass_damper":
+                k = names.index(a.name)
+                stroke = result.displacement["controlled"][k]
+                row.update(stroke_rms=float(_rms(stroke)), stroke_max=float(np.max(np.abs(stroke))))
+            acts.append(row)
     reds = [q["rms_reduction"] for q in quantities if q["rms_reduction"] is not None]
     errs = [e["estimate_error"] for e in est if e["estimate_error"] is not None]
     diffs = [e["rms_difference"] for e in est if e["rms_difference"] is not None]
@@ -337,6 +353,7 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
         "quantities": quantities,
         "structural": _structural_rows(result),
         "control_forces": forces,
+        "actuators": acts,
         "velocity_estimates": est,
         "claims": {
             "mean_rms_reduction": float(np.mean(reds)) if reds else None,

@@ -35,15 +35,15 @@ class ScatterDiagram:
         bad = np.argwhere(~np.isfinite(p) | (p < 0))
         if bad.size:
             i, j = (int(x) for x in bad[0])
-            raise ConfigError(f"sweep.probability[{i}][{j}] = {p[i, j]:g} (Hs {self.hs[i]:g} m, Tp {self.tp[j]:g} s) is "
-                              "not allowed: a probability is a finite number >= 0")
+            raise ConfigError(f"sweep.probability row {i + 1}, column {j + 1} (Hs {self.hs[i]:g} m, Tp {self.tp[j]:g} s) "
+                              f"= {p[i, j]:g} is not allowed: a probability is a finite number >= 0")
         if p.sum() <= 0:
             raise ConfigError("sweep.probability is not allowed: every value is 0; the sum must be positive")
         for key, values in (("sweep.hs", list(self.hs)), ("sweep.tp", list(self.tp))):
             twice = sorted({float(v) for v in values if values.count(v) > 1})
             if twice:
                 at = [k for k, v in enumerate(values) if v == twice[0]]
-                raise ConfigError(f"{key} lists {twice[0]:g} twice (entries {at[0]} and {at[1]}): each bin once; "
+                raise ConfigError(f"{key} lists {twice[0]:g} twice (entries {at[0] + 1} and {at[1] + 1}): each bin once; "
                                   "merge the two rows' (columns') probabilities into one")
 
     @property
