@@ -459,3 +459,20 @@ def test_run_says_which_loads_beside_the_waves_it_does_not_simulate(tmp_path, mo
 
     assert unsimulated_loads(load_config(EXAMPLE, ["wind.mean_speed=10.0", "wind.rotor_diameter=20.0",
                                                   "wind.thrust_coefficient=0.5", 'wind.spectrum="none"'])) == ["[wind]'s thrust and turbulence"]
+
+
+def test_modes_and_design_compare_with_table_5_2_only_on_its_case():
+    """Issue 45, item 4: `modes` and `design` set segment 5 beside Table 5.2 ("755 %"), a case the
+    table does not describe; `run` already kept the dissertation's columns to its case.  Now all three
+    follow one rule (`is_dissertation_model`): segment 2 of the example is compared, segment 5 is not."""
+    from semisub import load_config, segment_model
+    from semisub.design import design_segment
+    from semisub.results.summary import design_summary
+    from semisub.results.tables import modes_summary
+
+    for segment, compared in ((2, True), (5, False)):
+        cfg = load_config(ROOT / "examples" / "chapter5.toml",
+                          ['hydrodynamics.bem_comparison="off"', f"sea.segment={segment}"])
+        m = segment_model(cfg)
+        assert any("dissertation" in r for r in modes_summary(m)["modes"]) is compared
+        assert any("dissertation" in r for r in design_summary(design_segment(m))["modes"]) is compared

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..design import SegmentDesign
 from ..reference import CENTRE_FREQUENCY_SEGMENT_2
-from .tables import COEFFICIENTS, in_degrees, matches_dissertation_layout
+from .tables import COEFFICIENTS, in_degrees, is_dissertation_model
 
 
 def _c(z: list[float] | None, digits: int = 4) -> str:
@@ -49,13 +49,7 @@ def is_dissertation_case(design: SegmentDesign) -> bool:
     segments of the Hs = 4 m Bretschneider sea in the dissertation's convention, on the
     dissertation's own (fitted, Section 5.1) hydrodynamic coefficients, with its forces on every DOF
     (Eq. 4.51)."""
-    m = design.model
-    sea = m.settings.sea
-    return (matches_dissertation_layout(m.basis) and getattr(m.hydro, "source", "fitted") == "fitted"
-            and design.imsc.applied == "eq_4_51"
-            and m.partition.kind == "equal_energy"
-            and m.partition.segments == 6 and m.segment == 2 and sea.spectrum == "bretschneider"
-            and sea.convention == "dissertation" and abs(sea.significant_wave_height - 4.0) < 1e-12)
+    return is_dissertation_model(design.model) and design.imsc.applied == "eq_4_51"
 
 
 def _mode_physics(design: SegmentDesign) -> list[str]:

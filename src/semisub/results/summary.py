@@ -17,7 +17,7 @@ from ..reference import (
     TABLE_5_2_OPEN_LOOP,
 )
 from ..run import SimulationResult
-from .tables import matches_dissertation_layout, relative_difference, sorted_pairs
+from .tables import is_dissertation_model, matches_dissertation_layout, relative_difference, sorted_pairs
 
 DISSERTATION_FIGURES: dict[tuple[str, str], str] = {
     ("surge", "displacement"): "5.10", ("q1", "displacement"): "5.11", ("q5", "displacement"): "5.12",
@@ -135,7 +135,7 @@ def _mode_rows(design: SegmentDesign) -> list[dict[str, Any]]:
     controlled = {d.mode.index for d in im.modes}
     partners = {d.partner.index for d in im.modes if d.partner is not None}
     observed = {mm.index for mm in ob.observed}
-    comparable = matches_dissertation_layout(b)
+    comparable = is_dissertation_model(m) and im.applied == "eq_4_51"  # Table 5.2's case only
     rows = []
     for k, mode in enumerate(b.modes):
         row: dict[str, Any] = {

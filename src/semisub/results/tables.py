@@ -32,6 +32,18 @@ def matches_dissertation_layout(basis: ModalBasis) -> bool:
     return kinds == expected
 
 
+def is_dissertation_model(model: SegmentModel) -> bool:
+    """True when the model is Chapter 5's case: Table 5.2's layout, segment 2 of six equal-energy
+    segments of the Hs = 4 m Bretschneider sea in the dissertation's convention, on the
+    dissertation's own (fitted, Section 5.1) hydrodynamic coefficients.  Table 5.2 describes that
+    case only: another segment (segment 5: "755 %") or sea is not compared with it."""
+    sea = model.settings.sea
+    return (matches_dissertation_layout(model.basis) and getattr(model.hydro, "source", "fitted") == "fitted"
+            and model.partition.kind == "equal_energy" and model.partition.segments == 6 and model.segment == 2
+            and sea.spectrum == "bretschneider" and sea.convention == "dissertation"
+            and abs(sea.significant_wave_height - 4.0) < 1e-12)
+
+
 def mode_rows(basis: ModalBasis, reference: Sequence[complex] | None = TABLE_5_2_OPEN_LOOP,
               eigenvalues: Sequence[complex] | None = None) -> list[dict[str, Any]]:
     """One row per mode: label, class, kind, λ, |λ|, ζ and (if comparable) Table 5.2.
@@ -81,7 +93,7 @@ def modes_summary(model: SegmentModel) -> dict[str, Any]:
         "wave_amplitude": model.amplitude,
         "dofs": list(model.eom.dof_names),
         "eigenvalues": sorted_pairs(b.eigenvalues),
-        "modes": mode_rows(b),
+        "modes": mode_rows(b, TABLE_5_2_OPEN_LOOP if is_dissertation_model(model) else None),
         "p_norms": {k: norm(v) for k, v in blocks.items()},
         "p12_relative": norm(blocks["P12"]) / max(norm(blocks["P11"]), 1e-300),
         "p32_relative": norm(blocks["P32"]) / max(norm(blocks["P31"]), 1e-300),
