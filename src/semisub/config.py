@@ -515,7 +515,7 @@ class MassDamperConfig(_Section):
             raise ValueError("@frequency / stiffness: give exactly one of frequency [Hz] and stiffness [N/m] "
                              f"(got {'both' if self.frequency is not None else 'neither'})")
         if self.damping_ratio is not None and self.damping is not None:
-            raise ValueError("@damping_ratio / damping: give at most one of them (got both)")
+            raise ValueError("@damping_ratio / damping: give at most one of damping_ratio and damping (got both)")
         return self
 
     def spring(self) -> float:

@@ -109,6 +109,8 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
         "wave_elevation": ("m", "wave elevation of the simulated segment (Eq. 3.1)"),
     }
     acts = result.actuators
+    if all(a.kind == "force" and a.ideal and a.force_limit is None and a.rate_limit is None for a in acts):
+        acts = ()  # ideal forces on DOFs: their record is control_force itself
     coords_extra: dict[str, Any] = {}
     if acts:  # each actuator's force as delivered (after its dynamics and limits when simulated)
         b = np.column_stack([a.column for a in acts])
