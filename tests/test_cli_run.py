@@ -476,3 +476,19 @@ def test_modes_and_design_compare_with_table_5_2_only_on_its_case():
         m = segment_model(cfg)
         assert any("dissertation" in r for r in modes_summary(m)["modes"]) is compared
         assert any("dissertation" in r for r in design_summary(design_segment(m))["modes"]) is compared
+
+
+def test_a_reduction_beyond_its_modes_bound_at_omega_is_explained_from_the_numbers(example_model):
+    """Issue 45, item 6: the demo report put "at most 22.1 %" for the pitch mode beside a 44.8 % pitch
+    reduction without the bound's premise.  The sentence is generated from the two numbers it compares:
+    present (with both) when the RMS fell more than the bound, absent when it did not."""
+    from semisub.design import design_segment
+    from semisub.results.report import _beyond_the_bound, steady_state_factors
+
+    d = design_segment(example_model)
+    bound = {f["mode"]: f["steady_state_reduction"] for f in steady_state_factors(d)}["rigid 3"]
+    rows = lambda red: {"quantities": [{"dof": "pitch", "kind": "displacement", "rms_reduction": red}]}  # noqa: E731
+    said = " ".join(_beyond_the_bound(d, rows(bound + 0.2)))
+    assert f"pitch's RMS fell {100 * (bound + 0.2):.1f} %, more than rigid 3's {100 * bound:.1f} % at Ω" in said
+    assert "0.212 rad/s" in said and "[0.3018, 0.341] rad/s" in said
+    assert _beyond_the_bound(d, rows(bound)) == []

@@ -419,3 +419,20 @@ def test_a_sum_of_sinusoids_is_streamed_and_an_evaluation_too_large_for_the_mach
     assert msg.startswith("wind.components = 100000 is not allowed for this model") and "\n" not in msg, msg
     assert f"at most {int((2.0**30 - rest) / per)} here" in msg, msg
     ex.check_memory(load_config(SITE, TINY), 800)  # the example itself fits
+
+
+def test_a_loops_statistics_answer_by_quantity_name():
+    """Issue 45, item 8: ``Experiment.statistics(...).rms("pitch")`` was a raw numpy type error; it is
+    the RMS of the row Experiment.row gives, and an unknown name is refused listing the known ones."""
+    import semisub.experiment as ex
+    from semisub.plant import Plant
+
+    exp = ex.Experiment(Plant(load_config(SITE, TINY)))
+    state = exp.sea_state()
+    for ctrl in (None, ex.controller(exp, state, "lqg")):
+        st = exp.statistics(state, ctrl, "lqg")
+        pitch = dict(exp.performance)["pitch"]
+        assert st.rms("pitch") == st.rms(exp.row(pitch))
+        assert st.rms("force_pitch") == st.rms(exp.row(exp.nx + exp.names.index("pitch")))
+        with pytest.raises(ValueError, match="quantity 'yaw' is not one of this loop's: surge_wave_frequency, pitch"):
+            st.rms("yaw")

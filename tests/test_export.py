@@ -248,7 +248,8 @@ def test_the_closed_loop_by_names_and_its_stability_with_an_unmoored_surge(dampi
         assert st.asymptotic and st.neutral == 0
         assert st.margin == pytest.approx(-np.log(rest[0]) / dt, rel=1e-6)
     else:  # ζ = 0: the modes no actuator damps stay on the circle
-        assert not st.asymptotic and st.neutral > 0 and abs(st.margin) < 1e-6
+        # issue 45, item 8: a neutral loop's margin is 0, not its round-off (it printed −6e-12 beside stable)
+        assert not st.asymptotic and st.neutral > 0 and st.margin == 0.0
     n, ell = d.model.eom.n_dof, len(d.observer.sensors)
     sys_ = e.to_control()
     p, k = sys_["plant_discrete"], sys_["controller"]

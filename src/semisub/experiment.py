@@ -378,6 +378,19 @@ class LoopStatistics:
     covariance: NDArray | None
     response: NDArray | None
     grid: tuple[float, float, float, float] | None = None
+    quantities: dict[str, NDArray] | None = field(default=None, repr=False, compare=False)
+    """The rows of the named quantities (``"pitch"``, ``"q1_velocity"``, ``"tower_base_moment"``,
+    ``"force_pitch"``), when the loop came from :meth:`Experiment.statistics`: ``st.rms("pitch")``."""
+
+    def _row(self, row) -> NDArray:
+        if not isinstance(row, str):
+            return np.asarray(row, float)
+        if not self.quantities:
+            raise ValueError(f"a quantity by name ({row!r}) needs statistics from Experiment.statistics; give a row of "
+                             "[truth state; force] (Experiment.row) instead")
+        if row not in self.quantities:
+            raise ValueError(f"quantity {row!r} is not one of this loop's: {', '.join(self.quantities)}")
+        return self.quantities[row]
 
     @property
     def stable(self) -> bool:
@@ -385,8 +398,10 @@ class LoopStatistics:
         ill-conditioned loop, :func:`_check_positive`, has none)."""
         return self.stability_margin > 0 and self.covariance is not None
 
-    def rms(self, row: NDArray) -> float | None:
-        """RMS of the linear combination ``row`` of ``[truth state; force]`` (None: unstable)."""
+    def rms(self, row: "NDArray | str") -> float | None:
+        """RMS of the linear combination ``row`` of ``[truth state; force]``, or of a quantity by name
+        (:attr:`quantities`); None: unstable."""
+        row = self._row(row)
         if self.covariance is None:
             return None
         return float(np.sqrt(max(float(row @ self.covariance @ row), 0.0)))
@@ -825,13 +840,25 @@ class Experiment:
         """:func:`loop_statistics` of ``ctrl`` (None: uncontrolled) in ``state``; ``name`` (the
         strategy) names it in a warning."""
         if ctrl is None:
-            return state.uncontrolled
+            return replace(state.uncontrolled, quantities=self.quantity_rows)
         delayed = [a for a in self.actuators if a.dead_time > 0]
         remedy = ("a shorter control.dead_time (its delay lines are "
                   f"{sum(a.delay_samples(self.cfg.evaluation.time_step) for a in delayed)} of the states) or fewer "
                   "actuators make the loop smaller" if delayed else
                   "fewer actuators (control.actuators) or observed modes (observer.targets) make the loop smaller")
-        return loop_statistics(self.truth, state, ctrl, self.reported_rows, label=f"strategy {name}", remedy=remedy)
+        return replace(loop_statistics(self.truth, state, ctrl, self.reported_rows, label=f"strategy {name}",
+                                       remedy=remedy), quantities=self.quantity_rows)
+
+    @property
+    def quantity_rows(self) -> dict[str, NDArray]:
+        """The rows of ``[truth state; force]`` by name: the performance quantities (``pitch``,
+        ``q1_velocity``, ``surge_wave_frequency``), every DOF's force ``force_<dof>`` and the
+        ``tower_base_moment``."""
+        out = {q: self.row(r) for q, r in self.performance}
+        out.update({f"force_{d}": self.row(self.nx + k) for k, d in enumerate(self.names)})
+        if self.base_row is not None:
+            out["tower_base_moment"] = self.base_row
+        return out
 
     def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load") -> "LoadStatistics | None":
         """A load beside the first-order waves (:attr:`SeaState.loads`) through the loop of ``ctrl``

@@ -82,7 +82,8 @@ class LoopStability:
     ----------
     stable : bool  no eigenvalue grows: Re(s) < 1e-6 (|z| < 1 + 1e-6) apart from the integrators.
     asymptotic : bool  every eigenvalue but the integrators decays (margin > 0, none neutral).
-    margin : float [1/s]  −max Re(s) (−log max|z| / T) over the eigenvalues but the integrators.
+    margin : float [1/s]  −max Re(s) (−log max|z| / T) over the eigenvalues but the integrators; 0
+        when the least stable is neutral (within 1e-6 of the boundary: its sign is round-off).
     integrators : int  eigenvalues at s = 0 from the unmoored DOFs and their estimates.
     neutral : int  eigenvalues on the stability boundary within 1e-6 (undamped, uncontrolled modes).
     unmoored : tuple of str  the DOFs nothing restores.
@@ -185,6 +186,8 @@ class Export:
         rate = np.log(np.abs(rest)) / dt if dt else rest.real  # Re(s) of each eigenvalue
         margin = -float(np.max(rate)) if rest.size else np.inf
         neutral = int(np.count_nonzero(np.abs(rate * (dt or 1.0)) < TOL))
+        if abs(margin) * (dt or 1.0) < TOL:
+            margin = 0.0  # on the boundary (a neutral mode): its round-off is no margin either way
         return LoopStability(margin > -TOL / (dt or 1.0), margin > 0 and neutral == 0, margin, len(integrators),
                              neutral, unmoored)
 

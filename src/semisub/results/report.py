@@ -88,6 +88,30 @@ def _mode_physics(design: SegmentDesign) -> list[str]:
     return out
 
 
+def _beyond_the_bound(design: SegmentDesign, rsum: dict[str, Any]) -> list[str]:
+    """A sentence for each controlled rigid mode whose DOF's RMS fell more than the mode's bound at Ω
+    (:func:`steady_state_factors`) says why: the bound is the premise of a response at Ω alone, the
+    run's forcing is the segment's band and its unmodelled forces (the numbers compared are the
+    report's own)."""
+    m = design.model
+    lo, hi = float(m.partition.edges[m.segment - 1]), float(m.partition.edges[m.segment])
+    factor = {f["mode"]: f["steady_state_reduction"] for f in steady_state_factors(design)}
+    measured = {q["dof"]: q["rms_reduction"] for q in rsum["quantities"] if q["kind"] == "displacement"}
+    out = []
+    for d in design.imsc.modes:
+        dof = d.mode.dominant_dof
+        red, bound = measured.get(dof), factor.get(d.mode.label)
+        if d.mode.mode_class != "rigid" or d.mode.kind != "complex" or red is None or bound is None or red <= bound + 0.05:
+            continue
+        wn = abs(d.mode.eigenvalue)
+        band = (f"[{lo:.4g}, {hi:.4g}] rad/s" if np.isfinite(hi) else f"above {lo:.4g} rad/s")
+        out.append(f"{dof}'s RMS fell {_p(red)}, more than {d.mode.label}'s {_p(bound)} at Ω: that bound holds for a "
+                   f"response at Ω alone, while the run's forcing spans the segment's band {band} and its unmodelled "
+                   f"forces, which reach the mode's resonance at {wn:.4g} rad/s, where the added damping cuts the "
+                   "response far more.")
+    return out
+
+
 NOTHING_CONTROLLED = ("**Nothing is controlled**: `control.modes` is empty, so the controlled run is the "
                       "uncontrolled one (every reduction is 0 %) and the forces are zero; list the modes to "
                       "control (`semisub modes CONFIG` shows them) under `[[control.modes]]`.")
@@ -120,7 +144,13 @@ def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> 
         "with a zero eigenvalue (the unmoored surge position) or an undamped residual mode, which "
         "neither grow nor decay: not an instability.",
         "- **RMS reduction**: 1 − RMS(controlled)/RMS(uncontrolled) over the run, both from the same "
-        "random draws; the surge displacement of an unmoored platform includes its slow drift.",
+        "random draws; the surge displacement of an unmoored platform includes its slow drift. **Max "
+        "reduction**: 1 − max|controlled|/max|uncontrolled| over the run; **last half**: the RMS reduction "
+        "over the run's second half (the start-up transient gone).",
+        "- **Measurement noise**: white, of RMS noise_fraction × each sensor's *clean RMS*, the expected "
+        "noise-free RMS of that velocity in the uncontrolled scenario in steady state (from the frequency "
+        "domain, `semisub.scenario.sensor_signal_rms`), not the run's RMS (which holds the start-up transient "
+        "and is larger).",
         "- **Velocity-estimate error**: RMS(estimate − true)/RMS(true) of each measured velocity.",
         "- The dissertation's numbers (Table 5.2, \"about 50 %\", \"around 10 %\") apply to its Chapter 5 "
         "case only" + (", which this run is." if dissertation else "; this run is another case, so they are not shown.")
@@ -143,6 +173,13 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
             L.append(f"| {r['mode']} | {r['role']} | {_c(t['open_loop'])} | {_c(r['open_loop'])} | {_p(rd['open_loop'])} "
                      f"| {_c(t['closed_loop_corrected'])} | {_c(r['closed_loop'])} | {_p(rd['closed_loop'])} "
                      f"| {_c(t['observer'])} | {_c(r['observer'])} | {_p(rd['observer'])} |")
+        off = [r["mode"] for r in rows if r["mode"].startswith("elastic") and int(r["mode"].split()[1]) >= 4
+               and r["relative_difference"]["open_loop"] > 0.05]
+        if off:
+            L.append(f"\n{', '.join(off)} differ from Table 5.2 by more than 5 % in the open loop already: the "
+                     "table's higher beam eigenvalues do not fit a 4-element Hermite model of this beam whatever E is "
+                     "(their ratios to the first are 6.18, 17.2, 32.3, 79.9, … against the model's 6.27, 17.7, 34.9, "
+                     "64.9, …; `docs/validation.md`), so these differences are the table's, not the design's.")
     else:
         L.append("| mode | role | open loop | closed loop | observer |")
         L.append("|---|---|---|---|---|")
@@ -157,8 +194,11 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
     if moved:
         L.append("\nThe controlled modes whose realised closed loop differs from the modal design:\n")
         L += [f"- {r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}" for r in moved]
-    L.append(f"\nCombined plant–observer system (Eq. 4.60): stability margin "
-             f"{dsum['combined_stability_margin']:.3g} 1/s (−max Re λ over its eigenvalues"
+    margin = dsum["combined_stability_margin"]
+    said = (f"on the stability boundary: its least stable eigenvalues are undamped residual modes, Re λ = "
+            f"{-margin:.2g} 1/s, round-off of zero (no margin either way)" if abs(margin) < 1e-6 else
+            f"stability margin {margin:.3g} 1/s")
+    L.append(f"\nCombined plant–observer system (Eq. 4.60): {said} (−max Re λ over its eigenvalues"
              + (f", leaving out the {dsum['combined_marginal_count']} zero eigenvalue"
                 f"{'s' if dsum['combined_marginal_count'] > 1 else ''} of unmoored DOFs in plant and observer"
                 if dsum["combined_marginal_count"] else "") + "). "
@@ -263,7 +303,7 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
     for f in steady_state_factors(design):
         L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {f['natural_frequency'] / (2 * np.pi):.4g} | "
                  f"{_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
-    L.append("\n" + " ".join(_mode_physics(design)) + " Measurement noise fed back through the observers "
+    L.append("\n" + " ".join(_mode_physics(design) + _beyond_the_bound(design, rsum)) + " Measurement noise fed back through the observers "
              "excites lightly damped modes near their resonances: how much depends on the noise level and on "
              "which of the many pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")
     return L
