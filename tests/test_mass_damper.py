@@ -403,3 +403,31 @@ def test_a_passive_damper_stays_passive_under_the_default_actuators():
 def test_damper_names_beyond_d1_to_d999_are_refused(name):
     with pytest.raises(ConfigError, match="use d1, d2"):
         load_config(EXAMPLE, [f'superstructure.mass_dampers=[{{mass = 5.0, frequency = 0.4, name = "{name}"}}]'])
+
+
+@pytest.mark.parametrize("helps", [True, False])
+def test_tmd_optimise_says_plainly_when_no_damper_of_that_mass_helps(monkeypatch, helps):
+    """Issue 45, item 3: `semisub tmd … --optimise` printed a TOML block headed "optimised" for a damper
+    that raised the RMS tower-base moment (1.281e7 → 1.327e7 N·m).  The words follow the two numbers:
+    with the optimum above the RMS without the damper it says no damper of that mass helps and heads the
+    entry as the best found, not a recommendation; below, by how much it lowers it."""
+    from typer.testing import CliRunner
+
+    import semisub.tmd as tmd
+    from semisub.cli import app
+
+    def fake(cfg, mass, height=None, mode=None):
+        t = tmd.tune_damper(cfg, mass, height, mode)
+        rms = 1.327e7 if not helps else 1.2e7
+        return tmd.Optimum(t, t.frequency, t.damping_ratio, rms, 1.333e7, 1.281e7, 40)
+
+    monkeypatch.setattr(tmd, "optimise_damper", fake)
+    res = CliRunner().invoke(app, ["tmd", str(EXAMPLE), "--mass", "20", "--optimise", "--set",
+                                   'hydrodynamics.bem_comparison="off"'])
+    assert res.exit_code == 0, res.output
+    if helps:
+        assert "The optimum lowers it 6.3 %" in res.output and ", optimised" not in res.output
+        assert "# optimised for" in res.output
+    else:
+        assert "No damper of 20 kg" in res.output and "1.327e+07 N·m against 1.281e+07 N·m without (+3.6 %)" in res.output
+        assert "not a recommendation" in res.output and "# best found (it does not help in this sea) for" in res.output

@@ -419,7 +419,7 @@ def tmd(
             data["optimum"] = {"frequency_hz": o.frequency / TWO_PI, "damping_ratio": o.damping_ratio,
                                "base_moment_rms": o.rms, "base_moment_rms_den_hartog": o.rms_den_hartog,
                                "base_moment_rms_without": o.rms_without, "evaluations": o.evaluations,
-                               "at_bound": list(o.at_bound)}
+                               "at_bound": list(o.at_bound), "helps": bool(o.rms < o.rms_without)}
         _json(data)
         return
     out.print(f"{t.mode}: {t.natural_frequency / TWO_PI:.5g} Hz, modal mass {t.modal_mass:.4g} kg at {z:g} m; "
@@ -433,8 +433,19 @@ def tmd(
         if o.at_bound:
             out.print(f"the optimum's {' and '.join(o.at_bound)} lie on the search range's edge: in this sea the "
                       "damper helps most kept out of the way")
+        if o.rms >= o.rms_without:  # said from the two numbers: no tuning of this mass helps here
+            out.print(f"No damper of {mass:g} kg at {z:g} m lowers the RMS tower-base moment in this sea: the best "
+                      f"tuning found gives {o.rms:.4g} N·m against {o.rms_without:.4g} N·m without "
+                      f"({100 * (o.rms / o.rms_without - 1):+.1f} %), Den Hartog's {o.rms_den_hartog:.4g} N·m "
+                      f"({100 * (o.rms_den_hartog / o.rms_without - 1):+.1f} %). The entry below is that tuning, "
+                      "for reference, not a recommendation.")
+            mode = t.mode + ", best found (it does not help in this sea)"
+        else:
+            out.print(f"The optimum lowers it {100 * (1 - o.rms / o.rms_without):.1f} % "
+                      f"(Den Hartog's {100 * (1 - o.rms_den_hartog / o.rms_without):+.1f} %).")
+            mode = t.mode + ", optimised"
         t = replace(t, frequency=o.frequency, damping_ratio=o.damping_ratio, stiffness=mass * o.frequency**2,
-                    damping=2 * o.damping_ratio * mass * o.frequency, mode=t.mode + ", optimised")
+                    damping=2 * o.damping_ratio * mass * o.frequency, mode=mode)
     out.print("")
     out.print(t.toml(mass, z), end="")
 

@@ -48,7 +48,9 @@ class Tuning:
 
     def toml(self, mass: float, height: float) -> str:
         """The ``[[superstructure.mass_dampers]]`` entry."""
-        return (f"[[superstructure.mass_dampers]]   # Den Hartog for {self.mode} "
+        what, _, how = self.mode.partition(", ")
+        head = f"{how} for {what}" if how else f"Den Hartog for {what}"
+        return (f"[[superstructure.mass_dampers]]   # {head} "
                 f"({self.natural_frequency / (2 * math.pi):.4g} Hz, μ = {self.mass_ratio:.4g})\n"
                 f"mass = {mass:g}\nheight = {height:g}\nfrequency = {self.frequency / (2 * math.pi):.6g}\n"
                 f"damping_ratio = {self.damping_ratio:.6g}\n")
