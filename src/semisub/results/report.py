@@ -396,10 +396,11 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
     if devices:
         L.append("What the actuators above push on each DOF of the figures (DOFs they do not move left out).\n")
     if shown:
-        L.append(("| figure " if diss else "") + "| DOF | unit | RMS | max |")
+        L.append(("| figure " if diss else "") + "| DOF (beam DOFs q1, q2, … count from the top) | unit | RMS | max |")
         L.append(("|---" if diss else "") + "|---|---|---|---|")
         for f in shown:
-            L.append((f"| {f['figure']} " if diss else "") + f"| {f['dof']} | {f['unit']} | {f['rms']:.4g} | {f['max']:.4g} |")
+            L.append((f"| {f['figure']} " if diss else "") + f"| {f.get('name', f['dof'])} | {f['unit']} | {f['rms']:.4g} | "
+                     f"{f['max']:.4g} |")
     else:
         L.append("None of the figures' DOFs receives a force from the actuators.")
     L.append("")

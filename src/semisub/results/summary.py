@@ -325,7 +325,8 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
     for fig, dof in force_quantities(d.model):
         k = names.index(dof)
         f = result.control_force[k]
-        forces.append({"figure": fig, "dof": dof, "label": dof_label(d.model, dof), "unit": force_unit(dof),
+        forces.append({"figure": fig, "dof": dof, "name": response_name(d.model, dof), "label": dof_label(d.model, dof),
+                       "unit": force_unit(dof),
                        "rms": float(_rms(f)), "max": float(np.max(np.abs(f)))})
     acts = []
     if result.actuators:
