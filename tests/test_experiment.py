@@ -167,7 +167,8 @@ def _with(evaluated, **values):
 def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     """The findings' all-segment sentence says "above" with the phase-lag explanation only when the
     all-segment RMS is higher than the single segment's, and "below" without it otherwise; the
-    time-domain sentence says "within their own spread" only when every ratio is within 3 spreads."""
+    time-domain sentence says "within their own spread" only when every ratio is within 3 spreads and
+    they are not all on one side of 1."""
     from semisub.results.evaluation_report import _findings, _time_sentence
 
     ds = evaluated.statistics
@@ -185,11 +186,16 @@ def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     assert "20.0 % below the single segment's 0.01" in line and "phase lag" not in line
 
     td = ds["rms_time_domain"].where(np.isfinite(ds["rms"]))
-    near = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 0.5 * ds["rms_record_spread"].values))])
-    far = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 5 * ds["rms_record_spread"].values))])
+    sign = np.where(np.arange(ds["rms"].size).reshape(ds["rms"].shape) % 2, 1.0, -1.0)  # on both sides of 1
+    near = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 0.5 * sign * ds["rms_record_spread"].values))])
+    far = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 5 * sign * ds["rms_record_spread"].values))])
     assert td.notnull().any()
     assert "within their own spread" in _time_sentence(near) and "0.5 standard deviations" in _time_sentence(near)
     assert "more than the record's spread explains" in _time_sentence(far)
+    # issue 45, item 5: every ratio above 1 (each within its spread) is a bias, not agreement
+    above = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 0.5 * ds["rms_record_spread"].values))])
+    said = _time_sentence(above)
+    assert "within their own spread" not in said and "ratios is above 1" in said and "systematically" in said
 
 
 def test_the_report_has_the_members_and_the_loads_beside_the_waves(tiny, evaluated):
@@ -436,3 +442,21 @@ def test_a_loops_statistics_answer_by_quantity_name():
         assert st.rms("force_pitch") == st.rms(exp.row(exp.nx + exp.names.index("pitch")))
         with pytest.raises(ValueError, match="quantity 'yaw' is not one of this loop's: surge_wave_frequency, pitch"):
             st.rms("yaw")
+
+
+def test_the_findings_open_with_what_the_default_efforts_do(evaluated):
+    """Issue 45, item 5: the report's findings opened with "at least as good as the single-segment
+    IMSC" where that strategy made three responses worse and the H2 bound cut the moment 83 %.  The
+    first finding is now the default-effort changes, from the numbers: a strategy that raises a
+    response says so, one that changes nothing says that, the H2 bound's cut beside the best."""
+    from semisub.results.evaluation_report import _findings
+
+    ds = evaluated.statistics
+    qs = [str(q) for q in ds.quantity.values]
+    worse = _with(evaluated, rms_reduction=[({"strategy": "single_segment", "quantity": q}, -0.02) for q in qs])
+    first = _findings(worse)[0]
+    assert first.startswith("- **At the default efforts**: single-segment IMSC raises ") and "2.0 %" in first, first
+    flat = _with(evaluated, rms_reduction=[({"strategy": "single_segment", "quantity": q}, 0.001) for q in qs],
+                 tower_base_moment_rms_reduction=[({"strategy": "single_segment"}, 0.001)])
+    assert "single-segment IMSC changes no RMS by more than 0.5 %" in _findings(flat)[0]
+    assert "the H2 bound, on ideal forces, takes" in _findings(flat)[0]

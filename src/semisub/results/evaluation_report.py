@@ -459,12 +459,20 @@ def _time_sentence(e: Evaluation) -> str:
         return ""
     z = np.abs(ratio[ok] - 1) / spread[ok]
     lo, hi = float(np.min(ratio[ok])), float(np.max(ratio[ok]))
+    one_side = ok.sum() >= 3 and (lo > 1 or hi < 1)
     win = e.metrics["statistics_window"]
     short = win["length"] < win["difference_period"]
     L = (f"The ratios with a record spread lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
          f"{win['length']:.0f} s about the exact RMS, from the sea's components (their beating is not averaged out"
          + (f" over a record shorter than the sea's period {win['difference_period']:.0f} s" if short else "")
          + f"). The largest departure is {float(np.max(z)):.1f} standard deviations")
+    if one_side:  # each within its spread, but all on one side: a bias, not the records' scatter
+        side = "above" if lo > 1 else "below"
+        return L + (f"; every one of the {int(ok.sum())} ratios is {side} 1 (between {lo:.3f} and {hi:.3f}), which "
+                    "the records' scatter about the exact statistics would not do: the time domain departs from the "
+                    f"frequency domain systematically, by {100 * (np.median(ratio[ok]) - 1):+.1f} % at the median "
+                    "(what the time domain holds beyond the linear frequency domain: its start, its drag or its "
+                    "limits, or a grid that does not resolve a resonance).\n")
     if np.max(z) <= 3:
         return L + ": the records agree with the exact statistics within their own spread.\n"
     return L + ": more than the record's spread explains.\n"
@@ -482,12 +490,14 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
                                                       + (" (above H2 bound)" if bound else "") for q in quantities)
              + " | " + " | ".join(f"RMS F {d}" for d in rigid) + " | mean power [W] |")
     L.append("|---|---|" + "---|" * (len(quantities) + len(rigid) + 1))
+    unreached = False
     for s in ds.strategy.values:
         if s == "uncontrolled":
             continue
         r = ds.sel(strategy=s)
         if not np.isfinite(_f(r["equal_effort_scale"])):
-            L.append(f"| {LABELS[str(s)]} | not reached by a stable loop |" + " |" * (len(quantities) + len(rigid) + 1))
+            L.append(f"| {LABELS[str(s)]} | not reached by a stable loop* |" + " |" * (len(quantities) + len(rigid) + 1))
+            unreached = True
             continue
         cells = []
         for q in quantities:
@@ -496,6 +506,10 @@ def _equal_effort_table(e: Evaluation) -> list[str]:
         L.append(f"| {LABELS[str(s)]} | {_f(r['equal_effort_scale']):.4g} | " + " | ".join(cells)
                  + " | " + " | ".join(f"{_f(r['equal_effort_force_rms'].sel(rigid_dof=d)):.3g}" for d in rigid)
                  + f" | {_f(r['equal_effort_power_mean']):.3g} |")
+    if unreached:
+        L.append(f"\n\\* No effort scale within `evaluation.effort_range` gives that strategy this RMS {dof} force with a "
+                 "stable loop: its force stays below it at the least effort, or its loop turns unstable before it "
+                 "gets there; its default-effort row above is what it does.")
     return L + [""]
 
 
@@ -1125,6 +1139,52 @@ def _figure_list(figures: list[str]) -> list[str]:
     return L + [""]
 
 
+HEADLINE_CHANGE = 0.005
+"""A change of RMS below this share is "no change" in the headline."""
+
+
+def _headline(e: Evaluation) -> list[str]:
+    """What the default-effort numbers show first, generated from them: per strategy the changes of
+    the RMS responses (and the tower-base moment) beyond ±0.5 %, the implementable strategies' best
+    against the H2 bound's (ideal forces)."""
+    ds, names = e.statistics, e.dof_names
+    quantities = [str(q) for q in ds.quantity.values]
+    lab = {q: quantity_label(q, names)[0] for q in quantities}
+    tower = "tower_base_moment_rms_reduction" in ds
+    out, best = [], None
+    for s in ds.strategy.values:
+        if s == "uncontrolled":
+            continue
+        r = ds.sel(strategy=s)
+        red = {lab[q]: _f(r["rms_reduction"].sel(quantity=q)) for q in quantities}
+        if tower:
+            red["tower-base moment"] = _f(r["tower_base_moment_rms_reduction"])
+        red = {k: v for k, v in red.items() if np.isfinite(v)}
+        if not red:
+            continue
+        if str(s) != "h2":
+            k = max(red, key=red.get)
+            if best is None or red[k] > best[2]:
+                best = (str(s), k, red[k])
+        cut = [f"{k} {100 * v:.1f} %" for k, v in red.items() if v > HEADLINE_CHANGE]
+        raised = [f"{k} {100 * -v:.1f} %" for k, v in red.items() if v < -HEADLINE_CHANGE]
+        if not cut and not raised:
+            out.append(f"{LABELS[str(s)]} changes no RMS by more than {100 * HEADLINE_CHANGE:.1f} %")
+        else:
+            out.append(f"{LABELS[str(s)]} " + "; ".join(
+                ([f"lowers {', '.join(cut)}"] if cut else []) + ([f"raises {', '.join(raised)}"] if raised else [])))
+    if not out:
+        return []
+    head = "- **At the default efforts**: " + "; ".join(out) + "."
+    if best is not None and "h2" in ds.strategy.values:
+        h = ds.sel(strategy="h2")
+        hb = _f(h["tower_base_moment_rms_reduction"]) if tower else _f(h["rms_reduction"].sel(quantity=quantities[0]))
+        what = "tower-base moment" if tower else lab[quantities[0]]
+        head += (f" The most any implementable strategy takes off is {100 * best[2]:.1f} % ({LABELS[best[0]]}, "
+                 f"{best[1]}); the H2 bound, on ideal forces, takes {100 * hb:.1f} % off the {what}.")
+    return [head]
+
+
 def _findings(e: Evaluation) -> list[str]:
     """Statements generated from the numbers of ``e.statistics`` (no fixed text about a result:
     each comparison's words follow from the numbers it compares)."""
@@ -1133,7 +1193,7 @@ def _findings(e: Evaluation) -> list[str]:
     dof = ds.attrs["equal_effort_dof"]
     lab = {q: quantity_label(q, names)[0] for q in quantities}
     margin = ds["stability_margin"]
-    L = []
+    L = _headline(e)
     unstable = [LABELS[str(s)] for s in ds.strategy.values if s != "uncontrolled" and float(margin.sel(strategy=s)) <= 0]
     L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "
              "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}."))
@@ -1147,10 +1207,12 @@ def _findings(e: Evaluation) -> list[str]:
     if one and ws:
         better = [q for q in quantities if ws[q] <= one[q]]
         worse = [q for q in quantities if q not in better]
-        L.append(f"- At equal effort the whole-sea IMSC is at least as good as the single-segment IMSC on "
-                 f"{', '.join(lab[q] for q in better) or 'nothing'}"
-                 + (f" and worse on {', '.join(lab[q] for q in worse)}" if worse else "")
-                 + ": " + ", ".join(f"{lab[q]} {ws[q]:.4g} against {one[q]:.4g}" for q in quantities) + ".")
+        verdict = ("no worse than the single-segment IMSC on every quantity" if not worse else
+                   "worse than the single-segment IMSC on every quantity" if not better else
+                   f"no worse than the single-segment IMSC on {', '.join(lab[q] for q in better)} and worse on "
+                   f"{', '.join(lab[q] for q in worse)}")
+        L.append(f"- At equal effort the whole-sea IMSC is {verdict}: "
+                 + ", ".join(f"{lab[q]} {ws[q]:.4g} against {one[q]:.4g}" for q in quantities) + ".")
     q0 = "pitch" if "pitch" in quantities else quantities[0]
     if allseg and one:
         a, b = allseg[q0], one[q0]
