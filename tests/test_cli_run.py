@@ -492,3 +492,41 @@ def test_a_reduction_beyond_its_modes_bound_at_omega_is_explained_from_the_numbe
     assert f"pitch's RMS fell {100 * (bound + 0.2):.1f} %, more than rigid 3's {100 * bound:.1f} % at Ω" in said
     assert "0.212 rad/s" in said and "[0.3018, 0.341] rad/s" in said
     assert _beyond_the_bound(d, rows(bound)) == []
+
+
+def test_a_long_stage_says_where_it_is_and_a_busy_machine_gets_fewer_blas_threads(monkeypatch, capsys):
+    """Issue 45, item 1: one evaluate stage ran 824 s without a word, and two BLAS threads on a machine at
+    load 6 ran every stage 7–8× slower.  Inside a stage, "stage: what (k of n)" lines reach stderr
+    (piped; at most one per SUB_STEP_SECONDS); the threads are the cores less the load (at least one),
+    said, and an explicit OMP_NUM_THREADS is kept."""
+    import semisub.cli as cli
+
+    monkeypatch.setattr(cli, "SUB_STEP_SECONDS", 0.0)
+    with cli._step_progress("semisub evaluate", ["trade-off curves", "equal effort"]) as step:
+        step("trade-off curves")
+        step("trade-off curves: whole_sea (3 of 5, 11 effort points)")
+        step("not a stage: ignored")
+        step("equal effort")
+    text = capsys.readouterr().err
+    assert "semisub evaluate: trade-off curves: whole_sea (3 of 5, 11 effort points) (" in text
+    assert "not a stage" not in text and "semisub evaluate: trade-off curves done" in text
+
+    for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.delenv(v, raising=False)
+    monkeypatch.setattr(cli.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(cli.os, "getloadavg", lambda: (5.8, 5.0, 4.0))
+    from threadpoolctl import threadpool_info
+
+    with cli._blas_threads("semisub evaluate"):
+        inside = [p["num_threads"] for p in threadpool_info()]
+    assert inside and all(n == 1 for n in inside)
+    assert "semisub evaluate: 1 BLAS thread on 2 cores (the machine's load is 5.8)" in capsys.readouterr().err
+    monkeypatch.setattr(cli.os, "getloadavg", lambda: (0.1, 0.1, 0.1))
+    with cli._blas_threads("semisub evaluate"):
+        pass
+    assert capsys.readouterr().err == ""  # a quiet machine: its cores, nothing said
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    monkeypatch.setattr(cli.os, "getloadavg", lambda: (5.8, 5.0, 4.0))
+    with cli._blas_threads("semisub evaluate"):
+        pass
+    assert capsys.readouterr().err == ""

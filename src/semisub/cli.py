@@ -9,6 +9,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import os
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -89,11 +90,17 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
             if seen_plain:
                 err.print(f"{title}: {seen_plain[-1]} done ({time.monotonic() - start:.0f} s)", highlight=False)
 
+        last_sub = [start]
+
         def plain(name: str) -> None:
             _check_interrupted()
             if name in steps and name not in seen_plain:
                 finished()
                 seen_plain.append(name)
+            elif name.partition(": ")[0] in steps and time.monotonic() - last_sub[0] > SUB_STEP_SECONDS:
+                # inside a long stage ("trade-off curves: whole-sea IMSC (3 of 5)"), at most every few seconds
+                last_sub[0] = time.monotonic()
+                err.print(f"{title}: {name} ({time.monotonic() - start:.0f} s)", highlight=False)
 
         yield plain
         finished()
@@ -108,9 +115,39 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
             if name in steps and name not in seen:
                 seen.append(name)
                 bar.update(task, completed=list(steps).index(name), description=f"{title}: {name}")
+            elif name.partition(": ")[0] in steps:
+                bar.update(task, description=f"{title}: {name}")
 
         yield step
         bar.update(task, completed=len(steps), description=f"{title}: done")
+
+
+SUB_STEP_SECONDS = 5.0
+"""Least time between two progress lines inside one stage, when stderr is not a terminal."""
+
+
+def _blas_threads(what: str):
+    """BLAS/OpenMP threads for a one-process computation on this machine: its cores less the load
+    other processes already put on it (at least one), said on stderr when that is fewer than the
+    cores (two threads on a machine at load 6 ran every stage 7–8× slower than quiet).  An explicit
+    OMP_NUM_THREADS / OPENBLAS_NUM_THREADS is kept."""
+    from contextlib import nullcontext
+
+    if any(os.environ.get(v) for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")):
+        return nullcontext()
+    cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (OSError, AttributeError):
+        return nullcontext()
+    n = max(1, min(cores, int(round(cores - load))))
+    if n >= cores:
+        return nullcontext()
+    from threadpoolctl import threadpool_limits
+
+    err.print(f"{what}: {n} BLAS thread{'s' if n > 1 else ''} on {cores} cores (the machine's load is {load:.1f})",
+              highlight=False)
+    return threadpool_limits(limits=n)
 
 
 def _json(obj: Any) -> None:
@@ -548,7 +585,7 @@ def evaluate(
     check_output_folder(out_dir, "evaluate")  # before any computation
     from .evaluate import STAGES
     from .results.job import evaluate_job
-    with _step_progress("semisub evaluate", STAGES, transient=True) as step:
+    with _blas_threads("semisub evaluate"), _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = evaluate_job(cfg, out_dir, step)
     if json_:
         _json(e.metrics)

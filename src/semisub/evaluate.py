@@ -315,7 +315,7 @@ def _tradeoff(exp: Experiment, state: SeaState, build: Callable[[float], Discret
 
 
 def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curves: dict,
-                  defaults: dict[str, float], fd: dict) -> dict[str, Any]:
+                  defaults: dict[str, float], fd: dict, say=None) -> dict[str, Any]:
     """Each strategy at the single-segment IMSC's RMS force on the effort DOF (the pitch moment
     where there is a pitch): its responses and their distance above the H2 bound."""
     dof = exp.effort_dof
@@ -325,7 +325,8 @@ def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
         out["force_rms"] = None
         return out
     out["strategies"] = _matched(exp, state, names, exp.nx + exp.names.index(dof), effort, curves, defaults, fd,
-                                 lambda f: f["force_rms"][dof], same=("single_segment",))
+                                 lambda f: f["force_rms"][dof], same=("single_segment",),
+                                 say=(lambda m: say(f"equal effort: {m}")) if say else None)
     return out
 
 
@@ -347,14 +348,15 @@ def _equal_stroke(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
 
 
 def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: int, target: float, curves: dict,
-             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = ()) -> dict[str, Any]:
+             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = (), say=None) -> dict[str, Any]:
     """Each controlled strategy at the effort scale where entry ``index`` of ``[truth state; force]``
     has the RMS ``target`` (:func:`match_effort`; its default effort where it already has it, within
     0.1 %): responses, forces, power, tower-base moment and the distance above the H2 bound's."""
     found_at: dict[str, Any] = {}
-    for name in names:
-        if name == "uncontrolled":
-            continue
+    controlled = [n for n in names if n != "uncontrolled"]
+    for i, name in enumerate(controlled, start=1):
+        if say is not None:
+            say(f"{name} ({i} of {len(controlled)})")
         fdn = fd[name]
         now = current(fdn)
         if name in same or (now is not None and abs(now / target - 1) < 1e-3):
@@ -429,10 +431,13 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("trade-off curves")
     ev = cfg.evaluation
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
-    metrics["tradeoff"] = {k: _tradeoff(exp, state, controller_builder(exp, state, k), scales)
-                           for k in EVALUATED if k != "uncontrolled"}
+    controlled = [k for k in EVALUATED if k != "uncontrolled"]
+    metrics["tradeoff"] = {}
+    for i, k in enumerate(controlled, start=1):
+        say(f"trade-off curves: {k} ({i} of {len(controlled)}, {scales.size} effort points)")
+        metrics["tradeoff"][k] = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
     say("equal effort")
-    metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
+    metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd, say)
     metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
