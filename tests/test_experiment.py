@@ -460,3 +460,14 @@ def test_the_findings_open_with_what_the_default_efforts_do(evaluated):
                  tower_base_moment_rms_reduction=[({"strategy": "single_segment"}, 0.001)])
     assert "single-segment IMSC changes no RMS by more than 0.5 %" in _findings(flat)[0]
     assert "the H2 bound, on ideal forces, takes" in _findings(flat)[0]
+
+
+def test_the_report_says_which_way_the_effort_scale_goes(evaluated):
+    """Issue 45, item 11: "effort scale" had no stated direction, and the whole-sea IMSC's default (not 1)
+    was unexplained."""
+    from semisub.results.evaluation_report import render_evaluation_report
+
+    text = render_evaluation_report(evaluated)
+    assert "**above 1 is less effort**" in text and "except the whole-sea IMSC" in text
+    scale = float(evaluated.statistics["effort_scale"].sel(strategy="whole_sea"))
+    assert f"| whole-sea IMSC | {scale:.4g} |" in text  # the scale the sentence explains is the table's

@@ -1053,6 +1053,10 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
           "better than another." if np.isfinite(target) else
           "- **Equal effort**: the single-segment IMSC, whose effort the others would match, is unstable on "
           "the truth plant, so no strategy is compared at equal effort."),
+         "- **Effort scale**: the factor on every controlled mode's weight (R* or R22) and, for the LQG and "
+         "the H2 bound, on their control weight: **above 1 is less effort**, below 1 more. Each strategy runs at "
+         "1 by default, except the whole-sea IMSC, whose default is the scale at which it spends the "
+         "single-segment IMSC's RMS force (`evaluation.whole_sea_effort` sets it instead).",
          "- **H2 bound**: the H2-optimal controller on the truth plant itself, with the sea's force as a "
          "shaping filter, the same sensors and noise, weighting the reported responses (each over its "
          "uncontrolled RMS) against every actuator's force (each over a reference force): no linear "
