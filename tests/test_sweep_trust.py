@@ -251,3 +251,37 @@ def test_a_time_domain_case_of_a_loaded_sea_without_its_loads_record_is_recomput
     result["time_domain"]["with_loads"] = {"std": {"pitch": 0.004}, "mean": {"pitch": 0.0}, "del_rainflow": 2e5}
     write_json_atomic(tmp_path / "cases" / f"{c.key}.json", case_record(c, result))
     assert c.key in load_finished(tmp_path, cases)
+
+
+def test_the_two_whole_sea_designs_are_compared_with_their_forces_from_the_numbers():
+    """Issue 45, item 7: the per-state whole-sea IMSC did worse on site pitch than the one designed once,
+    and raised pitch at Tp 6 s, without a word.  Measured on examples/site.toml: the per-state design
+    spends 1.1–2.1 × less pitch moment there (its default effort is the single-segment IMSC's force in
+    its own sea state), and at Tp 6 s it raises pitch at any effort it has.  The sentences follow the
+    numbers: a smaller reduction beside a smaller force is said to be effort, one beside as much force a
+    design difference, a rise is said with both changes."""
+    import numpy as np
+    import xarray as xr
+
+    from semisub.results.sweep_report import _designed_once_lines
+
+    def ds(red_ws, red_fx, f_ws, f_fx):
+        strat = ["uncontrolled", "whole_sea", "whole_sea_fixed"]
+        rms = np.zeros((1, 2, 3, 1, 2))
+        red = np.zeros((1, 2, 3, 1, 2))
+        red[0, :, 1, 0, 0], red[0, :, 2, 0, 0] = red_ws, red_fx
+        rms[0, :, 1, 0, 1], rms[0, :, 2, 0, 1] = f_ws, f_fx
+        dims = ("hs", "tp", "strategy", "seed", "quantity")
+        return xr.Dataset({"rms": (dims, rms), "rms_reduction": (dims, red), "probability": (("hs", "tp"), [[0.5, 0.5]])},
+                          coords={"hs": [3.0], "tp": [6.0, 9.0], "strategy": strat, "seed": [1],
+                                  "quantity": ["pitch", "force_pitch"]})
+
+    lines = " ".join(_designed_once_lines(ds([-0.03, 0.227], [0.091, 0.227], [5.7e6, 3.4e7], [1.23e7, 3.4e7]),
+                                          "pitch", "force_pitch", "N·m"))
+    assert "(Tp 6 s), it also spends less: the one designed once uses 2.2–2.2 × its RMS force" in lines
+    assert "raises RMS pitch at Tp 6 s (+3.0 %, where the one designed once gives −9.1 %)" in lines
+    lines = " ".join(_designed_once_lines(ds([0.05, 0.227], [0.091, 0.227], [1.3e7, 3.4e7], [1.23e7, 3.4e7]),
+                                          "pitch", "force_pitch", "N·m"))
+    assert "a design, not an effort, difference" in lines and "raises" not in lines
+    assert _designed_once_lines(ds([0.1, 0.227], [0.091, 0.227], [1.3e7, 3.4e7], [1.23e7, 3.4e7]),
+                                "pitch", "force_pitch", "N·m") == []

@@ -178,6 +178,57 @@ def colour_limit(percent) -> float:
     return max(5.0, 5.0 * np.ceil(top / 5.0))
 
 
+def force_of(ds: xr.Dataset, main: str) -> tuple[str | None, str]:
+    """The actuator-force quantity beside ``main`` in the per-state table (the force on the same DOF,
+    else the first force) and its unit."""
+    forces = [str(q) for q in ds["quantity"].values if str(q).startswith("force_")]
+    fq = f"force_{main}" if f"force_{main}" in forces else (forces[0] if forces else None)
+    return fq, (quantity_unit(fq) if fq else "")
+
+
+def _designed_once_lines(ds: xr.Dataset, main: str, fq: str | None, fu: str) -> list[str]:
+    """Why the whole-sea IMSC designed for each sea state and the one designed once differ, from the
+    table's numbers: they are not at equal effort (each per-state design spends the single-segment
+    IMSC's force in its own sea state), so a smaller reduction beside a smaller force is said so."""
+    have = set(str(s) for s in ds["strategy"].values)
+    if not {"whole_sea", "whole_sea_fixed"} <= have or fq is None:
+        return []
+    less, worse = [], []
+    for h in ds["hs"].values:
+        for t in ds["tp"].values:
+            if float(ds["probability"].sel(hs=h, tp=t)) <= 0:
+                continue
+            r = {s: float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
+                 for s in ("whole_sea", "whole_sea_fixed")}
+            f = {s: float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) for s in ("whole_sea", "whole_sea_fixed")}
+            if r["whole_sea"] < r["whole_sea_fixed"] - 1e-3:
+                (less if f["whole_sea"] < f["whole_sea_fixed"] else worse).append(
+                    (float(t), float(h), r, f["whole_sea_fixed"] / max(f["whole_sea"], 1e-300)))
+    if not less and not worse:
+        return []
+    out = []
+    if less:
+        tps = sorted({x[0] for x in less})
+        ratios = [x[3] for x in less]
+        out.append(f"\nWhere the whole-sea IMSC designed for the sea state reduces {quantity_label(main)} less than the "
+                   f"one designed once (Tp {', '.join(f'{t:g}' for t in tps)} s), it also spends less: the one designed "
+                   f"once uses {min(ratios):.2g}–{max(ratios):.2g} × its RMS force there. The two are not compared at "
+                   "equal effort: each per-state design's default effort spends the single-segment IMSC's force in "
+                   "its own sea state, the fixed one that of the configuration's `[sea]` in every state.")
+    raised = sorted({x[0]: (x[0], x[2]["whole_sea"], x[2]["whole_sea_fixed"])
+                     for x in less + worse if x[2]["whole_sea"] < 0}.values())  # once per Tp (Hs scales alone)
+    if raised:
+        out.append("The per-state design raises RMS " + quantity_label(main) + " at " + "; ".join(
+            f"Tp {t:g} s ({_change(a)}, where the one designed once gives {_change(b)})" for t, a, b in raised)
+                   + ": at its own default effort it makes that response worse in that sea state, which no effort "
+                   "difference explains.")
+    if worse:
+        tps = sorted({x[0] for x in worse})
+        out.append(f"At Tp {', '.join(f'{t:g}' for t in tps)} s it reduces it less with as much force or more: "
+                   "a design, not an effort, difference.")
+    return out
+
+
 def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
     """Heat maps of the reductions over the scatter diagram: one figure per quantity shown."""
     import matplotlib
@@ -199,8 +250,9 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
         data = data.mean("seed")
         lim = colour_limit(100 * data.sel(strategy=strategies).values)
         for ax, s in zip(axes[0], strategies):
-            z = 100 * data.sel(strategy=s).values
-            im = ax.imshow(z, origin="lower", cmap="RdBu", vmin=-lim, vmax=lim, aspect="auto")
+            z = -100 * data.sel(strategy=s).values  # the change, as the report's tables give it (−: smaller)
+            z = np.where(ds["probability"].values > 0, z, np.nan)
+            im = ax.imshow(z, origin="lower", cmap="RdBu_r", vmin=-lim, vmax=lim, aspect="auto")
             ax.set_xticks(range(ds.sizes["tp"]), [f"{t:g}" for t in ds["tp"].values])
             ax.set_yticks(range(ds.sizes["hs"]), [f"{h:g}" for h in ds["hs"].values])
             ax.set_xlabel("peak period Tp [s]")
@@ -210,11 +262,13 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
             for i in range(z.shape[0]):
                 for j in range(z.shape[1]):
                     if p[i, j] > 0 and np.isfinite(z[i, j]):
-                        ax.text(j, i, f"{z[i, j]:.0f}", ha="center", va="center", fontsize=8)
-        fig.colorbar(im, ax=axes[0].tolist(), label="reduction [%]")
+                        ax.text(j, i, f"{z[i, j]:+.0f}", ha="center", va="center", fontsize=8,
+                                color="white" if abs(z[i, j]) > 0.6 * lim else "black")
+        fig.colorbar(im, ax=axes[0].tolist(), label="change against uncontrolled [%] (−: smaller)")
         name = "del_tower_base" if q is None else str(q)
         fig.suptitle(("tower-base damage-equivalent load (Dirlik)" if q is None else
-                      f"RMS {quantity_label(str(q))}") + " reduction over the scatter diagram")
+                      f"RMS {quantity_label(str(q))}") + " change over the scatter diagram (blank: a bin of "
+                     "probability 0)")
         path = folder / f"reduction_{name}.png"
         write_figure_atomic(fig, path, dpi=110)
         plt.close(fig)
@@ -314,9 +368,14 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     L.append("## Per sea state\n")
     main = "pitch" if "pitch" in qs else qs[0]
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
+    run = int(np.count_nonzero(ds["probability"].values > 0))
     L.append(f"Change of RMS {quantity_label(main)} and of the DEL against uncontrolled, mean over seeds "
-             "(−22 % is 22 % smaller, as in the site totals).\n")
-    L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL" for s in strategies) + " |")
+             "(−22 % is 22 % smaller, as in the site totals and the heat maps), and each strategy's RMS "
+             f"actuator force on {(force_of(ds, main)[0] or 'force_—')[len('force_'):]}. The diagram has {ds.sizes['hs']} × {ds.sizes['tp']} bins; "
+             f"the {run} with a non-zero probability are run and listed (the heat maps leave the others blank).\n")
+    fq, fu = force_of(ds, main)
+    L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL, force [{fu}]" for s in strategies)
+             + " |")
     L.append("|---|---|---|" + "---|" * len(strategies))
     for h in ds["hs"].values:
         for t in ds["tp"].values:
@@ -330,8 +389,10 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                     continue
                 r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
                 d = float(ds["del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
-                cells.append(f"{_change(r)}, {_change(d)}")
+                f = float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) if fq else float("nan")
+                cells.append(f"{_change(r)}, {_change(d)}, {f:.3g}")
             L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
+    L += _designed_once_lines(ds, main, fq, fu)
     L.append("\n## Time domain against frequency domain\n")
     checks = summary["time_domain_checks"]
     if not checks:
