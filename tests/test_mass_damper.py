@@ -431,3 +431,27 @@ def test_tmd_optimise_says_plainly_when_no_damper_of_that_mass_helps(monkeypatch
     else:
         assert "No damper of 20 kg" in res.output and "1.327e+07 N·m against 1.281e+07 N·m without (+3.6 %)" in res.output
         assert "not a recommendation" in res.output and "# best found (it does not help in this sea) for" in res.output
+
+
+def test_a_run_through_an_active_damper_reports_its_force_not_flat_dof_forces(tmp_path):
+    """Issue 45, item 2: `semisub run` of a damper design listed seven DOFs at 0 N, drew seven flat
+    control_force_*.png and left out the only actuator, d1.  The report's actuator table has d1's force
+    and stroke (the dataset's numbers), the figures its force, and no flat DOF-force figure."""
+    import xarray as xr
+
+    from semisub.results.job import run_job
+
+    cfg = load_config(EXAMPLE, ['hydrodynamics.bem_comparison="off"', "simulation.duration=20",
+                                "superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37, damping_ratio = 0.08}]",
+                                'control.actuators=["d1"]', 'control.modes=[{mode = "elastic 1", added_damping_ratio = 0.05}]',
+                                'observer.targets=[{mode = "elastic 1", added_damping_ratio = 0.2}]'])
+    summary = run_job(cfg, tmp_path / "r")
+    acts = summary["run"]["actuators"]
+    assert [a["actuator"] for a in acts] == ["d1"] and acts[0]["kind"] == "mass_damper" and acts[0]["rms"] > 0
+    report = (tmp_path / "r" / "report.md").read_text()
+    assert f"| d1 | mass damper | {acts[0]['rms']:.4g} N |" in report
+    figs = sorted(p.name for p in (tmp_path / "r" / "figures").iterdir())
+    assert "actuator_force_d1.png" in figs and not any(f.startswith("control_force_") for f in figs)
+    with xr.open_dataset(tmp_path / "r" / "results.nc") as ds:
+        assert list(ds["actuator"].values) == ["d1"]
+        assert float(np.sqrt(np.mean(ds["actuator_force"].values ** 2))) == pytest.approx(acts[0]["rms"], rel=1e-5)

@@ -514,7 +514,8 @@ def run(
     if not summary["design"]["gains"]:
         out.print("nothing is controlled: control.modes is empty (the controlled run is the uncontrolled one); "
                   "list the modes to control, see `semisub modes`")
-    out.print(f"mean RMS reduction {claims['mean_rms_reduction']:.1%}" + (" (dissertation: about 50 %)" if diss else "")
+    mean = claims['mean_rms_reduction'] or 0.0
+    out.print(f"mean RMS reduction {0.0 if abs(mean) < 5e-4 else mean:.1%}" + (" (dissertation: about 50 %)" if diss else "")
               + f"; mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%}"
               + (" (dissertation: around 10 %)" if diss else "") + f". Read {out_dir}/report.md.")
 

@@ -11,6 +11,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..config import Config
 from ..conventions import dof_unit, force_unit, velocity_unit
 from ..design import design_segment
@@ -53,13 +55,25 @@ def write_figures(result: SimulationResult, folder: Path, other_hydro=None) -> l
             t, rec["uncontrolled"][k], rec["controlled"][k],
             f"Fig. {fig}: {title}" if fig else title, f"{dof} {what} [{unit}]"),
             folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
+    devices = [a for a in result.actuators if a.kind != "force"]
     for fig, dof in force_quantities(m):
         k = names.index(dof)
+        if devices and not np.any(result.control_force[k]):
+            continue  # the actuators do not push on it: a flat line is no figure
         title = f"control {'force' if force_unit(dof) == 'N' else 'torque'} on {dof_label(m, dof)}"
         name = f"control_force_{dof}.png"
         out.append(save_figure(plot_time_history(
             t, None, result.control_force[k], f"Fig. {fig}: {title}" if fig else title,
             f"F_c,{dof} [{force_unit(dof)}]"), folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
+    if devices:  # each device's own force (a damper's actuator, a thruster), as it delivered it
+        b = np.column_stack([a.column for a in result.actuators])
+        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        for j, a in enumerate(result.actuators):
+            if a.kind == "force":
+                continue
+            out.append(save_figure(plot_time_history(
+                t, None, u[j], f"{a.kind.replace('_', ' ')} {a.name}: the force it delivered", f"{a.name} force [N]"),
+                folder / f"actuator_force_{a.name}.png"))
     shown = {dof for _, dof, _ in response_quantities(m)}
     for k, s in enumerate(d.observer.sensors):
         if s not in shown:
