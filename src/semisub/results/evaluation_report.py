@@ -441,7 +441,7 @@ def _time_table(e: Evaluation) -> list[str]:
         for q in quantities:
             ratio = _f(r["rms_time_domain"].sel(quantity=q)) / _f(r["rms"].sel(quantity=q))
             spread = _f(r["rms_record_spread"].sel(quantity=q))
-            cells.append("—" if not np.isfinite(ratio) else f"{ratio:.3f} (± {100 * spread:.0f} %)"
+            cells.append("—" if not np.isfinite(ratio) else f"{ratio:.3f} (± {100 * spread:.2g} %)"
                          if np.isfinite(spread) else f"{ratio:.3f}")
         if tower:
             cells.append(_g(_f(r["tower_base_moment_rms_time_domain"]) / _f(r["tower_base_moment_rms"]), ".3f"))
@@ -1038,9 +1038,13 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     L = ["# semisub: the whole sea on an independent truth plant\n",
          "## How to read this report\n",
          "- **Stability margin** [1/s]: −max Re(s) of the closed loop's eigenvalues (log z/T); > 0 is "
-         "asymptotically stable. The uncontrolled margin is its least damped mode's (the tower's structural "
-         f"damping is ζ = {m['structural_damping_ratio']:g}); a loop raises it only by damping that mode, and "
-         "modes it does not control keep theirs, so small positive margins are expected.",
+         "asymptotically stable. The uncontrolled margin is its least damped mode's"
+         + (f", the one at {m['least_stable_frequency']['uncontrolled']:.4g} rad/s "
+            f"({m['least_stable_frequency']['uncontrolled'] / (2 * np.pi):.4g} Hz)"
+            if isinstance(m.get("least_stable_frequency"), dict) and "uncontrolled" in m["least_stable_frequency"]
+            else "")
+         + f" (the tower's structural damping is ζ = {m['structural_damping_ratio']:g}); a loop raises it only by "
+         "damping that mode, and modes it does not control keep theirs, so small positive margins are expected.",
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
          "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
          f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
