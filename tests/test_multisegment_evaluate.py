@@ -118,3 +118,39 @@ def test_segment_override_replaces_the_carried_rules(bem8):
     d3 = designs[1]
     assert [x.mode.label for x in d3.imsc.modes] == ["elastic 1"] and d3.imsc.modes[0].weight == 3.0
     assert [x.mode.label for x in designs[0].imsc.modes][0] == "rigid 2"
+
+
+def test_a_setting_carried_to_a_segment_where_it_cannot_hold_is_taken_at_its_reach_and_said(caplog):
+    """Issue 45, item 10: a relative setting valid at the design segment was refused at another
+    ("segment 4: control.modes[surge].real_part_shift … is not allowed"), so what the importer writes
+    did not run at every segment evaluate designs.  A pitch shift of −0.235 1/s is within the design
+    segment's reach (−0.2358) and beyond segments 4–6's: there it is taken at 95 % of the reach, with
+    one warning each naming the segment; at the design segment the setting stays as configured, and
+    as configured it is still refused where it cannot hold."""
+    import logging
+
+    from semisub.config import load_config
+    from semisub.design import design_gains
+    from semisub.errors import DesignError
+    from semisub.experiment import segment_models
+    from semisub.plant import Plant
+
+    from .conftest import ROOT
+
+    cfg = load_config(ROOT / "examples" / "whole_spectrum.toml",
+                      ['control.modes=[{mode = "pitch", real_part_shift = -0.235}]', "observer.targets=[]"])
+    plant = Plant(cfg)
+    single = cfg.evaluation.single_segment or cfg.sea.segment
+    with caplog.at_level(logging.WARNING):
+        models = segment_models(plant, list(range(1, 7)), single)
+        cl = {m.segment: design_gains(m).modes[0].closed_loop for m in models}
+    said = [r.getMessage() for r in caplog.records if "carried from the design segment" in r.getMessage()]
+    assert [m.split(" (")[0] for m in said] == ["segment 4", "segment 5", "segment 6"], said
+    for m in models:
+        ol = m.basis.find("pitch").eigenvalue
+        if m.segment in (4, 5, 6):
+            assert -0.235 < cl[m.segment].real - ol.real < 0  # less than asked: the reach
+        else:
+            assert cl[m.segment].real - ol.real == pytest.approx(-0.235, rel=1e-6)
+    with pytest.raises(DesignError, match="real_part_shift = -0.235 is not allowed"):
+        design_gains(plant.model(6))  # the setting itself, not carried, at a segment it cannot hold

@@ -171,7 +171,7 @@ def resolve_case(model: SegmentModel) -> ResolvedCase:
 
     for r, m in unique(st.control.requests, "control.modes"):
         try:
-            resolve_request(m, r)
+            resolve_request(m, r, quiet=True)  # checked here; a carried target's warning comes with the design
         except SemisubError as exc:
             problems.append(_as_key(str(exc)))
     thrusters = tuple(t.name for t in st.control.thrusters)

@@ -49,7 +49,7 @@ from .strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_con
 from .truth import TruthPlant, build_truth_plant
 
 
-def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings:
+def relative_settings(settings: CaseSettings, ref: SegmentModel, where: str | None = None) -> CaseSettings:
     """The reference segment's absolute targets re-expressed relative to its own open loop.
 
     A real mode's ``closed_loop_eigenvalue`` becomes a ``closed_loop_ratio`` (−0.0400/−0.0276 at
@@ -63,6 +63,10 @@ def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings
     ----------
     settings : CaseSettings  the reference segment's.
     ref : SegmentModel  the reference segment.
+    where : str or None  where the settings are carried to (``"segment 4 (Ω = 0.809 rad/s)"``): a
+        carried mode target beyond that model's reach is taken at 95 % of the reach and said, not
+        refused (:attr:`semisub.requests.ModeRequest.carried`; the configuration asked for it at the
+        design segment, where it holds).
 
     Returns
     -------
@@ -77,7 +81,7 @@ def relative_settings(settings: CaseSettings, ref: SegmentModel) -> CaseSettings
             r = replace(r, closed_loop_eigenvalue=None, closed_loop_ratio=r.closed_loop_eigenvalue / ol(r.label).real)
         elif r.target_real_part is not None:
             r = replace(r, target_real_part=None, real_part_shift=r.target_real_part - ol(r.label).real)
-        requests.append(r)
+        requests.append(replace(r, carried=where) if where else r)
     targets = []
     for t in settings.observer.targets:
         if t.eigenvalue is not None:
@@ -349,7 +353,8 @@ def segment_models(plant: Plant, segs: list[int], single: int) -> list[SegmentMo
             models.append(Plant(cfg_s).model(s))
             continue
         m0 = plant.model(s)
-        models.append(m0 if s == single else replace(m0, settings=relative_settings(ref.settings, ref)))
+        models.append(m0 if s == single else replace(m0, settings=relative_settings(
+            ref.settings, ref, f"segment {s} (Ω = {m0.omega:.4g} rad/s)")))
     return models
 
 
@@ -1140,7 +1145,7 @@ def _whole_sea_design(exp: Experiment, state: SeaState) -> WholeSeaImsc:
     ev = exp.cfg.evaluation
     plant = state.plant
     ref = plant.model(_single_segment_number(exp, state))  # the model only: no design of it is needed
-    settings = relative_settings(ref.settings, ref)
+    settings = relative_settings(ref.settings, ref, "the whole-sea design")
     build = lambda w: plant.model(ref.segment, omega=w, settings=settings)  # noqa: E731
     lo, hi = plant.hydro.frequency_range
     if ev.whole_sea_frequency is not None:

@@ -76,6 +76,11 @@ class ModeRequest:
     added_damping_ratio: float | None = None
     dof: str | None = None
     """A rigid DOF naming the mode instead of (mode_class, number): see ``ModalBasis.find``."""
+    carried: str | None = None
+    """Where a relative setting was carried to from the design segment (``"segment 4 (Ω = 0.809
+    rad/s)"``), or None: the setting as configured.  A carried target beyond that model's reach is
+    taken at 95 % of the reach and said, not refused (:func:`semisub.control.imsc.resolve_request`):
+    the configuration asked for it where it holds."""
 
     @property
     def label(self) -> str:

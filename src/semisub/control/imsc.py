@@ -56,13 +56,17 @@ def _pair_reach(block: NDArray) -> tuple[float, float]:
     return float(lam.real), _damping_ratio(lam)
 
 
-def resolve_request(mode: Mode, req: ModeRequest) -> tuple[str, float]:
+def resolve_request(mode: Mode, req: ModeRequest, quiet: bool = False) -> tuple[str, float]:
     """The absolute setting a request means for this mode, checked against its open loop.
 
     Relative settings become absolute ones (``closed_loop_ratio`` → ``closed_loop_eigenvalue``,
     ``real_part_shift`` → ``closed_loop_eigenvalue`` or ``target_real_part``,
     ``added_damping_ratio`` → ``target_damping_ratio``); an infeasible target is refused naming
     the mode, the setting, the open-loop value and the feasible range.
+
+    A target carried from the design segment (``req.carried``) beyond this mode's reach is taken at
+    :data:`CARRIED_REACH` of the reach and said on the log (``quiet``: not said, for a check before
+    the design).
 
     Returns
     -------
@@ -107,6 +111,11 @@ def resolve_request(mode: Mode, req: ModeRequest) -> tuple[str, float]:
     re_min, zeta_max = _pair_reach(block)
     if name in ("target_real_part", "real_part_shift"):
         target = v if name == "target_real_part" else lam.real + v
+        if req.carried and target <= re_min < lam.real:
+            used = lam.real + CARRIED_REACH * (re_min - lam.real)
+            if not quiet:
+                _say_carried(req, name, v, f"({re_min:.6g}, {lam.real:.6g}) in real part", f"real part {used:.6g}")
+            return "target_real_part", float(used)
         if not re_min < target < lam.real:
             raise DesignError(
                 f"{head}; with R22 in the allowed range the closed-loop real part reaches "
@@ -115,12 +124,29 @@ def resolve_request(mode: Mode, req: ModeRequest) -> tuple[str, float]:
         return "target_real_part", float(target)
     zeta_ol = _damping_ratio(lam)
     target = v if name == "target_damping_ratio" else zeta_ol + v
+    if req.carried and target >= zeta_max > zeta_ol:
+        used = zeta_ol + CARRIED_REACH * (zeta_max - zeta_ol)
+        if not quiet:
+            _say_carried(req, name, v, f"({zeta_ol:.4g}, {zeta_max:.4g}) in damping ratio", f"ζ = {used:.4g}")
+        return "target_damping_ratio", float(used)
     if not zeta_ol < target < zeta_max:
         raise DesignError(
             f"{head} (ζ = {zeta_ol:.6g}); the closed-loop damping ratio reaches ({zeta_ol:.6g}, "
             f"{zeta_max:.6g}): target_damping_ratio within that range, added_damping_ratio "
             f"within (0, {zeta_max - zeta_ol:.6g})")
     return "target_damping_ratio", float(target)
+
+
+CARRIED_REACH = 0.95
+"""The share of a mode's reach a carried target beyond it is taken at (:attr:`ModeRequest.carried`)."""
+
+
+def _say_carried(req: ModeRequest, name: str, v: float, reach: str, used: str) -> None:
+    import logging
+
+    logging.getLogger(__name__).warning(
+        "%s: control mode %s's %s = %.6g, carried from the design segment, is beyond this model's reach %s: %s "
+        "(%.0f %% of the reach) is used instead", req.carried, req.label, name, v, reach, used, 100 * CARRIED_REACH)
 
 
 def _fmt(lam: complex) -> str:
