@@ -10,6 +10,9 @@ import os
 # sweep to 1e-10) compare the paths, not the thread scheduling.
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
+# evaluate's finished work is not kept between tests (a test that changes the code's behaviour through
+# a monkeypatch must not read another's pieces); the test of that cache sets its own folder
+os.environ.setdefault("SEMISUB_EVALUATE_CACHE", "off")
 
 from pathlib import Path  # noqa: E402
 

@@ -471,3 +471,63 @@ def test_the_report_says_which_way_the_effort_scale_goes(evaluated):
     assert "**above 1 is less effort**" in text and "except the whole-sea IMSC" in text
     scale = float(evaluated.statistics["effort_scale"].sel(strategy="whole_sea"))
     assert f"| whole-sea IMSC | {scale:.4g} |" in text  # the scale the sentence explains is the table's
+
+
+def test_a_rerun_of_evaluate_reuses_the_finished_work_and_gives_the_same_numbers(tmp_path, monkeypatch):
+    """Issue 45, item 1: an evaluate killed after 40 min kept nothing.  Each strategy's trade-off curve
+    and equal-effort match is kept as it finishes (keyed by the configuration, its data files and the
+    code); a rerun reads them instead of computing them (shown by making the computation fail) and its
+    numbers are the first run's, to the last digit; a changed configuration computes afresh."""
+    import json
+
+    import semisub.evaluate as ev_mod
+    from semisub.evaluate import evaluate
+    from semisub.fileio import strict_json
+
+    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", str(tmp_path / "kept"))
+    cfg = load_config(SITE, [t for t in TINY if not t.startswith("evaluation.effort_points")] +
+                      ["evaluation.effort_points=3"])
+    first = evaluate(cfg)
+    pieces = sorted(p.name for p in next((tmp_path / "kept").iterdir()).iterdir())
+    assert [p for p in pieces if p.startswith("tradeoff_")] == [f"tradeoff_{k}.json" for k in sorted(
+        first.metrics["tradeoff"])]
+
+    def boom(*_a, **_k):
+        raise AssertionError("recomputed")
+
+    monkeypatch.setattr(ev_mod, "_tradeoff", boom)
+    monkeypatch.setattr(ev_mod, "match_effort", boom)
+    again = evaluate(cfg)
+    for key in ("tradeoff", "equal_effort"):
+        assert json.dumps(strict_json(again.metrics[key]), sort_keys=True) == \
+            json.dumps(strict_json(first.metrics[key]), sort_keys=True)
+    changed = load_config(SITE, [t for t in TINY if not t.startswith("evaluation.effort_points")] +
+                          ["evaluation.effort_points=3", "control.modes[pitch].weight=50"])
+    with pytest.raises(AssertionError, match="recomputed"):
+        evaluate(changed)
+
+
+def test_finished_work_round_trips_exactly_and_is_keyed_by_what_made_it(tmp_path, monkeypatch):
+    """The kept pieces (FinishedWork): numbers, NaN, None and nesting back as written, numpy values as
+    Python's; a damaged piece is recomputed (None), not trusted; another configuration another folder;
+    ``off`` keeps nothing."""
+    import math
+
+    from semisub.evaluate import FinishedWork
+
+    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", str(tmp_path))
+    cfg = load_config(SITE, TINY)
+    kept = FinishedWork(cfg)
+    obj = {"a": [1.0, None, float("nan"), np.float64(0.1) + np.float64(0.2)], "b": {"c": np.arange(3)}}
+    kept.put("piece", obj)
+    back = FinishedWork(cfg).get("piece")
+    assert back["a"][0] == 1.0 and back["a"][1] is None and math.isnan(back["a"][2])
+    assert back["a"][3] == 0.1 + 0.2 and back["b"]["c"] == [0, 1, 2]
+    (kept.folder / "piece.json").write_text("{damaged")
+    assert FinishedWork(cfg).get("piece") is None
+    other = FinishedWork(load_config(SITE, TINY + ["control.modes[pitch].weight=50"]))
+    assert other.folder != kept.folder and other.get("piece") is None
+    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", "off")
+    off = FinishedWork(cfg)
+    off.put("x", {"a": 1})
+    assert off.folder is None and off.get("x") is None

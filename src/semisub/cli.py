@@ -60,7 +60,9 @@ def handles_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
             where = f" {str(exc.filename)!r}" if getattr(exc, "filename", None) else ""
             _fail(f"{exc.strerror or type(exc).__name__}{':' if where else ''}{where}")
         except KeyboardInterrupt:
-            err.print("semisub: interrupted; no partial output was kept")
+            err.print("semisub: interrupted; no partial output was kept"
+                      + ("; each finished strategy's trade-off curve and equal-effort match is, and a rerun reuses "
+                         "them" if fn.__name__ == "evaluate" else ""))
             raise typer.Exit(130) from None
 
     return wrapper

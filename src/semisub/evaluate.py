@@ -34,7 +34,7 @@ from .config import Config
 from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
-from .errors import DesignError
+from .errors import DesignError, SemisubError
 from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _margin, load_draws,
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
@@ -315,7 +315,7 @@ def _tradeoff(exp: Experiment, state: SeaState, build: Callable[[float], Discret
 
 
 def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curves: dict,
-                  defaults: dict[str, float], fd: dict, say=None) -> dict[str, Any]:
+                  defaults: dict[str, float], fd: dict, say=None, kept: "FinishedWork | None" = None) -> dict[str, Any]:
     """Each strategy at the single-segment IMSC's RMS force on the effort DOF (the pitch moment
     where there is a pitch): its responses and their distance above the H2 bound."""
     dof = exp.effort_dof
@@ -326,7 +326,7 @@ def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
         return out
     out["strategies"] = _matched(exp, state, names, exp.nx + exp.names.index(dof), effort, curves, defaults, fd,
                                  lambda f: f["force_rms"][dof], same=("single_segment",),
-                                 say=(lambda m: say(f"equal effort: {m}")) if say else None)
+                                 say=(lambda m: say(f"equal effort: {m}")) if say else None, kept=kept)
     return out
 
 
@@ -348,7 +348,8 @@ def _equal_stroke(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
 
 
 def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: int, target: float, curves: dict,
-             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = (), say=None) -> dict[str, Any]:
+             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = (), say=None,
+             kept: "FinishedWork | None" = None) -> dict[str, Any]:
     """Each controlled strategy at the effort scale where entry ``index`` of ``[truth state; force]``
     has the RMS ``target`` (:func:`match_effort`; its default effort where it already has it, within
     0.1 %): responses, forces, power, tower-base moment and the distance above the H2 bound's."""
@@ -359,13 +360,18 @@ def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: in
             say(f"{name} ({i} of {len(controlled)})")
         fdn = fd[name]
         now = current(fdn)
+        piece = f"matched_{name}_{index}_{target!r}"
         if name in same or (now is not None and abs(now / target - 1) < 1e-3):
             found = (defaults[name], fdn)
+        elif kept is not None and (done := kept.get(piece)) is not None:
+            found = None if done == "none" else (done[0], done[1])
         else:
             build = controller_builder(exp, state, name)
             hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, target,
                                curves.get(name, {}).get("effort_scale"))
             found = None if hit is None else (hit[0], frequency_record(exp, hit[1], freqs=state.freqs))
+            if kept is not None:
+                kept.put(piece, "none" if found is None else list(found))
         found_at[name] = None if found is None else {
             "effort_scale": found[0], "performance": found[1]["performance"],
             "force_rms": found[1]["force_rms"], "power_mean": found[1]["power_mean"],
@@ -381,6 +387,83 @@ def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: in
                                       and bound["performance"][q] else None)
                                   for q, v in rec["performance"].items()}
     return found_at
+
+
+class FinishedWork:
+    """The slow pieces of an evaluation (each strategy's trade-off curve and equal-effort match),
+    kept on disk as each finishes and reused by a rerun of the same inputs, as a sweep's case files
+    are: an interrupted or killed ``evaluate`` loses only the piece it was computing.
+
+    The folder is ``$SEMISUB_EVALUATE_CACHE`` (``off``: nothing kept), else
+    ``$XDG_CACHE_HOME/semisub/evaluate`` (``~/.cache``), one subfolder per key: the SHA-256 of the
+    whole configuration, the digests of its data files and of semisub's own source, so that a
+    changed number, file or program never reuses a piece.  A piece is JSON (NaN kept), written
+    atomically; one that cannot be read is recomputed, one that cannot be written is said once."""
+
+    def __init__(self, cfg: Config) -> None:
+        import hashlib
+        import json
+        import os
+        from pathlib import Path
+
+        from .pipeline import data_file_digests
+
+        where = os.environ.get("SEMISUB_EVALUATE_CACHE", "")
+        self.folder: Path | None = None
+        self.reused: list[str] = []
+        self._said = False
+        if where.lower() == "off":
+            return
+        src = Path(__file__).resolve().parent
+        code = hashlib.sha256()
+        for f in sorted(src.rglob("*.py")):
+            code.update(f.read_bytes())
+        key = hashlib.sha256(json.dumps({"config": cfg.model_dump(mode="json"), "data": data_file_digests(cfg),
+                                         "code": code.hexdigest()}, sort_keys=True).encode()).hexdigest()
+        root = Path(where) if where else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "semisub" / "evaluate"
+        self.folder = root / key[:24]
+
+    def get(self, name: str) -> Any | None:
+        """The piece ``name`` a previous run of these inputs finished, or None."""
+        import json
+
+        if self.folder is None:
+            return None
+        path = self.folder / f"{name}.json"
+        try:
+            obj = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        self.reused.append(name)
+        return obj
+
+    def put(self, name: str, obj: Any) -> None:
+        """Keep the finished piece ``name`` (a plain dict of numbers, lists, None and NaN)."""
+        import json
+
+        from .fileio import write_text_atomic
+
+        if self.folder is None:
+            return
+        try:
+            write_text_atomic(self.folder / f"{name}.json", json.dumps(_plain(obj), allow_nan=True))
+        except (OSError, ValueError, TypeError, SemisubError) as exc:
+            if not self._said:
+                logging.getLogger(__name__).warning("finished work is not kept for a rerun: %s", exc)
+                self._said = True
+
+
+def _plain(obj: Any) -> Any:
+    """``obj`` with numpy scalars and arrays as Python numbers and lists."""
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _plain(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
 
 
 def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
@@ -432,12 +515,20 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     ev = cfg.evaluation
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
     controlled = [k for k in EVALUATED if k != "uncontrolled"]
+    kept = FinishedWork(cfg)
     metrics["tradeoff"] = {}
     for i, k in enumerate(controlled, start=1):
         say(f"trade-off curves: {k} ({i} of {len(controlled)}, {scales.size} effort points)")
-        metrics["tradeoff"][k] = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
+        curve = kept.get(f"tradeoff_{k}")
+        if curve is None:
+            curve = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
+            kept.put(f"tradeoff_{k}", curve)
+        metrics["tradeoff"][k] = curve
     say("equal effort")
-    metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd, say)
+    metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd, say, kept)
+    if kept.reused:
+        logging.getLogger(__name__).info("reused %d pieces a previous run of these inputs finished (%s)",
+                                         len(kept.reused), kept.folder)
     metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
