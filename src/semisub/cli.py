@@ -463,6 +463,8 @@ def tmd(
         return
     out.print(f"{t.mode}: {t.natural_frequency / TWO_PI:.5g} Hz, modal mass {t.modal_mass:.4g} kg at {z:g} m; "
               f"μ = {t.mass_ratio:.4g}")
+    out.print("(the undamped mode with the added mass at its own frequency, Den Hartog's premise; `semisub modes` "
+              "gives |λ| of the damped model at the segment's Ω, a little apart)")
     out.print(f"Den Hartog: tuned to {t.frequency / TWO_PI:.5g} Hz, damping ratio {t.damping_ratio:.4g} "
               f"(k = {t.stiffness:.4g} N/m, c = {t.damping:.4g} N·s/m)")
     if o:
