@@ -214,10 +214,11 @@ def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> Non
         t.add_column(col, justify="right" if col != "mode" else "left", overflow="fold")
     for r in summary["modes"]:
         wn = r["natural_frequency"]
+        real = abs(r["eigenvalue"][1]) < 1e-12
         t.add_row(r["mode"] + (f" ({r['dominant_dof']})" if r.get("dominant_dof") else ""),
-                  _fmt_complex(r["eigenvalue"]), f"{wn:.4f}", f"{wn / TWO_PI:.4g}",
-                  f"{TWO_PI / wn:.4g}" if wn > 0 else "∞",
-                  "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}")
+                  _fmt_complex(r["eigenvalue"]), f"{wn:.4f}", "—" if real else f"{wn / TWO_PI:.4g}",
+                  "—" if real else f"{TWO_PI / wn:.4g}",
+                  "real" if real else "—" if r["damping_ratio"] is None else f"{r['damping_ratio']:.3g}")
     out.print(t)
     if table_5_2:
         c = _table("Beside Table 5.2 (open loop)")
@@ -420,14 +421,17 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
         if spill:
             out.print(f"largest spillover into a residual mode: {max(spill, key=spill.get)} "
                       f"{max(spill.values()):.3g} of ‖G‖")
-    out.print(f"combined system (Eq. 4.60) stability margin {summary['combined_stability_margin']:.3g} 1/s")
+    margin = summary['combined_stability_margin']
+    out.print("combined system (Eq. 4.60): " + (
+        f"on the stability boundary (its least stable eigenvalues are undamped residual modes, Re λ = {-margin:.2g} "
+        "1/s: round-off of zero)" if abs(margin) < 1e-6 else f"stability margin {margin:.3g} 1/s"))
 
 
 @app.command()
 @handles_errors
 def tmd(
     config: ConfigArg,
-    mass: Annotated[float, typer.Option("--mass", help="The damper's mass, kg.")],
+    mass: Annotated[float | None, typer.Option("--mass", help="The damper's mass, kg (required).")] = None,
     height: Annotated[float | None, typer.Option("--height", help="Metres above the superstructure's base "
                                                                   "(default: its top).")] = None,
     mode: Annotated[str, typer.Option("--mode", help="The mode to tune it to (see `semisub modes`).")] = "elastic 1",
@@ -439,6 +443,9 @@ def tmd(
 ) -> None:
     """Den Hartog's tuned mass damper for one mode of the coupled model, as a configuration entry."""
     from dataclasses import replace
+
+    if mass is None:
+        _fail("--mass is required: the damper's mass in kg (e.g. --mass 20000)")
 
     cfg = _load(config, set_)
     from .tmd import optimise_damper, tune_damper

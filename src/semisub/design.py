@@ -273,6 +273,9 @@ def actuator_set(model: SegmentModel) -> tuple:
     return tuple(out)
 
 
+POOR_REALISATION = 0.25
+"""A controlled mode realised with a misfit above this share of its designed modal force is said."""
+
 MAX_DELAY_STATES = 200
 """Most delay-line states the actuators' dead times may add to a loop (⌈τ/T⌉ per actuator, summed):
 beyond it the exact steady-state statistics lose accuracy (a 520-state loop gave negative
@@ -362,6 +365,14 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
             signal_rms = sensor_signal_rms(model)
         noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
     imsc = design_gains(model, checked=True)
+    poor = {d.mode.label: imsc.realisation_error.get(d.mode.label, 0.0) for d in imsc.modes}
+    poor = {k: v for k, v in poor.items() if v > POOR_REALISATION}
+    if poor:
+        logging.getLogger(__name__).warning(
+            "segment %d: the forces (%s) realise %s only with a misfit of %s of the designed modal force (Eq. 4.51): "
+            "their closed loop is the realised one `semisub design` tabulates, not the design's", model.segment,
+            "every DOF's velocity row" if imsc.applied == "eq_4_51" else ", ".join(imsc.actuator_dofs),
+            ", ".join(poor), ", ".join(f"{100 * v:.1f} %" for v in poor.values()))
     oc = st.observer
     sensors = case.sensors
     observed = _observed_modes(model, imsc, case)

@@ -123,7 +123,8 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
         ds = run_dataset(result, dsum, rsum, json.dumps(cfg.model_dump(mode="json")))
         ds.attrs.update(provenance_attrs(cfg))
         write_netcdf_atomic(ds, stage / "results.nc", dataset_encoding(ds))
-        say("figures")
+        if figures:
+            say("figures")
         drawn = write_figures(result, stage / "figures", other) if figures else []
         say("report")
         write_json_atomic(stage / "summary.json", summary)

@@ -118,8 +118,14 @@ NOTHING_CONTROLLED = ("**Nothing is controlled**: `control.modes` is empty, so t
 
 
 def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
+    from ..dynamics.eom import unmoored_dofs
+
     m = design.model
     st = m.settings
+    eom = m.eom
+    unmoored = [eom.dof_names[j] for j in unmoored_dofs(eom.stiffness, eom.n_rigid)]
+    undamped = any(abs(mode.eigenvalue.real) < 1e-9 * max(abs(mode.eigenvalue), 1.0)
+                   for mode in m.basis.modes if mode.mode_class == "elastic")
     compare = ("the dissertation's Chapter 5 case: every number is set beside the dissertation's" if dissertation
                else "not the dissertation's Chapter 5 case (its tables do not apply): open-loop, closed-loop "
                     "and uncontrolled numbers are compared with each other")
@@ -139,12 +145,16 @@ def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> 
         "- **Eigenvalues** [1/s] are of the continuous modal model of this one segment (Eq. 2.44); a "
         "negative real part decays at that rate, the imaginary part is the frequency [rad/s]. "
         "*Partner* modes take the dependent control of Eq. (4.26b); *residual* modes are not controlled "
-        "and keep their open-loop values (an undamped beam mode keeps Re λ = 0).",
-        "- **Discrete spectral radius** 1.000…: the sampled loop's largest |z|; exactly 1 for a mode "
-        "with a zero eigenvalue (the unmoored surge position) or an undamped residual mode, which "
-        "neither grow nor decay: not an instability.",
+        "and keep their open-loop values" + (" (an undamped beam mode keeps Re λ = 0)" if undamped else "")
+        + ". A rigid mode is named with the DOF it moves most (`rigid 3 (pitch)`).",
+        "- **Discrete spectral radius**: the sampled loop's largest |z|; "
+        + ("1 to within round-off for " + " and ".join(
+            (["a mode with a zero eigenvalue (the unmoored " + ", ".join(unmoored) + " position)"] if unmoored else [])
+            + (["an undamped residual mode"] if undamped else [])) + ", which neither grows nor decays: not an "
+           "instability." if unmoored or undamped else "below 1 for a loop that decays."),
         "- **RMS reduction**: 1 − RMS(controlled)/RMS(uncontrolled) over the run, both from the same "
-        "random draws; the surge displacement of an unmoored platform includes its slow drift. **Max "
+        "random draws" + (f"; the {', '.join(unmoored)} displacement of an unmoored platform includes its slow "
+                          "drift" if unmoored else "") + ". **Max "
         "reduction**: 1 − max|controlled|/max|uncontrolled| over the run; **last half**: the RMS reduction "
         "over the run's second half (the start-up transient gone).",
         "- **Measurement noise**: white, of RMS noise_fraction × each sensor's *clean RMS*, the expected "
@@ -170,7 +180,7 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
         L.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             t, rd = r["dissertation"], r["relative_difference"]
-            L.append(f"| {r['mode']} | {r['role']} | {_c(t['open_loop'])} | {_c(r['open_loop'])} | {_p(rd['open_loop'])} "
+            L.append(f"| {_name(r)} | {r['role']} | {_c(t['open_loop'])} | {_c(r['open_loop'])} | {_p(rd['open_loop'])} "
                      f"| {_c(t['closed_loop_corrected'])} | {_c(r['closed_loop'])} | {_p(rd['closed_loop'])} "
                      f"| {_c(t['observer'])} | {_c(r['observer'])} | {_p(rd['observer'])} |")
         off = [r["mode"] for r in rows if r["mode"].startswith("elastic") and int(r["mode"].split()[1]) >= 4
@@ -184,16 +194,16 @@ def _eigenvalue_section(dsum: dict[str, Any], rsum: dict[str, Any], dissertation
         L.append("| mode | role | open loop | closed loop | observer |")
         L.append("|---|---|---|---|---|")
         for r in rows:
-            L.append(f"| {r['mode']} | {r['role']} | {_c(r['open_loop'])} | {_c(r['closed_loop'])} | {_c(r['observer'])} |")
+            L.append(f"| {_name(r)} | {r['role']} | {_c(r['open_loop'])} | {_c(r['closed_loop'])} | {_c(r['observer'])} |")
     L.append("")
     L.append(f"Modal design (Eq. 4.30) against what forces can realise (Eq. 4.51, velocity rows only): "
              f"displacement-row residual ‖Yᵀ(I − S)XG‖/‖G‖ = {dsum['displacement_residual']:.3g}.")
     L += _realisation_lines(dsum)
     moved = [r for r in rows if r["role"] == "controlled"
-             and abs(complex(*r["closed_loop_design"]) - complex(*r["closed_loop"])) > 1e-6]
+             and _c(r["closed_loop_design"]) != _c(r["closed_loop"])]  # apart at the precision shown
     if moved:
         L.append("\nThe controlled modes whose realised closed loop differs from the modal design:\n")
-        L += [f"- {r['mode']}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}" for r in moved]
+        L += [f"- {_name(r)}: design {_c(r['closed_loop_design'])}, realised {_c(r['closed_loop'])}" for r in moved]
     margin = dsum["combined_stability_margin"]
     said = (f"on the stability boundary: its least stable eigenvalues are undamped residual modes, Re λ = "
             f"{-margin:.2g} 1/s, round-off of zero (no margin either way)" if abs(margin) < 1e-6 else
@@ -248,16 +258,23 @@ def _realisation_lines(dsum: dict[str, Any]) -> list[str]:
     return L
 
 
+def _name(row: dict[str, Any]) -> str:
+    """A mode row's name for a reader: a rigid mode with the DOF it moves most (``rigid 3 (pitch)``)."""
+    dof = row.get("dominant_dof")
+    return row["mode"] + (f" ({dof})" if dof and row["mode"].startswith("rigid") else "")
+
+
 def _gain_section(dsum: dict[str, Any]) -> list[str]:
     if not dsum["gains"]:
         return ["## Gains\n", NOTHING_CONTROLLED, ""]
-    L = ["## Gains\n", "| mode | weight | Riccati K | modal gain G_r | closed loop | partner (Eq. 4.26b) |",
-         "|---|---|---|---|---|---|"]
+    L = ["## Gains\n", "| mode | weight | Riccati K | modal gain G_r | design closed loop (Eq. 4.48) | partner (Eq. 4.26b) |",
+         "|---|---|---|---|---|---|",]
+    dofs = {r["mode"]: r for r in dsum["modes"]}
     for g in dsum["gains"]:
         k = np.array(g["riccati"])
         gg = np.array(g["gain"])
         partner = f"{g['partner']} × {g['partner_ratio']:.4g}" if g["partner"] else "—"
-        L.append(f"| {g['mode']} | {g['weight_name']} = {g['weight']:.6g} | {_matrix_cell(k)} "
+        L.append(f"| {_name(dofs.get(g['mode'], {'mode': g['mode']}))} | {g['weight_name']} = {g['weight']:.6g} | {_matrix_cell(k)} "
                  f"| {_matrix_cell(gg)} | {_c(g['closed_loop'])} | {partner} |")
     L.append("")
     return L

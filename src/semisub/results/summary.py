@@ -50,7 +50,7 @@ def dof_label(model, dof: str) -> str:
         node = (k + 1) // 2
         z = float(model.beam.node_heights[node - 1])
         where = "tip" if node == 1 else f"node {node}"
-        return f"beam {where} (z = {z:.3g} m above its base) {'translation' if k % 2 else 'rotation'} {dof}"
+        return f"beam {where} (z = {z:.3g} m above the beam's base) {'translation' if k % 2 else 'rotation'} {dof}"
     return dof_long_name(dof)
 
 
@@ -65,7 +65,7 @@ def response_name(model, dof: str) -> str:
         if node == 1:
             return f"top {what} ({dof})"
         z = float(model.beam.node_heights[node - 1])
-        return f"{what} at z = {z:.3g} m ({dof})"
+        return f"{what} {z:.3g} m above the base ({dof})"
     if dof.startswith("d") and dof[1:].isdigit():
         return f"damper stroke {dof}"
     return dof
@@ -280,7 +280,8 @@ def structural_signals(model, displacement: np.ndarray, velocity: np.ndarray, dt
         return out
 
     top_v = absolute(velocity, q_v)
-    out = {"top_displacement": ("m", f"tower-top fore-aft displacement (absolute, z = {beam.top_height:.4g} m)",
+    out = {"top_displacement": ("m", f"tower-top fore-aft displacement (absolute; {beam.top_height:.4g} m above the "
+                                     "platform's reference point O)",
                                 absolute(displacement, q_d)),
            "top_acceleration": ("m/s²", "tower-top fore-aft acceleration (absolute)", np.gradient(top_v, dt))}
     if beam.base_moment is not None:
