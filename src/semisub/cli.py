@@ -423,7 +423,7 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
                       f"{max(spill.values()):.3g} of ‖G‖")
     margin = summary['combined_stability_margin']
     out.print("combined system (Eq. 4.60): " + (
-        f"on the stability boundary (undamped residual modes, Re λ = {-margin:.2g} 1/s)" if abs(margin) < 1e-6
+        f"on the stability boundary (Re λ = {-margin:.1g} 1/s)" if abs(margin) < 1e-6
         else f"stability margin {margin:.3g} 1/s"))
 
 
