@@ -285,3 +285,21 @@ def test_the_two_whole_sea_designs_are_compared_with_their_forces_from_the_numbe
     assert "a design, not an effort, difference" in lines and "raises" not in lines
     assert _designed_once_lines(ds([0.1, 0.227], [0.091, 0.227], [1.3e7, 3.4e7], [1.23e7, 3.4e7]),
                                 "pitch", "force_pitch", "N·m") == []
+
+
+def test_a_sea_state_steeper_than_waves_can_be_is_said_in_the_report():
+    """Newcomer run (issue 45): Hs 5 m / Tp 6 s of examples/site.toml is steeper than the breaking limit;
+    stderr said so, the report did not.  Said from semisub.pipeline.steepness, absent for a gentle sea."""
+    import xarray as xr
+
+    from semisub.pipeline import steepness
+    from semisub.results.sweep_report import _steep_lines
+
+    def ds(hs, tp):
+        return xr.Dataset({"probability": (("hs", "tp"), [[1.0]])}, coords={"hs": [hs], "tp": [tp]})
+
+    sp, limit = steepness(5.0, 6.0)
+    assert sp > limit
+    line = " ".join(_steep_lines(ds(5.0, 6.0)))
+    assert f"Hs 5 m, Tp 6 s (S_p = 1/{1 / sp:.3g}, beyond 1/{1 / limit:.3g})" in line
+    assert _steep_lines(ds(3.0, 9.0)) == []

@@ -405,11 +405,12 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
 
     mu = np.array(summary["mu"]["matrix"])
     rows = [k for k in range(mu.shape[0]) if np.any(mu[k] != 0)]
-    out.print(f"G_C over modal coordinates {summary['G_C']['columns']}:")
-    out.print(np.array2string(np.array(summary["G_C"]["matrix"]), precision=5, max_line_width=80))
     import textwrap
 
-    out.print(textwrap.fill(f"μ ({summary['mu']['method']}), non-zero rows {rows}, sensors "
+    out.print(textwrap.fill(f"G_C over modal coordinates {[c + 1 for c in summary['G_C']['columns']]} (from 1; "
+                            "--json: from 0):", 80))
+    out.print(np.array2string(np.array(summary["G_C"]["matrix"]), precision=5, max_line_width=80))
+    out.print(textwrap.fill(f"μ ({summary['mu']['method']}), non-zero rows {[r + 1 for r in rows]} (from 1), sensors "
                             f"{', '.join(summary['mu']['sensors'])}:", 80))
     out.print(np.array2string(mu[rows], precision=4, max_line_width=80))
     out.print(f"displacement-row residual of Eq. 4.51: {summary['displacement_residual']:.3g}")

@@ -186,6 +186,24 @@ def force_of(ds: xr.Dataset, main: str) -> tuple[str | None, str]:
     return fq, (quantity_unit(fq) if fq else "")
 
 
+def _steep_lines(ds: xr.Dataset) -> list[str]:
+    """The sea states of the diagram steeper than waves can be (:func:`semisub.pipeline.steepness`),
+    said in the report as on stderr: their numbers are a linear sea's that breaks."""
+    from ..pipeline import steepness
+
+    steep = []
+    for h in ds["hs"].values:
+        for t in ds["tp"].values:
+            if float(ds["probability"].sel(hs=h, tp=t)) > 0:
+                sp, limit = steepness(float(h), float(t))
+                if sp > limit:
+                    steep.append(f"Hs {h:g} m, Tp {t:g} s (S_p = 1/{1 / sp:.3g}, beyond 1/{1 / limit:.3g})")
+    if not steep:
+        return []
+    return [f"\nSteeper than waves can be (S_p = 2πHs/(gTp²) beyond the breaking limit): {'; '.join(steep)}. Their "
+            "rows are those of a linear sea that would break; they weigh in the site totals by their probability."]
+
+
 def _designed_once_lines(ds: xr.Dataset, main: str, fq: str | None, fu: str) -> list[str]:
     """Why the whole-sea IMSC designed for each sea state and the one designed once differ, from the
     table's numbers: they are not at equal effort (each per-state design spends the single-segment
@@ -392,6 +410,7 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                 f = float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) if fq else float("nan")
                 cells.append(f"{_change(r)}, {_change(d)}, {f:.3g}")
             L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
+    L += _steep_lines(ds)
     L += _designed_once_lines(ds, main, fq, fu)
     L.append("\n## Time domain against frequency domain\n")
     checks = summary["time_domain_checks"]
