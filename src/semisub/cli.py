@@ -700,7 +700,8 @@ def _case_progress(title: str, total: int):
             eta = remaining(done, n, reused)
             if shown["last"] < 0:  # before the first case: what is about to be computed
                 if done < n:
-                    err.print(f"{title}: {n - done} cases to compute ({reused} reused)", highlight=False)
+                    err.print(f"{title}: {n - done} distinct cases to compute ({reused} reused; the seeds share "
+                              "the frequency domain outside the time-domain states)", highlight=False)
                 shown["last"] = done
                 return
             step = max(1, n // 10)
