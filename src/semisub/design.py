@@ -73,6 +73,17 @@ class SegmentDesign:
                                  self.observer.mu, self.observer.c_star,
                                  self.imsc.physical_gain @ self.model.basis.x, self.observer.sensors)
 
+    def controller(self, dt: float, integrator: str = "exact") -> DiscreteSystem:
+        """The modal observer and IMSC forces as one discrete controller (Eqs. 4.58, 4.64):
+        ``ẑ(k+1) = (Φ* − Γ*μC*) ẑ + Γ*μ w + Γ* Q_vᵀ F_e``, ``F_c = K_F X ẑ``; inputs ``[w; F_e]``
+        (the measured velocities, the force the observer is told of on every DOF), output the
+        commanded force on the model's DOFs.  What `semisub run` steps and `semisub export` hands on."""
+        sc = self.segment_controller(dt, integrator)
+        phi, gam = sc.transition
+        n = self.model.eom.n_dof
+        b = np.hstack([gam @ sc.mu, gam @ self.model.basis.q[:n].T])
+        return DiscreteSystem(phi - gam @ sc.mu @ sc.c_star, b, sc.force_gain, np.zeros((n, b.shape[1])), dt)
+
     def closed_loop(self, dt: float, integrator: str = "exact") -> DiscreteSystem:
         """The discrete plant + observer + IMSC loop (:func:`semisub.simulate.closed_loop_system`)."""
         return closed_loop_system(

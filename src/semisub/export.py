@@ -236,15 +236,9 @@ def _controller_signals(design: SegmentDesign):
 
 def _controller(design: SegmentDesign, dt: float, integrator: str) -> NamedSystem:
     m = design.model
-    n, nr = m.eom.n_dof, m.eom.n_rigid
-    sc = design.segment_controller(dt, integrator)
-    phi, gam = sc.transition
-    q_v = m.basis.q[:n]
-    a = phi - gam @ sc.mu @ sc.c_star
-    b = np.hstack([gam @ sc.mu, gam @ q_v.T[:, :nr]])
-    c = sc.force_gain
-    d = np.zeros((n, b.shape[1]))
-    return NamedSystem("controller", a, b, c, d, dt, *_controller_signals(design),
+    k = design.controller(dt, integrator)
+    keep = len(design.observer.sensors) + m.eom.n_rigid  # the measurements, the wave force on the rigid DOFs
+    return NamedSystem("controller", k.a, k.b[:, :keep], k.c, k.d[:, :keep], dt, *_controller_signals(design),
                        f"modal observer (Eq. 4.64, {integrator}) and IMSC gains (Eq. 4.51) at T = {dt} s; "
                        "the measurement of step k acts from step k + 1")
 

@@ -93,22 +93,6 @@ def _needs_devices(actuators: tuple, stops: tuple) -> bool:
                               for a in actuators)
 
 
-def _observer_controller(design: SegmentDesign, dt: float, integrator: str):
-    """The modal observer and IMSC forces as one discrete controller (Eqs. 4.58, 4.64):
-    inputs ``[w; F_e]`` (measured velocities, the force the observer is told of), state ẑ (2N),
-    output the commanded force ``F_c = K_F X ẑ`` on the model's DOFs (N)."""
-    from .simulate import DiscreteSystem
-
-    b = design.model.basis
-    n = b.n_dof
-    phi_o, gam_o = design.observer_transition(dt, integrator)
-    mu, cs = design.observer.mu, design.observer.c_star
-    a = phi_o - gam_o @ mu @ cs
-    bb = np.hstack([gam_o @ mu, gam_o @ b.q[:n].T])
-    c = design.imsc.physical_gain @ b.x
-    return DiscreteSystem(a, bb, c, np.zeros((n, bb.shape[1])), dt)
-
-
 def _device_run(design: SegmentDesign, forces: ScenarioForces, noise: NDArray, actuators: tuple,
                 stops: tuple, dt: float, integrator: str):
     """The controlled run stepped sample by sample through the actuators' dead time, bandwidth,
@@ -124,7 +108,7 @@ def _device_run(design: SegmentDesign, forces: ScenarioForces, noise: NDArray, a
     n2 = 2 * n
     phi, gam = zoh(b.lam, dt)
     plant = DiscreteSystem(phi, gam @ b.q[:n].T, b.p, np.zeros((n2, n)), dt)
-    ctrl = in_series(_observer_controller(design, dt, integrator), device_block(actuators, n, dt))
+    ctrl = in_series(design.controller(dt, integrator), device_block(actuators, n, dt))
     cs = design.observer.c_star
     ell = cs.shape[0]
     # the linear loop (limits apart): plant state z, controller state s, force F = C_c s + D_c w
