@@ -39,7 +39,7 @@ from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
 from .sea.shaping import combined, fit_line_force_model, fit_shaping_filter
 from .settings import CaseSettings
-from .simulate.devices import device_block, end_stop, in_series, input_matrix
+from .simulate.devices import device_block, end_stops, in_series, input_matrix
 from .simulate.fatigue import dirlik_del, spectral_moments
 from .simulate.discrete import DiscreteSystem, zoh
 from .simulate.frequency import (grid_resolution, noise_covariance, resolving_spacing, sinusoid_covariance,
@@ -798,8 +798,7 @@ class Experiment:
         """B⁺ (m × N): each actuator's force from the force on the DOFs it delivers."""
         self.devices = device_block(self.actuators, self.n, ev.time_step)
         """Their delay and lag as one discrete system in series with every controller (None: ideal)."""
-        self.stops = tuple(end_stop(d.name, self.names.index(d.name), d.stroke_limit, d.mass, ev.time_step)
-                           for d in plant.beam.dampers if d.stroke_limit is not None)
+        self.stops = end_stops(plant.beam.dampers, self.names, ev.time_step)
         # the DOF whose RMS force the strategies are compared at: the pitch moment, or with named
         # actuators the pitch among them, else the first's (an active mass damper: its stroke's
         # force; a thruster: the axis it pushes along)

@@ -45,6 +45,15 @@ class SimulationResult:
     at_rate_limit: NDArray[np.float64] | None = None
     """(m,)  fraction at its rate limit."""
 
+    @property
+    def delivered_force(self) -> NDArray[np.float64]:
+        """(m, K) [N]  each actuator's force: as stepped through its dynamics and limits, or, where
+        those were ideal, its share ``B⁺ F`` of the control force."""
+        if self.actuator_force is not None:
+            return self.actuator_force
+        b = np.column_stack([a.column for a in self.actuators])
+        return np.linalg.pinv(b) @ self.control_force
+
 
 
 
@@ -153,13 +162,11 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
         noise_rms = design.noise_rms
     noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
     from .design import actuator_set, check_dead_times
-    from .simulate.devices import end_stop
+    from .simulate.devices import end_stops
 
     actuators = actuator_set(m)
     check_dead_times(actuators, dt, "simulation.time_step")
-    names = m.eom.dof_names
-    stops = tuple(end_stop(d.name, names.index(d.name), d.stroke_limit, d.mass, dt)
-                  for d in m.beam.dampers if d.stroke_limit is not None)
+    stops = end_stops(m.beam.dampers, m.eom.dof_names, dt)
     extra = {}
     if _needs_devices(actuators, stops):
         say("simulating the controlled platform through its actuators' dynamics and limits")

@@ -114,7 +114,7 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
     coords_extra: dict[str, Any] = {}
     if acts:  # each actuator's force as delivered (after its dynamics and limits when simulated)
         b = np.column_stack([a.column for a in acts])
-        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        u = result.delivered_force
         a_units = [force_unit(a.name) if a.kind == "force" else "N" for a in acts]
         data["actuator_force"] = (("actuator", "time"), u)
         attrs["actuator_force"] = (units_by_dof(lambda k: a_units[[a.name for a in acts].index(k)], [a.name for a in acts]),

@@ -66,8 +66,7 @@ def write_figures(result: SimulationResult, folder: Path, other_hydro=None) -> l
             t, None, result.control_force[k], f"Fig. {fig}: {title}" if fig else title,
             f"F_c,{dof} [{force_unit(dof)}]"), folder / (f"fig_{fig.replace('.', '_')}_{name}" if fig else name)))
     if devices:  # each device's own force (a damper's actuator, a thruster), as it delivered it
-        b = np.column_stack([a.column for a in result.actuators])
-        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        u = result.delivered_force
         for j, a in enumerate(result.actuators):
             if a.kind == "force":
                 continue

@@ -331,8 +331,7 @@ def run_summary(result: SimulationResult) -> dict[str, Any]:
                        "rms": float(_rms(f)), "max": float(np.max(np.abs(f)))})
     acts = []
     if result.actuators:
-        b = np.column_stack([a.column for a in result.actuators])
-        u = result.actuator_force if result.actuator_force is not None else np.linalg.pinv(b) @ result.control_force
+        u = result.delivered_force
         for j, a in enumerate(result.actuators):
             row = {"actuator": a.name, "kind": a.kind, "unit": force_unit(a.name) if a.kind == "force" else "N",
                    "rms": float(_rms(u[j])), "max": float(np.max(np.abs(u[j]))) if u.shape[1] else 0.0,

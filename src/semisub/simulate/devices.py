@@ -177,6 +177,12 @@ def end_stop(name: str, dof: int, limit: float, mass: float, dt: float) -> EndSt
     return EndStop(name, dof, float(limit), mass * ws**2, 2 * 0.5 * mass * ws)
 
 
+def end_stops(dampers, names: tuple[str, ...], dt: float) -> tuple[EndStop, ...]:
+    """The end stops (:func:`end_stop`) of every mass damper with a stroke limit, on its stroke DOF."""
+    return tuple(end_stop(d.name, names.index(d.name), d.stroke_limit, d.mass, dt)
+                 for d in dampers if d.stroke_limit is not None)
+
+
 @dataclass(frozen=True)
 class SaturatedRun:
     """What :func:`saturated_run` returns.
