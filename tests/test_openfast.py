@@ -1022,7 +1022,7 @@ def test_a_sum_of_sinusoids_too_coarse_for_the_loops_resonances_is_said(imported
                                 "wind.turbulence_intensity=0.14"])
         exp = Experiment(Plant(cfg))
         st = exp.sea_state()
-        ls = exp.load_statistics(st, None, st.loads["wind"])
+        ls = exp.load_statistics(st, None, st.loads["wind"], resolution=True)
         rms[n] = ls.rms(exp.row(exp.n + exp.names.index("surge")))
         if n == 10:
             err, wr, sigma, gap = ls.grid

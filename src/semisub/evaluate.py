@@ -497,7 +497,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
     record = (state.freqs, float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step)
-    stats = {k: exp.statistics(state, controllers.get(k), k) for k in EVALUATED}
+    stats = {k: exp.statistics(state, controllers.get(k), k, resolution=True) for k in EVALUATED}
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
     fd = {k: frequency_record(exp, st, record) for k, st in stats.items()}
@@ -711,7 +711,7 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
         for name in EVALUATED:
             # one rule: a loop without statistics (unstable, or an inaccurate steady state) has none here
             st = None if any(v is None for v in fd[name]["performance"].values()) else \
-                exp.load_statistics(state, controllers.get(name), load)
+                exp.load_statistics(state, controllers.get(name), load, resolution=True)
             if st is None:
                 loops[name] = None
                 continue

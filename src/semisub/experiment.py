@@ -789,6 +789,12 @@ class Experiment:
         self.reported_rows = np.array(rows + ([self.base_row] if self.base_row is not None else []))
         """The statistics the reports give (the performance quantities, every force, the tower-base
         moment): a loop whose noise covariance makes one of them negative has none (:func:`_check_positive`)."""
+        self.quantity_rows = {**{q: self.row(r) for q, r in self.performance},
+                              **{f"force_{d}": self.row(self.nx + k) for k, d in enumerate(self.names)},
+                              **({"tower_base_moment": self.base_row} if self.base_row is not None else {})}
+        """The rows of ``[truth state; force]`` by name (``st.rms("pitch")``): the performance
+        quantities (``pitch``, ``q1_velocity``, ``surge_wave_frequency``), every DOF's force
+        ``force_<dof>`` and the ``tower_base_moment``."""
         rigid = self.names[: self.n_rigid]
         design_model = plant.model(cfg.evaluation.single_segment or cfg.sea.segment)
         self.actuators = actuator_set(design_model)
@@ -840,9 +846,12 @@ class Experiment:
         noise = noise_rms_rule(o.noise_rms, o.noise_fraction, self.truth.sensors, clean)
         return replace(empty, clean_rms=clean, noise_rms=noise, uncontrolled=unc, designs={})
 
-    def statistics(self, state: SeaState, ctrl: DiscreteSystem | None, name: str = "a loop") -> LoopStatistics:
+    def statistics(self, state: SeaState, ctrl: DiscreteSystem | None, name: str = "a loop",
+                   resolution: bool = False) -> LoopStatistics:
         """:func:`loop_statistics` of ``ctrl`` (None: uncontrolled) in ``state``; ``name`` (the
-        strategy) names it in a warning."""
+        strategy) names it in a warning; ``resolution``: also judge the sea's grid against the loop's
+        resonances (:attr:`LoopStatistics.grid`; the uncontrolled loop's is always judged), which the
+        effort sweeps' many loops do not need."""
         if ctrl is None:
             return replace(state.uncontrolled, quantities=self.quantity_rows)
         delayed = [a for a in self.actuators if a.dead_time > 0]
@@ -850,21 +859,11 @@ class Experiment:
                   f"{sum(a.delay_samples(self.cfg.evaluation.time_step) for a in delayed)} of the states) or fewer "
                   "actuators make the loop smaller" if delayed else
                   "fewer actuators (control.actuators) or observed modes (observer.targets) make the loop smaller")
-        return replace(loop_statistics(self.truth, state, ctrl, self.reported_rows, label=f"strategy {name}",
+        return replace(loop_statistics(self.truth, state, ctrl, self.reported_rows, resolution, label=f"strategy {name}",
                                        remedy=remedy), quantities=self.quantity_rows)
 
-    @property
-    def quantity_rows(self) -> dict[str, NDArray]:
-        """The rows of ``[truth state; force]`` by name: the performance quantities (``pitch``,
-        ``q1_velocity``, ``surge_wave_frequency``), every DOF's force ``force_<dof>`` and the
-        ``tower_base_moment``."""
-        out = {q: self.row(r) for q, r in self.performance}
-        out.update({f"force_{d}": self.row(self.nx + k) for k, d in enumerate(self.names)})
-        if self.base_row is not None:
-            out["tower_base_moment"] = self.base_row
-        return out
-
-    def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load") -> "LoadStatistics | None":
+    def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load",
+                        resolution: bool = False) -> "LoadStatistics | None":
         """A load beside the first-order waves (:attr:`SeaState.loads`) through the loop of ``ctrl``
         (None: uncontrolled): the mean of ``[truth state; force]`` under its mean force (the loop's
         static gain; None where a loaded DOF has no restoring) and the covariance of the response to
@@ -902,7 +901,8 @@ class Experiment:
         unc = state.uncontrolled.covariance
         if unc is not None and unc.shape == cov.shape:
             var = var + np.einsum("ij,jk,ik->i", rows, unc, rows)
-        grid = grid_resolution(sys, ev, load.frequencies, amp_in, rows, var) if load.frequencies.size else None
+        grid = grid_resolution(sys, ev, load.frequencies, amp_in, rows, var) \
+            if resolution and load.frequencies.size else None
         return LoadStatistics(mean, cov, resp, grid)
 
     def with_drag(self, state: SeaState, lin, fluid=None) -> tuple["TruthSystem", SeaState]:
