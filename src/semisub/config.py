@@ -168,16 +168,12 @@ class HydrodynamicsConfig(_Section):
             raise ValueError(f"hydrodynamics.file is required when hydrodynamics.source = '{self.source}'"
                              + (" (the path without .1/.3/.hst)" if self.source == "wamit" else ""))
         if self.file and self.source in ("file", "wamit"):
-            from pathlib import Path as _P
-
-            if _P(self.file).is_dir():
+            if Path(self.file).is_dir():
                 raise ValueError(f"hydrodynamics.file = {self.file!r} is a folder: give "
                                  + ("the coefficients' file (.nc)" if self.source == "file" else
                                     "the WAMIT files' path without .1/.3/.hst (e.g. HydroData/hull)"))
         if self.bem_mesh_file:
-            from pathlib import Path as _P
-
-            mesh = _P(self.bem_mesh_file)
+            mesh = Path(self.bem_mesh_file)
             if mesh.is_dir():
                 raise ValueError(f"hydrodynamics.bem_mesh_file = {self.bem_mesh_file!r} is a folder: give the hull's mesh "
                                  "file (.gdf, .dat, .pnl, .stl, .msh, .vtk, …)")
@@ -1097,8 +1093,7 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             continue
         out += mooring_problems(value, key, why, symmetric=symmetric)
         if key != "platform.mooring_stiffness":  # a damping on a DOF the model does not keep would be lost
-            full = ([[float(value[i]) if i == j else 0.0 for j in range(6)] for i in range(6)] if flat
-                    else [[float(v) for v in r] for r in value])
+            full = six_by_six(value)
             lost = [(i, j) for i in range(6) for j in range(6) if full[i][j] != 0
                     and (RIGID_DOFS[i] not in cfg.platform.dofs or RIGID_DOFS[j] not in cfg.platform.dofs)]
             if lost:
@@ -1209,17 +1204,22 @@ QUADRATIC_DAMPING_RANGE = (1e-6, 1e14)
 semisubmersible's AddBQuad runs from 9.2e5 (surge) to 4.8e10 (yaw)."""
 
 
+def six_by_six(value) -> list[list[float]]:
+    """A platform matrix key's value (six diagonal values or six rows of six) as its 6×6 rows."""
+    if all(isinstance(v, (int, float)) for v in value):
+        return [[float(value[i]) if i == j else 0.0 for j in range(6)] for i in range(6)]
+    return [[float(v) for v in row] for row in value]
+
+
 def mooring_problems(k, key: str = "platform.mooring_stiffness",
                      why: str = "a mooring restores, it does not push the platform away",
                      symmetric: bool = True) -> list[str]:
     """A mooring stiffness (six diagonal values or 6×6) must be symmetric and positive semi-definite: a
     negative eigenvalue is a mooring that pushes the platform away (not a mooring).  With ``key`` another
     matrix of that form (a damping: its symmetric part positive semi-definite, ``symmetric`` False)."""
-    m = [[float(v) for v in row] for row in k] if not all(isinstance(v, (int, float)) for v in k) else \
-        [[float(k[i]) if i == j else 0.0 for j in range(6)] for i in range(6)]
     import numpy as np
 
-    a = np.array(m)
+    a = np.array(six_by_six(k))
     if not np.all(np.isfinite(a)):
         return [f"{key} is not allowed: every entry must be a finite number"]
     if float(np.abs(a).max()) == 0.0:
