@@ -411,7 +411,7 @@ def test_a_sum_of_sinusoids_is_streamed_and_an_evaluation_too_large_for_the_mach
     draws = ex.LoadDraws(np.arange(4.0), omega, phasors, True)
     t = np.linspace(0.0, 100.0, 501)
     direct = np.arange(4.0)[:, None] + np.real(phasors.T @ np.exp(1j * np.outer(omega, t)))
-    monkeypatch.setattr(ex, "STREAM_BYTES", 16 * 501 * 5)  # blocks of five sinusoids
+    monkeypatch.setattr(ex.frequency, "STREAM_BYTES", 16 * 501 * 5)  # blocks of five sinusoids
     np.testing.assert_allclose(draws.force(t), direct, rtol=0, atol=1e-12 * np.abs(direct).max())
 
     cfg = load_config(SITE, TINY + ["wind.mean_speed=10", "wind.rotor_diameter=50", "wind.thrust_coefficient=0.7",

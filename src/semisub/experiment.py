@@ -42,7 +42,8 @@ from .settings import CaseSettings
 from .simulate.devices import device_block, end_stops, in_series, input_matrix
 from .simulate.fatigue import dirlik_del, spectral_moments
 from .simulate.discrete import DiscreteSystem, zoh
-from .simulate.frequency import (grid_resolution, noise_covariance, resolving_spacing, sinusoid_covariance,
+from .simulate import frequency
+from .simulate.frequency import (grid_resolution, noise_covariance, sinusoid_covariance,
                                  sinusoid_response, static_state)
 from .strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_controller, performance_rows,
                          resonant_frequency, whole_sea_imsc)
@@ -648,9 +649,6 @@ def static_load(platform, beam) -> NDArray | None:
     return mean if np.any(mean) else None
 
 
-STREAM_BYTES = 64 * 2**20
-"""The largest temporary a sum of sinusoids over a record may hold at once [bytes]."""
-
 SLOW_TERMS = 2e9
 """Sinusoid-samples beyond which the sum of the loads' sinusoids is said to take a while (about 1e7
 terms a second on one core)."""
@@ -672,7 +670,7 @@ class LoadDraws:
         (a wind of 1e5 components over a 3-hour record would need 100 GiB at once)."""
         t = np.asarray(t, float)
         out = np.repeat(self.mean[:, None], t.size, axis=1).astype(float)
-        block = max(1, int(STREAM_BYTES // (16 * max(t.size, 1))))
+        block = max(1, int(frequency.STREAM_BYTES // (16 * max(t.size, 1))))
         terms = float(self.omega.size) * t.size
         if terms > SLOW_TERMS:
             logging.getLogger(__name__).warning(

@@ -28,6 +28,10 @@ from scipy import linalg
 from ..dynamics.lti import DiscreteSystem
 
 
+STREAM_BYTES = 64 * 2**20
+"""The largest temporary a sum or a response of many sinusoids may hold at once [bytes]."""
+
+
 def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> NDArray[np.complex128]:
     """``Y_c = H(e^{iω_c T}) U_c`` for each component (C, outputs).
 
@@ -50,7 +54,7 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     shifted = -t  # z I − T, its diagonal set per component (no new matrix per frequency)
     diag, where = np.diag(t).copy(), np.diag_indices(n)
     out = np.empty((omega.size, cu.shape[0]), complex)
-    block = max(1, int(64 * 2**20 // (16 * max(n, 1))))  # the state phasors held: 64 MiB at most
+    block = max(1, int(STREAM_BYTES // (16 * max(n, 1))))  # the state phasors held at once
     for a in range(0, omega.size, block):
         rhs = ub @ inputs[a : a + block].T  # (n, block)
         x = np.empty_like(rhs)
