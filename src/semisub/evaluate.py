@@ -420,7 +420,9 @@ class FinishedWork:
             code.update(f.read_bytes())
         key = hashlib.sha256(json.dumps({"config": cfg.model_dump(mode="json"), "data": data_file_digests(cfg),
                                          "code": code.hexdigest()}, sort_keys=True).encode()).hexdigest()
-        root = Path(where) if where else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "semisub" / "evaluate"
+        from .hydro.bem import default_cache_dir
+
+        root = Path(where) if where else default_cache_dir().parent / "evaluate"  # beside the BEM's
         self.folder = root / key[:24]
 
     def get(self, name: str) -> Any | None:
