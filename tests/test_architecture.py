@@ -23,9 +23,15 @@ LAYERS: dict[str, int] = {
     "modal": 3,
     "control": 4, "observer": 4, "requests": 4,
     "simulate": 5, "truth": 5,
-    "settings": 6, "config": 6, "pipeline": 6, "scenario": 6, "design": 6, "run": 6, "evaluate": 6,
-    "strategies": 6, "export": 6, "sweep": 6, "plant": 6, "experiment": 6, "tmd": 6, "loads": 6,
-    "openfast": 6,
+    # the orchestration, in its own order: the settings and the configuration; the stages built
+    # from it; the plant built once; the single-segment design and run; the truth-plant experiment;
+    # the campaigns over it
+    "settings": 6.0, "config": 6.1,
+    "pipeline": 6.2, "loads": 6.2,
+    "plant": 6.3, "scenario": 6.3,
+    "design": 6.4, "run": 6.5, "strategies": 6.5, "export": 6.5, "openfast": 6.5,
+    "experiment": 6.6,
+    "evaluate": 6.7, "sweep": 6.7, "tmd": 6.7,
     "results": 7,
     "cli": 8, "__init__": 8,
 }
@@ -80,6 +86,68 @@ def test_imports_point_down_only():
             if target in LAYERS and LAYERS[target] > LAYERS[top]:
                 bad.append(f"{path.relative_to(SRC)} imports {imp} (layer {LAYERS[target]} > {LAYERS[top]})")
     assert not bad, "upward imports:\n" + "\n".join(bad)
+
+
+def test_the_rule_catches_an_upward_import_inside_the_orchestration(tmp_path):
+    """The orchestration is ordered too: the stages (pipeline) never import the plant built from
+    them, the plant never the experiment, the experiment never the campaigns (evaluate, sweep)."""
+    for module, target in (("pipeline", "plant"), ("plant", "experiment"), ("experiment", "evaluate"),
+                           ("design", "experiment"), ("config", "pipeline")):
+        fake = tmp_path / f"{module}.py"
+        fake.write_text(f"from .{target} import X\n")
+        (imp,) = _imports(fake, rel=Path(f"{module}.py"))
+        assert LAYERS[_top(imp)] > LAYERS[module], (module, target)
+
+
+def test_no_private_name_is_imported_from_another_module():
+    """A name with a leading underscore is its module's own: another module that needs it needs it
+    public (named and documented), not reached into."""
+    bad = []
+    for path, _ in _modules():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("semisub")):
+                bad += [f"{path.relative_to(SRC)}:{node.lineno} imports {a.name}" for a in node.names
+                        if a.name.startswith("_") and a.name != "__version__"]
+    assert not bad, "\n".join(bad)
+
+
+def test_no_module_keeps_mutable_state():
+    """No module-level empty list, dict or set (the notes of an import, the sea states already said,
+    a worker's experiments): state belongs to the value a function returns, or to an object.  Two
+    are the process's by nature: the output folders' locks it holds (OS file locks last as long as
+    the process), and a memo of pure results keyed by all their inputs (the BEM solves)."""
+    process = {("fileio.py", "_LOCKS"), ("pipeline.py", "_BEM_MEMO")}
+    bad = []
+    for path, _ in _modules():
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            value = node.value if isinstance(node, (ast.Assign, ast.AnnAssign)) else None
+            empty = (isinstance(value, (ast.List, ast.Dict, ast.Set)) and not getattr(value, "elts", None)
+                     and not getattr(value, "keys", None)) or (
+                isinstance(value, ast.Call) and isinstance(value.func, ast.Name)
+                and value.func.id in ("set", "list", "dict") and not value.args)
+            target = (node.targets[0] if isinstance(node, ast.Assign) else getattr(node, "target", None))
+            if empty and (str(path.relative_to(SRC)), getattr(target, "id", "")) not in process:
+                bad.append(f"{path.relative_to(SRC)}:{node.lineno}")
+    assert not bad, "module-level mutable containers:\n" + "\n".join(bad)
+
+
+def test_the_strategies_have_one_list_of_names():
+    """The registry, the configuration's allowed ``sweep.strategies``, the sweep's and evaluate's
+    lists all come from :data:`semisub.conventions.STRATEGIES`."""
+    from typing import get_args
+
+    from semisub.config import SweepConfig
+    from semisub.conventions import STRATEGIES as NAMES
+    from semisub.evaluate import EVALUATED
+    from semisub.experiment import STRATEGIES
+    from semisub.sweep import STRATEGIES as SWEPT
+
+    assert list(STRATEGIES) == list(NAMES) == list(SWEPT)
+    assert {s.meaning for s in STRATEGIES.values()} == set(NAMES.values())
+    (literal,) = get_args(SweepConfig.model_fields["strategies"].annotation)[:1]
+    assert set(get_args(literal)) == set(NAMES) - {"uncontrolled"}
+    assert set(EVALUATED) < set(NAMES) and EVALUATED[0] == "uncontrolled"
+    assert "whole_sea_fixed" not in EVALUATED and "without_dampers" not in EVALUATED
 
 
 def test_numerics_import_neither_the_configuration_nor_pydantic():

@@ -94,7 +94,7 @@ def _plant(m: float, k: float, c: float):
 def test_without_limits_the_saturated_run_is_the_linear_loop():
     """No limit reached, no stop: the sample-by-sample run equals the linear closed loop simulated by
     ``simulate_lti`` (round trip through two independent implementations)."""
-    from semisub.experiment import _closed_loop
+    from semisub.experiment import truth_loop
 
     truth = _plant(2.0, 8.0, 0.1)
     ctrl = DiscreteSystem(np.array([[0.9]]), np.array([[0.05]]), np.array([[-3.0]]), np.array([[-1.0]]), DT)
@@ -103,7 +103,7 @@ def test_without_limits_the_saturated_run_is_the_linear_loop():
     wave, noise = rng.standard_normal((1, 2000)), 0.01 * rng.standard_normal((1, 2000))
     act = (Actuator("f", np.array([1.0]), force_limit=1e9, rate_limit=1e12),)
     run = saturated_run(truth, c_meas, ctrl, act, (), wave, noise, np.array([0.1, 0.0]))
-    cl = _closed_loop(truth, ctrl, c_meas)
+    cl = truth_loop(truth, ctrl, c_meas)
     _, y = simulate_lti(cl, np.vstack([wave, noise]), np.array([0.1, 0.0, 0.0]))
     np.testing.assert_allclose(run.states, y[:2], atol=1e-12)
     np.testing.assert_allclose(run.force, y[2:], atol=1e-12)
@@ -447,7 +447,7 @@ PAIR = "control.thrusters=[{{position = [0.0, 0.0, -20.0]{a}}}, {{position = [0.
 
 def _run_design(extra):
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     cfg = load_config(ROOT_EXAMPLE, RUN + extra)
     return design_segment(segment_model(cfg))

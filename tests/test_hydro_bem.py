@@ -150,14 +150,14 @@ def test_cache_is_used_then_distrusted_when_corrupt(tmp_path, monkeypatch):
     assert bem.read_cache(third.cache_path, "not-the-key") is None
 
 
-def _flat(mesh):
+def flat_values(mesh):
     verts, faces = bem._faces_of(mesh)
     return verts, faces
 
 
 def test_bad_meshes_are_refused(tmp_path):
     mesh = bem.hull_mesh(GEOM, 10.0)
-    verts, faces = _flat(mesh)
+    verts, faces = flat_values(mesh)
     below = [i for i, f in enumerate(faces) if verts[f].mean(axis=0)[2] < -20]
     cases = {
         "hole below the waterline": dict(faces_override=[f for i, f in enumerate(faces) if i != below[0]]),
@@ -249,7 +249,7 @@ def test_bad_bem_input_exits_2(override, needle, tmp_path):
 
 def test_bad_mesh_files_exit_2(tmp_path):
     mesh = bem.hull_mesh(GEOM, 10.0)
-    verts, faces = _flat(mesh)
+    verts, faces = flat_values(mesh)
     below = [i for i, f in enumerate(faces) if verts[f].mean(axis=0)[2] < -20]
     bad = {
         "inward normals": dict(faces_override=[list(reversed(f)) for f in faces]),

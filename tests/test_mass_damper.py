@@ -88,7 +88,7 @@ def test_a_damper_on_the_platform_model_is_a_mode_of_its_own_and_an_actuator(tmp
     pair more, the damper at mid-height splits no mode it is not tuned to, and an actuator on d1
     alone (an active mass damper) designs with its realisation reported."""
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     damper = 'superstructure.mass_dampers=[{mass = 50.0, frequency = 0.3776, damping_ratio = 0.05}]'
     plain = segment_model(load_config(EXAMPLE))
@@ -214,7 +214,7 @@ def test_den_hartog_on_the_coupled_model_and_its_equal_peaks():
     points, within 10 %) at √(1 + 2/μ) of the mode's static compliance (within 8 %)."""
     import tomllib
 
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
     from semisub.tmd import tune_damper
 
     cfg = load_config(EXAMPLE)
@@ -323,7 +323,7 @@ def test_a_controlled_mode_without_an_observer_gain_is_said(caplog):
     import logging
 
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     sets = ['control.modes=[{mode = "elastic 1", weight = 10.0}]', "observer.targets=[]"]
     with caplog.at_level(logging.WARNING, logger="semisub.design"):
@@ -389,7 +389,7 @@ def test_a_passive_damper_stays_passive_under_the_default_actuators():
     """control.actuators = [] means forces on every DOF, but not between a damper's mass and the
     structure: its stroke gets no force unless named (the review found the stroke actuated)."""
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     d = design_segment(segment_model(load_config(EXAMPLE, ["superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37}]"])))
     assert "d1" not in d.imsc.actuator_dofs and len(d.imsc.actuator_dofs) == d.model.eom.n_dof - 1

@@ -20,7 +20,7 @@ import pytest
 pytest.importorskip("openfast_io")
 pytest.importorskip("moorpy")
 
-from semisub.config import _resolve_paths, config_from_dict, load_config  # noqa: E402
+from semisub.config import resolve_paths, config_from_dict, load_config  # noqa: E402
 from semisub.errors import ConfigError  # noqa: E402
 from semisub.openfast import DeckError, import_openfast, write_config  # noqa: E402
 
@@ -65,7 +65,7 @@ def _example_on_the_decks_wamit_files():
     for key in ("bem_panel_size", "bem_frequencies"):
         h.pop(key, None)
     h.update(source="wamit", file=str(DECK / "HydroData" / "oc4semi"), wamit_length=1.0)
-    return config_from_dict(_resolve_paths(data, EXAMPLE.parent))
+    return config_from_dict(resolve_paths(data, EXAMPLE.parent))
 
 
 def _frequencies(cfg) -> dict[str, float]:
@@ -145,7 +145,7 @@ def test_every_imported_number_names_its_source_and_is_the_decks(imported):
     assert [m["mode"] for m in modes] == ["surge", "heave", "pitch", "elastic 1"]
     assert "semisub's starting design, not the deck's" in text
     # each shift is 5 % of the mode's natural frequency in the design model (semisub modes), its observer 3 × that
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     model = segment_model(load_config(out))
     for m, t in zip(modes, imp.values["observer"]["targets"]):
@@ -320,7 +320,8 @@ def test_asymmetric_wamit_data_are_refused_or_their_symmetric_part_taken_when_as
     hydrodynamics.symmetric_part = true the tables are exactly the symmetric parts of what the file
     says (computed here from the raw read), and the importer asks for them itself, saying so."""
     from semisub.hydro.wamit import read_wamit
-    from semisub.pipeline import build_hydrodynamics, segment_model
+    from semisub.pipeline import build_hydrodynamics
+    from semisub.plant import segment_model
 
     _skew_damping(deck)
     stem = deck / "HydroData" / "oc4semi"
@@ -517,7 +518,7 @@ def test_hydrodyns_added_linear_damping_is_the_platforms_and_damps_heave_as_it_s
     """AddBLin becomes platform.added_damping; in the model it adds −B₃₃/(2 M₃₃) to the heave mode's
     real part (heave decoupled: M₃₃ the structure's mass and added mass at the mode's frequency),
     checked against the eigenvalues of the model with and without it (1 %)."""
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     _set_b33(deck, "AddBLin", "2e5")
     imp = write_config(deck / FST, tmp_path / "b.toml")
@@ -983,7 +984,7 @@ def test_closed_loop_eigenvalues_keep_their_modes_when_a_design_moves_one_past_a
     from scipy import linalg
 
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
     from semisub.results.summary import design_summary
 
     _, out = imported

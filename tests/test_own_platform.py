@@ -134,7 +134,7 @@ def test_floating_wind_rigid_natural_frequencies_are_near_oc4_phase_ii(floating_
 
 def test_floating_wind_designs_and_runs_with_the_tower_quantities(floating_cfg):
     from semisub.design import design_segment
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
     from semisub.results.summary import run_summary, stability_margin
     from semisub.run import simulate_segment
 

@@ -49,7 +49,7 @@ def test_critical_load_factor_is_eulers_cantilever(tip):
 
 def test_a_buckled_tower_is_refused_with_its_critical_load():
     """Was: "0.00000 Hz", exit 0."""
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     with pytest.raises(ModelError, match="buckles under its weight: the critical load is 0.201 × the applied") as info:
         segment_model(load_config(EXAMPLE, TOWER + ["superstructure.tip_mass=1e6"]))
@@ -58,7 +58,7 @@ def test_a_buckled_tower_is_refused_with_its_critical_load():
 
 def test_a_tower_buckled_by_its_mass_dampers_names_them_not_the_tip_body():
     """Issue 38, case 8: the key that causes it, not a neighbouring one."""
-    from semisub.pipeline import segment_model
+    from semisub.plant import segment_model
 
     with pytest.raises(ModelError) as info:
         segment_model(load_config(EXAMPLE, TOWER + ["superstructure.tip_mass=1e3", "superstructure.mass_dampers=[{mass = "
@@ -127,14 +127,18 @@ def test_relative_paths_in_a_configuration_file_are_relative_to_it(tmp_path):
 def test_a_sea_steeper_than_breaking_is_said(caplog):
     import logging
 
-    from semisub.pipeline import build_spectrum, steepness_limit
+    from semisub.plant import Plant
+    from semisub.pipeline import steepness_limit
 
     assert steepness_limit(6.0) == pytest.approx(1 / 15) and steepness_limit(20.0) == pytest.approx(1 / 25)
     assert steepness_limit(11.5) == pytest.approx(0.5 * (1 / 15 + 1 / 25))
     with caplog.at_level(logging.WARNING):
-        build_spectrum(load_config(None, ['sea.spectrum="jonswap"', "sea.peak_period=4",
-                                          "sea.significant_wave_height=12"]).sea)
+        Plant(load_config(None, ['sea.spectrum="jonswap"', "sea.peak_period=4", "sea.significant_wave_height=12"]))
     assert "steeper than waves can be" in caplog.text and "1/2.08" in caplog.text
+    caplog.clear()
+    with caplog.at_level(logging.WARNING):  # a calmer sea is not said
+        Plant(load_config(None, ['sea.spectrum="jonswap"', "sea.peak_period=10", "sea.significant_wave_height=4"]))
+    assert "steeper" not in caplog.text
 
 
 def test_a_site_with_steep_sea_states_is_said_in_one_line(caplog):
@@ -142,12 +146,10 @@ def test_a_site_with_steep_sea_states_is_said_in_one_line(caplog):
     periods and Hs 12 m at Tp 20 s (1/52 < 1/25) are not: one warning for the site, naming the two."""
     import logging
 
-    from semisub import pipeline
     from semisub.sweep import _check_states, scatter_diagram
 
     cfg = load_config(EXAMPLE, ["sweep.hs=[1, 12]", "sweep.tp=[4, 5, 20]",
                                 "sweep.probability=[[0.2, 0.2, 0.2], [0.1, 0.1, 0.2]]"])
-    pipeline._STEEP_SAID.clear()
     with caplog.at_level(logging.WARNING):
         try:
             _check_states(cfg, scatter_diagram(cfg))

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from semisub.config import _resolve_paths, config_from_dict
+from semisub.config import resolve_paths, config_from_dict
 from semisub.dynamics.eom import equations_of_motion
 from semisub.plant import Plant
 
@@ -73,7 +73,7 @@ def _config(folder: Path, sea: dict, drag: bool):
     if not drag:  # the members without drag: the strip-theory ones keep their inertia and hydrostatics
         data["platform"]["members"] = [dict(m, drag_coefficient=0.0, end_drag_coefficients=[0.0, 0.0])
                                        for m in data["platform"]["members"] if not m.get("potential_flow")]
-    return config_from_dict(_resolve_paths(data, EXAMPLE.parent))
+    return config_from_dict(resolve_paths(data, EXAMPLE.parent))
 
 
 def _response(cfg, raft: dict) -> tuple[dict, dict, Plant]:

@@ -225,8 +225,10 @@ def test_every_strategy_of_the_registry_can_be_swept():
     """Issue 23: the sweep offered three strategies and `evaluate` six; both use one registry now."""
     from semisub.experiment import STRATEGIES
 
-    names = [s for s in STRATEGIES if s != "uncontrolled"]
-    _, cases = plan(load_config(SITE, SMALL[:3] + [f"sweep.strategies={json.dumps(names)}", "sweep.time_domain=[]"]))
+    names = [s for s in STRATEGIES if s != "uncontrolled"]  # the plant without its dampers needs a damper
+    damper = "superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37, damping_ratio = 0.08}]"
+    _, cases = plan(load_config(SITE, SMALL[:3] + [f"sweep.strategies={json.dumps(names)}", "sweep.time_domain=[]",
+                                                   damper]))
     assert {c.strategy for c in cases} == set(STRATEGIES)
     with pytest.raises(Exception, match="sweep.strategies"):
         load_config(SITE, ['sweep.strategies=["bogus"]'])

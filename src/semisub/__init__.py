@@ -38,7 +38,7 @@ _LAZY = {
     "Config": "config", "load_config": "config",
     "SegmentDesign": "design", "design_segment": "design",
     "Evaluation": "evaluate", "evaluate": "evaluate",
-    "SegmentModel": "pipeline", "segment_model": "pipeline",
+    "SegmentModel": "pipeline", "segment_model": "plant",
     "run_job": "results.job", "hydro_job": "results.job", "evaluate_job": "results.job",
     "sweep_job": "results.job", "export_job": "results.job",
     "Plant": "plant", "Experiment": "experiment", "STRATEGIES": "experiment",
@@ -53,7 +53,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from .config import Config, load_config
     from .design import SegmentDesign, design_segment
     from .evaluate import Evaluation, evaluate
-    from .pipeline import SegmentModel, segment_model
+    from .pipeline import SegmentModel
+    from .plant import segment_model
     from .experiment import STRATEGIES, Experiment
     from .plant import Plant
     from .results.job import evaluate_job, export_job, hydro_job, run_job, sweep_job

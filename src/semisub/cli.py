@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import json
+import logging
 import math
 import os
 import sys
@@ -198,7 +199,7 @@ def _table(title: str) -> Table:
 def modes(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> None:
     """Open-loop eigenvalues of the chosen segment beside Table 5.2, with P12/P32 norms."""
     cfg = _load(config, set_)
-    from .pipeline import segment_model
+    from .plant import segment_model
     from .results.tables import modes_summary
 
     model = segment_model(cfg)
@@ -247,10 +248,12 @@ def spectrum(
 ) -> None:
     """Segment edges, centre frequencies and amplitudes of the partitioned spectrum."""
     cfg = _load(config, set_)
-    from .pipeline import build_partition, build_spectrum
+    from .pipeline import build_partition, build_spectrum, sea_warning
     from .results.tables import spectrum_summary
 
     spec = build_spectrum(cfg.sea)
+    if said := sea_warning(cfg.sea, spec):
+        logging.getLogger(__name__).warning("%s", said)
     part = build_partition(cfg.sea, spec)
     summary = spectrum_summary(part, spec)
     if plot is not None:
@@ -347,7 +350,7 @@ def design(config: ConfigArg, set_: SetOpt = None, json_: JsonOpt = False) -> No
     """Open-loop, closed-loop and observer eigenvalues beside Table 5.2, with G_C and μ."""
     cfg = _load(config, set_)
     from .design import design_segment
-    from .pipeline import segment_model
+    from .plant import segment_model
     from .results.summary import design_summary
 
     d = design_segment(segment_model(cfg))
@@ -789,8 +792,6 @@ def _configure_process() -> None:
     """What only the command line may decide: a non-interactive Matplotlib backend, and library
     log records on stderr (semisub's from INFO, the progress of long steps such as a cold BEM
     solve; Capytaine's errors only), so that stdout carries only the requested output."""
-    import logging
-    import os
 
     if "matplotlib" in sys.modules:
         sys.modules["matplotlib"].use("Agg")

@@ -19,7 +19,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .requests import ModeRequest, ObserverTarget, mode_settings_error, target_settings_error
-from .conventions import RIGID_DOFS, mesh_stations
+from .conventions import RIGID_DOFS, STRATEGIES, mesh_stations
 from .errors import ConfigError
 from .settings import (
     CaseSettings,
@@ -56,11 +56,11 @@ def _is_pure_number_field(annotation: Any) -> bool:
     return bool(leaves) and leaves <= {float, int}
 
 
-def _flat(value: Any) -> list:
+def flat_values(value: Any) -> list:
     """Every entry of a value, lists of lists (a matrix's rows) flattened."""
     if not isinstance(value, (list, tuple)):
         return [value]
-    return [x for v in value for x in _flat(v)]
+    return [x for v in value for x in flat_values(v)]
 
 
 class _Section(BaseModel):
@@ -73,10 +73,10 @@ class _Section(BaseModel):
         if isinstance(data, dict):
             for name, field in cls.model_fields.items():
                 value = data.get(name)
-                if _is_number_field(field.annotation) and any(isinstance(v, bool) for v in _flat(value)):
+                if _is_number_field(field.annotation) and any(isinstance(v, bool) for v in flat_values(value)):
                     shown = json.dumps(value)
                     raise ValueError(f"{cls._where()}{name} = {shown} is not allowed: must be a number")
-                if _is_pure_number_field(field.annotation) and any(isinstance(v, str) for v in _flat(value)):
+                if _is_pure_number_field(field.annotation) and any(isinstance(v, str) for v in flat_values(value)):
                     shown = json.dumps(value, ensure_ascii=False)
                     raise ValueError(f"{cls._where()}{name} = {shown} is not allowed: must be a number, "
                                      "not text (write it without quotes)")
@@ -85,7 +85,7 @@ class _Section(BaseModel):
     @classmethod
     def _where(cls) -> str:
         """The key prefix of this table in a message: its section's, or "@" for a nested table (an
-        array entry), which the error's location names (:func:`_format_error`)."""
+        array entry), which the error's location names (:func:`format_error`)."""
         return cls._section_key() or "@"
 
     @classmethod
@@ -933,6 +933,10 @@ class EvaluationConfig(_Section):
     """The effort scalar's range (multiplies every IMSC weight, or r of LQG and H2)."""
 
 
+SWEPT = tuple(s for s in STRATEGIES if s != "uncontrolled")
+"""The strategies ``sweep.strategies`` may name (every sweep runs the uncontrolled reference)."""
+
+
 class SweepConfig(_Section):
     """A site: a scatter diagram of sea states × strategies × seeds (``semisub sweep``)."""
 
@@ -947,9 +951,8 @@ class SweepConfig(_Section):
     spectrum: Literal["jonswap"] = "jonswap"
     peak_enhancement: float = Field(3.3, ge=1, le=10)
     """JONSWAP γ of every sea state (1: the Pierson–Moskowitz shape at Tp)."""
-    strategies: tuple[Literal["whole_sea", "whole_sea_fixed", "single_segment", "all_segments", "lqg", "h2",
-                              "without_dampers"], ...] = ("whole_sea", "whole_sea_fixed")
-    """Beside the uncontrolled reference, any of the registry's strategies (semisub.experiment.STRATEGIES):
+    strategies: tuple[Literal[SWEPT], ...] = ("whole_sea", "whole_sea_fixed")  # type: ignore[valid-type]
+    """Beside the uncontrolled reference, any of the strategies (semisub.conventions.STRATEGIES):
     whole_sea designed for each sea state; whole_sea_fixed designed once at [sea] and evaluated
     everywhere; single_segment, the dissertation's IMSC per sea state; all_segments, every segment's IMSC
     band-filtered; lqg, the centralised baseline; h2, the bound; and with mass dampers configured
@@ -1086,7 +1089,7 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
         if shape not in ((6,), (6, 6)):
             out.append(f"{key} has shape {shape}: give six diagonal values (surge … yaw) or a 6×6 matrix [{units}]")
             continue
-        big = max(abs(float(x)) for x in _flat(value)) if value else 0.0
+        big = max(abs(float(x)) for x in flat_values(value)) if value else 0.0
         if key != "platform.quadratic_damping" and big > MAX_PLATFORM_MATRIX:
             out.append(f"{key} has an entry of magnitude {big:.3g} [{units}]: at most {MAX_PLATFORM_MATRIX:g} (a "
                        "15-MW semisubmersible's largest is about 1e10; a fixed foundation's 1e12)")
@@ -1103,7 +1106,7 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                            f"platform.dofs {list(cfg.platform.dofs)} does not keep {gone}, so it would be dropped "
                            f"(give 0 in the rows and columns of {gone}, or keep {gone})")
         if key == "platform.quadratic_damping":
-            entries = [abs(float(x)) for x in _flat(value) if x != 0]
+            entries = [abs(float(x)) for x in flat_values(value) if x != 0]
             bad = [x for x in entries if not QUADRATIC_DAMPING_RANGE[0] <= x <= QUADRATIC_DAMPING_RANGE[1]]
             if bad:
                 out.append(f"{key} has an entry of magnitude {bad[0]:.3g} [{units}]: nonzero entries must lie within "
@@ -1419,7 +1422,7 @@ def _user_path(loc: tuple, data: Any) -> str:
     return ".".join(out)
 
 
-def _format_error(err: ValidationError, data: dict[str, Any]) -> str:
+def format_error(err: ValidationError, data: dict[str, Any]) -> str:
     e = err.errors()[0]
     loc = _user_path(tuple(e["loc"]), data)
     msg = e["msg"]
@@ -1482,7 +1485,7 @@ def config_from_dict(data: dict[str, Any]) -> Config:
     try:
         return Config.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(_format_error(err, data)) from None
+        raise ConfigError(format_error(err, data)) from None
 
 
 def _reject_nonfinite(data: Any, prefix: str = "") -> None:
@@ -1529,7 +1532,7 @@ file's folder (as ``include`` paths are in any tool); in ``--set`` they are rela
 directory, where the command is typed."""
 
 
-def _resolve_paths(raw: dict[str, Any], folder: Path) -> dict[str, Any]:
+def resolve_paths(raw: dict[str, Any], folder: Path) -> dict[str, Any]:
     data = copy.deepcopy(raw)
     for section, key in PATH_KEYS:
         node = data.get(section)
@@ -1544,7 +1547,7 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
 
     Relative paths in the file (:data:`PATH_KEYS`) are taken relative to the file's folder.
     """
-    raw = _resolve_paths(read_toml(path), Path(path).resolve().parent) if path is not None else {}
+    raw = resolve_paths(read_toml(path), Path(path).resolve().parent) if path is not None else {}
     return config_from_dict(apply_overrides(raw, list(overrides or [])))
 
 

@@ -23,6 +23,21 @@ RIGID_SYMBOLS = {"surge": "x", "sway": "y", "heave": "z", "roll": "φ", "pitch":
 
 TRANSLATIONS = frozenset({"surge", "sway", "heave"})
 
+STRATEGIES: dict[str, str] = {
+    "uncontrolled": "no control",
+    "without_dampers": ("the plant without its mass dampers, uncontrolled: the passive dampers' reference (a "
+                        "reduction is then that plant against the one with them)"),
+    "single_segment": "the dissertation's single-segment IMSC, designed for the sea state's segment",
+    "all_segments": "every segment's IMSC on band-filtered measurements, the forces summed (Fig. 3.2)",
+    "whole_sea": "the whole-sea IMSC, designed for each sea state",
+    "whole_sea_fixed": "the whole-sea IMSC designed once, at the configuration's `[sea]`, and used in every sea state",
+    "lqg": "the centralised LQG on the single segment's model",
+    "h2": "the H2 bound: the H2-optimal controller on the truth plant with the sea's force model",
+}
+"""Every strategy's name and meaning, in the order the reports give them: the only list of names
+(the registry of :mod:`semisub.experiment` gives each its design; the configuration's
+``sweep.strategies`` allows every one but ``uncontrolled``, which every sweep runs)."""
+
 WATER_DENSITY = 1025.0
 """Sea-water density ρ_w [kg/m³]."""
 

@@ -35,7 +35,7 @@ from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError, SemisubError
-from .experiment import (Experiment, LoopStatistics, SeaState, _closed_loop, _margin, load_draws,
+from .experiment import (EVALUATED, Experiment, LoopStatistics, SeaState, truth_loop, loop_margin, load_draws,
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
@@ -56,9 +56,6 @@ STAGES = ("truth plant", "uncontrolled", "segment designs", "sea force model", "
 """The stages :func:`evaluate` announces through ``progress``, in order (the loads' only with a load
 beside the waves; the drag's only with ``platform.members``; the last only where an actuator has a force or rate limit or a mass damper a
 stroke limit)."""
-
-EVALUATED = ("uncontrolled", "single_segment", "all_segments", "whole_sea", "lqg", "h2")
-"""The strategies ``evaluate`` compares (``whole_sea_fixed`` is ``whole_sea`` in the configuration's own sea)."""
 
 
 @dataclass(frozen=True)
@@ -126,8 +123,8 @@ def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSyst
     states, force, margins, worst = {}, {}, {}, {}
     nx, n = truth_d.a.shape[0], truth_d.b.shape[1]
     for name, ctrl in controllers.items():
-        cl = _closed_loop(truth_d, ctrl, c_meas)
-        margins[name], worst[name] = _margin(cl.a, truth_d.dt)
+        cl = truth_loop(truth_d, ctrl, c_meas)
+        margins[name], worst[name] = loop_margin(cl.a, truth_d.dt)
         if margins[name] * duration < -5.0:
             # A closed loop that grows by more than e⁵ over the run is reported, not simulated.
             states[name] = np.full((nx, u.shape[1]), np.nan)
@@ -509,7 +506,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                                                       say, state.freqs, draws.start)
     states = {"uncontrolled": states_u, **states}
     force = {"uncontrolled": np.zeros((exp.n, draws.t.size)), **force}
-    m0, w0 = _margin(exp.truth.discrete.a, exp.truth.discrete.dt)
+    m0, w0 = loop_margin(exp.truth.discrete.a, exp.truth.discrete.dt)
     margins, worst = {"uncontrolled": m0, **margins}, {"uncontrolled": w0, **worst}
     say("metrics")
     metrics = _strategy_metrics(exp, state, draws, states, force, margins, fd, defaults)
@@ -553,7 +550,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                                      "force_limit": a.force_limit, "rate_limit": a.rate_limit}
                             for a in exp.actuators}
     if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
-        bare = Experiment(exp.plant.without_dampers())
+        bare = exp.without_dampers
         metrics["without_dampers"] = frequency_record(bare, bare.statistics(bare.sea_state(), None), record)
     members = getattr(exp.plant.hydro, "model", None) is not None
     if members:
@@ -870,7 +867,7 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controll
             s0 = periodic_state(truth.discrete, state.freqs, draws.start, -lead)
             x0, z0 = s0, None
         else:
-            cl = _closed_loop(truth.discrete, ctrl, truth.c_meas)
+            cl = truth_loop(truth.discrete, ctrl, truth.c_meas)
             ell = truth.c_meas.shape[0]
             s0 = periodic_state(cl, state.freqs, np.hstack([draws.start, np.zeros((draws.start.shape[0], ell))]), -lead)
             x0, z0 = s0[:nx], s0[nx:]

@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from scipy import linalg
 
 from .config import Config
+from .conventions import STRATEGIES as STRATEGY_NAMES
 from .control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from .control.multisegment import BandFilter, design_filter_bank
 from .design import SegmentDesign, actuator_set, check_dead_times, design_segment
@@ -135,7 +136,7 @@ def truth_sea(cfg: Config, hydro, spectrum, partition) -> tuple[NDArray, NDArray
     return fine.centres, fine.amplitudes
 
 
-def _closed_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray) -> DiscreteSystem:
+def truth_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray) -> DiscreteSystem:
     """Truth + controller, inputs ``[F_wave; v]``, outputs ``[x_truth; F]``."""
     nx, nc = truth_d.a.shape[0], ctrl.a.shape[0]
     n = truth_d.b.shape[1]
@@ -148,7 +149,7 @@ def _closed_loop(truth_d: DiscreteSystem, ctrl: DiscreteSystem, c_meas: NDArray)
     return DiscreteSystem(a, b, c, d, truth_d.dt)
 
 
-def _margin(a: NDArray, dt: float, ev: NDArray | None = None) -> tuple[float, float]:
+def loop_margin(a: NDArray, dt: float, ev: NDArray | None = None) -> tuple[float, float]:
     """Smallest distance from instability, −max Re(log λ)/T (λ = 1 exactly left out), and the
     frequency [rad/s] of the least stable eigenvalue (``ev``: the eigenvalues of ``a``, if known)."""
     ev = linalg.eigvals(a) if ev is None else ev
@@ -424,9 +425,9 @@ def _wave_loop(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | N
     if ctrl is None:
         sys, ell = truth.discrete, 0
     else:
-        sys, ell = _closed_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
+        sys, ell = truth_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
     ev = linalg.eigvals(sys.a)
-    margin, where = _margin(sys.a, sys.dt, ev)
+    margin, where = loop_margin(sys.a, sys.dt, ev)
     if margin <= 0:
         return sys, margin, where, None, (ev, None)
     wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
@@ -514,6 +515,27 @@ class LoadStatistics:
 
 # ---------------------------------------------------------------- the sea state
 
+_UNSET: Any = object()
+
+
+@dataclass(eq=False)
+class Designs:
+    """What a sea state's strategies design, each once, filled as first asked (the one mutable part
+    of a :class:`SeaState`; shared by its copies with the drag linearised about a loop)."""
+
+    single_segment: "SegmentDesign | None" = None
+    """The single-segment IMSC's design (:func:`single_segment`)."""
+    bank: "SegmentBank | None" = None
+    """The all-segment scheme's parts (:func:`segment_bank`)."""
+    whole_sea: "WholeSeaImsc | None" = None
+    """The whole-sea IMSC (:func:`whole_sea`)."""
+    builders: dict[str, "Builder"] = field(default_factory=dict)
+    """Each strategy's controller as a function of its effort, by name (:func:`controller_builder`)."""
+    whole_sea_effort: float | None = None
+    """The whole-sea IMSC's default effort when matched (:func:`default_effort`)."""
+    single_segment_force: "float | None" = _UNSET
+    """The single-segment IMSC's RMS force on the effort DOF (:func:`single_segment_force`; None: unstable)."""
+
 @dataclass(frozen=True, eq=False)
 class SeaState:
     """Everything of one sea state that does not depend on a seed or a strategy (built once).
@@ -537,7 +559,7 @@ class SeaState:
     clean_rms: NDArray
     noise_rms: NDArray
     uncontrolled: LoopStatistics
-    designs: dict[str, Any] = field(default_factory=dict)
+    designs: "Designs" = field(default_factory=lambda: Designs())
     """Each strategy's design in this sea state, once (see :func:`controller_builder`)."""
     cutoff: float = 0.0
     """[rad/s] The truth plant's wave-frequency cut-off (:class:`Experiment`)."""
@@ -819,6 +841,13 @@ class Experiment:
     def cfg(self) -> Config:
         return self.plant.cfg
 
+    @cached_property
+    def without_dampers(self) -> "Experiment":
+        """The same experiment on the plant without its mass dampers (:meth:`Plant.without_dampers`;
+        this one where there are none), built once: the reference a passive damper is judged against."""
+        bare = self.plant.without_dampers()
+        return self if bare is self.plant else Experiment(bare)
+
     def sea_state(self, plant: Plant | None = None) -> SeaState:
         """The sea state of ``plant`` (default: the configuration's own sea), built once."""
         plant = plant or self.plant
@@ -842,7 +871,7 @@ class Experiment:
         clean = np.sqrt(np.maximum(np.diag(c @ unc.covariance[: self.nx, : self.nx] @ c.T), 0.0))
         o = cfg.observer
         noise = noise_rms_rule(o.noise_rms, o.noise_fraction, self.truth.sensors, clean)
-        return replace(empty, clean_rms=clean, noise_rms=noise, uncontrolled=unc, designs={})
+        return replace(empty, clean_rms=clean, noise_rms=noise, uncontrolled=unc, designs=Designs())
 
     def statistics(self, state: SeaState, ctrl: DiscreteSystem | None, name: str = "a loop",
                    resolution: bool = False) -> LoopStatistics:
@@ -870,9 +899,9 @@ class Experiment:
         if ctrl is None:
             sys, ell = self.truth.discrete, 0
         else:
-            sys, ell = _closed_loop(self.truth.discrete, ctrl, self.truth.c_meas), self.truth.c_meas.shape[0]
+            sys, ell = truth_loop(self.truth.discrete, ctrl, self.truth.c_meas), self.truth.c_meas.shape[0]
         ev = linalg.eigvals(sys.a)
-        if _margin(sys.a, sys.dt, ev)[0] <= 0:
+        if loop_margin(sys.a, sys.dt, ev)[0] <= 0:
             return None
         mean = None
         free = set(self.truth.free)
@@ -1064,14 +1093,14 @@ Builder = Callable[[float], DiscreteSystem]
 def single_segment(exp: Experiment, state: SeaState) -> SegmentDesign:
     """The dissertation's IMSC of one segment (``evaluation.single_segment``, else ``sea.segment``)
     designed for this sea state's noise (Sections 4.3–4.4)."""
-    if "single_segment" not in state.designs:
+    if state.designs.single_segment is None:
         seg = _single_segment_number(exp, state)
         model = state.plant.model(seg)
         try:
-            state.designs["single_segment"] = design_segment(model, state.noise_rms, state.clean_rms)
+            state.designs.single_segment = design_segment(model, state.noise_rms, state.clean_rms)
         except DesignError as exc:
             raise DesignError(f"segment {seg} (Ω = {model.omega:.4g} rad/s): {exc}") from None
-    return state.designs["single_segment"]
+    return state.designs.single_segment
 
 
 def _single_segment_number(exp: Experiment, state: SeaState) -> int:
@@ -1099,7 +1128,7 @@ class SegmentBank:
 
 def segment_bank(exp: Experiment, state: SeaState) -> SegmentBank:
     """Every controlled segment's IMSC on band-filtered measurements (designed once per state)."""
-    if "all_segments" not in state.designs:
+    if state.designs.bank is None:
         cfg, part = state.cfg, state.plant.partition
         segs, single = _controlled_segments(cfg, part)
         models = segment_models(state.plant, segs, single)
@@ -1119,8 +1148,8 @@ def segment_bank(exp: Experiment, state: SeaState) -> SegmentBank:
         with keyed(filter_type="evaluation.filter_type", filter_order="evaluation.filter_order",
                    time_step="evaluation.time_step"):
             filters = design_filter_bank(edges, ev.time_step, ev.filter_type, ev.filter_order)
-        state.designs["all_segments"] = SegmentBank(segs, single, models, designs, filters)
-    return state.designs["all_segments"]
+        state.designs.bank = SegmentBank(segs, single, models, designs, filters)
+    return state.designs.bank
 
 
 def _all_segments_builder(exp: Experiment, state: SeaState) -> Builder:
@@ -1133,9 +1162,9 @@ def whole_sea(exp: Experiment, state: SeaState) -> WholeSeaImsc:
     """The whole-sea IMSC for this sea state (``strategies.whole_sea_imsc``): W at the resonance of
     its least-damped rigid pair (or ``evaluation.whole_sea_frequency``), each pair's owner at its
     own resonance, each drift mode's at its DOF's force centroid; designed once per state."""
-    if "whole_sea" not in state.designs:
-        state.designs["whole_sea"] = _whole_sea_design(exp, state)
-    return state.designs["whole_sea"]
+    if state.designs.whole_sea is None:
+        state.designs.whole_sea = _whole_sea_design(exp, state)
+    return state.designs.whole_sea
 
 
 def _whole_sea_design(exp: Experiment, state: SeaState) -> WholeSeaImsc:
@@ -1215,25 +1244,37 @@ class Strategy:
     name: str
     meaning: str
     builder: Callable[[Experiment, SeaState], Builder] | None
+    """The strategy's controller in a sea state as a function of its effort (None: uncontrolled)."""
     matched: bool = False
     """True: the default effort spends the single-segment IMSC's RMS force on the effort DOF
     (``evaluation.whole_sea_effort`` when set)."""
+    evaluated: bool = True
+    """True: ``semisub evaluate`` compares it in the configuration's sea (the fixed whole-sea design is
+    the whole-sea design there; the plant without its dampers is a reference of its own)."""
+    bare: bool = False
+    """True: the plant without its mass dampers (:attr:`Experiment.without_dampers`), uncontrolled."""
+    home_sea: bool = False
+    """True: designed once, in the configuration's own ``[sea]``, and used in every sea state."""
 
 
-STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
-    Strategy("uncontrolled", "no control", None),
-    Strategy("single_segment", "the dissertation's single-segment IMSC, designed for the sea state's segment",
-             _single_builder),
-    Strategy("all_segments", "every segment's IMSC on band-filtered measurements, the forces summed (Fig. 3.2)",
-             _all_segments_builder),
-    Strategy("whole_sea", "the whole-sea IMSC, designed for each sea state", _whole_sea_builder, matched=True),
-    Strategy("whole_sea_fixed", "the whole-sea IMSC designed once, at the configuration's `[sea]`, and used in "
-             "every sea state", _whole_sea_fixed_builder, matched=True),
-    Strategy("lqg", "the centralised LQG on the single segment's model", _lqg_builder),
-    Strategy("h2", "the H2 bound: the H2-optimal controller on the truth plant with the sea's force model",
-             _h2_builder),
-)}
-"""Every strategy, by name, for ``evaluate`` and ``sweep`` alike."""
+_ENTRIES: dict[str, dict[str, Any]] = {
+    "uncontrolled": dict(builder=None),
+    "without_dampers": dict(builder=None, evaluated=False, bare=True),
+    "single_segment": dict(builder=_single_builder),
+    "all_segments": dict(builder=_all_segments_builder),
+    "whole_sea": dict(builder=_whole_sea_builder, matched=True),
+    "whole_sea_fixed": dict(builder=_whole_sea_fixed_builder, matched=True, evaluated=False, home_sea=True),
+    "lqg": dict(builder=_lqg_builder),
+    "h2": dict(builder=_h2_builder),
+}
+
+STRATEGIES: dict[str, Strategy] = {name: Strategy(name, meaning, **_ENTRIES[name])
+                                   for name, meaning in STRATEGY_NAMES.items()}
+"""Every strategy, by name, for ``evaluate`` and ``sweep`` alike (names and meanings:
+:data:`semisub.conventions.STRATEGIES`)."""
+
+EVALUATED = tuple(name for name, s in STRATEGIES.items() if s.evaluated)
+"""The strategies ``semisub evaluate`` compares, uncontrolled first."""
 
 
 def controller_builder(exp: Experiment, state: SeaState, name: str) -> Builder | None:
@@ -1241,11 +1282,11 @@ def controller_builder(exp: Experiment, state: SeaState, name: str) -> Builder |
     strategy = STRATEGIES[name]
     if strategy.builder is None:
         return None
-    key = f"builder:{name}"
-    if key not in state.designs:
+    built = state.designs.builders
+    if name not in built:
         build = strategy.builder(exp, state)
-        state.designs[key] = build if exp.devices is None else (lambda sc: in_series(build(sc), exp.devices))
-    return state.designs[key]
+        built[name] = build if exp.devices is None else (lambda sc: in_series(build(sc), exp.devices))
+    return built[name]
 
 
 def default_effort(exp: Experiment, state: SeaState, name: str) -> float:
@@ -1258,11 +1299,10 @@ def default_effort(exp: Experiment, state: SeaState, name: str) -> float:
     ev = exp.cfg.evaluation
     if ev.whole_sea_effort is not None:
         return float(ev.whole_sea_effort)
-    home = exp.sea_state() if name == "whole_sea_fixed" else state
-    key = "effort:whole_sea"
-    if key not in home.designs:
-        home.designs[key] = _matched_effort(exp, home)
-    return home.designs[key]
+    home = exp.sea_state() if strategy.home_sea else state
+    if home.designs.whole_sea_effort is None:
+        home.designs.whole_sea_effort = _matched_effort(exp, home)
+    return home.designs.whole_sea_effort
 
 
 def _matched_effort(exp: Experiment, state: SeaState) -> float:
@@ -1283,11 +1323,10 @@ def _matched_effort(exp: Experiment, state: SeaState) -> float:
 def single_segment_force(exp: Experiment, state: SeaState) -> float | None:
     """The single-segment IMSC's RMS force on the effort DOF in ``state`` (the equal-effort
     reference); None where that loop is unstable on the truth plant."""
-    key = "force:single_segment"
-    if key not in state.designs:
+    if state.designs.single_segment_force is _UNSET:
         st = exp.statistics(state, controller_builder(exp, state, "single_segment")(1.0))
-        state.designs[key] = st.rms(exp.row(exp.nx + exp.names.index(exp.effort_dof)))
-    return state.designs[key]
+        state.designs.single_segment_force = st.rms(exp.row(exp.nx + exp.names.index(exp.effort_dof)))
+    return state.designs.single_segment_force
 
 
 def controller(exp: Experiment, state: SeaState, name: str, effort: float | None = None) -> DiscreteSystem | None:

@@ -506,6 +506,8 @@ class _Lines:
     types: list[tuple[str, float, float, float]]
     points: list[tuple[int, str, NDArray]]
     lines: list[tuple[Any, str, int, int, float]]
+    notes: tuple[str, ...] = ()
+    """What the reading gave up (listed as left out of the import)."""
 
 
 def _as_float(x: Any) -> float:
@@ -589,9 +591,10 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
     line_types = [r[1] if len(r) > 1 else "" for r in line_rows]
     if len(line_types) != len(v["Line"]):
         raise DeckError(f"{mp_.path}: the line properties' rows do not match what {READER} read")
+    notes = ()
     if any(len(r) > 5 for r in line_rows):
-        _NOTES.append(f"{mp_.path.name}: the lines' flags ({', '.join(sorted({f for r in line_rows for f in r[5:]}))}) are "
-                      "not read (MoorPy's catenaries about the undisplaced platform)")
+        notes = (f"{mp_.path.name}: the lines' flags ({', '.join(sorted({f for r in line_rows for f in r[5:]}))}) are "
+                 "not read (MoorPy's catenaries about the undisplaced platform)",)
     base = []
     for k, nid in enumerate(v["Node"]):
         kind = str(v["Type"][k]).lower()
@@ -621,7 +624,7 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
         lines += [(f"{lid}" + (f" (repeat {ang:g}°)" if r else ""), line_types[k], int(v["NodeAnch"][k]) + r * top,
                    int(v["NodeFair"][k]) + r * top, _number(mp_.path, f"line {lid} UnstrLen", v["UnstrLen"][k]))
                   for k, lid in enumerate(v["Line"])]
-    return _Lines(mp_.path, types, points, lines)
+    return _Lines(mp_.path, types, points, lines, notes)
 
 
 def _mooring(lines: _Lines, ref: tuple[float, float, float], rho: float, g: float, depth: float) -> tuple[np.ndarray, np.ndarray]:
@@ -674,20 +677,20 @@ def _mooring(lines: _Lines, ref: tuple[float, float, float], rho: float, g: floa
 
 # ---------------------------------------------------------------- hydrodynamics and members
 
-def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, float, float]:
+def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, float, float, str | None]:
     """(C_D, C_a, and the member-based axial C_D at each end) of member k by its MCoefMod."""
     v = hd.values
     mod = int(v["MCoefMod"][k])
     mid = v["MemberID"][k]
     if mod == 1:
-        return float(v["CylSimplCd"]), float(v["CylSimplCa"]), 0.0, 0.0
+        return float(v["CylSimplCd"]), float(v["CylSimplCa"]), 0.0, 0.0, None
     if mod == 2:
         z = np.asarray(v["CylDpth"], float)
         if z.size == 0:
             raise DeckError(f"{hd.path}: member {mid} uses the depth-based coefficients (MCoefMod = 2), but there are none")
         order = np.argsort(z)
         pick = lambda key: float(np.interp(zmid, z[order], np.asarray(v[key], float)[order]))  # noqa: E731
-        return pick("CylDpthCd"), pick("CylDpthCa"), 0.0, 0.0
+        return pick("CylDpthCd"), pick("CylDpthCa"), 0.0, 0.0, None
     if mod == 3:
         ids = list(v["MemberID_HydCCyl"])
         if mid not in ids:
@@ -695,10 +698,11 @@ def _member_coefficients(hd: _File, k: int, zmid: float) -> tuple[float, float, 
         j = ids.index(mid)
         cd = 0.5 * (float(v["CylMemberCd1"][j]) + float(v["CylMemberCd2"][j]))
         ca = 0.5 * (float(v["CylMemberCa1"][j]) + float(v["CylMemberCa2"][j]))
+        note = None
         if v["CylMemberCd1"][j] != v["CylMemberCd2"][j] or v["CylMemberCa1"][j] != v["CylMemberCa2"][j]:
-            _NOTES.append(f"{hd.path.name}: member {mid}'s coefficients differ at its ends (Cd {v['CylMemberCd1'][j]} / "
-                          f"{v['CylMemberCd2'][j]}, Ca {v['CylMemberCa1'][j]} / {v['CylMemberCa2'][j]}): given their means")
-        return cd, ca, float(v["CylMemberAxCd1"][j]), float(v["CylMemberAxCd2"][j])
+            note = (f"{hd.path.name}: member {mid}'s coefficients differ at its ends (Cd {v['CylMemberCd1'][j]} / "
+                    f"{v['CylMemberCd2'][j]}, Ca {v['CylMemberCa1'][j]} / {v['CylMemberCa2'][j]}): given their means")
+        return cd, ca, float(v["CylMemberAxCd1"][j]), float(v["CylMemberAxCd2"][j]), note
     raise DeckError(f"{hd.path}: member {mid} has MCoefMod = {mod}: allowed are 1 (simple), 2 (depth-based), 3 (member-based)")
 
 
@@ -729,11 +733,8 @@ def _table_rows(path: Path, count: str, n: int) -> list[list[str]]:
     return []
 
 
-_NOTES: list[str] = []
-"""What the member and mooring tables' reading gave up (one import at a time; emptied before each)."""
-
-
-def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dict]:
+def _members(hd: _File, ref: tuple[float, float, float]) -> tuple[list[dict], list[str]]:
+    """HydroDyn's strip-theory members in the hull's frame, and what their reading gave up."""
     v = hd.values
     for key, what in (("JointID", "joint"), ("CylPropSetID", "property set"), ("AxCoefID", "axial coefficient set"),
                       ("MemberID", "member"), ("MemberID_HydCCyl", "member-coefficient row for member")):
@@ -743,7 +744,7 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
               for j, x, y, z, a in zip(v["JointID"], v["Jointxi"], v["Jointyi"], v["Jointzi"], v["JointAxID"])}
     axial = {int(i): float(cd) for i, cd in zip(v["AxCoefID"], v["AxCd"])}
     props = {int(i): float(d) for i, d in zip(v["CylPropSetID"], v["CylPropD"])}
-    out = []
+    out, left = [], []
     for k, mid in enumerate(v["MemberID"]):
         if int(v.get("MSecGeom", [1] * (k + 1))[k]) != 1:
             raise DeckError(f"{hd.path}: member {mid} is rectangular (MSecGeom = 2): semisub's members are circular")
@@ -760,7 +761,9 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
                 raise DeckError(f"{hd.path}: member {mid} names property set {p} (MPropSetID{side}), which is not defined")
             diam.append(props[p])
         zmid = 0.5 * (ends[0][2] + ends[1][2])
-        cd, ca, ax1, ax2 = _member_coefficients(hd, k, zmid)
+        cd, ca, ax1, ax2, note = _member_coefficients(hd, k, zmid)
+        if note:
+            left.append(note)
         a_end = [axial.get(ends[0][3], 0.0) + ax1, axial.get(ends[1][3], 0.0) + ax2]
         if ends[0][3] not in axial or ends[1][3] not in axial:
             raise DeckError(f"{hd.path}: member {mid}'s joints name an axial coefficient set (JointAxID) that is not defined")
@@ -782,7 +785,7 @@ def _members(hd: _File, ref: tuple[float, float, float], left: list) -> list[dic
         if diam[0] != diam[1]:
             left.append(f"{hd.path.name}: member {mid} tapers from {diam[0]} m to {diam[1]} m (given its mean diameter)")
         out.append(m)
-    return out
+    return out, left
 
 
 # ---------------------------------------------------------------- the import
@@ -791,7 +794,6 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     """The semisub configuration of the deck whose main input file is ``fst`` (module docstring),
     its paths relative to ``out``'s folder."""
     deck = read_deck(fst)
-    _NOTES.clear()
     f, ed, ss, hd = deck["Fst"], deck["ElastoDyn"], deck["SeaState"], deck["HydroDyn"]
     values: dict[str, Any] = {}
     src: dict[str, str] = {}
@@ -859,6 +861,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     if moor is not None:
         lines = _moordyn_lines(moor) if deck["MoorDyn"] is not None else _map_lines(moor, depth)
         km, force = _mooring(lines, ref, rho, g, depth)
+        left.extend(lines.notes)
         k6 = k6 + km
         lines6 = np.asarray(force, float)
         src["platform.mooring_stiffness"] = (f"{moor.path.name}: the lines linearised by MoorPy about the undisplaced "
@@ -881,7 +884,8 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if np.any(b6):
             values["platform"][key] = [[float(x) for x in row] for row in b6]
             src[f"platform.{key}"] = hd.where(name)
-    members = _members(hd, ref, left) if hd.integer("NMembers") else []
+    members, gave_up = _members(hd, ref) if hd.integer("NMembers") else ([], [])
+    left.extend(gave_up)
     if members:
         values["platform"]["members"] = members
         src["platform.members"] = f"{hd.path.name}: members, joints (JointAxID → AxCd), CylPropD, coefficients, MDivSize, PropPot"
@@ -985,7 +989,6 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                             f"{STARTING_DAMPING:g} × its natural frequency (about +{STARTING_DAMPING:.0%} of critical) on "
                             "each rigid mode with restoring and the first tower mode, at the design segment (see semisub modes)")
     src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
-    left.extend(_NOTES)
     files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
     files += deck.get("extra", [])  # the controller input and its rotor performance table
     files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
@@ -1338,12 +1341,12 @@ def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> No
 def _starting_design(values: dict, controlled: list[str], folder: Path, src: dict) -> tuple[dict, dict]:
     """``[control]`` and ``[observer]`` of a starting design on the imported model: the modes'
     natural frequencies from its design segment's model (``semisub modes``)."""
-    from .config import _resolve_paths, config_from_dict
+    from .config import resolve_paths, config_from_dict
     from .errors import ModalError
-    from .pipeline import segment_model
+    from .plant import segment_model
 
     try:
-        model = segment_model(config_from_dict(_resolve_paths(values, folder)))
+        model = segment_model(config_from_dict(resolve_paths(values, folder)))
     except SemisubError as exc:
         raise DeckError(f"the configuration imported from the deck is refused: {_from_deck(exc, src)}") from None
     modes, targets = [], []
@@ -1435,7 +1438,7 @@ def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     loads it (a refused configuration is never written; a deck file is never overwritten)."""
     import tomllib
 
-    from .config import _resolve_paths, config_from_dict
+    from .config import resolve_paths, config_from_dict
     from .fileio import write_text_atomic
 
     out = Path(out)
@@ -1455,7 +1458,7 @@ def write_config(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     _check_finite(imp.values, imp.sources)
     text = render_toml(imp, fst)
     try:  # its paths relative to its own folder, as load_config reads them
-        config_from_dict(_resolve_paths(tomllib.loads(text), out.resolve().parent))
+        config_from_dict(resolve_paths(tomllib.loads(text), out.resolve().parent))
     except ConfigError as exc:
         raise DeckError(f"the configuration imported from {fst} is refused: {_from_deck(exc, imp.sources)}") from None
     folder = out.resolve().parent

@@ -16,7 +16,7 @@ from pathlib import Path as _Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, _flat
+from .config import Config, HydrodynamicsConfig, PlatformConfig, SeaConfig, flat_values
 from .conventions import RIGID_DOFS
 from .dynamics import EquationsOfMotion, FirstOrderModel, equations_of_motion, state_space
 from .errors import ConfigError, ModelError, SemisubError, keyed
@@ -52,43 +52,29 @@ def steepness_limit(tp: float) -> float:
     return float(np.interp(tp, [8.0, 15.0], [1.0 / 15.0, 1.0 / 25.0]))
 
 
-_STEEP_SAID: set = set()
-"""The sea states (:func:`steep_key`) whose steepness has been said (once per process)."""
-
-
-def steep_key(hs: float, tp: float) -> tuple[float, float]:
-    """A sea state's key in :data:`_STEEP_SAID` (Tp from a peak frequency is not bit-exact)."""
-    return round(float(hs), 6), round(float(tp), 6)
-
-
 def steepness(hs: float, tp: float, g: float = 9.81) -> tuple[float, float]:
     """The sea state's steepness S_p = 2π Hs / (g Tp²) and its breaking limit (:func:`steepness_limit`)."""
     return 2 * np.pi * hs / (g * tp**2), steepness_limit(tp)
 
 
-def check_steepness(hs: float, tp: float, g: float = 9.81) -> float:
-    """Say (one log line per sea state) a sea steeper than the breaking limit; return its steepness."""
+def steepness_warning(hs: float, tp: float, g: float = 9.81) -> str | None:
+    """What to say of a sea steeper than the breaking limit (None: it is not); the caller says it,
+    once for its own sea (:class:`semisub.plant.Plant`), once for a whole site (the sweep)."""
     sp, limit = steepness(hs, tp, g)
-    if sp > limit and steep_key(hs, tp) not in _STEEP_SAID:
-        import logging
+    if sp <= limit:
+        return None
+    return (f"the sea Hs = {hs:g} m, Tp = {tp:.3g} s is steeper than waves can be: S_p = 2πHs/(gTp²) = 1/{1 / sp:.3g} "
+            f"beyond the breaking limit 1/{1 / limit:.3g} (DNV-RP-C205 §3.5.5.4); linear wave theory does not hold there")
 
-        _STEEP_SAID.add(steep_key(hs, tp))
-        logging.getLogger(__name__).warning(
-            "the sea Hs = %g m, Tp = %.3g s is steeper than waves can be: S_p = 2πHs/(gTp²) = 1/%.3g beyond the "
-            "breaking limit 1/%.3g (DNV-RP-C205 §3.5.5.4); linear wave theory does not hold there", hs, tp, 1 / sp,
-            1 / limit)
-    return sp
+
+def sea_warning(sea: SeaConfig, spectrum: Spectrum) -> str | None:
+    """:func:`steepness_warning` of the configured sea (Tp the spectrum's peak period)."""
+    return steepness_warning(sea.significant_wave_height, 2 * np.pi / spectrum.peak_frequency)
 
 
 @keyed(**SEA_KEYS)
 def build_spectrum(sea: SeaConfig) -> Spectrum:
-    """The configured spectrum in the configured convention (a sea beyond the breaking limit is said)."""
-    spec = _spectrum(sea)
-    check_steepness(sea.significant_wave_height, 2 * np.pi / spec.peak_frequency)
-    return spec
-
-
-def _spectrum(sea: SeaConfig) -> Spectrum:
+    """The configured spectrum in the configured convention (its steepness: :func:`sea_warning`)."""
     if sea.spectrum == "bretschneider":
         return bretschneider(sea.significant_wave_height, sea.period, sea.convention)
     if sea.spectrum == "pierson_moskowitz":
@@ -345,7 +331,7 @@ def build_members(cfg: Config):
     """The hull's members (``platform.members``) and the platform's own quadratic drag
     (``platform.quadratic_damping``) as a :class:`~semisub.hydro.morison.MorisonModel`, or None."""
     p = cfg.platform
-    bq = None if p.quadratic_damping is None or not any(_flat(p.quadratic_damping)) else mooring_matrix(p.quadratic_damping)
+    bq = None if p.quadratic_damping is None or not any(flat_values(p.quadratic_damping)) else mooring_matrix(p.quadratic_damping)
     if not p.members and bq is None:
         return None
     from .hydro.morison import MorisonModel
@@ -600,34 +586,9 @@ def _check_segment_frequency(cfg: Config, hydro: Hydrodynamics, segment: int, om
     )
 
 
-def _overflow(segment: int, exc: Exception) -> ModelError:
+def model_overflow(segment: int, exc: Exception) -> ModelError:
     return ModelError(f"the model of segment {segment} overflowed or produced an invalid number ({exc}): an input "
                       "is outside the range where the numerics hold (see docs/config.md)")
-
-
-def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None,
-                  omega: float | None = None) -> SegmentModel:
-    """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
-
-    One model from a configuration; a command that needs several builds a
-    :class:`semisub.plant.Plant` once and asks it (the stages and data files are then shared).
-
-    Parameters
-    ----------
-    cfg : Config
-    segment : int or None  1-based segment of the partition.
-    settings : CaseSettings or None  design and run settings; None: ``cfg.case_settings()``.
-    omega : float or None [rad/s]
-        Build the coefficients at this frequency instead of the segment's centre Ω_i (the
-        whole-sea design model at a mode's resonance); the segment still gives the amplitude.
-
-    Returns
-    -------
-    SegmentModel
-    """
-    from .plant import Plant
-
-    return Plant(cfg).model(segment, omega, settings)
 
 
 def model_from_stages(cfg: Config, platform: Platform, beam: BeamModel, spec: Spectrum, part: Partition,
@@ -649,7 +610,7 @@ def model_from_stages(cfg: Config, platform: Platform, beam: BeamModel, spec: Sp
             ss = state_space(eom)
             basis = modal_basis(ss)
     except FloatingPointError as exc:
-        raise _overflow(segment, exc) from None
+        raise model_overflow(segment, exc) from None
     try:
         check_open_loop_stability(basis, eom, omega)
     except ModelError as exc:

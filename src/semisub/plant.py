@@ -17,10 +17,11 @@ import numpy as np
 
 from pydantic import ValidationError
 
-from .config import Config, SeaConfig, _format_error
+from .config import Config, SeaConfig, format_error
 from .errors import ConfigError
-from .pipeline import (SegmentModel, _overflow, build_beam, build_hydrodynamics, build_members, build_partition,
-                       build_platform, build_spectrum, check_buckling, linearisation_sea, model_from_stages)
+from .pipeline import (SegmentModel, build_beam, build_hydrodynamics, build_members, build_partition,
+                       build_platform, build_spectrum, check_buckling, linearisation_sea, model_from_stages,
+                       model_overflow, sea_warning)
 from .settings import CaseSettings
 
 _LOG = logging.getLogger(__name__)
@@ -45,26 +46,32 @@ class Plant:
     Parameters
     ----------
     cfg : Config
+        The whole configuration.
+    share : Plant or None
+        A plant of the same platform and hydrodynamic source whose stages this one shares (another
+        sea state, or the same plant without its dampers); None: built from ``cfg``.
+    beam : BeamModel or None
+        The superstructure, where it differs from ``share``'s (the plant without its dampers).
     """
 
-    def __init__(self, cfg: Config, _shared: "Plant | None" = None) -> None:
+    def __init__(self, cfg: Config, share: "Plant | None" = None, beam=None) -> None:
         self.cfg = cfg
         try:
             with np.errstate(over="raise", invalid="raise"):
-                if _shared is None:
-                    self.platform = build_platform(cfg)
-                    self.beam = build_beam(cfg)
-                else:
-                    self.platform, self.beam = _shared.platform, _shared.beam
+                self.platform = build_platform(cfg) if share is None else share.platform
+                self.beam = beam if beam is not None else build_beam(cfg) if share is None else share.beam
                 self.spectrum = build_spectrum(cfg.sea)
                 self.partition = build_partition(cfg.sea, self.spectrum)
         except FloatingPointError as exc:
-            raise _overflow(cfg.sea.segment, exc) from None
-        if _shared is None:
+            raise model_overflow(cfg.sea.segment, exc) from None
+        if share is None:
             check_buckling(cfg, self.beam)
-        self._shared = _shared
-        self._base = None if _shared is None else _shared._base
-        self._members = build_members(cfg) if _shared is None else _shared._members
+            said = sea_warning(cfg.sea, self.spectrum)  # the configuration's own sea; a site's are the sweep's
+            if said:
+                _LOG.warning("%s", said)
+        self._share = share
+        self._base = None
+        self._members = build_members(cfg) if share is None else share._members
         self._hydro = None
         self._models: dict[tuple[int, float | None], SegmentModel] = {}
         self._settings: CaseSettings | None = None
@@ -73,8 +80,8 @@ class Plant:
     def base_hydro(self):
         """The configured hydrodynamic source, read or solved once (shared by every sea state)."""
         if self._base is None:
-            if self._shared is not None:
-                self._base = self._shared.base_hydro
+            if self._share is not None:
+                self._base = self._share.base_hydro
             else:
                 self._base = build_hydrodynamics(self.cfg.hydrodynamics, self.cfg.platform)
         return self._base
@@ -149,7 +156,7 @@ class Plant:
 
     def with_sea(self, sea: SeaConfig) -> "Plant":
         """This plant in the sea ``sea`` (the platform, superstructure and hydrodynamics shared)."""
-        return Plant(self.cfg.model_copy(update={"sea": sea}), _shared=self)
+        return Plant(self.cfg.model_copy(update={"sea": sea}), share=self)
 
     def without_dampers(self) -> "Plant":
         """This plant with its superstructure's mass dampers taken off (the platform and the
@@ -157,13 +164,7 @@ class Plant:
         if not self.cfg.superstructure.mass_dampers:
             return self
         cfg = without_dampers(self.cfg)
-        bare = Plant.__new__(Plant)
-        bare.cfg, bare.platform, bare.beam = cfg, self.platform, build_beam(cfg)
-        bare.spectrum, bare.partition = self.spectrum, self.partition
-        bare._shared, bare._base, bare._members = self, self._base, self._members
-        bare._hydro = None if self._members is not None else self._hydro
-        bare._models, bare._settings = {}, None
-        return bare
+        return Plant(cfg, share=self, beam=build_beam(cfg))
 
     def sea_state(self, hs: float, tp: float, peak_enhancement: float) -> "Plant":
         """The plant in the JONSWAP sea state (Hs, Tp, γ) of a scatter diagram (standard convention)."""
@@ -173,5 +174,28 @@ class Plant:
         try:
             sea = SeaConfig.model_validate(data)
         except ValidationError as err:
-            raise ConfigError("sea." + _format_error(err, data)) from None
+            raise ConfigError("sea." + format_error(err, data)) from None
         return self.with_sea(sea)
+
+
+def segment_model(cfg: Config, segment: int | None = None, settings: CaseSettings | None = None,
+                  omega: float | None = None) -> SegmentModel:
+    """Chain the stages for segment ``segment`` (default ``cfg.sea.segment``), Eq. (3.16).
+
+    One model from a configuration; a command that needs several builds a
+    :class:`Plant` once and asks it (the stages and data files are then shared).
+
+    Parameters
+    ----------
+    cfg : Config
+    segment : int or None  1-based segment of the partition.
+    settings : CaseSettings or None  design and run settings; None: ``cfg.case_settings()``.
+    omega : float or None [rad/s]
+        Build the coefficients at this frequency instead of the segment's centre Ω_i (the
+        whole-sea design model at a mode's resonance); the segment still gives the amplitude.
+
+    Returns
+    -------
+    SegmentModel
+    """
+    return Plant(cfg).model(segment, omega, settings)

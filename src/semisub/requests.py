@@ -138,9 +138,9 @@ class ObserverTarget:
             raise DesignError(problem)
         ol = complex(mode.eigenvalue)
         if self.eigenvalue is not None:
-            t, what = complex(self.eigenvalue), f"eigenvalue = {_cfmt(complex(self.eigenvalue))}"
+            t, what = complex(self.eigenvalue), f"eigenvalue = {cfmt(complex(self.eigenvalue))}"
         elif self.shift is not None:
-            t, what = ol + complex(self.shift), f"shift = {_cfmt(complex(self.shift))}"
+            t, what = ol + complex(self.shift), f"shift = {cfmt(complex(self.shift))}"
         else:
             wn = abs(ol)
             zeta = (-ol.real / wn if wn > 0 else 1.0) + float(self.added_damping_ratio)  # type: ignore[arg-type]
@@ -148,29 +148,29 @@ class ObserverTarget:
             if mode.kind == "real" or zeta >= 1:
                 raise DesignError(
                     f"observer target {self.label}: {what} is not allowed: the open loop is "
-                    f"{_cfmt(ol)} 1/s; an added damping ratio needs a complex mode and a closed-loop "
+                    f"{cfmt(ol)} 1/s; an added damping ratio needs a complex mode and a closed-loop "
                     f"ζ < 1 (open loop ζ = {-ol.real / wn if wn else 1.0:.6g})")
             t = complex(-zeta * wn, wn * math.sqrt(1 - zeta**2))
         t = complex(t.real, abs(t.imag) if mode.kind == "complex" else t.imag)
-        problem = _target_form_problem(mode, t)
+        problem = target_form_problem(mode, t)
         if problem:
             raise DesignError(f"observer target {self.label}: {what} is not allowed: {problem}")
         return t
 
 
-def _target_form_problem(mode: Mode, t: complex) -> str | None:
+def target_form_problem(mode: Mode, t: complex) -> str | None:
     """Why ``t`` cannot be the observer eigenvalue of ``mode`` (its kind, or Re ≥ 0), or None;
     keeping the open-loop value is always allowed."""
     ol = complex(mode.eigenvalue)
     if mode.kind == "real" and t.imag != 0:
-        return f"the mode is real (open loop {_cfmt(ol)} 1/s), its target must be real"
+        return f"the mode is real (open loop {cfmt(ol)} 1/s), its target must be real"
     if mode.kind == "complex" and t.imag == 0:
-        return f"the mode is a pair (open loop {_cfmt(ol)} 1/s), its target needs Im ≠ 0"
+        return f"the mode is a pair (open loop {cfmt(ol)} 1/s), its target needs Im ≠ 0"
     if t.real >= 0 and abs(t - ol) > 1e-12 * max(1.0, abs(ol)):
-        return (f"the open loop is {_cfmt(ol)} 1/s and an observer eigenvalue needs Re < 0 (a negative "
+        return (f"the open loop is {cfmt(ol)} 1/s and an observer eigenvalue needs Re < 0 (a negative "
                 f"real part; shift Δre < {-ol.real:.6g})")
     return None
 
 
-def _cfmt(z: complex) -> str:
+def cfmt(z: complex) -> str:
     return f"{z.real:.6g}" if z.imag == 0 else f"{z.real:.6g}{z.imag:+.6g}i"

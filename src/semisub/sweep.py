@@ -26,6 +26,7 @@ ones do depend on ``[sea]``): a rerun computes only the cases that are missing o
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import time
@@ -40,13 +41,13 @@ from numpy.typing import NDArray
 from ._version import __version__
 from .config import Config, config_from_dict
 from .errors import ConfigError, SimulationError
-from .experiment import STRATEGIES as _REGISTRY
+from .experiment import STRATEGIES as REGISTRY
 from .sea.site import ScatterDiagram, read_scatter_csv
 
-BARE = "without_dampers"
+BARE = next(name for name, s in REGISTRY.items() if s.bare)
 """The sweep's reference beside the uncontrolled plant when mass dampers are configured: the same
 plant without them, uncontrolled (what the passive dampers are judged against)."""
-STRATEGIES = ("uncontrolled", BARE) + tuple(s for s in _REGISTRY if s != "uncontrolled")
+STRATEGIES = tuple(REGISTRY)
 """Every strategy a sweep can run (the registry of :mod:`semisub.experiment`), uncontrolled first."""
 
 
@@ -94,14 +95,15 @@ def _inputs_for(cfg: Config, strategy: str) -> dict[str, Any]:
     for section, keys in NOT_INPUTS.items():
         for k in keys:
             data[section].pop(k)
-    if strategy in ("uncontrolled", BARE):
+    entry = REGISTRY[strategy]
+    if entry.builder is None:
         data.pop("control")
         for k in DESIGN_EVALUATION:
             data["evaluation"].pop(k)
-    if strategy != "whole_sea_fixed":
+    if not entry.home_sea:
         for k in SEA_STATE_KEYS:
             data["sea"].pop(k)
-    if strategy == BARE:
+    if entry.bare:
         data["superstructure"].pop("mass_dampers")
     from .pipeline import data_file_digests
 
@@ -141,20 +143,15 @@ def plan(cfg: Config) -> tuple[ScatterDiagram, list[Case]]:
 
 # ---------------------------------------------------------------- one case (runs in a worker)
 
-_CONTEXT: dict[str, Any] = {}
-
-
-def _experiment(cfg_json: str):
+@functools.lru_cache(maxsize=1)
+def worker_experiment(cfg_json: str):
     """The worker's experiment of one configuration (its plant and truth plant built once, then
-    each sea state once): the configuration travels to a worker as JSON and is validated there once."""
-    key = hashlib.sha256(cfg_json.encode()).hexdigest()
-    if key not in _CONTEXT:
-        from .experiment import Experiment
-        from .plant import Plant
+    each sea state once; one configuration per worker at a time): the configuration travels to a
+    worker as JSON and is validated there once."""
+    from .experiment import Experiment
+    from .plant import Plant
 
-        _CONTEXT.clear()  # one configuration per worker at a time (and its plant without dampers)
-        _CONTEXT[key] = Experiment(Plant(config_from_dict(json.loads(cfg_json))))
-    return _CONTEXT[key]
+    return Experiment(Plant(config_from_dict(json.loads(cfg_json))))
 
 
 def sweep_rows(exp) -> dict[str, NDArray]:
@@ -195,8 +192,8 @@ def run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
 def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
     from .experiment import controller
 
-    exp = _experiment(cfg_json)
-    if case["strategy"] == BARE:  # the same plant without its dampers, uncontrolled
+    exp = worker_experiment(cfg_json)
+    if REGISTRY[case["strategy"]].bare:  # the same plant without its dampers, uncontrolled
         return _bare_case(exp, case)
     start = time.perf_counter()
     state = _state(exp, case["hs"], case["tp"])
@@ -215,14 +212,7 @@ def _run_case(cfg_json: str, case: dict[str, Any]) -> dict[str, Any]:
 def _bare_case(exp, case: dict[str, Any]) -> dict[str, Any]:
     """A :data:`BARE` case: the uncontrolled plant without its mass dampers, with the quantities of
     the plant with them (the dampers' strokes and forces None: there are none)."""
-    from .experiment import Experiment
-
-    key = f"bare:{id(exp)}"
-    if key not in _CONTEXT:
-        for k in [k for k in _CONTEXT if k.startswith("bare:")]:
-            _CONTEXT.pop(k)
-        _CONTEXT[key] = Experiment(exp.plant.without_dampers())
-    bare = _CONTEXT[key]
+    bare = exp.without_dampers
     start = time.perf_counter()
     state = _state(bare, case["hs"], case["tp"])
     st = bare.statistics(state, None)
@@ -269,7 +259,7 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     and the base moment's rainflow DEL; with loads beside the waves, the same record with them too
     (:func:`semisub.experiment.load_draws` of the seed), each quantity's standard deviation and the
     base moment's rainflow DEL of waves and loads together."""
-    from .experiment import _closed_loop, load_draws
+    from .experiment import truth_loop, load_draws
     from .simulate.discrete import simulate_lti
     from .simulate.fatigue import rainflow_del
     from .simulate.frequency import periodic_state
@@ -289,7 +279,7 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     start_ph = np.zeros((freqs.size, n), complex)
     start_ph[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
     ell = 0 if ctrl is None else truth.c_meas.shape[0]
-    sys = truth.discrete if ctrl is None else _closed_loop(truth.discrete, ctrl, truth.c_meas)
+    sys = truth.discrete if ctrl is None else truth_loop(truth.discrete, ctrl, truth.c_meas)
     v = rng.standard_normal((ell, t.size)) * state.noise_rms[:, None] if ell else np.zeros((0, t.size))
 
     def record(force: NDArray, omega: NDArray, phasors: NDArray) -> dict[str, NDArray]:
@@ -488,14 +478,13 @@ def _say_steep(states: list[tuple[float, float]]) -> None:
     state; Tp is the JONSWAP peak period the steepness is defined on)."""
     import logging
 
-    from .pipeline import _STEEP_SAID, steep_key, steepness
+    from .pipeline import steepness
 
     steep = []
     for h, tp in states:
         sp, limit = steepness(h, tp)
         if sp > limit:
             steep.append(f"Hs {h:g} m / Tp {tp:.3g} s (1/{1 / sp:.3g} > 1/{1 / limit:.3g})")
-        _STEEP_SAID.add(steep_key(h, tp))  # said here, not again per state
     if steep:
         shown = ", ".join(steep[:4]) + (f" and {len(steep) - 4} more" if len(steep) > 4 else "")
         logging.getLogger(__name__).warning(

@@ -29,7 +29,7 @@ from scipy.linalg import lapack
 
 from ..errors import DesignError
 from ..modal import ModalBasis, Mode
-from ..requests import TARGET_SETTINGS, ObserverTarget, _cfmt, _target_form_problem, target_settings_error  # noqa: F401
+from ..requests import TARGET_SETTINGS, ObserverTarget, cfmt, target_form_problem, target_settings_error  # noqa: F401
 
 
 def measurement_matrix(dof_names: tuple[str, ...], sensors: tuple[str, ...]) -> NDArray[np.float64]:
@@ -433,9 +433,9 @@ def _target_of(m: Mode, t: complex, unobservable: bool, sensors: tuple[str, ...]
             f"observer target {t.real:.6g}{t.imag:+.6g}i for {m.label} cannot be placed: "
             f"the mode is unobservable from the sensors ({', '.join(sensors)})"
         )
-    problem = _target_form_problem(m, t)
+    problem = target_form_problem(m, t)
     if problem:
-        raise DesignError(f"observer target {_cfmt(t)} for {m.label} is not allowed: {problem}")
+        raise DesignError(f"observer target {cfmt(t)} for {m.label} is not allowed: {problem}")
     if m.kind == "complex":
         return [complex(t.real, abs(t.imag)), complex(t.real, -abs(t.imag))]
     return [t]

@@ -17,7 +17,8 @@ from ..config import Config
 from ..conventions import dof_unit, force_unit, velocity_unit
 from ..design import design_segment
 from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
-from ..pipeline import comparison_hydrodynamics, provenance_attrs, segment_model
+from ..pipeline import comparison_hydrodynamics, provenance_attrs
+from ..plant import segment_model
 from ..run import SimulationResult, simulate_segment
 from .dataset import dataset_encoding, run_dataset
 from .report import render_report, steady_state_factors

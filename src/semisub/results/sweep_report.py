@@ -294,9 +294,7 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
     return written
 
 
-STRATEGY_MEANINGS = {**{name: s.meaning for name, s in _REGISTRY.items()},
-                     "without_dampers": "the plant without its mass dampers, uncontrolled: the passive dampers' "
-                                        "reference (a reduction is then that plant against the one with them)"}
+STRATEGY_MEANINGS = {name: s.meaning for name, s in _REGISTRY.items()}
 """What each strategy is, as the registry says it."""
 
 
