@@ -88,7 +88,7 @@ def test_an_unstable_loop_has_no_statistics(tiny):
     push = DiscreteSystem(np.zeros((1, 1)), np.zeros((1, ell)), np.zeros((n, 1)), d, exp.cfg.evaluation.time_step)
     st = exp.statistics(state, push)
     assert st.stability_margin < 0 and not st.stable and st.covariance is None
-    rec = frequency_record(exp, st)
+    rec = frequency_record(exp, state, st)
     assert all(v is None for v in rec["rms"].values()) and rec["power_mean"] is None
     case = _frequency_case(exp, state, st, push)
     assert all(v is None for v in case["rms"].values()) and case["del_dirlik"] is None
@@ -440,7 +440,7 @@ def test_a_loops_statistics_answer_by_quantity_name():
         pitch = dict(exp.performance)["pitch"]
         assert st.rms("pitch") == st.rms(exp.row(pitch))
         assert st.rms("force_pitch") == st.rms(exp.row(exp.nx + exp.names.index("pitch")))
-        with pytest.raises(ValueError, match="quantity 'yaw' is not one of this loop's: surge_wave_frequency, pitch"):
+        with pytest.raises(ValueError, match="quantity 'yaw' is not one of this loop's: surge, pitch, q1, .*surge_wave_frequency, .*tower_base_moment"):
             st.rms("yaw")
 
 
@@ -531,3 +531,23 @@ def test_finished_work_round_trips_exactly_and_is_keyed_by_what_made_it(tmp_path
     off = FinishedWork(cfg)
     off.put("x", {"a": 1})
     assert off.folder is None and off.get("x") is None
+
+
+@pytest.mark.parametrize("strategy", ["uncontrolled", "lqg", "h2"])
+def test_the_expected_maxima_are_one_measurement_for_evaluate_and_sweep(tiny, evaluated, strategy):
+    """Issue 39: one record per loop (semisub.records.measure).  The sweep took the waves' m₀ and m₂
+    alone and evaluate its own formulas per quantity; now a DOF's expected maximum over
+    sweep.duration in a sweep case is Davenport's closed form of evaluate's RMS of that DOF and of
+    its velocity (m₀ = σ², m₂ = σ_v², ν₀ = √(m₂/m₀)/2π), written out here."""
+    from semisub.sweep import run_case
+
+    case = run_case(json.dumps(tiny.model_dump(mode="json"), sort_keys=True),
+                    dict(hs=3.0, tp=9.0, strategy=strategy, seed=1, time_domain=False))
+    fd = evaluated.metrics["strategies"][strategy]["frequency_domain"]
+    if fd["stability_margin"] <= 0:
+        pytest.skip("unstable on the truth plant: no statistics")
+    t = tiny.sweep.duration
+    for q in ("pitch", "q1"):
+        s, sv = fd["rms"][q], fd["rms_velocity"][q]
+        x = np.sqrt(2 * np.log(sv / s / (2 * np.pi) * t))
+        assert case["expected_maximum"][q] == pytest.approx(s * (x + 0.5772156649 / x), rel=1e-9)

@@ -39,11 +39,12 @@ from .experiment import (EVALUATED, Experiment, LoopStatistics, SeaState, truth_
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
+from .records import LoopRecord, measure
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
 from .simulate.devices import input_matrix
-from .simulate.fatigue import exceedance_probability, expected_maximum, rainflow_del, spectral_moments
-from .simulate.frequency import mean_abs_product, periodic_state, record_rms_spread
+from .simulate.fatigue import rainflow_del
+from .simulate.frequency import periodic_state
 from .strategies import imsc_controller
 from .truth import TruthPlant
 from .truth.cummins import wave_forces
@@ -137,67 +138,38 @@ def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSyst
     return states, force, (margins, worst)
 
 
-def frequency_record(exp: Experiment, st: LoopStatistics, record: tuple[NDArray, float] | None = None,
-                     freqs: NDArray | None = None) -> dict[str, Any]:
-    """A loop's exact steady-state statistics as the summary reports them: RMS of every DOF's
-    displacement and velocity (an unmoored DOF's displacement has no steady state: None, its
-    wave-frequency part instead), of every force, the mean power Σ E|F_j v_j|, the performance
-    quantities and the tower-base moment; every RMS None for an unstable loop (one rule).  With
-    ``record = (sea frequencies, record length)``: also the relative spread of each quantity's RMS
-    over a record of that length (:func:`record_rms_spread`)."""
-    n, nx, names, wf = exp.n, exp.nx, exp.names, exp.truth.wf_rows
-    sd = st.std()
-    val = (lambda i: None) if sd is None else (lambda i: float(sd[i]))  # noqa: E731
-    power = None if sd is None else float(np.sum(mean_abs_product(st.covariance, nx + np.arange(n), np.arange(n))))
+def frequency_record(exp: Experiment, state: SeaState, st: LoopStatistics,
+                     record_length: float | None = None) -> dict[str, Any]:
+    """A loop's exact steady-state statistics as the summary reports them (its :class:`LoopRecord`,
+    :func:`semisub.records.measure`): RMS of every DOF's displacement and velocity (an unmoored
+    DOF's displacement has no steady state: None, its wave-frequency part instead), of every force,
+    the mean power Σ E|F_j v_j|, the performance quantities, the tower-base moment and its DEL, each
+    actuator's force against its limit; every RMS None for an unstable loop (one rule).  With
+    ``record_length``: also the relative spread of each quantity's RMS over a record that long."""
+    return evaluation_view(exp, measure(exp, state, st, exp.statistics_settings, record_length))
+
+
+def evaluation_view(exp: Experiment, rec: LoopRecord) -> dict[str, Any]:
+    """The record as ``summary.json`` holds a loop's frequency-domain statistics."""
+    names, wf = exp.names, exp.truth.wf_rows
     out: dict[str, Any] = {
-        "stability_margin": st.stability_margin,
-        "rms": {**{nm: val(n + k) for k, nm in enumerate(names)},
-                **{f"{names[j]}_wave_frequency": val(r) for j, r in wf.items()}},
-        "rms_velocity": {nm: val(k) for k, nm in enumerate(names)},
-        "force_rms": {nm: val(nx + k) for k, nm in enumerate(names)},
-        "power_mean": power,
+        "stability_margin": rec.stability_margin,
+        "rms": {**{d: rec.rms[d] for d in names}, **{f"{names[j]}_wave_frequency": rec.rms[f"{names[j]}_wave_frequency"]
+                                                    for j in wf}},
+        "rms_velocity": {d: rec.rms[f"{d}_velocity"] for d in names},
+        "force_rms": {d: rec.rms[f"force_{d}"] for d in names},
+        "power_mean": rec.power_mean,
+        "performance": {q: rec.rms[q] for q in rec.performance},
     }
-    for j in wf:  # the total displacement includes the noise-driven drift: not stationary
-        out["rms"][names[j]] = None
-    out["performance"] = {q: val(r) for q, r in exp.performance}
-    if record is not None:  # how far a record of this length strays from the exact RMS
-        out["rms_record_spread"] = {q: None if sd is None else record_rms_spread(
-            np.abs(st.response[:, r]), record[0], record[1], float(sd[r]) ** 2) for q, r in exp.performance}
-    if exp.base_row is not None:
-        out["tower_base_moment"] = st.rms(exp.base_row)
-    freqs = record[0] if freqs is None and record is not None else freqs
-    if freqs is not None:
-        out["tower_base_del"] = exp.base_moment_del(freqs, st)
-        out["actuator_force"] = {a.name: _device_force(exp, st, freqs, j, a.force_limit)
-                                 for j, a in enumerate(exp.actuators)}
-        out["force_beyond_actuators"] = None if sd is None else _beyond_actuators(exp, st)
+    if rec.record_spread is not None:
+        out["rms_record_spread"] = dict(rec.record_spread)
+    if "tower_base_moment" in rec.rms:
+        out["tower_base_moment"] = rec.rms["tower_base_moment"]
+    out["tower_base_del"] = rec.tower_base_del
+    out["actuator_force"] = {a: {"rms": r.rms, "maximum_3h": r.maximum, "exceedance_3h": r.exceedance}
+                             for a, r in rec.actuators.items()}
+    out["force_beyond_actuators"] = rec.force_beyond_actuators
     return out
-
-
-def _beyond_actuators(exp: Experiment, st: LoopStatistics) -> float:
-    """The share of the RMS force the actuators cannot deliver, ``√(E‖(I − B B⁺) F‖²/E‖F‖²)``: zero
-    for the IMSC strategies (realised by the actuators), the ideal forces the centralised LQG and
-    the H2 bound put on every DOF (the DOFs' forces and moments summed as they stand)."""
-    rest = np.eye(exp.n) - input_matrix(exp.actuators, exp.n) @ exp.actuator_inverse
-    f = slice(exp.nx, exp.nx + exp.n)
-    cov = st.covariance[f, f]
-    total = float(np.trace(cov))
-    return float(np.sqrt(max(np.trace(rest @ cov @ rest.T), 0.0) / total)) if total > 0 else 0.0
-
-
-def _device_force(exp: Experiment, st: LoopStatistics, freqs: NDArray, j: int, limit: float | None) -> dict:
-    """Actuator j's force: RMS (waves and noise), expected 3-hour maximum (Davenport) and the
-    probability of reaching its limit within 3 hours (Rice), with the zero-crossing rate of its
-    waves' part, √(m₂/m₀) of the sinusoids (the sensor noise's share of the variance is counted,
-    its spectrum is not); None where the loop is unstable."""
-    row = exp.actuator_row(j)
-    rms = st.rms(row)
-    if rms is None:
-        return {"rms": None, "maximum_3h": None, "exceedance_3h": None}
-    mom = spectral_moments(freqs, st.response @ row)
-    m0, m2 = rms**2, mom[2] * rms**2 / mom[0] if mom[0] > 0 else 0.0
-    return {"rms": rms, "maximum_3h": expected_maximum(m0, m2, DEVICE_DURATION),
-            "exceedance_3h": exceedance_probability(m0, m2, limit, DEVICE_DURATION) if limit else None}
 
 
 @dataclass(frozen=True)
@@ -291,7 +263,7 @@ def _tradeoff(exp: Experiment, state: SeaState, build: Callable[[float], Discret
                              "actuator_force_maximum_3h": {a.name: [] for a in exp.actuators}}
     for sc in scales:
         try:
-            st = frequency_record(exp, exp.statistics(state, build(float(sc))), freqs=state.freqs)
+            st = frequency_record(exp, state, exp.statistics(state, build(float(sc))))
         except (DesignError, np.linalg.LinAlgError, ValueError):
             continue
         curve["effort_scale"].append(float(sc))
@@ -366,7 +338,7 @@ def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: in
             build = controller_builder(exp, state, name)
             hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, target,
                                curves.get(name, {}).get("effort_scale"))
-            found = None if hit is None else (hit[0], frequency_record(exp, hit[1], freqs=state.freqs))
+            found = None if hit is None else (hit[0], frequency_record(exp, state, hit[1]))
             if kept is not None:
                 kept.put(piece, "none" if found is None else list(found))
         found_at[name] = None if found is None else {
@@ -495,11 +467,12 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("frequency domain")
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
-    record = (state.freqs, float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step)
+    record = float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step
     stats = {k: exp.statistics(state, controllers.get(k), k, resolution=True) for k in EVALUATED}
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
-    fd = {k: frequency_record(exp, st, record) for k, st in stats.items()}
+    records = {k: measure(exp, state, st, exp.statistics_settings, record) for k, st in stats.items()}
+    fd = {k: evaluation_view(exp, r) for k, r in records.items()}
     say("time domain")
     states, force, (margins, worst) = _run_strategies(exp.truth.discrete, controllers, exp.truth.c_meas,
                                                       np.vstack([draws.wave, draws.noise]), cfg.evaluation.duration,
@@ -531,7 +504,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
-    metrics["mass_dampers"] = _damper_metrics(exp, fd, state)
+    metrics["mass_dampers"] = _damper_metrics(exp, fd, state, records)
     metrics["wave_drift"] = _wave_drift_metrics(exp, state)
     metrics["loads"] = _load_metrics(exp, state, controllers, fd)
     if metrics["loads"]:
@@ -551,7 +524,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                             for a in exp.actuators}
     if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
         bare = exp.without_dampers
-        metrics["without_dampers"] = frequency_record(bare, bare.statistics(bare.sea_state(), None), record)
+        bare_state = bare.sea_state()
+        metrics["without_dampers"] = frequency_record(bare, bare_state, bare.statistics(bare_state, None), record)
     members = getattr(exp.plant.hydro, "model", None) is not None
     if members:
         say("quadratic drag")
@@ -604,11 +578,7 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: d
     return metrics
 
 
-DEVICE_DURATION = 3 * 3600.0
-"""[s] The duration of a device's expected maximum and limit exceedance (a 3-hour sea state)."""
-
-
-def _damper_metrics(exp: Experiment, fd: dict, state: SeaState) -> dict[str, Any]:
+def _damper_metrics(exp: Experiment, fd: dict, state: SeaState, records: dict[str, LoopRecord]) -> dict[str, Any]:
     """Per mass damper and strategy: the stroke's RMS, its expected 3-hour maximum (Davenport, from
     the stroke's and its velocity's RMS, m₀ and m₂) and the probability of reaching the end stops
     within 3 hours (Rice), with the force between mass and structure (None: an unstable loop).
@@ -629,13 +599,10 @@ def _damper_metrics(exp: Experiment, fd: dict, state: SeaState) -> dict[str, Any
             rec["authority"] = {"omega_peak": w_peak, "force_rms": force, "base_moment_rms": force * d.height,
                                 "fraction_of_base_moment": force * d.height / base if base else None}
         for s, f in fd.items():
-            sd, sv = f["rms"].get(d.name), f["rms_velocity"].get(d.name)
-            ok = sd is not None and sv is not None
+            r = records[s]
             rec["strategies"][s] = {
-                "stroke_rms": sd if ok else None,
-                "stroke_maximum_3h": expected_maximum(sd**2, sv**2, DEVICE_DURATION) if ok else None,
-                "stroke_exceedance_3h": (exceedance_probability(sd**2, sv**2, d.stroke_limit, DEVICE_DURATION)
-                                         if ok and d.stroke_limit else None),
+                "stroke_rms": r.rms[d.name], "stroke_maximum_3h": r.maximum[d.name],
+                "stroke_exceedance_3h": r.exceedance(d.name, d.stroke_limit, exp.statistics_settings.duration),
                 "force_rms": f["force_rms"].get(d.name)}
         out[d.name] = rec
     return out

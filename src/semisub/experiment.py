@@ -36,12 +36,12 @@ from .dynamics.eom import unmoored_dofs
 from .observer import measurement_matrix
 from .pipeline import REMEDY, SegmentModel, negative_damping_hint
 from .plant import Plant
+from .records import StatisticsSettings, base_moment_del
 from .scenario import noise_rms_rule
 from .sea import equal_frequency_partition
 from .sea.shaping import combined, fit_line_force_model, fit_shaping_filter
 from .settings import CaseSettings
 from .simulate.devices import device_block, end_stops, in_series, input_matrix
-from .simulate.fatigue import dirlik_del, spectral_moments
 from .simulate.discrete import DiscreteSystem, zoh
 from .simulate import frequency
 from .simulate.frequency import (grid_resolution, noise_covariance, sinusoid_covariance,
@@ -809,12 +809,8 @@ class Experiment:
         self.reported_rows = np.array(rows + ([self.base_row] if self.base_row is not None else []))
         """The statistics the reports give (the performance quantities, every force, the tower-base
         moment): a loop whose noise covariance makes one of them negative has none (:func:`_check_positive`)."""
-        self.quantity_rows = {**{q: self.row(r) for q, r in self.performance},
-                              **{f"force_{d}": self.row(self.nx + k) for k, d in enumerate(self.names)},
-                              **({"tower_base_moment": self.base_row} if self.base_row is not None else {})}
-        """The rows of ``[truth state; force]`` by name (``st.rms("pitch")``): the performance
-        quantities (``pitch``, ``q1_velocity``, ``surge_wave_frequency``), every DOF's force
-        ``force_<dof>`` and the ``tower_base_moment``."""
+        self.statistics_settings = StatisticsSettings.from_config(cfg)
+        """The statistics duration, Wöhler exponent and equivalent frequency of every measurement."""
         rigid = self.names[: self.n_rigid]
         design_model = plant.model(cfg.evaluation.single_segment or cfg.sea.segment)
         self.actuators = actuator_set(design_model)
@@ -825,6 +821,12 @@ class Experiment:
         self.devices = device_block(self.actuators, self.n, ev.time_step)
         """Their delay and lag as one discrete system in series with every controller (None: ideal)."""
         self.stops = end_stops(plant.beam.dampers, self.names, ev.time_step)
+        self.named_rows = self._named_rows()
+        """The one table of quantities, rows of ``[truth state; force]`` by name (``st.rms("pitch")``,
+        :class:`semisub.records.LoopRecord`): every DOF's displacement by its name (a mass damper's is
+        its stroke), its velocity ``<dof>_velocity``, an unmoored DOF's wave-frequency part
+        ``<dof>_wave_frequency``, the force on every DOF ``force_<dof>``, every actuator's force
+        ``actuator_<name>`` and the ``tower_base_moment``; the performance quantities among them."""
         # the DOF whose RMS force the strategies are compared at: the pitch moment, or with named
         # actuators the pitch among them, else the first's (an active mass damper: its stroke's
         # force; a thruster: the axis it pushes along)
@@ -836,6 +838,19 @@ class Experiment:
             axes = [k for k, d in enumerate(self.names) if d in ("surge", "sway", "heave") and col[k] > 0]
             self.effort_dof = self.names[max(axes, key=lambda k: col[k]) if axes else int(np.argmax(col))]
         self._states: dict[str, SeaState] = {}
+
+    def _named_rows(self) -> dict[str, NDArray]:
+        n, nx, names = self.n, self.nx, self.names
+        rows = {**{d: self.row(n + k) for k, d in enumerate(names)},
+                **{f"{d}_velocity": self.row(k) for k, d in enumerate(names)},
+                **{f"{names[j]}_wave_frequency": self.row(r) for j, r in self.truth.wf_rows.items()},
+                **{f"force_{d}": self.row(nx + k) for k, d in enumerate(names)},
+                **{f"actuator_{a.name}": self.actuator_row(j) for j, a in enumerate(self.actuators)},
+                **({"tower_base_moment": self.base_row} if self.base_row is not None else {})}
+        for q, r in self.performance:  # the performance quantities are the table's, under the same names
+            if q not in rows or not np.array_equal(rows[q], self.row(r)):
+                raise ModelError(f"the performance quantity {q!r} is not the quantity of that name")
+        return rows
 
     @property
     def cfg(self) -> Config:
@@ -880,14 +895,14 @@ class Experiment:
         resonances (:attr:`LoopStatistics.grid`; the uncontrolled loop's is always judged), which the
         effort sweeps' many loops do not need."""
         if ctrl is None:
-            return replace(state.uncontrolled, quantities=self.quantity_rows)
+            return replace(state.uncontrolled, quantities=self.named_rows)
         delayed = [a for a in self.actuators if a.dead_time > 0]
         remedy = ("a shorter control.dead_time (its delay lines are "
                   f"{sum(a.delay_samples(self.cfg.evaluation.time_step) for a in delayed)} of the states) or fewer "
                   "actuators make the loop smaller" if delayed else
                   "fewer actuators (control.actuators) or observed modes (observer.targets) make the loop smaller")
         return replace(loop_statistics(self.truth, state, ctrl, self.reported_rows, resolution, label=f"strategy {name}",
-                                       remedy=remedy), quantities=self.quantity_rows)
+                                       remedy=remedy), quantities=self.named_rows)
 
     def load_statistics(self, state: SeaState, ctrl: DiscreteSystem | None, load: "Load",
                         resolution: bool = False) -> "LoadStatistics | None":
@@ -1043,20 +1058,6 @@ class Experiment:
         r[self.nx:] = self.actuator_inverse[j]
         return r
 
-    def base_moment_del(self, freqs: NDArray, st: LoopStatistics,
-                        loads: tuple[tuple[NDArray, "LoadStatistics"], ...] = ()) -> float | None:
-        """The tower-base bending moment's damage-equivalent load over ``sweep.duration`` (Dirlik, from
-        the waves' part of the loop's steady state at the sea's component frequencies ``freqs``, and
-        with ``loads`` — pairs of a load's frequencies and its statistics through the same loop — the
-        fluctuating parts of those loads beside it, independent sinusoids all; ``sweep.wohler_exponent``
-        and ``sweep.equivalent_frequency``); None for an unstable loop or without a superstructure."""
-        if self.base_row is None or not st.stable:
-            return None
-        sw = self.cfg.sweep
-        w = np.concatenate([freqs] + [f for f, _ in loads])
-        y = np.concatenate([st.response @ self.base_row] + [ls.response @ self.base_row for _, ls in loads])
-        return dirlik_del(spectral_moments(w, y), sw.wohler_exponent, sw.duration, sw.equivalent_frequency * sw.duration)
-
     def loads_through(self, state: SeaState, ctrl: DiscreteSystem | None, st: LoopStatistics,
                       rows: dict[str, NDArray]) -> dict[str, Any] | None:
         """Every load of ``state`` through the loop of ``ctrl`` together (a sweep's case): their summed
@@ -1080,7 +1081,7 @@ class Experiment:
             out["mean"][q] = None if any(m is None for m in means) else float(sum(means))
             w = st.rms(row)
             out["rms_with_waves"][q] = None if w is None else float(np.sqrt(w**2 + var))
-        out["del_dirlik"] = self.base_moment_del(state.freqs, st, tuple(parts))
+        out["del_dirlik"] = base_moment_del(self, state.freqs, st, self.statistics_settings, tuple(parts))
         return out
 
 

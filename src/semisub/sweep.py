@@ -154,22 +154,29 @@ def worker_experiment(cfg_json: str):
     return Experiment(Plant(config_from_dict(json.loads(cfg_json))))
 
 
-def sweep_rows(exp) -> dict[str, NDArray]:
-    """The sweep's quantities as rows over ``[truth state; force]``: the performance responses, the
-    tower-base moment, each rigid DOF's control force, and each mass damper's stroke and the force
-    between its mass and the structure."""
-    rows = {q: exp.row(r) for q, r in exp.performance}
-    rows["base_moment"] = exp.base_row
-    for j in range(exp.n_rigid):
-        rows[f"force_{exp.names[j]}"] = exp.row(exp.nx + j)
+def sweep_names(exp) -> dict[str, str]:
+    """The sweep's quantities by their names in a case file, each the name of a quantity of the
+    experiment's one table (:attr:`semisub.experiment.Experiment.named_rows`): the performance
+    responses, the tower-base moment (``base_moment``), each rigid DOF's control force, each mass
+    damper's stroke (``stroke_<d>``, its displacement) and the force between its mass and the
+    structure, and each thruster's force."""
+    names = {q: q for q, _ in exp.performance}
+    if "tower_base_moment" in exp.named_rows:
+        names["base_moment"] = "tower_base_moment"
+    for d in exp.names[: exp.n_rigid]:
+        names[f"force_{d}"] = f"force_{d}"
     for d in exp.plant.beam.dampers:
-        k = exp.names.index(d.name)
-        rows[f"stroke_{d.name}"] = exp.row(exp.n + k)  # the displacement rows follow the velocities
-        rows[f"force_{d.name}"] = exp.row(exp.nx + k)
-    for j, a in enumerate(exp.actuators):
+        names[f"stroke_{d.name}"] = d.name
+        names[f"force_{d.name}"] = f"force_{d.name}"
+    for a in exp.actuators:
         if a.kind == "thruster":
-            rows[f"force_{a.name}"] = exp.actuator_row(j)
-    return rows
+            names[f"force_{a.name}"] = f"actuator_{a.name}"
+    return names
+
+
+def sweep_rows(exp) -> dict[str, NDArray]:
+    """The rows over ``[truth state; force]`` of :func:`sweep_names`."""
+    return {q: exp.named_rows[t] for q, t in sweep_names(exp).items()}
 
 
 def _state(exp, hs: float, tp: float):
@@ -234,24 +241,17 @@ def _bare_case(exp, case: dict[str, Any]) -> dict[str, Any]:
 
 def _frequency_case(exp, state, st, ctrl) -> dict[str, Any]:
     """RMS, expected maximum over ``sweep.duration`` (Davenport) of every quantity and the tower-base
-    DEL by Dirlik's method, from the exact steady state (None for an unstable loop); with loads
-    beside the waves (wave drift, current, wind: :meth:`Experiment.loads_through`) their mean, RMS,
-    the RMS with the waves' and the DEL of both (``loads``; None without)."""
-    from .simulate.fatigue import expected_maximum, spectral_moments
+    DEL by Dirlik's method, from the loop's record (:func:`semisub.records.measure`; None for an
+    unstable loop); with loads beside the waves (wave drift, current, wind:
+    :meth:`Experiment.loads_through`) their mean, RMS, the RMS with the waves' and the DEL of both
+    (``loads``; None without)."""
+    from .records import measure
 
-    sw = exp.cfg.sweep
-    out: dict[str, Any] = {"stability_margin": st.stability_margin, "rms": {}, "expected_maximum": {},
-                           "noise_rms": state.noise_rms.tolist()}
-    for q, row in sweep_rows(exp).items():
-        out["rms"][q] = st.rms(row)
-        if st.stable:
-            mom = spectral_moments(state.freqs, st.response @ row)
-            out["expected_maximum"][q] = expected_maximum(mom[0], mom[2], sw.duration)
-        else:
-            out["expected_maximum"][q] = None
-    out["del_dirlik"] = exp.base_moment_del(state.freqs, st)
-    out["loads"] = exp.loads_through(state, ctrl, st, sweep_rows(exp))
-    return out
+    rec = measure(exp, state, st, exp.statistics_settings)
+    names = sweep_names(exp)
+    return {"stability_margin": rec.stability_margin, "rms": {q: rec.rms[t] for q, t in names.items()},
+            "expected_maximum": {q: rec.maximum[t] for q, t in names.items()}, "noise_rms": state.noise_rms.tolist(),
+            "del_dirlik": rec.tower_base_del, "loads": exp.loads_through(state, ctrl, st, sweep_rows(exp))}
 
 
 def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
