@@ -35,7 +35,7 @@ from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError, SemisubError
-from .experiment import (EVALUATED, Experiment, LoopStatistics, SeaState, truth_loop, loop_margin, load_draws,
+from .experiment import (EVALUATED, Draws, Experiment, draw, LoopStatistics, SeaState, truth_loop, loop_margin, load_draws,
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
@@ -172,34 +172,15 @@ def evaluation_view(exp: Experiment, rec: LoopRecord) -> dict[str, Any]:
     return out
 
 
-@dataclass(frozen=True)
-class _Draws:
-    """The time-domain run's random draws (``evaluation.seed``): the sea's phases and the sensors' noise."""
-
-    t: NDArray
-    keep: NDArray
-    wave: NDArray      # (N, K) wave force
-    start: NDArray     # (C, N) complex: the periodic state's input phasors
-    noise: NDArray     # (ℓ, K)
-    phases: NDArray    # (C,) the sea components' phases
-
-
-def _draws(exp: Experiment, state: SeaState) -> _Draws:
+def _draws(exp: Experiment, state: SeaState) -> Draws:
+    """The time-domain run's draws (``evaluation.seed``) over ``evaluation.duration``, the
+    statistics after ``evaluation.warmup``."""
     ev = exp.cfg.evaluation
-    dt = ev.time_step
-    rng = np.random.default_rng(ev.seed)
-    t = np.arange(0.0, ev.duration + 0.5 * dt, dt)
-    phases = rng.uniform(0, 2 * np.pi, state.freqs.size)
-    plant = state.plant
-    fwave = wave_forces(plant.hydro, plant.platform.indices, exp.n, state.freqs, state.amps, phases, t)
-    # the time-domain force |X| a sin(ωt + ∠X + p) is Re(U e^{iωt}) with U = −i X a e^{ip}
-    start = np.zeros((state.freqs.size, exp.n), complex)
-    start[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
-    noise = rng.standard_normal((len(exp.truth.sensors), t.size)) * state.noise_rms[:, None]
-    return _Draws(t, t >= ev.warmup, fwave, start, noise, phases)
+    t = np.arange(0.0, ev.duration + 0.5 * ev.time_step, ev.time_step)
+    return draw(exp, state, ev.seed, t, ev.warmup)
 
 
-def _loads_time_domain(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, margins: dict,
+def _loads_time_domain(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, margins: dict,
                        fd: dict, loads: dict) -> dict[str, Any] | None:
     """Every stable loop simulated on the truth plant with the waves and every load together (their
     mean and sinusoids, :class:`semisub.experiment.LoadDraws`; from the steady state of both), each performance
@@ -546,7 +527,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                       {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
 
 
-def _strategy_metrics(exp: Experiment, state: SeaState, draws: _Draws, states: dict, force: dict,
+def _strategy_metrics(exp: Experiment, state: SeaState, draws: Draws, states: dict, force: dict,
                       margins: dict, fd: dict, defaults: dict) -> dict[str, Any]:
     """Per strategy: the stability margin and default effort, the time-domain record's statistics
     (``time_domain``: RMS, maximum, reductions of every DOF, forces, power, drift) beside the exact
@@ -784,7 +765,7 @@ def _member_metrics(exp: Experiment) -> dict[str, Any]:
                 for d, j in zip(dofs, idx)}}
 
 
-def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controllers: dict, states: dict,
+def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, states: dict,
                        force: dict, margins: dict, *, limits: bool = True, drag: bool = False) -> dict[str, Any]:
     """Every stable strategy at its default effort, rerun on the same draws with the actuators'
     force and rate limits and the dampers' end stops (``limits``) and with the members' quadratic
@@ -802,7 +783,7 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: _Draws, controll
 
     keep, dt = draws.keep, exp.cfg.evaluation.time_step
     hours = float(np.count_nonzero(keep)) * dt / 3600.0
-    sw = exp.cfg.sweep
+    sw = exp.statistics_settings
     n_eq = sw.equivalent_frequency * hours * 3600.0
     n, nx = exp.n, exp.nx
     truth = exp.truth
@@ -1011,7 +992,7 @@ def _reduction(x: float | None, ref: float | None) -> float | None:
 
 
 def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, controllers: dict,
-                    draws: _Draws, allseg: MultiSegmentController) -> dict[str, Any]:
+                    draws: Draws, allseg: MultiSegmentController) -> dict[str, Any]:
     """What the report says about the designs: radiation fit, force model, whole-sea owners, filters."""
     truth, cfg = exp.truth.plant, exp.cfg
     rigid = exp.names[: exp.n_rigid]

@@ -49,6 +49,7 @@ from .simulate.frequency import (grid_resolution, noise_covariance, sinusoid_cov
 from .strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_controller, performance_rows,
                          resonant_frequency, whole_sea_imsc)
 from .truth import TruthPlant, build_truth_plant
+from .truth.cummins import wave_forces
 
 
 def relative_settings(settings: CaseSettings, ref: SegmentModel, where: str | None = None) -> CaseSettings:
@@ -674,6 +675,39 @@ def static_load(platform, beam) -> NDArray | None:
 SLOW_TERMS = 2e9
 """Sinusoid-samples beyond which the sum of the loads' sinusoids is said to take a while (about 1e7
 terms a second on one core)."""
+
+
+@dataclass(frozen=True)
+class Draws:
+    """A time-domain record's random draws of one seed: the sea's phases and the sensors' noise
+    (:func:`draw`), the same for ``evaluate`` and ``sweep``."""
+
+    t: NDArray
+    """(K,) [s] the record's times."""
+    keep: NDArray
+    """(K,) bool: the samples after the warm-up, whose statistics are reported."""
+    wave: NDArray
+    """(N, K) the wave force."""
+    start: NDArray
+    """(C, N) complex: the periodic state's input phasors of the wave force."""
+    noise: NDArray
+    """(ℓ, K) the sensors' noise."""
+    phases: NDArray
+    """(C,) the sea components' phases."""
+
+
+def draw(exp: "Experiment", state: "SeaState", seed: int, t: NDArray, warmup: float = 0.0) -> Draws:
+    """The draws of ``seed`` over the times ``t``: first the sea components' phases (uniform), then
+    every sensor's noise (Gaussian, RMS ``state.noise_rms``), from one generator; the wave force
+    ``|X| a sin(ωt + ∠X + p)`` and its phasors ``U = −i X a e^{ip}`` (the force is Re(U e^{iωt}))."""
+    rng = np.random.default_rng(seed)
+    phases = rng.uniform(0, 2 * np.pi, state.freqs.size)
+    plant = state.plant
+    fwave = wave_forces(plant.hydro, plant.platform.indices, exp.n, state.freqs, state.amps, phases, t)
+    start = np.zeros((state.freqs.size, exp.n), complex)
+    start[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
+    noise = rng.standard_normal((len(exp.truth.sensors), t.size)) * state.noise_rms[:, None]
+    return Draws(t, t >= warmup, fwave, start, noise, phases)
 
 
 @dataclass(frozen=True)

@@ -259,11 +259,10 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     and the base moment's rainflow DEL; with loads beside the waves, the same record with them too
     (:func:`semisub.experiment.load_draws` of the seed), each quantity's standard deviation and the
     base moment's rainflow DEL of waves and loads together."""
-    from .experiment import truth_loop, load_draws
+    from .experiment import draw, load_draws, truth_loop
     from .simulate.discrete import simulate_lti
     from .simulate.fatigue import rainflow_del
     from .simulate.frequency import periodic_state
-    from .truth.cummins import wave_forces
 
     t0 = time.perf_counter()
     sw, n = exp.cfg.sweep, exp.n
@@ -272,15 +271,11 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     freqs = state.freqs
     dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
     t = np.arange(0.0, sw.time_domain_duration or 2 * np.pi / dw, dt)
-    rng = np.random.default_rng(seed)
-    phases = rng.uniform(0, 2 * np.pi, freqs.size)
-    plant = state.plant
-    fwave = wave_forces(plant.hydro, plant.platform.indices, n, freqs, state.amps, phases, t)
-    start_ph = np.zeros((freqs.size, n), complex)
-    start_ph[:, : exp.n_rigid] = -1j * state.excitation * (state.amps * np.exp(1j * phases))[:, None]
+    dr = draw(exp, state, seed, t)
+    fwave, start_ph = dr.wave, dr.start
     ell = 0 if ctrl is None else truth.c_meas.shape[0]
     sys = truth.discrete if ctrl is None else truth_loop(truth.discrete, ctrl, truth.c_meas)
-    v = rng.standard_normal((ell, t.size)) * state.noise_rms[:, None] if ell else np.zeros((0, t.size))
+    v = dr.noise if ell else np.zeros((0, t.size))
 
     def record(force: NDArray, omega: NDArray, phasors: NDArray) -> dict[str, NDArray]:
         s0 = periodic_state(sys, omega, np.hstack([phasors, np.zeros((omega.size, ell))]))
@@ -289,17 +284,18 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
             y = np.vstack([y, np.zeros((n, t.size))])
         return {q: row @ y for q, row in sweep_rows(exp).items()}
 
-    cycles = sw.equivalent_frequency * float(t[-1] + dt)
+    stats = exp.statistics_settings
+    cycles = stats.equivalent_frequency * float(t[-1] + dt)
     rec = record(fwave, freqs, start_ph)
     out = {"duration": float(t[-1] + dt),
            "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
-           "del_rainflow": rainflow_del(rec["base_moment"], sw.wohler_exponent, cycles)}
+           "del_rainflow": rainflow_del(rec["base_moment"], stats.wohler_exponent, cycles)}
     ld = load_draws(exp, state, seed)
     if ld is not None:
         both = record(fwave + ld.force(t), *ld.start(freqs, start_ph))
         out["with_loads"] = {"std": {q: float(np.std(s)) for q, s in both.items()},
                              "mean": {q: float(np.mean(s)) for q, s in both.items()},
-                             "del_rainflow": rainflow_del(both["base_moment"], sw.wohler_exponent, cycles)}
+                             "del_rainflow": rainflow_del(both["base_moment"], stats.wohler_exponent, cycles)}
     out["seconds"] = time.perf_counter() - t0
     return out
 
