@@ -551,3 +551,29 @@ def test_the_expected_maxima_are_one_measurement_for_evaluate_and_sweep(tiny, ev
         s, sv = fd["rms"][q], fd["rms_velocity"][q]
         x = np.sqrt(2 * np.log(sv / s / (2 * np.pi) * t))
         assert case["expected_maximum"][q] == pytest.approx(s * (x + 0.5772156649 / x), rel=1e-9)
+
+
+def test_the_statistics_duration_is_one_setting_and_the_dataset_says_it(tiny, evaluated):
+    """Issue 39: `evaluate` took its maxima over a hard-coded 3 h and the sweep over sweep.duration.
+    Both take StatisticsSettings.duration now: a record over 1 h is Davenport's closed form over
+    1 h, and the dataset's long names say the duration its numbers are over."""
+    from dataclasses import replace
+
+    from semisub.conventions import duration_words
+    from semisub.experiment import Experiment, controller
+    from semisub.plant import Plant
+    from semisub.records import measure
+
+    assert [duration_words(t) for t in (10800, 3600, 5400, 1200, 90)] == [
+        "3 hours", "1 hour", "1.5 hours", "20 minutes", "90 s"]
+    ds = evaluated.statistics
+    assert ds.attrs["statistics_duration"] == tiny.sweep.duration == 10800
+    assert "in 3 hours" in ds["actuator_force_maximum_3h"].attrs["long_name"]
+    exp = Experiment(Plant(tiny))
+    state = exp.sea_state()
+    st = exp.statistics(state, controller(exp, state, "lqg"))
+    hour = measure(exp, state, st, replace(exp.statistics_settings, duration=3600.0))
+    s, sv = hour.rms["pitch"], hour.rms["pitch_velocity"]
+    x = np.sqrt(2 * np.log(sv / s / (2 * np.pi) * 3600.0))
+    assert hour.maximum["pitch"] == pytest.approx(s * (x + 0.5772156649 / x), rel=1e-9)
+    assert hour.maximum["pitch"] < measure(exp, state, st, exp.statistics_settings).maximum["pitch"]

@@ -79,6 +79,17 @@ def velocity_unit(name: str) -> str:
     return dof_unit(name) + "/s"
 
 
+def duration_words(seconds: float) -> str:
+    """A statistics duration as a reader says it: ``3 hours``, ``1 hour``, ``20 minutes``, ``90 s``."""
+    if seconds >= 3600 and seconds % 1800 == 0:
+        h = seconds / 3600
+        return f"{h:g} hour{'' if h == 1 else 's'}"
+    if seconds >= 60 and seconds % 60 == 0:
+        m = seconds / 60
+        return f"{m:g} minute{'' if m == 1 else 's'}"
+    return f"{seconds:g} s"
+
+
 def quantity_unit(q: str) -> str:
     """Unit of a response quantity: a DOF (``pitch``), its velocity (``q1_velocity``), its
     wave-frequency part (``surge_wave_frequency``), an actuator force (``force_pitch``), a mass

@@ -31,7 +31,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from .config import Config
-from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
+from .conventions import duration_words, dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError, SemisubError
@@ -520,6 +520,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
                                                   drag=members)
     metrics["least_stable_frequency"] = worst
+    metrics["statistics_duration"] = exp.statistics_settings.duration
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
                       {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
@@ -562,7 +563,7 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: Draws, states: di
 def _damper_metrics(exp: Experiment, fd: dict, state: SeaState, records: dict[str, LoopRecord]) -> dict[str, Any]:
     """Per mass damper and strategy: the stroke's RMS, its expected 3-hour maximum (Davenport, from
     the stroke's and its velocity's RMS, m₀ and m₂) and the probability of reaching the end stops
-    within 3 hours (Rice), with the force between mass and structure (None: an unstable loop).
+    within the statistics duration (Rice), with the force between mass and structure (None: an unstable loop).
 
     With a stroke limit L, also the damper's authority at the sea's peak: a stroke of RMS L/4 (its
     3-hour maximum about L) at the frequency ω_p of the sea's largest component moves the mass
@@ -870,6 +871,7 @@ def _device_variables(data: dict, metrics: dict, strategies: list[str], quantiti
     limits, the tower-base DEL, the trade-off curves against stroke and DEL, and the saturated run."""
     st = metrics["strategies"]
     fd = {s: st[s]["frequency_domain"] for s in strategies}
+    over = duration_words(metrics["statistics_duration"])
     acts = metrics.get("actuators") or {}
     an = list(acts)
     dn = list(metrics.get("mass_dampers") or {})
@@ -882,9 +884,9 @@ def _device_variables(data: dict, metrics: dict, strategies: list[str], quantiti
     if an:
         af = {s: fd[s].get("actuator_force") or {} for s in strategies}
         for key, unit, ln in (("rms", "N", "RMS force of each actuator (frequency domain)"),
-                              ("maximum_3h", "N", "expected largest actuator force in 3 hours (Davenport)"),
-                              ("exceedance_3h", "1", "probability of reaching the actuator's force limit within 3 "
-                                                     "hours (Rice; NaN: no limit given)")):
+                              ("maximum_3h", "N", f"expected largest actuator force in {over} (Davenport)"),
+                              ("exceedance_3h", "1", f"probability of reaching the actuator's force limit within {over} "
+                                                     "(Rice; NaN: no limit given)")):
             data[f"actuator_force_{key}"] = (("strategy", "actuator"),
                                              [[_nan((af[s].get(a) or {}).get(key)) for a in an] for s in strategies],
                                              unit, ln)
@@ -904,7 +906,7 @@ def _device_variables(data: dict, metrics: dict, strategies: list[str], quantiti
         data["tradeoff_actuator_force_maximum_3h"] = (
             ("strategy", "effort_point", "actuator"),
             [np.array([curve(s, lambda c, a=a: c["actuator_force_maximum_3h"][a]) for a in an]).T.reshape(points, len(an))
-             for s in strategies], "N", "expected 3-hour maximum actuator force along the trade-off curve (Davenport)")
+             for s in strategies], "N", f"expected maximum actuator force in {over} along the trade-off curve (Davenport)")
     if any(fd[s].get("tower_base_del") is not None for s in strategies):
         data["tower_base_del"] = (("strategy",), [_nan(fd[s].get("tower_base_del")) for s in strategies], "N·m",
                                   "tower-base damage-equivalent load over sweep.duration (Dirlik, frequency domain)")
@@ -1097,6 +1099,7 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
     st = metrics["strategies"]
     strategies = list(st)
     names_ = list(names)
+    over = duration_words(metrics["statistics_duration"])
     rigid = names_[:n_rigid]
     quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
     q_units = "; ".join(f"{q}: {quantity_unit(q)}" for q in quantities)
@@ -1295,9 +1298,9 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
     if dampers:
         dn = list(dampers)
         for var, unit, ln in (("stroke_rms", "m", "RMS stroke of each mass damper (frequency domain)"),
-                              ("stroke_maximum_3h", "m", "expected largest stroke in 3 hours (Davenport)"),
-                              ("stroke_exceedance_3h", "1", "probability of reaching the stroke limit within 3 "
-                                                           "hours (Rice; NaN: no limit given)")):
+                              ("stroke_maximum_3h", "m", f"expected largest stroke in {over} (Davenport)"),
+                              ("stroke_exceedance_3h", "1", f"probability of reaching the stroke limit within {over} "
+                                                           "(Rice; NaN: no limit given)")):
             data[var] = (("strategy", "damper"), [[_nan(dampers[d]["strategies"][s][var]) for d in dn]
                                                   for s in strategies], unit, ln)
     coords = {"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
@@ -1331,6 +1334,7 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         ds["drift_dof"].attrs.update(units="1", long_name="horizontal DOF of the wave drift force")
     if "load" in ds.coords:
         ds["load"].attrs.update(units="1", long_name="load beside the first-order waves (wave_drift, current, wind)")
+    ds.attrs.update(statistics_duration=metrics["statistics_duration"])
     ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],
                     equal_effort_force_rms=_nan(eq["force_rms"]))
     return ds

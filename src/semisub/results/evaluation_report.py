@@ -10,7 +10,7 @@ import xarray as xr
 from scipy import signal
 
 from .._version import __version__
-from ..conventions import dof_long_name, dof_unit, force_unit, units_by_dof, velocity_unit
+from ..conventions import dof_long_name, duration_words, dof_unit, force_unit, units_by_dof, velocity_unit
 from ..evaluate import LINEAR_TILT, Evaluation
 from ..fileio import write_figure_atomic
 from .plots import legend_below, new_axes, save_figure
@@ -592,17 +592,19 @@ def _equal_stroke_del(ds) -> list[str]:
 
 
 def _damper_table(e: Evaluation) -> list[str]:
-    """Each mass damper's stroke and force under every strategy, against its limit (3 hours)."""
+    """Each mass damper's stroke and force under every strategy, against its limit (over the
+    statistics duration, ``sweep.duration``)."""
     ds = e.statistics
     if "damper" not in ds.coords:
         return []
+    span = duration_words(float(ds.attrs["statistics_duration"]))
     L = []
     for d in ds.damper.values:
         rec = e.metrics["mass_dampers"][str(d)]
         lim = rec["stroke_limit"]
         L.append(f"## Mass damper {d}: {rec['mass']:,.0f} kg at {rec['height']:g} m, {rec['frequency_hz']:.4g} Hz"
                  + (f", stroke limit ±{lim:g} m" if lim else "") + "\n")
-        L.append("| strategy | RMS stroke [m] | expected 3-h maximum [m] | P(limit reached in 3 h) | "
+        L.append(f"| strategy | RMS stroke [m] | expected maximum in {span} [m] | P(limit reached in {span}) | "
                  "RMS force on the mass [N] |")
         L.append("|---|---|---|---|---|")
         for s in ds.strategy.values:
@@ -627,9 +629,9 @@ def _damper_table(e: Evaluation) -> list[str]:
                      "the most any control of this damper can change it by at that frequency.")
         if lim and worst:
             over = [LABELS[k] for k, v in worst.items() if v > lim]
-            L.append("\n" + (f"Expected 3-hour maximum beyond the ±{lim:g} m stroke: {', '.join(over)}: the linear "
+            L.append("\n" + (f"Expected maximum in {span} beyond the ±{lim:g} m stroke: {', '.join(over)}: the linear "
                               "statistics assume no end stop, so these strategies would hit it."
-                              if over else f"Every stable strategy's expected 3-hour maximum is within ±{lim:g} m."))
+                              if over else f"Every stable strategy's expected maximum in {span} is within ±{lim:g} m."))
         L.append("")
     return L
 
@@ -651,7 +653,7 @@ def _listed_actuators(ds) -> list[str]:
 
 def _device_table(e: Evaluation) -> list[str]:
     """The actuators as devices (issue 24): their dynamics and limits, each strategy's force against
-    the limit (3 hours, frequency domain), and the saturated time-domain run."""
+    the limit (the statistics duration, frequency domain), and the saturated time-domain run."""
     ds = e.statistics
     acts = _listed_actuators(ds)
     delays = ds["actuator_dead_time"].values if "actuator" in ds.coords else np.zeros(0)
@@ -674,9 +676,10 @@ def _device_table(e: Evaluation) -> list[str]:
     if plain:
         late = float(ds["actuator_dead_time"].sel(actuator=plain).max())
         L.append(f"\nIdeal forces on {', '.join(plain)}" + (f", {late:g} s late." if late > 0 else "."))
-    L += ["", "Each actuator's force (frequency domain; the 3-hour maximum by Davenport, the probability of reaching "
-          "the limit by Rice):\n",
-          "| strategy | " + " | ".join(f"{a}: RMS / 3-h max [N] (P)" for a in acts) + " |",
+    span = duration_words(float(ds.attrs["statistics_duration"]))
+    L += ["", f"Each actuator's force (frequency domain; the expected maximum in {span} by Davenport, the probability "
+          "of reaching the limit in that time by Rice):\n",
+          "| strategy | " + " | ".join(f"{a}: RMS / max [N] (P)" for a in acts) + " |",
           "|---|" + "---|" * len(acts)]
     for s in ds.strategy.values:
         if s == "uncontrolled":
