@@ -291,3 +291,18 @@ def test_a_hand_edited_case_file_is_recomputed_not_reused(uninterrupted, tmp_pat
     run = run_sweep(cfg, out)
     assert run.computed == 1 and run.reused == DISTINCT - 1
     assert run.results[victim.stem]["rms"][q] == original
+
+
+def test_spectral_moments_of_several_quantities_are_each_ones():
+    """The (C, Q) form (every quantity of a loop at once, semisub.records.measure) gives each
+    column's moments as the (C,) form does, and m₀ is Parseval's mean square of the sinusoids."""
+    rng = np.random.default_rng(3)
+    w = 0.05 * np.arange(4, 44)  # whole multiples of 0.05 rad/s: the record below is one common period
+    y = rng.standard_normal((40, 5)) + 1j * rng.standard_normal((40, 5))
+    both = spectral_moments(w, y)
+    for q in range(5):
+        one = spectral_moments(w, y[:, q])
+        assert all(both[k][q] == pytest.approx(one[k], rel=1e-14) for k in one)
+    t = np.linspace(0, 2 * np.pi / 0.05, 20001)[:-1]
+    x = np.real(y[:, 0, None] * np.exp(1j * w[:, None] * t)).sum(axis=0)
+    assert both[0][0] == pytest.approx(np.mean(x**2), rel=1e-9)

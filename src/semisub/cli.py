@@ -22,7 +22,7 @@ from rich.table import Table
 
 from .fileio import check_output_folder
 from .config import Config, SuperstructureConfig, load_config
-from .errors import ConfigError, SemisubError, keyed
+from .errors import ConfigError, SemisubError
 
 app = typer.Typer(
     add_completion=False,

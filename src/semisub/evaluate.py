@@ -42,7 +42,6 @@ from .pipeline import SegmentModel
 from .records import LoopRecord, measure
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
-from .simulate.devices import input_matrix
 from .simulate.fatigue import rainflow_del
 from .simulate.frequency import periodic_state
 from .strategies import imsc_controller
@@ -485,7 +484,7 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
-    metrics["mass_dampers"] = _damper_metrics(exp, fd, state, records)
+    metrics["mass_dampers"] = _damper_metrics(exp, records, state)
     metrics["wave_drift"] = _wave_drift_metrics(exp, state)
     metrics["loads"] = _load_metrics(exp, state, controllers, fd)
     if metrics["loads"]:
@@ -560,9 +559,10 @@ def _strategy_metrics(exp: Experiment, state: SeaState, draws: Draws, states: di
     return metrics
 
 
-def _damper_metrics(exp: Experiment, fd: dict, state: SeaState, records: dict[str, LoopRecord]) -> dict[str, Any]:
-    """Per mass damper and strategy: the stroke's RMS, its expected 3-hour maximum (Davenport, from
-    the stroke's and its velocity's RMS, m₀ and m₂) and the probability of reaching the end stops
+def _damper_metrics(exp: Experiment, records: dict[str, LoopRecord], state: SeaState) -> dict[str, Any]:
+    """Per mass damper and strategy (its :class:`LoopRecord`): the stroke's RMS, its expected maximum
+    over the statistics duration (Davenport, from the stroke's and its velocity's variance, m₀ and
+    m₂) and the probability of reaching the end stops
     within the statistics duration (Rice), with the force between mass and structure (None: an unstable loop).
 
     With a stroke limit L, also the damper's authority at the sea's peak: a stroke of RMS L/4 (its
@@ -572,7 +572,7 @@ def _damper_metrics(exp: Experiment, fd: dict, state: SeaState, records: dict[st
     moment by at that frequency, whatever controls it."""
     out: dict[str, Any] = {}
     w_peak = float(state.freqs[int(np.argmax(state.amps))])
-    base = fd["uncontrolled"].get("tower_base_moment")
+    base = records["uncontrolled"].rms.get("tower_base_moment")
     for d in exp.plant.beam.dampers:
         rec: dict[str, Any] = {"mass": d.mass, "height": d.height, "frequency_hz": d.frequency / (2 * np.pi),
                                "damping": d.damping, "stroke_limit": d.stroke_limit, "strategies": {}}
@@ -580,12 +580,11 @@ def _damper_metrics(exp: Experiment, fd: dict, state: SeaState, records: dict[st
             force = d.mass * w_peak**2 * d.stroke_limit / 4
             rec["authority"] = {"omega_peak": w_peak, "force_rms": force, "base_moment_rms": force * d.height,
                                 "fraction_of_base_moment": force * d.height / base if base else None}
-        for s, f in fd.items():
-            r = records[s]
+        for s, r in records.items():
             rec["strategies"][s] = {
                 "stroke_rms": r.rms[d.name], "stroke_maximum_3h": r.maximum[d.name],
                 "stroke_exceedance_3h": r.exceedance(d.name, d.stroke_limit, exp.statistics_settings.duration),
-                "force_rms": f["force_rms"].get(d.name)}
+                "force_rms": r.rms[f"force_{d.name}"]}
         out[d.name] = rec
     return out
 
@@ -1334,7 +1333,7 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         ds["drift_dof"].attrs.update(units="1", long_name="horizontal DOF of the wave drift force")
     if "load" in ds.coords:
         ds["load"].attrs.update(units="1", long_name="load beside the first-order waves (wave_drift, current, wind)")
-    ds.attrs.update(statistics_duration=metrics["statistics_duration"])
-    ds.attrs.update(equal_effort_dof=eq["dof"], equal_effort_reference=eq["reference"],
+    ds.attrs.update(statistics_duration=metrics["statistics_duration"], equal_effort_dof=eq["dof"],
+                    equal_effort_reference=eq["reference"],
                     equal_effort_force_rms=_nan(eq["force_rms"]))
     return ds

@@ -12,7 +12,7 @@ the configuration once.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -110,9 +110,7 @@ class LoopRecord:
     def exceedance(self, quantity: str, limit: float | None, duration: float) -> float | None:
         """The probability that ``quantity`` reaches ±``limit`` within ``duration`` (Rice, from its m₀
         and m₂); None without a limit or for an unstable loop."""
-        if not limit or quantity not in self.moments:
-            return None
-        return exceedance_probability(*self.moments[quantity], limit, duration)
+        return _exceedance(self.moments, quantity, limit, duration)
 
 
 def measure(exp, state, st, settings: StatisticsSettings, record_length: float | None = None) -> LoopRecord:
@@ -135,43 +133,52 @@ def measure(exp, state, st, settings: StatisticsSettings, record_length: float |
     -------
     LoopRecord
     """
-    rows = exp.named_rows
+    names = list(exp.named_rows)
     freqs = state.freqs
     sd = st.std()
     stable = st.stable
-    rms: dict[str, float | None] = {}
-    maximum: dict[str, float | None] = {}
+    rms: dict[str, float | None] = dict.fromkeys(names)
+    maximum: dict[str, float | None] = dict.fromkeys(names)
     moments: dict[str, tuple[float, float]] = {}
-    """m₀ and m₂ of every quantity: its zero-crossing rate is √(m₂/m₀)."""
-    for q, row in rows.items():
-        if not stable:
-            rms[q] = maximum[q] = None
-            continue
-        m0 = max(float(row @ st.covariance @ row), 0.0)
-        rate = rows.get(f"{q}_velocity")
-        if rate is not None:  # a DOF's displacement: m₂ is its velocity's variance, exactly
-            m2 = max(float(rate @ st.covariance @ rate), 0.0)
-        else:  # m₂/m₀ of the waves' sinusoids: their zero-crossing rate
-            mom = spectral_moments(freqs, st.response @ row)
-            m2 = mom[2] * m0 / mom[0] if mom[0] > 0 else 0.0
-        rms[q], maximum[q], moments[q] = float(np.sqrt(m0)), expected_maximum(m0, m2, settings.duration), (m0, m2)
+    if stable:  # every quantity at once: one product with the covariance, one with the sinusoids
+        rows = np.array([exp.named_rows[q] for q in names])
+        m0 = np.maximum(((rows @ st.covariance) * rows).sum(axis=1), 0.0)
+        waves = spectral_moments(freqs, st.response @ rows.T, orders=(0, 2))  # the waves' m₀ and m₂
+        at = {q: k for k, q in enumerate(names)}
+        for k, q in enumerate(names):
+            rate = at.get(f"{q}_velocity")
+            if rate is not None:  # a DOF's displacement: m₂ is its velocity's variance, exactly
+                m2 = float(m0[rate])
+            else:  # m₀ times the waves' m₂/m₀: their zero-crossing rate
+                m2 = float(waves[2][k] * m0[k] / waves[0][k]) if waves[0][k] > 0 else 0.0
+            moments[q] = (float(m0[k]), m2)
+            rms[q], maximum[q] = float(np.sqrt(m0[k])), expected_maximum(float(m0[k]), m2, settings.duration)
     for j in exp.truth.wf_rows:  # the total displacement includes the noise-driven drift: not stationary
         rms[exp.names[j]] = maximum[exp.names[j]] = None
+        moments.pop(exp.names[j], None)
     n, nx = exp.n, exp.nx
     spread = None
     if record_length is not None:  # how far a record of this length strays from the exact RMS
         spread = {q: None if not stable else record_rms_spread(np.abs(st.response[:, r]), freqs, record_length,
                                                                float(sd[r]) ** 2) for q, r in exp.performance}
     power = None if not stable else float(np.sum(mean_abs_product(st.covariance, nx + np.arange(n), np.arange(n))))
-    rec = LoopRecord(stability_margin=st.stability_margin, rms=rms, maximum=maximum,
-                     performance=tuple(q for q, _ in exp.performance), power_mean=power,
-                     tower_base_del=base_moment_del(exp, freqs, st, settings), actuators={},
-                     force_beyond_actuators=None if not stable else _beyond_actuators(exp, st), moments=moments,
-                     record_spread=spread)
     acts = {a.name: ActuatorRecord(rms[f"actuator_{a.name}"], maximum[f"actuator_{a.name}"],
-                                   rec.exceedance(f"actuator_{a.name}", a.force_limit, settings.duration))
+                                   _exceedance(moments, f"actuator_{a.name}", a.force_limit, settings.duration))
             for a in exp.actuators}
-    return replace(rec, actuators=acts)
+    return LoopRecord(stability_margin=st.stability_margin, rms=rms, maximum=maximum,
+                      performance=tuple(q for q, _ in exp.performance), power_mean=power,
+                      tower_base_del=base_moment_del(exp, freqs, st, settings), actuators=acts,
+                      force_beyond_actuators=None if not stable else _beyond_actuators(exp, st), moments=moments,
+                      record_spread=spread)
+
+
+def _exceedance(moments: Mapping[str, tuple[float, float]], quantity: str, limit: float | None,
+                duration: float) -> float | None:
+    """Rice's probability that ``quantity`` reaches ±``limit`` within ``duration``, from its m₀ and m₂
+    (None without a limit, or without moments: an unstable loop)."""
+    if not limit or quantity not in moments:
+        return None
+    return exceedance_probability(*moments[quantity], limit, duration)
 
 
 def base_moment_del(exp, freqs: NDArray, st, settings: StatisticsSettings, loads: tuple = ()) -> float | None:

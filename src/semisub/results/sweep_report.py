@@ -10,8 +10,8 @@ import numpy as np
 import xarray as xr
 
 from .._version import __version__
+from ..conventions import STRATEGIES as STRATEGY_MEANINGS
 from ..conventions import quantity_unit
-from ..experiment import STRATEGIES as _REGISTRY
 from ..sweep import STRATEGIES, SweepRun
 from .tables import md_cell, signed_percent
 
@@ -292,10 +292,6 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
         plt.close(fig)
         written.append(path)
     return written
-
-
-STRATEGY_MEANINGS = {name: s.meaning for name, s in _REGISTRY.items()}
-"""What each strategy is, as the registry says it."""
 
 
 def _change(reduction: float) -> str:

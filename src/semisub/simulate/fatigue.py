@@ -27,10 +27,13 @@ EULER_GAMMA = 0.5772156649015329
 
 
 def spectral_moments(omega: NDArray, amplitude: NDArray, orders=(0, 1, 2, 4)) -> dict[int, float]:
-    """``m_k = Σ ½|Y_j|² ω_j^k`` of a sum of sinusoids (ω [rad/s], Y complex amplitudes)."""
-    w = np.asarray(omega, float)
+    """``m_k = Σ ½|Y_j|² ω_j^k`` of a sum of sinusoids (ω [rad/s], Y complex amplitudes): floats
+    for amplitudes (C,), arrays (Q,) for amplitudes (C, Q) of Q quantities at once."""
     p = 0.5 * np.abs(np.asarray(amplitude)) ** 2
-    return {k: float(np.sum(p * w**k)) for k in orders}
+    w = np.asarray(omega, float).reshape((-1,) + (1,) * (p.ndim - 1))
+    if p.ndim == 1:
+        return {k: float(np.sum(p * w**k)) for k in orders}
+    return {k: np.sum(p * w**k, axis=0) for k in orders}
 
 
 def expected_maximum(m0: float, m2: float, duration: float) -> float:
