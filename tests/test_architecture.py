@@ -282,3 +282,60 @@ def test_ranges_of_the_evaluation_section_are_checked_at_load():
 
     with pytest.raises(ConfigError, match=r"evaluation\.filter_order = 9 is not allowed"):
         load_config(None, ["evaluation.filter_order=9"])
+
+
+def _documented():
+    """Every public function, class and method of semisub whose docstring has a Parameters section."""
+    import inspect
+
+    for m in pkgutil.walk_packages([str(SRC)], prefix="semisub."):
+        try:
+            mod = importlib.import_module(m.name)
+        except ImportError:  # an optional dependency (Capytaine, Dask) missing
+            continue
+        for name, obj in vars(mod).items():
+            if name.startswith("_") or getattr(obj, "__module__", None) != mod.__name__:
+                continue
+            members = [obj] + ([v for k, v in vars(obj).items() if not k.startswith("_") and inspect.isfunction(v)]
+                               if inspect.isclass(obj) else [])
+            for o in members:
+                if (inspect.isfunction(o) or inspect.isclass(o)) and "Parameters\n----------" in (inspect.getdoc(o) or ""):
+                    yield f"{mod.__name__}.{o.__qualname__}", o
+
+
+def test_numpydoc_reads_every_parameter_section_as_written():
+    """Issue 39: most parameter sections were written ``name : type  description`` on one line, or
+    several parameters on one line, which numpydoc and Sphinx read as one parameter with a long type.
+    numpydoc's own validation finds every parameter of the signature documented and none that is
+    not one (PR01, PR02), and no type line holding a description or a second parameter."""
+    import inspect
+
+    from numpydoc.docscrape import NumpyDocString
+    from numpydoc.validate import validate
+
+    checked, bad = 0, []
+    for full, obj in _documented():
+        checked += 1
+        bad += [f"{full}: {code} {msg}" for code, msg in validate(full)["errors"] if code in ("PR01", "PR02")]
+        doc = NumpyDocString(inspect.getdoc(obj))
+        bad += [f"{full}: {p.name!r} has the type line {p.type!r}" for p in doc["Parameters"] + doc["Returns"]
+                if "  " in p.type or ";" in p.type or ";" in p.name]
+    assert checked > 80, checked  # the walk found the package's documented functions
+    assert not bad, "\n".join(bad[:20])
+
+
+def test_the_entry_points_document_every_parameter():
+    """The library's own entry points (``semisub.__all__``'s functions) have a Parameters section
+    naming every argument."""
+    import inspect
+
+    import semisub
+    from numpydoc.validate import validate
+
+    bad = []
+    for name in semisub.__all__:
+        obj = getattr(semisub, name)
+        if inspect.isfunction(obj) and inspect.signature(obj).parameters:
+            bad += [f"{name}: {msg}" for code, msg in validate(f"{obj.__module__}.{obj.__qualname__}")["errors"]
+                    if code in ("PR01", "PR02")]
+    assert not bad, "\n".join(bad)

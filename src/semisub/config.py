@@ -1546,6 +1546,19 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
     """Read, override and validate a configuration (defaults when ``path`` is None).
 
     Relative paths in the file (:data:`PATH_KEYS`) are taken relative to the file's folder.
+
+    Parameters
+    ----------
+    path : str, Path or None
+        The TOML file; None: every default.
+    overrides : list of str or None
+        ``section.key=value`` overrides, or one array entry (``control.modes[pitch].weight=5``),
+        applied in order after the file.
+
+    Returns
+    -------
+    Config
+        The validated configuration (a one-line :class:`ConfigError` naming the key otherwise).
     """
     raw = resolve_paths(read_toml(path), Path(path).resolve().parent) if path is not None else {}
     return config_from_dict(apply_overrides(raw, list(overrides or [])))

@@ -35,7 +35,8 @@ class SegmentDesign:
     model : SegmentModel
     imsc : ImscDesign
     observer : ObserverDesign
-    noise_rms : (ℓ,) [sensor units]  the measurement-noise RMS the design assumed.
+    noise_rms : (ℓ,) [sensor units]
+        the measurement-noise RMS the design assumed.
     """
 
     model: SegmentModel
@@ -317,10 +318,13 @@ def design_gains(model: SegmentModel, scale: float = 1.0, *, checked: bool = Fal
     Parameters
     ----------
     model : SegmentModel
-    scale : float  every mode's weight (R* or R22) multiplied by it: the one effort scalar of a
+    scale : float
+        every mode's weight (R* or R22) multiplied by it: the one effort scalar of a
         trade-off sweep (> 1: less effort).  1 keeps the settings as they are.
-    checked : bool  the settings were already checked by :func:`resolve_case`.
-    base : ImscDesign or None  the unscaled design, if already computed (its weights are scaled).
+    checked : bool
+        the settings were already checked by :func:`resolve_case`.
+    base : ImscDesign or None
+        the unscaled design, if already computed (its weights are scaled).
 
     Returns
     -------

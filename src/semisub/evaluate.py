@@ -423,8 +423,10 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
 
     Parameters
     ----------
-    cfg : Config  the whole configuration (its ``[evaluation]`` section in particular).
-    progress : callable or None  called with the name of each stage as it starts.
+    cfg : Config
+        the whole configuration (its ``[evaluation]`` section in particular).
+    progress : callable or None
+        called with the name of each stage as it starts.
 
     Returns
     -------

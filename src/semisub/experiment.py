@@ -64,9 +64,12 @@ def relative_settings(settings: CaseSettings, ref: SegmentModel, where: str | No
 
     Parameters
     ----------
-    settings : CaseSettings  the reference segment's.
-    ref : SegmentModel  the reference segment.
-    where : str or None  where the settings are carried to (``"segment 4 (Ω = 0.809 rad/s)"``): a
+    settings : CaseSettings
+        the reference segment's.
+    ref : SegmentModel
+        the reference segment.
+    where : str or None
+        where the settings are carried to (``"segment 4 (Ω = 0.809 rad/s)"``): a
         carried mode target beyond that model's reach is taken at 95 % of the reach and said, not
         refused (:attr:`semisub.requests.ModeRequest.carried`; the configuration asked for it at the
         design segment, where it holds).
@@ -282,17 +285,25 @@ def lqg_controller(model: SegmentModel, sensors: tuple[str, ...], noise_rms: NDA
 
     Parameters
     ----------
-    model : SegmentModel  the design model.
-    sensors : tuple of str  measured velocities.
-    noise_rms : (ℓ,)  measurement-noise RMS per sensor.
-    dt : float [s]  sampling interval.
-    r_weight : float  the control weight r of R = r M⁻¹ T.
-    force_variance : (N,)  wave-force variance per DOF [N², (N·m)²].
-    period : float [s]  the correlation time the force noise is spread over.
+    model : SegmentModel
+        the design model.
+    sensors : tuple of str
+        measured velocities.
+    noise_rms : (ℓ,)
+        measurement-noise RMS per sensor.
+    dt : float [s]
+        sampling interval.
+    r_weight : float
+        the control weight r of R = r M⁻¹ T.
+    force_variance : (N,)
+        wave-force variance per DOF [N², (N·m)²].
+    period : float [s]
+        the correlation time the force noise is spread over.
 
     Returns
     -------
-    DiscreteSystem  inputs w (ℓ), outputs F (N).
+    DiscreteSystem
+        inputs w (ℓ), outputs F (N).
     """
     ss = model.state_space
     n = model.eom.n_dof
@@ -369,14 +380,18 @@ class LoopStatistics:
 
     Attributes
     ----------
-    stability_margin : float [1/s]  −max Re(log z)/T of the loop (> 0: stable).
-    least_stable_frequency : float [rad/s]  where the least stable eigenvalue lies.
+    stability_margin : float [1/s]
+        −max Re(log z)/T of the loop (> 0: stable).
+    least_stable_frequency : float [rad/s]
+        where the least stable eigenvalue lies.
     covariance : (nx + N, nx + N) or None
         Over ``[truth state; control force]``: the sea's components plus the sensors' noise;
         None for an unstable loop (it has no steady state).
-    response : (C, nx + N) complex or None  each sea component's phasor of the same vector (the
+    response : (C, nx + N) complex or None
+        each sea component's phasor of the same vector (the
         spectra behind spectral moments); None for an unstable loop.
-    grid : (error, ω_r, σ, Δ) or None  the loop's least resolved resonance inside the sea's band
+    grid : (error, ω_r, σ, Δ) or None
+        the loop's least resolved resonance inside the sea's band
         (:func:`semisub.simulate.frequency.grid_resolution`): the share by which its variance may
         depend on where the components fall; None when every one is resolved.
     """
@@ -543,12 +558,18 @@ class SeaState:
 
     Attributes
     ----------
-    plant : Plant  the plant in this sea (its segment models).
-    freqs, amps : (C,)  the truth sea's components [rad/s] and amplitudes [m].
-    excitation : (C, nr) complex  excitation per unit amplitude on the rigid DOFs.
-    phasors : (C, N) complex  each component's wave force on every DOF (Eq. 3.15).
-    clean_rms : (ℓ,)  each sensor's RMS without noise, uncontrolled (exact, frequency domain).
-    noise_rms : (ℓ,)  the sensors' noise RMS (``observer.noise_rms`` or ``noise_fraction`` × clean).
+    plant : Plant
+        the plant in this sea (its segment models).
+    freqs, amps : (C,)
+        the truth sea's components [rad/s] and amplitudes [m].
+    excitation : (C, nr) complex
+        excitation per unit amplitude on the rigid DOFs.
+    phasors : (C, N) complex
+        each component's wave force on every DOF (Eq. 3.15).
+    clean_rms : (ℓ,)
+        each sensor's RMS without noise, uncontrolled (exact, frequency domain).
+    noise_rms : (ℓ,)
+        the sensors' noise RMS (``observer.noise_rms`` or ``noise_fraction`` × clean).
     uncontrolled : LoopStatistics
     """
 
@@ -1381,10 +1402,14 @@ def match_effort(stats_at: Callable[[float], LoopStatistics], index: int, target
 
     Parameters
     ----------
-    stats_at : callable  effort scale → :class:`LoopStatistics` of the strategy there.
-    index : int  the force's entry.
-    target : float  the RMS force to spend.
-    scales : list of float or None  scales already known to bracket (a trade-off curve's).
+    stats_at : callable
+        effort scale → :class:`LoopStatistics` of the strategy there.
+    index : int
+        the force's entry.
+    target : float
+        the RMS force to spend.
+    scales : list of float or None
+        scales already known to bracket (a trade-off curve's).
     """
     cache: dict[float, LoopStatistics | None] = {}
 

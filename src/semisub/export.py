@@ -80,13 +80,19 @@ class LoopStability:
 
     Attributes
     ----------
-    stable : bool  no eigenvalue grows: Re(s) < 1e-6 (|z| < 1 + 1e-6) apart from the integrators.
-    asymptotic : bool  every eigenvalue but the integrators decays (margin > 0, none neutral).
-    margin : float [1/s]  −max Re(s) (−log max|z| / T) over the eigenvalues but the integrators; 0
+    stable : bool
+        no eigenvalue grows: Re(s) < 1e-6 (|z| < 1 + 1e-6) apart from the integrators.
+    asymptotic : bool
+        every eigenvalue but the integrators decays (margin > 0, none neutral).
+    margin : float [1/s]
+        −max Re(s) (−log max|z| / T) over the eigenvalues but the integrators; 0
         when the least stable is neutral (within 1e-6 of the boundary: its sign is round-off).
-    integrators : int  eigenvalues at s = 0 from the unmoored DOFs and their estimates.
-    neutral : int  eigenvalues on the stability boundary within 1e-6 (undamped, uncontrolled modes).
-    unmoored : tuple of str  the DOFs nothing restores.
+    integrators : int
+        eigenvalues at s = 0 from the unmoored DOFs and their estimates.
+    neutral : int
+        eigenvalues on the stability boundary within 1e-6 (undamped, uncontrolled modes).
+    unmoored : tuple of str
+        the DOFs nothing restores.
     """
 
     stable: bool
@@ -145,7 +151,8 @@ class Export:
 
         Parameters
         ----------
-        discrete : bool  the discrete plant and controller at ``time_step`` (True) or the continuous pair.
+        discrete : bool
+            the discrete plant and controller at ``time_step`` (True) or the continuous pair.
 
         Returns
         -------
@@ -330,9 +337,12 @@ def export_design(design: SegmentDesign, dt: float, integrator: str = "exact", t
     Parameters
     ----------
     design : SegmentDesign
-    dt : float [s]  sampling interval of the controller and the discrete plant.
-    integrator : {"exact", "euler"}  the observer's transition (Eq. 4.64).
-    truth : TruthPlant or None  the Cummins plant whose radiation memory is exported.
+    dt : float [s]
+        sampling interval of the controller and the discrete plant.
+    integrator : {"exact", "euler"}
+        the observer's transition (Eq. 4.64).
+    truth : TruthPlant or None
+        the Cummins plant whose radiation memory is exported.
 
     Returns
     -------

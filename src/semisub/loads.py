@@ -37,19 +37,28 @@ class WaveDrift:
 
     Attributes
     ----------
-    omega : (F,) [rad/s]  the BEM frequencies; coefficient : (F, 2) [N/m²]  D_x, D_y there.
-    mean_force : (2,) [N]  F̄_x, F̄_y in the sea.
-    offset : (N,) or None  the mean displacement of every DOF [m, rad]; None where a loaded DOF has
+    omega : (F,) [rad/s]
+        the BEM frequencies
+    coefficient : (F, 2) [N/m²]
+        D_x, D_y there.
+    mean_force : (2,) [N]
+        F̄_x, F̄_y in the sea.
+    offset : (N,) or None
+        the mean displacement of every DOF [m, rad]; None where a loaded DOF has
         no restoring (unmoored: the mean force pushes it away).
-    slow_force_rms : (2,) [N]  RMS of the slow-drift force.
-    difference_frequency : (P,) [rad/s], slow_force_spectrum : (P, 2) [N²·s/rad]  on bins of the
+    slow_force_rms : (2,) [N]
+        RMS of the slow-drift force.
+    difference_frequency : (P,) [rad/s], slow_force_spectrum : (P, 2) [N²·s/rad]
+        on bins of the
         difference frequency, each one component spacing wide; slow_force_cross : (P, 2, 2) the
         cross-spectral matrix of (F_x, F_y) on the same bins.
-    energy_defect : (F,)  the optical theorem's defect of the far field at each frequency for the
+    energy_defect : (F,)
+        the optical theorem's defect of the far field at each frequency for the
         coupled model's motion (zero for a body that absorbs no energy and feels no force outside
         the BEM; drag, the structure's damping and strip-theory members make it non-zero), and
         :meth:`semisub.hydro.drift.FarField.checks` the clean checks of the far field itself.
-    unmoored : tuple of str  the loaded DOFs without restoring.
+    unmoored : tuple of str
+        the loaded DOFs without restoring.
     """
 
     omega: NDArray

@@ -169,7 +169,8 @@ def build_bem(cfg: HydrodynamicsConfig, platform: PlatformConfig, progress=None,
     cfg : HydrodynamicsConfig
     platform : PlatformConfig
     progress : callable(k, n) or None
-    solve : bool  False: only what the cache holds (None if it does not).
+    solve : bool
+        False: only what the cache holds (None if it does not).
 
     Returns
     -------
@@ -205,7 +206,8 @@ def build_hydrodynamics(cfg: HydrodynamicsConfig, platform: PlatformConfig | Non
     Parameters
     ----------
     cfg : HydrodynamicsConfig
-    platform : PlatformConfig or None  the hull, for ``source = 'bem'``.
+    platform : PlatformConfig or None
+        the hull, for ``source = 'bem'``.
     progress : callable(k, n) or None
 
     Returns

@@ -188,8 +188,10 @@ def segment_model(cfg: Config, segment: int | None = None, settings: CaseSetting
     Parameters
     ----------
     cfg : Config
-    segment : int or None  1-based segment of the partition.
-    settings : CaseSettings or None  design and run settings; None: ``cfg.case_settings()``.
+    segment : int or None
+        1-based segment of the partition.
+    settings : CaseSettings or None
+        design and run settings; None: ``cfg.case_settings()``.
     omega : float or None [rad/s]
         Build the coefficients at this frequency instead of the segment's centre Ω_i (the
         whole-sea design model at a mode's resonance); the segment still gives the amplitude.

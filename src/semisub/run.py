@@ -136,9 +136,12 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     Parameters
     ----------
     design : SegmentDesign
-    progress : callable or None  called with the name of each stage as it starts.
-    method : {"modal", "loop"}  the LTI simulator (:func:`semisub.simulate.simulate_lti`).
-    noise_rms : (ℓ,) or None  measurement-noise RMS per sensor; None: the design's.
+    progress : callable or None
+        called with the name of each stage as it starts.
+    method : {"modal", "loop"}
+        the LTI simulator (:func:`semisub.simulate.simulate_lti`).
+    noise_rms : (ℓ,) or None
+        measurement-noise RMS per sensor; None: the design's.
 
     Returns
     -------

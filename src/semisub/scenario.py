@@ -245,10 +245,13 @@ def noise_rms_rule(noise_rms: tuple[float, ...], noise_fraction: float, sensors:
 
     Parameters
     ----------
-    noise_rms : tuple of float  absolute RMS per sensor (empty: use the fraction).
-    noise_fraction : float  fraction of each sensor's clean RMS.
+    noise_rms : tuple of float
+        absolute RMS per sensor (empty: use the fraction).
+    noise_fraction : float
+        fraction of each sensor's clean RMS.
     sensors : tuple of str
-    signal_rms : (ℓ,) or callable  the clean RMS (a callable is evaluated only when needed).
+    signal_rms : (ℓ,) or callable
+        the clean RMS (a callable is evaluated only when needed).
 
     Returns
     -------
@@ -272,7 +275,8 @@ def measurement_noise_rms(model: SegmentModel, signal_rms: NDArray | None = None
     Parameters
     ----------
     model : SegmentModel
-    signal_rms : (ℓ,) or None  precomputed clean RMS.
+    signal_rms : (ℓ,) or None
+        precomputed clean RMS.
 
     Returns
     -------

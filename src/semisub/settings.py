@@ -37,10 +37,14 @@ class ControlSettings:
 
     Attributes
     ----------
-    requests : tuple of ModeRequest  one per controlled mode.
-    actuators : tuple of str  actuated DOFs and thrusters; empty: a force on every DOF (Eq. 4.51).
-    thrusters : tuple of Thruster  the thrusters the actuators may name.
-    dead_time : float [s]  from measurement to force, every actuator.
+    requests : tuple of ModeRequest
+        one per controlled mode.
+    actuators : tuple of str
+        actuated DOFs and thrusters; empty: a force on every DOF (Eq. 4.51).
+    thrusters : tuple of Thruster
+        the thrusters the actuators may name.
+    dead_time : float [s]
+        from measurement to force, every actuator.
     """
 
     requests: tuple[ModeRequest, ...] = ()
@@ -70,14 +74,22 @@ class ObserverSettings:
     Attributes
     ----------
     method : {"place", "kalman"}
-    placement : {"min_noise", "decoupled", "full"}  gain choice among pole-placing gains.
-    control_model : {"applied", "modal"}  the modal control the observer assumes.
-    sensors : tuple of str  measured DOF velocities; empty: every DOF.
-    observed : tuple of str  observed mode labels; empty: the controlled modes and partners.
-    targets : tuple of (label, complex)  observer eigenvalues (pairs by their Im ≥ 0 member).
-    noise_fraction : float  measurement-noise RMS as a fraction of each sensor's clean RMS.
-    noise_rms : tuple of float  absolute noise RMS per sensor (overrides ``noise_fraction``).
-    process_noise_intensity : float [s]  Kalman force-noise intensity per (|D_j| h)².
+    placement : {"min_noise", "decoupled", "full"}
+        gain choice among pole-placing gains.
+    control_model : {"applied", "modal"}
+        the modal control the observer assumes.
+    sensors : tuple of str
+        measured DOF velocities; empty: every DOF.
+    observed : tuple of str
+        observed mode labels; empty: the controlled modes and partners.
+    targets : tuple of (label, complex)
+        observer eigenvalues (pairs by their Im ≥ 0 member).
+    noise_fraction : float
+        measurement-noise RMS as a fraction of each sensor's clean RMS.
+    noise_rms : tuple of float
+        absolute noise RMS per sensor (overrides ``noise_fraction``).
+    process_noise_intensity : float [s]
+        Kalman force-noise intensity per (|D_j| h)².
     """
 
     method: str = "place"

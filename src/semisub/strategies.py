@@ -104,14 +104,16 @@ class WholeSeaImsc:
 
     Attributes
     ----------
-    design : SegmentDesign  the resonance model W, its gains and its modal observer (Eqs. 4.53–4.60).
+    design : SegmentDesign
+        the resonance model W, its gains and its modal observer (Eqs. 4.53–4.60).
     parts : tuple of (observer, SegmentModel, ImscDesign)
         Each owner model (with only the requests it owns), its gains at effort 1, and which
         observer estimates its modes (``"modal"``: W's modal observer; ``"force_model"``: the
         Kalman predictor with the sea's force): each resonant rigid pair on the model at its own
         natural frequency and the elastic modes on W (modal observer), each real rigid (drift)
         mode on the model at the centroid frequency of the sea's force on its DOF (force model).
-    force_observer : ForceModelObserver  the drift modes' estimator (W with the sea's force model).
+    force_observer : ForceModelObserver
+        the drift modes' estimator (W with the sea's force model).
     """
 
     design: SegmentDesign
@@ -189,12 +191,17 @@ def whole_sea_imsc(resonance: SegmentModel, owner_model, shaping: ShapingFilter,
 
     Parameters
     ----------
-    resonance : SegmentModel  W, at its least-damped rigid pair's natural frequency, with the case's settings.
-    owner_model : callable  ``owner_model(label) -> SegmentModel``: a rigid mode's owner (W itself
+    resonance : SegmentModel
+        W, at its least-damped rigid pair's natural frequency, with the case's settings.
+    owner_model : callable
+        ``owner_model(label) -> SegmentModel``: a rigid mode's owner (W itself
         where W is the owner).
-    shaping : ShapingFilter  the whole sea's force on the rigid DOFs.
-    noise_rms, signal_rms : (ℓ,)  as for :func:`semisub.design.design_segment`.
-    dt : float [s]  sampling interval.
+    shaping : ShapingFilter
+        the whole sea's force on the rigid DOFs.
+    noise_rms, signal_rms : (ℓ,)
+        as for :func:`semisub.design.design_segment`.
+    dt : float [s]
+        sampling interval.
     observer : one of :data:`OBSERVER_ROLES`.
     """
     from .design import design_segment
@@ -251,9 +258,14 @@ def force_model_observer(model: SegmentModel, shaping: ShapingFilter, sensors: t
 
     Parameters
     ----------
-    model : SegmentModel  the design model W.
-    shaping : ShapingFilter  the whole sea's force on the rigid DOFs.
-    sensors : tuple of str  measured velocities; noise_rms : (ℓ,)  their noise RMS.
+    model : SegmentModel
+        the design model W.
+    shaping : ShapingFilter
+        the whole sea's force on the rigid DOFs.
+    sensors : tuple of str
+        measured velocities
+    noise_rms : (ℓ,)
+        their noise RMS.
     dt : float [s]
     """
     ss = model.state_space
@@ -305,11 +317,20 @@ def h2_problem(a_t: NDArray, b_t: NDArray, shaping: ShapingFilter, c_meas: NDArr
     Parameters
     ----------
     a_t, b_t : the (augmented) truth plant, force input per DOF.
-    shaping : ShapingFilter  the disturbance's model: the sea's force on the rigid DOFs, with the
+    shaping : ShapingFilter
+        the disturbance's model: the sea's force on the rigid DOFs, with the
         loads' on every DOF where the design sees them (:func:`semisub.sea.shaping.combined`).
-    c_meas : (ℓ, n_t)  measured velocities; noise_rms : (ℓ,)
-    c_z : (q, n_t)  weighted responses; z_scale : (q,)  their uncontrolled RMS.
-    force_ref : (N,)  reference force per actuator; r : float  the control weight.
+    c_meas : (ℓ, n_t)
+        measured velocities
+    noise_rms : (ℓ,)
+    c_z : (q, n_t)
+        weighted responses
+    z_scale : (q,)
+        their uncontrolled RMS.
+    force_ref : (N,)
+        reference force per actuator
+    r : float
+        the control weight.
     """
     ns = shaping.order
     a, b_u, b_w = shaping.driving(a_t, b_t)

@@ -131,7 +131,8 @@ def h2_controller(p: H2Problem, dt: float) -> DiscreteSystem:
 
     Returns
     -------
-    DiscreteSystem  inputs y (measurements), outputs u; its state is that of the kept states.
+    DiscreteSystem
+        inputs y (measurements), outputs u; its state is that of the kept states.
     """
     n = p.a.shape[0]
     drop = inert_states(p.a, p.c_y, p.c_z)

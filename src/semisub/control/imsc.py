@@ -70,7 +70,8 @@ def resolve_request(mode: Mode, req: ModeRequest, quiet: bool = False) -> tuple[
 
     Returns
     -------
-    (name, value)  one of ``weight``, ``closed_loop_eigenvalue``, ``target_real_part``,
+    (name, value)
+        one of ``weight``, ``closed_loop_eigenvalue``, ``target_real_part``,
     ``target_damping_ratio``.
     """
     problem = mode_settings_error(req.label, req)
@@ -172,17 +173,21 @@ class ImscDesign:
 
     Attributes
     ----------
-    gain : (2N, 2N)  modal gain matrix G (Eqs. 4.28–4.32, with Eq. 4.26b's dependent rows).
+    gain : (2N, 2N)
+        modal gain matrix G (Eqs. 4.28–4.32, with Eq. 4.26b's dependent rows).
     modes : tuple of ModeDesign
-    physical_gain : (N, 2N)  force per state x (x = Lᵀx*): ``F = K_F x`` actually applied.
-    applied : str  ``"eq_4_51"`` (velocity rows of L X G Yᵀ) or ``"actuators"``.
+    physical_gain : (N, 2N)
+        force per state x (x = Lᵀx*): ``F = K_F x`` actually applied.
+    applied : str
+        ``"eq_4_51"`` (velocity rows of L X G Yᵀ) or ``"actuators"``.
     actuator_dofs : tuple of str
     closed_loop_design, closed_loop_realised, closed_loop_applied : (2N,) complex
         Eigenvalues of A + XGYᵀ, A + SXGYᵀ, and with the applied forces.
     displacement_residual : float
         ‖Yᵀ(I − S)XG‖_F/‖G‖_F: how much of the modal control Eq. (4.51) puts on the
         displacement rows (zero in an exact IMSC design).
-    realisation_error, spillover : dict  :func:`realisation`.
+    realisation_error, spillover : dict
+        :func:`realisation`.
     """
 
     gain: NDArray[np.float64]
@@ -286,14 +291,17 @@ def modal_gain_matrix(basis: ModalBasis, requests: list[ModeRequest],
 
     Returns
     -------
-    gain : (2N, 2N)  modal gain matrix.
-    designs : tuple of ModeDesign  one per request, with its partner where it has one.
+    gain : (2N, 2N)
+        modal gain matrix.
+    designs : tuple of ModeDesign
+        one per request, with its partner where it has one.
 
     Parameters
     ----------
     basis : ModalBasis
     requests : list of ModeRequest
-    dof_names : tuple of str  for messages.
+    dof_names : tuple of str
+        for messages.
     """
     resolved = [design_mode(basis, r) for r in requests]
     labels = [d.mode.label for d in resolved]
@@ -345,11 +353,15 @@ def actuator_force_gain(basis: ModalBasis, g: NDArray, cholesky: NDArray, actuat
     Parameters
     ----------
     basis : ModalBasis
-    g : (2N, 2N)  modal gain matrix G.
-    cholesky : (2N, 2N)  L.
-    actuator_dofs : tuple of str  empty: every DOF.
+    g : (2N, 2N)
+        modal gain matrix G.
+    cholesky : (2N, 2N)
+        L.
+    actuator_dofs : tuple of str
+        empty: every DOF.
     dof_names : tuple of str
-    columns : (N, m) or None  each actuator's generalised force per unit force (a thruster's
+    columns : (N, m) or None
+        each actuator's generalised force per unit force (a thruster's
         ``[d; r × d]``); None: a unit force on each named DOF.
 
     Returns
@@ -412,14 +424,17 @@ def design_imsc(
     Parameters
     ----------
     basis : ModalBasis
-    a : (2N, 2N)  state matrix A.
-    cholesky : (2N, 2N)  L.
+    a : (2N, 2N)
+        state matrix A.
+    cholesky : (2N, 2N)
+        L.
     requests : list of ModeRequest
     actuator_dofs : tuple of str
         DOFs carrying actuators; empty means every DOF (Eq. 4.51 on the velocity rows).
     dof_names : tuple of str
         Names of the N DOFs (to resolve ``actuator_dofs``).
-    columns : (N, m) or None  the actuators' generalised forces (:func:`actuator_force_gain`).
+    columns : (N, m) or None
+        the actuators' generalised forces (:func:`actuator_force_gain`).
 
     Returns
     -------
@@ -493,7 +508,8 @@ def realisation(basis: ModalBasis, g: NDArray, applied: NDArray,
 
     Returns
     -------
-    (dict, dict)  by mode label: realisation errors, spillover.
+    (dict, dict)
+        by mode label: realisation errors, spillover.
     """
     norm = float(np.linalg.norm(g)) or 1.0
     mine = {d.mode.label for d in designs} | {d.partner.label for d in designs if d.partner is not None}

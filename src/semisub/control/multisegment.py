@@ -56,11 +56,15 @@ def design_filter_bank(edges: list[tuple[int, float, float]], dt: float, kind: s
 
     Parameters
     ----------
-    edges : list of (segment, lower, upper)  band edges [rad/s].
-    dt : float [s]  sampling interval.
+    edges : list of (segment, lower, upper)
+        band edges [rad/s].
+    dt : float [s]
+        sampling interval.
     kind : {"butter", "cheby1", "bessel"}
-    order : int  1..8.
-    ripple_db : float  pass-band ripple of ``cheby1`` [dB].
+    order : int
+        1..8.
+    ripple_db : float
+        pass-band ripple of ``cheby1`` [dB].
 
     Returns
     -------
@@ -152,9 +156,14 @@ class SegmentController:
     Attributes
     ----------
     segment : int
-    transition : (Φ*, Γ*)  the observer's discrete transition (Eq. 4.64).
-    mu : (2N, ℓ)  observer gain; c_star : (ℓ, 2N)  modal measurement matrix (Eq. 4.55).
-    force_gain : (N, 2N)  physical force per modal estimate ẑ.
+    transition : (Φ*, Γ*)
+        the observer's discrete transition (Eq. 4.64).
+    mu : (2N, ℓ)
+        observer gain
+    c_star : (ℓ, 2N)
+        modal measurement matrix (Eq. 4.55).
+    force_gain : (N, 2N)
+        physical force per modal estimate ẑ.
     sensors : tuple of str
     """
 
@@ -206,9 +215,12 @@ def build_controller(segments: list[SegmentController], filters: list[BandFilter
 
     Parameters
     ----------
-    segments : list of SegmentController  one per controlled segment.
-    filters : list of BandFilter  the measurement filter of each, in the same order.
-    dt : float [s]  sampling interval.
+    segments : list of SegmentController
+        one per controlled segment.
+    filters : list of BandFilter
+        the measurement filter of each, in the same order.
+    dt : float [s]
+        sampling interval.
 
     Returns
     -------

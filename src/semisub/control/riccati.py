@@ -97,11 +97,15 @@ def potter_riccati(a: NDArray, b: NDArray, q: NDArray, r: NDArray) -> NDArray[np
 
     Parameters
     ----------
-    a : (n, n); b : (n, m); q : (n, n) ≥ 0; r : (m, m) > 0
+    a : (n, n)
+    b : (n, m)
+    q : (n, n) ≥ 0
+    r : (m, m) > 0
 
     Returns
     -------
-    (n, n)  the stabilising solution K.
+    (n, n)
+        the stabilising solution K.
 
     Raises
     ------
@@ -160,13 +164,16 @@ def pair_weight_for_target(
 
     Parameters
     ----------
-    block : (2, 2)  the open-loop block Λ_r (Eq. 4.8b).
+    block : (2, 2)
+        the open-loop block Λ_r (Eq. 4.8b).
     target_real_part : float or None [1/s]
-    target_damping_ratio : float or None  (exactly one of the two).
+    target_damping_ratio : float or None
+        (exactly one of the two).
 
     Returns
     -------
-    float  R22.
+    float
+        R22.
 
     Raises
     ------

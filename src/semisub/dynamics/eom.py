@@ -103,7 +103,12 @@ def restoring_matrix(platform: Platform, beam: BeamModel, hydrostatic: NDArray) 
 
     Parameters
     ----------
-    hydrostatic : (6, 6)  the hydrodynamic source's hydrostatic stiffness about O.
+    platform : Platform
+        the rigid platform: its mass, centre of mass, mooring and kept DOFs.
+    beam : BeamModel
+        the superstructure: its stiffness and the weights along it.
+    hydrostatic : (6, 6)
+        the hydrodynamic source's hydrostatic stiffness about O.
     """
     rigid = np.asarray(hydrostatic, float) + platform.mooring() + platform.weight_stiffness()
     if not platform.includes_superstructure:
@@ -165,10 +170,14 @@ def equations_of_motion(
 
     Parameters
     ----------
-    platform : Platform  rigid mass properties and kept DOFs.
-    beam : BeamModel  the finite-element superstructure (Section 5.2).
-    hydro : Hydrodynamics  added mass, damping, stiffness and excitation.
-    omega : float [rad/s]  the segment's centre frequency Ω_i.
+    platform : Platform
+        rigid mass properties and kept DOFs.
+    beam : BeamModel
+        the finite-element superstructure (Section 5.2).
+    hydro : Hydrodynamics
+        added mass, damping, stiffness and excitation.
+    omega : float [rad/s]
+        the segment's centre frequency Ω_i.
 
     Returns
     -------

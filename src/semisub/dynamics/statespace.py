@@ -34,10 +34,14 @@ class FirstOrderModel:
 
     Attributes
     ----------
-    a : (2N, 2N)  A of Eq. (2.45a).
-    cholesky : (2N, 2N)  L of Eq. (2.41), lower triangular.
-    big_mass, big_stiffness : (2N, 2N)  :math:`\\mathcal M`, :math:`\\mathcal K` of Eq. (2.40).
-    state_names : tuple  ``("d/dt surge", …, "surge", …)`` for x*.
+    a : (2N, 2N)
+        A of Eq. (2.45a).
+    cholesky : (2N, 2N)
+        L of Eq. (2.41), lower triangular.
+    big_mass, big_stiffness : (2N, 2N)
+        :math:`\\mathcal M`, :math:`\\mathcal K` of Eq. (2.40).
+    state_names : tuple
+        ``("d/dt surge", …, "surge", …)`` for x*.
     eom : EquationsOfMotion
     """
 

@@ -74,10 +74,14 @@ class HullGeometry:
 
     Attributes
     ----------
-    upper_diameter, lower_diameter : float  D1, D2 [m].
-    upper_draft : float  H1, underwater height of the upper cylinder [m].
-    lower_height : float  H2, height of the lower cylinder [m].
-    center_of_gravity_above_base : float  GK [m].
+    upper_diameter, lower_diameter : float
+        D1, D2 [m].
+    upper_draft : float
+        H1, underwater height of the upper cylinder [m].
+    lower_height : float
+        H2, height of the lower cylinder [m].
+    center_of_gravity_above_base : float
+        GK [m].
     """
 
     upper_diameter: float = 32.0
@@ -177,9 +181,12 @@ class Column:
 
     Attributes
     ----------
-    x, y : float  its axis in the hull frame [m].
-    upper_diameter, upper_draft : float  the upper cylinder's diameter and immersed height [m].
-    lower_diameter, lower_height : float  the base cylinder under it (0 height: none) [m].
+    x, y : float
+        its axis in the hull frame [m].
+    upper_diameter, upper_draft : float
+        the upper cylinder's diameter and immersed height [m].
+    lower_diameter, lower_height : float
+        the base cylinder under it (0 height: none) [m].
     """
 
     x: float
@@ -358,8 +365,10 @@ def check_immersed_mesh(mesh, label: str = "mesh", tol: float = 1e-6) -> MeshRep
     Parameters
     ----------
     mesh : capytaine Mesh
-    label : str  how messages name the mesh.
-    tol : float [m]  geometric tolerance.
+    label : str
+        how messages name the mesh.
+    tol : float [m]
+        geometric tolerance.
 
     Returns
     -------
@@ -480,7 +489,8 @@ def frequency_grid(omega_min: float, omega_max: float, count: int) -> np.ndarray
     Parameters
     ----------
     omega_min, omega_max : float [rad/s]
-    count : int  ≥ 2.
+    count : int
+        ≥ 2.
 
     Returns
     -------
@@ -506,11 +516,13 @@ def cache_key(mesh, omegas: np.ndarray, water_depth: float, rho: float, g: float
     omegas : (F,) [rad/s]
     water_depth, rho, g : float [m], [kg/m³], [m/s²]
     rotation_center : (x, y, z) [m]
-    lid : capytaine Mesh or None  the lid (None: a key identical to a solve without one).
+    lid : capytaine Mesh or None
+        the lid (None: a key identical to a solve without one).
 
     Returns
     -------
-    str  hexadecimal digest.
+    str
+        hexadecimal digest.
     """
     import capytaine as cpt
 

@@ -106,9 +106,15 @@ class TabulatedHydrodynamics(Hydrodynamics):
     stiffness : (6, 6) array
     source : str
         Where the data came from (``"bem"``, ``"file"``, …).
+    dofs : tuple of str
+        The rigid DOFs the tables' rows and columns stand for (all six).
     present : tuple of str or None
         The rigid DOFs the data describe (the rest of the tables is zero fill); None: all.
         :meth:`available` refuses a model DOF outside them.
+    drift_table : tuple or None
+        The mean drift force a data file gives (see the attribute).
+    far_field : FarField or None
+        The Kochin functions of a BEM solve (see the attribute).
     """
 
     omega: NDArray[np.float64]

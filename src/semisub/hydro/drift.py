@@ -35,10 +35,20 @@ def far_field_amplitude(kochin_diffraction: NDArray, kochin_radiation: NDArray, 
 
     Parameters
     ----------
-    kochin_diffraction : (T,) complex  H_D over the angles θ.
-    kochin_radiation : (6, T) complex  H_R,j per unit motion of each rigid DOF (Capytaine's).
-    rao : (6,) complex  the motion per unit wave amplitude (Capytaine's convention, e^{−iωt}).
-    omega [rad/s], wavenumber k [1/m], depth h [m] (inf: deep), g [m/s²].
+    kochin_diffraction : (T,) complex
+        H_D over the angles θ.
+    kochin_radiation : (6, T) complex
+        H_R,j per unit motion of each rigid DOF (Capytaine's).
+    rao : (6,) complex
+        the motion per unit wave amplitude (Capytaine's convention, e^{−iωt}).
+    omega : float
+        [rad/s] the wave frequency.
+    wavenumber : float
+        [1/m] k at that frequency.
+    depth : float
+        [m] the water depth h (inf: deep).
+    g : float
+        [m/s²] gravity.
     """
     nu = omega**2 / g
     k = float(wavenumber)
@@ -54,8 +64,20 @@ def mean_drift(theta: NDArray, amplitude: NDArray, heading: float, wavenumber: f
 
     Parameters
     ----------
-    theta : (T,) [rad]  increasing, covering [0, 2π] (values beyond are ignored); heading β inside.
-    amplitude : (T,) complex  𝒜(θ) (:func:`far_field_amplitude`).
+    theta : (T,) [rad]
+        increasing, covering [0, 2π] (values beyond are ignored); heading β inside.
+    amplitude : (T,) complex
+        𝒜(θ) (:func:`far_field_amplitude`).
+    heading : float
+        [rad] the wave heading β.
+    wavenumber : float
+        [1/m] k.
+    depth : float
+        [m] the water depth (inf: deep).
+    rho : float
+        [kg/m³] the water density.
+    g : float
+        [m/s²] gravity.
     """
     th = np.asarray(theta, float)
     a = np.asarray(amplitude, complex)
@@ -98,10 +120,21 @@ class FarField:
 
     Parameters
     ----------
-    omega : (F,) [rad/s]; wavenumber : (F,) [1/m]; theta : (T,) [rad]
-    diffraction : (F, T) complex  H_D for the wave heading ``heading``.
-    radiation : (F, 6, T) complex  H_R per unit motion of surge … yaw.
-    depth [m] (inf: deep), rho [kg/m³], g [m/s²], heading [rad].
+    omega : (F,) [rad/s]
+    wavenumber : (F,) [1/m]
+    theta : (T,) [rad]
+    diffraction : (F, T) complex
+        H_D for the wave heading ``heading``.
+    radiation : (F, 6, T) complex
+        H_R per unit motion of surge … yaw.
+    depth : float
+        [m] the water depth (inf: deep).
+    rho : float
+        [kg/m³] the water density.
+    g : float
+        [m/s²] gravity.
+    heading : float
+        [rad] the wave heading.
     """
 
     def __init__(self, omega, wavenumber, theta, diffraction, radiation, depth: float, rho: float, g: float,

@@ -78,7 +78,12 @@ class FittedHydrodynamics(Hydrodynamics):
     frequency_max : float
         Upper end of the range where the fits are used [rad/s], at most
         :data:`DEFINITE_LIMIT` (0.834 rad/s; Eq. (5.2b) itself turns negative near 1.40 rad/s).
-    water_depth, rho, g : float  [m], [kg/m³], [m/s²] of the Haskind damping below the knee.
+    water_depth, rho, g : float
+        [m], [kg/m³], [m/s²] of the Haskind damping below the knee.
+    source : str
+        The name the reports give the source (``"fitted"``).
+    dofs : tuple of str
+        The rigid DOFs the curves' tables stand for (all six; the fits describe surge and pitch).
     """
 
     surge_phase: float = 0.0

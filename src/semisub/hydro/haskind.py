@@ -58,12 +58,16 @@ def haskind_damping(omega: float, excitation: NDArray, depth: float, rho: float 
     Parameters
     ----------
     omega : float [rad/s]
-    excitation : (6,) complex  X_j per unit wave amplitude at heading 0 [N/m, N·m/m].
-    depth : float [m]; rho : float [kg/m³]; g : float [m/s²]
+    excitation : (6,) complex
+        X_j per unit wave amplitude at heading 0 [N/m, N·m/m].
+    depth : float [m]
+    rho : float [kg/m³]
+    g : float [m/s²]
 
     Returns
     -------
-    (6, 6)  B [N·s/m, N·s, N·m·s]; symmetric positive semi-definite.
+    (6, 6)
+        B [N·s/m, N·s, N·m·s]; symmetric positive semi-definite.
     """
     x = np.asarray(excitation, complex)
     scale = wave_number(omega, depth, g) / (8.0 * np.pi * rho * g * group_velocity(omega, depth, g))

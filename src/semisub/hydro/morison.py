@@ -60,13 +60,19 @@ class Member:
 
     Attributes
     ----------
-    end_a, end_b : (3,) [m]  its ends in the hull's frame (z up, still-water level z = 0; the BEM mesh's).
+    end_a, end_b : (3,) [m]
+        its ends in the hull's frame (z up, still-water level z = 0; the BEM mesh's).
     diameter : float [m]
-    drag : float  C_D across the axis.
-    added_mass : float  C_a across the axis (members outside the potential-flow model only).
-    end_drag : (2,)  axial C_D at end_a and at end_b (a flat end or a heave plate; 0: none).
-    potential : bool  True: the potential-flow model holds its inertia (only its drag is added).
-    strip : float [m]  largest strip length.
+    drag : float
+        C_D across the axis.
+    added_mass : float
+        C_a across the axis (members outside the potential-flow model only).
+    end_drag : (2,)
+        axial C_D at end_a and at end_b (a flat end or a heave plate; 0: none).
+    potential : bool
+        True: the potential-flow model holds its inertia (only its drag is added).
+    strip : float [m]
+        largest strip length.
     name : str
     """
 

@@ -232,11 +232,13 @@ def read_wamit(stem: str | os.PathLike, *, length: float = 1.0, rho: float, g: f
     ----------
     stem : path without the extension.
     length : ULEN [m].
-    rho : float [kg/m³]; g : float [m/s²]
+    rho : float [kg/m³]
+    g : float [m/s²]
 
     Returns
     -------
-    TabulatedHydrodynamics  (source ``"wamit"``), DOFs present as the files have them.
+    TabulatedHydrodynamics
+        (source ``"wamit"``), DOFs present as the files have them.
 
     Raises
     ------
@@ -261,7 +263,9 @@ def read_wamit_drift(path: str | os.PathLike, *, length: float = 1.0, rho: float
 
     Returns
     -------
-    omega : (F,) [rad/s] increasing; coefficient : (F, 2) [N/m²]  surge and sway per unit amplitude².
+    omega : (F,) [rad/s] increasing
+    coefficient : (F, 2) [N/m²]
+        surge and sway per unit amplitude².
 
     Raises
     ------

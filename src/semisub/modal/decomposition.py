@@ -114,11 +114,15 @@ class ModalBasis:
 
     Attributes
     ----------
-    x, y : (2N, 2N)  real modal matrices X, Y (Eq. 4.6).
-    lam : (2N, 2N)  block-diagonal Λ (Eq. 4.8), built from the eigenvalues.
-    p, q : (2N, 2N)  P = L⁻ᵀX, Q = L⁻ᵀY (Eq. 4.12).
+    x, y : (2N, 2N)
+        real modal matrices X, Y (Eq. 4.6).
+    lam : (2N, 2N)
+        block-diagonal Λ (Eq. 4.8), built from the eigenvalues.
+    p, q : (2N, 2N)
+        P = L⁻ᵀX, Q = L⁻ᵀY (Eq. 4.12).
     modes : tuple of Mode
-    residuals : dict  ``biorthonormality`` ‖YᵀX − I‖, ``diagonalisation`` ‖YᵀAX − Λ‖/‖A‖,
+    residuals : dict
+        ``biorthonormality`` ‖YᵀX − I‖, ``diagonalisation`` ‖YᵀAX − Λ‖/‖A‖,
         ``reconstruction`` ‖XΛYᵀ − A‖/‖A‖ (max-abs norms), ``condition`` cond(X).
     n_dof, n_rigid : int
     """

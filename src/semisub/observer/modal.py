@@ -54,16 +54,24 @@ class ObserverDesign:
 
     Attributes
     ----------
-    sensors : tuple of str  measured DOF velocities.
-    c : (ℓ, 2N)  physical measurement matrix C.
-    c_star : (ℓ, 2N)  modal measurement matrix C* (Eq. 4.55).
-    mu : (2N, ℓ)  observer gain μ (zero rows for unobserved modes).
+    sensors : tuple of str
+        measured DOF velocities.
+    c : (ℓ, 2N)
+        physical measurement matrix C.
+    c_star : (ℓ, 2N)
+        modal measurement matrix C* (Eq. 4.55).
+    mu : (2N, ℓ)
+        observer gain μ (zero rows for unobserved modes).
     observed : tuple of Mode
-    targets : (n_O,) complex  requested observer eigenvalues (pole placement) or ``None``.
-    observer_eigenvalues : (2N,) complex  eigenvalues of Λ − μC*, matched to the modes.
-    combined_eigenvalues : (4N,) complex  of Eq. (4.60)'s matrix over ``[z; ε]``
+    targets : (n_O,) complex
+        requested observer eigenvalues (pole placement) or ``None``.
+    observer_eigenvalues : (2N,) complex
+        eigenvalues of Λ − μC*, matched to the modes.
+    combined_eigenvalues : (4N,) complex
+        of Eq. (4.60)'s matrix over ``[z; ε]``
         (:func:`combined_system`), sorted.
-    method : str  ``"place"`` or ``"kalman"``.
+    method : str
+        ``"place"`` or ``"kalman"``.
     """
 
     sensors: tuple[str, ...]
@@ -112,9 +120,14 @@ def place_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, labels: 
 
     Parameters
     ----------
-    lam_o : (n, n)  Λ of the observed modes; c_o : (ℓ, n)  their columns of C*.
-    targets : (n,) complex  wanted eigenvalues (conjugate pairs complete).
-    labels : list of str  the modes, for messages.
+    lam_o : (n, n)
+        Λ of the observed modes
+    c_o : (ℓ, n)
+        their columns of C*.
+    targets : (n,) complex
+        wanted eigenvalues (conjugate pairs complete).
+    labels : list of str
+        the modes, for messages.
 
     Returns
     -------
@@ -240,7 +253,8 @@ def min_noise_observer_gain(lam_o: NDArray, c_o: NDArray, targets: NDArray, nois
     Parameters
     ----------
     lam_o, c_o, targets, labels : as :func:`place_observer_gain`.
-    noise_rms : (ℓ,)  per-sensor noise RMS (relative weights).
+    noise_rms : (ℓ,)
+        per-sensor noise RMS (relative weights).
 
     Returns
     -------
@@ -309,8 +323,10 @@ def decoupled_observer_gain(lam: NDArray, c_star: NDArray, modes: list[Mode],
 
     Parameters
     ----------
-    lam : (2N, 2N); c_star : (ℓ, 2N)
-    modes : list of Mode  the modes to move.
+    lam : (2N, 2N)
+    c_star : (ℓ, 2N)
+    modes : list of Mode
+        the modes to move.
     targets : dict mode index → eigenvalue
 
     Returns
@@ -352,9 +368,14 @@ def kalman_observer_gain(lam_o: NDArray, c_o: NDArray, w_o: NDArray, v: NDArray,
 
     Parameters
     ----------
-    lam_o : (n, n); c_o : (ℓ, n)
-    w_o : (n, n)  process-noise intensity; v : (ℓ, ℓ)  measurement-noise intensity.
-    block_sizes : list of int or None  modal block sizes for the scaling.
+    lam_o : (n, n)
+    c_o : (ℓ, n)
+    w_o : (n, n)
+        process-noise intensity
+    v : (ℓ, ℓ)
+        measurement-noise intensity.
+    block_sizes : list of int or None
+        modal block sizes for the scaling.
 
     Returns
     -------
@@ -389,9 +410,12 @@ def combined_system(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray, c
 
     Parameters
     ----------
-    lam : (2N, 2N)  Λ.
-    g, g_applied : (2N, 2N)  the modal control assumed and the one applied.
-    mu : (2N, ℓ); c_star : (ℓ, 2N)
+    lam : (2N, 2N)
+        Λ.
+    g, g_applied : (2N, 2N)
+        the modal control assumed and the one applied.
+    mu : (2N, ℓ)
+    c_star : (ℓ, 2N)
 
     Returns
     -------
@@ -407,11 +431,16 @@ class ObserverOptions:
 
     Attributes
     ----------
-    method : {"place", "kalman"}  pole placement or a steady-state Kalman gain.
-    placement : {"min_noise", "decoupled", "full"}  which pole-placing gain (``"place"``).
-    noise_weights : (ℓ,) or None  per-sensor weights of ``"min_noise"`` (noise RMS); None: 1.
-    process_noise : (2N, 2N) or None  modal process-noise intensity W (``"kalman"``).
-    noise_intensity : (ℓ, ℓ) or None  measurement-noise intensity V (``"kalman"``).
+    method : {"place", "kalman"}
+        pole placement or a steady-state Kalman gain.
+    placement : {"min_noise", "decoupled", "full"}
+        which pole-placing gain (``"place"``).
+    noise_weights : (ℓ,) or None
+        per-sensor weights of ``"min_noise"`` (noise RMS); None: 1.
+    process_noise : (2N, 2N) or None
+        modal process-noise intensity W (``"kalman"``).
+    noise_intensity : (ℓ, ℓ) or None
+        measurement-noise intensity V (``"kalman"``).
     """
 
     method: str = "place"
@@ -553,12 +582,16 @@ def design_observer(
     Parameters
     ----------
     basis : ModalBasis
-    dof_names : tuple of str  the model's DOFs.
-    sensors : tuple of str  DOFs whose velocities are measured (Eq. 4.54).
+    dof_names : tuple of str
+        the model's DOFs.
+    sensors : tuple of str
+        DOFs whose velocities are measured (Eq. 4.54).
     observed : list of Mode
         Modes whose estimates are corrected (μ rows non-zero).
-    g : (2N, 2N)  the modal control the observer assumes (Eq. 4.56's G z).
-    g_applied : (2N, 2N)  the modal control the plant receives (for Eq. 4.60).
+    g : (2N, 2N)
+        the modal control the observer assumes (Eq. 4.56's G z).
+    g_applied : (2N, 2N)
+        the modal control the plant receives (for Eq. 4.60).
     targets : dict mode index → eigenvalue (Im ≥ 0 for pairs), for ``method = "place"``.
         Modes not listed keep their open-loop eigenvalue as target.
     options : ObserverOptions

@@ -71,8 +71,10 @@ def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: 
     Parameters
     ----------
     result : SimulationResult
-    design_info, summary : dict  design and run summaries (stored as JSON attributes).
-    config_json : str  the configuration that produced the run.
+    design_info, summary : dict
+        design and run summaries (stored as JSON attributes).
+    config_json : str
+        the configuration that produced the run.
 
     Returns
     -------

@@ -81,7 +81,9 @@ def plot_response_psd(e: Evaluation, dof: str, ax=None):
 
     Parameters
     ----------
-    e : Evaluation; dof : str; ax : matplotlib Axes or None
+    e : Evaluation
+    dof : str
+    ax : matplotlib Axes or None
 
     Returns
     -------
@@ -115,7 +117,9 @@ def plot_response_time(e: Evaluation, dof: str, ax=None):
 
     Parameters
     ----------
-    e : Evaluation; dof : str; ax : matplotlib Axes or None
+    e : Evaluation
+    dof : str
+    ax : matplotlib Axes or None
 
     Returns
     -------
@@ -176,7 +180,8 @@ def plot_rms_reductions(e: Evaluation, ax=None):
 
     Parameters
     ----------
-    e : Evaluation; ax : matplotlib Axes or None
+    e : Evaluation
+    ax : matplotlib Axes or None
 
     Returns
     -------
@@ -226,7 +231,9 @@ def plot_tradeoff(e: Evaluation, quantity: str, axes=None):
 
     Parameters
     ----------
-    e : Evaluation; quantity : str  a ``quantity`` of ``e.statistics`` (``pitch``, ``surge_wave_frequency``)
+    e : Evaluation
+    quantity : str
+        a ``quantity`` of ``e.statistics`` (``pitch``, ``surge_wave_frequency``)
     axes : sequence of 3 matplotlib Axes or None
 
     Returns
@@ -287,7 +294,9 @@ def plot_tradeoff_stroke(e: Evaluation, damper: str, axes=None):
 
     Parameters
     ----------
-    e : Evaluation; damper : str  a ``damper`` of ``e.statistics``.
+    e : Evaluation
+    damper : str
+        a ``damper`` of ``e.statistics``.
     axes : sequence of 2 matplotlib Axes or None
 
     Returns
@@ -352,7 +361,8 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
 
     Returns
     -------
-    list of Path  the PNGs written.
+    list of Path
+        the PNGs written.
     """
     folder.mkdir(parents=True, exist_ok=True)
     out = []

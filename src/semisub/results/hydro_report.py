@@ -14,7 +14,8 @@ def comparison_table(bem: Hydrodynamics, fitted: Hydrodynamics | None, omegas) -
 
     Parameters
     ----------
-    bem : Hydrodynamics; fitted : Hydrodynamics or None
+    bem : Hydrodynamics
+    fitted : Hydrodynamics or None
     omegas : sequence of float [rad/s]
 
     Returns

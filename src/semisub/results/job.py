@@ -91,13 +91,17 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     Parameters
     ----------
     cfg : Config
-    out : path  the output folder (replaced as a whole only when everything is written).
-    progress : callable or None  called with each of :data:`STEPS` as it starts.
-    figures : bool  write ``figures/`` (False: the dataset, summary and report only).
+    out : path
+        the output folder (replaced as a whole only when everything is written).
+    progress : callable or None
+        called with each of :data:`STEPS` as it starts.
+    figures : bool
+        write ``figures/`` (False: the dataset, summary and report only).
 
     Returns
     -------
-    dict  the ``summary.json`` object.
+    dict
+        the ``summary.json`` object.
     """
     from ..fileio import check_output_folder
 
@@ -141,12 +145,15 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
     Parameters
     ----------
     cfg : Config
-    out : path  the output folder (its folder rule checked and locked first).
-    progress : callable(k, n) or None  the BEM frequencies solved so far.
+    out : path
+        the output folder (its folder rule checked and locked first).
+    progress : callable(k, n) or None
+        the BEM frequencies solved so far.
 
     Returns
     -------
-    dict  the ``summary.json`` object: ``mesh`` (panels, volumes, cache, symmetry) and ``table``.
+    dict
+        the ``summary.json`` object: ``mesh`` (panels, volumes, cache, symmetry) and ``table``.
     """
     from ..fileio import check_output_folder
     from ..hydro import FittedHydrodynamics
@@ -184,7 +191,21 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
 
 def evaluate_job(cfg: Config, out: str | Path, progress: Progress | None = None):
     """Every strategy on the truth plant (:func:`semisub.evaluate.evaluate`): write evaluation.nc,
-    figures/, summary.json and report.md (``semisub evaluate``); returns the Evaluation."""
+    figures/, summary.json and report.md (``semisub evaluate``).
+
+    Parameters
+    ----------
+    cfg : Config
+        The whole configuration.
+    out : str or Path
+        The output folder (written whole or not at all; a folder of another command is refused).
+    progress : callable or None
+        Called with the name of each stage (and sub-stage) as it starts.
+
+    Returns
+    -------
+    Evaluation
+    """
     from ..evaluate import evaluate
     from ..fileio import check_output_folder
     from .evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
@@ -205,7 +226,26 @@ def sweep_job(cfg: Config, out: str | Path, scheduler: str | None = None, worker
               progress: Callable[[int, int, int], None] | None = None) -> dict[str, Any]:
     """The site's scatter diagram × strategies × seeds (:func:`semisub.sweep.run_sweep`), resuming the
     cases ``out/cases`` already holds: write sweep.nc, figures/, summary.json and report.md
-    (``semisub sweep``); returns the summary."""
+    (``semisub sweep``).
+
+    Parameters
+    ----------
+    cfg : Config
+        The whole configuration (its ``[sweep]`` section in particular).
+    out : str or Path
+        The output folder, kept: a rerun computes only the cases missing from ``out/cases``.
+    scheduler : str or None
+        A Dask scheduler's address (``tcp://host:port``); None: local worker processes.
+    workers : int or None
+        Local worker processes (None: ``sweep.workers``).
+    progress : callable or None
+        Called as ``progress(done, total, reused)`` as cases finish.
+
+    Returns
+    -------
+    dict
+        The summary (``summary.json``).
+    """
     from ..fileio import MARKER, check_output_folder, release_output
     from ..sweep import check_scheduler_address, plan, run_sweep
     from .sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
@@ -235,7 +275,26 @@ def sweep_job(cfg: Config, out: str | Path, scheduler: str | None = None, worker
 def export_job(cfg: Config, out: str | Path, fmt: str = "netcdf", radiation: bool = True,
                progress: Progress | None = None):
     """The plant (continuous and ZOH), the controller as one discrete LTI and the gains, named, with the
-    truth plant's radiation memory if ``radiation`` (``semisub export``); returns (Export, path)."""
+    truth plant's radiation memory if ``radiation`` (``semisub export``).
+
+    Parameters
+    ----------
+    cfg : Config
+        The whole configuration.
+    out : str or Path
+        The output folder.
+    fmt : str
+        The file format (``netcdf``, ``mat`` or ``json``: ``export_io.FORMATS``).
+    radiation : bool
+        Also the truth plant's radiation memory (a state-space fit of the kernel).
+    progress : callable or None
+        Called with the name of each stage as it starts.
+
+    Returns
+    -------
+    (Export, Path)
+        The exported design and the file written.
+    """
     from dataclasses import replace
 
     from ..errors import ConfigError, keyed

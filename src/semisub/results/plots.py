@@ -26,7 +26,8 @@ def new_axes(ax: Axes | None = None, figsize: tuple[float, float] = (8, 4.5), dp
     Parameters
     ----------
     ax : matplotlib Axes or None
-    figsize : (width, height) [in]; dpi : int
+    figsize : (width, height) [in]
+    dpi : int
 
     Returns
     -------
@@ -49,8 +50,10 @@ def plot_partition(spectrum, partition: Partition, highlight: int | None = None,
 
     Parameters
     ----------
-    spectrum : Spectrum; partition : Partition
-    highlight : int or None  the segment to shade darker.
+    spectrum : Spectrum
+    partition : Partition
+    highlight : int or None
+        the segment to shade darker.
     ax : matplotlib Axes or None
 
     Returns
@@ -96,7 +99,8 @@ def plot_overlay(t, series, title: str, ylabel: str, ax: Axes | None = None) -> 
 
     Parameters
     ----------
-    t : (K,) [s]; series : list of (y, label, colour, line width)
+    t : (K,) [s]
+    series : list of (y, label, colour, line width)
     title, ylabel : str
     ax : matplotlib Axes or None
 
@@ -128,8 +132,11 @@ def plot_time_history(t, uncontrolled, controlled, title: str, ylabel: str, ax: 
 
     Parameters
     ----------
-    t : (K,) [s]; uncontrolled : (K,) or None; controlled : (K,)
-    title, ylabel : str; ax : matplotlib Axes or None
+    t : (K,) [s]
+    uncontrolled : (K,) or None
+    controlled : (K,)
+    title, ylabel : str
+    ax : matplotlib Axes or None
 
     Returns
     -------
@@ -144,8 +151,10 @@ def plot_estimate(t, measured, estimated, title: str, ylabel: str, ax: Axes | No
 
     Parameters
     ----------
-    t : (K,) [s]; measured, estimated : (K,)
-    title, ylabel : str; ax : matplotlib Axes or None
+    t : (K,) [s]
+    measured, estimated : (K,)
+    title, ylabel : str
+    ax : matplotlib Axes or None
 
     Returns
     -------
@@ -163,10 +172,12 @@ def plot_coefficient(primary, entry, *, other=None, centres=(), designed: float 
 
     Parameters
     ----------
-    primary : Hydrodynamics  the source the model uses.
+    primary : Hydrodynamics
+        the source the model uses.
     entry : one item of :data:`COEFFICIENTS`
     other : Hydrodynamics or None
-    centres : sequence of float [rad/s]; designed : float or None [rad/s]
+    centres : sequence of float [rad/s]
+    designed : float or None [rad/s]
     ax : matplotlib Axes or None
 
     Returns
@@ -210,8 +221,10 @@ def plot_coefficients(primary, folder: Path, *, other=None, dofs: tuple[str, ...
     Parameters
     ----------
     primary, other : Hydrodynamics (other may be None)
-    folder : Path; dofs : tuple of str
-    centres : sequence of float [rad/s]; designed : float or None [rad/s]
+    folder : Path
+    dofs : tuple of str
+    centres : sequence of float [rad/s]
+    designed : float or None [rad/s]
 
     Returns
     -------

@@ -392,13 +392,17 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
     Parameters
     ----------
     design : SegmentDesign
-    dsum, rsum : dict  :func:`~semisub.results.summary.design_summary` and ``run_summary``.
-    figures : list of str or None  the PNG names written under ``figures/`` (listed in the report).
-    hydro_note : str  what is drawn beside the model's hydrodynamic coefficients.
+    dsum, rsum : dict
+        :func:`~semisub.results.summary.design_summary` and ``run_summary``.
+    figures : list of str or None
+        the PNG names written under ``figures/`` (listed in the report).
+    hydro_note : str
+        what is drawn beside the model's hydrodynamic coefficients.
 
     Returns
     -------
-    str  Markdown.
+    str
+        Markdown.
     """
     diss = is_dissertation_case(design)
     L = _header(design, rsum, diss) + _eigenvalue_section(dsum, rsum, diss) + _gain_section(dsum)

@@ -177,7 +177,8 @@ def design_summary(design: SegmentDesign) -> dict[str, Any]:
 
     Returns
     -------
-    dict  plain JSON data.
+    dict
+        plain JSON data.
     """
     m = design.model
     b = m.basis

@@ -51,8 +51,10 @@ def mode_rows(basis: ModalBasis, reference: Sequence[complex] | None = TABLE_5_2
     Parameters
     ----------
     basis : ModalBasis
-    reference : sequence of complex or None  Table 5.2's column to compare with.
-    eigenvalues : sequence of complex or None  per mode; None: the open loop.
+    reference : sequence of complex or None
+        Table 5.2's column to compare with.
+    eigenvalues : sequence of complex or None
+        per mode; None: the open loop.
 
     Returns
     -------
@@ -127,8 +129,10 @@ def beam_convergence(cfg, counts: Sequence[int], count: int) -> dict[str, Any]:
     Parameters
     ----------
     cfg : Config
-    counts : sequence of int  element counts.
-    count : int  frequencies compared.
+    counts : sequence of int
+        element counts.
+    count : int
+        frequencies compared.
 
     Returns
     -------

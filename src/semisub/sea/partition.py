@@ -145,8 +145,10 @@ def equal_frequency_partition(
     Parameters
     ----------
     spectrum : Spectrum
-    segments : int  number of segments M.
-    omega_min, omega_max : float [rad/s]  the band to split.
+    segments : int
+        number of segments M.
+    omega_min, omega_max : float [rad/s]
+        the band to split.
 
     Returns
     -------

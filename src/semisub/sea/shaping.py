@@ -42,10 +42,17 @@ class ShapingFilter:
 
     Attributes
     ----------
-    a : (4M, 4M); b : (4M, M); c : (n, 4M)
-    centres : (M,) [rad/s]  resonator frequencies ω_j; damping : (M,)  ζ_j.
-    variance_ratio : (n,)  fitted/true force variance per DOF.
-    r2 : (n,)  R² of each DOF's fitted spectral density on the sea grid.
+    a : (4M, 4M)
+    b : (4M, M)
+    c : (n, 4M)
+    centres : (M,) [rad/s]
+        resonator frequencies ω_j
+    damping : (M,)
+        ζ_j.
+    variance_ratio : (n,)
+        fitted/true force variance per DOF.
+    r2 : (n,)
+        R² of each DOF's fitted spectral density on the sea grid.
     """
 
     a: NDArray[np.float64]
@@ -97,11 +104,16 @@ def fit_shaping_filter(frequencies: NDArray, density: NDArray, excitation: NDArr
 
     Parameters
     ----------
-    frequencies : (F,) [rad/s]  increasing grid of the sea (its components' frequencies).
-    density : (F,) [m²·s/rad]  one-sided wave spectrum S_η on that grid.
-    excitation : (F, n) complex  force per unit wave amplitude on each rigid DOF [N/m, N·m/m].
-    resonators : int  M ≥ 2.
-    floor : float  the resonators span the band where the summed auto-spectra (each DOF scaled
+    frequencies : (F,) [rad/s]
+        increasing grid of the sea (its components' frequencies).
+    density : (F,) [m²·s/rad]
+        one-sided wave spectrum S_η on that grid.
+    excitation : (F, n) complex
+        force per unit wave amplitude on each rigid DOF [N/m, N·m/m].
+    resonators : int
+        M ≥ 2.
+    floor : float
+        the resonators span the band where the summed auto-spectra (each DOF scaled
         by its own variance) exceed this fraction of their peak.
 
     Returns
@@ -184,17 +196,23 @@ def fit_line_force_model(frequencies: NDArray, amplitudes: NDArray, resonators: 
 
     Parameters
     ----------
-    frequencies : (Q,) [rad/s]  the sinusoids' frequencies (> 0).
-    amplitudes : (Q, n)  their real force amplitudes [N, N·m].
-    resonators : int  M ≥ 1 centres.
-    floor : float  the variance fraction left out of the band and of each band's components.
-    lowest : float [rad/s]  sinusoids below it are left out (quasi-static to the loop: a resonator
+    frequencies : (Q,) [rad/s]
+        the sinusoids' frequencies (> 0).
+    amplitudes : (Q, n)
+        their real force amplitudes [N, N·m].
+    resonators : int
+        M ≥ 1 centres.
+    floor : float
+        the variance fraction left out of the band and of each band's components.
+    lowest : float [rad/s]
+        sinusoids below it are left out (quasi-static to the loop: a resonator
         there would put a pole of that slowness into every compensator built on the model); their
         share shows in ``variance_ratio``.
 
     Returns
     -------
-    ShapingFilter  with ``c`` (n, 4R) for the R ≥ M resonators, ``variance_ratio`` per DOF (fitted over
+    ShapingFilter
+        with ``c`` (n, 4R) for the R ≥ M resonators, ``variance_ratio`` per DOF (fitted over
     the lines') and ``r2`` per DOF: the R² of the fitted variance per band (the filter's density
     integrated between the centres' log-midpoints) against the lines'.
 

@@ -29,7 +29,8 @@ def wave_elevation(
     Parameters
     ----------
     t : (K,) [s]
-    frequencies, amplitudes, phases : (N,)  ω_i [rad/s], h_i [m], φ_i [rad].
+    frequencies, amplitudes, phases : (N,)
+        ω_i [rad/s], h_i [m], φ_i [rad].
 
     Returns
     -------

@@ -63,9 +63,12 @@ class RotorThrust:
 
     Attributes
     ----------
-    hub_speed : float [m/s]  U at the hub.
-    mean_thrust : float [N]  ½ ρ_a A C_T U².
-    derivative : float [N·s/m]  dT/dU, the aerodynamic damping on the hub's fore-aft velocity.
+    hub_speed : float [m/s]
+        U at the hub.
+    mean_thrust : float [N]
+        ½ ρ_a A C_T U².
+    derivative : float [N·s/m]
+        dT/dU, the aerodynamic damping on the hub's fore-aft velocity.
     area : float [m²]
     """
 

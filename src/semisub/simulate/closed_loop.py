@@ -29,9 +29,12 @@ def observer_transition(basis: ModalBasis, g_model: NDArray, g_design: NDArray, 
     Parameters
     ----------
     basis : ModalBasis
-    g_model : (2N, 2N)  the modal control the observer assumes (``Λ + g_model`` is its matrix).
-    g_design : (2N, 2N)  the IMSC modal gain G, whose blocks define Eq. (4.64)'s modal blocks.
-    dt : float [s]  sampling interval T.
+    g_model : (2N, 2N)
+        the modal control the observer assumes (``Λ + g_model`` is its matrix).
+    g_design : (2N, 2N)
+        the IMSC modal gain G, whose blocks define Eq. (4.64)'s modal blocks.
+    dt : float [s]
+        sampling interval T.
     integrator : {"exact", "euler"}
         ``"exact"``: the zero-order hold of the whole matrix (Eq. 4.65).  ``"euler"``:
         Eq. (4.64a–b) on the blocks of real modes of ``Λ + G`` (a controlled real mode with its
@@ -82,10 +85,16 @@ def closed_loop_system(basis: ModalBasis, *, g_applied: NDArray, force_gain: NDA
     Parameters
     ----------
     basis : ModalBasis
-    g_applied : (2N, 2N)  modal control the applied forces realise, G_a.
-    force_gain : (N, 2N)  physical force per state x (x = Lᵀx*).
-    mu : (2N, ℓ)  observer gain; c_star : (ℓ, 2N)  modal measurement matrix C*.
-    transition : (Φ*, Γ*)  the observer's discrete transition (:func:`observer_transition`).
+    g_applied : (2N, 2N)
+        modal control the applied forces realise, G_a.
+    force_gain : (N, 2N)
+        physical force per state x (x = Lᵀx*).
+    mu : (2N, ℓ)
+        observer gain
+    c_star : (ℓ, 2N)
+        modal measurement matrix C*.
+    transition : (Φ*, Γ*)
+        the observer's discrete transition (:func:`observer_transition`).
     dt : float [s]
 
     Returns
@@ -120,7 +129,8 @@ def open_loop_system(basis: ModalBasis, c_star: NDArray, dt: float) -> DiscreteS
     Parameters
     ----------
     basis : ModalBasis
-    c_star : (ℓ, 2N)  modal measurement matrix.
+    c_star : (ℓ, 2N)
+        modal measurement matrix.
     dt : float [s]
 
     Returns

@@ -44,12 +44,16 @@ class Actuator:
 
     Attributes
     ----------
-    name : str  a DOF name (a force on that DOF, or a mass damper's stroke) or a thruster's (``t1``…).
-    column : (N,)  generalised force on the model's DOFs per newton of actuator force.
+    name : str
+        a DOF name (a force on that DOF, or a mass damper's stroke) or a thruster's (``t1``…).
+    column : (N,)
+        generalised force on the model's DOFs per newton of actuator force.
     kind : {"force", "mass_damper", "thruster"}
-    bandwidth : float or None [rad/s]  first-order bandwidth (None: instantaneous).
+    bandwidth : float or None [rad/s]
+        first-order bandwidth (None: instantaneous).
     dead_time : float [s]
-    force_limit : float or None [N]  |u| ≤ force_limit (time domain; reported against).
+    force_limit : float or None [N]
+        |u| ≤ force_limit (time domain; reported against).
     rate_limit : float or None [N/s]
     """
 
@@ -189,13 +193,24 @@ class SaturatedRun:
 
     Attributes
     ----------
-    states : (nx, K)  the truth state; force : (N, K)  the control force applied (the end stops'
+    states : (nx, K)
+        the truth state
+    force : (N, K)
+        the control force applied (the end stops'
     force apart, ``stop_force``).
-    actuator_force : (m, K)  each actuator's force.
-    force_limited : (m,)  fraction of samples at the force limit; rate_limited : (m,)  at the rate limit.
-    force_events, rate_events : (m,)  entries into that limit.
-    stop_events : (s,)  impacts on the end stops (entries beyond the limit); stop_fraction : (s,).
-    controller_states : (nz, K) or None  the controller's state (``record_controller``).
+    actuator_force : (m, K)
+        each actuator's force.
+    force_limited : (m,)
+        fraction of samples at the force limit
+    rate_limited : (m,)
+        at the rate limit.
+    force_events, rate_events : (m,)
+        entries into that limit.
+    stop_events : (s,)
+        impacts on the end stops (entries beyond the limit)
+    stop_fraction : (s,).
+    controller_states : (nz, K) or None
+        the controller's state (``record_controller``).
     """
 
     states: NDArray
@@ -225,28 +240,46 @@ def saturated_run(truth: DiscreteSystem, c_meas: NDArray, ctrl: DiscreteSystem |
                   record_controller: bool = False) -> SaturatedRun:
     """The closed loop stepped sample by sample with the actuators' limits and the end stops.
 
-    Parameters
-    ----------
-    truth : DiscreteSystem  the truth plant, input the force on every DOF (N), state x (nx).
-    c_meas : (ℓ, nx)  measured velocities; noise : (ℓ, K)  their noise.
-    ctrl : DiscreteSystem or None  the controller with the devices' linear dynamics in series
-        (:func:`in_series`), measurements → applied force before the limits; None: uncontrolled.
-    actuators : their columns and limits; stops : the end stops.
-    wave : (N, K)  the wave force; x0 : (nx,), z0 : (nz,)  the starting states.
-    record_from : int  the first sample of the record (before it a lead-in): the records returned
-        and the limits' counts start there.
-    drag : :class:`semisub.simulate.drag.QuadraticDrag` or None  the members' quadratic drag in
-        place of its linearisation (its correction added to the rigid DOFs' force each sample).
-    known : (p, K) or None  further controller inputs known at each sample (after the
-        measurements: the force the observer of Eq. (4.58) is told of, in ``semisub run``).
-    physical : (2N, nx) or None  the physical state ``[velocity; displacement]`` from the plant's
-        state (the end stops read it); None: the plant's first 2N states are physical.
-    record_controller : bool  also return the controller's state at every sample.
-
     Each sample: the controller's force split into the actuators' (``B⁺ F``) and the rest; each
     actuator's force moved at most ``rate_limit·T`` from the last sample's, then clipped at
     ``force_limit``; the end stops' force where a stroke lies beyond its limit; the truth plant
     stepped with the sum and the wave force.
+
+    Parameters
+    ----------
+    truth : DiscreteSystem
+        the truth plant, input the force on every DOF (N), state x (nx).
+    c_meas : (ℓ, nx)
+        measured velocities
+    noise : (ℓ, K)
+        their noise.
+    ctrl : DiscreteSystem or None
+        the controller with the devices' linear dynamics in series
+        (:func:`in_series`), measurements → applied force before the limits; None: uncontrolled.
+    actuators : tuple of Actuator
+        their columns and limits.
+    stops : tuple of EndStop
+        the end stops.
+    wave : (N, K)
+        the wave force
+    x0 : (nx,)
+        the plant's starting state.
+    z0 : (nz,) or None
+        the controller's starting state (None: zero).
+    record_from : int
+        the first sample of the record (before it a lead-in): the records returned
+        and the limits' counts start there.
+    drag : :class:`semisub.simulate.drag.QuadraticDrag` or None
+        the members' quadratic drag in
+        place of its linearisation (its correction added to the rigid DOFs' force each sample).
+    known : (p, K) or None
+        further controller inputs known at each sample (after the
+        measurements: the force the observer of Eq. (4.58) is told of, in ``semisub run``).
+    physical : (2N, nx) or None
+        the physical state ``[velocity; displacement]`` from the plant's
+        state (the end stops read it); None: the plant's first 2N states are physical.
+    record_controller : bool
+        also return the controller's state at every sample.
     """
     n, k_steps = truth.b.shape[1], wave.shape[1]
     nx = truth.a.shape[0]

@@ -39,9 +39,12 @@ def euler(a: NDArray, t: float, labels: list[str] | None = None) -> tuple[NDArra
 
     Parameters
     ----------
-    a : (n, n)  the block's matrix (Λ_r + G_r).
-    t : float [s]  sampling interval T.
-    labels : list of str or None  the modes, for the message.
+    a : (n, n)
+        the block's matrix (Λ_r + G_r).
+    t : float [s]
+        sampling interval T.
+    labels : list of str or None
+        the modes, for the message.
 
     Returns
     -------
@@ -104,8 +107,10 @@ def simulate_lti(sys: DiscreteSystem, u: NDArray, s0: NDArray | None = None,
     Parameters
     ----------
     sys : DiscreteSystem
-    u : (m, K)  input record.
-    s0 : (n,) or None  initial state (zero).
+    u : (m, K)
+        input record.
+    s0 : (n,) or None
+        initial state (zero).
     method : {"modal", "loop"}
 
     Returns

@@ -39,7 +39,8 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     ----------
     sys : DiscreteSystem
     omega : (C,) [rad/s]
-    inputs : (C, m) complex  the input phasor of each component.
+    inputs : (C, m) complex
+        the input phasor of each component.
 
     Returns
     -------
@@ -89,11 +90,17 @@ def grid_resolution(sys: DiscreteSystem, eigenvalues: NDArray, omega: NDArray, i
 
     Parameters
     ----------
-    sys : DiscreteSystem  the loop (its outputs are what ``rows`` combine; fewer outputs than the
+    sys : DiscreteSystem
+        the loop (its outputs are what ``rows`` combine; fewer outputs than the
         rows' width are padded with zeros, the uncontrolled loop's absent forces).
-    eigenvalues : (n,) complex  of ``sys.a``.
-    omega : (C,) [rad/s]; inputs : (C, m) complex  the components and their input phasors.
-    rows : (R, p); variance : (R,)  the statistics and their variance over the components.
+    eigenvalues : (n,) complex
+        of ``sys.a``.
+    omega : (C,) [rad/s]
+    inputs : (C, m) complex
+        the components and their input phasors.
+    rows : (R, p)
+    variance : (R,)
+        the statistics and their variance over the components.
 
     Returns
     -------
@@ -253,8 +260,10 @@ def noise_covariance(sys: DiscreteSystem, input_cov: NDArray, tol: float = 1e-9)
     Parameters
     ----------
     sys : DiscreteSystem
-    input_cov : (m, m)  per-sample input covariance Σ.
-    tol : float  eigenvalues with ``|z| > 1 − tol`` count as marginal (left out).
+    input_cov : (m, m)
+        per-sample input covariance Σ.
+    tol : float
+        eigenvalues with ``|z| > 1 − tol`` count as marginal (left out).
     """
     a, b, c, d = sys.a, sys.b, sys.c, sys.d
     sig = np.asarray(input_cov, float)
@@ -301,11 +310,16 @@ def record_rms_spread(amplitude: NDArray, omega: NDArray, duration: float,
 
     Parameters
     ----------
-    amplitude : (C,)  |c_i|; omega : (C,) [rad/s]; duration : T [s]; variance : float or None
+    amplitude : (C,)
+        |c_i|
+    omega : (C,) [rad/s]
+    duration : T [s]
+    variance : float or None
 
     Returns
     -------
-    float  the relative standard deviation of the record's RMS (0 for a record of infinite length).
+    float
+        the relative standard deviation of the record's RMS (0 for a record of infinite length).
     """
     c2 = np.abs(np.asarray(amplitude, float)) ** 2
     w = np.asarray(omega, float)

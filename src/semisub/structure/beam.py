@@ -50,7 +50,8 @@ def element_mass(rho: float, h: float, form: MassMatrixForm = "consistent") -> N
 
     Parameters
     ----------
-    rho : float [kg/m]; h : float [m]
+    rho : float [kg/m]
+    h : float [m]
     form : {"consistent", "dissertation"}
 
     Returns
@@ -102,7 +103,9 @@ def element_rotation_coupling(rho: float, h: float, z_lower: float) -> NDArray[n
 
     Parameters
     ----------
-    rho : float [kg/m]; h : float [m]; z_lower : float [m]
+    rho : float [kg/m]
+    h : float [m]
+    z_lower : float [m]
 
     Returns
     -------
@@ -119,8 +122,10 @@ class TipBody:
     Attributes
     ----------
     mass : float [kg]
-    offset : (dx, dz) [m]  its centre of mass from the tower top (x fore-aft, z up).
-    inertia : (Ixx, Iyy, Izz) [kg·m²]  about its own centre of mass; the fore-aft bending sees Iyy.
+    offset : (dx, dz) [m]
+        its centre of mass from the tower top (x fore-aft, z up).
+    inertia : (Ixx, Iyy, Izz) [kg·m²]
+        about its own centre of mass; the fore-aft bending sees Iyy.
     """
 
     mass: float
@@ -151,9 +156,15 @@ class MassDamper:
 
     Attributes
     ----------
-    mass : float [kg]; height : float [m] above the superstructure's base (0 … length);
-    stiffness : float [N/m]; damping : float [N·s/m]; stroke_limit : float or None [m];
-    name : str  the DOF's name (``d1``, ``d2``, …); force_limit : float or None [N]  the active
+    mass : float [kg]
+    height : float [m] above the superstructure's base (0 … length);
+    stiffness : float [N/m]
+    damping : float [N·s/m]
+    stroke_limit : float or None [m];
+    name : str
+        the DOF's name (``d1``, ``d2``, …)
+    force_limit : float or None [N]
+        the active
     force's limit.
     """
 
@@ -184,21 +195,32 @@ class BeamModel:
 
     Attributes
     ----------
-    mass : (2n, 2n)  φ̄, assembled consistent mass (with the tip body's elastic block).
-    stiffness : (2n, 2n)  K_F, assembled bending stiffness (plus the geometric stiffness of the
+    mass : (2n, 2n)
+        φ̄, assembled consistent mass (with the tip body's elastic block).
+    stiffness : (2n, 2n)
+        K_F, assembled bending stiffness (plus the geometric stiffness of the
         axial load when gravity is on).
-    translation_coupling : (2n,)  φ, Eq. (5.16a) (row surge of ``coupling``).
-    rotation_coupling : (2n,)  φ̃, Eq. (5.16c) (row pitch of ``coupling``).
-    dof_names : tuple  ``("q1", …, "q2n")``.
-    node_heights : (n,)  height of nodes 1..n above the beam base [m] (tip first).
-    coupling : (6, 2n)  the mass coupling of every rigid DOF with the beam DOFs (Eq. 2.34b's Φ).
-    rigid_mass : (6, 6)  the superstructure's own rigid-body mass matrix about O (added to the
+    translation_coupling : (2n,)
+        φ, Eq. (5.16a) (row surge of ``coupling``).
+    rotation_coupling : (2n,)
+        φ̃, Eq. (5.16c) (row pitch of ``coupling``).
+    dof_names : tuple
+        ``("q1", …, "q2n")``.
+    node_heights : (n,)
+        height of nodes 1..n above the beam base [m] (tip first).
+    coupling : (6, 2n)
+        the mass coupling of every rigid DOF with the beam DOFs (Eq. 2.34b's Φ).
+    rigid_mass : (6, 6)
+        the superstructure's own rigid-body mass matrix about O (added to the
         platform's when ``[platform]`` describes the platform alone).
-    rigid_gravity : (6, 6)  the restoring terms of the superstructure's weight about O, per unit g
+    rigid_gravity : (6, 6)
+        the restoring terms of the superstructure's weight about O, per unit g
         (``structure.rigid.gravity_stiffness`` with g = 1).
-    gravity_coupling : (6, 2n)  the stiffness between rigid DOFs and beam DOFs from the weight
+    gravity_coupling : (6, 2n)
+        the stiffness between rigid DOFs and beam DOFs from the weight
         of the deflected superstructure (zero when gravity is off).
-    base_moment : (2n,)  q ↦ fore-aft bending moment at the clamped base [N·m], positive when
+    base_moment : (2n,)
+        q ↦ fore-aft bending moment at the clamped base [N·m], positive when
         the beam bends towards +x.
     """
 
@@ -286,9 +308,12 @@ def assemble_beam(
         ζ of the base-clamped beam's structural damping, in [0, 1) (beyond the text: 0 in
         Chapter 5, so Table 5.2 is unchanged); see :func:`structural_damping`.
     damping_model : {"modal", "rayleigh"}
-    tip : TipBody or None  a rigid body on the top (beyond the text).
-    gravity : float or None [m/s²]  g for the weight's geometric stiffness (None: off, Chapter 5).
-    dampers : tuple of MassDamper  mass dampers on the beam (beyond the text; their strokes are DOFs).
+    tip : TipBody or None
+        a rigid body on the top (beyond the text).
+    gravity : float or None [m/s²]
+        g for the weight's geometric stiffness (None: off, Chapter 5).
+    dampers : tuple of MassDamper
+        mass dampers on the beam (beyond the text; their strokes are DOFs).
     """
     n = _check_elements(elements)
     for key, val in (
@@ -323,7 +348,8 @@ class TowerProfile:
 
     Attributes
     ----------
-    z : (k,)  station heights above the tower base, increasing from 0 [m].
+    z : (k,)
+        station heights above the tower base, increasing from 0 [m].
     """
 
     z: tuple[float, ...]
@@ -466,8 +492,10 @@ def assemble_tower(
     Parameters
     ----------
     profile : TowerProfile
-    elements : int  n ≥ the number of sections; every station is a node.
-    mount_height : float  height of the tower base above O [m].
+    elements : int
+        n ≥ the number of sections; every station is a node.
+    mount_height : float
+        height of the tower base above O [m].
     tip, gravity, damping_ratio, damping_model, dampers : see :func:`assemble_beam`.
     """
     n = _check_elements(elements)
@@ -680,13 +708,16 @@ def structural_damping(mass: NDArray, stiffness: NDArray, damping_ratio: float,
 
     Parameters
     ----------
-    mass, stiffness : (2n, 2n)  φ̄ and K_F of the clamped beam.
-    damping_ratio : float  in [0, 1).
+    mass, stiffness : (2n, 2n)
+        φ̄ and K_F of the clamped beam.
+    damping_ratio : float
+        in [0, 1).
     model : {"modal", "rayleigh"}
 
     Returns
     -------
-    (2n, 2n)  symmetric positive semi-definite.
+    (2n, 2n)
+        symmetric positive semi-definite.
     """
     from scipy import linalg
 
@@ -721,7 +752,9 @@ def cantilever_frequencies(
     Parameters
     ----------
     count : int
-    length : float [m]; bending_stiffness : float [N·m²]; mass_per_length : float [kg/m]
+    length : float [m]
+    bending_stiffness : float [N·m²]
+    mass_per_length : float [kg/m]
 
     Returns
     -------

@@ -34,6 +34,8 @@ class Platform:
         Moments of inertia about O [kg·m²].
     dofs : tuple of str
         The rigid DOFs the model keeps, a subset of :data:`semisub.conventions.RIGID_DOFS`.
+    center_of_mass, includes_superstructure, mooring_stiffness, added_damping, static_load, gravity, hydrostatics_include_weight
+        As the attributes of the same names say (below).
     """
 
     mass: float

@@ -31,8 +31,10 @@ def rigid_body_mass(mass: float, position, inertia=None) -> NDArray[np.float64]:
     Parameters
     ----------
     mass : float [kg]
-    position : (3,) [m]  the body's centre of mass relative to O.
-    inertia : (3,) or (3, 3) or None [kg·m²]  about the body's own centre of mass (None: a point mass).
+    position : (3,) [m]
+        the body's centre of mass relative to O.
+    inertia : (3,) or (3, 3) or None [kg·m²]
+        about the body's own centre of mass (None: a point mass).
     """
     s = skew(position)
     out = np.zeros((6, 6))

@@ -285,9 +285,12 @@ def build_truth_plant(platform: Platform, beam: BeamModel, hydro: Hydrodynamics,
     ----------
     platform : Platform
     beam : BeamModel
-    hydro : Hydrodynamics  the frequency-domain data the radiation memory is fitted to.
-    order : int  largest state-space order of each radiation fit.
-    dt, t_max : float [s]  kernel sampling interval and length.
+    hydro : Hydrodynamics
+        the frequency-domain data the radiation memory is fitted to.
+    order : int
+        largest state-space order of each radiation fit.
+    dt, t_max : float [s]
+        kernel sampling interval and length.
 
     Returns
     -------
@@ -346,9 +349,12 @@ def wave_forces(hydro: Hydrodynamics, idx: list[int], n_dof: int, frequencies: N
     Parameters
     ----------
     hydro : Hydrodynamics
-    idx : list of int  rigid-DOF indices (0..5) of the model.
-    n_dof : int  the model's DOF count N.
-    frequencies, amplitudes, phases : (C,)  sea components [rad/s], [m], [rad].
+    idx : list of int
+        rigid-DOF indices (0..5) of the model.
+    n_dof : int
+        the model's DOF count N.
+    frequencies, amplitudes, phases : (C,)
+        sea components [rad/s], [m], [rad].
     t : (K,) [s]
 
     Returns
