@@ -577,3 +577,42 @@ def test_the_statistics_duration_is_one_setting_and_the_dataset_says_it(tiny, ev
     x = np.sqrt(2 * np.log(sv / s / (2 * np.pi) * 3600.0))
     assert hour.maximum["pitch"] == pytest.approx(s * (x + 0.5772156649 / x), rel=1e-9)
     assert hour.maximum["pitch"] < measure(exp, state, st, exp.statistics_settings).maximum["pitch"]
+
+
+def test_a_loop_record_round_trips_through_json_and_refuses_another_shape(tiny):
+    """Issue 39: the records are what evaluate keeps between runs (FinishedWork), so they must come
+    back equal from JSON (NaN and None kept), and anything else be refused, not half-read."""
+    from semisub.experiment import Experiment, controller
+    from semisub.plant import Plant
+    from semisub.records import LoopRecord, measure
+
+    exp = Experiment(Plant(tiny))
+    state = exp.sea_state()
+    rec = measure(exp, state, exp.statistics(state, controller(exp, state, "lqg")), exp.statistics_settings, 60.0)
+    assert LoopRecord.from_json(json.loads(json.dumps(rec.to_json()))) == rec
+    data = rec.to_json()
+    for bad in ({k: v for k, v in data.items() if k != "rms"}, {**data, "extra": 1}, {**data, "rms": [1.0]},
+                {**data, "maximum": {"pitch": "big"}}, [1, 2], None):
+        with pytest.raises(ValueError, match="not a loop record"):
+            LoopRecord.from_json(bad)
+
+
+def test_a_kept_piece_of_another_shape_is_recomputed(tmp_path, monkeypatch):
+    """A kept trade-off curve that is valid JSON but not a list of records (damaged, or another
+    program's) is computed again, and the numbers are the first run's."""
+    import semisub.evaluate as ev_mod
+    from semisub.evaluate import evaluate
+
+    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", str(tmp_path / "kept"))
+    cfg = load_config(SITE, [t for t in TINY if not t.startswith("evaluation.effort_points")] +
+                      ["evaluation.effort_points=2"])
+    first = evaluate(cfg)
+    folder = next((tmp_path / "kept").iterdir())
+    (folder / "tradeoff_lqg.json").write_text('{"effort_scale": [1.0]}')
+    (folder / "tradeoff_h2.json").write_text('[[1.0, {"rms": {}}]]')
+    calls = []
+    real = ev_mod._tradeoff
+    monkeypatch.setattr(ev_mod, "_tradeoff", lambda *a: calls.append(1) or real(*a))
+    again = evaluate(cfg)
+    assert len(calls) == 2
+    np.testing.assert_array_equal(again.statistics["tradeoff_rms"].values, first.statistics["tradeoff_rms"].values)

@@ -31,7 +31,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from .config import Config
-from .conventions import duration_words, dof_unit, force_unit, quantity_unit, units_by_dof
+from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError, SemisubError
@@ -39,7 +39,7 @@ from .experiment import (EVALUATED, Draws, Experiment, draw, LoopStatistics, Sea
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
-from .records import LoopRecord, measure
+from .records import LoopRecord, loop_variables, measure
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
 from .simulate.fatigue import rainflow_del
@@ -165,8 +165,8 @@ def evaluation_view(exp: Experiment, rec: LoopRecord) -> dict[str, Any]:
     if "tower_base_moment" in rec.rms:
         out["tower_base_moment"] = rec.rms["tower_base_moment"]
     out["tower_base_del"] = rec.tower_base_del
-    out["actuator_force"] = {a: {"rms": r.rms, "maximum_3h": r.maximum, "exceedance_3h": r.exceedance}
-                             for a, r in rec.actuators.items()}
+    out["actuator_force"] = {a.name: {"rms": rec.rms[q], "maximum_3h": rec.maximum[q], "exceedance_3h": rec.exceedance[q]}
+                             for a in exp.actuators for q in (f"actuator_{a.name}",)}
     out["force_beyond_actuators"] = rec.force_beyond_actuators
     return out
 
@@ -230,57 +230,97 @@ def _time_statistics(states: NDArray, force: NDArray, keep: NDArray, exp: Experi
     return out
 
 
-def _tradeoff(exp: Experiment, state: SeaState, build: Callable[[float], DiscreteSystem],
-              scales: NDArray) -> dict[str, Any]:
-    """Frequency-domain statistics of one strategy over its effort scalar (None where unstable)."""
-    effort_dofs = exp.names[: exp.n_rigid]
-    strokes = [d.name for d in exp.plant.beam.dampers]
-    curve: dict[str, Any] = {"effort_scale": [], "stability_margin": [],
-                             "performance": {q: [] for q, _ in exp.performance},
-                             "force_rms": {d: [] for d in effort_dofs}, "power_mean": [],
-                             "stroke_rms": {d: [] for d in strokes}, "tower_base_moment": [], "tower_base_del": [],
-                             "actuator_force_rms": {a.name: [] for a in exp.actuators},
-                             "actuator_force_maximum_3h": {a.name: [] for a in exp.actuators}}
+Curve = list[tuple[float, LoopRecord]]
+"""A strategy's trade-off curve: (effort scale, record) at each scale with a loop."""
+
+
+def _tradeoff(exp: Experiment, state: SeaState, build: Callable[[float], DiscreteSystem], scales: NDArray) -> Curve:
+    """One strategy's record at each effort scale of ``scales`` whose controller can be designed."""
+    curve: Curve = []
     for sc in scales:
         try:
-            st = frequency_record(exp, state, exp.statistics(state, build(float(sc))))
+            curve.append((float(sc), measure(exp, state, exp.statistics(state, build(float(sc))),
+                                             exp.statistics_settings)))
         except (DesignError, np.linalg.LinAlgError, ValueError):
             continue
-        curve["effort_scale"].append(float(sc))
-        curve["stability_margin"].append(st["stability_margin"])
-        for q in curve["performance"]:
-            curve["performance"][q].append(st["performance"][q])
-        for d in curve["force_rms"]:
-            curve["force_rms"][d].append(st["force_rms"][d])
-        for d in strokes:
-            curve["stroke_rms"][d].append(st["rms"][d])
-        for a in curve["actuator_force_rms"]:
-            curve["actuator_force_rms"][a].append(st["actuator_force"][a]["rms"])
-            curve["actuator_force_maximum_3h"][a].append(st["actuator_force"][a]["maximum_3h"])
-        curve["power_mean"].append(st["power_mean"])
-        curve["tower_base_moment"].append(st.get("tower_base_moment"))
-        curve["tower_base_del"].append(st.get("tower_base_del"))
     return curve
 
 
-def _equal_effort(exp: Experiment, state: SeaState, names: tuple[str, ...], curves: dict,
-                  defaults: dict[str, float], fd: dict, say=None, kept: "FinishedWork | None" = None) -> dict[str, Any]:
+def _curve_view(exp: Experiment, curve: Curve) -> dict[str, Any]:
+    """The curve as ``summary.json`` holds it: lists over the effort points (None where unstable)."""
+    recs = [r for _, r in curve]
+
+    def along(q: str) -> list[float | None]:
+        return [r.rms[q] for r in recs]
+
+    return {"effort_scale": [sc for sc, _ in curve], "stability_margin": [r.stability_margin for r in recs],
+            "performance": {q: along(q) for q in recs[0].performance} if recs else {q: [] for q, _ in exp.performance},
+            "force_rms": {d: along(f"force_{d}") for d in exp.names[: exp.n_rigid]},
+            "power_mean": [r.power_mean for r in recs],
+            "stroke_rms": {d.name: along(d.name) for d in exp.plant.beam.dampers},
+            "tower_base_moment": [r.rms.get("tower_base_moment") for r in recs],
+            "tower_base_del": [r.tower_base_del for r in recs],
+            "actuator_force_rms": {a.name: along(f"actuator_{a.name}") for a in exp.actuators},
+            "actuator_force_maximum_3h": {a.name: [r.maximum[f"actuator_{a.name}"] for r in recs]
+                                          for a in exp.actuators}}
+
+
+@dataclass(frozen=True)
+class Matching:
+    """Each controlled strategy at the effort scale where one quantity has a target RMS."""
+
+    quantity: str
+    """The named quantity matched (``force_pitch``: the effort; ``d1``: a damper's stroke)."""
+    target: float | None
+    """Its RMS to match (None: the reference has none, an unstable loop: nothing matched)."""
+    reference: str
+    """The strategy whose RMS it is."""
+    found: dict[str, tuple[float, LoopRecord] | None]
+    """Per controlled strategy, the effort scale and its record there (None: no stable scale reaches it)."""
+
+    def above_bound(self) -> dict[str, dict[str, float | None]]:
+        """Per strategy, each performance quantity's RMS over the H2 bound's at the same target, minus 1."""
+        bound = self.found.get("h2")
+        out = {}
+        for name, hit in self.found.items():
+            if hit is not None:
+                rec = hit[1]
+                out[name] = {q: (rec.rms[q] / bound[1].rms[q] - 1 if bound and rec.rms[q] is not None
+                                 and bound[1].rms[q] else None) for q in rec.performance}
+        return out
+
+
+@dataclass(frozen=True)
+class Loops:
+    """Every loop ``evaluate`` measured, as records: what its Dataset's loop variables are assembled
+    from (:func:`semisub.records.loop_variables`)."""
+
+    default: dict[str, LoopRecord]
+    """Each strategy at its default effort."""
+    curves: dict[str, Curve]
+    """Each controlled strategy's trade-off curve."""
+    equal_effort: Matching
+    """Each controlled strategy at the single-segment IMSC's effort."""
+    equal_stroke: Matching | None
+    """Each controlled strategy at the passive damper's stroke (None: no damper)."""
+
+
+def _equal_effort(exp: Experiment, state: SeaState, curves: dict[str, Curve], defaults: dict[str, float],
+                  records: dict[str, LoopRecord], say=None, kept: "FinishedWork | None" = None) -> Matching:
     """Each strategy at the single-segment IMSC's RMS force on the effort DOF (the pitch moment
     where there is a pitch): its responses and their distance above the H2 bound."""
     dof = exp.effort_dof
     effort = single_segment_force(exp, state)
-    out: dict[str, Any] = {"dof": dof, "force_rms": effort, "reference": "single_segment", "strategies": {}}
     if not effort:  # the reference is unstable on the truth plant (or spends nothing): nothing to match
-        out["force_rms"] = None
-        return out
-    out["strategies"] = _matched(exp, state, names, exp.nx + exp.names.index(dof), effort, curves, defaults, fd,
-                                 lambda f: f["force_rms"][dof], same=("single_segment",),
-                                 say=(lambda m: say(f"equal effort: {m}")) if say else None, kept=kept)
-    return out
+        return Matching(f"force_{dof}", None, "single_segment", {})
+    return Matching(f"force_{dof}", effort, "single_segment",
+                    _matched(exp, state, f"force_{dof}", exp.nx + exp.names.index(dof), effort, curves, defaults,
+                             records, same=("single_segment",),
+                             say=(lambda m: say(f"equal effort: {m}")) if say else None, kept=kept))
 
 
-def _equal_stroke(exp: Experiment, state: SeaState, names: tuple[str, ...], curves: dict,
-                  defaults: dict[str, float], fd: dict) -> dict[str, Any] | None:
+def _equal_stroke(exp: Experiment, state: SeaState, curves: dict[str, Curve], defaults: dict[str, float],
+                  records: dict[str, LoopRecord]) -> Matching | None:
     """Each controlled strategy with the effort at which the first mass damper's RMS stroke is the
     passive damper's (the uncontrolled plant's): what active control buys over the passive damper
     at the same stroke (issue 24).  None without a damper."""
@@ -288,54 +328,67 @@ def _equal_stroke(exp: Experiment, state: SeaState, names: tuple[str, ...], curv
     if not dampers:
         return None
     d = dampers[0].name
-    stroke = fd["uncontrolled"]["rms"][d]
-    out: dict[str, Any] = {"damper": d, "stroke_rms": stroke, "reference": "uncontrolled", "strategies": {}}
-    if stroke:
-        out["strategies"] = _matched(exp, state, names, exp.n + exp.names.index(d), stroke, curves, defaults, fd,
-                                     lambda f: f["rms"][d])
-    return out
+    stroke = records["uncontrolled"].rms[d]
+    found = _matched(exp, state, d, exp.n + exp.names.index(d), stroke, curves, defaults, records) if stroke else {}
+    return Matching(d, stroke, "uncontrolled", found)
 
 
-def _matched(exp: Experiment, state: SeaState, names: tuple[str, ...], index: int, target: float, curves: dict,
-             defaults: dict[str, float], fd: dict, current, same: tuple[str, ...] = (), say=None,
-             kept: "FinishedWork | None" = None) -> dict[str, Any]:
+def _matched(exp: Experiment, state: SeaState, quantity: str, index: int, target: float, curves: dict[str, Curve],
+             defaults: dict[str, float], records: dict[str, LoopRecord], same: tuple[str, ...] = (), say=None,
+             kept: "FinishedWork | None" = None) -> dict[str, tuple[float, LoopRecord] | None]:
     """Each controlled strategy at the effort scale where entry ``index`` of ``[truth state; force]``
-    has the RMS ``target`` (:func:`match_effort`; its default effort where it already has it, within
-    0.1 %): responses, forces, power, tower-base moment and the distance above the H2 bound's."""
-    found_at: dict[str, Any] = {}
-    controlled = [n for n in names if n != "uncontrolled"]
+    (the named ``quantity``) has the RMS ``target`` (:func:`match_effort`; its default effort where it
+    already has it, within 0.1 %), and its record there."""
+    found_at: dict[str, tuple[float, LoopRecord] | None] = {}
+    controlled = [n for n in EVALUATED if n != "uncontrolled"]
     for i, name in enumerate(controlled, start=1):
         if say is not None:
             say(f"{name} ({i} of {len(controlled)})")
-        fdn = fd[name]
-        now = current(fdn)
+        now = records[name].rms[quantity]
         piece = f"matched_{name}_{index}_{target!r}"
         if name in same or (now is not None and abs(now / target - 1) < 1e-3):
-            found = (defaults[name], fdn)
-        elif kept is not None and (done := kept.get(piece)) is not None:
-            found = None if done == "none" else (done[0], done[1])
+            found = (defaults[name], records[name])
+        elif kept is not None and (done := _kept_curve(kept.get(piece), single=True)) is not None:
+            found = done[0] if done else None
         else:
             build = controller_builder(exp, state, name)
             hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, target,
-                               curves.get(name, {}).get("effort_scale"))
-            found = None if hit is None else (hit[0], frequency_record(exp, state, hit[1]))
+                               [sc for sc, _ in curves.get(name, [])])
+            found = None if hit is None else (hit[0], measure(exp, state, hit[1], exp.statistics_settings))
             if kept is not None:
-                kept.put(piece, "none" if found is None else list(found))
-        found_at[name] = None if found is None else {
-            "effort_scale": found[0], "performance": found[1]["performance"],
-            "force_rms": found[1]["force_rms"], "power_mean": found[1]["power_mean"],
-            "stability_margin": found[1]["stability_margin"],
-            "tower_base_moment": found[1].get("tower_base_moment"),
-            "tower_base_del": found[1].get("tower_base_del"),
-            "stroke_rms": {d.name: found[1]["rms"][d.name] for d in exp.plant.beam.dampers},
-            "actuator_force": found[1].get("actuator_force")}
-    bound = found_at.get("h2")
-    for rec in found_at.values():
-        if rec is not None:
-            rec["above_bound"] = {q: (v / bound["performance"][q] - 1 if bound and v is not None
-                                      and bound["performance"][q] else None)
-                                  for q, v in rec["performance"].items()}
+                kept.put(piece, [] if found is None else [[found[0], found[1].to_json()]])
+        found_at[name] = found
     return found_at
+
+
+def _kept_curve(piece: Any, single: bool = False) -> Curve | None:
+    """A kept piece (:class:`FinishedWork`) as (effort scale, record) pairs: a curve, or with
+    ``single`` a comparison's one pair (or none: not reached); None where the piece is missing or is
+    not of that shape (recomputed, not trusted)."""
+    if not isinstance(piece, list) or (single and len(piece) > 1):
+        return None
+    try:
+        return [(float(sc), LoopRecord.from_json(r)) for sc, r in piece]
+    except (TypeError, ValueError):
+        return None
+
+
+def _matching_view(exp: Experiment, m: Matching) -> dict[str, Any]:
+    """The comparison as ``summary.json`` holds it: per strategy its effort scale, responses, forces,
+    power, tower-base moment and DEL, strokes, actuators and distance above the H2 bound."""
+    above = m.above_bound()
+    out = {}
+    for name, hit in m.found.items():
+        if hit is None:
+            out[name] = None
+            continue
+        v = evaluation_view(exp, hit[1])
+        out[name] = {"effort_scale": hit[0], "performance": v["performance"], "force_rms": v["force_rms"],
+                     "power_mean": v["power_mean"], "stability_margin": v["stability_margin"],
+                     "tower_base_moment": v.get("tower_base_moment"), "tower_base_del": v["tower_base_del"],
+                     "stroke_rms": {d.name: v["rms"][d.name] for d in exp.plant.beam.dampers},
+                     "actuator_force": v["actuator_force"], "above_bound": above[name]}
+    return out
 
 
 class FinishedWork:
@@ -470,20 +523,27 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
     controlled = [k for k in EVALUATED if k != "uncontrolled"]
     kept = FinishedWork(cfg)
-    metrics["tradeoff"] = {}
+    curves: dict[str, Curve] = {}
     for i, k in enumerate(controlled, start=1):
         say(f"trade-off curves: {k} ({i} of {len(controlled)}, {scales.size} effort points)")
-        curve = kept.get(f"tradeoff_{k}")
-        if curve is None:
-            curve = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
-            kept.put(f"tradeoff_{k}", curve)
-        metrics["tradeoff"][k] = curve
+        done = _kept_curve(kept.get(f"tradeoff_{k}"))
+        if done is not None:
+            curves[k] = done
+        else:
+            curves[k] = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
+            kept.put(f"tradeoff_{k}", [[sc, r.to_json()] for sc, r in curves[k]])
+    metrics["tradeoff"] = {k: _curve_view(exp, c) for k, c in curves.items()}
     say("equal effort")
-    metrics["equal_effort"] = _equal_effort(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd, say, kept)
+    effort = _equal_effort(exp, state, curves, defaults, records, say, kept)
+    metrics["equal_effort"] = {"dof": exp.effort_dof, "force_rms": effort.target, "reference": effort.reference,
+                               "strategies": _matching_view(exp, effort)}
     if kept.reused:
         logging.getLogger(__name__).info("reused %d pieces a previous run of these inputs finished (%s)",
                                          len(kept.reused), kept.folder)
-    metrics["equal_stroke"] = _equal_stroke(exp, state, EVALUATED, metrics["tradeoff"], defaults, fd)
+    stroke = _equal_stroke(exp, state, curves, defaults, records)
+    metrics["equal_stroke"] = None if stroke is None else {
+        "damper": stroke.quantity, "stroke_rms": stroke.target, "reference": stroke.reference,
+        "strategies": _matching_view(exp, stroke)}
     allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, records, state)
@@ -522,10 +582,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                                                   drag=members)
     metrics["least_stable_frequency"] = worst
     metrics["statistics_duration"] = exp.statistics_settings.duration
+    loops = Loops(records, curves, effort, stroke)
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
                       {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
-                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid), tuple(bank.designs),
+                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid, loops), tuple(bank.designs),
                       {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
 
 
@@ -585,7 +646,7 @@ def _damper_metrics(exp: Experiment, records: dict[str, LoopRecord], state: SeaS
         for s, r in records.items():
             rec["strategies"][s] = {
                 "stroke_rms": r.rms[d.name], "stroke_maximum_3h": r.maximum[d.name],
-                "stroke_exceedance_3h": r.exceedance(d.name, d.stroke_limit, exp.statistics_settings.duration),
+                "stroke_exceedance_3h": r.exceedance[d.name],
                 "force_rms": r.rms[f"force_{d.name}"]}
         out[d.name] = rec
     return out
@@ -866,62 +927,18 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controlle
     return out
 
 
-def _device_variables(data: dict, metrics: dict, strategies: list[str], quantities: list[str], q_units: str,
-                      curves: dict, points: int) -> None:
-    """The devices' variables of :func:`statistics_dataset` (issue 24): each actuator's force and
-    limits, the tower-base DEL, the trade-off curves against stroke and DEL, and the saturated run."""
-    st = metrics["strategies"]
-    fd = {s: st[s]["frequency_domain"] for s in strategies}
-    over = duration_words(metrics["statistics_duration"])
+def _device_variables(data: dict, metrics: dict, strategies: list[str], quantities: list[str], q_units: str) -> None:
+    """The devices' variables of :func:`statistics_dataset` beside their records' (issue 24): each
+    actuator's limits and dynamics, and the saturated run."""
     acts = metrics.get("actuators") or {}
     an = list(acts)
     dn = list(metrics.get("mass_dampers") or {})
-
-    def curve(s: str, pick) -> list[float]:
-        c = curves.get(s)
-        vals = [] if c is None else [_nan(v) for v in pick(c)]
-        return vals + [np.nan] * (points - len(vals))
-
-    if an:
-        af = {s: fd[s].get("actuator_force") or {} for s in strategies}
-        for key, unit, ln in (("rms", "N", "RMS force of each actuator (frequency domain)"),
-                              ("maximum_3h", "N", f"expected largest actuator force in {over} (Davenport)"),
-                              ("exceedance_3h", "1", f"probability of reaching the actuator's force limit within {over} "
-                                                     "(Rice; NaN: no limit given)")):
-            data[f"actuator_force_{key}"] = (("strategy", "actuator"),
-                                             [[_nan((af[s].get(a) or {}).get(key)) for a in an] for s in strategies],
-                                             unit, ln)
-        for key, unit, ln in (("force_limit", "N", "the actuator's force limit (NaN: none)"),
-                              ("rate_limit", "N/s", "the actuator's force-rate limit (NaN: none)"),
-                              ("bandwidth_hz", "Hz", "the actuator's first-order bandwidth (NaN: instantaneous)"),
-                              ("dead_time", "s", "the actuator's dead time, in whole samples")):
+    for key, unit, ln in (("force_limit", "N", "the actuator's force limit (NaN: none)"),
+                          ("rate_limit", "N/s", "the actuator's force-rate limit (NaN: none)"),
+                          ("bandwidth_hz", "Hz", "the actuator's first-order bandwidth (NaN: instantaneous)"),
+                          ("dead_time", "s", "the actuator's dead time, in whole samples")):
+        if an:
             data[f"actuator_{key}"] = (("actuator",), [_nan(acts[a][key]) for a in an], unit, ln)
-        data["force_beyond_actuators"] = (
-            ("strategy",), [_nan(fd[s].get("force_beyond_actuators")) for s in strategies], "1",
-            "share of the RMS force no actuator delivers, ‖(I − BB⁺)F‖/‖F‖ (the LQG's and H2's ideal forces on "
-            "every DOF; 0 for IMSC)")
-        data["tradeoff_actuator_force_rms"] = (
-            ("strategy", "effort_point", "actuator"),
-            [np.array([curve(s, lambda c, a=a: c["actuator_force_rms"][a]) for a in an]).T.reshape(points, len(an))
-             for s in strategies], "N", "RMS actuator force along the trade-off curve")
-        data["tradeoff_actuator_force_maximum_3h"] = (
-            ("strategy", "effort_point", "actuator"),
-            [np.array([curve(s, lambda c, a=a: c["actuator_force_maximum_3h"][a]) for a in an]).T.reshape(points, len(an))
-             for s in strategies], "N", f"expected maximum actuator force in {over} along the trade-off curve (Davenport)")
-    if any(fd[s].get("tower_base_del") is not None for s in strategies):
-        data["tower_base_del"] = (("strategy",), [_nan(fd[s].get("tower_base_del")) for s in strategies], "N·m",
-                                  "tower-base damage-equivalent load over sweep.duration (Dirlik, frequency domain)")
-        data["tradeoff_tower_base_moment_rms"] = (
-            ("strategy", "effort_point"), [curve(s, lambda c: c["tower_base_moment"]) for s in strategies], "N·m",
-            "RMS tower-base bending moment along the trade-off curve")
-        data["tradeoff_tower_base_del"] = (
-            ("strategy", "effort_point"), [curve(s, lambda c: c["tower_base_del"]) for s in strategies], "N·m",
-            "tower-base damage-equivalent load along the trade-off curve (Dirlik)")
-    if dn:
-        data["tradeoff_stroke_rms"] = (
-            ("strategy", "effort_point", "damper"),
-            [np.array([curve(s, lambda c, d=d: c["stroke_rms"][d]) for d in dn]).T.reshape(points, len(dn))
-             for s in strategies], "m", "RMS stroke of each mass damper along the trade-off curve")
     sat = metrics.get("saturated")
     if not sat:
         return
@@ -1088,40 +1105,50 @@ def _nan(x: float | None) -> float:
     return np.nan if x is None else float(x)
 
 
-def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid: int) -> xr.Dataset:
+def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid: int, loops: "Loops") -> xr.Dataset:
     """Every strategy's numbers as typed variables over (strategy, quantity, effort point, DOF):
     the exact frequency-domain RMS at the default effort and its time-domain check, the reductions,
     every force, the power, the margins and H2 costs, the drift, the trade-off curves and the
     equal-effort comparison, each with its unit and long name; NaN where the loop is unstable.
 
     This is what the reports, the figures and the CLI read (``Evaluation.statistics``); the nested
-    ``metrics`` are kept only for ``summary.json``, holding the same numbers.
+    ``metrics`` are kept only for ``summary.json``, holding the same numbers.  The loops' numbers come
+    from their records (``loops``) through one table (:data:`semisub.records.LOOP_VARIABLES`).
     """
     st = metrics["strategies"]
     strategies = list(st)
     names_ = list(names)
-    over = duration_words(metrics["statistics_duration"])
     rigid = names_[:n_rigid]
     quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
     q_units = "; ".join(f"{q}: {quantity_unit(q)}" for q in quantities)
     free = list(st["uncontrolled"]["time_domain"]["drift_rms"])
     fd = {s: st[s]["frequency_domain"] for s in strategies}
-    curves = metrics["tradeoff"]
-    points = max([len(c["effort_scale"]) for c in curves.values()] + [0])
+    curves = {s: loops.curves.get(s, []) for s in strategies}
+    points = max([len(c) for c in curves.values()] + [0])
     eq = metrics["equal_effort"]
-    eqs = eq["strategies"]
+    above = loops.equal_effort.above_bound()
+    dampers_ = [d for d in metrics.get("mass_dampers") or {}]
+    coords_ = {"quantity": quantities, "dof": names_, "rigid_dof": rigid, "actuator": list(metrics.get("actuators") or {}),
+               "damper": dampers_}
+    units_ = {"quantity": q_units, "dof": units_by_dof(force_unit, names_), "rigid_dof": units_by_dof(force_unit, rigid)}
+    tower = "tower_base_moment" in loops.default["uncontrolled"].rms
+    towered = ["tower_base_moment_rms", "tower_base_del"] if tower else []
+    actuated = ["actuator_force_rms", "actuator_force_maximum_3h"] if coords_["actuator"] else []
 
-    def curve(s: str, pick) -> list[float]:
-        c = curves.get(s)
-        vals = [] if c is None else [_nan(v) for v in pick(c)]
-        return vals + [np.nan] * (points - len(vals))
+    def stacked(found: dict[str, Any]) -> dict[str, list]:
+        """Per strategy its one record of a comparison (None: not reached, or no comparison)."""
+        return {s: [None if found.get(s) is None else found[s][1]] for s in strategies}
 
-    def per_point(s: str, keys: list[str], pick) -> NDArray:
-        return np.array([curve(s, lambda c, k=k: pick(c)[k]) for k in keys]).T.reshape(points, len(keys))
+    def table(loops_, names__, prefix, where, curve=False, over=None) -> dict[str, tuple]:
+        return loop_variables(loops_, names__, prefix=prefix, where=where, coords=coords_, units=units_,
+                              duration=metrics["statistics_duration"], curve=curve, over=over)
 
-    def at_equal(s: str, pick) -> float:
-        r = eqs.get(s)
-        return np.nan if r is None else _nan(pick(r))
+    def curve(s: str) -> list[float]:
+        return [sc for sc, _ in curves[s]] + [np.nan] * (points - len(curves[s]))
+
+    def at_equal(s: str) -> float:
+        hit = loops.equal_effort.found.get(s)
+        return np.nan if hit is None else float(hit[0])
 
     effort_what = "moment" if eq["dof"] in ("roll", "pitch", "yaw") else "force"
     data = {
@@ -1129,64 +1156,45 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
                              "stability margin of the loop on the truth plant, −max Re(log z)/T"),
         "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in strategies], "1",
                          "default effort scalar (NaN: uncontrolled)"),
-        "rms": (("strategy", "quantity"), [[_nan(fd[s]["performance"][q]) for q in quantities] for s in strategies],
-                q_units, "exact steady-state RMS at the default effort (frequency domain)"),
         "rms_time_domain": (("strategy", "quantity"), [[_nan(st[s]["time_domain"]["performance"][q]) for q in quantities]
                                                        for s in strategies], q_units,
                             "RMS of the time-domain record at the default effort"),
-        "rms_record_spread": (("strategy", "quantity"), [[_nan(fd[s]["rms_record_spread"][q]) for q in quantities]
-                                                         for s in strategies], "1",
-                              "relative standard deviation of the RMS of a record as long as the time-domain "
-                              "statistics window, about the exact RMS (the sea's components beat over the record)"),
         "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in quantities]
                                                      for s in strategies], "1",
                           "1 − RMS / uncontrolled RMS (frequency domain)"),
-        "force_rms": (("strategy", "dof"), [[_nan(fd[s]["force_rms"][d]) for d in names_] for s in strategies],
-                      units_by_dof(force_unit, names_), "RMS control force at the default effort (frequency domain)"),
-        "power_mean": (("strategy",), [_nan(fd[s]["power_mean"]) for s in strategies], "W",
-                       "mean absolute control power Σ E|F_j v_j| (frequency domain)"),
         "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in strategies], "1",
                     "H2 cost in the bound's weighting (lower is better)"),
-        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s, lambda c: c["effort_scale"])
-                                                                 for s in strategies], "1",
+        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s) for s in strategies], "1",
                                   "effort scalar of the trade-off curve"),
-        "tradeoff_rms": (("strategy", "effort_point", "quantity"),
-                         [per_point(s, quantities, lambda c: c["performance"]) for s in strategies], q_units,
-                         "RMS along the trade-off curve (frequency domain)"),
-        "tradeoff_force_rms": (("strategy", "effort_point", "rigid_dof"),
-                               [per_point(s, rigid, lambda c: c["force_rms"]) for s in strategies],
-                               units_by_dof(force_unit, rigid), "RMS control force along the trade-off curve"),
-        "tradeoff_power_mean": (("strategy", "effort_point"), [curve(s, lambda c: c["power_mean"]) for s in strategies],
-                                "W", "mean absolute control power along the trade-off curve"),
-        "equal_effort_scale": (("strategy",), [at_equal(s, lambda r: r["effort_scale"]) for s in strategies], "1",
+        "equal_effort_scale": (("strategy",), [at_equal(s) for s in strategies], "1",
                                f"effort scalar at which the strategy spends the single-segment IMSC's RMS "
                                f"{eq['dof']} {effort_what} (NaN: not reached by a stable loop)"),
-        "equal_effort_rms": (("strategy", "quantity"), [[at_equal(s, lambda r, q=q: r["performance"][q])
-                                                         for q in quantities] for s in strategies], q_units,
-                             "RMS at equal effort (frequency domain)"),
         "equal_effort_above_bound": (("strategy", "quantity"),
-                                     [[at_equal(s, lambda r, q=q: r["above_bound"][q]) for q in quantities]
-                                      for s in strategies], "1", "RMS at equal effort over the H2 bound's, minus 1"),
-        "equal_effort_force_rms": (("strategy", "rigid_dof"), [[at_equal(s, lambda r, d=d: r["force_rms"][d])
-                                                                for d in rigid] for s in strategies],
-                                   units_by_dof(force_unit, rigid), "RMS control force at equal effort"),
-        "equal_effort_power_mean": (("strategy",), [at_equal(s, lambda r: r["power_mean"]) for s in strategies], "W",
-                                    "mean absolute control power at equal effort"),
+                                     [[_nan((above.get(s) or {}).get(q)) for q in quantities] for s in strategies],
+                                     "1", "RMS at equal effort over the H2 bound's, minus 1"),
+        **table({s: [loops.default[s]] for s in strategies},
+                ["rms", "rms_record_spread", "force_rms", "power_mean"] + towered + actuated
+                + (["actuator_force_exceedance_3h", "force_beyond_actuators"] if actuated else [])
+                + (["stroke_rms", "stroke_maximum_3h", "stroke_exceedance_3h"] if dampers_ else []),
+                "", "at the default effort"),
+        **table({s: [r for _, r in curves[s]] + [None] * (points - len(curves[s])) for s in strategies},
+                ["rms", "force_rms", "power_mean"] + towered + actuated + (["stroke_rms"] if dampers_ else []),
+                "tradeoff_", "along the trade-off curve", curve=True, over={"force_rms": "rigid_dof"}),
+        **table(stacked(loops.equal_effort.found), ["rms", "force_rms", "power_mean"], "equal_effort_",
+                "at equal effort", over={"force_rms": "rigid_dof"}),
     }
     if free:
         data["drift_rms"] = (("strategy", "free_dof"), [[_nan(st[s]["time_domain"]["drift_rms"][d]) for d in free]
                                                         for s in strategies], units_by_dof(dof_unit, free),
                              "RMS of the drift (displacement below the wave-frequency cut-off; time domain)")
-    if all("tower_base_moment" in st[s] for s in strategies):
-        data["tower_base_moment_rms"] = (("strategy",), [_nan(st[s]["tower_base_moment"]["rms"]) for s in strategies],
-                                         "N·m", "RMS tower-base bending moment at the default effort (frequency domain)")
+    if tower:
         data["tower_base_moment_rms_time_domain"] = (
             ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_time_domain"]) for s in strategies], "N·m",
             "RMS tower-base bending moment of the time-domain record")
         data["tower_base_moment_rms_reduction"] = (
             ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
             "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
-    _device_variables(data, metrics, strategies, quantities, q_units, curves, points)
+    _device_variables(data, metrics, strategies, quantities, q_units)
     drift = metrics.get("wave_drift")
     if drift:
         dd = list(drift["mean_force"])
@@ -1263,28 +1271,13 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
     dampers = metrics.get("mass_dampers") or {}
     es = metrics.get("equal_stroke")
     if es is not None:
-        ess = es["strategies"]
-
-        def at_stroke(s: str, pick) -> float:
-            r = ess.get(s)
-            return np.nan if r is None else _nan(pick(r))
-
-        data["equal_stroke_scale"] = (("strategy",), [at_stroke(s, lambda r: r["effort_scale"]) for s in strategies],
+        hits = loops.equal_stroke.found
+        data["equal_stroke_scale"] = (("strategy",), [np.nan if hits.get(s) is None else float(hits[s][0])
+                                                      for s in strategies],
                                       "1", f"effort scalar at which the strategy's RMS stroke of {es['damper']} is the "
                                            "passive damper's (NaN: not reached by a stable loop)")
-        data["equal_stroke_rms"] = (("strategy", "quantity"), [[at_stroke(s, lambda r, q=q: r["performance"][q])
-                                                                for q in quantities] for s in strategies], q_units,
-                                    "RMS at the passive damper's stroke (frequency domain)")
-        data["equal_stroke_tower_base_moment_rms"] = (
-            ("strategy",), [at_stroke(s, lambda r: r["tower_base_moment"]) for s in strategies], "N·m",
-            "RMS tower-base bending moment at the passive damper's stroke")
-        data["equal_stroke_tower_base_del"] = (
-            ("strategy",), [at_stroke(s, lambda r: r.get("tower_base_del")) for s in strategies], "N·m",
-            "tower-base damage-equivalent load at the passive damper's stroke (Dirlik, sweep.duration)")
-        data["equal_stroke_force_rms"] = (("strategy", "dof"), [[at_stroke(s, lambda r, d=d: r["force_rms"][d])
-                                                                 for d in names_] for s in strategies],
-                                          units_by_dof(force_unit, names_), "RMS control force at the passive "
-                                                                            "damper's stroke")
+        data.update(table(stacked(hits), ["rms"] + towered + ["force_rms"], "equal_stroke_",
+                          "at the passive damper's stroke"))
     bare = metrics.get("without_dampers")
     if bare is not None:
         data["rms_without_dampers"] = (("quantity",), [_nan(bare["performance"].get(q)) for q in quantities], q_units,
@@ -1296,14 +1289,6 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         if bare.get("tower_base_del") is not None:
             data["tower_base_del_without_dampers"] = ((), _nan(bare["tower_base_del"]), "N·m",
                                                       "tower-base DEL without the mass dampers, uncontrolled (Dirlik)")
-    if dampers:
-        dn = list(dampers)
-        for var, unit, ln in (("stroke_rms", "m", "RMS stroke of each mass damper (frequency domain)"),
-                              ("stroke_maximum_3h", "m", f"expected largest stroke in {over} (Davenport)"),
-                              ("stroke_exceedance_3h", "1", f"probability of reaching the stroke limit within {over} "
-                                                           "(Rice; NaN: no limit given)")):
-            data[var] = (("strategy", "damper"), [[_nan(dampers[d]["strategies"][s][var]) for d in dn]
-                                                  for s in strategies], unit, ln)
     coords = {"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
               "dof": names_, "rigid_dof": rigid}
     if metrics.get("actuators"):

@@ -11,8 +11,9 @@ the configuration once.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,18 +57,6 @@ class StatisticsSettings:
 
 
 @dataclass(frozen=True)
-class ActuatorRecord:
-    """One actuator's force in a loop (None: the loop is unstable)."""
-
-    rms: float | None
-    """[N] RMS force (waves and sensor noise)."""
-    maximum: float | None
-    """[N] Expected largest force over the statistics duration (Davenport)."""
-    exceedance: float | None
-    """Probability of reaching the force limit within the statistics duration (Rice; None: no limit)."""
-
-
-@dataclass(frozen=True)
 class LoopRecord:
     """One loop in one sea state, measured once (:func:`measure`).
 
@@ -86,18 +75,18 @@ class LoopRecord:
     maximum: Mapping[str, float | None]
     """Expected largest value of every named quantity over the statistics duration (Davenport, m₀ the
     whole variance; m₂ a DOF displacement's velocity variance, else m₀ times the waves' m₂/m₀)."""
+    exceedance: Mapping[str, float | None]
+    """Probability that a quantity with a limit reaches it within the statistics duration (Rice, from
+    its m₀ and m₂): each actuator's force (its force limit) and each mass damper's stroke (its stroke
+    limit); None where there is no limit."""
     performance: tuple[str, ...]
     """The performance quantities' names, in the experiment's order."""
     power_mean: float | None
     """[W] Mean absolute control power Σ E|F_j v_j|."""
     tower_base_del: float | None
     """[N·m] The tower-base moment's damage-equivalent load (Dirlik; None without a tower)."""
-    actuators: Mapping[str, ActuatorRecord]
-    """Each actuator's force against its limit."""
     force_beyond_actuators: float | None
     """Share of the RMS force no actuator delivers, ‖(I − B B⁺) F‖/‖F‖."""
-    moments: Mapping[str, tuple[float, float]]
-    """m₀ and m₂ of every named quantity (of a stable loop): its variance and zero-crossing rate √(m₂/m₀)."""
     record_spread: Mapping[str, float | None] | None = None
     """Relative spread of each performance quantity's RMS over a finite record (:func:`measure`'s
     ``record_length``; None: not asked)."""
@@ -107,10 +96,22 @@ class LoopRecord:
         """The loop has a steady state (and so statistics)."""
         return self.power_mean is not None
 
-    def exceedance(self, quantity: str, limit: float | None, duration: float) -> float | None:
-        """The probability that ``quantity`` reaches ±``limit`` within ``duration`` (Rice, from its m₀
-        and m₂); None without a limit or for an unstable loop."""
-        return _exceedance(self.moments, quantity, limit, duration)
+    def to_json(self) -> dict[str, Any]:
+        """The record as plain JSON values (:meth:`from_json` gives it back, equal)."""
+        return {f.name: (list(v) if isinstance(v, tuple) else dict(v) if isinstance(v, Mapping) else v)
+                for f in fields(self) for v in (getattr(self, f.name),)}
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> "LoopRecord":
+        """The record :meth:`to_json` wrote (a refusal, :class:`ValueError`, for any other shape)."""
+        names = {f.name for f in fields(cls)}
+        if not isinstance(data, Mapping) or set(data) != names:
+            raise ValueError(f"not a loop record: its fields are {sorted(names)}")
+        for key in ("rms", "maximum", "exceedance"):
+            if not isinstance(data[key], Mapping) or not all(v is None or isinstance(v, (int, float))
+                                                             for v in data[key].values()):
+                raise ValueError(f"not a loop record: {key} is not a mapping of numbers")
+        return cls(**{**data, "performance": tuple(data["performance"])})
 
 
 def measure(exp, state, st, settings: StatisticsSettings, record_length: float | None = None) -> LoopRecord:
@@ -139,7 +140,7 @@ def measure(exp, state, st, settings: StatisticsSettings, record_length: float |
     stable = st.stable
     rms: dict[str, float | None] = dict.fromkeys(names)
     maximum: dict[str, float | None] = dict.fromkeys(names)
-    moments: dict[str, tuple[float, float]] = {}
+    moments: dict[str, tuple[float, float]] = {}  # m₀ and m₂: the variance and zero-crossing rate √(m₂/m₀)
     if stable:  # every quantity at once: one product with the covariance, one with the sinusoids
         rows = np.array([exp.named_rows[q] for q in names])
         m0 = np.maximum(((rows @ st.covariance) * rows).sum(axis=1), 0.0)
@@ -156,29 +157,20 @@ def measure(exp, state, st, settings: StatisticsSettings, record_length: float |
     for j in exp.truth.wf_rows:  # the total displacement includes the noise-driven drift: not stationary
         rms[exp.names[j]] = maximum[exp.names[j]] = None
         moments.pop(exp.names[j], None)
+    limits = {**{f"actuator_{a.name}": a.force_limit for a in exp.actuators},
+              **{d.name: d.stroke_limit for d in exp.plant.beam.dampers}}
+    exceedance = {q: exceedance_probability(*moments[q], lim, settings.duration) if lim and q in moments else None
+                  for q, lim in limits.items()}
     n, nx = exp.n, exp.nx
     spread = None
     if record_length is not None:  # how far a record of this length strays from the exact RMS
         spread = {q: None if not stable else record_rms_spread(np.abs(st.response[:, r]), freqs, record_length,
                                                                float(sd[r]) ** 2) for q, r in exp.performance}
     power = None if not stable else float(np.sum(mean_abs_product(st.covariance, nx + np.arange(n), np.arange(n))))
-    acts = {a.name: ActuatorRecord(rms[f"actuator_{a.name}"], maximum[f"actuator_{a.name}"],
-                                   _exceedance(moments, f"actuator_{a.name}", a.force_limit, settings.duration))
-            for a in exp.actuators}
-    return LoopRecord(stability_margin=st.stability_margin, rms=rms, maximum=maximum,
+    return LoopRecord(stability_margin=st.stability_margin, rms=rms, maximum=maximum, exceedance=exceedance,
                       performance=tuple(q for q, _ in exp.performance), power_mean=power,
-                      tower_base_del=base_moment_del(exp, freqs, st, settings), actuators=acts,
-                      force_beyond_actuators=None if not stable else _beyond_actuators(exp, st), moments=moments,
-                      record_spread=spread)
-
-
-def _exceedance(moments: Mapping[str, tuple[float, float]], quantity: str, limit: float | None,
-                duration: float) -> float | None:
-    """Rice's probability that ``quantity`` reaches ±``limit`` within ``duration``, from its m₀ and m₂
-    (None without a limit, or without moments: an unstable loop)."""
-    if not limit or quantity not in moments:
-        return None
-    return exceedance_probability(*moments[quantity], limit, duration)
+                      tower_base_del=base_moment_del(exp, freqs, st, settings),
+                      force_beyond_actuators=None if not stable else _beyond_actuators(exp, st), record_spread=spread)
 
 
 def base_moment_del(exp, freqs: NDArray, st, settings: StatisticsSettings, loads: tuple = ()) -> float | None:
@@ -203,3 +195,109 @@ def _beyond_actuators(exp, st) -> float:
     cov = st.covariance[f, f]
     total = float(np.trace(cov))
     return float(np.sqrt(max(np.trace(rest @ cov @ rest.T), 0.0) / total)) if total > 0 else 0.0
+
+
+# ---------------------------------------------------------------- the records into a Dataset
+
+@dataclass(frozen=True)
+class LoopVariable:
+    """One number of a :class:`LoopRecord` as a Dataset variable: its name, the dimension it runs over
+    beside the strategy (and, along a curve, the effort point), its units and its long name."""
+
+    name: str
+    over: str | None
+    """``"quantity"``, ``"dof"``, ``"rigid_dof"``, ``"actuator"``, ``"damper"`` or None (a scalar)."""
+    units: str | None
+    """None: by the dimension's entries (the quantities' units, or each DOF's force unit)."""
+    long_name: str
+    """``{where}``: the loops' effort (at the default effort, along the trade-off curve, …);
+    ``{duration}``: the statistics duration in words."""
+    value: Callable[[LoopRecord, str], float | None]
+
+
+LOOP_VARIABLES: dict[str, LoopVariable] = {v.name: v for v in (
+    LoopVariable("rms", "quantity", None, "exact steady-state RMS {where} (frequency domain)",
+                 lambda r, q: r.rms[q]),
+    LoopVariable("rms_record_spread", "quantity", "1",
+                 "relative standard deviation of the RMS of a record as long as the time-domain statistics window, "
+                 "about the exact RMS {where} (the sea's components beat over the record)",
+                 lambda r, q: (r.record_spread or {}).get(q)),
+    LoopVariable("force_rms", "dof", None, "RMS control force {where} (frequency domain)",
+                 lambda r, d: r.rms[f"force_{d}"]),
+    LoopVariable("power_mean", None, "W", "mean absolute control power Σ E|F_j v_j| {where} (frequency domain)",
+                 lambda r, _: r.power_mean),
+    LoopVariable("tower_base_moment_rms", None, "N·m", "RMS tower-base bending moment {where} (frequency domain)",
+                 lambda r, _: r.rms["tower_base_moment"]),
+    LoopVariable("tower_base_del", None, "N·m", "tower-base damage-equivalent load over {duration} {where} (Dirlik)",
+                 lambda r, _: r.tower_base_del),
+    LoopVariable("actuator_force_rms", "actuator", "N", "RMS force of each actuator {where} (frequency domain)",
+                 lambda r, a: r.rms[f"actuator_{a}"]),
+    LoopVariable("actuator_force_maximum_3h", "actuator", "N",
+                 "expected largest actuator force in {duration} {where} (Davenport)",
+                 lambda r, a: r.maximum[f"actuator_{a}"]),
+    LoopVariable("actuator_force_exceedance_3h", "actuator", "1",
+                 "probability of reaching the actuator's force limit within {duration} {where} (Rice; NaN: no limit "
+                 "given)", lambda r, a: r.exceedance[f"actuator_{a}"]),
+    LoopVariable("force_beyond_actuators", None, "1",
+                 "share of the RMS force no actuator delivers, ‖(I − BB⁺)F‖/‖F‖, {where} (the LQG's and H2's ideal "
+                 "forces on every DOF; 0 for IMSC)", lambda r, _: r.force_beyond_actuators),
+    LoopVariable("stroke_rms", "damper", "m", "RMS stroke of each mass damper {where} (frequency domain)",
+                 lambda r, d: r.rms[d]),
+    LoopVariable("stroke_maximum_3h", "damper", "m", "expected largest stroke in {duration} {where} (Davenport)",
+                 lambda r, d: r.maximum[d]),
+    LoopVariable("stroke_exceedance_3h", "damper", "1",
+                 "probability of reaching the stroke limit within {duration} {where} (Rice; NaN: no limit given)",
+                 lambda r, d: r.exceedance[d]),
+)}
+"""Every number a loop record gives the Dataset, once: what ``evaluate``'s default efforts, trade-off
+curves and equal-effort comparisons write, each under its prefix (:func:`loop_variables`)."""
+
+
+def loop_variables(loops: Mapping[str, Sequence[LoopRecord | None]], names: Sequence[str], *, prefix: str = "",
+                   where: str, coords: Mapping[str, Sequence[str]], units: Mapping[str, str], duration: float,
+                   curve: bool = False, over: Mapping[str, str] | None = None) -> dict[str, tuple]:
+    """The variables ``names`` of :data:`LOOP_VARIABLES` over the strategies' records, as
+    ``{prefix + name: (dims, values, units, long name)}``: NaN where a strategy has no record there (an
+    unstable loop, a curve's missing point, a comparison not reached) or the record no number.
+
+    Parameters
+    ----------
+    loops : mapping of str to sequence of LoopRecord or None
+        Per strategy, its records: one (``curve`` False) or one per effort point, padded with None.
+    names : sequence of str
+        The variables to write (keys of :data:`LOOP_VARIABLES`).
+    prefix : str
+        Put before each name (``"tradeoff_"``, ``"equal_effort_"``).
+    where : str
+        The loops' effort in the long names (``"at the default effort"``).
+    coords : mapping of str to sequence of str
+        The entries of each dimension a variable runs over (``"quantity"``: the performance quantities).
+    units : mapping of str to str
+        The units of a dimension's entries, for the variables whose units go by them.
+    duration : float
+        [s] The statistics duration, said in the long names.
+    curve : bool
+        The records run over the effort points (a dimension ``effort_point`` after the strategy).
+    over : mapping of str to str or None
+        A variable's dimension where it differs from the table's (the trade-off's forces: ``rigid_dof``).
+
+    Returns
+    -------
+    dict
+    """
+    from .conventions import duration_words
+
+    out = {}
+    for name in names:
+        v = LOOP_VARIABLES[name]
+        dim = (over or {}).get(name, v.over)
+        keys = list(coords[dim]) if dim else [None]
+        points = max((len(recs) for recs in loops.values()), default=0)
+        vals = np.array([[[np.nan if r is None or (x := v.value(r, k)) is None else float(x) for k in keys]
+                          for r in recs] for recs in loops.values()], float).reshape(len(loops), points, len(keys))
+        vals = vals if curve else vals[:, 0]
+        vals = vals if dim else vals[..., 0]
+        dims = ("strategy",) + (("effort_point",) if curve else ()) + ((dim,) if dim else ())
+        out[prefix + name] = (dims, vals, v.units if v.units is not None else units[dim],
+                              v.long_name.format(where=where, duration=duration_words(duration)))
+    return out
