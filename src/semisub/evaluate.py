@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import logging
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -984,7 +984,7 @@ def _device_variables(data: dict, metrics: dict, strategies: list[str], quantiti
             data[f"end_stop_{key}"] = (("strategy", "damper"), vals, unit, ln)
 
 
-def _ratio_variables(data: dict, prefix: str, records: dict, strategies: list[str], quantities: list[str],
+def _ratio_variables(data: dict, tower: bool, prefix: str, records: dict, strategies: list[str], quantities: list[str],
                      what: str) -> None:
     """``{prefix}_rms_ratio`` (strategy, quantity) and, with a tower, ``{prefix}_tower_base_moment_ratio``
     (strategy) from per-strategy records of ``rms_ratio`` and ``tower_base_moment_ratio`` (NaN where a
@@ -996,7 +996,7 @@ def _ratio_variables(data: dict, prefix: str, records: dict, strategies: list[st
     data[f"{prefix}_rms_ratio"] = (("strategy", "quantity"), [[pick(s_, lambda r, q=q: r["rms_ratio"][q])
                                                                for q in quantities] for s_ in strategies], "1",
                                    "RMS with " + what)
-    if "tower_base_moment_rms" in data:
+    if tower:
         data[f"{prefix}_tower_base_moment_ratio"] = (
             ("strategy",), [pick(s_, lambda r: r.get("tower_base_moment_ratio")) for s_ in strategies], "1",
             "RMS tower-base bending moment with " + what)
@@ -1105,6 +1105,45 @@ def _nan(x: float | None) -> float:
     return np.nan if x is None else float(x)
 
 
+@dataclass(frozen=True)
+class _Frame:
+    """The Dataset's coordinates and units, from the metrics and records once."""
+
+    strategies: list[str]
+    names: list[str]
+    rigid: list[str]
+    quantities: list[str]
+    q_units: str
+    free: list[str]
+    coords: dict[str, list[str]]
+    units: dict[str, str]
+    tower: bool
+    duration: float
+
+    def table(self, loops: Mapping[str, Sequence[LoopRecord | None]], names: list[str], prefix: str, where: str,
+              curve: bool = False, over: Mapping[str, str] | None = None) -> dict[str, tuple]:
+        """:func:`semisub.records.loop_variables` over this frame."""
+        return loop_variables(loops, names, prefix=prefix, where=where, coords=self.coords, units=self.units,
+                              duration=self.duration, curve=curve, over=over)
+
+    def stacked(self, found: Mapping[str, tuple[float, LoopRecord] | None]) -> dict[str, list]:
+        """Per strategy its one record of a comparison (None: not reached, or no comparison)."""
+        return {s: [None if found.get(s) is None else found[s][1]] for s in self.strategies}
+
+
+def _frame(metrics: dict[str, Any], names: tuple[str, ...], n_rigid: int, loops: "Loops") -> _Frame:
+    st = metrics["strategies"]
+    names_ = list(names)
+    rigid = names_[:n_rigid]
+    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
+    q_units = "; ".join(f"{q}: {quantity_unit(q)}" for q in quantities)
+    coords = {"quantity": quantities, "dof": names_, "rigid_dof": rigid, "actuator": list(metrics.get("actuators") or {}),
+              "damper": list(metrics.get("mass_dampers") or {})}
+    units = {"quantity": q_units, "dof": units_by_dof(force_unit, names_), "rigid_dof": units_by_dof(force_unit, rigid)}
+    return _Frame(list(st), names_, rigid, quantities, q_units, list(st["uncontrolled"]["time_domain"]["drift_rms"]),
+                  coords, units, "tower_base_moment" in loops.default["uncontrolled"].rms, metrics["statistics_duration"])
+
+
 def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid: int, loops: "Loops") -> xr.Dataset:
     """Every strategy's numbers as typed variables over (strategy, quantity, effort point, DOF):
     the exact frequency-domain RMS at the default effort and its time-domain check, the reductions,
@@ -1115,86 +1154,86 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
     ``metrics`` are kept only for ``summary.json``, holding the same numbers.  The loops' numbers come
     from their records (``loops``) through one table (:data:`semisub.records.LOOP_VARIABLES`).
     """
-    st = metrics["strategies"]
-    strategies = list(st)
-    names_ = list(names)
-    rigid = names_[:n_rigid]
-    quantities = list(st["uncontrolled"]["frequency_domain"]["performance"])
-    q_units = "; ".join(f"{q}: {quantity_unit(q)}" for q in quantities)
-    free = list(st["uncontrolled"]["time_domain"]["drift_rms"])
-    fd = {s: st[s]["frequency_domain"] for s in strategies}
-    curves = {s: loops.curves.get(s, []) for s in strategies}
+    f = _frame(metrics, names, n_rigid, loops)
+    data = {**_strategy_variables(f, metrics), **_loop_part(f, metrics, loops)}
+    _device_variables(data, metrics, f.strategies, f.quantities, f.q_units)
+    data.update(_load_variables(f, metrics))
+    data.update(_drag_variables(f, metrics))
+    data.update(_damper_variables(f, metrics, loops))
+    points = max([len(c) for c in loops.curves.values()] + [0])
+    return _labelled(f, metrics, data, points)
+
+
+def _strategy_variables(f: _Frame, metrics: dict[str, Any]) -> dict[str, tuple]:
+    """Each strategy's margin, effort, time-domain RMS, reductions, H2 cost, drift."""
+    st, ss, qs = metrics["strategies"], f.strategies, f.quantities
+    fd = {s: st[s]["frequency_domain"] for s in ss}
+    data = {
+        "stability_margin": (("strategy",), [st[s]["stability_margin"] for s in ss], "1/s",
+                             "stability margin of the loop on the truth plant, −max Re(log z)/T"),
+        "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in ss], "1",
+                         "default effort scalar (NaN: uncontrolled)"),
+        "rms_time_domain": (("strategy", "quantity"), [[_nan(st[s]["time_domain"]["performance"][q]) for q in qs]
+                                                       for s in ss], f.q_units,
+                            "RMS of the time-domain record at the default effort"),
+        "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in qs] for s in ss], "1",
+                          "1 − RMS / uncontrolled RMS (frequency domain)"),
+        "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in ss], "1",
+                    "H2 cost in the bound's weighting (lower is better)"),
+    }
+    if f.free:
+        data["drift_rms"] = (("strategy", "free_dof"), [[_nan(st[s]["time_domain"]["drift_rms"][d]) for d in f.free]
+                                                        for s in ss], units_by_dof(dof_unit, f.free),
+                             "RMS of the drift (displacement below the wave-frequency cut-off; time domain)")
+    if f.tower:
+        data["tower_base_moment_rms_time_domain"] = (
+            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_time_domain"]) for s in ss], "N·m",
+            "RMS tower-base bending moment of the time-domain record")
+        data["tower_base_moment_rms_reduction"] = (
+            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in ss], "1",
+            "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
+    return data
+
+
+def _loop_part(f: _Frame, metrics: dict[str, Any], loops: "Loops") -> dict[str, tuple]:
+    """The records' variables: at the default efforts, along the trade-off curves, at equal effort."""
+    ss = f.strategies
+    curves = {s: loops.curves.get(s, []) for s in ss}
     points = max([len(c) for c in curves.values()] + [0])
     eq = metrics["equal_effort"]
     above = loops.equal_effort.above_bound()
-    dampers_ = [d for d in metrics.get("mass_dampers") or {}]
-    coords_ = {"quantity": quantities, "dof": names_, "rigid_dof": rigid, "actuator": list(metrics.get("actuators") or {}),
-               "damper": dampers_}
-    units_ = {"quantity": q_units, "dof": units_by_dof(force_unit, names_), "rigid_dof": units_by_dof(force_unit, rigid)}
-    tower = "tower_base_moment" in loops.default["uncontrolled"].rms
-    towered = ["tower_base_moment_rms", "tower_base_del"] if tower else []
-    actuated = ["actuator_force_rms", "actuator_force_maximum_3h"] if coords_["actuator"] else []
-
-    def stacked(found: dict[str, Any]) -> dict[str, list]:
-        """Per strategy its one record of a comparison (None: not reached, or no comparison)."""
-        return {s: [None if found.get(s) is None else found[s][1]] for s in strategies}
-
-    def table(loops_, names__, prefix, where, curve=False, over=None) -> dict[str, tuple]:
-        return loop_variables(loops_, names__, prefix=prefix, where=where, coords=coords_, units=units_,
-                              duration=metrics["statistics_duration"], curve=curve, over=over)
-
-    def curve(s: str) -> list[float]:
-        return [sc for sc, _ in curves[s]] + [np.nan] * (points - len(curves[s]))
-
-    def at_equal(s: str) -> float:
-        hit = loops.equal_effort.found.get(s)
-        return np.nan if hit is None else float(hit[0])
-
+    towered = ["tower_base_moment_rms", "tower_base_del"] if f.tower else []
+    actuated = ["actuator_force_rms", "actuator_force_maximum_3h"] if f.coords["actuator"] else []
+    strokes = ["stroke_rms"] if f.coords["damper"] else []
+    found = loops.equal_effort.found
     effort_what = "moment" if eq["dof"] in ("roll", "pitch", "yaw") else "force"
-    data = {
-        "stability_margin": (("strategy",), [st[s]["stability_margin"] for s in strategies], "1/s",
-                             "stability margin of the loop on the truth plant, −max Re(log z)/T"),
-        "effort_scale": (("strategy",), [_nan(st[s].get("effort_scale")) for s in strategies], "1",
-                         "default effort scalar (NaN: uncontrolled)"),
-        "rms_time_domain": (("strategy", "quantity"), [[_nan(st[s]["time_domain"]["performance"][q]) for q in quantities]
-                                                       for s in strategies], q_units,
-                            "RMS of the time-domain record at the default effort"),
-        "rms_reduction": (("strategy", "quantity"), [[_nan(fd[s]["rms_reduction"][q]) for q in quantities]
-                                                     for s in strategies], "1",
-                          "1 − RMS / uncontrolled RMS (frequency domain)"),
-        "h2_cost": (("strategy",), [_nan(st[s]["h2_cost"]) for s in strategies], "1",
-                    "H2 cost in the bound's weighting (lower is better)"),
-        "tradeoff_effort_scale": (("strategy", "effort_point"), [curve(s) for s in strategies], "1",
+    return {
+        "tradeoff_effort_scale": (("strategy", "effort_point"),
+                                  [[sc for sc, _ in curves[s]] + [np.nan] * (points - len(curves[s])) for s in ss], "1",
                                   "effort scalar of the trade-off curve"),
-        "equal_effort_scale": (("strategy",), [at_equal(s) for s in strategies], "1",
+        "equal_effort_scale": (("strategy",), [np.nan if found.get(s) is None else float(found[s][0]) for s in ss], "1",
                                f"effort scalar at which the strategy spends the single-segment IMSC's RMS "
                                f"{eq['dof']} {effort_what} (NaN: not reached by a stable loop)"),
         "equal_effort_above_bound": (("strategy", "quantity"),
-                                     [[_nan((above.get(s) or {}).get(q)) for q in quantities] for s in strategies],
+                                     [[_nan((above.get(s) or {}).get(q)) for q in f.quantities] for s in ss],
                                      "1", "RMS at equal effort over the H2 bound's, minus 1"),
-        **table({s: [loops.default[s]] for s in strategies},
-                ["rms", "rms_record_spread", "force_rms", "power_mean"] + towered + actuated
-                + (["actuator_force_exceedance_3h", "force_beyond_actuators"] if actuated else [])
-                + (["stroke_rms", "stroke_maximum_3h", "stroke_exceedance_3h"] if dampers_ else []),
-                "", "at the default effort"),
-        **table({s: [r for _, r in curves[s]] + [None] * (points - len(curves[s])) for s in strategies},
-                ["rms", "force_rms", "power_mean"] + towered + actuated + (["stroke_rms"] if dampers_ else []),
-                "tradeoff_", "along the trade-off curve", curve=True, over={"force_rms": "rigid_dof"}),
-        **table(stacked(loops.equal_effort.found), ["rms", "force_rms", "power_mean"], "equal_effort_",
-                "at equal effort", over={"force_rms": "rigid_dof"}),
+        **f.table({s: [loops.default[s]] for s in ss},
+                  ["rms", "rms_record_spread", "force_rms", "power_mean"] + towered + actuated
+                  + (["actuator_force_exceedance_3h", "force_beyond_actuators"] if actuated else [])
+                  + (["stroke_rms", "stroke_maximum_3h", "stroke_exceedance_3h"] if strokes else []),
+                  "", "at the default effort"),
+        **f.table({s: [r for _, r in curves[s]] + [None] * (points - len(curves[s])) for s in ss},
+                  ["rms", "force_rms", "power_mean"] + towered + actuated + strokes,
+                  "tradeoff_", "along the trade-off curve", curve=True, over={"force_rms": "rigid_dof"}),
+        **f.table(f.stacked(found), ["rms", "force_rms", "power_mean"], "equal_effort_", "at equal effort",
+                  over={"force_rms": "rigid_dof"}),
     }
-    if free:
-        data["drift_rms"] = (("strategy", "free_dof"), [[_nan(st[s]["time_domain"]["drift_rms"][d]) for d in free]
-                                                        for s in strategies], units_by_dof(dof_unit, free),
-                             "RMS of the drift (displacement below the wave-frequency cut-off; time domain)")
-    if tower:
-        data["tower_base_moment_rms_time_domain"] = (
-            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_time_domain"]) for s in strategies], "N·m",
-            "RMS tower-base bending moment of the time-domain record")
-        data["tower_base_moment_rms_reduction"] = (
-            ("strategy",), [_nan(st[s]["tower_base_moment"]["rms_reduction"]) for s in strategies], "1",
-            "1 − RMS tower-base bending moment / uncontrolled (frequency domain)")
-    _device_variables(data, metrics, strategies, quantities, q_units)
+
+
+def _load_variables(f: _Frame, metrics: dict[str, Any]) -> dict[str, tuple]:
+    """The wave drift's and the loads' variables beside the first-order waves."""
+    data: dict[str, tuple] = {}
+    ss, qs = f.strategies, f.quantities
     drift = metrics.get("wave_drift")
     if drift:
         dd = list(drift["mean_force"])
@@ -1203,8 +1242,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         data["wave_drift_slow_force_rms"] = (("drift_dof",), [drift["slow_force_rms"][d] for d in dd], "N",
                                              "RMS slow-drift force (Newman's approximation)")
         off = drift["offset"]
-        data["wave_drift_offset"] = (("dof",), [np.nan if off is None else off[d] for d in names_],
-                                     units_by_dof(dof_unit, names_),
+        data["wave_drift_offset"] = (("dof",), [np.nan if off is None else off[d] for d in f.names],
+                                     units_by_dof(dof_unit, f.names),
                                      "mean offset under the mean drift force, K⁻¹F̄ (NaN: a loaded DOF is unmoored)")
     loads = metrics.get("loads")
     if loads:
@@ -1218,22 +1257,22 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
             return np.nan if v is None else _nan(v)
 
         data["load_rms"] = (("load", "strategy", "quantity"),
-                            [[[lpick(k, s_, lambda r, q=q: r["rms"][q]) for q in quantities] for s_ in strategies]
-                             for k in keys], q_units, "RMS response to each load beside the first-order waves")
+                            [[[lpick(k, s_, lambda r, q=q: r["rms"][q]) for q in qs] for s_ in ss]
+                             for k in keys], f.q_units, "RMS response to each load beside the first-order waves")
         data["load_mean"] = (("load", "strategy", "quantity"),
-                             [[[lpick(k, s_, lambda r, q=q: r["mean"][q]) for q in quantities] for s_ in strategies]
-                              for k in keys], q_units, "mean response to each load (the loop's static gain; NaN: "
+                             [[[lpick(k, s_, lambda r, q=q: r["mean"][q]) for q in qs] for s_ in ss]
+                              for k in keys], f.q_units, "mean response to each load (the loop's static gain; NaN: "
                                                        "a loaded DOF without restoring)")
         data["load_mean_displacement"] = (
-            ("load", "strategy", "dof"), [[[lpick(k, s_, lambda r, d=d: r["mean_displacement"][d]) for d in names_]
-                                           for s_ in strategies] for k in keys],
-            units_by_dof(dof_unit, names_), "mean displacement of every DOF under each load (offset, tilt)")
-        if "tower_base_moment_rms" in data:
+            ("load", "strategy", "dof"), [[[lpick(k, s_, lambda r, d=d: r["mean_displacement"][d]) for d in f.names]
+                                           for s_ in ss] for k in keys],
+            units_by_dof(dof_unit, f.names), "mean displacement of every DOF under each load (offset, tilt)")
+        if f.tower:
             data["load_tower_base_moment_rms"] = (
-                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_rms")) for s_ in strategies]
+                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_rms")) for s_ in ss]
                                        for k in keys], "N·m", "RMS tower-base bending moment from each load")
             data["load_tower_base_moment_mean"] = (
-                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_mean")) for s_ in strategies]
+                ("load", "strategy"), [[lpick(k, s_, lambda r: r.get("tower_base_moment_mean")) for s_ in ss]
                                        for k in keys], "N·m", "mean tower-base bending moment under each load")
     ltd = metrics.get("loads_time_domain")
     if ltd:
@@ -1242,45 +1281,57 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
             return np.nan if r is None else _nan(r[key][q])
 
         data["loads_time_std_ratio"] = (
-            ("strategy", "quantity"), [[tpick(s_, q, "std_ratio") for q in quantities] for s_ in strategies], "1",
+            ("strategy", "quantity"), [[tpick(s_, q, "std_ratio") for q in qs] for s_ in ss], "1",
             "standard deviation of the record with waves and loads over the frequency domain's √(waves² + Σ loads²)")
         data["loads_time_mean"] = (
-            ("strategy", "quantity"), [[tpick(s_, q, "mean") for q in quantities] for s_ in strategies], q_units,
+            ("strategy", "quantity"), [[tpick(s_, q, "mean") for q in qs] for s_ in ss], f.q_units,
             "mean of the record with waves and loads")
+    return data
+
+
+def _drag_variables(f: _Frame, metrics: dict[str, Any]) -> dict[str, tuple]:
+    """The members' drag: their damping, and each loop with the drag about its own response."""
+    data: dict[str, tuple] = {}
+    ss, qs = f.strategies, f.quantities
     mem = metrics.get("members")
     if mem:
-        data["viscous_damping"] = (("rigid_dof",), [mem["viscous_damping"][d] for d in rigid], "N·s/m | N·m·s",
+        data["viscous_damping"] = (("rigid_dof",), [mem["viscous_damping"][d] for d in f.rigid], "N·s/m | N·m·s",
                                    "the members' linearised drag damping (diagonal; stochastic linearisation)")
-        data["radiation_damping_at_peak"] = (("rigid_dof",), [mem["radiation_damping_at_peak"][d] for d in rigid],
+        data["radiation_damping_at_peak"] = (("rigid_dof",), [mem["radiation_damping_at_peak"][d] for d in f.rigid],
                                              "N·s/m | N·m·s", "radiation damping at the sea's peak (diagonal)")
     sc = (metrics.get("members") or {}).get("self_consistent")
     if sc:
-        _ratio_variables(data, "self_consistent_drag", sc, strategies, quantities,
+        _ratio_variables(data, f.tower, "self_consistent_drag", sc, ss, qs,
                          "the members' drag linearised about the loop's own response over the plant's (uncontrolled) "
                          "linearisation")
         harm = {k: v["harmonics"] for k, v in sc.items() if v and "harmonics" in v}
         if harm:
-            _ratio_variables(data, "harmonic_drag", harm, strategies, quantities,
+            _ratio_variables(data, f.tower, "harmonic_drag", harm, ss, qs,
                              "the drag linearised about the loop's own response and its second- and third-order "
                              "(Wiener–Hermite) terms, its ends' fifth order and up (frequency domain) over the "
                              "plant's linearisation")
     quad = metrics.get("quadratic_drag")
     if quad:
-        _ratio_variables(data, "quadratic_drag", quad["strategies"], strategies, quantities,
+        _ratio_variables(data, f.tower, "quadratic_drag", quad["strategies"], ss, qs,
                          "the members' quadratic drag (time domain) over the linearised loop's (same draws)")
-    dampers = metrics.get("mass_dampers") or {}
+    return data
+
+
+def _damper_variables(f: _Frame, metrics: dict[str, Any], loops: "Loops") -> dict[str, tuple]:
+    """Each strategy at the passive damper's stroke, and the plant without its dampers."""
+    data: dict[str, tuple] = {}
+    ss, qs = f.strategies, f.quantities
     es = metrics.get("equal_stroke")
     if es is not None:
         hits = loops.equal_stroke.found
-        data["equal_stroke_scale"] = (("strategy",), [np.nan if hits.get(s) is None else float(hits[s][0])
-                                                      for s in strategies],
+        data["equal_stroke_scale"] = (("strategy",), [np.nan if hits.get(s) is None else float(hits[s][0]) for s in ss],
                                       "1", f"effort scalar at which the strategy's RMS stroke of {es['damper']} is the "
                                            "passive damper's (NaN: not reached by a stable loop)")
-        data.update(table(stacked(hits), ["rms"] + towered + ["force_rms"], "equal_stroke_",
-                          "at the passive damper's stroke"))
+        data.update(f.table(f.stacked(hits), ["rms"] + (["tower_base_moment_rms", "tower_base_del"] if f.tower else [])
+                            + ["force_rms"], "equal_stroke_", "at the passive damper's stroke"))
     bare = metrics.get("without_dampers")
     if bare is not None:
-        data["rms_without_dampers"] = (("quantity",), [_nan(bare["performance"].get(q)) for q in quantities], q_units,
+        data["rms_without_dampers"] = (("quantity",), [_nan(bare["performance"].get(q)) for q in qs], f.q_units,
                                        "exact RMS of the plant without its mass dampers, uncontrolled")
         if "tower_base_moment" in bare:
             data["tower_base_moment_rms_without_dampers"] = ((), _nan(bare["tower_base_moment"]), "N·m",
@@ -1289,8 +1340,18 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         if bare.get("tower_base_del") is not None:
             data["tower_base_del_without_dampers"] = ((), _nan(bare["tower_base_del"]), "N·m",
                                                       "tower-base DEL without the mass dampers, uncontrolled (Dirlik)")
-    coords = {"strategy": strategies, "quantity": quantities, "effort_point": np.arange(points),
-              "dof": names_, "rigid_dof": rigid}
+    return data
+
+
+def _labelled(f: _Frame, metrics: dict[str, Any], data: dict[str, tuple], points: int) -> xr.Dataset:
+    """The variables as one Dataset with their coordinates, units, long names and attributes."""
+    ss = f.strategies
+    drift = metrics.get("wave_drift")
+    dampers = metrics.get("mass_dampers") or {}
+    es = metrics.get("equal_stroke")
+    eq = metrics["equal_effort"]
+    coords = {"strategy": ss, "quantity": f.quantities, "effort_point": np.arange(points),
+              "dof": f.names, "rigid_dof": f.rigid}
     if metrics.get("actuators"):
         coords["actuator"] = list(metrics["actuators"])
     if drift:
@@ -1299,8 +1360,8 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
         coords["load"] = list(metrics["loads"])
     if dampers:
         coords["damper"] = list(dampers)
-    if free:
-        coords["free_dof"] = free
+    if f.free:
+        coords["free_dof"] = f.free
     ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, (dims, v, _, _) in data.items()}, coords=coords)
     for k, (_, _, unit, ln) in data.items():
         ds[k].attrs.update(units=unit, long_name=ln, comment=UNSTABLE)
