@@ -491,8 +491,6 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("uncontrolled")
     state = exp.sea_state()
     draws = _draws(exp, state)
-    states_u, _ = simulate_lti(exp.truth.discrete, draws.wave,
-                               periodic_state(exp.truth.discrete, state.freqs, draws.start))
     say("segment designs")
     bank = segment_bank(exp, state)
     say("sea force model")
@@ -500,29 +498,69 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("whole-sea design")
     whole = whole_sea(exp, state)
     say("frequency domain")
+    defaults, controllers, records = _default_loops(exp, state, draws)
+    fd = {k: evaluation_view(exp, r) for k, r in records.items()}
+    say("time domain")
+    states, force, margins, worst = _time_domain(exp, state, draws, controllers, say)
+    say("metrics")
+    metrics = _strategy_metrics(exp, state, draws, states, force, margins, fd, defaults)
+    loops = _comparisons(exp, state, defaults, records, say)
+    metrics.update(_comparison_metrics(exp, loops))
+    allseg = imsc_controller(bank.designs, bank.filters, cfg.evaluation.time_step, cfg.simulation.integrator)
+    metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
+    metrics["mass_dampers"] = _damper_metrics(exp, records, state)
+    metrics["wave_drift"] = _wave_drift_metrics(exp, state)
+    _beside_the_waves(exp, state, draws, controllers, margins, fd, metrics, say)
+    record = float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step
+    if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
+        bare = exp.without_dampers
+        bare_state = bare.sea_state()
+        metrics["without_dampers"] = frequency_record(bare, bare_state, bare.statistics(bare_state, None), record)
+    _nonlinear_runs(exp, state, draws, controllers, states, margins, fd, metrics, say)
+    metrics["least_stable_frequency"] = worst
+    metrics["statistics_duration"] = exp.statistics_settings.duration
+    n, names = exp.n, exp.names
+    return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
+                      {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
+                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid, loops), tuple(bank.designs),
+                      {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
+
+
+def _default_loops(exp: Experiment, state: SeaState, draws: Draws) -> tuple[dict, dict, dict[str, LoopRecord]]:
+    """Each strategy's default effort, its controller there and its record (with the spread of a record
+    as long as the time domain's statistics window); a sea grid too coarse for a loop is said."""
     defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
-    record = float(np.count_nonzero(draws.keep)) * cfg.evaluation.time_step
+    record = float(np.count_nonzero(draws.keep)) * exp.cfg.evaluation.time_step
     stats = {k: exp.statistics(state, controllers.get(k), k, resolution=True) for k in EVALUATED}
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
-    records = {k: measure(exp, state, st, exp.statistics_settings, record) for k, st in stats.items()}
-    fd = {k: evaluation_view(exp, r) for k, r in records.items()}
-    say("time domain")
-    states, force, (margins, worst) = _run_strategies(exp.truth.discrete, controllers, exp.truth.c_meas,
-                                                      np.vstack([draws.wave, draws.noise]), cfg.evaluation.duration,
-                                                      say, state.freqs, draws.start)
-    states = {"uncontrolled": states_u, **states}
-    force = {"uncontrolled": np.zeros((exp.n, draws.t.size)), **force}
-    m0, w0 = loop_margin(exp.truth.discrete.a, exp.truth.discrete.dt)
-    margins, worst = {"uncontrolled": m0, **margins}, {"uncontrolled": w0, **worst}
-    say("metrics")
-    metrics = _strategy_metrics(exp, state, draws, states, force, margins, fd, defaults)
+    return defaults, controllers, {k: measure(exp, state, st, exp.statistics_settings, record)
+                                   for k, st in stats.items()}
+
+
+def _time_domain(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, say: Progress):
+    """Every loop's record on the truth plant from the sea's steady state (the uncontrolled plant's
+    too), and every loop's margin and least stable frequency."""
+    truth = exp.truth.discrete
+    states_u, _ = simulate_lti(truth, draws.wave, periodic_state(truth, state.freqs, draws.start))
+    states, force, (margins, worst) = _run_strategies(truth, controllers, exp.truth.c_meas,
+                                                      np.vstack([draws.wave, draws.noise]),
+                                                      exp.cfg.evaluation.duration, say, state.freqs, draws.start)
+    m0, w0 = loop_margin(truth.a, truth.dt)
+    return ({"uncontrolled": states_u, **states}, {"uncontrolled": np.zeros((exp.n, draws.t.size)), **force},
+            {"uncontrolled": m0, **margins}, {"uncontrolled": w0, **worst})
+
+
+def _comparisons(exp: Experiment, state: SeaState, defaults: dict[str, float], records: dict[str, LoopRecord],
+                 say: Progress) -> "Loops":
+    """The trade-off curves and the equal-effort and equal-stroke matches, each kept as it finishes
+    (:class:`FinishedWork`) and reused by a rerun of the same inputs."""
     say("trade-off curves")
-    ev = cfg.evaluation
+    ev = exp.cfg.evaluation
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
     controlled = [k for k in EVALUATED if k != "uncontrolled"]
-    kept = FinishedWork(cfg)
+    kept = FinishedWork(exp.cfg)
     curves: dict[str, Curve] = {}
     for i, k in enumerate(controlled, start=1):
         say(f"trade-off curves: {k} ({i} of {len(controlled)}, {scales.size} effort points)")
@@ -532,22 +570,30 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         else:
             curves[k] = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
             kept.put(f"tradeoff_{k}", [[sc, r.to_json()] for sc, r in curves[k]])
-    metrics["tradeoff"] = {k: _curve_view(exp, c) for k, c in curves.items()}
     say("equal effort")
     effort = _equal_effort(exp, state, curves, defaults, records, say, kept)
-    metrics["equal_effort"] = {"dof": exp.effort_dof, "force_rms": effort.target, "reference": effort.reference,
-                               "strategies": _matching_view(exp, effort)}
     if kept.reused:
         logging.getLogger(__name__).info("reused %d pieces a previous run of these inputs finished (%s)",
                                          len(kept.reused), kept.folder)
-    stroke = _equal_stroke(exp, state, curves, defaults, records)
-    metrics["equal_stroke"] = None if stroke is None else {
-        "damper": stroke.quantity, "stroke_rms": stroke.target, "reference": stroke.reference,
-        "strategies": _matching_view(exp, stroke)}
-    allseg = imsc_controller(bank.designs, bank.filters, ev.time_step, cfg.simulation.integrator)
-    metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
-    metrics["mass_dampers"] = _damper_metrics(exp, records, state)
-    metrics["wave_drift"] = _wave_drift_metrics(exp, state)
+    return Loops(records, curves, effort, _equal_stroke(exp, state, curves, defaults, records))
+
+
+def _comparison_metrics(exp: Experiment, loops: "Loops") -> dict[str, Any]:
+    """The curves and matches as ``summary.json`` holds them."""
+    effort, stroke = loops.equal_effort, loops.equal_stroke
+    return {"tradeoff": {k: _curve_view(exp, c) for k, c in loops.curves.items()},
+            "equal_effort": {"dof": exp.effort_dof, "force_rms": effort.target, "reference": effort.reference,
+                             "strategies": _matching_view(exp, effort)},
+            "equal_stroke": None if stroke is None else {
+                "damper": stroke.quantity, "stroke_rms": stroke.target, "reference": stroke.reference,
+                "strategies": _matching_view(exp, stroke)}}
+
+
+def _beside_the_waves(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, margins: dict, fd: dict,
+                      metrics: dict[str, Any], say: Progress) -> None:
+    """The loads beside the waves through every loop (and their record with the waves), the H2 cost of
+    what the bound was designed for, and the actuators."""
+    ev = exp.cfg.evaluation
     metrics["loads"] = _load_metrics(exp, state, controllers, fd)
     if metrics["loads"]:
         say("time domain with the loads")
@@ -564,30 +610,23 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
                                      "dead_time": a.delay_samples(ev.time_step) * ev.time_step,
                                      "force_limit": a.force_limit, "rate_limit": a.rate_limit}
                             for a in exp.actuators}
-    if exp.plant.beam.dampers:  # the same plant and sea without the dampers, uncontrolled
-        bare = exp.without_dampers
-        bare_state = bare.sea_state()
-        metrics["without_dampers"] = frequency_record(bare, bare_state, bare.statistics(bare_state, None), record)
+
+
+def _nonlinear_runs(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, states: dict,
+                    margins: dict, fd: dict, metrics: dict[str, Any], say: Progress) -> None:
+    """The members' quadratic drag (time domain) and their drag about each loop (frequency domain),
+    and the run with the actuators' limits and the end stops, where there are any."""
     members = getattr(exp.plant.hydro, "model", None) is not None
     if members:
         say("quadratic drag")
-        metrics["quadratic_drag"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
+        metrics["quadratic_drag"] = _saturated_metrics(exp, state, draws, controllers, states, margins,
                                                        limits=False, drag=True)
         metrics["members"] = _member_metrics(exp)
         say("drag about each loop")
         metrics["members"]["self_consistent"] = _self_consistent_metrics(exp, state, controllers, fd)
     if any(a.force_limit or a.rate_limit for a in exp.actuators) or exp.stops:
         say("saturated run")
-        metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, force, margins,
-                                                  drag=members)
-    metrics["least_stable_frequency"] = worst
-    metrics["statistics_duration"] = exp.statistics_settings.duration
-    loops = Loops(records, curves, effort, stroke)
-    n, names = exp.n, exp.names
-    return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
-                      {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
-                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid, loops), tuple(bank.designs),
-                      {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
+        metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, margins, drag=members)
 
 
 def _strategy_metrics(exp: Experiment, state: SeaState, draws: Draws, states: dict, force: dict,
@@ -829,7 +868,7 @@ def _member_metrics(exp: Experiment) -> dict[str, Any]:
 
 
 def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, states: dict,
-                       force: dict, margins: dict, *, limits: bool = True, drag: bool = False) -> dict[str, Any]:
+                       margins: dict, *, limits: bool = True, drag: bool = False) -> dict[str, Any]:
     """Every stable strategy at its default effort, rerun on the same draws with the actuators'
     force and rate limits and the dampers' end stops (``limits``) and with the members' quadratic
     drag in place of its linearisation (``drag``; :func:`semisub.simulate.devices.saturated_run`):
@@ -846,20 +885,44 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controlle
 
     keep, dt = draws.keep, exp.cfg.evaluation.time_step
     hours = float(np.count_nonzero(keep)) * dt / 3600.0
-    sw = exp.statistics_settings
-    n_eq = sw.equivalent_frequency * hours * 3600.0
-    n, nx = exp.n, exp.nx
-    truth = exp.truth
-    # a lead-in as long as the record, the same sea before it (its own noise): the limited loop
-    # starts from the linear loop's steady state, and its own transient decays before the record
     lead = draws.t.size
+    wave, noise, quad = _lead_in(exp, state, draws, lead, drag)
+    stops = exp.stops if limits else ()
+    out: dict[str, Any] = {"record_hours": hours, "lead_in": lead * dt, "quadratic_drag": drag, "limits": limits,
+                           "end_stop_stiffness": {s.name: s.stiffness for s in stops}, "strategies": {}}
+    truth = exp.truth
+    for name in EVALUATED:
+        ctrl = controllers.get(name)
+        if name != "uncontrolled" and (ctrl is None or margins.get(name, -1.0) <= 0):
+            out["strategies"][name] = None
+            continue
+        if ctrl is None:
+            x0, z0 = periodic_state(truth.discrete, state.freqs, draws.start, -lead), None
+        else:
+            cl = truth_loop(truth.discrete, ctrl, truth.c_meas)
+            ell = truth.c_meas.shape[0]
+            s0 = periodic_state(cl, state.freqs, np.hstack([draws.start, np.zeros((draws.start.shape[0], ell))]), -lead)
+            x0, z0 = s0[:exp.nx], s0[exp.nx:]
+        with np.errstate(all="ignore"):
+            run = saturated_run(truth.discrete, truth.c_meas, ctrl,
+                                exp.actuators if ctrl is not None and limits else (), stops, wave, noise, x0, z0,
+                                record_from=lead, drag=quad)
+        out["strategies"][name] = _limited_record(exp, run, states[name][:, keep], keep, hours,
+                                                  limits, ctrl is not None)
+    return out
+
+
+def _lead_in(exp: Experiment, state: SeaState, draws: Draws, lead: int, drag: bool):
+    """The wave force and the noise of a lead-in of ``lead`` samples before the record (the same sea,
+    its own noise: the limited loop starts from the linear loop's steady state, and its own transient
+    decays before the record) and the record's; with ``drag`` the members' quadratic drag over both."""
+    dt = exp.cfg.evaluation.time_step
     t_lead = (np.arange(lead) - lead) * dt
     plant = state.plant
-    wave = np.hstack([wave_forces(plant.hydro, plant.platform.indices, n, state.freqs, state.amps, draws.phases,
+    wave = np.hstack([wave_forces(plant.hydro, plant.platform.indices, exp.n, state.freqs, state.amps, draws.phases,
                                   t_lead), draws.wave])
     rng = np.random.default_rng([exp.cfg.evaluation.seed, 1])
     noise = np.hstack([rng.standard_normal((draws.noise.shape[0], lead)) * state.noise_rms[:, None], draws.noise])
-    stops = exp.stops if limits else ()
     quad = None
     if drag:
         from .simulate.drag import QuadraticDrag
@@ -867,64 +930,49 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controlle
         h = plant.hydro
         quad = QuadraticDrag(h.model, h.linearisation, plant.platform.indices, state.freqs, state.amps, draws.phases,
                              np.concatenate([t_lead, draws.t]))
-    out: dict[str, Any] = {"record_hours": hours, "lead_in": lead * dt, "quadratic_drag": drag, "limits": limits,
-                           "end_stop_stiffness": {s.name: s.stiffness for s in stops}, "strategies": {}}
-    for name in EVALUATED:
-        ctrl = controllers.get(name)
-        if name != "uncontrolled" and (ctrl is None or margins.get(name, -1.0) <= 0):
-            out["strategies"][name] = None
-            continue
-        if ctrl is None:
-            s0 = periodic_state(truth.discrete, state.freqs, draws.start, -lead)
-            x0, z0 = s0, None
-        else:
-            cl = truth_loop(truth.discrete, ctrl, truth.c_meas)
-            ell = truth.c_meas.shape[0]
-            s0 = periodic_state(cl, state.freqs, np.hstack([draws.start, np.zeros((draws.start.shape[0], ell))]), -lead)
-            x0, z0 = s0[:nx], s0[nx:]
-        with np.errstate(all="ignore"):
-            run = saturated_run(truth.discrete, truth.c_meas, ctrl,
-                                exp.actuators if ctrl is not None and limits else (), stops, wave, noise, x0, z0,
-                                record_from=lead, drag=quad)
-        lin_x, lin_f = states[name][:, keep], force[name][:, keep]
-        x, f = run.states[:, keep], run.force[:, keep]
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(f))):
-            out["strategies"][name] = {"diverged": True}
-            continue
+    return wave, noise, quad
 
-        def rms(rec: NDArray) -> dict[str, float]:
-            return {q: float(np.sqrt(np.mean(rec[r] ** 2))) for q, r in exp.performance}
 
-        rec: dict[str, Any] = {"rms": rms(x), "rms_ratio": {}}
-        lin = rms(lin_x)
-        rec["rms_ratio"] = {q: _ratio(v, lin[q]) for q, v in rec["rms"].items()}
-        if exp.base_row is not None:
-            m_sat, m_lin = exp.base_row[:nx] @ x, exp.base_row[:nx] @ lin_x  # the beam's state alone
-            rec["tower_base_moment"] = float(np.sqrt(np.mean(m_sat**2)))
-            rec["tower_base_moment_ratio"] = _ratio(rec["tower_base_moment"], float(np.sqrt(np.mean(m_lin**2))))
-            rec["tower_base_del"] = rainflow_del(m_sat, sw.wohler_exponent, n_eq)
-            rec["tower_base_del_linear"] = rainflow_del(m_lin, sw.wohler_exponent, n_eq)
-        if not limits:
-            out["strategies"][name] = rec
-            continue
-        u = run.actuator_force[:, keep]
-        rec["actuators"] = {a.name: {"force_maximum": float(np.max(np.abs(u[j]))) if u.size else 0.0,
-                                     "force_limit": a.force_limit, "rate_limit": a.rate_limit,
-                                     "at_force_limit": float(run.force_limited[j]),
-                                     "force_limit_events_per_hour": float(run.force_events[j]) / hours,
-                                     "at_rate_limit": float(run.rate_limited[j]),
-                                     "rate_limit_events_per_hour": float(run.rate_events[j]) / hours}
-                            for j, a in enumerate(exp.actuators)} if ctrl is not None else {}
-        rec["end_stops"] = {st.name: {"limit": st.limit, "impacts_per_hour": float(run.stop_events[i]) / hours,
-                                      "beyond": float(run.stop_fraction[i]),
-                                      "stroke_maximum": float(np.max(np.abs(x[n + st.dof]))),
-                                      "stroke_maximum_linear": float(np.max(np.abs(lin_x[n + st.dof])))}
-                            for i, st in enumerate(exp.stops)}
-        p = np.abs(f * x[:n]).sum(axis=0)  # the control force's power (the end stops' apart)
-        rec["power_peak"], rec["power_mean"] = float(np.max(p)), float(np.mean(p))
-        rec["energy_per_hour"] = rec["power_mean"] * 3600.0
-        out["strategies"][name] = rec
-    return out
+def _limited_record(exp: Experiment, run, lin_x: NDArray, keep: NDArray, hours: float, limits: bool,
+                    controlled: bool) -> dict[str, Any]:
+    """One loop's run with the limits (or the drag) against its linear record ``lin_x`` (:func:`_saturated_metrics`)."""
+    n, nx, sw = exp.n, exp.nx, exp.statistics_settings
+    n_eq = sw.equivalent_frequency * hours * 3600.0
+    x, f = run.states[:, keep], run.force[:, keep]
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(f))):
+        return {"diverged": True}
+
+    def rms(rec: NDArray) -> dict[str, float]:
+        return {q: float(np.sqrt(np.mean(rec[r] ** 2))) for q, r in exp.performance}
+
+    rec: dict[str, Any] = {"rms": rms(x), "rms_ratio": {}}
+    lin = rms(lin_x)
+    rec["rms_ratio"] = {q: _ratio(v, lin[q]) for q, v in rec["rms"].items()}
+    if exp.base_row is not None:
+        m_sat, m_lin = exp.base_row[:nx] @ x, exp.base_row[:nx] @ lin_x  # the beam's state alone
+        rec["tower_base_moment"] = float(np.sqrt(np.mean(m_sat**2)))
+        rec["tower_base_moment_ratio"] = _ratio(rec["tower_base_moment"], float(np.sqrt(np.mean(m_lin**2))))
+        rec["tower_base_del"] = rainflow_del(m_sat, sw.wohler_exponent, n_eq)
+        rec["tower_base_del_linear"] = rainflow_del(m_lin, sw.wohler_exponent, n_eq)
+    if not limits:
+        return rec
+    u = run.actuator_force[:, keep]
+    rec["actuators"] = {a.name: {"force_maximum": float(np.max(np.abs(u[j]))) if u.size else 0.0,
+                                 "force_limit": a.force_limit, "rate_limit": a.rate_limit,
+                                 "at_force_limit": float(run.force_limited[j]),
+                                 "force_limit_events_per_hour": float(run.force_events[j]) / hours,
+                                 "at_rate_limit": float(run.rate_limited[j]),
+                                 "rate_limit_events_per_hour": float(run.rate_events[j]) / hours}
+                        for j, a in enumerate(exp.actuators)} if controlled else {}
+    rec["end_stops"] = {st.name: {"limit": st.limit, "impacts_per_hour": float(run.stop_events[i]) / hours,
+                                  "beyond": float(run.stop_fraction[i]),
+                                  "stroke_maximum": float(np.max(np.abs(x[n + st.dof]))),
+                                  "stroke_maximum_linear": float(np.max(np.abs(lin_x[n + st.dof])))}
+                        for i, st in enumerate(exp.stops)}
+    p = np.abs(f * x[:n]).sum(axis=0)  # the control force's power (the end stops' apart)
+    rec["power_peak"], rec["power_mean"] = float(np.max(p)), float(np.mean(p))
+    rec["energy_per_hour"] = rec["power_mean"] * 3600.0
+    return rec
 
 
 def _device_variables(data: dict, metrics: dict, strategies: list[str], quantities: list[str], q_units: str) -> None:
