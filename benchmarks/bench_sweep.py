@@ -61,7 +61,7 @@ def main() -> None:
           f"frequency domain {fd:.3f} s (median of 5); time domain over {r['time_domain']['duration']:.0f} s: {td:.2f} s; "
           f"ratio TD/FD = {td / fd:.0f}x")
     print(f"  RMS pitch FD {r['rms']['pitch']:.5g} rad, TD {r['time_domain']['rms']['pitch']:.5g} rad; "
-          f"DEL Dirlik {r['del_dirlik']:.5g} N·m, rainflow {r['time_domain']['del_rainflow']:.5g} N·m")
+          f"DEL Dirlik {r['tower_base_del']:.5g} N·m, rainflow {r['time_domain']['tower_base_del_rainflow']:.5g} N·m")
     ratio = r["time_domain"]["rms"]["pitch"] / r["rms"]["pitch"]
     if abs(ratio - 1) > 0.1:
         raise SystemExit(f"time-domain RMS pitch is {ratio:.3f} × the frequency domain's (more than 10 % off)")

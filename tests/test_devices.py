@@ -263,7 +263,7 @@ def test_the_thrusters_force_is_what_the_sweep_reports(limited):
                     dict(hs=3.0, tp=9.0, strategy="lqg", seed=1, time_domain=False))
     rms = float(e.statistics["actuator_force_rms"].sel(strategy="lqg", actuator="t1"))
     if np.isfinite(rms):
-        assert case["rms"]["force_t1"] == pytest.approx(rms, rel=1e-9)
+        assert case["rms"]["actuator_t1"] == pytest.approx(rms, rel=1e-9)
 
 
 def test_the_damper_example_is_the_floating_wind_example_with_a_damper():
@@ -316,7 +316,7 @@ def test_the_sweeps_plant_without_dampers_is_the_plant_never_given_them():
     ref = run_case(json.dumps(plain.model_dump(mode="json"), sort_keys=True), {**case, "strategy": "uncontrolled"})
     for q, v in ref["rms"].items():
         assert got["rms"][q] == pytest.approx(v, rel=1e-12, abs=1e-300), q
-    assert got["rms"]["stroke_d1"] is None and got["del_dirlik"] == pytest.approx(ref["del_dirlik"], rel=1e-12)
+    assert got["rms"]["stroke_d1"] is None and got["tower_base_del"] == pytest.approx(ref["tower_base_del"], rel=1e-12)
     with pytest.raises(ConfigError, match="superstructure.mass_dampers is empty"):
         load_config(SITE, TINY + ['sweep.strategies=["without_dampers"]'])
 
@@ -408,7 +408,7 @@ def test_review_findings_stay_fixed(caplog):
     from semisub.experiment import Experiment
     from semisub.plant import Plant
 
-    assert quantity_unit("force_t1") == "N" and quantity_unit("force_pitch") == "N·m"
+    assert quantity_unit("actuator_t1") == "N" and quantity_unit("force_pitch") == "N·m"
     with pytest.raises(DesignError) as err:
         Experiment(Plant(load_config(SITE, TINY + ["control.dead_time=1"])))
     assert "control.dead_time = 1 s is not allowed here" in str(err.value) and "\n" not in str(err.value)

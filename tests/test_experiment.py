@@ -91,7 +91,7 @@ def test_an_unstable_loop_has_no_statistics(tiny):
     rec = frequency_record(exp, state, st)
     assert all(v is None for v in rec["rms"].values()) and rec["power_mean"] is None
     case = _frequency_case(exp, state, st, push)
-    assert all(v is None for v in case["rms"].values()) and case["del_dirlik"] is None
+    assert all(v is None for v in case["rms"].values()) and case["tower_base_del"] is None
     assert case["loads"] is None  # the wind's load has no statistics through an unstable loop either
     assert all(v is None for v in case["expected_maximum"].values())
 
@@ -257,9 +257,9 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
     # the time-domain check with the loads too: the same record plus the wind, whose DEL exceeds the
     # waves' record's, and the frequency domain's DEL of both beside it in the report
     tdl = case["time_domain"]["with_loads"]
-    assert tdl["del_rainflow"] > case["time_domain"]["del_rainflow"]
+    assert tdl["tower_base_del_rainflow"] > case["time_domain"]["tower_base_del_rainflow"]
     assert 0.5 < tdl["std"]["pitch"] / np.hypot(case["rms"]["pitch"], ld["rms"]["pitch"]) < 2.0
-    assert ld["names"] == ["wind", "static"] and ld["del_dirlik"] > case["del_dirlik"]
+    assert ld["names"] == ["wind", "static"] and ld["tower_base_del"] > case["tower_base_del"]
     w = case["rms"]["pitch"]
     assert ld["rms_with_waves"]["pitch"] == pytest.approx(np.hypot(w, ld["rms"]["pitch"]), rel=1e-12)
     ref = float(evaluated.statistics["load_rms"].sel(load="wind", strategy="lqg", quantity="pitch"))
@@ -268,11 +268,11 @@ def test_a_sweep_carries_the_loads_and_their_del_with_the_waves(tiny, evaluated,
                                                                            "time_domain": ((3.0, 9.0),), "workers": 1})})
     run = run_sweep(cfg, tmp_path)
     ds = sweep_dataset(run, "{}", cfg.sweep.wohler_exponent)
-    assert float(ds["site_del_with_loads"].sel(strategy="uncontrolled")) > float(ds["site_del"].sel(strategy="uncontrolled"))
+    assert float(ds["site_tower_base_del_with_loads"].sel(strategy="uncontrolled")) > float(ds["site_tower_base_del"].sel(strategy="uncontrolled"))
     assert ds["rms_with_loads"].attrs["units"] and "wind" in ds["rms_loads"].attrs["long_name"]
     text = render_sweep_report(ds, sweep_summary(run, ds), cfg.sweep.wohler_exponent, cfg.sweep.duration)
     assert "With the loads beside them (wind" in text
-    assert "with the loads |" in text and np.isfinite(ds["del_rainflow_with_loads"].sel(strategy="lqg")).any()
+    assert "with the loads |" in text and np.isfinite(ds["tower_base_del_rainflow_with_loads"].sel(strategy="lqg")).any()
     # the mean: the wind's thrust on the unmoored surge leaves none, and the report says so; a finite
     # one is given as its range over the sea states, from the dataset's numbers
     from semisub.results.sweep_report import _mean_lines

@@ -153,7 +153,7 @@ def test_sweep_outputs_dataset_report_and_figures(uninterrupted):
         for q, r in c["time_to_frequency"].items():
             if r is not None:
                 assert r == pytest.approx(1.0, abs=0.05), (c["strategy"], q)
-        assert c["del_rainflow"] / c["del_dirlik"] == pytest.approx(1.0, abs=0.1)
+        assert c["tower_base_del_rainflow"] / c["tower_base_del"] == pytest.approx(1.0, abs=0.1)
     # the seeds change only the time domain: frequency-domain RMS is seed-independent
     assert np.allclose(ds["rms"].isel(seed=0), ds["rms"].isel(seed=1), equal_nan=True)
     # one sign convention in both tables: a change −x % is x % smaller, from the dataset's reductions
@@ -190,7 +190,7 @@ def test_an_interrupted_sweep_resumes_without_recomputing(uninterrupted, tmp_pat
     for name, data in before.items():  # the finished cases were not rewritten
         assert (out / "cases" / name).read_bytes() == data
     a, b = _dataset(whole), _dataset(out)
-    for v in ("rms", "expected_maximum", "del_dirlik", "rms_time_domain", "del_rainflow"):
+    for v in ("rms", "expected_maximum", "tower_base_del", "rms_time_domain", "tower_base_del_rainflow"):
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v  # identical, pool or not
 
 
@@ -221,7 +221,7 @@ def test_local_pool_and_dask_cluster_give_identical_numbers(uninterrupted, tmp_p
     ref = {c.key: json.loads((whole / "cases" / f"{c.key}.json").read_text())["result"] for c in dask_run.cases}
     for key, r in dask_run.results.items():
         other = ref[key]
-        assert r["rms"] == other["rms"] and r["del_dirlik"] == other["del_dirlik"]  # to the last bit
+        assert r["rms"] == other["rms"] and r["tower_base_del"] == other["tower_base_del"]  # to the last bit
         assert r.get("time_domain", {}).get("rms") == other.get("time_domain", {}).get("rms")
 
 

@@ -108,10 +108,10 @@ def _finished(tmp_path):
     c = cases[1]
     assert not c.time_domain or c.strategy
     result = {"stability_margin": 0.01, "rms": {"pitch": 0.0041}, "expected_maximum": {"pitch": 0.02},
-              "del_dirlik": 1.0e5, "noise_rms": [1e-4], "loads": None, "design_seconds": 0.0,
+              "tower_base_del": 1.0e5, "noise_rms": [1e-4], "loads": None, "design_seconds": 0.0,
               "frequency_domain_seconds": 0.1}
     if c.time_domain:
-        result["time_domain"] = {"duration": 100.0, "rms": {"pitch": 0.004}, "del_rainflow": 1e5, "seconds": 1.0}
+        result["time_domain"] = {"duration": 100.0, "rms": {"pitch": 0.004}, "tower_base_del_rainflow": 1e5, "seconds": 1.0}
     path = tmp_path / "cases" / f"{c.key}.json"
     write_json_atomic(path, case_record(c, result))
     return cases, c, path
@@ -241,16 +241,16 @@ def test_a_time_domain_case_of_a_loaded_sea_without_its_loads_record_is_recomput
     _, cases = plan(cfg)
     c = next(x for x in cases if x.time_domain)
     loads = {"names": ["wind"], "rms": {"pitch": 1e-3}, "mean": {"pitch": 0.0}, "rms_with_waves": {"pitch": 4e-3},
-             "del_dirlik": 2e5}
+             "tower_base_del": 2e5}
     result = {"stability_margin": 0.01, "rms": {"pitch": 0.0041}, "expected_maximum": {"pitch": 0.02},
-              "del_dirlik": 1.0e5, "noise_rms": [1e-4], "loads": loads, "design_seconds": 0.0,
+              "tower_base_del": 1.0e5, "noise_rms": [1e-4], "loads": loads, "design_seconds": 0.0,
               "frequency_domain_seconds": 0.1,
-              "time_domain": {"duration": 100.0, "rms": {"pitch": 0.004}, "del_rainflow": 1e5, "seconds": 1.0}}
+              "time_domain": {"duration": 100.0, "rms": {"pitch": 0.004}, "tower_base_del_rainflow": 1e5, "seconds": 1.0}}
     write_json_atomic(tmp_path / "cases" / f"{c.key}.json", case_record(c, result))
     with caplog.at_level(logging.WARNING):
         assert c.key not in load_finished(tmp_path, cases)
     assert "with the loads" in caplog.text
-    result["time_domain"]["with_loads"] = {"std": {"pitch": 0.004}, "mean": {"pitch": 0.0}, "del_rainflow": 2e5}
+    result["time_domain"]["with_loads"] = {"std": {"pitch": 0.004}, "mean": {"pitch": 0.0}, "tower_base_del_rainflow": 2e5}
     write_json_atomic(tmp_path / "cases" / f"{c.key}.json", case_record(c, result))
     assert c.key in load_finished(tmp_path, cases)
 

@@ -659,9 +659,9 @@ def sweep(
         elif s != "uncontrolled":
             red = rec["rms_reduction"]
             cells = [f"{q} {100 * v:.1f} %" if math.isfinite(v) else f"{q} —"  # — : no such quantity there
-                     for q, v in red.items() if not q.startswith("force_")]
+                     for q, v in red.items() if not q.startswith(("force_", "actuator_"))]
             out.print(f"{s:>8}: site RMS reduction " + ", ".join(cells)
-                      + f"; tower-base DEL {100 * rec['del_reduction']:.1f} %")
+                      + f"; tower-base DEL {100 * rec['tower_base_del_reduction']:.1f} %")
     distinct = summary["computed"] + summary["reused"]
     out.print(f"{summary['cases']} cases" + (f" ({distinct} distinct: outside the time-domain states the seeds share "
                                              "the exact frequency domain)" if distinct < summary["cases"] else "")

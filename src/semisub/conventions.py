@@ -92,10 +92,13 @@ def duration_words(seconds: float) -> str:
 
 def quantity_unit(q: str) -> str:
     """Unit of a response quantity: a DOF (``pitch``), its velocity (``q1_velocity``), its
-    wave-frequency part (``surge_wave_frequency``), an actuator force (``force_pitch``), a mass
-    damper's stroke (``stroke_d1``) or the tower-base bending moment (``base_moment``)."""
-    if q == "base_moment":
+    wave-frequency part (``surge_wave_frequency``), the force on a DOF (``force_pitch``), an actuator's
+    force (``actuator_t1``), a mass damper's stroke (``stroke_d1``) or the tower-base bending moment
+    (``tower_base_moment``)."""
+    if q == "tower_base_moment":
         return "N·m"
+    if q.startswith("actuator_"):
+        return "N"
     if q.startswith("stroke_"):
         return "m"
     if q.startswith("force_"):

@@ -1136,7 +1136,7 @@ class Experiment:
             out["mean"][q] = None if any(m is None for m in means) else float(sum(means))
             w = st.rms(row)
             out["rms_with_waves"][q] = None if w is None else float(np.sqrt(w**2 + var))
-        out["del_dirlik"] = base_moment_del(self, state.freqs, st, self.statistics_settings, tuple(parts))
+        out["tower_base_del"] = base_moment_del(self, state.freqs, st, self.statistics_settings, tuple(parts))
         return out
 
 

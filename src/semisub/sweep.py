@@ -157,12 +157,12 @@ def worker_experiment(cfg_json: str):
 def sweep_names(exp) -> dict[str, str]:
     """The sweep's quantities by their names in a case file, each the name of a quantity of the
     experiment's one table (:attr:`semisub.experiment.Experiment.named_rows`): the performance
-    responses, the tower-base moment (``base_moment``), each rigid DOF's control force, each mass
+    responses, the tower-base moment, each rigid DOF's control force, each mass
     damper's stroke (``stroke_<d>``, its displacement) and the force between its mass and the
     structure, and each thruster's force."""
     names = {q: q for q, _ in exp.performance}
     if "tower_base_moment" in exp.named_rows:
-        names["base_moment"] = "tower_base_moment"
+        names["tower_base_moment"] = "tower_base_moment"
     for d in exp.names[: exp.n_rigid]:
         names[f"force_{d}"] = f"force_{d}"
     for d in exp.plant.beam.dampers:
@@ -170,7 +170,7 @@ def sweep_names(exp) -> dict[str, str]:
         names[f"force_{d.name}"] = f"force_{d.name}"
     for a in exp.actuators:
         if a.kind == "thruster":
-            names[f"force_{a.name}"] = f"actuator_{a.name}"
+            names[f"actuator_{a.name}"] = f"actuator_{a.name}"
     return names
 
 
@@ -251,7 +251,7 @@ def _frequency_case(exp, state, st, ctrl) -> dict[str, Any]:
     names = sweep_names(exp)
     return {"stability_margin": rec.stability_margin, "rms": {q: rec.rms[t] for q, t in names.items()},
             "expected_maximum": {q: rec.maximum[t] for q, t in names.items()}, "noise_rms": state.noise_rms.tolist(),
-            "del_dirlik": rec.tower_base_del, "loads": exp.loads_through(state, ctrl, st, sweep_rows(exp))}
+            "tower_base_del": rec.tower_base_del, "loads": exp.loads_through(state, ctrl, st, sweep_rows(exp))}
 
 
 def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
@@ -289,13 +289,14 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     rec = record(fwave, freqs, start_ph)
     out = {"duration": float(t[-1] + dt),
            "rms": {q: float(np.sqrt(np.mean(s**2))) for q, s in rec.items()},
-           "del_rainflow": rainflow_del(rec["base_moment"], stats.wohler_exponent, cycles)}
+           "tower_base_del_rainflow": rainflow_del(rec["tower_base_moment"], stats.wohler_exponent, cycles)}
     ld = load_draws(exp, state, seed)
     if ld is not None:
         both = record(fwave + ld.force(t), *ld.start(freqs, start_ph))
         out["with_loads"] = {"std": {q: float(np.std(s)) for q, s in both.items()},
                              "mean": {q: float(np.mean(s)) for q, s in both.items()},
-                             "del_rainflow": rainflow_del(both["base_moment"], stats.wohler_exponent, cycles)}
+                             "tower_base_del_rainflow": rainflow_del(both["tower_base_moment"], stats.wohler_exponent,
+                                                                     cycles)}
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -320,7 +321,7 @@ def _case_file(folder: Path, case: Case) -> Path:
     return folder / "cases" / f"{case.key}.json"
 
 
-CASE_FIELDS = ("stability_margin", "rms", "expected_maximum", "del_dirlik", "noise_rms", "loads")
+CASE_FIELDS = ("stability_margin", "rms", "expected_maximum", "tower_base_del", "noise_rms", "loads")
 """What every case file's result holds (and ``time_domain`` for the checked sea states)."""
 
 

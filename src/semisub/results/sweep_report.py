@@ -15,7 +15,13 @@ from ..conventions import quantity_unit
 from ..sweep import STRATEGIES, SweepRun
 from .tables import md_cell, signed_percent
 
-LONG = {"surge_wave_frequency": "wave-frequency surge (drift removed)", "base_moment": "tower-base bending moment"}
+LONG = {"surge_wave_frequency": "wave-frequency surge (drift removed)", "tower_base_moment": "tower-base bending moment"}
+
+
+def is_force(q: str) -> bool:
+    """A control force (on a DOF, ``force_<dof>``, or a thruster's, ``actuator_<name>``): there is none
+    without control, so it has no reduction."""
+    return str(q).startswith(("force_", "actuator_"))
 
 
 def quantity_label(q: str) -> str:
@@ -23,6 +29,8 @@ def quantity_label(q: str) -> str:
         return LONG[q]
     if q.startswith("force_"):
         return f"actuator force on {q[len('force_'):]}"
+    if q.startswith("actuator_"):
+        return f"force of actuator {q[len('actuator_'):]}"
     if q.startswith("stroke_"):
         return f"stroke of mass damper {q[len('stroke_'):]}"
     if q.endswith("_velocity"):
@@ -54,23 +62,23 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
         margin[ix] = r["stability_margin"]
         rms[ix] = [np.nan if r["rms"].get(q) is None else r["rms"][q] for q in quantities]
         emax[ix] = [np.nan if r["expected_maximum"].get(q) is None else r["expected_maximum"][q] for q in quantities]
-        dirlik[ix] = np.nan if r["del_dirlik"] is None else r["del_dirlik"]
+        dirlik[ix] = np.nan if r["tower_base_del"] is None else r["tower_base_del"]
         ld = r.get("loads")
         if ld:
             load_names = ld["names"]
             for arr, part in ((rms_loads, "rms"), (mean_loads, "mean"), (rms_total, "rms_with_waves")):
                 arr[ix] = [np.nan if ld[part].get(q) is None else ld[part][q] for q in quantities]
-            dirlik_loads[ix] = np.nan if ld["del_dirlik"] is None else ld["del_dirlik"]
+            dirlik_loads[ix] = np.nan if ld["tower_base_del"] is None else ld["tower_base_del"]
         td = r.get("time_domain")
         if td:
             rms_td[ix] = [np.nan if td["rms"].get(q) is None else td["rms"][q] for q in quantities]
-            rainflow[ix] = td["del_rainflow"]
+            rainflow[ix] = td["tower_base_del_rainflow"]
             if td.get("with_loads"):
-                rainflow_loads[ix] = td["with_loads"]["del_rainflow"]
+                rainflow_loads[ix] = td["with_loads"]["tower_base_del_rainflow"]
     unc = strategies.index("uncontrolled")
     with np.errstate(invalid="ignore", divide="ignore"):
         reduction = 1.0 - rms / rms[:, :, unc : unc + 1]
-        reduction[..., [q.startswith("force_") for q in quantities]] = np.nan  # no force without control
+        reduction[..., [is_force(q) for q in quantities]] = np.nan  # no force without control
         del_reduction = 1.0 - dirlik / dirlik[:, :, unc : unc + 1]
     w = sc.weights
     held = w > 0  # the states with cases; the others have none and weigh nothing
@@ -96,19 +104,19 @@ def sweep_dataset(run: SweepRun, config_json: str, wohler: float) -> xr.Dataset:
             "rms_reduction": (dims5, reduction, {"units": "1", "long_name": "1 − RMS / RMS uncontrolled"}),
             "expected_maximum": (dims5, emax, {"units": by_q, "long_name": "expected maximum over the stated duration (Davenport), wave-driven part"}),
             "rms_time_domain": (dims5, rms_td, {"units": by_q, "long_name": "RMS of the time-domain record (checked sea states only)"}),
-            "del_dirlik": (dims4, dirlik, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, Dirlik, m = {wohler:g}"}),
-            "del_rainflow": (dims4, rainflow, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, rainflow of the record, m = {wohler:g}"}),
-            "del_reduction": (dims4, del_reduction, {"units": "1", "long_name": "1 − DEL / DEL uncontrolled (Dirlik)"}),
+            "tower_base_del": (dims4, dirlik, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, Dirlik, m = {wohler:g}"}),
+            "tower_base_del_rainflow": (dims4, rainflow, {"units": "N·m", "long_name": f"tower-base damage-equivalent load, rainflow of the record, m = {wohler:g}"}),
+            "tower_base_del_reduction": (dims4, del_reduction, {"units": "1", "long_name": "1 − DEL / DEL uncontrolled (Dirlik)"}),
             "stability_margin": (dims4, margin, {"units": "1/s", "long_name": "closed-loop stability margin on the truth plant"}),
             "site_rms": (("strategy", "quantity"), site_rms, {"units": by_q, "long_name": "occurrence-weighted RMS over the site"}),
-            "site_del": (("strategy",), site_del, {"units": "N·m", "long_name": "site damage-equivalent load (Σ p DELᵐ)^(1/m)"}),
+            "site_tower_base_del": (("strategy",), site_del, {"units": "N·m", "long_name": "site damage-equivalent load (Σ p DELᵐ)^(1/m)"}),
             **({"rms_loads": (dims5, rms_loads, {"units": by_q, "long_name": "RMS of the loads beside the waves ("
                                                  + ", ".join(load_names) + "), frequency domain"}),
                 "mean_loads": (dims5, mean_loads, {"units": by_q, "long_name": "mean response to those loads (NaN: a loaded DOF without restoring)"}),
                 "rms_with_loads": (dims5, rms_total, {"units": by_q, "long_name": "RMS about the mean of the waves and those loads, √(waves² + loads²)"}),
-                "del_dirlik_with_loads": (dims4, dirlik_loads, {"units": "N·m", "long_name": f"tower-base DEL of the waves and those loads, Dirlik, m = {wohler:g}"}),
-                "site_del_with_loads": (("strategy",), site_del_loads, {"units": "N·m", "long_name": "site DEL of the waves and those loads"}),
-                "del_rainflow_with_loads": (dims4, rainflow_loads, {"units": "N·m", "long_name": "tower-base DEL of the record "
+                "tower_base_del_with_loads": (dims4, dirlik_loads, {"units": "N·m", "long_name": f"tower-base DEL of the waves and those loads, Dirlik, m = {wohler:g}"}),
+                "site_tower_base_del_with_loads": (("strategy",), site_del_loads, {"units": "N·m", "long_name": "site DEL of the waves and those loads"}),
+                "tower_base_del_rainflow_with_loads": (dims4, rainflow_loads, {"units": "N·m", "long_name": "tower-base DEL of the record "
                                             f"with the waves and those loads, rainflow, m = {wohler:g}"})}
                if with_loads else {}),
         },
@@ -145,12 +153,12 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
         "cases": len(run.cases), "computed": run.computed, "reused": run.reused, "seconds": run.seconds,
         "site": {s: {"rms": {q: float(ds["site_rms"].sel(strategy=s, quantity=q)) for q in ds["quantity"].values},
                      "rms_reduction": {q: float(1 - ds["site_rms"].sel(strategy=s, quantity=q) / unc.sel(quantity=q))
-                                       for q in ds["quantity"].values if not str(q).startswith("force_")},
-                     "del": float(ds["site_del"].sel(strategy=s)),
-                     "del_reduction": float(1 - ds["site_del"].sel(strategy=s) / ds["site_del"].sel(strategy="uncontrolled")),
+                                       for q in ds["quantity"].values if not is_force(q)},
+                     "tower_base_del": float(ds["site_tower_base_del"].sel(strategy=s)),
+                     "tower_base_del_reduction": float(1 - ds["site_tower_base_del"].sel(strategy=s) / ds["site_tower_base_del"].sel(strategy="uncontrolled")),
                      "unstable_sea_states": _unstable_states(ds, s),
-                     **({"del_with_loads": float(ds["site_del_with_loads"].sel(strategy=s))}
-                        if "site_del_with_loads" in ds else {})}
+                     **({"tower_base_del_with_loads": float(ds["site_tower_base_del_with_loads"].sel(strategy=s))}
+                        if "site_tower_base_del_with_loads" in ds else {})}
                  for s in strategies},
         "sea_states": int((ds["probability"] > 0).sum()) if "probability" in ds else None,
     }
@@ -162,9 +170,9 @@ def sweep_summary(run: SweepRun, ds: xr.Dataset) -> dict[str, Any]:
             continue
         ratio = {q: (t["rms"][q] / r["rms"][q] if r["rms"][q] else None) for q in r["rms"]}
         checks.append({"hs": c.hs, "tp": c.tp, "strategy": c.strategy, "seed": c.seed, "duration": t["duration"],
-                       "time_to_frequency": ratio, "del_rainflow": t["del_rainflow"], "del_dirlik": r["del_dirlik"],
-                       "del_rainflow_with_loads": (t.get("with_loads") or {}).get("del_rainflow"),
-                       "del_dirlik_with_loads": (r.get("loads") or {}).get("del_dirlik"),
+                       "time_to_frequency": ratio, "tower_base_del_rainflow": t["tower_base_del_rainflow"], "tower_base_del": r["tower_base_del"],
+                       "tower_base_del_rainflow_with_loads": (t.get("with_loads") or {}).get("tower_base_del_rainflow"),
+                       "tower_base_del_with_loads": (r.get("loads") or {}).get("tower_base_del"),
                        "frequency_domain_seconds": r["frequency_domain_seconds"], "time_domain_seconds": t["seconds"]})
     out["time_domain_checks"] = checks
     return out
@@ -181,7 +189,7 @@ def colour_limit(percent) -> float:
 def force_of(ds: xr.Dataset, main: str) -> tuple[str | None, str]:
     """The actuator-force quantity beside ``main`` in the per-state table (the force on the same DOF,
     else the first force) and its unit."""
-    forces = [str(q) for q in ds["quantity"].values if str(q).startswith("force_")]
+    forces = [str(q) for q in ds["quantity"].values if is_force(q)]
     fq = f"force_{main}" if f"force_{main}" in forces else (forces[0] if forces else None)
     return fq, (quantity_unit(fq) if fq else "")
 
@@ -258,8 +266,8 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
 
     folder.mkdir(parents=True, exist_ok=True)
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
-    panels = [("rms_reduction", q) for q in ds["quantity"].values if not str(q).startswith("force_")]
-    panels.append(("del_reduction", None))
+    panels = [("rms_reduction", q) for q in ds["quantity"].values if not is_force(q)]
+    panels.append(("tower_base_del_reduction", None))
     written = []
     for var, q in panels:
         fig, axes = plt.subplots(1, len(strategies), figsize=(4.2 * len(strategies) + 1, 3.8), squeeze=False,
@@ -307,7 +315,7 @@ def _mean_lines(ds: xr.Dataset) -> list[str]:
     units = dict(x.split(": ", 1) for x in str(ds["mean_loads"].attrs.get("units", "")).split("; ") if ": " in x)
     parts, none = [], []
     for q in ds["quantity"].values:
-        if str(q).startswith("force_"):
+        if is_force(q):
             continue
         v = mean.sel(quantity=q).where(live).values
         v = v[np.isfinite(v)]
@@ -353,11 +361,11 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
             L.append(f"| {s} | " + " | ".join(["unstable"] * len(qs)) + " | unstable |")
             continue
         cells = ["—" if not np.isfinite(rec["rms"][q]) else f"{rec['rms'][q]:.4g} ({_change(rec['rms_reduction'][q])})"
-                 if s != "uncontrolled" and not q.startswith("force_") else f"{rec['rms'][q]:.4g}" for q in qs]
-        dl = f"{rec['del']:.4g}" + (f" ({_change(rec['del_reduction'])})" if s != "uncontrolled" else "")
+                 if s != "uncontrolled" and not is_force(q) else f"{rec['rms'][q]:.4g}" for q in qs]
+        dl = f"{rec['tower_base_del']:.4g}" + (f" ({_change(rec['tower_base_del_reduction'])})" if s != "uncontrolled" else "")
         L.append(f"| {s} | " + " | ".join(cells) + f" | {dl} |")
     L.append("\n(in parentheses: the change against uncontrolled, −22 % is 22 % smaller)\n")
-    if "site_del_with_loads" in ds:
+    if "site_tower_base_del_with_loads" in ds:
         names = ds["rms_loads"].attrs["long_name"].split("(")[1].split(")")[0]
         L.append(f"The table is the first-order waves'. With the loads beside them ({names}: their fluctuating "
                  "parts through the same loops, independent of the waves), the site DEL of the tower base is:\n")
@@ -367,7 +375,7 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
             if rec["unstable_sea_states"]:
                 L.append(f"| {s_} | unstable | unstable | — |")
                 continue
-            a, b = rec["del"], rec["del_with_loads"]
+            a, b = rec["tower_base_del"], rec["tower_base_del_with_loads"]
             L.append(f"| {s_} | {a:.4g} | {b:.4g} | {b / a:.3f} |" if np.isfinite(a) and a > 0 and np.isfinite(b)
                      else f"| {s_} | {a:.4g} | {b:.4g} | — |")
         L.append("")
@@ -400,7 +408,7 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                     cells.append("unstable")
                     continue
                 r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
-                d = float(ds["del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
+                d = float(ds["tower_base_del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
                 f = float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) if fq else float("nan")
                 cells.append(f"{_change(r)}, {_change(d)}, {f:.3g}")
             L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
@@ -411,15 +419,15 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     if not checks:
         L.append("No sea state was simulated (`sweep.time_domain = []`).\n")
     else:
-        loads = any(c.get("del_rainflow_with_loads") is not None for c in checks)
+        loads = any(c.get("tower_base_del_rainflow_with_loads") is not None for c in checks)
         L.append("| Hs [m] | Tp [s] | strategy | seed | record [s] | TD/FD RMS (min … max over quantities) | DEL rainflow / Dirlik |"
                  + (" with the loads |" if loads else "") + " FD [s] | TD [s] |")
         L.append("|---|---|---|---|---|---|---|" + ("---|" if loads else "") + "---|---|")
         for c in checks:
             ratios = [v for v in c["time_to_frequency"].values() if v is not None]
-            rd = c["del_rainflow"] / c["del_dirlik"] if c["del_dirlik"] else float("nan")
-            rl = (c["del_rainflow_with_loads"] / c["del_dirlik_with_loads"]
-                  if c.get("del_rainflow_with_loads") is not None and c.get("del_dirlik_with_loads") else float("nan"))
+            rd = c["tower_base_del_rainflow"] / c["tower_base_del"] if c["tower_base_del"] else float("nan")
+            rl = (c["tower_base_del_rainflow_with_loads"] / c["tower_base_del_with_loads"]
+                  if c.get("tower_base_del_rainflow_with_loads") is not None and c.get("tower_base_del_with_loads") else float("nan"))
             L.append(f"| {c['hs']:g} | {c['tp']:g} | {c['strategy']} | {c['seed']} | {c['duration']:.0f} | "
                      f"{min(ratios):.4f} … {max(ratios):.4f} | {rd:.3f} | " + (f"{rl:.3f} | " if loads else "")
                      + f"{c['frequency_domain_seconds']:.3f} | {c['time_domain_seconds']:.2f} |")
@@ -427,6 +435,6 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     L.append("## Run\n")
     L.append(f"{summary['cases']} cases: {summary['computed']} computed, {summary['reused']} reused from `cases/` "
              f"(a rerun computes only missing or changed cases), {summary['seconds']:.1f} s.\n")
-    L.append("Figures: " + ", ".join(f"`figures/reduction_{q}.png`" for q in qs if not q.startswith("force_"))
+    L.append("Figures: " + ", ".join(f"`figures/reduction_{q}.png`" for q in qs if not is_force(q))
              + ", `figures/reduction_del_tower_base.png`.\n")
     return "\n".join(L) + "\n"
