@@ -30,7 +30,7 @@ LAYERS: dict[str, int] = {
     "pipeline": 6.2, "loads": 6.2,
     "plant": 6.3, "scenario": 6.3,
     "design": 6.4, "run": 6.5, "strategies": 6.5, "export": 6.5, "openfast": 6.5,
-    "records": 6.6, "experiment": 6.6,
+    "experiment": 6.6,
     "evaluate": 6.7, "sweep": 6.7, "tmd": 6.7,
     "results": 7,
     "cli": 8, "__init__": 8,
@@ -339,3 +339,20 @@ def test_the_entry_points_document_every_parameter():
             bad += [f"{name}: {msg}" for code, msg in validate(f"{obj.__module__}.{obj.__qualname__}")["errors"]
                     if code in ("PR01", "PR02")]
     assert not bad, "\n".join(bad)
+
+
+def test_the_experiment_package_imports_down_its_own_order():
+    """semisub.experiment is the records of a loop, the truth plant, then the sea state and its
+    statistics, then the experiment built once, then the strategies' registry: each module imports
+    only the ones before it."""
+    order = ["records", "truth", "sea_state", "core", "registry"]
+    bad = []
+    for k, name in enumerate(order):
+        path = SRC / "experiment" / f"{name}.py"
+        for imp in _imports(path):
+            parts = imp.split(".")
+            if parts[0] == "experiment" and len(parts) > 1 and parts[1] in order and order.index(parts[1]) >= k:
+                if parts[1] != name:
+                    bad.append(f"experiment/{name}.py imports {imp}")
+    assert not bad, "\n".join(bad)
+    assert sorted(p.stem for p in (SRC / "experiment").glob("*.py")) == sorted(order + ["__init__"])

@@ -363,11 +363,12 @@ def test_an_ill_conditioned_loop_has_no_statistics_rather_than_wrong_ones(limite
 
     import semisub.experiment as ex
     from semisub.errors import DesignError
+    from semisub.experiment.sea_state import check_positive
     from semisub.plant import Plant
 
-    ex._check_positive(np.array([-0.04, 1.0]), np.array([1.0, 1.0]), 10)  # round-off: kept
+    check_positive(np.array([-0.04, 1.0]), np.array([1.0, 1.0]), 10)  # round-off: kept
     with pytest.raises(DesignError, match="not positive"):
-        ex._check_positive(np.array([-4.5e-5, 1.0]), np.array([2.2e-5, 1.0]), 78)
+        check_positive(np.array([-4.5e-5, 1.0]), np.array([2.2e-5, 1.0]), 78)
     cfg, _ = limited
     exp = ex.Experiment(Plant(cfg))
     state = exp.sea_state()
@@ -380,7 +381,7 @@ def test_an_ill_conditioned_loop_has_no_statistics_rather_than_wrong_ones(limite
         seen["rows"], seen["remedy"] = noise.size, remedy
         raise DesignError(f"the steady-state covariance of this loop is not positive (test); {remedy}")
 
-    monkeypatch.setattr(ex, "_check_positive", refuse)
+    monkeypatch.setattr(ex.sea_state, "check_positive", refuse)
     with caplog.at_level(logging.WARNING, logger="semisub.experiment"):
         st = exp.statistics(state, ctrl, "lqg")
     assert st.stability_margin == good.stability_margin and st.covariance is None and not st.stable

@@ -404,6 +404,7 @@ def test_a_sum_of_sinusoids_is_streamed_and_an_evaluation_too_large_for_the_mach
     round-off as the one-array formula), and an evaluation whose kept responses exceed the budget is
     refused before computing, naming the key and the most it may be."""
     import semisub.experiment as ex
+    from semisub.simulate import frequency
 
     rng = np.random.default_rng(3)
     omega = rng.uniform(0.01, 2.0, 37)
@@ -411,12 +412,12 @@ def test_a_sum_of_sinusoids_is_streamed_and_an_evaluation_too_large_for_the_mach
     draws = ex.LoadDraws(np.arange(4.0), omega, phasors, True)
     t = np.linspace(0.0, 100.0, 501)
     direct = np.arange(4.0)[:, None] + np.real(phasors.T @ np.exp(1j * np.outer(omega, t)))
-    monkeypatch.setattr(ex.frequency, "STREAM_BYTES", 16 * 501 * 5)  # blocks of five sinusoids
+    monkeypatch.setattr(frequency, "STREAM_BYTES", 16 * 501 * 5)  # blocks of five sinusoids
     np.testing.assert_allclose(draws.force(t), direct, rtol=0, atol=1e-12 * np.abs(direct).max())
 
     cfg = load_config(SITE, TINY + ["wind.mean_speed=10", "wind.rotor_diameter=50", "wind.thrust_coefficient=0.7",
                                     "wind.turbulence_intensity=0.1", "wind.components=100000"])
-    monkeypatch.setattr(ex, "memory_budget", lambda: 2.0**30)
+    monkeypatch.setattr(ex.truth, "memory_budget", lambda: 2.0**30)  # where check_memory looks it up
     with pytest.raises(ConfigError) as info:
         ex.check_memory(cfg, 800)
     msg = str(info.value)
@@ -535,7 +536,7 @@ def test_finished_work_round_trips_exactly_and_is_keyed_by_what_made_it(tmp_path
 
 @pytest.mark.parametrize("strategy", ["uncontrolled", "lqg", "h2"])
 def test_the_expected_maxima_are_one_measurement_for_evaluate_and_sweep(tiny, evaluated, strategy):
-    """Issue 39: one record per loop (semisub.records.measure).  The sweep took the waves' m₀ and m₂
+    """Issue 39: one record per loop (semisub.experiment.records.measure).  The sweep took the waves' m₀ and m₂
     alone and evaluate its own formulas per quantity; now a DOF's expected maximum over
     sweep.duration in a sweep case is Davenport's closed form of evaluate's RMS of that DOF and of
     its velocity (m₀ = σ², m₂ = σ_v², ν₀ = √(m₂/m₀)/2π), written out here."""
@@ -562,7 +563,7 @@ def test_the_statistics_duration_is_one_setting_and_the_dataset_says_it(tiny, ev
     from semisub.conventions import duration_words
     from semisub.experiment import Experiment, controller
     from semisub.plant import Plant
-    from semisub.records import measure
+    from semisub.experiment.records import measure
 
     assert [duration_words(t) for t in (10800, 3600, 5400, 1200, 90)] == [
         "3 hours", "1 hour", "1.5 hours", "20 minutes", "90 s"]
@@ -584,7 +585,7 @@ def test_a_loop_record_round_trips_through_json_and_refuses_another_shape(tiny):
     back equal from JSON (NaN and None kept), and anything else be refused, not half-read."""
     from semisub.experiment import Experiment, controller
     from semisub.plant import Plant
-    from semisub.records import LoopRecord, measure
+    from semisub.experiment.records import LoopRecord, measure
 
     exp = Experiment(Plant(tiny))
     state = exp.sea_state()

@@ -294,7 +294,7 @@ def test_a_hand_edited_case_file_is_recomputed_not_reused(uninterrupted, tmp_pat
 
 
 def test_spectral_moments_of_several_quantities_are_each_ones():
-    """The (C, Q) form (every quantity of a loop at once, semisub.records.measure) gives each
+    """The (C, Q) form (every quantity of a loop at once, semisub.experiment.records.measure) gives each
     column's moments as the (C,) form does, and m₀ is Parseval's mean square of the sinusoids."""
     rng = np.random.default_rng(3)
     w = 0.05 * np.arange(4, 44)  # whole multiples of 0.05 rad/s: the record below is one common period

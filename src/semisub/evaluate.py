@@ -39,7 +39,7 @@ from .experiment import (EVALUATED, Draws, Experiment, draw, LoopStatistics, Sea
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
-from .records import LoopRecord, loop_variables, measure
+from .experiment.records import LoopRecord, loop_variables, measure
 from .plant import Plant
 from .simulate.discrete import DiscreteSystem, simulate_lti
 from .simulate.fatigue import rainflow_del
@@ -140,7 +140,7 @@ def _run_strategies(truth_d: DiscreteSystem, controllers: dict[str, DiscreteSyst
 def frequency_record(exp: Experiment, state: SeaState, st: LoopStatistics,
                      record_length: float | None = None) -> dict[str, Any]:
     """A loop's exact steady-state statistics as the summary reports them (its :class:`LoopRecord`,
-    :func:`semisub.records.measure`): RMS of every DOF's displacement and velocity (an unmoored
+    :func:`semisub.experiment.records.measure`): RMS of every DOF's displacement and velocity (an unmoored
     DOF's displacement has no steady state: None, its wave-frequency part instead), of every force,
     the mean power Σ E|F_j v_j|, the performance quantities, the tower-base moment and its DEL, each
     actuator's force against its limit; every RMS None for an unstable loop (one rule).  With
@@ -293,7 +293,7 @@ class Matching:
 @dataclass(frozen=True)
 class Loops:
     """Every loop ``evaluate`` measured, as records: what its Dataset's loop variables are assembled
-    from (:func:`semisub.records.loop_variables`)."""
+    from (:func:`semisub.experiment.records.loop_variables`)."""
 
     default: dict[str, LoopRecord]
     """Each strategy at its default effort."""
@@ -1170,7 +1170,7 @@ class _Frame:
 
     def table(self, loops: Mapping[str, Sequence[LoopRecord | None]], names: list[str], prefix: str, where: str,
               curve: bool = False, over: Mapping[str, str] | None = None) -> dict[str, tuple]:
-        """:func:`semisub.records.loop_variables` over this frame."""
+        """:func:`semisub.experiment.records.loop_variables` over this frame."""
         return loop_variables(loops, names, prefix=prefix, where=where, coords=self.coords, units=self.units,
                               duration=self.duration, curve=curve, over=over)
 
@@ -1200,7 +1200,7 @@ def statistics_dataset(metrics: dict[str, Any], names: tuple[str, ...], n_rigid:
 
     This is what the reports, the figures and the CLI read (``Evaluation.statistics``); the nested
     ``metrics`` are kept only for ``summary.json``, holding the same numbers.  The loops' numbers come
-    from their records (``loops``) through one table (:data:`semisub.records.LOOP_VARIABLES`).
+    from their records (``loops``) through one table (:data:`semisub.experiment.records.LOOP_VARIABLES`).
     """
     f = _frame(metrics, names, n_rigid, loops)
     data = {**_strategy_variables(f, metrics), **_loop_part(f, metrics, loops)}

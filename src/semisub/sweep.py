@@ -241,11 +241,11 @@ def _bare_case(exp, case: dict[str, Any]) -> dict[str, Any]:
 
 def _frequency_case(exp, state, st, ctrl) -> dict[str, Any]:
     """RMS, expected maximum over ``sweep.duration`` (Davenport) of every quantity and the tower-base
-    DEL by Dirlik's method, from the loop's record (:func:`semisub.records.measure`; None for an
+    DEL by Dirlik's method, from the loop's record (:func:`semisub.experiment.records.measure`; None for an
     unstable loop); with loads beside the waves (wave drift, current, wind:
     :meth:`Experiment.loads_through`) their mean, RMS, the RMS with the waves' and the DEL of both
     (``loads``; None without)."""
-    from .records import measure
+    from .experiment.records import measure
 
     rec = measure(exp, state, st, exp.statistics_settings)
     names = sweep_names(exp)

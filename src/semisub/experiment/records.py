@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import Config
-from .simulate.devices import input_matrix
-from .simulate.fatigue import dirlik_del, exceedance_probability, expected_maximum, spectral_moments
-from .simulate.frequency import mean_abs_product, record_rms_spread
+from ..config import Config
+from ..simulate.devices import input_matrix
+from ..simulate.fatigue import dirlik_del, exceedance_probability, expected_maximum, spectral_moments
+from ..simulate.frequency import mean_abs_product, record_rms_spread
 
 
 @dataclass(frozen=True)
@@ -285,7 +285,7 @@ def loop_variables(loops: Mapping[str, Sequence[LoopRecord | None]], names: Sequ
     -------
     dict
     """
-    from .conventions import duration_words
+    from ..conventions import duration_words
 
     out = {}
     for name in names:
