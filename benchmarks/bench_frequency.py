@@ -37,7 +37,7 @@ def main() -> None:
     smoke = (["evaluation.radiation_order=8", "evaluation.shaping_resonators=8", "evaluation.segments=[1, 2, 3]",
               'hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]"] if args.smoke else [])
     ev = importlib.import_module("semisub.evaluate")
-    xp = importlib.import_module("semisub.experiment")
+    xp = importlib.import_module("semisub.experiment.core")  # where the experiment calls loop_statistics
     from semisub.config import load_config
 
     lo, hi = (0.15, 0.8) if args.smoke else (0.15, 1.9)
