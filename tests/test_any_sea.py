@@ -18,7 +18,7 @@ import pytest
 from semisub import design_segment, load_config, segment_model
 from semisub.errors import ConfigError, SemisubError
 from semisub.reference import TABLE_5_2_CLOSED_LOOP, TABLE_5_2_OBSERVER
-from semisub.results.job import run_job
+from semisub.commands import run_job
 
 from .conftest import EXAMPLE
 

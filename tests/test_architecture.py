@@ -33,6 +33,7 @@ LAYERS: dict[str, int] = {
     "experiment": 6.6,
     "evaluate": 6.7, "sweep": 6.7, "tmd": 6.7,
     "results": 7,
+    "commands": 7.5,  # the commands behind the CLI: a configuration in, a whole output folder out
     "cli": 8, "__init__": 8,
 }
 NUMERICS_TOP = 5  # sea … simulate, truth: no configuration, no pydantic

@@ -127,7 +127,7 @@ def test_dataset_has_units_long_names_and_provenance(run_dir):
 
 
 def test_interrupted_run_leaves_no_partial_files(tmp_path, monkeypatch):
-    import semisub.results.job as runmod
+    import semisub.commands as runmod
     from semisub import load_config
 
     def boom(*_a, **_k):
@@ -187,7 +187,7 @@ def test_output_folder_is_replaced_as_a_whole_or_not_at_all(tmp_path):
     import os
 
     from semisub import load_config
-    from semisub.results.job import run_job
+    from semisub.commands import run_job
 
     out = tmp_path / "out"
     cfg = load_config(EXAMPLE, ["simulation.duration=1"])
@@ -434,7 +434,7 @@ def test_run_says_which_loads_beside_the_waves_it_does_not_simulate(tmp_path, mo
     """`semisub run` is the dissertation's first-order waves: a configuration with a static load, a
     wind or a current gets one stderr line naming them and where they are simulated (evaluate,
     sweep); stdout stays the run's own; without such loads nothing is said."""
-    import semisub.results.job as job
+    import semisub.commands as job
     from typer.testing import CliRunner
 
     from semisub.cli import app, unsimulated_loads

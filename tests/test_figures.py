@@ -17,7 +17,7 @@ from .conftest import EXAMPLE
 @pytest.fixture(scope="module")
 def figures(tmp_path_factory, monkeypatch_module):
     import semisub.results.plots as plots
-    from semisub.results.job import write_figures
+    from semisub.commands import write_figures
 
     drawn = []
     monkeypatch_module.setattr(plots, "write_figure_atomic", lambda fig, path, **k: drawn.append((fig, path)) or path)

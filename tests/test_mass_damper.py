@@ -439,7 +439,7 @@ def test_a_run_through_an_active_damper_reports_its_force_not_flat_dof_forces(tm
     and stroke (the dataset's numbers), the figures its force, and no flat DOF-force figure."""
     import xarray as xr
 
-    from semisub.results.job import run_job
+    from semisub.commands import run_job
 
     cfg = load_config(EXAMPLE, ['hydrodynamics.bem_comparison="off"', "simulation.duration=20",
                                 "superstructure.mass_dampers=[{mass = 20.0, frequency = 0.37, damping_ratio = 0.08}]",

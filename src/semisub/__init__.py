@@ -39,8 +39,8 @@ _LAZY = {
     "SegmentDesign": "design", "design_segment": "design",
     "Evaluation": "evaluate", "evaluate": "evaluate",
     "SegmentModel": "pipeline", "segment_model": "plant",
-    "run_job": "results.job", "hydro_job": "results.job", "evaluate_job": "results.job",
-    "sweep_job": "results.job", "export_job": "results.job",
+    "run_job": "commands", "hydro_job": "commands", "evaluate_job": "commands",
+    "sweep_job": "commands", "export_job": "commands",
     "Plant": "plant", "Experiment": "experiment", "STRATEGIES": "experiment",
     "SimulationResult": "run", "simulate_segment": "run",
     "CaseSettings": "settings",
@@ -57,7 +57,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs
     from .plant import segment_model
     from .experiment import STRATEGIES, Experiment
     from .plant import Plant
-    from .results.job import evaluate_job, export_job, hydro_job, run_job, sweep_job
+    from .commands import evaluate_job, export_job, hydro_job, run_job, sweep_job
     from .run import SimulationResult, simulate_segment
     from .settings import CaseSettings
 

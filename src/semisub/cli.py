@@ -514,7 +514,7 @@ def run(
     cfg = _load(config, set_)
     out_dir = out_dir or Path("out") / (Path(config).stem if config else "chapter5")
     check_output_folder(out_dir, "run")  # before any computation
-    from .results.job import STEPS, run_job
+    from .commands import STEPS, run_job
     beside = unsimulated_loads(cfg)
     if beside:
         err.print(f"semisub run: the loads beside the waves ({', '.join(beside)}) are not simulated by run (the "
@@ -562,7 +562,7 @@ def hydro(
 
     cfg = _load(config, set_)
     check_output_folder(out_dir, "hydro")  # before any computation
-    from .results.job import hydro_job
+    from .commands import hydro_job
     hc = cfg.hydrodynamics
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=err, transient=True) as bar:
@@ -600,7 +600,7 @@ def evaluate(
     cfg = _load(config, set_)
     check_output_folder(out_dir, "evaluate")  # before any computation
     from .evaluate import STAGES
-    from .results.job import evaluate_job
+    from .commands import evaluate_job
     with _blas_threads("semisub evaluate"), _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = evaluate_job(cfg, out_dir, step)
     if json_:
@@ -640,7 +640,7 @@ def sweep(
         check_scheduler_address(scheduler)
     check_output_folder(out_dir, "sweep")  # before any computation
     _, cases = plan(cfg)  # the scatter diagram and the time-domain states are checked here
-    from .results.job import sweep_job
+    from .commands import sweep_job
     try:
         with _case_progress("semisub sweep", len(cases)) as tick:
             summary = sweep_job(cfg, out_dir, scheduler=scheduler, workers=workers, progress=tick)
@@ -748,7 +748,7 @@ def export(
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
     check_output_folder(out_dir, "export")
-    from .results.job import export_job
+    from .commands import export_job
     with _step_progress("semisub export", ("design", "truth plant", "writing"), transient=True) as step:
         e, path = export_job(cfg, out_dir, fmt, radiation, step)
     truth = e.radiation

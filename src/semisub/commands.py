@@ -1,4 +1,7 @@
-"""The full single-segment job: design, simulate, and write results, figures and reports.
+"""The commands behind the CLI and the library's job functions, each a configuration in and a whole
+output folder out: ``run`` (the single-segment job: design, simulate, results, figures, reports),
+``hydro``, ``evaluate``, ``sweep`` and ``export``.  Above the orchestration and the results, below
+the command line (which only parses, sets up the process and prints).
 
 Everything is built in a hidden staging folder and moved into ``out`` only when complete
 (:func:`semisub.fileio.atomic_directory`), so an interrupted run leaves no partial files.
@@ -13,16 +16,16 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Config
-from ..conventions import dof_unit, force_unit, velocity_unit
-from ..design import design_segment
-from ..fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
-from ..pipeline import comparison_hydrodynamics, provenance_attrs
-from ..plant import segment_model
-from ..run import SimulationResult, simulate_segment
-from .dataset import dataset_encoding, run_dataset
-from .report import render_report, steady_state_factors
-from .summary import design_summary, dof_label, force_quantities, response_quantities, run_summary
+from .config import Config
+from .conventions import dof_unit, force_unit, velocity_unit
+from .design import design_segment
+from .fileio import atomic_directory, write_json_atomic, write_netcdf_atomic, write_text_atomic
+from .pipeline import comparison_hydrodynamics, provenance_attrs
+from .plant import segment_model
+from .run import SimulationResult, simulate_segment
+from .results.dataset import dataset_encoding, run_dataset
+from .results.report import render_report, steady_state_factors
+from .results.summary import design_summary, dof_label, force_quantities, response_quantities, run_summary
 
 Progress = Callable[[str], None]
 
@@ -35,7 +38,7 @@ def write_figures(result: SimulationResult, folder: Path, other_hydro=None) -> l
     forces (Figs. 5.10–5.27 for the Chapter 5 model; the rigid DOFs and the beam's tip and
     mid-length node otherwise) and estimated-against-measured velocities of the sensors at those
     DOFs."""
-    from .plots import plot_coefficients, plot_estimate, plot_partition, plot_time_history, save_figure
+    from .results.plots import plot_coefficients, plot_estimate, plot_partition, plot_time_history, save_figure
 
     d = result.design
     m = d.model
@@ -103,7 +106,7 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
     dict
         the ``summary.json`` object.
     """
-    from ..fileio import check_output_folder
+    from .fileio import check_output_folder
 
     check_output_folder(out, "run")
     say = progress or (lambda _m: None)
@@ -118,7 +121,7 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
          "simulating the controlled platform through its actuators' dynamics and limits":
              "controlled run (through the actuators' dynamics and limits)"}.get(msg, msg)))
     rsum = run_summary(result)
-    from .report import is_dissertation_case
+    from .results.report import is_dissertation_case
 
     rsum["claims"]["dissertation_case"] = is_dissertation_case(design)
     summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
@@ -155,12 +158,12 @@ def hydro_job(cfg: Config, out: str | Path, progress: Callable[[int, int], None]
     dict
         the ``summary.json`` object: ``mesh`` (panels, volumes, cache, symmetry) and ``table``.
     """
-    from ..fileio import check_output_folder
-    from ..hydro import FittedHydrodynamics
-    from ..hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
-    from ..pipeline import build_bem, build_geometry, build_partition, build_spectrum, is_table_5_1_hull
-    from .hydro_report import comparison_table, render_hydro_report
-    from .plots import plot_coefficients
+    from .fileio import check_output_folder
+    from .hydro import FittedHydrodynamics
+    from .hydro.bem import hydrodynamics_from_bem, symmetry_defect, write_bem_dataset
+    from .pipeline import build_bem, build_geometry, build_partition, build_spectrum, is_table_5_1_hull
+    from .results.hydro_report import comparison_table, render_hydro_report
+    from .results.plots import plot_coefficients
 
     check_output_folder(out, "hydro")
     hc = cfg.hydrodynamics
@@ -206,9 +209,9 @@ def evaluate_job(cfg: Config, out: str | Path, progress: Progress | None = None)
     -------
     Evaluation
     """
-    from ..evaluate import evaluate
-    from ..fileio import check_output_folder
-    from .evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
+    from .evaluate import evaluate
+    from .fileio import check_output_folder
+    from .results.evaluation_report import evaluation_dataset, evaluation_figures, render_evaluation_report
 
     check_output_folder(out, "evaluate")
     e = evaluate(cfg, progress)
@@ -246,9 +249,9 @@ def sweep_job(cfg: Config, out: str | Path, scheduler: str | None = None, worker
     dict
         The summary (``summary.json``).
     """
-    from ..fileio import MARKER, check_output_folder, release_output
-    from ..sweep import check_scheduler_address, plan, run_sweep
-    from .sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+    from .fileio import MARKER, check_output_folder, release_output
+    from .sweep import check_scheduler_address, plan, run_sweep
+    from .results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
 
     if scheduler:
         check_scheduler_address(scheduler)
@@ -297,12 +300,12 @@ def export_job(cfg: Config, out: str | Path, fmt: str = "netcdf", radiation: boo
     """
     from dataclasses import replace
 
-    from ..errors import ConfigError, keyed
-    from ..export import export_design
-    from ..fileio import check_output_folder
-    from ..plant import Plant
-    from ..truth import build_truth_plant
-    from .export_io import FORMATS, write_export
+    from .errors import ConfigError, keyed
+    from .export import export_design
+    from .fileio import check_output_folder
+    from .plant import Plant
+    from .truth import build_truth_plant
+    from .results.export_io import FORMATS, write_export
 
     if fmt not in FORMATS:
         raise ConfigError(f"--format = {fmt!r} is not allowed: use {', '.join(FORMATS)}")
