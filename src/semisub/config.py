@@ -1044,6 +1044,13 @@ def _model_dofs(cfg: "Config") -> list[str]:
 
 
 def _cross_key_problems(cfg: "Config") -> list[str]:
+    """Every problem between keys a single key's validation cannot see, each one line naming its key."""
+    return (_sea_problems(cfg) + _record_problems(cfg) + _matrix_problems(cfg) + _model_key_problems(cfg)
+            + _evaluation_problems(cfg) + _sweep_problems(cfg))
+
+
+def _sea_problems(cfg: "Config") -> list[str]:
+    """The current against the members, the sea's and the BEM's frequencies, the hull's shape."""
     out: list[str] = []
     if cfg.current.speed > 0 and not any(m.drag_coefficient > 0 or any(m.end_drag_coefficients)
                                          for m in cfg.platform.members):
@@ -1061,6 +1068,13 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     if cfg.platform.upper_diameter > cfg.platform.lower_diameter:
         out.append(f"platform.upper_diameter = {cfg.platform.upper_diameter} is not allowed: must not exceed "
                    f"platform.lower_diameter = {cfg.platform.lower_diameter} (an upper cylinder on a lower one)")
+    return out
+
+
+def _record_problems(cfg: "Config") -> list[str]:
+    """Each record's length against its time step."""
+    out: list[str] = []
+    sim, ev = cfg.simulation, cfg.evaluation
     for key, step, length in (("simulation", sim.time_step, sim.duration), ("evaluation", ev.time_step, ev.duration)):
         if length < MIN_STEPS * step:
             out.append(f"{key}.duration = {length} is not allowed: it must hold at least {MIN_STEPS} samples of "
@@ -1069,6 +1083,12 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
             out.append(f"{key}.duration / {key}.time_step = {length / step:.3g} samples is not allowed: at most "
                        f"{MAX_STEPS:.0e} (a record of that length needs {length / step * 8 * 40 / 2**30:.3g} GiB "
                        "or more)")
+    return out
+
+
+def _matrix_problems(cfg: "Config") -> list[str]:
+    """The platform's matrices: shape, magnitude, definiteness, DOFs the model keeps."""
+    out: list[str] = []
     for key, value, units, why, symmetric in (
             ("platform.mooring_stiffness", cfg.platform.mooring_stiffness, "N/m, N, N·m/rad",
              "a mooring restores, it does not push the platform away", True),
@@ -1112,6 +1132,12 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                 out.append(f"{key} has an entry of magnitude {bad[0]:.3g} [{units}]: nonzero entries must lie within "
                            f"[{QUADRATIC_DAMPING_RANGE[0]:g}, {QUADRATIC_DAMPING_RANGE[1]:g}] (a 15-MW semisubmersible's "
                            "largest is 4.8e10)")
+    return out
+
+
+def _model_key_problems(cfg: "Config") -> list[str]:
+    """The static load, sensors, actuators and noise against the model's DOFs."""
+    out: list[str] = []
     if cfg.platform.static_load is not None:
         for d, x in zip(RIGID_DOFS, cfg.platform.static_load):
             if x != 0 and d not in cfg.platform.dofs:
@@ -1127,6 +1153,13 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     if cfg.observer.noise_rms and len(cfg.observer.noise_rms) != n_sensors:
         out.append(f"observer.noise_rms has {len(cfg.observer.noise_rms)} values: it needs one per sensor "
                    f"({n_sensors}, observer.sensors)")
+    return out
+
+
+def _evaluation_problems(cfg: "Config") -> list[str]:
+    """The evaluation's frequency and effort ranges, warm-up, segments and overrides."""
+    out: list[str] = []
+    sea, ev = cfg.sea, cfg.evaluation
     lo, hi = ev.truth_frequency_range
     if not 0 < lo < hi:
         out.append(f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: use [min > 0, max > min] in rad/s")
@@ -1147,6 +1180,16 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
     single = ev.single_segment or sea.segment
     if single not in segs:
         out.append(f"evaluation.single_segment = {single} is not among evaluation.segments {segs}")
+    for o in ev.segment_overrides:
+        if o.segment not in segs:
+            out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
+    return out
+
+
+def _sweep_problems(cfg: "Config") -> list[str]:
+    """The site's scatter diagram, seeds, strategies and time-domain records."""
+    out: list[str] = []
+    ev = cfg.evaluation
     sw = cfg.sweep
     if sw.probability and (len(sw.probability) != len(sw.hs) or any(len(r) != len(sw.tp) for r in sw.probability)):
         out.append(f"sweep.probability is {len(sw.probability)} rows of {sorted({len(r) for r in sw.probability})} "
@@ -1183,9 +1226,6 @@ def _cross_key_problems(cfg: "Config") -> list[str]:
                    "damper to leave out")
     if len(set(sw.seeds)) != len(sw.seeds) or len(set(sw.strategies)) != len(sw.strategies):
         out.append(f"sweep.seeds {list(sw.seeds)} / sweep.strategies {list(sw.strategies)} list an entry twice")
-    for o in ev.segment_overrides:
-        if o.segment not in segs:
-            out.append(f"evaluation.segment_overrides names segment {o.segment}, which is not controlled ({segs})")
     return out
 
 
