@@ -129,6 +129,47 @@ def _device_run(design: SegmentDesign, forces: ScenarioForces, noise: NDArray, a
     return run, a_lin
 
 
+def _limited_loop(design: SegmentDesign, forces, noise: NDArray, actuators, stops):
+    """The controlled run stepped through the actuators' dynamics and limits and the end stops
+    (:func:`_device_run`): the closed loop's eigenvalues, the records ``(x, x̂, w, ŵ, F)`` and the
+    actuators' forces and time at their limits; each limit reached and each end-stop impact said."""
+    m = design.model
+    dt = m.settings.simulation.time_step
+    n2 = 2 * m.eom.n_dof
+    run, a_lin = _device_run(design, forces, noise, actuators, stops, dt, m.settings.simulation.integrator)
+    eigenvalues = _check_growth(a_lin, dt, m, forces.t.size)
+    z, zh = run.states, run.controller_states[:n2]
+    b, cs = m.basis, design.observer.c_star
+    records = (b.p @ z, b.p @ zh, cs @ z + noise, cs @ zh, run.force)  # the force the actuators delivered
+    log = logging.getLogger(__name__)
+    for j, a in enumerate(actuators):
+        said = [f"at its {what} limit ({lim:g} {unit}) {100 * frac:.1f} % of the run"
+                for what, lim, unit, frac in (("force", a.force_limit, "N", run.force_limited[j]),
+                                              ("rate", a.rate_limit, "N/s", run.rate_limited[j]))
+                if lim is not None and frac > 0]
+        if said:
+            log.warning("actuator %s was %s; the forces reported are those it delivered", a.name, " and ".join(said))
+    for i, st in enumerate(stops):
+        if run.stop_events[i]:
+            log.warning("mass damper %s hit its end stops (± %g m) %d times", st.name, st.limit, int(run.stop_events[i]))
+    return eigenvalues, records, dict(actuator_force=run.actuator_force, at_force_limit=run.force_limited,
+                                      at_rate_limit=run.rate_limited)
+
+
+def _linear_loop(design: SegmentDesign, forces, noise: NDArray, method: str):
+    """The controlled run of the linear closed loop (Eqs. 4.61–4.65): its eigenvalues and the records
+    ``(x, x̂, w, ŵ, F)``."""
+    m = design.model
+    sim = m.settings.simulation
+    n2, ell = 2 * m.eom.n_dof, design.observer.c.shape[0]
+    cl = design.closed_loop(sim.time_step, sim.integrator)
+    eigenvalues = _check_growth(cl.a, sim.time_step, m, forces.t.size)
+    _, y = simulate_lti(cl, np.vstack([forces.actual, forces.estimated, noise]), method=method)
+    records = (y[:n2], y[n2 : 2 * n2], y[2 * n2 : 2 * n2 + ell], y[2 * n2 + ell : 2 * n2 + 2 * ell],
+               y[2 * n2 + 2 * ell :])
+    return eigenvalues, records, {}
+
+
 def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
                      method: str = "modal", noise_rms: NDArray | None = None) -> SimulationResult:
     """Run the scenario uncontrolled and controlled (same draws) and collect the results.
@@ -170,44 +211,12 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     actuators = actuator_set(m)
     check_dead_times(actuators, dt, "simulation.time_step")
     stops = end_stops(m.beam.dampers, m.eom.dof_names, dt)
-    extra = {}
     if _needs_devices(actuators, stops):
         say("simulating the controlled platform through its actuators' dynamics and limits")
-        run, a_lin = _device_run(design, forces, noise, actuators, stops, dt, sim.integrator)
-        eigenvalues = _check_growth(a_lin, dt, m, forces.t.size)
-        z, zh = run.states, run.controller_states[:n2]
-        b = m.basis
-        cs = design.observer.c_star
-        x_cl, xh = b.p @ z, b.p @ zh
-        w = cs @ z + noise
-        wh = cs @ zh
-        fc = run.force  # what the actuators delivered (the end stops' force apart)
-        extra = dict(actuator_force=run.actuator_force, at_force_limit=run.force_limited,
-                     at_rate_limit=run.rate_limited)
-        log = logging.getLogger(__name__)
-        for j, a in enumerate(actuators):
-            said = [f"at its {what} limit ({lim:g} {unit}) {100 * frac:.1f} % of the run"
-                    for what, lim, unit, frac in (("force", a.force_limit, "N", run.force_limited[j]),
-                                                  ("rate", a.rate_limit, "N/s", run.rate_limited[j]))
-                    if lim is not None and frac > 0]
-            if said:
-                log.warning("actuator %s was %s; the forces reported are those it delivered", a.name,
-                            " and ".join(said))
-        for i, st in enumerate(stops):
-            if run.stop_events[i]:
-                log.warning("mass damper %s hit its end stops (± %g m) %d times", st.name, st.limit,
-                            int(run.stop_events[i]))
+        eigenvalues, (x_cl, xh, w, wh, fc), extra = _limited_loop(design, forces, noise, actuators, stops)
     else:
         say("simulating the controlled platform")
-        cl = design.closed_loop(dt, sim.integrator)
-        eigenvalues = _check_growth(cl.a, dt, m, forces.t.size)
-        u = np.vstack([forces.actual, forces.estimated, noise])
-        _, y = simulate_lti(cl, u, method=method)
-        x_cl = y[:n2]
-        xh = y[n2 : 2 * n2]
-        w = y[2 * n2 : 2 * n2 + ell]
-        wh = y[2 * n2 + ell : 2 * n2 + 2 * ell]
-        fc = y[2 * n2 + 2 * ell :]
+        eigenvalues, (x_cl, xh, w, wh, fc), extra = _linear_loop(design, forces, noise, method)
     return SimulationResult(
         design=design,
         forces=forces,
