@@ -347,6 +347,33 @@ def design_gains(model: SegmentModel, scale: float = 1.0, *, checked: bool = Fal
         return design_imsc(model.basis, ss.a, ss.cholesky, requests, names, model.eom.dof_names, columns)
 
 
+def _say_poor_realisation(model: SegmentModel, imsc) -> None:
+    """One warning where the forces realise a mode's designed modal force (Eq. 4.51) only with a misfit
+    beyond :data:`POOR_REALISATION`."""
+    poor = {d.mode.label: imsc.realisation_error.get(d.mode.label, 0.0) for d in imsc.modes}
+    poor = {k: v for k, v in poor.items() if v > POOR_REALISATION}
+    if poor:
+        logging.getLogger(__name__).warning(
+            "segment %d: the forces (%s) realise %s only with a misfit of %s of the designed modal force (Eq. 4.51): "
+            "their closed loop is the realised one `semisub design` tabulates, not the design's", model.segment,
+            "every DOF's velocity row" if imsc.applied == "eq_4_51" else ", ".join(imsc.actuator_dofs),
+            ", ".join(poor), ", ".join(f"{100 * v:.1f} %" for v in poor.values()))
+
+
+def _say_blind_modes(imsc, obs) -> None:
+    """One warning for the controlled modes the observer gives no measurement gain."""
+    blind = [d.mode.label for d in imsc.modes
+             if not np.any(obs.mu[d.mode.columns.start : d.mode.columns.stop])]
+    if blind:
+        logging.getLogger(__name__).warning(
+            "observer: %s %s controlled but %s no measurement gain (no observer.targets entry): %s "
+            "estimate follows the model and the wave-force estimate only, so where none is given "
+            "(evaluate's and sweep's truth plant) %s control is zero; give %s observer target",
+            ", ".join(blind), "is" if len(blind) == 1 else "are", "has" if len(blind) == 1 else "have",
+            "its" if len(blind) == 1 else "their", "its" if len(blind) == 1 else "their",
+            "it an" if len(blind) == 1 else "them")
+
+
 def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
                    signal_rms: NDArray | None = None) -> SegmentDesign:
     """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
@@ -380,14 +407,7 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
             signal_rms = sensor_signal_rms(model)
         noise_rms = measurement_noise_rms(model, signal_rms=signal_rms)
     imsc = design_gains(model, checked=True)
-    poor = {d.mode.label: imsc.realisation_error.get(d.mode.label, 0.0) for d in imsc.modes}
-    poor = {k: v for k, v in poor.items() if v > POOR_REALISATION}
-    if poor:
-        logging.getLogger(__name__).warning(
-            "segment %d: the forces (%s) realise %s only with a misfit of %s of the designed modal force (Eq. 4.51): "
-            "their closed loop is the realised one `semisub design` tabulates, not the design's", model.segment,
-            "every DOF's velocity row" if imsc.applied == "eq_4_51" else ", ".join(imsc.actuator_dofs),
-            ", ".join(poor), ", ".join(f"{100 * v:.1f} %" for v in poor.values()))
+    _say_poor_realisation(model, imsc)
     oc = st.observer
     sensors = case.sensors
     observed = _observed_modes(model, imsc, case)
@@ -406,15 +426,6 @@ def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
     with keyed(sensor="observer.sensors: sensor", sensors="observer.sensors"):
         obs = design_observer(model.basis, model.eom.dof_names, sensors, observed, g_model,
                               imsc.modal_applied_gain, targets=targets, options=options)
-    blind = [d.mode.label for d in imsc.modes
-             if not np.any(obs.mu[d.mode.columns.start : d.mode.columns.stop])]
-    if blind:
-        logging.getLogger(__name__).warning(
-            "observer: %s %s controlled but %s no measurement gain (no observer.targets entry): %s "
-            "estimate follows the model and the wave-force estimate only, so where none is given "
-            "(evaluate's and sweep's truth plant) %s control is zero; give %s observer target",
-            ", ".join(blind), "is" if len(blind) == 1 else "are", "has" if len(blind) == 1 else "have",
-            "its" if len(blind) == 1 else "their", "its" if len(blind) == 1 else "their",
-            "it an" if len(blind) == 1 else "them")
+    _say_blind_modes(imsc, obs)
     return SegmentDesign(model, imsc, obs, np.asarray(noise_rms, float))
 

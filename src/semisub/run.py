@@ -13,10 +13,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from .design import SegmentDesign
+from .design import SegmentDesign, actuator_set, check_dead_times
 from .errors import SimulationError, keyed
 from .scenario import Progress, ScenarioForces, scenario_forces
 from .simulate import check_sampling, open_loop_system, simulate_lti
+from .simulate.devices import end_stops
 
 
 @dataclass(frozen=True)
@@ -190,24 +191,17 @@ def simulate_segment(design: SegmentDesign, progress: Progress | None = None,
     """
     say = progress or (lambda _msg: None)
     m = design.model
-    sim = m.settings.simulation
-    dt = sim.time_step
+    dt = m.settings.simulation.time_step
     with keyed(time_step="simulation.time_step"):
         check_sampling(design.fast_eigenvalues, dt)
-    ell = design.observer.c.shape[0]
     n = m.eom.n_dof
-    n2 = 2 * n
     say("drawing the scenario")
-    forces = scenario_forces(m, ell)
+    forces = scenario_forces(m, design.observer.c.shape[0])
     say("simulating the uncontrolled platform")
     _, y_ol = simulate_lti(open_loop_system(m.basis, design.observer.c_star, dt), forces.actual, method=method)
-    x_ol = y_ol[:n2]
-    if noise_rms is None:
-        noise_rms = design.noise_rms
+    x_ol = y_ol[: 2 * n]
+    noise_rms = design.noise_rms if noise_rms is None else noise_rms
     noise = forces.unit_noise * np.asarray(noise_rms)[:, None]
-    from .design import actuator_set, check_dead_times
-    from .simulate.devices import end_stops
-
     actuators = actuator_set(m)
     check_dead_times(actuators, dt, "simulation.time_step")
     stops = end_stops(m.beam.dampers, m.eom.dof_names, dt)
