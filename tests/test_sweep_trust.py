@@ -141,6 +141,18 @@ def test_a_damaged_case_file_is_recomputed_with_one_warning(tmp_path, damage, ca
     assert len(caplog.records) == 1 and "recomputed" in caplog.text and path.name in caplog.text
 
 
+def test_a_case_file_of_the_names_before_issue_39_is_recomputed(tmp_path, caplog):
+    """A case file written by a semisub before the renames (``del_dirlik`` for ``tower_base_del``),
+    with its own valid checksum, is not half-read: it is recomputed, the warning saying what it lacks."""
+    cases, c, path = _finished(tmp_path)
+    rec = json.loads(path.read_text())
+    old = {("del_dirlik" if k == "tower_base_del" else k): v for k, v in rec["result"].items()}
+    write_json_atomic(path, case_record(c, old))
+    with caplog.at_level(logging.WARNING):
+        done = load_finished(tmp_path, cases)
+    assert c.key not in done and "lacks 'tower_base_del'" in caplog.text
+
+
 def test_strict_json_writes_nan_as_null(tmp_path):
     path = write_json_atomic(tmp_path / "s.json", {"a": float("nan"), "b": [1.0, float("inf")], "c": np.float64(2)})
 
