@@ -139,7 +139,7 @@ def test_the_strategies_have_one_list_of_names():
 
     from semisub.config import SweepConfig
     from semisub.conventions import STRATEGIES as NAMES
-    from semisub.evaluate import EVALUATED
+    from semisub.experiment import EVALUATED
     from semisub.experiment import STRATEGIES
     from semisub.sweep import STRATEGIES as SWEPT
 

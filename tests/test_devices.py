@@ -433,7 +433,7 @@ def test_the_trade_off_curves_carry_each_actuators_peak_force(limited):
     (≥ the RMS, at most 6 × it for 3 hours of a band-limited force)."""
     _, e = limited
     ds = e.statistics
-    rms, peak = ds["tradeoff_actuator_force_rms"], ds["tradeoff_actuator_force_maximum_3h"]
+    rms, peak = ds["tradeoff_actuator_force_rms"], ds["tradeoff_actuator_force_maximum"]
     assert peak.attrs["units"] == "N"
     ok = np.isfinite(rms.values) & (rms.values > 0)
     assert ok.any()

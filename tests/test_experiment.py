@@ -569,7 +569,7 @@ def test_the_statistics_duration_is_one_setting_and_the_dataset_says_it(tiny, ev
         "3 hours", "1 hour", "1.5 hours", "20 minutes", "90 s"]
     ds = evaluated.statistics
     assert ds.attrs["statistics_duration"] == tiny.sweep.duration == 10800
-    assert "in 3 hours" in ds["actuator_force_maximum_3h"].attrs["long_name"]
+    assert "in 3 hours" in ds["actuator_force_maximum"].attrs["long_name"]
     exp = Experiment(Plant(tiny))
     state = exp.sea_state()
     st = exp.statistics(state, controller(exp, state, "lqg"))
@@ -617,3 +617,48 @@ def test_a_kept_piece_of_another_shape_is_recomputed(tmp_path, monkeypatch):
     again = evaluate(cfg)
     assert len(calls) == 2
     np.testing.assert_array_equal(again.statistics["tradeoff_rms"].values, first.statistics["tradeoff_rms"].values)
+
+
+def test_evaluate_runs_the_strategies_it_is_told_with_the_same_numbers(tiny, evaluated, tmp_path):
+    """Issue 40: ``evaluation.strategies`` (``--strategies``) chooses what ``evaluate`` runs beside
+    the uncontrolled reference; a chosen strategy's numbers are those of the run of every strategy
+    (to 1e-12), and the uncontrolled response alone is a run of its own whose report says so."""
+    from semisub.evaluate import evaluate
+    from semisub.results.evaluation_report import render_evaluation_report
+
+    some = evaluate(tiny.model_copy(update={"evaluation": tiny.evaluation.model_copy(
+        update={"strategies": ("lqg", "h2")})}))
+    assert list(some.statistics.strategy.values) == ["uncontrolled", "lqg", "h2"]
+    for s in some.statistics.strategy.values:
+        for v in ("rms", "stability_margin", "tower_base_del", "force_rms"):
+            assert np.allclose(some.statistics[v].sel(strategy=s), evaluated.statistics[v].sel(strategy=s),
+                               rtol=1e-12, atol=0, equal_nan=True), (s, v)
+    alone = evaluate(load_config(SITE, TINY + LOADS + ["evaluation.strategies=[]"]))
+    assert list(alone.statistics.strategy.values) == ["uncontrolled"] and alone.controller is None
+    assert np.allclose(alone.statistics["rms"].sel(strategy="uncontrolled"),
+                       evaluated.statistics["rms"].sel(strategy="uncontrolled"), rtol=1e-12)
+    text = render_evaluation_report(alone)
+    assert "Only the uncontrolled response was run" in text and "At equal effort" not in text
+    assert "whole-sea IMSC" not in text.split("## What the numbers say")[1]
+
+
+def test_a_sweep_of_the_uncontrolled_response_alone_reports_its_values(tiny, evaluated, tmp_path):
+    """Issue 40: ``sweep.strategies = []`` runs the uncontrolled response alone: its numbers are the
+    evaluation's of the same sea (1e-10), the report gives them per sea state (no change against
+    itself) and the heat maps map the values."""
+    from semisub.results.sweep_report import render_sweep_report, sweep_dataset, sweep_figures, sweep_summary
+    from semisub.sweep import run_sweep
+
+    cfg = tiny.model_copy(update={"sweep": tiny.sweep.model_copy(update={"strategies": (), "time_domain": (),
+                                                                         "workers": 1})})
+    run = run_sweep(cfg, tmp_path / "cases")
+    ds = sweep_dataset(run, "{}", cfg.sweep.wohler_exponent)
+    assert list(ds.strategy.values) == ["uncontrolled"]
+    pitch = float(ds["rms"].sel(hs=3.0, tp=9.0, strategy="uncontrolled", quantity="pitch").mean())
+    assert pitch == pytest.approx(float(evaluated.statistics["rms"].sel(strategy="uncontrolled", quantity="pitch")),
+                                  rel=1e-10)
+    text = render_sweep_report(ds, sweep_summary(run, ds), cfg.sweep.wohler_exponent, cfg.sweep.duration)
+    row = next(line for line in text.splitlines() if line.startswith("| 3 | 9 |"))
+    assert f"| {pitch:.4g} |" in row and "change against uncontrolled" not in text
+    written = sweep_figures(ds, tmp_path / "figures")
+    assert [p.name for p in written][-1] == "del_tower_base.png" and all(p.stat().st_size > 0 for p in written)

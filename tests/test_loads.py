@@ -179,13 +179,13 @@ def test_a_mean_tilt_beyond_the_linear_range_and_a_drifting_load_are_said(caplog
     import logging
 
     from semisub.dynamics.eom import equations_of_motion
-    from semisub.evaluate import EVALUATED, LINEAR_TILT, _load_metrics
+    from semisub.evaluate import LINEAR_TILT, _load_metrics
     from semisub.experiment import Experiment
     from semisub.plant import Plant
 
     exp = Experiment(Plant(load_config(SITE, TINY + ["platform.static_load=[0, 0, 0, 0, 1e12, 0]"])))
     state = exp.sea_state()
-    fd = {n: {"performance": {q: (1.0 if n == "uncontrolled" else None) for q, _ in exp.performance}} for n in EVALUATED}
+    fd = {n: {"performance": {q: (1.0 if n == "uncontrolled" else None) for q, _ in exp.performance}} for n in exp.evaluated}
     with caplog.at_level(logging.WARNING):
         out = _load_metrics(exp, state, {}, fd)
     k55 = equations_of_motion(exp.plant.platform, exp.plant.beam, exp.plant.hydro, 0.5).stiffness[1, 1]

@@ -184,11 +184,11 @@ def test_evaluate_reports_the_dampers_stroke_against_its_limit(tmp_path):
             assert np.isnan(ds["stroke_rms"].sel(strategy=s, damper="d1"))
             continue
         assert float(ds["stroke_rms"].sel(strategy=s, damper="d1")) == pytest.approx(sd, rel=1e-12)
-        assert float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) == pytest.approx(
+        assert float(ds["stroke_maximum"].sel(strategy=s, damper="d1")) == pytest.approx(
             expected_maximum(sd**2, sv**2, 3 * 3600.0), rel=1e-12)
     report = render_evaluation_report(e)
     table = report.split("## Mass damper d1", 1)[1].split("\n## ", 1)[0]
-    over = [s for s in ds.strategy.values if float(ds["stroke_maximum_3h"].sel(strategy=s, damper="d1")) > 0.05]
+    over = [s for s in ds.strategy.values if float(ds["stroke_maximum"].sel(strategy=s, damper="d1")) > 0.05]
     assert ("beyond the ±0.05 m stroke" in table) == bool(over)
     # the sweep's case of the same sea state reports the same stroke (one experiment)
     import json

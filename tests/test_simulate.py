@@ -329,3 +329,86 @@ def test_the_grid_resolution_bound_is_what_a_sum_of_sinusoids_does_to_a_resonanc
     assert grid_resolution(both, ev, w, np.sqrt(0.99 * fine) * np.ones((w.size, 1)), rows, var[[1, 3]]) is None
     worst = max(abs(variance(system([1.0, 0, 0, 0]), fine, o)[1][1] / exact[1] - 1) for o in np.linspace(0, 1, 21))
     assert worst <= 1.05 * GRID_TOLERANCE  # resolved to the tolerance it promises
+
+
+def _random_loop(n: int, seed: int, marginal: bool = False):
+    """A random stable discrete loop of n states (with one marginal integrator ahead of it)."""
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal((n, n))
+    a = 0.98 * a / np.max(np.abs(linalg.eigvals(a)))
+    if marginal:
+        a = linalg.block_diag([[1.0]], a)
+        a[0, 1:] = 0.05
+    m = a.shape[0]
+    return DiscreteSystem(a, rng.standard_normal((m, 3)), rng.standard_normal((4, m)), rng.standard_normal((4, 3)), 0.05)
+
+
+@pytest.mark.parametrize("n", [3, 40, 240])
+def test_one_schur_form_gives_the_loops_eigenvalues_waves_and_noise(n):
+    """Issue 40: a loop's statistics from one real Schur form (semisub.simulate.frequency.loop_form)
+    equal scipy's separate solvers: the eigenvalues (``eigvals``), the resolvent (a dense solve per
+    frequency), the Stein equation P = T P Tᵀ + Q on the Schur form (``solve_discrete_lyapunov``)
+    and the noise covariance over the stable subspace (the Lyapunov equation of the stable part,
+    solved after scipy's own block-diagonalisation, here written out with ``solve_sylvester``)."""
+    from semisub.simulate.frequency import loop_form, noise_covariance, schur_stein, sinusoid_response
+
+    sys = _random_loop(n, n, marginal=True)
+    form = loop_form(sys.a)
+    ev = linalg.eigvals(sys.a)
+    assert max(np.min(np.abs(ev - z)) for z in form.eigenvalues) < 1e-12
+    assert form.stable == n  # the integrator (|z| = 1) is last
+    omega = np.linspace(0.1, 3.0, 7)
+    u = np.random.default_rng(1).standard_normal((7, 3)) + 0j
+    direct = np.array([sys.c @ np.linalg.solve(np.exp(1j * w * sys.dt) * np.eye(n + 1) - sys.a, sys.b @ uk)
+                       + sys.d @ uk for w, uk in zip(omega, u)])
+    assert np.allclose(sinusoid_response(sys, omega, u, form), direct, rtol=1e-10, atol=1e-12 * np.abs(direct).max())
+    q = np.random.default_rng(2).standard_normal((n, n))
+    q = q @ q.T
+    t11 = form.t[:n, :n]
+    p = schur_stein(t11, q)
+    assert np.allclose(p, linalg.solve_discrete_lyapunov(t11, q), rtol=1e-10, atol=1e-12 * np.abs(p).max())
+    sig = np.diag([1.0, 2.0, 0.5])
+    t, z = form.t, form.z
+    x = linalg.solve_sylvester(t[:n, :n], -t[n:, n:], -t[:n, n:])
+    zb = z.T @ (sys.b / form.scale[:, None])  # the form is of the balanced loop, D⁻¹ A D
+    b1 = zb[:n] - x @ zb[n:]
+    c1 = (sys.c * form.scale[None, :] @ z)[:, :n]
+    ref = c1 @ linalg.solve_discrete_lyapunov(t[:n, :n], b1 @ sig @ b1.T) @ c1.T + sys.d @ sig @ sys.d.T
+    assert np.allclose(noise_covariance(sys, sig, form=form), ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+    assert np.allclose(noise_covariance(sys, sig), noise_covariance(sys, sig, form=form), rtol=1e-13, atol=0)
+
+
+def test_a_discrete_systems_frequency_response_is_python_controls():
+    """``DiscreteSystem.frequency_response`` (one Schur form) against python-control's evaluation of
+    the same system at e^{iωT}, every output and input."""
+    sys = _random_loop(30, 5)
+    omega = np.array([0.05, 0.7, 2.0, 9.0])
+    ref = ct.ss(sys.a, sys.b, sys.c, sys.d, sys.dt)(np.exp(1j * omega * sys.dt))  # (outputs, inputs, ω)
+    assert np.allclose(sys.frequency_response(omega), np.moveaxis(ref, -1, 0), rtol=1e-10, atol=1e-12)
+
+
+def test_a_loops_statistics_do_not_depend_on_the_units_of_its_states():
+    """Issue 40: the output covariance under noise and the response to a sinusoid are invariant to
+    a change of the states' units (a diagonal similarity of ten decades, as a truth loop's metres,
+    radiation states and controller states have), also with a lightly damped mode (|z| = 1 − 1e-5).
+    Without balancing, the Lyapunov solution of such a loop lost all its digits (a noise variance
+    of the whole-sea IMSC's loop off by 1e4); the reference is the well-scaled loop's."""
+    from semisub.simulate.frequency import noise_covariance, sinusoid_response
+
+    rng = np.random.default_rng(11)
+    n = 60
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    r = np.exp(-np.concatenate([[1e-5], rng.uniform(1e-3, 0.2, n // 2 - 1)]))
+    th = rng.uniform(0.01, 2.5, n // 2)
+    blocks = [rk * np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]]) for rk, t in zip(r, th)]
+    a = q @ (linalg.block_diag(*blocks) + np.triu(0.3 * rng.standard_normal((n, n)), 2)) @ q.T
+    b, c = rng.standard_normal((n, 2)), rng.standard_normal((3, n))
+    well = DiscreteSystem(a, b, c, np.zeros((3, 2)), 0.05)
+    sig = np.diag([1.0, 0.3])
+    ref = c @ linalg.solve_discrete_lyapunov(a, b @ sig @ b.T) @ c.T
+    d = np.logspace(-5, 5, n)[rng.permutation(n)]
+    scaled = DiscreteSystem(a * (1 / d)[:, None] * d[None, :], b / d[:, None], c * d[None, :], well.d, 0.05)
+    assert np.allclose(noise_covariance(scaled, sig), ref, rtol=1e-7, atol=1e-9 * np.abs(ref).max())
+    omega, u = np.array([0.3, 1.7]), np.ones((2, 2), complex)
+    assert np.allclose(sinusoid_response(scaled, omega, u), sinusoid_response(well, omega, u), rtol=1e-8)
+    assert np.allclose(scaled.frequency_response(omega), well.frequency_response(omega), rtol=1e-8)

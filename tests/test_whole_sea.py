@@ -227,11 +227,20 @@ def _h2_cost(p: H2Problem, ctrl: DiscreteSystem, dt: float) -> float:
     return float(np.trace(p.q_z @ cz @ sig @ cz.T) + np.trace(p.r @ cu @ sig @ cu.T))
 
 
-def test_h2_controller_beats_every_perturbed_controller():
+@pytest.mark.parametrize("scale", [1.0, 0.02, 30.0])
+def test_h2_controller_beats_every_perturbed_controller(scale):
+    """The H2 compensator's cost is the least among compensators with perturbed gains; at other
+    control weights (``scale`` × R) through :class:`H2Synthesis`, which makes the Kalman filter once
+    for every weight (issue 40), as well."""
+    from dataclasses import replace
+
+    from semisub.control.h2 import H2Synthesis
+
     a, b, dt = _two_mass()
-    p = H2Problem(a=a, b_u=b, b_w=b[:, :1] * 3.0, c_y=np.array([[0, 0, 1.0, 0], [0, 0, 0, 1.0]]),
-                  v=np.diag([1e-3, 1e-3]), c_z=np.eye(4)[:2], q_z=np.diag([1.0, 4.0]), r=np.diag([0.05, 0.05]))
-    ctrl = h2_controller(p, dt)
+    p0 = H2Problem(a=a, b_u=b, b_w=b[:, :1] * 3.0, c_y=np.array([[0, 0, 1.0, 0], [0, 0, 0, 1.0]]),
+                   v=np.diag([1e-3, 1e-3]), c_z=np.eye(4)[:2], q_z=np.diag([1.0, 4.0]), r=np.diag([0.05, 0.05]))
+    p = replace(p0, r=p0.r * scale)
+    ctrl = H2Synthesis(p0, dt).controller(scale) if scale != 1.0 else h2_controller(p, dt)
     assert np.max(np.abs(linalg.eigvals(np.block([[zoh(a, dt)[0], zoh(a, dt)[1] @ b @ ctrl.c],
                                                    [ctrl.b @ p.c_y, ctrl.a]])))) < 1
     j0 = _h2_cost(p, ctrl, dt)

@@ -76,6 +76,15 @@ def _load(config: Path, overrides: list[str] | None) -> Config:
     return load_config(config, overrides or [])
 
 
+def _strategy_list(text: str) -> str:
+    """``--strategies a,b`` as the TOML array of ``evaluation.strategies`` (the configuration checks
+    the names: a mistyped one is refused there, naming the allowed ones)."""
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if "uncontrolled" in names:
+        names.remove("uncontrolled")  # always run: the reference of every reduction
+    return "[" + ", ".join(f'"{n}"' for n in names) + "]"
+
+
 @contextmanager
 def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bool = False):
     """A progress bar over named steps; yields ``step(name)`` to call as each step starts."""
@@ -94,16 +103,20 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
                 err.print(f"{title}: {seen_plain[-1]} done ({time.monotonic() - start:.0f} s)", highlight=False)
 
         last_sub = [start]
+        left = _TimeLeft()
 
         def plain(name: str) -> None:
             _check_interrupted()
             if name in steps and name not in seen_plain:
                 finished()
                 seen_plain.append(name)
-            elif name.partition(": ")[0] in steps and time.monotonic() - last_sub[0] > SUB_STEP_SECONDS:
-                # inside a long stage ("trade-off curves: whole-sea IMSC (3 of 5)"), at most every few seconds
-                last_sub[0] = time.monotonic()
-                err.print(f"{title}: {name} ({time.monotonic() - start:.0f} s)", highlight=False)
+                left.stage()
+            elif name.partition(": ")[0] in steps:
+                est = left.item(name)
+                if time.monotonic() - last_sub[0] > SUB_STEP_SECONDS:
+                    # inside a long stage ("trade-off curves: whole-sea IMSC (3 of 5)"), at most every few seconds
+                    last_sub[0] = time.monotonic()
+                    err.print(f"{title}: {name} ({time.monotonic() - start:.0f} s{est})", highlight=False)
 
         yield plain
         finished()
@@ -112,17 +125,50 @@ def _step_progress(title: str, steps: list[str] | tuple[str, ...], transient: bo
                   transient=transient) as bar:
         task = bar.add_task(title, total=len(steps))
         seen: list[str] = []
+        left_t = _TimeLeft()
 
         def step(name: str) -> None:
             _check_interrupted()
             if name in steps and name not in seen:
                 seen.append(name)
+                left_t.stage()
                 bar.update(task, completed=list(steps).index(name), description=f"{title}: {name}")
             elif name.partition(": ")[0] in steps:
-                bar.update(task, description=f"{title}: {name}")
+                est = left_t.item(name)
+                bar.update(task, description=f"{title}: {name}{' (' + est[2:] + ')' if est else ''}")
 
         yield step
         bar.update(task, completed=len(steps), description=f"{title}: done")
+
+
+class _TimeLeft:
+    """How long the running stage has left, from its items ("… (3 of 5 …)"): the time its finished
+    items took each, times the items still to run (nothing before the first has finished)."""
+
+    def __init__(self) -> None:
+        import time
+
+        self._clock = time.monotonic
+        self._start = self._clock()
+
+    def stage(self) -> None:
+        self._start = self._clock()
+
+    def item(self, name: str) -> str:
+        """``", about 40 s left in this stage"`` for item k of n starting (k > 1), else ``""``."""
+        import re
+
+        m = re.search(r"\((\d+) of (\d+)", name)
+        if not m or int(m.group(1)) < 2:
+            return ""
+        k, n = int(m.group(1)), int(m.group(2))
+        per = (self._clock() - self._start) / (k - 1)
+        return f", about {_duration_words(per * (n - k + 1))} left in this stage"
+
+
+def _duration_words(seconds: float) -> str:
+    """``40 s``, ``3 min``: a rough remaining time."""
+    return f"{seconds:.0f} s" if seconds < 90 else f"{seconds / 60:.0f} min"
 
 
 SUB_STEP_SECONDS = 5.0
@@ -593,11 +639,16 @@ def hydro(
 def evaluate(
     config: ConfigArg,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out/evaluate"),
+    strategies: Annotated[str | None, typer.Option(
+        "--strategies", metavar="A,B",
+        help="Strategies to run beside the uncontrolled reference (evaluation.strategies): any of "
+             "single_segment, all_segments, whole_sea, lqg, h2; '' for the uncontrolled response alone.")] = None,
     set_: SetOpt = None,
     json_: JsonOpt = False,
 ) -> None:
     """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
-    cfg = _load(config, set_)
+    chosen = [] if strategies is None else [f"evaluation.strategies={_strategy_list(strategies)}"]
+    cfg = _load(config, list(set_ or []) + chosen)
     check_output_folder(out_dir, "evaluate")  # before any computation
     from .evaluate import STAGES
     from .commands import evaluate_job

@@ -19,7 +19,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .requests import ModeRequest, ObserverTarget, mode_settings_error, target_settings_error
-from .conventions import RIGID_DOFS, STRATEGIES, mesh_stations
+from .conventions import EVALUATED, RIGID_DOFS, STRATEGIES, mesh_stations
 from .errors import ConfigError
 from .settings import (
     CaseSettings,
@@ -893,6 +893,10 @@ class WindConfig(_Section):
         return self
 
 
+EVALUABLE = tuple(s for s in EVALUATED if s != "uncontrolled")
+"""The strategies ``evaluation.strategies`` may name (``evaluate`` always runs the uncontrolled one)."""
+
+
 class EvaluationConfig(_Section):
     """Whole-spectrum evaluation on the independent truth plant (``semisub evaluate``)."""
 
@@ -931,6 +935,10 @@ class EvaluationConfig(_Section):
     """Points of each strategy's effort sweep (0: no trade-off curves)."""
     effort_range: tuple[float, float] = (0.01, 100.0)
     """The effort scalar's range (multiplies every IMSC weight, or r of LQG and H2)."""
+    strategies: tuple[Literal[EVALUABLE], ...] | None = None  # type: ignore[valid-type]
+    """The strategies ``semisub evaluate`` runs beside the uncontrolled reference (which it always
+    runs): any of single_segment, all_segments, whole_sea, lqg, h2; None: every one; []: the
+    uncontrolled response alone."""
 
 
 SWEPT = tuple(s for s in STRATEGIES if s != "uncontrolled")
@@ -1163,6 +1171,8 @@ def _evaluation_problems(cfg: "Config") -> list[str]:
     lo, hi = ev.truth_frequency_range
     if not 0 < lo < hi:
         out.append(f"evaluation.truth_frequency_range = [{lo}, {hi}] is not allowed: use [min > 0, max > min] in rad/s")
+    if ev.strategies is not None and len(set(ev.strategies)) != len(ev.strategies):
+        out.append(f"evaluation.strategies {list(ev.strategies)} lists an entry twice")
     elo, ehi = ev.effort_range
     if not 0 < elo <= ehi:
         out.append(f"evaluation.effort_range = [{elo}, {ehi}] is not allowed: use [min > 0, max ≥ min]")
@@ -1204,9 +1214,8 @@ def _sweep_problems(cfg: "Config") -> list[str]:
         out.append(f"sweep.hs = {list(sw.hs)} / sweep.tp = {list(sw.tp)} are not allowed: must be > 0 (m, s)")
     if sw.scatter_file and (sw.hs or sw.tp or sw.probability):
         out.append("sweep.scatter_file is not allowed together with sweep.hs/tp/probability: give one of them")
-    if not sw.seeds or not sw.strategies:
-        out.append(f"sweep.{'seeds' if not sw.seeds else 'strategies'} = [] is not allowed: give at least one "
-                   + ("seed" if not sw.seeds else "strategy besides the uncontrolled reference"))
+    if not sw.seeds:
+        out.append("sweep.seeds = [] is not allowed: give at least one seed")
     bad_seed = [x for x in sw.seeds if not 0 <= x <= 2**63 - 1]
     if bad_seed:
         out.append(f"sweep.seeds contains {bad_seed[0]}: seeds are integers 0 … 2⁶³ − 1")

@@ -38,6 +38,18 @@ STRATEGIES: dict[str, str] = {
 (the registry of :mod:`semisub.experiment` gives each its design; the configuration's
 ``sweep.strategies`` allows every one but ``uncontrolled``, which every sweep runs)."""
 
+NOT_EVALUATED: dict[str, str] = {
+    "without_dampers": ("`evaluate` reports the plant without its mass dampers beside every strategy when dampers are "
+                        "configured"),
+    "whole_sea_fixed": "in `evaluate`'s own sea the whole-sea IMSC designed once there is `whole_sea`",
+}
+"""The strategies of :data:`STRATEGIES` that ``semisub evaluate`` does not run as strategies of
+their own, and why."""
+
+EVALUATED: tuple[str, ...] = tuple(s for s in STRATEGIES if s not in NOT_EVALUATED)
+"""The strategies ``semisub evaluate`` can compare in the configuration's sea, uncontrolled first
+(``evaluation.strategies`` chooses among the others)."""
+
 WATER_DENSITY = 1025.0
 """Sea-water density ρ_w [kg/m³]."""
 

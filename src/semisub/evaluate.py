@@ -35,7 +35,7 @@ from .conventions import dof_unit, force_unit, quantity_unit, units_by_dof
 from .control.multisegment import BandFilter, MultiSegmentController
 from .design import SegmentDesign
 from .errors import DesignError, SemisubError
-from .experiment import (EVALUATED, Draws, Experiment, draw, LoopStatistics, SeaState, truth_loop, loop_margin, load_draws,
+from .experiment import (Draws, Experiment, draw, LoopStatistics, SeaState, truth_loop, loop_margin, load_draws,
                          controller_builder, default_effort, h2_weighting, match_effort, segment_bank,
                          single_segment_force, whole_sea)
 from .pipeline import SegmentModel
@@ -68,7 +68,8 @@ class Evaluation:
     velocity: dict[str, NDArray]
     force: dict[str, NDArray]
     margins: dict[str, float]
-    controller: MultiSegmentController
+    controller: MultiSegmentController | None
+    """The all-segment scheme's controller (None: ``all_segments`` was not run)."""
     truth: TruthPlant
     sea_frequencies: NDArray
     wave_force: NDArray
@@ -165,7 +166,7 @@ def evaluation_view(exp: Experiment, rec: LoopRecord) -> dict[str, Any]:
     if "tower_base_moment" in rec.rms:
         out["tower_base_moment"] = rec.rms["tower_base_moment"]
     out["tower_base_del"] = rec.tower_base_del
-    out["actuator_force"] = {a.name: {"rms": rec.rms[q], "maximum_3h": rec.maximum[q], "exceedance_3h": rec.exceedance[q]}
+    out["actuator_force"] = {a.name: {"rms": rec.rms[q], "maximum": rec.maximum[q], "exceedance": rec.exceedance[q]}
                              for a in exp.actuators for q in (f"actuator_{a.name}",)}
     out["force_beyond_actuators"] = rec.force_beyond_actuators
     return out
@@ -196,7 +197,7 @@ def _loads_time_domain(exp: Experiment, state: SeaState, draws: Draws, controlle
                                    exp.cfg.evaluation.duration, lambda _m: None, omega, start)
     states["uncontrolled"], _ = simulate_lti(exp.truth.discrete, u, periodic_state(exp.truth.discrete, omega, start))
     out: dict[str, Any] = {"static_start": ld.static, "strategies": {}}
-    for name in EVALUATED:
+    for name in exp.evaluated:
         recs = [loads[k]["strategies"].get(name) for k in loads if isinstance(loads[k], dict) and "strategies" in loads[k]]
         if name not in states or any(r is None for r in recs) or any(v is None for v in fd[name]["performance"].values()):
             out["strategies"][name] = None
@@ -261,7 +262,7 @@ def _curve_view(exp: Experiment, curve: Curve) -> dict[str, Any]:
             "tower_base_moment": [r.rms.get("tower_base_moment") for r in recs],
             "tower_base_del": [r.tower_base_del for r in recs],
             "actuator_force_rms": {a.name: along(f"actuator_{a.name}") for a in exp.actuators},
-            "actuator_force_maximum_3h": {a.name: [r.maximum[f"actuator_{a.name}"] for r in recs]
+            "actuator_force_maximum": {a.name: [r.maximum[f"actuator_{a.name}"] for r in recs]
                                           for a in exp.actuators}}
 
 
@@ -340,7 +341,7 @@ def _matched(exp: Experiment, state: SeaState, quantity: str, index: int, target
     (the named ``quantity``) has the RMS ``target`` (:func:`match_effort`; its default effort where it
     already has it, within 0.1 %), and its record there."""
     found_at: dict[str, tuple[float, LoopRecord] | None] = {}
-    controlled = [n for n in EVALUATED if n != "uncontrolled"]
+    controlled = [n for n in exp.evaluated if n != "uncontrolled"]
     for i, name in enumerate(controlled, start=1):
         if say is not None:
             say(f"{name} ({i} of {len(controlled)})")
@@ -492,11 +493,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     state = exp.sea_state()
     draws = _draws(exp, state)
     say("segment designs")
-    bank = segment_bank(exp, state)
+    bank = segment_bank(exp, state) if "all_segments" in exp.evaluated else None
     say("sea force model")
     shaping = state.shaping
     say("whole-sea design")
-    whole = whole_sea(exp, state)
+    whole = whole_sea(exp, state) if "whole_sea" in exp.evaluated else None
     say("frequency domain")
     defaults, controllers, records = _default_loops(exp, state, draws)
     fd = {k: evaluation_view(exp, r) for k, r in records.items()}
@@ -506,7 +507,8 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     metrics = _strategy_metrics(exp, state, draws, states, force, margins, fd, defaults)
     loops = _comparisons(exp, state, defaults, records, say)
     metrics.update(_comparison_metrics(exp, loops))
-    allseg = imsc_controller(bank.designs, bank.filters, cfg.evaluation.time_step, cfg.simulation.integrator)
+    allseg = None if bank is None else imsc_controller(bank.designs, bank.filters, cfg.evaluation.time_step,
+                                                       cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
     metrics["mass_dampers"] = _damper_metrics(exp, records, state)
     metrics["wave_drift"] = _wave_drift_metrics(exp, state)
@@ -522,17 +524,18 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
                       {k: v[:n] for k, v in states.items()}, force, margins, allseg, exp.truth.plant, state.freqs,
-                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid, loops), tuple(bank.designs),
+                      draws.wave, metrics, statistics_dataset(metrics, names, exp.n_rigid, loops),
+                      () if bank is None else tuple(bank.designs),
                       {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
 
 
 def _default_loops(exp: Experiment, state: SeaState, draws: Draws) -> tuple[dict, dict, dict[str, LoopRecord]]:
     """Each strategy's default effort, its controller there and its record (with the spread of a record
     as long as the time domain's statistics window); a sea grid too coarse for a loop is said."""
-    defaults = {k: default_effort(exp, state, k) for k in EVALUATED if k != "uncontrolled"}
-    controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in EVALUATED if k != "uncontrolled"}
+    defaults = {k: default_effort(exp, state, k) for k in exp.evaluated if k != "uncontrolled"}
+    controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in exp.evaluated if k != "uncontrolled"}
     record = float(np.count_nonzero(draws.keep)) * exp.cfg.evaluation.time_step
-    stats = {k: exp.statistics(state, controllers.get(k), k, resolution=True) for k in EVALUATED}
+    stats = {k: exp.statistics(state, controllers.get(k), k, resolution=True) for k in exp.evaluated}
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
     return defaults, controllers, {k: measure(exp, state, st, exp.statistics_settings, record)
@@ -559,7 +562,7 @@ def _comparisons(exp: Experiment, state: SeaState, defaults: dict[str, float], r
     say("trade-off curves")
     ev = exp.cfg.evaluation
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
-    controlled = [k for k in EVALUATED if k != "uncontrolled"]
+    controlled = [k for k in exp.evaluated if k != "uncontrolled"]
     kept = FinishedWork(exp.cfg)
     curves: dict[str, Curve] = {}
     for i, k in enumerate(controlled, start=1):
@@ -684,8 +687,8 @@ def _damper_metrics(exp: Experiment, records: dict[str, LoopRecord], state: SeaS
                                 "fraction_of_base_moment": force * d.height / base if base else None}
         for s, r in records.items():
             rec["strategies"][s] = {
-                "stroke_rms": r.rms[d.name], "stroke_maximum_3h": r.maximum[d.name],
-                "stroke_exceedance_3h": r.exceedance[d.name],
+                "stroke_rms": r.rms[d.name], "stroke_maximum": r.maximum[d.name],
+                "stroke_exceedance": r.exceedance[d.name],
                 "force_rms": r.rms[f"force_{d.name}"]}
         out[d.name] = rec
     return out
@@ -757,7 +760,7 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
     out: dict[str, Any] = {}
     for key, load in state.loads.items():
         loops = {}
-        for name in EVALUATED:
+        for name in exp.evaluated:
             # one rule: a loop without statistics (unstable, or an inaccurate steady state) has none here
             st = None if any(v is None for v in fd[name]["performance"].values()) else \
                 exp.load_statistics(state, controllers.get(name), load, resolution=True)
@@ -807,7 +810,7 @@ def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict
     terms (and its ends' fifth order and up) added through that loop (:meth:`Experiment.drag_harmonics`): the frequency domain's
     counterpart of the time domain with the quadratic drag itself."""
     out: dict[str, Any] = {}
-    for name in EVALUATED:
+    for name in exp.evaluated:
         ref = fd[name]
         if any(v is None for v in ref["performance"].values()):
             out[name] = None
@@ -891,7 +894,7 @@ def _saturated_metrics(exp: Experiment, state: SeaState, draws: Draws, controlle
     out: dict[str, Any] = {"record_hours": hours, "lead_in": lead * dt, "quadratic_drag": drag, "limits": limits,
                            "end_stop_stiffness": {s.name: s.stiffness for s in stops}, "strategies": {}}
     truth = exp.truth
-    for name in EVALUATED:
+    for name in exp.evaluated:
         ctrl = controllers.get(name)
         if name != "uncontrolled" and (ctrl is None or margins.get(name, -1.0) <= 0):
             out["strategies"][name] = None
@@ -1074,17 +1077,19 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
                            "variance_ratio": dict(zip(rigid, map(float, shaping.variance_ratio))),
                            "r2_density": dict(zip(rigid, map(float, shaping.r2)))},
         "loads_force_model": _loads_model_metrics(exp, state),
-        "whole_sea": {"omega": whole.omega, "owners": whole.owners(),
-                      "controller_states": int(controllers["whole_sea"].a.shape[0]),
-                      "closed_loop": {d.mode.label: [d.closed_loop.real, abs(d.closed_loop.imag)]
-                                      for _, _, imsc in whole.parts for d in imsc.modes}},
+        "whole_sea": None if whole is None else {
+            "omega": whole.omega, "owners": whole.owners(), "controller_states": int(controllers["whole_sea"].a.shape[0]),
+            "closed_loop": {d.mode.label: [d.closed_loop.real, abs(d.closed_loop.imag)]
+                            for _, _, imsc in whole.parts for d in imsc.modes}},
         "statistics_window": {"warmup": cfg.evaluation.warmup, "length": float(t_keep[-1] - t_keep[0]),
                               "difference_period": float(2 * np.pi / dw)},
         "wave_frequency_cutoff": exp.cutoff,
         "structural_damping_ratio": cfg.superstructure.damping_ratio,
-        "segments": bank.segments,
-        "single_segment": bank.single,
+        "segments": None if bank is None else bank.segments,
+        "single_segment": None if bank is None else bank.single,
     }
+    if bank is None:  # the all-segment scheme was not run: no filters, no controller to describe
+        return out
     dt, integ = cfg.evaluation.time_step, cfg.simulation.integrator
     k = bank.segments.index(bank.single)
     single = imsc_controller([bank.designs[k]], [BandFilter(bank.single, 0.0, float("inf"), "allpass", None)],
@@ -1251,7 +1256,7 @@ def _loop_part(f: _Frame, metrics: dict[str, Any], loops: "Loops") -> dict[str, 
     eq = metrics["equal_effort"]
     above = loops.equal_effort.above_bound()
     towered = ["tower_base_moment_rms", "tower_base_del"] if f.tower else []
-    actuated = ["actuator_force_rms", "actuator_force_maximum_3h"] if f.coords["actuator"] else []
+    actuated = ["actuator_force_rms", "actuator_force_maximum"] if f.coords["actuator"] else []
     strokes = ["stroke_rms"] if f.coords["damper"] else []
     found = loops.equal_effort.found
     effort_what = "moment" if eq["dof"] in ("roll", "pitch", "yaw") else "force"
@@ -1267,8 +1272,8 @@ def _loop_part(f: _Frame, metrics: dict[str, Any], loops: "Loops") -> dict[str, 
                                      "1", "RMS at equal effort over the H2 bound's, minus 1"),
         **f.table({s: [loops.default[s]] for s in ss},
                   ["rms", "rms_record_spread", "force_rms", "power_mean"] + towered + actuated
-                  + (["actuator_force_exceedance_3h", "force_beyond_actuators"] if actuated else [])
-                  + (["stroke_rms", "stroke_maximum_3h", "stroke_exceedance_3h"] if strokes else []),
+                  + (["actuator_force_exceedance", "force_beyond_actuators"] if actuated else [])
+                  + (["stroke_rms", "stroke_maximum", "stroke_exceedance"] if strokes else []),
                   "", "at the default effort"),
         **f.table({s: [r for _, r in curves[s]] + [None] * (points - len(curves[s])) for s in ss},
                   ["rms", "force_rms", "power_mean"] + towered + actuated + strokes,

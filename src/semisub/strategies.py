@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from .control.h2 import H2Problem, compensator, h2_controller, kalman_predictor_gain
+from .control.h2 import H2Problem, H2Synthesis, compensator, h2_controller, kalman_predictor_gain
 from .control.multisegment import BandFilter, MultiSegmentController, build_controller
 from .control import ImscDesign
 from .design import SegmentDesign, design_gains, resolve_case
@@ -343,5 +343,6 @@ def h2_problem(a_t: NDArray, b_t: NDArray, shaping: ShapingFilter, c_meas: NDArr
 
 
 def h2_bound_controller(problem: H2Problem, dt: float, scale: float = 1.0) -> DiscreteSystem:
-    """The H2 compensator at control weight ``scale`` × r (inputs y, outputs F)."""
-    return h2_controller(replace(problem, r=problem.r * scale), dt)
+    """The H2 compensator at control weight ``scale`` × r (inputs y, outputs F); over many scales,
+    :class:`semisub.control.h2.H2Synthesis` makes the pieces independent of r once."""
+    return H2Synthesis(problem, dt).controller(scale)

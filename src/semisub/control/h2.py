@@ -123,6 +123,50 @@ class H2Problem:
     r: NDArray
 
 
+class H2Synthesis:
+    """The discrete H2-optimal compensators of one problem over a scale of its control weight
+    (``R → scale · R``): the sampling, the process noise, the weighting and the Kalman predictor do
+    not depend on R and are made once; each :meth:`controller` solves the regulator's Riccati
+    equation alone (half the work of :func:`h2_controller`, the same numbers).
+
+    Parameters
+    ----------
+    p : H2Problem
+    dt : float
+        [s] The sampling interval T.
+    """
+
+    def __init__(self, p: H2Problem, dt: float) -> None:
+        n = p.a.shape[0]
+        drop = inert_states(p.a, p.c_y, p.c_z)
+        keep = [j for j in range(n) if j not in drop]
+        # Measurements scaled by √diag V before the Kalman filter's Riccati equation (and, in
+        # controller, the inputs by √diag R before the regulator's; the weights and forces span
+        # twenty decades).
+        sy = np.sqrt(np.diag(p.v))
+        a = p.a[np.ix_(keep, keep)]
+        cy = p.c_y[:, keep] / sy[:, None]
+        cz = p.c_z[:, keep]
+        self.p, self.dt = p, dt
+        self.phi, self.gam = zoh(a, dt)
+        self.b_u = p.b_u[keep]
+        _, qd = van_loan(a, p.b_w[keep], dt)
+        q = cz.T @ p.q_z @ cz * dt
+        self.q = _detectable(self.phi, 0.5 * (q + q.T))
+        self.c_y = cy * sy[:, None]
+        self.ell = kalman_predictor_gain(self.phi, cy, qd, (p.v / sy[:, None] / sy[None, :])) / sy[None, :]
+
+    def controller(self, scale: float = 1.0) -> DiscreteSystem:
+        """The compensator at control weight ``scale`` × R (inputs y, outputs u); its state is that
+        of the kept states."""
+        r = self.p.r * scale
+        su = 1.0 / np.sqrt(np.diag(r))
+        gu = self.gam @ (self.b_u * su[None, :])
+        k = lqr_gain(self.phi, gu, self.q, (su[:, None] * r * su[None, :]) * self.dt)
+        # back to physical inputs
+        return compensator(self.phi, gu / su[None, :], self.c_y, k * su[:, None], self.ell, self.dt)
+
+
 def h2_controller(p: H2Problem, dt: float) -> DiscreteSystem:
     """The discrete H2-optimal compensator of ``p`` at T = ``dt`` (module docstring).
 
@@ -134,25 +178,4 @@ def h2_controller(p: H2Problem, dt: float) -> DiscreteSystem:
     DiscreteSystem
         inputs y (measurements), outputs u; its state is that of the kept states.
     """
-    n = p.a.shape[0]
-    drop = inert_states(p.a, p.c_y, p.c_z)
-    keep = [j for j in range(n) if j not in drop]
-    # Inputs scaled by √diag R and measurements by √diag V before either Riccati equation (the
-    # weights and forces span twenty decades).
-    su = 1.0 / np.sqrt(np.diag(p.r))
-    sy = np.sqrt(np.diag(p.v))
-    a = p.a[np.ix_(keep, keep)]
-    bu = p.b_u[keep] * su[None, :]
-    bw = p.b_w[keep]
-    cy = p.c_y[:, keep] / sy[:, None]
-    cz = p.c_z[:, keep]
-    phi, gam = zoh(a, dt)
-    gu = gam @ bu
-    _, qd = van_loan(a, bw, dt)
-    q = cz.T @ p.q_z @ cz * dt
-    q = _detectable(phi, 0.5 * (q + q.T))
-    k = lqr_gain(phi, gu, q, (su[:, None] * p.r * su[None, :]) * dt)
-    ell = kalman_predictor_gain(phi, cy, qd, (p.v / sy[:, None] / sy[None, :]))
-    # back to physical inputs and measurements
-    return compensator(phi, gu / su[None, :], cy * sy[:, None], k * su[:, None], ell / sy[None, :], dt)
-
+    return H2Synthesis(p, dt).controller()

@@ -191,13 +191,7 @@ class MultiSegmentController:
 
     def frequency_response(self, omega: NDArray) -> NDArray[np.complex128]:
         """``F/w`` at ω [rad/s]: (len(ω), N, ℓ)."""
-        s = self.system
-        n = s.a.shape[0]
-        out = []
-        for w in np.atleast_1d(omega):
-            z = np.exp(1j * w * s.dt)
-            out.append(s.c @ linalg.solve(z * np.eye(n) - s.a, s.b) + s.d)
-        return np.array(out)
+        return self.system.frequency_response(omega)
 
 
 def _filter_matrices(f: BandFilter, ell: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:

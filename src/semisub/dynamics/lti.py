@@ -22,6 +22,20 @@ class DiscreteSystem:
     d: NDArray[np.float64]
     dt: float
 
+    def frequency_response(self, omega: NDArray) -> NDArray[np.complex128]:
+        """``H(e^{iωT}) = c (zI − a)⁻¹ b + d`` at each ω [rad/s]: (len(ω), outputs, inputs), through
+        one complex Schur form of ``a`` balanced (a triangular solve per frequency, not a
+        factorisation; the balancing keeps the digits of a loop whose states span many decades)."""
+        ab, (scale, _) = linalg.matrix_balance(np.asarray(self.a, float), permute=False, separate=True)
+        t, u = linalg.schur(ab.astype(complex), output="complex")
+        ub, cu = u.conj().T @ (self.b / scale[:, None]), (self.c * scale[None, :]) @ u
+        shifted, diag, where = -t, np.diag(t).copy(), np.diag_indices(t.shape[0])
+        out = []
+        for w in np.atleast_1d(np.asarray(omega, float)):
+            shifted[where] = np.exp(1j * w * self.dt) - diag
+            out.append(cu @ linalg.solve_triangular(shifted, ub, check_finite=False) + self.d)
+        return np.array(out).reshape(-1, self.c.shape[0], self.b.shape[1])
+
 
 def check_time_step(t: float) -> float:
     """Validate the sampling interval T [s]."""

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from scipy import linalg
 
 from ..config import Config
+from ..conventions import EVALUATED
 from ..design import actuator_set, check_dead_times
 from ..errors import DesignError, ModelError
 from ..pipeline import negative_damping_hint
@@ -66,6 +67,11 @@ class Experiment:
         moment): a loop whose noise covariance makes one of them negative has none (:func:`check_positive`)."""
         self.statistics_settings = StatisticsSettings.from_config(cfg)
         """The statistics duration, Wöhler exponent and equivalent frequency of every measurement."""
+        chosen = ev.strategies
+        self.evaluated: tuple[str, ...] = tuple(s for s in EVALUATED if s == "uncontrolled" or chosen is None
+                                                or s in chosen)
+        """The strategies ``semisub evaluate`` runs, uncontrolled first (every one it can,
+        :data:`semisub.conventions.EVALUATED`, or those ``evaluation.strategies`` names)."""
         rigid = self.names[: self.n_rigid]
         design_model = plant.model(cfg.evaluation.single_segment or cfg.sea.segment)
         self.actuators = actuator_set(design_model)
@@ -283,7 +289,7 @@ class Experiment:
         if model is None:
             return None
         truth, sea = (self.truth, state) if lin is None else self.with_drag(state, lin)
-        sys, _, _, resp, _ = wave_loop(truth, sea, ctrl)
+        sys, _, _, resp, (form, _) = wave_loop(truth, sea, ctrl)
         if resp is None:
             return None
         idx, nr, n = self.plant.platform.indices, self.n_rigid, self.n
@@ -294,7 +300,7 @@ class Experiment:
         ell = sys.b.shape[1] - n
         unit = np.zeros((nr, n + ell))
         unit[:, :nr] = np.eye(nr)
-        gain = sinusoid_response(sys, np.repeat(hf.frequency, nr), np.tile(unit, (hf.frequency.size, 1)))
+        gain = sinusoid_response(sys, np.repeat(hf.frequency, nr), np.tile(unit, (hf.frequency.size, 1)), form)
         gain = gain.reshape(hf.frequency.size, nr, -1)                         # (B, nr, outputs)
         if ctrl is None:
             gain = np.concatenate([gain, np.zeros((*gain.shape[:2], n))], axis=2)  # no control force

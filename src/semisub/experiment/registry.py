@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from scipy import linalg
 
 from ..config import Config
+from ..conventions import EVALUATED as CAN_EVALUATE
 from ..conventions import STRATEGIES as STRATEGY_NAMES
 from ..control.h2 import compensator, kalman_predictor_gain, lqr_gain
 from ..control.multisegment import BandFilter, design_filter_bank
@@ -25,7 +26,8 @@ from ..plant import Plant
 from ..settings import CaseSettings
 from ..simulate.devices import in_series
 from ..simulate.discrete import DiscreteSystem, zoh
-from ..strategies import (WholeSeaImsc, h2_bound_controller, h2_problem, imsc_controller, resonant_frequency, whole_sea_imsc)
+from ..control.h2 import H2Synthesis
+from ..strategies import (WholeSeaImsc, h2_problem, imsc_controller, resonant_frequency, whole_sea_imsc)
 from .truth import force_centroids, force_reference
 from .sea_state import LoopStatistics, SeaState, UNSET
 from .core import Experiment
@@ -324,8 +326,7 @@ def _h2_builder(exp: Experiment, state: SeaState) -> Builder:
     problem = h2_problem(t.a, t.b, state.force_model, t.c_meas, state.noise_rms,
                          np.eye(exp.nx)[[r for _, r in exp.performance]], np.array(list(z_scale.values())),
                          np.array(list(f_ref.values())), exp.cfg.evaluation.h2_control_weight)
-    dt = exp.cfg.evaluation.time_step
-    return lambda sc: h2_bound_controller(problem, dt, sc)
+    return H2Synthesis(problem, exp.cfg.evaluation.time_step).controller  # the filter made once
 
 
 @dataclass(frozen=True)
@@ -339,9 +340,6 @@ class Strategy:
     matched: bool = False
     """True: the default effort spends the single-segment IMSC's RMS force on the effort DOF
     (``evaluation.whole_sea_effort`` when set)."""
-    evaluated: bool = True
-    """True: ``semisub evaluate`` compares it in the configuration's sea (the fixed whole-sea design is
-    the whole-sea design there; the plant without its dampers is a reference of its own)."""
     bare: bool = False
     """True: the plant without its mass dampers (:attr:`Experiment.without_dampers`), uncontrolled."""
     home_sea: bool = False
@@ -350,11 +348,11 @@ class Strategy:
 
 _ENTRIES: dict[str, dict[str, Any]] = {
     "uncontrolled": dict(builder=None),
-    "without_dampers": dict(builder=None, evaluated=False, bare=True),
+    "without_dampers": dict(builder=None, bare=True),
     "single_segment": dict(builder=_single_builder),
     "all_segments": dict(builder=_all_segments_builder),
     "whole_sea": dict(builder=_whole_sea_builder, matched=True),
-    "whole_sea_fixed": dict(builder=_whole_sea_fixed_builder, matched=True, evaluated=False, home_sea=True),
+    "whole_sea_fixed": dict(builder=_whole_sea_fixed_builder, matched=True, home_sea=True),
     "lqg": dict(builder=_lqg_builder),
     "h2": dict(builder=_h2_builder),
 }
@@ -364,8 +362,10 @@ STRATEGIES: dict[str, Strategy] = {name: Strategy(name, meaning, **_ENTRIES[name
 """Every strategy, by name, for ``evaluate`` and ``sweep`` alike (names and meanings:
 :data:`semisub.conventions.STRATEGIES`)."""
 
-EVALUATED = tuple(name for name, s in STRATEGIES.items() if s.evaluated)
-"""The strategies ``semisub evaluate`` compares, uncontrolled first."""
+EVALUATED = CAN_EVALUATE
+"""The strategies ``semisub evaluate`` can compare, uncontrolled first
+(:data:`semisub.conventions.EVALUATED`; ``evaluation.strategies`` chooses among them:
+:attr:`Experiment.evaluated`)."""
 
 
 def controller_builder(exp: Experiment, state: SeaState, name: str) -> Builder | None:

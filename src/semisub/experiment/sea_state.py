@@ -20,7 +20,7 @@ from ..plant import Plant
 from ..sea.shaping import combined, fit_line_force_model
 from ..simulate.discrete import DiscreteSystem
 from ..simulate import frequency
-from ..simulate.frequency import grid_resolution, noise_covariance, sinusoid_covariance, sinusoid_response
+from ..simulate.frequency import grid_resolution, loop_form, noise_covariance, sinusoid_covariance, sinusoid_response
 from ..strategies import WholeSeaImsc
 from ..truth.cummins import wave_forces
 from .truth import TruthSystem, loop_margin, sea_force_model, truth_loop
@@ -96,15 +96,16 @@ def wave_loop(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | No
         sys, ell = truth.discrete, 0
     else:
         sys, ell = truth_loop(truth.discrete, ctrl, truth.c_meas), truth.c_meas.shape[0]
-    ev = linalg.eigvals(sys.a)
+    form = loop_form(sys.a)  # one Schur form for the eigenvalues, the waves and the noise
+    ev = form.eigenvalues
     margin, where = loop_margin(sys.a, sys.dt, ev)
     if margin <= 0:
-        return sys, margin, where, None, (ev, None)
+        return sys, margin, where, None, (form, None)
     wave = np.hstack([state.phasors, np.zeros((state.phasors.shape[0], ell))])
-    resp = sinusoid_response(sys, state.freqs, wave)
+    resp = sinusoid_response(sys, state.freqs, wave, form)
     if ctrl is None:
         resp = np.hstack([resp, np.zeros((resp.shape[0], n))])  # no control force
-    return sys, margin, where, resp, (ev, wave)
+    return sys, margin, where, resp, (form, wave)
 
 
 def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSystem | None,
@@ -115,15 +116,15 @@ def loop_statistics(truth: "TruthSystem", state: "SeaState", ctrl: DiscreteSyste
     margin only (module docstring).  ``label`` names the loop and ``remedy`` what shrinks it, in
     the warning for a steady state that lost its accuracy."""
     n = truth.plant.n_dof
-    sys, margin, where, resp, (ev, wave) = wave_loop(truth, state, ctrl)
+    sys, margin, where, resp, (form, wave) = wave_loop(truth, state, ctrl)
     if resp is None:
         return LoopStatistics(margin, where, None, None)
     cov = sinusoid_covariance(resp)
     grid = None
     if reported is not None and resolution:
-        grid = grid_resolution(sys, ev, state.freqs, wave, reported, np.einsum("ij,jk,ik->i", reported, cov, reported))
+        grid = grid_resolution(sys, form.eigenvalues, state.freqs, wave, reported, np.einsum("ij,jk,ik->i", reported, cov, reported))
     if ctrl is not None:
-        noise = noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2)))
+        noise = noise_covariance(sys, linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2)), form=form)
         rows = np.eye(noise.shape[0]) if reported is None else reported
         try:
             check_positive(np.einsum("ij,jk,ik->i", rows, noise, rows), np.einsum("ij,jk,ik->i", rows, cov, rows),

@@ -71,7 +71,7 @@ def _mark_sea_band(e: Evaluation, ax) -> None:
     hi = float(e.sea_frequencies[-1])
     ax.set_xlim(0, 1.15 * hi)
     ax.axvspan(float(e.sea_frequencies[0]), hi, color="0.9", zorder=0, label="sea band (truth components)")
-    w_res = e.metrics.get("whole_sea", {}).get("omega")
+    w_res = (e.metrics.get("whole_sea") or {}).get("omega")
     if w_res:
         ax.axvline(w_res, color="k", ls=":", lw=0.9, label=f"resonance of the whole-sea model, {w_res:.3g} rad/s")
 
@@ -369,8 +369,9 @@ def evaluation_figures(e: Evaluation, folder: Path) -> list[Path]:
     for dof in [d for d in list(e.dof_names[: e.truth.n_rigid]) + ["q1"] if d in e.dof_names]:
         out.append(save_figure(plot_response_psd(e, dof), folder / f"psd_{dof}.png"))
         out.append(save_figure(plot_response_time(e, dof), folder / f"time_{dof}.png"))
-    out.append(save_figure(plot_filter_bank(e), folder / "filter_bank.png"))
-    out.append(save_figure(plot_controller_response(e), folder / "controller_frequency_response.png"))
+    if e.controller is not None:  # the all-segment scheme was run
+        out.append(save_figure(plot_filter_bank(e), folder / "filter_bank.png"))
+        out.append(save_figure(plot_controller_response(e), folder / "controller_frequency_response.png"))
     out.append(save_figure(plot_rms_reductions(e), folder / "rms_reductions.png"))
     if np.isfinite(e.statistics["tradeoff_effort_scale"].values).any():
         for q in e.statistics.quantity.values:
@@ -619,15 +620,15 @@ def _damper_table(e: Evaluation) -> list[str]:
         L.append("|---|---|---|---|---|")
         for s in ds.strategy.values:
             r = ds.sel(strategy=s, damper=d)
-            p = float(r["stroke_exceedance_3h"])
-            L.append(f"| {LABELS[str(s)]} | {_u(float(r['stroke_rms']))} | {_u(float(r['stroke_maximum_3h']))} | "
+            p = float(r["stroke_exceedance"])
+            L.append(f"| {LABELS[str(s)]} | {_u(float(r['stroke_rms']))} | {_u(float(r['stroke_maximum']))} | "
                      + ("—" if not lim else "< 1e-9" if 0 <= p < 1e-9 else _u(p, ".3g"))
                      + f" | {_u(float(r['force_rms'].sel(dof=d)), '.3g')} |")
         if "rms_without_dampers" in ds:
             L.append("\n" + _without_dampers_sentence(e))
         if "equal_stroke_scale" in ds and ds.attrs.get("equal_stroke_damper") == str(d):
             L += _equal_stroke_lines(e)
-        worst = {str(s): float(ds["stroke_maximum_3h"].sel(strategy=s, damper=d)) for s in ds.strategy.values}
+        worst = {str(s): float(ds["stroke_maximum"].sel(strategy=s, damper=d)) for s in ds.strategy.values}
         worst = {k: v for k, v in worst.items() if np.isfinite(v)}
         auth = rec.get("authority")
         if auth and auth.get("fraction_of_base_moment") is not None:
@@ -697,7 +698,7 @@ def _device_table(e: Evaluation) -> list[str]:
         cells = []
         for a in acts:
             r = ds.sel(strategy=s, actuator=a)
-            rms, mx, p = (float(r[f"actuator_force_{k}"]) for k in ("rms", "maximum_3h", "exceedance_3h"))
+            rms, mx, p = (float(r[f"actuator_force_{k}"]) for k in ("rms", "maximum", "exceedance"))
             cells.append("unstable" if not np.isfinite(rms) else
                          f"{rms:.3g} / {mx:.3g}" + (f" ({'< 1e-9' if p < 1e-9 else f'{p:.2g}'})" if np.isfinite(p) else ""))
         L.append(f"| {LABELS[str(s)]} | " + " | ".join(cells) + " |")
@@ -1065,7 +1066,9 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
             "under noise and low-frequency forces. What is reported is its **wave-frequency** part (a 2nd-order "
             f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
             "velocity); the rest is the drift, reported on its own."] if free else []),
-         (f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
+         ("- **Equal effort**: no controlled strategy was run (`evaluation.strategies` = []), so there is "
+          "nothing to compare." if list(e.statistics.strategy.values) == ["uncontrolled"] else
+          f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
           f"IMSC's RMS {dof} {_what(dof)} ({target:.4g} {force_unit(dof)}); only then can one row be called "
           "better than another." if np.isfinite(target) else
           "- **Equal effort**: the single-segment IMSC, whose effort the others would match, is unstable on "
@@ -1101,32 +1104,15 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     sentence = _time_sentence(e)
     if sentence:
         L.append(sentence)
-    L += _equal_effort_table(e) if np.isfinite(target) else [
+    L += [] if list(e.statistics.strategy.values) == ["uncontrolled"] else _equal_effort_table(e) if np.isfinite(target) else [
         "## At equal effort\n", "No comparison: the single-segment IMSC is unstable on the truth plant.\n"]
     L += _damper_table(e)
     L += _device_table(e)
     L += _member_lines(e)
     L += _wave_drift_lines(e)
     L += _load_lines(e)
-    ws = m["whole_sea"]
-    L.append("## The whole-sea IMSC\n")
-    L.append(f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "
-             "Owner of each controlled mode (the frequency of the model its gain comes from) and its "
-             "closed-loop eigenvalue there:\n")
-    L.append("| mode | owner frequency [rad/s] | closed loop [1/s] |")
-    L.append("|---|---|---|")
-    for lab, w in ws["owners"].items():
-        re_, im_ = ws["closed_loop"][lab]
-        L.append(f"| {lab} | {w:.4f} | {re_:.4g}" + (f" ± {im_:.4g}i" if im_ else "") + " |")
-    L.append("")
-    L.append("## The dissertation's all-segment scheme: its filters (their phase lag enters the loop)\n")
-    L.append("| segment | band [rad/s] | type | gain at Ω_i | phase lag at Ω_i |")
-    L.append("|---|---|---|---|---|")
-    for f in m["filters"]:
-        up = "∞" if f["upper"] is None else f"{f['upper']:.4f}"
-        L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
-    L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states, spectral radius "
-             f"{m['controller_eigenvalues_max_abs']:.6f}.\n")
+    L += _whole_sea_lines(m["whole_sea"])
+    L += _filter_lines(m)
     L.append("## What the numbers say\n")
     L += _findings(e)
     L += _figure_list(figures or [])
@@ -1145,6 +1131,34 @@ FIGURE_CAPTIONS = (
     ("controller_frequency_response", "the all-segment controller's force per measured velocity"),
     ("rms_reductions", "RMS reductions of every strategy, per DOF"),
 )
+
+
+def _filter_lines(m: dict) -> list[str]:
+    """The all-segment scheme's filters and controller (none where it was not run)."""
+    if m.get("filters") is None:
+        return []
+    L = ["## The dissertation's all-segment scheme: its filters (their phase lag enters the loop)\n",
+         "| segment | band [rad/s] | type | gain at Ω_i | phase lag at Ω_i |", "|---|---|---|---|---|"]
+    for f in m["filters"]:
+        up = "∞" if f["upper"] is None else f"{f['upper']:.4f}"
+        L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
+    L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states, spectral radius "
+             f"{m['controller_eigenvalues_max_abs']:.6f}.\n")
+    return L
+
+
+def _whole_sea_lines(ws: dict | None) -> list[str]:
+    """The whole-sea design's model frequency, size and each mode's owner (none where it was not run)."""
+    if ws is None:
+        return []
+    L = ["## The whole-sea IMSC\n",
+         f"Resonance model W at Ω = {ws['omega']:.4f} rad/s; controller of {ws['controller_states']} states. "
+         "Owner of each controlled mode (the frequency of the model its gain comes from) and its "
+         "closed-loop eigenvalue there:\n", "| mode | owner frequency [rad/s] | closed loop [1/s] |", "|---|---|---|"]
+    for lab, w in ws["owners"].items():
+        re_, im_ = ws["closed_loop"][lab]
+        L.append(f"| {lab} | {w:.4f} | {re_:.4g}" + (f" ± {im_:.4g}i" if im_ else "") + " |")
+    return L + [""]
 
 
 def _figure_list(figures: list[str]) -> list[str]:
@@ -1214,6 +1228,9 @@ def _findings(e: Evaluation) -> list[str]:
     dof = ds.attrs["equal_effort_dof"]
     lab = {q: quantity_label(q, names)[0] for q in quantities}
     margin = ds["stability_margin"]
+    if list(ds.strategy.values) == ["uncontrolled"]:
+        return ["- Only the uncontrolled response was run (`evaluation.strategies` = [], or `--strategies ''`): "
+                "no strategy to compare; every number above is the plant's own."]
     L = _headline(e)
     unstable = [LABELS[str(s)] for s in ds.strategy.values if s != "uncontrolled" and float(margin.sel(strategy=s)) <= 0]
     L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "

@@ -266,6 +266,8 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
 
     folder.mkdir(parents=True, exist_ok=True)
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
+    if not strategies:  # the uncontrolled response alone: its values over the diagram, not changes
+        return _value_maps(ds, folder)
     panels = [("rms_reduction", q) for q in ds["quantity"].values if not is_force(q)]
     panels.append(("tower_base_del_reduction", None))
     written = []
@@ -296,6 +298,44 @@ def sweep_figures(ds: xr.Dataset, folder: Path) -> list[Path]:
                       f"RMS {quantity_label(str(q))}") + " change over the scatter diagram (blank: a bin of "
                      "probability 0)")
         path = folder / f"reduction_{name}.png"
+        write_figure_atomic(fig, path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def figure_names(ds: xr.Dataset) -> list[str]:
+    """The heat maps :func:`sweep_figures` writes, by file name: the change of each response and of
+    the DEL against uncontrolled, or with the uncontrolled response alone its values."""
+    alone = list(ds["strategy"].values) == ["uncontrolled"]
+    stem = "" if alone else "reduction_"
+    return ([f"{stem}{q}.png" for q in ds["quantity"].values if not is_force(q)]
+            + [f"{stem}del_tower_base.png" if not alone else "del_tower_base.png"])
+
+
+def _value_maps(ds: xr.Dataset, folder: Path) -> list[Path]:
+    """The uncontrolled RMS of each response and its tower-base DEL over the scatter diagram (a sweep
+    of the uncontrolled response alone)."""
+    import matplotlib.pyplot as plt
+
+    from ..fileio import write_figure_atomic
+
+    p = ds["probability"].values
+    written = []
+    for q, name in zip([q for q in ds["quantity"].values if not is_force(q)] + [None], figure_names(ds)):
+        data = (ds["tower_base_del"] if q is None else ds["rms"].sel(quantity=q)).sel(strategy="uncontrolled")
+        z = np.where(p > 0, data.mean("seed").values, np.nan)
+        fig, ax = plt.subplots(figsize=(5.2, 3.8), constrained_layout=True)
+        im = ax.imshow(z, origin="lower", cmap="viridis", aspect="auto")
+        ax.set_xticks(range(ds.sizes["tp"]), [f"{t:g}" for t in ds["tp"].values])
+        ax.set_yticks(range(ds.sizes["hs"]), [f"{h:g}" for h in ds["hs"].values])
+        ax.set_xlabel("peak period Tp [s]")
+        ax.set_ylabel("significant wave height Hs [m]")
+        unit = "N·m" if q is None else quantity_unit(str(q))
+        fig.colorbar(im, ax=ax, label=f"[{unit}]")
+        ax.set_title(("tower-base DEL (Dirlik)" if q is None else f"RMS {quantity_label(str(q))}")
+                     + ", uncontrolled (blank: probability 0)", fontsize=9)
+        path = folder / name
         write_figure_atomic(fig, path, dpi=110)
         plt.close(fig)
         written.append(path)
@@ -335,6 +375,58 @@ def _mean_lines(ds: xr.Dataset) -> list[str]:
     return out + ([""] if out else [])
 
 
+def _change_rows(ds: xr.Dataset, main: str, strategies: list[str]) -> list[str]:
+    """Per sea state, each strategy's change of RMS ``main`` and of the DEL, and its force."""
+    L: list[str] = []
+    run = int(np.count_nonzero(ds["probability"].values > 0))
+    L.append(f"Change of RMS {quantity_label(main)} and of the DEL against uncontrolled, mean over seeds "
+             "(−22 % is 22 % smaller, as in the site totals and the heat maps), and each strategy's RMS "
+             f"actuator force on {(force_of(ds, main)[0] or 'force_—')[len('force_'):]}. The diagram has {ds.sizes['hs']} × {ds.sizes['tp']} bins; "
+             f"the {run} with a non-zero probability are run and listed (the heat maps leave the others blank).\n")
+    fq, fu = force_of(ds, main)
+    L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL, force [{fu}]" for s in strategies)
+             + " |")
+    L.append("|---|---|---|" + "---|" * len(strategies))
+    for h in ds["hs"].values:
+        for t in ds["tp"].values:
+            p = float(ds["probability"].sel(hs=h, tp=t))
+            if p <= 0:
+                continue
+            cells = []
+            for s in strategies:
+                if bool((ds["stability_margin"].sel(hs=h, tp=t, strategy=s) <= 0).any()):
+                    cells.append("unstable")
+                    continue
+                r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
+                d = float(ds["tower_base_del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
+                f = float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) if fq else float("nan")
+                cells.append(f"{_change(r)}, {_change(d)}, {f:.3g}")
+            L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
+    return L
+
+
+def _uncontrolled_rows(ds: xr.Dataset, main: str) -> list[str]:
+    """Per sea state, the uncontrolled RMS of ``main`` and of the tower-base moment and its DEL (a
+    sweep of the uncontrolled response alone: ``sweep.strategies = []``)."""
+    u = ds.sel(strategy="uncontrolled").mean("seed")
+    tower = "tower_base_moment" in ds["quantity"].values
+    L = [f"The uncontrolled response alone (`sweep.strategies = []`): RMS {quantity_label(main)}"
+         + (", RMS tower-base moment" if tower else "") + " and the tower-base DEL per sea state.\n",
+         f"| Hs [m] | Tp [s] | probability | RMS {main} [{quantity_unit(main)}] | "
+         + ("RMS tower-base moment [N·m] | " if tower else "") + "DEL [N·m] |",
+         "|---|---|---|---|" + ("---|" if tower else "") + "---|"]
+    for h in ds["hs"].values:
+        for t in ds["tp"].values:
+            p = float(ds["probability"].sel(hs=h, tp=t))
+            if p <= 0:
+                continue
+            r = u.sel(hs=h, tp=t)
+            L.append(f"| {h:g} | {t:g} | {p:.4g} | {float(r['rms'].sel(quantity=main)):.4g} | "
+                     + (f"{float(r['rms'].sel(quantity='tower_base_moment')):.4g} | " if tower else "")
+                     + f"{float(r['tower_base_del']):.4g} |")
+    return L
+
+
 def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, duration: float) -> str:
     L = ["# Scatter-diagram sweep\n"]
     L.append("## How to read this report\n")
@@ -364,7 +456,7 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
                  if s != "uncontrolled" and not is_force(q) else f"{rec['rms'][q]:.4g}" for q in qs]
         dl = f"{rec['tower_base_del']:.4g}" + (f" ({_change(rec['tower_base_del_reduction'])})" if s != "uncontrolled" else "")
         L.append(f"| {s} | " + " | ".join(cells) + f" | {dl} |")
-    L.append("\n(in parentheses: the change against uncontrolled, −22 % is 22 % smaller)\n")
+    L.append("\n(in parentheses: the change against uncontrolled, −22 % is 22 % smaller)\n" if len(present) > 1 else "")
     if "site_tower_base_del_with_loads" in ds:
         names = ds["rms_loads"].attrs["long_name"].split("(")[1].split(")")[0]
         L.append(f"The table is the first-order waves'. With the loads beside them ({names}: their fluctuating "
@@ -388,30 +480,8 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     L.append("## Per sea state\n")
     main = "pitch" if "pitch" in qs else qs[0]
     strategies = [s for s in ds["strategy"].values if s != "uncontrolled"]
-    run = int(np.count_nonzero(ds["probability"].values > 0))
-    L.append(f"Change of RMS {quantity_label(main)} and of the DEL against uncontrolled, mean over seeds "
-             "(−22 % is 22 % smaller, as in the site totals and the heat maps), and each strategy's RMS "
-             f"actuator force on {(force_of(ds, main)[0] or 'force_—')[len('force_'):]}. The diagram has {ds.sizes['hs']} × {ds.sizes['tp']} bins; "
-             f"the {run} with a non-zero probability are run and listed (the heat maps leave the others blank).\n")
+    L += _uncontrolled_rows(ds, main) if not strategies else _change_rows(ds, main, strategies)
     fq, fu = force_of(ds, main)
-    L.append("| Hs [m] | Tp [s] | probability | " + " | ".join(f"{s}: {main}, DEL, force [{fu}]" for s in strategies)
-             + " |")
-    L.append("|---|---|---|" + "---|" * len(strategies))
-    for h in ds["hs"].values:
-        for t in ds["tp"].values:
-            p = float(ds["probability"].sel(hs=h, tp=t))
-            if p <= 0:
-                continue
-            cells = []
-            for s in strategies:
-                if bool((ds["stability_margin"].sel(hs=h, tp=t, strategy=s) <= 0).any()):
-                    cells.append("unstable")
-                    continue
-                r = float(ds["rms_reduction"].sel(hs=h, tp=t, strategy=s, quantity=main).mean())
-                d = float(ds["tower_base_del_reduction"].sel(hs=h, tp=t, strategy=s).mean())
-                f = float(ds["rms"].sel(hs=h, tp=t, strategy=s, quantity=fq).mean()) if fq else float("nan")
-                cells.append(f"{_change(r)}, {_change(d)}, {f:.3g}")
-            L.append(f"| {h:g} | {t:g} | {p:.4g} | " + " | ".join(cells) + " |")
     L += _steep_lines(ds)
     L += _designed_once_lines(ds, main, fq, fu)
     L.append("\n## Time domain against frequency domain\n")
@@ -435,6 +505,5 @@ def render_sweep_report(ds: xr.Dataset, summary: dict[str, Any], wohler: float, 
     L.append("## Run\n")
     L.append(f"{summary['cases']} cases: {summary['computed']} computed, {summary['reused']} reused from `cases/` "
              f"(a rerun computes only missing or changed cases), {summary['seconds']:.1f} s.\n")
-    L.append("Figures: " + ", ".join(f"`figures/reduction_{q}.png`" for q in qs if not is_force(q))
-             + ", `figures/reduction_del_tower_base.png`.\n")
+    L.append("Figures: " + ", ".join(f"`figures/{f}`" for f in figure_names(ds)) + ".\n")
     return "\n".join(L) + "\n"

@@ -21,6 +21,8 @@ its own by the caller.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
@@ -32,7 +34,57 @@ STREAM_BYTES = 64 * 2**20
 """The largest temporary a sum or a response of many sinusoids may hold at once [bytes]."""
 
 
-def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> NDArray[np.complex128]:
+@dataclass(frozen=True)
+class LoopForm:
+    """One real Schur form of a discrete loop's balanced state matrix,
+    ``D⁻¹ A D = Z T Zᵀ`` with ``D = diag(scale)`` (:func:`scipy.linalg.matrix_balance`), its stable
+    eigenvalues (``|z| < 1 − tol``) first, and the complex Schur form ``D⁻¹ A D = U T_c Uᴴ`` made
+    from it (:func:`scipy.linalg.rsf2csf`): what both the wave response (:func:`sinusoid_response`)
+    and the noise covariance (:func:`noise_covariance`) of the loop need, from one O(n³)
+    decomposition.
+
+    The balancing is what makes them accurate: a truth loop's states span metres, radians,
+    radiation states and controller states whose entries differ by ten decades (‖A‖ ≈ 4e5 where the
+    balanced matrix has 26), and the Lyapunov solution of a loop with a lightly damped mode
+    (|z| = 1 − 2e-6) lost up to all its digits without it (issue 40: a reported noise variance of the
+    whole-sea IMSC's loop off by a factor 1e4; with it, every solver agrees to 1e-8)."""
+
+    t: NDArray
+    z: NDArray
+    stable: int
+    """k: the leading k × k block of ``t`` holds the stable eigenvalues."""
+    t_complex: NDArray
+    u: NDArray
+    tol: float
+    scale: NDArray
+    """The diagonal of D: ``b`` enters the form as ``D⁻¹ b``, ``c`` as ``c D``."""
+
+    @property
+    def eigenvalues(self) -> NDArray[np.complex128]:
+        """The eigenvalues of A (the diagonal of the complex Schur form)."""
+        return np.diag(self.t_complex).copy()
+
+    def inputs(self, b: NDArray) -> NDArray:
+        """``D⁻¹ b``: an input matrix in the balanced coordinates."""
+        return np.asarray(b) / self.scale[:, None]
+
+    def outputs(self, c: NDArray) -> NDArray:
+        """``c D``: an output matrix in the balanced coordinates."""
+        return np.asarray(c) * self.scale[None, :]
+
+
+def loop_form(a: NDArray, tol: float = 1e-9) -> LoopForm:
+    """The :class:`LoopForm` of ``a``: eigenvalues with ``|z| > 1 − tol`` count as marginal and are
+    ordered last."""
+    limit = (1.0 - tol) ** 2
+    ab, scale = linalg.matrix_balance(np.asarray(a, float), permute=False, separate=True)
+    t, z, k = linalg.schur(ab, output="real", sort=lambda re, im: re * re + im * im < limit)
+    tc, u = linalg.rsf2csf(t, z)
+    return LoopForm(t, z, int(k), tc, u, tol, np.asarray(scale[0], float))
+
+
+def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray,
+                      form: LoopForm | None = None) -> NDArray[np.complex128]:
     """``Y_c = H(e^{iω_c T}) U_c`` for each component (C, outputs).
 
     Parameters
@@ -41,14 +93,17 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray) -> N
     omega : (C,) [rad/s]
     inputs : (C, m) complex
         the input phasor of each component.
+    form : LoopForm or None
+        the Schur form of ``sys.a`` where the caller has it (:func:`loop_form`).
 
     Returns
     -------
     (C, p) complex
     """
-    t, u = linalg.schur(sys.a.astype(complex), output="complex")
-    ub = u.conj().T @ sys.b
-    cu = sys.c @ u
+    form = form or loop_form(sys.a)
+    t, u = form.t_complex, form.u
+    ub = u.conj().T @ form.inputs(sys.b)
+    cu = form.outputs(sys.c) @ u
     inputs = np.asarray(inputs, complex)
     omega = np.asarray(omega, float)
     n = t.shape[0]
@@ -254,7 +309,8 @@ def sinusoid_covariance(response: NDArray) -> NDArray[np.float64]:
     return 0.5 * np.real(y.T @ y.conj())
 
 
-def noise_covariance(sys: DiscreteSystem, input_cov: NDArray, tol: float = 1e-9) -> NDArray[np.float64]:
+def noise_covariance(sys: DiscreteSystem, input_cov: NDArray, tol: float = 1e-9,
+                     form: LoopForm | None = None) -> NDArray[np.float64]:
     """Stationary output covariance under white input noise, over the stable subspace (p, p).
 
     Parameters
@@ -264,22 +320,49 @@ def noise_covariance(sys: DiscreteSystem, input_cov: NDArray, tol: float = 1e-9)
         per-sample input covariance Σ.
     tol : float
         eigenvalues with ``|z| > 1 − tol`` count as marginal (left out).
+    form : LoopForm or None
+        the Schur form of ``sys.a`` where the caller has it (:func:`loop_form`, of the same ``tol``).
     """
     a, b, c, d = sys.a, sys.b, sys.c, sys.d
     sig = np.asarray(input_cov, float)
-    limit = (1.0 - tol) ** 2
-    t, z, k = linalg.schur(a, output="real", sort=lambda re, im: re * re + im * im < limit)
-    zb, cz = z.T @ b, c @ z
+    if form is None or form.tol != tol:
+        form = loop_form(a, tol)
+    t, z, k = form.t, form.z, form.stable
+    zb, cz = z.T @ form.inputs(b), form.outputs(c) @ z
     if k < a.shape[0]:
         x = linalg.solve_sylvester(t[:k, :k], -t[k:, k:], -t[:k, k:])
         b1 = zb[:k] - x @ zb[k:]
     else:
         b1 = zb
     q = b1 @ sig @ b1.T
-    p = linalg.solve_discrete_lyapunov(t[:k, :k], 0.5 * (q + q.T)) if k else np.zeros((0, 0))
+    p = schur_stein(t[:k, :k], 0.5 * (q + q.T)) if k else np.zeros((0, 0))
     c1 = cz[:, :k]
     out = c1 @ p @ c1.T + d @ sig @ d.T
     return 0.5 * (out + out.T)
+
+
+def schur_stein(t: NDArray, q: NDArray) -> NDArray[np.float64]:
+    """P of ``P = T P Tᵀ + Q`` (the discrete Lyapunov, or Stein, equation) for ``T`` already in real
+    Schur form with every eigenvalue inside the unit circle.
+
+    The bilinear map ``A_c = (T + I)⁻¹(T − I)`` turns it into ``A_c P + P A_cᵀ = −2 (T + I)⁻¹ Q (T + I)⁻ᵀ``
+    (what :func:`scipy.linalg.solve_discrete_lyapunov` does for n > 10).  A_c is a rational
+    function of T, so it is quasi-triangular with T's 2 × 2 blocks (entries below them are rounding
+    and are set to zero), and LAPACK's ``dtrsyl`` solves that continuous equation directly, with no
+    second Schur decomposition."""
+    n = t.shape[0]
+    eye = np.eye(n)
+    tpi = linalg.inv(t + eye)
+    ac = tpi @ (t - eye)
+    ac[np.tril_indices(n, -2)] = 0.0
+    sub = np.diag(t, -1) == 0.0
+    ac[np.arange(1, n)[sub], np.arange(n - 1)[sub]] = 0.0
+    rhs = -2.0 * tpi @ q @ tpi.T
+    x, scale, info = linalg.lapack.dtrsyl(ac, ac, rhs, trana="N", tranb="T", isgn=1)
+    if info < 0:
+        raise ValueError(f"dtrsyl: argument {-info} is illegal")
+    x = x / scale
+    return 0.5 * (x + x.T)
 
 
 def mean_abs_product(cov: NDArray, i: NDArray, j: NDArray) -> NDArray[np.float64]:
