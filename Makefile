@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_sweep.py
 	$(BIN)/python benchmarks/bench_bem_symmetry.py
 	$(BIN)/python benchmarks/bench_harmonics.py
+	$(BIN)/python benchmarks/bench_loop_statistics.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info

@@ -63,3 +63,8 @@ def test_bench_bem_symmetry_smallest(bench_env):
 def test_bench_harmonics_smallest(bench_env):
     out = _bench(bench_env, "bench_harmonics.py", "--smoke")
     assert out.rstrip().endswith("OK") and "time/frequency" in out
+
+
+def test_bench_loop_statistics_smallest(bench_env):
+    out = _bench(bench_env, "bench_loop_statistics.py", "--smoke", "--scales", "2")
+    assert "ratio" in out and "controllers equal" in out
