@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from .control.h2 import H2Problem, H2Synthesis, compensator, h2_controller, kalman_predictor_gain
+from .control.h2 import H2Problem, compensator, kalman_predictor_gain
 from .control.multisegment import BandFilter, MultiSegmentController, build_controller
 from .control import ImscDesign
 from .design import SegmentDesign, design_gains, resolve_case
@@ -312,7 +312,8 @@ def performance_rows(names: tuple[str, ...], n_rigid: int, free: list[int], wf_i
 
 def h2_problem(a_t: NDArray, b_t: NDArray, shaping: ShapingFilter, c_meas: NDArray,
                noise_rms: NDArray, c_z: NDArray, z_scale: NDArray, force_ref: NDArray, r: float) -> H2Problem:
-    """The truth plant with the shaping filter of the sea's force, for :func:`h2_controller`.
+    """The truth plant with the shaping filter of the sea's force, for
+    :class:`semisub.control.h2.H2Synthesis` (its compensator over the effort scales).
 
     Parameters
     ----------
@@ -341,8 +342,3 @@ def h2_problem(a_t: NDArray, b_t: NDArray, shaping: ShapingFilter, c_meas: NDArr
     return H2Problem(a, b_u, b_w, c_y, noise_variance(noise_rms), cz, np.diag(1.0 / np.asarray(z_scale) ** 2),
                      r * np.diag(1.0 / np.asarray(force_ref) ** 2))
 
-
-def h2_bound_controller(problem: H2Problem, dt: float, scale: float = 1.0) -> DiscreteSystem:
-    """The H2 compensator at control weight ``scale`` × r (inputs y, outputs F); over many scales,
-    :class:`semisub.control.h2.H2Synthesis` makes the pieces independent of r once."""
-    return H2Synthesis(problem, dt).controller(scale)

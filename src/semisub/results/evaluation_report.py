@@ -1067,7 +1067,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
             f"high-pass at {m['wave_frequency_cutoff']:.4g} rad/s of the displacement, realised on the measured "
             "velocity); the rest is the drift, reported on its own."] if free else []),
          ("- **Equal effort**: no controlled strategy was run (`evaluation.strategies` = []), so there is "
-          "nothing to compare." if list(e.statistics.strategy.values) == ["uncontrolled"] else
+          "nothing to compare." if _alone(e.statistics) else
           f"- **Equal effort**: each strategy's effort scalar is set so that it spends the single-segment "
           f"IMSC's RMS {dof} {_what(dof)} ({target:.4g} {force_unit(dof)}); only then can one row be called "
           "better than another." if np.isfinite(target) else
@@ -1104,7 +1104,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
     sentence = _time_sentence(e)
     if sentence:
         L.append(sentence)
-    L += [] if list(e.statistics.strategy.values) == ["uncontrolled"] else _equal_effort_table(e) if np.isfinite(target) else [
+    L += [] if _alone(e.statistics) else _equal_effort_table(e) if np.isfinite(target) else [
         "## At equal effort\n", "No comparison: the single-segment IMSC is unstable on the truth plant.\n"]
     L += _damper_table(e)
     L += _device_table(e)
@@ -1131,6 +1131,11 @@ FIGURE_CAPTIONS = (
     ("controller_frequency_response", "the all-segment controller's force per measured velocity"),
     ("rms_reductions", "RMS reductions of every strategy, per DOF"),
 )
+
+
+def _alone(ds) -> bool:
+    """Only the uncontrolled response was run (``evaluation.strategies = []``): nothing to compare."""
+    return list(ds.strategy.values) == ["uncontrolled"]
 
 
 def _filter_lines(m: dict) -> list[str]:
@@ -1228,7 +1233,7 @@ def _findings(e: Evaluation) -> list[str]:
     dof = ds.attrs["equal_effort_dof"]
     lab = {q: quantity_label(q, names)[0] for q in quantities}
     margin = ds["stability_margin"]
-    if list(ds.strategy.values) == ["uncontrolled"]:
+    if _alone(ds):
         return ["- Only the uncontrolled response was run (`evaluation.strategies` = [], or `--strategies ''`): "
                 "no strategy to compare; every number above is the plant's own."]
     L = _headline(e)

@@ -310,7 +310,7 @@ def figure_names(ds: xr.Dataset) -> list[str]:
     alone = list(ds["strategy"].values) == ["uncontrolled"]
     stem = "" if alone else "reduction_"
     return ([f"{stem}{q}.png" for q in ds["quantity"].values if not is_force(q)]
-            + [f"{stem}del_tower_base.png" if not alone else "del_tower_base.png"])
+            + [f"{stem}del_tower_base.png"])
 
 
 def _value_maps(ds: xr.Dataset, folder: Path) -> list[Path]:

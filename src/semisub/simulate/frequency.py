@@ -21,66 +21,15 @@ its own by the caller.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg
 
-from ..dynamics.lti import DiscreteSystem
+from ..dynamics.lti import DiscreteSystem, LoopForm, loop_form
 
 
 STREAM_BYTES = 64 * 2**20
 """The largest temporary a sum or a response of many sinusoids may hold at once [bytes]."""
-
-
-@dataclass(frozen=True)
-class LoopForm:
-    """One real Schur form of a discrete loop's balanced state matrix,
-    ``D⁻¹ A D = Z T Zᵀ`` with ``D = diag(scale)`` (:func:`scipy.linalg.matrix_balance`), its stable
-    eigenvalues (``|z| < 1 − tol``) first, and the complex Schur form ``D⁻¹ A D = U T_c Uᴴ`` made
-    from it (:func:`scipy.linalg.rsf2csf`): what both the wave response (:func:`sinusoid_response`)
-    and the noise covariance (:func:`noise_covariance`) of the loop need, from one O(n³)
-    decomposition.
-
-    The balancing is what makes them accurate: a truth loop's states span metres, radians,
-    radiation states and controller states whose entries differ by ten decades (‖A‖ ≈ 4e5 where the
-    balanced matrix has 26), and the Lyapunov solution of a loop with a lightly damped mode
-    (|z| = 1 − 2e-6) lost up to all its digits without it (issue 40: a reported noise variance of the
-    whole-sea IMSC's loop off by a factor 1e4; with it, every solver agrees to 1e-8)."""
-
-    t: NDArray
-    z: NDArray
-    stable: int
-    """k: the leading k × k block of ``t`` holds the stable eigenvalues."""
-    t_complex: NDArray
-    u: NDArray
-    tol: float
-    scale: NDArray
-    """The diagonal of D: ``b`` enters the form as ``D⁻¹ b``, ``c`` as ``c D``."""
-
-    @property
-    def eigenvalues(self) -> NDArray[np.complex128]:
-        """The eigenvalues of A (the diagonal of the complex Schur form)."""
-        return np.diag(self.t_complex).copy()
-
-    def inputs(self, b: NDArray) -> NDArray:
-        """``D⁻¹ b``: an input matrix in the balanced coordinates."""
-        return np.asarray(b) / self.scale[:, None]
-
-    def outputs(self, c: NDArray) -> NDArray:
-        """``c D``: an output matrix in the balanced coordinates."""
-        return np.asarray(c) * self.scale[None, :]
-
-
-def loop_form(a: NDArray, tol: float = 1e-9) -> LoopForm:
-    """The :class:`LoopForm` of ``a``: eigenvalues with ``|z| > 1 − tol`` count as marginal and are
-    ordered last."""
-    limit = (1.0 - tol) ** 2
-    ab, scale = linalg.matrix_balance(np.asarray(a, float), permute=False, separate=True)
-    t, z, k = linalg.schur(ab, output="real", sort=lambda re, im: re * re + im * im < limit)
-    tc, u = linalg.rsf2csf(t, z)
-    return LoopForm(t, z, int(k), tc, u, tol, np.asarray(scale[0], float))
 
 
 def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray,
@@ -101,23 +50,16 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray,
     (C, p) complex
     """
     form = form or loop_form(sys.a)
-    t, u = form.t_complex, form.u
-    ub = u.conj().T @ form.inputs(sys.b)
-    cu = form.outputs(sys.c) @ u
+    ub = form.u.conj().T @ form.inputs(sys.b)
+    cu = form.outputs(sys.c) @ form.u
     inputs = np.asarray(inputs, complex)
     omega = np.asarray(omega, float)
-    n = t.shape[0]
-    shifted = -t  # z I − T, its diagonal set per component (no new matrix per frequency)
-    diag, where = np.diag(t).copy(), np.diag_indices(n)
+    n = ub.shape[0]
     out = np.empty((omega.size, cu.shape[0]), complex)
     block = max(1, int(STREAM_BYTES // (16 * max(n, 1))))  # the state phasors held at once
     for a in range(0, omega.size, block):
-        rhs = ub @ inputs[a : a + block].T  # (n, block)
-        x = np.empty_like(rhs)
-        for k, w in enumerate(omega[a : a + block]):
-            shifted[where] = np.exp(1j * w * sys.dt) - diag
-            x[:, k] = linalg.solve_triangular(shifted, rhs[:, k], check_finite=False)
-        out[a : a + block] = (cu @ x).T
+        rhs = (ub @ inputs[a : a + block].T).T[:, :, None]  # (block, n, 1)
+        out[a : a + block] = (cu @ form.resolve(np.exp(1j * omega[a : a + block] * sys.dt), rhs)[:, :, 0].T).T
     return out + inputs @ sys.d.T
 
 
