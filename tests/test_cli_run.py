@@ -530,3 +530,16 @@ def test_a_long_stage_says_where_it_is_and_a_busy_machine_gets_fewer_blas_thread
     with cli._blas_threads("semisub evaluate"):
         pass
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("given, needle", [
+    ("lqg,foo", "evaluation.strategies[2] = 'foo' is not allowed"),
+    ("h2,h2", "evaluation.strategies ['h2', 'h2'] lists an entry twice"),
+    ("without_dampers", "evaluation.strategies[1] = 'without_dampers' is not allowed"),
+])
+def test_evaluate_refuses_a_strategy_it_cannot_run_in_one_line(given, needle, tmp_path):
+    """``evaluate --strategies``: a mistyped, repeated or not evaluated name is one line naming the key,
+    exit 2, before anything is computed or written."""
+    proc = run("evaluate", str(ROOT / "examples" / "site.toml"), "--strategies", given, "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2 and needle in proc.stderr and proc.stderr.count("\n") == 1, proc.stderr
+    assert not (tmp_path / "o").exists()
