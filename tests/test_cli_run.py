@@ -543,3 +543,15 @@ def test_evaluate_refuses_a_strategy_it_cannot_run_in_one_line(given, needle, tm
     proc = run("evaluate", str(ROOT / "examples" / "site.toml"), "--strategies", given, "--out", str(tmp_path / "o"))
     assert proc.returncode == 2 and needle in proc.stderr and proc.stderr.count("\n") == 1, proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("given, needle", [
+    ("0", "evaluation.workers = 0 is not allowed: input should be greater than or equal to 1"),
+    ("300", "evaluation.workers = 300 is not allowed: input should be less than or equal to 256"),
+])
+def test_evaluate_refuses_an_impossible_number_of_workers_in_one_line(given, needle, tmp_path):
+    """``evaluate --workers``: none or absurdly many is one line naming the key, exit 2, before anything
+    is computed or written."""
+    proc = run("evaluate", str(ROOT / "examples" / "site.toml"), "--workers", given, "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2 and needle in proc.stderr and proc.stderr.count("\n") == 1, proc.stderr
+    assert not (tmp_path / "o").exists()

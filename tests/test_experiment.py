@@ -487,7 +487,7 @@ def test_a_rerun_of_evaluate_reuses_the_finished_work_and_gives_the_same_numbers
 
     monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", str(tmp_path / "kept"))
     cfg = load_config(SITE, [t for t in TINY if not t.startswith("evaluation.effort_points")] +
-                      ["evaluation.effort_points=3"])
+                      ["evaluation.effort_points=3", "evaluation.workers=1"])  # the patches below reach this process
     first = evaluate(cfg)
     pieces = sorted(p.name for p in next((tmp_path / "kept").iterdir()).iterdir())
     assert [p for p in pieces if p.startswith("tradeoff_")] == [f"tradeoff_{k}.json" for k in sorted(
@@ -503,7 +503,7 @@ def test_a_rerun_of_evaluate_reuses_the_finished_work_and_gives_the_same_numbers
         assert json.dumps(strict_json(again.metrics[key]), sort_keys=True) == \
             json.dumps(strict_json(first.metrics[key]), sort_keys=True)
     changed = load_config(SITE, [t for t in TINY if not t.startswith("evaluation.effort_points")] +
-                          ["evaluation.effort_points=3", "control.modes[pitch].weight=50"])
+                          ["evaluation.effort_points=3", "evaluation.workers=1", "control.modes[pitch].weight=50"])
     with pytest.raises(AssertionError, match="recomputed"):
         evaluate(changed)
 
@@ -662,3 +662,65 @@ def test_a_sweep_of_the_uncontrolled_response_alone_reports_its_values(tiny, eva
     assert f"| {pitch:.4g} |" in row and "change against uncontrolled" not in text
     written = sweep_figures(ds, tmp_path / "figures")
     assert [p.name for p in written][-1] == "del_tower_base.png" and all(p.stat().st_size > 0 for p in written)
+
+
+def test_matching_an_effort_from_a_curves_points_measures_none_of_them_again():
+    """Issue 40: ``match_effort`` brackets from the trade-off curve's (scale, RMS) points without
+    measuring them again, and lands where the closed form does: RMS force ``c sᵖ`` reaches the target
+    at ``s = (target / c)^(1/p)``; a point that failed (None) is not a bracket end."""
+    from semisub.experiment import match_effort
+
+    c, p, index, target = 3.0, 0.7, 2, 1.5
+    calls: list[float] = []
+
+    class Stats:
+        stable = True
+
+        def __init__(self, s):
+            self.s = s
+
+        def std(self):
+            v = np.zeros(4)
+            v[index] = c * self.s**p
+            return v
+
+    def stats_at(s):
+        calls.append(s)
+        return Stats(s)
+
+    curve = [(s, c * s**p) for s in (0.01, 0.1, 1.0)] + [(10.0, None), (100.0, c * 100.0**p)]
+    scale, st = match_effort(stats_at, index, target, curve)
+    assert scale == pytest.approx((target / c) ** (1 / p), rel=2e-4)
+    assert st.std()[index] == pytest.approx(target, rel=1e-4)
+    assert not set(calls) & {s for s, _ in curve}  # the curve's points are not measured again
+    assert all(0.1 < s < 1.0 for s in calls)
+    fresh = match_effort(stats_at, index, target)  # no curve: decades from 1e-4
+    assert fresh[0] == pytest.approx(scale, rel=2e-4)
+    assert match_effort(stats_at, index, target, [(0.01, c * 0.01**p), (10.0, None)]) is None  # no stable bracket
+
+
+def test_evaluate_gives_the_same_numbers_in_worker_processes_as_in_one(monkeypatch):
+    """Issue 40: the per-strategy pieces (trade-off curves, equal-effort and equal-stroke matches, the
+    drag about each loop) give the same numbers, to the last digit, spread over two spawned worker
+    processes as run in this one: each piece runs on one BLAS thread wherever it runs, and a worker
+    builds the same plant from the configuration's JSON."""
+    import json
+
+    import semisub.evaluate as ev_mod
+    import semisub.workers as workers_mod
+    from semisub.evaluate import evaluate
+    from semisub.fileio import strict_json
+
+    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", "off")
+    over = [t for t in TINY if not t.startswith("evaluation.effort_points")] + LOADS + ["evaluation.effort_points=3"]
+    inline = evaluate(load_config(SITE, over + ["evaluation.workers=1"]))
+    pools = []
+    spawn = workers_mod.worker_pool
+    monkeypatch.setattr(workers_mod, "worker_pool", lambda n: pools.append(n) or spawn(n))
+    monkeypatch.setattr(ev_mod, "WORKERS_PAY", 0.0)  # spread even this small evaluation
+    spread = evaluate(load_config(SITE, over + ["evaluation.workers=2"]))
+    assert pools == [2]
+    assert spread.metrics["members"]["self_consistent"]["h2"] is not None
+    for key in ("tradeoff", "equal_effort", "equal_stroke", "members"):
+        assert json.dumps(strict_json(spread.metrics[key]), sort_keys=True) == \
+            json.dumps(strict_json(inline.metrics[key]), sort_keys=True), key

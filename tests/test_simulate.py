@@ -388,8 +388,8 @@ def test_a_discrete_systems_frequency_response_is_python_controls():
 
 
 def test_a_loops_statistics_do_not_depend_on_the_units_of_its_states():
-    """Issue 40: the output covariance under noise and the response to a sinusoid are invariant to
-    a change of the states' units (a diagonal similarity of ten decades, as a truth loop's metres,
+    """Issue 40: the output covariance under noise, the response to a sinusoid and the steady
+    periodic state are invariant to a change of the states' units (a diagonal similarity of ten decades, as a truth loop's metres,
     radiation states and controller states have), also with a lightly damped mode (|z| = 1 − 1e-5).
     Without balancing, the Lyapunov solution of such a loop lost all its digits (a noise variance
     of the whole-sea IMSC's loop off by 1e4); the reference is the well-scaled loop's."""
@@ -412,3 +412,61 @@ def test_a_loops_statistics_do_not_depend_on_the_units_of_its_states():
     omega, u = np.array([0.3, 1.7]), np.ones((2, 2), complex)
     assert np.allclose(sinusoid_response(scaled, omega, u), sinusoid_response(well, omega, u), rtol=1e-8)
     assert np.allclose(scaled.frequency_response(omega), well.frequency_response(omega), rtol=1e-8)
+    # the steady periodic state a time-domain run starts from (unbalanced, some states were off by 3×)
+    from semisub.simulate.frequency import periodic_state
+
+    u = rng.standard_normal((2, 2)) + 1j * rng.standard_normal((2, 2))
+    ref = periodic_state(well, omega, u)
+    assert np.allclose(d * periodic_state(scaled, omega, u), ref, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("m, n", [(7, 5), (65, 64), (200, 130), (131, 270)])
+def test_the_recursive_triangular_sylvester_solver_is_lapacks_and_scipys(m, n):
+    """Issue 40: the blocked recursion (``triangular_sylvester``, ``triangular_lyapunov``) solves
+    A X + X Bᵀ = C on real Schur forms with 2 × 2 blocks everywhere, including where the recursion
+    would cut one (orders above the 64 of its leaves), equal to scipy's ``solve_sylvester`` (its own
+    Schur forms and dtrsyl) and, for the Lyapunov case, ``solve_continuous_lyapunov``."""
+    from semisub.simulate.frequency import triangular_lyapunov, triangular_sylvester
+
+    rng = np.random.default_rng(m + n)
+
+    def schur_form(k):
+        t, _ = linalg.schur(rng.standard_normal((k, k)) - 4.0 * np.eye(k))  # complex pairs: 2 × 2 blocks
+        return t
+
+    a, b, c = schur_form(m), schur_form(n), rng.standard_normal((m, n))
+    assert np.count_nonzero(np.diag(a, -1)) > m // 4  # many 2 × 2 blocks
+    x = triangular_sylvester(a, b, c)
+    ref = linalg.solve_sylvester(a, b.T, c)
+    assert np.allclose(x, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+    q = c @ c.T
+    xl = triangular_lyapunov(a, q)
+    refl = linalg.solve_continuous_lyapunov(a, q)
+    assert np.allclose(xl, refl, rtol=1e-10, atol=1e-12 * np.abs(refl).max())
+    assert np.allclose(xl, xl.T, rtol=0, atol=1e-12 * np.abs(refl).max())
+
+
+def test_the_recursive_lyapunov_solver_keeps_lapacks_residual_on_an_ill_conditioned_loop():
+    """Issue 40: on a lightly damped, non-normal Schur form (continuous eigenvalues to −1e-6 ± i ω,
+    ‖X‖/‖C‖ ~ 1e9, as the bilinear map of a 926-state segment-bank loop gives) the recursion's
+    residual of A X + X Aᵀ = C stays that of LAPACK's dtrsyl on the whole (within 3×); with the
+    diagonal blocks left unsymmetrised it was 1e5 times larger."""
+    from semisub.simulate.frequency import _dtrsyl, triangular_lyapunov
+
+    rng = np.random.default_rng(3)
+    n = 300
+    re, im = -np.geomspace(1e-6, 1e-1, n // 2), rng.uniform(0.1, 3, n // 2)
+    a = linalg.block_diag(*[np.array([[r, w], [-w, r]]) for r, w in zip(re, im)])
+    a = a + 0.02 * np.triu(rng.standard_normal((n, n)), 2)
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    t, _ = linalg.schur(q @ a @ q.T)
+    b = rng.standard_normal((n, 3))
+    c = -b @ b.T
+
+    def residual(x):
+        return np.abs(t @ x + x @ t.T - c).max() / np.abs(c).max()
+
+    x = triangular_lyapunov(t, c)
+    assert np.abs(x).max() > 1e8 * np.abs(c).max()  # ill-conditioned indeed
+    assert residual(x) < 3 * residual(_dtrsyl(t, t, c))
+    assert np.array_equal(x, x.T)

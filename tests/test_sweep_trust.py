@@ -184,7 +184,7 @@ def test_fuzz_case_file_damage_is_recomputed_or_reads_the_same(tmp_path_factory,
 
 _PARENT = """
 import os, sys, time
-from semisub.sweep import worker_pool
+from semisub.workers import worker_pool
 if __name__ == "__main__":
     pool = worker_pool(2)
     pids = set(pool.submit(os.getpid).result() for _ in range(8))

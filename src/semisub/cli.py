@@ -643,16 +643,25 @@ def evaluate(
         "--strategies", metavar="A,B",
         help="Strategies to run beside the uncontrolled reference (evaluation.strategies): any of "
              "single_segment, all_segments, whole_sea, lqg, h2; '' for the uncontrolled response alone.")] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", metavar="N",
+        help="Worker processes for the strategies' curves, matches and drag (evaluation.workers, default 2; "
+             "1: all in this process, on the machine's free cores).")] = None,
     set_: SetOpt = None,
     json_: JsonOpt = False,
 ) -> None:
     """Every strategy (single-segment, all-segment and whole-sea IMSC, LQG, the H2 bound) on the truth plant."""
     chosen = [] if strategies is None else [f"evaluation.strategies={_strategy_list(strategies)}"]
+    chosen += [] if workers is None else [f"evaluation.workers={workers}"]
     cfg = _load(config, list(set_ or []) + chosen)
     check_output_folder(out_dir, "evaluate")  # before any computation
+    from contextlib import nullcontext
+
     from .evaluate import STAGES
     from .commands import evaluate_job
-    with _blas_threads("semisub evaluate"), _step_progress("semisub evaluate", STAGES, transient=True) as step:
+    # with worker processes every piece runs on one BLAS thread (semisub.workers); alone, on the free cores
+    threads = _blas_threads("semisub evaluate") if cfg.evaluation.workers == 1 else nullcontext()
+    with threads, _step_progress("semisub evaluate", STAGES, transient=True) as step:
         e = evaluate_job(cfg, out_dir, step)
     if json_:
         _json(e.metrics)

@@ -939,6 +939,10 @@ class EvaluationConfig(_Section):
     """The strategies ``semisub evaluate`` runs beside the uncontrolled reference (which it always
     runs): any of single_segment, all_segments, whole_sea, lqg, h2; None: every one; []: the
     uncontrolled response alone."""
+    workers: int = Field(2, ge=1, le=256)
+    """Local worker processes for the strategies' trade-off curves, matches and drag about their
+    own loops, used where those would take several times what a worker takes to build the plant
+    (1: all in this process).  The numbers do not depend on it."""
 
 
 SWEPT = tuple(s for s in STRATEGIES if s != "uncontrolled")

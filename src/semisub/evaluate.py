@@ -21,6 +21,7 @@ is the distance of its least stable eigenvalue from the unit circle, as a rate.
 from __future__ import annotations
 
 import logging
+import time
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -47,15 +48,17 @@ from .simulate.frequency import periodic_state
 from .strategies import imsc_controller
 from .truth import TruthPlant
 from .truth.cummins import wave_forces
+from .workers import Workers
 
 Progress = Callable[[str], None]
 
 STAGES = ("truth plant", "uncontrolled", "segment designs", "sea force model", "whole-sea design",
-          "frequency domain", "time domain", "metrics", "trade-off curves", "equal effort",
-          "time domain with the loads", "quadratic drag", "drag about each loop", "saturated run")
+          "frequency domain", "time domain", "metrics", "time domain with the loads", "quadratic drag",
+          "saturated run", "trade-off curves and matches", "drag about each loop")
 """The stages :func:`evaluate` announces through ``progress``, in order (the loads' only with a load
-beside the waves; the drag's only with ``platform.members``; the last only where an actuator has a force or rate limit or a mass damper a
-stroke limit)."""
+beside the waves; the drag's only with ``platform.members``; the saturated run only where an actuator
+has a force or rate limit or a mass damper a stroke limit).  The trade-off curves, the matches and
+the drag about each loop start in worker processes before the time domain and are collected last."""
 
 
 @dataclass(frozen=True)
@@ -306,60 +309,57 @@ class Loops:
     """Each controlled strategy at the passive damper's stroke (None: no damper)."""
 
 
-def _equal_effort(exp: Experiment, state: SeaState, curves: dict[str, Curve], defaults: dict[str, float],
-                  records: dict[str, LoopRecord], say=None, kept: "FinishedWork | None" = None) -> Matching:
-    """Each strategy at the single-segment IMSC's RMS force on the effort DOF (the pitch moment
-    where there is a pitch): its responses and their distance above the H2 bound."""
+@dataclass(frozen=True)
+class _Target:
+    """A quantity every controlled strategy is matched on: its name, its entry of
+    ``[truth state; force]``, the RMS to spend and the strategy whose RMS that is."""
+
+    quantity: str
+    index: int
+    rms: float
+    reference: str
+
+    def piece(self, name: str) -> str:
+        """The name strategy ``name``'s match is kept under (:class:`FinishedWork`)."""
+        return f"matched_{name}_{self.index}_{self.rms!r}"
+
+
+def _effort_target(exp: Experiment, state: SeaState) -> _Target | None:
+    """The single-segment IMSC's RMS force on the effort DOF (the pitch moment where there is a
+    pitch); None where that loop is unstable on the truth plant or spends nothing."""
     dof = exp.effort_dof
     effort = single_segment_force(exp, state)
-    if not effort:  # the reference is unstable on the truth plant (or spends nothing): nothing to match
-        return Matching(f"force_{dof}", None, "single_segment", {})
-    return Matching(f"force_{dof}", effort, "single_segment",
-                    _matched(exp, state, f"force_{dof}", exp.nx + exp.names.index(dof), effort, curves, defaults,
-                             records, same=("single_segment",),
-                             say=(lambda m: say(f"equal effort: {m}")) if say else None, kept=kept))
+    return _Target(f"force_{dof}", exp.nx + exp.names.index(dof), effort, "single_segment") if effort else None
 
 
-def _equal_stroke(exp: Experiment, state: SeaState, curves: dict[str, Curve], defaults: dict[str, float],
-                  records: dict[str, LoopRecord]) -> Matching | None:
-    """Each controlled strategy with the effort at which the first mass damper's RMS stroke is the
-    passive damper's (the uncontrolled plant's): what active control buys over the passive damper
-    at the same stroke (issue 24).  None without a damper."""
+def _stroke_target(exp: Experiment, records: dict[str, LoopRecord]) -> _Target | None:
+    """The first mass damper's RMS stroke on the uncontrolled plant (the passive damper's): what
+    active control buys over the passive damper at the same stroke (issue 24).  None without a
+    damper, or where it does not move."""
     dampers = exp.plant.beam.dampers
     if not dampers:
         return None
     d = dampers[0].name
     stroke = records["uncontrolled"].rms[d]
-    found = _matched(exp, state, d, exp.n + exp.names.index(d), stroke, curves, defaults, records) if stroke else {}
-    return Matching(d, stroke, "uncontrolled", found)
+    return _Target(d, exp.n + exp.names.index(d), stroke, "uncontrolled") if stroke else None
 
 
-def _matched(exp: Experiment, state: SeaState, quantity: str, index: int, target: float, curves: dict[str, Curve],
-             defaults: dict[str, float], records: dict[str, LoopRecord], same: tuple[str, ...] = (), say=None,
-             kept: "FinishedWork | None" = None) -> dict[str, tuple[float, LoopRecord] | None]:
-    """Each controlled strategy at the effort scale where entry ``index`` of ``[truth state; force]``
-    (the named ``quantity``) has the RMS ``target`` (:func:`match_effort`; its default effort where it
-    already has it, within 0.1 %), and its record there."""
-    found_at: dict[str, tuple[float, LoopRecord] | None] = {}
-    controlled = [n for n in exp.evaluated if n != "uncontrolled"]
-    for i, name in enumerate(controlled, start=1):
-        if say is not None:
-            say(f"{name} ({i} of {len(controlled)})")
-        now = records[name].rms[quantity]
-        piece = f"matched_{name}_{index}_{target!r}"
-        if name in same or (now is not None and abs(now / target - 1) < 1e-3):
-            found = (defaults[name], records[name])
-        elif kept is not None and (done := _kept_curve(kept.get(piece), single=True)) is not None:
-            found = done[0] if done else None
-        else:
-            build = controller_builder(exp, state, name)
-            hit = match_effort(lambda sc: exp.statistics(state, build(sc)), index, target,
-                               [sc for sc, _ in curves.get(name, [])])
-            found = None if hit is None else (hit[0], measure(exp, state, hit[1], exp.statistics_settings))
-            if kept is not None:
-                kept.put(piece, [] if found is None else [[found[0], found[1].to_json()]])
-        found_at[name] = found
-    return found_at
+def strategy_loops(exp: Experiment, name: str, scales: NDArray, curve: Curve | None,
+                   targets: tuple[_Target, ...]) -> tuple[Curve, list[tuple[float, LoopRecord] | None]]:
+    """Strategy ``name``'s trade-off curve at ``scales`` (``curve``: one already finished) and, for
+    each target, the effort scale at which it spends the target's RMS and its record there (None: no
+    stable scale reaches it; :func:`match_effort`, bracketed by the curve's points).  One piece of
+    :func:`_comparisons`, in this process or a worker (:class:`semisub.workers.Workers`)."""
+    state = exp.sea_state()
+    build = controller_builder(exp, state, name)
+    if curve is None:
+        curve = _tradeoff(exp, state, build, scales)
+    found: list[tuple[float, LoopRecord] | None] = []
+    for t in targets:
+        hit = match_effort(lambda sc: exp.statistics(state, build(sc)), t.index, t.rms,
+                           [(sc, rec.rms[t.quantity]) for sc, rec in curve])
+        found.append(None if hit is None else (hit[0], measure(exp, state, hit[1], exp.statistics_settings)))
+    return curve, found
 
 
 def _kept_curve(piece: Any, single: bool = False) -> Curve | None:
@@ -421,7 +421,9 @@ class FinishedWork:
         code = hashlib.sha256()
         for f in sorted(src.rglob("*.py")):
             code.update(f.read_bytes())
-        key = hashlib.sha256(json.dumps({"config": cfg.model_dump(mode="json"), "data": data_file_digests(cfg),
+        config = cfg.model_dump(mode="json")
+        config["evaluation"].pop("workers")  # where the pieces run does not change them
+        key = hashlib.sha256(json.dumps({"config": config, "data": data_file_digests(cfg),
                                          "code": code.hexdigest()}, sort_keys=True).encode()).hexdigest()
         from .hydro.bem import default_cache_dir
 
@@ -486,8 +488,18 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     -------
     Evaluation
     """
-    say = progress or (lambda _m: None)
+    from contextlib import nullcontext
+
+    from threadpoolctl import threadpool_limits
+
+    # with worker processes, every piece runs on one BLAS thread wherever it runs, the plant included
+    with threadpool_limits(limits=1) if cfg.evaluation.workers > 1 else nullcontext():
+        return _evaluate(cfg, progress or (lambda _m: None))
+
+
+def _evaluate(cfg: Config, say: Progress) -> Evaluation:
     say("truth plant")
+    start = time.perf_counter()
     exp = Experiment(Plant(cfg))
     say("uncontrolled")
     state = exp.sea_state()
@@ -499,14 +511,54 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
     say("whole-sea design")
     whole = whole_sea(exp, state) if "whole_sea" in exp.evaluated else None
     say("frequency domain")
+    setup = time.perf_counter() - start  # what a worker process repeats before its first piece
     defaults, controllers, records = _default_loops(exp, state, draws)
+    work = Workers(exp, _workers(exp, setup, time.perf_counter() - start - setup))
+    with work:
+        return _evaluation(exp, state, draws, bank, shaping, whole, defaults, controllers, records, say, work)
+
+
+def _workers(exp: Experiment, setup: float, loops: float) -> int:
+    """How many processes the per-strategy pieces run in: ``evaluation.workers`` where they are
+    expected to take inline more than :data:`WORKERS_PAY` times what a worker spends starting and
+    building the plant before its first piece (:data:`WORKER_START`, and ``setup`` as this process
+    took), else 1.  The expectation: each
+    strategy's loop as the default loops took (``loops`` for all of them), times the curve's effort
+    points and about six steps of matching, and as much again for the drag about its loop."""
+    n = exp.cfg.evaluation.workers
+    if n <= 1:
+        return 1
+    ev = exp.cfg.evaluation
+    per_loop = loops / max(len(exp.evaluated), 1)
+    expected = per_loop * (ev.effort_points + 6) * (len(exp.evaluated) - 1) * 2
+    use = n if expected > WORKERS_PAY * (setup + WORKER_START) else 1
+    logging.getLogger(__name__).info("per-strategy pieces: about %.0f s inline, %.0f s to build a worker: %d process%s",
+                                     expected, setup, use, "es" if use > 1 else "")
+    return use
+
+
+WORKER_START = 2.0
+"""[s] What a spawned worker takes to start Python and import semisub, numpy and scipy (1.9 s measured
+on the 2-core machine)."""
+
+WORKERS_PAY = 3.0
+"""How many times a worker's set-up the per-strategy pieces must be expected to take inline before
+they are spread over worker processes (:func:`_workers`)."""
+
+
+def _evaluation(exp: Experiment, state: SeaState, draws: Draws, bank, shaping, whole, defaults: dict[str, float],
+                controllers: dict, records: dict[str, LoopRecord], say: Progress, work: Workers) -> Evaluation:
+    """The rest of :func:`evaluate`, from its default loops on (the per-strategy pieces in ``work``)."""
+    cfg = exp.cfg
     fd = {k: evaluation_view(exp, r) for k, r in records.items()}
+    # the per-strategy pieces start in the workers, and this process runs the time domain meanwhile
+    comparisons = _comparisons(exp, state, defaults, records, say, work)
+    members = getattr(exp.plant.hydro, "model", None) is not None
+    drag_loops = _self_consistent_metrics(exp, defaults, fd, work, say) if members else None
     say("time domain")
     states, force, margins, worst = _time_domain(exp, state, draws, controllers, say)
     say("metrics")
     metrics = _strategy_metrics(exp, state, draws, states, force, margins, fd, defaults)
-    loops = _comparisons(exp, state, defaults, records, say)
-    metrics.update(_comparison_metrics(exp, loops))
     allseg = None if bank is None else imsc_controller(bank.designs, bank.filters, cfg.evaluation.time_step,
                                                        cfg.simulation.integrator)
     metrics.update(_design_metrics(exp, state, bank, whole, shaping, controllers, draws, allseg))
@@ -518,7 +570,11 @@ def evaluate(cfg: Config, progress: Progress | None = None) -> Evaluation:
         bare = exp.without_dampers
         bare_state = bare.sea_state()
         metrics["without_dampers"] = frequency_record(bare, bare_state, bare.statistics(bare_state, None), record)
-    _nonlinear_runs(exp, state, draws, controllers, states, margins, fd, metrics, say)
+    _nonlinear_runs(exp, state, draws, controllers, states, margins, metrics, say)
+    loops = comparisons()
+    metrics.update(_comparison_metrics(exp, loops))
+    if drag_loops is not None:
+        metrics["members"]["self_consistent"] = drag_loops()
     metrics["least_stable_frequency"] = worst
     metrics["statistics_duration"] = exp.statistics_settings.duration
     n, names = exp.n, exp.names
@@ -556,29 +612,63 @@ def _time_domain(exp: Experiment, state: SeaState, draws: Draws, controllers: di
 
 
 def _comparisons(exp: Experiment, state: SeaState, defaults: dict[str, float], records: dict[str, LoopRecord],
-                 say: Progress) -> "Loops":
-    """The trade-off curves and the equal-effort and equal-stroke matches, each kept as it finishes
-    (:class:`FinishedWork`) and reused by a rerun of the same inputs."""
-    say("trade-off curves")
+                 say: Progress, work: Workers) -> Callable[[], "Loops"]:
+    """The trade-off curves and the equal-effort and equal-stroke matches (:func:`strategy_loops`
+    per strategy, started in ``work``'s processes; the call returned collects them), each kept as
+    it finishes (:class:`FinishedWork`) and reused by a rerun of the same inputs.  A strategy
+    already at a target (within 0.1 %: the reference itself, or its default effort) is matched there."""
     ev = exp.cfg.evaluation
     scales = np.geomspace(*ev.effort_range, ev.effort_points) if ev.effort_points else np.array([])
     controlled = [k for k in exp.evaluated if k != "uncontrolled"]
     kept = FinishedWork(exp.cfg)
+    effort, stroke = _effort_target(exp, state), _stroke_target(exp, records)
+    targets = [t for t in (effort, stroke) if t is not None]
     curves: dict[str, Curve] = {}
-    for i, k in enumerate(controlled, start=1):
-        say(f"trade-off curves: {k} ({i} of {len(controlled)}, {scales.size} effort points)")
-        done = _kept_curve(kept.get(f"tradeoff_{k}"))
-        if done is not None:
-            curves[k] = done
+    found: dict[_Target, dict[str, tuple[float, LoopRecord] | None]] = {t: {} for t in targets}
+    jobs: dict[str, tuple] = {}
+    for k in controlled:
+        curve = _kept_curve(kept.get(f"tradeoff_{k}"))
+        todo = []
+        for t in targets:
+            now = records[k].rms[t.quantity]
+            if k == t.reference or (now is not None and abs(now / t.rms - 1) < 1e-3):
+                found[t][k] = (defaults[k], records[k])
+            elif (done := _kept_curve(kept.get(t.piece(k)), single=True)) is not None:
+                found[t][k] = done[0] if done else None
+            else:
+                todo.append(t)
+        if curve is None or todo:
+            jobs[k] = (k, scales, curve, tuple(todo))
         else:
-            curves[k] = _tradeoff(exp, state, controller_builder(exp, state, k), scales)
-            kept.put(f"tradeoff_{k}", [[sc, r.to_json()] for sc, r in curves[k]])
-    say("equal effort")
-    effort = _equal_effort(exp, state, curves, defaults, records, say, kept)
-    if kept.reused:
-        logging.getLogger(__name__).info("reused %d pieces a previous run of these inputs finished (%s)",
-                                         len(kept.reused), kept.folder)
-    return Loops(records, curves, effort, _equal_stroke(exp, state, curves, defaults, records))
+            curves[k] = curve
+    pending = work.submit(strategy_loops, jobs)
+
+    def finished(k: str, result: tuple[Curve, list]) -> None:
+        curve, hits = result
+        if jobs[k][2] is None:
+            kept.put(f"tradeoff_{k}", [[sc, r.to_json()] for sc, r in curve])
+        curves[k] = curve
+        for t, hit in zip(jobs[k][3], hits):
+            found[t][k] = hit
+            kept.put(t.piece(k), [] if hit is None else [[hit[0], hit[1].to_json()]])
+        if len(curves) < len(controlled):
+            say(f"trade-off curves and matches: {k} finished, {len(curves)} of {len(controlled)}")
+
+    def collect() -> Loops:
+        say("trade-off curves and matches")
+        pending.collect(finished)
+        if kept.reused:
+            logging.getLogger(__name__).info("reused %d pieces a previous run of these inputs finished (%s)",
+                                             len(kept.reused), kept.folder)
+        dampers = exp.plant.beam.dampers
+        return Loops(records, {k: curves[k] for k in controlled},
+                     Matching(f"force_{exp.effort_dof}", None, "single_segment", {}) if effort is None else
+                     Matching(effort.quantity, effort.rms, effort.reference, {k: found[effort][k] for k in controlled}),
+                     None if not dampers else
+                     Matching(dampers[0].name, records["uncontrolled"].rms[dampers[0].name], "uncontrolled",
+                              {} if stroke is None else {k: found[stroke][k] for k in controlled}))
+
+    return collect
 
 
 def _comparison_metrics(exp: Experiment, loops: "Loops") -> dict[str, Any]:
@@ -616,17 +706,16 @@ def _beside_the_waves(exp: Experiment, state: SeaState, draws: Draws, controller
 
 
 def _nonlinear_runs(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, states: dict,
-                    margins: dict, fd: dict, metrics: dict[str, Any], say: Progress) -> None:
-    """The members' quadratic drag (time domain) and their drag about each loop (frequency domain),
-    and the run with the actuators' limits and the end stops, where there are any."""
+                    margins: dict, metrics: dict[str, Any], say: Progress) -> None:
+    """The members' quadratic drag (time domain; their drag about each loop, in the frequency domain,
+    is :func:`_self_consistent_metrics`'s) and the run with the actuators' limits and the end stops,
+    where there are any."""
     members = getattr(exp.plant.hydro, "model", None) is not None
     if members:
         say("quadratic drag")
         metrics["quadratic_drag"] = _saturated_metrics(exp, state, draws, controllers, states, margins,
                                                        limits=False, drag=True)
         metrics["members"] = _member_metrics(exp)
-        say("drag about each loop")
-        metrics["members"]["self_consistent"] = _self_consistent_metrics(exp, state, controllers, fd)
     if any(a.force_limit or a.rate_limit for a in exp.actuators) or exp.stops:
         say("saturated run")
         metrics["saturated"] = _saturated_metrics(exp, state, draws, controllers, states, margins, drag=members)
@@ -802,42 +891,68 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
     return out
 
 
-def _self_consistent_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict) -> dict[str, Any]:
+def _self_consistent_metrics(exp: Experiment, defaults: dict[str, float], fd: dict, work: Workers,
+                             say: Progress) -> Callable[[], dict[str, Any]]:
     """Every stable strategy with the members' drag linearised about its own loop's response
-    (:meth:`Experiment.self_consistent_drag`) instead of the uncontrolled one's: the steps, and the
-    RMS of every performance quantity and of the tower-base moment over the plant-linearised loop's
-    (None: no statistics); under ``harmonics`` the same with the drag's second- and third-order
-    terms (and its ends' fifth order and up) added through that loop (:meth:`Experiment.drag_harmonics`): the frequency domain's
-    counterpart of the time domain with the quadratic drag itself."""
+    (:func:`drag_about_loop`, per strategy started in ``work``'s processes; the call returned
+    collects them), in the order of the strategies."""
     out: dict[str, Any] = {}
+    jobs = {}
     for name in exp.evaluated:
         ref = fd[name]
         if any(v is None for v in ref["performance"].values()):
             out[name] = None
-            continue
-        try:
-            res = exp.self_consistent_drag(state, controllers.get(name))
-        except DesignError as exc:
-            logging.getLogger(__name__).warning("%s: %s", name, exc)
-            res = None
-        if res is None:
-            out[name] = None
-            continue
-        st, lin, steps = res
-        rec = {"iterations": steps,
-               "rms_ratio": {q: _ratio(st.rms(exp.row(r)), ref["performance"][q]) for q, r in exp.performance}}
-        if exp.base_row is not None and ref.get("tower_base_moment") is not None:
-            rec["tower_base_moment_ratio"] = _ratio(st.rms(exp.base_row), ref["tower_base_moment"])
-        # and the drag's second- and third-order terms through the same loop (semisub.hydro.harmonics)
-        cov = exp.drag_harmonics(state, controllers.get(name), lin)
-        if cov is not None:
-            both = LoopStatistics(st.stability_margin, st.least_stable_frequency, st.covariance + cov, st.response)
-            rec["harmonics"] = {"rms_ratio": {q: _ratio(both.rms(exp.row(r)), ref["performance"][q])
-                                              for q, r in exp.performance}}
-            if "tower_base_moment_ratio" in rec:
-                rec["harmonics"]["tower_base_moment_ratio"] = _ratio(both.rms(exp.base_row), ref["tower_base_moment"])
-        out[name] = rec
-    return out
+        else:
+            jobs[name] = (name, defaults.get(name), ref["performance"], ref.get("tower_base_moment"))
+
+    def finished(name: str, result: tuple[dict | None, str | None]) -> None:
+        out[name], failure = result
+        if failure:
+            logging.getLogger(__name__).warning("%s: %s", name, failure)
+        if len(out) < len(exp.evaluated):
+            say(f"drag about each loop: {name} finished, {len(out)} of {len(exp.evaluated)}")
+
+    pending = work.submit(drag_about_loop, jobs)
+
+    def collect() -> dict[str, Any]:
+        say("drag about each loop")
+        pending.collect(finished)
+        return {name: out[name] for name in exp.evaluated}
+
+    return collect
+
+
+def drag_about_loop(exp: Experiment, name: str, effort: float | None, performance: dict[str, float],
+                    base_moment: float | None) -> tuple[dict[str, Any] | None, str | None]:
+    """Strategy ``name`` at ``effort`` with the members' drag linearised about its own loop's
+    response (:meth:`Experiment.self_consistent_drag`) instead of the uncontrolled one's: the steps,
+    and the RMS of every performance quantity and of the tower-base moment over the plant-linearised
+    loop's (``performance``, ``base_moment``); under ``harmonics`` the same with the drag's second-
+    and third-order terms (and its ends' fifth order and up) added through that loop
+    (:meth:`Experiment.drag_harmonics`): the frequency domain's counterpart of the time domain with
+    the quadratic drag itself.  Also why it has none (the linearisation did not settle), else None.
+    One piece of :func:`_self_consistent_metrics`, in this process or a worker."""
+    state = exp.sea_state()
+    ctrl = None if effort is None else controller_builder(exp, state, name)(effort)
+    try:
+        res = exp.self_consistent_drag(state, ctrl)
+    except DesignError as exc:
+        return None, str(exc)
+    if res is None:
+        return None, None
+    st, lin, steps = res
+    rec: dict[str, Any] = {"iterations": steps,
+                           "rms_ratio": {q: _ratio(st.rms(exp.row(r)), performance[q]) for q, r in exp.performance}}
+    if exp.base_row is not None and base_moment is not None:
+        rec["tower_base_moment_ratio"] = _ratio(st.rms(exp.base_row), base_moment)
+    # and the drag's second- and third-order terms through the same loop (semisub.hydro.harmonics)
+    cov = exp.drag_harmonics(state, ctrl, lin)
+    if cov is not None:
+        both = LoopStatistics(st.stability_margin, st.least_stable_frequency, st.covariance + cov, st.response)
+        rec["harmonics"] = {"rms_ratio": {q: _ratio(both.rms(exp.row(r)), performance[q]) for q, r in exp.performance}}
+        if "tower_base_moment_ratio" in rec:
+            rec["harmonics"]["tower_base_moment_ratio"] = _ratio(both.rms(exp.base_row), base_moment)
+    return rec, None
 
 
 def _member_metrics(exp: Experiment) -> dict[str, Any]:

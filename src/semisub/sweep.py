@@ -26,7 +26,6 @@ ones do depend on ``[sea]``): a rerun computes only the cases that are missing o
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 import time
@@ -39,7 +38,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._version import __version__
-from .config import Config, config_from_dict
+from .config import Config
+from .workers import config_json, worker_experiment, worker_pool
 from .errors import ConfigError, SimulationError
 from .experiment import STRATEGIES as REGISTRY
 from .sea.site import ScatterDiagram, read_scatter_csv
@@ -142,17 +142,6 @@ def plan(cfg: Config) -> tuple[ScatterDiagram, list[Case]]:
 
 
 # ---------------------------------------------------------------- one case (runs in a worker)
-
-@functools.lru_cache(maxsize=1)
-def worker_experiment(cfg_json: str):
-    """The worker's experiment of one configuration (its plant and truth plant built once, then
-    each sea state once; one configuration per worker at a time): the configuration travels to a
-    worker as JSON and is validated there once."""
-    from .experiment import Experiment
-    from .plant import Plant
-
-    return Experiment(Plant(config_from_dict(json.loads(cfg_json))))
-
 
 def sweep_names(exp) -> dict[str, str]:
     """The sweep's quantities by their names in a case file, each the name of a quantity of the
@@ -407,7 +396,7 @@ def run_sweep(cfg: Config, folder: Path, scheduler: str | None = None, workers: 
     results = load_finished(folder, cases)
     reused = len(results)
     todo = list({c.key: c for c in cases if c.key not in results}.values())  # seed-independent cases once
-    cfg_json = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
+    cfg_json = config_json(cfg)
     say = progress or (lambda *_: None)
 
     def finish(case: Case, res: dict[str, Any]) -> None:
@@ -509,44 +498,6 @@ def _run_local(workers: int, cfg_json: str, todo: list[Case], finish) -> None:
                               "in cases/; run the same command again to resume") from None
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
-
-
-def worker_pool(workers: int):
-    """The sweep's local worker processes: spawned (no forked BLAS or Dask state), quiet, and ending
-    with their parent (:func:`_quiet_worker`)."""
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_quiet_worker)
-
-
-def _quiet_worker() -> None:
-    """Workers print nothing (the parent reports progress); Ctrl-C is the parent's to handle; a worker
-    ends when its parent does, however the parent died (``kill -9`` included: Linux's parent-death
-    signal), so a killed sweep leaves no workers behind."""
-    import logging
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _die_with_parent()
-    logging.getLogger("capytaine").setLevel(logging.ERROR)
-    logging.getLogger("semisub").setLevel(logging.ERROR)  # the parent said each sea state's warnings
-
-
-def _die_with_parent() -> None:
-    import os
-    import signal
-    import sys
-
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        try:
-            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):  # pragma: no cover - another libc
-            pass
-    if os.getppid() == 1:  # the parent died before the signal was armed
-        os._exit(1)
 
 
 MAX_CASES = 20_000

@@ -304,7 +304,10 @@ class Experiment:
         gain = gain.reshape(hf.frequency.size, nr, -1)                         # (B, nr, outputs)
         if ctrl is None:
             gain = np.concatenate([gain, np.zeros((*gain.shape[:2], n))], axis=2)  # no control force
-        return np.einsum("bap,bac,bcq->pq", gain, hf.power, gain.conj()).real
+        # Σ_b G_bᵀ P_b Ḡ_b as one product over (frequency, force) pairs (a three-operand einsum
+        # would loop over p² for every pair)
+        weighted = np.einsum("bac,bcq->baq", hf.power, gain.conj()).reshape(-1, gain.shape[2])
+        return (gain.reshape(-1, gain.shape[2]).T @ weighted).real
 
     def row(self, index: int) -> NDArray:
         """The unit row selecting entry ``index`` of ``[truth state; force]``."""

@@ -429,11 +429,11 @@ def controller(exp: Experiment, state: SeaState, name: str, effort: float | None
 
 
 def match_effort(stats_at: Callable[[float], LoopStatistics], index: int, target: float,
-                 scales: list[float] | None = None) -> tuple[float, LoopStatistics] | None:
+                 known: list[tuple[float, float | None]] | None = None) -> tuple[float, LoopStatistics] | None:
     """The effort scale at which a strategy's stable loop spends RMS force ``target`` on entry
     ``index`` of ``[truth state; force]``, and its statistics there (Illinois regula falsi on log
-    scale, bracketed from ``scales`` or by decades from 1); None if no stable scale in 1e-4 … 1e4
-    reaches it.
+    scale, bracketed from the ``known`` points or by decades from 1e-4 to 1e4); None if no stable
+    scale among them brackets it.
 
     Parameters
     ----------
@@ -443,10 +443,13 @@ def match_effort(stats_at: Callable[[float], LoopStatistics], index: int, target
         the force's entry.
     target : float
         the RMS force to spend.
-    scales : list of float or None
-        scales already known to bracket (a trade-off curve's).
+    known : list of (float, float or None) or None
+        (effort scale, RMS of entry ``index`` there; None: unstable) already measured, a trade-off
+        curve's: the bracket is sought among them, and they are not measured again.
     """
     cache: dict[float, LoopStatistics | None] = {}
+    values: dict[float, float] = {float(np.log(sc)): (np.nan if v is None else float(np.log(max(v, 1e-300) / target)))
+                                  for sc, v in known or []}
 
     def stats(log_s: float) -> LoopStatistics | None:
         if log_s not in cache:
@@ -458,10 +461,12 @@ def match_effort(stats_at: Callable[[float], LoopStatistics], index: int, target
         return cache[log_s]
 
     def g(log_s: float) -> float:
-        st = stats(log_s)
-        return np.nan if st is None else float(np.log(max(float(st.std()[index]), 1e-300) / target))
+        if log_s not in values:
+            st = stats(log_s)
+            values[log_s] = np.nan if st is None else float(np.log(max(float(st.std()[index]), 1e-300) / target))
+        return values[log_s]
 
-    points = sorted(np.log(scales)) if scales else list(np.log(10.0) * np.arange(-4, 5))
+    points = sorted(values) if known else list(np.log(10.0) * np.arange(-4, 5))
     vals = [(x, g(x)) for x in points]
     bracket = next(((a, b) for (a, ga), (b, gb) in zip(vals, vals[1:])
                     if np.isfinite(ga) and np.isfinite(gb) and ga * gb <= 0), None)

@@ -157,12 +157,14 @@ def resolving_spacing(sigma: float, tol: float = GRID_TOLERANCE) -> float:
     return float(np.pi * sigma / np.arctanh(1.0 / (1.0 + tol)))
 
 
-def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0) -> NDArray[np.float64]:
+def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int = 0,
+                   form: LoopForm | None = None) -> NDArray[np.float64]:
     """The state at step k of the steady periodic solution under the sinusoids (n,):
     ``Σ_c Re(S_c e^{iω_c kT})`` with ``S_c = (e^{iω_c T}I − A)⁻¹ B U_c``.  Started there, a
     simulation has no start-up transient (a lightly damped mode would otherwise take many
     times 1/(ζω) to settle).  A component of frequency 0 (a constant input) is its
-    :func:`static_state` (a loop with an integrator has one only if the input leaves it alone)."""
+    :func:`static_state` (a loop with an integrator has one only if the input leaves it alone).
+    ``form``: the loop's :func:`loop_form` where the caller has it (the resolvent is solved on it)."""
     omega = np.asarray(omega, float)
     inputs = np.asarray(inputs, complex)
     const = omega == 0.0
@@ -175,14 +177,16 @@ def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int 
     if not np.any(~const):
         return out
     omega, inputs = omega[~const], inputs[~const]
-    t, u = linalg.schur(sys.a.astype(complex), output="complex")
-    rhs = (u.conj().T @ sys.b) @ inputs.T
-    n = t.shape[0]
+    form = form or loop_form(sys.a)
+    ub = form.u.conj().T @ form.inputs(sys.b)
+    n = ub.shape[0]
     acc = np.zeros(n, complex)
-    for c, w in enumerate(omega):
-        z = np.exp(1j * w * sys.dt)
-        acc += linalg.solve_triangular(z * np.eye(n) - t, rhs[:, c], check_finite=False) * z**k
-    return out + np.real(u @ acc)
+    block = max(1, int(STREAM_BYTES // (16 * max(n, 1))))  # the state phasors held at once
+    for a in range(0, omega.size, block):
+        z = np.exp(1j * omega[a : a + block] * sys.dt)
+        rhs = (ub @ inputs[a : a + block].T).T[:, :, None]  # (block, n, 1)
+        acc += form.resolve(z, rhs)[:, :, 0].T @ z**k
+    return out + form.scale * np.real(form.u @ acc)
 
 
 STATIC_RESIDUAL = 1e-8
@@ -290,8 +294,8 @@ def schur_stein(t: NDArray, q: NDArray) -> NDArray[np.float64]:
     The bilinear map ``A_c = (T + I)⁻¹(T − I)`` turns it into ``A_c P + P A_cᵀ = −2 (T + I)⁻¹ Q (T + I)⁻ᵀ``
     (what :func:`scipy.linalg.solve_discrete_lyapunov` does for n > 10).  A_c is a rational
     function of T, so it is quasi-triangular with T's 2 × 2 blocks (entries below them are rounding
-    and are set to zero), and LAPACK's ``dtrsyl`` solves that continuous equation directly, with no
-    second Schur decomposition."""
+    and are set to zero), and that continuous equation is solved on it directly, with no second
+    Schur decomposition, by :func:`triangular_lyapunov`."""
     n = t.shape[0]
     eye = np.eye(n)
     tpi = linalg.inv(t + eye)
@@ -299,12 +303,65 @@ def schur_stein(t: NDArray, q: NDArray) -> NDArray[np.float64]:
     ac[np.tril_indices(n, -2)] = 0.0
     sub = np.diag(t, -1) == 0.0
     ac[np.arange(1, n)[sub], np.arange(n - 1)[sub]] = 0.0
-    rhs = -2.0 * tpi @ q @ tpi.T
-    x, scale, info = linalg.lapack.dtrsyl(ac, ac, rhs, trana="N", tranb="T", isgn=1)
+    x = triangular_lyapunov(ac, -2.0 * tpi @ q @ tpi.T)
+    return 0.5 * (x + x.T)
+
+
+_LEAF = 64          # the order below which LAPACK's unblocked dtrsyl is faster than splitting
+
+
+def _boundary(a: NDArray, k: int) -> int:
+    """``k``, or ``k + 1`` where a 2 × 2 block of the quasi-triangular ``a`` straddles it."""
+    return k + 1 if a[k, k - 1] != 0.0 else k
+
+
+def _dtrsyl(a: NDArray, b: NDArray, c: NDArray) -> NDArray:
+    x, scale, info = linalg.lapack.dtrsyl(a, b, c, trana="N", tranb="T", isgn=1)
     if info < 0:
         raise ValueError(f"dtrsyl: argument {-info} is illegal")
-    x = x / scale
-    return 0.5 * (x + x.T)
+    return x / scale
+
+
+def triangular_sylvester(a: NDArray, b: NDArray, c: NDArray) -> NDArray[np.float64]:
+    """X of ``A X + X Bᵀ = C`` for upper quasi-triangular A and B (real Schur forms).
+
+    The recursive blocked Bartels–Stewart method (Jonsson & Kågström's RECSY): split the larger of
+    A and B between its diagonal blocks, solve the trailing block's equation, move its coupling to
+    the right-hand side by one matrix product, and solve the leading block's; LAPACK's ``dtrsyl``
+    solves the pieces below order 64.  The arithmetic is that of ``dtrsyl`` on the whole, but in
+    level-3 products (about 7× faster at order 500)."""
+    m, n = c.shape
+    if m <= _LEAF and n <= _LEAF:
+        return _dtrsyl(a, b, c)
+    if m >= n:
+        k = _boundary(a, m // 2)
+        x2 = triangular_sylvester(a[k:, k:], b, c[k:])
+        x1 = triangular_sylvester(a[:k, :k], b, c[:k] - a[:k, k:] @ x2)
+        return np.vstack([x1, x2])
+    k = _boundary(b, n // 2)
+    x2 = triangular_sylvester(a, b[k:, k:], c[:, k:])
+    x1 = triangular_sylvester(a, b[:k, :k], c[:, :k] - x2 @ b[:k, k:].T)
+    return np.hstack([x1, x2])
+
+
+def triangular_lyapunov(a: NDArray, c: NDArray) -> NDArray[np.float64]:
+    """X of ``A X + X Aᵀ = C`` (C symmetric) for upper quasi-triangular A, by the recursion of
+    :func:`triangular_sylvester` on ``A = [A₁₁ A₁₂; 0 A₂₂]``: ``A₂₂X₂₂ + X₂₂A₂₂ᵀ = C₂₂``, then
+    ``A₁₁X₁₂ + X₁₂A₂₂ᵀ = C₁₂ − A₁₂X₂₂``, then ``A₁₁X₁₁ + X₁₁A₁₁ᵀ = C₁₁ − A₁₂X₁₂ᵀ − X₁₂A₁₂ᵀ``.
+    Each diagonal block is made exactly symmetric before it is used: the (1, 2) and (2, 1) blocks'
+    equations are each other's transpose only for a symmetric X₂₂, and on an ill-conditioned loop
+    (926 states, ``|z|`` to 1 − 4.5e-5) the rounding asymmetry of an unsymmetrised X₂₂ left a
+    residual 1e4 times that of ``dtrsyl`` on the whole."""
+    n = c.shape[0]
+    if n <= _LEAF:
+        x = _dtrsyl(a, a, c)
+        return 0.5 * (x + x.T)
+    k = _boundary(a, n // 2)
+    x22 = triangular_lyapunov(a[k:, k:], c[k:, k:])  # symmetric, as X₁₂'s equation and its transpose's
+    x12 = triangular_sylvester(a[:k, :k], a[k:, k:], c[:k, k:] - a[:k, k:] @ x22)
+    r = a[:k, k:] @ x12.T
+    x11 = triangular_lyapunov(a[:k, :k], c[:k, :k] - r - r.T)
+    return np.block([[x11, x12], [x12.T, x22]])
 
 
 def mean_abs_product(cov: NDArray, i: NDArray, j: NDArray) -> NDArray[np.float64]:
