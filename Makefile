@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_bem_symmetry.py
 	$(BIN)/python benchmarks/bench_harmonics.py
 	$(BIN)/python benchmarks/bench_loop_statistics.py
+	$(BIN)/python benchmarks/bench_evaluate.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info

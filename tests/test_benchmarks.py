@@ -68,3 +68,8 @@ def test_bench_harmonics_smallest(bench_env):
 def test_bench_loop_statistics_smallest(bench_env):
     out = _bench(bench_env, "bench_loop_statistics.py", "--smoke", "--scales", "2")
     assert "ratio" in out and "controllers equal" in out
+
+
+def test_bench_evaluate_smallest(bench_env):
+    out = _bench(bench_env, "bench_evaluate.py", "--smoke")
+    assert out.rstrip().endswith("OK") and "equal to the last digit" in out and "recursive residual" in out
