@@ -9,7 +9,8 @@ times
   and ``design_segment(model)``, whose noise level is the scenario's steady state from the
   frequency domain: nothing is simulated),
 * one eigen-decomposition of A with left and right vectors (``scipy.linalg.eig``): the cost the
-  modal design is built on,
+  modal design is built on (the default path and it at their best of three: their ratio
+  ``default/eig`` is the physical limit's measure, issue 40's goal at most 2 at 800 states),
 * the centralised CARE on the same A with a force on every velocity row
   (``scipy.linalg.solve_continuous_are``, Q = I, R = I), and python-control's ``lqr`` on the same
   matrices,
@@ -78,22 +79,24 @@ def main() -> None:
           f"numpy {np.__version__}, python-control {ct.__version__}")
     head = (f"{'elements':>8} {'states':>6} {'model s':>8} {'design s':>9} {'default s':>9} {'eig(A) s':>9} "
             f"{'CARE s':>8} {'lqr s':>8} {'CARE/design':>11} {'CARE/default':>12} {'lqr/design':>10} "
-            f"{'design/eig':>10} {'peak MB':>8} {'eig check':>9}")
+            f"{'design/eig':>10} {'default/eig':>11} {'peak MB':>8} {'eig check':>9}")
     print(head)
     for el in sizes:
         cfg = load_config(EXAMPLE, [f"superstructure.elements={el}"])
         t_model, model = timed(lambda: segment_model(cfg))
         ell = model.eom.n_dof
         t_design, design = timed(lambda: design_segment(model, noise_rms=np.full(ell, 1e-3)))
-        # the default library path: a fresh model and the design with its own noise rule (frequency domain)
-        t_default, _ = timed(lambda: design_segment(segment_model(cfg)))
+        # the default library path: a fresh model and the design with its own noise rule (frequency
+        # domain); it and one eig are each timed at their best of three, so that their ratio (issue 40:
+        # at most 2 at 800 states) does not swing with the machine's load
+        t_default = min(timed(lambda: design_segment(segment_model(cfg)))[0] for _ in range(3))
         tracemalloc.start()  # a second, traced design for its peak memory (tracing slows numpy)
         design_segment(model, noise_rms=np.full(ell, 1e-3))
         peak = tracemalloc.get_traced_memory()[1] / 2**20
         tracemalloc.stop()
         a = model.state_space.a
         n2 = a.shape[0]
-        t_eig, _ = timed(lambda: linalg.eig(a, left=True, right=True))
+        t_eig = min(timed(lambda: linalg.eig(a, left=True, right=True))[0] for _ in range(3))
         b = linalg.solve_triangular(model.state_space.cholesky, np.vstack([np.eye(n2 // 2), np.zeros((n2 // 2, n2 // 2))]),
                                     lower=True)
         q, r = np.eye(n2), np.eye(n2 // 2)
@@ -117,7 +120,7 @@ def main() -> None:
         assert check < 1e-4, f"closed-loop eigenvalues differ from the dense ones by {check:.2e}"
         print(f"{el:8d} {n2:6d} {t_model:8.2f} {t_design:9.2f} {t_default:9.2f} {t_eig:9.2f} {care} {lqr} {r_care} "
               f"{r_default} {r_lqr} "
-              f"{t_design / t_eig:10.2f} {peak:8.1f} {check:9.1e}", flush=True)
+              f"{t_design / t_eig:10.2f} {t_default / t_eig:11.2f} {peak:8.1f} {check:9.1e}", flush=True)
         for line in notes:
             print(line, flush=True)
     print(f"process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")

@@ -214,3 +214,20 @@ def test_structured_eigenvalues_equal_the_dense_ones(setup):
     for z in o.observer_eigenvalues:
         assert np.min(np.abs(dense_obs - z)) <= 1e-7 * max(abs(z), 1.0)
     assert np.allclose(o.c_star, measurement_matrix(m.eom.dof_names, m.eom.dof_names) @ m.basis.p)
+
+
+def test_block_diagonal_eigenvalues_are_the_dense_ones():
+    """Issue 40: the residual modes' eigenvalues of Eq. (4.60) block by block (1 × 1 and 2 × 2 blocks
+    of Λ) equal scipy's dense ``eigvals``; a matrix coupled beyond its blocks gets the dense ones."""
+    from scipy import linalg
+
+    from semisub.observer.modal import block_diagonal_eigenvalues
+
+    rng = np.random.default_rng(4)
+    blocks = [rng.standard_normal((k, k)) for k in (1, 2, 2, 1, 1, 2)]
+    m = linalg.block_diag(*blocks)
+    got = block_diagonal_eigenvalues(m)
+    assert np.allclose(np.sort_complex(got), np.sort_complex(linalg.eigvals(m)), rtol=1e-13, atol=1e-13)
+    m[0, 5] = 0.3  # coupled across blocks
+    assert np.allclose(np.sort_complex(block_diagonal_eigenvalues(m)), np.sort_complex(linalg.eigvals(m)),
+                       rtol=1e-12, atol=1e-12)

@@ -122,8 +122,9 @@ class ModalBasis:
         P = L⁻ᵀX, Q = L⁻ᵀY (Eq. 4.12).
     modes : tuple of Mode
     residuals : dict
-        ``biorthonormality`` ‖YᵀX − I‖, ``diagonalisation`` ‖YᵀAX − Λ‖/‖A‖,
-        ``reconstruction`` ‖XΛYᵀ − A‖/‖A‖ (max-abs norms), ``condition`` cond(X).
+        ``biorthonormality`` ‖YᵀX − I‖, ``diagonalisation`` ‖(YᵀAX − Λ)V‖/‖A‖,
+        ``reconstruction`` ‖(XΛYᵀ − A)V‖/‖A‖ (max-abs norms; V four random unit-variance vectors, an
+        O(n²) check that a wrong basis fails as surely as the dense O(n³) product), ``condition`` cond(X).
     n_dof, n_rigid : int
     """
 
@@ -321,19 +322,20 @@ def _classified_modes(ss: FirstOrderModel, w: NDArray, vr: NDArray, cond: NDArra
     n, nr = ss.eom.n_dof, ss.eom.n_rigid
     m_rr = ss.eom.mass[:nr, :nr]
     m_qq = ss.eom.mass[nr:, nr:]
+    kept = np.flatnonzero(w.imag >= 0)  # a conjugate partner is handled with its λ (LAPACK pairs them exactly)
+    # the kinetic energy in the rigid and the elastic DOFs of each mode shape, all modes in one
+    # product (their ratio does not depend on the eigenvector's scale or phase)
+    phi = vr[n:, kept]
+    er = np.abs(np.einsum("ik,ik->k", phi[:nr].conj(), m_rr @ phi[:nr]))
+    eq = np.abs(np.einsum("ik,ik->k", phi[nr:].conj(), m_qq @ phi[nr:])) if n > nr else np.zeros(kept.size)
     entries = []
-    for k in range(w.size):
+    for j, k in enumerate(kept):
         lam = complex(w[k])
-        if lam.imag < 0:
-            continue  # the conjugate partner is handled with its λ (LAPACK pairs them exactly)
         v = _normalised(vr[:, k], lam, n)
-        phi = v[n:]
-        er = float(np.abs(phi[:nr].conj() @ m_rr @ phi[:nr]))
-        eq = float(np.abs(phi[nr:].conj() @ m_qq @ phi[nr:])) if n > nr else 0.0
-        frac = er / (er + eq) if er + eq > 0 else 1.0
+        frac = float(er[j] / (er[j] + eq[j])) if er[j] + eq[j] > 0 else 1.0
         cls: ModeClass = "rigid" if frac >= 0.5 else "elastic"
         kind: ModeKind = "real" if lam.imag == 0 else "complex"
-        share = np.abs(phi[:nr]) ** 2 * np.diag(m_rr)
+        share = np.abs(v[n:][:nr]) ** 2 * np.diag(m_rr)
         dom = ss.eom.dof_names[int(np.argmax(share))] if cls == "rigid" and nr else None
         entries.append((cls, kind, lam, v, frac, float(cond[k]), dom))
     order = {("rigid", "real"): 0, ("rigid", "complex"): 1, ("elastic", "real"): 2, ("elastic", "complex"): 3}
@@ -381,7 +383,8 @@ def modal_basis(ss: FirstOrderModel) -> ModalBasis:
     probe = np.random.default_rng(0).standard_normal((a.shape[0], 4))  # reconstruction on 4 vectors
     residuals = {
         "biorthonormality": float(np.max(np.abs(y.T @ x - np.eye(a.shape[0])))),
-        "diagonalisation": float(np.max(np.abs(y.T @ (a @ x) - lam_mat)) / scale),
+        "diagonalisation": float(np.max(np.abs(y.T @ (a @ (x @ probe)) - lam_mat @ probe))
+                                 / (scale * np.max(np.abs(probe)))),
         "reconstruction": float(np.max(np.abs(x @ (lam_mat @ (y.T @ probe)) - a @ probe))
                                 / (scale * np.max(np.abs(probe)))),
         "condition": float(np.linalg.norm(x) * np.linalg.norm(y)),  # Frobenius: ≥ the 2-norm condition

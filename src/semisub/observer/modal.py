@@ -537,8 +537,32 @@ def combined_eigenvalues(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArr
     top = np.hstack([(lam + g_applied)[np.ix_(cols, cols)], g_applied[cols]])
     bottom = np.hstack([(g - g_applied)[:, cols], lam + g - g_applied - mu @ c_star])
     reduced = linalg.eigvals(np.vstack([top, bottom]))
-    residual = linalg.eigvals(lam[np.ix_(rest, rest)]) if rest else np.array([], complex)
+    residual = block_diagonal_eigenvalues(lam[np.ix_(rest, rest)]) if rest else np.array([], complex)
     return np.sort_complex(np.concatenate([reduced, residual]))
+
+
+def block_diagonal_eigenvalues(m: NDArray) -> NDArray[np.complex128]:
+    """The eigenvalues of a block-diagonal matrix of 1 × 1 and 2 × 2 blocks (Λ of the real modal
+    form, Eq. 4.6, or a part of it) block by block, in their order: a 796-state Λ_RR took a
+    dense ``eigvals`` of 0.06 s for what its blocks give in a millisecond.  A matrix with any
+    other coupling gets the dense ``eigvals``."""
+    m = np.asarray(m, float)
+    n = m.shape[0]
+    coupled = (np.diag(m, 1) != 0) | (np.diag(m, -1) != 0)  # (n − 1,): i couples to i + 1
+    starts, i = [], 0
+    while i < n:
+        starts.append(i)
+        i += 2 if i < n - 1 and coupled[i] else 1
+    sizes = np.diff(starts + [n])
+    inside = np.zeros((n, n), bool)
+    for a, k in zip(starts, sizes):
+        inside[a:a + k, a:a + k] = True
+    if np.any(m[~inside] != 0):
+        return linalg.eigvals(m)
+    out = np.empty(n, complex)
+    for a, k in zip(starts, sizes):
+        out[a:a + k] = m[a, a] if k == 1 else np.linalg.eigvals(m[a:a + 2, a:a + 2])
+    return out
 
 
 def _checked_combined(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
