@@ -39,7 +39,7 @@ SMOKE = ['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.1
 def stein_rows(exp, state) -> list[tuple[str, int, float, float, float, float]]:
     """(strategy, states, dtrsyl s, recursive s, dtrsyl residual, recursive residual) per loop."""
     from semisub.experiment import controller_builder, default_effort, truth_loop
-    from semisub.simulate.frequency import _dtrsyl, loop_form, triangular_lyapunov
+    from semisub.simulate.frequency import _dtrsyl, bilinear_stein, loop_form, triangular_lyapunov
 
     n = exp.n
     sig = linalg.block_diag(np.zeros((n, n)), np.diag(state.noise_rms**2))
@@ -51,14 +51,7 @@ def stein_rows(exp, state) -> list[tuple[str, int, float, float, float, float]]:
         k = form.stable
         t = form.t[:k, :k]
         zb = (form.z.T @ form.inputs(sys.b))[:k]
-        q = zb @ sig @ zb.T
-        eye = np.eye(k)
-        tpi = linalg.inv(t + eye)
-        ac = tpi @ (t - eye)
-        ac[np.tril_indices(k, -2)] = 0.0
-        sub = np.diag(t, -1) == 0.0
-        ac[np.arange(1, k)[sub], np.arange(k - 1)[sub]] = 0.0
-        c = -2.0 * tpi @ q @ tpi.T
+        ac, c = bilinear_stein(t, zb @ sig @ zb.T)
         t0 = time.perf_counter()
         before = _dtrsyl(ac, ac, c)
         t1 = time.perf_counter()

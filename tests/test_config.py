@@ -311,3 +311,21 @@ def test_text_in_a_number_key_is_refused_not_converted(override, key):
         load_config(None, [override])
     msg = str(info.value)
     assert msg.startswith(f"{key} = ") and "must be a number, not text" in msg and "\n" not in msg, msg
+
+
+@pytest.mark.parametrize("override, needle", [
+    ("evaluation.workerz=2", "unknown config key 'evaluation.workerz' (did you mean 'workers'?)"),
+    ("evaluaton.workers=2", "'evaluaton.workers' is not a known key (did you mean 'evaluation'?)"),
+    ("superstructure.element=40", "(did you mean 'elements'?)"),
+])
+def test_a_mistyped_key_is_refused_with_the_nearest_known_one(override, needle):
+    """Issue 45: a mistyped key names the nearest known key of its section (or the nearest
+    section) beside the list of allowed ones; a name near none gets no guess."""
+    from semisub.config import load_config
+
+    with pytest.raises(ConfigError) as err:
+        load_config(None, [override])
+    assert needle in str(err.value), str(err.value)
+    with pytest.raises(ConfigError) as err:
+        load_config(None, ["evaluation.zzz=2"])
+    assert "did you mean" not in str(err.value)

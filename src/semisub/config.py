@@ -1416,8 +1416,8 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str], source: str = "--
         keys = _split_path(path, source)
         if len(keys) < 2 or keys[0][0] not in _top_level() or keys[0][1] is not None:
             raise ConfigError(
-                f"{source} {path!r} is not a known key: use section.key with section one of "
-                f"{', '.join(_top_level())}"
+                f"{source} {path!r} is not a known key{_did_you_mean(keys[0][0], list(_top_level()))}: "
+                f"use section.key with section one of {', '.join(_top_level())}"
             )
         node: Any = data
         done: list[str] = []
@@ -1475,6 +1475,14 @@ def _user_path(loc: tuple, data: Any) -> str:
     return ".".join(out)
 
 
+def _did_you_mean(name: str, known: list[str]) -> str:
+    """`` (did you mean 'workers'?)`` for the known name closest to a mistyped one, else ``""``."""
+    import difflib
+
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.75)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def format_error(err: ValidationError, data: dict[str, Any]) -> str:
     e = err.errors()[0]
     loc = _user_path(tuple(e["loc"]), data)
@@ -1485,7 +1493,8 @@ def format_error(err: ValidationError, data: dict[str, Any]) -> str:
     if e["type"] == "extra_forbidden":
         model = _model_at(e["loc"][:-1])
         allowed = ", ".join(model.model_fields) if model else ""
-        return f"unknown config key {loc!r}: allowed keys here are {allowed}"
+        guess = _did_you_mean(str(e["loc"][-1]), list(model.model_fields) if model else [])
+        return f"unknown config key {loc!r}{guess}: allowed keys here are {allowed}"
     value = e.get("input")
     if e["type"] == "missing" and e["loc"] and isinstance(e["loc"][-1], int) and isinstance(value, (list, tuple)):
         # a fixed-length list one short: name the list and its length, not pydantic's missing index

@@ -296,6 +296,13 @@ def schur_stein(t: NDArray, q: NDArray) -> NDArray[np.float64]:
     function of T, so it is quasi-triangular with T's 2 × 2 blocks (entries below them are rounding
     and are set to zero), and that continuous equation is solved on it directly, with no second
     Schur decomposition, by :func:`triangular_lyapunov`."""
+    x = triangular_lyapunov(*bilinear_stein(t, q))
+    return 0.5 * (x + x.T)
+
+
+def bilinear_stein(t: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
+    """``(A_c, C)`` of the continuous equation ``A_c P + P A_cᵀ = C`` that has the solution of
+    ``P = T P Tᵀ + Q`` (:func:`schur_stein`), A_c quasi-triangular with T's 2 × 2 blocks."""
     n = t.shape[0]
     eye = np.eye(n)
     tpi = linalg.inv(t + eye)
@@ -303,8 +310,7 @@ def schur_stein(t: NDArray, q: NDArray) -> NDArray[np.float64]:
     ac[np.tril_indices(n, -2)] = 0.0
     sub = np.diag(t, -1) == 0.0
     ac[np.arange(1, n)[sub], np.arange(n - 1)[sub]] = 0.0
-    x = triangular_lyapunov(ac, -2.0 * tpi @ q @ tpi.T)
-    return 0.5 * (x + x.T)
+    return ac, -2.0 * tpi @ q @ tpi.T
 
 
 _LEAF = 64          # the order below which LAPACK's unblocked dtrsyl is faster than splitting
