@@ -733,7 +733,7 @@ def test_the_rotor_is_imported_as_the_wind_with_its_thrust_from_the_controllers_
     imp, out = imported
     w = imp.values["wind"]
     assert (w["mean_speed"], w["reference_height"], w["shear_exponent"], w["spectrum"]) == (11.4, 90.0, 0.14, "none")
-    assert w["rotor_diameter"] == 126.0 and w["hub_height"] == pytest.approx(2.4, abs=1e-4)
+    assert w["rotor_diameter"] == 126.0 and w["hub_above_top"] == pytest.approx(2.4, abs=1e-4)
     pitch, tsr, ct = _table(DECK / "Cp_Ct_Cq.NREL5MW.txt")
     table = RegularGridInterpolator((tsr, pitch), ct)
     omega, r, u = 12.1 * 2 * np.pi / 60, 63.0, 11.4

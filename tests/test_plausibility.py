@@ -363,7 +363,7 @@ def test_hostile_round_keys_are_named_as_set_takes_them(config, sets, words):
 
 
 def test_hostile_round_a_hub_under_water_names_the_key_that_put_it_there(tmp_path):
-    """A negative superstructure.mount_height put the hub under water and wind.hub_height (2.4, the
+    """A negative superstructure.mount_height put the hub under water and wind.hub_above_top (2.4, the
     default-valued one) was blamed; a folder as the WAMIT files and a reader's words mapped to the
     wrong key ("Unknown hydrodynamics.file format")."""
     from semisub.pipeline import build_beam, build_wind

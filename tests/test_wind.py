@@ -15,7 +15,7 @@ from semisub.sea.wind import RotorThrust, froya, kaimal, kaimal_length, power_la
 from .test_experiment import SITE, TINY
 
 WIND = ["wind.mean_speed=11.4", "wind.reference_height=90.0", "wind.rotor_diameter=126.0",
-        "wind.thrust_coefficient=0.75", "wind.turbulence_intensity=0.17", "wind.hub_height=2.4"]
+        "wind.thrust_coefficient=0.75", "wind.turbulence_intensity=0.17", "wind.hub_above_top=2.4"]
 
 
 def test_kaimals_spectrum_carries_its_variance_and_both_fall_as_the_inertial_subrange():
@@ -132,7 +132,7 @@ def test_the_mean_thrust_tilts_the_platform_by_k_inverse_f(tmp_path):
 @pytest.mark.parametrize("override, needle", [
     (["wind.mean_speed=10.0"], "needs something for it to act on"),
     (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0"], "go together"),
-    (["wind.mean_speed=10.0", "wind.tower_drag_coefficient=0.6", "wind.spectrum='none'", "wind.hub_height=2.0"],
+    (["wind.mean_speed=10.0", "wind.tower_drag_coefficient=0.6", "wind.spectrum='none'", "wind.hub_above_top=2.0"],
      "not allowed without a rotor"),
     (["wind.tower_drag_coefficient=-0.5"], "wind.tower_drag_coefficient = -0.5"),
     (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", "wind.thrust_coefficient=0.7"],
@@ -159,7 +159,7 @@ def test_an_implausible_hub_speed_and_a_dry_hub_are_refused_naming_the_keys():
 
     for override, needle in ((["wind.mean_speed=60.0", "wind.reference_height=1.0", "wind.shear_exponent=1.0"],
                               "at the hub"),
-                             (["wind.hub_height=-50.0"], "puts the hub at z =")):
+                             (["wind.hub_above_top=-50.0"], "puts the hub at z =")):
         cfg = load_config(SITE, TINY + ["wind.mean_speed=5.0", "wind.rotor_diameter=2.0", "wind.thrust_coefficient=0.5",
                                         "wind.turbulence_intensity=0.15"] + override)
         with pytest.raises(ConfigError, match=needle):
@@ -215,3 +215,11 @@ def test_the_towers_drag_is_the_integral_of_its_strips():
     d = 6.5 + (3.87 - 6.5) * (zz - 10.0) / 77.6
     ref = 0.5 * 1.225 * 0.5 * np.trapezoid(d * (11.4 * (zz / 90.0) ** 0.14) ** 2, zz)
     assert wl2.mean[0] == pytest.approx(ref, rel=1e-3)
+
+
+def test_the_old_hub_height_key_is_refused_naming_its_new_name():
+    """Issue 45: ``wind.hub_height`` read as the hub's height (above the water) but held the height
+    above the superstructure's top; it is renamed ``wind.hub_above_top`` and the old name refused in
+    one line that names the new one (never silently dropped or reinterpreted)."""
+    with pytest.raises(ConfigError, match=r"wind.hub_height = 2.4 is renamed wind.hub_above_top"):
+        load_config(SITE, TINY + [w for w in WIND if "hub" not in w] + ["wind.hub_height=2.4"])

@@ -845,7 +845,7 @@ class WindConfig(_Section):
     """σ_u / U at the hub for Kaimal (required with it); Frøya has its own."""
     rotor_diameter: float | None = Field(None, gt=0, le=500)
     """[m] the rotor's diameter (NREL 5-MW: 126)."""
-    hub_height: float = Field(0.0, ge=-50, le=50)
+    hub_above_top: float = Field(0.0, ge=-50, le=50)
     """[m] the hub centre above the superstructure's top (NREL 5-MW on OC4: 90 − 87.6 = 2.4)."""
     thrust_coefficient: float | None = Field(None, ge=0, le=3)
     """C_T at the mean hub speed (operating NREL 5-MW near rated ≈ 0.75; a parked, feathered rotor
@@ -860,6 +860,14 @@ class WindConfig(_Section):
     """Sinusoids carrying the turbulence on the truth plant, log-spaced over ``frequency_range``."""
     frequency_range: tuple[float, float] = (0.001, 20.0)
     """[rad/s] of the turbulent thrust's components, within [1e-5, 1000]."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "hub_height" in data:
+            raise ValueError(f"wind.hub_height = {data['hub_height']!r} is renamed wind.hub_above_top: the hub "
+                             "centre's height above the superstructure's top, not above the water (NREL 5-MW: 2.4)")
+        return data
 
     @model_validator(mode="after")
     def _wind(self) -> "WindConfig":
@@ -877,8 +885,8 @@ class WindConfig(_Section):
         if self.rotor_diameter is None and self.tower_drag_coefficient == 0:
             raise ValueError(f"wind.mean_speed = {self.mean_speed} needs something for it to act on: "
                              "wind.rotor_diameter and wind.thrust_coefficient (a rotor) or wind.tower_drag_coefficient")
-        if self.rotor_diameter is None and (self.thrust_derivative is not None or self.hub_height != 0):
-            raise ValueError("wind.thrust_derivative and wind.hub_height are not allowed without a rotor "
+        if self.rotor_diameter is None and (self.thrust_derivative is not None or self.hub_above_top != 0):
+            raise ValueError("wind.thrust_derivative and wind.hub_above_top are not allowed without a rotor "
                              "(wind.rotor_diameter)")
         if self.spectrum == "kaimal" and self.turbulence_intensity is None:
             raise ValueError("wind.spectrum = 'kaimal' needs wind.turbulence_intensity (σ_u/U at the hub, e.g. "

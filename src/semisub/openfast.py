@@ -1246,7 +1246,7 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     wind: dict[str, Any] = {"mean_speed": u, "reference_height": z_ref, "shear_exponent": alpha, "air_density": rho_a,
                             "spectrum": "none"}
     given = (f"[wind] mean_speed = {u:g}, reference_height = {z_ref:g}, shear_exponent = {alpha:g}, air_density = "
-             f"{rho_a:g}, rotor_diameter = {2 * tip:g}, hub_height = {hub:.4g} and thrust_coefficient (C_T at "
+             f"{rho_a:g}, rotor_diameter = {2 * tip:g}, hub_above_top = {hub:.4g} and thrust_coefficient (C_T at "
              f"{u_hub:.4g} m/s at the hub)")
     src.update({"wind.mean_speed": iw.where("HWindSpeed"), "wind.reference_height": iw.where("RefHt"),
                 "wind.shear_exponent": iw.where("PLExp"), "wind.air_density": f.where("AirDens"),
@@ -1288,10 +1288,10 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
         return
     area = math.pi * tip**2
     dtdu = rho_a * area * u_hub * (ct - 0.5 * lam * dct)  # T = ½ρAU²C_T(ΩR/U), Ω and pitch held
-    wind.update(rotor_diameter=2 * tip, hub_height=hub, thrust_coefficient=ct, thrust_derivative=dtdu)
+    wind.update(rotor_diameter=2 * tip, hub_above_top=hub, thrust_coefficient=ct, thrust_derivative=dtdu)
     at = f"{perf.name} at TSR {lam:.4g} (RotSpeed {ed('RotSpeed')} rpm, R = TipRad, U_hub {u_hub:.4g} m/s) and pitch {pitch:g}°"
     src.update({"wind.rotor_diameter": f"{ed.path.name}: 2 × TipRad (the performance table's radius)",
-                "wind.hub_height": f"{ed.path.name}: Twr2Shft + OverHang·sin(ShftTilt), above TowerHt",
+                "wind.hub_above_top": f"{ed.path.name}: Twr2Shft + OverHang·sin(ShftTilt), above TowerHt",
                 "wind.thrust_coefficient": f"{at}, bicubic",
                 "wind.thrust_derivative": f"{at}: ρ A U (C_T − ½ λ dC_T/dλ), the rotor at its speed and pitch "
                                           "(the controller's own response, which changes dT/dU above rated, left out)"})

@@ -432,19 +432,19 @@ def build_rotor(cfg: Config, beam: BeamModel):
     from .sea.wind import RotorThrust
     from .structure.beam import fore_aft_row
 
-    row = fore_aft_row(beam, beam.length, w.hub_height)
+    row = fore_aft_row(beam, beam.length, w.hub_above_top)
     z0 = float(reference_point(cfg.platform)[2])
-    z_hub = z0 + beam.mount_height + beam.length + w.hub_height
+    z_hub = z0 + beam.mount_height + beam.length + w.hub_above_top
     if z_hub <= 0:
-        terms = {"superstructure.mount_height": beam.mount_height, "wind.hub_height": w.hub_height,
+        terms = {"superstructure.mount_height": beam.mount_height, "wind.hub_above_top": w.hub_above_top,
                  "platform.reference_point (its height above the water)": z0}
         key = min(terms, key=terms.get)  # the most negative part puts the hub under water
         raise ConfigError(f"{key} = {terms[key]:g} puts the hub at z = {z_hub:.4g} m, not above the still-water "
                           f"level (reference point {z0:.4g} m + superstructure.mount_height {beam.mount_height:g} m + "
-                          f"the tower, {beam.length:g} m tall, + wind.hub_height {w.hub_height:g} m)")
+                          f"the tower, {beam.length:g} m tall, + wind.hub_above_top {w.hub_above_top:g} m)")
     if w.rotor_diameter / 2 >= z_hub:
         raise ConfigError(f"wind.rotor_diameter = {w.rotor_diameter:g} is not allowed with the hub at z = {z_hub:.4g} m "
-                          f"(the superstructure's top plus wind.hub_height = {w.hub_height:g}): its blades, of radius "
+                          f"(the superstructure's top plus wind.hub_above_top = {w.hub_above_top:g}): its blades, of radius "
                           f"{w.rotor_diameter / 2:.4g} m, would reach below the still-water level; at most "
                           f"{2 * z_hub:.4g} m at this hub height")
     u_hub = _wind_speed(cfg, z_hub, "the hub")
