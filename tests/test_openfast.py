@@ -6,6 +6,7 @@ damaged decks are refused in one line naming the file and parameter."""
 
 from __future__ import annotations
 
+import math
 import shutil
 import subprocess
 import sys
@@ -1036,3 +1037,53 @@ def test_a_sum_of_sinusoids_too_coarse_for_the_loops_resonances_is_said(imported
         sea = st.uncontrolled.grid
         assert sea is not None and sea[1] == pytest.approx(0.36, rel=0.01) and sea[2] < 1e-3
     assert rms[10] < 0.6 * rms[2000]  # the error the grid warns of is real
+
+
+def test_openfasts_default_peak_shape_is_iecs_rule_not_semisubs():
+    """Issue 41: ``WavePkShp = DEFAULT`` is OpenFAST's IEC 61400-3 rule (SeaState's
+    WavePkShpDefault): γ = 5 up to Tp/√Hs = 3.6, exp(5.75 − 1.15 Tp/√Hs) to 5, then 1; the rule is
+    continuous at both ends (to 1e-3, as IEC rounds it)."""
+    from semisub.sea.spectrum import iec_peak_enhancement
+
+    assert iec_peak_enhancement(6.0, 10.0) == pytest.approx(math.exp(5.75 - 1.15 * 10.0 / math.sqrt(6.0)), rel=1e-12)
+    assert iec_peak_enhancement(4.0, 6.0) == 5.0 and iec_peak_enhancement(2.0, 9.0) == 1.0
+    assert iec_peak_enhancement(1.0, 3.6) == pytest.approx(5.0, abs=3e-3)
+    assert iec_peak_enhancement(1.0, 5.0 - 1e-9) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_a_deck_whose_peak_shape_is_default_gets_openfasts_gamma(deck, tmp_path):
+    """Issue 41: imported as semisub's γ = 3.3 before (uncontrolled pitch +14 % on ROSCO's IEA deck);
+    now the γ OpenFAST computes for the deck's Hs and Tp, and its source says so."""
+    _edit(deck / "oc4semi_SeaState.dat", "WavePkShp", "DEFAULT")
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert imp.values["sea"]["peak_enhancement"] == pytest.approx(math.exp(5.75 - 1.15 * 10.0 / math.sqrt(6.0)))
+    assert "WavePkShp (line 22) = DEFAULT" in imp.sources["sea.peak_enhancement"]
+    _edit(deck / "oc4semi_SeaState.dat", "WaveTp", "20.0")  # Tp/√Hs = 8.2: Pierson–Moskowitz
+    imp = write_config(deck / FST, tmp_path / "b.toml")
+    assert imp.values["sea"]["peak_enhancement"] == 1.0
+
+
+@pytest.mark.parametrize("file, name, value, needle", [
+    ("oc4semi_SeaState.dat", "WaveDirMod", "1", "= 1 (directional spreading"),
+    ("oc4semi_InflowWind.dat", "PropagationDir", "180.0", "= 180.0° (semisub's wind blows along"),
+    ("oc4semi_InflowWind.dat", "VFlowAng", "8.0", "= 8.0° (semisub's wind is horizontal)"),
+])
+def test_a_wave_spreading_or_a_wind_direction_semisub_does_not_model_is_listed(deck, tmp_path, file, name, value,
+                                                                               needle):
+    """Issue 41: values the deck sets that semisub's sea or wind do not represent were lost without a
+    word (a wind propagating to −x still pushed the platform to +x); they are listed as left out,
+    naming the file and line."""
+    _edit(deck / file, name, value)
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    hit = [x for x in imp.left_out if needle in x]
+    assert hit and hit[0].startswith(f"{file}: {name} (line "), imp.left_out
+    assert not any(name in x for x in write_config(DECK / FST, tmp_path / "b.toml").left_out)  # not when it is 0
+
+
+@pytest.mark.parametrize("factor", ["AdjTwMa", "AdjFASt"])
+def test_a_tower_adjustment_factor_of_zero_is_refused_naming_it(deck, tmp_path, factor):
+    """Issue 41: ``AdjFASt = 0`` was refused as "TMassDen and TwFAStif must be > 0", naming neither
+    the factor nor its line."""
+    _edit(deck / "oc4semi_ElastoDyn_tower.dat", factor, "0.0")
+    msg = _refused(deck / FST, tmp_path, factor, "oc4semi_ElastoDyn_tower.dat", "must be > 0")
+    assert "line" in msg

@@ -48,6 +48,7 @@ from numpy.typing import NDArray
 from .conventions import RIGID_DOFS
 from .errors import ConfigError, SemisubError
 from .fileio import fortran_float
+from .sea.spectrum import iec_peak_enhancement
 
 def _reader_name() -> str:
     try:
@@ -467,6 +468,10 @@ def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) ->
         raise DeckError(f"{ed.where('TowerHt')} = {top} m is not above TowerBsHt = {base} m: the tower has no length")
     n = int(tw("NTwInpSt"))
     frac = _column(tw, "HtFract")
+    for factor in ("AdjTwMa", "AdjFASt"):  # OpenFAST requires each > 0
+        if not tw.number(factor) > 0:
+            raise DeckError(f"{tw.where(factor)} = {tw(factor)} is not allowed: the adjustment factor of the "
+                            f"tower's {'mass' if factor == 'AdjTwMa' else 'fore-aft stiffness'} must be > 0")
     mass = _column(tw, "TMassDen") * tw.number("AdjTwMa")
     ei = _column(tw, "TwFAStif") * tw.number("AdjFASt")
     if not (frac.size == mass.size == ei.size == n):
@@ -944,11 +949,18 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if ss.number("WaveDir") != 0.0:
             left.append(f"{ss.path.name}: WaveDir = {ss('WaveDir')}° (semisub's sea comes from ahead, along the "
                         "platform's x axis)")
+        if ss.integer("WaveDirMod") != 0:
+            left.append(f"{ss.where('WaveDirMod')} = {ss('WaveDirMod')} (directional spreading: semisub's sea is "
+                        "long-crested, every component from WaveDir)")
         if hs > 0 and tp > 0:
             values["sea"] = {"spectrum": "jonswap", "convention": "standard", "significant_wave_height": hs, "peak_period": tp}
             src["sea.significant_wave_height"], src["sea.peak_period"] = ss.where("WaveHs"), ss.where("WaveTp")
             shape = str(ss("WavePkShp")).strip('"').upper()
-            if shape != "DEFAULT":
+            if shape == "DEFAULT":  # OpenFAST's DEFAULT: the IEC 61400-3 rule, not semisub's 3.3
+                values["sea"]["peak_enhancement"] = iec_peak_enhancement(hs, tp)
+                src["sea.peak_enhancement"] = (f"{ss.where('WavePkShp')} = DEFAULT: IEC 61400-3's γ at "
+                                               f"Tp/√Hs = {tp / math.sqrt(hs):.3g} s/√m, as OpenFAST computes it")
+            else:
                 try:
                     gamma = float(shape)
                 except ValueError:
@@ -1233,6 +1245,11 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     if u == 0:
         notes.append(f"{iw.where('HWindSpeed')} = 0: still air, no [wind]")
         return
+    for name, what in (("PropagationDir", "semisub's wind blows along the platform's +x axis, into the rotor: its "
+                                          "mean thrust, its damping and its turbulence are those of a wind from ahead"),
+                       ("VFlowAng", "semisub's wind is horizontal")):
+        if iw.number(name) % 360.0 != 0.0:
+            left.append(f"{iw.where(name)} = {iw(name)}° ({what})")
     tip, tilt = ed.number("TipRad"), math.radians(ed.number("ShftTilt"))
     hub = ed.number("Twr2Shft") + ed.number("OverHang") * math.sin(tilt)   # above the tower top
     rho_a = f.number("AirDens")

@@ -55,6 +55,19 @@ def fully_developed_period(significant_wave_height: float) -> float:
     return FULLY_DEVELOPED_PERIOD_COEFFICIENT * np.sqrt(hs)
 
 
+def iec_peak_enhancement(significant_wave_height: float, peak_period: float) -> float:
+    """The JONSWAP peak-shape parameter γ of IEC 61400-3 (Annex B), what OpenFAST's SeaState takes
+    for ``WavePkShp = DEFAULT``: with ``r = Tp/√Hs`` [s/√m], γ = 5 for r ≤ 3.6, exp(5.75 − 1.15 r)
+    for 3.6 < r < 5 and 1 (Pierson–Moskowitz) for r ≥ 5."""
+    hs = _positive("significant_wave_height", significant_wave_height)
+    r = _positive("peak_period", peak_period) / np.sqrt(hs)
+    if r <= 3.6:
+        return 5.0
+    if r >= 5.0:
+        return 1.0
+    return float(np.exp(5.75 - 1.15 * r))
+
+
 class Spectrum(Protocol):
     """What the partition and the synthesis need of a spectrum."""
 
