@@ -10,6 +10,12 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e ".[test,bem,dask,openfast]"
+	# OpenFAST v4 decks are read by openfast-io 4.1, beside the 5.0 that reads v5 ones (one name cannot be
+	# installed twice): semisub imports it from here (semisub.openfast.V4_SIDE)
+	$(BIN)/pip install --quiet --no-deps --target $(VENV)/openfast-io-4 "openfast-io==4.1.2"
+	# ROSCO's published OpenFAST v5 decks (IEA-15-240-RWT UMaineSemi, NREL-5MW) and its controller
+	# library, apart (its Python side needs WISDEM, which semisub does not): the importer's acceptance decks
+	$(BIN)/pip install --quiet --no-deps --target $(VENV)/rosco-2.10 "rosco==2.10.6"
 	touch $(STAMP)
 
 demo: $(STAMP)

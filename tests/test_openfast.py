@@ -46,6 +46,13 @@ def imported(tmp_path_factory):
     return imp, out
 
 
+def _v4_modules() -> dict:
+    """openfast-io 4.1's FAST_reader and FAST_writer, as semisub loads them beside the installed 5.0."""
+    from semisub.openfast import V4_SIDE, side_v4_modules
+
+    return side_v4_modules(str(Path(sys.prefix) / V4_SIDE))[0]
+
+
 def _edit(path: Path, name: str, value: str) -> None:
     """Replace the value on the line naming ``name``."""
     lines = path.read_text().splitlines()
@@ -158,8 +165,8 @@ def test_the_deck_round_trips_through_openfast_io(deck, tmp_path):
     """Read by openfast-io, written back by its writer, imported again: every value semisub uses is
     the same (the reader, the writer and the import agree), a preload (AddF0) and an offset centre
     of buoyancy (PtfmCOBxt) included."""
-    from openfast_io.FAST_reader import InputReader_OpenFAST
-    from openfast_io.FAST_writer import InputWriter_OpenFAST
+    v4 = _v4_modules()  # the deck is v4: openfast-io 4.1's reader and writer
+    InputReader_OpenFAST, InputWriter_OpenFAST = v4["FAST_reader"].InputReader_OpenFAST, v4["FAST_writer"].InputWriter_OpenFAST
 
     _set_add_f0(deck, [1.0e5, 0.0, -3.0e5, 0.0, 4.0e6, 0.0])
     _edit(deck / "oc4semi_HydroDyn.dat", "PtfmCOBxt", "0.25")
@@ -231,17 +238,22 @@ def test_unsupported_options_are_refused_naming_the_parameter(deck, tmp_path):
     _refused(deck / FST, tmp_path, "WtrDens", "differs")
 
 
-def test_a_deck_of_another_layout_is_refused_not_misread(deck, tmp_path):
+@pytest.mark.parametrize("key, needle", [
+    ("PitchDOF", "an ElastoDyn file of OpenFAST v5's layout (a PitchDOF line) in an OpenFAST v4 deck"),
+    ("ZzzDOF", ""),  # a line of no version: the name check
+])
+def test_a_deck_of_another_layout_is_refused_not_misread(deck, tmp_path, key, needle):
     """openfast-io reads by position: a line inserted in ElastoDyn (another OpenFAST version's
-    layout) would shift every value after it; the name check refuses it at the first value that
-    is not on its own line."""
+    layout) would shift every value after it. A v5 key in a v4 deck's file is refused by the layout
+    check (issue 41), any other inserted line by the name check at the first value that is not on
+    its own line."""
     ed = deck / "oc4semi_ElastoDyn.dat"
     lines = ed.read_text().splitlines()
     k = next(i for i, ln in enumerate(lines) if " NumBl " in f" {ln} ")
-    lines.insert(k, "0.0                    PitchDOF    - a parameter of another version")
+    lines.insert(k, f"0.0                    {key}    - a parameter of another version")
     ed.write_text("\n".join(lines) + "\n")
     msg = _refused(deck / FST, tmp_path, "oc4semi_ElastoDyn.dat")
-    assert "another OpenFAST version" in msg or "cannot read it" in msg
+    assert (needle in msg) if needle else ("another OpenFAST version" in msg or "cannot read it" in msg), msg
 
 
 def test_damaged_and_implausible_values_are_refused(deck, tmp_path):
@@ -479,9 +491,7 @@ def test_the_controllers_files_are_never_overwritten(deck, name, line):
 def _write_map(deck: Path) -> None:
     """The deck's mooring as MAP++ by openfast-io's writer (one line, ``repeat 120 240``, the anchor at
     ``depth``), and the main file pointed at it."""
-    from openfast_io.FAST_writer import InputWriter_OpenFAST
-
-    w = InputWriter_OpenFAST()
+    w = _v4_modules()["FAST_writer"].InputWriter_OpenFAST()  # the deck is v4
     w.FAST_runDirectory, w.FAST_namingOut = str(deck), "oc4semi"
     w.fst_vt = {"MAP": {"LineType": ["chain"], "Diam": [0.0766], "MassDenInAir": [113.35], "EA": [753.6e6],
                         "CB": [1.0], "CIntDamp": [0.0], "Ca": [0.0], "Cdn": [0.0], "Cdt": [0.0],
@@ -1087,3 +1097,20 @@ def test_a_tower_adjustment_factor_of_zero_is_refused_naming_it(deck, tmp_path, 
     _edit(deck / "oc4semi_ElastoDyn_tower.dat", factor, "0.0")
     msg = _refused(deck / FST, tmp_path, factor, "oc4semi_ElastoDyn_tower.dat", "must be > 0")
     assert "line" in msg
+
+
+@pytest.mark.parametrize("file, key, value, rows", [
+    ("oc4semi_ElastoDyn_tower.dat", "NTwInpSt", "12", 11),
+    ("oc4semi_ElastoDyn_tower.dat", "NTwInpSt", "5", 11),
+    ("oc4semi_ElastoDyn_blade.dat", "NBlInpSt", "60", 49),
+    ("oc4semi_HydroDyn.dat", "NMembers", "17", 16),
+    ("oc4semi_HydroDyn.dat", "NMembers", "3", 16),
+])
+def test_a_table_whose_count_disagrees_with_its_rows_is_refused_naming_both(deck, tmp_path, file, key, value, rows):
+    """Issue 41: a count larger than its table made openfast-io fail with its own IndexError, a smaller
+    one read the next section as rows; refused before reading, naming the file, the key, its line and
+    the rows found."""
+    _edit(deck / file, key, value)
+    msg = _refused(deck / FST, tmp_path, f"{file}, line", f"{key} = {value} but the",
+                   f"table below it has {rows} rows")
+    assert "Error" not in msg  # no reader's exception text

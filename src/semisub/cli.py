@@ -824,7 +824,7 @@ def import_openfast(
     out_file: Annotated[Path, typer.Option("--out", help="The semisub configuration to write (.toml).")],
     force: Annotated[bool, typer.Option("--force", help="Replace an existing file.")] = False,
 ) -> None:
-    """A semisub configuration from an OpenFAST v4 deck: ElastoDyn, HydroDyn (WAMIT), SeaState and
+    """A semisub configuration from an OpenFAST v5 or v4 deck: ElastoDyn, HydroDyn (WAMIT), SeaState and
     MoorDyn (linearised by MoorPy); each value's source in a comment, what is not modelled on stderr."""
     from .errors import ConfigError
 

@@ -1,9 +1,12 @@
 """An OpenFAST deck as a semisub configuration (``semisub import-openfast``, issue 26).
 
-The deck's files are read by openfast-io (the field's reader of OpenFAST input files; version 4.1
-reads OpenFAST v4 files) and every scalar semisub takes from them is checked against the file's
-own line naming it: openfast-io reads by position, so a deck of another OpenFAST version would
-otherwise be read silently wrong.  What is taken, from where:
+The deck's files are read by openfast-io (the field's reader of OpenFAST input files): a v5 deck by
+openfast-io 5.0, a v4.0–4.1 deck by openfast-io 4.1 installed beside it (:data:`V4_SIDE`), the
+version recognised from the main file's own keys (:func:`deck_version`).  Every scalar semisub
+takes is checked against the file's own line naming it, each module file's layout against the
+deck's version (:data:`V5_MARKERS`) and each counted table against its count (:data:`TABLES`):
+openfast-io reads by position, so a file of another version or a miscounted table would
+otherwise be read silently wrong or fail with the reader's own text.  What is taken, from where:
 
 * ElastoDyn: the platform's mass, centre of mass and inertias about it; the rigid DOFs switched
   on among surge, heave and pitch (semisub's model is the fore-aft plane); the tower's base and top
@@ -35,9 +38,11 @@ is listed, one line each, in :attr:`Imported.left_out`.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -50,18 +55,118 @@ from .errors import ConfigError, SemisubError
 from .fileio import fortran_float
 from .sea.spectrum import iec_peak_enhancement
 
-def _reader_name() -> str:
+@dataclass(frozen=True)
+class Reader:
+    """Who reads a deck: the OpenFAST version its main file's layout is, and the openfast-io of that
+    version (``openfast_io.FAST_reader``), which reads its files by position."""
+
+    version: str
+    """``"v5"`` or ``"v4"``."""
+    module: Any
+    """That openfast-io's ``FAST_reader`` module."""
+    label: str
+    """``openfast-io 5.0.0 (OpenFAST v5 input files)``: what the messages name."""
+
+
+V5_KEYS = ("ModCoupling", "NRotors", "CompSoil", "MirrorRotor")
+"""Main-file keys OpenFAST v5 added: a main file naming any of them is a v5 deck."""
+V4_SIDE = "openfast-io-4"
+"""The folder under the environment's prefix (``sys.prefix``) that holds openfast-io 4.1 beside the
+installed 5.0 (``make`` puts it there: ``pip install --no-deps --target .venv/openfast-io-4
+openfast-io==4.1.2``; ``$SEMISUB_OPENFAST_IO_V4`` names another): a package cannot be installed
+twice under one name, and each version reads only its own layout."""
+
+_READER: "ContextVar[Reader | None]" = ContextVar("semisub_openfast_reader", default=None)
+"""The reader of the deck being imported (set by :func:`read_deck`), named by every message."""
+
+
+def _reader_label() -> str:
+    r = _READER.get()
+    return r.label if r is not None else "openfast-io"
+
+
+def _deck_version() -> str:
+    r = _READER.get()
+    return r.version if r is not None else "v4 or v5"
+
+
+def deck_version(fst: Path) -> str:
+    """The OpenFAST version of a main input file's layout, from its own lines: ``"v5"`` where it names
+    a key v5 added (:data:`V5_KEYS`), ``"v4"`` where it names ``CompSeaSt`` (v4.0 on) and none of
+    them; an older layout is refused, naming what it lacks."""
+    names = set(_named_lines(fst))
+    v5 = [k for k in V5_KEYS if _key(k) in names]
+    if v5 and _key("CompSeaSt") in names:
+        return "v5"
+    if v5:
+        raise DeckError(f"{fst}: a main input file naming {v5[0]} (OpenFAST v5) but no CompSeaSt line: neither "
+                        "OpenFAST v5's layout nor v4's, which both have it; semisub reads v4 and v5 decks")
+    if _key("CompSeaSt") in names:
+        return "v4"
+    raise DeckError(f"{fst}: an OpenFAST main input file of v3 or earlier (no CompSeaSt line, none of "
+                    f"{', '.join(V5_KEYS)}): semisub reads v4 and v5 decks; convert it with OpenFAST's own "
+                    "input-file conversion first")
+
+
+def reader_for(version: str, fst: Path) -> Reader:
+    """The openfast-io that reads a deck of ``version``: the installed 5.0 for v5, the 4.1 beside it
+    (:data:`V4_SIDE`) for v4; refused, saying how to install it, where that version is missing."""
+    from importlib.metadata import PackageNotFoundError, version as installed
+
+    if version == "v5":
+        try:
+            got = installed("openfast-io")
+        except PackageNotFoundError:
+            got = None
+        if got is None or not got.startswith("5."):
+            raise DeckError(f"{fst}: an OpenFAST v5 deck is read by openfast-io 5.0 ("
+                            + ("not installed" if got is None else f"{got} is installed")
+                            + "): pip install 'semisub[openfast]'")
+        import openfast_io.FAST_reader as fr
+
+        return Reader("v5", fr, f"openfast-io {got} (OpenFAST v5 input files)")
+    module, got = _side_v4(fst)
+    return Reader("v4", module, f"openfast-io {got} (OpenFAST v4.0–4.1 input files)")
+
+
+@functools.lru_cache(maxsize=1)
+def side_v4_modules(where: str) -> tuple[dict[str, Any], str]:
+    """openfast-io 4.1's ``FAST_reader`` and ``FAST_writer`` from the folder ``where`` (by name),
+    imported apart from the installed openfast-io, and its version: its package is put in
+    ``sys.modules`` for the import only (its modules import each other by absolute name then, and
+    hold each other from then on), and the installed one restored."""
+    import importlib
+    import sys
+
+    dist = sorted(Path(where).glob("openfast_io-*.dist-info"))
+    got = dist[-1].name[len("openfast_io-"):-len(".dist-info")] if dist else "?"
+
+    def ours() -> list[str]:
+        return [k for k in sys.modules if k == "openfast_io" or k.startswith("openfast_io.")]
+
+    saved = {k: sys.modules.pop(k) for k in ours()}
+    sys.path.insert(0, where)
     try:
-        from importlib.metadata import version
+        modules = {name: importlib.import_module(f"openfast_io.{name}") for name in ("FAST_reader", "FAST_writer")}
+    finally:
+        sys.path.remove(where)
+        for k in ours():
+            del sys.modules[k]
+        sys.modules.update(saved)
+    return modules, got
 
-        return f"openfast-io {version('openfast-io')}"
-    except Exception:  # noqa: BLE001 - not installed: the import says so where it is needed
-        return "openfast-io"
 
+def _side_v4(fst: Path) -> tuple[Any, str]:
+    import sys
 
-READER = f"{_reader_name()} (OpenFAST v4.0–4.1 input files)"
-"""Who reads the deck: the installed openfast-io (``pip install 'semisub[openfast]'`` installs 4.1, which
-reads the v4.0–4.1 layout; 4.2 and 5.0 read later layouts, and a deck of another layout is refused)."""
+    where = Path(os.environ.get("SEMISUB_OPENFAST_IO_V4") or Path(sys.prefix) / V4_SIDE)
+    dist = sorted(where.glob("openfast_io-4.1*.dist-info"))
+    if not (where / "openfast_io" / "FAST_reader.py").is_file() or not dist:
+        raise DeckError(f"{fst}: an OpenFAST v4 deck is read by openfast-io 4.1, which is not installed beside "
+                        f"5.0 in {where}: pip install --no-deps --target {where} openfast-io==4.1.2 (make does), "
+                        "or convert the deck to v5")
+    modules, got = side_v4_modules(str(where))
+    return modules["FAST_reader"], got
 PLANAR = ("surge", "heave", "pitch")
 ED_DOFS = {"surge": "PtfmSgDOF", "sway": "PtfmSwDOF", "heave": "PtfmHvDOF", "roll": "PtfmRDOF",
            "pitch": "PtfmPDOF", "yaw": "PtfmYDOF"}
@@ -91,13 +196,15 @@ def _named_lines(path: Path) -> dict[str, tuple[int, str]]:
     """Each ``value NAME - description`` line of an OpenFAST input file: NAME → (line number, value)."""
     out: dict[str, tuple[int, str]] = {}
     for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        if k <= 2:
+            continue  # the header and the title, free text ("Floating MHK turbine, …" names no MHK)
         parts = line.split()
         if line.lstrip()[:1] in ('"', "'"):  # a quoted value: the name follows its closing quote
             q = line.lstrip()[0]
             head, sep, rest = line.lstrip()[1:].partition(q)
             if sep and " " in head and rest.split() and _NAME.match(rest.split()[0]):
                 raise DeckError(f"{path}, line {k}: {rest.split()[0]} = {q}{head}{q}: a path with a space is not read by "
-                                f"{READER}; rename the file or folder")
+                                f"{_reader_label()}; rename the file or folder")
             parts = [q + head + q] + rest.split() if sep else parts
         if len(parts) >= 2 and _NAME.match(parts[1]) and _key(parts[1]) not in out:
             out[_key(parts[1])] = (k, parts[0])
@@ -140,15 +247,15 @@ class _File:
         naming it holds the same value."""
         key = key or name
         if key not in self.values:
-            raise DeckError(f"{self.path}: openfast-io has no {name!r}: not an OpenFAST v4 {self.kind} file ({READER})")
+            raise DeckError(f"{self.path}: openfast-io has no {name!r}: not an OpenFAST {_deck_version()} {self.kind} file ({_reader_label()})")
         value = self.values[key]
         hit = self.lines.get(_key(name))
         if isinstance(value, np.ndarray) or (isinstance(value, (list, tuple)) and len(value) > 1):
             if _key(name) not in self.tokens:  # a matrix or a list: its name ends its first row
-                raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST v4 {self.kind} file ({READER})")
+                raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST {_deck_version()} {self.kind} file ({_reader_label()})")
             return value
         if hit is None:
-            raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST v4 {self.kind} file ({READER} "
+            raise DeckError(f"{self.path}: no line names {name!r}: not an OpenFAST {_deck_version()} {self.kind} file ({_reader_label()} "
                             "reads by position, and the layout differs)")
         line, token = hit
         probe = value[0] if isinstance(value, (list, tuple)) and len(value) == 1 else value
@@ -162,10 +269,10 @@ class _File:
             t = token.strip('"').lower()
             if t not in ("true", "false", "t", "f"):
                 raise DeckError(f"{self.path}, line {line}: {name} = {token} is not allowed: True or False "
-                                f"({READER} would read it as False)")
+                                f"({_reader_label()} would read it as False)")
             return t in ("true", "t")  # OpenFAST reads T as True; openfast-io only "true"
         if not isinstance(probe, (list, tuple, np.ndarray)) and not _same(token, probe):
-            raise DeckError(f"{self.path}, line {line}: {name} = {token} in the file, but {READER} read {probe!r}: "
+            raise DeckError(f"{self.path}, line {line}: {name} = {token} in the file, but {_reader_label()} read {probe!r}: "
                             f"the {self.kind} file's layout is another OpenFAST version's")
         return value
 
@@ -231,18 +338,74 @@ def _bounded_readline(f):
             return line
 
 
-def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = True) -> None:
-    import openfast_io.FAST_reader as fr
+V5_MARKERS = {"ElastoDyn": "PitchDOF", "SeaState": "WvCrntMod", "HydroDyn": "HstMod", "ServoDyn": "PitSpr(1)"}
+"""A key each of these files has in OpenFAST v5's layout and not in v4's (the two openfast-io readers'
+keys compared): a file of the other version in a deck is refused before it is read by position."""
 
+
+def _check_layout(path: Path, kind: str) -> None:
+    """Refuse a module file whose layout is not its deck's version (a v5 main file naming a v4
+    ElastoDyn file: read by position, it would fail on another line's value, or be read wrong)."""
+    marker = V5_MARKERS.get(kind)
+    reader = _READER.get()
+    if marker is None or reader is None:
+        return
+    v5 = _key(marker) in _named_lines(path)
+    if v5 != (reader.version == "v5"):
+        found, other = ("v5", "v4") if v5 else ("v4", "v5")
+        raise DeckError(f"{path}: an {kind} file of OpenFAST {found}'s layout ({'a' if v5 else 'no'} {marker} line) in "
+                        f"an OpenFAST {other} deck: give every file of the deck in one version (OpenFAST's own "
+                        "input-file conversion updates a v4 deck to v5)")
+
+
+TABLES = {"ElastoDyn tower": ("NTwInpSt", "DISTRIBUTED TOWER PROPERTIES"),
+          "ElastoDyn blade": ("NBlInpSt", "DISTRIBUTED BLADE PROPERTIES"),
+          "HydroDyn": ("NMembers", "MEMBERS")}
+"""The tables whose row count a file gives by a key (checked before openfast-io reads them by
+position: a count larger than the table made it fail with its own IndexError, a smaller one read
+the next section as rows): file kind → (count key, the section's title)."""
+
+
+def _check_rows(path: Path, kind: str) -> None:
+    """Refuse a table whose rows disagree with its count (:data:`TABLES`), naming the file, the key,
+    its line and the rows found."""
+    from .fileio import is_number
+
+    if kind not in TABLES:
+        return
+    key, title = TABLES[kind]
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    named = _named_lines(path).get(_key(key))
+    start = next((k for k, ln in enumerate(lines) if ln.strip().strip("-").strip().upper() == title), None)
+    if named is None or start is None or not is_number(named[1]):
+        return  # no such line or section: the reading and the name check say so
+    n = float(named[1])
+    k = start + 1
+    if k < len(lines) and [_key(t) for t in lines[k].split()[1:2]] == [_key(key)]:
+        k += 1  # the count's own line opens the section (NMembers)
+    while k < len(lines) and lines[k].split() and not is_number(lines[k].split()[0]) and not lines[k].lstrip().startswith("-"):
+        k += 1  # the table's header rows: names, units
+    first, rows = k, 0
+    while k < len(lines) and lines[k].split() and is_number(lines[k].split()[0]):
+        rows, k = rows + 1, k + 1
+    if rows != n:
+        raise DeckError(f"{path}, line {named[0]}: {key} = {named[1]} but the {title.lower()} table below it has "
+                        f"{rows} row{'s' if rows != 1 else ''} (from line {first + 1})")
+
+
+def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = True) -> None:
+    fr = _READER.get().module  # the FAST_reader module of the deck's version (read_deck set it)
     if path.stat().st_size == 0:
         raise DeckError(f"{path}: the {kind} file is empty")
+    _check_layout(path, kind)
+    _check_rows(path, kind)
     original = fr.readline_filterComments
     fr.readline_filterComments = _bounded_readline
     try:
         with np.errstate(all="ignore"):
             getattr(reader, method)(*((str(path),) if with_path else ()), *args)
     except Exception as exc:  # noqa: BLE001 - openfast-io raises anything, a bare Exception included
-        raise DeckError(f"{path}: {READER} cannot read it as an OpenFAST v4 {kind} file "
+        raise DeckError(f"{path}: {_reader_label()} cannot read it as an OpenFAST {_deck_version()} {kind} file "
                         f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
     finally:
         fr.readline_filterComments = original
@@ -270,7 +433,7 @@ def _check_add_f0(path: Path) -> None:
                             f"is {lines[k].strip()[:40]!r})" if k < len(lines) else
                             f"{where}: the file ends inside AddF0 (six values, one per line)")
         if "d" in word.lower():
-            raise DeckError(f"{where}: AddF0 value {word!r} has a Fortran D exponent, which {READER} cannot read "
+            raise DeckError(f"{where}: AddF0 value {word!r} has a Fortran D exponent, which {_reader_label()} cannot read "
                             f"in this block: write it with E ({word.lower().replace('d', 'E')})")
         x = float(word)
         if not math.isfinite(x) or abs(x) > MAX_STATIC_LOAD:
@@ -287,11 +450,16 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
     "ElastoDynBlade", "SeaState", "HydroDyn", "MoorDyn", "MAP", "InflowWind", "ServoDyn"}`` as
     :class:`_File` (None where the deck has none of that module; InflowWind and ServoDyn only with
     aerodynamics)."""
-    from openfast_io.FAST_reader import InputReader_OpenFAST
+    import logging
 
     fst = Path(fst)
     if not fst.is_file():
         raise DeckError(f"{fst}: no such OpenFAST main input file")
+    reader = reader_for(deck_version(fst), fst)
+    _READER.set(reader)
+    logging.getLogger(__name__).info("%s: an OpenFAST %s deck, read by %s", fst.name, reader.version,
+                                     reader.label.split(" (")[0])
+    InputReader_OpenFAST = reader.module.InputReader_OpenFAST
     r = InputReader_OpenFAST()
     r.FAST_InputFile, r.FAST_directory = fst.name, str(fst.parent)
     _read(r, "read_MainInput", fst, "main input", with_path=False)
@@ -587,7 +755,7 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
     if dup:
         raise DeckError(f"{mp_.path}: line type {dup[0]!r} is defined twice in the line dictionary")
     if len(rows) != len(v["Diam"]) or any(len(r) < 4 for r in rows):
-        raise DeckError(f"{mp_.path}: the line dictionary's rows do not match what {READER} read")
+        raise DeckError(f"{mp_.path}: the line dictionary's rows do not match what {_reader_label()} read")
     types = [(n, _number(mp_.path, f"line type {n!r} Diam", r[1]), _number(mp_.path, f"line type {n!r} MassDenInAir", r[2]),
               _number(mp_.path, f"line type {n!r} EA", r[3])) for n, r in zip(names, rows)]
     _unique(mp_, "Node", "node")
@@ -595,7 +763,7 @@ def _map_lines(mp_: _File, depth: float) -> _Lines:
     line_rows = _section_rows(mp_.path, "LINE PROPERTIES")
     line_types = [r[1] if len(r) > 1 else "" for r in line_rows]
     if len(line_types) != len(v["Line"]):
-        raise DeckError(f"{mp_.path}: the line properties' rows do not match what {READER} read")
+        raise DeckError(f"{mp_.path}: the line properties' rows do not match what {_reader_label()} read")
     notes = ()
     if any(len(r) > 5 for r in line_rows):
         notes = (f"{mp_.path.name}: the lines' flags ({', '.join(sorted({f for r in line_rows for f in r[5:]}))}) are "
@@ -775,7 +943,7 @@ def _members(hd: _File, ref: tuple[float, float, float]) -> tuple[list[dict], li
         flag = rows[k][10] if k < len(rows) and len(rows[k]) > 10 else ""
         if flag.lower() not in ("true", "false", "t", "f"):
             raise DeckError(f"{hd.path}: member {mid}'s PropPot = {flag!r} is not allowed: True or False "
-                            f"({READER} would read it as False)")
+                            f"({_reader_label()} would read it as False)")
         potential = flag.lower() in ("true", "t")  # the file's word, as OpenFAST reads it
         m = {"name": f"member {mid}", "end_a": [e - r for e, r in zip(ends[0][:3], ref)],
              "end_b": [e - r for e, r in zip(ends[1][:3], ref)], "diameter": 0.5 * (diam[0] + diam[1]),
@@ -805,7 +973,8 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
     left: list[str] = []
     notes: list[str] = []
     if hd is None:
-        raise DeckError(f"{f.path}: CompHydro = 0: semisub needs HydroDyn's potential-flow data (WAMIT files)")
+        raise DeckError(f"{f.path}: CompHydro = 0: no HydroDyn (a land-based turbine, or one without waves): "
+                        "semisub models a floating platform, from HydroDyn's potential-flow data (WAMIT files)")
     if hd("PotMod") != 1:
         raise DeckError(f"{hd.where('PotMod')}: PotMod = {hd('PotMod')} is not allowed: semisub reads WAMIT output (PotMod = 1)")
     if hd("NBody") != 1:
@@ -1401,7 +1570,7 @@ def render_toml(imp: Imported, fst: str | os.PathLike) -> str:
     """The configuration file: every imported number with its source (deck file and parameter) in a
     comment, what the deck holds that semisub does not model listed at the top."""
     lines = [f"# semisub configuration imported from the OpenFAST deck {Path(fst).name} (semisub import-openfast;",
-             f"# read by {READER}). Each value's comment names the deck file and parameter it comes from.",
+             f"# read by {_reader_label()}). Each value's comment names the deck file and parameter it comes from.",
              "# Not imported (semisub does not model it):"] + [f"#   - {x}" for x in imp.left_out] + [""]
     for table, body in imp.values.items():
         arrays = {k: v for k, v in body.items() if k in ("members", "modes", "targets")}
