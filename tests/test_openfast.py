@@ -940,7 +940,7 @@ def _add_f0_block(deck: Path, edit) -> None:
 @pytest.mark.parametrize("edit, needles", [
     (lambda ls, k: ls.pop(k + 5), ("line", "AddF0 needs six values, one per line")),
     (lambda ls, k: ls.insert(k + 6, "   0.0"), ("AddF0 has more than six values",)),
-    (lambda ls, k: ls.__setitem__(k + 3, "   abc"), (f"line", "AddF0 needs six values", "'abc'")),
+    (lambda ls, k: ls.__setitem__(k + 3, "   abc"), ("line", "AddF0 needs six values", "'abc'")),
     (lambda ls, k: ls.__setitem__(k + 4, "   1.5D6"), ("AddF0 value '1.5D6' has a Fortran D exponent", "1.5E6")),
     (lambda ls, k: ls.__setitem__(k + 3, "   nan"), ("AddF0 value nan is not allowed", "finite")),
     (lambda ls, k: ls.__setitem__(k + 3, "   1e30"), ("AddF0 value 1e30 is not allowed", "at most 1e+12")),
