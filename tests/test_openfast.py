@@ -1114,3 +1114,15 @@ def test_a_table_whose_count_disagrees_with_its_rows_is_refused_naming_both(deck
     msg = _refused(deck / FST, tmp_path, f"{file}, line", f"{key} = {value} but the",
                    f"table below it has {rows} rows")
     assert "Error" not in msg  # no reader's exception text
+
+
+def test_a_wind_the_decks_rotor_state_cannot_be_operating_in_is_listed(deck, tmp_path):
+    """Issue 41: ``HWindSpeed = 30`` (above the 5-MW's cut-out) took C_T at the deck's initial rotor
+    speed and pitch, 1.33 MN of thrust, without a word. The rotor's power there, ½ρAU³C_P from the
+    same table, is 2.8 × the rated VS_RtPwr: said, naming both; at the deck's own 11.4 m/s (1.09 ×
+    rated, the rated point) nothing is said."""
+    assert not any("× the rated" in x for x in write_config(DECK / FST, tmp_path / "a.toml").left_out)
+    _edit(deck / "oc4semi_InflowWind.dat", "HWindSpeed", "30.0")
+    imp = write_config(deck / FST, tmp_path / "b.toml")
+    hit = [x for x in imp.left_out if "× the rated 5 MW (oc4semi_DISCON.IN: VS_RtPwr, line 88)" in x]
+    assert hit and "2.8 ×" in hit[0] and "not the turbine's operating point" in hit[0], imp.left_out

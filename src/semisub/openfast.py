@@ -1303,9 +1303,9 @@ _PERF_SECTIONS = (("pitch", "pitch angle vector"), ("tsr", "tsr vector"), ("u", 
 """ROSCO's rotor performance table's sections, in the order its controller reads them."""
 
 
-def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple[NDArray, NDArray, NDArray]:
-    """ROSCO's rotor performance table (``Cp_Ct_Cq``): the pitch angles [deg], the tip-speed ratios
-    and C_T (TSR × pitch).  ROSCO's controller reads the file by position, so semisub refuses it,
+def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """ROSCO's rotor performance table (``Cp_Ct_Cq``): the pitch angles [deg], the tip-speed ratios,
+    C_T and C_P (TSR × pitch).  ROSCO's controller reads the file by position, so semisub refuses it,
     naming the file and line, unless it holds the pitch vector, the TSR vector and the power,
     thrust and torque tables in that order, each vector the entries its header says (and the
     controller input's PerfTableSize, ``size``), rising and plausible (pitch within ±90°, TSR
@@ -1372,7 +1372,19 @@ def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple
             if np.any(np.abs(table[i]) > limit):
                 raise DeckError(f"{path}, line {line}: a {head.lstrip('# ').lower()} beyond ±{limit:g}: not a rotor's")
         tables[name] = table
-    return pitch, tsr, tables["ct"]
+    return pitch, tsr, tables["ct"], tables["cp"]
+
+
+def _discon_number(discon: Path, name: str) -> tuple[float, int] | None:
+    """A number a ROSCO controller input gives as ``value  ! NAME - …`` and its line (None where it has
+    no such line or its value is not one finite number)."""
+    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        value, bang, rest = line.partition("!")
+        if bang and rest.split() and rest.split()[0].lower() == name.lower():
+            toks = value.split()
+            x = _as_float(toks[0]) if len(toks) == 1 else float("nan")
+            return (x, k) if math.isfinite(x) else None
+    return None
 
 
 _SWITCHES = (("Fst", "CompAero", (0, 1, 2, 3)), ("Fst", "CompInflow", (0, 1, 2)), ("Fst", "CompServo", (0, 1)),
@@ -1447,7 +1459,7 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
         left.append(f"{f.path.name}: CompAero = {f('CompAero')}: the rotor's thrust (no ROSCO controller with a rotor "
                     f"performance table in ServoDyn: give {given})")
         return
-    pitch_tab, tsr_tab, ct_tab = _rotor_performance(perf, size)
+    pitch_tab, tsr_tab, ct_tab, cp_tab = _rotor_performance(perf, size)
     omega = ed.number("RotSpeed") * 2 * math.pi / 60.0
     n_bl = len(deck["ElastoDynBlade"])
     pitches = [ed.number(f"BlPitch({k})", f"BlPitch{k}") for k in range(1, n_bl + 1)]
@@ -1473,6 +1485,15 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
                     f"upwind, which semisub's [wind] does not take: give {given})")
         return
     area = math.pi * tip**2
+    rated = _discon_number(discon, "VS_RtPwr")
+    power = 0.5 * rho_a * area * u_hub**3 * float(RectBivariateSpline(tsr_tab, pitch_tab, cp_tab).ev(lam, pitch))
+    if rated is not None and rated[0] > 0 and power > OPERATING_POWER * rated[0]:
+        left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
+                    f"{power / 1e6:.3g} MW from the rotor, {power / rated[0]:.2g} × the rated {rated[0] / 1e6:.3g} MW "
+                    f"({discon.name}: VS_RtPwr, line {rated[1]}): not the turbine's operating point in this wind (its "
+                    "controller would pitch the blades toward feather, and above cut-out the rotor is parked), so "
+                    f"the imported C_T {ct:.3g} and its thrust are the deck's initial state's, not its operation's: "
+                    "give the operating point's RotSpeed and BlPitch, or wind.thrust_coefficient")
     dtdu = rho_a * area * u_hub * (ct - 0.5 * lam * dct)  # T = ½ρAU²C_T(ΩR/U), Ω and pitch held
     wind.update(rotor_diameter=2 * tip, hub_above_top=hub, thrust_coefficient=ct, thrust_derivative=dtdu)
     at = f"{perf.name} at TSR {lam:.4g} (RotSpeed {ed('RotSpeed')} rpm, R = TipRad, U_hub {u_hub:.4g} m/s) and pitch {pitch:g}°"
@@ -1489,6 +1510,9 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
 
 BALANCE = 0.01
 """The share of the buoyancy a deck may be out of vertical balance at rest before it is listed."""
+OPERATING_POWER = 1.1
+"""How many times its rated power (DISCON's VS_RtPwr) the rotor may make at the deck's initial speed
+and pitch before that is said not to be its operating point in the deck's wind."""
 STARTING_DAMPING = 0.05
 """The imported configuration's starting design shifts each controlled mode's real part by this
 times its natural frequency (for a lightly damped mode, that much more critical damping)."""
