@@ -1126,3 +1126,19 @@ def test_a_wind_the_decks_rotor_state_cannot_be_operating_in_is_listed(deck, tmp
     imp = write_config(deck / FST, tmp_path / "b.toml")
     hit = [x for x in imp.left_out if "× the rated 5 MW (oc4semi_DISCON.IN: VS_RtPwr, line 88)" in x]
     assert hit and "2.8 ×" in hit[0] and "not the turbine's operating point" in hit[0], imp.left_out
+
+
+@pytest.mark.parametrize("line, cut, table, need", [
+    (8, 6, "line types", "10 (Name … CaAx)"),
+    (13, 4, "points", "9 (ID … CA)"),
+    (22, 5, "lines", "7 (Line … Outputs)"),
+])
+def test_a_moordyn_row_cut_short_is_refused_naming_its_line_and_table(deck, tmp_path, line, cut, table, need):
+    """Issue 41: a short MoorDyn row failed inside openfast-io with its own IndexError text."""
+    path = deck / "oc4semi_MoorDyn.dat"
+    rows = path.read_text().splitlines()
+    rows[line - 1] = " ".join(rows[line - 1].split()[:cut])
+    path.write_text("\n".join(rows) + "\n")
+    msg = _refused(deck / FST, tmp_path, f"oc4semi_MoorDyn.dat, line {line}: a row of {cut} values in the {table} "
+                   f"table, which needs {need}")
+    assert "Error" not in msg

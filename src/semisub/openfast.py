@@ -393,12 +393,43 @@ def _check_rows(path: Path, kind: str) -> None:
                         f"{rows} row{'s' if rows != 1 else ''} (from line {first + 1})")
 
 
+MOORDYN_COLUMNS = {"LINE TYPES": 10, "POINTS": 9, "LINES": 7}
+"""The values each row of a MoorDyn table needs (MoorDyn's own columns, the optional ones after
+them: line types' Name … CaAx, points' ID … CA, lines' Line … Outputs)."""
+
+
+def _check_moordyn_rows(path: Path) -> None:
+    """Refuse a MoorDyn table row with fewer values than its table's columns, naming the file, the
+    line and the table (openfast-io failed with its own IndexError)."""
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    section = None
+    for k, line in enumerate(lines, start=1):
+        text = line.strip()
+        if text.startswith("---"):
+            title = text.strip("-").strip().upper()
+            section, header = (title, 0) if title in MOORDYN_COLUMNS else (None, 0)
+            continue
+        if section is None or not text:
+            continue
+        header += 1
+        if header <= 2:  # the names and the units
+            continue
+        need = MOORDYN_COLUMNS[section]
+        if len(text.split()) < need:
+            names = lines[k - header].split()  # the table's column names
+            span = f" ({names[0]} … {names[need - 1]})" if len(names) >= need else ""
+            raise DeckError(f"{path}, line {k}: a row of {len(text.split())} values in the {section.lower()} table, "
+                            f"which needs {need}{span}")
+
+
 def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = True) -> None:
     fr = _READER.get().module  # the FAST_reader module of the deck's version (read_deck set it)
     if path.stat().st_size == 0:
         raise DeckError(f"{path}: the {kind} file is empty")
     _check_layout(path, kind)
     _check_rows(path, kind)
+    if kind == "MoorDyn":
+        _check_moordyn_rows(path)
     original = fr.readline_filterComments
     fr.readline_filterComments = _bounded_readline
     try:
