@@ -253,7 +253,7 @@ def test_a_deck_of_another_layout_is_refused_not_misread(deck, tmp_path, key, ne
     lines.insert(k, f"0.0                    {key}    - a parameter of another version")
     ed.write_text("\n".join(lines) + "\n")
     msg = _refused(deck / FST, tmp_path, "oc4semi_ElastoDyn.dat")
-    assert (needle in msg) if needle else ("another OpenFAST version" in msg or "cannot read it" in msg), msg
+    assert (needle in msg) if needle else ("another OpenFAST version" in msg or "stopped reading it after" in msg), msg
 
 
 def test_damaged_and_implausible_values_are_refused(deck, tmp_path):
@@ -1141,4 +1141,57 @@ def test_a_moordyn_row_cut_short_is_refused_naming_its_line_and_table(deck, tmp_
     path.write_text("\n".join(rows) + "\n")
     msg = _refused(deck / FST, tmp_path, f"oc4semi_MoorDyn.dat, line {line}: a row of {cut} values in the {table} "
                    f"table, which needs {need}")
+    assert "Error" not in msg
+
+
+@pytest.mark.parametrize("file, name, value, needles", [
+    ("oc4semi_ElastoDyn.dat", "NacYaw", "30.0", ["NacYaw (line", "= 30.0° (the nacelle yawed"]),
+    ("oc4semi_HydroDyn.dat", "ExctnMod", "0", ["ExctnMod (line", "= 0 (no wave excitation in the deck"]),
+    ("oc4semi_HydroDyn.dat", "RdtnMod", "0", ["RdtnMod (line", "= 0 (no radiation memory in the deck"]),
+    ("oc4semi_SeaState.dat", "WvLowCOff", "2.0", ["WvLowCOff (line", "2 … 3.2 rad/s: OpenFAST's sea keeps only that band"]),
+    ("oc4semi_SeaState.dat", "WvHiCOff", "0.3", ["0.111527 … 0.3 rad/s", "of the JONSWAP's variance"]),
+    ("oc4semi_DISCON.IN", "VS_RtPwr", "fiveMW", ["no VS_RtPwr line holding one number"]),
+])
+def test_the_hostile_rounds_silent_losses_are_listed(deck, tmp_path, file, name, value, needles):
+    """Issue 41, second hostile round: values the deck sets that the configuration did not represent
+    and did not list (a yawed nacelle, no wave excitation or radiation memory in the deck, a sea cut
+    to a band by SeaState's cut-offs, a rated power that is not a number) are listed, naming the file
+    and line; at the deck's own values none of them is."""
+    if file.endswith(".IN"):
+        path = deck / file
+        path.write_text(path.read_text().replace("5.00000e+06         ! VS_RtPwr", f"{value}         ! VS_RtPwr"))
+    else:
+        _edit(deck / file, name, value)
+    imp = write_config(deck / FST, tmp_path / "a.toml")
+    assert any(all(n in x for n in needles) for x in imp.left_out), imp.left_out
+    base = write_config(DECK / FST, tmp_path / "b.toml").left_out
+    assert not any(needles[0] in x for x in base)
+
+
+def test_an_empty_wave_band_is_refused(deck, tmp_path):
+    _edit(deck / "oc4semi_SeaState.dat", "WvLowCOff", "3.5")
+    _refused(deck / FST, tmp_path, "oc4semi_SeaState.dat: WvLowCOff (line", "= 3.5 and WvHiCOff = 3.2 rad/s are not allowed")
+
+
+@pytest.mark.parametrize("damage, needle", [
+    (lambda p: p.write_bytes(p.read_bytes().replace(b"(degrees)", "(°)".encode("latin-1"), 1)),
+     "byte 0xb0 is not UTF-8"),
+    (lambda p: p.write_bytes(b"\x00\x01\x02" * 400), "not a text file (NUL bytes)"),
+    (lambda p: p.write_text("\n\n   \n"), "the ElastoDyn file is empty"),
+])
+def test_a_file_that_is_not_utf8_text_is_refused_naming_it(deck, tmp_path, damage, needle):
+    """Hostile: a Latin-1 byte (which OpenFAST reads, openfast-io not), a binary file and a blank one
+    were read as another version's layout or failed with a UnicodeDecodeError's text."""
+    damage(deck / "oc4semi_ElastoDyn.dat")
+    msg = _refused(deck / FST, tmp_path, "oc4semi_ElastoDyn.dat", needle)
+    assert "Error" not in msg
+
+
+def test_a_shifted_file_is_refused_naming_where_the_reader_stopped(deck, tmp_path):
+    """A deleted line shifts every value after it: openfast-io stops on a value of the wrong kind,
+    and the message names the last parameter it read, its line and the line it stopped at, not the
+    reader's own exception text."""
+    _edit(deck / "oc4semi_HydroDyn.dat", "NJoints", "28")  # one joint row more than the count
+    msg = _refused(deck / FST, tmp_path, "oc4semi_HydroDyn.dat: not OpenFAST v4's HydroDyn layout",
+                   "stopped reading it after", "(line")
     assert "Error" not in msg

@@ -176,3 +176,16 @@ def test_every_deck_rosco_publishes_imports_or_is_refused_saying_why(fst, tmp_pa
     assert "\n" not in msg and not any(e in msg for e in ("ValueError", "IndexError", "TypeError", "KeyError")), msg
     assert any(why in msg for why in ("land-based", "substructure", "hydrokinetic", "neither OpenFAST v5")), msg
     assert not out.exists()
+
+
+@pytest.mark.parametrize("name, value, needle", [
+    ("NRotors", "0", "NRotors (line 17) = 0 is not allowed: semisub models one rotor (NRotors = 1)"),
+    ("MirrorRotor", "maybe", "MirrorRotor"),
+])
+def test_a_v5_main_files_rotor_switches_are_checked(iea_copy, tmp_path, name, value, needle):
+    """Hostile: ``NRotors = 0`` imported a normal rotor and ``MirrorRotor = maybe`` was taken as F."""
+    _edit(iea_copy, name, value)
+    with pytest.raises(ConfigError) as err:
+        write_config(iea_copy, tmp_path / "x.toml")
+    assert needle in str(err.value) and "\n" not in str(err.value), str(err.value)
+    assert not (tmp_path / "x.toml").exists()

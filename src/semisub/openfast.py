@@ -94,7 +94,10 @@ def deck_version(fst: Path) -> str:
     """The OpenFAST version of a main input file's layout, from its own lines: ``"v5"`` where it names
     a key v5 added (:data:`V5_KEYS`), ``"v4"`` where it names ``CompSeaSt`` (v4.0 on) and none of
     them; an older layout is refused, naming what it lacks."""
+    check_text(fst, "main input")
     names = set(_named_lines(fst))
+    if not {_key("TMax"), _key("CompElast")} <= names:
+        raise DeckError(f"{fst}: not an OpenFAST main input file (no TMax and CompElast lines): give the deck's .fst")
     v5 = [k for k in V5_KEYS if _key(k) in names]
     if v5 and _key("CompSeaSt") in names:
         return "v5"
@@ -422,10 +425,50 @@ def _check_moordyn_rows(path: Path) -> None:
                             f"which needs {need}{span}")
 
 
+VT_KEYS = {"main input": "Fst", "ElastoDyn": "ElastoDyn", "ElastoDyn tower": "ElastoDynTower",
+           "ElastoDyn blade": "ElastoDynBlade", "SeaState": "SeaState", "HydroDyn": "HydroDyn", "MoorDyn": "MoorDyn",
+           "MAP++": "MAP", "InflowWind": "InflowWind", "ServoDyn": "ServoDyn"}
+"""Where openfast-io keeps each kind of file's values (``fst_vt[...]``)."""
+
+
+def check_text(path: Path, kind: str) -> None:
+    """Refuse a deck file that is empty, blank or not UTF-8 text, naming the first byte that is not
+    (openfast-io opens every file as UTF-8: a Latin-1 ``°`` in a comment, which OpenFAST reads, stops it;
+    a binary file is not a deck's)."""
+    data = path.read_bytes()
+    if not data.strip():
+        raise DeckError(f"{path}: the {kind} file is empty")
+    if b"\0" in data[:4096]:
+        raise DeckError(f"{path}: not a text file (NUL bytes): not an OpenFAST {kind} input file")
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise DeckError(f"{path}, line {line}: byte 0x{data[exc.start]:02x} is not UTF-8, which {_reader_label()} reads "
+                        "the deck's files as: save the file as UTF-8 (a Latin-1 ° or µ in a comment, say)") from None
+
+
+def _stopped_at(reader, path: Path, kind: str) -> str:
+    """Where openfast-io's reading by position stopped: after the last parameter it had read that the
+    file names on a line of its own (``after Foo (line 41), at line 42: '…'``), or ``""``."""
+    got = reader.fst_vt.get(VT_KEYS.get(kind, ""), {})
+    got = got[-1] if isinstance(got, list) and got else got
+    if not isinstance(got, dict) or not got:
+        return ""
+    named = _named_lines(path)
+    last = next(((name, named[_key(name)][0]) for name in reversed(list(got)) if _key(name) in named), None)
+    if last is None:
+        return ""
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    k = next((j for j in range(last[1], len(lines)) if lines[j].strip() and not lines[j].lstrip().startswith("!")
+              and not lines[j].lstrip().startswith("---")), None)
+    there = f", at line {k + 1}: {lines[k].strip()[:60]!r}" if k is not None else ", at the end of the file"
+    return f" after {last[0]} (line {last[1]}){there}"
+
+
 def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = True) -> None:
     fr = _READER.get().module  # the FAST_reader module of the deck's version (read_deck set it)
-    if path.stat().st_size == 0:
-        raise DeckError(f"{path}: the {kind} file is empty")
+    check_text(path, kind)
     _check_layout(path, kind)
     _check_rows(path, kind)
     if kind == "MoorDyn":
@@ -435,9 +478,11 @@ def _read(reader, method: str, path: Path, kind: str, *args, with_path: bool = T
     try:
         with np.errstate(all="ignore"):
             getattr(reader, method)(*((str(path),) if with_path else ()), *args)
-    except Exception as exc:  # noqa: BLE001 - openfast-io raises anything, a bare Exception included
-        raise DeckError(f"{path}: {_reader_label()} cannot read it as an OpenFAST {_deck_version()} {kind} file "
-                        f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
+    except Exception:  # noqa: BLE001 - openfast-io raises anything, a bare Exception included
+        where = _stopped_at(reader, path, kind)
+        raise DeckError(f"{path}: not OpenFAST {_deck_version()}'s {kind} layout: {_reader_label()} stopped reading "
+                        f"it{where or ' (it names none of the parameters it read)'}: a line missing, added or "
+                        "out of order there or before, or a value of the wrong kind") from None
     finally:
         fr.readline_filterComments = original
 
@@ -497,6 +542,10 @@ def read_deck(fst: str | os.PathLike) -> dict[str, Any]:
     vt = r.fst_vt
     out: dict[str, Any] = {"Fst": _File(fst, vt["Fst"], "main input")}
     f = out["Fst"]
+    if reader.version == "v5":
+        if f("NRotors") != 1:
+            raise DeckError(f"{f.where('NRotors')} = {f('NRotors')} is not allowed: semisub models one rotor (NRotors = 1)")
+        f("MirrorRotor")  # a flag: refused unless T or F (the rotor's sense has no effect on the fore-aft model)
     if f("CompElast") not in (1, 2):
         raise DeckError(f"{fst}: CompElast = {f('CompElast')} is not allowed: semisub reads ElastoDyn (1 or 2)")
     ed_path = _resolve(fst, f("EDFile"), "the ElastoDyn file", "EDFile")
@@ -1010,6 +1059,12 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         raise DeckError(f"{hd.where('PotMod')}: PotMod = {hd('PotMod')} is not allowed: semisub reads WAMIT output (PotMod = 1)")
     if hd("NBody") != 1:
         raise DeckError(f"{hd.where('NBody')}: NBody = {hd('NBody')} is not allowed: semisub models one floating body")
+    for name, what in (("ExctnMod", "no wave excitation in the deck: semisub's sea excites the platform through the "
+                                    "WAMIT forces"),
+                       ("RdtnMod", "no radiation memory in the deck: semisub's truth plant has the WAMIT radiation "
+                                   "(Cummins), its design model the frequency-dependent damping")):
+        if hd.integer(name) == 0:
+            left.append(f"{hd.where(name)} = 0 ({what})")
     # environment: the main file's, the same in SeaState
     g, rho, depth = f.number("Gravity"), f.number("WtrDens"), f.number("WtrDpth")
     for name, v in (("Gravity", g), ("WtrDens", rho), ("WtrDpth", depth)):
@@ -1170,6 +1225,7 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                                     "peak-shape parameter within [1, 10]")
                 values["sea"]["peak_enhancement"] = gamma
                 src["sea.peak_enhancement"] = ss.where("WavePkShp")
+            _cut_offs(ss, values["sea"], left)
             if ss.integer("WaveMod") != 2:
                 left.append(f"{ss.path.name}: WaveMod = {ss('WaveMod')} (semisub's sea here is a JONSWAP of the deck's Hs and Tp)")
             _design_segment(values["sea"], src, wamit.frequency_range)
@@ -1186,6 +1242,9 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                        ("YawDOF", "nacelle yaw"), ("TeetDOF", "teeter")):
         if ed(name):
             left.append(f"{ed.path.name}: {name} = True ({what}; semisub's rotor and nacelle are one rigid tip body)")
+    if ed.number("NacYaw") % 360.0 != 0.0:
+        left.append(f"{ed.where('NacYaw')} = {ed('NacYaw')}° (the nacelle yawed: semisub's rotor faces along the "
+                    "platform's x axis, its thrust along it)")
     if f("CompAero"):
         _wind(deck, values, src, left, notes)
     if f("CompServo"):
@@ -1517,6 +1576,9 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
         return
     area = math.pi * tip**2
     rated = _discon_number(discon, "VS_RtPwr")
+    if rated is None:
+        left.append(f"{discon.name}: no VS_RtPwr line holding one number (the rated power): the rotor's power at the "
+                    "deck's speed and pitch is not checked against it")
     power = 0.5 * rho_a * area * u_hub**3 * float(RectBivariateSpline(tsr_tab, pitch_tab, cp_tab).ev(lam, pitch))
     if rated is not None and rated[0] > 0 and power > OPERATING_POWER * rated[0]:
         left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
@@ -1549,6 +1611,27 @@ STARTING_DAMPING = 0.05
 times its natural frequency (for a lightly damped mode, that much more critical damping)."""
 OBSERVER_FACTOR = 3.0
 """Its observer targets: each controlled mode's shift this many times the control's."""
+
+
+CUT_OFF_SHARE = 0.01
+"""The share of the sea's variance SeaState's cut-off frequencies may drop before they are listed."""
+
+
+def _cut_offs(ss: "_File", sea: dict, left: list) -> None:
+    """SeaState's ``WvLowCOff`` and ``WvHiCOff``: OpenFAST's sea has no energy outside them, semisub's
+    is the whole JONSWAP; listed where they drop more than :data:`CUT_OFF_SHARE` of its variance
+    (an empty band refused)."""
+    from .sea.spectrum import Jonswap
+
+    lo, hi = ss.number("WvLowCOff"), ss.number("WvHiCOff")
+    if not 0 <= lo < hi:
+        raise DeckError(f"{ss.where('WvLowCOff')} = {lo:g} and WvHiCOff = {hi:g} rad/s are not allowed: a band "
+                        "0 ≤ WvLowCOff < WvHiCOff (OpenFAST's sea lies within it)")
+    spec = Jonswap(sea["significant_wave_height"], sea["peak_period"], sea.get("peak_enhancement", 3.3))
+    kept = float((spec.energy_above(lo) - spec.energy_above(hi)) / spec.total_energy)
+    if 1.0 - kept > CUT_OFF_SHARE:
+        left.append(f"{ss.where('WvLowCOff')} and WvHiCOff = {lo:g} … {hi:g} rad/s: OpenFAST's sea keeps only that "
+                    f"band, {100 * kept:.3g} % of the JONSWAP's variance; semisub's sea is the whole spectrum")
 
 
 def _design_segment(sea: dict, src: dict, data_range: tuple[float, float]) -> None:
