@@ -1075,7 +1075,7 @@ def test_a_deck_whose_peak_shape_is_default_gets_openfasts_gamma(deck, tmp_path)
 
 @pytest.mark.parametrize("file, name, value, needle", [
     ("oc4semi_SeaState.dat", "WaveDirMod", "1", "= 1 (directional spreading"),
-    ("oc4semi_InflowWind.dat", "PropagationDir", "180.0", "= 180.0° (semisub's wind blows along"),
+    ("oc4semi_InflowWind.dat", "PropagationDir", "180.0", "= 180.0° (taken as wind.direction: the fore-aft part"),
     ("oc4semi_InflowWind.dat", "VFlowAng", "8.0", "= 8.0° (semisub's wind is horizontal)"),
 ])
 def test_a_wave_spreading_or_a_wind_direction_semisub_does_not_model_is_listed(deck, tmp_path, file, name, value,
@@ -1145,7 +1145,7 @@ def test_a_moordyn_row_cut_short_is_refused_naming_its_line_and_table(deck, tmp_
 
 
 @pytest.mark.parametrize("file, name, value, needles", [
-    ("oc4semi_ElastoDyn.dat", "NacYaw", "30.0", ["NacYaw (line", "= 30.0° (the nacelle yawed"]),
+    ("oc4semi_ElastoDyn.dat", "NacYaw", "30.0", ["NacYaw (line", "= 30.0° (the rotor yawed off the wind"]),
     ("oc4semi_HydroDyn.dat", "ExctnMod", "0", ["ExctnMod (line", "= 0 (no wave excitation in the deck"]),
     ("oc4semi_HydroDyn.dat", "RdtnMod", "0", ["RdtnMod (line", "= 0 (no radiation memory in the deck"]),
     ("oc4semi_SeaState.dat", "WvLowCOff", "2.0", ["WvLowCOff (line", "2 … 3.2 rad/s: OpenFAST's sea keeps only that band"]),

@@ -137,7 +137,7 @@ def test_a_v4_deck_without_openfast_io_4_beside_5_says_how_to_install_it(tmp_pat
 
 @pytest.mark.parametrize("file, name, value, needles", [
     (f"{NAME}_SeaState.dat", "WaveDirMod", "1", ["WaveDirMod (line", "directional spreading"]),
-    ("../IEA-15-240-RWT/IEA-15-240-RWT_InflowFile.dat", "PropagationDir", "180.0", ["PropagationDir (line", "+x axis"]),
+    ("../IEA-15-240-RWT/IEA-15-240-RWT_InflowFile.dat", "PropagationDir", "180.0", ["PropagationDir (line", "taken as wind.direction"]),
 ])
 def test_what_a_v5_deck_sets_that_semisub_does_not_model_is_listed(iea_copy, tmp_path, file, name, value, needles):
     _edit(iea_copy.parent / file, name, value)

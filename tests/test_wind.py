@@ -223,3 +223,24 @@ def test_the_old_hub_height_key_is_refused_naming_its_new_name():
     one line that names the new one (never silently dropped or reinterpreted)."""
     with pytest.raises(ConfigError, match=r"wind.hub_height = 2.4 is renamed wind.hub_above_top"):
         load_config(SITE, TINY + [w for w in WIND if "hub" not in w] + ["wind.hub_height=2.4"])
+
+
+@pytest.mark.parametrize("theta", [30.0, 90.0, 180.0, -135.0])
+def test_a_wind_at_an_angle_acts_by_its_fore_aft_part(theta):
+    """Issue 41: ``wind.direction`` (OpenFAST's PropagationDir), the rotor facing the wind: the fore-aft
+    mean force and turbulent force per unit speed are cos θ × the aligned wind's, the aerodynamic
+    damping cos² θ × (a fore-aft velocity changes the wind along it by cos θ, the force along the wind
+    projects by cos θ again); a wind toward −x pushes the platform to −x, and at 90° nothing is left
+    in the fore-aft plane."""
+    from semisub.pipeline import build_beam, build_wind
+
+    over = TINY + ["wind.mean_speed=12.0", "wind.rotor_diameter=20.0", "wind.thrust_coefficient=0.7",
+                   "wind.turbulence_intensity=0.15", "wind.tower_drag_coefficient=0.6"]
+    aligned = build_wind(load_config(SITE, over), build_beam(load_config(SITE, over)))
+    cfg = load_config(SITE, over + [f"wind.direction={theta}"])
+    at = build_wind(cfg, build_beam(cfg))
+    c = np.cos(np.radians(theta))
+    np.testing.assert_allclose(at.mean, c * aligned.mean, rtol=1e-12, atol=1e-9 * np.abs(aligned.mean).max())
+    np.testing.assert_allclose(at.per_speed, c * aligned.per_speed, rtol=1e-12, atol=1e-9 * np.abs(aligned.per_speed).max())
+    np.testing.assert_allclose(at.damping, c**2 * aligned.damping, rtol=1e-12, atol=1e-9 * np.abs(aligned.damping).max())
+    assert (at.mean[0] < 0) == (abs(theta) > 90)

@@ -845,6 +845,11 @@ class WindConfig(_Section):
     """σ_u / U at the hub for Kaimal (required with it); Frøya has its own."""
     rotor_diameter: float | None = Field(None, gt=0, le=500)
     """[m] the rotor's diameter (NREL 5-MW: 126)."""
+    direction: float = Field(0.0, ge=-180, le=180)
+    """[deg] Where the wind blows toward, from the platform's +x axis (OpenFAST's InflowWind
+    ``PropagationDir``); the rotor faces it (yawed into the wind). Its fore-aft part acts on
+    semisub's fore-aft model: the mean thrust and drag and the turbulent force times cos θ, the
+    aerodynamic damping times cos² θ; the side-to-side part (sway, roll) is left out."""
     hub_above_top: float = Field(0.0, ge=-50, le=50)
     """[m] the hub centre above the superstructure's top (NREL 5-MW on OC4: 90 − 87.6 = 2.4)."""
     thrust_coefficient: float | None = Field(None, ge=0, le=3)

@@ -887,7 +887,8 @@ def _load_metrics(exp: Experiment, state: SeaState, controllers: dict, fd: dict)
     if rot is not None:
         thrust, _, z_hub = rot
         out["wind"]["rotor"] = {"hub_height": z_hub, "hub_speed": thrust.hub_speed, "mean_thrust": thrust.mean_thrust,
-                                "thrust_derivative": thrust.derivative, "area": thrust.area}
+                                "thrust_derivative": thrust.derivative, "area": thrust.area,
+                                "direction": exp.cfg.wind.direction}
     return out
 
 

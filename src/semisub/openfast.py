@@ -1242,11 +1242,13 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                        ("YawDOF", "nacelle yaw"), ("TeetDOF", "teeter")):
         if ed(name):
             left.append(f"{ed.path.name}: {name} = True ({what}; semisub's rotor and nacelle are one rigid tip body)")
-    if ed.number("NacYaw") % 360.0 != 0.0:
-        left.append(f"{ed.where('NacYaw')} = {ed('NacYaw')}° (the nacelle yawed: semisub's rotor faces along the "
-                    "platform's x axis, its thrust along it)")
     if f("CompAero"):
         _wind(deck, values, src, left, notes)
+    if "wind" in values:  # the rotor yawed off the wind: semisub's faces it
+        wind_dir = float(values["wind"].get("direction", 0.0))
+        if (ed.number("NacYaw") - wind_dir + 180.0) % 360.0 - 180.0 != 0.0:
+            left.append(f"{ed.where('NacYaw')} = {ed('NacYaw')}° (the rotor yawed off the wind, which blows toward "
+                        f"{wind_dir:g}°: semisub's rotor faces the wind)")
     if f("CompServo"):
         used = ": its rotor performance table gives the thrust; its pitch and torque control are not modelled" \
             if "thrust_derivative" in values.get("wind", {}) else ""
@@ -1516,11 +1518,13 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     if u == 0:
         notes.append(f"{iw.where('HWindSpeed')} = 0: still air, no [wind]")
         return
-    for name, what in (("PropagationDir", "semisub's wind blows along the platform's +x axis, into the rotor: its "
-                                          "mean thrust, its damping and its turbulence are those of a wind from ahead"),
-                       ("VFlowAng", "semisub's wind is horizontal")):
-        if iw.number(name) % 360.0 != 0.0:
-            left.append(f"{iw.where(name)} = {iw(name)}° ({what})")
+    prop = (iw.number("PropagationDir") + 180.0) % 360.0 - 180.0  # within [−180, 180)
+    if prop != 0.0:
+        left.append(f"{iw.where('PropagationDir')} = {iw('PropagationDir')}° (taken as wind.direction: the fore-aft "
+                    "part of the wind's thrust, damping and turbulence; its side-to-side part is left out, with "
+                    "sway and roll)")
+    if iw.number("VFlowAng") % 360.0 != 0.0:
+        left.append(f"{iw.where('VFlowAng')} = {iw('VFlowAng')}° (semisub's wind is horizontal)")
     tip, tilt = ed.number("TipRad"), math.radians(ed.number("ShftTilt"))
     hub = ed.number("Twr2Shft") + ed.number("OverHang") * math.sin(tilt)   # above the tower top
     rho_a = f.number("AirDens")
@@ -1532,7 +1536,9 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
                         f"at {z_hub:.4g} m, not above the still-water level by the rotor's radius {tip:g} m")
     u_hub = u * (z_hub / z_ref) ** alpha
     wind: dict[str, Any] = {"mean_speed": u, "reference_height": z_ref, "shear_exponent": alpha, "air_density": rho_a,
-                            "spectrum": "none"}
+                            "spectrum": "none", **({"direction": prop} if prop else {})}
+    if prop:
+        src["wind.direction"] = f"{iw.where('PropagationDir')}: the direction the wind propagates toward"
     given = (f"[wind] mean_speed = {u:g}, reference_height = {z_ref:g}, shear_exponent = {alpha:g}, air_density = "
              f"{rho_a:g}, rotor_diameter = {2 * tip:g}, hub_above_top = {hub:.4g} and thrust_coefficient (C_T at "
              f"{u_hub:.4g} m/s at the hub)")

@@ -10,6 +10,7 @@ any error the stage raises about its own parameter (:func:`semisub.errors.keyed`
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from pathlib import Path as _Path
 
@@ -468,7 +469,8 @@ def _wind_speed(cfg: Config, z: float, what: str) -> float:
 
 @dataclass(frozen=True)
 class WindLoads:
-    """The wind on the superstructure over the six rigid DOFs and its own (6 + N_s): the mean force
+    """The wind on the superstructure over the six rigid DOFs and its own (6 + N_s), its fore-aft part
+    where it blows at ``wind.direction`` to the platform's x axis (× cos θ, the damping × cos² θ): the mean force
     (the rotor's thrust at its hub, the sections' drag ``½ρ_a C_D D U(z)² dz``), the aerodynamic
     damping ``(dT/dU) r_hub r_hubᵀ + Σ ρ_a C_D D U dz r rᵀ``, and the force per unit fluctuation u of
     the wind ``(dT/dU) r_hub + Σ ρ_a C_D D U dz r`` (the turbulence taken fully coherent over the
@@ -528,7 +530,11 @@ def build_wind(cfg: Config, beam: BeamModel) -> WindLoads | None:
             mean += 0.5 * c * u**2 * r
             damping += c * u * np.outer(r, r)
             per_u += c * u * r
-    return WindLoads(mean, damping, per_u, float(height), float(speed))
+    # a wind blowing at θ to the platform's x axis, the rotor facing it: the thrust and the drag along
+    # the wind, their fore-aft part × cos θ; a fore-aft velocity changes the wind along it × cos θ, so
+    # the fore-aft damping × cos² θ; the side-to-side part is not in the fore-aft model
+    along = math.cos(math.radians(w.direction))
+    return WindLoads(along * mean, along**2 * damping, along * per_u, float(height), float(speed))
 
 
 def _with_wind(cfg: Config, beam: BeamModel) -> BeamModel:

@@ -820,9 +820,13 @@ def _load_lines(e: Evaluation) -> list[str]:
     L = ["## Loads beside the waves (beyond the text)\n"]
     if "wind" in m and m["wind"].get("rotor"):
         r = m["wind"]["rotor"]
+        theta = float(r.get("direction") or 0.0)
+        aside = (f" Blowing at {theta:g}° to the platform's x axis, the rotor facing it: its fore-aft part, "
+                 f"{np.cos(np.radians(theta)):.3g} × the thrust and {np.cos(np.radians(theta)) ** 2:.3g} × the damping, "
+                 "acts on the model; the side-to-side part is left out." if theta else "")
         L.append(f"Wind on the rotor: {r['hub_speed']:.3g} m/s at the hub ({r['hub_height']:.4g} m above the still-water "
                  f"level), mean thrust {r['mean_thrust']:.4g} N, dT/dU = {r['thrust_derivative']:.4g} N·s/m (the "
-                 "aerodynamic damping on the hub's fore-aft velocity, in the design model and the truth plant).")
+                 "aerodynamic damping on the hub's fore-aft velocity, in the design model and the truth plant)." + aside)
     lf = e.metrics.get("loads_force_model")
     seen = (f"The whole-sea IMSC's force-model observer and the H2 bound were designed with the fluctuating part of "
             f"{', '.join(lf['loads'])} beside the waves; every other design saw the waves alone." if lf else
