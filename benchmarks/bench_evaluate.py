@@ -29,9 +29,9 @@ import numpy as np
 from scipy import linalg
 
 ROOT = Path(__file__).resolve().parents[1]
-SMOKE = ['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]", "evaluation.truth_components=60",
+SMOKE = ['hydrodynamics.source="fitted"', "evaluation.truth_frequency_range=[0.15, 0.8]", "evaluation.truth_components=40",
          "evaluation.radiation_order=8", "evaluation.shaping_resonators=8", "evaluation.duration=20",
-         "evaluation.effort_points=3", "evaluation.segments=[1, 2, 3, 4]",
+         "evaluation.effort_points=2", "evaluation.segments=[1, 2, 3, 4]",
          'platform.members=[{name="leg", end_a=[30.0, 0.0, -59.0], end_b=[30.0, 0.0, 5.0], diameter=6.0, '
          'drag_coefficient=1.0}]']
 
