@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy import linalg
@@ -149,3 +151,20 @@ def test_floating_point_overflow_in_the_model_is_refused(example_config):
     bad = example_config.model_copy(update={"platform": example_config.platform.model_copy(update={"mass": 1e308})})
     with pytest.raises(ModelError, match="overflowed or produced an invalid number"):
         segment_model(bad)
+
+
+def test_the_condition_numbers_from_the_basis_are_lapacks():
+    """Issue 40: the eigenvalue condition numbers now come from the real biorthonormal basis (Y = X⁻ᵀ,
+    computed anyway) instead of a second set of eigenvectors: equal to LAPACK's 1/|lᴴr| for unit left
+    and right vectors (``scipy.linalg.eig(left=True)``), real modes and pairs, to 1e-8."""
+    from scipy import linalg
+
+    from semisub import load_config, segment_model
+
+    cfg = load_config(Path(__file__).resolve().parents[1] / "examples" / "chapter5.toml", ["superstructure.elements=12"])
+    basis = segment_model(cfg).basis
+    w, vl, vr = linalg.eig(segment_model(cfg).state_space.a, left=True, right=True)
+    s = np.abs(np.einsum("ij,ij->j", vl.conj(), vr)) / (np.linalg.norm(vl, axis=0) * np.linalg.norm(vr, axis=0))
+    for m in basis.modes:
+        k = int(np.argmin(np.abs(w - m.eigenvalue)))
+        assert m.condition == pytest.approx(1.0 / s[k], rel=1e-8), m.label

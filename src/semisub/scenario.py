@@ -211,12 +211,17 @@ def _block_zoh(lam: NDArray, dt: float) -> tuple[NDArray, NDArray]:
 
     n = lam.shape[0]
     phi, gam = np.zeros((n, n)), np.zeros((n, n))
-    for b in _blocks(lam):
-        k = b.stop - b.start
-        aug = np.zeros((2 * k, 2 * k))
-        aug[:k, :k], aug[:k, k:] = lam[b, b] * dt, np.eye(k) * dt
+    blocks = _blocks(lam)
+    for k in (1, 2):  # the blocks of each size in one stacked exponential (scipy's expm, slice by slice)
+        of = [b for b in blocks if b.stop - b.start == k]
+        if not of:
+            continue
+        aug = np.zeros((len(of), 2 * k, 2 * k))
+        for j, b in enumerate(of):
+            aug[j, :k, :k], aug[j, :k, k:] = lam[b, b] * dt, np.eye(k) * dt
         e = expm(aug)
-        phi[b, b], gam[b, b] = e[:k, :k], e[:k, k:]
+        for j, b in enumerate(of):
+            phi[b, b], gam[b, b] = e[j, :k, :k], e[j, :k, k:]
     return phi, gam
 
 

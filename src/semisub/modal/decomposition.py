@@ -224,12 +224,18 @@ class ModalBasis:
         return {f"P{r}{c}": self.p[rows[r], cols[c]] for r in rows for c in cols}
 
 
-def _eigenvalue_conditions(vl: NDArray, vr: NDArray) -> NDArray[np.float64]:
-    """``1/|yᴴx|`` for unit left/right eigenvectors (∞ for a defective eigenvalue)."""
-    s = np.abs(np.einsum("ij,ij->j", vl.conj(), vr))
-    s /= np.linalg.norm(vl, axis=0) * np.linalg.norm(vr, axis=0)
-    with np.errstate(divide="ignore"):
-        return 1.0 / s
+def _conditions_from_basis(modes, x: NDArray, y: NDArray) -> NDArray[np.float64]:
+    """Each mode's eigenvalue condition number ``‖l‖‖r‖/|lᴴr|`` from the real biorthonormal basis
+    (YᵀX = I): a real mode's ``‖y‖‖x‖``; a pair's, with ``r = x_re + i x_im`` and
+    ``l = (y_re + i y_im)/2`` (so ``lᴴr = 1``), ``√(‖y_re‖² + ‖y_im‖²) √(‖x_re‖² + ‖x_im‖²) / 2``: the
+    left eigenvectors LAPACK would have given, from X⁻¹ computed anyway (∞ where X is singular)."""
+    out = np.empty(len(modes))
+    for k, m in enumerate(modes):
+        cols = x[:, m.columns], y[:, m.columns]
+        nx, ny = (float(np.sqrt(np.sum(c**2))) for c in cols)
+        out[k] = nx * ny / (2.0 if m.kind == "complex" else 1.0)
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isfinite(out), out, np.inf)
 
 
 def _describe(ss: FirstOrderModel, vec: NDArray) -> str:
@@ -371,13 +377,20 @@ def modal_basis(ss: FirstOrderModel) -> ModalBasis:
         with a single eigenvector.
     """
     a = ss.a
-    w, vl, vr = linalg.eig(a, left=True, right=True)
-    cond = _eigenvalue_conditions(vl, vr)
-    _refuse_defective(ss, w, vr, cond)
-    modes, x = _classified_modes(ss, w, vr, cond)
+    w, vr = linalg.eig(a, left=False, right=True)  # the left vectors come with Y = X⁻ᵀ (Eq. 4.6b)
+    modes, x = _classified_modes(ss, w, vr, np.full(w.size, np.nan))
     if x.shape != a.shape:
         raise ModalError(f"modal matrix X has shape {x.shape} but should be {a.shape}")
-    y = linalg.inv(x).T
+    try:
+        y = linalg.inv(x).T
+    except linalg.LinAlgError:
+        y = np.full(a.shape, np.inf)  # a singular X: defective, refused below
+    cond = _conditions_from_basis(modes, x, y)
+    _refuse_defective(ss, np.array([m.eigenvalue for m in modes]),
+                      np.array([x[:, m.columns.start] for m in modes]).T, cond)
+    from dataclasses import replace
+
+    modes = [replace(m, condition=float(c)) for m, c in zip(modes, cond)]
     lam_mat = linalg.block_diag(*[m.block for m in modes])
     scale = max(np.max(np.abs(a)), np.finfo(float).tiny)
     probe = np.random.default_rng(0).standard_normal((a.shape[0], 4))  # reconstruction on 4 vectors
