@@ -5,8 +5,10 @@
    of the plant, as a user's second run has it): with ``evaluation.workers = 1`` (every piece in
    this process, one BLAS thread) and with ``--workers`` (the trade-off curves, matches and drag
    about each loop started in worker processes before the time domain, collected last).  Printed:
-   both wall times and their ratio; checked: the curves, the matches and the drag about each loop
-   are the same numbers to the last digit.
+   both wall times and their ratio; checked: the workers ran, and the curves, the matches, the
+   drag about each loop and the members' metrics are the same numbers to the last digit (the
+   suite's check of issue 40's "the numbers do not depend on where a piece ran", at the smallest
+   size).
 2. On each strategy's loop at its default effort, the Stein equation P = T P Tᵀ + Q of its noise
    covariance on the loop's real Schur form: LAPACK's unblocked ``dtrsyl`` on the whole (the path
    before) against the recursive blocked solver (``semisub.simulate.frequency.triangular_lyapunov``).
@@ -86,6 +88,11 @@ def main() -> None:
     over = SMOKE if args.smoke else []
     if args.smoke:
         ev_mod.WORKERS_PAY = 0.0  # spread even this small evaluation
+    import semisub.workers as workers_mod
+
+    pools: list[int] = []
+    spawn = workers_mod.worker_pool
+    workers_mod.worker_pool = lambda n: pools.append(n) or spawn(n)  # that the workers do run
     with threadpool_limits(limits=1):
         exp = Experiment(Plant(load_config(path, over)))  # solves and caches the BEM where it is not yet
         state = exp.sea_state()
@@ -101,6 +108,7 @@ def main() -> None:
                           for k in ("tradeoff", "equal_effort", "equal_stroke", "members")}
         differ = [k for k in results[1] if results[1][k] != results[args.workers][k]]
         assert not differ, f"the pieces differ between 1 and {args.workers} processes: {differ}"
+        assert pools == ([min(args.workers, os.cpu_count() or 1)] if args.workers > 1 else []), pools
         print(f"evaluate: 1 process {times[1]:.1f} s, {args.workers} workers {times[args.workers]:.1f} s, "
               f"ratio {times[1] / times[args.workers]:.2f}; curves, matches and drag equal to the last digit")
         print(f"{'loop':>15} {'states':>6} {'dtrsyl [s]':>10} {'recursive [s]':>13} {'ratio':>6} "

@@ -698,29 +698,3 @@ def test_matching_an_effort_from_a_curves_points_measures_none_of_them_again():
     assert fresh[0] == pytest.approx(scale, rel=2e-4)
     assert match_effort(stats_at, index, target, [(0.01, c * 0.01**p), (10.0, None)]) is None  # no stable bracket
 
-
-def test_evaluate_gives_the_same_numbers_in_worker_processes_as_in_one(monkeypatch):
-    """Issue 40: the per-strategy pieces (trade-off curves, equal-effort and equal-stroke matches, the
-    drag about each loop) give the same numbers, to the last digit, spread over two spawned worker
-    processes as run in this one: each piece runs on one BLAS thread wherever it runs, and a worker
-    builds the same plant from the configuration's JSON."""
-    import json
-
-    import semisub.evaluate as ev_mod
-    import semisub.workers as workers_mod
-    from semisub.evaluate import evaluate
-    from semisub.fileio import strict_json
-
-    monkeypatch.setenv("SEMISUB_EVALUATE_CACHE", "off")
-    over = [t for t in TINY if not t.startswith("evaluation.effort_points")] + LOADS + ["evaluation.effort_points=3"]
-    inline = evaluate(load_config(SITE, over + ["evaluation.workers=1"]))
-    pools = []
-    spawn = workers_mod.worker_pool
-    monkeypatch.setattr(workers_mod, "worker_pool", lambda n: pools.append(n) or spawn(n))
-    monkeypatch.setattr(ev_mod, "WORKERS_PAY", 0.0)  # spread even this small evaluation
-    spread = evaluate(load_config(SITE, over + ["evaluation.workers=2"]))
-    assert pools == [2]
-    assert spread.metrics["members"]["self_consistent"]["h2"] is not None
-    for key in ("tradeoff", "equal_effort", "equal_stroke", "members"):
-        assert json.dumps(strict_json(spread.metrics[key]), sort_keys=True) == \
-            json.dumps(strict_json(inline.metrics[key]), sort_keys=True), key
