@@ -208,6 +208,7 @@ def _block_zoh(lam: NDArray, dt: float) -> tuple[NDArray, NDArray]:
     """Φ = e^{ΛT} and Γ = ∫₀ᵀ e^{Λs} ds (Eq. 4.65) of a block-diagonal Λ, block by block (each from
     the exponential of its augmented ``[[Λ_b, I], [0, 0]] T``, as :func:`semisub.simulate.zoh`)."""
     from scipy.linalg import expm
+    from threadpoolctl import threadpool_limits
 
     n = lam.shape[0]
     phi, gam = np.zeros((n, n)), np.zeros((n, n))
@@ -219,7 +220,8 @@ def _block_zoh(lam: NDArray, dt: float) -> tuple[NDArray, NDArray]:
         aug = np.zeros((len(of), 2 * k, 2 * k))
         for j, b in enumerate(of):
             aug[j, :k, :k], aug[j, :k, k:] = lam[b, b] * dt, np.eye(k) * dt
-        e = expm(aug)
+        with threadpool_limits(limits=1):  # 4 × 4 products: a second BLAS thread only costs its wake-ups (5×)
+            e = expm(aug)
         for j, b in enumerate(of):
             phi[b, b], gam[b, b] = e[j, :k, :k], e[j, :k, k:]
     return phi, gam
