@@ -1368,9 +1368,7 @@ def _perf_file_name(discon: Path) -> tuple[str, int, tuple[int, int] | None]:
     if not discon.is_file():
         raise DeckError(f"{discon}: no such controller input file (ServoDyn's DLL_InFile)")
     hits, size = [], []
-    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
-        value, bang, rest = line.partition("!")
-        name = rest.split()[0].lower() if bang and rest.split() else ""
+    for k, value, name in _discon_lines(discon):
         if name == "perffilename":
             hits.append((value.strip().strip('"').strip("'"), k))
         elif name == "perftablesize":
@@ -1467,12 +1465,19 @@ def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple
     return pitch, tsr, tables["ct"], tables["cp"]
 
 
+def _discon_lines(discon: Path):
+    """A ROSCO controller input's ``value  ! NAME - …`` lines: (line number, value text, name in lower
+    case; "" where the line names nothing)."""
+    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+        value, bang, rest = line.partition("!")
+        yield k, value, rest.split()[0].lower() if bang and rest.split() else ""
+
+
 def _discon_number(discon: Path, name: str) -> tuple[float, int] | None:
     """A number a ROSCO controller input gives as ``value  ! NAME - …`` and its line (None where it has
     no such line or its value is not one finite number)."""
-    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
-        value, bang, rest = line.partition("!")
-        if bang and rest.split() and rest.split()[0].lower() == name.lower():
+    for k, value, named in _discon_lines(discon):
+        if named == name.lower():
             toks = value.split()
             x = _as_float(toks[0]) if len(toks) == 1 else float("nan")
             return (x, k) if math.isfinite(x) else None

@@ -106,10 +106,6 @@ class Workers:
             self._pool.shutdown(wait=False, cancel_futures=True)
             self._pool = None
 
-    def each(self, task, jobs: dict[str, tuple], done) -> None:
-        """``done(key, task(experiment, *args))`` in this process for each job, as each finishes."""
-        self.submit(task, jobs).collect(done)
-
     def submit(self, task, jobs: dict[str, tuple]) -> "Pending":
         """Start the jobs in the workers (with one worker: nothing yet, they run inline when
         collected), so that this process can do other work meanwhile."""

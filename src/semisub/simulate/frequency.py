@@ -50,17 +50,25 @@ def sinusoid_response(sys: DiscreteSystem, omega: NDArray, inputs: NDArray,
     (C, p) complex
     """
     form = form or loop_form(sys.a)
-    ub = form.u.conj().T @ form.inputs(sys.b)
     cu = form.outputs(sys.c) @ form.u
     inputs = np.asarray(inputs, complex)
     omega = np.asarray(omega, float)
-    n = ub.shape[0]
     out = np.empty((omega.size, cu.shape[0]), complex)
+    for a, _, x in _schur_phasors(sys, omega, inputs, form):
+        out[a : a + x.shape[0]] = (cu @ x.T).T
+    return out + inputs @ sys.d.T
+
+
+def _schur_phasors(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, form: LoopForm):
+    """The state phasors ``(z_c I − T_c)⁻¹ Uᴴ D⁻¹ B U_c`` in the loop form's complex Schur coordinates,
+    in blocks of at most :data:`STREAM_BYTES`: ``(first component, z of the block, phasors (block, n))``."""
+    ub = form.u.conj().T @ form.inputs(sys.b)
+    n = ub.shape[0]
     block = max(1, int(STREAM_BYTES // (16 * max(n, 1))))  # the state phasors held at once
     for a in range(0, omega.size, block):
+        z = np.exp(1j * omega[a : a + block] * sys.dt)
         rhs = (ub @ inputs[a : a + block].T).T[:, :, None]  # (block, n, 1)
-        out[a : a + block] = (cu @ form.resolve(np.exp(1j * omega[a : a + block] * sys.dt), rhs)[:, :, 0].T).T
-    return out + inputs @ sys.d.T
+        yield a, z, form.resolve(z, rhs)[:, :, 0]
 
 
 GRID_TOLERANCE = 0.02
@@ -178,14 +186,9 @@ def periodic_state(sys: DiscreteSystem, omega: NDArray, inputs: NDArray, k: int 
         return out
     omega, inputs = omega[~const], inputs[~const]
     form = form or loop_form(sys.a)
-    ub = form.u.conj().T @ form.inputs(sys.b)
-    n = ub.shape[0]
-    acc = np.zeros(n, complex)
-    block = max(1, int(STREAM_BYTES // (16 * max(n, 1))))  # the state phasors held at once
-    for a in range(0, omega.size, block):
-        z = np.exp(1j * omega[a : a + block] * sys.dt)
-        rhs = (ub @ inputs[a : a + block].T).T[:, :, None]  # (block, n, 1)
-        acc += form.resolve(z, rhs)[:, :, 0].T @ z**k
+    acc = np.zeros(form.u.shape[0], complex)
+    for _, z, x in _schur_phasors(sys, omega, inputs, form):
+        acc += x.T @ z**k
     return out + form.scale * np.real(form.u @ acc)
 
 
