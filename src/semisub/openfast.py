@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from . import deck_keys
 from .conventions import RIGID_DOFS
 from .errors import ConfigError, SemisubError
 from .fileio import fortran_float
@@ -236,11 +237,28 @@ def _same(token: str, value: Any) -> bool:
     return t == str(value).strip().strip('"').strip("'")
 
 
+class _Tracked(dict):
+    """openfast-io's values of one file, remembering which keys the importer read (the key-by-key
+    table's test compares them with the keys it says are read: :mod:`semisub.deck_keys`)."""
+
+    def __init__(self, values: dict[str, Any]) -> None:
+        super().__init__(values)
+        self.read: set[str] = set()
+
+    def __getitem__(self, key: str) -> Any:
+        self.read.add(key)
+        return super().__getitem__(key)
+
+    def get(self, key: str, default: Any = None) -> Any:
+        self.read.add(key)
+        return super().get(key, default)
+
+
 class _File:
     """One deck file as openfast-io read it, its values checked by name on access."""
 
     def __init__(self, path: Path, values: dict[str, Any], kind: str) -> None:
-        self.path, self.values, self.kind = path, values, kind
+        self.path, self.values, self.kind = path, _Tracked(values), kind
         self.lines = _named_lines(path)
         self.tokens = {_key(t) for line in path.read_text(encoding="utf-8", errors="replace").splitlines()
                        for t in line.split() if _NAME.match(t)}
@@ -744,7 +762,6 @@ def _tower(deck: dict, ref_z: float, values: dict, sources: dict, left: list) ->
                     f"mode the first's {tw('TwrFADmp(1)', 'TwrFADmp1')} %)")
     if not ed("TwFADOF1"):
         left.append(f"{ed.path.name}: TwFADOF1 = False (semisub's tower bends fore-aft)")
-    left.append(f"{tw.path.name}: side-to-side tower modes (TwSSStif, TwSSDOF; semisub's model is fore-aft)")
 
 
 # ---------------------------------------------------------------- the mooring (MoorPy)
@@ -1262,10 +1279,59 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
                             f"{STARTING_DAMPING:g} × its natural frequency (about +{STARTING_DAMPING:.0%} of critical) on "
                             "each rigid mode with restoring and the first tower mode, at the design segment (see semisub modes)")
     src["observer.targets"] = f"semisub's starting design: each controlled mode's observer {OBSERVER_FACTOR:g} × faster"
+    left += _unmodelled(deck)
     files = [x.path for k, x in deck.items() if isinstance(x, _File)] + [b.path for b in deck["ElastoDynBlade"]]
     files += deck.get("extra", [])  # the controller input and its rotor performance table
     files += [Path(str(pot) + ext) for ext in (".1", ".3", ".hst")]
     return Imported(values, src, left, notes, tuple(files))
+
+
+_APPLIES_TO_STRIPS = ("Ca", "Cp", "Cb", "AxCa", "AxCp")
+"""The coefficients HydroDyn applies to strip-theory members only (PropPot = False): a
+potential-flow member takes its inertia, pressure and buoyancy from WAMIT, its drag alone from
+strip theory."""
+
+
+def _used_coefficients(hd: _File) -> dict[str, Any]:
+    """HydroDyn's values with the coefficient entries no member uses taken out: a table (simple,
+    depth-based, member-based) that no member's MCoefMod selects, a member-based row of a member
+    that selects another, and the strip-theory-only coefficients (:data:`_APPLIES_TO_STRIPS`)
+    where every member using them is a potential-flow one; what is left is what HydroDyn applies,
+    so the key-by-key table lists a non-neutral value only where it acts."""
+    v = dict(hd.values)
+    rows = _table_rows(hd.path, "NMembers", len(v.get("MemberID", [])))
+    use = [(mid, int(mod), not (k < len(rows) and len(rows[k]) > 10 and rows[k][10].lower() in ("true", "t")))
+           for k, (mid, mod) in enumerate(zip(v.get("MemberID", []), v.get("MCoefMod", [])))]
+
+    def strip_only(key: str, prefix: str) -> bool:
+        rest = key[len(prefix):].rstrip("12")
+        return rest in _APPLIES_TO_STRIPS
+    for mod, prefix in ((1, "CylSimpl"), (2, "CylDpth")):
+        users = [strip for _, m, strip in use if m == mod]
+        for key in [k for k in v if k.startswith(prefix) and "MG" not in k]:
+            if not users or (strip_only(key, prefix) and not any(users)):
+                del v[key]
+    ids = list(v.get("MemberID_HydCCyl", []))
+    by_id = {mid: (m, strip) for mid, m, strip in use}
+    for key in [k for k in v if k.startswith("CylMember") and "MG" not in k]:
+        keep = [j for j, mid in enumerate(ids) if by_id.get(mid, (0, False))[0] == 3
+                and (by_id[mid][1] or not strip_only(key, "CylMember"))]
+        v[key] = [v[key][j] for j in keep if j < len(v[key])]
+    if not any(strip for _, _, strip in use):  # no strip-theory member: their inertia and hydrostatics act on none
+        for key in ("AxCa", "AxCp", "HstMod", "AMMod", "MHstLMod"):
+            v.pop(key, None)
+    return v
+
+
+def _unmodelled(deck: dict) -> list[str]:
+    """The generic listing of the key-by-key table (:func:`semisub.deck_keys.unmodelled`) over
+    every file the table covers (the first blade file stands for the others: ElastoDyn reads each,
+    and the table's blade keys are all read or without effect), HydroDyn's coefficients as far as
+    its members use them (:func:`_used_coefficients`)."""
+    files = [x for x in deck.values() if isinstance(x, _File)] + deck["ElastoDynBlade"][:1]
+    return [line for x in files if x.kind in deck_keys.KINDS
+            for line in deck_keys.unmodelled(x.kind, x.path.name,
+                                             _used_coefficients(x) if x.kind == "HydroDyn" else dict(x.values))]
 
 
 # ---------------------------------------------------------------- the deck at rest
