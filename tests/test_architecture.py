@@ -30,6 +30,7 @@ LAYERS: dict[str, int] = {
     "pipeline": 6.2, "loads": 6.2,
     "plant": 6.3, "scenario": 6.3,
     "design": 6.4, "run": 6.5, "strategies": 6.5, "export": 6.5, "openfast": 6.5, "deck_keys": 6.4,
+    "turbine": 1,
     "experiment": 6.6, "workers": 6.65,  # the worker processes holding an experiment each
     "evaluate": 6.7, "sweep": 6.7, "tmd": 6.7,
     "results": 7,

@@ -7,6 +7,7 @@ damaged decks are refused in one line naming the file and parameter."""
 from __future__ import annotations
 
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -203,6 +204,8 @@ def test_the_deck_round_trips_through_openfast_io(deck, tmp_path):
     a, b = dict(first.values), dict(second.values)
     a["hydrodynamics"] = {k: v for k, v in a["hydrodynamics"].items() if k != "file"}
     b["hydrodynamics"] = {k: v for k, v in b["hydrodynamics"].items() if k != "file"}
+    for v in (a, b):  # the controller input's path: each deck's own copy
+        v["rotor"] = {**v["rotor"], "controller": Path(v["rotor"]["controller"]).name}
     assert a == b
 
 
@@ -732,32 +735,50 @@ def _table(path: Path):
     return pitch, tsr, np.array(rows, float)
 
 
-def test_the_rotor_is_imported_as_the_wind_with_its_thrust_from_the_controllers_table(imported):
+def _discon_row(path: Path, name: str) -> np.ndarray:
+    """A DISCON.IN line's numbers, read independently of semisub (the tokens before ``! NAME``)."""
+    line = next(ln for ln in path.read_text().splitlines() if re.search(rf"!\s*{name}\b", ln))
+    return np.array(line.split("!")[0].split(), float)
+
+
+def test_the_rotor_is_imported_as_its_controller_runs_it(imported):
     """InflowWind's steady 11.4 m/s at 90 m (PLExp 0.14) and the rotor of ElastoDyn (TipRad 63 m, the
-    hub 2.4 m above the tower top: the 5-MW's 90 m) become [wind]; C_T at the deck's 12.1 rpm and 0°
-    pitch is the controller's table's (against scipy's linear interpolation of the table read
-    independently, 1 %), its thrust the 5-MW's published rated thrust (about 800 kN, TP-500-38060;
-    10 %), and dT/dU the table's at that rotor speed and pitch (a central difference of
-    ½ρAU²C_T(ΩR/U), 2 %)."""
+    hub 2.4 m above the tower top: the 5-MW's 90 m) become [wind], and the deck's controller input
+    [rotor] (issue 42): the operating point at 11.4 m/s is the controller's, read here independently
+    of semisub. At 11.4 m/s the 5-MW's TSR-tracking speed (VS_TSRopt 7.5) passes its rated speed
+    (PC_RefSpd / WE_GearboxRatio = 12.1 rpm), so the rotor runs at rated speed with the pitch at the
+    peak-shaving minimum (PS_BldPitchMin at 11.4 m/s, interpolated linearly as ROSCO does) below
+    rated torque; C_T there against scipy's linear interpolation of the table (1 %), the thrust
+    ½ρAU²C_T and the derivative at that speed and pitch a central difference of ½ρAU²C_T(ΩR/U)
+    (2 %)."""
     from scipy.interpolate import RegularGridInterpolator
+
+    from semisub.pipeline import build_rotor, build_beam
 
     imp, out = imported
     w = imp.values["wind"]
     assert (w["mean_speed"], w["reference_height"], w["shear_exponent"], w["spectrum"]) == (11.4, 90.0, 0.14, "none")
     assert w["rotor_diameter"] == 126.0 and w["hub_above_top"] == pytest.approx(2.4, abs=1e-4)
-    pitch, tsr, ct = _table(DECK / "Cp_Ct_Cq.NREL5MW.txt")
-    table = RegularGridInterpolator((tsr, pitch), ct)
-    omega, r, u = 12.1 * 2 * np.pi / 60, 63.0, 11.4
-    assert w["thrust_coefficient"] == pytest.approx(float(table([omega * r / u, 0.0])[0]), rel=0.01)
+    assert "thrust_coefficient" not in w and "thrust_derivative" not in w
+    assert Path(out.parent, imp.values["rotor"]["controller"]).resolve() == (DECK / "oc4semi_DISCON.IN").resolve()
+    discon = DECK / "oc4semi_DISCON.IN"
+    omega = _discon_row(discon, "PC_RefSpd")[0] / _discon_row(discon, "WE_GearboxRatio")[0]
+    assert omega * 30 / np.pi == pytest.approx(12.1, rel=1e-3)
+    assert _discon_row(discon, "VS_TSRopt")[0] * 11.4 / 63.0 > omega  # the TSR law would pass rated speed
+    pitch = np.interp(11.4, _discon_row(discon, "PS_WindSpeeds"), _discon_row(discon, "PS_BldPitchMin"))
+    pitch_deg, tsr, ct = _table(DECK / "Cp_Ct_Cq.NREL5MW.txt")
+    table = RegularGridInterpolator((tsr, pitch_deg), ct)
+    r, u = 63.0, 11.4
+    c_t = float(table([omega * r / u, np.degrees(pitch)])[0])
+    cfg = load_config(out)  # the configuration takes it
+    thrust, _, _ = build_rotor(cfg, build_beam(cfg))
     area = np.pi * r**2
-    assert 0.5 * 1.225 * area * u**2 * w["thrust_coefficient"] == pytest.approx(8.0e5, rel=0.10)
-    thrust = lambda v: 0.5 * 1.225 * area * v**2 * float(table([omega * r / v, 0.0])[0])  # noqa: E731
-    assert w["thrust_derivative"] == pytest.approx((thrust(u + 0.3) - thrust(u - 0.3)) / 0.6, rel=0.02)
+    assert thrust.mean_thrust == pytest.approx(0.5 * 1.225 * area * u**2 * c_t, rel=0.01)
+    t = lambda v: 0.5 * 1.225 * area * v**2 * float(table([omega * r / v, np.degrees(pitch)])[0])  # noqa: E731
+    assert thrust.derivative == pytest.approx((t(u + 0.3) - t(u - 0.3)) / 0.6, rel=0.02)
     text = out.read_text()
-    assert "thrust_coefficient = " in text and "# Cp_Ct_Cq.NREL5MW.txt at TSR" in text
-    assert any("C_T 0.742" in x for x in imp.notes)
-    cfg = load_config(out)  # and the configuration takes it
-    assert cfg.wind.thrust_coefficient == w["thrust_coefficient"]
+    assert "[rotor]" in text and "controller = " in text and "# oc4semi_ServoDyn.dat: DLL_InFile" in text
+    assert any("region 2.5, 12.1 rpm" in x for x in imp.notes), imp.notes
 
 
 @pytest.mark.parametrize("edit, needles", [
@@ -837,8 +858,8 @@ def test_a_damaged_rotor_performance_table_is_refused_naming_its_line(deck, tmp_
 
 
 @pytest.mark.parametrize("change, needle", [
-    ('"Cp_Ct_Cq.NREL5MW.txt"      ! PerfFileName', "PerfFileName lines"),       # removed
-    (None, "2 PerfFileName lines"),                                             # twice
+    ('"Cp_Ct_Cq.NREL5MW.txt"      ! PerfFileName', "no PerfFileName line"),     # removed
+    (None, "a second PerfFileName line (the first is line 127)"),               # twice
 ])
 def test_a_controller_input_without_one_performance_table_is_refused(deck, tmp_path, change, needle):
     path = deck / "oc4semi_DISCON.IN"
@@ -856,11 +877,11 @@ def test_a_missing_performance_table_is_refused(deck, tmp_path):
 @pytest.mark.parametrize("file, name, value, needle", [
     ("oc4semi_InflowWind.dat", "WindType", "3", "WindType = 3 (a wind file"),
     ("oc4semi_ServoDyn.dat", "PCMode", "0", "no ROSCO controller with a rotor performance table"),
-    ("oc4semi_ElastoDyn.dat", "RotSpeed", "80.0", "outside Cp_Ct_Cq.NREL5MW.txt's table"),
+    ("oc4semi_InflowWind.dat", "HWindSpeed", "45.0", "outside Cp_Ct_Cq.NREL5MW.txt"),
 ])
 def test_a_rotor_semisub_cannot_read_the_thrust_of_is_listed_not_guessed(deck, tmp_path, file, name, value, needle):
-    """A turbulent wind file, no controller table, or an operating point off the table: no [wind]
-    is written (a rotor needs its C_T), and the list says what to give by hand."""
+    """A turbulent wind file, no controller table, or a wind whose operating point is off the table:
+    no [wind] is written (a rotor needs its C_T), and the list says what to give by hand."""
     _edit(deck / file, name, value)
     imp = write_config(deck / FST, tmp_path / "w.toml")
     assert "wind" not in imp.values
@@ -907,21 +928,24 @@ def test_bad_rotor_or_switch_values_are_refused_in_one_line(deck, tmp_path, file
     _refused(deck / FST, tmp_path, *needles)
 
 
-def test_the_performance_file_name_is_read_whatever_its_case_and_blade_pitches_that_differ_are_listed(deck, tmp_path):
+def test_the_controller_inputs_names_are_read_whatever_their_case_and_initial_pitches_are_not_read(deck, tmp_path):
+    """ROSCO reads DISCON.IN's names case-blind; ElastoDyn's initial blade pitches are a simulation's
+    start, so blades that start apart change nothing (the operating point is the schedule's)."""
     path = deck / "oc4semi_DISCON.IN"
     _replace_line(path, "! PerfFileName", "! perffilename")
+    base = write_config(DECK / FST, tmp_path / "a.toml")
     _edit(deck / "oc4semi_ElastoDyn.dat", "BlPitch(2)", "10.0")
     imp = write_config(deck / FST, tmp_path / "w.toml")
-    assert "wind" in imp.values
-    assert any("the blades' pitches differ" in x for x in imp.left_out)
+    assert imp.values["wind"] == base.values["wind"]
+    assert [x for x in imp.notes if "the rotor at" in x] == [x for x in base.notes if "the rotor at" in x]
 
 
 def test_a_rotor_the_wind_pulls_upwind_is_listed_and_the_list_gives_the_wind(deck, tmp_path):
-    """At 30° pitch the table's C_T is negative: listed, not refused; the listed remedy gives the
-    wind the deck holds (mean speed, height, shear, air), not only the rotor."""
-    _edit(deck / "oc4semi_ElastoDyn.dat", "BlPitch(1)", "30.0")
-    for k in (2, 3):
-        _edit(deck / "oc4semi_ElastoDyn.dat", f"BlPitch({k})", "30.0")
+    """A minimum pitch of 29° (PC_MinPit) puts the operating point where the table's C_T is negative:
+    listed, not refused; the listed remedy gives the wind the deck holds (mean speed, height, shear,
+    air), not only the rotor."""
+    path = deck / "oc4semi_DISCON.IN"
+    _replace_line(path, "0.000000000000      ! PC_MinPit", "0.5061      ! PC_MinPit")
     imp = write_config(deck / FST, tmp_path / "w.toml")
     assert "wind" not in imp.values
     item = next(x for x in imp.left_out if "C_T = " in x)
@@ -1116,16 +1140,22 @@ def test_a_table_whose_count_disagrees_with_its_rows_is_refused_naming_both(deck
     assert "Error" not in msg  # no reader's exception text
 
 
-def test_a_wind_the_decks_rotor_state_cannot_be_operating_in_is_listed(deck, tmp_path):
+def test_a_wind_beyond_the_controllers_schedule_is_listed(deck, tmp_path):
     """Issue 41: ``HWindSpeed = 30`` (above the 5-MW's cut-out) took C_T at the deck's initial rotor
-    speed and pitch, 1.33 MN of thrust, without a word. The rotor's power there, ½ρAU³C_P from the
-    same table, is 2.8 × the rated VS_RtPwr: said, naming both; at the deck's own 11.4 m/s (1.09 ×
-    rated, the rated point) nothing is said."""
-    assert not any("× the rated" in x for x in write_config(DECK / FST, tmp_path / "a.toml").left_out)
+    speed and pitch, 1.33 MN of thrust, without a word. Now the operating point is the controller's
+    (issue 42: region 3, the blades pitched to hold rated power, a few hundred kN), and a wind beyond
+    the controller's own schedule (its PS_WindSpeeds end at 25 m/s) is said, naming it, since
+    DISCON.IN holds no cut-out; at the deck's own 11.4 m/s nothing is said."""
+    assert not any("beyond the controller's schedule" in x
+                   for x in write_config(DECK / FST, tmp_path / "a.toml").left_out)
     _edit(deck / "oc4semi_InflowWind.dat", "HWindSpeed", "30.0")
     imp = write_config(deck / FST, tmp_path / "b.toml")
-    hit = [x for x in imp.left_out if "× the rated 5 MW (oc4semi_DISCON.IN: VS_RtPwr, line 88)" in x]
-    assert hit and "2.8 ×" in hit[0] and "not the turbine's operating point" in hit[0], imp.left_out
+    hit = [x for x in imp.left_out if "beyond the controller's schedule" in x]
+    assert hit and "PS_WindSpeeds (line" in hit[0] and "rotor.cut_out" in hit[0], imp.left_out
+    note = next(x for x in imp.notes if "the rotor at" in x)
+    assert "region 3" in note
+    thrust = float(re.search(r"thrust ([0-9.e+]+) N", note).group(1))
+    assert 1e5 < thrust < 4e5  # the pitched rotor's, not the 1.33 MN of the initial state
 
 
 @pytest.mark.parametrize("line, cut, table, need", [
@@ -1150,7 +1180,6 @@ def test_a_moordyn_row_cut_short_is_refused_naming_its_line_and_table(deck, tmp_
     ("oc4semi_HydroDyn.dat", "RdtnMod", "0", ["RdtnMod (line", "= 0 (no radiation memory in the deck"]),
     ("oc4semi_SeaState.dat", "WvLowCOff", "2.0", ["WvLowCOff (line", "2 … 3.2 rad/s: OpenFAST's sea keeps only that band"]),
     ("oc4semi_SeaState.dat", "WvHiCOff", "0.3", ["0.111527 … 0.3 rad/s", "of the JONSWAP's variance"]),
-    ("oc4semi_DISCON.IN", "VS_RtPwr", "fiveMW", ["no VS_RtPwr line holding one number"]),
 ])
 def test_the_hostile_rounds_silent_losses_are_listed(deck, tmp_path, file, name, value, needles):
     """Issue 41, second hostile round: values the deck sets that the configuration did not represent
@@ -1195,3 +1224,12 @@ def test_a_shifted_file_is_refused_naming_where_the_reader_stopped(deck, tmp_pat
     msg = _refused(deck / FST, tmp_path, "oc4semi_HydroDyn.dat: not OpenFAST v4's HydroDyn layout",
                    "stopped reading it after", "(line")
     assert "Error" not in msg
+
+
+def test_a_rated_power_that_is_not_a_number_is_refused_naming_its_line(deck, tmp_path):
+    """The deck's controller runs at constant power (VS_ConstPower = 1), so its rated torque is
+    VS_RtPwr / (VS_GenEff ω_rated): a VS_RtPwr that is not a number is refused (it had been listed
+    while C_T was read at the initial state)."""
+    path = deck / "oc4semi_DISCON.IN"
+    path.write_text(path.read_text().replace("5.00000e+06         ! VS_RtPwr", "fiveMW         ! VS_RtPwr"))
+    _refused(deck / FST, tmp_path, "oc4semi_DISCON.IN, line 88: VS_RtPwr = 'fiveMW' is not allowed")

@@ -884,9 +884,8 @@ class WindConfig(_Section):
                     "wind.mean_speed = 0: no wind, so the rotor and the tower drag of [wind] act on nothing "
                     "(give wind.mean_speed for them to)")
             return self
-        if (self.rotor_diameter is None) != (self.thrust_coefficient is None):
-            raise ValueError("wind.rotor_diameter and wind.thrust_coefficient go together: give both (a rotor) or "
-                             "neither")
+        if self.rotor_diameter is None and self.thrust_coefficient is not None:
+            raise ValueError("wind.thrust_coefficient needs wind.rotor_diameter (the rotor it is the coefficient of)")
         if self.rotor_diameter is None and self.tower_drag_coefficient == 0:
             raise ValueError(f"wind.mean_speed = {self.mean_speed} needs something for it to act on: "
                              "wind.rotor_diameter and wind.thrust_coefficient (a rotor) or wind.tower_drag_coefficient")
@@ -904,6 +903,73 @@ class WindConfig(_Section):
             raise ValueError(f"wind.frequency_range = {list(self.frequency_range)} is not allowed: use [min, max] "
                              "in rad/s with 1e-5 ≤ min < max ≤ 1000")
         return self
+
+
+class RotorConfig(_Section):
+    """The operating rotor as its controller runs it (``[rotor]``, issue 42, ``semisub.turbine``): the
+    steady operating point at the wind's mean hub speed (rotor speed, blade pitch, thrust) from the
+    rotor's performance table and the controller's schedule, instead of a fixed
+    ``wind.thrust_coefficient``.  Either ``controller`` (a ROSCO DISCON.IN: its PerfFileName table,
+    its torque law, rated speed and torque, minimum pitch and peak shaving) or the table and the
+    schedule by keys."""
+
+    controller: str | None = None
+    """A ROSCO controller input (DISCON.IN); its rotor performance table is the one it names."""
+    performance_table: str | None = None
+    """A ROSCO rotor performance table (Cp_Ct_Cq), without ``controller``."""
+    rated_speed: float | None = Field(None, gt=0, le=100)
+    """[rpm] the rotor's rated speed (without ``controller``)."""
+    minimum_speed: float = Field(0.0, ge=0, le=100)
+    """[rpm] the rotor's minimum speed (region 1½)."""
+    optimal_tsr: float | None = Field(None, gt=0, le=100)
+    """λ* the torque law tracks below rated (without ``controller``)."""
+    rated_power: float | None = Field(None, gt=0, le=1e9)
+    """[W] the electrical rated power (without ``controller``); the rotor's above rated is
+    rated_power / generator_efficiency, at rated speed."""
+    generator_efficiency: float = Field(1.0, gt=0, le=1)
+    """Of the generator (ROSCO's VS_GenEff / 100), without ``controller``."""
+    minimum_pitch: float = Field(0.0, ge=-90, le=90)
+    """[deg] the blades' pitch below rated (without ``controller``)."""
+    peak_shaving_wind_speeds: tuple[float, ...] = ()
+    """[m/s] rising hub wind speeds of the minimum-pitch schedule (peak shaving; without ``controller``)."""
+    peak_shaving_pitch: tuple[float, ...] = ()
+    """[deg] the minimum pitch at each of ``peak_shaving_wind_speeds`` (linear between, flat beyond)."""
+    gearbox_efficiency: float = Field(1.0, gt=0, le=1)
+    """Of the gearbox (ElastoDyn's GBoxEff / 100; DISCON.IN does not hold it)."""
+    cut_in: float | None = Field(None, gt=0, le=80)
+    """[m/s] at the hub: below it the rotor idles (refused: not an operating point)."""
+    cut_out: float | None = Field(None, gt=0, le=80)
+    """[m/s] at the hub: above it the rotor is parked (refused: not an operating point)."""
+
+    @model_validator(mode="after")
+    def _one_source(self) -> "RotorConfig":
+        keys = ("performance_table", "rated_speed", "optimal_tsr", "rated_power")
+        own = ("performance_table", "rated_speed", "minimum_speed", "optimal_tsr", "rated_power",
+               "generator_efficiency", "minimum_pitch", "peak_shaving_wind_speeds", "peak_shaving_pitch")
+        if len(self.peak_shaving_wind_speeds) != len(self.peak_shaving_pitch):
+            raise ValueError(f"rotor.peak_shaving_wind_speeds has {len(self.peak_shaving_wind_speeds)} values and "
+                             f"rotor.peak_shaving_pitch {len(self.peak_shaving_pitch)}: one pitch per wind speed")
+        if self.controller is not None:
+            given = [k for k in own if k in self.model_fields_set]
+            if given:
+                raise ValueError(f"rotor.{given[0]} is not allowed with rotor.controller: the controller input sets "
+                                 "the table and the schedule (give one or the other)")
+        elif any(k in self.model_fields_set for k in own):
+            missing = [k for k in keys if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"rotor.{missing[0]} is missing: without rotor.controller give "
+                                 + ", ".join(f"rotor.{k}" for k in keys))
+        if self.minimum_speed > (self.rated_speed or math.inf):
+            raise ValueError(f"rotor.minimum_speed = {self.minimum_speed} rpm is not allowed: above rotor.rated_speed "
+                             f"= {self.rated_speed} rpm")
+        if self.cut_in is not None and self.cut_out is not None and not self.cut_in < self.cut_out:
+            raise ValueError(f"rotor.cut_in = {self.cut_in} is not allowed: below rotor.cut_out = {self.cut_out} m/s")
+        return self
+
+    @property
+    def given(self) -> bool:
+        """Whether the section describes a rotor."""
+        return self.controller is not None or self.performance_table is not None
 
 
 EVALUABLE = tuple(s for s in EVALUATED if s != "uncontrolled")
@@ -1050,6 +1116,7 @@ class Config(_Section):
     evaluation: EvaluationConfig = EvaluationConfig()
     sweep: SweepConfig = SweepConfig()
     wind: WindConfig = WindConfig()
+    rotor: RotorConfig = RotorConfig()
     current: CurrentConfig = CurrentConfig()
 
 
@@ -1071,7 +1138,29 @@ def _model_dofs(cfg: "Config") -> list[str]:
 def _cross_key_problems(cfg: "Config") -> list[str]:
     """Every problem between keys a single key's validation cannot see, each one line naming its key."""
     return (_sea_problems(cfg) + _record_problems(cfg) + _matrix_problems(cfg) + _model_key_problems(cfg)
-            + _evaluation_problems(cfg) + _sweep_problems(cfg))
+            + _evaluation_problems(cfg) + _sweep_problems(cfg) + _rotor_problems(cfg))
+
+
+def _rotor_problems(cfg: "Config") -> list[str]:
+    """A rotor is one of a fixed thrust coefficient and a regulated ``[rotor]``; its files exist."""
+    w, r = cfg.wind, cfg.rotor
+    out: list[str] = []
+    if r.given and w.thrust_coefficient is not None:
+        out.append(f"wind.thrust_coefficient = {w.thrust_coefficient} is not allowed with [rotor]: the rotor's "
+                   "operating point gives it (remove one)")
+    if r.given and w.thrust_derivative is not None:
+        out.append(f"wind.thrust_derivative = {w.thrust_derivative} is not allowed with [rotor]: the rotor's "
+                   "operating point gives it")
+    if r.given and w.rotor_diameter is None:
+        out.append("[rotor] needs wind.rotor_diameter (the performance table's rotor)")
+    if w.mean_speed > 0 and w.rotor_diameter is not None and w.thrust_coefficient is None and not r.given:
+        out.append("wind.rotor_diameter needs the rotor's thrust: wind.thrust_coefficient (a fixed C_T) or [rotor] "
+                   "(the operating point from its controller)")
+    for key in ("controller", "performance_table"):
+        path = getattr(r, key)
+        if path is not None and not Path(path).is_file():
+            out.append(f"rotor.{key} = {path!r}: no such file")
+    return out
 
 
 def _sea_problems(cfg: "Config") -> list[str]:
@@ -1601,7 +1690,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 PATH_KEYS = (("hydrodynamics", "file"), ("hydrodynamics", "bem_mesh_file"), ("hydrodynamics", "bem_cache_dir"),
-             ("sweep", "scatter_file"))
+             ("sweep", "scatter_file"), ("rotor", "controller"), ("rotor", "performance_table"))
 """The keys that name a file or folder: relative paths in a configuration file are relative to that
 file's folder (as ``include`` paths are in any tool); in ``--set`` they are relative to the working
 directory, where the command is typed."""

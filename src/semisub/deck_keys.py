@@ -75,7 +75,6 @@ ElastoDyn | PitchDOF | listed | False | the blades' pitch DOF
 ElastoDyn | TwFADOF2 | listed | True | OpenFAST's tower without its second fore-aft mode (semisub's finite-element tower has every fore-aft mode)
 ElastoDyn | TwSSDOF1 TwSSDOF2 | listed | False | the tower's side-to-side bending (semisub's tower bends fore-aft)
 ElastoDyn | Furling | listed | False | rotor and tail furl
-ElastoDyn | RotSpeed BlPitch? | read | | the rotor's operating point (thrust coefficient from the performance table)
 ElastoDyn | NacYaw | read | | listed when the nacelle is yawed off the wind
 ElastoDyn | TipRad HubRad PreCone(*) OverHang ShftTilt Twr2Shft TowerHt TowerBsHt HubCM NacCMxn NacCMzn | read | | rotor and nacelle geometry
 ElastoDyn | TipMass(*) HubMass HubIner NacMass NacYIner YawBrMass | read | | rotor–nacelle masses and inertias (the tip body)
@@ -83,11 +82,12 @@ ElastoDyn | PtfmMass PtfmCMxt PtfmCMyt PtfmCMzt PtfmRIner PtfmPIner PtfmYIner Pt
 ElastoDyn | PtfmRefxt PtfmRefyt | listed | 0.0 | a platform reference point off the tower's axis
 ElastoDyn | NacCMyn | listed | 0.0 | a lateral offset of the nacelle's centre of mass (semisub's model is the fore-aft plane)
 ElastoDyn | BlPIner(*) PBrIner(*) | no effect | | the blades' pitch inertia (no pitch DOF: PitchDOF is listed)
-ElastoDyn | GBRatio GBoxEff GenIner DTTorSpr DTTorDmp | no effect | | the drivetrain (the rotor's speed is not a DOF: GenDOF and DrTrDOF are listed)
+ElastoDyn | GBoxEff | read | | the gearbox's losses in the rotor's torque balance (rotor.gearbox_efficiency)
+ElastoDyn | GBRatio GenIner DTTorSpr DTTorDmp | no effect | | the drivetrain's dynamics (the rotor's speed is not a DOF: GenDOF and DrTrDOF are listed; the gear ratio is DISCON.IN's WE_GearboxRatio)
 ElastoDyn | TeetMod TeetDmpP TeetDmp TeetCDmp TeetSStP TeetHStP TeetSSSp TeetHSSp Delta3 UndSling HubIner_Teeter | no effect | | teeter (TeetDOF is read)
 ElastoDyn | YawFrctMod M_CSmax M_FCSmax M_MCSmax M_CD M_FCD M_MCD sig_v sig_v2 OmgCut | no effect | | yaw-bearing friction (YawDOF is read)
 ElastoDyn | FurlFile | no effect | | the furl file (Furling is listed)
-ElastoDyn | OoPDefl IPDefl TeetDefl Azimuth TTDspFA TTDspSS PtfmSurge PtfmSway PtfmHeave PtfmRoll PtfmPitch PtfmYaw | no effect | | initial conditions of a time simulation (semisub's responses are stationary, about the mean offset from the loads)
+ElastoDyn | RotSpeed BlPitch? OoPDefl IPDefl TeetDefl Azimuth TTDspFA TTDspSS PtfmSurge PtfmSway PtfmHeave PtfmRoll PtfmPitch PtfmYaw | no effect | | initial conditions of a time simulation (semisub's responses are stationary, about the mean offset from the loads; the rotor's speed and pitch are its controller's schedule's at the mean wind: [rotor])
 ElastoDyn | AzimB1Up | no effect | | the azimuth's reference
 ElastoDyn | Method DT TStart | no effect | | ElastoDyn's time integration and its start
 ElastoDyn | Echo SumPrint OutFile TabDelim OutFmt DecFact NTwGages TwrGagNd NBlGages BldGagNd ShftGagL NcIMUxn NcIMUyn NcIMUzn BldNd_* | no effect | | outputs (the nacelle IMU is an output position; semisub's sensors are its own)
@@ -156,7 +156,7 @@ InflowWind | WindType HWindSpeed RefHt PLExp PropagationDir VFlowAng | read | | 
 InflowWind | FileName_Uni RefHt_Uni RefLength FileName_BTS FileNameRoot TowerFile FileName_u FileName_v FileName_w nx ny nz dx dy dz RefHt_Hawc ScaleMethod SFx SFy SFz SigmaFx SigmaFy SigmaFz URef WindProfile PLExp_Hawc Z0 XOffset VelInterpCubic | no effect | | wind files (WindType is read: a file-based wind is listed)
 InflowWind | SensorType NumPulseGate PulseSpacing NumBeam FocalDistanceX FocalDistanceY FocalDistanceZ RotorApexOffsetPos URefLid MeasurementInterval LidRadialVel ConsiderHubMotion | no effect | | the lidar's simulation
 InflowWind | Echo SumPrint NWindVel WindVxiList WindVyiList WindVziList | no effect | | outputs
-ServoDyn | PCMode VSContrl DLL_InFile | read | | the controller's switches (checked) and its DISCON.IN, whose performance table and rated power are read
+ServoDyn | PCMode VSContrl DLL_InFile | read | | the controller's switches (checked) and its DISCON.IN: rotor.controller, the operating point from its schedule and performance table
 ServoDyn | NumBStC NumNStC NumTStC NumSStC | listed | 0 | the deck's structural controls (StC: tuned mass dampers): give them as [[dampers]]
 ServoDyn | BStCfiles NStCfiles TStCfiles SStCfiles | no effect | | the structural controls' files (their counts are listed)
 ServoDyn | AfCmode CCmode | listed | 0 | active aerodynamic flaps and cable control
@@ -256,8 +256,11 @@ def markdown() -> str:
              "initial conditions, settings of a module whose switch is read, data taken from another key).",
              "",
              "A key a file holds that is not in this table is listed as not read.  ServoDyn's DISCON.IN: "
-             "`PerfFileName` (the rotor's Cp/Ct/Cq table, every entry read and checked) and `VS_RtPwr` are "
-             "read; the controller's other keys (its schedule, gains and filters) are not yet read (issue 42).",
+             "its steady schedule is read as `[rotor] controller` (`semisub.turbine.rosco`: "
+             "VS_ControlMode, VS_ConstPower, VS_TSRopt or VS_Rgn2K, PC_RefSpd, VS_RefSpd, VS_MinOMSpd, VS_RtTq or "
+             "VS_RtPwr with VS_GenEff, WE_GearboxRatio, PC_MinPit, PC_MaxPit, PC_FinePit, PC_ControlMode, PS_Mode "
+             "with PS_WindSpeeds and PS_BldPitchMin, WE_BladeRadius against TipRad, and PerfFileName's "
+             "Cp/Ct/Cq table); its gains and filters are not yet read (issue 42).",
              ""]
     for kind in KINDS:
         lines += [f"## {kind}", "", "| keys | fate | exact at | why |", "|---|---|---|---|"]

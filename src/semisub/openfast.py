@@ -55,6 +55,8 @@ from .conventions import RIGID_DOFS
 from .errors import ConfigError, SemisubError
 from .fileio import fortran_float
 from .sea.spectrum import iec_peak_enhancement
+from .turbine.rosco import performance_file, read_discon, read_performance_table, schedule_from_discon
+from .turbine.rotor import TurbineError, operating_point
 
 @dataclass(frozen=True)
 class Reader:
@@ -1260,15 +1262,15 @@ def import_openfast(fst: str | os.PathLike, out: str | os.PathLike) -> Imported:
         if ed(name):
             left.append(f"{ed.path.name}: {name} = True ({what}; semisub's rotor and nacelle are one rigid tip body)")
     if f("CompAero"):
-        _wind(deck, values, src, left, notes)
+        _wind(deck, values, src, left, notes, Path(out).resolve().parent)
     if "wind" in values:  # the rotor yawed off the wind: semisub's faces it
         wind_dir = float(values["wind"].get("direction", 0.0))
         if (ed.number("NacYaw") - wind_dir + 180.0) % 360.0 - 180.0 != 0.0:
             left.append(f"{ed.where('NacYaw')} = {ed('NacYaw')}° (the rotor yawed off the wind, which blows toward "
                         f"{wind_dir:g}°: semisub's rotor faces the wind)")
     if f("CompServo"):
-        used = ": its rotor performance table gives the thrust; its pitch and torque control are not modelled" \
-            if "thrust_derivative" in values.get("wind", {}) else ""
+        used = (": its steady schedule and rotor performance table give the operating point ([rotor]); its pitch "
+                "and torque control's dynamics are not modelled") if "rotor" in values else ""
         left.append(f"{f.path.name}: CompServo = {f('CompServo')} (the turbine's controller{used})")
     if int(f("CompElast")) == 2:
         left.append(f"{f.path.name}: CompElast = 2 (BeamDyn blades; their mass is taken from ElastoDyn's blade files)")
@@ -1427,129 +1429,6 @@ def _static_load(deck: dict, values: dict, src: dict, left: list, notes: list, l
 
 # ---------------------------------------------------------------- the wind on the rotor
 
-def _perf_file_name(discon: Path) -> tuple[str, int, tuple[int, int] | None]:
-    """The rotor performance table a ROSCO controller input (DISCON.IN) names: its
-    ``"FILE"  ! PerfFileName`` line's value and line number (refused if absent or given twice), and
-    its ``NP NT  ! PerfTableSize`` (pitch angles, tip-speed ratios; None where the file has none)."""
-    if not discon.is_file():
-        raise DeckError(f"{discon}: no such controller input file (ServoDyn's DLL_InFile)")
-    hits, size = [], []
-    for k, value, name in _discon_lines(discon):
-        if name == "perffilename":
-            hits.append((value.strip().strip('"').strip("'"), k))
-        elif name == "perftablesize":
-            size.append((value.split(), k))
-    if len(hits) != 1:
-        raise DeckError(f"{discon}: {'no' if not hits else f'{len(hits)}'} PerfFileName lines (ROSCO's controller input "
-                        "names its rotor performance table once)")
-    if len(size) > 1:
-        raise DeckError(f"{discon}, line {size[1][1]}: a second PerfTableSize line")
-    dims = None
-    if size:
-        toks, k = size[0]
-        if len(toks) != 2 or not all(t.isdigit() for t in toks):
-            raise DeckError(f"{discon}, line {k}: PerfTableSize = {' '.join(toks)!r} is not allowed: two counts "
-                            "(pitch angles, tip-speed ratios)")
-        dims = (int(toks[0]), int(toks[1]))
-    return hits[0][0], hits[0][1], dims
-
-
-_PERF_SECTIONS = (("pitch", "pitch angle vector"), ("tsr", "tsr vector"), ("u", "wind speed vector"),
-                  ("cp", "power coefficient"), ("ct", "thrust coefficient"), ("cq", "torque coefficient"))
-"""ROSCO's rotor performance table's sections, in the order its controller reads them."""
-
-
-def _rotor_performance(path: Path, size: tuple[int, int] | None = None) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """ROSCO's rotor performance table (``Cp_Ct_Cq``): the pitch angles [deg], the tip-speed ratios,
-    C_T and C_P (TSR × pitch).  ROSCO's controller reads the file by position, so semisub refuses it,
-    naming the file and line, unless it holds the pitch vector, the TSR vector and the power,
-    thrust and torque tables in that order, each vector the entries its header says (and the
-    controller input's PerfTableSize, ``size``), rising and plausible (pitch within ±90°, TSR
-    within (0, 100]), and each table one finite row of one value per pitch angle for every TSR."""
-    if not path.is_file():
-        raise DeckError(f"{path}: no such rotor performance table (the controller input's PerfFileName)")
-    sections: dict[str, tuple[int, str, list[tuple[int, list[str]]]]] = {}
-    current = None
-    for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
-        text = line.strip()
-        if text.startswith("#"):
-            low = text.lower()
-            current = next((name for name, key in _PERF_SECTIONS if key in low), None)
-            if current is not None:
-                if current in sections:
-                    raise DeckError(f"{path}, line {k}: a second {text.lstrip('# ')!r} section")
-                sections[current] = (k, text, [])
-            continue
-        if text and current is not None:
-            sections[current][2].append((k, text.split()))
-    for name, key in _PERF_SECTIONS:
-        if name != "u" and name not in sections:
-            raise DeckError(f"{path}: no '# {key.capitalize()}' section: not a ROSCO rotor performance table")
-    order = [n for n, _ in _PERF_SECTIONS if n in sections]
-    lines = [sections[n][0] for n in order]
-    if lines != sorted(lines):
-        raise DeckError(f"{path}, line {max(sections[n][0] for n in order)}: the sections are out of ROSCO's order "
-                        "(pitch, TSR, wind speed, power, thrust, torque), which its controller reads by position")
-
-    def numbers(line: int, toks: list[str]) -> NDArray:
-        x = np.array([_as_float(t) for t in toks])
-        bad = np.flatnonzero(~np.isfinite(x))
-        if bad.size:
-            raise DeckError(f"{path}, line {line}: {toks[bad[0]]!r} is not a finite number")
-        return x
-
-    def vector(name: str, lo: float, hi: float) -> NDArray:
-        k, head, rows = sections[name]
-        x = np.concatenate([numbers(line, toks) for line, toks in rows]) if rows else np.zeros(0)
-        m = re.search(r"(\d+)\s+entries", head)
-        if m and int(m.group(1)) != x.size:
-            raise DeckError(f"{path}, line {k}: the header says {m.group(1)} entries, the vector has {x.size}")
-        if x.size < 4 or np.any(np.diff(x) <= 0) or x[0] <= lo or x[-1] > hi:
-            raise DeckError(f"{path}, line {k}: {head.lstrip('# ')!r} must be at least 4 values, rising, within "
-                            f"({lo:g}, {hi:g}]")
-        return x
-
-    pitch, tsr = vector("pitch", -90.0, 90.0), vector("tsr", 0.0, 100.0)
-    if size is not None and size != (pitch.size, tsr.size):
-        raise DeckError(f"{path}: {pitch.size} pitch angles and {tsr.size} tip-speed ratios, but the controller "
-                        f"input's PerfTableSize says {size[0]} and {size[1]}: ROSCO would read another table")
-    tables = {}
-    for name in ("cp", "ct", "cq"):
-        k, head, rows = sections[name]
-        if len(rows) != tsr.size:
-            raise DeckError(f"{path}, line {k}: the {head.lstrip('# ').lower()} has {len(rows)} rows, one per TSR "
-                            f"({tsr.size}) needed")
-        table = np.empty((tsr.size, pitch.size))
-        for i, (line, toks) in enumerate(rows):
-            if len(toks) != pitch.size:
-                raise DeckError(f"{path}, line {line}: {len(toks)} values, one per pitch angle ({pitch.size}) needed")
-            table[i] = numbers(line, toks)
-            limit = 10.0 if name == "ct" else 100.0  # Cp and Cq run far negative at high TSR and pitch
-            if np.any(np.abs(table[i]) > limit):
-                raise DeckError(f"{path}, line {line}: a {head.lstrip('# ').lower()} beyond ±{limit:g}: not a rotor's")
-        tables[name] = table
-    return pitch, tsr, tables["ct"], tables["cp"]
-
-
-def _discon_lines(discon: Path):
-    """A ROSCO controller input's ``value  ! NAME - …`` lines: (line number, value text, name in lower
-    case; "" where the line names nothing)."""
-    for k, line in enumerate(discon.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
-        value, bang, rest = line.partition("!")
-        yield k, value, rest.split()[0].lower() if bang and rest.split() else ""
-
-
-def _discon_number(discon: Path, name: str) -> tuple[float, int] | None:
-    """A number a ROSCO controller input gives as ``value  ! NAME - …`` and its line (None where it has
-    no such line or its value is not one finite number)."""
-    for k, value, named in _discon_lines(discon):
-        if named == name.lower():
-            toks = value.split()
-            x = _as_float(toks[0]) if len(toks) == 1 else float("nan")
-            return (x, k) if math.isfinite(x) else None
-    return None
-
-
 _SWITCHES = (("Fst", "CompAero", (0, 1, 2, 3)), ("Fst", "CompInflow", (0, 1, 2)), ("Fst", "CompServo", (0, 1)),
              ("InflowWind", "WindType", (1, 2, 3, 4, 5, 6, 7)), ("ServoDyn", "PCMode", (0, 3, 4, 5)),
              ("ServoDyn", "VSContrl", (0, 1, 3, 4, 5)))
@@ -1566,7 +1445,7 @@ def _check_switches(deck: dict) -> None:
             raise DeckError(f"{f.where(name)} = {v} is not allowed: one of {', '.join(map(str, allowed))}")
 
 
-def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
+def _wind(deck: dict, values: dict, src: dict, left: list, notes: list, out_folder: Path) -> None:
     """``[wind]`` from the deck's aerodynamics (module docstring): InflowWind's steady wind, the
     rotor's diameter and hub height from ElastoDyn, and C_T and dT/dU from the controller's rotor
     performance table at the deck's initial rotor speed and pitch.  Where the thrust cannot be
@@ -1616,73 +1495,59 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list) -> None:
     src.update({"wind.mean_speed": iw.where("HWindSpeed"), "wind.reference_height": iw.where("RefHt"),
                 "wind.shear_exponent": iw.where("PLExp"), "wind.air_density": f.where("AirDens"),
                 "wind.spectrum": f"{iw.where('WindType')} = 1: a steady wind (give a spectrum for its turbulence)"})
-    perf = None
+    discon_path = None
     if sd is not None and sd.integer("PCMode") == 5 and sd.integer("VSContrl") == 5:
-        discon = _resolve(sd.path, sd("DLL_InFile"), "the controller input file", "DLL_InFile")
-        name, line, size = _perf_file_name(discon)
-        perf = _resolve(discon, name, "the rotor performance table", f"PerfFileName (line {line})")
-        deck.setdefault("extra", []).extend([discon, perf])
-    if perf is None:
+        discon_path = _resolve(sd.path, sd("DLL_InFile"), "the controller input file", "DLL_InFile")
+    if discon_path is None:
         left.append(f"{f.path.name}: CompAero = {f('CompAero')}: the rotor's thrust (no ROSCO controller with a rotor "
                     f"performance table in ServoDyn: give {given})")
         return
-    pitch_tab, tsr_tab, ct_tab, cp_tab = _rotor_performance(perf, size)
-    omega = ed.number("RotSpeed") * 2 * math.pi / 60.0
-    n_bl = len(deck["ElastoDynBlade"])
-    pitches = [ed.number(f"BlPitch({k})", f"BlPitch{k}") for k in range(1, n_bl + 1)]
-    pitch = pitches[0]
-    if any(p_ != pitch for p_ in pitches[1:]):
-        left.append(f"{ed.path.name}: BlPitch = {', '.join(f'{p_:g}' for p_ in pitches)}° (the blades' pitches differ: "
-                    "the thrust is read at blade 1's)")
-    lam = omega * tip / u_hub
-    if not (tsr_tab[0] <= lam <= tsr_tab[-1] and pitch_tab[0] <= pitch <= pitch_tab[-1]):
-        left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
-                    f"TSR {lam:.3g}, outside {perf.name}'s table (TSR {tsr_tab[0]:g}–{tsr_tab[-1]:g}, pitch "
-                    f"{pitch_tab[0]:g}–{pitch_tab[-1]:g}°): give {given}")
+    try:
+        discon = read_discon(discon_path)
+        perf, size = performance_file(discon)
+        perf = _resolve(discon_path, str(perf), "the rotor performance table", "PerfFileName")
+        table = read_performance_table(perf, size)
+        gearbox = ed.number("GBoxEff") / 100.0
+        schedule = schedule_from_discon(discon, gearbox_efficiency=gearbox)
+    except TurbineError as exc:
+        raise DeckError(str(exc)) from None
+    deck.setdefault("extra", []).extend([discon_path, perf])
+    blade = discon.number("WE_BladeRadius") if "we_bladeradius" in discon.lines else None
+    if blade is not None and not math.isclose(blade, tip, rel_tol=0.01):
+        left.append(f"{discon.where('WE_BladeRadius')} = {blade:g} m differs from {ed.where('TipRad')} = {tip:g} m: "
+                    "the operating point uses TipRad")
+    try:
+        op = operating_point(table, schedule, tip, rho_a, u_hub)
+    except TurbineError as exc:
+        left.append(f"{iw.where('HWindSpeed')} = {u:g} m/s ({u_hub:.4g} m/s at the hub): no operating point of the "
+                    f"deck's controller there ({exc}): give {given}")
         return
-    from scipy.interpolate import RectBivariateSpline
-
-    spline = RectBivariateSpline(tsr_tab, pitch_tab, ct_tab)
-    ct = float(spline.ev(lam, pitch))
-    dct = float(spline.ev(lam, pitch, dx=1))
-    if not (math.isfinite(ct) and math.isfinite(dct)):
-        raise DeckError(f"{perf}: its thrust coefficient at TSR {lam:.4g} and pitch {pitch:g}° is not a finite number")
-    if ct < 0:
-        left.append(f"{perf.name}: C_T = {ct:.3g} < 0 at TSR {lam:.3g} and pitch {pitch:g}° (a rotor the wind pulls "
-                    f"upwind, which semisub's [wind] does not take: give {given})")
+    if op.ct < 0:
+        left.append(f"{perf.name}: C_T = {op.ct:.3g} < 0 at the operating point (TSR {op.tsr:.3g}, pitch "
+                    f"{math.degrees(op.pitch):.3g}°: a rotor the wind pulls upwind, which semisub's [wind] does not take: "
+                    f"give {given})")
         return
-    area = math.pi * tip**2
-    rated = _discon_number(discon, "VS_RtPwr")
-    if rated is None:
-        left.append(f"{discon.name}: no VS_RtPwr line holding one number (the rated power): the rotor's power at the "
-                    "deck's speed and pitch is not checked against it")
-    power = 0.5 * rho_a * area * u_hub**3 * float(RectBivariateSpline(tsr_tab, pitch_tab, cp_tab).ev(lam, pitch))
-    if rated is not None and rated[0] > 0 and power > OPERATING_POWER * rated[0]:
-        left.append(f"{ed.path.name}: RotSpeed = {ed('RotSpeed')} rpm and the pitch {pitch:g}° at {u_hub:.4g} m/s give "
-                    f"{power / 1e6:.3g} MW from the rotor, {power / rated[0]:.2g} × the rated {rated[0] / 1e6:.3g} MW "
-                    f"({discon.name}: VS_RtPwr, line {rated[1]}): not the turbine's operating point in this wind (its "
-                    "controller would pitch the blades toward feather, and above cut-out the rotor is parked), so "
-                    f"the imported C_T {ct:.3g} and its thrust are the deck's initial state's, not its operation's: "
-                    "give the operating point's RotSpeed and BlPitch, or wind.thrust_coefficient")
-    dtdu = rho_a * area * u_hub * (ct - 0.5 * lam * dct)  # T = ½ρAU²C_T(ΩR/U), Ω and pitch held
-    wind.update(rotor_diameter=2 * tip, hub_above_top=hub, thrust_coefficient=ct, thrust_derivative=dtdu)
-    at = f"{perf.name} at TSR {lam:.4g} (RotSpeed {ed('RotSpeed')} rpm, R = TipRad, U_hub {u_hub:.4g} m/s) and pitch {pitch:g}°"
+    if schedule.peak_shaving is not None and u_hub > schedule.peak_shaving[0][-1]:
+        left.append(f"{iw.where('HWindSpeed')} = {u:g} m/s ({u_hub:.4g} m/s at the hub) is beyond the controller's "
+                    f"schedule ({discon.where('PS_WindSpeeds')} ends at {schedule.peak_shaving[0][-1]:g} m/s): a turbine "
+                    "is parked above its cut-out, which DISCON.IN does not give (set rotor.cut_out)")
+    wind.update(rotor_diameter=2 * tip, hub_above_top=hub)
+    values["rotor"] = {"controller": os.path.relpath(discon_path.resolve(), Path(out_folder).resolve()),
+                       **({"gearbox_efficiency": round(gearbox, 12)} if gearbox != 1.0 else {})}
     src.update({"wind.rotor_diameter": f"{ed.path.name}: 2 × TipRad (the performance table's radius)",
                 "wind.hub_above_top": f"{ed.path.name}: Twr2Shft + OverHang·sin(ShftTilt), above TowerHt",
-                "wind.thrust_coefficient": f"{at}, bicubic",
-                "wind.thrust_derivative": f"{at}: ρ A U (C_T − ½ λ dC_T/dλ), the rotor at its speed and pitch "
-                                          "(the controller's own response, which changes dT/dU above rated, left out)"})
-    notes.append(f"the rotor: {u_hub:.4g} m/s at the hub ({z_hub:.4g} m), TSR {lam:.3g}, pitch {pitch:g}°: C_T {ct:.3f}, "
-                 f"thrust {0.5 * rho_a * area * u_hub**2 * ct:.4g} N, dT/dU {dtdu:.4g} N·s/m (ρ A C_T U would be "
-                 f"{rho_a * area * ct * u_hub:.4g})")
+                "rotor.controller": f"{sd.where('DLL_InFile')}: the operating point from its schedule and {perf.name}",
+                "rotor.gearbox_efficiency": f"{ed.where('GBoxEff')} / 100"})
+    notes.append(f"the rotor at {u_hub:.4g} m/s at the hub ({z_hub:.4g} m), as its controller runs it: region "
+                 f"{op.region}, {op.rotor_speed * 30 / math.pi:.4g} rpm (TSR {op.tsr:.3g}), pitch "
+                 f"{math.degrees(op.pitch):.3g}°: C_T {op.ct:.4f}, thrust {op.thrust:.4g} N, dT/dU "
+                 f"{op.dthrust_dwind:.4g} N·s/m at that speed and pitch ({op.regulated_dthrust_dwind:.4g} along the "
+                 "controller's schedule); the deck's initial RotSpeed and BlPitch are a simulation's start, not read")
     values["wind"] = wind
 
 
 BALANCE = 0.01
 """The share of the buoyancy a deck may be out of vertical balance at rest before it is listed."""
-OPERATING_POWER = 1.1
-"""How many times its rated power (DISCON's VS_RtPwr) the rotor may make at the deck's initial speed
-and pitch before that is said not to be its operating point in the deck's wind."""
 STARTING_DAMPING = 0.05
 """The imported configuration's starting design shifts each controlled mode's real part by this
 times its natural frequency (for a lightly damped mode, that much more critical damping)."""

@@ -449,9 +449,57 @@ def build_rotor(cfg: Config, beam: BeamModel):
                           f"{w.rotor_diameter / 2:.4g} m, would reach below the still-water level; at most "
                           f"{2 * z_hub:.4g} m at this hub height")
     u_hub = _wind_speed(cfg, z_hub, "the hub")
-    thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
-                                          w.thrust_derivative)
+    if cfg.rotor.given:
+        op = rotor_operating_point(cfg, u_hub)
+        logging.getLogger(__name__).info("the rotor at %.4g m/s at the hub: region %s, %.4g rpm, pitch %.3g°, C_T %.4g, thrust %.4g N, "
+                 "dT/dU %.4g N·s/m at its speed and pitch (%.4g along the controller's schedule)", u_hub, op.region,
+                 op.rotor_speed * 30 / np.pi, np.degrees(op.pitch), op.ct, op.thrust, op.dthrust_dwind,
+                 op.regulated_dthrust_dwind)
+        thrust = RotorThrust(float(u_hub), op.thrust, op.dthrust_dwind, float(np.pi * w.rotor_diameter**2 / 4))
+    else:
+        thrust = RotorThrust.from_coefficient(w.rotor_diameter, w.thrust_coefficient, u_hub, w.air_density,
+                                              w.thrust_derivative)
     return thrust, row, z_hub
+
+
+def rotor_schedule(cfg: Config):
+    """``[rotor]``'s performance table and its controller's steady schedule
+    (:mod:`semisub.turbine`): from the ROSCO controller input it names, or from its keys."""
+    from .turbine.rosco import performance_file, read_discon, read_performance_table, schedule_from_discon
+    from .turbine.rotor import Schedule
+
+    r = cfg.rotor
+    if r.controller is not None:
+        discon = read_discon(r.controller)
+        table = read_performance_table(*performance_file(discon))
+        return table, schedule_from_discon(discon, gearbox_efficiency=r.gearbox_efficiency, cut_in=r.cut_in,
+                                           cut_out=r.cut_out)
+    table = read_performance_table(r.performance_table)
+    omega = r.rated_speed * np.pi / 30
+    with keyed(rated_speed="rotor.rated_speed", minimum_speed="rotor.minimum_speed",
+               schedule="[rotor]"):
+        schedule = Schedule(rated_speed=omega, rated_torque=r.rated_power / (r.generator_efficiency * r.gearbox_efficiency
+                                                                              * omega),
+                            minimum_speed=r.minimum_speed * np.pi / 30, optimal_tsr=r.optimal_tsr,
+                            minimum_pitch=float(np.radians(r.minimum_pitch)), cut_in=r.cut_in, cut_out=r.cut_out,
+                            peak_shaving=((tuple(r.peak_shaving_wind_speeds),
+                                           tuple(float(np.radians(p)) for p in r.peak_shaving_pitch))
+                                          if r.peak_shaving_wind_speeds else None),
+                            source="[rotor]")
+    return table, schedule
+
+
+def rotor_operating_point(cfg: Config, hub_speed: float):
+    """The rotor's steady operating point at the mean hub speed (:func:`semisub.turbine.operating_point`),
+    an operating point the turbine does not have refused naming ``wind.mean_speed``."""
+    from .turbine.rotor import TurbineError, operating_point
+
+    table, schedule = rotor_schedule(cfg)
+    try:
+        return operating_point(table, schedule, cfg.wind.rotor_diameter / 2, cfg.wind.air_density, hub_speed)
+    except TurbineError as exc:
+        raise ConfigError(f"wind.mean_speed = {cfg.wind.mean_speed:g} m/s ({hub_speed:.4g} m/s at the hub) has no "
+                          f"operating point of [rotor]: {exc}") from None
 
 
 def _wind_speed(cfg: Config, z: float, what: str) -> float:
