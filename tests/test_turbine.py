@@ -257,7 +257,7 @@ def test_rotor_by_its_controller_and_by_keys_give_the_same_operating_point(tmp_p
 @pytest.mark.parametrize("rotor, extra, needle", [
     (f'controller = "{OC4}"\n', "thrust_coefficient = 0.8\n", "wind.thrust_coefficient = 0.8 is not allowed with [rotor]"),
     (f'controller = "{OC4}"\nrated_speed = 12.1\n', "", "rotor.rated_speed is not allowed with rotor.controller"),
-    ('performance_table = "x.txt"\nrated_speed = 12.1\n', "", "rotor.optimal_tsr is missing"),
+    ('performance_table = "x.txt"\nrated_speed = 12.1\n', "", "needs rotor.optimal_tsr"),
     ('controller = "nowhere.IN"\n', "", "rotor.controller = "),
     (f'controller = "{OC4}"\ncut_in = 25\ncut_out = 3\n', "", "rotor.cut_in = 25.0 is not allowed"),
     ("", "", "wind.rotor_diameter needs the rotor's thrust"),

@@ -949,16 +949,15 @@ class RotorConfig(_Section):
         if len(self.peak_shaving_wind_speeds) != len(self.peak_shaving_pitch):
             raise ValueError(f"rotor.peak_shaving_wind_speeds has {len(self.peak_shaving_wind_speeds)} values and "
                              f"rotor.peak_shaving_pitch {len(self.peak_shaving_pitch)}: one pitch per wind speed")
-        if self.controller is not None:
-            given = [k for k in own if k in self.model_fields_set]
-            if given:
-                raise ValueError(f"rotor.{given[0]} is not allowed with rotor.controller: the controller input sets "
-                                 "the table and the schedule (give one or the other)")
-        elif any(k in self.model_fields_set for k in own):
+        given = [k for k in own if getattr(self, k) != type(self).model_fields[k].default]
+        if self.controller is not None and given:
+            raise ValueError(f"rotor.{given[0]} is not allowed with rotor.controller: the controller input sets "
+                             "the table and the schedule (give one or the other)")
+        if self.controller is None and given:
             missing = [k for k in keys if getattr(self, k) is None]
             if missing:
-                raise ValueError(f"rotor.{missing[0]} is missing: without rotor.controller give "
-                                 + ", ".join(f"rotor.{k}" for k in keys))
+                raise ValueError(f"rotor.{given[0]} = {getattr(self, given[0])!r} needs rotor.{missing[0]}: without "
+                                 "rotor.controller give " + ", ".join(f"rotor.{k}" for k in keys))
         if self.minimum_speed > (self.rated_speed or math.inf):
             raise ValueError(f"rotor.minimum_speed = {self.minimum_speed} rpm is not allowed: above rotor.rated_speed "
                              f"= {self.rated_speed} rpm")
