@@ -305,21 +305,31 @@ def test_a_folder_semisub_did_not_write_is_not_replaced(tmp_path):
 def test_run_without_out_writes_beside_its_configuration_name_and_says_the_dissertation_only_for_its_case(tmp_path):
     """Issue 27: `semisub run CONFIG` without --out wrote out/chapter5 (the demo's output) for any
     configuration; it writes out/<the configuration's name>.  The "(dissertation: about 50 %)"
-    remark follows only the dissertation's own case (segment 2 of the Hs 4 m sea)."""
+    remark follows only the dissertation's own run (segment 2 of the Hs 4 m sea, Section 5.3's 120 s
+    from rest with its noise and unmodelled forces): not another segment, and not a 5 s run of the
+    same case (a newcomer's finding: its 21.8 % was set beside the dissertation's "about 50 %")."""
+    import json
     import shutil
 
     cfg = tmp_path / "my_platform.toml"
     shutil.copy(EXAMPLE, cfg)
-    args = ["--no-figures", "--set", "simulation.duration=5", "--set", 'hydrodynamics.bem_comparison="off"']
+    args = ["--no-figures", "--set", 'hydrodynamics.bem_comparison="off"']
     own = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), *args], capture_output=True,
                          text=True, cwd=tmp_path)
     assert own.returncode == 0, own.stderr
     assert (tmp_path / "out" / "my_platform" / "summary.json").is_file() and not (tmp_path / "out" / "chapter5").exists()
     assert "dissertation: about 50 %" in own.stdout
-    other = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), "--out", str(tmp_path / "o3"), *args,
-                            "--set", "sea.segment=3"], capture_output=True, text=True, cwd=tmp_path)
-    assert other.returncode == 0, other.stderr
-    assert "mean RMS reduction" in other.stdout and "dissertation" not in other.stdout
+    for extra, folder in ((["--set", "sea.segment=3", "--set", "simulation.duration=5"], "o3"),
+                          (["--set", "simulation.duration=5"], "short")):
+        other = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), "--out", str(tmp_path / folder),
+                                *args, *extra], capture_output=True, text=True, cwd=tmp_path)
+        assert other.returncode == 0, other.stderr
+        assert "mean RMS reduction" in other.stdout and "dissertation" not in other.stdout
+        claims = json.loads((tmp_path / folder / "summary.json").read_text())["run"]["claims"]
+        assert claims["dissertation_case"] is False
+    assert claims["dissertation_model"] is True  # the 5 s run: Table 5.2's eigenvalues still compare
+    report = (tmp_path / "short" / "report.md").read_text()
+    assert "not its Section 5.3 run" in report and "against the dissertation's about 50 %" not in report
 
 
 def test_the_readme_beam_command_runs_on_the_chapter5_example():

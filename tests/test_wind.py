@@ -131,7 +131,7 @@ def test_the_mean_thrust_tilts_the_platform_by_k_inverse_f(tmp_path):
 
 @pytest.mark.parametrize("override, needle", [
     (["wind.mean_speed=10.0"], "needs something for it to act on"),
-    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0"], "go together"),
+    (["wind.mean_speed=10.0", "wind.rotor_diameter=126.0", 'wind.spectrum="none"'], "wind.rotor_diameter needs the rotor's thrust"),
     (["wind.mean_speed=10.0", "wind.tower_drag_coefficient=0.6", "wind.spectrum='none'", "wind.hub_above_top=2.0"],
      "not allowed without a rotor"),
     (["wind.tower_drag_coefficient=-0.5"], "wind.tower_drag_coefficient = -0.5"),

@@ -575,8 +575,14 @@ def run(
     if not summary["design"]["gains"]:
         out.print("nothing is controlled: control.modes is empty (the controlled run is the uncontrolled one); "
                   "list the modes to control, see `semisub modes`")
+    from .results.report import TRANSIENT_SHARE, last_half_mean
+
     mean = claims['mean_rms_reduction'] or 0.0
+    half = last_half_mean(summary["run"])
+    tail = (f" (over its last half {0.0 if abs(half) < 5e-4 else half:.1%}: the rest is the start's transient)"
+            if half is not None and abs(mean - half) > TRANSIENT_SHARE else "")
     out.print(f"mean RMS reduction {0.0 if abs(mean) < 5e-4 else mean:.1%}" + (" (dissertation: about 50 %)" if diss else "")
+              + tail
               + f"; mean velocity-estimate error {claims['mean_velocity_estimate_error']:.1%}"
               + (" (dissertation: around 10 %)" if diss else "") + f". Read {out_dir}/report.md.")
 

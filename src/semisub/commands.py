@@ -121,9 +121,10 @@ def run_job(cfg: Config, out: str | Path, progress: Progress | None = None, figu
          "simulating the controlled platform through its actuators' dynamics and limits":
              "controlled run (through the actuators' dynamics and limits)"}.get(msg, msg)))
     rsum = run_summary(result)
-    from .results.report import is_dissertation_case
+    from .results.report import is_dissertation_case, is_dissertation_run
 
-    rsum["claims"]["dissertation_case"] = is_dissertation_case(design)
+    rsum["claims"]["dissertation_case"] = is_dissertation_run(design)  # its claims describe its own run only
+    rsum["claims"]["dissertation_model"] = is_dissertation_case(design)  # Table 5.2's eigenvalues
     summary = {"design": dsum, "run": rsum, "steady_state_factors": steady_state_factors(design)}
     with atomic_directory(out, "run") as stage:
         say("dataset")

@@ -59,9 +59,9 @@ def dataset_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
 
 
 def _dissertation(design) -> bool:
-    from .report import is_dissertation_case
+    from .report import is_dissertation_run
 
-    return bool(is_dissertation_case(design))
+    return bool(is_dissertation_run(design))
 
 
 def run_dataset(result: SimulationResult, design_info: dict[str, Any], summary: dict[str, Any],

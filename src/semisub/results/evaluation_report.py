@@ -470,23 +470,22 @@ def _time_sentence(e: Evaluation) -> str:
         return ""
     z = np.abs(ratio[ok] - 1) / spread[ok]
     lo, hi = float(np.min(ratio[ok])), float(np.max(ratio[ok]))
-    one_side = ok.sum() >= 3 and (lo > 1 or hi < 1)
     win = e.metrics["statistics_window"]
     short = win["length"] < win["difference_period"]
     L = (f"The ratios with a record spread lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
          f"{win['length']:.0f} s about the exact RMS, from the sea's components (their beating is not averaged out"
          + (f" over a record shorter than the sea's period {win['difference_period']:.0f} s" if short else "")
          + f"). The largest departure is {float(np.max(z)):.1f} standard deviations")
-    if one_side:  # each within its spread, but all on one side: a bias, not the records' scatter
-        side = "above" if lo > 1 else "below"
-        return L + (f"; every one of the {int(ok.sum())} ratios is {side} 1 (between {lo:.3f} and {hi:.3f}), which "
-                    "the records' scatter about the exact statistics would not do: the time domain departs from the "
-                    f"frequency domain systematically, by {100 * (np.median(ratio[ok]) - 1):+.1f} % at the median "
-                    "(what the time domain holds beyond the linear frequency domain: its start, its drag or its "
-                    "limits, or a grid that does not resolve a resonance).\n")
+    # every strategy's record is driven by the same draw of the sea's phases and of the noise, so the
+    # ratios are not independent samples: all on one side of 1 is that one draw's departure, not a bias
+    shared = (" Every strategy's record shares one draw of the sea's phases and the noise, so the ratios move "
+              f"together (all {'above' if lo > 1 else 'below'} 1 here): they are one draw's departure, not "
+              f"{int(ok.sum())} independent ones" + (f"; a record of the sea's period ({win['difference_period']:.0f} s, "
+                                                     "`evaluation.duration`) narrows it" if short else "") + "."
+              if ok.sum() >= 3 and (lo > 1 or hi < 1) else "")
     if np.max(z) <= 3:
-        return L + ": the records agree with the exact statistics within their own spread.\n"
-    return L + ": more than the record's spread explains.\n"
+        return L + ": the records agree with the exact statistics within their own spread." + shared + "\n"
+    return L + ": more than the record's spread explains." + shared + "\n"
 
 
 def _equal_effort_table(e: Evaluation) -> list[str]:
@@ -1061,8 +1060,9 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
             f"({m['least_stable_frequency']['uncontrolled'] / (2 * np.pi):.4g} Hz)"
             if isinstance(m.get("least_stable_frequency"), dict) and "uncontrolled" in m["least_stable_frequency"]
             else "")
-         + f" (the tower's structural damping is ζ = {m['structural_damping_ratio']:g}); a loop raises it only by "
-         "damping that mode, and modes it does not control keep theirs, so small positive margins are expected.",
+         + f" (the tower's structural damping is ζ = {m['structural_damping_ratio']:g}); a loop changes it by "
+         "damping the modes it controls and, through its observer's and actuators' spillover, those it does not "
+         "(which can lower it: the findings say where).",
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
          "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
          f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
@@ -1222,11 +1222,72 @@ def _headline(e: Evaluation) -> list[str]:
     head = "- **At the default efforts**: " + "; ".join(out) + "."
     if best is not None and "h2" in ds.strategy.values:
         h = ds.sel(strategy="h2")
-        hb = _f(h["tower_base_moment_rms_reduction"]) if tower else _f(h["rms_reduction"].sel(quantity=quantities[0]))
-        what = "tower-base moment" if tower else lab[quantities[0]]
+        key = next((q for q in quantities if lab[q] == best[1]), None)
+        hb = _f(h["tower_base_moment_rms_reduction"]) if key is None else _f(h["rms_reduction"].sel(quantity=key))
         head += (f" The most any implementable strategy takes off is {100 * best[2]:.1f} % ({LABELS[best[0]]}, "
-                 f"{best[1]}); the H2 bound, on ideal forces, takes {100 * hb:.1f} % off the {what}.")
+                 f"{best[1]}); the H2 bound, on ideal forces, takes {100 * hb:.1f} % off the {best[1]}"
+                 + _bound_effort(ds, best[0]) + ".")
     return [head]
+
+
+def _bound_effort(ds, against: str) -> str:
+    """The H2 bound's RMS force on the effort DOF at the default efforts beside a strategy's (its
+    reduction is not a like-for-like comparison when it spends far more)."""
+    dof = ds.attrs.get("equal_effort_dof")
+    if dof is None or "force_rms" not in ds or dof not in [str(d) for d in ds.dof.values]:
+        return ""
+    fb, fa = (_f(ds["force_rms"].sel(strategy=s, dof=dof)) for s in ("h2", against))
+    if not (np.isfinite(fb) and np.isfinite(fa)) or fa <= 0:
+        return ""
+    return (f", spending {fb / fa:.3g} × the {LABELS[against]}'s RMS {dof} {_what(dof)} ({fb:.3g} against "
+            f"{fa:.3g} {force_unit(dof)})")
+
+
+MARGIN_DROP = 2.0
+"""How many times smaller than the uncontrolled margin a stable loop's may be before the report names it."""
+
+
+def _margin_sentence(ds) -> str:
+    """The stable loops whose margin is well below the uncontrolled plant's, from the margins."""
+    margin = ds["stability_margin"]
+    m0 = float(margin.sel(strategy="uncontrolled"))
+    low = [(LABELS[str(s)], float(margin.sel(strategy=s))) for s in ds.strategy.values
+           if s != "uncontrolled" and 0 < float(margin.sel(strategy=s)) < m0 / MARGIN_DROP]
+    if not low or not m0 > 0:
+        return ""
+    return (" " + ", ".join(f"{n} ({v:.3g} 1/s, {m0 / v:.3g} × smaller)" for n, v in low)
+            + f" {'has' if len(low) == 1 else 'have'} less margin than the uncontrolled plant ({m0:.3g} 1/s): "
+            "a loop moves the modes it does not control too (its observer's and actuators' spillover, on a truth "
+            "plant it was not designed on), here toward instability.")
+
+
+UNMATCHED = 1.5
+"""How many times (or fractions of) the matched strategy's RMS force on another DOF, or its mean
+power, a strategy at equal effort may spend before the report says so (equal effort matches one
+DOF's force only)."""
+
+
+def _unmatched_effort(ds, s: str, ref: str) -> str:
+    """What a strategy matched at equal effort on one DOF's force spends beyond it: the other rigid
+    DOFs' RMS forces and the mean power, where they differ from the reference's by more than
+    :data:`UNMATCHED` times."""
+    dof = ds.attrs["equal_effort_dof"]
+    parts = []
+    if "equal_effort_force_rms" in ds:
+        for d in [str(x) for x in ds.rigid_dof.values]:
+            if d == dof:
+                continue
+            a, b = (float(ds["equal_effort_force_rms"].sel(strategy=x, rigid_dof=d)) for x in (s, ref))
+            if np.isfinite(a) and np.isfinite(b) and b > 0 and not 1 / UNMATCHED <= a / b <= UNMATCHED:
+                parts.append(f"{a / b:.3g} × its RMS {d} {_what(d)} ({a:.3g} against {b:.3g} {force_unit(d)})")
+    if "equal_effort_power_mean" in ds:
+        a, b = (float(ds["equal_effort_power_mean"].sel(strategy=x)) for x in (s, ref))
+        if np.isfinite(a) and np.isfinite(b) and b > 0 and not 1 / UNMATCHED <= a / b <= UNMATCHED:
+            parts.append(f"{a / b:.3g} × its mean power ({a:.3g} against {b:.3g} W)")
+    if not parts:
+        return ""
+    return (f" Only the {dof} {_what(dof)} is matched: at it the {LABELS[s]} spends " + ", ".join(parts)
+            + f" of the {LABELS[ref]}'s.")
 
 
 def _findings(e: Evaluation) -> list[str]:
@@ -1243,7 +1304,8 @@ def _findings(e: Evaluation) -> list[str]:
     L = _headline(e)
     unstable = [LABELS[str(s)] for s in ds.strategy.values if s != "uncontrolled" and float(margin.sel(strategy=s)) <= 0]
     L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "
-             "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}."))
+             "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}.")
+             + _margin_sentence(ds))
 
     def at_equal(s: str) -> dict[str, float] | None:
         if s not in ds.strategy.values or not np.isfinite(float(ds["equal_effort_scale"].sel(strategy=s))):
@@ -1258,8 +1320,9 @@ def _findings(e: Evaluation) -> list[str]:
                    "worse than the single-segment IMSC on every quantity" if not better else
                    f"no worse than the single-segment IMSC on {', '.join(lab[q] for q in better)} and worse on "
                    f"{', '.join(lab[q] for q in worse)}")
-        L.append(f"- At equal effort the whole-sea IMSC is {verdict}: "
-                 + ", ".join(f"{lab[q]} {ws[q]:.4g} against {one[q]:.4g}" for q in quantities) + ".")
+        L.append(f"- At equal RMS {dof} {_what(dof)} the whole-sea IMSC is {verdict.replace('every quantity', 'every RMS response of the table')}: "
+                 + ", ".join(f"{lab[q]} {ws[q]:.4g} against {one[q]:.4g}" for q in quantities) + "."
+                 + _unmatched_effort(ds, "whole_sea", "single_segment"))
     q0 = "pitch" if "pitch" in quantities else quantities[0]
     if allseg and one:
         a, b = allseg[q0], one[q0]

@@ -52,6 +52,28 @@ def is_dissertation_case(design: SegmentDesign) -> bool:
     return is_dissertation_model(design.model) and design.imsc.applied == "eq_4_51"
 
 
+DISSERTATION_RUN = {"simulation": ("duration", 120.0, "time_step", 0.01, "integrator", "exact", "initial_state", "rest"),
+                    "scenario": ("unmodelled", "band_random", "unmodelled_fraction", 0.25, "band_components", 20),
+                    "observer": ("noise_fraction", 0.01, "noise_rms", ())}
+"""Section 5.3's run: "after 120 seconds of simulation" at T = 0.01 s from rest, the unmodelled
+forces random and band-limited to the segment at a quarter of the estimated force's RMS, the
+sensors' noise 1 % of their signals' (40 dB)."""
+
+
+def is_dissertation_run(design: SegmentDesign) -> bool:
+    """True when a run is Chapter 5's run (:func:`is_dissertation_case` and Section 5.3's run,
+    :data:`DISSERTATION_RUN`): the dissertation's "about 50 %" and "around 10 %" describe that run,
+    not a 5 s one or one with other noise or unmodelled forces."""
+    st = design.model.settings
+    for section, pairs in DISSERTATION_RUN.items():
+        node = getattr(st, section)
+        for key, want in zip(pairs[::2], pairs[1::2]):
+            got = getattr(node, key)
+            if (tuple(got) if isinstance(want, tuple) else got) != want:
+                return False
+    return is_dissertation_case(design)
+
+
 def _mode_physics(design: SegmentDesign) -> list[str]:
     """Where the forcing frequency Ω lies relative to each controlled mode, grouped by regime, each
     mode with its own steady-state reduction (:func:`steady_state_factors`): the words follow the
@@ -90,25 +112,43 @@ def _mode_physics(design: SegmentDesign) -> list[str]:
 
 def _beyond_the_bound(design: SegmentDesign, rsum: dict[str, Any]) -> list[str]:
     """A sentence for each controlled rigid mode whose DOF's RMS fell more than the mode's bound at Ω
-    (:func:`steady_state_factors`) says why: the bound is the premise of a response at Ω alone, the
-    run's forcing is the segment's band and its unmodelled forces (the numbers compared are the
-    report's own)."""
+    (:func:`steady_state_factors`) says why, from the run's own numbers: the bound is the premise of
+    a steady response at Ω alone; a run from rest carries the free vibration its start sets off at
+    the mode's resonance (shown by the last half's reduction), and its forcing spans the segment's
+    band and the unmodelled forces, which reach the resonance only where their band holds it."""
     m = design.model
     lo, hi = float(m.partition.edges[m.segment - 1]), float(m.partition.edges[m.segment])
     factor = {f["mode"]: f["steady_state_reduction"] for f in steady_state_factors(design)}
-    measured = {q["dof"]: q["rms_reduction"] for q in rsum["quantities"] if q["kind"] == "displacement"}
+    rows = {q["dof"]: q for q in rsum["quantities"] if q["kind"] == "displacement"}
+    unmodelled = m.settings.scenario.unmodelled
     out = []
     for d in design.imsc.modes:
         dof = d.mode.dominant_dof
-        red, bound = measured.get(dof), factor.get(d.mode.label)
+        q, bound = rows.get(dof), factor.get(d.mode.label)
+        red = None if q is None else q["rms_reduction"]
         if d.mode.mode_class != "rigid" or d.mode.kind != "complex" or red is None or bound is None or red <= bound + 0.05:
             continue
         wn = abs(d.mode.eigenvalue)
         band = (f"[{lo:.4g}, {hi:.4g}] rad/s" if np.isfinite(hi) else f"above {lo:.4g} rad/s")
-        out.append(f"{dof}'s RMS fell {_p(red)}, more than {d.mode.label}'s {_p(bound)} at Ω: that bound holds for a "
-                   f"response at Ω alone, while the run's forcing spans the segment's band {band} and its unmodelled "
-                   f"forces, which reach the mode's resonance at {wn:.4g} rad/s, where the added damping cuts the "
-                   "response far more.")
+        inside = lo <= wn <= hi
+        half = q.get("rms_reduction_second_half")
+        head = f"{dof}'s RMS fell {_p(red)}, more than {d.mode.label}'s {_p(bound)} at Ω (a steady response at Ω alone)"
+        if half is not None and half <= bound + 0.05:
+            out.append(f"{head}; over the run's last half it fell {_p(half)}: the difference is the start from "
+                       f"{m.settings.simulation.initial_state}, whose free vibration at the mode's resonance "
+                       f"({wn:.4g} rad/s) the added damping cuts far more than the forced response.")
+            continue
+        if unmodelled == "white":
+            why = (f"its white unmodelled forces reach the mode's resonance at {wn:.4g} rad/s, where the added "
+                   "damping cuts the response far more")
+        elif unmodelled in ("band_random", "band_difference") and inside:
+            why = (f"its forcing spans the segment's band {band}, which holds the mode's resonance at {wn:.4g} "
+                   "rad/s, where the added damping cuts the response far more")
+        else:
+            why = (f"its forcing spans the segment's band {band} (its unmodelled forces `{unmodelled}` too, the "
+                   f"mode's resonance at {wn:.4g} rad/s outside it), whose components nearer the resonance "
+                   "the added damping cuts more than at Ω")
+        out.append(f"{head}: {why}" + (f" (over the last half: {_p(half)})." if half is not None else "."))
     return out
 
 
@@ -117,7 +157,7 @@ NOTHING_CONTROLLED = ("**Nothing is controlled**: `control.modes` is empty, so t
                       "control (`semisub modes CONFIG` shows them) under `[[control.modes]]`.")
 
 
-def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
+def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool, run: bool | None = None) -> list[str]:
     from ..dynamics.eom import unmoored_dofs
 
     m = design.model
@@ -126,9 +166,13 @@ def _header(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> 
     unmoored = [eom.dof_names[j] for j in unmoored_dofs(eom.stiffness, eom.n_rigid)]
     undamped = any(abs(mode.eigenvalue.real) < 1e-9 * max(abs(mode.eigenvalue), 1.0)
                    for mode in m.basis.modes if mode.mode_class == "elastic")
-    compare = ("the dissertation's Chapter 5 case: every number is set beside the dissertation's" if dissertation
-               else "not the dissertation's Chapter 5 case (its tables do not apply): open-loop, closed-loop "
-                    "and uncontrolled numbers are compared with each other")
+    run = dissertation if run is None else run
+    compare = ("the dissertation's Chapter 5 case: every number is set beside the dissertation's" if run else
+               "the dissertation's Chapter 5 model, but not its Section 5.3 run (120 s at T = 0.01 s from rest, "
+               "band-limited unmodelled forces of 0.25, noise 0.01): Table 5.2's eigenvalues are set beside the "
+               "dissertation's, the responses and estimates are not" if dissertation else
+               "not the dissertation's Chapter 5 case (its tables do not apply): open-loop, closed-loop "
+               "and uncontrolled numbers are compared with each other")
     return [
         "# semisub: single-segment IMSC report\n",
         f"Segment {m.segment} of {m.partition.segments} ({st.sea.spectrum}, {st.sea.convention} "
@@ -280,6 +324,18 @@ def _gain_section(dsum: dict[str, Any]) -> list[str]:
     return L
 
 
+TRANSIENT_SHARE = 0.05
+"""How far (in reduction, absolute) the run's mean RMS reduction may lie from its last half's before
+the report and the CLI say that the start's transient makes the difference."""
+
+
+def last_half_mean(rsum: dict[str, Any]) -> float | None:
+    """The mean of the quantities' RMS reductions over the run's second half (None without any)."""
+    vals = [q["rms_reduction_second_half"] for q in rsum.get("quantities", ())
+            if q.get("rms_reduction_second_half") is not None]
+    return float(np.mean(vals)) if vals else None
+
+
 def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation: bool) -> list[str]:
     L = ["## Responses" + (" (Figs. 5.10–5.21)\n" if dissertation else "\n")]
     if dissertation:
@@ -299,9 +355,14 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
         else:
             L.append(common + tail)
     cl = rsum["claims"]
+    half = last_half_mean(rsum)
+    transient = (half is not None and cl["mean_rms_reduction"] is not None
+                 and abs(cl["mean_rms_reduction"] - half) > TRANSIENT_SHARE)
     L.append(f"\nMean RMS reduction over the {len(rsum['quantities'])} quantities: {_p(cl['mean_rms_reduction'])} "
              f"(median {_p(cl['median_rms_reduction'])})"
-             + (" against the dissertation's about 50 %.\n" if dissertation else ".\n"))
+             + (" against the dissertation's about 50 %" if dissertation else "")
+             + (f"; over the run's last half {_p(half)}: the difference is the start from rest's transient, which "
+                "control damps; the last half is the steady response's" if transient else "") + ".\n")
     if rsum.get("structural"):
         L.append("### What sizes the superstructure\n")
         L.append("Absolute tower-top motion (platform and bending together) and the base bending moment (the "
@@ -405,8 +466,9 @@ def render_report(design: SegmentDesign, dsum: dict[str, Any], rsum: dict[str, A
         Markdown.
     """
     diss = is_dissertation_case(design)
-    L = _header(design, rsum, diss) + _eigenvalue_section(dsum, rsum, diss) + _gain_section(dsum)
-    L += _response_section(design, rsum, diss) + _estimate_section(rsum, diss)
+    run = is_dissertation_run(design)  # the run's claims only beside the dissertation's own run
+    L = _header(design, rsum, diss, run) + _eigenvalue_section(dsum, rsum, diss) + _gain_section(dsum)
+    L += _response_section(design, rsum, run) + _estimate_section(rsum, run)
     acts = rsum.get("actuators") or []
     devices = [a for a in acts if a["kind"] != "force"]
     if devices or any(a["force_limit"] or a["dead_time"] or a["bandwidth"] for a in acts):
