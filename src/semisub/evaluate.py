@@ -512,10 +512,33 @@ def _evaluate(cfg: Config, say: Progress) -> Evaluation:
     whole = whole_sea(exp, state) if "whole_sea" in exp.evaluated else None
     say("frequency domain")
     setup = time.perf_counter() - start  # what a worker process repeats before its first piece
-    defaults, controllers, records = _default_loops(exp, state, draws)
+    defaults, controllers, records, grids = _default_loops(exp, state, draws)
     work = Workers(exp, _workers(exp, setup, time.perf_counter() - start - setup))
     with work:
-        return _evaluation(exp, state, draws, bank, shaping, whole, defaults, controllers, records, say, work)
+        ev = _evaluation(exp, state, draws, bank, shaping, whole, defaults, controllers, records, say, work)
+    ev.metrics["truth_grid"] = truth_grid_metrics(exp, state, grids)
+    return ev
+
+
+def truth_grid_metrics(exp: Experiment, state: SeaState, grids: dict) -> dict[str, Any]:
+    """The truth sea's grid as the reports state it: its equal bins, the components after refining
+    around the uncontrolled plant's resonances, those resonances, and every default-effort loop
+    whose resonance the grid still does not resolve (the share its variance may be off by and the
+    count of ``evaluation.truth_components`` that resolves it)."""
+    from .simulate.frequency import resolving_spacing
+
+    count = exp.cfg.evaluation.truth_components
+    unresolved = {}
+    for name, grid in grids.items():
+        if grid is None:
+            continue
+        err, wr, sigma, gap = grid
+        unresolved[name] = {"error": float(err), "low": float(1.0 - np.tanh(np.pi * sigma / gap)),
+                            "omega": float(wr), "half_width": float(sigma), "spacing": float(gap),
+                            "resolving_count": int(np.ceil(count * gap / resolving_spacing(sigma)))}
+    return {"equal_bins": int(count), "components": int(state.freqs.size),
+            "refined": [{"omega": w, "half_width": sg, "added": k} for w, sg, k in state.refined],
+            "unresolved": unresolved}
 
 
 def _workers(exp: Experiment, setup: float, loops: float) -> int:
@@ -585,9 +608,10 @@ def _evaluation(exp: Experiment, state: SeaState, draws: Draws, bank, shaping, w
                       {k: {names[j]: v[r] for j, r in exp.truth.wf_rows.items()} for k, v in states.items()})
 
 
-def _default_loops(exp: Experiment, state: SeaState, draws: Draws) -> tuple[dict, dict, dict[str, LoopRecord]]:
-    """Each strategy's default effort, its controller there and its record (with the spread of a record
-    as long as the time domain's statistics window); a sea grid too coarse for a loop is said."""
+def _default_loops(exp: Experiment, state: SeaState, draws: Draws) -> tuple[dict, dict, dict[str, LoopRecord], dict]:
+    """Each strategy's default effort, its controller there, its record (with the spread of a record
+    as long as the time domain's statistics window) and its least resolved resonance in the sea's grid
+    (None: resolved); a sea grid too coarse for a loop is said."""
     defaults = {k: default_effort(exp, state, k) for k in exp.evaluated if k != "uncontrolled"}
     controllers = {k: controller_builder(exp, state, k)(defaults[k]) for k in exp.evaluated if k != "uncontrolled"}
     record = float(np.count_nonzero(draws.keep)) * exp.cfg.evaluation.time_step
@@ -595,7 +619,7 @@ def _default_loops(exp: Experiment, state: SeaState, draws: Draws) -> tuple[dict
     for k, st in stats.items():
         say_resolution(k, st.grid, state.freqs.size, "evaluation.truth_components", "the truth sea")
     return defaults, controllers, {k: measure(exp, state, st, exp.statistics_settings, record)
-                                   for k, st in stats.items()}
+                                   for k, st in stats.items()}, {k: st.grid for k, st in stats.items()}
 
 
 def _time_domain(exp: Experiment, state: SeaState, draws: Draws, controllers: dict, say: Progress):
@@ -1183,7 +1207,8 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
     """What the report says about the designs: radiation fit, force model, whole-sea owners, filters."""
     truth, cfg = exp.truth.plant, exp.cfg
     rigid = exp.names[: exp.n_rigid]
-    dw = float(state.freqs[1] - state.freqs[0]) if state.freqs.size > 1 else 1.0
+    lo, hi = cfg.evaluation.truth_frequency_range
+    dw = (hi - lo) / cfg.evaluation.truth_components  # the equal bins' (refined ones beat slower still)
     t_keep = draws.t[draws.keep]
     out: dict[str, Any] = {
         "radiation_fit": {"order": truth.radiation.order, "r2_kernel": truth.radiation.r2_kernel,

@@ -182,7 +182,7 @@ def drift_in_sea(freqs: NDArray, amps: NDArray, omega: NDArray, coefficient: NDA
     t = np.column_stack([np.interp(0.5 * (freqs[i] + freqs[j]), omega, coef[:, c]) for c in range(m)])
     power = 2 * (amps[i] ** 2 * amps[j] ** 2)[:, None] * t**2
     mu = np.abs(freqs[i] - freqs[j])
-    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    dw = float(np.median(np.diff(freqs))) if freqs.size > 1 else 1.0  # the bins' typical width (some refined)
     edges = np.arange(0.0, (mu.max() if mu.size else 0.0) + 1.5 * dw, dw)
     idx = np.clip(np.digitize(mu, edges) - 1, 0, edges.size - 2)
     spec = np.zeros((edges.size - 1, m))

@@ -258,7 +258,8 @@ def _time_domain_case(exp, state, ctrl, seed: int) -> dict[str, Any]:
     truth = exp.truth
     dt = truth.discrete.dt
     freqs = state.freqs
-    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+    lo, hi = exp.cfg.evaluation.truth_frequency_range
+    dw = (hi - lo) / exp.cfg.evaluation.truth_components  # the equal bins' spacing (refined bins aside)
     t = np.arange(0.0, sw.time_domain_duration or 2 * np.pi / dw, dt)
     dr = draw(exp, state, seed, t)
     fwave, start_ph = dr.wave, dr.start

@@ -3,6 +3,7 @@ any strategy."""
 
 from __future__ import annotations
 
+import logging
 from dataclasses import replace
 from functools import cached_property
 from typing import Any
@@ -25,8 +26,15 @@ from ..simulate.discrete import DiscreteSystem, zoh
 from ..simulate.frequency import grid_resolution, sinusoid_covariance, sinusoid_response, static_state
 from ..strategies import performance_rows
 from .truth import (TruthSystem, check_truth_grid, check_truth_range, check_memory, loop_margin, sea_phasors,
-                    tower_base_row, truth_loop, truth_sea, truth_system)
+                    tower_base_row, truth_loop, truth_partition, truth_system)
 from .sea_state import Designs, Load, LoadStatistics, LoopStatistics, SeaState, wave_loop, loop_statistics
+
+
+MAX_REFINEMENTS = 16
+"""How many resonances of the uncontrolled truth plant the truth grid is refined around, at most."""
+MAX_TRUTH_COMPONENTS = 20000
+"""The most components refinement may bring the truth sea to (``evaluation.truth_components``' own
+upper limit): beyond it the resonance is left unresolved, and said."""
 
 
 class Experiment:
@@ -133,12 +141,36 @@ class Experiment:
         return self._states[key]
 
     def _build_state(self, plant: Plant) -> SeaState:
+        """The sea state, its truth grid refined around each resonance of the uncontrolled truth plant
+        that its equal bins do not resolve (:func:`semisub.sea.refine_partition`, until every one is
+        or the grid holds :data:`MAX_TRUTH_COMPONENTS`): the baseline every strategy is judged
+        against then has the continuous sea's statistics there, not its grid's."""
+        from ..sea.partition import refine_partition
+        from ..simulate.frequency import resolving_spacing
+
         cfg = plant.cfg
-        freqs, amps = truth_sea(cfg, plant.hydro, plant.spectrum, plant.partition)
-        exc, phasors = sea_phasors(plant.hydro, plant.platform, self.n, freqs, amps)
-        empty = SeaState(plant, freqs, amps, exc, phasors, np.zeros(0), np.zeros(len(self.truth.sensors)),
-                         LoopStatistics(0.0, 0.0, None, None), cutoff=self.cutoff)
-        unc = loop_statistics(self.truth, empty, None, self.reported_rows)
+        part = truth_partition(cfg, plant.hydro, plant.spectrum, plant.partition)
+        refined: list[tuple[float, float, int]] = []
+        while True:
+            freqs, amps = part.centres, part.amplitudes
+            exc, phasors = sea_phasors(plant.hydro, plant.platform, self.n, freqs, amps)
+            empty = SeaState(plant, freqs, amps, exc, phasors, np.zeros(0), np.zeros(len(self.truth.sensors)),
+                             LoopStatistics(0.0, 0.0, None, None), cutoff=self.cutoff, widths=np.diff(part.edges),
+                             refined=tuple(refined))
+            unc = loop_statistics(self.truth, empty, None, self.reported_rows)
+            if unc.grid is None or len(refined) >= MAX_REFINEMENTS:
+                break
+            _, wr, sigma, _ = unc.grid
+            finer = refine_partition(plant.spectrum, part, wr, sigma, resolving_spacing(sigma))
+            if finer.centres.size > MAX_TRUTH_COMPONENTS or finer.centres.size == part.centres.size:
+                break
+            refined.append((wr, sigma, int(finer.centres.size - part.centres.size)))
+            part = finer
+        if refined:
+            logging.getLogger(__name__).info(
+                "the truth sea's %d equal bins refined around the uncontrolled plant's resonance%s at %s rad/s "
+                "(%d components in all)", cfg.evaluation.truth_components, "s" if len(refined) > 1 else "",
+                ", ".join(f"{w:.4g}" for w, _, _ in refined), freqs.size)
         sd = unc.std()
         if sd is None:  # the open-loop model was checked stable; the truth plant must be too
             raise DesignError(f"the uncontrolled truth plant is unstable (margin {unc.stability_margin:.3g} 1/s): "

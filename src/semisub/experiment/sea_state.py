@@ -240,6 +240,11 @@ class SeaState:
     """Each strategy's design in this sea state, once (see :func:`controller_builder`)."""
     cutoff: float = 0.0
     """[rad/s] The truth plant's wave-frequency cut-off (:class:`Experiment`)."""
+    widths: NDArray | None = None
+    """(C,) [rad/s] each component's bin (None: equal bins, the components' spacing)."""
+    refined: tuple[tuple[float, float, int], ...] = ()
+    """The uncontrolled truth plant's resonances the grid was refined around (:class:`Experiment`):
+    (ω_r [rad/s], half-width σ [1/s], components added)."""
 
     @property
     def cfg(self) -> Config:
@@ -248,7 +253,7 @@ class SeaState:
     @cached_property
     def shaping(self):
         """The sea's force on the rigid DOFs as a rational model (:func:`sea_force_model`)."""
-        return sea_force_model(self.cfg, self.freqs, self.amps, self.excitation)
+        return sea_force_model(self.cfg, self.freqs, self.amps, self.excitation, self.widths)
 
     @cached_property
     def design_loads(self) -> tuple[Load, ...]:

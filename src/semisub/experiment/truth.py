@@ -51,15 +51,22 @@ def check_truth_range(cfg: Config, source: str, hlo: float, hhi: float) -> None:
         )
 
 
-def truth_sea(cfg: Config, hydro, spectrum, partition) -> tuple[NDArray, NDArray]:
-    """The truth sea: ``evaluation.truth_components`` equal-frequency components over
-    ``evaluation.truth_frequency_range`` (centres [rad/s], amplitudes [m]), checked against the
-    hydrodynamic data and the partition first."""
+def truth_partition(cfg: Config, hydro, spectrum, partition):
+    """The truth sea's bins: ``evaluation.truth_components`` equal-frequency bins over
+    ``evaluation.truth_frequency_range``, checked against the hydrodynamic data and the partition
+    first (:class:`semisub.sea.Partition`; :class:`Experiment` refines it around the uncontrolled
+    truth plant's resonances)."""
     ev = cfg.evaluation
     lo, hi = ev.truth_frequency_range
     check_truth_range(cfg, hydro.source, *hydro.frequency_range)
     check_truth_grid(cfg, partition)
-    fine = equal_frequency_partition(spectrum, ev.truth_components, lo, hi)
+    return equal_frequency_partition(spectrum, ev.truth_components, lo, hi)
+
+
+def truth_sea(cfg: Config, hydro, spectrum, partition) -> tuple[NDArray, NDArray]:
+    """The truth sea's equal-frequency components (:func:`truth_partition`): centres [rad/s] and
+    amplitudes [m]."""
+    fine = truth_partition(cfg, hydro, spectrum, partition)
     return fine.centres, fine.amplitudes
 
 
@@ -169,11 +176,15 @@ def sea_phasors(hydro, platform, n: int, freqs: NDArray, amps: NDArray) -> tuple
     return exc, phasors
 
 
-def sea_force_model(cfg: Config, freqs: NDArray, amps: NDArray, exc: NDArray):
-    """The sea's force as a rational model (:func:`fit_shaping_filter`, ``evaluation.shaping_resonators``)."""
-    dw = float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0
+def sea_force_model(cfg: Config, freqs: NDArray, amps: NDArray, exc: NDArray, widths: NDArray | None = None):
+    """The sea's force as a rational model (:func:`fit_shaping_filter`, ``evaluation.shaping_resonators``),
+    fitted to the wave spectrum ``a²/(2Δω)`` of each component's bin (``widths``; equal bins:
+    the components' spacing)."""
+    if widths is None:
+        widths = np.full(freqs.size, float(freqs[1] - freqs[0]) if freqs.size > 1 else 1.0)
     with keyed(resonators="evaluation.shaping_resonators"):
-        return fit_shaping_filter(freqs, amps**2 / (2 * dw), exc, cfg.evaluation.shaping_resonators)
+        return fit_shaping_filter(freqs, amps**2 / (2 * np.asarray(widths, float)), exc,
+                                  cfg.evaluation.shaping_resonators)
 
 
 def force_centroids(freqs: NDArray, amps: NDArray, exc: NDArray, dofs) -> dict[str, float]:

@@ -471,7 +471,7 @@ def _time_sentence(e: Evaluation) -> str:
     z = np.abs(ratio[ok] - 1) / spread[ok]
     lo, hi = float(np.min(ratio[ok])), float(np.max(ratio[ok]))
     win = e.metrics["statistics_window"]
-    short = win["length"] < win["difference_period"]
+    short = win["length"] < 0.99 * win["difference_period"]
     L = (f"The ratios with a record spread lie between {lo:.3f} and {hi:.3f}; the ± is one standard deviation of the RMS of a record of "
          f"{win['length']:.0f} s about the exact RMS, from the sea's components (their beating is not averaged out"
          + (f" over a record shorter than the sea's period {win['difference_period']:.0f} s" if short else "")
@@ -1064,7 +1064,9 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "damping the modes it controls and, through its observer's and actuators' spillover, those it does not "
          "(which can lower it: the findings say where).",
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
-         "functions over the sea's components and the sensors' noise. **Time domain**: the same loop "
+         "functions over the sea's components and the sensors' noise (the components' bins refined where the "
+         "uncontrolled plant resonates more narrowly than they are wide; a loop whose resonance is still "
+         "narrower is named in the findings, with how far its numbers may be off). **Time domain**: the same loop "
          f"simulated for {win['length']:.0f} s from the sea's steady state; the two are compared below.",
          *([f"- **Drift**: the unmoored {', '.join(free)} has no restoring force, so its position random-walks "
             "under noise and low-frequency forces. What is reported is its **wave-frequency** part (a 2nd-order "
@@ -1092,7 +1094,8 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          f"(R² kernel {m['radiation_fit']['r2_kernel']:.5f}, damping {m['radiation_fit']['r2_damping']:.5f}, "
          f"added mass {m['radiation_fit']['r2_added_mass']:.5f}); tower structural damping ζ = "
          f"{m['structural_damping_ratio']:g}; sea: {len(e.sea_frequencies)} random-phase components "
-         f"{e.sea_frequencies[0]:.3g}–{e.sea_frequencies[-1]:.3g} rad/s; time step {e.t[1] - e.t[0]:.3g} s. "
+         f"{e.sea_frequencies[0]:.3g}–{e.sea_frequencies[-1]:.3g} rad/s" + _grid_words(m.get("truth_grid"))
+         + f"; time step {e.t[1] - e.t[0]:.3g} s. "
          f"Force model of the sea (H2 bound and the whole-sea observer): {sf['resonators']} fourth-order "
          f"resonators ({sf['states']} states) over {sf['band'][0]:.3g}–{sf['band'][1]:.3g} rad/s, variance "
          + ", ".join(f"{d} {v:.3f}" for d, v in sf["variance_ratio"].items()) + " of the sea's, spectral R² "
@@ -1279,15 +1282,47 @@ def _unmatched_effort(ds, s: str, ref: str) -> str:
                 continue
             a, b = (float(ds["equal_effort_force_rms"].sel(strategy=x, rigid_dof=d)) for x in (s, ref))
             if np.isfinite(a) and np.isfinite(b) and b > 0 and not 1 / UNMATCHED <= a / b <= UNMATCHED:
-                parts.append(f"{a / b:.3g} × its RMS {d} {_what(d)} ({a:.3g} against {b:.3g} {force_unit(d)})")
+                parts.append(f"{a / b:.3g} × the RMS {d} {_what(d)} ({a:.3g} against {b:.3g} {force_unit(d)})")
     if "equal_effort_power_mean" in ds:
         a, b = (float(ds["equal_effort_power_mean"].sel(strategy=x)) for x in (s, ref))
         if np.isfinite(a) and np.isfinite(b) and b > 0 and not 1 / UNMATCHED <= a / b <= UNMATCHED:
-            parts.append(f"{a / b:.3g} × its mean power ({a:.3g} against {b:.3g} W)")
+            parts.append(f"{a / b:.3g} × the mean power ({a:.3g} against {b:.3g} W)")
     if not parts:
         return ""
-    return (f" Only the {dof} {_what(dof)} is matched: at it the {LABELS[s]} spends " + ", ".join(parts)
-            + f" of the {LABELS[ref]}'s.")
+    return (f" Only the {dof} {_what(dof)} is matched: beside the {LABELS[ref]}, the {LABELS[s]} spends "
+            + ", ".join(parts) + ".")
+
+
+def _above_uncontrolled(h2c: dict[str, float]) -> str:
+    """The strategies whose H2 cost exceeds the uncontrolled plant's (worse than no control by that
+    weighting), from the costs."""
+    ref = h2c.get("uncontrolled")
+    worse = [LABELS[s] for s, v in h2c.items() if s != "uncontrolled" and ref is not None and v > ref]
+    return ("" if not worse else f"; {', '.join(worse)} {'is' if len(worse) == 1 else 'are'} above the uncontrolled "
+            f"plant's {ref:.4g}: by this weighting {'it does' if len(worse) == 1 else 'they do'} worse than no control "
+            "(the weighting counts every response and force; the tables show which responses they lower)")
+
+
+def _grid_words(g: dict | None) -> str:
+    """The truth grid's refinement, in the report's sea sentence."""
+    if not g or not g["refined"]:
+        return ""
+    at = ", ".join(f"{r['omega']:.4g} rad/s (half-width {r['half_width']:.2g} 1/s, +{r['added']})" for r in g["refined"])
+    return (f" ({g['equal_bins']} equal bins (`evaluation.truth_components`), split finer around the uncontrolled "
+            f"plant's resonance{'s' if len(g['refined']) > 1 else ''} at {at}, which they did not resolve)")
+
+
+def _unresolved_lines(e: Evaluation) -> list[str]:
+    """Each default-effort loop whose resonance the sea's grid does not resolve, from the grid check."""
+    g = e.metrics.get("truth_grid") or {}
+    out = []
+    for name, u in (g.get("unresolved") or {}).items():
+        out.append(f"- **Not resolved by the sea's grid**: {LABELS.get(name, name)}'s resonance at {u['omega']:.4g} rad/s "
+                   f"(half-width {u['half_width']:.2g} 1/s) is narrower than the components there ({u['spacing']:.2g} "
+                   f"rad/s apart) resolve: its frequency-domain numbers may be off by −{100 * u['low']:.0f} % to "
+                   f"+{100 * u['error']:.0f} %, and its time-domain check shares the grid, so it cannot show it; "
+                   f"`evaluation.truth_components` ≥ {u['resolving_count']} resolves it.")
+    return out
 
 
 def _findings(e: Evaluation) -> list[str]:
@@ -1301,7 +1336,7 @@ def _findings(e: Evaluation) -> list[str]:
     if _alone(ds):
         return ["- Only the uncontrolled response was run (`evaluation.strategies` = [], or `--strategies ''`): "
                 "no strategy to compare; every number above is the plant's own."]
-    L = _headline(e)
+    L = _unresolved_lines(e) + _headline(e)
     unstable = [LABELS[str(s)] for s in ds.strategy.values if s != "uncontrolled" and float(margin.sel(strategy=s)) <= 0]
     L.append("- Stability on the truth plant: " + ("every controlled loop is asymptotically stable (margins in "
              "the first table)." if not unstable else f"**not stable**: {', '.join(unstable)}.")
@@ -1349,7 +1384,8 @@ def _findings(e: Evaluation) -> list[str]:
     if h2c:
         best = min(h2c, key=h2c.get)
         L.append("- H2 cost at the default efforts (lower is better; the bound's own weighting; unstable loops have "
-                 "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s.")
+                 "none): " + ", ".join(f"{LABELS[s]} {v:.4g}" for s, v in h2c.items()) + f"; the least is {LABELS[best]}'s"
+                 + _above_uncontrolled(h2c) + ".")
     if "drift_rms" in ds:
         free = [str(d) for d in ds.free_dof.values]
         L.append("- Drift (time domain, not in the tables): " + "; ".join(

@@ -7,7 +7,9 @@ is the frequency at half of its energy (Eq. 3.10), and every segment's sinusoid 
 amplitude ``h = √(2 E/M)`` (Eq. 3.14: ``H_S/√(M/2)`` in the dissertation's convention).
 
 The equal-frequency partition, which other tools use, splits a finite band into equal
-``Δω`` with midpoint centres and amplitudes ``√(2 S(ω_i) Δω)``.
+``Δω`` with midpoint centres and amplitudes ``√(2 S(ω_i) Δω)``; :func:`refine_partition` splits
+its bins around a lightly damped resonance finely enough for a sum of sinusoids to resolve it
+(not in the dissertation, whose segments are its controller's, not a truth sea's).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from scipy import optimize
 from ..errors import SeaStateError
 from .spectrum import Spectrum, TwoParameterSpectrum
 
-PartitionKind = Literal["equal_energy", "equal_frequency"]
+PartitionKind = Literal["equal_energy", "equal_frequency", "refined"]
 
 
 @dataclass(frozen=True)
@@ -170,3 +172,44 @@ def equal_frequency_partition(
         amplitudes=np.sqrt(2.0 * energies),
         kind="equal_frequency",
     )
+
+
+def partition_from_edges(spectrum: Spectrum, edges: NDArray, kind: PartitionKind = "refined") -> Partition:
+    """The partition of ``spectrum`` with the given rising finite ``edges`` [rad/s]: midpoint centres,
+    each bin's energy the integral of S over it, amplitudes ``√(2 E_i)``."""
+    edges = np.asarray(edges, float)
+    if edges.ndim != 1 or edges.size < 2 or not np.all(np.isfinite(edges)) or np.any(np.diff(edges) <= 0) \
+            or edges[0] < 0:
+        raise SeaStateError("edges must be at least two finite rising frequencies >= 0 [rad/s]")
+    above = np.asarray(spectrum.energy_above(edges), dtype=float)
+    energies = np.maximum(above[:-1] - above[1:], 0.0)
+    return Partition(edges=edges, centres=0.5 * (edges[:-1] + edges[1:]), energies=energies,
+                     amplitudes=np.sqrt(2.0 * energies), kind=kind)
+
+
+def refine_partition(spectrum: Spectrum, partition: Partition, omega: float, half_width: float,
+                     spacing: float, reach: float = 50.0) -> Partition:
+    """``partition`` with its bins within ``reach`` half-widths of a resonance at ``omega`` (a
+    Lorentzian of half-width σ = ``half_width``, :func:`semisub.simulate.frequency.grid_resolution`)
+    split into bins no wider than ``spacing``: outside that window the bins stay as they were (a
+    window's end within a quarter of a bin of an old edge moves onto it: no sliver bins), so a sum
+    of sinusoids resolves the resonance
+    where it is and costs ``2 · reach · σ / spacing`` more components, not a finer grid everywhere.
+    ``reach`` = 50 leaves 1.3 % of the Lorentzian's variance, 2/π · arctan(1/50), outside the window."""
+    if not (half_width > 0 and spacing > 0 and np.isfinite(omega)):
+        raise SeaStateError(f"a resonance at {omega!r} rad/s of half-width {half_width!r} and spacing {spacing!r}: "
+                            "all must be finite and the last two > 0")
+    e = np.asarray(partition.edges, float)
+
+    def end(x: float) -> float:  # the window's end: an old edge within a quarter bin of it, else x itself
+        x = float(np.clip(x, e[0], e[-1]))
+        k = int(np.argmin(np.abs(e - x)))
+        width = float(np.diff(e)[min(k, e.size - 2)])
+        return float(e[k]) if abs(e[k] - x) <= 0.25 * width else x
+    lo, hi = end(omega - reach * half_width), end(omega + reach * half_width)
+    if hi <= lo:
+        return partition
+    count = max(int(np.ceil((hi - lo) / spacing)), 1)
+    inner = np.linspace(lo, hi, count + 1)
+    edges = np.concatenate([e[e < lo], inner, e[e > hi]])
+    return partition_from_edges(spectrum, edges)
