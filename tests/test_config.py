@@ -329,3 +329,17 @@ def test_a_mistyped_key_is_refused_with_the_nearest_known_one(override, needle):
     with pytest.raises(ConfigError) as err:
         load_config(None, ["evaluation.zzz=2"])
     assert "did you mean" not in str(err.value)
+
+
+def test_a_number_as_text_and_an_unclosed_header_are_said_as_they_are(tmp_path):
+    """A newcomer's findings: ``--set sea.significant_wave_height=4m`` was told "write it without
+    quotes" (there were none: the unit is the problem); an unclosed ``[sea`` was reported by TOML as
+    "Cannot declare ('sea',) twice"."""
+    with pytest.raises(ConfigError, match="'4m' is none \\(give the number alone, in SI units, without a unit"):
+        load_config(EXAMPLE, ["sea.significant_wave_height=4m"])
+    with pytest.raises(ConfigError, match="write it without quotes"):
+        load_config(EXAMPLE, ['sea.significant_wave_height="4"'])
+    bad = tmp_path / "bad.toml"
+    bad.write_text(EXAMPLE.read_text() + "\n[sea\n")
+    with pytest.raises(ConfigError, match=r"line \d+: the table header '\[sea' has no closing '\]'"):
+        load_config(bad)

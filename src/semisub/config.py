@@ -63,6 +63,14 @@ def flat_values(value: Any) -> list:
     return [x for v in value for x in flat_values(v)]
 
 
+def _parses_as_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
@@ -78,8 +86,12 @@ class _Section(BaseModel):
                     raise ValueError(f"{cls._where()}{name} = {shown} is not allowed: must be a number")
                 if _is_pure_number_field(field.annotation) and any(isinstance(v, str) for v in flat_values(value)):
                     shown = json.dumps(value, ensure_ascii=False)
+                    text = [v for v in flat_values(value) if isinstance(v, str)]
+                    numeric = all(_parses_as_number(v) for v in text)
                     raise ValueError(f"{cls._where()}{name} = {shown} is not allowed: must be a number, "
-                                     "not text (write it without quotes)")
+                                     + ("not text (write it without quotes)" if numeric else
+                                        f"and {text[0]!r} is none (give the number alone, "
+                                        "in SI units, without a unit or quotes)"))
         return data
 
     @classmethod
@@ -1685,7 +1697,23 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     except UnicodeDecodeError as exc:
         raise ConfigError(f"config file {str(p)!r} is not UTF-8 text (byte {exc.start}): TOML must be UTF-8") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"config file {str(p)!r} is not valid TOML: {str(exc).splitlines()[0]}") from None
+        header = _unclosed_header(p)
+        raise ConfigError(f"config file {str(p)!r} is not valid TOML: "
+                          + (header or str(exc).splitlines()[0])) from None
+
+
+def _unclosed_header(p: Path) -> str | None:
+    """A table header without its closing bracket (``[sea``), which TOML's own message names as
+    something else ("Cannot declare ('sea',) twice")."""
+    try:
+        lines = p.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        return None
+    for k, line in enumerate(lines, start=1):
+        text = line.split("#", 1)[0].strip()
+        if text.startswith("[") and not text.endswith("]") and "=" not in text:
+            return f"line {k}: the table header {text!r} has no closing ']'"
+    return None
 
 
 PATH_KEYS = (("hydrodynamics", "file"), ("hydrodynamics", "bem_mesh_file"), ("hydrodynamics", "bem_cache_dir"),

@@ -599,6 +599,7 @@ def _evaluation(exp: Experiment, state: SeaState, draws: Draws, bank, shaping, w
     if drag_loops is not None:
         metrics["members"]["self_consistent"] = drag_loops()
     metrics["least_stable_frequency"] = worst
+    metrics["least_stable_mode"] = _nearest_mode(exp, worst.get("uncontrolled"))
     metrics["statistics_duration"] = exp.statistics_settings.duration
     n, names = exp.n, exp.names
     return Evaluation(draws.t, names, {k: v[n : 2 * n] for k, v in states.items()},
@@ -1202,6 +1203,30 @@ def _reduction(x: float | None, ref: float | None) -> float | None:
     return 1 - x / ref if x is not None and ref else None
 
 
+def _nearest_mode(exp: Experiment, omega: float | None) -> str | None:
+    """The design model's mode (its label) whose frequency |Im λ| is nearest ``omega`` [rad/s]: what
+    the truth plant's least stable mode is, named."""
+    if omega is None or not np.isfinite(omega):
+        return None
+    modes = exp.plant.model(exp.cfg.evaluation.single_segment or exp.cfg.sea.segment).basis.modes
+    if not modes:
+        return None
+    m = min(modes, key=lambda m: abs(abs(m.eigenvalue.imag) - omega))
+    dof = getattr(m, "dominant_dof", None)
+    return m.label + (f" ({dof})" if dof and dof not in m.label else "")
+
+
+def _sea_metrics(cfg: Config, state: SeaState) -> dict[str, Any]:
+    """The sea state as the report states it: spectrum, convention, Hs, its peak period and energy m₀
+    (and the standard convention's Hs of that energy, 4√m₀)."""
+    spec = state.plant.spectrum
+    m0 = float(spec.total_energy)
+    sea = cfg.sea
+    return {"spectrum": sea.spectrum, "convention": sea.convention, "significant_wave_height": sea.significant_wave_height,
+            "peak_period": float(2 * np.pi / spec.peak_frequency), "energy": m0, "standard_height": float(4 * np.sqrt(m0)),
+            "peak_enhancement": sea.peak_enhancement if sea.spectrum == "jonswap" else None}
+
+
 def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, controllers: dict,
                     draws: Draws, allseg: MultiSegmentController) -> dict[str, Any]:
     """What the report says about the designs: radiation fit, force model, whole-sea owners, filters."""
@@ -1225,6 +1250,7 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
         "statistics_window": {"warmup": cfg.evaluation.warmup, "length": float(t_keep[-1] - t_keep[0]),
                               "difference_period": float(2 * np.pi / dw)},
         "wave_frequency_cutoff": exp.cutoff,
+        "sea": _sea_metrics(cfg, state),
         "structural_damping_ratio": cfg.superstructure.damping_ratio,
         "segments": None if bank is None else bank.segments,
         "single_segment": None if bank is None else bank.single,
@@ -1236,6 +1262,12 @@ def _design_metrics(exp: Experiment, state: SeaState, bank, whole, shaping, cont
     single = imsc_controller([bank.designs[k]], [BandFilter(bank.single, 0.0, float("inf"), "allpass", None)],
                              dt, integ)
     out.update(_controller_metrics(allseg, single, bank.filters, bank.models, exp.names, exp.truth.sensors, dt))
+    from .design import POOR_REALISATION
+
+    out["poor_realisation"] = {str(seg): poor for seg, d in zip(bank.segments, bank.designs)
+                               if (poor := {m.mode.label: float(d.imsc.realisation_error.get(m.mode.label, 0.0))
+                                            for m in d.imsc.modes
+                                            if d.imsc.realisation_error.get(m.mode.label, 0.0) > POOR_REALISATION})}
     return out
 
 

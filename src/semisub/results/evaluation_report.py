@@ -1057,10 +1057,11 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "- **Stability margin** [1/s]: −max Re(s) of the closed loop's eigenvalues (log z/T); > 0 is "
          "asymptotically stable. The uncontrolled margin is its least damped mode's"
          + (f", the one at {m['least_stable_frequency']['uncontrolled']:.4g} rad/s "
-            f"({m['least_stable_frequency']['uncontrolled'] / (2 * np.pi):.4g} Hz)"
+            f"({m['least_stable_frequency']['uncontrolled'] / (2 * np.pi):.4g} Hz"
+            + (f": {m['least_stable_mode']} of the design model" if m.get("least_stable_mode") else "") + ")"
             if isinstance(m.get("least_stable_frequency"), dict) and "uncontrolled" in m["least_stable_frequency"]
             else "")
-         + f" (the tower's structural damping is ζ = {m['structural_damping_ratio']:g}); a loop changes it by "
+         + f" (the tower's own structural damping is ζ = {m['structural_damping_ratio']:g}); a loop changes it by "
          "damping the modes it controls and, through its observer's and actuators' spillover, those it does not "
          "(which can lower it: the findings say where).",
          "- **Frequency domain** (the tables): the exact steady-state RMS of each loop from its transfer "
@@ -1090,6 +1091,7 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "- The dissertation's numbers (Table 5.2 and its ~50 % reductions) are for one segment's model "
          "driven by that segment's force; they do not apply to this truth plant.\n",
          "## Truth plant and sea\n",
+         *_sea_words(m.get("sea")),
          f"Cummins equation, radiation memory fitted by a state space of order {m['radiation_fit']['order']} "
          f"(R² kernel {m['radiation_fit']['r2_kernel']:.5f}, damping {m['radiation_fit']['r2_damping']:.5f}, "
          f"added mass {m['radiation_fit']['r2_added_mass']:.5f}); tower structural damping ζ = "
@@ -1156,6 +1158,12 @@ def _filter_lines(m: dict) -> list[str]:
         L.append(f"| {f['segment']} | {f['lower']:.4f} – {up} | {f['type']} | {f['gain_at_centre']:.3f} | {f['phase_lag_at_centre_deg']:.1f}° |")
     L.append(f"\nAll-segment controller: one discrete LTI system of {m['controller_states']} states, spectral radius "
              f"{m['controller_eigenvalues_max_abs']:.6f}.\n")
+    poor = m.get("poor_realisation") or {}
+    if poor:
+        L.append("The forces realise some segments' designed modal forces (Eq. 4.51) only approximately, so those "
+                 "segments' closed loops are the realised ones, not the designs': "
+                 + "; ".join(f"segment {seg}: " + ", ".join(f"{mode} {100 * v:.0f} % misfit" for mode, v in modes.items())
+                             for seg, modes in poor.items()) + ".\n")
     return L
 
 
@@ -1301,6 +1309,20 @@ def _above_uncontrolled(h2c: dict[str, float]) -> str:
     return ("" if not worse else f"; {', '.join(worse)} {'is' if len(worse) == 1 else 'are'} above the uncontrolled "
             f"plant's {ref:.4g}: by this weighting {'it does' if len(worse) == 1 else 'they do'} worse than no control "
             "(the weighting counts every response and force; the tables show which responses they lower)")
+
+
+def _sea_words(sea: dict | None) -> list[str]:
+    """The sea state the numbers are for, in one line (the dissertation's convention spelt out)."""
+    if not sea:
+        return []
+    name = {"bretschneider": "Bretschneider", "pierson_moskowitz": "Pierson–Moskowitz", "jonswap": "JONSWAP"}.get(
+        sea["spectrum"], sea["spectrum"])
+    gamma = f", γ = {sea['peak_enhancement']:g}" if sea.get("peak_enhancement") else ""
+    conv = (f"in the dissertation's convention: its energy m₀ = {sea['energy']:.4g} m² is Hs² (the standard "
+            f"convention's Hs²/16 × 16), as much as a standard sea of Hs = {sea['standard_height']:.3g} m"
+            if sea["convention"] == "dissertation" else f"standard convention, m₀ = {sea['energy']:.4g} m² = Hs²/16")
+    return [f"The sea: {name}, Hs = {sea['significant_wave_height']:g} m, peak period "
+            f"{sea['peak_period']:.3g} s{gamma}, {conv}.\n"]
 
 
 def _grid_words(g: dict | None) -> str:

@@ -376,11 +376,15 @@ def _response_section(design: SegmentDesign, rsum: dict[str, Any], dissertation:
     L.append("### Why the reductions are what they are\n")
     L.append("A mode forced at Ω responds through 1/((iΩ − λ)(iΩ − λ̄)); control moves λ, so the most a "
              "controlled mode's steady forced response can shrink is 1 − |D(λ_ol)|/|D(λ_cl)|:\n")
-    L.append("| mode | ω_n [rad/s] | f_n [Hz] | open loop | closed loop | steady-state reduction at Ω |")
+    L.append("| mode | ω_n [rad/s] | f_n [Hz] | open loop | closed loop (designed) | steady-state reduction at Ω |")
     L.append("|---|---|---|---|---|---|")
     for f in steady_state_factors(design):
-        L.append(f"| {f['mode']} | {f['natural_frequency']:.4f} | {f['natural_frequency'] / (2 * np.pi):.4g} | "
+        real = f["open_loop"][1] == 0  # a real (decaying) mode: a rate, not a frequency
+        L.append(f"| {f['mode']} | {'— (decay rate ' + format(f['natural_frequency'], '.4g') + ' 1/s)' if real else format(f['natural_frequency'], '.4f')} | "
+                 f"{'—' if real else format(f['natural_frequency'] / (2 * np.pi), '.4g')} | "
                  f"{_c(f['open_loop'])} | {_c(f['closed_loop'])} | {_p(f['steady_state_reduction'])} |")
+    L.append("\nThe designed closed loop is the per-mode design's; the eigenvalue table above gives the closed loop the "
+             "forces realise, which differs where they cannot give the designed modal force exactly.")
     L.append("\n" + " ".join(_mode_physics(design) + _beyond_the_bound(design, rsum)) + " Measurement noise fed back through the observers "
              "excites lightly damped modes near their resonances: how much depends on the noise level and on "
              "which of the many pole-placing observer gains is used (`docs/validation.md` tabulates both).\n")
