@@ -44,6 +44,7 @@ def main() -> None:
     period = 2 * np.pi / ((hi - lo) / args.components)
     cfg = load_config(ROOT / "examples" / "whole_spectrum.toml",
                       [f"hydrodynamics.bem_panel_size={args.panel}", f"evaluation.truth_components={args.components}",
+                       "evaluation.truth_refinement=false",  # equal bins: a record of whole periods is exact
                        f"evaluation.duration={period:.2f}", "evaluation.effort_points=0",
                        "evaluation.whole_sea_effort=1.0"] + smoke)
     fd_times: list[float] = []

@@ -271,7 +271,7 @@ def test_overrides_from_python_must_be_a_list_of_strings(bad):
 
 @pytest.mark.parametrize("item, where", [
     ("control.modes[pitch].nonsense=5", "'control.modes[pitch].nonsense'"),
-    ("control.modes[pitch].weight=", 'control.modes[pitch].weight = "" is not allowed: must be a number, not text'),
+    ("control.modes[pitch].weight=", "control.modes[pitch].weight = \"\" is not allowed: must be a number, and '' is none"),
     ("control.modes[pitch].weight=true", "control.modes[pitch].weight = true is not allowed: must be a number"),
     ("superstructure.mass_dampers=[{mass = 0.0, frequency = 1.0}]", "superstructure.mass_dampers[1].mass = 0.0"),
 ])

@@ -167,8 +167,8 @@ def _with(evaluated, **values):
 def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     """The findings' all-segment sentence says "above" with the phase-lag explanation only when the
     all-segment RMS is higher than the single segment's, and "below" without it otherwise; the
-    time-domain sentence says "within their own spread" only when every ratio is within 3 spreads and
-    they are not all on one side of 1."""
+    time-domain sentence says "within their own spread" only when every ratio is within 3 spreads,
+    and that ratios all on one side of 1 are one shared draw's."""
     from semisub.results.evaluation_report import _findings, _time_sentence
 
     ds = evaluated.statistics
@@ -192,10 +192,11 @@ def test_a_comparing_sentence_follows_the_numbers_it_compares(evaluated):
     assert td.notnull().any()
     assert "within their own spread" in _time_sentence(near) and "0.5 standard deviations" in _time_sentence(near)
     assert "more than the record's spread explains" in _time_sentence(far)
-    # issue 45, item 5: every ratio above 1 (each within its spread) is a bias, not agreement
+    # issue 45: every ratio above 1 (each within its spread) comes from one shared draw of the sea and
+    # the noise: said as one draw's departure, not a bias (a newcomer's rerun at the sea's period gave 1.000)
     above = _with(evaluated, rms_time_domain=[({}, ds["rms"].values * (1 + 0.5 * ds["rms_record_spread"].values))])
     said = _time_sentence(above)
-    assert "within their own spread" not in said and "ratios is above 1" in said and "systematically" in said
+    assert "one draw's departure" in said and "all above 1 here" in said and "systematically" not in said
 
 
 def test_the_report_has_the_members_and_the_loads_beside_the_waves(tiny, evaluated):

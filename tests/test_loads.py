@@ -134,7 +134,7 @@ def test_an_unmoored_dof_under_a_static_load_has_no_mean_and_none_is_no_load():
     ("[0, 0, 0, 0, inf, 0]", "platform.static_load = inf is not allowed: must be finite"),
     ("[2e12, 0, 0, 0, 0, 0]", "platform.static_load surge = 2000000000000.0 N is not allowed: a finite load of magnitude at most 1e+12"),
     ("[true, 0, 0, 0, 0, 0]", "must be a number"),
-    ('["a", 0, 0, 0, 0, 0]', 'platform.static_load = ["a", 0, 0, 0, 0, 0] is not allowed: must be a number, not text'),
+    ('["a", 0, 0, 0, 0, 0]', "platform.static_load = [\"a\", 0, 0, 0, 0, 0] is not allowed: must be a number, and 'a' is none"),
     ('["1e5", 0, 0, 0, 0, 0]', "must be a number, not text"),
     ("[0, 0, 1e6, 0, 0, 0]", "platform.static_load heave = 1e+06 N is not allowed: platform.dofs"),
     ("[0, 0, 0, 0, 0, -5e5]", "platform.static_load yaw = -500000 N·m is not allowed: platform.dofs"),

@@ -354,31 +354,42 @@ def soft(bem6_cache):
 
 def test_the_base_moment_in_the_sea_is_the_truth_plants(soft):
     """`tmd.base_moment_rms` (the hydrodynamics at each component's frequency, solved directly)
-    against the Cummins truth plant's exact steady state (radiation memory fitted by a state space),
-    the same sea: within 1 % (0.06 % here)."""
+    against the Cummins truth plant's exact steady state (radiation memory fitted by a state space).
+    On the equal bins both missed the platform's pitch resonance (0.235 rad/s, half-width 1.7e-4
+    1/s) and agreed to 0.06 %; each now refines its grid around it (issue 45) and both give the
+    continuous sea's moment, 13.4–13.9 kN·m against 9.25 on the bins: 4 % apart, the fitted
+    radiation memory shifting the resonance by 0.2 % on the steep flank of the sea (S ∝ ω^14 there).
+    On one grid (the experiment's) the two agree to 4 %, and each refinement changes the moment
+    by more than 40 %."""
     from semisub.experiment import Experiment
     from semisub.plant import Plant
-    from semisub.tmd import base_moment_rms
+    from semisub.tmd import base_moment_rms, truth_grid
 
     exp = Experiment(Plant(soft))
     state = exp.sea_state()
-    assert base_moment_rms(Plant(soft)) == pytest.approx(state.uncontrolled.rms(exp.base_row), rel=0.01)
+    truth = state.uncontrolled.rms(exp.base_row)
+    plant = Plant(soft)
+    assert state.refined and truth_grid(plant)[0].size > soft.evaluation.truth_components
+    assert base_moment_rms(plant) == pytest.approx(truth, rel=0.05)
+    assert base_moment_rms(plant, (), state.freqs, state.amps) == pytest.approx(truth, rel=0.05)
+    from semisub.experiment import truth_sea
+
+    assert base_moment_rms(plant, (), *truth_sea(soft, plant.hydro, plant.spectrum, plant.partition)) < 0.7 * truth
 
 
 def test_the_optimised_damper_beats_den_hartog_and_a_grid_around_it(soft):
     """On the softened Chapter 5 beam the damper matters (Den Hartog's halves the RMS tower-base
-    moment: 9,250 → 4,704 N·m, the optimum 4,644); the optimiser's point is no worse than Den Hartog's, off the search range's edges, and a
+    moment on the refined truth grid: 13,956 → 7,440 N·m, the optimum 7,414); the optimiser's point is no worse than Den Hartog's, off the search range's edges, and a
     5 × 5 grid of ±3 % in frequency and ±20 % in damping around it finds nothing 0.1 % lower."""
-    from semisub.experiment import truth_sea
     from semisub.plant import Plant
     from semisub.structure.beam import MassDamper
-    from semisub.tmd import base_moment_rms, optimise_damper
+    from semisub.tmd import base_moment_rms, optimise_damper, truth_grid
 
     cfg = soft
     o = optimise_damper(cfg, 10.0)
     assert o.rms_den_hartog < 0.6 * o.rms_without and o.rms <= o.rms_den_hartog and not o.at_bound
     p = Plant(cfg)
-    w, a = truth_sea(cfg, p.hydro, p.spectrum, p.partition)
+    w, a = truth_grid(p)
     best = min(base_moment_rms(p, (MassDamper(10.0, L, 10.0 * (o.frequency * f) ** 2,
                                                 2 * o.damping_ratio * z * 10.0 * o.frequency * f),), w, a)
                for f in np.linspace(0.97, 1.03, 5) for z in np.linspace(0.8, 1.2, 5))

@@ -1068,8 +1068,9 @@ def test_a_sum_of_sinusoids_too_coarse_for_the_loops_resonances_is_said(imported
             assert "wind.components ≥" in caplog.text and "(now 10)" in caplog.text
         else:
             assert ls.grid is None
-        sea = st.uncontrolled.grid
-        assert sea is not None and sea[1] == pytest.approx(0.36, rel=0.01) and sea[2] < 1e-3
+        # the sea's own grid: the heave resonance the equal bins miss is refined around, then resolved
+        assert st.uncontrolled.grid is None
+        assert any(w == pytest.approx(0.36, rel=0.01) and sigma < 1e-3 for w, sigma, _ in st.refined), st.refined
     assert rms[10] < 0.6 * rms[2000]  # the error the grid warns of is real
 
 

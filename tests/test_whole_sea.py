@@ -260,9 +260,10 @@ def test_h2_controller_beats_every_perturbed_controller(scale):
 
 # --- the evaluation on a coarse truth plant -------------------------------------------------------
 
-COARSE = ["hydrodynamics.bem_panel_size=6.0", "evaluation.truth_components=45",
+COARSE = ["hydrodynamics.bem_panel_size=6.0", "evaluation.truth_components=45", "evaluation.truth_refinement=false",
           # 45 components (spacing 0.0389 rad/s, finer than the narrowest segment, 0.0393) over
-          # 0.15–1.9 rad/s; 2π/Δω = 161.57 s: a record of whole difference periods
+          # 0.15–1.9 rad/s; 2π/Δω = 161.57 s: a record of whole difference periods (equal bins, not
+          # refined around the pitch resonance: the record then equals the frequency domain exactly)
           "evaluation.duration=161.57", "evaluation.effort_points=2", "evaluation.effort_range=[0.3, 3.0]",
           "evaluation.shaping_resonators=10", "evaluation.radiation_order=10"]
 

@@ -995,6 +995,10 @@ class EvaluationConfig(_Section):
     filter_type: Literal["butter", "cheby1", "bessel"] = "butter"
     filter_order: int = Field(2, ge=1, le=8)
     truth_components: int = Field(300, ge=1, le=20000)
+    truth_refinement: bool = True
+    """Refine the truth sea's equal bins around each resonance of the uncontrolled truth plant they
+    do not resolve (false: the equal bins alone, e.g. a record of whole difference periods that
+    must equal the frequency domain exactly)."""
     truth_frequency_range: tuple[float, float] = (0.15, 1.9)
     radiation_order: int = Field(16, ge=1, le=40)
     duration: float = Field(300.0, gt=0, le=1e5)

@@ -150,18 +150,44 @@ class Optimum:
     :data:`DAMPING_BOUNDS`): the objective wants the damper further off (e.g. locked)."""
 
 
+def truth_grid(plant: Plant) -> tuple[np.ndarray, np.ndarray]:
+    """The truth sea's components (:func:`semisub.experiment.truth_partition`), its bins refined
+    around each lightly damped mode of the plant's design model inside the band that they do not
+    resolve (:func:`semisub.sea.refine_partition`, as the experiment refines around its truth
+    plant's): the undamped tower's resonance is otherwise sampled wherever the bins fall."""
+    from .experiment import truth_partition
+    from .sea.partition import refine_partition
+    from .simulate.frequency import resolving_spacing
+
+    part = truth_partition(plant.cfg, plant.hydro, plant.spectrum, plant.partition)
+    if not plant.cfg.evaluation.truth_refinement:
+        return part.centres, part.amplitudes
+    lo, hi = plant.cfg.evaluation.truth_frequency_range
+    model = plant.model(plant.cfg.sea.segment)
+    for mode in model.basis.modes:
+        lam = mode.eigenvalue
+        sigma, wr = -lam.real, abs(lam.imag)
+        if not (sigma > 0 and lo <= wr <= hi):
+            continue
+        e = part.edges
+        k = int(np.clip(np.searchsorted(e, wr) - 1, 0, e.size - 2))
+        need = resolving_spacing(sigma)
+        if e[k + 1] - e[k] > need:
+            part = refine_partition(plant.spectrum, part, wr, sigma, need)
+    return part.centres, part.amplitudes
+
+
 def base_moment_rms(plant: Plant, dampers: tuple = (), omegas=None, amps=None) -> float:
     """RMS tower-base bending moment of the uncontrolled ``plant`` with ``dampers`` (``MassDamper``;
-    none: the plant's own superstructure) in the truth sea of ``evaluation`` (``truth_components``
-    over ``truth_frequency_range``, or the given ``omegas`` and ``amps``), exact in the frequency
+    none: the plant's own superstructure) in the truth sea of ``evaluation`` (:func:`truth_grid`,
+    or the given ``omegas`` and ``amps``), exact in the frequency
     domain with the hydrodynamics at each component's frequency:
     ``x(ω) = [K − ω²M(ω) + iωC(ω)]⁻¹ X(ω) a``, ``σ² = Σ ½ |b·q(ω)|²``."""
-    from .experiment import truth_sea
     from .pipeline import build_beam
 
     beam = plant.beam if not dampers else build_beam(plant.cfg, dampers=dampers)
     if omegas is None:
-        omegas, amps = truth_sea(plant.cfg, plant.hydro, plant.spectrum, plant.partition)
+        omegas, amps = truth_grid(plant)
     total = 0.0
     for w, a in zip(np.asarray(omegas, float), np.asarray(amps, float)):
         eom = equations_of_motion(plant.platform, beam, plant.hydro, float(w))
@@ -178,13 +204,12 @@ def optimise_damper(cfg: Config, mass: float, height: float | None = None, mode:
     plant in the configured truth sea (:func:`base_moment_rms`; issue 24)."""
     from scipy import optimize
 
-    from .experiment import truth_sea
     from .structure.beam import MassDamper
 
     plant = _plain_plant(cfg, mass)  # read once: the tuning and every evaluation below share it
     t = _tune(plant, mass, height, mode)
     z = plant.beam.length if height is None else float(height)
-    omegas, amps = truth_sea(plant.cfg, plant.hydro, plant.spectrum, plant.partition)
+    omegas, amps = truth_grid(plant)
     count = [0]
 
     def rms(p) -> float:

@@ -24,11 +24,11 @@ from .registry import (EVALUATED, STRATEGIES, Strategy, controller, controller_b
 from .sea_state import (Designs, Draws, Load, LoadDraws, LoadStatistics, LoopStatistics, SeaState, draw, load_draws,
                         loop_statistics, static_load)
 from .truth import (KEPT_LOOPS, MEMORY_SHARE, TruthSystem, check_memory, loop_margin, memory_budget, tower_base_row,
-                    truth_loop, truth_sea, truth_system)
+                    truth_loop, truth_partition, truth_sea, truth_system)
 
 __all__ = ["EVALUATED", "KEPT_LOOPS", "MEMORY_SHARE", "STRATEGIES", "Designs", "Draws", "Experiment", "Load", "LoadDraws",
            "LoadStatistics", "LoopStatistics", "SeaState", "Strategy", "TruthSystem", "check_memory", "controller",
            "controller_builder", "default_effort", "draw", "h2_weighting", "load_draws", "loop_margin", "loop_statistics",
            "lqg_controller", "match_effort", "memory_budget", "relative_settings", "segment_bank", "segment_models",
-           "single_segment", "single_segment_force", "static_load", "tower_base_row", "truth_loop", "truth_sea",
+           "single_segment", "single_segment_force", "static_load", "tower_base_row", "truth_loop", "truth_partition", "truth_sea",
            "truth_system", "whole_sea"]

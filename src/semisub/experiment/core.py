@@ -158,7 +158,7 @@ class Experiment:
                              LoopStatistics(0.0, 0.0, None, None), cutoff=self.cutoff, widths=np.diff(part.edges),
                              refined=tuple(refined))
             unc = loop_statistics(self.truth, empty, None, self.reported_rows)
-            if unc.grid is None or len(refined) >= MAX_REFINEMENTS:
+            if unc.grid is None or len(refined) >= MAX_REFINEMENTS or not cfg.evaluation.truth_refinement:
                 break
             _, wr, sigma, _ = unc.grid
             finer = refine_partition(plant.spectrum, part, wr, sigma, resolving_spacing(sigma))
