@@ -374,8 +374,40 @@ def _say_blind_modes(imsc, obs) -> None:
             "it an" if len(blind) == 1 else "them")
 
 
+ONE_THREAD_STATES = 2000
+"""Up to this many states the design runs on one BLAS thread: its steps are many small products,
+eigen-solves and Lyapunov equations, which a second thread only slows by its wake-ups (804 states:
+0.25 s on two threads, 0.15 s on one; 1604: 1.04 and 1.02 s; ``benchmarks/bench_design.py``)."""
+
+
 def design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
                    signal_rms: NDArray | None = None) -> SegmentDesign:
+    """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``
+    (:func:`_design_segment`, on one BLAS thread up to :data:`ONE_THREAD_STATES` states).
+
+    Parameters
+    ----------
+    model : SegmentModel
+    noise_rms : (ℓ,) or None
+        Measurement-noise RMS per sensor (:func:`_design_segment`).
+    signal_rms : (ℓ,) or None
+        Each sensor's noise-free signal RMS (:func:`_design_segment`).
+
+    Returns
+    -------
+    SegmentDesign
+    """
+    from contextlib import nullcontext
+
+    from threadpoolctl import threadpool_limits
+
+    small = model.state_space.a.shape[0] <= ONE_THREAD_STATES
+    with threadpool_limits(limits=1) if small else nullcontext():
+        return _design_segment(model, noise_rms, signal_rms)
+
+
+def _design_segment(model: SegmentModel, noise_rms: NDArray | None = None,
+                    signal_rms: NDArray | None = None) -> SegmentDesign:
     """IMSC gains (Eqs. 4.28–4.52) and the modal observer (Eqs. 4.53–4.60) for ``model``.
 
     Parameters
