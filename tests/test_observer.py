@@ -231,3 +231,27 @@ def test_block_diagonal_eigenvalues_are_the_dense_ones():
     m[0, 5] = 0.3  # coupled across blocks
     assert np.allclose(np.sort_complex(block_diagonal_eigenvalues(m)), np.sort_complex(linalg.eigvals(m)),
                        rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("spill", [0.0, 1e-3])
+def test_the_combined_eigenvalues_are_eq_4_60s_dense_ones(setup, spill):
+    """Eq. (4.60)'s 4N eigenvalues without forming it (issue 40): with the forces realising the design
+    exactly (G_a = G, the separation principle: closed loop ∪ observer ∪ the other modes, nothing of
+    size 2N solved) and with control spillover (G_a ≠ G: the reduced |C| + 2N problem), against
+    scipy's dense eigenvalues of :func:`combined_system` (1e-9 relative)."""
+    from semisub.observer.modal import combined_eigenvalues
+
+    m, d, observed, targets = setup
+    o = design_observer(m.basis, m.eom.dof_names, m.eom.dof_names, observed, d.gain,
+                        d.modal_applied_gain, targets=targets)
+    g = d.gain
+    # exact: the design realised as designed (Chapter 5's default forces do: G_a = G bit for bit);
+    # with spillover: these requests' realised gain, perturbed further
+    ga = g.copy() if not spill else d.modal_applied_gain + spill * np.abs(g).max() * (
+        np.random.default_rng(3).standard_normal(g.shape) * (g != 0))
+    assert np.array_equal(g, ga) == (not spill)
+    fast = combined_eigenvalues(m.basis.lam, g, ga, o.mu, o.c_star)
+    dense = linalg.eigvals(combined_system(m.basis.lam, g, ga, o.mu, o.c_star))
+    assert fast.size == dense.size
+    for z in dense:
+        assert np.min(np.abs(fast - z)) <= 1e-9 * max(abs(z), 1.0), z

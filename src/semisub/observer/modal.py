@@ -534,6 +534,22 @@ def combined_eigenvalues(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArr
     n2 = lam.shape[0]
     cols = [int(c) for c in np.flatnonzero(np.any(g != 0, axis=0) | np.any(g_applied != 0, axis=0))]
     rest = [c for c in range(n2) if c not in cols]
+    if np.array_equal(g, g_applied):
+        # the forces realise the design exactly (no control spillover, G − G_a = 0): the matrix is
+        # block upper triangular, [[Λ + G_a, G_a], [0, Λ − μC*]] (the separation principle), and
+        # Λ − μC* is too, μ having rows only at the observed modes K: its eigenvalues are Λ_KK − μ_K C*_K's
+        # and the other modes' own, so nothing of size 2N is solved
+        rows = [int(r) for r in np.flatnonzero(np.any(mu != 0, axis=1))]
+        closed = linalg.eigvals((lam + g_applied)[np.ix_(cols, cols)]) if cols else np.array([], complex)
+        keep = sorted(set(rows) | {c + d for c in rows for d in (-1, 1) if 0 <= c + d < n2
+                                   and (lam[c, c + d] != 0 or lam[c + d, c] != 0)})  # whole 2 × 2 blocks
+        observer = (linalg.eigvals(lam[np.ix_(keep, keep)] - mu[keep] @ c_star[:, keep]) if keep
+                    else np.array([], complex))
+        others = [c for c in range(n2) if c not in keep]
+        residual = block_diagonal_eigenvalues(lam[np.ix_(others, others)]) if others else np.array([], complex)
+        return np.sort_complex(np.concatenate([closed, observer, residual,
+                                               block_diagonal_eigenvalues(lam[np.ix_(rest, rest)]) if rest
+                                               else np.array([], complex)]))
     top = np.hstack([(lam + g_applied)[np.ix_(cols, cols)], g_applied[cols]])
     bottom = np.hstack([(g - g_applied)[:, cols], lam + g - g_applied - mu @ c_star])
     reduced = linalg.eigvals(np.vstack([top, bottom]))
