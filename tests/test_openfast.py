@@ -1234,3 +1234,23 @@ def test_a_rated_power_that_is_not_a_number_is_refused_naming_its_line(deck, tmp
     path = deck / "oc4semi_DISCON.IN"
     path.write_text(path.read_text().replace("5.00000e+06         ! VS_RtPwr", "fiveMW         ! VS_RtPwr"))
     _refused(deck / FST, tmp_path, "oc4semi_DISCON.IN, line 88: VS_RtPwr = 'fiveMW' is not allowed")
+
+
+def test_a_mooring_line_too_short_for_its_ends_is_refused_naming_it(deck, tmp_path):
+    """Issue 41 (a hostile round's leftover): a line shorter than its ends' distance pulls the platform
+    off at rest, and MoorPy's linearisation of that unbalanced system had been refused as an
+    asymmetric stiffness; now the line is named with its ends' distance and its length."""
+    path = deck / "oc4semi_MoorDyn.dat"
+    rows = path.read_text().splitlines()
+    k = next(i for i, ln in enumerate(rows) if ln.split()[:2] == ["1", "chain"])
+    rows[k] = rows[k].replace("835.5000", "790.0000")
+    path.write_text("\n".join(rows) + "\n")
+    msg = _refused(deck / FST, tmp_path, "line 1's ends are 818.2 m apart against its unstretched length 790 m")
+    assert "not a mooring in balance at rest" in msg and "symmetric" not in msg
+
+
+def test_a_platform_that_would_sink_is_refused_naming_its_volume(deck, tmp_path):
+    """Issue 41 (a hostile round's leftover): PtfmVol0 = 1 m³ under a 13,473 t platform had been imported
+    with a note of a −2e6 % imbalance."""
+    _edit(deck / "oc4semi_HydroDyn.dat", "PtfmVol0", "1.0")
+    _refused(deck / FST, tmp_path, "PtfmVol0 (line", "not a floating platform")

@@ -944,7 +944,35 @@ def _mooring(lines: _Lines, ref: tuple[float, float, float], rho: float, g: floa
         raise DeckError(f"{path}: MoorPy cannot solve these lines at the undisplaced platform ({exc})") from None
     if k6.shape != (6, 6) or not np.all(np.isfinite(k6)) or not np.all(np.isfinite(force)):
         raise DeckError(f"{path}: MoorPy's stiffness of these lines is not a finite 6×6 matrix")
+    _check_balance(lines, ms, index, force)
     return k6, force
+
+
+UNBALANCED_LINES = 0.05
+"""The share of the largest line's horizontal tension by which the lines' net horizontal pull on the
+undisplaced platform may differ from zero before the mooring is refused as not balanced at rest."""
+
+
+def _check_balance(lines: _Lines, ms, index: dict[int, int], force: np.ndarray) -> None:
+    """A mooring whose lines do not balance at rest (a line too short for its ends: taut, pulling the
+    platform off) is refused naming that line, its ends' distance and its unstretched length (MoorPy
+    linearises an unbalanced system into an asymmetric stiffness, which had been the message)."""
+    horizontal = [float(getattr(ln, "HF", 0.0)) for ln in ms.lineList]
+    if not horizontal or max(horizontal) <= 0:
+        return
+    net = float(np.hypot(force[0], force[1]))
+    if net <= UNBALANCED_LINES * max(horizontal):
+        return
+    k = int(np.argmax([float(getattr(ln, "TB", 0.0)) for ln in ms.lineList]))
+    lid, _, a, b, length = lines.lines[k]
+    ends = {pid: pos for pid, _, pos in lines.points}
+    gap = float(np.linalg.norm(np.asarray(ends[a]) - np.asarray(ends[b])))
+    others = sorted(float(ln.TB) for j, ln in enumerate(ms.lineList) if j != k)
+    raise DeckError(f"{lines.path}: line {lid}'s ends are {gap:.4g} m apart against its unstretched length "
+                    f"{length:g} m (UnstrLen): its tension at rest is {float(ms.lineList[k].TB):.3g} N"
+                    + (f" against the others' {others[0]:.3g}–{others[-1]:.3g} N" if others else "")
+                    + f", and the lines pull the undisplaced platform with a net {net:.3g} N horizontally: not a "
+                    "mooring in balance at rest (check that line's UnstrLen and its points)")
 
 
 # ---------------------------------------------------------------- hydrodynamics and members
@@ -1415,6 +1443,11 @@ def _static_load(deck: dict, values: dict, src: dict, left: list, notes: list, l
             + (", the PropPot = False members' buoyancy" if strips else "") + ", AddF0; "
             f"{ed.path.name}: the weights of PtfmMass at PtfmCM, the tower, the rotor–nacelle at its centre of mass"
             + ("; the lines at rest (MoorPy)" if np.any(lines6) else ""))
+    if abs(net) > SINKING * weight:
+        raise DeckError(f"{hd.where('PtfmVol0')} = {hd('PtfmVol0')} m³ gives a buoyancy of {up:.4g} N against the weights "
+                        f"{weight:.4g} N and the lines' {lines6[2]:.4g} N: out of vertical balance by {net:+.3g} N, "
+                        f"{abs(net) / weight:.2g} × the weight, not a floating platform (check PtfmVol0, PtfmMass and "
+                        "the lines)")
     if abs(net) > BALANCE * up:
         left.append(f"the deck at rest is out of vertical balance by {net:+.3g} N ({100 * net / up:+.2g} % of the "
                     "buoyancy): platform.static_load carries it, but the platform's mean heave, taken by semisub's "
@@ -1546,6 +1579,9 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list, out_fold
     values["wind"] = wind
 
 
+SINKING = 0.5
+"""The share of its weight by which a deck at rest may be out of vertical balance before it is refused
+(a displaced volume of 1 m³ under a 13,000 t platform had been imported with a note)."""
 BALANCE = 0.01
 """The share of the buoyancy a deck may be out of vertical balance at rest before it is listed."""
 STARTING_DAMPING = 0.05
