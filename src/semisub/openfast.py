@@ -1443,9 +1443,12 @@ def _static_load(deck: dict, values: dict, src: dict, left: list, notes: list, l
             + (", the PropPot = False members' buoyancy" if strips else "") + ", AddF0; "
             f"{ed.path.name}: the weights of PtfmMass at PtfmCM, the tower, the rotor–nacelle at its centre of mass"
             + ("; the lines at rest (MoorPy)" if np.any(lines6) else ""))
-    if abs(net) > SINKING * weight:
-        raise DeckError(f"{hd.where('PtfmVol0')} = {hd('PtfmVol0')} m³ gives a buoyancy of {up:.4g} N against the weights "
-                        f"{weight:.4g} N and the lines' {lines6[2]:.4g} N: out of vertical balance by {net:+.3g} N, "
+    if p["mass"] > 0 and weight > 0 and abs(net) > SINKING * weight:  # (a mass ≤ 0 is the configuration's to refuse)
+        vol = hd("PtfmVol0")
+        vol = vol[0] if isinstance(vol, (list, tuple)) and len(vol) == 1 else vol
+        raise DeckError(f"{hd.where('PtfmVol0')} = {vol} m³ gives a buoyancy of {up:.4g} N against the weights "
+                        f"{weight:.4g} N ({ed.where('PtfmMass')} = {p['mass']:g} kg and the rest) and the lines' "
+                        f"{lines6[2]:.4g} N: out of vertical balance by {net:+.3g} N, "
                         f"{abs(net) / weight:.2g} × the weight, not a floating platform (check PtfmVol0, PtfmMass and "
                         "the lines)")
     if abs(net) > BALANCE * up:
