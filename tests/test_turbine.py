@@ -181,7 +181,7 @@ def test_a_peak_shaving_schedule_that_does_not_rise_or_miscounts_is_refused(tmp_
     vals = speeds.split("!")[0].split()
     vals[3], vals[4] = vals[4], vals[3]
     path.write_text(text.replace(speeds, "  ".join(vals) + "   ! PS_WindSpeeds"))
-    with pytest.raises(TurbineError, match="peak-shaving wind speeds must rise"):
+    with pytest.raises(TurbineError, match=r"PS_WindSpeeds \(line 152\): must rise from ≥ 0 m/s: [0-9.]+ then [0-9.]+"):
         _turbine(path)
     path.write_text(text.replace(speeds, "  ".join(speeds.split("!")[0].split()[:-1]) + "   ! PS_WindSpeeds"))
     with pytest.raises(TurbineError, match=r"PS_WindSpeeds has \d+ values, \d+ expected"):
@@ -276,3 +276,91 @@ def test_a_wind_with_no_operating_point_is_refused_naming_the_mean_speed(tmp_pat
     with pytest.raises(ConfigError, match=r"wind.mean_speed = 27 m/s \(27 m/s at the hub\) has no operating point "
                                           r"of \[rotor\]: .*cut-out 25 m/s"):
         build_rotor(cfg, build_beam(cfg))
+
+
+# ---------------------------------------------------------------- a hostile round's findings (issue 42)
+
+@pytest.mark.parametrize("old, new, needle", [
+    ("94.40000            ! VS_GenEff", "0.944   ! VS_GenEff", "VS_GenEff (line 81) = 0.944 % is not allowed: a percentage"),
+    ("122.9096700000      ! PC_RefSpd", "1173.7   ! PC_RefSpd", "a tip speed of"),
+    ("5.00000e+06         ! VS_RtPwr", "5e15   ! VS_RtPwr", "VS_RtPwr (line 88) = 5e+15 W is not allowed"),
+    ("5.00000e+06         ! VS_RtPwr", "1e-3   ! VS_RtPwr", "VS_RtPwr (line 88) = 0.001 W is not allowed"),
+    ("60                  ! PS_BldPitchMin_N", "60.7   ! PS_BldPitchMin_N", "PS_BldPitchMin_N (line 151) = 60.7"),
+    ("7.50000             ! VS_TSRopt", "   ! VS_TSRopt", "line 94: VS_TSRopt has no value"),
+])
+def test_implausible_controller_values_are_refused_not_run(tmp_path, old, new, needle):
+    """A hostile round (263 cases) found these taken silently: a fraction where ROSCO wants a percentage
+    (0.944 for 94.4 %: a rated torque 106 × too large), a rated speed in rpm (1173.7) or with a tip
+    speed no rotor has, a rated power of 5e15 or 1e-3 W, a fractional count, an empty value."""
+    path = _damaged(tmp_path, old, new)
+    text = path.read_text()
+    if "VS_RefSpd" in needle or "tip speed" in needle:
+        path.write_text(text.replace("122.90967           ! VS_RefSpd", "1173.7   ! VS_RefSpd"))
+    with pytest.raises(TurbineError) as err:
+        _turbine(path)
+    assert needle in str(err.value) and "\n" not in str(err.value), str(err.value)
+
+
+def test_a_rated_speed_the_rotor_cannot_reach_still_caps_the_torque(nrel5):
+    """A rated speed the wind does not drive the rotor to (3 rad/s, no peak shaving): the torque law
+    would pass rated torque below it (the hostile round's TSR tracking at any torque, 57 MW from a
+    5-MW rotor); the generator's torque saturates at rated and the rotor speeds up only until the
+    aerodynamic torque falls back to it, as ROSCO's saturated torque controller lets it."""
+    table, schedule = nrel5
+    high = Schedule(**{**schedule.__dict__, "rated_speed": 3.0, "peak_shaving": None})
+    op = operating_point(table, high, 63.0, RHO, 14.0)
+    assert op.torque == pytest.approx(schedule.rated_torque, rel=1e-9)
+    assert 7.5 * 14.0 / 63.0 < op.rotor_speed < 3.0 and op.pitch == 0.0  # off the TSR line, below "rated"
+    h = 1e-4
+    speeds = [operating_point(table, high, 63.0, RHO, 14.0 + d).rotor_speed for d in (h, -h)]
+    assert op.dspeed_dwind == pytest.approx((speeds[0] - speeds[1]) / (2 * h), rel=1e-4)
+
+
+def test_negative_thrust_and_degenerate_tables_are_refused(nrel5, tmp_path):
+    from semisub.turbine.rotor import PerformanceTable
+
+    table, schedule = nrel5
+    steep = Schedule(**{**schedule.__dict__, "minimum_pitch": np.radians(29.0)})
+    with pytest.raises(TurbineError, match="C_T = .* < 0 .*not an operating turbine"):
+        operating_point(table, steep, 63.0, RHO, 11.4)
+    with pytest.raises(TurbineError, match="every C_T is ≤ 0"):
+        PerformanceTable(table.pitch, table.tsr, table.cp, np.zeros_like(table.ct), source="t")
+    with pytest.raises(TurbineError, match="every C_P is ≤ 0"):
+        PerformanceTable(table.pitch, table.tsr, -np.abs(table.cp), table.ct, source="t")
+
+
+def test_at_a_knot_of_the_peak_shaving_schedule_the_slope_is_its_two_sides_mean(nrel5):
+    """11.4 m/s lies on a knot of the 5-MW's PS_WindSpeeds: the regulated dT/dU had flipped sign between
+    11.3999 and 11.4001; at the knot it is now between its two sides."""
+    table, schedule = nrel5
+    us = np.asarray(schedule.peak_shaving[0])
+    knot = float(us[np.argmin(np.abs(us - 11.4))])
+    sides = [operating_point(table, schedule, 63.0, RHO, knot + d).regulated_dthrust_dwind for d in (-1e-4, 1e-4)]
+    at = operating_point(table, schedule, 63.0, RHO, knot).regulated_dthrust_dwind
+    assert min(sides) - 1e-6 * abs(min(sides)) <= at <= max(sides) + 1e-6 * abs(max(sides))
+
+
+def test_the_rotor_keys_say_what_is_wrong_with_them(tmp_path):
+    from semisub.pipeline import build_beam, build_rotor
+
+    with pytest.raises(ConfigError, match="rotor.peak_shaving_wind_speeds = .* is not allowed: finite, rising"):
+        load_config(_rotor_config(tmp_path, 'performance_table = "x.txt"\nrated_speed = 12.1\noptimal_tsr = 7.5\n'
+                                  'rated_power = 5e6\npeak_shaving_wind_speeds = [10.0, 5.0]\npeak_shaving_pitch = [1.0, 2.0]\n'))
+    with pytest.raises(ConfigError, match="rotor.peak_shaving_wind_speeds is not allowed with rotor.controller"):
+        load_config(_rotor_config(tmp_path, f'controller = "{OC4}"\n'), ["rotor.peak_shaving_wind_speeds=[5, 10]"])
+    with pytest.raises(ConfigError, match="a folder, not a file"):
+        load_config(_rotor_config(tmp_path, f'controller = "{tmp_path}"\n'))
+    cfg = load_config(_rotor_config(tmp_path, f'controller = "{OC4}"\n'), ["wind.rotor_diameter=60"])
+    with pytest.raises(ConfigError, match="wind.rotor_diameter = 60 m is not the controller's rotor: .*WE_BladeRadius"):
+        build_rotor(cfg, build_beam(cfg))
+
+
+def test_a_wind_outside_the_controllers_schedule_is_said(tmp_path, caplog):
+    import logging
+
+    from semisub.pipeline import build_beam, build_rotor
+
+    cfg = load_config(_rotor_config(tmp_path, f'controller = "{OC4}"\n'), ["wind.mean_speed=30"])
+    with caplog.at_level(logging.WARNING):
+        build_rotor(cfg, build_beam(cfg))
+    assert "outside the controller's schedule" in caplog.text and "rotor.cut_out" in caplog.text

@@ -958,13 +958,18 @@ class RotorConfig(_Section):
         keys = ("performance_table", "rated_speed", "optimal_tsr", "rated_power")
         own = ("performance_table", "rated_speed", "minimum_speed", "optimal_tsr", "rated_power",
                "generator_efficiency", "minimum_pitch", "peak_shaving_wind_speeds", "peak_shaving_pitch")
-        if len(self.peak_shaving_wind_speeds) != len(self.peak_shaving_pitch):
-            raise ValueError(f"rotor.peak_shaving_wind_speeds has {len(self.peak_shaving_wind_speeds)} values and "
-                             f"rotor.peak_shaving_pitch {len(self.peak_shaving_pitch)}: one pitch per wind speed")
         given = [k for k in own if getattr(self, k) != type(self).model_fields[k].default]
         if self.controller is not None and given:
             raise ValueError(f"rotor.{given[0]} is not allowed with rotor.controller: the controller input sets "
                              "the table and the schedule (give one or the other)")
+        u, p = self.peak_shaving_wind_speeds, self.peak_shaving_pitch
+        if len(u) != len(p):
+            raise ValueError(f"rotor.peak_shaving_wind_speeds has {len(u)} values and rotor.peak_shaving_pitch "
+                             f"{len(p)}: one pitch per wind speed")
+        if u and (u[0] < 0 or any(b <= a for a, b in zip(u, u[1:])) or not all(math.isfinite(x) for x in u)):
+            raise ValueError(f"rotor.peak_shaving_wind_speeds = {list(u)} is not allowed: finite, rising from ≥ 0 m/s")
+        if any(not (math.isfinite(x) and abs(x) <= 90) for x in p):
+            raise ValueError(f"rotor.peak_shaving_pitch = {list(p)} is not allowed: within ±90°")
         if self.controller is None and given:
             missing = [k for k in keys if getattr(self, k) is None]
             if missing:
@@ -974,7 +979,8 @@ class RotorConfig(_Section):
             raise ValueError(f"rotor.minimum_speed = {self.minimum_speed} rpm is not allowed: above rotor.rated_speed "
                              f"= {self.rated_speed} rpm")
         if self.cut_in is not None and self.cut_out is not None and not self.cut_in < self.cut_out:
-            raise ValueError(f"rotor.cut_in = {self.cut_in} is not allowed: below rotor.cut_out = {self.cut_out} m/s")
+            raise ValueError(f"rotor.cut_in = {self.cut_in} is not allowed with rotor.cut_out = {self.cut_out} m/s: "
+                             "cut-in must be below cut-out")
         return self
 
     @property
@@ -1174,7 +1180,7 @@ def _rotor_problems(cfg: "Config") -> list[str]:
     for key in ("controller", "performance_table"):
         path = getattr(r, key)
         if path is not None and not Path(path).is_file():
-            out.append(f"rotor.{key} = {path!r}: no such file")
+            out.append(f"rotor.{key} = {path!r}: " + ("a folder, not a file" if Path(path).is_dir() else "no such file"))
     return out
 
 

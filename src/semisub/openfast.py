@@ -1544,6 +1544,9 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list, out_fold
         perf = _resolve(discon_path, str(perf), "the rotor performance table", "PerfFileName")
         table = read_performance_table(perf, size)
         gearbox = ed.number("GBoxEff") / 100.0
+        if not 0.5 <= gearbox <= 1.0:
+            raise DeckError(f"{ed.where('GBoxEff')} = {ed('GBoxEff')} % is not allowed: a percentage within [50, 100] "
+                            "(ElastoDyn's is in %: 94.4, not 0.944)")
         schedule = schedule_from_discon(discon, gearbox_efficiency=gearbox)
     except TurbineError as exc:
         raise DeckError(str(exc)) from None
@@ -1563,6 +1566,10 @@ def _wind(deck: dict, values: dict, src: dict, left: list, notes: list, out_fold
                     f"{math.degrees(op.pitch):.3g}°: a rotor the wind pulls upwind, which semisub's [wind] does not take: "
                     f"give {given})")
         return
+    if schedule.peak_shaving is not None and u_hub < schedule.peak_shaving[0][0]:
+        left.append(f"{iw.where('HWindSpeed')} = {u:g} m/s ({u_hub:.4g} m/s at the hub) is below the controller's "
+                    f"schedule ({discon.where('PS_WindSpeeds')} starts at {schedule.peak_shaving[0][0]:g} m/s): a "
+                    "turbine idles below its cut-in, which DISCON.IN does not give (set rotor.cut_in)")
     if schedule.peak_shaving is not None and u_hub > schedule.peak_shaving[0][-1]:
         left.append(f"{iw.where('HWindSpeed')} = {u:g} m/s ({u_hub:.4g} m/s at the hub) is beyond the controller's "
                     f"schedule ({discon.where('PS_WindSpeeds')} ends at {schedule.peak_shaving[0][-1]:g} m/s): a turbine "

@@ -472,8 +472,15 @@ def rotor_schedule(cfg: Config):
     if r.controller is not None:
         discon = read_discon(r.controller)
         table = read_performance_table(*performance_file(discon))
-        return table, schedule_from_discon(discon, gearbox_efficiency=r.gearbox_efficiency, cut_in=r.cut_in,
-                                           cut_out=r.cut_out)
+        if "we_bladeradius" in discon.lines and cfg.wind.rotor_diameter is not None:
+            blade = discon.number("WE_BladeRadius")
+            if not math.isclose(blade, cfg.wind.rotor_diameter / 2, rel_tol=0.01):
+                raise ConfigError(f"wind.rotor_diameter = {cfg.wind.rotor_diameter:g} m is not the controller's rotor: "
+                                  f"{discon.where('WE_BladeRadius')} = {blade:g} m, a diameter of {2 * blade:g} m (its "
+                                  "performance table is that rotor's)")
+        with keyed(**{"gearbox efficiency": "rotor.gearbox_efficiency"}):
+            return table, schedule_from_discon(discon, gearbox_efficiency=r.gearbox_efficiency, cut_in=r.cut_in,
+                                               cut_out=r.cut_out)
     table = read_performance_table(r.performance_table)
     omega = r.rated_speed * np.pi / 30
     with keyed(rated_speed="rotor.rated_speed", minimum_speed="rotor.minimum_speed",
@@ -496,10 +503,19 @@ def rotor_operating_point(cfg: Config, hub_speed: float):
 
     table, schedule = rotor_schedule(cfg)
     try:
-        return operating_point(table, schedule, cfg.wind.rotor_diameter / 2, cfg.wind.air_density, hub_speed)
+        op = operating_point(table, schedule, cfg.wind.rotor_diameter / 2, cfg.wind.air_density, hub_speed)
     except TurbineError as exc:
         raise ConfigError(f"wind.mean_speed = {cfg.wind.mean_speed:g} m/s ({hub_speed:.4g} m/s at the hub) has no "
                           f"operating point of [rotor]: {exc}") from None
+    ps = schedule.peak_shaving
+    if ps is not None and not ps[0][0] <= hub_speed <= ps[0][-1] and (
+            (hub_speed > ps[0][-1] and schedule.cut_out is None) or (hub_speed < ps[0][0] and schedule.cut_in is None)):
+        logging.getLogger(__name__).warning(
+            "wind.mean_speed = %g m/s (%.4g m/s at the hub) is outside the controller's schedule (its peak shaving "
+            "runs %g–%g m/s): the turbine may be %s there; rotor.%s says where", cfg.wind.mean_speed, hub_speed,
+            ps[0][0], ps[0][-1], "parked" if hub_speed > ps[0][-1] else "idle",
+            "cut_out" if hub_speed > ps[0][-1] else "cut_in")
+    return op
 
 
 def _wind_speed(cfg: Config, z: float, what: str) -> float:

@@ -29,6 +29,8 @@ def _number(x: str) -> float:
 
 
 def _text(path: Path, what: str) -> str:
+    if path.is_dir():
+        raise TurbineError(f"{path}: a folder, not the {what}")
     if not path.is_file():
         raise TurbineError(f"{path}: no such {what}")
     raw = path.read_bytes()
@@ -43,6 +45,8 @@ class Discon:
 
     path: Path
     lines: dict[str, tuple[tuple[str, ...], int]]
+    empty: dict[str, int] = None  # type: ignore[assignment]
+    """Names given on a line without a value (lower case → line)."""
 
     def where(self, name: str) -> str:
         hit = self.lines.get(name.lower())
@@ -51,8 +55,12 @@ class Discon:
     def tokens(self, name: str) -> tuple[str, ...]:
         """The value tokens of the line naming ``name``, refused where no line names it."""
         hit = self.lines.get(name.lower())
+        if hit is None and name.lower() in (self.empty or {}):
+            raise TurbineError(f"{self.path}, line {self.empty[name.lower()]}: {name} has no value")
         if hit is None:
             raise TurbineError(f"{self.path}: no line names {name} (a ROSCO controller input names it once)")
+        if not hit[0]:
+            raise TurbineError(f"{self.path}, line {hit[1]}: {name} has no value")
         return hit[0]
 
     def numbers(self, name: str, count: int | None = None) -> NDArray[np.float64]:
@@ -86,10 +94,15 @@ def read_discon(path: str | Path) -> Discon:
     """A ROSCO controller input's named lines (a name given on two lines is refused)."""
     path = Path(path)
     lines: dict[str, tuple[tuple[str, ...], int]] = {}
+    empty: dict[str, int] = {}
     for k, line in enumerate(_text(path, "controller input file (DISCON.IN)").splitlines(), start=1):
         value, bang, rest = line.partition("!")
-        name = rest.split()[0] if bang and rest.split() and value.strip() else ""
-        if not _NAME.match(name):  # a comment or section line
+        name = rest.split()[0] if bang and rest.split() else ""
+        if name and not value.strip() and _NAME.match(name) and line[: len(line) - len(line.lstrip())] != "" \
+                and " - " in rest:  # "   ! NAME - description": a parameter's line without its value
+            empty.setdefault(name.lower(), k)
+            continue
+        if not value.strip() or not _NAME.match(name):  # a comment or section line
             continue
         name = name.lower()
         if name in lines:
@@ -97,7 +110,7 @@ def read_discon(path: str | Path) -> Discon:
         lines[name] = (tuple(value.split()), k)
     if "perffilename" not in lines:
         raise TurbineError(f"{path}: no PerfFileName line: not a ROSCO controller input")
-    return Discon(path, lines)
+    return Discon(path, lines, empty)
 
 
 def performance_file(discon: Discon) -> tuple[Path, tuple[int, int] | None]:
@@ -198,6 +211,15 @@ def read_performance_table(path: str | Path, size: tuple[int, int] | None = None
     return PerformanceTable(np.radians(pitch), tsr, tables["cp"], tables["ct"], source=path.name)
 
 
+MIN_EFFICIENCY = 0.5
+"""The least generator or gearbox efficiency taken (below it a fraction written where a percentage
+belongs, 0.944 for 94.4 %, is the likelier reading)."""
+MAX_TIP_SPEED = 150.0
+"""[m/s] The fastest blade tip a rated rotor speed may give (offshore rotors run 80–100 m/s)."""
+MIN_POWER, MAX_POWER = 1e3, 1e9
+"""[W] The rated power's plausible range."""
+
+
 def schedule_from_discon(discon: Discon, *, gearbox_efficiency: float = 1.0, cut_in: float | None = None,
                          cut_out: float | None = None) -> Schedule:
     """The steady schedule of a ROSCO controller input (:class:`Schedule`): ``VS_ControlMode`` 1 (the
@@ -218,27 +240,35 @@ def schedule_from_discon(discon: Discon, *, gearbox_efficiency: float = 1.0, cut
     n = d.number("WE_GearboxRatio")
     if not n >= 1:
         raise TurbineError(f"{d.where('WE_GearboxRatio')} = {n:g} is not allowed: ≥ 1")
-    if not 0 < gearbox_efficiency <= 1:
-        raise TurbineError(f"gearbox efficiency = {gearbox_efficiency:g} is not allowed: within (0, 1]")
+    if not MIN_EFFICIENCY <= gearbox_efficiency <= 1:
+        raise TurbineError(f"gearbox efficiency = {gearbox_efficiency:g} is not allowed: within [{MIN_EFFICIENCY:g}, 1]")
     eff = d.number("VS_GenEff") / 100.0
-    if not 0 < eff <= 1:
-        raise TurbineError(f"{d.where('VS_GenEff')} = {eff * 100:g} % is not allowed: within (0, 100]")
+    if not MIN_EFFICIENCY <= eff <= 1:
+        raise TurbineError(f"{d.where('VS_GenEff')} = {eff * 100:g} % is not allowed: a percentage within "
+                           f"[{100 * MIN_EFFICIENCY:g}, 100] (ROSCO's is in %: 94.4, not 0.944)")
     pc_ref, vs_ref = d.number("PC_RefSpd"), d.number("VS_RefSpd")
     for name, x in (("PC_RefSpd", pc_ref), ("VS_RefSpd", vs_ref)):
         if not x > 0:
             raise TurbineError(f"{d.where(name)} = {x:g} rad/s is not allowed: > 0 (the rated generator speed)")
+    if "we_bladeradius" in d.lines:
+        tip = pc_ref / n * d.number("WE_BladeRadius")
+        if not tip <= MAX_TIP_SPEED:
+            raise TurbineError(f"{d.where('PC_RefSpd')} = {pc_ref:g} rad/s (the generator's) through WE_GearboxRatio "
+                               f"{n:g} gives a tip speed of {tip:.4g} m/s at WE_BladeRadius {d.number('WE_BladeRadius'):g} m: "
+                               f"beyond any rotor's {MAX_TIP_SPEED:g} m/s (a speed in rpm, not rad/s?)")
     if not math.isclose(pc_ref, vs_ref, rel_tol=1e-3):
         raise TurbineError(f"{d.where('PC_RefSpd')} = {pc_ref:g} and {d.where('VS_RefSpd')} = {vs_ref:g} rad/s differ: "
                            "semisub's schedule has one rated speed")
     if d.integer("VS_ConstPower", (0, 1)):
         power = d.number("VS_RtPwr")
-        if not power > 0:
-            raise TurbineError(f"{d.where('VS_RtPwr')} = {power:g} W is not allowed: > 0")
+        if not MIN_POWER <= power <= MAX_POWER:
+            raise TurbineError(f"{d.where('VS_RtPwr')} = {power:g} W is not allowed: within [{MIN_POWER:g}, {MAX_POWER:g}]")
         torque_hss = power / (eff * vs_ref)
     else:
         torque_hss = d.number("VS_RtTq")
-        if not torque_hss > 0:
-            raise TurbineError(f"{d.where('VS_RtTq')} = {torque_hss:g} N·m is not allowed: > 0")
+        if not 0 < torque_hss * vs_ref <= MAX_POWER:
+            raise TurbineError(f"{d.where('VS_RtTq')} = {torque_hss:g} N·m is not allowed: > 0, and at VS_RefSpd "
+                               f"{vs_ref:g} rad/s at most {MAX_POWER:g} W")
     min_speed = d.number("VS_MinOMSpd") / n
     if not 0 <= min_speed * n <= vs_ref:
         raise TurbineError(f"{d.where('VS_MinOMSpd')} = {min_speed * n:g} rad/s is not allowed: within [0, VS_RefSpd "
@@ -255,14 +285,24 @@ def schedule_from_discon(discon: Discon, *, gearbox_efficiency: float = 1.0, cut
             raise TurbineError(f"{d.where('VS_TSRopt')} = {tsr:g} is not allowed: within (0, 100]")
     lo, hi = d.number("PC_MinPit"), d.number("PC_MaxPit")
     fine = d.number("PC_FinePit")
-    if not (-math.pi / 2 <= lo < hi <= math.pi / 2 and -math.pi / 2 <= fine <= math.pi / 2):
-        raise TurbineError(f"{d.where('PC_MinPit')} = {lo:g}, PC_MaxPit = {hi:g}, PC_FinePit = {fine:g} rad: not "
-                           "allowed: −π/2 ≤ PC_MinPit < PC_MaxPit ≤ π/2 (radians), PC_FinePit within ±π/2")
+    if not (-math.pi / 2 <= lo < hi <= math.pi / 2 and -math.pi / 2 <= fine < hi):
+        raise TurbineError(f"{d.where('PC_MinPit')} = {lo:g}, {d.where('PC_MaxPit')} = {hi:g}, {d.where('PC_FinePit')} "
+                           f"= {fine:g} rad: not allowed: −π/2 ≤ PC_MinPit < PC_MaxPit ≤ π/2 and PC_FinePit below "
+                           "PC_MaxPit (radians)")
     shaving = None
     if d.integer("PS_Mode", (0, 1, 2, 3)):
-        count = int(d.number("PS_BldPitchMin_N"))
-        u = d.numbers("PS_WindSpeeds", count)
-        p = d.numbers("PS_BldPitchMin", count)
+        count = d.number("PS_BldPitchMin_N")
+        if count != int(count) or not 1 <= count <= 10000:
+            raise TurbineError(f"{d.where('PS_BldPitchMin_N')} = {count:g} is not allowed: a count within [1, 10000]")
+        u = d.numbers("PS_WindSpeeds", int(count))
+        p = d.numbers("PS_BldPitchMin", int(count))
+        bad = np.flatnonzero(np.diff(u) <= 0)
+        if u[0] < 0 or bad.size:
+            raise TurbineError(f"{d.where('PS_WindSpeeds')}: must rise from ≥ 0 m/s"
+                               + (f": {u[bad[0]]:g} then {u[bad[0] + 1]:g}" if bad.size else f": starts at {u[0]:g}"))
+        if np.any(np.abs(p) > math.pi / 2):
+            raise TurbineError(f"{d.where('PS_BldPitchMin')}: {p[np.argmax(np.abs(p))]:g} rad is not allowed: within "
+                               "±π/2 (radians)")
         shaving = (tuple(u.tolist()), tuple(p.tolist()))
     pitch_control = d.integer("PC_ControlMode", (0, 1, 2)) != 0
     return Schedule(rated_speed=pc_ref / n, rated_torque=n * torque_hss / gearbox_efficiency,

@@ -70,6 +70,9 @@ class PerformanceTable:
                 raise TurbineError(f"{self.source}: {name} is {np.shape(table)}, not {t.size} TSR × {p.size} pitch")
         if p.size < 4 or t.size < 4 or np.any(np.diff(p) <= 0) or np.any(np.diff(t) <= 0):
             raise TurbineError(f"{self.source}: pitch and TSR must be at least 4 rising values each")
+        for name, table in (("C_P", self.cp), ("C_T", self.ct)):
+            if not np.max(table) > 0:
+                raise TurbineError(f"{self.source}: every {name} is ≤ 0 (largest {np.max(table):g}): not a rotor's table")
         self._splines["cp"] = RectBivariateSpline(t, p, np.asarray(self.cp, float))
         self._splines["ct"] = RectBivariateSpline(t, p, np.asarray(self.ct, float))
 
@@ -147,8 +150,12 @@ class Schedule:
         p = float(np.interp(u, us, ps))
         slope = 0.0
         if us.size > 1 and us[0] < u < us[-1]:
+            slopes = np.diff(ps) / np.diff(us)
             k = int(np.clip(np.searchsorted(us, u) - 1, 0, us.size - 2))
-            slope = float((ps[k + 1] - ps[k]) / (us[k + 1] - us[k]))
+            at = np.flatnonzero(np.isclose(us, u, rtol=0, atol=1e-9))
+            # at a knot the schedule has no derivative: the mean of its two sides (a central difference)
+            slope = float(0.5 * (slopes[at[0] - 1] + slopes[at[0]])) if at.size and 0 < at[0] < us.size - 1 \
+                else float(slopes[k])
         if p <= self.minimum_pitch:
             return self.minimum_pitch, 0.0
         return p, slope
@@ -258,11 +265,21 @@ def operating_point(table: PerformanceTable, schedule: Schedule, radius: float, 
                                f"generator's k Ω² (k = {s.torque_gain:.4g} N·m·s²)")
         omega = brentq(f, lo, hi, xtol=1e-12)
     region: Region = "2"
+    limited = False  # the generator's torque at its rated value below rated speed
     if omega < s.minimum_speed:
         omega, region = s.minimum_speed, "1.5"
     if omega >= s.rated_speed:
         omega, region = s.rated_speed, "2.5"
     inside(omega, theta, f"region {region}")
+    if region != "2.5" and aero_torque(omega, theta) > s.rated_torque:
+        # the torque law would pass rated torque below rated speed: the generator's torque saturates
+        # there and the rotor speeds up until the aerodynamic torque falls back to it, or reaches rated speed
+        top = s.rated_speed
+        h = lambda w: aero_torque(w, theta) - s.rated_torque  # noqa: E731
+        if h(top) > 0:
+            omega, region = top, "2.5"
+        else:
+            omega, limited = brentq(h, omega, top, xtol=1e-12), True
     if region == "2.5" and aero_torque(omega, theta) > s.rated_torque:
         if not s.pitch_control:
             raise TurbineError(f"at {u:.4g} m/s the rotor's torque at rated speed exceeds the rated "
@@ -274,7 +291,13 @@ def operating_point(table: PerformanceTable, schedule: Schedule, radius: float, 
                                f"down to the rated {s.rated_torque:.4g} N·m within {table.source}")
         theta, region = brentq(g, theta, top, xtol=1e-12), "3"
     x = _loads(table, radius, air_density, u, omega, theta)
-    if region == "2":
+    if x["ct"] < 0:
+        raise TurbineError(f"at {u:.4g} m/s the operating point (TSR {x['tsr']:.3g}, pitch {math.degrees(theta):.3g}°) has "
+                           f"C_T = {x['ct']:.3g} < 0 in {table.source}: the wind would pull the rotor upwind, not an "
+                           "operating turbine")
+    if limited:  # Q_aero(U, Ω, θ_min) = Q_rated: the speed follows the wind at that torque
+        d_omega, d_theta = -(x["dtorque_dwind"] + x["dtorque_dpitch"] * dtheta) / x["dtorque_dspeed"], dtheta
+    elif region == "2":
         if s.optimal_tsr is not None:
             d_omega = s.optimal_tsr / radius
         else:
