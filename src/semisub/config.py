@@ -20,6 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from .requests import ModeRequest, ObserverTarget, mode_settings_error, target_settings_error
 from .conventions import EVALUATED, RIGID_DOFS, STRATEGIES, mesh_stations
+from .fileio import is_number
 from .errors import ConfigError
 from .settings import (
     CaseSettings,
@@ -63,14 +64,6 @@ def flat_values(value: Any) -> list:
     return [x for v in value for x in flat_values(v)]
 
 
-def _parses_as_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 class _Section(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
@@ -87,7 +80,7 @@ class _Section(BaseModel):
                 if _is_pure_number_field(field.annotation) and any(isinstance(v, str) for v in flat_values(value)):
                     shown = json.dumps(value, ensure_ascii=False)
                     text = [v for v in flat_values(value) if isinstance(v, str)]
-                    numeric = all(_parses_as_number(v) for v in text)
+                    numeric = all(is_number(v) for v in text)
                     raise ValueError(f"{cls._where()}{name} = {shown} is not allowed: must be a number, "
                                      + ("not text (write it without quotes)" if numeric else
                                         f"and {text[0]!r} is none (give the number alone, "

@@ -44,6 +44,10 @@ class OutputError(SemisubError, OSError):
     """An output path that cannot be written (checked before any computation)."""
 
 
+class TurbineError(SemisubError, ValueError):
+    """A rotor table, a controller's schedule, an operating point or a controller library that cannot be had."""
+
+
 class SimulationError(SemisubError, ValueError):
     """A simulation parameter is invalid (sampling interval, integrator, duration)."""
 

@@ -45,11 +45,7 @@ from numpy.typing import NDArray
 from scipy.interpolate import RectBivariateSpline
 from scipy.optimize import brentq
 
-from ..errors import SemisubError
-
-
-class TurbineError(SemisubError, ValueError):
-    """A rotor table, a controller's schedule or an operating point that cannot be had."""
+from ..errors import TurbineError
 
 
 @dataclass(frozen=True)
