@@ -63,7 +63,7 @@ def test_the_whole_spectrum_baseline_is_the_continuous_seas(bem6_cache):
     from semisub.experiment import Experiment
     from semisub.experiment.truth import sea_phasors
     from semisub.plant import Plant
-    from semisub.simulate.frequency import sinusoid_response
+    from semisub.simulate.frequency import loop_form, sinusoid_response
 
     cfg = load_config(WHOLE, ["hydrodynamics.bem_panel_size=6.0", "hydrodynamics.bem_frequencies=[0.1, 2.0, 39]",
                               f'hydrodynamics.bem_cache_dir="{bem6_cache}"', "evaluation.radiation_order=10",
@@ -74,11 +74,12 @@ def test_the_whole_spectrum_baseline_is_the_continuous_seas(bem6_cache):
     wr = state.refined[0][0]
     row = exp.named_rows["pitch"][: exp.nx]
     plant = exp.plant
+    form = loop_form(exp.truth.discrete.a)  # one Schur form for every frequency the quadrature asks
 
     def density(w: float) -> float:
         _, ph = sea_phasors(plant.hydro, plant.platform, exp.n, np.array([w]), np.array([1.0]))
-        y = sinusoid_response(exp.truth.discrete, np.array([w]), ph)[0][: exp.nx]
+        y = sinusoid_response(exp.truth.discrete, np.array([w]), ph, form=form)[0][: exp.nx]
         return float(abs(row @ y) ** 2 * plant.spectrum.density(w))
     lo, hi = cfg.evaluation.truth_frequency_range
-    exact = integrate.quad(density, lo, hi, points=[wr], limit=4000, epsrel=1e-7)[0]
+    exact = integrate.quad(density, lo, hi, points=[wr], limit=1000, epsrel=1e-5)[0]
     assert exp.statistics(state, None).rms("pitch") ** 2 == pytest.approx(exact, rel=0.03)

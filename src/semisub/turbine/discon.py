@@ -75,6 +75,9 @@ class Discon:
             raise TurbineError(f"{lib}: no such controller library")
         # a private copy: ROSCO keeps its state in the library and refuses a second start in the
         # same loaded copy ("already been loaded"), so each controller gets its own
+        # gfortran buffers the library's writes to standard output and flushes them whenever it likes;
+        # unbuffered (read when libgfortran first loads), they go where _call points them: stderr
+        os.environ.setdefault("GFORTRAN_UNBUFFERED_PRECONNECTED", "y")
         self._folder = tempfile.mkdtemp(prefix="semisub-discon-")
         private = _private_copy(lib, Path(self._folder))
         try:
