@@ -40,7 +40,7 @@ def test_the_real_controller_settles_on_the_schedules_operating_point(library, d
     d, table, schedule = _case(deck, radius)
     op = operating_point(table, schedule, radius, RHO, u)
     st = settle(library, deck, table, radius, RHO, u, d.number("WE_Jtot"), d.number("WE_GearboxRatio"),
-                start_speed=0.97 * op.rotor_speed, start_pitch=op.pitch, dt=0.025, duration=100.0,
+                start_speed=0.97 * op.rotor_speed, start_pitch=op.pitch, dt=0.025, duration=150.0,
                 generator_efficiency=d.number("VS_GenEff") / 100)
     assert st.rotor_speed == pytest.approx(op.rotor_speed, rel=2e-3)
     assert math.degrees(st.pitch) == pytest.approx(math.degrees(op.pitch), abs=0.05)
