@@ -62,6 +62,7 @@ def run_dir(tmp_path_factory):
     proc = subprocess.run(checked_cli(base / "figures.log") + ["run", str(EXAMPLE), "--out", str(out)]
                           + [a for kv in sets for a in ("--set", kv)], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
+    (base / "stdout.txt").write_text(proc.stdout)
     return out
 
 
@@ -302,7 +303,8 @@ def test_a_folder_semisub_did_not_write_is_not_replaced(tmp_path):
     assert again.returncode == 0 and f"replacing {out}" in again.stderr and (out / ".semisub").is_file()
 
 
-def test_run_without_out_writes_beside_its_configuration_name_and_says_the_dissertation_only_for_its_case(tmp_path):
+def test_run_without_out_writes_beside_its_configuration_name_and_says_the_dissertation_only_for_its_case(tmp_path,
+                                                                                                        run_dir):
     """Issue 27: `semisub run CONFIG` without --out wrote out/chapter5 (the demo's output) for any
     configuration; it writes out/<the configuration's name>.  The "(dissertation: about 50 %)"
     remark follows only the dissertation's own run (segment 2 of the Hs 4 m sea, Section 5.3's 120 s
@@ -313,22 +315,23 @@ def test_run_without_out_writes_beside_its_configuration_name_and_says_the_disse
 
     cfg = tmp_path / "my_platform.toml"
     shutil.copy(EXAMPLE, cfg)
+    assert "dissertation: about 50 %" in (run_dir.parent / "stdout.txt").read_text()  # the example as it is
     args = ["--no-figures", "--set", 'hydrodynamics.bem_comparison="off"']
-    own = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), *args], capture_output=True,
-                         text=True, cwd=tmp_path)
+    own = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), *args, "--set", "simulation.duration=5"],
+                         capture_output=True, text=True, cwd=tmp_path)
     assert own.returncode == 0, own.stderr
     assert (tmp_path / "out" / "my_platform" / "summary.json").is_file() and not (tmp_path / "out" / "chapter5").exists()
-    assert "dissertation: about 50 %" in own.stdout
-    for extra, folder in ((["--set", "sea.segment=3", "--set", "simulation.duration=5"], "o3"),
-                          (["--set", "simulation.duration=5"], "short")):
-        other = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), "--out", str(tmp_path / folder),
-                                *args, *extra], capture_output=True, text=True, cwd=tmp_path)
-        assert other.returncode == 0, other.stderr
-        assert "mean RMS reduction" in other.stdout and "dissertation" not in other.stdout
-        claims = json.loads((tmp_path / folder / "summary.json").read_text())["run"]["claims"]
+    other = subprocess.run([sys.executable, "-m", "semisub.cli", "run", str(cfg), "--out", str(tmp_path / "o3"),
+                            *args, "--set", "sea.segment=3", "--set", "simulation.duration=5"],
+                           capture_output=True, text=True, cwd=tmp_path)
+    assert other.returncode == 0, other.stderr
+    for proc, folder in ((own, tmp_path / "out" / "my_platform"), (other, tmp_path / "o3")):
+        assert "mean RMS reduction" in proc.stdout and "dissertation" not in proc.stdout
+        claims = json.loads((folder / "summary.json").read_text())["run"]["claims"]
         assert claims["dissertation_case"] is False
-    assert claims["dissertation_model"] is True  # the 5 s run: Table 5.2's eigenvalues still compare
-    report = (tmp_path / "short" / "report.md").read_text()
+    own_claims = json.loads((tmp_path / "out" / "my_platform" / "summary.json").read_text())["run"]["claims"]
+    assert own_claims["dissertation_model"] is True  # the 5 s run: Table 5.2's eigenvalues still compare
+    report = (tmp_path / "out" / "my_platform" / "report.md").read_text()
     assert "not its Section 5.3 run" in report and "against the dissertation's about 50 %" not in report
 
 
