@@ -586,3 +586,14 @@ def test_the_wamit_source_carries_the_drift_file_it_is_told_to_read(wamit, tmp_p
         build_hydrodynamics(cfg.hydrodynamics, cfg.platform)
     with pytest.raises(ConfigError, match="hydrodynamics.wamit_drift is not allowed with hydrodynamics.source = 'fitted'"):
         load_config(chapter5, ['hydrodynamics.wamit_drift="momentum"'])
+
+
+def test_a_wamit_1_file_cut_short_is_named_when_the_3_file_has_more_periods(tmp_path):
+    """Found by the fuzz test on a fresh clone: a .1 file cut before its 12 s rows made the .3 reader
+    refuse naming only the .3 file; the .1 file, the damaged one, is now named too."""
+    stem, _ = _write_wamit(tmp_path)
+    one = stem.with_suffix(".1")
+    _edit(one, lambda ls: [x for x in ls if not x.split() or float(x.split()[0]) != 12.0])
+    with pytest.raises(HydrodynamicsError) as err:
+        _read(stem)
+    _one_line(err.value, str(one))

@@ -177,7 +177,8 @@ def _excitation(path: Path, periods: list[float], dofs: list[int], rho: float, g
         if b != beta:
             continue
         if per not in index:
-            raise HydrodynamicsError(f"{path} line {n}: period {per:g} s is not among the .1 file's periods")
+            raise HydrodynamicsError(f"{path} line {n}: period {per:g} s is not among the periods of "
+                                     f"{path.with_suffix('.1')} (a .1 file cut short, or a .3 file of other periods)")
         if (per, i) in seen:
             raise HydrodynamicsError(f"{path} line {n} repeats period {per:g} s, mode {i + 1} of line "
                                      f"{seen[(per, i)]}: each entry once")
