@@ -250,7 +250,8 @@ def test_the_combined_eigenvalues_are_eq_4_60s_dense_ones(setup, spill):
     ga = g.copy() if not spill else d.modal_applied_gain + spill * np.abs(g).max() * (
         np.random.default_rng(3).standard_normal(g.shape) * (g != 0))
     assert np.array_equal(g, ga) == (not spill)
-    fast = combined_eigenvalues(m.basis.lam, g, ga, o.mu, o.c_star)
+    fast = combined_eigenvalues(m.basis.lam, g, ga, o.mu, o.c_star, o.observer_eigenvalues)
+    assert np.array_equal(fast, combined_eigenvalues(m.basis.lam, g, ga, o.mu, o.c_star)) == bool(spill)
     dense = linalg.eigvals(combined_system(m.basis.lam, g, ga, o.mu, o.c_star))
     assert fast.size == dense.size
     for z in dense:

@@ -522,7 +522,7 @@ def _kalman_gain(lam: NDArray, c_star: NDArray, observed: list[Mode], unobservab
 
 
 def combined_eigenvalues(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
-                         c_star: NDArray) -> NDArray[np.complex128]:
+                         c_star: NDArray, observer: NDArray | None = None) -> NDArray[np.complex128]:
     """The 4N eigenvalues of Eq. (4.60)'s matrix (:func:`combined_system`) without forming it.
 
     G and G_a have non-zero columns only at the controlled modes C, so the plant states
@@ -530,30 +530,21 @@ def combined_eigenvalues(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArr
     are Λ_RR's, and the rest are those of the (|C| + 2N) matrix over ``[z_C; ε]`` (ε couples
     to the residual modes through the observation spillover μ C_R* and the control spillover
     G_a, so it stays whole).  Same eigenvalues as the dense 4N problem at a quarter of the size.
+    Where the forces realise the design exactly (G_a = G, no control spillover) that matrix is
+    block upper triangular, ``[[Λ + G_a, G_a], [0, Λ − μC*]]`` (the separation principle): with
+    ``observer``, the eigenvalues of Λ − μC* (:func:`_observer_eigenvalues`), nothing of size 2N
+    is solved.
     """
     n2 = lam.shape[0]
     cols = [int(c) for c in np.flatnonzero(np.any(g != 0, axis=0) | np.any(g_applied != 0, axis=0))]
     rest = [c for c in range(n2) if c not in cols]
-    if np.array_equal(g, g_applied):
-        # the forces realise the design exactly (no control spillover, G − G_a = 0): the matrix is
-        # block upper triangular, [[Λ + G_a, G_a], [0, Λ − μC*]] (the separation principle), and
-        # Λ − μC* is too, μ having rows only at the observed modes K: its eigenvalues are Λ_KK − μ_K C*_K's
-        # and the other modes' own, so nothing of size 2N is solved
-        rows = [int(r) for r in np.flatnonzero(np.any(mu != 0, axis=1))]
+    residual = block_diagonal_eigenvalues(lam[np.ix_(rest, rest)]) if rest else np.array([], complex)
+    if observer is not None and np.array_equal(g, g_applied):
         closed = linalg.eigvals((lam + g_applied)[np.ix_(cols, cols)]) if cols else np.array([], complex)
-        keep = sorted(set(rows) | {c + d for c in rows for d in (-1, 1) if 0 <= c + d < n2
-                                   and (lam[c, c + d] != 0 or lam[c + d, c] != 0)})  # whole 2 × 2 blocks
-        observer = (linalg.eigvals(lam[np.ix_(keep, keep)] - mu[keep] @ c_star[:, keep]) if keep
-                    else np.array([], complex))
-        others = [c for c in range(n2) if c not in keep]
-        residual = block_diagonal_eigenvalues(lam[np.ix_(others, others)]) if others else np.array([], complex)
-        return np.sort_complex(np.concatenate([closed, observer, residual,
-                                               block_diagonal_eigenvalues(lam[np.ix_(rest, rest)]) if rest
-                                               else np.array([], complex)]))
+        return np.sort_complex(np.concatenate([closed, np.asarray(observer, complex), residual]))
     top = np.hstack([(lam + g_applied)[np.ix_(cols, cols)], g_applied[cols]])
     bottom = np.hstack([(g - g_applied)[:, cols], lam + g - g_applied - mu @ c_star])
     reduced = linalg.eigvals(np.vstack([top, bottom]))
-    residual = block_diagonal_eigenvalues(lam[np.ix_(rest, rest)]) if rest else np.array([], complex)
     return np.sort_complex(np.concatenate([reduced, residual]))
 
 
@@ -582,9 +573,9 @@ def block_diagonal_eigenvalues(m: NDArray) -> NDArray[np.complex128]:
 
 
 def _checked_combined(lam: NDArray, g: NDArray, g_applied: NDArray, mu: NDArray,
-                      c_star: NDArray) -> NDArray:
+                      c_star: NDArray, observer: NDArray | None = None) -> NDArray:
     """Eq. (4.60)'s eigenvalues; an unstable combined system is refused."""
-    comb_ev = combined_eigenvalues(lam, g, g_applied, mu, c_star)
+    comb_ev = combined_eigenvalues(lam, g, g_applied, mu, c_star, observer)
     scale = max(np.abs(comb_ev).max(), 1.0)
     unstable = comb_ev[comb_ev.real > 1e-9 * scale]
     if unstable.size:
@@ -656,5 +647,5 @@ def design_observer(
         else:
             mu = _kalman_gain(lam, c_star, observed, unobservable, len(sensors), options)
     obs_ev = _observer_eigenvalues(basis, mu, c_star)
-    comb_ev = _checked_combined(lam, g, g_applied, mu, c_star)
+    comb_ev = _checked_combined(lam, g, g_applied, mu, c_star, obs_ev)
     return ObserverDesign(sensors, c, c_star, mu, tuple(observed), want, obs_ev, comb_ev, options.method)

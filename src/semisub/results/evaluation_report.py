@@ -1083,7 +1083,8 @@ def render_evaluation_report(e: Evaluation, figures: list[str] | None = None) ->
          "- **Effort scale**: the factor on every controlled mode's weight (R* or R22) and, for the LQG and "
          "the H2 bound, on their control weight: **above 1 is less effort**, below 1 more. Each strategy runs at "
          "1 by default, except the whole-sea IMSC, whose default is the scale at which it spends the "
-         "single-segment IMSC's RMS force (`evaluation.whole_sea_effort` sets it instead).",
+         f"single-segment IMSC's RMS {dof} {_what(dof)} (its forces on the other DOFs are not matched; "
+         "`evaluation.whole_sea_effort` sets the scale instead).",
          "- **H2 bound**: the H2-optimal controller on the truth plant itself, with the sea's force as a "
          "shaping filter, the same sensors and noise, weighting the reported responses (each over its "
          "uncontrolled RMS) against every actuator's force (each over a reference force): no linear "
